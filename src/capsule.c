@@ -1,0 +1,273 @@
+/* capsule.c - hip capsule geometry (attachment ellipses, sectors, twist), joint
+ * kinematics and the capsule's generalised torques. */
+#include "pst_internal.h"
+
+/* Nominal specimen: see README "Nominal specimen" for the reasoning. */
+void pst_geometry_nominal(pst_geometry *g)
+{
+    if (g == NULL) return;
+    /* acetabular rim just beyond the labrum, Table 4.1 mean orientation */
+    g->rim.centre[0] = PST_R(0.0);
+    g->rim.centre[1] = PST_R(0.0);
+    g->rim.centre[2] = PST_R(0.0);
+    g->rim.inclination_deg = PST_R(137.9);
+    g->rim.version_deg = PST_R(18.5);
+    g->rim.semi_ref = PST_R(28.0);
+    g->rim.semi_perp = PST_R(26.0);
+    /* intertrochanteric insertion around the neck base, normal along the neck */
+    g->femoral.centre[0] = PST_R(0.0);
+    g->femoral.centre[1] = PST_R(0.0);
+    g->femoral.centre[2] = PST_R(0.0);
+    g->femoral.inclination_deg = PST_R(124.1);
+    g->femoral.version_deg = PST_R(0.0);
+    g->femoral.semi_ref = PST_R(22.0);
+    g->femoral.semi_perp = PST_R(17.0);
+    g->wrap_diameter = PST_R(44.0);
+    {
+        /* centres lie on the normals: rim plane 4 mm out of the head centre,
+         * femoral plane 30 mm down the neck */
+        pst_real i = g->rim.inclination_deg * PST_DEG, v = g->rim.version_deg * PST_DEG;
+        pst_real d = PST_R(4.0);
+        g->rim.centre[0] = d * PST_M(sin)(v);
+        g->rim.centre[1] = d * PST_M(cos)(i) * PST_M(cos)(v);
+        g->rim.centre[2] = d * PST_M(sin)(i) * PST_M(cos)(v);
+        i = g->femoral.inclination_deg * PST_DEG;
+        v = g->femoral.version_deg * PST_DEG;
+        d = PST_R(30.0);
+        g->femoral.centre[0] = d * PST_M(sin)(v);
+        g->femoral.centre[1] = d * PST_M(cos)(i) * PST_M(cos)(v);
+        g->femoral.centre[2] = d * PST_M(sin)(i) * PST_M(cos)(v);
+    }
+}
+
+void pst_capsule_params_nominal(pst_capsule_params *p)
+{
+    /* Table 4.2 means (Chapter 4) */
+    static const pst_real k[PST_SECTORS] = {PST_R(61.0), PST_R(62.3), PST_R(58.5),
+                                            PST_R(53.9), PST_R(70.5), PST_R(50.4)};
+    static const pst_real e[PST_SECTORS] = {PST_R(0.99), PST_R(0.71), PST_R(0.62),
+                                            PST_R(0.57), PST_R(0.48), PST_R(0.57)};
+    int s;
+    if (p == NULL) return;
+    for (s = 0; s < PST_SECTORS; s++) {
+        p->stiffness[s] = k[s];
+        p->prestrain[s] = e[s];
+    }
+    p->twist_deg = PST_NOMINAL_TWIST_DEG;
+    p->convention = PST_PRESTRAIN_OFFSET;
+}
+
+static int check_ellipse(const pst_ellipse *e)
+{
+    if (!pst_finite3(e->centre) || !pst_is_finite(e->inclination_deg) ||
+        !pst_is_finite(e->version_deg) || !pst_is_finite(e->semi_ref) ||
+        !pst_is_finite(e->semi_perp))
+        return PST_E_NONFINITE;
+    if (!(e->inclination_deg > PST_R(0.0) && e->inclination_deg < PST_R(180.0)) ||
+        !(e->version_deg >= PST_R(-60.0) && e->version_deg <= PST_R(60.0)) ||
+        !(e->semi_ref > PST_R(0.0) && e->semi_ref <= PST_R(80.0)) ||
+        !(e->semi_perp > PST_R(0.0) && e->semi_perp <= PST_R(80.0)) ||
+        pst_norm3(e->centre) > PST_R(150.0))
+        return PST_E_RANGE;
+    return PST_OK;
+}
+
+/* In-plane frame of an ellipse: n normal, u towards the lateral-most point,
+ * v = u x n (anterior for both attachment ellipses). */
+static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
+{
+    pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
+    pst_real n[3], len;
+    n[0] = PST_M(sin)(w);
+    n[1] = PST_M(cos)(i) * PST_M(cos)(w);
+    n[2] = PST_M(sin)(i) * PST_M(cos)(w);
+    /* lateral (+z) projected onto the plane */
+    u[0] = -n[2] * n[0];
+    u[1] = -n[2] * n[1];
+    u[2] = PST_R(1.0) - n[2] * n[2];
+    len = pst_norm3(u);
+    /* a plane facing straight lateral has no lateral-most point */
+    if (len < PST_R(0.05)) return PST_E_GEOMETRY;
+    u[0] /= len;
+    u[1] /= len;
+    u[2] /= len;
+    pst_cross3(u, n, v);
+    return PST_OK;
+}
+
+static void ellipse_point(const pst_ellipse *e, const pst_real u[3], const pst_real v[3],
+                          pst_real t, pst_real out[3])
+{
+    pst_real cu = e->semi_ref * PST_M(cos)(t), sv = e->semi_perp * PST_M(sin)(t);
+    out[0] = e->centre[0] + cu * u[0] + sv * v[0];
+    out[1] = e->centre[1] + cu * u[1] + sv * v[1];
+    out[2] = e->centre[2] + cu * u[2] + sv * v[2];
+}
+
+static int check_params(const pst_capsule_params *p)
+{
+    int s;
+    if (!pst_is_finite(p->twist_deg)) return PST_E_NONFINITE;
+    for (s = 0; s < PST_SECTORS; s++)
+        if (!pst_is_finite(p->stiffness[s]) || !pst_is_finite(p->prestrain[s]))
+            return PST_E_NONFINITE;
+    if (p->convention != PST_PRESTRAIN_OFFSET && p->convention != PST_PRESTRAIN_RATIO)
+        return PST_E_ARG;
+    for (s = 0; s < PST_SECTORS; s++) {
+        if (!(p->stiffness[s] > PST_R(0.0) && p->stiffness[s] <= PST_STIFFNESS_MAX))
+            return PST_E_RANGE;
+        if (!(p->prestrain[s] >= PST_PRESTRAIN_MIN && p->prestrain[s] <= PST_PRESTRAIN_MAX))
+            return PST_E_RANGE;
+    }
+    if (PST_M(fabs)(p->twist_deg) > PST_TWIST_MAX_DEG) return PST_E_RANGE;
+    return PST_OK;
+}
+
+int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
+                     pst_side side)
+{
+    pst_real ur[3], vr[3], uf[3], vf[3];
+    pst_real radius;
+    int s, j, rc;
+    if (cap == NULL) return PST_E_NULL;
+    cap->ready = 0;
+    if (p == NULL || g == NULL) return PST_E_NULL;
+    if (side != PST_SIDE_RIGHT && side != PST_SIDE_LEFT) return PST_E_ARG;
+    if ((rc = check_params(p)) != PST_OK) return rc;
+    if ((rc = check_ellipse(&g->rim)) != PST_OK) return rc;
+    if ((rc = check_ellipse(&g->femoral)) != PST_OK) return rc;
+    if (!pst_is_finite(g->wrap_diameter)) return PST_E_NONFINITE;
+    if (!(g->wrap_diameter >= PST_WRAP_DIAMETER_MIN && g->wrap_diameter <= PST_WRAP_DIAMETER_MAX))
+        return PST_E_RANGE;
+    if ((rc = ellipse_frame(&g->rim, ur, vr)) != PST_OK) return rc;
+    if ((rc = ellipse_frame(&g->femoral, uf, vf)) != PST_OK) return rc;
+    radius = PST_R(0.5) * g->wrap_diameter;
+    for (s = 0; s < PST_SECTORS; s++) {
+        /* sector stiffness shared by its parallel fibres (N/mm each) */
+        pst_real k_fibre = p->stiffness[s] / (pst_real)PST_FIBRES_PER_SECTOR;
+        pst_real pre = p->prestrain[s];
+        for (j = 0; j < PST_FIBRES_PER_SECTOR; j++) {
+            pst_fibre *f = &cap->fibre[s * PST_FIBRES_PER_SECTOR + j];
+            pst_real t = (PST_R(60.0) * (pst_real)s +
+                          PST_R(60.0) * ((pst_real)j + PST_R(0.5)) / (pst_real)PST_FIBRES_PER_SECTOR) *
+                         PST_DEG;
+            pst_path path;
+            ellipse_point(&g->rim, ur, vr, t, f->origin);
+            ellipse_point(&g->femoral, uf, vf, t + p->twist_deg * PST_DEG, f->insertion);
+            if (side == PST_SIDE_LEFT) { /* mirror through the sagittal plane */
+                f->origin[2] = -f->origin[2];
+                f->insertion[2] = -f->insertion[2];
+            }
+            f->group = s;
+            if ((rc = pst_fibre_prepare(f, radius)) != PST_OK) return rc;
+            if ((rc = pst_path_wrap(f->origin, f->insertion, radius, &path)) != PST_OK) return rc;
+            if (p->convention == PST_PRESTRAIN_OFFSET) {
+                f->slack_length = (PST_R(2.0) - pre) * path.length;
+                f->strain_length = path.length;
+            } else {
+                f->slack_length = path.length / pre;
+                f->strain_length = f->slack_length;
+            }
+            f->stiffness = k_fibre * f->strain_length;
+        }
+    }
+    cap->wrap_radius = radius;
+    cap->side = side;
+    cap->ready = PST_CAPSULE_READY;
+    return PST_OK;
+}
+
+int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
+{
+    pst_real sg, cf, sf, ca, sa, cr, sr;
+    if (pose == NULL || r == NULL) return PST_E_NULL;
+    if (side != PST_SIDE_RIGHT && side != PST_SIDE_LEFT) return PST_E_ARG;
+    if (!pst_is_finite(pose->flexion_deg) || !pst_is_finite(pose->adduction_deg) ||
+        !pst_is_finite(pose->internal_rotation_deg))
+        return PST_E_NONFINITE;
+    if (PST_M(fabs)(pose->flexion_deg) > PST_R(180.0) ||
+        PST_M(fabs)(pose->adduction_deg) > PST_R(180.0) ||
+        PST_M(fabs)(pose->internal_rotation_deg) > PST_R(180.0))
+        return PST_E_RANGE;
+    /* mirrored hip: adduction and internal rotation turn the other way about x, y */
+    sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
+    sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
+    ca = PST_M(cos)(pose->adduction_deg * PST_DEG);
+    sa = sg * PST_M(sin)(pose->adduction_deg * PST_DEG);
+    cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
+    sr = sg * PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
+    /* Rz(f) Rx(a) Ry(r) */
+    r[0] = cf * cr - sf * sa * sr;
+    r[1] = -sf * ca;
+    r[2] = cf * sr + sf * sa * cr;
+    r[3] = sf * cr + cf * sa * sr;
+    r[4] = cf * ca;
+    r[5] = sf * sr - cf * sa * cr;
+    r[6] = -ca * sr;
+    r[7] = sa;
+    r[8] = ca * cr;
+    return PST_OK;
+}
+
+/* Evaluate the fibres at a pose: bundle load, rotation and per-fibre tensions. */
+static int capsule_eval(const pst_capsule *cap, const pst_pose *pose, pst_rigid *rigid,
+                        pst_bundle_load *bl, pst_real *tensions)
+{
+    int rc;
+    if (cap == NULL || pose == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    if ((rc = pst_pose_rotation(pose, cap->side, rigid->rotation)) != PST_OK) return rc;
+    rigid->translation[0] = rigid->translation[1] = rigid->translation[2] = PST_R(0.0);
+    return pst_bundle_eval(cap->fibre, PST_CAPSULE_FIBRES, rigid, bl, tensions);
+}
+
+int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsule_load *load)
+{
+    pst_rigid rigid;
+    pst_bundle_load bl;
+    pst_real tensions[PST_CAPSULE_FIBRES];
+    pst_real sg, cf, sf, e_add[3], e_rot[3], tmax;
+    int rc, i;
+    if (load == NULL) return PST_E_NULL;
+    if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
+    sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
+    sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
+    /* angular velocity per unit rate of each coordinate: z; sg*Rz x; sg*R y */
+    e_add[0] = sg * cf;
+    e_add[1] = sg * sf;
+    e_add[2] = PST_R(0.0);
+    e_rot[0] = sg * rigid.rotation[1];
+    e_rot[1] = sg * rigid.rotation[4];
+    e_rot[2] = sg * rigid.rotation[7];
+    load->moment_Nm[0] = bl.moment[0] * PST_R(1e-3);
+    load->moment_Nm[1] = bl.moment[1] * PST_R(1e-3);
+    load->moment_Nm[2] = bl.moment[2] * PST_R(1e-3);
+    load->flexion_Nm = load->moment_Nm[2];
+    load->adduction_Nm = pst_dot3(load->moment_Nm, e_add);
+    load->internal_rotation_Nm = pst_dot3(load->moment_Nm, e_rot);
+    load->energy_J = bl.energy * PST_R(1e-3);
+    tmax = PST_R(0.0);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++)
+        if (tensions[i] > tmax) tmax = tensions[i];
+    load->max_tension_N = tmax;
+    return PST_OK;
+}
+
+int pst_capsule_sector_forces(const pst_capsule *cap, const pst_pose *pose,
+                              pst_real forces_N[PST_SECTORS])
+{
+    pst_rigid rigid;
+    pst_bundle_load bl;
+    pst_real tensions[PST_CAPSULE_FIBRES];
+    int rc, s, j;
+    if (forces_N == NULL) return PST_E_NULL;
+    if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
+    for (s = 0; s < PST_SECTORS; s++) {
+        pst_real sum = PST_R(0.0);
+        for (j = 0; j < PST_FIBRES_PER_SECTOR; j++) sum += tensions[s * PST_FIBRES_PER_SECTOR + j];
+        forces_N[s] = sum;
+    }
+    return PST_OK;
+}

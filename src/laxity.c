@@ -1,0 +1,149 @@
+/* laxity.c - rotation balancing an applied torque: fixed scan + fixed Illinois refinement. */
+#include "pst_internal.h"
+
+const pst_real pst_metric_flexion_deg[PST_METRIC_FLEXIONS] = {PST_R(0.0), PST_R(30.0), PST_R(45.0),
+                                                              PST_R(60.0), PST_R(90.0)};
+const pst_real pst_metric_torque_Nm[PST_METRIC_TORQUES] = {PST_R(1.0), PST_R(5.0)};
+
+const char *pst_dof_name(pst_dof dof)
+{
+    switch (dof) {
+    case PST_DOF_IR: return "ir";
+    case PST_DOF_ER: return "er";
+    case PST_DOF_AD: return "ad";
+    case PST_DOF_AB: return "ab";
+    default: break;
+    }
+    return NULL;
+}
+
+static int dof_valid(pst_dof dof) { return dof >= PST_DOF_IR && dof <= PST_DOF_AB; }
+
+/* +1 when the dof's direction is the positive joint coordinate */
+static pst_real dof_sign(pst_dof dof)
+{
+    return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
+}
+
+static void make_pose(pst_dof dof, pst_real flexion, pst_real angle, pst_pose *pose)
+{
+    pst_real q = dof_sign(dof) * angle;
+    pose->flexion_deg = flexion;
+    pose->adduction_deg = (dof == PST_DOF_AD || dof == PST_DOF_AB) ? q : PST_R(0.0);
+    pose->internal_rotation_deg = (dof == PST_DOF_IR || dof == PST_DOF_ER) ? q : PST_R(0.0);
+}
+
+int pst_dof_pose(pst_dof dof, pst_real flexion_deg, pst_real angle_deg, pst_pose *pose)
+{
+    if (pose == NULL) return PST_E_NULL;
+    if (!dof_valid(dof)) return PST_E_ARG;
+    if (!pst_is_finite(flexion_deg) || !pst_is_finite(angle_deg)) return PST_E_NONFINITE;
+    if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG ||
+        angle_deg < PST_R(0.0) || angle_deg > PST_R(180.0))
+        return PST_E_RANGE;
+    make_pose(dof, flexion_deg, angle_deg, pose);
+    return PST_OK;
+}
+
+/* restoring torque, arguments already validated */
+static int restoring(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real angle,
+                     pst_real *out)
+{
+    pst_pose pose;
+    pst_capsule_load load;
+    int rc;
+    make_pose(dof, flexion, angle, &pose);
+    if ((rc = pst_capsule_load_at(cap, &pose, &load)) != PST_OK) return rc;
+    *out = -dof_sign(dof) * ((dof == PST_DOF_IR || dof == PST_DOF_ER) ? load.internal_rotation_Nm
+                                                                       : load.adduction_Nm);
+    return PST_OK;
+}
+
+int pst_dof_restoring_torque(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
+                             pst_real angle_deg, pst_real *torque_Nm)
+{
+    pst_pose pose;
+    int rc;
+    if (cap == NULL || torque_Nm == NULL) return PST_E_NULL;
+    if ((rc = pst_dof_pose(dof, flexion_deg, angle_deg, &pose)) != PST_OK) return rc;
+    return restoring(cap, dof, flexion_deg, angle_deg, torque_Nm);
+}
+
+int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
+                     const pst_real *torques, unsigned n, pst_real *angles, int *status)
+{
+    pst_real h[PST_LAXITY_SCAN_POINTS];
+    unsigned i;
+    int k, rc;
+    if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY || !dof_valid(dof)) return PST_E_ARG;
+    if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
+    if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
+    if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG) return PST_E_RANGE;
+    for (i = 0; i < n; i++) {
+        if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
+        if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
+    }
+    /* fixed scan of the whole range, shared by all torques */
+    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
+        rc = restoring(cap, dof, flexion_deg, (pst_real)(k * PST_LAXITY_STEP_DEG), &h[k]);
+        if (rc != PST_OK) return rc;
+    }
+    for (i = 0; i < n; i++) {
+        pst_real tau = torques[i];
+        pst_real a, b, fa, fb, x = PST_R(0.0);
+        int it, side = 0, first = -1;
+        angles[i] = PST_R(0.0);
+        if (h[0] >= tau) {
+            status[i] = PST_E_PRELOADED;
+            continue;
+        }
+        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first < 0; k++)
+            if (h[k] >= tau) first = k;
+        if (first < 0) {
+            status[i] = PST_E_UNREACHED;
+            continue;
+        }
+        a = (pst_real)((first - 1) * PST_LAXITY_STEP_DEG);
+        b = (pst_real)(first * PST_LAXITY_STEP_DEG);
+        fa = h[first - 1] - tau; /* < 0 */
+        fb = h[first] - tau;     /* >= 0 */
+        for (it = 0; it < PST_LAXITY_REFINE; it++) {
+            pst_real fx;
+            x = (a * fb - b * fa) / (fb - fa);
+            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK) return rc;
+            fx -= tau;
+            if (fx >= PST_R(0.0)) {
+                b = x;
+                fb = fx;
+                if (side == -1) fa *= PST_R(0.5); /* Illinois: a kept twice */
+                side = -1;
+            } else {
+                a = x;
+                fa = fx;
+                if (side == 1) fb *= PST_R(0.5);
+                side = 1;
+            }
+        }
+        if (!pst_is_finite(x)) return PST_E_NUMERIC;
+        angles[i] = x;
+        status[i] = PST_OK;
+    }
+    return PST_OK;
+}
+
+int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
+{
+    int d, f, rc;
+    if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+            rc = pst_laxity_curve(cap, (pst_dof)d, pst_metric_flexion_deg[f], pst_metric_torque_Nm,
+                                  PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
+            if (rc != PST_OK) return rc;
+        }
+    }
+    return PST_OK;
+}

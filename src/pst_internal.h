@@ -1,0 +1,50 @@
+/* pst_internal.h - small helpers shared by the library's modules (not installed). */
+#ifndef PST_INTERNAL_H
+#define PST_INTERNAL_H
+
+#include <stddef.h>
+
+#include "pst.h"
+
+#define PST_PI PST_R(3.14159265358979323846)
+#define PST_DEG (PST_PI / PST_R(180.0))
+
+static inline int pst_is_finite(pst_real x) { return isfinite(x) != 0; }
+
+static inline int pst_finite3(const pst_real v[3])
+{
+    return pst_is_finite(v[0]) && pst_is_finite(v[1]) && pst_is_finite(v[2]);
+}
+
+static inline pst_real pst_dot3(const pst_real a[3], const pst_real b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real out[3])
+{
+    pst_real x = a[1] * b[2] - a[2] * b[1];
+    pst_real y = a[2] * b[0] - a[0] * b[2];
+    pst_real z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static inline pst_real pst_norm3(const pst_real v[3]) { return PST_M(sqrt)(pst_dot3(v, v)); }
+
+/* out = m * v, m row-major 3x3 */
+static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
+{
+    pst_real x = m[0] * v[0] + m[1] * v[1] + m[2] * v[2];
+    pst_real y = m[3] * v[0] + m[4] * v[1] + m[5] * v[2];
+    pst_real z = m[6] * v[0] + m[7] * v[1] + m[8] * v[2];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+/* Force law without checks (hot path); energy is the strain-integral of tension. */
+void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
+
+#endif /* PST_INTERNAL_H */
