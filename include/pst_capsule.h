@@ -40,7 +40,7 @@ typedef struct pst_capsule_params {
     pst_real stiffness[PST_SECTORS]; /* N/mm, total per sector, (0, 400] */
     pst_real prestrain[PST_SECTORS]; /* dimensionless, [0.2, 1.6] */
     pst_real twist_deg;              /* femoral ends rotated along the femoral ellipse, [-90, 90] */
-    pst_prestrain_convention convention;
+    int convention;                  /* a pst_prestrain_convention (int: enums are short on arm-none-eabi) */
 } pst_capsule_params;
 
 /*
@@ -86,11 +86,11 @@ void pst_capsule_params_nominal(pst_capsule_params *params);
 
 /* A built capsule: caller-owned, filled by pst_capsule_init, read-only after.
  * sizeof = PST_CAPSULE_FIBRES * sizeof(pst_fibre) + sizeof(pst_real) + 2 * sizeof(int)
- * (double, 6 fibres per sector: 4336 bytes; float: 2176 bytes). */
+ * (double, 6 fibres per sector: 4912 bytes; float: 2604 bytes on x86-64 and arm). */
 typedef struct pst_capsule {
     pst_fibre fibre[PST_CAPSULE_FIBRES]; /* group = sector index 0..5 */
     pst_real wrap_radius;                /* mm */
-    pst_side side;
+    int side;                            /* a pst_side */
     int ready;                           /* PST_CAPSULE_READY after a successful init */
 } pst_capsule;
 #define PST_CAPSULE_READY 0x70737463

@@ -132,7 +132,7 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
     if (cap == NULL) return PST_E_NULL;
     cap->ready = 0;
     if (p == NULL || g == NULL) return PST_E_NULL;
-    if (side != PST_SIDE_RIGHT && side != PST_SIDE_LEFT) return PST_E_ARG;
+    if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     if ((rc = check_params(p)) != PST_OK) return rc;
     if ((rc = check_ellipse(&g->rim)) != PST_OK) return rc;
     if ((rc = check_ellipse(&g->femoral)) != PST_OK) return rc;
@@ -172,7 +172,7 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
         }
     }
     cap->wrap_radius = radius;
-    cap->side = side;
+    cap->side = (int)side;
     cap->ready = PST_CAPSULE_READY;
     return PST_OK;
 }
@@ -181,7 +181,7 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
 {
     pst_real sg, cf, sf, ca, sa, cr, sr;
     if (pose == NULL || r == NULL) return PST_E_NULL;
-    if (side != PST_SIDE_RIGHT && side != PST_SIDE_LEFT) return PST_E_ARG;
+    if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     if (!pst_is_finite(pose->flexion_deg) || !pst_is_finite(pose->adduction_deg) ||
         !pst_is_finite(pose->internal_rotation_deg))
         return PST_E_NONFINITE;
@@ -217,7 +217,7 @@ static int capsule_eval(const pst_capsule *cap, const pst_pose *pose, pst_rigid 
     int rc;
     if (cap == NULL || pose == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
-    if ((rc = pst_pose_rotation(pose, cap->side, rigid->rotation)) != PST_OK) return rc;
+    if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, rigid->rotation)) != PST_OK) return rc;
     rigid->translation[0] = rigid->translation[1] = rigid->translation[2] = PST_R(0.0);
     return pst_bundle_eval(cap->fibre, PST_CAPSULE_FIBRES, rigid, bl, tensions);
 }

@@ -17,7 +17,7 @@ const char *pst_dof_name(pst_dof dof)
     return NULL;
 }
 
-static int dof_valid(pst_dof dof) { return dof >= PST_DOF_IR && dof <= PST_DOF_AB; }
+static int dof_valid(pst_dof dof) { return (unsigned)dof <= (unsigned)PST_DOF_AB; }
 
 /* +1 when the dof's direction is the positive joint coordinate */
 static pst_real dof_sign(pst_dof dof)

@@ -1,0 +1,97 @@
+# pst - patient-specific soft tissue. GNU make.
+#   make                 library + CLI (build/pst), double precision
+#   make test            build and run all tests
+#   make REAL=float test the same in single precision
+#   make bench           benchmarks (reported figures)
+#   make cortex-m4       cross-build the float library for Cortex-M4F, print its size
+REAL ?= double
+CC ?= cc
+ifeq ($(CC),cc)
+CC := gcc
+endif
+OPT ?= -O2
+WARN := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes \
+        -Wmissing-prototypes -Wcast-qual -Wvla -Wconversion -Wno-sign-conversion
+ifeq ($(REAL),float)
+REALDEF := -DPST_REAL_FLOAT
+WARN += -Wdouble-promotion
+else ifeq ($(REAL),double)
+REALDEF :=
+else
+$(error REAL must be double or float)
+endif
+CFLAGS ?= $(OPT) -g
+ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude $(CFLAGS)
+TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Iport/cli $(CFLAGS)
+LDLIBS := -lm
+
+B := build/$(REAL)
+LIB := $(B)/libpst-$(REAL).a
+LIB_SRC := $(wildcard src/*.c)
+LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC))
+CLI_SRC := $(wildcard port/cli/*.c)
+CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
+ifeq ($(REAL),double)
+CLI := build/pst
+else
+CLI := build/pst-$(REAL)
+endif
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
+BENCH_BIN := $(B)/bench/bench_capsule
+
+.PHONY: all lib cli test bench cortex-m4 clean demo
+all: lib cli
+lib: $(LIB)
+cli: $(CLI)
+
+$(B)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
+
+$(CLI): $(CLI_OBJ) $(LIB)
+	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+
+$(B)/tests/%: tests/%.c tests/check.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) -Itests $< $(LIB) $(LDLIBS) -o $@
+
+# Every test binary prints "N passed, N failed"; the script sums them.
+test: $(TEST_BIN) $(CLI)
+	@sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
+
+$(B)/bench/%: benchmarks/%.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
+
+bench: $(BENCH_BIN)
+	$(BENCH_BIN)
+
+demo: $(CLI)
+	./$(CLI) demo
+
+# Cortex-M4F: hard float, single precision, the library only.
+ARM_CC ?= arm-none-eabi-gcc
+ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os \
+             -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
+M4 := build/cortex-m4
+M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC))
+$(M4)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude $(ARM_FLAGS) -c $< -o $@
+$(M4)/libpst-float.a: $(M4_OBJ)
+	@rm -f $@
+	arm-none-eabi-ar rcs $@ $^
+cortex-m4: $(M4)/libpst-float.a
+	arm-none-eabi-size -t $(M4)/libpst-float.a
+
+clean:
+	rm -rf build

@@ -1,0 +1,46 @@
+/* cli.h - small helpers shared by the pst command-line tool: error reporting,
+ * strict number parsing and the names of sides, dofs and formats. */
+#ifndef PST_CLI_CLI_H
+#define PST_CLI_CLI_H
+
+#include <stdint.h>
+
+#include "pst.h"
+
+/* Exit statuses: 1 data / computation error, 2 usage error. */
+#define CLI_EXIT_OK 0
+#define CLI_EXIT_DATA 1
+#define CLI_EXIT_USAGE 2
+
+#if defined(__GNUC__) || defined(__clang__)
+#define CLI_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define CLI_PRINTF(a, b)
+#endif
+
+/* Print "pst: <message>\n" to stderr. */
+void cli_error(const char *fmt, ...) CLI_PRINTF(1, 2);
+
+/* Strict decimal number: the whole string is consumed by strtod, no leading
+ * or trailing blanks, no hexadecimal. Returns CLI_NUM_OK, CLI_NUM_BAD (not a
+ * number) or CLI_NUM_NONFINITE (nan, inf, or overflows a double). */
+#define CLI_NUM_OK 0
+#define CLI_NUM_BAD 1
+#define CLI_NUM_NONFINITE 2
+int cli_parse_double(const char *s, double *out);
+
+/* Unsigned decimal integer, digits only, <= max. Returns 0 or -1. */
+int cli_parse_uint(const char *s, uint64_t max, uint64_t *out);
+
+/* Trim blanks (space, tab) at both ends, in place; returns the start. */
+char *cli_trim(char *s);
+
+/* Names: 0 on success, -1 when the name is unknown. */
+int cli_parse_side(const char *s, pst_side *side);
+int cli_parse_dof(const char *s, pst_dof *dof);
+const char *cli_side_name(pst_side side);
+
+typedef enum cli_format { CLI_CSV = 0, CLI_JSON = 1 } cli_format;
+int cli_parse_format(const char *s, cli_format *format);
+
+#endif /* PST_CLI_CLI_H */

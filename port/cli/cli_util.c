@@ -1,0 +1,100 @@
+/* cli_util.c - error reporting, strict number parsing, names. See cli.h. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("pst: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+int cli_parse_double(const char *s, double *out)
+{
+    char *end;
+    double v;
+    if (s == NULL || *s == '\0' || *s == ' ' || *s == '\t' || *s == '\n' || *s == '\r' ||
+        *s == '\f' || *s == '\v')
+        return CLI_NUM_BAD;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end != '\0') return CLI_NUM_BAD;
+    if (!isfinite(v)) return CLI_NUM_NONFINITE; /* nan, inf, infinity, 1e999 */
+    /* strtod also reads hexadecimal ("0x1p3"): not a number in a params file */
+    if (strspn(s, "0123456789+-.eE") != strlen(s)) return CLI_NUM_BAD;
+    *out = v;
+    return CLI_NUM_OK;
+}
+
+int cli_parse_uint(const char *s, uint64_t max, uint64_t *out)
+{
+    uint64_t v = 0;
+    if (s == NULL || *s == '\0') return -1;
+    for (; *s != '\0'; s++) {
+        unsigned d;
+        if (*s < '0' || *s > '9') return -1;
+        d = (unsigned)(*s - '0');
+        if (d > max || v > (max - d) / 10) return -1;
+        v = v * 10 + d;
+    }
+    *out = v;
+    return 0;
+}
+
+char *cli_trim(char *s)
+{
+    size_t n;
+    while (*s == ' ' || *s == '\t') s++;
+    n = strlen(s);
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t')) s[--n] = '\0';
+    return s;
+}
+
+int cli_parse_side(const char *s, pst_side *side)
+{
+    if (strcmp(s, "right") == 0) {
+        *side = PST_SIDE_RIGHT;
+        return 0;
+    }
+    if (strcmp(s, "left") == 0) {
+        *side = PST_SIDE_LEFT;
+        return 0;
+    }
+    return -1;
+}
+
+const char *cli_side_name(pst_side side) { return side == PST_SIDE_LEFT ? "left" : "right"; }
+
+int cli_parse_dof(const char *s, pst_dof *dof)
+{
+    int d;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        if (strcmp(s, pst_dof_name((pst_dof)d)) == 0) {
+            *dof = (pst_dof)d;
+            return 0;
+        }
+    }
+    return -1;
+}
+
+int cli_parse_format(const char *s, cli_format *format)
+{
+    if (strcmp(s, "csv") == 0) {
+        *format = CLI_CSV;
+        return 0;
+    }
+    if (strcmp(s, "json") == 0) {
+        *format = CLI_JSON;
+        return 0;
+    }
+    return -1;
+}

@@ -1,0 +1,52 @@
+/* check.h - the test harness: CHECK macros and a closing "N passed, N failed" line. */
+#ifndef PST_CHECK_H
+#define PST_CHECK_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+static int check_passed, check_failed;
+
+#define CHECK(cond)                                                                     \
+    do {                                                                                \
+        if (cond) {                                                                     \
+            check_passed++;                                                             \
+        } else {                                                                        \
+            check_failed++;                                                             \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);    \
+        }                                                                               \
+    } while (0)
+
+/* |a - b| <= tol, printing both values on failure */
+#define CHECK_NEAR(a, b, tol)                                                           \
+    do {                                                                                \
+        double check_a_ = (double)(a), check_b_ = (double)(b), check_t_ = (double)(tol); \
+        if (fabs(check_a_ - check_b_) <= check_t_) {                                    \
+            check_passed++;                                                             \
+        } else {                                                                        \
+            check_failed++;                                                             \
+            fprintf(stderr, "%s:%d: CHECK_NEAR failed: %s = %.9g, %s = %.9g, tol %.3g\n", \
+                    __FILE__, __LINE__, #a, check_a_, #b, check_b_, check_t_);          \
+        }                                                                               \
+    } while (0)
+
+#define CHECK_RC(expr, want)                                                            \
+    do {                                                                                \
+        int check_rc_ = (expr);                                                         \
+        if (check_rc_ == (want)) {                                                      \
+            check_passed++;                                                             \
+        } else {                                                                        \
+            check_failed++;                                                             \
+            fprintf(stderr, "%s:%d: %s returned %d, want %d\n", __FILE__, __LINE__,      \
+                    #expr, check_rc_, (int)(want));                                     \
+        }                                                                               \
+    } while (0)
+
+static int check_report(const char *name)
+{
+    printf("%s: %d passed, %d failed\n", name, check_passed, check_failed);
+    return check_failed == 0 ? 0 : 1;
+}
+
+#endif /* PST_CHECK_H */

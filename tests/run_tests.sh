@@ -1,0 +1,26 @@
+#!/bin/sh
+# Runs every test binary and the CLI contract tests; prints one closing line
+# "N passed, N failed" summed over all of them. Exit status 0 only if all pass.
+real=$1; cli=$2; shift 2
+total_p=0; total_f=0; bad=0
+for t in "$@"; do
+    out=$("$t" 2>&1); rc=$?
+    printf '%s\n' "$out" | grep -v '^ok ' | sed 's/^/  /'
+    line=$(printf '%s\n' "$out" | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1)
+    p=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'); f=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
+    [ -n "$p" ] || { p=0; f=1; echo "  $t: no summary line (crashed?) rc=$rc"; }
+    [ "$rc" -eq 0 ] || bad=1
+    total_p=$((total_p + p)); total_f=$((total_f + f))
+done
+if [ -f tests/test_cli.sh ]; then
+    out=$(sh tests/test_cli.sh "$cli" 2>&1); rc=$?
+    printf '%s\n' "$out" | sed 's/^/  /'
+    line=$(printf '%s\n' "$out" | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1)
+    p=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'); f=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
+    [ -n "$p" ] || { p=0; f=1; }
+    [ "$rc" -eq 0 ] || bad=1
+    total_p=$((total_p + p)); total_f=$((total_f + f))
+fi
+echo "pst tests ($real):"
+echo "$total_p passed, $total_f failed"
+[ "$total_f" -eq 0 ] && [ "$bad" -eq 0 ]

@@ -1,0 +1,170 @@
+/* test_laxity.c - the laxity solver: accuracy against the torque it balances,
+ * first-crossing semantics, statuses and argument errors. */
+#include "check.h"
+#include "pst.h"
+
+#if defined(PST_REAL_FLOAT)
+#define TQ_TOL 2e-3
+#else
+#define TQ_TOL 1e-7
+#endif
+
+static void build(pst_capsule *cap, const pst_capsule_params *p)
+{
+    pst_geometry g;
+    pst_geometry_nominal(&g);
+    CHECK_RC(pst_capsule_init(cap, p, &g, PST_SIDE_RIGHT), PST_OK);
+}
+
+/* at the solved angle the capsule returns the applied torque, and no smaller
+ * angle on a fine scan does */
+static void test_metrics_accuracy(void)
+{
+    pst_capsule_params p;
+    pst_capsule cap;
+    pst_laxity_metrics m;
+    int i;
+    pst_capsule_params_nominal(&p);
+    build(&cap, &p);
+    CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        pst_dof dof = (pst_dof)(i / (PST_METRIC_FLEXIONS * PST_METRIC_TORQUES));
+        pst_real flex = pst_metric_flexion_deg[(i / PST_METRIC_TORQUES) % PST_METRIC_FLEXIONS];
+        pst_real tau = pst_metric_torque_Nm[i % PST_METRIC_TORQUES];
+        pst_real t;
+        double a;
+        CHECK_RC(m.status[i], PST_OK);
+        if (m.status[i] != PST_OK) continue;
+        CHECK_RC(pst_dof_restoring_torque(&cap, dof, flex, m.angle_deg[i], &t), PST_OK);
+        CHECK_NEAR(t, tau, TQ_TOL * tau);
+        for (a = 0; a < m.angle_deg[i] - 0.05; a += 0.25) {
+            CHECK_RC(pst_dof_restoring_torque(&cap, dof, flex, (pst_real)a, &t), PST_OK);
+            if (t >= tau) {
+                CHECK(0); /* an earlier crossing was missed */
+                break;
+            }
+        }
+        if (i % 2 == 1) CHECK(m.angle_deg[i] > m.angle_deg[i - 1]); /* 5 N*m beyond 1 N*m */
+    }
+}
+
+static void test_curve(void)
+{
+    pst_capsule_params p;
+    pst_capsule cap;
+    pst_real tq[20], ang[20];
+    int st[20], i, d;
+    pst_laxity_metrics m;
+    pst_capsule_params_nominal(&p);
+    build(&cap, &p);
+    for (i = 0; i < 20; i++) tq[i] = (pst_real)(0.25 * (i + 1));
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, 60, tq, 20, ang, st), PST_OK);
+        for (i = 0; i < 20; i++) {
+            CHECK_RC(st[i], PST_OK);
+            if (i > 0) CHECK(ang[i] > ang[i - 1]);
+        }
+    }
+    /* the metrics call equals the curve call it is made of */
+    CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_AB, 45, pst_metric_torque_Nm, 2, ang, st), PST_OK);
+    CHECK(ang[0] == m.angle_deg[(3 * 5 + 2) * 2] && ang[1] == m.angle_deg[(3 * 5 + 2) * 2 + 1]);
+    CHECK(pst_dof_name(PST_DOF_ER) != NULL && pst_dof_name((pst_dof)4) == NULL);
+}
+
+static void test_unreached_and_preloaded(void)
+{
+    pst_capsule_params p;
+    pst_capsule cap;
+    pst_real tq[2] = {1, 50}, ang[2] = {-1, -1};
+    int st[2], s, d, f, found = 0;
+    /* a very soft, slack capsule cannot hold 50 N*m inside 120 degrees */
+    pst_capsule_params_nominal(&p);
+    for (s = 0; s < PST_SECTORS; s++) {
+        p.stiffness[s] = 1;
+        p.prestrain[s] = (pst_real)0.5;
+    }
+    build(&cap, &p);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_OK);
+    CHECK_RC(st[1], PST_E_UNREACHED);
+    CHECK(ang[1] == 0);
+    /* a capsule tense at neutral already pushes the femur in some direction */
+    pst_capsule_params_nominal(&p);
+    for (s = 0; s < PST_SECTORS; s++) p.prestrain[s] = (pst_real)1.3;
+    p.stiffness[0] = 300;
+    build(&cap, &p);
+    for (d = 0; d < PST_DOF_COUNT && !found; d++) {
+        for (f = 0; f < 5 && !found; f++) {
+            pst_real h0, half;
+            CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, pst_metric_flexion_deg[f], 0, &h0),
+                     PST_OK);
+            if (h0 > (pst_real)0.2) {
+                half = h0 / 2;
+                CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[f], &half, 1,
+                                          ang, st),
+                         PST_OK);
+                CHECK_RC(st[0], PST_E_PRELOADED);
+                CHECK(ang[0] == 0);
+                found = 1;
+            }
+        }
+    }
+    CHECK(found);
+}
+
+static void test_errors(void)
+{
+    pst_capsule_params p;
+    pst_capsule cap, bad;
+    pst_real tq[2] = {1, 5}, ang[2] = {7, 7}, t;
+    pst_real many[PST_CURVE_MAX_POINTS + 1];
+    int st[2] = {9, 9}, i;
+    pst_laxity_metrics m;
+    pst_pose pose;
+    pst_capsule_params_nominal(&p);
+    build(&cap, &p);
+    for (i = 0; i <= PST_CURVE_MAX_POINTS; i++) many[i] = 1;
+    CHECK_RC(pst_laxity_curve(&cap, (pst_dof)4, 0, tq, 2, ang, st), PST_E_ARG);
+    CHECK_RC(pst_laxity_curve(&cap, (pst_dof)-1, 0, tq, 2, ang, st), PST_E_ARG);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, (pst_real)NAN, tq, 2, ang, st), PST_E_NONFINITE);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 136, tq, 2, ang, st), PST_E_RANGE);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, -46, tq, 2, ang, st), PST_E_RANGE);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 0, ang, st), PST_E_ARG);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, many, PST_CURVE_MAX_POINTS + 1, ang, st), PST_E_ARG);
+    tq[0] = 0;
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_RANGE);
+    tq[0] = -1;
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_RANGE);
+    tq[0] = 51;
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_RANGE);
+    tq[0] = (pst_real)INFINITY;
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_NONFINITE);
+    tq[0] = 1;
+    CHECK_RC(pst_laxity_curve(NULL, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_NULL);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, NULL, st), PST_E_NULL);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, NULL), PST_E_NULL);
+    CHECK(ang[0] == 7 && st[0] == 9); /* outputs untouched on a rejected call */
+    bad = cap;
+    bad.ready = 0;
+    CHECK_RC(pst_laxity_curve(&bad, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_ARG);
+    CHECK_RC(pst_laxity_metrics_eval(&bad, &m), PST_E_ARG);
+    CHECK_RC(pst_laxity_metrics_eval(&cap, NULL), PST_E_NULL);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, -1, &pose), PST_E_RANGE);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, (pst_real)NAN, &pose), PST_E_NONFINITE);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, 10, NULL), PST_E_NULL);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, 10, &pose), PST_OK);
+    CHECK(pose.internal_rotation_deg == -10 && pose.adduction_deg == 0);
+    CHECK_RC(pst_dof_pose(PST_DOF_AB, 20, 10, &pose), PST_OK);
+    CHECK(pose.adduction_deg == -10 && pose.flexion_deg == 20);
+    CHECK_RC(pst_dof_restoring_torque(&cap, PST_DOF_IR, 0, 10, NULL), PST_E_NULL);
+    CHECK_RC(pst_dof_restoring_torque(&cap, PST_DOF_IR, 200, 10, &t), PST_E_RANGE);
+}
+
+int main(void)
+{
+    test_metrics_accuracy();
+    test_curve();
+    test_unreached_and_preloaded();
+    test_errors();
+    return check_report("test_laxity");
+}

@@ -1,0 +1,222 @@
+/*
+ * tune_nominal.c - offline search for the nominal attachment geometry
+ * (README "Nominal specimen"). Not part of the library.
+ *
+ * Objective: the mean 5 N*m laxity of a Monte-Carlo population over Table 4.2
+ * (stiffness SD 15 N/mm, pre-strain SD 0.05, normal truncated at +-1.96 SD,
+ * fixed seed) against the six Chapter-4 population means, with each geometry
+ * parameter kept inside a plausible anatomical box. Nelder-Mead, fixed budget.
+ *
+ * usage: tune_nominal [ratio] [trials]   (ratio: use the PST_PRESTRAIN_RATIO reading)
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <math.h>
+#include "pst.h"
+
+#define NP 12
+static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", "fem_perp",
+                                "fem_dist", "wrap_diam", "twist", "rim_shift_u", "rim_shift_v",
+                                "fem_shift_u", "fem_shift_v"};
+/* plausible anatomy: rim just beyond the labrum (acetabular diameter 46-60 mm,
+ * rim plane up to 10 mm out of the head centre), insertion along the
+ * intertrochanteric line from the greater to the lesser trochanter (superior-
+ * inferior 30-70 mm, AP 20-44 mm, centre up to 15 mm below the neck axis),
+ * dual-mobility liner 38-52 mm */
+static const double lo[NP] = {23, 23, -2, 15, 10, 18, 38, -60, -8, -8, -15, -10};
+static const double hi[NP] = {30, 30, 10, 35, 22, 40, 52, 60, 8, 8, 10, 10};
+/* targets: ER0, ER90, IR0, IR90, AB0, AB90 (5 N*m) and their SDs */
+static const double target[6] = {25.2, 47.5, 35.7, 22.5, 32.5, 54.4};
+static const double tsd[6] = {11.3, 6.1, 6.7, 20.0, 5.8, 6.1};
+static const int tidx[6] = {(1 * 5 + 0) * 2 + 1, (1 * 5 + 4) * 2 + 1, (0 * 5 + 0) * 2 + 1,
+                            (0 * 5 + 4) * 2 + 1, (3 * 5 + 0) * 2 + 1, (3 * 5 + 4) * 2 + 1};
+
+static int convention = PST_PRESTRAIN_OFFSET;
+static int ntrials = 40;
+static pst_capsule_params *trials;
+
+static unsigned long long rng = 88172645463325252ull;
+static double urand(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
+}
+static double trunc_normal(void)
+{
+    for (;;) {
+        double u1 = urand(), u2 = urand();
+        double z = sqrt(-2.0 * log(u1 + 1e-300)) * cos(6.283185307179586 * u2);
+        if (fabs(z) <= 1.96) return z;
+    }
+}
+
+/* in-plane axes of an ellipse as the library defines them (u lateral-most, v = u x n) */
+static void plane_axes(const pst_ellipse *e, double u[3], double v[3])
+{
+    double i = e->inclination_deg * 3.14159265358979 / 180, w = e->version_deg * 3.14159265358979 / 180;
+    double n[3] = {sin(w), cos(i) * cos(w), sin(i) * cos(w)}, l;
+    u[0] = -n[2] * n[0]; u[1] = -n[2] * n[1]; u[2] = 1 - n[2] * n[2];
+    l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    u[0] /= l; u[1] /= l; u[2] /= l;
+    v[0] = u[1] * n[2] - u[2] * n[1]; v[1] = u[2] * n[0] - u[0] * n[2]; v[2] = u[0] * n[1] - u[1] * n[0];
+}
+
+static void make_geometry(const double *x, pst_geometry *g)
+{
+    pst_geometry_nominal(g);
+    g->rim.semi_ref = (pst_real)x[0];
+    g->rim.semi_perp = (pst_real)x[1];
+    g->femoral.semi_ref = (pst_real)x[3];
+    g->femoral.semi_perp = (pst_real)x[4];
+    g->wrap_diameter = (pst_real)x[6];
+    {
+        double i = g->rim.inclination_deg * 3.14159265358979 / 180, v = g->rim.version_deg * 3.14159265358979 / 180;
+        g->rim.centre[0] = (pst_real)(x[2] * sin(v));
+        g->rim.centre[1] = (pst_real)(x[2] * cos(i) * cos(v));
+        g->rim.centre[2] = (pst_real)(x[2] * sin(i) * cos(v));
+        i = g->femoral.inclination_deg * 3.14159265358979 / 180;
+        v = g->femoral.version_deg * 3.14159265358979 / 180;
+        g->femoral.centre[0] = (pst_real)(x[5] * sin(v));
+        g->femoral.centre[1] = (pst_real)(x[5] * cos(i) * cos(v));
+        g->femoral.centre[2] = (pst_real)(x[5] * sin(i) * cos(v));
+    }
+    {
+        double u[3], v[3];
+        int k;
+        plane_axes(&g->rim, u, v);
+        for (k = 0; k < 3; k++) g->rim.centre[k] += (pst_real)(x[8] * u[k] + x[9] * v[k]);
+        plane_axes(&g->femoral, u, v);
+        for (k = 0; k < 3; k++) g->femoral.centre[k] += (pst_real)(x[10] * u[k] + x[11] * v[k]);
+    }
+}
+
+/* population means of the six targets; returns the objective */
+static double evaluate(const double *x, double means[6], int verbose)
+{
+    pst_geometry g;
+    double sum[6] = {0}, obj = 0;
+    int cnt[6] = {0}, t, j, bad = 0;
+    for (j = 0; j < NP; j++)
+        if (x[j] < lo[j] || x[j] > hi[j]) obj += 100 * pow(x[j] < lo[j] ? lo[j] - x[j] : x[j] - hi[j], 2);
+    make_geometry(x, &g);
+    for (t = 0; t < ntrials; t++) {
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        pst_capsule_params p = trials[t];
+        p.twist_deg = (pst_real)x[7];
+        if (pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT) != PST_OK) return 1e9;
+        if (pst_laxity_metrics_eval(&cap, &m) != PST_OK) return 1e9;
+        for (j = 0; j < 6; j++) {
+            if (m.status[tidx[j]] == PST_OK) {
+                sum[j] += m.angle_deg[tidx[j]];
+                cnt[j]++;
+            } else {
+                bad++;
+            }
+        }
+    }
+    for (j = 0; j < 6; j++) {
+        means[j] = cnt[j] ? sum[j] / cnt[j] : 999;
+        /* within one SD is required, within 3 degrees is the aim */
+        obj += 4.0 * pow((means[j] - target[j]) / tsd[j], 2) + pow((means[j] - target[j]) / 3.0, 2);
+    }
+    obj += 0.5 * bad;
+    if (verbose) {
+        printf("  geometry:");
+        for (j = 0; j < NP; j++) printf(" %s=%.2f", names[j], x[j]);
+        printf("\n  ER0 %.1f (25.2)  ER90 %.1f (47.5)  IR0 %.1f (35.7)  IR90 %.1f (22.5)  AB0 %.1f (32.5)  AB90 %.1f (54.4)  unreached %d  obj %.3f\n",
+               means[0], means[1], means[2], means[3], means[4], means[5], bad, obj);
+    }
+    return obj;
+}
+
+static void nelder_mead(double *x0, double step, int iters)
+{
+    double s[NP + 1][NP], f[NP + 1], m[6];
+    int i, j, it;
+    for (i = 0; i <= NP; i++) {
+        memcpy(s[i], x0, sizeof(double) * NP);
+        if (i > 0) s[i][i - 1] += step * (hi[i - 1] - lo[i - 1]);
+        f[i] = evaluate(s[i], m, 0);
+    }
+    for (it = 0; it < iters; it++) {
+        int w = 0, b = 0;
+        double c[NP] = {0}, xr[NP], fr;
+        for (i = 0; i <= NP; i++) {
+            if (f[i] > f[w]) w = i;
+            if (f[i] < f[b]) b = i;
+        }
+        for (i = 0; i <= NP; i++)
+            if (i != w)
+                for (j = 0; j < NP; j++) c[j] += s[i][j] / NP;
+        for (j = 0; j < NP; j++) xr[j] = c[j] + (c[j] - s[w][j]);
+        fr = evaluate(xr, m, 0);
+        if (fr < f[b]) {
+            double xe[NP], fe;
+            for (j = 0; j < NP; j++) xe[j] = c[j] + 2 * (c[j] - s[w][j]);
+            fe = evaluate(xe, m, 0);
+            if (fe < fr) { memcpy(s[w], xe, sizeof xe); f[w] = fe; }
+            else { memcpy(s[w], xr, sizeof xr); f[w] = fr; }
+        } else {
+            int second = 0;
+            for (i = 0; i <= NP; i++) if (i != w && f[i] > fr) second = 1;
+            if (second) { memcpy(s[w], xr, sizeof xr); f[w] = fr; }
+            else {
+                double xc[NP], fc;
+                for (j = 0; j < NP; j++) xc[j] = c[j] + 0.5 * (s[w][j] - c[j]);
+                fc = evaluate(xc, m, 0);
+                if (fc < f[w]) { memcpy(s[w], xc, sizeof xc); f[w] = fc; }
+                else {
+                    for (i = 0; i <= NP; i++) if (i != b) {
+                        for (j = 0; j < NP; j++) s[i][j] = s[b][j] + 0.5 * (s[i][j] - s[b][j]);
+                        f[i] = evaluate(s[i], m, 0);
+                    }
+                }
+            }
+        }
+    }
+    {
+        int b = 0;
+        for (i = 0; i <= NP; i++) if (f[i] < f[b]) b = i;
+        memcpy(x0, s[b], sizeof(double) * NP);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    double x[NP] = {28, 26, 4, 22, 17, 30, 44, 30, 0, 0, 0, 0}, m[6], best[NP], fbest = 1e30;
+    int t, s, start, restarts = 6;
+    if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
+    if (argc > 2) ntrials = atoi(argv[2]);
+    trials = calloc((size_t)ntrials, sizeof *trials);
+    for (t = 0; t < ntrials; t++) {
+        pst_capsule_params_nominal(&trials[t]);
+        trials[t].convention = convention;
+        for (s = 0; s < PST_SECTORS; s++) {
+            trials[t].stiffness[s] += (pst_real)(15.0 * trunc_normal());
+            trials[t].prestrain[s] += (pst_real)(0.05 * trunc_normal());
+        }
+    }
+    printf("start:\n");
+    evaluate(x, m, 1);
+    if (argc > 3) restarts = atoi(argv[3]);
+    for (start = 0; start < restarts; start++) {
+        double f;
+        int j;
+        if (start > 0)
+            for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * urand();
+        nelder_mead(x, 0.2, 250);
+        nelder_mead(x, 0.05, 250);
+        printf("restart %d:\n", start);
+        f = evaluate(x, m, 1);
+        if (f < fbest) { fbest = f; memcpy(best, x, sizeof best); }
+        fflush(stdout);
+    }
+    printf("best:\n");
+    evaluate(best, m, 1);
+    free(trials);
+    return 0;
+}
