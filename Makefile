@@ -68,12 +68,16 @@ $(B)/tests/%: tests/%.c tests/check.h $(LIB)
 test: $(TEST_BIN) $(CLI)
 	@sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
+HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
 $(B)/bench/%: benchmarks/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
 
+# Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
 bench: $(BENCH_BIN)
 	$(BENCH_BIN)
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_BIN); \
+	else echo "valgrind not installed: no instruction counts"; fi
 
 demo: $(CLI)
 	./$(CLI) demo

@@ -49,7 +49,7 @@ typedef double pst_real;
 #define PST_LAXITY_STEP_DEG 10     /* scan step, degrees */
 #endif
 #ifndef PST_LAXITY_REFINE
-#define PST_LAXITY_REFINE 12       /* Illinois iterations per torque */
+#define PST_LAXITY_REFINE 8        /* Illinois iterations per torque (7 reach 1e-7 N*m relative) */
 #endif
 #define PST_LAXITY_SCAN_POINTS (PST_LAXITY_MAX_DEG / PST_LAXITY_STEP_DEG + 1)
 

@@ -7,7 +7,7 @@
  * PST_LAXITY_SCAN_POINTS rotations 0, step, ..., PST_LAXITY_MAX_DEG; for each
  * torque the first bracketing interval is refined by PST_LAXITY_REFINE Illinois
  * steps. Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques,
- * whatever the input (default 13 + 12 n).
+ * whatever the input (default 13 + 8 n).
  */
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H

@@ -161,8 +161,8 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
     for (i = 0; i < n; i++) { /* bound: n <= 4096 */
         const pst_fibre *f = &fibres[i];
         const pst_real *a = f->origin;
-        pst_real b[3], c[3], grad_b[3], grad_a[3];
-        pst_real len, strain, ab;
+        pst_real b[3], c[3], d[3], grad_a[3], arm[3];
+        pst_real len, inv_len, strain, ab;
         pst_fibre_law_out law;
         if (f->wraps && translated) return PST_E_ARG;
         pst_mat_vec(pose->rotation, f->insertion, b);
@@ -170,39 +170,51 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         b[1] += pose->translation[1];
         b[2] += pose->translation[2];
         ab = pst_dot3(a, b);
-        if (f->wraps && ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
-            /* tangent - arc - tangent in the plane of a, b and the centre */
-            pst_real m[3], sc;
-            pst_cross3(a, b, c);
+        pst_cross3(a, b, c);
+        d[0] = b[0] - a[0];
+        d[1] = b[1] - a[1];
+        d[2] = b[2] - a[2];
+        len = pst_norm3(d);
+        if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+        inv_len = PST_R(1.0) / len;
+        /* straight: dL/da = -d/L and b x dL/db = (a x b)/L */
+        grad_a[0] = -d[0] * inv_len;
+        grad_a[1] = -d[1] * inv_len;
+        grad_a[2] = -d[2] * inv_len;
+        arm[0] = c[0] * inv_len;
+        arm[1] = c[1] * inv_len;
+        arm[2] = c[2] * inv_len;
+        if (f->wraps) {
+            /* tangent - arc - tangent in the plane of a, b and the centre (unit
+             * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
+             * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. Evaluated for every wrapping
+             * fibre and selected afterwards, so the work per call does not depend
+             * on the pose (bounded, near-constant timing). */
+            pst_real m[3], q[3], sc, ia = PST_R(1.0) / f->origin_norm;
+            pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
             sc = pst_norm3(c);
-            len = f->tangent_origin + f->tangent_insertion +
-                  f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
             wrap_plane_normal(a, c, sc, f->origin_norm, m);
-            tangent_direction(b, f->insertion_norm, f->tangent_insertion, f->radius, m,
-                              PST_R(1.0), grad_b);
-            tangent_direction(a, f->origin_norm, f->tangent_origin, f->radius, m, PST_R(-1.0),
-                              grad_a);
-        } else {
-            pst_real d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-            len = pst_norm3(d);
-            if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
-            grad_b[0] = d[0] / len;
-            grad_b[1] = d[1] / len;
-            grad_b[2] = d[2] / len;
-            grad_a[0] = -grad_b[0];
-            grad_a[1] = -grad_b[1];
-            grad_a[2] = -grad_b[2];
+            pst_cross3(ah, m, q);
+            if (ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
+                len = f->tangent_origin + f->tangent_insertion +
+                      f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
+                grad_a[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
+                grad_a[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;
+                grad_a[2] = (f->tangent_origin * ah[2] + f->radius * q[2]) * ia;
+                arm[0] = f->radius * m[0];
+                arm[1] = f->radius * m[1];
+                arm[2] = f->radius * m[2];
+            }
         }
         strain = (len - f->slack_length) / f->strain_length;
         pst_law_eval(f->stiffness, strain, &law);
-        /* fibre pulls B back along the path: force T*dL/da on B, moment -T b x dL/db */
-        pst_cross3(b, grad_b, c);
+        /* fibre pulls B back along its path: force T dL/da on B, moment -T b x dL/db */
         acc.force[0] += law.tension * grad_a[0];
         acc.force[1] += law.tension * grad_a[1];
         acc.force[2] += law.tension * grad_a[2];
-        acc.moment[0] -= law.tension * c[0];
-        acc.moment[1] -= law.tension * c[1];
-        acc.moment[2] -= law.tension * c[2];
+        acc.moment[0] -= law.tension * arm[0];
+        acc.moment[1] -= law.tension * arm[1];
+        acc.moment[2] -= law.tension * arm[2];
         acc.energy += law.energy * f->strain_length;
         if (tensions != NULL) tensions[i] = law.tension;
     }
