@@ -74,7 +74,8 @@ typedef struct pst_geometry {
 void pst_geometry_nominal(pst_geometry *geometry);
 /* Table 4.2 means, twist PST_NOMINAL_TWIST_DEG, OFFSET convention. */
 void pst_capsule_params_nominal(pst_capsule_params *params);
-#define PST_NOMINAL_TWIST_DEG PST_R(30.0)
+/* Nominal twist: the mean of the ten calibrated Chapter-3 hips (33.5 deg). */
+#define PST_NOMINAL_TWIST_DEG PST_R(33.5)
 
 /* Physiological/physical input ranges checked by pst_capsule_init. */
 #define PST_STIFFNESS_MAX PST_R(400.0)

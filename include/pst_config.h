@@ -40,10 +40,14 @@ typedef double pst_real;
 
 /* Laxity solver: a fixed scan of the rotation range followed by a fixed
  * number of Illinois (modified regula falsi) steps inside the bracket.
- * Torque evaluations per laxity curve = (PST_LAXITY_MAX_DEG/PST_LAXITY_STEP_DEG + 1)
+ * Torque evaluations per laxity curve =
+ * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
  * + PST_LAXITY_REFINE * (number of torques on the curve). */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
+#endif
+#ifndef PST_LAXITY_NEG_DEG
+#define PST_LAXITY_NEG_DEG 40      /* scan starts this far on the other side of neutral */
 #endif
 #ifndef PST_LAXITY_STEP_DEG
 #define PST_LAXITY_STEP_DEG 10     /* scan step, degrees */
@@ -51,7 +55,7 @@ typedef double pst_real;
 #ifndef PST_LAXITY_REFINE
 #define PST_LAXITY_REFINE 8        /* Illinois iterations per torque (7 reach 1e-7 N*m relative) */
 #endif
-#define PST_LAXITY_SCAN_POINTS (PST_LAXITY_MAX_DEG / PST_LAXITY_STEP_DEG + 1)
+#define PST_LAXITY_SCAN_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG + 1)
 
 /* Longest torque list accepted by one pst_laxity_curve call. */
 #ifndef PST_CURVE_MAX_POINTS
@@ -63,6 +67,9 @@ typedef double pst_real;
 #endif
 #if PST_LAXITY_STEP_DEG < 1 || (PST_LAXITY_MAX_DEG % PST_LAXITY_STEP_DEG) != 0
 #error "PST_LAXITY_MAX_DEG must be a positive multiple of PST_LAXITY_STEP_DEG"
+#endif
+#if PST_LAXITY_NEG_DEG < 0 || (PST_LAXITY_NEG_DEG % PST_LAXITY_STEP_DEG) != 0 || PST_LAXITY_NEG_DEG > 90
+#error "PST_LAXITY_NEG_DEG must be a multiple of PST_LAXITY_STEP_DEG in 0..90"
 #endif
 #if PST_LAXITY_MAX_DEG > 170
 #error "PST_LAXITY_MAX_DEG above 170 degrees is outside any joint's range"

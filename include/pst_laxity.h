@@ -3,11 +3,17 @@
  * is balanced by the capsule, the other rotations held (flexion at its value,
  * the remaining coordinate at 0), as in the Chapter 3/4 laxity protocols.
  *
+ * The angle is measured from neutral in the dof's direction. It is negative
+ * when the capsule, tense at neutral, holds the joint on the other side of
+ * neutral even under the applied torque (e.g. the nominal hip at 90 degrees
+ * flexion sits in external rotation, so 1 N*m of IR leaves it short of neutral).
+ *
  * Solver (fixed work, no early exit): the restoring torque is sampled at
- * PST_LAXITY_SCAN_POINTS rotations 0, step, ..., PST_LAXITY_MAX_DEG; for each
- * torque the first bracketing interval is refined by PST_LAXITY_REFINE Illinois
- * steps. Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques,
- * whatever the input (default 13 + 8 n).
+ * PST_LAXITY_SCAN_POINTS rotations -PST_LAXITY_NEG_DEG, ..., PST_LAXITY_MAX_DEG
+ * in PST_LAXITY_STEP_DEG steps; for each torque the first interval (from the
+ * low end) where it rises through the torque is refined by PST_LAXITY_REFINE
+ * Illinois steps. Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques,
+ * whatever the input (default 17 + 8 n).
  */
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H
@@ -38,15 +44,16 @@ extern const pst_real pst_metric_torque_Nm[PST_METRIC_TORQUES];
 
 /* sizeof = 40 * sizeof(pst_real) + 40 * sizeof(int). */
 typedef struct pst_laxity_metrics {
-    pst_real angle_deg[PST_METRIC_COUNT]; /* rotation in the dof's direction; 0 when status != OK */
+    pst_real angle_deg[PST_METRIC_COUNT]; /* rotation in the dof's direction, degrees; 0 when status != OK */
     int status[PST_METRIC_COUNT];          /* PST_OK, PST_E_UNREACHED or PST_E_PRELOADED */
 } pst_laxity_metrics;
 
-/* Rotation (degrees, >= 0, in the dof's direction) balancing each torque.
+/* Rotation (degrees, in the dof's direction, in [-PST_LAXITY_NEG_DEG,
+ * PST_LAXITY_MAX_DEG]) balancing each torque.
  * torques_Nm: n values in (0, PST_TORQUE_MAX_NM], n in 1..PST_CURVE_MAX_POINTS.
  * Per point, status[i] is PST_OK, PST_E_UNREACHED (not reached by
- * PST_LAXITY_MAX_DEG; angle set to 0) or PST_E_PRELOADED (the capsule already
- * exceeds the torque at neutral; angle 0).
+ * PST_LAXITY_MAX_DEG; angle set to 0) or PST_E_PRELOADED (the capsule exceeds
+ * the torque already at -PST_LAXITY_NEG_DEG; angle 0).
  * Returns PST_OK when the call was valid (check status[]), else the error. */
 PST_NODISCARD int pst_laxity_curve(const pst_capsule *capsule, pst_dof dof, pst_real flexion_deg,
                                    const pst_real *torques_Nm, unsigned n, pst_real *angles_deg,
@@ -55,7 +62,7 @@ PST_NODISCARD int pst_laxity_curve(const pst_capsule *capsule, pst_dof dof, pst_
 /* All 40 metrics in one call (20 curves of 2 torques). */
 PST_NODISCARD int pst_laxity_metrics_eval(const pst_capsule *capsule, pst_laxity_metrics *metrics);
 
-/* Pose of a dof at rotation angle (>= 0, in the dof's direction) and flexion. */
+/* Pose of a dof at rotation angle (degrees in the dof's direction, [-180, 180]) and flexion. */
 PST_NODISCARD int pst_dof_pose(pst_dof dof, pst_real flexion_deg, pst_real angle_deg,
                                pst_pose *pose);
 

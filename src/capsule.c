@@ -2,44 +2,6 @@
  * kinematics and the capsule's generalised torques. */
 #include "pst_internal.h"
 
-/* Nominal specimen: see README "Nominal specimen" for the reasoning. */
-void pst_geometry_nominal(pst_geometry *g)
-{
-    if (g == NULL) return;
-    /* acetabular rim just beyond the labrum, Table 4.1 mean orientation */
-    g->rim.centre[0] = PST_R(0.0);
-    g->rim.centre[1] = PST_R(0.0);
-    g->rim.centre[2] = PST_R(0.0);
-    g->rim.inclination_deg = PST_R(137.9);
-    g->rim.version_deg = PST_R(18.5);
-    g->rim.semi_ref = PST_R(28.0);
-    g->rim.semi_perp = PST_R(26.0);
-    /* intertrochanteric insertion around the neck base, normal along the neck */
-    g->femoral.centre[0] = PST_R(0.0);
-    g->femoral.centre[1] = PST_R(0.0);
-    g->femoral.centre[2] = PST_R(0.0);
-    g->femoral.inclination_deg = PST_R(124.1);
-    g->femoral.version_deg = PST_R(0.0);
-    g->femoral.semi_ref = PST_R(22.0);
-    g->femoral.semi_perp = PST_R(17.0);
-    g->wrap_diameter = PST_R(44.0);
-    {
-        /* centres lie on the normals: rim plane 4 mm out of the head centre,
-         * femoral plane 30 mm down the neck */
-        pst_real i = g->rim.inclination_deg * PST_DEG, v = g->rim.version_deg * PST_DEG;
-        pst_real d = PST_R(4.0);
-        g->rim.centre[0] = d * PST_M(sin)(v);
-        g->rim.centre[1] = d * PST_M(cos)(i) * PST_M(cos)(v);
-        g->rim.centre[2] = d * PST_M(sin)(i) * PST_M(cos)(v);
-        i = g->femoral.inclination_deg * PST_DEG;
-        v = g->femoral.version_deg * PST_DEG;
-        d = PST_R(30.0);
-        g->femoral.centre[0] = d * PST_M(sin)(v);
-        g->femoral.centre[1] = d * PST_M(cos)(i) * PST_M(cos)(v);
-        g->femoral.centre[2] = d * PST_M(sin)(i) * PST_M(cos)(v);
-    }
-}
-
 void pst_capsule_params_nominal(pst_capsule_params *p)
 {
     /* Table 4.2 means (Chapter 4) */
@@ -93,6 +55,47 @@ static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
     u[2] /= len;
     pst_cross3(u, n, v);
     return PST_OK;
+}
+
+/* Place an ellipse's centre at `offset` mm along its normal from the head
+ * centre plus (du, dv) mm along its in-plane axes u, v. */
+static void place_centre(pst_ellipse *e, pst_real offset, pst_real du, pst_real dv)
+{
+    pst_real u[3], v[3], n[3];
+    pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
+    int k;
+    n[0] = PST_M(sin)(w);
+    n[1] = PST_M(cos)(i) * PST_M(cos)(w);
+    n[2] = PST_M(sin)(i) * PST_M(cos)(w);
+    e->centre[0] = e->centre[1] = e->centre[2] = PST_R(0.0);
+    if (ellipse_frame(e, u, v) != PST_OK) return; /* not reached for the nominal angles */
+    for (k = 0; k < 3; k++) e->centre[k] = offset * n[k] + du * u[k] + dv * v[k];
+}
+
+/*
+ * Nominal specimen (README "Nominal specimen"): Table 4.1 mean orientations;
+ * sizes and positions chosen by tools/tune_nominal.c inside a plausible
+ * anatomical box so that the Table 4.2 population approaches the Chapter-4
+ * population laxity. The rim: 60 x 60 mm just beyond the labrum, its plane
+ * 10 mm out of the head centre, shifted 8 mm inferior and 4.3 mm anterior.
+ * The insertion: 56 mm superior-inferior (greater to lesser trochanter) by
+ * 20 mm antero-posterior, 33.3 mm down the neck, its centre 11.1 mm below
+ * the neck axis. Wrapped sphere: a 38 mm dual-mobility liner.
+ */
+void pst_geometry_nominal(pst_geometry *g)
+{
+    if (g == NULL) return;
+    g->rim.inclination_deg = PST_R(137.9);
+    g->rim.version_deg = PST_R(18.5);
+    g->rim.semi_ref = PST_R(29.9);
+    g->rim.semi_perp = PST_R(30.0);
+    place_centre(&g->rim, PST_R(10.0), PST_R(-8.0), PST_R(4.3));
+    g->femoral.inclination_deg = PST_R(124.1);
+    g->femoral.version_deg = PST_R(0.0);
+    g->femoral.semi_ref = PST_R(28.0);
+    g->femoral.semi_perp = PST_R(10.0);
+    place_centre(&g->femoral, PST_R(33.3), PST_R(-11.1), PST_R(-1.3));
+    g->wrap_diameter = PST_R(38.0);
 }
 
 static void ellipse_point(const pst_ellipse *e, const pst_real u[3], const pst_real v[3],

@@ -39,7 +39,7 @@ int pst_dof_pose(pst_dof dof, pst_real flexion_deg, pst_real angle_deg, pst_pose
     if (!dof_valid(dof)) return PST_E_ARG;
     if (!pst_is_finite(flexion_deg) || !pst_is_finite(angle_deg)) return PST_E_NONFINITE;
     if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG ||
-        angle_deg < PST_R(0.0) || angle_deg > PST_R(180.0))
+        angle_deg < PST_R(-180.0) || angle_deg > PST_R(180.0))
         return PST_E_RANGE;
     make_pose(dof, flexion_deg, angle_deg, pose);
     return PST_OK;
@@ -69,6 +69,11 @@ int pst_dof_restoring_torque(const pst_capsule *cap, pst_dof dof, pst_real flexi
     return restoring(cap, dof, flexion_deg, angle_deg, torque_Nm);
 }
 
+static pst_real scan_angle(int k)
+{
+    return (pst_real)(k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG);
+}
+
 int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                      const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
@@ -84,9 +89,9 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
         if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
-    /* fixed scan of the whole range, shared by all torques */
+    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = restoring(cap, dof, flexion_deg, (pst_real)(k * PST_LAXITY_STEP_DEG), &h[k]);
+        rc = restoring(cap, dof, flexion_deg, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
@@ -104,8 +109,8 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
             status[i] = PST_E_UNREACHED;
             continue;
         }
-        a = (pst_real)((first - 1) * PST_LAXITY_STEP_DEG);
-        b = (pst_real)(first * PST_LAXITY_STEP_DEG);
+        a = scan_angle(first - 1);
+        b = scan_angle(first);
         fa = h[first - 1] - tau; /* < 0 */
         fb = h[first] - tau;     /* >= 0 */
         for (it = 0; it < PST_LAXITY_REFINE; it++) {

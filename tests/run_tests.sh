@@ -7,7 +7,7 @@ for t in "$@"; do
     out=$("$t" 2>&1); rc=$?
     printf '%s\n' "$out" | grep -v '^ok ' | sed 's/^/  /'
     line=$(printf '%s\n' "$out" | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1)
-    p=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'); f=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
+    p=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) passed.*/\2/'); f=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) failed.*/\2/')
     [ -n "$p" ] || { p=0; f=1; echo "  $t: no summary line (crashed?) rc=$rc"; }
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))
@@ -16,7 +16,7 @@ if [ -f tests/test_cli.sh ]; then
     out=$(sh tests/test_cli.sh "$cli" 2>&1); rc=$?
     printf '%s\n' "$out" | sed 's/^/  /'
     line=$(printf '%s\n' "$out" | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1)
-    p=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'); f=$(printf '%s' "$line" | sed -E 's/.* ([0-9]+) failed.*/\1/')
+    p=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) passed.*/\2/'); f=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) failed.*/\2/')
     [ -n "$p" ] || { p=0; f=1; }
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))

@@ -37,7 +37,8 @@ static void test_metrics_accuracy(void)
         if (m.status[i] != PST_OK) continue;
         CHECK_RC(pst_dof_restoring_torque(&cap, dof, flex, m.angle_deg[i], &t), PST_OK);
         CHECK_NEAR(t, tau, TQ_TOL * tau);
-        for (a = 0; a < m.angle_deg[i] - 0.05; a += 0.25) {
+        CHECK(m.angle_deg[i] >= -PST_LAXITY_NEG_DEG && m.angle_deg[i] <= PST_LAXITY_MAX_DEG);
+        for (a = -PST_LAXITY_NEG_DEG; a < m.angle_deg[i] - 0.05; a += 0.25) {
             CHECK_RC(pst_dof_restoring_torque(&cap, dof, flex, (pst_real)a, &t), PST_OK);
             if (t >= tau) {
                 CHECK(0); /* an earlier crossing was missed */
@@ -77,7 +78,7 @@ static void test_unreached_and_preloaded(void)
     pst_capsule_params p;
     pst_capsule cap;
     pst_real tq[2] = {1, 50}, ang[2] = {-1, -1};
-    int st[2], s, d, f, found = 0;
+    int st[2], s, s0, d, f, found = 0;
     /* a very soft, slack capsule cannot hold 50 N*m inside 120 degrees */
     pst_capsule_params_nominal(&p);
     for (s = 0; s < PST_SECTORS; s++) {
@@ -88,27 +89,41 @@ static void test_unreached_and_preloaded(void)
     CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 0, tq, 2, ang, st), PST_OK);
     CHECK_RC(st[1], PST_E_UNREACHED);
     CHECK(ang[1] == 0);
-    /* a capsule tense at neutral already pushes the femur in some direction */
+    /* a capsule tense at neutral pushes the femur in some direction: a torque it
+     * exceeds at neutral is balanced on the other side of neutral (negative
+     * angle); one it exceeds even at -PST_LAXITY_NEG_DEG is "preloaded" */
+    for (s0 = 0; s0 < 2 * PST_SECTORS && found != 3; s0++) {
+    /* all sectors tense, or one sector very tense and the rest slack */
     pst_capsule_params_nominal(&p);
-    for (s = 0; s < PST_SECTORS; s++) p.prestrain[s] = (pst_real)1.3;
-    p.stiffness[0] = 300;
+    for (s = 0; s < PST_SECTORS; s++) p.prestrain[s] = s0 < PST_SECTORS ? (pst_real)0.3 : (pst_real)1.3;
+    p.prestrain[s0 % PST_SECTORS] = (pst_real)1.6;
+    p.stiffness[s0 % PST_SECTORS] = 400;
     build(&cap, &p);
-    for (d = 0; d < PST_DOF_COUNT && !found; d++) {
-        for (f = 0; f < 5 && !found; f++) {
-            pst_real h0, half;
-            CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, pst_metric_flexion_deg[f], 0, &h0),
-                     PST_OK);
-            if (h0 > (pst_real)0.2) {
-                half = h0 / 2;
-                CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[f], &half, 1,
-                                          ang, st),
-                         PST_OK);
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        for (f = 0; f < 5; f++) {
+            pst_real h0, hn, tau, flex = pst_metric_flexion_deg[f], t;
+            CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, flex, 0, &h0), PST_OK);
+            CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, flex, -PST_LAXITY_NEG_DEG, &hn), PST_OK);
+            if (hn > (pst_real)0.2 && !(found & 1)) {
+                tau = hn / 2;
+                CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, flex, &tau, 1, ang, st), PST_OK);
                 CHECK_RC(st[0], PST_E_PRELOADED);
                 CHECK(ang[0] == 0);
-                found = 1;
+                found |= 1;
+            }
+            if (h0 > (pst_real)0.2 && hn < h0 / 2 && !(found & 2)) {
+                tau = h0 / 2;
+                CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, flex, &tau, 1, ang, st), PST_OK);
+                CHECK_RC(st[0], PST_OK);
+                CHECK(ang[0] < 0);
+                CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, flex, ang[0], &t), PST_OK);
+                CHECK_NEAR(t, tau, TQ_TOL * tau + 1e-6);
+                found |= 2;
             }
         }
     }
+    }
+    found = found == 3;
     CHECK(found);
 }
 
@@ -149,7 +164,9 @@ static void test_errors(void)
     CHECK_RC(pst_laxity_curve(&bad, PST_DOF_IR, 0, tq, 2, ang, st), PST_E_ARG);
     CHECK_RC(pst_laxity_metrics_eval(&bad, &m), PST_E_ARG);
     CHECK_RC(pst_laxity_metrics_eval(&cap, NULL), PST_E_NULL);
-    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, -1, &pose), PST_E_RANGE);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, -181, &pose), PST_E_RANGE);
+    CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, -1, &pose), PST_OK);
+    CHECK(pose.internal_rotation_deg == 1);
     CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, (pst_real)NAN, &pose), PST_E_NONFINITE);
     CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, 10, NULL), PST_E_NULL);
     CHECK_RC(pst_dof_pose(PST_DOF_ER, 0, 10, &pose), PST_OK);

@@ -24,8 +24,9 @@ static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", 
  * intertrochanteric line from the greater to the lesser trochanter (superior-
  * inferior 30-70 mm, AP 20-44 mm, centre up to 15 mm below the neck axis),
  * dual-mobility liner 38-52 mm */
-static const double lo[NP] = {23, 23, -2, 15, 10, 18, 38, -60, -8, -8, -15, -10};
-static const double hi[NP] = {30, 30, 10, 35, 22, 40, 52, 60, 8, 8, 10, 10};
+static const double lo[NP] = {23, 23, -2, 15, 10, 18, 38, 33.5, -8, -8, -15, -10};
+static const double hi[NP] = {30, 30, 10, 35, 22, 40, 52, 33.5, 8, 8, 10, 10};
+/* twist is not tuned: fixed at the Table 3.1 mean (33.5 deg), the documented nominal */
 /* targets: ER0, ER90, IR0, IR90, AB0, AB90 (5 N*m) and their SDs */
 static const double target[6] = {25.2, 47.5, 35.7, 22.5, 32.5, 54.4};
 static const double tsd[6] = {11.3, 6.1, 6.7, 20.0, 5.8, 6.1};
@@ -123,7 +124,7 @@ static double evaluate(const double *x, double means[6], int verbose)
         /* within one SD is required, within 3 degrees is the aim */
         obj += 4.0 * pow((means[j] - target[j]) / tsd[j], 2) + pow((means[j] - target[j]) / 3.0, 2);
     }
-    obj += 0.5 * bad;
+    obj += 5.0 * bad; /* every metric must be reached */
     if (verbose) {
         printf("  geometry:");
         for (j = 0; j < NP; j++) printf(" %s=%.2f", names[j], x[j]);
@@ -187,7 +188,7 @@ static void nelder_mead(double *x0, double step, int iters)
 
 int main(int argc, char **argv)
 {
-    double x[NP] = {28, 26, 4, 22, 17, 30, 44, 30, 0, 0, 0, 0}, m[6], best[NP], fbest = 1e30;
+    double x[NP] = {30, 29.75, 10, 29, 11.5, 33, 41, 33.5, -8, 4.4, -11.5, -1.8}, m[6], best[NP], fbest = 1e30;
     int t, s, start, restarts = 6;
     if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
     if (argc > 2) ntrials = atoi(argv[2]);
