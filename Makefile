@@ -55,14 +55,15 @@ $(LIB): $(LIB_OBJ)
 
 $(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 
-$(B)/tests/%: tests/%.c tests/check.h $(LIB)
+# tests may use the CLI's population sampler (an offline module, no main)
+$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(B)/cli/population.o
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -Itests $< $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 test: $(TEST_BIN) $(CLI)
