@@ -14,7 +14,7 @@ typedef enum pst_status {
     PST_E_INSIDE = -5,      /* an attachment point lies inside (or on) the wrap sphere */
     PST_E_GEOMETRY = -6,    /* degenerate geometry (zero-length fibre, bad ellipse) */
     PST_E_UNREACHED = -7,   /* torque not reached within the searched rotation range */
-    PST_E_PRELOADED = -8,   /* capsule already exceeds the torque at neutral */
+    PST_E_PRELOADED = -8,   /* capsule exceeds the torque already at the start of the laxity scan (-PST_LAXITY_NEG_DEG) */
     PST_E_NUMERIC = -9,     /* an internal result was not finite (should not happen) */
     PST_E_UNSUPPORTED = -10,/* feature not available in this build */
     PST_E_PARSE = -11       /* malformed text input (CLI parsers) */

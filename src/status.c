@@ -12,7 +12,7 @@ const char *pst_strerror(int status)
     case PST_E_INSIDE: return "attachment point inside the wrap sphere";
     case PST_E_GEOMETRY: return "degenerate geometry";
     case PST_E_UNREACHED: return "torque not reached within the searched rotation range";
-    case PST_E_PRELOADED: return "capsule exceeds the torque already at neutral";
+    case PST_E_PRELOADED: return "capsule exceeds the torque already at the start of the scan (-PST_LAXITY_NEG_DEG)";
     case PST_E_NUMERIC: return "internal result not finite";
     case PST_E_UNSUPPORTED: return "not supported by this build";
     case PST_E_PARSE: return "malformed input";

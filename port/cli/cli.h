@@ -7,6 +7,16 @@
 
 #include "pst.h"
 
+/* The rotation range the laxity solver searches, degrees in the dof's
+ * direction (pst_laxity.h): from CLI_LAXITY_MIN_DEG (negative: the capsule,
+ * tense at neutral, holds the joint on the other side of neutral) to
+ * PST_LAXITY_MAX_DEG. */
+#ifdef PST_LAXITY_NEG_DEG
+#define CLI_LAXITY_MIN_DEG (-(PST_LAXITY_NEG_DEG))
+#else
+#define CLI_LAXITY_MIN_DEG 0
+#endif
+
 /* Exit statuses: 1 data / computation error, 2 usage error. */
 #define CLI_EXIT_OK 0
 #define CLI_EXIT_DATA 1

@@ -37,8 +37,9 @@ uint64_t pop_rng_below(pop_rng *rng, uint64_t bound);
 double pop_norm_cdf(double x);
 /* Phi^-1(p) for p in (0, 1): Acklam's rational approximation (relative error
  * 1.15e-9) refined by one Halley step on Phi(x) - p using erfc, which brings the
- * error to the accuracy of erfc (absolute error < 1e-14 on (1e-300, 1 - 1e-16);
- * pop_selftest checks 1e-12). For p > 0.5 it returns -Phi^-1(1 - p) (1 - p is
+ * error down to the accuracy of erfc: the residual |Phi(x) - p| / phi(x) is below
+ * 1e-14 for p in [1e-300, 0.5]; pop_selftest checks reference quantiles to 1e-12
+ * and that residual to 1e-13. For p > 0.5 it returns -Phi^-1(1 - p) (1 - p is
  * exact there), so it is exactly antisymmetric. p <= 0 gives -HUGE_VAL,
  * p >= 1 gives HUGE_VAL, NaN gives NaN. */
 double pop_norm_quantile(double p);

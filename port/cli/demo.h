@@ -1,0 +1,8 @@
+/* demo.h - `pst demo`: a readable tour on the built-in nominal specimen. */
+#ifndef PST_CLI_DEMO_H
+#define PST_CLI_DEMO_H
+
+/* Computes everything first, then prints to stdout; returns the exit status. */
+int demo_run(void);
+
+#endif /* PST_CLI_DEMO_H */

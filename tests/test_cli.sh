@@ -1,0 +1,570 @@
+#!/bin/sh
+# tests/test_cli.sh - contract tests of the pst command-line tool.
+#   sh tests/test_cli.sh PATH_TO_PST_BINARY
+# Prints a line per failure and ends with exactly one line "N passed, N failed";
+# exits 0 only when nothing failed. Needs POSIX sh, awk, and python3 (for JSON
+# and the independent re-implementation of the population sampling).
+# No expected model numbers are hard-coded: the geometry may change; the tests
+# check formats, counts, consistency between commands, and invariants.
+
+PST=$1
+if [ -z "$PST" ] || [ ! -x "$PST" ]; then
+    echo "usage: sh tests/test_cli.sh PATH_TO_PST_BINARY" >&2
+    echo "0 passed, 1 failed"
+    exit 1
+fi
+case $PST in /*) ;; *) PST=$(pwd)/$PST ;; esac
+
+T=$(mktemp -d "${TMPDIR:-/tmp}/pst_cli.XXXXXX") || { echo "0 passed, 1 failed"; exit 1; }
+trap 'rm -rf "$T"' EXIT
+trap 'rm -rf "$T"; exit 1' INT TERM HUP
+
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# check DESC COMMAND...: one test, passes when COMMAND succeeds
+check() {
+    d=$1
+    shift
+    if "$@"; then ok; else bad "$d"; fi
+}
+# run ARGS...: run pst; stdout in $T/out, stderr in $T/err, status in $rc
+run() {
+    "$PST" "$@" >"$T/out" 2>"$T/err"
+    rc=$?
+}
+# run_ok DESC ARGS...: run and count a test that the exit status is 0
+run_ok() {
+    d=$1
+    shift
+    run "$@"
+    if [ "$rc" -eq 0 ]; then ok; else bad "$d: exit $rc: $(head -n 3 "$T/err")"; fi
+}
+# expect_fail CODE DESC PATTERN ARGS...: exit CODE, nothing on stdout, stderr
+# starts with "pst: " and contains the fixed string PATTERN
+expect_fail() {
+    want=$1
+    d=$2
+    pat=$3
+    shift 3
+    run "$@"
+    if [ "$rc" -ne "$want" ]; then
+        bad "$d: exit $rc, want $want ($(head -n 1 "$T/err"))"
+    elif [ -s "$T/out" ]; then
+        bad "$d: printed a partial result on stdout"
+    elif ! head -n 1 "$T/err" | grep -q '^pst: '; then
+        bad "$d: stderr does not start with 'pst: ': $(head -n 1 "$T/err")"
+    elif ! grep -qF -- "$pat" "$T/err"; then
+        bad "$d: stderr lacks '$pat': $(head -n 1 "$T/err")"
+    else
+        ok
+    fi
+}
+same() { cmp -s "$1" "$2"; }
+differ() { ! cmp -s "$1" "$2"; }
+has_python() { command -v python3 >/dev/null 2>&1; }
+# json_check FILE PYTHON_EXPR: the file parses as JSON (as d) and EXPR is true
+json_check() {
+    has_python || return 1
+    python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+sys.exit(0 if eval("(" + sys.argv[2] + "\n)") else 1)
+' "$1" "$2"
+}
+
+# expected keys of the 40 metrics in the library's order
+keys40() {
+    for d in ir er ad ab; do
+        for f in 0 30 45 60 90; do
+            for t in 1 5; do echo "$d,$f,$t"; done
+        done
+    done
+}
+keys40 >"$T/keys40"
+
+# ---------------------------------------------------------------- basics ----
+run_ok "--version" --version
+check "--version prints 'MAJOR.MINOR.PATCH double|float'" \
+    grep -qxE '[0-9]+\.[0-9]+\.[0-9]+ (double|float)' "$T/out"
+VERSION=$(cat "$T/out")
+case $VERSION in *float) FLOAT=1 ;; *) FLOAT=0 ;; esac
+run_ok "--help" --help
+cp "$T/out" "$T/help"
+check "--help prints usage" grep -q '^usage: pst COMMAND' "$T/help"
+# the rotation range the solver searches, as the build documents it
+range=$(sed -n 's/.*searched from \(-*[0-9][0-9]*\) to \([0-9][0-9]*\) deg.*/\1 \2/p' "$T/help")
+ANG_LO=${range% *}
+ANG_HI=${range#* }
+check "--help gives the searched rotation range ($ANG_LO to $ANG_HI deg)" \
+    sh -c '[ -n "$1" ] && [ "$2" -le 0 ] && [ "$3" -gt 0 ]' sh "$range" "$ANG_LO" "$ANG_HI"
+check "--help says the pc scores are fixed at 0" grep -q 'fixed at 0 (no shape model yet)' "$T/help"
+run_ok "help" help
+check "pst help = pst --help" same "$T/out" "$T/help"
+run_ok "laxity --help" laxity --help
+check "laxity --help prints usage" same "$T/out" "$T/help"
+expect_fail 2 "no command" "missing command"
+expect_fail 2 "unknown command" "frobnicate" frobnicate
+expect_fail 2 "--version with an argument" "" --version extra
+
+# ---------------------------------------------------------- usage errors ----
+expect_fail 2 "unknown option" "--bogus" laxity --bogus
+expect_fail 2 "unknown option =form" "--bogus" laxity --bogus=1
+expect_fail 2 "option of another command" "--trials" laxity --trials 5
+expect_fail 2 "positional argument" "extra" laxity extra
+expect_fail 2 "option without value" "--side" laxity --side
+expect_fail 2 "option given twice" "twice" laxity --side left --side right
+expect_fail 2 "bad --side" "up" laxity --side up
+expect_fail 2 "bad --format" "xml" laxity --format xml
+expect_fail 2 "curve without --dof" "--dof" curve --flexion 0
+expect_fail 2 "curve without --flexion" "--flexion" curve --dof ir
+expect_fail 2 "curve bad --dof" "flex" curve --dof flex --flexion 0
+expect_fail 2 "curve --flexion not a number" "abc" curve --dof ir --flexion abc
+expect_fail 2 "curve --flexion trailing junk" "10x" curve --dof ir --flexion 10x
+expect_fail 2 "curve --flexion empty" "--flexion" curve --dof ir --flexion ""
+expect_fail 2 "curve --flexion nan" "nan" curve --dof ir --flexion nan
+expect_fail 2 "curve --flexion inf" "inf" curve --dof ir --flexion inf
+expect_fail 2 "curve --flexion 1e999" "1e999" curve --dof ir --flexion 1e999
+expect_fail 2 "curve --flexion above range" "200" curve --dof ir --flexion 200
+expect_fail 2 "curve --flexion below range" "-46" curve --dof ir --flexion -46
+expect_fail 2 "curve --torques start 0" "--torques" curve --dof ir --flexion 0 --torques 0:5:1
+expect_fail 2 "curve --torques two fields" "--torques" curve --dof ir --flexion 0 --torques 1:5
+expect_fail 2 "curve --torques four fields" "--torques" curve --dof ir --flexion 0 --torques 1:5:1:1
+expect_fail 2 "curve --torques not numbers" "--torques" curve --dof ir --flexion 0 --torques a:5:1
+expect_fail 2 "curve --torques step 0" "--torques" curve --dof ir --flexion 0 --torques 1:5:0
+expect_fail 2 "curve --torques stop < start" "--torques" curve --dof ir --flexion 0 --torques 5:1:1
+expect_fail 2 "curve --torques above max torque" "--torques" curve --dof ir --flexion 0 --torques 1:60:1
+expect_fail 2 "curve --torques too many points" "points" curve --dof ir --flexion 0 --torques 0.1:50:0.1
+expect_fail 2 "recruit without --torque" "--torque" recruit --dof er --flexion 0
+expect_fail 2 "recruit --torque 0" "--torque" recruit --dof er --flexion 0 --torque 0
+expect_fail 2 "recruit --torque negative" "--torque" recruit --dof er --flexion 0 --torque -1
+expect_fail 2 "recruit --torque above max" "--torque" recruit --dof er --flexion 0 --torque 51
+expect_fail 2 "recruit --torque junk" "5x" recruit --dof er --flexion 0 --torque 5x
+expect_fail 2 "population --trials 1" "--trials" population --trials 1
+expect_fail 2 "population --trials 100001" "--trials" population --trials 100001
+expect_fail 2 "population --trials 2.5" "--trials" population --trials 2.5
+expect_fail 2 "population --trials -5" "--trials" population --trials -5
+expect_fail 2 "population --seed -1" "--seed" population --seed -1
+expect_fail 2 "population --seed abc" "--seed" population --seed abc
+expect_fail 2 "population --params (not an option)" "--params" population --params x
+expect_fail 2 "demo takes no options" "--side" demo --side left
+expect_fail 2 "params --side (not an option)" "--side" params --side left
+
+# ---------------------------------------------------------------- laxity ----
+# csv_laxity_ok FILE: header, the 40 keys in order, status words, ok angles
+# "%.4f" inside the searched range (>= 0 unless the build searches below
+# neutral, see --help), empty angle otherwise, no nan
+csv_laxity_ok() {
+    awk -F, -v keys="$T/keys40" -v lo="$ANG_LO" -v hi="$ANG_HI" '
+    NR == 1 { if ($0 != "dof,flexion_deg,torque_Nm,angle_deg,status") { print "header: " $0; bad = 1 }; next }
+    {
+        if ((getline k < keys) <= 0) { print "extra row " NR; bad = 1; next }
+        if (NF != 5) { print "row " NR ": " NF " fields"; bad = 1 }
+        if ($1 "," $2 "," $3 != k) { print "row " NR ": key " $1 "," $2 "," $3 " want " k; bad = 1 }
+        if ($5 == "ok") {
+            if ($4 !~ /^-?[0-9]+\.[0-9][0-9][0-9][0-9]$/ || $4 + 0 < lo || $4 + 0 > hi) { print "row " NR ": angle " $4; bad = 1 }
+            nok++
+        } else if ($5 == "unreached" || $5 == "preloaded") {
+            if ($4 != "") { print "row " NR ": angle not empty for " $5; bad = 1 }
+        } else { print "row " NR ": status " $5; bad = 1 }
+    }
+    END { if (NR != 41) { print "rows " NR - 1; bad = 1 }; if (nok < 1) { print "no ok row"; bad = 1 }; exit bad }' "$1" >&2
+}
+run_ok "laxity" laxity
+cp "$T/out" "$T/lax_right.csv"
+check "laxity CSV: header, 40 rows in metric order, valid angles/statuses" csv_laxity_ok "$T/lax_right.csv"
+check "laxity CSV has no nan" sh -c '! grep -qi nan "$1"' sh "$T/lax_right.csv"
+run_ok "laxity --side left" laxity --side left
+cp "$T/out" "$T/lax_left.csv"
+check "laxity left = right (mirror symmetry)" same "$T/lax_left.csv" "$T/lax_right.csv"
+run_ok "laxity --side=right --format=csv" laxity --side=right --format=csv
+check "laxity explicit defaults = defaults" same "$T/out" "$T/lax_right.csv"
+run_ok "laxity --format json" laxity --format json
+cp "$T/out" "$T/lax.json"
+check "laxity JSON parses with side right and 40 metrics" \
+    json_check "$T/lax.json" 'd["side"] == "right" and len(d["metrics"]) == 40'
+check "laxity JSON null angle exactly when status is not ok" json_check "$T/lax.json" \
+    'all((m["angle_deg"] is None) == (m["status"] != "ok") for m in d["metrics"])'
+check "laxity JSON = CSV (keys, angles, statuses)" json_check "$T/lax.json" '
+[(m["dof"], m["flexion_deg"], m["torque_Nm"], m["angle_deg"], m["status"]) for m in d["metrics"]] ==
+[(r[0], float(r[1]), float(r[2]), float(r[3]) if r[3] else None, r[4])
+ for r in (l.rstrip("\n").split(",") for l in open(sys.argv[1].replace("lax.json", "lax_right.csv")).readlines()[1:])]'
+run_ok "laxity left JSON" laxity --side left --format json
+check "laxity left JSON says left" json_check "$T/out" 'd["side"] == "left"'
+
+# ----------------------------------------------------------------- curve ----
+# curve_ok FILE COUNT: header, COUNT rows, angles "%.4f" in the searched range
+# or empty, reached angles non-decreasing (1e-4 slack for the printed
+# rounding), empty ones only before (preloaded) or after (unreached) them
+curve_ok() {
+    awk -F, -v n="$2" -v lo="$ANG_LO" -v hi="$ANG_HI" '
+    NR == 1 { if ($0 != "torque_Nm,angle_deg") { print "header: " $0; bad = 1 }; next }
+    {
+        if (NF != 2) { print "row " NR ": " NF " fields"; bad = 1 }
+        if ($1 !~ /^[0-9.e+-]+$/ || $1 + 0 <= 0) { print "row " NR ": torque " $1; bad = 1 }
+        if (NR > 2 && !($1 + 0 > prev_t)) { print "row " NR ": torque not increasing"; bad = 1 }
+        prev_t = $1 + 0
+        if ($2 == "") { if (seen) empty = 1; next }
+        if (empty) { print "row " NR ": reached after an unreached torque"; bad = 1 }
+        if ($2 !~ /^-?[0-9]+\.[0-9][0-9][0-9][0-9]$/ || $2 + 0 < lo || $2 + 0 > hi) { print "row " NR ": angle " $2; bad = 1 }
+        if (seen && $2 + 0 < prev - 1e-4) { print "row " NR ": angle decreases " prev " -> " $2; bad = 1 }
+        prev = $2 + 0; seen = 1
+    }
+    END { if (NR - 1 != n) { print "rows " NR - 1 " want " n; bad = 1 }; exit bad }' "$1" >&2
+}
+run_ok "curve ir 0" curve --dof ir --flexion 0
+cp "$T/out" "$T/curve.csv"
+check "curve default: header, 20 rows, monotone angles" curve_ok "$T/curve.csv" 20
+awk 'BEGIN { print "torque_Nm"; for (i = 1; i <= 20; i++) printf "%g\n", 0.25 * i }' >"$T/want_t"
+cut -d, -f1 "$T/curve.csv" >"$T/got_t"
+check "curve default torques are 0.25, 0.5, ..., 5" same "$T/got_t" "$T/want_t"
+check "curve default: at least one torque reached" sh -c 'awk -F, "NR > 1 && \$2 != \"\"" "$1" | grep -q .' sh "$T/curve.csv"
+run_ok "curve ir 0 left" curve --dof ir --flexion 0 --side left
+check "curve left = right" same "$T/out" "$T/curve.csv"
+for dof in ir er ad ab; do
+    for f in 0 90; do
+        run_ok "curve $dof $f 1:50:1" curve --dof "$dof" --flexion "$f" --torques 1:50:1
+        check "curve $dof $f 1:50:1: 50 rows, monotone" curve_ok "$T/out" 50
+        empty=$(awk -F, 'NR > 1 && $2 == ""' "$T/out" | wc -l | tr -d ' ')
+        noted=$(sed -n 's/^pst: \([0-9][0-9]*\) of 50 torques.*/\1/p' "$T/err" | awk '{ s += $1 } END { print s + 0 }')
+        check "curve $dof $f: stderr notes count the $empty empty angles" [ "$empty" = "$noted" ]
+        # the solver per torque is independent: curve at 1 and 5 N*m = laxity metrics
+        run_ok "curve $dof $f 1:5:4" curve --dof "$dof" --flexion "$f" --torques 1:5:4
+        tail -n +2 "$T/out" | cut -d, -f2 >"$T/c15"
+        grep "^$dof,$f," "$T/lax_right.csv" | cut -d, -f4 >"$T/l15"
+        check "curve $dof $f at 1 and 5 N*m = laxity metrics" same "$T/c15" "$T/l15"
+    done
+done
+run_ok "curve 0.1:1:0.1" curve --dof er --flexion 30 --torques 0.1:1:0.1
+check "curve 0.1:1:0.1 gives 10 points" curve_ok "$T/out" 10
+check "curve 0.1:1:0.1 ends at 1" [ "$(tail -n 1 "$T/out" | cut -d, -f1)" = 1 ]
+run_ok "curve 2:2:1" curve --dof er --flexion 30 --torques 2:2:1
+check "curve 2:2:1 gives 1 point" curve_ok "$T/out" 1
+run_ok "curve 1:5:1.5" curve --dof er --flexion 30 --torques 1:5:1.5
+check "curve 1:5:1.5 gives 1, 2.5, 4" [ "$(tail -n +2 "$T/out" | cut -d, -f1 | tr '\n' ' ')" = "1 2.5 4 " ]
+run_ok "curve --flexion -45 (range end)" curve --dof ab --flexion -45
+run_ok "curve --flexion 135 (range end)" curve --dof ab --flexion 135
+run_ok "curve --flexion 1e1" curve --dof er --flexion 1e1 --torques 5:5:1
+run_ok "curve JSON" curve --dof ir --flexion 0 --format json
+check "curve JSON parses with 20 points and the CSV's angles" json_check "$T/out" '
+len(d["points"]) == 20 and d["dof"] == "ir" and d["flexion_deg"] == 0 and
+[("%.4f" % p["angle_deg"]) if p["angle_deg"] is not None else "" for p in d["points"]] ==
+[l.rstrip("\n").split(",")[1] for l in open(sys.argv[1].rsplit("/", 1)[0] + "/curve.csv").readlines()[1:]]'
+
+# --------------------------------------------------------------- recruit ----
+# recruit_ok FILE: header, sectors 1..6, forces "%.3f" >= 0, some force > 0
+recruit_ok() {
+    awk -F, '
+    NR == 1 { if ($0 != "sector,force_N") { print "header: " $0; bad = 1 }; next }
+    {
+        if (NF != 2 || $1 != NR - 1) { print "row " NR ": " $0; bad = 1 }
+        if ($2 !~ /^[0-9]+\.[0-9][0-9][0-9]$/) { print "row " NR ": force " $2; bad = 1 }
+        if ($2 + 0 > 0) pos = 1
+    }
+    END { if (NR != 7) { print "rows " NR - 1; bad = 1 }; if (!pos) { print "no force"; bad = 1 }; exit bad }' "$1" >&2
+}
+largest_sector() { awk -F, 'NR > 1 && (best == "" || $2 + 0 > max) { max = $2 + 0; best = $1 } END { print best }' "$1"; }
+run_ok "recruit er 0 5" recruit --dof er --flexion 0 --torque 5
+cp "$T/out" "$T/rec.csv"
+check "recruit CSV: header and 6 sector rows" recruit_ok "$T/rec.csv"
+s=$(largest_sector "$T/rec.csv")
+check "recruit ER 5 N*m 0 deg: sector 1 carries the largest force (got sector $s)" [ "$s" = 1 ]
+run_ok "recruit ir 90 5" recruit --dof ir --flexion 90 --torque 5
+check "recruit IR 5 N*m 90 deg: 6 rows" recruit_ok "$T/out"
+run_ok "recruit left" recruit --dof er --flexion 0 --torque 5 --side left
+check "recruit left = right" same "$T/out" "$T/rec.csv"
+run_ok "recruit JSON" recruit --dof er --flexion 0 --torque 5 --format json
+cp "$T/out" "$T/rec.json"
+check "recruit JSON parses: 6 sectors equal to the CSV" json_check "$T/rec.json" '
+d["dof"] == "er" and d["flexion_deg"] == 0 and d["torque_Nm"] == 5 and
+[(s["sector"], "%.3f" % s["force_N"]) for s in d["sectors"]] ==
+[tuple([int(l.split(",")[0]), l.split(",")[1].strip()]) for l in open(sys.argv[1].replace(".json", ".csv")).readlines()[1:]]'
+run_ok "curve er 0 at 5" curve --dof er --flexion 0 --torques 5:5:1
+a=$(tail -n 1 "$T/out" | cut -d, -f2)
+check "recruit JSON angle = curve angle at that torque ($a)" json_check "$T/rec.json" "'%.4f' % d['angle_deg'] == '$a'"
+
+# -------------------------------------------------------------- params ----
+run_ok "params" params
+cp "$T/out" "$T/default_params.csv"
+check "params: header then 18 name,value rows with numeric values" awk -F, '
+    NR == 1 { if ($0 != "name,value") bad = 1; next }
+    { if (NF != 2 || $2 !~ /^-?[0-9.]+(e[+-]?[0-9]+)?$/) bad = 1; n++ }
+    END { exit bad || n != 18 }' "$T/default_params.csv"
+check "params: all keys, in order" [ "$(tail -n +2 "$T/default_params.csv" | cut -d, -f1 | tr '\n' ' ')" = \
+    "k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 twist_deg pc1 pc2 pc3 pc4 head_diameter_mm " ]
+run_ok "laxity --params (pst params output)" laxity --params "$T/default_params.csv"
+check "pst params fed back reproduces the default laxity exactly" same "$T/out" "$T/lax_right.csv"
+run_ok "params --params (round trip)" params --params "$T/default_params.csv"
+check "params --params of the defaults prints the defaults" same "$T/out" "$T/default_params.csv"
+run_ok "recruit --params defaults" recruit --dof er --flexion 0 --torque 5 --params "$T/default_params.csv"
+check "recruit with the default params file = without" same "$T/out" "$T/rec.csv"
+run_ok "curve --params defaults" curve --dof ir --flexion 0 --params "$T/default_params.csv"
+check "curve with the default params file = without" same "$T/out" "$T/curve.csv"
+
+# the defaults again, with comments, blank lines, CRLF, blanks and no header
+{
+    printf '# a specimen\r\n\r\n'
+    tail -n +2 "$T/default_params.csv" | awk -F, '{ printf "  %s ,\t%s  \r\n", $1, $2 } NR == 5 { printf "   # indented comment\r\n\r\n" }'
+} >"$T/crlf.csv"
+run_ok "params file with comments, blank lines, CRLF, blanks" laxity --params "$T/crlf.csv"
+check "that file reproduces the default laxity" same "$T/out" "$T/lax_right.csv"
+# one value changed: the output changes
+sed 's/^k1,.*/k1,150/' "$T/default_params.csv" >"$T/k1.csv"
+run_ok "params file with k1 changed" laxity --params "$T/k1.csv"
+check "changing k1 changes the laxity output" differ "$T/out" "$T/lax_right.csv"
+check "changed output is still a valid laxity table" csv_laxity_ok "$T/out"
+printf 'name,value\np5,1.2\n' >"$T/p5.csv"
+run_ok "params file with only p5" laxity --params "$T/p5.csv"
+check "changing p5 changes the laxity output" differ "$T/out" "$T/lax_right.csv"
+run_ok "params with only p5 echoes" params --params "$T/p5.csv"
+sed 's/^p5,.*/p5,1.2/' "$T/default_params.csv" >"$T/want_p5"
+check "params --params: p5 set, the rest default" same "$T/out" "$T/want_p5"
+printf 'head_diameter_mm,40\n' >"$T/head.csv"
+run_ok "params file with head_diameter_mm 40" laxity --params "$T/head.csv"
+check "changing head_diameter_mm changes the laxity output" differ "$T/out" "$T/lax_right.csv"
+printf 'twist_deg,0\npc1,0\npc2,-0\npc3,0.0\npc4,0e0\n' >"$T/pc0.csv"
+run_ok "params file with pc scores 0 and twist 0" laxity --params "$T/pc0.csv"
+check "changing twist_deg changes the laxity output" differ "$T/out" "$T/lax_right.csv"
+printf '' >"$T/empty.csv"
+run_ok "empty params file" laxity --params "$T/empty.csv"
+check "empty params file = defaults" same "$T/out" "$T/lax_right.csv"
+printf 'name,value' >"$T/hdr.csv"
+run_ok "params file with only a header, no newline" laxity --params "$T/hdr.csv"
+check "header-only params file = defaults" same "$T/out" "$T/lax_right.csv"
+
+# perr LINE KEY PATTERN CONTENT...: a params file (lines given as arguments)
+# whose error is on LINE: exit 1, nothing on stdout, "FILE:LINE:", the key
+perr() {
+    line=$1
+    key=$2
+    what=$3
+    shift 3
+    f=$T/bad.csv
+    : >"$f"
+    for l in "$@"; do printf '%s\n' "$l" >>"$f"; done
+    expect_fail 1 "params $what (line $line)" "$f:$line: " laxity --params "$f"
+    check "params $what: message names the key $key" grep -qF -- "$key" "$T/err"
+}
+perr 3 foo "unknown key" "name,value" "k1,60" "foo,1"
+perr 4 k1 "duplicate key" "k1,60" "k2,60" "# c" "k1,61"
+perr 2 k2 "non-number" "k1,60" "k2,abc"
+perr 2 k2 "number with junk" "k1,60" "k2,5 N"
+perr 1 k3 "hexadecimal" "k3,0x10"
+perr 2 p1 "nan" "" "p1,nan"
+check "nan message says 'not a finite number'" grep -qF 'p1: "nan" is not a finite number' "$T/err"
+perr 2 p2 "inf" "# c" "p2,inf"
+perr 1 p2 "1e999" "p2,1e999"
+perr 4 p3 "out of range" "name,value" "k1,60" "" "p3,2.5"
+check "out-of-range message is exactly 'FILE:4: p3 = 2.5 is outside [0.2, 1.6]'" \
+    [ "$(cat "$T/err")" = "pst: $T/bad.csv:4: p3 = 2.5 is outside [0.2, 1.6]" ]
+perr 1 k1 "k1 = 0 (outside (0, 400])" "k1,0"
+perr 1 k6 "k6 above 400" "k6,400.5"
+perr 1 twist_deg "twist out of range" "twist_deg,91"
+perr 1 head_diameter_mm "head diameter out of range" "head_diameter_mm,10"
+perr 1 pc2 "pc out of range" "pc2,4"
+perr 2 k4 "missing value (comma)" "k1,60" "k4,"
+perr 2 k4 "missing value (no comma)" "k1,60" "k4"
+perr 2 k5 "extra field" "k1,60" "k5,1,2"
+perr 7 pc1 "nonzero pc" "name,value" "k1,60" "k2,60" "k3,60" "k4,60" "k5,60" "pc1,0.5"
+check "nonzero pc message is exactly as specified" [ "$(cat "$T/err")" = \
+    "pst: $T/bad.csv:7: pc1: the shape-function model is not in this build yet (only 0 is accepted)" ]
+expect_fail 1 "params error via curve" "$T/bad.csv:7:" curve --dof ir --flexion 0 --params "$T/bad.csv"
+expect_fail 1 "params error via recruit" "$T/bad.csv:7:" recruit --dof ir --flexion 0 --torque 1 --params "$T/bad.csv"
+expect_fail 1 "params error via params" "$T/bad.csv:7:" params --params "$T/bad.csv"
+perr 2 "name" "header not on the first line" "k1,60" "name,value"
+printf 'name,value\r\nk1,60\r\n\r\np3,9\r\n' >"$T/crlf_bad.csv"
+expect_fail 1 "CRLF params file error" "$T/crlf_bad.csv:4: p3 = 9 is outside" laxity --params "$T/crlf_bad.csv"
+expect_fail 1 "missing params file" "$T/nonexistent.csv" laxity --params "$T/nonexistent.csv"
+# a 70 mm sphere swallows the nominal attachments: pst_capsule_init fails
+printf 'head_diameter_mm,70\n' >"$T/big.csv"
+expect_fail 1 "capsule error (70 mm head)" "pst: capsule: " laxity --params "$T/big.csv"
+# usage errors are found before the params file is read
+expect_fail 2 "usage error wins over a bad params file" "--side" laxity --params "$T/bad.csv" --side up
+
+# a very soft, slack capsule: nothing is reached
+printf 'k1,0.01\nk2,0.01\nk3,0.01\nk4,0.01\nk5,0.01\nk6,0.01\np1,0.2\np2,0.2\np3,0.2\np4,0.2\np5,0.2\np6,0.2\n' >"$T/soft.csv"
+expect_fail 1 "recruit at an unreached torque" "unreached" recruit --dof er --flexion 0 --torque 50 --params "$T/soft.csv"
+run_ok "curve on a soft capsule" curve --dof er --flexion 0 --torques 40:50:5 --params "$T/soft.csv"
+check "unreached curve points have empty angles" [ "$(tail -n +2 "$T/out" | tr '\n' ' ')" = "40, 45, 50, " ]
+check "curve notes 'pst: 3 of 3 torques not reached within N deg'" \
+    grep -qE '^pst: 3 of 3 torques not reached within [0-9]+ deg$' "$T/err"
+run_ok "laxity on a soft capsule" laxity --params "$T/soft.csv" --format json
+check "unreached metrics: status unreached and angle null" json_check "$T/out" \
+    'any(m["status"] == "unreached" and m["angle_deg"] is None for m in d["metrics"])'
+
+# ------------------------------------------------------------ population ----
+# pop_ok FILE TRIALS: header, the 40 keys, numbers, 0 <= n <= TRIALS, sd >= 0
+pop_ok() {
+    awk -F, -v keys="$T/keys40" -v trials="$2" '
+    NR == 1 { if ($0 != "dof,flexion_deg,torque_Nm,mean_deg,sd_deg,n") { print "header: " $0; bad = 1 }; next }
+    {
+        if ((getline k < keys) <= 0) { print "extra row"; bad = 1; next }
+        if (NF != 6) { print "row " NR ": " NF " fields"; bad = 1 }
+        if ($1 "," $2 "," $3 != k) { print "row " NR ": key"; bad = 1 }
+        if ($6 !~ /^[0-9]+$/ || $6 + 0 > trials) { print "row " NR ": n " $6; bad = 1 }
+        if ($6 + 0 > 0 && ($4 !~ /^-?[0-9]+\.[0-9][0-9][0-9][0-9]$/)) { print "row " NR ": mean " $4; bad = 1 }
+        if ($6 + 0 == 0 && $4 != "") { print "row " NR ": mean without trials"; bad = 1 }
+        if ($6 + 0 > 1 && ($5 !~ /^[0-9]+\.[0-9][0-9][0-9][0-9]$/)) { print "row " NR ": sd " $5; bad = 1 }
+        if ($6 + 0 > 0) nok++
+    }
+    END { if (NR != 41) { print "rows " NR - 1; bad = 1 }; if (nok < 1) { print "no metric with trials"; bad = 1 }; exit bad }' "$1" >&2
+}
+run_ok "population --trials 40" population --trials 40
+cp "$T/out" "$T/pop_a.csv"
+check "population CSV: header, 40 rows, n <= trials" pop_ok "$T/pop_a.csv" 40
+run_ok "population --trials 40 --seed 1" population --trials 40 --seed 1
+check "population default seed is 1" same "$T/out" "$T/pop_a.csv"
+run_ok "population again" population --trials 40
+check "same seed -> identical output" same "$T/out" "$T/pop_a.csv"
+run_ok "population --seed 2" population --trials 40 --seed 2
+check "different seed -> different output" differ "$T/out" "$T/pop_a.csv"
+check "seed 2 output valid" pop_ok "$T/out" 40
+run_ok "population left" population --trials 40 --side left
+check "population left = right" same "$T/out" "$T/pop_a.csv"
+run_ok "population --trials 2" population --trials 2 --seed 9
+check "population of 2 trials valid" pop_ok "$T/out" 2
+run_ok "population default (500 trials)" population --format json
+check "population JSON: trials 500, seed 1, 40 metrics, pcs note" json_check "$T/out" '
+d["trials"] == 500 and d["seed"] == 1 and len(d["metrics"]) == 40 and
+d["pcs"] == "fixed at 0 (no shape model yet)" and
+all(0 <= m["n"] <= 500 and isinstance(m["n"], int) for m in d["metrics"])'
+check "population JSON: mean/sd null exactly when n is too small" json_check "$T/out" '
+all((m["mean_deg"] is None) == (m["n"] == 0) and (m["sd_deg"] is None) == (m["n"] < 2) for m in d["metrics"])'
+run_ok "population JSON --trials 40" population --trials 40 --format json
+check "population JSON = CSV" json_check "$T/out" '
+[(m["dof"], m["flexion_deg"], m["torque_Nm"], m["mean_deg"], m["sd_deg"], m["n"]) for m in d["metrics"]] ==
+[(r[0], float(r[1]), float(r[2]), float(r[3]) if r[3] else None, float(r[4]) if r[4] else None, int(r[5]))
+ for r in (l.rstrip("\n").split(",") for l in open(sys.argv[1].rsplit("/", 1)[0] + "/pop_a.csv").readlines()[1:])]'
+run_ok "population --seed 2^53-1" population --trials 2 --seed 9007199254740991 --format json
+check "population JSON carries a large seed exactly" json_check "$T/out" 'd["seed"] == 9007199254740991'
+expect_fail 2 "population --seed 2^53" "--seed" population --seed 9007199254740992
+
+# --dump: the sampled trials; checked against an independent Python
+# implementation of the documented algorithm (SplitMix64 -> xoshiro256**,
+# Fisher-Yates per input, one draw per stratum, statistics.NormalDist quantile)
+run_ok "population --dump" population --trials 50 --seed 7 --dump "$T/dump.csv"
+cp "$T/out" "$T/pop_dump_out.csv"
+run_ok "population without --dump" population --trials 50 --seed 7
+check "--dump does not change the summary" same "$T/out" "$T/pop_dump_out.csv"
+check "dump: header and 50 numbered rows of 13 numeric fields" awk -F, '
+    NR == 1 { if ($0 != "trial,k1,k2,k3,k4,k5,k6,p1,p2,p3,p4,p5,p6") bad = 1; next }
+    { if (NF != 13 || $1 != NR - 1) bad = 1
+      for (i = 2; i <= 13; i++) if ($i !~ /^[0-9.]+(e[+-]?[0-9]+)?$/) bad = 1 }
+    END { exit bad || NR != 51 }' "$T/dump.csv"
+lhs_check() {
+    has_python || return 1
+    python3 - "$T/dump.csv" "$T/default_params.csv" "$FLOAT" <<'PYEOF'
+import sys
+from statistics import NormalDist
+dump, params, is_float = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
+rows = [l.strip().split(",") for l in open(dump)][1:]
+n = len(rows)
+nominal = dict(l.strip().split(",") for l in open(params) if not l.startswith("name,"))
+mean = [float(nominal["k%d" % (i + 1)]) for i in range(6)] + [float(nominal["p%d" % (i + 1)]) for i in range(6)]
+sd = [15.0] * 6 + [0.05] * 6          # Table 4.2
+M = (1 << 64) - 1
+def rotl(x, k): return ((x << k) | (x >> (64 - k))) & M
+state = 7
+def splitmix():
+    global state
+    state = (state + 0x9E3779B97F4A7C15) & M
+    z = state
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M
+    return z ^ (z >> 31)
+s = [splitmix() for _ in range(4)]
+def nxt():
+    r = (rotl((s[1] * 5) & M, 7) * 9) & M
+    t = (s[1] << 17) & M
+    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3]; s[2] ^= t; s[3] = rotl(s[3], 45)
+    return r
+def below(b):
+    th = ((1 << 64) - b) % b
+    while True:
+        r = nxt()
+        if r >= th: return r % b
+nd = NormalDist()
+tol = 1e-6 if is_float else 1e-12
+bad = 0
+for j in range(12):
+    perm = list(range(n))
+    for i in range(n - 1, 0, -1):
+        r = below(i + 1)
+        perm[i], perm[r] = perm[r], perm[i]
+    strata = []
+    for t in range(n):
+        u = 0.025 + (0.975 - 0.025) * (perm[t] + (nxt() >> 11) * 2.0 ** -53) / n
+        want = mean[j] + sd[j] * nd.inv_cdf(u)
+        got = float(rows[t][j + 1])
+        if abs(got - want) > tol * abs(want):
+            bad += 1
+            if bad < 5: print("trial %d input %d: got %r want %r" % (t + 1, j, got, want), file=sys.stderr)
+        # Latin hypercube: one value per stratum of the 95 % truncated normal
+        strata.append((nd.cdf((got - mean[j]) / sd[j]) - 0.025) / 0.95 * n)
+    strata.sort()
+    if any(not (i - 1e-3 <= k < i + 1 + 1e-3) for i, k in enumerate(strata)):
+        bad += 1
+        print("input %d: not one value per stratum" % j, file=sys.stderr)
+sys.exit(1 if bad else 0)
+PYEOF
+}
+check "dump = independent Python LHS (RNG, permutation, quantile) and one value per stratum" lhs_check
+expect_fail 1 "--dump to an unwritable path" "$T/no/such/dir.csv" population --trials 2 --dump "$T/no/such/dir.csv"
+
+# the summary recomputed from the dumped trials: each trial as a params file
+# through `pst laxity`, then mean, sample SD (n - 1) and n over the ok trials
+run_ok "population --trials 6 --seed 3 --dump" population --trials 6 --seed 3 --dump "$T/dump6.csv"
+cp "$T/out" "$T/pop6.csv"
+allok=1
+: >"$T/trial_lax"
+for t in 1 2 3 4 5 6; do
+    awk -F, -v t="$t" 'NR == 1 { for (i = 2; i <= NF; i++) name[i] = $i } NR == t + 1 { for (i = 2; i <= NF; i++) print name[i] "," $i }' \
+        "$T/dump6.csv" >"$T/trial.csv"
+    "$PST" laxity --params "$T/trial.csv" >"$T/trial_out" 2>"$T/err" || allok=0
+    tail -n +2 "$T/trial_out" >>"$T/trial_lax"
+done
+check "each dumped trial runs through laxity --params" [ "$allok" = 1 ]
+pop_recompute() {
+    has_python || return 1
+    python3 - "$T/trial_lax" "$T/pop6.csv" <<'PYEOF'
+import sys, statistics
+rows = [l.rstrip("\n").split(",") for l in open(sys.argv[1])]
+pop = [l.rstrip("\n").split(",") for l in open(sys.argv[2])][1:]
+bad = 0
+for i, p in enumerate(pop):
+    vals = [float(r[3]) for r in rows[i::40] if r[4] == "ok"]
+    if int(p[5]) != len(vals) or len(rows[i::40]) != 6:
+        bad += 1; print("metric %d: n %s want %d" % (i, p[5], len(vals)), file=sys.stderr); continue
+    if vals and abs(float(p[3]) - statistics.mean(vals)) > 2e-4:
+        bad += 1; print("metric %d: mean %s want %.5f" % (i, p[3], statistics.mean(vals)), file=sys.stderr)
+    if len(vals) > 1 and abs(float(p[4]) - statistics.stdev(vals)) > 2e-4:
+        bad += 1; print("metric %d: sd %s want %.5f" % (i, p[4], statistics.stdev(vals)), file=sys.stderr)
+sys.exit(1 if bad else 0)
+PYEOF
+}
+check "population mean / sample SD / n = those of the dumped trials' laxity" pop_recompute
+
+# ------------------------------------------------------- demo, selftest ----
+run_ok "demo" demo
+check "demo prints the version" grep -qF "$VERSION" "$T/out"
+check "demo prints the nominal stiffness row" grep -q 'stiffness' "$T/out"
+check "demo prints the pre-strain convention" grep -q 'pre-strain convention' "$T/out"
+check "demo prints the laxity table rows IR/ER/Ad/Ab" sh -c 'for r in IR ER Ad Ab; do grep -qE "^  $r +[0-9-]" "$1" || exit 1; done' sh "$T/out"
+check "demo prints the recruitment" grep -q 'Recruitment' "$T/out"
+check "demo compares six Chapter-4 references" sh -c '
+for v in "25.2 +- 11.3" "47.5 +- 6.1" "35.7 +- 6.7" "22.5 +- 20.0" "32.5 +- 5.8" "54.4 +- 6.1"; do
+  grep -F "$v" "$1" | grep -qE "(yes|no)\$" || exit 1; done' sh "$T/out"
+check "demo prints no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
+run_ok "selftest" selftest
+check "selftest: 0 failed" grep -qx 'selftest: 0 failed' "$T/out"
+
+# ---------------------------------------------------------- write error ----
+if [ -w /dev/full ]; then
+    "$PST" laxity >/dev/full 2>"$T/err"
+    rc=$?
+    check "write error on stdout exits 1 with a message" sh -c '[ "$1" -eq 1 ] && grep -q "^pst: write error" "$2"' sh "$rc" "$T/err"
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
