@@ -127,6 +127,49 @@ static void test_unreached_and_preloaded(void)
     CHECK(found);
 }
 
+/* once the capsule resists (restoring torque > 0.05 N*m), more rotation never
+ * lowers the resistance, up to the 5 N*m angle; nominal and random specimens */
+static void test_monotone_once_engaged(void)
+{
+    unsigned seed = 7;
+    int n, d, f, s;
+    for (n = 0; n < 12; n++) {
+        pst_capsule_params p;
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        pst_capsule_params_nominal(&p);
+        for (s = 0; s < PST_SECTORS && n > 0; s++) {
+            seed = seed * 1103515245u + 12345u;
+            p.stiffness[s] = (pst_real)(p.stiffness[s] + 30.0 * (((seed >> 8) % 2001) / 1000.0 - 1));
+            seed = seed * 1103515245u + 12345u;
+            p.prestrain[s] = (pst_real)(p.prestrain[s] + 0.1 * (((seed >> 8) % 2001) / 1000.0 - 1));
+        }
+        build(&cap, &p);
+        CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+        for (d = 0; d < PST_DOF_COUNT; d++) {
+            for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+                int i5 = (d * PST_METRIC_FLEXIONS + f) * 2 + 1, engaged = 0;
+                double a, prev = -1e9;
+                if (m.status[i5] != PST_OK) continue;
+                for (a = -PST_LAXITY_NEG_DEG; a <= m.angle_deg[i5]; a += 0.5) {
+                    pst_real t;
+                    CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, pst_metric_flexion_deg[f],
+                                                      (pst_real)a, &t), PST_OK);
+                    if (engaged && t < prev - 1e-4) {
+                        CHECK(0);
+                        fprintf(stderr, "  dof %d flexion %g: torque falls from %g to %g at %g deg\n",
+                                d, (double)pst_metric_flexion_deg[f], prev, (double)t, a);
+                        break;
+                    }
+                    if (t > 0.05) engaged = 1;
+                    prev = t;
+                }
+                CHECK(engaged);
+            }
+        }
+    }
+}
+
 static void test_errors(void)
 {
     pst_capsule_params p;
@@ -182,6 +225,7 @@ int main(void)
     test_metrics_accuracy();
     test_curve();
     test_unreached_and_preloaded();
+    test_monotone_once_engaged();
     test_errors();
     return check_report("test_laxity");
 }
