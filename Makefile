@@ -40,7 +40,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule
 
-.PHONY: all lib cli test bench cortex-m4 clean demo
+.PHONY: all lib cli test bench cortex-m4 clean demo tune
 all: lib cli
 lib: $(LIB)
 cli: $(CLI)
@@ -79,6 +79,13 @@ bench: $(BENCH_BIN)
 	$(BENCH_BIN)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_BIN); \
 	else echo "valgrind not installed: no instruction counts"; fi
+
+# Offline geometry search behind the nominal specimen (README "Nominal specimen"):
+#   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
+tune: $(B)/tools/tune_nominal
+$(B)/tools/%: tools/%.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) $< $(LIB) $(LDLIBS) -o $@
 
 demo: $(CLI)
 	./$(CLI) demo
