@@ -25,22 +25,22 @@ ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude $(CFLAGS)
 TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Iport/cli $(CFLAGS)
 LDLIBS := -lm
 
-B := build/$(REAL)
+B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c)
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
 ifeq ($(REAL),double)
-CLI := build/pst
+CLI ?= build/pst
 else
-CLI := build/pst-$(REAL)
+CLI ?= build/pst-$(REAL)
 endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule
 
-.PHONY: all lib cli test bench cortex-m4 clean demo tune
+.PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize
 all: lib cli
 lib: $(LIB)
 cli: $(CLI)
@@ -104,6 +104,11 @@ $(M4)/libpst-float.a: $(M4_OBJ)
 	arm-none-eabi-ar rcs $@ $^
 cortex-m4: $(M4)/libpst-float.a
 	arm-none-eabi-size -t $(M4)/libpst-float.a
+
+# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer, no recovery.
+SAN := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
+sanitize:
+	$(MAKE) B=build/san-$(REAL) CFLAGS="-O1 -g $(SAN)" LDLIBS="-lm $(SAN)" CLI=build/san-$(REAL)/pst test
 
 clean:
 	rm -rf build
