@@ -187,15 +187,14 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         if (f->wraps) {
             /* tangent - arc - tangent in the plane of a, b and the centre (unit
              * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
-             * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. Evaluated for every wrapping
-             * fibre and selected afterwards, so the work per call does not depend
-             * on the pose (bounded, near-constant timing). */
-            pst_real m[3], q[3], sc, ia = PST_R(1.0) / f->origin_norm;
-            pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
-            sc = pst_norm3(c);
-            wrap_plane_normal(a, c, sc, f->origin_norm, m);
-            pst_cross3(ah, m, q);
+             * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|, used when the chord would cut
+             * the sphere. The extra work is bounded per fibre (worst case: all wrap). */
             if (ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
+                pst_real m[3], q[3], sc, ia = PST_R(1.0) / f->origin_norm;
+                pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
+                sc = pst_norm3(c);
+                wrap_plane_normal(a, c, sc, f->origin_norm, m);
+                pst_cross3(ah, m, q);
                 len = f->tangent_origin + f->tangent_insertion +
                       f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
                 grad_a[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
