@@ -21,14 +21,15 @@ else
 $(error REAL must be double or float)
 endif
 CFLAGS ?= $(OPT) -g
-ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude $(CFLAGS)
+ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Itables $(CFLAGS)
 TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Iport/cli $(CFLAGS)
 LDLIBS := -lm
 
 B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c)
-LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC))
+TABLE_SRC := tables/shape_modes.c tables/regression.c
+LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
 ifeq ($(REAL),double)
@@ -46,6 +47,10 @@ lib: $(LIB)
 cli: $(CLI)
 
 $(B)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(B)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
 
@@ -83,9 +88,9 @@ bench: $(BENCH_BIN)
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
-$(B)/tools/%: tools/%.c $(LIB)
+$(B)/tools/%: tools/%.c $(LIB) $(B)/cli/population.o $(B)/cli/cli_util.o
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(B)/cli/cli_util.o $(LIB) $(LDLIBS) -o $@
 
 demo: $(CLI)
 	./$(CLI) demo
@@ -95,10 +100,13 @@ ARM_CC ?= arm-none-eabi-gcc
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os \
              -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
 M4 := build/cortex-m4
-M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC))
+M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M4)/obj/tables/%.o,$(TABLE_SRC))
 $(M4)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
 	@mkdir -p $(dir $@)
-	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude $(ARM_FLAGS) -c $< -o $@
+	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) -c $< -o $@
+$(M4)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@mkdir -p $(dir $@)
+	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) -c $< -o $@
 $(M4)/libpst-float.a: $(M4_OBJ)
 	@rm -f $@
 	arm-none-eabi-ar rcs $@ $^

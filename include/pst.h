@@ -8,5 +8,7 @@
 #include "pst_fibre.h"
 #include "pst_capsule.h"
 #include "pst_laxity.h"
+#include "pst_shape.h"
+#include "pst_predict.h"
 
 #endif /* PST_H */

@@ -62,6 +62,13 @@ typedef struct pst_ellipse {
     pst_real semi_perp;       /* mm, (0, 80] */
 } pst_ellipse;
 
+/* The ellipse's unit normal n (from inclination and version), u towards the
+ * lateral-most point (t = 0) and v = u x n (t = 90 degrees). Errors: PST_E_NULL,
+ * PST_E_NONFINITE, PST_E_GEOMETRY (a plane facing straight lateral has no
+ * lateral-most point). Outputs untouched on error. */
+PST_NODISCARD int pst_ellipse_frame(const pst_ellipse *ellipse, pst_real normal[3], pst_real u[3],
+                                    pst_real v[3]);
+
 /* Attachment geometry and the sphere the capsule wraps (for dual mobility the
  * liner's outer surface). sizeof = 15 * sizeof(pst_real). */
 typedef struct pst_geometry {

@@ -36,10 +36,10 @@ static int check_ellipse(const pst_ellipse *e)
 
 /* In-plane frame of an ellipse: n normal, u towards the lateral-most point,
  * v = u x n (anterior for both attachment ellipses). */
-static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
+static int frame(const pst_ellipse *e, pst_real n[3], pst_real u[3], pst_real v[3])
 {
     pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
-    pst_real n[3], len;
+    pst_real len;
     n[0] = PST_M(sin)(w);
     n[1] = PST_M(cos)(i) * PST_M(cos)(w);
     n[2] = PST_M(sin)(i) * PST_M(cos)(w);
@@ -54,6 +54,28 @@ static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
     u[1] /= len;
     u[2] /= len;
     pst_cross3(u, n, v);
+    return PST_OK;
+}
+
+static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
+{
+    pst_real n[3];
+    return frame(e, n, u, v);
+}
+
+int pst_ellipse_frame(const pst_ellipse *e, pst_real normal[3], pst_real u[3], pst_real v[3])
+{
+    pst_real n[3], a[3], b[3];
+    int rc;
+    if (e == NULL || normal == NULL || u == NULL || v == NULL) return PST_E_NULL;
+    if (!pst_is_finite(e->inclination_deg) || !pst_is_finite(e->version_deg))
+        return PST_E_NONFINITE;
+    if ((rc = frame(e, n, a, b)) != PST_OK) return rc;
+    for (rc = 0; rc < 3; rc++) {
+        normal[rc] = n[rc];
+        u[rc] = a[rc];
+        v[rc] = b[rc];
+    }
     return PST_OK;
 }
 

@@ -1,0 +1,81 @@
+/*
+ * pst_predict.h - real-time prediction of the 12 capsule parameters from
+ * measured laxity and the attachment-site PC scores (Chapter 4): one linear
+ * model per parameter, terms chosen by stepwise regression (tools/gen_regression.c)
+ * on a 500-trial probabilistic dataset simulated with pst's own forward model,
+ * for each of the nine training sets of Table 4.3.
+ *
+ * The shipped coefficients (tables/regression.c) are trained on the synthetic
+ * shape model of pst_shape.h; see README "Regression".
+ */
+#ifndef PST_PREDICT_H
+#define PST_PREDICT_H
+
+#include "pst_laxity.h"
+#include "pst_shape.h"
+
+#define PST_TRAINING_SETS 9
+#define PST_PREDICT_OUTPUTS (2 * PST_SECTORS) /* k1..k6, p1..p6 */
+/* Most laxity metrics a set uses (set 1: 4 dofs x 4 flexions x 2 torques). */
+#define PST_PREDICT_MAX_METRICS 32
+#define PST_PREDICT_MAX_TERMS (PST_PREDICT_MAX_METRICS + PST_SHAPE_MODES)
+
+/*
+ * One training set's model (a generated const table). Terms, in order: the
+ * set's metrics in increasing metric index (pst_laxity.h), then PC1..PC4.
+ * Term i of output o contributes coef[o][i] * input_i; 0 = not selected.
+ * sizeof = (12 + 12*36 + 2*36) * sizeof(pst_real) + 4 * sizeof(int).
+ */
+typedef struct pst_regression_set {
+    int dof_mask;      /* bit d set: pst_dof d included */
+    int flexion_mask;  /* bit f set: pst_metric_flexion_deg[f] included */
+    int n_terms;       /* metrics + PST_SHAPE_MODES */
+    int training_trials;
+    pst_real intercept[PST_PREDICT_OUTPUTS];
+    pst_real coef[PST_PREDICT_OUTPUTS][PST_PREDICT_MAX_TERMS];
+    pst_real input_min[PST_PREDICT_MAX_TERMS]; /* training range of each term */
+    pst_real input_max[PST_PREDICT_MAX_TERMS];
+} pst_regression_set;
+
+/*
+ * The metrics (indices into pst_laxity_metrics) that training set `set`
+ * (1..PST_TRAINING_SETS) reads, in term order. *n receives their count.
+ * Errors: PST_E_NULL, PST_E_RANGE (set).
+ */
+PST_NODISCARD int pst_predict_set_metrics(int set, int metric[PST_PREDICT_MAX_METRICS],
+                                          unsigned *n);
+
+/*
+ * Result of a prediction. Parameters are never clamped: a value outside the
+ * physiological range of pst_capsule_init is reported in out_of_bounds[] (and
+ * pst_capsule_init will reject it); an input outside the training range is
+ * flagged in extrapolated[] (the prediction is still the linear model's).
+ * sizeof = sizeof(pst_capsule_params) + (36 + 12 + 2) * sizeof(int)
+ * (double: 312 bytes; float: 256).
+ */
+typedef struct pst_prediction {
+    pst_capsule_params params;                 /* twist nominal, OFFSET convention */
+    int extrapolated[PST_PREDICT_MAX_TERMS];   /* 1: term outside its training range */
+    int out_of_bounds[PST_PREDICT_OUTPUTS];    /* 1: k or p outside pst_capsule_init's range */
+    int n_extrapolated;
+    int n_out_of_bounds;
+} pst_prediction;
+
+/*
+ * Predict the 12 parameters with training set `set` (1..9).
+ * laxity_deg: the 40 metrics in pst_laxity.h's order; only the set's metrics
+ * are read (pst_predict_set_metrics), the others are ignored. scores: PC1..PC4.
+ * Fixed work: 12 x PST_PREDICT_MAX_TERMS multiply-adds whatever the input.
+ * Errors (*out untouched): PST_E_NULL; PST_E_RANGE (set, |score| >
+ * PST_SHAPE_SCORE_MAX, a read metric outside [-PST_LAXITY_NEG_DEG,
+ * PST_LAXITY_MAX_DEG], the solver's range); PST_E_NONFINITE (NaN/Inf read);
+ * PST_E_ARG (impossible laxity: the 5 N*m angle below the 1 N*m angle of the
+ * same dof and flexion, which no tension-only capsule produces).
+ */
+PST_NODISCARD int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
+                              const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
+
+/* The compiled-in model of a set (1..9), or NULL. */
+const pst_regression_set *pst_regression_table_set(int set);
+
+#endif /* PST_PREDICT_H */

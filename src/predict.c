@@ -1,0 +1,91 @@
+/* predict.c - capsule parameters from laxity and PC scores: the stepwise
+ * linear models of tables/regression.c evaluated in fixed work. */
+#include "pst_internal.h"
+#include "pst_tables.h"
+
+const pst_regression_set *pst_regression_table_set(int set)
+{
+    if (set < 1 || set > PST_TRAINING_SETS) return NULL;
+    return &pst_regression_table[set - 1];
+}
+
+/* Metric indices selected by the masks, increasing: at most 4 x 5 x 2 = 40
+ * candidates, of which a valid table selects at most PST_PREDICT_MAX_METRICS. */
+static unsigned set_metrics(const pst_regression_set *t, int metric[PST_PREDICT_MAX_METRICS])
+{
+    unsigned n = 0;
+    int d, f, q;
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++)
+            for (q = 0; q < PST_METRIC_TORQUES; q++)
+                if ((t->dof_mask >> d & 1) && (t->flexion_mask >> f & 1) &&
+                    n < (unsigned)PST_PREDICT_MAX_METRICS)
+                    metric[n++] = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES + q;
+    return n;
+}
+
+int pst_predict_set_metrics(int set, int metric[PST_PREDICT_MAX_METRICS], unsigned *n)
+{
+    const pst_regression_set *t = pst_regression_table_set(set);
+    if (metric == NULL || n == NULL) return PST_E_NULL;
+    if (t == NULL) return PST_E_RANGE;
+    *n = set_metrics(t, metric);
+    return PST_OK;
+}
+
+int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
+                const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
+{
+    const pst_regression_set *t = pst_regression_table_set(set);
+    pst_real in[PST_PREDICT_MAX_TERMS];
+    int metric[PST_PREDICT_MAX_METRICS];
+    pst_prediction r;
+    unsigned n, i;
+    int o, j;
+    if (laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
+    if (t == NULL) return PST_E_RANGE;
+    n = set_metrics(t, metric);
+    for (i = 0; i < n; i++)
+        if (!pst_is_finite(laxity_deg[metric[i]])) return PST_E_NONFINITE;
+    for (j = 0; j < PST_SHAPE_MODES; j++)
+        if (!pst_is_finite(scores[j])) return PST_E_NONFINITE;
+    for (i = 0; i < n; i++) {
+        pst_real a = laxity_deg[metric[i]];
+        if (!(a >= -(pst_real)PST_LAXITY_NEG_DEG && a <= (pst_real)PST_LAXITY_MAX_DEG))
+            return PST_E_RANGE;
+    }
+    for (j = 0; j < PST_SHAPE_MODES; j++)
+        if (!(PST_M(fabs)(scores[j]) <= PST_SHAPE_SCORE_MAX)) return PST_E_RANGE;
+    /* torque index 0 is 1 N*m, 1 is 5 N*m; metric pairs are adjacent */
+    for (i = 0; i + 1 < n; i++)
+        if (metric[i] % PST_METRIC_TORQUES == 0 && metric[i + 1] == metric[i] + 1 &&
+            laxity_deg[metric[i + 1]] < laxity_deg[metric[i]])
+            return PST_E_ARG;
+
+    for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) in[j] = PST_R(0.0);
+    for (i = 0; i < n; i++) in[i] = laxity_deg[metric[i]];
+    for (j = 0; j < PST_SHAPE_MODES; j++) in[n + (unsigned)j] = scores[j];
+
+    r.n_extrapolated = 0;
+    for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) {
+        r.extrapolated[j] = (j < t->n_terms) && (in[j] < t->input_min[j] || in[j] > t->input_max[j]);
+        r.n_extrapolated += r.extrapolated[j];
+    }
+    r.n_out_of_bounds = 0;
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+        pst_real y = t->intercept[o];
+        for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) y += t->coef[o][j] * in[j];
+        if (o < PST_SECTORS) {
+            r.params.stiffness[o] = y;
+            r.out_of_bounds[o] = !(y > PST_R(0.0) && y <= PST_STIFFNESS_MAX);
+        } else {
+            r.params.prestrain[o - PST_SECTORS] = y;
+            r.out_of_bounds[o] = !(y >= PST_PRESTRAIN_MIN && y <= PST_PRESTRAIN_MAX);
+        }
+        r.n_out_of_bounds += r.out_of_bounds[o];
+    }
+    r.params.twist_deg = PST_NOMINAL_TWIST_DEG;
+    r.params.convention = PST_PRESTRAIN_OFFSET;
+    *out = r;
+    return PST_OK;
+}
