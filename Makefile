@@ -41,7 +41,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule
 
-.PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize
+.PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
 all: lib cli
 lib: $(LIB)
 cli: $(CLI)
@@ -88,9 +88,19 @@ bench: $(BENCH_BIN)
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
-$(B)/tools/%: tools/%.c $(LIB) $(B)/cli/population.o $(B)/cli/cli_util.o
+TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/cli/regress.o
+$(B)/tools/%: tools/%.c $(LIB) $(TOOL_OBJ)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(B)/cli/cli_util.o $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
+
+# Regenerate the const tables (README "Tables"): shape model, then the
+# regression trained on the library that contains it. Double build; CI checks
+# the result is byte-identical to the committed files.
+tables:
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_shape
+	build/double/tools/gen_shape --synthetic --out tables/shape_modes.c
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_regression
+	build/double/tools/gen_regression --out tables/regression.c
 
 demo: $(CLI)
 	./$(CLI) demo

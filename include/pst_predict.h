@@ -75,6 +75,17 @@ typedef struct pst_prediction {
 PST_NODISCARD int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
                               const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
 
+/*
+ * The same with a caller-supplied model (e.g. one trained on a lab's own
+ * cohort by tools/gen_regression.c, or in memory by `pst validate`).
+ * Errors as pst_predict, plus PST_E_ARG when *model is inconsistent (masks out
+ * of range, n_terms not the masks' metric count + PST_SHAPE_MODES, non-finite
+ * or non-zero coefficients beyond n_terms, input_min > input_max).
+ */
+PST_NODISCARD int pst_predict_with(const pst_regression_set *model,
+                                   const pst_real laxity_deg[PST_METRIC_COUNT],
+                                   const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
+
 /* The compiled-in model of a set (1..9), or NULL. */
 const pst_regression_set *pst_regression_table_set(int set);
 

@@ -33,17 +33,59 @@ int pst_predict_set_metrics(int set, int metric[PST_PREDICT_MAX_METRICS], unsign
     return PST_OK;
 }
 
+static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_METRIC_COUNT],
+                   const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
+
+/* A model is usable when its masks, term count and numbers agree. */
+static int check_model(const pst_regression_set *t)
+{
+    int metric[PST_PREDICT_MAX_METRICS], o, j;
+    unsigned n;
+    if (t->dof_mask <= 0 || t->dof_mask >= (1 << PST_DOF_COUNT) || t->flexion_mask <= 0 ||
+        t->flexion_mask >= (1 << PST_METRIC_FLEXIONS))
+        return PST_E_ARG;
+    n = set_metrics(t, metric);
+    if (t->n_terms != (int)n + PST_SHAPE_MODES) return PST_E_ARG;
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+        if (!pst_is_finite(t->intercept[o])) return PST_E_ARG;
+        for (j = 0; j < PST_PREDICT_MAX_TERMS; j++)
+            if (!pst_is_finite(t->coef[o][j]) || (j >= t->n_terms && t->coef[o][j] != PST_R(0.0)))
+                return PST_E_ARG;
+    }
+    for (j = 0; j < t->n_terms; j++)
+        if (!pst_is_finite(t->input_min[j]) || !pst_is_finite(t->input_max[j]) ||
+            t->input_min[j] > t->input_max[j])
+            return PST_E_ARG;
+    return PST_OK;
+}
+
 int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
                 const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
 {
     const pst_regression_set *t = pst_regression_table_set(set);
+    if (laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
+    if (t == NULL) return PST_E_RANGE;
+    /* the compiled tables are checked by tests/test_predict.c, not per call */
+    return predict(t, laxity_deg, scores, out);
+}
+
+int pst_predict_with(const pst_regression_set *t, const pst_real laxity_deg[PST_METRIC_COUNT],
+                     const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
+{
+    int rc;
+    if (t == NULL || laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
+    if ((rc = check_model(t)) != PST_OK) return rc;
+    return predict(t, laxity_deg, scores, out);
+}
+
+static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_METRIC_COUNT],
+                   const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
+{
     pst_real in[PST_PREDICT_MAX_TERMS];
     int metric[PST_PREDICT_MAX_METRICS];
     pst_prediction r;
     unsigned n, i;
     int o, j;
-    if (laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
-    if (t == NULL) return PST_E_RANGE;
     n = set_metrics(t, metric);
     for (i = 0; i < n; i++)
         if (!pst_is_finite(laxity_deg[metric[i]])) return PST_E_NONFINITE;
