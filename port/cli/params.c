@@ -40,6 +40,23 @@ void prm_defaults(prm_set *set)
     for (i = 0; i < PRM_PCS; i++) set->pc[i] = 0.0;
 }
 
+int prm_apply_shape(prm_set *set)
+{
+    pst_real pcs[PRM_PCS];
+    int i, any = 0, rc;
+    for (i = 0; i < PRM_PCS; i++) {
+        pcs[i] = (pst_real)set->pc[i];
+        any |= pcs[i] != PST_R(0.0);
+    }
+    if (!any) return 0; /* exactly the nominal specimen */
+    rc = pst_shape_geometry(pcs, set->geometry.wrap_diameter, &set->geometry);
+    if (rc != PST_OK) {
+        cli_error("shape model: %s", pst_strerror(rc));
+        return -1;
+    }
+    return 0;
+}
+
 /* Range of a key, on pst_real values as pst_capsule_init checks them. */
 static void key_range(key_kind kind, pst_real *lo, pst_real *hi, int *lo_open)
 {
@@ -158,12 +175,6 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
                   lo_open ? '(' : '[', (double)lo, (double)hi);
         return -1;
     }
-    if (k->kind == KEY_PC && v != PST_R(0.0)) {
-        cli_error("%s:%lu: %s: the shape-function model is not in this build yet (only 0 is "
-                  "accepted)",
-                  name, lineno, key);
-        return -1;
-    }
     key_store(set, k, v);
     return 0;
 }
@@ -206,6 +217,10 @@ int prm_read_stream(FILE *in, const char *name, prm_set *set)
         rc = -1;
     }
     free(buf);
+    if (rc == 0 && prm_apply_shape(set) != 0) {
+        cli_error("%s: pc1..pc4 give no valid attachment geometry", name);
+        rc = -1;
+    }
     return rc;
 }
 

@@ -11,7 +11,8 @@
  *       k1..k6            sector stiffness, N/mm, (0, 400]
  *       p1..p6            sector pre-strain, [0.2, 1.6]
  *       twist_deg         [-90, 90]
- *       pc1..pc4          shape-model scores, [-3, 3]; only 0 accepted for now
+ *       pc1..pc4          shape-model scores (SDs), [-3, 3]: the attachment
+ *                         geometry of pst_shape_geometry (all 0: nominal)
  *       head_diameter_mm  diameter of the sphere the capsule wraps, [20, 70]
  *     Defaults: pst_capsule_params_nominal(), pst_geometry_nominal(), pc = 0.
  *   - values: decimal numbers, the whole field read by strtod; nan, inf and
@@ -32,8 +33,13 @@
 typedef struct prm_set {
     pst_capsule_params params;
     pst_geometry geometry;   /* nominal, wrap_diameter from head_diameter_mm */
-    double pc[PRM_PCS];      /* shape-model scores; 0 until the model exists */
+    double pc[PRM_PCS];      /* shape-model scores, SDs */
 } prm_set;
+
+/* Geometry from the pc scores (pst_shape_geometry with the set's wrap
+ * diameter); all scores 0 keeps the nominal geometry exactly. 0, or -1 with
+ * a message. */
+int prm_apply_shape(prm_set *set);
 
 /* The defaults: nominal params and geometry, pc scores 0. */
 void prm_defaults(prm_set *set);

@@ -20,6 +20,7 @@
 #include "params.h"
 #include "population.h"
 #include "pst.h"
+#include "study.h"
 
 #define CURVE_DEFAULT_TORQUES "0.25:5:0.25"
 #define POP_DEFAULT_TRIALS 500u
@@ -56,13 +57,36 @@ static void usage(FILE *out)
             "              CSV: sector,force_N  (6 rows; exit 1 if the torque is not reached)\n"
             "  population  Latin-hypercube population over Table 4.2 (Chapter 4): k1..k6 with\n"
             "              SD %g N/mm, p1..p6 with SD %g about the nominal means, each normal\n"
-            "              truncated to its central 95%%; twist fixed at the nominal; the shape-\n"
-            "              model scores pc1..pc4 are fixed at 0 (no shape model yet)\n"
+            "              truncated to its central 95%%; twist fixed at the nominal; shape\n"
+            "              scores 0 (the 16-input dataset with shape variation: pst validate)\n"
             "              [--trials N] (%u..%u, default %u) [--seed S] (0..2^53-1, default %u)\n"
             "              [--side right|left] [--format csv|json]\n"
             "              [--dump FILE]  write the sampled trials: trial,k1..k6,p1..p6\n"
             "              CSV: dof,flexion_deg,torque_Nm,mean_deg,sd_deg,n  (40 rows; mean and\n"
             "              sample SD over the n trials whose metric is ok)\n"
+            ,
+            pst_version_string(), CLI_LAXITY_MIN_DEG, PST_LAXITY_MAX_DEG, PST_LAXITY_MAX_DEG,
+            CLI_LAXITY_MIN_DEG, (double)PST_FLEXION_MIN_DEG, (double)PST_FLEXION_MAX_DEG,
+            CURVE_DEFAULT_TORQUES, (double)PST_TORQUE_MAX_NM, PST_CURVE_MAX_POINTS, POP_STIFFNESS_SD, POP_PRESTRAIN_SD, POP_TRIALS_MIN,
+            POP_TRIALS_MAX, POP_DEFAULT_TRIALS, POP_DEFAULT_SEED);
+    fputs(
+            "  predict     the 12 capsule parameters from laxity (Chapter 4 regression)\n"
+            "              --set N (1..9, Table 4.3) --laxity FILE [--pcs a,b,c,d]\n"
+            "              [--format csv|json]\n"
+            "              FILE: the `pst laxity` CSV; the rows the set uses must be there with\n"
+            "              status ok, others are ignored. --pcs: shape scores, SDs in [-3, 3]\n"
+            "              (default 0,0,0,0). CSV: name,value rows k1..k6, p1..p6, pc1..pc4\n"
+            "              (a params file). Inputs outside the training range and parameters\n"
+            "              outside the physiological range are warned about on stderr (JSON:\n"
+            "              extrapolated, out_of_bounds), never clamped.\n"
+            "  shape       attachment ellipse orientations from the (SYNTHETIC) shape model\n"
+            "              [--pcs a,b,c,d] [--format csv|json]; without --pcs the Table 4.1\n"
+            "              rows (mean, +-2 SD of each PC) beside the dissertation's values\n"
+            "  validate    Chapter 4 with pst's own model: per-set validation RMSE with paired\n"
+            "              t-tests against set 1, the convergence study, per-metric errors\n"
+            "              [--format text|json]\n"
+            , out);
+    fprintf(out,
             "  params      print the default params file (with --params FILE: that file, checked)\n"
             "  demo        a readable tour on the built-in nominal specimen\n"
             "  selftest    check the RNG, the inverse normal CDF and the Latin hypercube\n"
@@ -73,14 +97,11 @@ static void usage(FILE *out)
             "line \"name,value\"; blank lines and lines starting with # are ignored. Keys:\n"
             "  k1..k6 stiffness N/mm (0, %g]      p1..p6 pre-strain [%g, %g]\n"
             "  twist_deg [%g, %g]                 head_diameter_mm wrap diameter [%g, %g]\n"
-            "  pc1..pc4 shape-model scores [-3, 3] (only 0 accepted in this build)\n"
+            "  pc1..pc4 shape-model scores, SDs [-3, 3] (the attachment geometry)\n"
             "Missing keys keep the defaults (`pst params`).\n"
             "\n"
             "exit status: 0 ok, 1 data or computation error, 2 usage error.\n",
-            pst_version_string(), CLI_LAXITY_MIN_DEG, PST_LAXITY_MAX_DEG, PST_LAXITY_MAX_DEG,
-            CLI_LAXITY_MIN_DEG, (double)PST_FLEXION_MIN_DEG, (double)PST_FLEXION_MAX_DEG,
-            CURVE_DEFAULT_TORQUES, (double)PST_TORQUE_MAX_NM, PST_CURVE_MAX_POINTS, POP_STIFFNESS_SD, POP_PRESTRAIN_SD, POP_TRIALS_MIN,
-            POP_TRIALS_MAX, POP_DEFAULT_TRIALS, POP_DEFAULT_SEED, (double)PST_STIFFNESS_MAX,
+            (double)PST_STIFFNESS_MAX,
             (double)PST_PRESTRAIN_MIN, (double)PST_PRESTRAIN_MAX, -(double)PST_TWIST_MAX_DEG,
             (double)PST_TWIST_MAX_DEG, (double)PST_WRAP_DIAMETER_MIN,
             (double)PST_WRAP_DIAMETER_MAX);
@@ -99,11 +120,15 @@ enum opt_id {
     OPT_TRIALS,
     OPT_SEED,
     OPT_DUMP,
+    OPT_SET,
+    OPT_LAXITY,
+    OPT_PCS,
     OPT_COUNT
 };
 static const char *const opt_name[OPT_COUNT] = {"params",  "side",   "format", "dof",
                                                 "flexion", "torques", "torque", "trials",
-                                                "seed",    "dump"};
+                                                "seed",    "dump",    "set",    "laxity",
+                                                "pcs"};
 #define BIT(o) (1u << (o))
 #define COMMON (BIT(OPT_PARAMS) | BIT(OPT_SIDE) | BIT(OPT_FORMAT))
 
@@ -472,6 +497,93 @@ static int cmd_params(int argc, char **argv)
     return CLI_EXIT_OK;
 }
 
+/* "a,b,c,d": four finite numbers in [-PST_SHAPE_SCORE_MAX, PST_SHAPE_SCORE_MAX] */
+static int pcs_arg(const char *cmd, const char *spec, pst_real pcs[PST_SHAPE_MODES])
+{
+    char buf[256], *p, *next;
+    int j;
+    if (strlen(spec) >= sizeof buf) {
+        cli_error("%s: --pcs: too long", cmd);
+        return -1;
+    }
+    strcpy(buf, spec);
+    for (j = 0, p = buf; j < PST_SHAPE_MODES; j++, p = next) {
+        double d;
+        int rc;
+        next = strchr(p, ',');
+        if ((next == NULL) != (j == PST_SHAPE_MODES - 1)) {
+            cli_error("%s: --pcs needs exactly %d comma-separated scores, not \"%s\"", cmd, PST_SHAPE_MODES, spec);
+            return -1;
+        }
+        if (next != NULL) *next++ = '\0';
+        rc = cli_parse_double(p, &d);
+        if (rc != CLI_NUM_OK) {
+            cli_error("%s: --pcs: score %d \"%s\" is not a %s", cmd, j + 1, p,
+                      rc == CLI_NUM_NONFINITE ? "finite number" : "number");
+            return -1;
+        }
+        if (!(fabs(d) <= (double)PST_SHAPE_SCORE_MAX)) {
+            cli_error("%s: --pcs: score %d = %s is outside [-%g, %g] SD", cmd, j + 1, p,
+                      (double)PST_SHAPE_SCORE_MAX, (double)PST_SHAPE_SCORE_MAX);
+            return -1;
+        }
+        pcs[j] = (pst_real)d;
+    }
+    return 0;
+}
+
+static int cmd_predict(int argc, char **argv)
+{
+    args a;
+    cli_format format = CLI_CSV;
+    pst_real pcs[PST_SHAPE_MODES] = {0, 0, 0, 0};
+    uint64_t set;
+    int rc;
+    if ((rc = parse_args("predict", argc, argv, BIT(OPT_SET) | BIT(OPT_LAXITY) | BIT(OPT_PCS) | BIT(OPT_FORMAT), &a)) >= 0)
+        return rc;
+    if (need("predict", &a, OPT_SET) != 0 || need("predict", &a, OPT_LAXITY) != 0) return CLI_EXIT_USAGE;
+    if (cli_parse_uint(a.v[OPT_SET], PST_TRAINING_SETS, &set) != 0 || set < 1) {
+        cli_error("predict: --set must be 1..%d, not \"%s\"", PST_TRAINING_SETS, a.v[OPT_SET]);
+        return CLI_EXIT_USAGE;
+    }
+    if (a.v[OPT_PCS] != NULL && pcs_arg("predict", a.v[OPT_PCS], pcs) != 0) return CLI_EXIT_USAGE;
+    if (a.v[OPT_FORMAT] != NULL && cli_parse_format(a.v[OPT_FORMAT], &format) != 0) {
+        cli_error("predict: --format must be csv or json, not \"%s\"", a.v[OPT_FORMAT]);
+        return CLI_EXIT_USAGE;
+    }
+    return study_predict((int)set, a.v[OPT_LAXITY], pcs, format);
+}
+
+static int cmd_shape(int argc, char **argv)
+{
+    args a;
+    cli_format format = CLI_CSV;
+    pst_real pcs[PST_SHAPE_MODES];
+    int rc;
+    if ((rc = parse_args("shape", argc, argv, BIT(OPT_PCS) | BIT(OPT_FORMAT), &a)) >= 0) return rc;
+    if (a.v[OPT_PCS] != NULL && pcs_arg("shape", a.v[OPT_PCS], pcs) != 0) return CLI_EXIT_USAGE;
+    if (a.v[OPT_FORMAT] != NULL && cli_parse_format(a.v[OPT_FORMAT], &format) != 0) {
+        cli_error("shape: --format must be csv or json, not \"%s\"", a.v[OPT_FORMAT]);
+        return CLI_EXIT_USAGE;
+    }
+    return study_shape(a.v[OPT_PCS] != NULL ? pcs : NULL, format);
+}
+
+static int cmd_validate(int argc, char **argv)
+{
+    args a;
+    int rc, json = 0;
+    if ((rc = parse_args("validate", argc, argv, BIT(OPT_FORMAT), &a)) >= 0) return rc;
+    if (a.v[OPT_FORMAT] != NULL) {
+        if (strcmp(a.v[OPT_FORMAT], "json") == 0) json = 1;
+        else if (strcmp(a.v[OPT_FORMAT], "text") != 0) {
+            cli_error("validate: --format must be text or json, not \"%s\"", a.v[OPT_FORMAT]);
+            return CLI_EXIT_USAGE;
+        }
+    }
+    return study_validate(json);
+}
+
 static int cmd_noargs(const char *cmd, int argc, char **argv, int (*run)(void))
 {
     args a;
@@ -516,6 +628,12 @@ int main(int argc, char **argv)
         rc = cmd_recruit(argc - 2, argv + 2);
     } else if (strcmp(cmd, "population") == 0) {
         rc = cmd_population(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "predict") == 0) {
+        rc = cmd_predict(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "shape") == 0) {
+        rc = cmd_shape(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "validate") == 0) {
+        rc = cmd_validate(argc - 2, argv + 2);
     } else if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(argc - 2, argv + 2);
     } else if (strcmp(cmd, "demo") == 0) {
