@@ -37,6 +37,7 @@ CLI ?= build/pst
 else
 CLI ?= build/pst-$(REAL)
 endif
+TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/cli/regress.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule
@@ -65,10 +66,10 @@ $(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h)
 $(CLI): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 
-# tests may use the CLI's population sampler (an offline module, no main)
-$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(B)/cli/population.o
+# tests may use the CLI's offline modules (population sampler, stepwise, regress; no main)
+$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(TOOL_OBJ)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 test: $(TEST_BIN) $(CLI)
@@ -88,7 +89,6 @@ bench: $(BENCH_BIN)
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
-TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/cli/regress.o
 $(B)/tools/%: tools/%.c $(LIB) $(TOOL_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@

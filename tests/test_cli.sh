@@ -99,7 +99,7 @@ ANG_LO=${range% *}
 ANG_HI=${range#* }
 check "--help gives the searched rotation range ($ANG_LO to $ANG_HI deg)" \
     sh -c '[ -n "$1" ] && [ "$2" -le 0 ] && [ "$3" -gt 0 ]' sh "$range" "$ANG_LO" "$ANG_HI"
-check "--help says the pc scores are fixed at 0" grep -q 'fixed at 0 (no shape model yet)' "$T/help"
+check "--help says the population's pc scores are 0" grep -q 'scores 0 (the 16-input dataset with shape variation: pst validate)' "$T/help"
 run_ok "help" help
 check "pst help = pst --help" same "$T/out" "$T/help"
 run_ok "laxity --help" laxity --help
@@ -366,9 +366,9 @@ perr 1 pc2 "pc out of range" "pc2,4"
 perr 2 k4 "missing value (comma)" "k1,60" "k4,"
 perr 2 k4 "missing value (no comma)" "k1,60" "k4"
 perr 2 k5 "extra field" "k1,60" "k5,1,2"
-perr 7 pc1 "nonzero pc" "name,value" "k1,60" "k2,60" "k3,60" "k4,60" "k5,60" "pc1,0.5"
-check "nonzero pc message is exactly as specified" [ "$(cat "$T/err")" = \
-    "pst: $T/bad.csv:7: pc1: the shape-function model is not in this build yet (only 0 is accepted)" ]
+perr 7 pc1 "pc not a number" "name,value" "k1,60" "k2,60" "k3,60" "k4,60" "k5,60" "pc1,0.5x"
+check "bad pc message is exactly as specified" [ "$(cat "$T/err")" = \
+    "pst: $T/bad.csv:7: pc1: \"0.5x\" is not a number" ]
 expect_fail 1 "params error via curve" "$T/bad.csv:7:" curve --dof ir --flexion 0 --params "$T/bad.csv"
 expect_fail 1 "params error via recruit" "$T/bad.csv:7:" recruit --dof ir --flexion 0 --torque 1 --params "$T/bad.csv"
 expect_fail 1 "params error via params" "$T/bad.csv:7:" params --params "$T/bad.csv"
@@ -427,7 +427,7 @@ check "population of 2 trials valid" pop_ok "$T/out" 2
 run_ok "population default (500 trials)" population --format json
 check "population JSON: trials 500, seed 1, 40 metrics, pcs note" json_check "$T/out" '
 d["trials"] == 500 and d["seed"] == 1 and len(d["metrics"]) == 40 and
-d["pcs"] == "fixed at 0 (no shape model yet)" and
+d["pcs"] == "0 (Table 4.2 population; shape variation: pst validate)" and
 all(0 <= m["n"] <= 500 and isinstance(m["n"], int) for m in d["metrics"])'
 check "population JSON: mean/sd null exactly when n is too small" json_check "$T/out" '
 all((m["mean_deg"] is None) == (m["n"] == 0) and (m["sd_deg"] is None) == (m["n"] < 2) for m in d["metrics"])'
@@ -558,6 +558,94 @@ for v in "25.2 +- 11.3" "47.5 +- 6.1" "35.7 +- 6.7" "22.5 +- 20.0" "32.5 +- 5.8"
 check "demo prints no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "selftest" selftest
 check "selftest: 0 failed" grep -qx 'selftest: 0 failed' "$T/out"
+
+# ------------------------------------------- Chapter 4: shape, predict, validate ----
+run_ok "shape" shape
+check "shape: header + mean + 8 Table 4.1 rows" sh -c '[ "$(wc -l <"$1")" -eq 10 ]' sh "$T/out"
+check "shape: mean row is the nominal orientation" grep -q '^mean,137.90,18.50,124.10,0.00,' "$T/out"
+check "shape: every Table 4.1 entry within 0.3 deg" has_python
+python3 -c '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+worst = max(abs(float(r[a]) - float(r["text_" + a])) for r in rows
+            for a in ("rim_inclination_deg", "rim_version_deg", "femoral_inclination_deg", "femoral_version_deg"))
+sys.exit(0 if worst <= 0.3 else 1)' "$T/out" && ok || bad "shape: Table 4.1 within 0.3 deg"
+run_ok "shape json" shape --format json
+check "shape JSON: synthetic, 156 hips, fractions within 1 point, max diff <= 0.3" json_check "$T/out" '
+d["synthetic"] is True and d["cohort_size"] == 156 and d["max_abs_diff_deg"] <= 0.3 and
+all(abs(a - b) <= 0.01 for a, b in zip(d["variance_fraction"], (0.368, 0.180, 0.130, 0.091))) and len(d["rows"]) == 9'
+run_ok "shape --pcs 1,0,0,0" shape --pcs 1,0,0,0
+check "shape --pcs: one row" sh -c '[ "$(wc -l <"$1")" -eq 2 ] && grep -q "^pcs," "$1"' sh "$T/out"
+expect_fail 2 "shape --pcs out of range" "outside [-3, 3]" shape --pcs 3.5,0,0,0
+expect_fail 2 "shape --pcs too few" "exactly 4" shape --pcs 1,2
+expect_fail 2 "shape --pcs nan" "finite number" shape --pcs nan,0,0,0
+expect_fail 2 "shape --pcs empty score" "not a number" shape --pcs 1,,0,0
+
+# a specimen away from the mean, with shape variation
+printf 'k1,75\nk3,45\np2,0.76\np5,0.45\npc1,1\npc3,-0.5\n' >"$T/spec.csv"
+run_ok "laxity of a specimen with pc scores" laxity --params "$T/spec.csv"
+cp "$T/out" "$T/spec_lax.csv"
+run_ok "laxity of the default" laxity
+cp "$T/out" "$T/def_lax.csv"
+check "pc scores change the laxity" differ "$T/spec_lax.csv" "$T/def_lax.csv"
+run_ok "predict set 1 (specimen)" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 1,0,-0.5,0
+cp "$T/out" "$T/pred.csv"
+check "predict CSV: name,value + k1..k6, p1..p6, pc1..pc4" sh -c '
+[ "$(cut -d, -f1 "$1" | tr "\n" " ")" = "name k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 pc1 pc2 pc3 pc4 " ]' sh "$T/pred.csv"
+run_ok "predicted params feed back into laxity" laxity --params "$T/pred.csv"
+check "re-simulated set-1 laxity within 2 deg RMS of the input" has_python
+python3 -c '
+import csv, sys, math
+a = {(r["dof"], r["flexion_deg"], r["torque_Nm"]): r["angle_deg"] for r in csv.DictReader(open(sys.argv[1]))}
+b = {(r["dof"], r["flexion_deg"], r["torque_Nm"]): r["angle_deg"] for r in csv.DictReader(open(sys.argv[2]))}
+keys = [k for k in a if k[1] != "45"]
+e = [(float(a[k]) - float(b[k])) ** 2 for k in keys]
+sys.exit(0 if len(e) == 32 and math.sqrt(sum(e) / len(e)) < 2.0 else 1)' "$T/spec_lax.csv" "$T/out" && ok || bad "predict round trip within 2 deg"
+run_ok "predict json" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 1,0,-0.5,0 --format json
+check "predict JSON: 12 params equal to the CSV" json_check "$T/out" '
+d["set"] == 1 and list(d["params"]) == ["k%d" % i for i in range(1, 7)] + ["p%d" % i for i in range(1, 7)] and
+all(abs(d["params"][r[0]] - float(r[1])) <= 1e-12 * max(1, abs(float(r[1])))
+    for r in (l.strip().split(",") for l in open(sys.argv[1].rsplit("/", 1)[0] + "/pred.csv").readlines()[1:13])) and
+d["extrapolated"] == [] and d["out_of_bounds"] == []'
+grep -v '^ir,30,5,' "$T/spec_lax.csv" >"$T/miss.csv"
+expect_fail 1 "predict: a row the set needs is missing" "ir_30_5" predict --set 1 --laxity "$T/miss.csv"
+run_ok "predict: set 3 ignores the missing I-E row" predict --set 3 --laxity "$T/miss.csv"
+grep -v '^a[db],' "$T/spec_lax.csv" >"$T/ie_only.csv"
+run_ok "predict: set 8 needs only I-E at 0 and 90" predict --set 8 --laxity "$T/ie_only.csv"
+expect_fail 1 "predict: set 7 needs Ad-Ab" "missing" predict --set 7 --laxity "$T/ie_only.csv"
+expect_fail 2 "predict --set 0" "--set must be 1..9" predict --set 0 --laxity "$T/spec_lax.csv"
+expect_fail 2 "predict --set 10" "--set must be 1..9" predict --set 10 --laxity "$T/spec_lax.csv"
+expect_fail 2 "predict without --laxity" "--laxity is required" predict --set 1
+expect_fail 2 "predict --pcs out of range" "outside" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 0,0,0,-3.01
+expect_fail 1 "predict: no such file" "cannot open" predict --set 1 --laxity "$T/nonexistent.csv"
+printf 'dof,flexion,torque,angle,status\n' >"$T/badlax.csv"
+expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the header" predict --set 1 --laxity "$T/badlax.csv"
+sed 's/^ir,30,1,/ir,31,1,/' "$T/spec_lax.csv" >"$T/badlax.csv"
+expect_fail 1 "predict: flexion not a metric flexion" "flexion_deg" predict --set 1 --laxity "$T/badlax.csv"
+sed 's/^ir,30,1,\([^,]*\),/ir,30,1,nan,/' "$T/spec_lax.csv" >"$T/badlax.csv"
+expect_fail 1 "predict: nan angle" "angle_deg: \"nan\" is not a finite number" predict --set 1 --laxity "$T/badlax.csv"
+sed 's/^ir,30,1,\([^,]*\),/ir,30,1,200,/' "$T/spec_lax.csv" >"$T/badlax.csv"
+expect_fail 1 "predict: angle outside the solver range" "outside" predict --set 1 --laxity "$T/badlax.csv"
+sed 's/^ir,30,5,\([^,]*\),/ir,30,5,-30,/' "$T/spec_lax.csv" >"$T/badlax.csv"
+expect_fail 1 "predict: 5 N*m angle below the 1 N*m angle" "predict:" predict --set 1 --laxity "$T/badlax.csv"
+{ cat "$T/spec_lax.csv"; grep '^er,0,1,' "$T/spec_lax.csv"; } >"$T/badlax.csv"
+expect_fail 1 "predict: duplicate row" "given twice" predict --set 1 --laxity "$T/badlax.csv"
+sed 's/,ok$/,maybe/' "$T/spec_lax.csv" >"$T/badlax.csv"
+expect_fail 1 "predict: bad status" "status" predict --set 1 --laxity "$T/badlax.csv"
+# every angle 25 deg larger: a hip far outside the training population
+awk -F, 'NR == 1 { print; next } { printf "%s,%s,%s,%.4f,%s\n", $1, $2, $3, $4 + 25, $5 }' "$T/def_lax.csv" >"$T/lax25.csv"
+run_ok "predict: extrapolated inputs still predict" predict --set 1 --laxity "$T/lax25.csv" --format json
+check "predict: extrapolation flagged in JSON and on stderr" sh -c '
+grep -q "outside the training range" "$2" && python3 -c "
+import json, sys; d = json.load(open(sys.argv[1])); sys.exit(0 if len(d[\"extrapolated\"]) > 10 else 1)" "$1"' sh "$T/out" "$T/err"
+
+run_ok "validate json" validate --format json
+check "validate JSON: 9 sets, convergence 100..450, set 1 <= 1.8 deg, tables reproduced" json_check "$T/out" '
+[s["set"] for s in d["sets"]] == list(range(1, 10)) and
+[c["trials"] for c in d["convergence"]] == [100, 200, 300, 400, 450] and
+d["sets"][0]["rmse_deg"] <= 1.8 and all(s["rmse_deg"] > 0 and s["sd_deg"] >= 0 for s in d["sets"]) and
+d["tables_reproduced"] in (True, None) and d["dataset"]["trials"] == 500 and len(d["per_metric_set1"]) == 32'
+expect_fail 2 "validate --format csv" "text or json" validate --format csv
 
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then

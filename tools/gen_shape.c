@@ -206,13 +206,16 @@ static void make_design(design *d)
 #define X_MEANING 20
 
 /* A bend pair: in-plane bend along u (cos 2t) or v (sin 2t) and the
- * out-of-plane bend of the same shape with amplitude times `sign`: a
+ * out-of-plane bend of the same shape (amplitudes amp * BEND_SPLIT and
+ * sign * amp / BEND_SPLIT): a
  * second-order tilt (towards u, resp. v) of about sign*amp^2/4 radians at unit
  * score, even in the score. */
+#define BEND_SPLIT 2.0 /* in-plane part x2, out-of-plane part /2: keeps the plane
+                          * well defined out to +-3 SD on the narrow femoral ellipse */
 static void add_bend(double *m, const design *d, int site, int along_v, double amp, double sign)
 {
-    axpy(m, amp, d->elem[site][along_v ? F_BEND_IN_V : F_BEND_IN_U], DIM);
-    axpy(m, sign * amp, d->elem[site][along_v ? F_BEND_OUT_V : F_BEND_OUT_U], DIM);
+    axpy(m, BEND_SPLIT * amp, d->elem[site][along_v ? F_BEND_IN_V : F_BEND_IN_U], DIM);
+    axpy(m, sign * amp / BEND_SPLIT, d->elem[site][along_v ? F_BEND_OUT_V : F_BEND_OUT_U], DIM);
 }
 
 static void build_modes(const design *d, const double *x, double modes[MODES][DIM])

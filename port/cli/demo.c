@@ -125,7 +125,7 @@ int demo_run(void)
     for (s = 0; s < PST_SECTORS; s++) printf("%8.1f", (double)set.params.stiffness[s]);
     printf("\n  pre-strain        ");
     for (s = 0; s < PST_SECTORS; s++) printf("%8.2f", (double)set.params.prestrain[s]);
-    printf("\n  twist %g deg; shape-model scores pc1..pc4 = 0 (no shape model yet)\n",
+    printf("\n  twist %g deg; shape-model scores pc1..pc4 = 0 (the mean shape)\n",
            (double)set.params.twist_deg);
     if (set.params.convention == PST_PRESTRAIN_RATIO)
         printf("  pre-strain convention: ratio, p = L_ref / L0 (slack length L_ref / p)\n");

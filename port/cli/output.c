@@ -126,7 +126,7 @@ void out_population(FILE *out, cli_format format, pst_side side, unsigned trials
         fprintf(out,
                 "{\"trials\":%u,\"seed\":%llu,\"side\":\"%s\",\"sampling\":\"latin hypercube, "
                 "normal truncated to the central 95%%\",\"stiffness_sd_Nmm\":%g,"
-                "\"prestrain_sd\":%g,\"twist_deg\":%g,\"pcs\":\"fixed at 0 (no shape model yet)\","
+                "\"prestrain_sd\":%g,\"twist_deg\":%g,\"pcs\":\"0 (Table 4.2 population; shape variation: pst validate)\","
                 "\"metrics\":[",
                 trials, (unsigned long long)seed, cli_side_name(side), POP_STIFFNESS_SD,
                 POP_PRESTRAIN_SD, (double)nominal->twist_deg);
