@@ -308,7 +308,7 @@ int study_validate(int json)
     double cmean[5], csd[5], per_metric[PST_METRIC_COUNT], conv_rmse[NV];
     unsigned used[PST_TRAINING_SETS], failed[PST_TRAINING_SETS], excluded, df, k, cused[5], cfailed[5];
     static pst_regression_set model;
-    int s, c, o, j, reproduced = 1, code = CLI_EXIT_DATA;
+    int s, c, j, reproduced = 1, code = CLI_EXIT_DATA;
     unsigned n_metric_used = 0;
     if (trials == NULL) {
         cli_error("validate: out of memory");
@@ -327,6 +327,7 @@ int study_validate(int json)
         /* the committed table must be what training on this dataset gives
          * (double build only: the tables are generated in double) */
 #ifndef PST_REAL_FLOAT
+        int o;
         if (rg_train(s + 1, trials, RG_TRAIN, &model) != 0) goto done;
         for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
             /* the table is printed with 10 significant digits: compare at 8 */

@@ -1,0 +1,163 @@
+/* test_predict.c - the compiled regression tables and pst_predict: table
+ * consistency with Table 4.3, input checks, flags, and accuracy on fresh
+ * specimens that were never training trials. */
+#include <string.h>
+
+#include "check.h"
+#include "pst.h"
+#include "regress.h"
+
+static const int sizes[PST_TRAINING_SETS] = {32, 16, 16, 24, 12, 12, 16, 8, 8}; /* Table 4.3 */
+
+static void test_tables(void)
+{
+    int s, o, j;
+    for (s = 1; s <= PST_TRAINING_SETS; s++) {
+        const pst_regression_set *t = pst_regression_table_set(s);
+        int metric[PST_PREDICT_MAX_METRICS], dm, fm, nonzero = 0;
+        unsigned n;
+        CHECK(t != NULL);
+        CHECK_RC(pst_predict_set_metrics(s, metric, &n), PST_OK);
+        CHECK((int)n == sizes[s - 1]);
+        CHECK(t->n_terms == (int)n + PST_SHAPE_MODES);
+        rg_set_masks(s, &dm, &fm);
+        CHECK(t->dof_mask == dm && t->flexion_mask == fm);
+        CHECK(t->training_trials > 400 && t->training_trials <= RG_TRAIN);
+        for (o = 0; o < PST_PREDICT_OUTPUTS; o++)
+            for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) {
+                if (j >= t->n_terms) CHECK(t->coef[o][j] == PST_R(0.0));
+                nonzero += t->coef[o][j] != PST_R(0.0);
+            }
+        CHECK(nonzero >= PST_PREDICT_OUTPUTS); /* every output uses some term */
+        for (j = 0; j < t->n_terms; j++) CHECK(t->input_min[j] < t->input_max[j]);
+        /* metric order: increasing index, the set's dofs and flexions only */
+        for (j = 1; j < (int)n; j++) CHECK(metric[j] > metric[j - 1]);
+    }
+    CHECK(pst_regression_table_set(0) == NULL && pst_regression_table_set(10) == NULL);
+}
+
+static void nominal_metrics(pst_laxity_metrics *m)
+{
+    pst_capsule cap;
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_capsule_params_nominal(&p);
+    pst_geometry_nominal(&g);
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    CHECK_RC(pst_laxity_metrics_eval(&cap, m), PST_OK);
+}
+
+static void test_errors(void)
+{
+    pst_laxity_metrics m;
+    pst_real lax[PST_METRIC_COUNT], pcs[PST_SHAPE_MODES] = {0, 0, 0, 0};
+    pst_prediction out, keep;
+    pst_regression_set bad;
+    int i;
+    nominal_metrics(&m);
+    memcpy(lax, m.angle_deg, sizeof lax);
+    memset(&keep, 0x6b, sizeof keep);
+    out = keep;
+    CHECK_RC(pst_predict(0, lax, pcs, &out), PST_E_RANGE);
+    CHECK_RC(pst_predict(10, lax, pcs, &out), PST_E_RANGE);
+    CHECK_RC(pst_predict(1, NULL, pcs, &out), PST_E_NULL);
+    CHECK_RC(pst_predict(1, lax, NULL, &out), PST_E_NULL);
+    CHECK_RC(pst_predict(1, lax, pcs, NULL), PST_E_NULL);
+    pcs[2] = PST_R(3.5);
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_RANGE);
+    pcs[2] = (pst_real)NAN;
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_NONFINITE);
+    pcs[2] = PST_R(0.0);
+    lax[12] = (pst_real)NAN; /* ir at 60, 1 N*m: used by set 1 */
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_NONFINITE);
+    lax[12] = (pst_real)INFINITY;
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_NONFINITE);
+    lax[12] = PST_R(121.0);
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_RANGE);
+    lax[12] = PST_R(-41.0);
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_RANGE);
+    /* impossible: more rotation at 1 N*m than at 5 N*m */
+    lax[12] = lax[13] + PST_R(1.0);
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_E_ARG);
+    CHECK(memcmp(&out, &keep, sizeof out) == 0);
+    /* metrics a set does not read are ignored, even NaN (45 deg for set 1) */
+    memcpy(lax, m.angle_deg, sizeof lax);
+    for (i = 0; i < PST_DOF_COUNT; i++) lax[(i * 5 + 2) * 2] = (pst_real)NAN;
+    CHECK_RC(pst_predict(1, lax, pcs, &out), PST_OK);
+    CHECK_RC(pst_predict(4, lax, pcs, &out), PST_E_NONFINITE);
+    /* inconsistent caller-supplied models */
+    memcpy(lax, m.angle_deg, sizeof lax);
+    bad = *pst_regression_table_set(2);
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_OK);
+    bad.n_terms = 19;
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_E_ARG);
+    bad = *pst_regression_table_set(2);
+    bad.coef[3][30] = PST_R(1.0);
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_E_ARG);
+    bad = *pst_regression_table_set(2);
+    bad.dof_mask = 0;
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_E_ARG);
+    bad = *pst_regression_table_set(2);
+    bad.intercept[0] = (pst_real)NAN;
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_E_ARG);
+    bad = *pst_regression_table_set(2);
+    bad.input_min[0] = bad.input_max[0] + 1;
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_E_ARG);
+    CHECK_RC(pst_predict_with(NULL, lax, pcs, &out), PST_E_NULL);
+    /* flags: an intercept-only model predicting an impossible stiffness */
+    bad = *pst_regression_table_set(2);
+    memset(bad.coef, 0, sizeof bad.coef);
+    for (i = 0; i < PST_PREDICT_OUTPUTS; i++) bad.intercept[i] = i < PST_SECTORS ? PST_R(60.0) : PST_R(0.7);
+    bad.intercept[2] = PST_R(-5.0);
+    bad.intercept[9] = PST_R(1.7);
+    bad.input_max[0] = bad.input_min[0]; /* any laxity above it is extrapolated */
+    lax[0] = bad.input_min[0] + PST_R(1.0);
+    if (lax[1] < lax[0]) lax[1] = lax[0];
+    CHECK_RC(pst_predict_with(&bad, lax, pcs, &out), PST_OK);
+    CHECK(out.params.stiffness[2] == PST_R(-5.0) && out.params.prestrain[3] == PST_R(1.7)); /* not clamped */
+    CHECK(out.out_of_bounds[2] == 1 && out.out_of_bounds[9] == 1 && out.n_out_of_bounds == 2);
+    CHECK(out.extrapolated[0] == 1 && out.n_extrapolated >= 1);
+}
+
+/* Accuracy on fresh specimens drawn like the dataset but from another seed. */
+static void test_fresh_specimens(void)
+{
+    enum { N = 40 };
+    static rg_trial t[N];
+    unsigned excluded, used, failed;
+    double rmse[N], mean, sd;
+    int s;
+    CHECK_RC(rg_dataset(N, 777u, t, &excluded), 0);
+    for (s = 1; s <= PST_TRAINING_SETS; s++) {
+        CHECK_RC(rg_validate(pst_regression_table_set(s), t, 0, N, rmse, NULL, &used, &failed), 0);
+        rg_mean_sd(rmse, N, &mean, &sd);
+        CHECK(failed == 0);
+        CHECK(used + excluded == N);
+        /* the dissertation's set-1 figure is 1.8 deg; pst's own model does better */
+        CHECK(mean < (s == 1 ? 1.2 : 2.0));
+    }
+    {
+        /* the nominal specimen predicts close to the Table 4.2 means */
+        pst_laxity_metrics m;
+        pst_real pcs[PST_SHAPE_MODES] = {0, 0, 0, 0};
+        pst_prediction out;
+        pst_capsule_params p;
+        int k;
+        nominal_metrics(&m);
+        pst_capsule_params_nominal(&p);
+        CHECK_RC(pst_predict(1, m.angle_deg, pcs, &out), PST_OK);
+        for (k = 0; k < PST_SECTORS; k++) {
+            CHECK_NEAR(out.params.stiffness[k], p.stiffness[k], 8.0);
+            CHECK_NEAR(out.params.prestrain[k], p.prestrain[k], 0.03);
+        }
+        CHECK(out.n_out_of_bounds == 0 && out.n_extrapolated == 0);
+    }
+}
+
+int main(void)
+{
+    test_tables();
+    test_errors();
+    test_fresh_specimens();
+    return check_report("test_predict");
+}
