@@ -40,7 +40,7 @@ endif
 TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/cli/regress.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
-BENCH_BIN := $(B)/bench/bench_capsule
+BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
 all: lib cli
@@ -82,9 +82,9 @@ $(B)/bench/%: benchmarks/%.c $(LIB)
 
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
 bench: $(BENCH_BIN)
-	$(BENCH_BIN)
-	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_BIN); \
-	else echo "valgrind not installed: no instruction counts"; fi
+	@for b in $(BENCH_BIN); do $$b || exit 1; \
+	if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $$b; \
+	else echo "valgrind not installed: no instruction counts"; fi; done
 
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)

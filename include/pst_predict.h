@@ -24,13 +24,15 @@
  * One training set's model (a generated const table). Terms, in order: the
  * set's metrics in increasing metric index (pst_laxity.h), then PC1..PC4.
  * Term i of output o contributes coef[o][i] * input_i; 0 = not selected.
- * sizeof = (12 + 12*36 + 2*36) * sizeof(pst_real) + 4 * sizeof(int).
+ * sizeof = (12 + 12*36 + 2*36) * sizeof(pst_real) + 36 * sizeof(int)
+ * (double: 4272 bytes; float: 2208).
  */
 typedef struct pst_regression_set {
     int dof_mask;      /* bit d set: pst_dof d included */
     int flexion_mask;  /* bit f set: pst_metric_flexion_deg[f] included */
     int n_terms;       /* metrics + PST_SHAPE_MODES */
     int training_trials;
+    int metric[PST_PREDICT_MAX_METRICS]; /* the masks' metrics, increasing; unused entries 0 */
     pst_real intercept[PST_PREDICT_OUTPUTS];
     pst_real coef[PST_PREDICT_OUTPUTS][PST_PREDICT_MAX_TERMS];
     pst_real input_min[PST_PREDICT_MAX_TERMS]; /* training range of each term */

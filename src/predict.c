@@ -46,6 +46,8 @@ static int check_model(const pst_regression_set *t)
         return PST_E_ARG;
     n = set_metrics(t, metric);
     if (t->n_terms != (int)n + PST_SHAPE_MODES) return PST_E_ARG;
+    for (j = 0; j < (int)n; j++)
+        if (t->metric[j] != metric[j]) return PST_E_ARG;
     for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
         if (!pst_is_finite(t->intercept[o])) return PST_E_ARG;
         for (j = 0; j < PST_PREDICT_MAX_TERMS; j++)
@@ -81,12 +83,9 @@ int pst_predict_with(const pst_regression_set *t, const pst_real laxity_deg[PST_
 static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_METRIC_COUNT],
                    const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
 {
-    pst_real in[PST_PREDICT_MAX_TERMS];
-    int metric[PST_PREDICT_MAX_METRICS];
-    pst_prediction r;
-    unsigned n, i;
-    int o, j;
-    n = set_metrics(t, metric);
+    pst_real in[PST_PREDICT_MAX_TERMS], acc[PST_PREDICT_OUTPUTS];
+    const int *metric = t->metric;
+    int n = t->n_terms - PST_SHAPE_MODES, i, o, j;
     for (i = 0; i < n; i++)
         if (!pst_is_finite(laxity_deg[metric[i]])) return PST_E_NONFINITE;
     for (j = 0; j < PST_SHAPE_MODES; j++)
@@ -98,36 +97,38 @@ static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_ME
     }
     for (j = 0; j < PST_SHAPE_MODES; j++)
         if (!(PST_M(fabs)(scores[j]) <= PST_SHAPE_SCORE_MAX)) return PST_E_RANGE;
-    /* torque index 0 is 1 N*m, 1 is 5 N*m; metric pairs are adjacent */
-    for (i = 0; i + 1 < n; i++)
-        if (metric[i] % PST_METRIC_TORQUES == 0 && metric[i + 1] == metric[i] + 1 &&
-            laxity_deg[metric[i + 1]] < laxity_deg[metric[i]])
-            return PST_E_ARG;
+    /* torque index 0 is 1 N*m, 1 is 5 N*m, and every set has both: pairs are adjacent */
+    for (i = 0; i + 1 < n; i += 2)
+        if (laxity_deg[metric[i + 1]] < laxity_deg[metric[i]]) return PST_E_ARG;
 
-    for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) in[j] = PST_R(0.0);
     for (i = 0; i < n; i++) in[i] = laxity_deg[metric[i]];
-    for (j = 0; j < PST_SHAPE_MODES; j++) in[n + (unsigned)j] = scores[j];
+    for (j = 0; j < PST_SHAPE_MODES; j++) in[n + j] = scores[j];
 
-    r.n_extrapolated = 0;
+    /* written straight into *out: every check is done, nothing can fail now.
+     * Work: 12 x n_terms multiply-adds, fixed per set. */
+    out->n_extrapolated = 0;
     for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) {
-        r.extrapolated[j] = (j < t->n_terms) && (in[j] < t->input_min[j] || in[j] > t->input_max[j]);
-        r.n_extrapolated += r.extrapolated[j];
+        out->extrapolated[j] = (j < t->n_terms) && (in[j] < t->input_min[j] || in[j] > t->input_max[j]);
+        out->n_extrapolated += out->extrapolated[j];
     }
-    r.n_out_of_bounds = 0;
+    /* terms outer, outputs inner: 12 independent sums advance together instead
+     * of one dependent chain per output (same order per output, same result) */
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) acc[o] = t->intercept[o];
+    for (j = 0; j < t->n_terms; j++)
+        for (o = 0; o < PST_PREDICT_OUTPUTS; o++) acc[o] += t->coef[o][j] * in[j];
+    out->n_out_of_bounds = 0;
     for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
-        pst_real y = t->intercept[o];
-        for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) y += t->coef[o][j] * in[j];
+        pst_real y = acc[o];
         if (o < PST_SECTORS) {
-            r.params.stiffness[o] = y;
-            r.out_of_bounds[o] = !(y > PST_R(0.0) && y <= PST_STIFFNESS_MAX);
+            out->params.stiffness[o] = y;
+            out->out_of_bounds[o] = !(y > PST_R(0.0) && y <= PST_STIFFNESS_MAX);
         } else {
-            r.params.prestrain[o - PST_SECTORS] = y;
-            r.out_of_bounds[o] = !(y >= PST_PRESTRAIN_MIN && y <= PST_PRESTRAIN_MAX);
+            out->params.prestrain[o - PST_SECTORS] = y;
+            out->out_of_bounds[o] = !(y >= PST_PRESTRAIN_MIN && y <= PST_PRESTRAIN_MAX);
         }
-        r.n_out_of_bounds += r.out_of_bounds[o];
+        out->n_out_of_bounds += out->out_of_bounds[o];
     }
-    r.params.twist_deg = PST_NOMINAL_TWIST_DEG;
-    r.params.convention = PST_PRESTRAIN_OFFSET;
-    *out = r;
+    out->params.twist_deg = PST_NOMINAL_TWIST_DEG;
+    out->params.convention = PST_PRESTRAIN_OFFSET;
     return PST_OK;
 }

@@ -3,7 +3,7 @@
  * inputs, Latin hypercube), trials 0..449, 6 excluded; the forward model and
  * the SYNTHETIC shape table (tables/shape_modes.c) compiled into the library;
  * stepwise regression (port/cli/stepwise.h, p-enter 0.05, p-remove 0.10).
- * Per set: dof mask, flexion mask, terms, training trials, intercepts,
+ * Per set: dof mask, flexion mask, terms, training trials, metric indices, intercepts,
  * coefficients (terms: the set's metrics in index order, then PC1..PC4),
  * training range of each term. */
 #include "pst_tables.h"
@@ -13,6 +13,7 @@ const char pst_regression_source[] = "tools/gen_regression.c, seed 20240037, 450
 const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     { /* set 1 */
         0xF, 0x1B, 36, 445,
+        {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, 18, 19, 20, 21, 22, 23, 26, 27, 28, 29, 30, 31, 32, 33, 36, 37, 38, 39},
         {PST_R(1.504419329e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(6.033599931e+01),
          PST_R(7.358703750e+01), PST_R(1.014820500e+02), PST_R(9.871205634e-01), PST_R(7.534251518e-01),
          PST_R(1.122628198e+00), PST_R(8.903544782e-01), PST_R(6.923676112e-01), PST_R(1.067620563e+00)},
@@ -175,6 +176,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 2 */
         0x3, 0x1B, 20, 445,
+        {0, 1, 2, 3, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, 18, 19},
         {PST_R(1.114510457e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(2.673317063e+01),
          PST_R(9.997198035e+01), PST_R(9.619338459e+01), PST_R(1.076745441e+00), PST_R(7.534251518e-01),
          PST_R(6.193247829e-01), PST_R(4.927023061e-01), PST_R(7.729300626e-01), PST_R(8.761818225e-01)},
@@ -281,6 +283,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 3 */
         0xC, 0x1B, 20, 445,
+        {20, 21, 22, 23, 26, 27, 28, 29, 30, 31, 32, 33, 36, 37, 38, 39},
         {PST_R(1.436853884e+02), PST_R(6.260169117e+01), PST_R(5.845016544e+01), PST_R(1.064895949e+02),
          PST_R(7.036580724e+01), PST_R(1.164844393e+02), PST_R(1.016234105e+00), PST_R(7.426209575e-01),
          PST_R(8.927681232e-01), PST_R(9.323605857e-01), PST_R(5.044313083e-01), PST_R(5.012708476e-01)},
@@ -387,6 +390,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 4 */
         0xF, 0x15, 28, 445,
+        {0, 1, 4, 5, 8, 9, 10, 11, 14, 15, 18, 19, 20, 21, 24, 25, 28, 29, 30, 31, 34, 35, 38, 39},
         {PST_R(1.488252669e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(7.387796753e+01),
          PST_R(6.846068995e+01), PST_R(1.421496773e+02), PST_R(9.987396175e-01), PST_R(7.477087478e-01),
          PST_R(1.077506505e+00), PST_R(8.074894846e-01), PST_R(6.835760879e-01), PST_R(9.013427761e-01)},
@@ -521,6 +525,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 5 */
         0x3, 0x15, 16, 445,
+        {0, 1, 4, 5, 8, 9, 10, 11, 14, 15, 18, 19},
         {PST_R(1.389495515e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(3.326395948e+01),
          PST_R(8.997160890e+01), PST_R(1.055546063e+02), PST_R(9.566095150e-01), PST_R(7.477087478e-01),
          PST_R(6.193247829e-01), PST_R(4.888914128e-01), PST_R(7.050553191e-01), PST_R(8.147697826e-01)},
@@ -613,6 +618,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 6 */
         0xC, 0x15, 16, 445,
+        {20, 21, 24, 25, 28, 29, 30, 31, 34, 35, 38, 39},
         {PST_R(1.098370647e+02), PST_R(6.260169117e+01), PST_R(5.845016544e+01), PST_R(9.631818728e+01),
          PST_R(7.036580724e+01), PST_R(1.091848436e+02), PST_R(1.029145197e+00), PST_R(7.406576087e-01),
          PST_R(9.781164329e-01), PST_R(8.907200842e-01), PST_R(3.579200698e-01), PST_R(8.877411372e-01)},
@@ -705,6 +711,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 7 */
         0xF, 0x11, 20, 445,
+        {0, 1, 8, 9, 10, 11, 18, 19, 20, 21, 28, 29, 30, 31, 38, 39},
         {PST_R(1.584059060e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(9.390492727e+01),
          PST_R(1.384650073e+02), PST_R(1.156869521e+02), PST_R(1.020690251e+00), PST_R(7.477087478e-01),
          PST_R(1.148724168e+00), PST_R(7.807102794e-01), PST_R(4.494281627e-01), PST_R(9.305828773e-01)},
@@ -811,6 +818,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 8 */
         0x3, 0x11, 12, 445,
+        {0, 1, 8, 9, 10, 11, 18, 19},
         {PST_R(1.596499179e+02), PST_R(6.260169117e+01), PST_R(5.189275615e+01), PST_R(7.551088759e+01),
          PST_R(1.098124656e+02), PST_R(1.175738065e+02), PST_R(1.033129255e+00), PST_R(7.477087478e-01),
          PST_R(6.193247829e-01), PST_R(4.888914128e-01), PST_R(6.524773719e-01), PST_R(7.756730627e-01)},
@@ -889,6 +897,7 @@ const pst_regression_set pst_regression_table[PST_TRAINING_SETS] = {
     },
     { /* set 9 */
         0xC, 0x11, 12, 445,
+        {20, 21, 28, 29, 30, 31, 38, 39},
         {PST_R(1.098370647e+02), PST_R(6.260169117e+01), PST_R(5.845016544e+01), PST_R(8.790382634e+01),
          PST_R(7.036580724e+01), PST_R(1.079976428e+02), PST_R(1.030548572e+00), PST_R(7.096495283e-01),
          PST_R(9.126646622e-01), PST_R(9.201050550e-01), PST_R(7.429760184e-01), PST_R(7.054315143e-01)},

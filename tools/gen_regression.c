@@ -27,6 +27,8 @@ static void write_set(FILE *f, const pst_regression_set *m, int set)
     int o, j;
     fprintf(f, "    { /* set %d */\n        0x%X, 0x%X, %d, %d,\n        {", set, (unsigned)m->dof_mask,
             (unsigned)m->flexion_mask, m->n_terms, m->training_trials);
+    for (j = 0; j < m->n_terms - PST_SHAPE_MODES; j++) fprintf(f, "%s%d", j ? ", " : "", m->metric[j]);
+    fprintf(f, "},\n        {");
     for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
         print_real(f, (double)m->intercept[o]);
         fprintf(f, o + 1 < PST_PREDICT_OUTPUTS ? (o % 4 == 3 ? ",\n         " : ", ") : "},\n");
@@ -106,7 +108,7 @@ int main(int argc, char **argv)
                " * inputs, Latin hypercube), trials 0..%d, %u excluded; the forward model and\n"
                " * the SYNTHETIC shape table (tables/shape_modes.c) compiled into the library;\n"
                " * stepwise regression (port/cli/stepwise.h, p-enter 0.05, p-remove 0.10).\n"
-               " * Per set: dof mask, flexion mask, terms, training trials, intercepts,\n"
+               " * Per set: dof mask, flexion mask, terms, training trials, metric indices, intercepts,\n"
                " * coefficients (terms: the set's metrics in index order, then PC1..PC4),\n"
                " * training range of each term. */\n#include \"pst_tables.h\"\n\n",
             (unsigned long long)seed, RG_TRAIN - 1, excluded);

@@ -116,6 +116,7 @@ int rg_train(int set, const rg_trial *trials, unsigned n_train, pst_regression_s
     }
     p = (int)n_metrics + PST_SHAPE_MODES;
     model->n_terms = p;
+    for (j = 0; j < (int)n_metrics; j++) model->metric[j] = metric[j];
     X = malloc(sizeof *X * n_train * (size_t)p);
     y = malloc(sizeof *y * n_train);
     if (X == NULL || y == NULL) goto done;
