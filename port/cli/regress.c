@@ -170,15 +170,8 @@ int rg_validate(const pst_regression_set *model, const rg_trial *trials, unsigne
     *n_used = 0;
     *failed = 0;
     if (per_metric_sq) memset(per_metric_sq, 0, sizeof *per_metric_sq * PST_METRIC_COUNT);
-    {
-        int d, f, q;
-        n_metrics = 0;
-        for (d = 0; d < PST_DOF_COUNT; d++)
-            for (f = 0; f < PST_METRIC_FLEXIONS; f++)
-                for (q = 0; q < PST_METRIC_TORQUES; q++)
-                    if ((model->dof_mask >> d & 1) && (model->flexion_mask >> f & 1))
-                        metric[n_metrics++] = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES + q;
-    }
+    n_metrics = (unsigned)(model->n_terms - PST_SHAPE_MODES);
+    memcpy(metric, model->metric, sizeof metric);
     for (t = from; t < to; t++) {
         double sq = 0;
         int ok = 1;
