@@ -8,5 +8,6 @@
 #include "pst_fibre.h"
 #include "pst_capsule.h"
 #include "pst_laxity.h"
+#include "pst_calibrate.h"
 
 #endif /* PST_H */

@@ -1,0 +1,205 @@
+/*
+ * pst_calibrate.h - calibration of the capsule parameters to measured laxity,
+ * with the uncertainty of the fit and advice on the next measurement.
+ *
+ * Parameters fitted (index j, the order of every per-parameter array here):
+ *   0..5  k1..k6   sector stiffness, N/mm
+ *   6..11 p1..p6   sector pre-strain
+ *   12    twist    degrees (only with pst_calibrate_options.fit_twist)
+ *
+ * Method (fixed work bounds, no heap, caller-owned workspace):
+ *  - Residual r_i = model rotation - measured rotation (degrees) for each
+ *    observation; the model rotation is pst_laxity_curve's solution.
+ *  - Jacobian by the implicit derivative of the solved rotation,
+ *    d(theta)/d(beta) = -(dT/dbeta) / (dT/dtheta): dT/dk exact (tension is
+ *    linear in k), dT/dp from the force law's slope, dT/dtheta from the fibre
+ *    law slope and the analytic derivative of each fibre's moment arm (straight
+ *    and wrapped paths). The twist column alone is a central difference of the
+ *    torque (the fibre ends move along the femoral ellipse), 2 capsule builds.
+ *  - Levenberg-Marquardt in scaled units (each parameter divided by its
+ *    population SD: PST_CALIB_SCALE_*), box bounds PST_CALIB_*_MIN/MAX by an
+ *    active set (a parameter on its bound whose gradient pushes outward is
+ *    frozen for the step) and projection; at most PST_CALIB_MAX_ITER
+ *    iterations of at most PST_CALIB_MAX_TRIES trial steps each.
+ *  - Uncertainty: sigma = the caller's noise, or sqrt(RSS / (n - n_params))
+ *    floored at PST_CALIB_NOISE_FLOOR_DEG; covariance sigma^2 (J^T J)^-1 from a
+ *    Jacobi eigen-decomposition of the scaled J^T J, every eigenvalue floored at
+ *    sigma^2 / PST_CALIB_NULL_SD^2 so that a direction the data says nothing
+ *    about gets PST_CALIB_NULL_SD population SDs instead of infinity.
+ *    A parameter is "undetermined" when its standard error exceeds its
+ *    population SD (the data pins it no better than Table 4.2 already does).
+ *    Intervals use Student's t (n - n_params degrees of freedom) when sigma is
+ *    estimated, the normal 1.96 when it is given.
+ *  - Next measurement: over the 40 metrics and whole curves (1..5 N*m in 1 N*m
+ *    steps) at flexions PST_CALIB_CURVE_FLEXIONS, the one maximising the
+ *    D-optimal gain log det(I + G C G^T / sigma^2); reported as the fraction by
+ *    which it shrinks the volume of the parameter confidence ellipsoid.
+ */
+#ifndef PST_CALIBRATE_H
+#define PST_CALIBRATE_H
+
+#include "pst_laxity.h"
+
+#define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist */
+#define PST_CALIB_MAX_OBS 128      /* observations per calibration */
+#define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit) */
+#define PST_CALIB_MAX_TRIES 12     /* trial steps per iteration */
+
+/* Box bounds of the fit (inside pst_capsule_init's ranges). */
+#define PST_CALIB_K_MIN PST_R(1.0)
+#define PST_CALIB_K_MAX PST_STIFFNESS_MAX
+#define PST_CALIB_P_MIN PST_PRESTRAIN_MIN
+#define PST_CALIB_P_MAX PST_PRESTRAIN_MAX
+#define PST_CALIB_TWIST_MAX PST_R(80.0)
+/* Scales: the Table 4.2 SDs; 10 degrees for the twist (Table 3.1 spread). */
+#define PST_CALIB_SCALE_K PST_R(15.0)
+#define PST_CALIB_SCALE_P PST_R(0.05)
+#define PST_CALIB_SCALE_TWIST PST_R(10.0)
+/* Uncertainty constants (see the method above). */
+#define PST_CALIB_NOISE_FLOOR_DEG PST_R(0.05)
+#define PST_CALIB_NULL_SD PST_R(10.0)
+/* The noise assumed when it can be neither given nor estimated (n <= n_params). */
+#define PST_CALIB_DEFAULT_NOISE_DEG PST_R(0.5)
+/* Candidate whole curves for the next measurement: every dof at these flexions. */
+#define PST_CALIB_CURVE_FLEXION_COUNT 3
+#define PST_CALIB_CURVE_POINTS 5
+#define PST_CALIB_CANDIDATES (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT)
+#define PST_CALIB_CAND_POINTS \
+    (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT * PST_CALIB_CURVE_POINTS)
+#if PST_CALIB_CAND_POINTS > PST_CALIB_MAX_OBS
+#error "PST_CALIB_MAX_OBS must hold the candidate points"
+#endif
+extern const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT];
+
+/* One measured (or to be predicted) laxity point. sizeof = 3 * sizeof(pst_real) + sizeof(int). */
+typedef struct pst_observation {
+    int dof;                /* a pst_dof */
+    pst_real flexion_deg;   /* [PST_FLEXION_MIN_DEG, PST_FLEXION_MAX_DEG] */
+    pst_real torque_Nm;     /* (0, PST_TORQUE_MAX_NM] */
+    pst_real angle_deg;     /* rotation from neutral in the dof's direction, [-180, 180] */
+} pst_observation;
+
+/* Zero value = defaults. sizeof = sizeof(pst_real) + 3 * sizeof(int) (+ padding). */
+typedef struct pst_calibrate_options {
+    int fit_twist;          /* 0: twist held at start->twist_deg; 1: fitted (13 params) */
+    int side;               /* a pst_side */
+    int max_iterations;     /* 0 = PST_CALIB_MAX_ITER; else 1..PST_CALIB_MAX_ITER */
+    pst_real noise_deg;     /* 0 = estimate from the residuals; else > 0, <= 45 */
+} pst_calibrate_options;
+
+/* How result.noise_deg was obtained. */
+#define PST_CALIB_NOISE_GIVEN 0
+#define PST_CALIB_NOISE_ESTIMATED 1
+#define PST_CALIB_NOISE_FLOORED 2   /* estimate below PST_CALIB_NOISE_FLOOR_DEG */
+#define PST_CALIB_NOISE_ASSUMED 3   /* n <= n_params: PST_CALIB_DEFAULT_NOISE_DEG */
+
+/* determined[j] values */
+#define PST_CALIB_FIXED (-1)        /* not fitted (twist without fit_twist) */
+#define PST_CALIB_UNDETERMINED 0
+#define PST_CALIB_DETERMINED 1
+
+/* The advised next measurement. kind 0: one metric (torque_Nm); kind 1: a
+ * whole curve from 1 to torque_Nm = 5 N*m in 1 N*m steps. */
+typedef struct pst_calib_next {
+    int kind;
+    int dof;                /* a pst_dof */
+    pst_real flexion_deg;
+    pst_real torque_Nm;
+    pst_real gain;          /* 1 - sqrt(det C_after / det C_now), in [0, 1) */
+    pst_real log_det_gain;  /* log det(I + G C G^T / sigma^2), nats */
+} pst_calib_next;
+
+/*
+ * Result of a calibration.
+ * sizeof (x86-64) = 4680 bytes double, 2388 bytes float (tests/test_calibrate.c prints it).
+ */
+typedef struct pst_calibrate_result {
+    pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
+    int n_params;                              /* 12 or 13 */
+    int n_obs;
+    pst_real std_error[PST_CALIB_PARAMS];      /* natural units; 0 for a fixed parameter */
+    pst_real correlation[PST_CALIB_PARAMS * PST_CALIB_PARAMS]; /* row-major, 0 rows for fixed */
+    int determined[PST_CALIB_PARAMS];          /* PST_CALIB_DETERMINED / _UNDETERMINED / _FIXED */
+    int rank;                                  /* eigen-directions pinned better than 1 population SD */
+    pst_real condition;                        /* largest / smallest eigenvalue of scaled J^T J (<= 1/eps) */
+    pst_real start_rmse_deg;                   /* RMSE at the start */
+    pst_real rmse_deg;                         /* RMSE after refinement */
+    pst_real noise_deg;                        /* sigma used for the uncertainty */
+    int noise_source;                          /* PST_CALIB_NOISE_* */
+    pst_real interval_factor;                  /* multiplier of a standard error for 95 % */
+    int iterations;                            /* accepted LM steps */
+    int evaluations;                           /* residual evaluations (laxity solves of all obs) */
+    int converged;                             /* 1 when a stopping test was met before the limit */
+    pst_real fitted_deg[PST_CALIB_MAX_OBS];    /* model rotation per observation */
+    pst_real fitted_band_deg[PST_CALIB_MAX_OBS]; /* 95 % half-width of the model rotation */
+    pst_real metric_deg[PST_METRIC_COUNT];     /* the 40 metrics of the fitted capsule */
+    pst_real metric_band_deg[PST_METRIC_COUNT];/* 95 % half-width; 0 when status != OK */
+    int metric_status[PST_METRIC_COUNT];
+    pst_calib_next next;
+} pst_calibrate_result;
+
+/*
+ * Caller-owned scratch. Contents are meaningless between calls.
+ * sizeof (x86-64) = 39168 bytes double, 19984 bytes float (tests/test_calibrate.c prints it).
+ */
+typedef struct pst_calibrate_work {
+    pst_capsule capsule;
+    pst_real jac[PST_CALIB_MAX_OBS * PST_CALIB_PARAMS];   /* scaled units */
+    pst_real resid[PST_CALIB_MAX_OBS];
+    pst_real trial_angle[PST_CALIB_MAX_OBS];
+    pst_real angle[PST_CALIB_MAX_OBS];
+    pst_real tplus[PST_CALIB_MAX_OBS];
+    pst_real tminus[PST_CALIB_MAX_OBS];
+    int status[PST_CALIB_MAX_OBS];
+    int done[PST_CALIB_MAX_OBS];
+    pst_observation cand[PST_CALIB_CAND_POINTS];
+    pst_real cand_angle[PST_CALIB_CAND_POINTS];
+    pst_real cand_jac[PST_CALIB_CAND_POINTS * PST_CALIB_PARAMS];
+    pst_real a[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
+    pst_real m[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
+    pst_real v[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
+    pst_real cov[PST_CALIB_PARAMS * PST_CALIB_PARAMS];   /* scaled units */
+    pst_real g[PST_CALIB_PARAMS];
+    pst_real x[PST_CALIB_PARAMS];
+    pst_real xt[PST_CALIB_PARAMS];
+    pst_real step[PST_CALIB_PARAMS];
+    pst_real eig[PST_CALIB_PARAMS];
+} pst_calibrate_work;
+
+/*
+ * Fit the capsule to n observations (1..PST_CALIB_MAX_OBS) on `geometry`,
+ * starting from *start (the regression prediction, or the nominal params).
+ * start->convention is kept; the start must lie inside the PST_CALIB box
+ * (else PST_E_RANGE: never clamped silently).
+ * opt may be NULL (defaults).
+ * Errors: PST_E_NULL; PST_E_ARG (n, dof, options, convention); PST_E_NONFINITE,
+ * PST_E_RANGE (an observation or option value); capsule errors of
+ * pst_capsule_init; PST_E_UNREACHED / PST_E_PRELOADED when the start capsule
+ * does not reach an observation's torque (index in *bad_obs when not NULL);
+ * PST_E_NUMERIC. *result is written only on success.
+ */
+PST_NODISCARD int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
+                                const pst_observation *obs, unsigned n,
+                                const pst_calibrate_options *opt, pst_calibrate_work *work,
+                                pst_calibrate_result *result, unsigned *bad_obs);
+
+/*
+ * Sensitivity of the laxity rotation at one point to the parameters: builds
+ * the capsule from *params on *geometry for `side` into *scratch, solves the
+ * point's rotation (*angle_deg, degrees) and gives d(angle)/d(param) per
+ * natural unit (deg per N/mm, deg per unit pre-strain, deg per deg of twist)
+ * by the implicit derivative described above; grad[12] (twist) is a central
+ * difference and needs two more capsule builds, skipped (0) when with_twist = 0.
+ * Errors: NULL, capsule errors, point errors as pst_laxity_curve,
+ * PST_E_UNREACHED / PST_E_PRELOADED for the point, PST_E_NUMERIC when the
+ * torque does not rise through the solved rotation.
+ */
+PST_NODISCARD int pst_laxity_sensitivity(const pst_capsule_params *params,
+                                         const pst_geometry *geometry, int side, int with_twist,
+                                         const pst_observation *point, pst_capsule *scratch,
+                                         pst_real *angle_deg, pst_real grad[PST_CALIB_PARAMS]);
+
+/* "k1".."k6", "p1".."p6", "twist"; NULL outside 0..12. */
+const char *pst_calib_param_name(int j);
+
+#endif /* PST_CALIBRATE_H */
