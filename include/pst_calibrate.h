@@ -33,7 +33,8 @@
  *  - Next measurement: over the 40 metrics and whole curves (1..5 N*m in 1 N*m
  *    steps) at flexions PST_CALIB_CURVE_FLEXIONS, the one maximising the
  *    D-optimal gain log det(I + G C G^T / sigma^2); reported as the fraction by
- *    which it shrinks the volume of the parameter confidence ellipsoid.
+ *    which it shrinks the parameter standard errors on (geometric) average,
+ *    i.e. 1 - exp(-gain / (2 n_params)).
  */
 #ifndef PST_CALIBRATE_H
 #define PST_CALIBRATE_H
@@ -105,13 +106,14 @@ typedef struct pst_calib_next {
     int dof;                /* a pst_dof */
     pst_real flexion_deg;
     pst_real torque_Nm;
-    pst_real gain;          /* 1 - sqrt(det C_after / det C_now), in [0, 1) */
+    pst_real gain;          /* 1 - (det C_after / det C_now)^(1/(2 n_params)), in [0, 1):
+                             * the geometric-mean shrink of the parameter standard errors */
     pst_real log_det_gain;  /* log det(I + G C G^T / sigma^2), nats */
 } pst_calib_next;
 
 /*
  * Result of a calibration.
- * sizeof (x86-64) = 4680 bytes double, 2388 bytes float (tests/test_calibrate.c prints it).
+ * sizeof (x86-64) = 4584 bytes double, 2412 bytes float (tests/test_calibrate.c prints it).
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
@@ -140,7 +142,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 39168 bytes double, 19984 bytes float (tests/test_calibrate.c prints it).
+ * sizeof (x86-64) = 49280 bytes double, 25420 bytes float (tests/test_calibrate.c prints it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;
@@ -164,6 +166,7 @@ typedef struct pst_calibrate_work {
     pst_real xt[PST_CALIB_PARAMS];
     pst_real step[PST_CALIB_PARAMS];
     pst_real eig[PST_CALIB_PARAMS];
+    pst_calibrate_result staged;   /* copied to *result on success only */
 } pst_calibrate_work;
 
 /*

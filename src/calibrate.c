@@ -1,11 +1,21 @@
 /* calibrate.c - bounded Levenberg-Marquardt calibration of the capsule to
  * measured laxity, implicit-derivative sensitivities, fit uncertainty and the
  * D-optimal next measurement. See pst_calibrate.h for the method. */
+#include <string.h>
+
 #include "pst_internal.h"
 
 #define NP PST_CALIB_PARAMS
+#define out (w->staged)
 #define NS PST_SECTORS
-#define TWIST_STEP_DEG PST_R(0.5)       /* central difference of the torque in twist */
+/* central difference of the torque in twist: small, because the torque has
+ * kinks in twist (a fibre crossing the toe-region end or a wrap transition at
+ * neutral) where a 0.5 deg step is 2 % off; float needs a larger step */
+#ifdef PST_REAL_FLOAT
+#define TWIST_STEP_DEG PST_R(0.05)
+#else
+#define TWIST_STEP_DEG PST_R(0.01)
+#endif
 #define JACOBI_SWEEPS 40                /* cyclic Jacobi sweeps (13x13 converges in < 12) */
 
 const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT] = {
@@ -612,7 +622,7 @@ static int advise(const pst_capsule_params *p, const pst_geometry *g, int side, 
         res->next.torque_Nm = w->cand[row].torque_Nm;
     }
     res->next.log_det_gain = best_gain;
-    res->next.gain = PST_R(1.0) - PST_M(exp)(PST_R(-0.5) * best_gain);
+    res->next.gain = PST_R(1.0) - PST_M(exp)(PST_R(-0.5) * best_gain / (pst_real)np);
     return PST_OK;
 }
 
@@ -621,7 +631,6 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
                   pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
 {
     static const pst_calibrate_options defaults = {0, 0, 0, PST_R(0.0)};
-    pst_calibrate_result out;
     pst_capsule_params pf;
     pst_real cost, lambda, sigma, factor, dmax;
     unsigned i;
@@ -643,6 +652,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
         }
     if (start->convention != PST_PRESTRAIN_OFFSET && start->convention != PST_PRESTRAIN_RATIO)
         return PST_E_ARG;
+    memset(&out, 0, sizeof out); /* padding too: results compare with memcmp */
     params_to_x(start, w->x);
     for (j = 0; j < NP; j++) {
         if (!pst_is_finite(w->x[j])) return PST_E_NONFINITE;
@@ -793,6 +803,6 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     if (!pst_is_finite(out.rmse_deg) || !pst_is_finite(out.condition) ||
         !pst_is_finite(out.next.gain))
         return PST_E_NUMERIC;
-    *res = out;
+    memcpy(res, &out, sizeof out);
     return PST_OK;
 }
