@@ -62,7 +62,7 @@
 /* The noise assumed when it can be neither given nor estimated (n <= n_params). */
 #define PST_CALIB_DEFAULT_NOISE_DEG PST_R(0.5)
 /* Candidate whole curves for the next measurement: every dof at these flexions. */
-#define PST_CALIB_CURVE_FLEXION_COUNT 3
+#define PST_CALIB_CURVE_FLEXION_COUNT 4
 #define PST_CALIB_CURVE_POINTS 5
 #define PST_CALIB_CANDIDATES (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT)
 #define PST_CALIB_CAND_POINTS \

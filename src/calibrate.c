@@ -19,7 +19,7 @@
 #define JACOBI_SWEEPS 40                /* cyclic Jacobi sweeps (13x13 converges in < 12) */
 
 const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT] = {
-    PST_R(15.0), PST_R(75.0), PST_R(105.0)};
+    PST_R(-15.0), PST_R(15.0), PST_R(75.0), PST_R(105.0)};
 
 const char *pst_calib_param_name(int j)
 {

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_calibrate.h"
 #include "demo.h"
 #include "output.h"
 #include "params.h"
@@ -63,6 +64,7 @@ static void usage(FILE *out)
             "              [--dump FILE]  write the sampled trials: trial,k1..k6,p1..p6\n"
             "              CSV: dof,flexion_deg,torque_Nm,mean_deg,sd_deg,n  (40 rows; mean and\n"
             "              sample SD over the n trials whose metric is ok)\n"
+            CMD_CALIBRATE_USAGE
             "  params      print the default params file (with --params FILE: that file, checked)\n"
             "  demo        a readable tour on the built-in nominal specimen\n"
             "  selftest    check the RNG, the inverse normal CDF and the Latin hypercube\n"
@@ -516,6 +518,8 @@ int main(int argc, char **argv)
         rc = cmd_recruit(argc - 2, argv + 2);
     } else if (strcmp(cmd, "population") == 0) {
         rc = cmd_population(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "calibrate") == 0) {
+        rc = cmd_calibrate(argc - 2, argv + 2);
     } else if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(argc - 2, argv + 2);
     } else if (strcmp(cmd, "demo") == 0) {

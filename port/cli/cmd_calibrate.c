@@ -1,0 +1,328 @@
+/* cmd_calibrate.c - `pst calibrate --measured FILE [--twist] [--noise DEG]
+ * [--format text|json]`: calibration of the capsule to measured laxity with
+ * its uncertainty and the advised next measurement (pst_calibrate.h). */
+#include "cmd_calibrate.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "measured.h"
+#include "output.h"
+#include "pst.h"
+
+static msr_data measured;            /* 40 KB: static, not on the stack */
+static pst_calibrate_work work;
+static pst_calibrate_result result;
+
+/*
+ * THE START OF THE FIT. For now the nominal params (Table 4.2 means, nominal
+ * twist). When the regression (issue 3: pst_predict from laxity + PC scores)
+ * lands, this is the one place to call it: seed from the measured rows and pcs.
+ */
+static int calib_seed(const msr_data *m, const pst_geometry *g, pst_capsule_params *start)
+{
+    (void)m;
+    (void)g;
+    pst_capsule_params_nominal(start);
+    return 0;
+}
+#define CALIB_SEED_NAME "nominal params (Table 4.2 means)"
+
+/*
+ * THE GEOMETRY. Nominal, with the measured head diameter. Non-zero shape-model
+ * scores need pst_geometry_from_pcs (issue 3): until it exists they are refused
+ * here, the one place to replace.
+ */
+static int calib_geometry(const msr_data *m, const char *path, pst_geometry *g)
+{
+    int i;
+    pst_geometry_nominal(g);
+    if (m->has_head) g->wrap_diameter = (pst_real)m->head_diameter_mm;
+    if (m->has_pcs)
+        for (i = 0; i < MSR_PCS; i++)
+            if (m->pcs[i] != 0.0) {
+                cli_error("%s: pcs: shape model not available in this build (only pcs=0,0,0,0 "
+                          "is accepted)", path);
+                return -1;
+            }
+    return 0;
+}
+
+static const char *noise_text(int source)
+{
+    switch (source) {
+    case PST_CALIB_NOISE_GIVEN: return "given (--noise)";
+    case PST_CALIB_NOISE_ESTIMATED: return "estimated from the residuals";
+    case PST_CALIB_NOISE_FLOORED: return "residuals smaller: floored at the measurement resolution";
+    default: return "assumed: too few measurements to estimate it";
+    }
+}
+
+static const char *noise_key(int source)
+{
+    switch (source) {
+    case PST_CALIB_NOISE_GIVEN: return "given";
+    case PST_CALIB_NOISE_ESTIMATED: return "estimated";
+    case PST_CALIB_NOISE_FLOORED: return "floored";
+    default: return "assumed";
+    }
+}
+
+static double param_of(const pst_capsule_params *p, int j)
+{
+    return j < 6 ? (double)p->stiffness[j]
+                 : (j < 12 ? (double)p->prestrain[j - 6] : (double)p->twist_deg);
+}
+
+static const char *unit_of(int j) { return j < 6 ? "N/mm" : (j < 12 ? "" : "deg"); }
+
+static void print_json(FILE *out, const char *path, const pst_calibrate_result *r)
+{
+    char buf[OUT_REAL_CHARS];
+    int j, k, first;
+    fprintf(out, "{\"measured\":\"");
+    for (; *path != '\0'; path++) { /* JSON string escape of the file name */
+        unsigned char c = (unsigned char)*path;
+        if (c == '"' || c == '\\') fprintf(out, "\\%c", c);
+        else if (c < 0x20) fprintf(out, "\\u%04x", c);
+        else fputc(c, out);
+    }
+    fprintf(out, "\",\"n_measurements\":%d,\"n_params\":%d,\"params\":{", r->n_obs, r->n_params);
+    for (j = 0; j < PST_CALIB_PARAMS; j++) {
+        out_shortest(buf, (pst_real)param_of(&r->params, j));
+        fprintf(out, "%s\"%s\":%s", j ? "," : "", pst_calib_param_name(j), buf);
+    }
+    fprintf(out, "},\"stderr\":{");
+    for (j = 0, first = 1; j < r->n_params; j++, first = 0)
+        fprintf(out, "%s\"%s\":%.6g", first ? "" : ",", pst_calib_param_name(j), (double)r->std_error[j]);
+    fprintf(out, "},\"correlation\":{");
+    for (j = 0; j < r->n_params; j++) {
+        fprintf(out, "%s\"%s\":[", j ? "," : "", pst_calib_param_name(j));
+        for (k = 0; k < r->n_params; k++)
+            fprintf(out, "%s%.4f", k ? "," : "", (double)r->correlation[j * PST_CALIB_PARAMS + k]);
+        fputc(']', out);
+    }
+    fprintf(out, "},\"start_rmse_deg\":%.6f,\"rmse_deg\":%.6f,\"iterations\":%d,\"evaluations\":%d,"
+                 "\"converged\":%s,\"noise_deg\":%.6g,\"noise_source\":\"%s\",\"interval_factor\":%.6g,"
+                 "\"rank\":%d,\"condition\":%.6g,\"undetermined\":[",
+            (double)r->start_rmse_deg, (double)r->rmse_deg, r->iterations, r->evaluations,
+            r->converged ? "true" : "false", (double)r->noise_deg, noise_key(r->noise_source),
+            (double)r->interval_factor, r->rank, (double)r->condition);
+    for (j = 0, first = 1; j < r->n_params; j++)
+        if (r->determined[j] == PST_CALIB_UNDETERMINED) {
+            fprintf(out, "%s\"%s\"", first ? "" : ",", pst_calib_param_name(j));
+            first = 0;
+        }
+    fprintf(out, "],\"next_measurement\":{\"kind\":\"%s\",\"dof\":\"%s\",\"flexion_deg\":%g,"
+                 "\"torque_Nm\":%g,\"gain\":%.6f},\"metrics\":[",
+            r->next.kind ? "curve" : "metric", pst_dof_name((pst_dof)r->next.dof),
+            (double)r->next.flexion_deg, (double)r->next.torque_Nm, (double)r->next.gain);
+    for (j = 0; j < PST_METRIC_COUNT; j++) {
+        int ok = r->metric_status[j] == PST_OK;
+        fprintf(out, "%s{\"dof\":\"%s\",\"flexion_deg\":%g,\"torque_Nm\":%g,", j ? "," : "",
+                pst_dof_name((pst_dof)(j / 10)), (double)pst_metric_flexion_deg[(j / 2) % 5],
+                (double)pst_metric_torque_Nm[j % 2]);
+        if (ok)
+            fprintf(out, "\"angle_deg\":%.4f,\"band_deg\":%.4f,\"status\":\"ok\"}",
+                    (double)r->metric_deg[j], (double)r->metric_band_deg[j]);
+        else
+            fprintf(out, "\"angle_deg\":null,\"band_deg\":null,\"status\":\"%s\"}",
+                    out_status_name(r->metric_status[j]));
+    }
+    fprintf(out, "]}\n");
+}
+
+static void print_text(FILE *out, const char *path, const msr_data *m, const pst_calibrate_result *r)
+{
+    int j, k, und = 0, shown = 0;
+    fprintf(out, "pst calibrate: %s, %d measurements, %s hip, %d parameters%s\n", path, r->n_obs,
+            cli_side_name((pst_side)m->side), r->n_params,
+            r->n_params == 12 ? " (twist held at the start's value)" : " (twist fitted)");
+    fprintf(out, "start: %s, laxity RMSE %.3f deg\n", CALIB_SEED_NAME, (double)r->start_rmse_deg);
+    fprintf(out, "fit:   %d Levenberg-Marquardt iterations (%d evaluations, %s), RMSE %.3f deg\n",
+            r->iterations, r->evaluations, r->converged ? "converged" : "iteration limit",
+            (double)r->rmse_deg);
+    fprintf(out, "noise: %.3f deg, %s; 95%% intervals = +- %.3f standard errors\n\n",
+            (double)r->noise_deg, noise_text(r->noise_source), (double)r->interval_factor);
+    fprintf(out, "param        value   std.error   95%% interval             status\n");
+    for (j = 0; j < PST_CALIB_PARAMS; j++) {
+        double v = param_of(&r->params, j), se = (double)r->std_error[j];
+        double h = (double)r->interval_factor * se;
+        if (r->determined[j] == PST_CALIB_FIXED) {
+            fprintf(out, "%-6s %11.4f %-5s                                   held\n",
+                    pst_calib_param_name(j), v, unit_of(j));
+            continue;
+        }
+        if (r->determined[j] == PST_CALIB_DETERMINED)
+            fprintf(out, "%-6s %11.4f %-5s %8.4f   [%9.4f, %9.4f]   determined\n",
+                    pst_calib_param_name(j), v, unit_of(j), se, v - h, v + h);
+        else /* the linear interval would leave the physical range: not printed */
+            fprintf(out, "%-6s %11.4f %-5s %8.4f   (not pinned by these data)  UNDETERMINED\n",
+                    pst_calib_param_name(j), v, unit_of(j), se);
+        und += r->determined[j] == PST_CALIB_UNDETERMINED;
+    }
+    fprintf(out, "\nWhat the data pins down: %d of %d independent parameter combinations are\n"
+                 "known better than the population spread (Table 4.2 SD); condition number %.3g",
+            r->rank, r->n_params, (double)r->condition);
+    if ((double)r->condition >= 0.01 / (double)PST_REAL_EPS)
+        fprintf(out, "\n(singular: some combination of parameters changes none of these measurements).\n");
+    else
+        fprintf(out, ".\n");
+    if (und > 0) {
+        fprintf(out, "Undetermined (standard error above the population SD, so these measurements\n"
+                     "do not tell this hip's value apart from an average hip's):");
+        for (j = 0; j < r->n_params; j++)
+            if (r->determined[j] == PST_CALIB_UNDETERMINED) fprintf(out, " %s", pst_calib_param_name(j));
+        fprintf(out, "\n");
+    } else {
+        fprintf(out, "Every fitted parameter is determined.\n");
+    }
+    fprintf(out, "Strong correlations (|r| >= 0.9: the data fixes a combination, not each):");
+    for (j = 0; j < r->n_params; j++)
+        for (k = j + 1; k < r->n_params; k++) {
+            double c = (double)r->correlation[j * PST_CALIB_PARAMS + k];
+            if (c >= 0.9 || c <= -0.9) {
+                fprintf(out, " %s-%s %+.2f", pst_calib_param_name(j), pst_calib_param_name(k), c);
+                shown++;
+            }
+        }
+    fprintf(out, "%s\n\n", shown ? "" : " none");
+    fprintf(out, "predicted laxity (40 metrics, 95%% band):\n");
+    fprintf(out, "dof flexion torque    angle_deg   band_deg\n");
+    for (j = 0; j < PST_METRIC_COUNT; j++) {
+        fprintf(out, "%-3s %7g %6g ", pst_dof_name((pst_dof)(j / 10)),
+                (double)pst_metric_flexion_deg[(j / 2) % 5], (double)pst_metric_torque_Nm[j % 2]);
+        if (r->metric_status[j] == PST_OK)
+            fprintf(out, "%12.2f   +- %5.2f\n", (double)r->metric_deg[j], (double)r->metric_band_deg[j]);
+        else
+            fprintf(out, "%12s\n", out_status_name(r->metric_status[j]));
+    }
+    if (r->next.kind)
+        fprintf(out, "\nnext measurement: the whole %s curve at %g deg flexion (1 to %g N*m in 1 N*m "
+                     "steps)\n", pst_dof_name((pst_dof)r->next.dof), (double)r->next.flexion_deg,
+                (double)r->next.torque_Nm);
+    else
+        fprintf(out, "\nnext measurement: %s at %g deg flexion, %g N*m\n",
+                pst_dof_name((pst_dof)r->next.dof), (double)r->next.flexion_deg,
+                (double)r->next.torque_Nm);
+    fprintf(out, "  would shrink the parameter standard errors by %.1f%% on (geometric) average\n",
+            100.0 * (double)r->next.gain);
+}
+
+static int value_of(const char *cmd, int argc, char **argv, int *i, const char *name,
+                    const char **out)
+{
+    const char *arg = argv[*i] + 2;
+    size_t len = strlen(name);
+    if (arg[len] == '=') {
+        *out = arg + len + 1;
+        return 0;
+    }
+    if (*i + 1 >= argc) {
+        cli_error("%s: --%s needs a value", cmd, name);
+        return -1;
+    }
+    *out = argv[++*i];
+    return 0;
+}
+
+int cmd_calibrate(int argc, char **argv)
+{
+    const char *path = NULL, *noise = NULL, *format = NULL;
+    pst_calibrate_options opt;
+    pst_capsule_params start;
+    pst_geometry g;
+    pst_observation obs[PST_CALIB_MAX_OBS];
+    unsigned i, bad = 0;
+    int json = 0, rc;
+    memset(&opt, 0, sizeof opt);
+    for (rc = 0; rc < argc; rc++)
+        if (strcmp(argv[rc], "--help") == 0 || strcmp(argv[rc], "-h") == 0) {
+            fputs(CMD_CALIBRATE_USAGE, stdout);
+            return CLI_EXIT_OK;
+        }
+    for (rc = 0; rc < argc; rc++) {
+        const char *a = argv[rc];
+        const char **dst = NULL;
+        const char *name = NULL;
+        if (strcmp(a, "--twist") == 0) {
+            if (opt.fit_twist) {
+                cli_error("calibrate: --twist given twice");
+                return CLI_EXIT_USAGE;
+            }
+            opt.fit_twist = 1;
+            continue;
+        }
+        if (strncmp(a, "--twist=", 8) == 0) {
+            cli_error("calibrate: --twist takes no value");
+            return CLI_EXIT_USAGE;
+        }
+        if (strcmp(a, "--measured") == 0 || strncmp(a, "--measured=", 11) == 0) {
+            dst = &path;
+            name = "measured";
+        } else if (strcmp(a, "--noise") == 0 || strncmp(a, "--noise=", 8) == 0) {
+            dst = &noise;
+            name = "noise";
+        } else if (strcmp(a, "--format") == 0 || strncmp(a, "--format=", 9) == 0) {
+            dst = &format;
+            name = "format";
+        } else {
+            cli_error("calibrate: unexpected argument \"%s\" (see pst calibrate --help)", a);
+            return CLI_EXIT_USAGE;
+        }
+        if (*dst != NULL) {
+            cli_error("calibrate: --%s given twice", name);
+            return CLI_EXIT_USAGE;
+        }
+        if (value_of("calibrate", argc, argv, &rc, name, dst) != 0) return CLI_EXIT_USAGE;
+    }
+    if (path == NULL) {
+        cli_error("calibrate: --measured FILE is required");
+        return CLI_EXIT_USAGE;
+    }
+    if (format != NULL) {
+        if (strcmp(format, "json") == 0) json = 1;
+        else if (strcmp(format, "text") != 0) {
+            cli_error("calibrate: --format must be text or json, not \"%s\"", format);
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (noise != NULL) {
+        double v;
+        int prc = cli_parse_double(noise, &v);
+        if (prc != CLI_NUM_OK || !(v > 0.0) || !(v <= 45.0)) {
+            cli_error("calibrate: --noise must be a number of degrees in (0, 45], not \"%s\"", noise);
+            return CLI_EXIT_USAGE;
+        }
+        opt.noise_deg = (pst_real)v;
+    }
+    if (msr_read_file(path, &measured) != 0) return CLI_EXIT_DATA;
+    if (measured.n > PST_CALIB_MAX_OBS) {
+        cli_error("%s: %u measurements; calibrate takes at most %d", path, measured.n,
+                  PST_CALIB_MAX_OBS);
+        return CLI_EXIT_DATA;
+    }
+    if (calib_geometry(&measured, path, &g) != 0) return CLI_EXIT_DATA;
+    if (calib_seed(&measured, &g, &start) != 0) return CLI_EXIT_DATA;
+    opt.side = measured.side;
+    for (i = 0; i < measured.n; i++) {
+        obs[i].dof = measured.row[i].dof;
+        obs[i].flexion_deg = (pst_real)measured.row[i].flexion_deg;
+        obs[i].torque_Nm = (pst_real)measured.row[i].torque_Nm;
+        obs[i].angle_deg = (pst_real)measured.row[i].angle_deg;
+    }
+    bad = measured.n;
+    rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
+    if (rc != PST_OK) {
+        if (bad < measured.n)
+            cli_error("%s:%lu: calibrate: %s (at the start of the fit)", path,
+                      measured.row[bad].line, pst_strerror(rc));
+        else
+            cli_error("%s: calibrate: %s", path, pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    if (json) print_json(stdout, path, &result);
+    else print_text(stdout, path, &measured, &result);
+    return CLI_EXIT_OK;
+}

@@ -1,0 +1,20 @@
+/* cmd_calibrate.h - `pst calibrate`: fit the capsule to a measured-laxity file. */
+#ifndef PST_CLI_CMD_CALIBRATE_H
+#define PST_CLI_CMD_CALIBRATE_H
+
+/* argv: the arguments after "calibrate". Returns the exit status. */
+int cmd_calibrate(int argc, char **argv);
+
+/* The usage lines of the command (part of `pst --help`). */
+#define CMD_CALIBRATE_USAGE \
+    "  calibrate   fit k1..k6, p1..p6 (and the twist) to measured laxity\n" \
+    "              --measured FILE [--twist] [--noise DEG] [--format text|json]\n" \
+    "              FILE: pst-measured v1 (# pcs=a,b,c,d / # side=right|left /\n" \
+    "              # head_diameter_mm=D header lines, then dof,flexion_deg,torque_Nm,\n" \
+    "              angle_deg rows; at most 128). Start: the nominal params (the\n" \
+    "              regression seed once available); bounded Levenberg-Marquardt.\n" \
+    "              --noise: measurement SD in deg (default: from the residuals).\n" \
+    "              Prints the fit, standard errors, correlations, the parameters the\n" \
+    "              data leaves undetermined, 95%% laxity bands and the next measurement.\n"
+
+#endif /* PST_CLI_CMD_CALIBRATE_H */

@@ -1,0 +1,247 @@
+/* measured.c - reader of "pst-measured v1" files. See measured.h for the format. */
+#include "measured.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+
+#include "cli.h"
+
+#define HEADER "dof,flexion_deg,torque_Nm,angle_deg"
+
+/* A number field: finite, inside [lo, hi] (lo open when lo_open). */
+static int number_field(const char *name, unsigned long line, const char *field, char *text,
+                        double lo, double hi, int lo_open, double *out)
+{
+    double v;
+    int rc;
+    text = cli_trim(text);
+    if (*text == '\0') {
+        cli_error("%s:%lu: %s: missing value", name, line, field);
+        return -1;
+    }
+    rc = cli_parse_double(text, &v);
+    if (rc != CLI_NUM_OK) {
+        cli_error("%s:%lu: %s: \"%s\" is not a %s", name, line, field, text,
+                  rc == CLI_NUM_NONFINITE ? "finite number" : "number");
+        return -1;
+    }
+    if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+        cli_error("%s:%lu: %s = %s is outside %c%g, %g]", name, line, field, text,
+                  lo_open ? '(' : '[', lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* Split s at commas into at most max fields; returns the count (max + 1 when more). */
+static int split(char *s, char **f, int max)
+{
+    int n = 0;
+    for (;;) {
+        char *c = strchr(s, ',');
+        if (n == max) return max + 1;
+        f[n++] = s;
+        if (c == NULL) return n;
+        *c = '\0';
+        s = c + 1;
+    }
+}
+
+/* "# key=value": 1 when it is a header key line (parsed into *d), 0 for a
+ * comment, -1 on error. */
+static int key_line(char *text, const char *name, unsigned long line, int after_header,
+                    unsigned long seen[3], msr_data *d)
+{
+    static const char *const keys[3] = {"pcs", "side", "head_diameter_mm"};
+    char *eq, *key, *value;
+    int k;
+    text = cli_trim(text + 1);
+    eq = strchr(text, '=');
+    if (eq == NULL) return 0;
+    *eq = '\0';
+    key = cli_trim(text);
+    value = cli_trim(eq + 1);
+    if (*key == '\0' || strspn(key, "abcdefghijklmnopqrstuvwxyz_0123456789") != strlen(key)) {
+        *eq = '=';
+        return 0; /* a remark that happens to contain '=' */
+    }
+    for (k = 0; k < 3; k++)
+        if (strcmp(key, keys[k]) == 0) break;
+    if (k == 3) {
+        cli_error("%s:%lu: unknown header key \"%s\" (known: pcs, side, head_diameter_mm)", name,
+                  line, key);
+        return -1;
+    }
+    if (after_header) {
+        cli_error("%s:%lu: %s: header keys must come before the column header", name, line, key);
+        return -1;
+    }
+    if (seen[k] != 0) {
+        cli_error("%s:%lu: duplicate header key %s (first given on line %lu)", name, line, key,
+                  seen[k]);
+        return -1;
+    }
+    seen[k] = line;
+    if (k == 0) {
+        char *f[MSR_PCS + 1];
+        int n = split(value, f, MSR_PCS), i;
+        if (n != MSR_PCS) {
+            cli_error("%s:%lu: pcs: expected 4 comma-separated scores pc1,pc2,pc3,pc4", name, line);
+            return -1;
+        }
+        for (i = 0; i < MSR_PCS; i++) {
+            char field[8];
+            snprintf(field, sizeof field, "pc%d", i + 1);
+            if (number_field(name, line, field, f[i], -MSR_PC_LIMIT, MSR_PC_LIMIT, 0, &d->pcs[i]) != 0)
+                return -1;
+        }
+        d->has_pcs = 1;
+    } else if (k == 1) {
+        pst_side side;
+        if (cli_parse_side(value, &side) != 0) {
+            cli_error("%s:%lu: side: must be right or left, not \"%s\"", name, line, value);
+            return -1;
+        }
+        d->side = (int)side;
+        d->has_side = 1;
+    } else {
+        if (number_field(name, line, "head_diameter_mm", value, (double)PST_WRAP_DIAMETER_MIN,
+                         (double)PST_WRAP_DIAMETER_MAX, 0, &d->head_diameter_mm) != 0)
+            return -1;
+        d->has_head = 1;
+    }
+    return 1;
+}
+
+static int data_row(char *text, const char *name, unsigned long line, msr_data *d)
+{
+    char *f[5];
+    int n = split(text, f, 4);
+    pst_dof dof;
+    msr_row *r;
+    if (n != 4) {
+        cli_error("%s:%lu: expected 4 fields dof,flexion_deg,torque_Nm,angle_deg, got %s", name,
+                  line, n > 4 ? "more" : "fewer");
+        return -1;
+    }
+    if (d->n >= MSR_MAX_ROWS) {
+        cli_error("%s:%lu: more than %d rows", name, line, MSR_MAX_ROWS);
+        return -1;
+    }
+    r = &d->row[d->n];
+    f[0] = cli_trim(f[0]);
+    if (cli_parse_dof(f[0], &dof) != 0) {
+        cli_error("%s:%lu: dof: must be ir, er, ad or ab, not \"%s\"", name, line, f[0]);
+        return -1;
+    }
+    r->dof = (int)dof;
+    if (number_field(name, line, "flexion_deg", f[1], (double)PST_FLEXION_MIN_DEG,
+                     (double)PST_FLEXION_MAX_DEG, 0, &r->flexion_deg) != 0 ||
+        number_field(name, line, "torque_Nm", f[2], 0.0, (double)PST_TORQUE_MAX_NM, 1,
+                     &r->torque_Nm) != 0 ||
+        number_field(name, line, "angle_deg", f[3], -180.0, 180.0, 0, &r->angle_deg) != 0)
+        return -1;
+    /* a float build must see a torque above 0 too */
+    if (!((pst_real)r->torque_Nm > PST_R(0.0))) {
+        cli_error("%s:%lu: torque_Nm: %g N*m is not above 0 in this build", name, line, r->torque_Nm);
+        return -1;
+    }
+    r->line = line;
+    d->n++;
+    return 0;
+}
+
+int msr_read_stream(FILE *in, const char *name, msr_data *d)
+{
+    unsigned long seen[3] = {0, 0, 0};
+    unsigned long lineno = 0;
+    char *buf = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    int have_header = 0, rc = 0, i;
+    d->has_pcs = d->has_side = d->has_head = 0;
+    for (i = 0; i < MSR_PCS; i++) d->pcs[i] = 0.0;
+    d->side = (int)PST_SIDE_RIGHT;
+    d->head_diameter_mm = 0.0;
+    d->n = 0;
+    errno = 0;
+    while ((len = getline(&buf, &cap, in)) >= 0) {
+        char *line = buf;
+        size_t n = (size_t)len;
+        lineno++;
+        if (strlen(buf) != n) {
+            cli_error("%s:%lu: line contains a NUL byte", name, lineno);
+            rc = -1;
+            break;
+        }
+        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
+        if (n > 0 && line[n - 1] == '\r') line[--n] = '\0';
+        if (lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
+            (unsigned char)line[2] == 0xBF)
+            line += 3;
+        line = cli_trim(line);
+        if (*line == '\0') continue;
+        if (*line == '#') {
+            if (key_line(line, name, lineno, have_header, seen, d) < 0) {
+                rc = -1;
+                break;
+            }
+            continue;
+        }
+        if (!have_header) {
+            char *f[5], copy[64];
+            int nf, k, match;
+            static const char *const cols[4] = {"dof", "flexion_deg", "torque_Nm", "angle_deg"};
+            if (strlen(line) >= sizeof copy) {
+                nf = 5;
+            } else {
+                strcpy(copy, line);
+                nf = split(copy, f, 4);
+            }
+            match = nf == 4;
+            for (k = 0; match && k < 4; k++) match = strcmp(cli_trim(f[k]), cols[k]) == 0;
+            if (!match) {
+                cli_error("%s:%lu: expected the column header \"%s\"", name, lineno, HEADER);
+                rc = -1;
+                break;
+            }
+            have_header = 1;
+            continue;
+        }
+        if (data_row(line, name, lineno, d) != 0) {
+            rc = -1;
+            break;
+        }
+    }
+    if (rc == 0 && ferror(in)) {
+        cli_error("%s: read error: %s", name, strerror(errno != 0 ? errno : EIO));
+        rc = -1;
+    }
+    if (rc == 0 && !have_header) {
+        cli_error("%s: no column header \"%s\"", name, HEADER);
+        rc = -1;
+    }
+    if (rc == 0 && d->n == 0) {
+        cli_error("%s: no measurements after the column header", name);
+        rc = -1;
+    }
+    free(buf);
+    return rc;
+}
+
+int msr_read_file(const char *path, msr_data *d)
+{
+    FILE *in = fopen(path, "r");
+    int rc;
+    if (in == NULL) {
+        cli_error("%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    rc = msr_read_stream(in, path, d);
+    fclose(in);
+    return rc;
+}

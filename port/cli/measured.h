@@ -1,0 +1,61 @@
+/*
+ * measured.h - the measured-laxity file of the pst CLI, format "pst-measured v1"
+ * (read by `pst calibrate`; meant for the discrepancy work too).
+ *
+ * Format:
+ *   - optional header lines "# key=value" before the column header:
+ *       pcs=a,b,c,d        shape-model scores PC1..PC4, each finite in [-3, 3]
+ *       side=right|left    the hip (default right)
+ *       head_diameter_mm=D diameter of the wrapped sphere, [20, 70] (default:
+ *                          the nominal geometry's)
+ *     each key at most once; other "#" lines (no '=' right after a key name,
+ *     e.g. "# pst-measured v1" or a remark) are comments, anywhere in the file.
+ *   - the column header, exactly: dof,flexion_deg,torque_Nm,angle_deg
+ *   - one row per measurement: dof (ir, er, ad, ab), flexion in degrees
+ *     [-45, 135], applied torque in N*m (0, 50], angle = rotation from neutral in
+ *     that direction in degrees [-180, 180] (negative: the joint stayed on the
+ *     other side of neutral).
+ *   - blanks around fields are trimmed; blank lines are skipped; LF or CRLF; a
+ *     UTF-8 byte-order mark is skipped; numbers as in params files (decimal,
+ *     no nan/inf/hex). At least one row, at most MSR_MAX_ROWS.
+ * Every error names the file, the line and the field.
+ * A file with the same rows can be made from a params file with
+ *   pst laxity --params P.csv | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"}
+ *       NR>1 && $5=="ok"{print $1","$2","$3","$4}'
+ */
+#ifndef PST_CLI_MEASURED_H
+#define PST_CLI_MEASURED_H
+
+#include <stdio.h>
+
+#include "pst.h"
+
+#define MSR_MAX_ROWS 1024
+#define MSR_PCS 4
+#define MSR_PC_LIMIT 3.0
+
+typedef struct msr_row {
+    int dof;                 /* a pst_dof */
+    double flexion_deg;
+    double torque_Nm;
+    double angle_deg;
+    unsigned long line;      /* line number in the file, for messages */
+} msr_row;
+
+typedef struct msr_data {
+    int has_pcs;
+    double pcs[MSR_PCS];     /* 0 unless has_pcs */
+    int has_side;
+    int side;                /* a pst_side; right unless has_side */
+    int has_head;
+    double head_diameter_mm; /* 0 unless has_head */
+    unsigned n;
+    msr_row row[MSR_MAX_ROWS];
+} msr_data;
+
+/* Read a measured file. On error prints "pst: FILE:LINE: FIELD ..." and returns -1
+ * (*data then unspecified); 0 on success. */
+int msr_read_file(const char *path, msr_data *data);
+int msr_read_stream(FILE *in, const char *name, msr_data *data);
+
+#endif /* PST_CLI_MEASURED_H */
