@@ -559,6 +559,116 @@ check "demo prints no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "selftest" selftest
 check "selftest: 0 failed" grep -qx 'selftest: 0 failed' "$T/out"
 
+# ============================================ calibrate (issue 5) begin ====
+# measured file from a params file: the ok rows of `pst laxity`, optional header lines
+to_measured() { # PARAMS_FILE SIDE HEADER_LINES... > measured
+    p=$1; s=$2; shift 2
+    for h in "$@"; do echo "$h"; done
+    "$PST" laxity --params "$p" --side "$s" |
+        awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"} NR>1 && $5=="ok"{print $1","$2","$3","$4}'
+}
+printf 'k1,75\np3,0.66\nk5,58\n' >"$T/cal.csv"
+to_measured "$T/cal.csv" right "# pst-measured v1" "# side=right" "# pcs=0,0,0,0" >"$T/m.csv"
+check "measured file has 40 rows" sh -c '[ "$(grep -c "^[a-z][a-z]," "$1")" -eq 40 ]' sh "$T/m.csv"
+run_ok "calibrate json" calibrate --measured "$T/m.csv" --format json
+cp "$T/out" "$T/cal.json"
+check "calibrate json: issue keys" json_check "$T/cal.json" \
+    'all(k in d for k in ("params","stderr","rmse_deg","iterations","undetermined","next_measurement"))'
+check "calibrate json: params k1..k6 p1..p6 twist" json_check "$T/cal.json" \
+    'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist"])'
+check "calibrate json: stderr of the 12 fitted, finite, >= 0" json_check "$T/cal.json" \
+    'len(d["stderr"]) == 12 and "twist" not in d["stderr"] and all(v >= 0 and v < 1e6 for v in d["stderr"].values())'
+check "calibrate json: noise-free fit, rmse <= 0.2 deg" json_check "$T/cal.json" 'd["rmse_deg"] <= 0.2'
+check "calibrate json: recovers k1 = 75 and p3 = 0.66 (determined ones)" json_check "$T/cal.json" \
+    'abs(d["params"]["k1"] - 75) < 0.5 and abs(d["params"]["p3"] - 0.66) < 0.005'
+check "calibrate json: next_measurement fields" json_check "$T/cal.json" \
+    'd["next_measurement"]["dof"] in ("ir","er","ad","ab") and 0 <= d["next_measurement"]["gain"] < 1 and d["next_measurement"]["torque_Nm"] > 0 and -45 <= d["next_measurement"]["flexion_deg"] <= 135'
+check "calibrate json: undetermined are parameter names" json_check "$T/cal.json" \
+    'all(u in d["params"] for u in d["undetermined"])'
+check "calibrate json: 40 metrics with bands" json_check "$T/cal.json" \
+    'len(d["metrics"]) == 40 and all(m["status"] != "ok" or m["band_deg"] >= 0 for m in d["metrics"])'
+check "calibrate json: fitted metrics = pst laxity of the measured rows (<= 0.2 deg)" json_check "$T/cal.json" '
+(lambda rows: all(abs(m["angle_deg"] - rows[(m["dof"], m["flexion_deg"], m["torque_Nm"])]) <= 0.2
+   for m in d["metrics"] if m["status"] == "ok" and (m["dof"], m["flexion_deg"], m["torque_Nm"]) in rows))(
+ {(l.split(",")[0], float(l.split(",")[1]), float(l.split(",")[2])): float(l.split(",")[3])
+   for l in open(sys.argv[1].replace("cal.json", "m.csv")) if l[:2] in ("ir","er","ad","ab")})'
+run_ok "calibrate json again" calibrate --measured "$T/m.csv" --format json
+check "calibrate is deterministic" same "$T/out" "$T/cal.json"
+run_ok "calibrate text" calibrate --measured "$T/m.csv"
+check "calibrate text: next measurement line" grep -q '^next measurement: ' "$T/out"
+check "calibrate text: the rank statement" grep -q 'independent parameter combinations' "$T/out"
+check "calibrate text: no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
+run_ok "calibrate --twist --noise 0.5" calibrate --measured "$T/m.csv" --twist --noise=0.5 --format json
+check "calibrate --twist: 13 parameters, twist has a standard error" json_check "$T/out" \
+    'd["n_params"] == 13 and "twist" in d["stderr"] and d["noise_source"] == "given" and d["noise_deg"] == 0.5'
+to_measured "$T/cal.csv" left "# side=left" "# head_diameter_mm=38" >"$T/ml.csv"
+run_ok "calibrate a left hip" calibrate --measured "$T/ml.csv" --format json
+check "calibrate left: rmse <= 0.2 deg" json_check "$T/out" 'd["rmse_deg"] <= 0.2'
+run_ok "calibrate left text" calibrate --measured "$T/ml.csv"
+check "calibrate left text says left hip" grep -q 'left hip' "$T/out"
+# a subset: IE at 0 and 90 deg (Table 4.3 set 8)
+grep -E '^(dof|(ir|er),(0|90),)' "$T/m.csv" >"$T/m8.csv"
+run_ok "calibrate 8 measurements" calibrate --measured "$T/m8.csv" --format json
+check "calibrate 8: noise assumed, several undetermined" json_check "$T/out" \
+    'd["noise_source"] == "assumed" and len(d["undetermined"]) >= 4 and d["rank"] <= 8'
+# usage errors
+expect_fail 2 "calibrate without --measured" "--measured" calibrate
+expect_fail 2 "calibrate unknown option" "--bogus" calibrate --measured "$T/m.csv" --bogus
+expect_fail 2 "calibrate --format csv" "text or json" calibrate --measured "$T/m.csv" --format csv
+expect_fail 2 "calibrate --noise 0" "--noise" calibrate --measured "$T/m.csv" --noise 0
+expect_fail 2 "calibrate --noise nan" "--noise" calibrate --measured "$T/m.csv" --noise nan
+expect_fail 2 "calibrate --noise without value" "--noise" calibrate --measured "$T/m.csv" --noise
+expect_fail 2 "calibrate --twist=1" "no value" calibrate --measured "$T/m.csv" --twist=1
+expect_fail 2 "calibrate --measured twice" "twice" calibrate --measured "$T/m.csv" --measured "$T/m.csv"
+# data errors: file, line, field
+expect_fail 1 "calibrate missing file" "cannot open" calibrate --measured "$T/nonexistent.csv"
+mk() { f=$T/bad.csv; printf "$1" >"$f"; }
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\nxx,0,5,30\n'
+expect_fail 1 "measured: bad dof names line and field" "bad.csv:3: dof" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: wrong column header" "bad.csv:1: expected the column header" calibrate --measured "$T/bad.csv"
+mk 'ir,0,5,30\n'
+expect_fail 1 "measured: no column header" "column header" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,nan\n'
+expect_fail 1 "measured: nan angle" "bad.csv:2: angle_deg" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,0,30\n'
+expect_fail 1 "measured: torque 0" "bad.csv:2: torque_Nm" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,150,5,30\n'
+expect_fail 1 "measured: flexion out of range" "bad.csv:2: flexion_deg" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5\n'
+expect_fail 1 "measured: 3 fields" "bad.csv:2: expected 4 fields" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30,1\n'
+expect_fail 1 "measured: 5 fields" "bad.csv:2: expected 4 fields" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\n'
+expect_fail 1 "measured: no rows" "no measurements" calibrate --measured "$T/bad.csv"
+mk '# pcs=0.5,0,0,0\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: non-zero pcs" "shape model not available" calibrate --measured "$T/bad.csv"
+mk '# pcs=0,0,0\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: 3 pcs" "bad.csv:1: pcs" calibrate --measured "$T/bad.csv"
+mk '# pcs=0,4,0,0\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: pc2 out of range" "bad.csv:1: pc2" calibrate --measured "$T/bad.csv"
+mk '# pcs=0,inf,0,0\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: pc2 inf" "bad.csv:1: pc2" calibrate --measured "$T/bad.csv"
+mk '# side=up\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: bad side" "bad.csv:1: side" calibrate --measured "$T/bad.csv"
+mk '# side=left\n# side=left\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: duplicate side" "bad.csv:2: duplicate" calibrate --measured "$T/bad.csv"
+mk '# head_diameter_mm=90\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: head diameter out of range" "bad.csv:1: head_diameter_mm" calibrate --measured "$T/bad.csv"
+mk '# colour=blue\ndof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n'
+expect_fail 1 "measured: unknown header key" "bad.csv:1: unknown header key" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\n# side=left\nir,0,5,30\n'
+expect_fail 1 "measured: header key after the column header" "bad.csv:2: side" calibrate --measured "$T/bad.csv"
+mk 'dof,flexion_deg,torque_Nm,angle_deg\nab,0,50,30\n'
+run calibrate --measured "$T/bad.csv"
+check "measured: a torque the start cannot reach fails with the line, or fits" sh -c \
+    '[ "$1" -eq 0 ] || { [ "$1" -eq 1 ] && grep -q "bad.csv:2: calibrate" "$2" && [ ! -s "$3" ]; }' sh "$rc" "$T/err" "$T/out"
+printf '\357\273\277# a remark = with an equals sign\r\ndof , flexion_deg , torque_Nm , angle_deg\r\n\r\n ir , 0 , 5 , 37\r\n# comment\r\ner,0,5,30\r\n' >"$T/crlf.csv"
+run_ok "measured: BOM, CRLF, blanks, comments" calibrate --measured "$T/crlf.csv" --format json
+check "measured: 2 rows read" json_check "$T/out" 'd["n_measurements"] == 2'
+check "--help lists calibrate" grep -q '^  calibrate ' "$T/help"
+# ============================================== calibrate (issue 5) end ====
+
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then
     "$PST" laxity >/dev/full 2>"$T/err"
