@@ -74,9 +74,16 @@ $(B)/bench/%: benchmarks/%.c $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
 
+# calibration targets (issue 5): held-out specimens, coverage study, ms per fit
+CALIB_BENCH := $(B)/bench/bench_calibrate
+$(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(B)/cli/population.o
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
+
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
-bench: $(BENCH_BIN)
+bench: $(BENCH_BIN) $(CALIB_BENCH)
 	$(BENCH_BIN)
+	$(CALIB_BENCH)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_BIN); \
 	else echo "valgrind not installed: no instruction counts"; fi
 

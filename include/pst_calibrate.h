@@ -20,7 +20,8 @@
  *    population SD: PST_CALIB_SCALE_*), box bounds PST_CALIB_*_MIN/MAX by an
  *    active set (a parameter on its bound whose gradient pushes outward is
  *    frozen for the step) and projection; at most PST_CALIB_MAX_ITER
- *    iterations of at most PST_CALIB_MAX_TRIES trial steps each.
+ *    iterations of at most PST_CALIB_MAX_TRIES trial steps each, and at most
+ *    PST_CALIB_MAX_EVALS residual evaluations in all.
  *  - Uncertainty: sigma = the caller's noise, or sqrt(RSS / (n - n_params))
  *    floored at PST_CALIB_NOISE_FLOOR_DEG; covariance sigma^2 (J^T J)^-1 from a
  *    Jacobi eigen-decomposition of the scaled J^T J, every eigenvalue floored at
@@ -45,6 +46,13 @@
 #define PST_CALIB_MAX_OBS 128      /* observations per calibration */
 #define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit) */
 #define PST_CALIB_MAX_TRIES 12     /* trial steps per iteration */
+/* Residual evaluations (a laxity solve of every observation) in one fit, all
+ * iterations together: the hard bound on the work (about 0.35 ms each for the
+ * 40 metrics on the benchmark machine). */
+#define PST_CALIB_MAX_EVALS 100
+/* Stop when an accepted step lowers the sum of squares by less than this
+ * fraction (1e-6 of the RSS moves the fit by far less than its standard errors). */
+#define PST_CALIB_REL_DROP PST_R(1e-6)
 
 /* Box bounds of the fit (inside pst_capsule_init's ranges). */
 #define PST_CALIB_K_MIN PST_R(1.0)
@@ -113,7 +121,7 @@ typedef struct pst_calib_next {
 
 /*
  * Result of a calibration.
- * sizeof (x86-64) = 4584 bytes double, 2412 bytes float (tests/test_calibrate.c prints it).
+ * sizeof (x86-64) = 4584 bytes double, 2412 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
@@ -142,7 +150,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 49280 bytes double, 25420 bytes float (tests/test_calibrate.c prints it).
+ * sizeof (x86-64) = 52160 bytes double, 26860 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;

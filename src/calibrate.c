@@ -694,7 +694,9 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
             freeze[j] = (w->x[j] <= param_lo(j) + PST_R(1e-6) * s && w->g[j] > PST_R(0.0)) ||
                         (w->x[j] >= param_hi(j) - PST_R(1e-6) * s && w->g[j] < PST_R(0.0));
         }
-        for (tries = 0; tries < PST_CALIB_MAX_TRIES && !accepted; tries++) {
+        for (tries = 0; tries < PST_CALIB_MAX_TRIES && !accepted &&
+                        out.evaluations < PST_CALIB_MAX_EVALS;
+             tries++) {
             pst_real smax = PST_R(0.0);
             if (lm_step(w, np, freeze, lambda) != 0) {
                 lambda *= PST_R(4.0);
@@ -726,7 +728,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
             if (!accepted) lambda *= PST_R(4.0);
         }
         if (!accepted) {
-            out.converged = 1;
+            out.converged = out.evaluations < PST_CALIB_MAX_EVALS;
             break;
         }
         for (j = 0; j < NP; j++) w->x[j] = w->xt[j];
@@ -737,7 +739,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
         {
             pst_real drop = cost - new_cost;
             cost = residuals(obs, n, w->angle, w->resid);
-            if (drop <= PST_R(1e-10) * cost || cost <= PST_R(1e-12) * (pst_real)n) {
+            if (drop <= PST_CALIB_REL_DROP * cost || cost <= PST_R(1e-12) * (pst_real)n) {
                 out.converged = 1;
                 break;
             }
