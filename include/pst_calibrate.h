@@ -32,10 +32,11 @@
  *    Intervals use Student's t (n - n_params degrees of freedom) when sigma is
  *    estimated, the normal 1.96 when it is given.
  *  - Next measurement: over the 40 metrics and whole curves (1..5 N*m in 1 N*m
- *    steps) at flexions PST_CALIB_CURVE_FLEXIONS, the one maximising the
+ *    steps) at flexions pst_calib_curve_flexion_deg (-15, 15, 75, 105), the one maximising the
  *    D-optimal gain log det(I + G C G^T / sigma^2); reported as the fraction by
- *    which it shrinks the parameter standard errors on (geometric) average,
- *    i.e. 1 - exp(-gain / (2 n_params)).
+ *    which it shrinks the axes of the parameter confidence ellipsoid
+ *    (geometric mean), 1 - exp(-gain / (2 n_params)). tests/test_calibrate.c
+ *    checks the prediction against the refit with the measurement added.
  */
 #ifndef PST_CALIBRATE_H
 #define PST_CALIBRATE_H
@@ -115,7 +116,8 @@ typedef struct pst_calib_next {
     pst_real flexion_deg;
     pst_real torque_Nm;
     pst_real gain;          /* 1 - (det C_after / det C_now)^(1/(2 n_params)), in [0, 1):
-                             * the geometric-mean shrink of the parameter standard errors */
+                             * how much the axes of the parameter confidence ellipsoid
+                             * shrink, geometric mean over the fitted parameters */
     pst_real log_det_gain;  /* log det(I + G C G^T / sigma^2), nats */
 } pst_calib_next;
 

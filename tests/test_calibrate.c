@@ -279,6 +279,82 @@ static void test_subset(void)
            (double)result.next.gain);
 }
 
+/* log det of the covariance D R D of a result's fitted parameters (Cholesky of R) */
+static double log_det_cov(const pst_calibrate_result *r)
+{
+    double l[PST_CALIB_PARAMS][PST_CALIB_PARAMS], ld = 0.0;
+    int i, j, k, np = r->n_params;
+    for (i = 0; i < np; i++) {
+        for (j = 0; j <= i; j++) {
+            double v = (double)r->correlation[i * PST_CALIB_PARAMS + j];
+            for (k = 0; k < j; k++) v -= l[i][k] * l[j][k];
+            if (i == j) {
+                if (!(v > 0.0)) return NAN;
+                l[i][i] = sqrt(v);
+            } else {
+                l[i][j] = v / l[j][j];
+            }
+        }
+        ld += 2.0 * log(l[i][i]) + 2.0 * log((double)r->std_error[i]);
+    }
+    return ld;
+}
+
+/* The advised next measurement's predicted gain is what adding it delivers:
+ * calibrate on the IE metrics at 0/30/60/90 deg (Table 4.3 set 2) with the noise
+ * given, add the advised measurement (noise-free truth), calibrate again and
+ * compare the shrink of the confidence region (det of the covariance, per
+ * parameter) with the prediction. */
+static void test_next_gain(void)
+{
+    pst_capsule_params nominal, truth_p;
+    pst_geometry g;
+    pst_capsule cap;
+    pst_laxity_metrics truth;
+    pst_observation o[PST_METRIC_COUNT + PST_CALIB_CURVE_POINTS];
+    pst_calibrate_options opt;
+    pst_calib_next next;
+    int use[PST_METRIC_COUNT], j, n, m, np;
+    double ld0, realised;
+    pst_geometry_nominal(&g);
+    pst_capsule_params_nominal(&nominal);
+    truth_p = nominal;
+    truth_p.stiffness[3] = PST_R(45.0);
+    truth_p.prestrain[5] = PST_R(0.6);
+    CHECK_RC(pst_capsule_init(&cap, &truth_p, &g, PST_SIDE_RIGHT), PST_OK);
+    CHECK_RC(pst_laxity_metrics_eval(&cap, &truth), PST_OK);
+    for (j = 0; j < PST_METRIC_COUNT; j++) {
+        int dof = j / 10, f = (j / 2) % 5;
+        use[j] = dof <= PST_DOF_ER && f != 2;
+    }
+    n = metric_obs(&truth, use, o);
+    memset(&opt, 0, sizeof opt);
+    opt.noise_deg = PST_R(0.5);
+    CHECK_RC(pst_calibrate(&g, &nominal, o, (unsigned)n, &opt, &work, &result, NULL), PST_OK);
+    ld0 = log_det_cov(&result);
+    next = result.next;
+    np = result.n_params;
+    /* the advised measurement, measured on the true capsule */
+    m = next.kind ? PST_CALIB_CURVE_POINTS : 1;
+    for (j = 0; j < m; j++) {
+        pst_real tq = next.kind ? (pst_real)(j + 1) : next.torque_Nm, a;
+        int st;
+        CHECK_RC(pst_laxity_curve(&cap, (pst_dof)next.dof, next.flexion_deg, &tq, 1, &a, &st), PST_OK);
+        CHECK(st == PST_OK);
+        o[n + j].dof = next.dof;
+        o[n + j].flexion_deg = next.flexion_deg;
+        o[n + j].torque_Nm = tq;
+        o[n + j].angle_deg = a;
+    }
+    CHECK_RC(pst_calibrate(&g, &nominal, o, (unsigned)(n + m), &opt, &work, &result, NULL), PST_OK);
+    realised = 1.0 - exp((log_det_cov(&result) - ld0) / (2.0 * np));
+    CHECK(next.gain > PST_R(0.0));
+    CHECK_NEAR(realised, next.gain, 0.05);
+    printf("ok next measurement after IE 0/30/60/90: %s %s at %g deg, predicted gain %.3f, "
+           "realised %.3f\n", next.kind ? "curve" : "metric", pst_dof_name((pst_dof)next.dof),
+           (double)next.flexion_deg, (double)next.gain, realised);
+}
+
 static void test_errors(void)
 {
     pst_capsule_params nominal, bad;
@@ -406,6 +482,7 @@ int main(void)
     test_noise_free();
     test_twist();
     test_subset();
+    test_next_gain();
     test_coverage();
     test_deterministic();
     return check_report("test_calibrate");

@@ -206,7 +206,9 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
         fprintf(out, "\nnext measurement: %s at %g deg flexion, %g N*m\n",
                 pst_dof_name((pst_dof)r->next.dof), (double)r->next.flexion_deg,
                 (double)r->next.torque_Nm);
-    fprintf(out, "  would shrink the parameter standard errors by %.1f%% on (geometric) average\n",
+    fprintf(out, "  would shrink the parameters' 95%% confidence region by %.1f%% per parameter\n"
+                 "  (geometric mean of its axes; D-optimal among the 40 metrics and curves at\n"
+                 "  -15, 15, 75, 105 deg flexion)\n",
             100.0 * (double)r->next.gain);
 }
 
@@ -239,7 +241,7 @@ int cmd_calibrate(int argc, char **argv)
     memset(&opt, 0, sizeof opt);
     for (rc = 0; rc < argc; rc++)
         if (strcmp(argv[rc], "--help") == 0 || strcmp(argv[rc], "-h") == 0) {
-            fputs(CMD_CALIBRATE_USAGE, stdout);
+            printf(CMD_CALIBRATE_USAGE);
             return CLI_EXIT_OK;
         }
     for (rc = 0; rc < argc; rc++) {

@@ -94,7 +94,7 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
             return -1;
         }
         for (i = 0; i < MSR_PCS; i++) {
-            char field[8];
+            char field[16];
             snprintf(field, sizeof field, "pc%d", i + 1);
             if (number_field(name, line, field, f[i], -MSR_PC_LIMIT, MSR_PC_LIMIT, 0, &d->pcs[i]) != 0)
                 return -1;
