@@ -355,6 +355,52 @@ static void test_next_gain(void)
            (double)next.flexion_deg, (double)next.gain, realised);
 }
 
+/* Whole curves (several torques per dof and flexion: one laxity scan each) and
+ * the ratio pre-strain convention, noise-free: recovered to <= 0.2 deg. */
+static void test_curves_ratio(void)
+{
+    pst_capsule_params start, truth_p;
+    pst_geometry g;
+    pst_capsule cap;
+    pst_observation o[64];
+    int d, f, t, j, n = 0;
+    static const pst_real flex[3] = {PST_R(0.0), PST_R(45.0), PST_R(90.0)};
+    pst_geometry_nominal(&g);
+    pst_capsule_params_nominal(&start);
+    start.convention = PST_PRESTRAIN_RATIO;
+    for (j = 0; j < 6; j++) start.prestrain[j] = (pst_real)(0.5 * (1.0 + (double)start.prestrain[j]));
+    truth_p = start;
+    truth_p.stiffness[0] = PST_R(70.0);
+    truth_p.prestrain[3] = truth_p.prestrain[3] + PST_R(0.03);
+    CHECK_RC(pst_capsule_init(&cap, &truth_p, &g, PST_SIDE_RIGHT), PST_OK);
+    for (d = 0; d < 4; d++)
+        for (f = 0; f < 3; f++)
+            for (t = 0; t < 5; t++) {
+                pst_real tq = (pst_real)(t + 1), a;
+                int st;
+                CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, flex[f], &tq, 1, &a, &st), PST_OK);
+                if (st != PST_OK) continue;
+                /* interleave the order: the grouping must not depend on it */
+                o[n].dof = d;
+                o[n].flexion_deg = flex[f];
+                o[n].torque_Nm = tq;
+                o[n].angle_deg = a;
+                n++;
+            }
+    for (j = 0; j + 7 < n; j += 7) { /* shuffle deterministically */
+        pst_observation tmp = o[j];
+        o[j] = o[n - 1 - j];
+        o[n - 1 - j] = tmp;
+    }
+    CHECK(n >= 40);
+    CHECK_RC(pst_calibrate(&g, &start, o, (unsigned)n, NULL, &work, &result, NULL), PST_OK);
+    CHECK((double)result.rmse_deg <= 0.2);
+    CHECK(result.params.convention == PST_PRESTRAIN_RATIO);
+    for (j = 0; j < n; j++) CHECK_NEAR(result.fitted_deg[j], o[j].angle_deg, 0.2);
+    printf("ok curves, ratio convention: %d points, rmse %.5f deg, k1 %.2f (truth 70)\n", n,
+           (double)result.rmse_deg, (double)result.params.stiffness[0]);
+}
+
 static void test_errors(void)
 {
     pst_capsule_params nominal, bad;
@@ -483,6 +529,7 @@ int main(void)
     test_twist();
     test_subset();
     test_next_gain();
+    test_curves_ratio();
     test_coverage();
     test_deterministic();
     return check_report("test_calibrate");
