@@ -188,7 +188,8 @@ static void test_twist(void)
 }
 
 /* 0.5 deg noise: the 95 % bands cover the true laxity and the true (determined)
- * parameters at a rate inside [0.88, 0.99] (small study; bench: >= 200). */
+ * parameters at a rate inside [0.90, 0.99], the issue target (small study; bench:
+ * >= 200). Scaling the covariance by 0.6 or 1.6 makes it fail. */
 static void test_coverage(void)
 {
     enum { N = 40 };
@@ -234,8 +235,8 @@ static void test_coverage(void)
     CHECK(nm > 0 && np > 0);
     if (nm > 0 && np > 0) {
         double fm = (double)cm / (double)nm, fp = (double)cp / (double)np;
-        CHECK(fm >= 0.88 && fm <= 0.99);
-        CHECK(fp >= 0.88 && fp <= 0.99);
+        CHECK(fm >= 0.90 && fm <= 0.99);
+        CHECK(fp >= 0.90 && fp <= 0.99);
         printf("ok coverage, 0.5 deg noise, %d specimens: laxity %.3f (%ld/%ld), determined "
                "parameters %.3f (%ld/%ld)\n", N, fm, cm, nm, fp, cp, np);
     }
