@@ -3,6 +3,7 @@
  * coverage study with 0.5 deg noise, argument checking and the work bounds.
  * The big coverage study (>= 200 specimens) is benchmarks/bench_calibrate.c. */
 #include <string.h>
+#include <time.h>
 
 #include "check.h"
 #include "population.h"
@@ -122,7 +123,8 @@ static void test_noise_free(void)
     enum { N = 8 };
     pst_capsule_params trials[N], nominal;
     pst_geometry g;
-    double worst = 0.0, worst_start = 0.0;
+    double worst = 0.0, worst_start = 0.0, cpu = 0.0;
+    clock_t c0;
     int i, j;
     pst_geometry_nominal(&g);
     pst_capsule_params_nominal(&nominal);
@@ -136,7 +138,9 @@ static void test_noise_free(void)
         CHECK_RC(pst_capsule_init(&cap, &trials[i], &g, PST_SIDE_RIGHT), PST_OK);
         CHECK_RC(pst_laxity_metrics_eval(&cap, &truth), PST_OK);
         n = metric_obs(&truth, NULL, o);
+        c0 = clock();
         CHECK_RC(pst_calibrate(&g, &nominal, o, (unsigned)n, NULL, &work, &result, NULL), PST_OK);
+        cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
         for (j = 0; j < PST_METRIC_COUNT; j++) {
             if (truth.status[j] != PST_OK) continue;
             CHECK(result.metric_status[j] == PST_OK);
@@ -148,13 +152,17 @@ static void test_noise_free(void)
         CHECK(se <= 0.2);
         CHECK((double)result.rmse_deg <= 0.2);
         CHECK(result.rmse_deg <= result.start_rmse_deg);
-        CHECK(result.evaluations <= 1 + PST_CALIB_MAX_ITER * PST_CALIB_MAX_TRIES);
+        CHECK(result.evaluations <= PST_CALIB_MAX_EVALS);
+        CHECK(result.converged == 1);
         if (se > worst) worst = se;
         if ((double)result.start_rmse_deg > worst_start) worst_start = (double)result.start_rmse_deg;
     }
+    /* the time target (<= 50 ms per specimen), in CPU time, generous enough for
+     * the sanitizer build; bench_calibrate reports the real figures */
+    CHECK(cpu / N <= 0.050);
     printf("ok noise-free held-out (%d specimens, seed %u): worst laxity RMSE %.4f deg after "
-           "refinement (start, nominal params: worst %.2f deg)\n",
-           N, HELDOUT_SEED, worst, worst_start);
+           "refinement (start, nominal params: worst %.2f deg); %.2f ms CPU per fit\n",
+           N, HELDOUT_SEED, worst, worst_start, 1e3 * cpu / N);
 }
 
 /* Twist fitted too: a specimen with twist 45 deg from the nominal 33.5. */
