@@ -667,6 +667,41 @@ printf '\357\273\277# a remark = with an equals sign\r\ndof , flexion_deg , torq
 run_ok "measured: BOM, CRLF, blanks, comments" calibrate --measured "$T/crlf.csv" --format json
 check "measured: 2 rows read" json_check "$T/out" 'd["n_measurements"] == 2'
 check "--help lists calibrate" grep -q '^  calibrate ' "$T/help"
+# fuzz the reader: 100 deterministic mutations of a valid file; every run exits 0 or 1,
+# an error names the file, and no output contains nan
+calib_fuzz() {
+    has_python || return 1
+    python3 - "$T" <<'PYEOF' || return 1
+import random, sys
+T = sys.argv[1]
+base = open(T + "/m.csv", "rb").read()
+random.seed(5)
+alphabet = b"0123456789.,-+eE# =\r\n\t\x00abirdfx"
+for i in range(100):
+    b = bytearray(base)
+    for _ in range(random.randint(1, 4)):
+        op = random.randint(0, 2)
+        pos = random.randrange(len(b))
+        if op == 0: b[pos] = random.choice(alphabet)
+        elif op == 1: del b[pos:pos + random.randint(1, 20)]
+        else: b[pos:pos] = bytes(random.choice(alphabet) for _ in range(random.randint(1, 5)))
+    open("%s/fz%03d.csv" % (T, i), "wb").write(bytes(b))
+PYEOF
+    i=0
+    while [ $i -lt 100 ]; do
+        f=$(printf '%s/fz%03d.csv' "$T" $i)
+        "$PST" calibrate --measured "$f" --format json >"$T/fz.out" 2>"$T/fz.err"
+        r=$?
+        case $r in
+        0) grep -qi nan "$T/fz.out" && { echo "fuzz $i: nan in output"; return 1; } ;;
+        1) grep -q "^pst: $f" "$T/fz.err" || { echo "fuzz $i: error without the file name: $(head -n 1 "$T/fz.err")"; return 1; }
+           [ -s "$T/fz.out" ] && { echo "fuzz $i: partial output"; return 1; } ;;
+        *) echo "fuzz $i: exit $r"; return 1 ;;
+        esac
+        i=$((i + 1))
+    done
+}
+check "calibrate: 100 fuzzed measured files exit 0 or 1 cleanly" calib_fuzz
 # ============================================== calibrate (issue 5) end ====
 
 # ---------------------------------------------------------- write error ----
