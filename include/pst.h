@@ -10,5 +10,6 @@
 #include "pst_laxity.h"
 #include "pst_shape.h"
 #include "pst_predict.h"
+#include "pst_calibrate.h"
 
 #endif /* PST_H */
