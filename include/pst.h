@@ -8,5 +8,7 @@
 #include "pst_fibre.h"
 #include "pst_capsule.h"
 #include "pst_laxity.h"
+/* new module headers go above this line: pst_abi.h names every public struct */
+#include "pst_abi.h"
 
 #endif /* PST_H */

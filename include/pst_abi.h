@@ -1,0 +1,78 @@
+/*
+ * pst_abi.h - ABI discipline for callers that do not see pst's headers at
+ * compile time of the library they load (ctypes, other languages, a firmware
+ * image linked against a prebuilt library).
+ *
+ * A caller checks once, at start-up, that the struct sizes it was built with
+ * (or mirrors by hand) match the library it loaded:
+ *
+ *     static const unsigned long sizes[] = PST_ABI_SIZES;
+ *     int rc = pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_SIZES_COUNT);
+ *
+ * or, from C, simply PST_ABI_CHECK(). A float caller loading a double library
+ * (or the other way round) fails on the first entry, sizeof(pst_real).
+ *
+ * Rules (append-only, so a caller built against an older header still checks
+ * the part it knows):
+ *  - pst_abi_kind values are never renumbered; a new public struct gets the
+ *    next value and an entry at the end of PST_ABI_SIZES;
+ *  - PST_ABI_VERSION is bumped whenever an existing public struct changes
+ *    layout or an existing function changes signature or meaning.
+ * This header is included last by pst.h: PST_ABI_SIZES names every struct.
+ */
+#ifndef PST_ABI_H
+#define PST_ABI_H
+
+#include "pst_laxity.h"
+
+/* Version of the binary interface (struct layouts, signatures). */
+#define PST_ABI_VERSION 1
+
+/* What pst_abi_sizeof reports. Values are stable (append only). */
+typedef enum pst_abi_kind {
+    PST_ABI_REAL = 0,            /* sizeof(pst_real): 8 double, 4 float */
+    PST_ABI_FIBRE_LAW_OUT = 1,   /* pst_fibre_law_out */
+    PST_ABI_PATH = 2,            /* pst_path */
+    PST_ABI_FIBRE = 3,           /* pst_fibre */
+    PST_ABI_RIGID = 4,           /* pst_rigid */
+    PST_ABI_BUNDLE_LOAD = 5,     /* pst_bundle_load */
+    PST_ABI_CAPSULE_PARAMS = 6,  /* pst_capsule_params */
+    PST_ABI_ELLIPSE = 7,         /* pst_ellipse */
+    PST_ABI_GEOMETRY = 8,        /* pst_geometry */
+    PST_ABI_CAPSULE = 9,         /* pst_capsule */
+    PST_ABI_POSE = 10,           /* pst_pose */
+    PST_ABI_CAPSULE_LOAD = 11,   /* pst_capsule_load */
+    PST_ABI_LAXITY_METRICS = 12  /* pst_laxity_metrics */
+    /* next: 13 (add here and at the end of PST_ABI_SIZES) */
+} pst_abi_kind;
+
+/* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
+#define PST_ABI_SIZES                                                                  \
+    {                                                                                  \
+        sizeof(pst_real), sizeof(pst_fibre_law_out), sizeof(pst_path), sizeof(pst_fibre), \
+            sizeof(pst_rigid), sizeof(pst_bundle_load), sizeof(pst_capsule_params),       \
+            sizeof(pst_ellipse), sizeof(pst_geometry), sizeof(pst_capsule),               \
+            sizeof(pst_pose), sizeof(pst_capsule_load), sizeof(pst_laxity_metrics)        \
+    }
+/* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
+#define PST_ABI_SIZES_COUNT 13
+
+/* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
+unsigned long pst_abi_sizeof(int kind);
+
+/* PST_ABI_VERSION of the linked library. */
+int pst_abi_version(void);
+
+/* Compare the caller's ABI with the linked library's. sizes[i] is the caller's
+ * size of kind i, for i < n; n may be smaller than the library's count (an
+ * older caller checks what it knows) but not larger.
+ * Errors: PST_E_NULL (sizes NULL with n > 0), PST_E_UNSUPPORTED (abi_version
+ * differs, n larger than the library knows, or a size differs). */
+PST_NODISCARD int pst_abi_check(int abi_version, const unsigned long *sizes, unsigned n);
+
+/* The check with the including translation unit's own sizes (a C99
+ * compound literal of PST_ABI_SIZES): if (PST_ABI_CHECK() != PST_OK) ... */
+#define PST_ABI_CHECK() \
+    pst_abi_check(PST_ABI_VERSION, (const unsigned long[])PST_ABI_SIZES, PST_ABI_SIZES_COUNT)
+
+#endif /* PST_ABI_H */

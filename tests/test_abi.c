@@ -1,0 +1,37 @@
+/* test_abi.c - pst_abi.h: sizes reported by the library match this
+ * translation unit's, and mismatches are refused. */
+#include "check.h"
+#include "pst.h"
+
+int main(void)
+{
+    static const unsigned long sizes[] = PST_ABI_SIZES;
+    unsigned long bad[PST_ABI_SIZES_COUNT];
+    unsigned i;
+    CHECK(sizeof sizes / sizeof sizes[0] == PST_ABI_SIZES_COUNT);
+    for (i = 0; i < PST_ABI_SIZES_COUNT; i++) {
+        CHECK(pst_abi_sizeof((int)i) == sizes[i]);
+        CHECK(sizes[i] > 0);
+        bad[i] = sizes[i];
+    }
+    CHECK(pst_abi_sizeof(PST_ABI_REAL) == sizeof(pst_real));
+    CHECK(pst_abi_sizeof(PST_ABI_CAPSULE) == sizeof(pst_capsule));
+    CHECK(pst_abi_sizeof(-1) == 0);
+    CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
+    CHECK(pst_abi_version() == PST_ABI_VERSION);
+    CHECK_RC(PST_ABI_CHECK(), PST_OK);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_SIZES_COUNT), PST_OK);
+    /* an older caller knowing only the first kinds */
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, 1), PST_OK);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 0), PST_OK);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 1), PST_E_NULL);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION + 1, sizes, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_SIZES_COUNT + 1), PST_E_UNSUPPORTED);
+    /* a float caller on a double library (or the reverse) */
+    bad[PST_ABI_REAL] = sizeof(pst_real) == 8 ? 4 : 8;
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    bad[PST_ABI_REAL] = sizes[PST_ABI_REAL];
+    bad[PST_ABI_CAPSULE] += 8;
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    return check_report("test_abi");
+}
