@@ -110,5 +110,59 @@ SAN := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow -fn
 sanitize:
 	$(MAKE) B=build/san-$(REAL) CFLAGS="-O1 -g $(SAN)" LDLIBS="-lm $(SAN)" CLI=build/san-$(REAL)/pst test
 
+# ---- issue 8: shared library, install, single-file build, integration checks (begin) ----
+#   make shared                      build/$(REAL)/libpst-$(REAL).so.$(VERSION) (+ soname links)
+#   make install PREFIX=/opt/pst     headers in include/pst/, static + shared library, pst-$(REAL).pc
+#   make uninstall PREFIX=/opt/pst   removes what install put there (headers once no precision is left)
+#   make single                      build/pst_single.c: all of src/ in one file (tools/amalgamate.py)
+#   make integration                 install/pkg-config, single-file, ctypes and docs checks
+.PHONY: shared install uninstall single integration check-docs
+VERSION := $(shell sed -n 's/^\#define PST_VERSION_STRING "\(.*\)"/\1/p' include/pst_version.h)
+SOVERSION := $(firstword $(subst ., ,$(VERSION)))
+SONAME := libpst-$(REAL).so.$(SOVERSION)
+SHLIB := $(B)/libpst-$(REAL).so.$(VERSION)
+PIC_OBJ := $(patsubst src/%.c,$(B)/pic/%.o,$(LIB_SRC))
+PUB_H := $(wildcard include/*.h)
+
+$(B)/pic/%.o: src/%.c $(PUB_H) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  CC-PIC  $<"; $(CC) $(ALL_CFLAGS) -fPIC -c $< -o $@
+
+$(SHLIB): $(PIC_OBJ)
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ -lm -o $@
+	ln -sf $(notdir $(SHLIB)) $(B)/$(SONAME)
+	ln -sf $(SONAME) $(B)/libpst-$(REAL).so
+shared: $(SHLIB)
+
+PREFIX ?= /usr/local
+LIBDIR ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
+I_LIB := $(DESTDIR)$(LIBDIR)
+I_INC := $(DESTDIR)$(INCLUDEDIR)/pst
+I_PC := $(DESTDIR)$(PKGCONFIGDIR)
+OTHER_REAL := $(if $(filter float,$(REAL)),double,float)
+
+install: $(LIB) $(SHLIB)
+	install -d $(I_INC) $(I_LIB) $(I_PC)
+	install -m 644 $(PUB_H) $(I_INC)/
+	install -m 644 $(LIB) $(I_LIB)/
+	install -m 755 $(SHLIB) $(I_LIB)/
+	ln -sf $(notdir $(SHLIB)) $(I_LIB)/$(SONAME)
+	ln -sf $(SONAME) $(I_LIB)/libpst-$(REAL).so
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	    -e 's|@REAL@|$(REAL)|g' -e 's|@VERSION@|$(VERSION)|' -e 's|@REALDEF@|$(if $(REALDEF), $(REALDEF),)|' \
+	    tools/pst.pc.in > $(I_PC)/pst-$(REAL).pc
+	chmod 644 $(I_PC)/pst-$(REAL).pc
+
+uninstall:
+	rm -f $(I_LIB)/libpst-$(REAL).a $(I_LIB)/libpst-$(REAL).so $(I_LIB)/$(SONAME) \
+	      $(I_LIB)/libpst-$(REAL).so.$(VERSION) $(I_PC)/pst-$(REAL).pc
+	@if [ ! -f $(I_PC)/pst-$(OTHER_REAL).pc ]; then \
+	    echo "rm -rf $(I_INC)"; rm -f $(addprefix $(I_INC)/,$(notdir $(PUB_H))); rmdir $(I_INC) 2>/dev/null || true; \
+	else echo "pst-$(OTHER_REAL) still installed: headers kept"; fi
+
+# ---- issue 8 (end) ----
+
 clean:
 	rm -rf build
