@@ -162,6 +162,11 @@ uninstall:
 	    echo "rm -rf $(I_INC)"; rm -f $(addprefix $(I_INC)/,$(notdir $(PUB_H))); rmdir $(I_INC) 2>/dev/null || true; \
 	else echo "pst-$(OTHER_REAL) still installed: headers kept"; fi
 
+# one .c with every module, for projects that drop sources in (needs python3)
+single: build/pst_single.c
+build/pst_single.c: $(LIB_SRC) $(wildcard src/*.h) tools/amalgamate.py
+	python3 tools/amalgamate.py -o $@
+
 # ---- issue 8 (end) ----
 
 clean:
