@@ -167,6 +167,13 @@ single: build/pst_single.c
 build/pst_single.c: $(LIB_SRC) $(wildcard src/*.h) tools/amalgamate.py
 	python3 tools/amalgamate.py -o $@
 
+# user-side checks: install + pkg-config, single-file, ctypes, docs (README "Installing and linking")
+$(B)/integration/probe: tests/integration/probe.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) $< $(LIB) $(LDLIBS) -o $@
+integration: $(LIB) $(SHLIB) $(B)/integration/probe
+	@CC="$(CC)" MAKE="$(MAKE)" sh tests/integration/run.sh "$(REAL)" "$(SHLIB)" "$(B)/integration/probe"
+
 # ---- issue 8 (end) ----
 
 clean:

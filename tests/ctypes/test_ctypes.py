@@ -1,0 +1,229 @@
+#!/usr/bin/env python3
+"""pst's C ABI from Python's standard ctypes (no third-party packages).
+
+    python3 tests/ctypes/test_ctypes.py LIBPST_SO PROBE
+
+LIBPST_SO: the shared library (build/REAL/libpst-REAL.so.X.Y.Z); its scalar type
+is read from the library itself (pst_abi_sizeof(PST_ABI_REAL)).
+PROBE: tests/integration/probe.c built for the same precision; its output is
+the C side of every comparison.
+
+1. Every mirrored struct below has the size the library reports
+   (pst_abi_sizeof), and pst_abi_check accepts the whole table: the check a
+   tablet app does once at start-up.
+2. Each CASE calls the library through ctypes and compares with the probe,
+   exactly (the same compiled code; %.17g round-trips).
+
+Adding a module (prediction, envelope): mirror its structs in make_types(),
+append them to ABI_KINDS in pst_abi_kind order, declare the functions in
+PROTOTYPES, add a print_* line to probe.c and a @case function here.
+Ends with "test_ctypes (REAL): N passed, N failed"; exit 0 only if none failed.
+"""
+import ctypes as C
+import subprocess
+import sys
+
+# mirrored from the headers (defaults of include/pst_config.h)
+PST_ABI_VERSION = 1
+PST_SECTORS = 6
+PST_FIBRES_PER_SECTOR = 6
+PST_CAPSULE_FIBRES = PST_SECTORS * PST_FIBRES_PER_SECTOR
+PST_METRIC_COUNT = 40
+PST_OK, PST_E_NULL, PST_E_UNSUPPORTED = 0, -1, -10
+PST_SIDE_RIGHT = 0
+
+passed = 0
+failed = 0
+
+
+def check(cond, what):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL: " + what)
+
+
+def make_types(real):
+    """ctypes mirrors of the public structs, for pst_real = real."""
+    def s(name, fields):
+        return type(name, (C.Structure,), {"_fields_": fields})
+
+    t = {}
+    t["pst_fibre_law_out"] = s("pst_fibre_law_out", [("tension", real), ("slope", real), ("energy", real)])
+    t["pst_path"] = s("pst_path", [("length", real), ("dl_db", real * 3), ("wrap_arc", real),
+                                   ("wrapped", C.c_int)])
+    t["pst_fibre"] = s("pst_fibre", [("origin", real * 3), ("insertion", real * 3)] +
+                       [(n, real) for n in ("slack_length", "strain_length", "stiffness", "radius",
+                                            "origin_norm", "insertion_norm", "tangent_origin",
+                                            "tangent_insertion", "wrap_angle", "cos_wrap")] +
+                       [("group", C.c_int), ("wraps", C.c_int)])
+    t["pst_rigid"] = s("pst_rigid", [("rotation", real * 9), ("translation", real * 3)])
+    t["pst_bundle_load"] = s("pst_bundle_load", [("force", real * 3), ("moment", real * 3),
+                                                 ("energy", real)])
+    t["pst_capsule_params"] = s("pst_capsule_params", [
+        ("stiffness", real * PST_SECTORS), ("prestrain", real * PST_SECTORS),
+        ("twist_deg", real), ("convention", C.c_int)])
+    t["pst_ellipse"] = s("pst_ellipse", [("centre", real * 3), ("inclination_deg", real),
+                                         ("version_deg", real), ("semi_ref", real),
+                                         ("semi_perp", real)])
+    t["pst_geometry"] = s("pst_geometry", [("rim", t["pst_ellipse"]), ("femoral", t["pst_ellipse"]),
+                                           ("wrap_diameter", real)])
+    t["pst_capsule"] = s("pst_capsule", [("fibre", t["pst_fibre"] * PST_CAPSULE_FIBRES),
+                                         ("wrap_radius", real), ("side", C.c_int),
+                                         ("ready", C.c_int)])
+    t["pst_pose"] = s("pst_pose", [("flexion_deg", real), ("adduction_deg", real),
+                                   ("internal_rotation_deg", real)])
+    t["pst_capsule_load"] = s("pst_capsule_load", [
+        ("flexion_Nm", real), ("adduction_Nm", real), ("internal_rotation_Nm", real),
+        ("moment_Nm", real * 3), ("energy_J", real), ("max_tension_N", real)])
+    t["pst_laxity_metrics"] = s("pst_laxity_metrics", [("angle_deg", real * PST_METRIC_COUNT),
+                                                       ("status", C.c_int * PST_METRIC_COUNT)])
+    # TODO(prediction, envelope): mirror their structs here
+    return t
+
+
+# pst_abi_kind order (include/pst_abi.h); None = the scalar itself
+ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "pst_bundle_load",
+             "pst_capsule_params", "pst_ellipse", "pst_geometry", "pst_capsule", "pst_pose",
+             "pst_capsule_load", "pst_laxity_metrics"]
+
+
+def PROTOTYPES(t, real):
+    P = C.POINTER
+    return {
+        "pst_abi_sizeof": (C.c_ulong, [C.c_int]),
+        "pst_abi_version": (C.c_int, []),
+        "pst_abi_check": (C.c_int, [C.c_int, P(C.c_ulong), C.c_uint]),
+        "pst_version_string": (C.c_char_p, []),
+        "pst_strerror": (C.c_char_p, [C.c_int]),
+        "pst_geometry_nominal": (None, [P(t["pst_geometry"])]),
+        "pst_capsule_params_nominal": (None, [P(t["pst_capsule_params"])]),
+        "pst_capsule_init": (C.c_int, [P(t["pst_capsule"]), P(t["pst_capsule_params"]),
+                                       P(t["pst_geometry"]), C.c_int]),
+        "pst_capsule_load_at": (C.c_int, [P(t["pst_capsule"]), P(t["pst_pose"]),
+                                          P(t["pst_capsule_load"])]),
+        "pst_laxity_metrics_eval": (C.c_int, [P(t["pst_capsule"]), P(t["pst_laxity_metrics"])]),
+        # TODO(prediction, envelope): declare their functions here
+    }
+
+
+def load(path):
+    lib = C.CDLL(path)
+    lib.pst_abi_sizeof.restype = C.c_ulong
+    lib.pst_abi_sizeof.argtypes = [C.c_int]
+    nreal = lib.pst_abi_sizeof(0)
+    real = {8: C.c_double, 4: C.c_float}.get(nreal)
+    if real is None:
+        sys.exit("test_ctypes: library reports sizeof(pst_real) = %d" % nreal)
+    t = make_types(real)
+    for name, (res, args) in PROTOTYPES(t, real).items():
+        fn = getattr(lib, name)
+        fn.restype = res
+        fn.argtypes = args
+    return lib, t, real
+
+
+def probe_output(probe):
+    """{key: [list of value lists]} from the probe's "key values..." lines."""
+    out = subprocess.run([probe], check=True, capture_output=True, text=True).stdout
+    d = {}
+    for line in out.splitlines():
+        key, *vals = line.split()
+        d.setdefault(key, []).append(vals)
+    return d
+
+
+CASES = []
+
+
+def case(fn):
+    CASES.append(fn)
+    return fn
+
+
+def nominal_capsule(lib, t):
+    g, p, cap = t["pst_geometry"](), t["pst_capsule_params"](), t["pst_capsule"]()
+    lib.pst_geometry_nominal(C.byref(g))
+    lib.pst_capsule_params_nominal(C.byref(p))
+    rc = lib.pst_capsule_init(C.byref(cap), C.byref(p), C.byref(g), PST_SIDE_RIGHT)
+    check(rc == PST_OK, "pst_capsule_init: %d" % rc)
+    return cap
+
+
+@case
+def abi(lib, t, real, ref):
+    sizes = []
+    for kind, name in enumerate(ABI_KINDS):
+        mine = C.sizeof(real if name is None else t[name])
+        theirs = lib.pst_abi_sizeof(kind)
+        check(mine == theirs, "sizeof %s: ctypes %d, library %d" % (name or "pst_real", mine, theirs))
+        check(int(ref["sizeof"][kind][1]) == theirs, "sizeof kind %d: probe and library" % kind)
+        sizes.append(mine)
+    # a newer library may know more kinds than mirrored here; never fewer
+    check(lib.pst_abi_sizeof(len(ABI_KINDS) - 1) != 0, "library knows every mirrored kind")
+    arr = (C.c_ulong * len(sizes))(*sizes)
+    check(lib.pst_abi_version() == PST_ABI_VERSION, "abi version")
+    check(lib.pst_abi_check(PST_ABI_VERSION, arr, len(sizes)) == PST_OK, "pst_abi_check accepts ctypes")
+    wrong = (C.c_ulong * len(sizes))(*sizes)
+    wrong[0] = 12 - sizes[0]  # the other precision
+    check(lib.pst_abi_check(PST_ABI_VERSION, wrong, len(sizes)) == PST_E_UNSUPPORTED,
+          "pst_abi_check refuses the other precision")
+    check(lib.pst_version_string().decode() == " ".join(ref["version"][0]), "version string")
+
+
+@case
+def errors(lib, t, real, ref):
+    p, g = t["pst_capsule_params"](), t["pst_geometry"]()
+    rc = lib.pst_capsule_init(None, C.byref(p), C.byref(g), PST_SIDE_RIGHT)
+    check(rc == PST_E_NULL, "init(NULL) = %d" % rc)
+    check(lib.pst_strerror(rc) == b"required pointer argument is NULL", "pst_strerror")
+
+
+@case
+def laxity_metrics(lib, t, real, ref):
+    cap = nominal_capsule(lib, t)
+    m = t["pst_laxity_metrics"]()
+    check(lib.pst_laxity_metrics_eval(C.byref(cap), C.byref(m)) == PST_OK, "metrics_eval")
+    rows = ref["metric"]
+    check(len(rows) == PST_METRIC_COUNT, "probe metrics count")
+    worst = 0.0
+    for i, angle, status in rows:
+        i = int(i)
+        worst = max(worst, abs(m.angle_deg[i] - float(angle)))
+        check(m.status[i] == int(status), "metric %d status" % i)
+    check(worst == 0.0, "metrics: ctypes vs C, max |diff| %.3g deg" % worst)
+
+
+@case
+def capsule_load(lib, t, real, ref):
+    cap = nominal_capsule(lib, t)
+    pose = t["pst_pose"](90.0, 0.0, 20.0)
+    ld = t["pst_capsule_load"]()
+    check(lib.pst_capsule_load_at(C.byref(cap), C.byref(pose), C.byref(ld)) == PST_OK, "load_at")
+    mine = [ld.flexion_Nm, ld.adduction_Nm, ld.internal_rotation_Nm] + list(ld.moment_Nm) + \
+           [ld.energy_J, ld.max_tension_N]
+    theirs = [float(v) for v in ref["load"][0]]
+    worst = max(abs(a - b) for a, b in zip(mine, theirs))
+    check(worst == 0.0, "load: ctypes vs C, max |diff| %.3g" % worst)
+
+
+# TODO(prediction): @case def prediction(...): pst_predict from PC scores, compare with probe "predict"
+# TODO(envelope):   @case def envelope(...): envelope check on the predicted capsule, probe "envelope"
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    lib, t, real = load(sys.argv[1])
+    ref = probe_output(sys.argv[2])
+    for fn in CASES:
+        fn(lib, t, real, ref)
+    name = "float" if real is C.c_float else "double"
+    print("test_ctypes (%s): %d passed, %d failed" % (name, passed, failed))
+    return 0 if failed == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
