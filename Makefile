@@ -174,6 +174,9 @@ $(B)/integration/probe: tests/integration/probe.c $(LIB)
 integration: $(LIB) $(SHLIB) $(B)/integration/probe
 	@CC="$(CC)" MAKE="$(MAKE)" sh tests/integration/run.sh "$(REAL)" "$(SHLIB)" "$(B)/integration/probe"
 
+# Cortex-M4F firmware example: make firmware, make firmware-run (qemu)
+include port/firmware/firmware.mk
+
 # ---- issue 8 (end) ----
 
 clean:

@@ -1,0 +1,106 @@
+/* main.c - pst on a Cortex-M4F, as navigation firmware would use it: every
+ * object in static memory (no heap), the ABI checked at start-up, the capsule
+ * built and its 40 laxity metrics evaluated, each step timed with the DWT
+ * cycle counter when the core has one.
+ *
+ * Output (semihosting console): "key value [unit]" lines, angles in
+ * millidegrees (no printf, so no float formatting and no heap), then
+ * "firmware: ok" and exit status 0. Exit status 1 when a pst call fails.
+ *
+ * TODO(prediction, envelope): when those modules land, the job becomes
+ *   pst_predict(PC scores -> params, geometry)   [shape model + regression]
+ *   pst_capsule_init(...)                          [as now]
+ *   pst_laxity_metrics_eval(...)                   [as now]
+ *   pst_envelope_...(capsule, ...)                 [dislocation-envelope decision]
+ * each between a cycles() pair like the steps below. */
+#include <pst.h>
+
+#include "fw.h"
+
+/* the whole model state: 2604 B capsule + 320 B metrics, in .bss */
+static pst_capsule capsule;
+static pst_laxity_metrics metrics;
+static pst_capsule_params params;
+static pst_geometry geometry;
+
+static int have_cycles;
+
+static uint32_t now(void) { return have_cycles ? pst_fw_cycles() : 0u; }
+
+static void report_cycles(const char *what, uint32_t t0, uint32_t t1)
+{
+    if (have_cycles) pst_fw_put_int(what, (long)(t1 - t0), "cycles");
+}
+
+static int fail(const char *what, int rc)
+{
+    pst_fw_puts(what);
+    pst_fw_puts(": ");
+    pst_fw_puts(pst_strerror(rc));
+    pst_fw_puts("\n");
+    return 1;
+}
+
+int main(void)
+{
+    static const pst_pose pose = {PST_R(90.0), PST_R(0.0), PST_R(20.0)};
+    pst_capsule_load load;
+    uint32_t t0, t1;
+    int i, rc, ok_count = 0;
+
+    pst_fw_puts("pst ");
+    pst_fw_puts(pst_version_string());
+    pst_fw_puts(" on Cortex-M4F\n");
+    if ((rc = PST_ABI_CHECK()) != PST_OK) return fail("pst_abi_check", rc);
+    pst_fw_put_int("sizeof(pst_capsule)", (long)sizeof capsule, "B");
+
+    have_cycles = pst_fw_cycles_start();
+    if (!have_cycles) pst_fw_puts("dwt: CYCCNT absent or not counting (emulator?): no cycle figures\n");
+
+    pst_geometry_nominal(&geometry);
+    pst_capsule_params_nominal(&params);
+    t0 = now();
+    rc = pst_capsule_init(&capsule, &params, &geometry, PST_SIDE_RIGHT);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_capsule_init", rc);
+    report_cycles("pst_capsule_init", t0, t1);
+
+    t0 = now();
+    rc = pst_capsule_load_at(&capsule, &pose, &load);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_capsule_load_at", rc);
+    report_cycles("pst_capsule_load_at", t0, t1);
+    pst_fw_put_int("load ir at 90 flex 20 ir", (long)(load.internal_rotation_Nm * PST_R(1000.0)), "mN*m");
+
+    t0 = now();
+    rc = pst_laxity_metrics_eval(&capsule, &metrics);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_laxity_metrics_eval", rc);
+    report_cycles("pst_laxity_metrics_eval", t0, t1);
+
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        char label[32] = "metric ";
+        int d = i / (PST_METRIC_FLEXIONS * PST_METRIC_TORQUES);
+        int f = (i / PST_METRIC_TORQUES) % PST_METRIC_FLEXIONS;
+        int t = i % PST_METRIC_TORQUES;
+        const char *name = pst_dof_name((pst_dof)d);
+        label[7] = name[0];
+        label[8] = name[1];
+        label[9] = ' ';
+        label[10] = (char)('0' + f);
+        label[11] = ' ';
+        label[12] = (char)('0' + t);
+        label[13] = '\0';
+        if (metrics.status[i] == PST_OK) {
+            ok_count++;
+            pst_fw_put_int(label, (long)(metrics.angle_deg[i] * PST_R(1000.0)), "mdeg");
+        } else {
+            pst_fw_put_int(label, (long)metrics.status[i], "status");
+        }
+    }
+    pst_fw_put_int("metrics ok", ok_count, "of 40");
+    pst_fw_put_int("stack used", (long)pst_fw_stack_used(), "B");
+    /* TODO(prediction, envelope): see the header comment */
+    pst_fw_puts("firmware: ok\n");
+    return 0;
+}
