@@ -6,6 +6,15 @@
 
 #include "pst.h"
 
+/* Library-internal functions shared between modules: not exported from the
+ * shared library (the exported set is exactly the headers' functions, checked
+ * by tests/integration/test_install.sh). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define PST_INTERNAL
+#endif
+
 #define PST_PI PST_R(3.14159265358979323846)
 #define PST_DEG (PST_PI / PST_R(180.0))
 
@@ -45,6 +54,6 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 }
 
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
-void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
+PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
 #endif /* PST_INTERNAL_H */

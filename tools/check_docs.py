@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Check that docs/reference.md covers the whole public API.
 
-    python3 tools/check_docs.py [--include include] [--doc docs/reference.md] [--selftest]
+    python3 tools/check_docs.py [--include include] [--doc docs/reference.md]
+    python3 tools/check_docs.py --list-symbols     (functions and objects of the headers)
 
 Public identifiers are read from every include/*.h (so a new header is covered
 without editing this script): functions, typedefs (structs and enums), enum
@@ -158,7 +159,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--include", default="include")
     ap.add_argument("--doc", default="docs/reference.md")
+    ap.add_argument("--list-symbols", action="store_true",
+                    help="print the functions and objects the headers declare, one per line")
     args = ap.parse_args()
+    if args.list_symbols:
+        names, _ = public_api(args.include)
+        for n in sorted(n for n, (kind, _) in names.items() if kind in ("function", "object")):
+            print(n)
+        return 0
     passed, failed, _ = check(args.include, args.doc)
     if selftest(args.include, args.doc):
         passed += 1

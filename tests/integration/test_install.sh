@@ -34,6 +34,12 @@ else
 fi
 check "headers in include/pst" test -f "$P/include/pst/pst.h"
 check "soname link" test -L "$P/lib/libpst-$REAL.so.0"
+check "SONAME is libpst-$REAL.so.0" sh -c "readelf -d '$P/lib/libpst-$REAL.so.0' | grep -q 'SONAME.*\[libpst-$REAL.so.0\]'"
+# the shared library exports exactly the functions and objects the headers declare
+nm -D --defined-only "$P/lib/libpst-$REAL.so.0" | awk '{print $3}' | sort >"$T/exported"
+python3 tools/check_docs.py --list-symbols | sort >"$T/declared"
+check "exported symbols = header declarations ($(comm -3 "$T/exported" "$T/declared" | tr -s ' \t\n' ' '))" \
+    cmp -s "$T/exported" "$T/declared"
 
 # reference: the same program against the build tree's static library
 REFDEF=; [ "$REAL" = float ] && REFDEF=-DPST_REAL_FLOAT
