@@ -159,7 +159,7 @@ uninstall:
 	rm -f $(I_LIB)/libpst-$(REAL).a $(I_LIB)/libpst-$(REAL).so $(I_LIB)/$(SONAME) \
 	      $(I_LIB)/libpst-$(REAL).so.$(VERSION) $(I_PC)/pst-$(REAL).pc
 	@if [ ! -f $(I_PC)/pst-$(OTHER_REAL).pc ]; then \
-	    echo "rm -rf $(I_INC)"; rm -f $(addprefix $(I_INC)/,$(notdir $(PUB_H))); rmdir $(I_INC) 2>/dev/null || true; \
+	    echo "removing the headers in $(I_INC)"; rm -f $(addprefix $(I_INC)/,$(notdir $(PUB_H))); rmdir $(I_INC) 2>/dev/null || true; \
 	else echo "pst-$(OTHER_REAL) still installed: headers kept"; fi
 
 # one .c with every module, for projects that drop sources in (needs python3)
