@@ -2,6 +2,13 @@
 #ifndef PST_H
 #define PST_H
 
+/* C++: C linkage for every declaration. <math.h> first, outside the block:
+ * C++'s <math.h> declares templates, which cannot have C linkage. */
+#include <math.h>
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #include "pst_config.h"
 #include "pst_status.h"
 #include "pst_version.h"
@@ -10,5 +17,9 @@
 #include "pst_laxity.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_H */

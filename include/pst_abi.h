@@ -70,9 +70,14 @@ int pst_abi_version(void);
  * differs, n larger than the library knows, or a size differs). */
 PST_NODISCARD int pst_abi_check(int abi_version, const unsigned long *sizes, unsigned n);
 
-/* The check with the including translation unit's own sizes (a C99
- * compound literal of PST_ABI_SIZES): if (PST_ABI_CHECK() != PST_OK) ... */
-#define PST_ABI_CHECK() \
-    pst_abi_check(PST_ABI_VERSION, (const unsigned long[])PST_ABI_SIZES, PST_ABI_SIZES_COUNT)
+/* The check with the including translation unit's own sizes:
+ * if (PST_ABI_CHECK() != PST_OK) ...  (a static inline function so that it is
+ * valid C99 and C++ alike). */
+#define PST_ABI_CHECK() pst_abi_check_here_()
+static inline int pst_abi_check_here_(void)
+{
+    static const unsigned long sizes[] = PST_ABI_SIZES;
+    return pst_abi_check(PST_ABI_VERSION, sizes, (unsigned)(sizeof sizes / sizeof sizes[0]));
+}
 
 #endif /* PST_ABI_H */

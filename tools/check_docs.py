@@ -6,7 +6,8 @@
 
 Public identifiers are read from every include/*.h (so a new header is covered
 without editing this script): functions, typedefs (structs and enums), enum
-constants, macros (include guards and names ending in '_' excepted), options
+constants, macros (include guards and names ending in '_' excepted; the same
+for functions), options
 tested with #ifdef/defined() and extern
 objects. Each must appear in a `code span` of the reference. Every struct's
 fields must appear as code spans in that struct's section (from the heading
@@ -69,7 +70,8 @@ def public_api(include_dir):
             names.setdefault(m.group(1), ("object", h))
         for m in re.finditer(r"\b([A-Za-z_]\w*)\s*\([^;{)]*(?:\([^)]*\)[^;{)]*)*\)\s*(?:__attribute__\s*\(\(.*?\)\)\s*)?;", flat):
             n = m.group(1)
-            if n not in ("sizeof", "__attribute__"):
+            # a trailing '_' marks an implementation detail (static inline behind a macro)
+            if n not in ("sizeof", "__attribute__") and not n.endswith("_"):
                 names.setdefault(n, ("function", h))
     return names, structs
 

@@ -61,6 +61,17 @@ check "static: no libpst NEEDED" sh -c "! readelf -d '$T/static' 2>/dev/null | g
 check "static output = build tree output" cmp -s "$T/ref.out" "$T/static.out"
 check "probe reports 40 metrics" test "$(grep -c '^metric ' "$T/static.out")" -eq 40
 
+# C++ (tablet apps): pst.h gives C linkage; the same probe compiled as C++
+case $CC in *clang*) CXX=${CXX:-clang++} ;; *) CXX=${CXX:-g++} ;; esac
+if command -v "$CXX" >/dev/null 2>&1; then
+    check "C++ build via pkg-config ($CXX)" $CXX -std=c++11 -Wall -Wextra -Wpedantic -Werror $cflags \
+        -x c++ tests/integration/probe.c -x none $libs -Wl,-rpath,"$libdir" -o "$T/cxx"
+    "$T/cxx" >"$T/cxx.out" 2>&1 || bad "C++ run"
+    check "C++ output = build tree output" cmp -s "$T/ref.out" "$T/cxx.out"
+else
+    echo "test_install: $CXX not found: C++ check skipped"
+fi
+
 # mixing precisions: the other precision's headers against this library builds
 # (C cannot see it) but PST_ABI_CHECK refuses it at start-up
 ocflags=$(pkg-config --cflags "pst-$OTHER")
