@@ -115,7 +115,8 @@ sanitize:
 #   make install PREFIX=/opt/pst     headers in include/pst/, static + shared library, pst-$(REAL).pc
 #   make uninstall PREFIX=/opt/pst   removes what install put there (headers once no precision is left)
 #   make single                      build/pst_single.c: all of src/ in one file (tools/amalgamate.py)
-#   make integration                 install/pkg-config, single-file, ctypes and docs checks
+#   make integration                 install/pkg-config, single-file, ctypes, guide and docs checks
+#   make check-docs                  docs/reference.md covers every name in include/*.h
 .PHONY: shared install uninstall single integration check-docs
 VERSION := $(shell sed -n 's/^\#define PST_VERSION_STRING "\(.*\)"/\1/p' include/pst_version.h)
 SOVERSION := $(firstword $(subst ., ,$(VERSION)))
@@ -173,6 +174,9 @@ $(B)/integration/probe: tests/integration/probe.c $(LIB)
 	$(CC) $(TOOL_CFLAGS) $< $(LIB) $(LDLIBS) -o $@
 integration: $(LIB) $(SHLIB) $(B)/integration/probe
 	@CC="$(CC)" MAKE="$(MAKE)" sh tests/integration/run.sh "$(REAL)" "$(SHLIB)" "$(B)/integration/probe"
+
+check-docs:
+	python3 tools/check_docs.py
 
 # Cortex-M4F firmware example: make firmware, make firmware-run (qemu)
 include port/firmware/firmware.mk
