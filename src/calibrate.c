@@ -63,11 +63,6 @@ static void x_to_params(const pst_real x[NP], int convention, pst_capsule_params
     p->convention = convention;
 }
 
-static pst_real dof_sign(int dof)
-{
-    return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
-}
-
 /*
  * Restoring torque T (N*m) at a rotation and its partials: dT/dtheta per
  * degree, dT/dk per N/mm, dT/dp per unit pre-strain, per sector.
@@ -148,7 +143,7 @@ static int torque_partials(const pst_capsule *cap, const pst_capsule_params *p, 
         sp[s] += dtdp * ae;
         sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
     }
-    sgn = dof_sign(dof) * PST_R(1e-3);
+    sgn = pst_dof_sign((int)dof) * PST_R(1e-3);
     *T = PST_R(0.0);
     for (s = 0; s < NS; s++) {
         *T += sgn * st[s];

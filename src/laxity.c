@@ -20,14 +20,9 @@ const char *pst_dof_name(pst_dof dof)
 static int dof_valid(pst_dof dof) { return (unsigned)dof <= (unsigned)PST_DOF_AB; }
 
 /* +1 when the dof's direction is the positive joint coordinate */
-static pst_real dof_sign(pst_dof dof)
-{
-    return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
-}
-
 static void make_pose(pst_dof dof, pst_real flexion, pst_real angle, pst_pose *pose)
 {
-    pst_real q = dof_sign(dof) * angle;
+    pst_real q = pst_dof_sign((int)dof) * angle;
     pose->flexion_deg = flexion;
     pose->adduction_deg = (dof == PST_DOF_AD || dof == PST_DOF_AB) ? q : PST_R(0.0);
     pose->internal_rotation_deg = (dof == PST_DOF_IR || dof == PST_DOF_ER) ? q : PST_R(0.0);
@@ -54,7 +49,7 @@ static int restoring(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_
     int rc;
     make_pose(dof, flexion, angle, &pose);
     if ((rc = pst_capsule_load_at(cap, &pose, &load)) != PST_OK) return rc;
-    *out = -dof_sign(dof) * ((dof == PST_DOF_IR || dof == PST_DOF_ER) ? load.internal_rotation_Nm
+    *out = -pst_dof_sign((int)dof) * ((dof == PST_DOF_IR || dof == PST_DOF_ER) ? load.internal_rotation_Nm
                                                                        : load.adduction_Nm);
     return PST_OK;
 }

@@ -6,6 +6,15 @@
 
 #include "pst.h"
 
+/* Library-internal functions shared between modules: not exported from the
+ * shared library (the exported set is exactly the headers' functions, checked
+ * by tests/integration/test_install.sh). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define PST_INTERNAL
+#endif
+
 #define PST_PI PST_R(3.14159265358979323846)
 #define PST_DEG (PST_PI / PST_R(180.0))
 
@@ -33,6 +42,13 @@ static inline void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real
 
 static inline pst_real pst_norm3(const pst_real v[3]) { return PST_M(sqrt)(pst_dot3(v, v)); }
 
+/* +1 for the dofs whose rotation is a positive joint coordinate (IR, AD),
+ * -1 for ER and AB: the angle in a dof's direction times this is the coordinate. */
+static inline pst_real pst_dof_sign(int dof)
+{
+    return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
+}
+
 /* out = m * v, m row-major 3x3 */
 static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
 {
@@ -45,6 +61,6 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 }
 
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
-void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
+PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
 #endif /* PST_INTERNAL_H */
