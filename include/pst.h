@@ -8,5 +8,7 @@
 #include "pst_fibre.h"
 #include "pst_capsule.h"
 #include "pst_laxity.h"
+#include "pst_implant.h"
+#include "pst_envelope.h"
 
 #endif /* PST_H */

@@ -17,7 +17,8 @@ typedef enum pst_status {
     PST_E_PRELOADED = -8,   /* capsule exceeds the torque already at the start of the laxity scan (-PST_LAXITY_NEG_DEG) */
     PST_E_NUMERIC = -9,     /* an internal result was not finite (should not happen) */
     PST_E_UNSUPPORTED = -10,/* feature not available in this build */
-    PST_E_PARSE = -11       /* malformed text input (CLI parsers) */
+    PST_E_PARSE = -11,      /* malformed text input (CLI parsers) */
+    PST_E_IMPINGED = -12    /* the neck impinges already at the start of a search */
 } pst_status;
 
 /* Human-readable, static, never NULL; unknown codes give "unknown status". */

@@ -16,6 +16,7 @@ const char *pst_strerror(int status)
     case PST_E_NUMERIC: return "internal result not finite";
     case PST_E_UNSUPPORTED: return "not supported by this build";
     case PST_E_PARSE: return "malformed input";
+    case PST_E_IMPINGED: return "the neck impinges already at the start of the search";
     default: return "unknown status";
     }
 }

@@ -1,0 +1,240 @@
+/* implant.c - implant description, closed-form neck-on-liner impingement, and the
+ * calibrated capsule placed on an implant. Conventions in pst_implant.h. */
+#include "pst_internal.h"
+
+void pst_implant_nominal(pst_implant *im)
+{
+    if (im == NULL) return;
+    im->cup_inclination_deg = PST_R(40.0);
+    im->cup_anteversion_deg = PST_R(20.0);
+    im->stem_anteversion_deg = PST_R(15.0);
+    im->neck_shaft_deg = PST_R(124.1);
+    im->head_diameter_mm = PST_R(22.0);
+    im->neck_diameter_mm = PST_R(12.0);
+    im->lip_height_mm = PST_R(2.5);
+    im->lip_position_deg = PST_R(45.0);
+    im->outer_diameter_mm = PST_R(38.0);
+    im->head_offset_mm = PST_R(0.0);
+    im->bone_flexion_max_deg = PST_R(120.0);
+    im->bone_extension_max_deg = PST_R(40.0);
+    im->bone_ir_max_deg = PST_R(60.0);
+    im->bone_er_max_deg = PST_R(60.0);
+    im->liner = PST_LINER_DUAL_MOBILITY; /* as the Chapter-3 hips */
+    im->bone_limits = 0;
+}
+
+static int in(pst_real v, pst_real lo, pst_real hi) { return v >= lo && v <= hi; }
+
+/* radius the neck articulates against at the limiting rim */
+static pst_real limiting_radius(const pst_implant *im)
+{
+    return PST_R(0.5) * (im->liner == PST_LINER_DUAL_MOBILITY ? im->outer_diameter_mm
+                                                               : im->head_diameter_mm);
+}
+
+static pst_real acos_deg(pst_real c) { return PST_M(acos)(c) / PST_DEG; }
+static pst_real asin_deg(pst_real s) { return PST_M(asin)(s) / PST_DEG; }
+
+int pst_implant_check(const pst_implant *im)
+{
+    int i;
+    if (im == NULL) return PST_E_NULL;
+    {
+        const pst_real v[14] = {im->cup_inclination_deg, im->cup_anteversion_deg,
+                                im->stem_anteversion_deg, im->neck_shaft_deg, im->head_diameter_mm,
+                                im->neck_diameter_mm, im->lip_height_mm, im->lip_position_deg,
+                                im->outer_diameter_mm, im->head_offset_mm,
+                                im->bone_flexion_max_deg, im->bone_extension_max_deg,
+                                im->bone_ir_max_deg, im->bone_er_max_deg};
+        for (i = 0; i < 14; i++)
+            if (!pst_is_finite(v[i])) return PST_E_NONFINITE;
+    }
+    if (im->liner < PST_LINER_STANDARD || im->liner > PST_LINER_DUAL_MOBILITY) return PST_E_ARG;
+    if (im->bone_limits != 0 && im->bone_limits != 1) return PST_E_ARG;
+    if (!in(im->cup_inclination_deg, PST_R(20.0), PST_R(70.0)) ||
+        !in(im->cup_anteversion_deg, PST_R(-30.0), PST_R(60.0)) ||
+        !in(im->stem_anteversion_deg, PST_R(-30.0), PST_R(60.0)) ||
+        !in(im->neck_shaft_deg, PST_R(110.0), PST_R(150.0)) ||
+        !in(im->head_diameter_mm, PST_R(22.0), PST_R(48.0)) ||
+        !in(im->neck_diameter_mm, PST_R(6.0), PST_R(20.0)) ||
+        !in(im->lip_height_mm, PST_R(0.0), PST_R(8.0)) ||
+        !in(im->lip_position_deg, PST_R(0.0), PST_R(360.0)) ||
+        !in(im->outer_diameter_mm, PST_R(36.0), PST_R(70.0)) ||
+        !in(im->head_offset_mm, PST_R(-10.0), PST_R(10.0)) ||
+        !in(im->bone_flexion_max_deg, PST_R(0.0), PST_R(180.0)) ||
+        !in(im->bone_extension_max_deg, PST_R(0.0), PST_R(90.0)) ||
+        !in(im->bone_ir_max_deg, PST_R(0.0), PST_R(180.0)) ||
+        !in(im->bone_er_max_deg, PST_R(0.0), PST_R(180.0)))
+        return PST_E_RANGE;
+    if (im->neck_diameter_mm > PST_NECK_HEAD_MAX_RATIO * im->head_diameter_mm) return PST_E_RANGE;
+    if (im->liner == PST_LINER_DUAL_MOBILITY &&
+        im->outer_diameter_mm < im->head_diameter_mm + PST_R(2.0) * PST_DM_MIN_WALL_MM)
+        return PST_E_GEOMETRY;
+    if (im->liner == PST_LINER_LIPPED) {
+        pst_real R = PST_R(0.5) * im->head_diameter_mm, r = PST_R(0.5) * im->neck_diameter_mm;
+        if (acos_deg(r / R) - asin_deg(im->lip_height_mm / R) <= PST_R(5.0)) return PST_E_GEOMETRY;
+    }
+    return PST_OK;
+}
+
+int pst_implant_half_angles(const pst_implant *im, pst_half_angles *out)
+{
+    pst_real r, R, rim;
+    int rc;
+    if (out == NULL) return PST_E_NULL;
+    if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    r = PST_R(0.5) * im->neck_diameter_mm;
+    R = limiting_radius(im);
+    rim = acos_deg(r / R);
+    out->rim_deg = rim;
+    out->lip_deg = im->liner == PST_LINER_LIPPED
+                       ? rim - asin_deg(im->lip_height_mm / R)
+                       : rim;
+    out->inner_deg = im->liner == PST_LINER_DUAL_MOBILITY
+                         ? acos_deg(r / (PST_R(0.5) * im->head_diameter_mm))
+                         : rim;
+    out->arc_deg = PST_R(2.0) * rim;
+    return PST_OK;
+}
+
+/* axes without checks */
+static void axes(const pst_implant *im, pst_real a[3], pst_real d[3])
+{
+    pst_real ri = im->cup_inclination_deg * PST_DEG, ra = im->cup_anteversion_deg * PST_DEG;
+    pst_real ns = im->neck_shaft_deg * PST_DEG, sa = im->stem_anteversion_deg * PST_DEG;
+    a[0] = PST_M(sin)(ra);
+    a[1] = -PST_M(cos)(ra) * PST_M(cos)(ri);
+    a[2] = PST_M(cos)(ra) * PST_M(sin)(ri);
+    d[0] = -PST_M(sin)(ns) * PST_M(sin)(sa);
+    d[1] = PST_M(cos)(ns);
+    d[2] = PST_M(sin)(ns) * PST_M(cos)(sa);
+}
+
+int pst_implant_axes(const pst_implant *im, pst_real cup_axis[3], pst_real neck_femur[3])
+{
+    int rc;
+    if (cup_axis == NULL || neck_femur == NULL) return PST_E_NULL;
+    if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    axes(im, cup_axis, neck_femur);
+    return PST_OK;
+}
+
+/* wrap an angle difference to (-180, 180] degrees, one step (|x| < 540 here) */
+static pst_real wrap180(pst_real x)
+{
+    if (x > PST_R(180.0)) x -= PST_R(360.0);
+    if (x <= PST_R(-180.0)) x += PST_R(360.0);
+    return x;
+}
+
+/* clearance (deg) of a rim arc at axial height h, radius rho, centred at azimuth
+ * c with half-width w (deg), for a neck at angle gamma leaning towards phi */
+static pst_real arc_clearance(pst_real h, pst_real rho, pst_real c, pst_real w, pst_real cg,
+                              pst_real sg, pst_real phi, pst_real r)
+{
+    pst_real off = PST_M(fabs)(wrap180(phi - c)) - w;
+    pst_real p = PST_M(sqrt)(h * h + rho * rho);
+    pst_real cosd = off > PST_R(0.0) ? PST_M(cos)(off * PST_DEG) : PST_R(1.0);
+    pst_real cp = (h * cg + rho * sg * cosd) / p;
+    pst_real theta;
+    if (cp > PST_R(1.0)) cp = PST_R(1.0); /* rounding only: |cp| <= 1 exactly */
+    if (cp < PST_R(-1.0)) cp = PST_R(-1.0);
+    theta = acos_deg(cp);
+    /* signed: negative once the neck axis has passed the rim point (gamma beyond
+     * 90 deg - elevation), so the clearance keeps falling with gamma */
+    if (cg < h / p) theta = -theta;
+    return theta - asin_deg(r / p);
+}
+
+int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingement *out)
+{
+    pst_real rot[9], a[3], df[3], d[3], p1[3], p2[3], dp[3], len, cg, sg, phi, r, R, c;
+    int rc, k, feature = PST_IMP_RIM;
+    if (out == NULL || pose == NULL) return PST_E_NULL;
+    if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
+    axes(im, a, df);
+    pst_mat_vec(rot, df, d);
+    cg = pst_dot3(a, d);
+    if (cg > PST_R(1.0)) cg = PST_R(1.0);
+    if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
+    /* rim azimuth frame: p1 superior projected onto the opening plane, p2 posterior */
+    for (k = 0; k < 3; k++) p1[k] = -a[1] * a[k];
+    p1[1] += PST_R(1.0);
+    len = pst_norm3(p1); /* >= sin(20 deg) for the accepted cup angles */
+    for (k = 0; k < 3; k++) p1[k] /= len;
+    pst_cross3(a, p1, p2);
+    if (p2[0] > PST_R(0.0))
+        for (k = 0; k < 3; k++) p2[k] = -p2[k];
+    for (k = 0; k < 3; k++) dp[k] = d[k] - cg * a[k];
+    sg = pst_norm3(dp);
+    phi = PST_M(atan2)(pst_dot3(dp, p2), pst_dot3(dp, p1)) / PST_DEG;
+    if (phi < PST_R(0.0)) phi += PST_R(360.0);
+    r = PST_R(0.5) * im->neck_diameter_mm;
+    R = limiting_radius(im);
+    if (im->liner == PST_LINER_LIPPED) {
+        pst_real h = im->lip_height_mm, w = PST_R(0.5) * PST_LIP_ARC_DEG;
+        pst_real lip = arc_clearance(h, PST_M(sqrt)(R * R - h * h), im->lip_position_deg, w, cg,
+                                     sg, phi, r);
+        c = arc_clearance(PST_R(0.0), R, im->lip_position_deg + PST_R(180.0), PST_R(180.0) - w,
+                          cg, sg, phi, r);
+        if (lip < c) {
+            c = lip;
+            feature = PST_IMP_LIP;
+        }
+    } else {
+        c = arc_clearance(PST_R(0.0), R, PST_R(0.0), PST_R(180.0), cg, sg, phi, r);
+    }
+    if (im->bone_limits) {
+        pst_real b[4];
+        b[0] = im->bone_flexion_max_deg - pose->flexion_deg;
+        b[1] = im->bone_extension_max_deg + pose->flexion_deg;
+        b[2] = im->bone_ir_max_deg - pose->internal_rotation_deg;
+        b[3] = im->bone_er_max_deg + pose->internal_rotation_deg;
+        for (k = 0; k < 4; k++) {
+            if (b[k] < c) {
+                c = b[k];
+                feature = PST_IMP_BONE;
+            }
+        }
+    }
+    out->clearance_deg = c;
+    out->neck_cup_deg = acos_deg(cg);
+    out->azimuth_deg = phi;
+    out->feature = feature;
+    return PST_OK;
+}
+
+int pst_implant_bearing_diameter(const pst_implant *im, pst_real *diameter_mm)
+{
+    int rc;
+    if (diameter_mm == NULL) return PST_E_NULL;
+    if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    *diameter_mm = PST_R(2.0) * limiting_radius(im);
+    return PST_OK;
+}
+
+int pst_implant_capsule(const pst_capsule *cal, const pst_implant *im, pst_capsule *out)
+{
+    pst_real a[3], df[3], dia, radius;
+    int rc, i, k;
+    if (out == NULL) return PST_E_NULL;
+    out->ready = 0;
+    if (cal == NULL) return PST_E_NULL;
+    if (cal->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    if ((rc = pst_implant_bearing_diameter(im, &dia)) != PST_OK) return rc;
+    if (!(dia >= PST_WRAP_DIAMETER_MIN && dia <= PST_WRAP_DIAMETER_MAX)) return PST_E_RANGE;
+    axes(im, a, df);
+    if (cal->side == PST_SIDE_LEFT) df[2] = -df[2];
+    radius = PST_R(0.5) * dia;
+    *out = *cal;
+    out->ready = 0;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) {
+        pst_fibre *f = &out->fibre[i];
+        for (k = 0; k < 3; k++) f->insertion[k] += im->head_offset_mm * df[k];
+        if ((rc = pst_fibre_prepare(f, radius)) != PST_OK) return rc;
+    }
+    out->wrap_radius = radius;
+    out->ready = PST_CAPSULE_READY;
+    return PST_OK;
+}

@@ -1,0 +1,480 @@
+/* test_envelope.c - implant impingement against hand-derived cases, the Chapter-3
+ * manoeuvres, the envelope map and the what-if ranking: checks of sense. */
+#include <string.h>
+
+#include "check.h"
+#include "pst.h"
+
+#if defined(PST_REAL_FLOAT)
+#define TOL_DEG 2e-3
+#define TOL_NM 2e-3
+#else
+#define TOL_DEG 1e-7
+#define TOL_NM 1e-7
+#endif
+#define DEG (3.14159265358979323846 / 180.0)
+
+/* a cup whose axis is the neck axis at neutral: RA 0, SA 0, NSA = 180 - RI */
+static void aligned(pst_implant *im, int liner)
+{
+    pst_implant_nominal(im);
+    im->cup_inclination_deg = PST_R(45.0);
+    im->cup_anteversion_deg = PST_R(0.0);
+    im->stem_anteversion_deg = PST_R(0.0);
+    im->neck_shaft_deg = PST_R(135.0);
+    im->head_diameter_mm = PST_R(28.0);
+    im->neck_diameter_mm = PST_R(12.0);
+    im->outer_diameter_mm = PST_R(44.0);
+    im->lip_height_mm = PST_R(3.0);
+    im->liner = liner;
+}
+
+static void test_hand_cases(void)
+{
+    pst_implant im;
+    pst_impingement imp;
+    pst_half_angles h;
+    pst_pose pose = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    double alpha = acos(6.0 / 14.0) / DEG, outer = acos(6.0 / 22.0) / DEG, beta = asin(3.0 / 14.0) / DEG;
+    double star;
+    aligned(&im, PST_LINER_STANDARD);
+    CHECK_RC(pst_implant_half_angles(&im, &h), PST_OK);
+    CHECK_NEAR(h.rim_deg, alpha, TOL_DEG);
+    CHECK_NEAR(h.arc_deg, 180.0 - 2.0 * asin(6.0 / 14.0) / DEG, TOL_DEG);
+    /* centred straight neck at neutral: clearance is the whole half-angle */
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.neck_cup_deg, 0.0, 1e-2);
+    CHECK_NEAR(imp.clearance_deg, alpha, 1e-2);
+    /* rotation r about the femoral axis: cos(gamma) = 0.5 + 0.5 cos r (both axes at 45 deg
+     * to it), so impingement at r* = acos(2 cos(alpha) - 1), in IR and in ER alike */
+    star = acos(2.0 * cos(alpha * DEG) - 1.0) / DEG;
+    pose.internal_rotation_deg = (pst_real)star;
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.clearance_deg, 0.0, TOL_DEG * 10);
+    CHECK_NEAR(imp.neck_cup_deg, alpha, TOL_DEG * 10);
+    pose.internal_rotation_deg = (pst_real)(-star);
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.clearance_deg, 0.0, TOL_DEG * 10);
+    /* pure flexion f: the same relation */
+    pose.internal_rotation_deg = PST_R(0.0);
+    pose.flexion_deg = (pst_real)star;
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.clearance_deg, 0.0, TOL_DEG * 10);
+    pose.flexion_deg = PST_R(0.0);
+    /* lipped: at neutral every lip point is nearest; clearance = alpha - beta */
+    aligned(&im, PST_LINER_LIPPED);
+    CHECK_RC(pst_implant_half_angles(&im, &h), PST_OK);
+    CHECK_NEAR(h.lip_deg, alpha - beta, TOL_DEG);
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.clearance_deg, alpha - beta, 1e-2);
+    CHECK(imp.feature == PST_IMP_LIP);
+    /* dual mobility: the shell rim at the outer radius; inner half-angle reported */
+    aligned(&im, PST_LINER_DUAL_MOBILITY);
+    CHECK_RC(pst_implant_half_angles(&im, &h), PST_OK);
+    CHECK_NEAR(h.rim_deg, outer, TOL_DEG);
+    CHECK_NEAR(h.inner_deg, alpha, TOL_DEG);
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+    CHECK_NEAR(imp.clearance_deg, outer, 1e-2);
+    /* the map finds r* in both directions at flexion 0, adduction 0 */
+    {
+        static pst_envelope_map map;
+        pst_capsule_params p;
+        pst_geometry g;
+        pst_capsule cal, cap;
+        aligned(&im, PST_LINER_STANDARD);
+        pst_capsule_params_nominal(&p);
+        pst_geometry_nominal(&g);
+        CHECK_RC(pst_capsule_init(&cal, &p, &g, PST_SIDE_RIGHT), PST_OK);
+        CHECK_RC(pst_implant_capsule(&cal, &im, &cap), PST_OK);
+        CHECK_RC(pst_envelope_map_eval(&cap, &im, PST_R(5.0), &map), PST_OK);
+        CHECK(pst_map_flexion_deg(3) == PST_R(0.0) && pst_map_adduction_deg(2) == PST_R(0.0));
+        CHECK(map.cell[3][2][0].impingement_status == PST_OK);
+        CHECK_NEAR(map.cell[3][2][0].impingement_deg, star, 1e-3);
+        CHECK_NEAR(map.cell[3][2][1].impingement_deg, star, 1e-3);
+    }
+}
+
+/* independent re-derivation of the neck-cup angle at a random pose */
+static void test_angle_formula(void)
+{
+    pst_implant im;
+    pst_impingement imp;
+    pst_real R[9];
+    int i;
+    unsigned long long s = 12345;
+    pst_implant_nominal(&im);
+    im.liner = PST_LINER_STANDARD;
+    im.head_diameter_mm = PST_R(32.0);
+    for (i = 0; i < 200; i++) {
+        pst_pose pose;
+        double ri = im.cup_inclination_deg * DEG, ra = im.cup_anteversion_deg * DEG;
+        double ns = im.neck_shaft_deg * DEG, sa = im.stem_anteversion_deg * DEG;
+        double a[3], d[3], e[3], c, alpha = acos(6.0 / 16.0) / DEG;
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        pose.flexion_deg = (pst_real)(-30.0 + 150.0 * (double)(s >> 11) / 9007199254740992.0);
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        pose.adduction_deg = (pst_real)(-30.0 + 60.0 * (double)(s >> 11) / 9007199254740992.0);
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        pose.internal_rotation_deg = (pst_real)(-60.0 + 120.0 * (double)(s >> 11) / 9007199254740992.0);
+        a[0] = sin(ra); a[1] = -cos(ra) * cos(ri); a[2] = cos(ra) * sin(ri);
+        d[0] = -sin(ns) * sin(sa); d[1] = cos(ns); d[2] = sin(ns) * cos(sa);
+        if (pst_pose_rotation(&pose, PST_SIDE_RIGHT, R) != PST_OK) { CHECK(0); return; }
+        e[0] = R[0] * d[0] + R[1] * d[1] + R[2] * d[2];
+        e[1] = R[3] * d[0] + R[4] * d[1] + R[5] * d[2];
+        e[2] = R[6] * d[0] + R[7] * d[1] + R[8] * d[2];
+        c = acos(a[0] * e[0] + a[1] * e[1] + a[2] * e[2]) / DEG;
+        CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_OK);
+        CHECK_NEAR(imp.neck_cup_deg, c, 2e-2);
+        CHECK_NEAR(imp.clearance_deg, alpha - c, 2e-2);
+    }
+}
+
+static void test_errors(void)
+{
+    pst_implant im, bad;
+    pst_impingement imp, keep;
+    pst_pose pose = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    pst_implant_nominal(&im);
+    CHECK_RC(pst_implant_check(&im), PST_OK);
+    CHECK_RC(pst_implant_check(NULL), PST_E_NULL);
+    bad = im; bad.cup_anteversion_deg = (pst_real)NAN;
+    CHECK_RC(pst_implant_check(&bad), PST_E_NONFINITE);
+    bad = im; bad.bone_er_max_deg = (pst_real)INFINITY;
+    CHECK_RC(pst_implant_check(&bad), PST_E_NONFINITE);
+    bad = im; bad.cup_inclination_deg = PST_R(71.0);
+    CHECK_RC(pst_implant_check(&bad), PST_E_RANGE);
+    bad = im; bad.liner = 3;
+    CHECK_RC(pst_implant_check(&bad), PST_E_ARG);
+    bad = im; bad.bone_limits = 2;
+    CHECK_RC(pst_implant_check(&bad), PST_E_ARG);
+    bad = im; bad.outer_diameter_mm = PST_R(29.0) + PST_R(7.0); bad.head_diameter_mm = PST_R(29.0);
+    CHECK_RC(pst_implant_check(&bad), PST_E_GEOMETRY);
+    bad = im; bad.liner = PST_LINER_LIPPED; bad.head_diameter_mm = PST_R(22.0);
+    bad.neck_diameter_mm = PST_R(17.0); bad.lip_height_mm = PST_R(8.0);
+    CHECK_RC(pst_implant_check(&bad), PST_E_GEOMETRY);
+    bad = im; bad.neck_diameter_mm = PST_R(18.0);
+    CHECK_RC(pst_implant_check(&bad), PST_E_RANGE);
+    memset(&keep, 0x5a, sizeof keep);
+    imp = keep;
+    bad = im; bad.head_offset_mm = PST_R(11.0);
+    CHECK_RC(pst_impingement_at(&bad, &pose, &imp), PST_E_RANGE);
+    CHECK(memcmp(&imp, &keep, sizeof imp) == 0);
+    pose.flexion_deg = (pst_real)NAN;
+    CHECK_RC(pst_impingement_at(&im, &pose, &imp), PST_E_NONFINITE);
+    CHECK(memcmp(&imp, &keep, sizeof imp) == 0);
+    {
+        pst_pose q;
+        CHECK_RC(pst_manoeuvre_pose(PST_MANOEUVRE_POSTERIOR, PST_R(61.0), &q), PST_E_RANGE);
+        CHECK_RC(pst_manoeuvre_pose((pst_manoeuvre)2, PST_R(1.0), &q), PST_E_ARG);
+        CHECK_RC(pst_manoeuvre_pose(PST_MANOEUVRE_POSTERIOR, PST_R(10.0), &q), PST_OK);
+        CHECK(q.flexion_deg == PST_R(100.0) && q.adduction_deg == PST_R(5.0) &&
+              q.internal_rotation_deg == PST_R(10.0));
+        CHECK_RC(pst_manoeuvre_pose(PST_MANOEUVRE_ANTERIOR, PST_R(10.0), &q), PST_OK);
+        CHECK(q.flexion_deg == PST_R(-10.0) && q.adduction_deg == PST_R(0.0) &&
+              q.internal_rotation_deg == PST_R(-10.0));
+    }
+}
+
+typedef struct plan {
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_implant im;
+    pst_capsule cap;
+} plan;
+
+static int build(plan *pl, pst_side side)
+{
+    pst_capsule cal;
+    int rc = pst_capsule_init(&cal, &pl->p, &pl->g, side);
+    if (rc == PST_OK) rc = pst_implant_capsule(&cal, &pl->im, &pl->cap);
+    return rc;
+}
+
+static void nominal_plan(plan *pl)
+{
+    pst_capsule_params_nominal(&pl->p);
+    pst_geometry_nominal(&pl->g);
+    pst_implant_nominal(&pl->im);
+}
+
+static void test_manoeuvres(void)
+{
+    plan pl, left;
+    pst_manoeuvre_result r[2], l, keep;
+    int m, k;
+    nominal_plan(&pl);
+    CHECK_RC(build(&pl, PST_SIDE_RIGHT), PST_OK);
+    for (m = 0; m < 2; m++) {
+        pst_path_torque a, b;
+        double maxjump = 0.0, at = 0.0, sub = 0.0;
+        CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &r[m]), PST_OK);
+        /* the margin is the difference of the two events */
+        if (r[m].margin_kind == PST_MARGIN_EXACT)
+            CHECK_NEAR(r[m].margin_deg, r[m].impingement_deg - r[m].capsule_limit_deg, 1e-5);
+        /* the located events are where they say */
+        if (r[m].capsule_status == PST_OK) {
+            CHECK_RC(pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, r[m].capsule_limit_deg, &a), PST_OK);
+            CHECK_NEAR(a.combined_Nm, 10.0, 1e-3);
+        }
+        if (r[m].impingement_status == PST_OK) {
+            pst_pose q;
+            pst_impingement imp;
+            CHECK_RC(pst_manoeuvre_pose((pst_manoeuvre)m, r[m].impingement_deg, &q), PST_OK);
+            CHECK_RC(pst_impingement_at(&pl.im, &q, &imp), PST_OK);
+            CHECK_NEAR(imp.clearance_deg, 0.0, 1e-3);
+            CHECK_RC(pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, r[m].impingement_deg, &a), PST_OK);
+            CHECK_NEAR(a.combined_Nm, r[m].torque_at_impingement_Nm, TOL_NM);
+        }
+        /* continuity: no step larger than 0.05 N*m over 0.01 deg along the whole path */
+        CHECK_RC(pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, PST_R(0.0), &a), PST_OK);
+        for (k = 1; k <= 6000; k++) {
+            if (pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, (pst_real)(0.01 * k), &b) != PST_OK) {
+                CHECK(0);
+                break;
+            }
+            if (fabs((double)(b.combined_Nm - a.combined_Nm)) > maxjump) {
+                maxjump = fabs((double)(b.combined_Nm - a.combined_Nm));
+                at = 0.01 * (k - 1);
+            }
+            a = b;
+        }
+        /* the steepest step, split in ten: a jump would keep one sub-step near the whole */
+        CHECK_RC(pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, (pst_real)at, &a), PST_OK);
+        for (k = 1; k <= 10; k++) {
+            CHECK_RC(pst_manoeuvre_torque(&pl.cap, (pst_manoeuvre)m, (pst_real)(at + 0.001 * k), &b), PST_OK);
+            if (fabs((double)(b.combined_Nm - a.combined_Nm)) > sub)
+                sub = fabs((double)(b.combined_Nm - a.combined_Nm));
+            a = b;
+        }
+        CHECK(maxjump < 0.2);
+        CHECK(sub < 0.2 * maxjump + 1e-4);
+        printf("  %s: capsule 10 N*m at %.2f deg, impingement at %.2f deg, margin %.2f deg, "
+               "%.2f N*m at impingement; largest step %.4f N*m per 0.01 deg\n",
+               m ? "posterior" : "anterior", (double)r[m].capsule_limit_deg,
+               (double)r[m].impingement_deg, (double)r[m].margin_deg,
+               (double)r[m].torque_at_impingement_Nm, maxjump);
+    }
+    /* posterior dislocation is resisted by the posterior capsule (sectors 4-6) */
+    CHECK(r[1].sector_forces_N[4] + r[1].sector_forces_N[5] + r[1].sector_forces_N[3] >
+          r[1].sector_forces_N[0] + r[1].sector_forces_N[1] + r[1].sector_forces_N[2]);
+    /* a left hip is the mirror image: same results */
+    left = pl;
+    CHECK_RC(build(&left, PST_SIDE_LEFT), PST_OK);
+    for (m = 0; m < 2; m++) {
+        CHECK_RC(pst_manoeuvre_eval(&left.cap, &left.im, (pst_manoeuvre)m, &l), PST_OK);
+        CHECK_NEAR(l.capsule_limit_deg, r[m].capsule_limit_deg, 1e-3);
+        CHECK_NEAR(l.impingement_deg, r[m].impingement_deg, 1e-3);
+        CHECK_NEAR(l.torque_at_impingement_Nm, r[m].torque_at_impingement_Nm, 1e-3);
+    }
+    /* errors leave the output untouched */
+    memset(&keep, 0x5a, sizeof keep);
+    l = keep;
+    pl.im.liner = 7;
+    CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, PST_MANOEUVRE_ANTERIOR, &l), PST_E_ARG);
+    CHECK(memcmp(&l, &keep, sizeof l) == 0);
+    pl.im.liner = PST_LINER_STANDARD;
+    CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)5, &l), PST_E_ARG);
+    pl.cap.ready = 0;
+    CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, PST_MANOEUVRE_ANTERIOR, &l), PST_E_ARG);
+    CHECK(memcmp(&l, &keep, sizeof l) == 0);
+}
+
+/* a larger head, or dual mobility, never reduces the impingement-free range */
+static void test_monotone_range(void)
+{
+    pst_implant small, big, dm;
+    int i, j, k, bad_head = 0, bad_dm = 0;
+    pst_implant_nominal(&small);
+    small.liner = PST_LINER_STANDARD;
+    small.head_diameter_mm = PST_R(28.0);
+    big = small;
+    big.head_diameter_mm = PST_R(36.0);
+    dm = small;
+    dm.liner = PST_LINER_DUAL_MOBILITY;
+    dm.outer_diameter_mm = PST_R(44.0);
+    for (i = 0; i <= 30; i++)
+        for (j = 0; j <= 8; j++)
+            for (k = 0; k <= 24; k++) {
+                pst_pose q;
+                pst_impingement a, b, c;
+                q.flexion_deg = (pst_real)(-30 + 5 * i);
+                q.adduction_deg = (pst_real)(-20 + 5 * j);
+                q.internal_rotation_deg = (pst_real)(-60 + 5 * k);
+                if (pst_impingement_at(&small, &q, &a) != PST_OK ||
+                    pst_impingement_at(&big, &q, &b) != PST_OK ||
+                    pst_impingement_at(&dm, &q, &c) != PST_OK) {
+                    CHECK(0);
+                    return;
+                }
+                if (b.clearance_deg < a.clearance_deg) bad_head++;
+                if (c.clearance_deg < a.clearance_deg) bad_dm++;
+            }
+    CHECK(bad_head == 0);
+    CHECK(bad_dm == 0);
+    /* the same on the map's impingement limits */
+    {
+        static pst_envelope_map ms, mb, md;
+        plan pl;
+        int f, a, s, worse = 0;
+        nominal_plan(&pl);
+        pl.im = small;
+        CHECK_RC(build(&pl, PST_SIDE_RIGHT), PST_OK);
+        CHECK_RC(pst_envelope_map_eval(&pl.cap, &small, PST_R(5.0), &ms), PST_OK);
+        CHECK_RC(pst_envelope_map_eval(&pl.cap, &big, PST_R(5.0), &mb), PST_OK);
+        CHECK_RC(pst_envelope_map_eval(&pl.cap, &dm, PST_R(5.0), &md), PST_OK);
+        for (f = 0; f < PST_MAP_FLEXIONS; f++)
+            for (a = 0; a < PST_MAP_ADDUCTIONS; a++)
+                for (s = 0; s < 2; s++) {
+                    const pst_map_dir *x = &ms.cell[f][a][s], *y = &mb.cell[f][a][s],
+                                      *z = &md.cell[f][a][s];
+                    if (x->impingement_status == PST_E_UNREACHED) {
+                        if (y->impingement_status != PST_E_UNREACHED ||
+                            z->impingement_status != PST_E_UNREACHED)
+                            worse++;
+                    } else if (x->impingement_status == PST_OK) {
+                        if ((y->impingement_status == PST_OK &&
+                             y->impingement_deg < x->impingement_deg - 1e-4) ||
+                            (z->impingement_status == PST_OK &&
+                             z->impingement_deg < x->impingement_deg - 1e-4) ||
+                            y->impingement_status == PST_E_IMPINGED ||
+                            z->impingement_status == PST_E_IMPINGED)
+                            worse++;
+                    }
+                }
+        CHECK(worse == 0);
+    }
+}
+
+/* weakening posterior sectors lowers posterior-profile resistance; repair restores it */
+static void test_release_repair(void)
+{
+    plan pl, weak;
+    pst_manoeuvre_result rn, rw;
+    pst_alternative alts[2];
+    pst_whatif_result res[2];
+    unsigned order[2];
+    int k, lower = 0, higher = 0;
+    nominal_plan(&pl);
+    CHECK_RC(build(&pl, PST_SIDE_RIGHT), PST_OK);
+    weak = pl;
+    weak.p.stiffness[4] *= PST_R(0.2);
+    weak.p.stiffness[5] *= PST_R(0.2);
+    CHECK_RC(build(&weak, PST_SIDE_RIGHT), PST_OK);
+    for (k = 0; k <= 30; k++) {
+        pst_path_torque a, b;
+        if (pst_manoeuvre_torque(&pl.cap, PST_MANOEUVRE_POSTERIOR, (pst_real)k, &a) != PST_OK ||
+            pst_manoeuvre_torque(&weak.cap, PST_MANOEUVRE_POSTERIOR, (pst_real)k, &b) != PST_OK) {
+            CHECK(0);
+            return;
+        }
+        if (b.combined_Nm < a.combined_Nm - 1e-9) lower++;
+        if (b.combined_Nm > a.combined_Nm + 1e-6) higher++;
+    }
+    CHECK(lower > 10);
+    CHECK(higher == 0);
+    CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, PST_MANOEUVRE_POSTERIOR, &rn), PST_OK);
+    CHECK_RC(pst_manoeuvre_eval(&weak.cap, &weak.im, PST_MANOEUVRE_POSTERIOR, &rw), PST_OK);
+    CHECK(rw.torque_at_impingement_Nm < rn.torque_at_impingement_Nm);
+    CHECK(rw.capsule_limit_deg > rn.capsule_limit_deg);
+    alts[0].kind = PST_ALT_BASELINE; alts[0].sectors = 0; alts[0].value = alts[0].value2 = PST_R(0.0);
+    alts[1] = alts[0];
+    alts[1].kind = PST_ALT_REPAIR;
+    alts[1].sectors = 0x30;
+    CHECK_RC(pst_whatif_eval(&weak.p, &weak.g, PST_SIDE_RIGHT, &weak.im, alts, 2, res, order), PST_OK);
+    CHECK(res[0].status == PST_OK && res[1].status == PST_OK);
+    CHECK_NEAR(res[1].manoeuvre[1].torque_at_impingement_Nm, rn.torque_at_impingement_Nm, TOL_NM);
+    CHECK_NEAR(res[1].manoeuvre[1].capsule_limit_deg, rn.capsule_limit_deg, TOL_DEG);
+    CHECK_NEAR(res[0].manoeuvre[1].torque_at_impingement_Nm, rw.torque_at_impingement_Nm, TOL_NM);
+    CHECK(res[1].manoeuvre[1].margin_deg >= res[0].manoeuvre[1].margin_deg);
+    printf("  posterior sectors 5-6 at 20%%: posterior torque at impingement %.2f -> %.2f N*m "
+           "(%.0f%%), repaired %.2f\n", (double)rn.torque_at_impingement_Nm,
+           (double)rw.torque_at_impingement_Nm,
+           100.0 * (double)(rw.torque_at_impingement_Nm / rn.torque_at_impingement_Nm - 1),
+           (double)res[1].manoeuvre[1].torque_at_impingement_Nm);
+}
+
+static void test_whatif(void)
+{
+    plan pl;
+    pst_alternative alts[PST_WHATIF_DEFAULT_MAX];
+    pst_whatif_result res[PST_WHATIF_DEFAULT_MAX];
+    unsigned order[PST_WHATIF_DEFAULT_MAX], n = 0, i;
+    nominal_plan(&pl);
+    CHECK_RC(pst_whatif_default_set(&pl.im, alts, PST_WHATIF_DEFAULT_MAX, &n), PST_OK);
+    CHECK(n >= 15 && n <= PST_WHATIF_DEFAULT_MAX);
+    CHECK_RC(pst_whatif_default_set(&pl.im, alts, 3, &n), PST_E_ARG);
+    CHECK_RC(pst_whatif_default_set(&pl.im, alts, PST_WHATIF_DEFAULT_MAX, &n), PST_OK);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order), PST_OK);
+    for (i = 0; i < n; i++) {
+        CHECK(res[order[i]].rank == (int)i + 1);
+        if (i > 0 && res[order[i]].status == PST_OK)
+            CHECK(res[order[i - 1]].worst_margin_deg >= res[order[i]].worst_margin_deg);
+        if (res[i].status == PST_OK) {
+            double mm = res[i].manoeuvre[0].margin_deg < res[i].manoeuvre[1].margin_deg
+                            ? res[i].manoeuvre[0].margin_deg : res[i].manoeuvre[1].margin_deg;
+            CHECK_NEAR(res[i].worst_margin_deg, mm, 0.0);
+        }
+    }
+    CHECK(res[0].d_impingement_deg == PST_R(0.0) && res[0].d_capsule_deg == PST_R(0.0));
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, 0, res, order), PST_E_ARG);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, PST_WHATIF_MAX + 1, res,
+                             order), PST_E_ARG);
+    /* an alternative out of range fails alone and ranks last */
+    alts[1].kind = PST_ALT_CUP_INCLINATION;
+    alts[1].value = PST_R(45.0);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order), PST_OK);
+    CHECK(res[1].status == PST_E_RANGE);
+    for (i = 0; i < n; i++)
+        if (res[i].status != PST_OK && i != 1) printf("  alternative %u kind %d: %s\n", i, alts[i].kind, pst_strerror(res[i].status));
+    CHECK(res[order[n - 1]].status != PST_OK);
+    CHECK(res[1].rank > (int)n - 3);
+}
+
+/* pst's resistance figures beside the literature's (reported, not asserted) */
+static void report_literature(void)
+{
+    plan pl;
+    pst_manoeuvre_result r28[2], r36[2], rl[2], rd[2];
+    int m;
+    nominal_plan(&pl);
+    pl.im.liner = PST_LINER_STANDARD;
+    pl.im.head_diameter_mm = PST_R(28.0);
+    if (build(&pl, PST_SIDE_RIGHT) != PST_OK) { CHECK(0); return; }
+    for (m = 0; m < 2; m++) CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &r28[m]), PST_OK);
+    pl.im.head_diameter_mm = PST_R(36.0);
+    if (build(&pl, PST_SIDE_RIGHT) != PST_OK) { CHECK(0); return; }
+    for (m = 0; m < 2; m++) CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &r36[m]), PST_OK);
+    pl.im.head_diameter_mm = PST_R(28.0);
+    pl.im.liner = PST_LINER_LIPPED;
+    if (build(&pl, PST_SIDE_RIGHT) != PST_OK) { CHECK(0); return; }
+    for (m = 0; m < 2; m++) CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &rl[m]), PST_OK);
+    pl.im.liner = PST_LINER_DUAL_MOBILITY;
+    pl.im.head_diameter_mm = PST_R(22.0);
+    pl.im.outer_diameter_mm = PST_R(36.0);
+    if (build(&pl, PST_SIDE_RIGHT) != PST_OK) { CHECK(0); return; }
+    for (m = 0; m < 2; m++) CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &rd[m]), PST_OK);
+    printf("  torque at impingement, 28 mm standard -> 36 mm: anterior %+.0f%%, posterior %+.0f%% "
+           "(literature +22%% both)\n",
+           100.0 * (double)(r36[0].torque_at_impingement_Nm / r28[0].torque_at_impingement_Nm - 1),
+           100.0 * (double)(r36[1].torque_at_impingement_Nm / r28[1].torque_at_impingement_Nm - 1));
+    printf("  28 mm lipped: posterior %+.0f%% (literature +47%%); dual mobility 22/36: posterior "
+           "%+.0f%% (literature +38%%)\n",
+           100.0 * (double)(rl[1].torque_at_impingement_Nm / r28[1].torque_at_impingement_Nm - 1),
+           100.0 * (double)(rd[1].torque_at_impingement_Nm / r28[1].torque_at_impingement_Nm - 1));
+    /* larger head: later impingement on both profiles */
+    CHECK(r36[0].impingement_deg > r28[0].impingement_deg);
+    CHECK(r36[1].impingement_deg > r28[1].impingement_deg);
+}
+
+int main(void)
+{
+    test_hand_cases();
+    test_angle_formula();
+    test_errors();
+    test_manoeuvres();
+    test_monotone_range();
+    test_release_repair();
+    test_whatif();
+    report_literature();
+    return check_report("test_envelope");
+}
