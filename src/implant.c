@@ -199,7 +199,7 @@ int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingem
         }
     }
     out->clearance_deg = c;
-    out->neck_cup_deg = acos_deg(cg);
+    out->neck_cup_deg = PST_M(atan2)(sg, cg) / PST_DEG; /* accurate near 0, unlike acos */
     out->azimuth_deg = phi;
     out->feature = feature;
     return PST_OK;
