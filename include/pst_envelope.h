@@ -191,7 +191,8 @@ typedef struct pst_whatif_result {
     pst_manoeuvre_result manoeuvre[2];  /* anterior, posterior */
     pst_real worst_margin_deg;          /* min of the two margins */
     pst_real d_impingement_deg;         /* on the worst manoeuvre, against the first BASELINE
-                                           entry (0 when there is none) */
+                                           entry (0 when there is none); an event not
+                                           reached counts as at PST_PATH_SPAN_DEG */
     pst_real d_capsule_deg;             /* likewise for the capsule limit */
     int worst;                          /* pst_manoeuvre with the smaller margin */
     int status;                         /* PST_OK or why this alternative could not be built */

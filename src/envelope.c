@@ -399,6 +399,12 @@ static int eval_plan(const pst_capsule_params *p, const pst_geometry *g, pst_sid
     return PST_OK;
 }
 
+/* an event for differences: one not reached is placed at the end of the path */
+static pst_real event_at(pst_real x, int status)
+{
+    return status == PST_E_UNREACHED ? (pst_real)PST_PATH_SPAN_DEG : x;
+}
+
 /* a ranks before b */
 static int better(const pst_whatif_result *a, unsigned ia, const pst_whatif_result *b, unsigned ib)
 {
@@ -458,8 +464,10 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
             if (r->status != PST_OK) continue;
             m = &r->manoeuvre[r->worst];
             b = &results[base].manoeuvre[r->worst];
-            r->d_impingement_deg = m->impingement_deg - b->impingement_deg;
-            r->d_capsule_deg = m->capsule_limit_deg - b->capsule_limit_deg;
+            r->d_impingement_deg = event_at(m->impingement_deg, m->impingement_status) -
+                                   event_at(b->impingement_deg, b->impingement_status);
+            r->d_capsule_deg = event_at(m->capsule_limit_deg, m->capsule_status) -
+                               event_at(b->capsule_limit_deg, b->capsule_status);
         }
     }
     /* insertion sort of the indices (n <= PST_WHATIF_MAX: at most 2016 comparisons) */

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_envelope.h"
 #include "demo.h"
 #include "output.h"
 #include "params.h"
@@ -84,6 +85,8 @@ static void usage(FILE *out)
             (double)PST_PRESTRAIN_MIN, (double)PST_PRESTRAIN_MAX, -(double)PST_TWIST_MAX_DEG,
             (double)PST_TWIST_MAX_DEG, (double)PST_WRAP_DIAMETER_MIN,
             (double)PST_WRAP_DIAMETER_MAX);
+    fputs("\ndislocation envelope commands:\n", out);
+    envelope_usage(out);
 }
 
 /* ------------------------------------------------------------- options ---- */
@@ -516,6 +519,12 @@ int main(int argc, char **argv)
         rc = cmd_recruit(argc - 2, argv + 2);
     } else if (strcmp(cmd, "population") == 0) {
         rc = cmd_population(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "envelope") == 0) {
+        rc = cmd_envelope(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "whatif") == 0) {
+        rc = cmd_whatif(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "implant") == 0) {
+        rc = cmd_implant(argc - 2, argv + 2);
     } else if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(argc - 2, argv + 2);
     } else if (strcmp(cmd, "demo") == 0) {
