@@ -39,6 +39,7 @@ endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule
+BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize
 all: lib cli
@@ -75,10 +76,12 @@ $(B)/bench/%: benchmarks/%.c $(LIB)
 	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
 
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
-bench: $(BENCH_BIN)
+bench: $(BENCH_BIN) $(BENCH_ENV_BIN)
 	$(BENCH_BIN)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_BIN); \
 	else echo "valgrind not installed: no instruction counts"; fi
+	$(BENCH_ENV_BIN)
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions_envelope.sh $(BENCH_ENV_BIN); fi
 
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)

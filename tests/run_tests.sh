@@ -12,15 +12,16 @@ for t in "$@"; do
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))
 done
-if [ -f tests/test_cli.sh ]; then
-    out=$(sh tests/test_cli.sh "$cli" 2>&1); rc=$?
+for cs in tests/test_cli.sh tests/test_cli_envelope.sh; do
+[ -f "$cs" ] || continue
+    out=$(sh "$cs" "$cli" 2>&1); rc=$?
     printf '%s\n' "$out" | sed 's/^/  /'
     line=$(printf '%s\n' "$out" | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1)
     p=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) passed.*/\2/'); f=$(printf '%s' "$line" | sed -E 's/^(.*[^0-9])?([0-9]+) failed.*/\2/')
     [ -n "$p" ] || { p=0; f=1; }
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))
-fi
+done
 echo "pst tests ($real):"
 echo "$total_p passed, $total_f failed"
 [ "$total_f" -eq 0 ] && [ "$bad" -eq 0 ]
