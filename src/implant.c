@@ -134,15 +134,21 @@ static pst_real arc_clearance(pst_real h, pst_real rho, pst_real c, pst_real w, 
 {
     pst_real off = PST_M(fabs)(wrap180(phi - c)) - w;
     pst_real p = PST_M(sqrt)(h * h + rho * rho);
-    pst_real cosd = off > PST_R(0.0) ? PST_M(cos)(off * PST_DEG) : PST_R(1.0);
+    pst_real cosd;
+    int inside = off <= PST_R(0.0); /* the neck leans towards this arc */
+    if (off < PST_R(0.0)) off = PST_R(0.0);
+    cosd = PST_M(cos)(off * PST_DEG); /* always computed: the same work whatever the pose */
     pst_real cp = (h * cg + rho * sg * cosd) / p;
     pst_real theta;
     if (cp > PST_R(1.0)) cp = PST_R(1.0); /* rounding only: |cp| <= 1 exactly */
     if (cp < PST_R(-1.0)) cp = PST_R(-1.0);
     theta = acos_deg(cp);
-    /* signed: negative once the neck axis has passed the rim point (gamma beyond
-     * 90 deg - elevation), so the clearance keeps falling with gamma */
-    if (cg < h / p) theta = -theta;
+    /* on the arc the neck leans towards, signed: negative once the neck axis has
+     * passed the rim point (gamma beyond 90 deg - elevation), so the clearance keeps
+     * falling with gamma (exactly acos(r/R) - gamma for a flat rim). Off the arc the
+     * nearest point is an end of the arc and the angle stays unsigned: that arc can
+     * only be the minimum while the neck is short of the rim plane. */
+    if (inside && cg < h / p) theta = -theta;
     return theta - asin_deg(r / p);
 }
 
@@ -172,27 +178,22 @@ int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingem
     if (phi < PST_R(0.0)) phi += PST_R(360.0);
     r = PST_R(0.5) * im->neck_diameter_mm;
     R = limiting_radius(im);
-    if (im->liner == PST_LINER_LIPPED) {
-        pst_real h = im->lip_height_mm, w = PST_R(0.5) * PST_LIP_ARC_DEG;
-        pst_real lip = arc_clearance(h, PST_M(sqrt)(R * R - h * h), im->lip_position_deg, w, cg,
-                                     sg, phi, r);
+    /* two rim arcs whatever the liner (same work for every implant): the lip arc
+     * (height 0 unless lipped, when it is the plain rim) and the rest of the rim */
+    {
+        pst_real h = im->liner == PST_LINER_LIPPED ? im->lip_height_mm : PST_R(0.0);
+        pst_real w = PST_R(0.5) * PST_LIP_ARC_DEG, lip, b[4];
+        lip = arc_clearance(h, PST_M(sqrt)(R * R - h * h), im->lip_position_deg, w, cg, sg, phi, r);
         c = arc_clearance(PST_R(0.0), R, im->lip_position_deg + PST_R(180.0), PST_R(180.0) - w,
                           cg, sg, phi, r);
-        if (lip < c) {
-            c = lip;
-            feature = PST_IMP_LIP;
-        }
-    } else {
-        c = arc_clearance(PST_R(0.0), R, PST_R(0.0), PST_R(180.0), cg, sg, phi, r);
-    }
-    if (im->bone_limits) {
-        pst_real b[4];
+        if (lip < c && im->liner == PST_LINER_LIPPED) feature = PST_IMP_LIP;
+        if (lip < c) c = lip;
         b[0] = im->bone_flexion_max_deg - pose->flexion_deg;
         b[1] = im->bone_extension_max_deg + pose->flexion_deg;
         b[2] = im->bone_ir_max_deg - pose->internal_rotation_deg;
         b[3] = im->bone_er_max_deg + pose->internal_rotation_deg;
         for (k = 0; k < 4; k++) {
-            if (b[k] < c) {
+            if (im->bone_limits && b[k] < c) {
                 c = b[k];
                 feature = PST_IMP_BONE;
             }
