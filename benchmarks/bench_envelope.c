@@ -97,7 +97,7 @@ int main(int argc, char **argv)
     static pst_whatif_result res[ALTS];
     unsigned order[ALTS];
     int i, k, reps;
-    double t0, t1, man_best = 1e30, man_worst = 0, map_best = 1e30, map_worst = 0;
+    double man_best = 1e30, man_worst = 0, map_best = 1e30, map_worst = 0;
     double wi_best = 1e30, wi_worst = 0;
     fixed_bearing = argc > 1 && argv[1][0] == 'f';
     pst_geometry_nominal(&g);
@@ -124,43 +124,52 @@ int main(int argc, char **argv)
             printf("case %d not buildable\n", i);
             return 1;
         }
+        /* each case timed reps times, its fastest run kept: input-dependent cost
+         * without the scheduler's preemptions (callgrind: one run, counts exact) */
         reps = RUNNING_ON_VALGRIND ? 1 : 5;
-        CALLGRIND_ZERO_STATS;
-        a = now_ns();
-        for (k = 0; k < reps; k++)
+        tm_man[i] = 1e30;
+        for (k = 0; k < reps; k++) {
+            CALLGRIND_ZERO_STATS;
+            a = now_ns();
             if (pst_manoeuvre_eval(&cap, &im, PST_MANOEUVRE_ANTERIOR, &r[0]) != PST_OK ||
                 pst_manoeuvre_eval(&cap, &im, PST_MANOEUVRE_POSTERIOR, &r[1]) != PST_OK)
                 return 1;
-        b = now_ns();
-        CALLGRIND_DUMP_STATS_AT("manoeuvres");
-        tm_man[i] = (b - a) / reps;
-        if ((b - a) / reps > man_worst) man_worst = (b - a) / reps;
-        if ((b - a) / reps < man_best) man_best = (b - a) / reps;
+            b = now_ns();
+            CALLGRIND_DUMP_STATS_AT("manoeuvres");
+            if (b - a < tm_man[i]) tm_man[i] = b - a;
+        }
+        if (tm_man[i] > man_worst) man_worst = tm_man[i];
+        if (tm_man[i] < man_best) man_best = tm_man[i];
         sink += r[0].margin_deg + r[1].margin_deg;
-        CALLGRIND_ZERO_STATS;
-        a = now_ns();
-        if (pst_envelope_map_eval(&cap, &im, PST_R(5.0), &map) != PST_OK) return 1;
-        b = now_ns();
-        CALLGRIND_DUMP_STATS_AT("map");
-        tm_map[i] = b - a;
-        if (b - a > map_worst) map_worst = b - a;
-        if (b - a < map_best) map_best = b - a;
-        sink += map.worst_margin_deg;
-        if (i % 10 == 0) { /* what-if on every tenth case (wall time) */
+        tm_map[i] = 1e30;
+        for (k = 0; k < (RUNNING_ON_VALGRIND ? 1 : 3); k++) {
             CALLGRIND_ZERO_STATS;
             a = now_ns();
-            if (pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, ALTS, res, order) != PST_OK) return 1;
+            if (pst_envelope_map_eval(&cap, &im, PST_R(5.0), &map) != PST_OK) return 1;
             b = now_ns();
-            CALLGRIND_DUMP_STATS_AT("whatif");
-            tm_wi[i / 10] = b - a;
-            if (b - a > wi_worst) wi_worst = b - a;
-            if (b - a < wi_best) wi_best = b - a;
+            CALLGRIND_DUMP_STATS_AT("map");
+            if (b - a < tm_map[i]) tm_map[i] = b - a;
+        }
+        if (tm_map[i] > map_worst) map_worst = tm_map[i];
+        if (tm_map[i] < map_best) map_best = tm_map[i];
+        sink += map.worst_margin_deg;
+        if (i % 10 == 0) { /* what-if on every tenth case (wall time) */
+            tm_wi[i / 10] = 1e30;
+            for (k = 0; k < (RUNNING_ON_VALGRIND ? 1 : 2); k++) {
+                CALLGRIND_ZERO_STATS;
+                a = now_ns();
+                if (pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, ALTS, res, order) != PST_OK) return 1;
+                b = now_ns();
+                CALLGRIND_DUMP_STATS_AT("whatif");
+                if (b - a < tm_wi[i / 10]) tm_wi[i / 10] = b - a;
+            }
+            if (tm_wi[i / 10] > wi_worst) wi_worst = tm_wi[i / 10];
+            if (tm_wi[i / 10] < wi_best) wi_best = tm_wi[i / 10];
             sink += res[order[0]].worst_margin_deg;
         }
     }
-    (void)t0;
-    (void)t1;
     if (!RUNNING_ON_VALGRIND) {
+        printf("(per case: fastest of 5 / 3 / 2 runs)\n");
         printf("both manoeuvres, %d random cases: best %.1f us, worst %.1f us   [target <= 1000 us]\n",
                CASES, man_best / 1e3, man_worst / 1e3);
         printf("full map (%d x %d x 2 directions), %d random cases: best %.2f ms, worst %.2f ms   "
