@@ -204,6 +204,8 @@ typedef struct pst_whatif_result {
  * status other than PST_OK last; ties keep list order). A per-alternative
  * failure (a change taking the implant or capsule out of range) is reported in
  * its status, not as the call's result.
+ * Stack: two pst_capsule (about 10 KB double, 5.3 KB float on Cortex-M4) plus a
+ * manoeuvre's sample arrays; `make cortex-m4` users should size the stack for it.
  * Errors: PST_E_NULL, PST_E_ARG (n, side), the plan's own capsule/implant errors. */
 PST_NODISCARD int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geometry,
                                   pst_side side, const pst_implant *implant,

@@ -384,15 +384,16 @@ static int apply_alt(const pst_alternative *a, pst_capsule_params *p, pst_implan
     return PST_OK;
 }
 
+/* cal, cap: caller's scratch (two capsules on the stack in all: ~9.8 KB double, 5.2 KB float) */
 static int eval_plan(const pst_capsule_params *p, const pst_geometry *g, pst_side side,
-                     const pst_implant *im, pst_whatif_result *r)
+                     const pst_implant *im, pst_capsule *cal, pst_capsule *cap,
+                     pst_whatif_result *r)
 {
-    pst_capsule cal, cap;
     int rc, m;
-    if ((rc = pst_capsule_init(&cal, p, g, side)) != PST_OK) return rc;
-    if ((rc = pst_implant_capsule(&cal, im, &cap)) != PST_OK) return rc;
+    if ((rc = pst_capsule_init(cal, p, g, side)) != PST_OK) return rc;
+    if ((rc = pst_implant_capsule(cal, im, cap)) != PST_OK) return rc;
     for (m = 0; m < 2; m++)
-        if ((rc = pst_manoeuvre_eval(&cap, im, (pst_manoeuvre)m, &r->manoeuvre[m])) != PST_OK)
+        if ((rc = pst_manoeuvre_eval(cap, im, (pst_manoeuvre)m, &r->manoeuvre[m])) != PST_OK)
             return rc;
     r->worst = r->manoeuvre[1].margin_deg < r->manoeuvre[0].margin_deg ? 1 : 0;
     r->worst_margin_deg = r->manoeuvre[r->worst].margin_deg;
@@ -418,7 +419,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
                     const pst_implant *implant, const pst_alternative *alts, unsigned n,
                     pst_whatif_result *results, unsigned *order)
 {
-    pst_capsule cal;
+    pst_capsule cal, cap;
     unsigned i, j, base = n;
     int rc;
     if (params == NULL || geometry == NULL || implant == NULL || alts == NULL ||
@@ -438,7 +439,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
         r->worst = 0;
         r->rank = 0;
         rc = apply_alt(&alts[i], &p, &im);
-        if (rc == PST_OK) rc = eval_plan(&p, geometry, side, &im, r);
+        if (rc == PST_OK) rc = eval_plan(&p, geometry, side, &im, &cal, &cap, r);
         if (rc != PST_OK) {
             int m;
             for (m = 0; m < 2; m++) { /* defined contents for a failed alternative */
