@@ -41,6 +41,7 @@ TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/c
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict
+BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
 all: lib cli
@@ -87,11 +88,13 @@ $(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(B)/cli/population.o
 	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
 
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
-bench: $(BENCH_BIN) $(CALIB_BENCH)
+bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; \
 	if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $$b; \
 	else echo "valgrind not installed: no instruction counts"; fi; done
 	$(CALIB_BENCH)
+	$(BENCH_ENV_BIN)
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions_envelope.sh $(BENCH_ENV_BIN); fi
 
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)

@@ -18,6 +18,8 @@ extern "C" {
 #include "pst_shape.h"
 #include "pst_predict.h"
 #include "pst_calibrate.h"
+#include "pst_implant.h"
+#include "pst_envelope.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 
