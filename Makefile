@@ -77,7 +77,7 @@ test: $(TEST_BIN) $(CLI)
 	@sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
 HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
-$(B)/bench/%: benchmarks/%.c $(LIB)
+$(B)/bench/%: benchmarks/%.c benchmarks/bench_util.h $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
 
@@ -94,7 +94,7 @@ bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN)
 	else echo "valgrind not installed: no instruction counts"; fi; done
 	$(CALIB_BENCH)
 	$(BENCH_ENV_BIN)
-	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions_envelope.sh $(BENCH_ENV_BIN); fi
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_ENV_BIN); fi
 
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)

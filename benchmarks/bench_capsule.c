@@ -7,33 +7,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "pst.h"
-#if defined(PST_HAVE_CALLGRIND)
-#include <valgrind/callgrind.h>
-#else
-#define RUNNING_ON_VALGRIND 0
-#define CALLGRIND_ZERO_STATS
-#define CALLGRIND_DUMP_STATS_AT(s) ((void)(s))
-#endif
+#include "bench_util.h"
 
 #define SPECIMENS 1000
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ull;
-static double urand(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
+static double urand(void) { return bench_urand(&rng); }
 
-static double now_ns(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
-}
+static double now_ns(void) { return bench_now_ns(); }
 
 /* a random specimen inside Table 4.2's +-2 SD box, twist over Table 3.1's range */
 static void random_specimen(pst_capsule_params *p)

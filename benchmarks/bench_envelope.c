@@ -1,39 +1,21 @@
 /*
  * bench_envelope.c - cost of the dislocation envelope: both manoeuvres, the full
  * map, a 50-alternative what-if. Wall clock on this machine and, under callgrind
- * (benchmarks/instructions_envelope.sh), instructions per call over random valid
+ * (benchmarks/instructions.sh), instructions per call over random valid
  * specimens and implants (worst/best ratio). Reported figures, not tests.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "pst.h"
-#if defined(PST_HAVE_CALLGRIND)
-#include <valgrind/callgrind.h>
-#else
-#define RUNNING_ON_VALGRIND 0
-#define CALLGRIND_ZERO_STATS
-#define CALLGRIND_DUMP_STATS_AT(s) ((void)(s))
-#endif
+#include "bench_util.h"
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ull;
-static double urand(void)
-{
-    rng ^= rng >> 12;
-    rng ^= rng << 25;
-    rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
+static double urand(void) { return bench_urand(&rng); }
 static int fixed_bearing; /* argv[1] == "fixed-bearing" */
 static double uni(double lo, double hi) { return lo + (hi - lo) * urand(); }
 
-static double now_ns(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
-}
+static double now_ns(void) { return bench_now_ns(); }
 
 /* Table 4.2 means +-2 SD box, twist over Table 3.1's range; an implant over the
  * clinical range of every field and all three liners */
@@ -180,7 +162,7 @@ int main(int argc, char **argv)
         printf("medians: manoeuvres %.1f us, map %.2f ms, what-if %.1f ms\n", median(tm_man, CASES) / 1e3,
                median(tm_map, CASES) / 1e6, median(tm_wi, CASES / 10) / 1e6);
         printf("(wall clock includes scheduler noise; instruction ratio: "
-               "benchmarks/instructions_envelope.sh)\n");
+               "benchmarks/instructions.sh)\n");
     }
     return 0;
 }
