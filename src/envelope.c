@@ -88,17 +88,7 @@ static int refine(const search_ctx *c, int kind, pst_real a, pst_real b, pst_rea
         pst_real fx;
         x = (a * fb - b * fa) / (fb - fa);
         if ((rc = fn_eval(c, kind, x, &fx)) != PST_OK) return rc;
-        if (fx >= PST_R(0.0)) {
-            b = x;
-            fb = fx;
-            if (side == -1) fa *= PST_R(0.5);
-            side = -1;
-        } else {
-            a = x;
-            fa = fx;
-            if (side == 1) fb *= PST_R(0.5);
-            side = 1;
-        }
+        pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);
     }
     if (!pst_is_finite(x)) return PST_E_NUMERIC;
     *root = x;

@@ -113,17 +113,7 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
             x = (a * fb - b * fa) / (fb - fa);
             if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK) return rc;
             fx -= tau;
-            if (fx >= PST_R(0.0)) {
-                b = x;
-                fb = fx;
-                if (side == -1) fa *= PST_R(0.5); /* Illinois: a kept twice */
-                side = -1;
-            } else {
-                a = x;
-                fa = fx;
-                if (side == 1) fb *= PST_R(0.5);
-                side = 1;
-            }
+            pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);
         }
         if (!pst_is_finite(x)) return PST_E_NUMERIC;
         angles[i] = x;

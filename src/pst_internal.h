@@ -49,6 +49,26 @@ static inline pst_real pst_dof_sign(int dof)
     return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
 }
 
+/* One Illinois (modified regula falsi) bracket update after evaluating f(x) = fx,
+ * for a bracket with f(a) < 0 <= f(b): the end on fx's side moves to x; when the
+ * same end moves twice running, the other end's value is halved. *side remembers
+ * which end moved last (-1 b, +1 a, 0 none yet). */
+static inline void pst_illinois_update(pst_real x, pst_real fx, pst_real *a, pst_real *fa, pst_real *b,
+                                       pst_real *fb, int *side)
+{
+    if (fx >= PST_R(0.0)) {
+        *b = x;
+        *fb = fx;
+        if (*side == -1) *fa *= PST_R(0.5);
+        *side = -1;
+    } else {
+        *a = x;
+        *fa = fx;
+        if (*side == 1) *fb *= PST_R(0.5);
+        *side = 1;
+    }
+}
+
 /* out = m * v, m row-major 3x3 */
 static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
 {
