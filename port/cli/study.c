@@ -34,13 +34,22 @@ int study_read_laxity(const char *path, pst_real angle[PST_METRIC_COUNT],
                       int present[PST_METRIC_COUNT])
 {
     FILE *in = fopen(path, "r");
-    char line[256];
-    unsigned long lineno = 0;
-    int header = 0, i;
+    int rc;
     if (in == NULL) {
         cli_error("%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
+    rc = study_read_laxity_stream(in, path, angle, present);
+    fclose(in);
+    return rc;
+}
+
+int study_read_laxity_stream(FILE *in, const char *path, pst_real angle[PST_METRIC_COUNT],
+                             int present[PST_METRIC_COUNT])
+{
+    char line[256];
+    unsigned long lineno = 0;
+    int header = 0, i;
     for (i = 0; i < PST_METRIC_COUNT; i++) {
         present[i] = 0;
         angle[i] = PST_R(0.0);
@@ -125,10 +134,8 @@ int study_read_laxity(const char *path, pst_real angle[PST_METRIC_COUNT],
         cli_error("%s: no header line (dof,flexion_deg,torque_Nm,angle_deg,status)", path);
         goto fail;
     }
-    fclose(in);
     return 0;
 fail:
-    fclose(in);
     return -1;
 }
 

@@ -7,6 +7,8 @@
 #ifndef PST_CLI_STUDY_H
 #define PST_CLI_STUDY_H
 
+#include <stdio.h>
+
 #include "cli.h"
 #include "pst.h"
 
@@ -15,6 +17,10 @@
  * given unreached/preloaded. Errors name the file, line and field. 0 / -1. */
 int study_read_laxity(const char *path, pst_real angle[PST_METRIC_COUNT],
                       int present[PST_METRIC_COUNT]);
+
+/* The same from an open stream; `name` is used in the messages. */
+int study_read_laxity_stream(FILE *in, const char *name, pst_real angle[PST_METRIC_COUNT],
+                             int present[PST_METRIC_COUNT]);
 
 /* "ir_30_5" style name of metric i (dof, flexion, torque). */
 void study_metric_name(int metric, char buf[24]);
