@@ -19,5 +19,8 @@ check "guide: IR 90 at 1 N*m = -1.20" grep -q 'IR 90 at 1 N\*m: model -1.20 deg'
 check "guide: IR 90 at 5 N*m = 20.67" grep -q 'IR 90 at 5 N\*m: model 20.67 deg' "$T/out"
 check "guide: resisting torque 5.81" grep -q '24.0 deg IR: 5.81 N\*m' "$T/out"
 check "guide: decision line" grep -q '^decision: ' "$T/out"
+check "guide: anterior margin -7.19, unprotected" grep -q '^anterior: .*margin -7.19 deg: unprotected' "$T/out"
+check "guide: posterior margin +11.44, protected" grep -q '^posterior: .*margin +11.44 deg: protected' "$T/out"
+check "guide: decision outside on the anterior manoeuvre" grep -q '^decision: outside the envelope on the anterior manoeuvre' "$T/out"
 echo "test_guide ($REAL, $CC): $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
