@@ -18,10 +18,6 @@ int main(void)
     pst_geometry geometry;
     pst_real model_deg[2], torque_Nm;
     int status[2], i, rc;
-    static pst_capsule on_implant; /* step 6: the capsule on the implant's bearing */
-    pst_implant implant;
-    pst_manoeuvre_result man[2];
-    int prot[2], m;
 
     /* step 0: the library the program loaded is the one it was compiled for */
     if ((rc = PST_ABI_CHECK()) != PST_OK) goto fail;
@@ -60,31 +56,37 @@ int main(void)
 
     /* step 6: the dislocation-envelope decision. The implant: documented defaults,
      * then what the plan says; the capsule put on it; both Chapter-3 manoeuvres. */
-    pst_implant_nominal(&implant);
-    implant.cup_inclination_deg = PST_R(40.0); /* the planned cup, radiographic */
-    implant.cup_anteversion_deg = PST_R(20.0);
-    if ((rc = pst_implant_capsule(&capsule, &implant, &on_implant)) != PST_OK) goto fail;
-    for (m = 0; m < 2; m++) { /* PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR */
-        const pst_manoeuvre_result *r = &man[m];
-        if ((rc = pst_manoeuvre_eval(&on_implant, &implant, (pst_manoeuvre)m, &man[m])) != PST_OK)
-            goto fail;
-        /* protected: the capsule is taut before the neck impinges (as pst_protection) */
-        prot[m] = (r->margin_kind == PST_MARGIN_EXACT && r->margin_deg > PST_R(0.0)) ||
-                  r->margin_kind == PST_MARGIN_AT_LEAST;
-        printf("%s: capsule 10 N*m at %.2f deg, impingement at %.2f deg, margin %+.2f deg: %s\n",
-               m == PST_MANOEUVRE_ANTERIOR ? "anterior" : "posterior",
-               (double)r->capsule_limit_deg, (double)r->impingement_deg, (double)r->margin_deg,
-               r->margin_kind == PST_MARGIN_NONE ? "no decision (neither event by 60 deg)"
-               : prot[m]                         ? "protected"
-                                                 : "unprotected");
+    {
+        static pst_capsule on_implant; /* the capsule on the implant's bearing */
+        pst_implant implant;
+        pst_manoeuvre_result man[2];
+        int prot[2], m;
+        pst_implant_nominal(&implant);
+        implant.cup_inclination_deg = PST_R(40.0); /* the planned cup, radiographic */
+        implant.cup_anteversion_deg = PST_R(20.0);
+        if ((rc = pst_implant_capsule(&capsule, &implant, &on_implant)) != PST_OK) goto fail;
+        for (m = 0; m < 2; m++) { /* PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR */
+            const pst_manoeuvre_result *r = &man[m];
+            if ((rc = pst_manoeuvre_eval(&on_implant, &implant, (pst_manoeuvre)m, &man[m])) != PST_OK)
+                goto fail;
+            /* protected: the capsule is taut before the neck impinges (as pst_protection) */
+            prot[m] = (r->margin_kind == PST_MARGIN_EXACT && r->margin_deg > PST_R(0.0)) ||
+                      r->margin_kind == PST_MARGIN_AT_LEAST;
+            printf("%s: capsule 10 N*m at %.2f deg, impingement at %.2f deg, margin %+.2f deg: %s\n",
+                   m == PST_MANOEUVRE_ANTERIOR ? "anterior" : "posterior",
+                   (double)r->capsule_limit_deg, (double)r->impingement_deg, (double)r->margin_deg,
+                   r->margin_kind == PST_MARGIN_NONE ? "no decision (neither event by 60 deg)"
+                   : prot[m]                         ? "protected"
+                                                     : "unprotected");
+        }
+        if (prot[0] && prot[1])
+            printf("decision: inside the envelope (capsule taut first on both manoeuvres)\n");
+        else
+            printf("decision: outside the envelope on the %s\n",
+                   !prot[0] && !prot[1] ? "anterior and posterior manoeuvres"
+                   : !prot[0]           ? "anterior manoeuvre"
+                                        : "posterior manoeuvre");
     }
-    if (prot[0] && prot[1])
-        printf("decision: inside the envelope (capsule taut first on both manoeuvres)\n");
-    else
-        printf("decision: outside the envelope on the %s\n",
-               !prot[0] && !prot[1] ? "anterior and posterior manoeuvres"
-               : !prot[0]           ? "anterior manoeuvre"
-                                    : "posterior manoeuvre");
     return 0;
 fail:
     fprintf(stderr, "guide_example: %s\n", pst_strerror(rc));
