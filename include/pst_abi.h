@@ -24,6 +24,9 @@
 #define PST_ABI_H
 
 #include "pst_laxity.h"
+#include "pst_shape.h"
+#include "pst_predict.h"
+#include "pst_calibrate.h"
 
 /* Version of the binary interface (struct layouts, signatures). */
 #define PST_ABI_VERSION 1
@@ -42,8 +45,16 @@ typedef enum pst_abi_kind {
     PST_ABI_CAPSULE = 9,         /* pst_capsule */
     PST_ABI_POSE = 10,           /* pst_pose */
     PST_ABI_CAPSULE_LOAD = 11,   /* pst_capsule_load */
-    PST_ABI_LAXITY_METRICS = 12  /* pst_laxity_metrics */
-    /* next: 13 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_LAXITY_METRICS = 12, /* pst_laxity_metrics */
+    PST_ABI_SHAPE_INFO = 13,     /* pst_shape_info */
+    PST_ABI_REGRESSION_SET = 14, /* pst_regression_set */
+    PST_ABI_PREDICTION = 15,     /* pst_prediction */
+    PST_ABI_OBSERVATION = 16,    /* pst_observation */
+    PST_ABI_CALIBRATE_OPTIONS = 17, /* pst_calibrate_options */
+    PST_ABI_CALIBRATE_RESULT = 18,  /* pst_calibrate_result */
+    PST_ABI_CALIBRATE_WORK = 19,    /* pst_calibrate_work */
+    PST_ABI_CALIB_NEXT = 20         /* pst_calib_next */
+    /* next: 21 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -52,10 +63,13 @@ typedef enum pst_abi_kind {
         sizeof(pst_real), sizeof(pst_fibre_law_out), sizeof(pst_path), sizeof(pst_fibre), \
             sizeof(pst_rigid), sizeof(pst_bundle_load), sizeof(pst_capsule_params),       \
             sizeof(pst_ellipse), sizeof(pst_geometry), sizeof(pst_capsule),               \
-            sizeof(pst_pose), sizeof(pst_capsule_load), sizeof(pst_laxity_metrics)        \
+            sizeof(pst_pose), sizeof(pst_capsule_load), sizeof(pst_laxity_metrics),       \
+            sizeof(pst_shape_info), sizeof(pst_regression_set), sizeof(pst_prediction),   \
+            sizeof(pst_observation), sizeof(pst_calibrate_options),                       \
+            sizeof(pst_calibrate_result), sizeof(pst_calibrate_work), sizeof(pst_calib_next) \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
-#define PST_ABI_SIZES_COUNT 13
+#define PST_ABI_SIZES_COUNT 21
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

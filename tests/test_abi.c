@@ -16,6 +16,14 @@ int main(void)
     }
     CHECK(pst_abi_sizeof(PST_ABI_REAL) == sizeof(pst_real));
     CHECK(pst_abi_sizeof(PST_ABI_CAPSULE) == sizeof(pst_capsule));
+    CHECK(pst_abi_sizeof(PST_ABI_SHAPE_INFO) == sizeof(pst_shape_info));
+    CHECK(pst_abi_sizeof(PST_ABI_REGRESSION_SET) == sizeof(pst_regression_set));
+    CHECK(pst_abi_sizeof(PST_ABI_PREDICTION) == sizeof(pst_prediction));
+    CHECK(pst_abi_sizeof(PST_ABI_OBSERVATION) == sizeof(pst_observation));
+    CHECK(pst_abi_sizeof(PST_ABI_CALIBRATE_OPTIONS) == sizeof(pst_calibrate_options));
+    CHECK(pst_abi_sizeof(PST_ABI_CALIBRATE_RESULT) == sizeof(pst_calibrate_result));
+    CHECK(pst_abi_sizeof(PST_ABI_CALIBRATE_WORK) == sizeof(pst_calibrate_work));
+    CHECK(pst_abi_sizeof(PST_ABI_CALIB_NEXT) == sizeof(pst_calib_next));
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);
@@ -23,6 +31,8 @@ int main(void)
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_SIZES_COUNT), PST_OK);
     /* an older caller knowing only the first kinds */
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, 1), PST_OK);
+    /* a caller built before the shape, prediction and calibration kinds (13 entries) */
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_LAXITY_METRICS + 1), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 0), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 1), PST_E_NULL);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION + 1, sizes, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
