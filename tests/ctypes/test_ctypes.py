@@ -14,7 +14,7 @@ the C side of every comparison.
 2. Each CASE calls the library through ctypes and compares with the probe,
    exactly (the same compiled code; %.17g round-trips).
 
-Adding a module (prediction, envelope): mirror its structs in make_types(),
+Adding a module (the envelope): mirror its structs in make_types(),
 append them to ABI_KINDS in pst_abi_kind order, declare the functions in
 PROTOTYPES, add a print_* line to probe.c and a @case function here.
 Ends with "test_ctypes (REAL): N passed, N failed"; exit 0 only if none failed.
@@ -29,7 +29,16 @@ PST_SECTORS = 6
 PST_FIBRES_PER_SECTOR = 6
 PST_CAPSULE_FIBRES = PST_SECTORS * PST_FIBRES_PER_SECTOR
 PST_METRIC_COUNT = 40
-PST_OK, PST_E_NULL, PST_E_UNSUPPORTED = 0, -1, -10
+PST_SHAPE_MODES = 4
+PST_PREDICT_OUTPUTS = 2 * PST_SECTORS
+PST_PREDICT_MAX_METRICS = 32
+PST_PREDICT_MAX_TERMS = PST_PREDICT_MAX_METRICS + PST_SHAPE_MODES
+PST_CALIB_PARAMS = 13
+PST_CALIB_MAX_OBS = 128
+PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
+# the probe's shape-model scores (tests/integration/probe.c, probe_scores)
+PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
+PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_UNSUPPORTED = 0, -1, -3, -10
 PST_SIDE_RIGHT = 0
 
 passed = 0
@@ -80,14 +89,57 @@ def make_types(real):
         ("moment_Nm", real * 3), ("energy_J", real), ("max_tension_N", real)])
     t["pst_laxity_metrics"] = s("pst_laxity_metrics", [("angle_deg", real * PST_METRIC_COUNT),
                                                        ("status", C.c_int * PST_METRIC_COUNT)])
-    # TODO(prediction, envelope): mirror their structs here
+    t["pst_shape_info"] = s("pst_shape_info", [("variance_fraction", real * PST_SHAPE_MODES),
+                                               ("cohort_size", C.c_int), ("synthetic", C.c_int),
+                                               ("source", C.c_char_p)])
+    t["pst_regression_set"] = s("pst_regression_set", [
+        ("dof_mask", C.c_int), ("flexion_mask", C.c_int), ("n_terms", C.c_int),
+        ("training_trials", C.c_int), ("metric", C.c_int * PST_PREDICT_MAX_METRICS),
+        ("intercept", real * PST_PREDICT_OUTPUTS),
+        ("coef", (real * PST_PREDICT_MAX_TERMS) * PST_PREDICT_OUTPUTS),
+        ("input_min", real * PST_PREDICT_MAX_TERMS), ("input_max", real * PST_PREDICT_MAX_TERMS)])
+    t["pst_prediction"] = s("pst_prediction", [
+        ("params", t["pst_capsule_params"]), ("extrapolated", C.c_int * PST_PREDICT_MAX_TERMS),
+        ("out_of_bounds", C.c_int * PST_PREDICT_OUTPUTS), ("n_extrapolated", C.c_int),
+        ("n_out_of_bounds", C.c_int)])
+    t["pst_observation"] = s("pst_observation", [("dof", C.c_int), ("flexion_deg", real),
+                                                 ("torque_Nm", real), ("angle_deg", real)])
+    t["pst_calibrate_options"] = s("pst_calibrate_options", [
+        ("fit_twist", C.c_int), ("side", C.c_int), ("max_iterations", C.c_int),
+        ("noise_deg", real)])
+    t["pst_calib_next"] = s("pst_calib_next", [("kind", C.c_int), ("dof", C.c_int),
+                                               ("flexion_deg", real), ("torque_Nm", real),
+                                               ("gain", real), ("log_det_gain", real)])
+    NP, NO = PST_CALIB_PARAMS, PST_CALIB_MAX_OBS
+    t["pst_calibrate_result"] = s("pst_calibrate_result", [
+        ("params", t["pst_capsule_params"]), ("n_params", C.c_int), ("n_obs", C.c_int),
+        ("std_error", real * NP), ("correlation", real * (NP * NP)), ("determined", C.c_int * NP),
+        ("rank", C.c_int), ("condition", real), ("start_rmse_deg", real), ("rmse_deg", real),
+        ("noise_deg", real), ("noise_source", C.c_int), ("interval_factor", real),
+        ("iterations", C.c_int), ("evaluations", C.c_int), ("converged", C.c_int),
+        ("fitted_deg", real * NO), ("fitted_band_deg", real * NO),
+        ("metric_deg", real * PST_METRIC_COUNT), ("metric_band_deg", real * PST_METRIC_COUNT),
+        ("metric_status", C.c_int * PST_METRIC_COUNT), ("next", t["pst_calib_next"])])
+    t["pst_calibrate_work"] = s("pst_calibrate_work", [
+        ("capsule", t["pst_capsule"]), ("jac", real * (NO * NP))] +
+        [(n, real * NO) for n in ("resid", "trial_angle", "angle", "tplus", "tminus")] +
+        [("status", C.c_int * NO), ("done", C.c_int * NO),
+         ("cand", t["pst_observation"] * PST_CALIB_CAND_POINTS),
+         ("cand_angle", real * PST_CALIB_CAND_POINTS),
+         ("cand_jac", real * (PST_CALIB_CAND_POINTS * NP))] +
+        [(n, real * (NP * NP)) for n in ("a", "m", "v", "cov")] +
+        [(n, real * NP) for n in ("g", "x", "xt", "step", "eig")] +
+        [("staged", t["pst_calibrate_result"])])
+    # TODO(envelope): mirror its structs here
     return t
 
 
 # pst_abi_kind order (include/pst_abi.h); None = the scalar itself
 ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "pst_bundle_load",
              "pst_capsule_params", "pst_ellipse", "pst_geometry", "pst_capsule", "pst_pose",
-             "pst_capsule_load", "pst_laxity_metrics"]
+             "pst_capsule_load", "pst_laxity_metrics", "pst_shape_info", "pst_regression_set",
+             "pst_prediction", "pst_observation", "pst_calibrate_options", "pst_calibrate_result",
+             "pst_calibrate_work", "pst_calib_next"]
 
 
 def PROTOTYPES(t, real):
@@ -105,7 +157,10 @@ def PROTOTYPES(t, real):
         "pst_capsule_load_at": (C.c_int, [P(t["pst_capsule"]), P(t["pst_pose"]),
                                           P(t["pst_capsule_load"])]),
         "pst_laxity_metrics_eval": (C.c_int, [P(t["pst_capsule"]), P(t["pst_laxity_metrics"])]),
-        # TODO(prediction, envelope): declare their functions here
+        "pst_shape_table_info": (P(t["pst_shape_info"]), []),
+        "pst_shape_geometry": (C.c_int, [P(real), real, P(t["pst_geometry"])]),
+        "pst_predict": (C.c_int, [C.c_int, P(real), P(real), P(t["pst_prediction"])]),
+        # TODO(envelope): declare its functions here
     }
 
 
@@ -209,7 +264,58 @@ def capsule_load(lib, t, real, ref):
     check(worst == 0.0, "load: ctypes vs C, max |diff| %.3g" % worst)
 
 
-# TODO(prediction): @case def prediction(...): pst_predict from PC scores, compare with probe "predict"
+def ellipse_values(e):
+    return list(e.centre) + [e.inclination_deg, e.version_deg, e.semi_ref, e.semi_perp]
+
+
+@case
+def shape_geometry(lib, t, real, ref):
+    scores = (real * PST_SHAPE_MODES)(*PROBE_SCORES)
+    g = t["pst_geometry"]()
+    rc = lib.pst_shape_geometry(scores, 38.0, C.byref(g))
+    check(rc == PST_OK, "pst_shape_geometry: %d" % rc)
+    mine = ellipse_values(g.rim) + ellipse_values(g.femoral) + [g.wrap_diameter]
+    theirs = [float(v) for v in ref["geometry"][0]]
+    check(len(theirs) == len(mine), "probe geometry line: %d values" % len(theirs))
+    worst = max(abs(a - b) for a, b in zip(mine, theirs))
+    check(worst == 0.0, "shape geometry: ctypes vs C, max |diff| %.3g" % worst)
+    nominal = t["pst_geometry"]()
+    lib.pst_geometry_nominal(C.byref(nominal))
+    check(ellipse_values(g.rim) != ellipse_values(nominal.rim), "non-zero scores move the rim")
+    info = lib.pst_shape_table_info()
+    check(bool(info) and info.contents.synthetic == 1, "pst_shape_table_info: synthetic table")
+
+
+@case
+def prediction(lib, t, real, ref):
+    cap = nominal_capsule(lib, t)
+    m = t["pst_laxity_metrics"]()
+    check(lib.pst_laxity_metrics_eval(C.byref(cap), C.byref(m)) == PST_OK, "metrics_eval")
+    scores = (real * PST_SHAPE_MODES)(*PROBE_SCORES)
+    rows = {int(r[0]): r[1:] for r in ref.get("predict", [])}
+    for set_ in (1, 8):
+        p = t["pst_prediction"]()
+        rc = lib.pst_predict(set_, m.angle_deg, scores, C.byref(p))
+        check(rc == PST_OK, "pst_predict set %d: %d" % (set_, rc))
+        if set_ not in rows:
+            check(False, "probe printed no predict line for set %d" % set_)
+            continue
+        theirs = rows[set_]
+        q = p.params
+        reals = list(q.stiffness) + list(q.prestrain) + [q.twist_deg]
+        ints = [q.convention, p.n_extrapolated, p.n_out_of_bounds] + list(p.extrapolated) + \
+            list(p.out_of_bounds)
+        check(len(theirs) == len(reals) + len(ints), "probe predict %d: %d values" % (set_, len(theirs)))
+        worst = max(abs(a - float(b)) for a, b in zip(reals, theirs))
+        check(worst == 0.0, "predict set %d: ctypes vs C, max |diff| %.3g" % (set_, worst))
+        check(ints == [int(v) for v in theirs[len(reals):]], "predict set %d: flags and counts" % set_)
+    # an invalid set is refused and leaves the output untouched
+    p = t["pst_prediction"]()
+    p.n_extrapolated = 77
+    check(lib.pst_predict(0, m.angle_deg, scores, C.byref(p)) == PST_E_RANGE and p.n_extrapolated == 77,
+          "pst_predict set 0: PST_E_RANGE, output untouched")
+
+
 # TODO(envelope):   @case def envelope(...): envelope check on the predicted capsule, probe "envelope"
 
 
