@@ -1,27 +1,31 @@
 /* main.c - pst on a Cortex-M4F, as navigation firmware would use it: every
  * object in static memory (no heap), the ABI checked at start-up, the capsule
- * built and its 40 laxity metrics evaluated, each step timed with the DWT
- * cycle counter when the core has one.
+ * built, its 40 laxity metrics evaluated and the Chapter-4 regression (set 1)
+ * applied to them, each step timed with the DWT cycle counter when the core
+ * has one.
  *
  * Output (semihosting console): "key value [unit]" lines, angles in
  * millidegrees (no printf, so no float formatting and no heap), then
  * "firmware: ok" and exit status 0. Exit status 1 when a pst call fails.
  *
- * TODO(prediction, envelope): when those modules land, the job becomes
- *   pst_predict(PC scores -> params, geometry)   [shape model + regression]
- *   pst_capsule_init(...)                          [as now]
- *   pst_laxity_metrics_eval(...)                   [as now]
+ * Prediction: pst_predict(set 1, the 40 metrics, PC scores 0 = the nominal
+ * specimen's shape) -> capsule params, printed as "predict k1 N mN/mm"
+ * (stiffness x 1000) and "predict p1 N ppm" (pre-strain x 1e6), truncated.
+ * TODO(envelope): when that module lands, the job ends with
  *   pst_envelope_...(capsule, ...)                 [dislocation-envelope decision]
- * each between a cycles() pair like the steps below. */
+ * between a now() pair like the steps below. */
 #include <pst.h>
 
 #include "fw.h"
 
-/* the whole model state: 2604 B capsule + 320 B metrics, in .bss */
+/* the whole model state: 2604 B capsule + 320 B metrics + 256 B prediction, in .bss */
 static pst_capsule capsule;
 static pst_laxity_metrics metrics;
 static pst_capsule_params params;
 static pst_geometry geometry;
+static pst_prediction prediction; /* 256 B */
+static const pst_real nominal_scores[PST_SHAPE_MODES] = {PST_R(0.0), PST_R(0.0), PST_R(0.0),
+                                                         PST_R(0.0)};
 
 static int have_cycles;
 
@@ -99,8 +103,28 @@ int main(void)
         }
     }
     pst_fw_put_int("metrics ok", ok_count, "of 40");
+
+    /* the regression's capsule parameters from the metrics just computed */
+    t0 = now();
+    rc = pst_predict(1, metrics.angle_deg, nominal_scores, &prediction);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_predict", rc);
+    report_cycles("pst_predict", t0, t1);
+    for (i = 0; i < 2 * PST_SECTORS; i++) {
+        char label[16] = "predict ";
+        int s = i % PST_SECTORS;
+        label[8] = i < PST_SECTORS ? 'k' : 'p';
+        label[9] = (char)('1' + s);
+        label[10] = '\0';
+        if (i < PST_SECTORS)
+            pst_fw_put_int(label, (long)(prediction.params.stiffness[s] * PST_R(1000.0)), "mN/mm");
+        else
+            pst_fw_put_int(label, (long)(prediction.params.prestrain[s] * PST_R(1000000.0)), "ppm");
+    }
+    pst_fw_put_int("predict extrapolated", prediction.n_extrapolated, "terms");
+    pst_fw_put_int("predict out of bounds", prediction.n_out_of_bounds, "params");
     pst_fw_put_int("stack used", (long)pst_fw_stack_used(), "B");
-    /* TODO(prediction, envelope): see the header comment */
+    /* TODO(envelope): see the header comment */
     pst_fw_puts("firmware: ok\n");
     return 0;
 }

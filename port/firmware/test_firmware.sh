@@ -2,9 +2,10 @@
 # port/firmware/test_firmware.sh ELF HOST_FLOAT_PROBE - run the firmware example
 # under qemu-system-arm -M mps2-an386 with semihosting and check it: exit status
 # 0, "firmware: ok", 40 metrics each within 2 mdeg of the host float build
-# (the firmware truncates to mdeg; newlib's libm is not glibc's), no allocator
-# linked in. Without qemu the run is reported as skipped (counted as a failure
-# when PST_REQUIRE_QEMU=1, as CI sets it). Ends with "N passed, N failed".
+# (the firmware truncates to mdeg; newlib's libm is not glibc's), the 12
+# parameters of pst_predict set 1 printed, no allocator linked in. Without
+# qemu the run is reported as skipped (counted as a failure when
+# PST_REQUIRE_QEMU=1, as CI sets it). Ends with "N passed, N failed".
 ELF=$1; PROBE=$2
 QEMU=${QEMU_ARM:-qemu-system-arm}
 T=$(mktemp -d "${TMPDIR:-/tmp}/pst_fw.XXXXXX") || exit 1
@@ -29,6 +30,7 @@ rc=$?
 check "qemu exit status 0 (got $rc)" test "$rc" -eq 0
 check "firmware: ok" grep -q '^firmware: ok$' "$T/fw.out"
 check "40 metrics" test "$(grep -c '^metric ' "$T/fw.out")" -eq 40
+check "12 predicted parameters (pst_predict set 1)" test "$(grep -Ec '^predict [kp][1-6] ' "$T/fw.out")" -eq 12
 "$PROBE" >"$T/host.out" || bad "host probe"
 # firmware "metric ir 0 1 37140 mdeg" (dof, flexion index, torque index) against
 # the host's "metric i angle status", in the same order
