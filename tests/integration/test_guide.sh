@@ -15,9 +15,13 @@ check "guide_example compiles" $CC -std=c99 -Wall -Wextra -Wpedantic -Werror $DE
     docs/guide_example.c "build/$REAL/libpst-$REAL.a" -lm -o "$T/guide"
 "$T/guide" >"$T/out" 2>&1 || bad "guide_example runs"
 # the figures quoted in docs/guide.md
-check "guide: IR 90 at 1 N*m = -1.20" grep -q 'IR 90 at 1 N\*m: model -1.20 deg' "$T/out"
-check "guide: IR 90 at 5 N*m = 20.67" grep -q 'IR 90 at 5 N\*m: model 20.67 deg' "$T/out"
-check "guide: resisting torque 5.81" grep -q '24.0 deg IR: 5.81 N\*m' "$T/out"
+check "guide: prediction in bounds" grep -q '^predicted: k1 65.3 N/mm, p1 0.959; 0 terms extrapolated, 0 params out of bounds$' "$T/out"
+check "guide: predicted IR 90 at 1 N*m = -0.9" grep -q '^predicted: IR 90 at 1 N\*m: model -0.9 deg' "$T/out"
+check "guide: predicted IR 90 at 5 N*m = 23.1" grep -q '^predicted: IR 90 at 5 N\*m: model 23.1 deg' "$T/out"
+check "guide: calibration rmse 0.70 -> 0.06" grep -q '^calibrated: rmse 0.70 -> 0.06 deg, 4 of 12 parameters determined$' "$T/out"
+check "guide: next measurement" grep -q '^next measurement: curve ab at 105 deg flexion up to 5 N\*m$' "$T/out"
+check "guide: calibrated IR 90 at 5 N*m = 23.4" grep -q '^calibrated: IR 90 at 5 N\*m: model 23.4 deg' "$T/out"
+check "guide: resisting torque 5.0" grep -q '23.4 deg IR: 5.0 N\*m' "$T/out"
 check "guide: decision line" grep -q '^decision: ' "$T/out"
 echo "test_guide ($REAL, $CC): $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
