@@ -1,7 +1,7 @@
 /* guide_example.c - the calls of docs/guide.md, "from measured laxity to a
  * dislocation-envelope decision", as one program. Compiled and run by
  * tests/integration/test_guide.sh against the build tree, so the guide's code
- * cannot rot. The envelope step is a PLACEHOLDER until pst_envelope lands. */
+ * cannot rot. */
 #include <stdio.h>
 
 #include <pst.h>

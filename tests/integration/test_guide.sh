@@ -23,8 +23,8 @@ check "guide: next measurement" grep -q '^next measurement: curve ab at 105 deg 
 check "guide: calibrated IR 90 at 5 N*m = 23.4" grep -q '^calibrated: IR 90 at 5 N\*m: model 23.4 deg' "$T/out"
 check "guide: resisting torque 5.0" grep -q '23.4 deg IR: 5.0 N\*m' "$T/out"
 check "guide: decision line" grep -q '^decision: ' "$T/out"
-check "guide: anterior margin -7.19, unprotected" grep -q '^anterior: .*margin -7.19 deg: unprotected' "$T/out"
-check "guide: posterior margin +11.44, protected" grep -q '^posterior: .*margin +11.44 deg: protected' "$T/out"
+check "guide: anterior margin -12.17, unprotected" grep -q '^anterior: .*margin -12.17 deg: unprotected' "$T/out"
+check "guide: posterior margin +10.24, protected" grep -q '^posterior: .*margin +10.24 deg: protected' "$T/out"
 check "guide: decision outside on the anterior manoeuvre" grep -q '^decision: outside the envelope on the anterior manoeuvre' "$T/out"
 echo "test_guide ($REAL, $CC): $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
