@@ -79,7 +79,8 @@ typedef struct pst_fibre {
 } pst_fibre;
 
 /* Fill the wrap constants of a fibre whose origin/insertion are set.
- * radius = 0: no wrap. Errors as pst_path_wrap. */
+ * radius = 0: no wrap. Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE
+ * (radius < 0), PST_E_INSIDE; on error the fibre is left unchanged. */
 PST_NODISCARD int pst_fibre_prepare(pst_fibre *fibre, pst_real radius);
 
 /* Rigid pose of body B in body A: x_A = rotation * x_B + translation. */
@@ -97,7 +98,10 @@ typedef struct pst_bundle_load {
 
 /* Evaluate n fibres (n <= 4096) at a pose. tensions (optional, n entries) gets
  * each fibre's tension in N. Errors: PST_E_NULL, PST_E_ARG (n, or translation
- * with a wrapping fibre), PST_E_NONFINITE. */
+ * with a wrapping fibre), PST_E_NONFINITE, PST_E_GEOMETRY (a zero-length fibre),
+ * PST_E_NUMERIC (a non-finite sum, e.g. from a fibre with non-finite fields).
+ * On error *load is untouched; tensions is untouched for argument errors and
+ * all 0 for the errors found while evaluating (GEOMETRY, NUMERIC, ARG per fibre). */
 PST_NODISCARD int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
                                   pst_bundle_load *load, pst_real *tensions);
 

@@ -54,7 +54,10 @@ typedef struct pst_laxity_metrics {
  * Per point, status[i] is PST_OK, PST_E_UNREACHED (not reached by
  * PST_LAXITY_MAX_DEG; angle set to 0) or PST_E_PRELOADED (the capsule exceeds
  * the torque already at -PST_LAXITY_NEG_DEG; angle 0).
- * Returns PST_OK when the call was valid (check status[]), else the error. */
+ * Returns PST_OK when the call was valid (check status[]), else the error:
+ * PST_E_NULL, PST_E_ARG (capsule not ready, dof, n), PST_E_NONFINITE,
+ * PST_E_RANGE (flexion, a torque) leave angles and status untouched; an
+ * internal PST_E_NUMERIC sets every angle to 0 and every status to the error. */
 PST_NODISCARD int pst_laxity_curve(const pst_capsule *capsule, pst_dof dof, pst_real flexion_deg,
                                    const pst_real *torques_Nm, unsigned n, pst_real *angles_deg,
                                    int *status);

@@ -125,11 +125,12 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
     if (radius < PST_R(0.0)) return PST_E_RANGE;
     na = pst_norm3(f->origin);
     nb = pst_norm3(f->insertion);
+    /* reject before writing: on error the fibre is left as it was */
+    if (radius > PST_R(0.0) && (na <= radius || nb <= radius)) return PST_E_INSIDE;
     f->origin_norm = na;
     f->insertion_norm = nb;
     f->radius = radius;
     if (radius > PST_R(0.0)) {
-        if (na <= radius || nb <= radius) return PST_E_INSIDE;
         f->wrap_angle = PST_M(acos)(radius / na) + PST_M(acos)(radius / nb);
         f->cos_wrap = PST_M(cos)(f->wrap_angle);
         f->tangent_origin = PST_M(sqrt)(na * na - radius * radius);
@@ -143,6 +144,16 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
         f->wraps = 0;
     }
     return PST_OK;
+}
+
+/* Error exit of pst_bundle_eval once tensions may have been written: clear them
+ * so a caller never reads a partial or non-finite set (load stays untouched). */
+static int bundle_fail(pst_real *tensions, unsigned n, int rc)
+{
+    unsigned i;
+    if (tensions != NULL)
+        for (i = 0; i < n; i++) tensions[i] = PST_R(0.0);
+    return rc;
 }
 
 int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
@@ -164,7 +175,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         pst_real b[3], c[3], d[3], grad_a[3], arm[3];
         pst_real len, inv_len, strain, ab;
         pst_fibre_law_out law;
-        if (f->wraps && translated) return PST_E_ARG;
+        if (f->wraps && translated) return bundle_fail(tensions, n, PST_E_ARG);
         pst_mat_vec(pose->rotation, f->insertion, b);
         b[0] += pose->translation[0];
         b[1] += pose->translation[1];
@@ -175,7 +186,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         d[1] = b[1] - a[1];
         d[2] = b[2] - a[2];
         len = pst_norm3(d);
-        if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+        if (!(len > PST_R(0.0))) return bundle_fail(tensions, n, PST_E_GEOMETRY);
         inv_len = PST_R(1.0) / len;
         /* straight: dL/da = -d/L and b x dL/db = (a x b)/L */
         grad_a[0] = -d[0] * inv_len;
@@ -218,7 +229,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         if (tensions != NULL) tensions[i] = law.tension;
     }
     if (!pst_finite3(acc.force) || !pst_finite3(acc.moment) || !pst_is_finite(acc.energy))
-        return PST_E_NUMERIC;
+        return bundle_fail(tensions, n, PST_E_NUMERIC);
     *load = acc;
     return PST_OK;
 }

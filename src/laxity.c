@@ -74,6 +74,17 @@ static pst_real scan_angle(int k)
     return (pst_real)(k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG);
 }
 
+/* Error exit once results may have been written: every point marked invalid. */
+static int curve_fail(unsigned n, pst_real *angles, int *status, int rc)
+{
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        angles[i] = PST_R(0.0);
+        status[i] = rc;
+    }
+    return rc;
+}
+
 int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                      const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
@@ -116,7 +127,8 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
         for (it = 0; it < PST_LAXITY_REFINE; it++) {
             pst_real fx;
             x = (a * fb - b * fa) / (fb - fa);
-            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK) return rc;
+            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK)
+                return curve_fail(n, angles, status, rc);
             fx -= tau;
             if (fx >= PST_R(0.0)) {
                 b = x;
@@ -130,7 +142,7 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                 side = 1;
             }
         }
-        if (!pst_is_finite(x)) return PST_E_NUMERIC;
+        if (!pst_is_finite(x)) return curve_fail(n, angles, status, PST_E_NUMERIC);
         angles[i] = x;
         status[i] = PST_OK;
     }
