@@ -112,3 +112,7 @@ sanitize:
 
 clean:
 	rm -rf build
+
+# ---- issue 7: firmware trust (fuzz, memcheck, cppcheck, coverage, stack, size,
+# cortex-m0plus, qemu-test, determinism); kept in its own file for merging.
+include mk/trust.mk

@@ -28,8 +28,15 @@ typedef struct pst_fibre_law_out {
     pst_real energy;   /* integral of tension over strain from 0, N (times L_n gives N*mm) */
 } pst_fibre_law_out;
 
-/* The force law. stiffness: N per unit strain, finite, >= 0; strain finite.
- * Returns PST_OK, PST_E_NULL, PST_E_NONFINITE or PST_E_RANGE (stiffness < 0). */
+/* Ranges that keep every result finite in both precisions (the force law's
+ * tension, slope and energy; squared lengths of the wrap path). */
+#define PST_FIBRE_STIFFNESS_MAX PST_R(1e9) /* N per unit strain */
+#define PST_FIBRE_STRAIN_MAX PST_R(1e3)    /* |strain| */
+#define PST_COORD_MAX PST_R(1e6)           /* mm, |coordinate| of a path end, wrap radius */
+
+/* The force law. stiffness: N per unit strain in [0, PST_FIBRE_STIFFNESS_MAX];
+ * strain in [-PST_FIBRE_STRAIN_MAX, PST_FIBRE_STRAIN_MAX].
+ * Returns PST_OK, PST_E_NULL, PST_E_NONFINITE or PST_E_RANGE; *out untouched on error. */
 PST_NODISCARD int pst_fibre_law(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
 /* Shortest path from a to b that does not enter the sphere of the given radius
@@ -46,8 +53,9 @@ typedef struct pst_path {
  * When a, b and the centre are collinear with the sphere between them the plane
  * is not unique: the length is still exact, dl_db is chosen in the plane that
  * contains the global axis least aligned with a (documented, deterministic).
- * Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE (radius < 0),
- * PST_E_INSIDE (|a| or |b| <= radius), PST_E_GEOMETRY (a == b). */
+ * Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE (radius < 0, or a
+ * coordinate or the radius beyond PST_COORD_MAX), PST_E_INSIDE (|a| or
+ * |b| <= radius), PST_E_GEOMETRY (a == b); *out untouched on error. */
 PST_NODISCARD int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius,
                                 pst_path *out);
 
@@ -80,7 +88,8 @@ typedef struct pst_fibre {
 
 /* Fill the wrap constants of a fibre whose origin/insertion are set.
  * radius = 0: no wrap. Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE
- * (radius < 0), PST_E_INSIDE; on error the fibre is left unchanged. */
+ * (radius < 0, or beyond PST_COORD_MAX as a coordinate is), PST_E_INSIDE;
+ * on error the fibre is left unchanged. */
 PST_NODISCARD int pst_fibre_prepare(pst_fibre *fibre, pst_real radius);
 
 /* Rigid pose of body B in body A: x_A = rotation * x_B + translation. */

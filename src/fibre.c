@@ -26,9 +26,17 @@ int pst_fibre_law(pst_real stiffness, pst_real strain, pst_fibre_law_out *out)
 {
     if (out == NULL) return PST_E_NULL;
     if (!pst_is_finite(stiffness) || !pst_is_finite(strain)) return PST_E_NONFINITE;
-    if (stiffness < PST_R(0.0)) return PST_E_RANGE;
+    if (!(stiffness >= PST_R(0.0) && stiffness <= PST_FIBRE_STIFFNESS_MAX)) return PST_E_RANGE;
+    if (PST_M(fabs)(strain) > PST_FIBRE_STRAIN_MAX) return PST_E_RANGE;
     pst_law_eval(stiffness, strain, out);
     return PST_OK;
+}
+
+/* every coordinate within +-PST_COORD_MAX (finite already checked) */
+static int coords_in_range(const pst_real v[3])
+{
+    return PST_M(fabs)(v[0]) <= PST_COORD_MAX && PST_M(fabs)(v[1]) <= PST_COORD_MAX &&
+           PST_M(fabs)(v[2]) <= PST_COORD_MAX;
 }
 
 /* Unit normal of the plane through a, b and the centre; when a and b are
@@ -79,7 +87,8 @@ int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst
     pst_real na, nb, len;
     if (a == NULL || b == NULL || out == NULL) return PST_E_NULL;
     if (!pst_finite3(a) || !pst_finite3(b) || !pst_is_finite(radius)) return PST_E_NONFINITE;
-    if (radius < PST_R(0.0)) return PST_E_RANGE;
+    if (radius < PST_R(0.0) || radius > PST_COORD_MAX || !coords_in_range(a) || !coords_in_range(b))
+        return PST_E_RANGE;
     na = pst_norm3(a);
     nb = pst_norm3(b);
     if (radius > PST_R(0.0) && (na <= radius || nb <= radius)) return PST_E_INSIDE;
@@ -122,7 +131,9 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
     if (f == NULL) return PST_E_NULL;
     if (!pst_finite3(f->origin) || !pst_finite3(f->insertion) || !pst_is_finite(radius))
         return PST_E_NONFINITE;
-    if (radius < PST_R(0.0)) return PST_E_RANGE;
+    if (radius < PST_R(0.0) || radius > PST_COORD_MAX || !coords_in_range(f->origin) ||
+        !coords_in_range(f->insertion))
+        return PST_E_RANGE;
     na = pst_norm3(f->origin);
     nb = pst_norm3(f->insertion);
     /* reject before writing: on error the fibre is left as it was */

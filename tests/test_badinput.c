@@ -39,6 +39,10 @@ static void test_fibre_law(void)
     }
     REJECT(pst_fibre_law(-1, 0.1f, &o), PST_E_RANGE, &o, &c, sizeof o);
     REJECT(pst_fibre_law(-PST_REAL_EPS, 0.1f, &o), PST_E_RANGE, &o, &c, sizeof o);
+    /* finite but so large that the results would overflow (found by fuzz_numeric) */
+    REJECT(pst_fibre_law(PST_FIBRE_STIFFNESS_MAX * 2, 0.1f, &o), PST_E_RANGE, &o, &c, sizeof o);
+    REJECT(pst_fibre_law(1, PST_FIBRE_STRAIN_MAX * 2, &o), PST_E_RANGE, &o, &c, sizeof o);
+    REJECT(pst_fibre_law(1, -PST_FIBRE_STRAIN_MAX * 2, &o), PST_E_RANGE, &o, &c, sizeof o);
 }
 
 static void test_path_wrap(void)
@@ -61,6 +65,13 @@ static void test_path_wrap(void)
         REJECT(pst_path_wrap(a, b, bad_real(i), &o), PST_E_NONFINITE, &o, &c, sizeof o);
     }
     REJECT(pst_path_wrap(a, b, -1, &o), PST_E_RANGE, &o, &c, sizeof o);
+    REJECT(pst_path_wrap(a, b, PST_COORD_MAX * 2, &o), PST_E_RANGE, &o, &c, sizeof o);
+    for (k = 0; k < 3; k++) {
+        memcpy(x, a, sizeof x);
+        x[k] = PST_COORD_MAX * 2;
+        REJECT(pst_path_wrap(x, b, 10, &o), PST_E_RANGE, &o, &c, sizeof o);
+        REJECT(pst_path_wrap(a, x, 10, &o), PST_E_RANGE, &o, &c, sizeof o);
+    }
     REJECT(pst_path_wrap(a, b, 30, &o), PST_E_INSIDE, &o, &c, sizeof o);  /* a on the sphere */
     REJECT(pst_path_wrap(a, b, 40, &o), PST_E_INSIDE, &o, &c, sizeof o);  /* both inside */
     REJECT(pst_path_wrap(a, a, 10, &o), PST_E_GEOMETRY, &o, &c, sizeof o); /* a == b */
@@ -96,6 +107,20 @@ static void test_fibre_prepare(void)
         }
     }
     REJECT(pst_fibre_prepare(&f, -1), PST_E_RANGE, &f, &c, sizeof f);
+    REJECT(pst_fibre_prepare(&f, PST_COORD_MAX * 2), PST_E_RANGE, &f, &c, sizeof f);
+    for (k = 0; k < 3; k++) {
+        pst_real keep = f.origin[k];
+        f.origin[k] = -PST_COORD_MAX * 2;
+        c = f;
+        REJECT(pst_fibre_prepare(&f, 10), PST_E_RANGE, &f, &c, sizeof f);
+        f.origin[k] = keep;
+        keep = f.insertion[k];
+        f.insertion[k] = PST_COORD_MAX * 2;
+        c = f;
+        REJECT(pst_fibre_prepare(&f, 10), PST_E_RANGE, &f, &c, sizeof f);
+        f.insertion[k] = keep;
+        c = f;
+    }
     REJECT(pst_fibre_prepare(&f, 30), PST_E_INSIDE, &f, &c, sizeof f);
     REJECT(pst_fibre_prepare(&f, 31), PST_E_INSIDE, &f, &c, sizeof f);
 }

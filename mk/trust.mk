@@ -1,0 +1,103 @@
+# mk/trust.mk - issue 7, "Firmware trust": fuzzing, memcheck, cppcheck,
+# coverage, stack and size bounds, extra targets, determinism. Included at the
+# end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c
+# and the public headers by wildcard, so new modules and parsers need no edit.
+#   make fuzz FUZZ_SECONDS=N   each libFuzzer harness for N s (clang)
+#   make memcheck              test binaries under valgrind memcheck
+#   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
+#   make coverage              line + branch coverage of src/ (gcov + lcov)
+#   make stack                 worst call-path stack per public function, host and Cortex-M4F
+#   make size                  flash / RAM per module, Cortex-M4F
+#   make cortex-m0plus         soft-float Cortex-M0+ cross-build
+#   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
+#   make determinism           -O0 against -O2 results, and float against double
+
+.PHONY: fuzz fuzz-build memcheck cppcheck coverage stack size cortex-m0plus qemu-test \
+        determinism callgraph-check
+
+# ---- fuzzing -----------------------------------------------------------------
+# tests/fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput; its seeds are in
+# tests/fuzz/corpus/NAME/. It may use any CLI module (all of port/cli but main).
+FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(FUZZ_SRC))
+CLI_LIB_SRC := $(filter-out port/cli/pst_main.c,$(CLI_SRC))
+CLI_LIB_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_LIB_SRC))
+FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
+
+# make test replays every corpus with a plain driver (any compiler)
+TEST_BIN += $(FUZZ_REPLAY_BIN)
+test: $(FUZZ_REPLAY_BIN)
+
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L \
+	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
+	    $(CLI_LIB_OBJ) $(LIB) $(LDLIBS) -o $@
+
+FUZZ_SECONDS ?= 60
+FUZZ_CC ?= clang
+FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
+            -fno-sanitize-recover=all
+FZ := build/fuzz-$(REAL)
+FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(CLI_LIB_SRC) $(wildcard include/*.h) $(wildcard port/cli/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Iport/cli \
+	    $(FUZZ_SAN) $< $(LIB_SRC) $(CLI_LIB_SRC) -lm -o $@
+fuzz-build: $(FUZZ_BIN)
+# New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
+fuzz: $(FUZZ_BIN)
+	@for n in $(FUZZ_NAMES); do \
+	    mkdir -p $(FZ)/corpus-$$n; \
+	    echo "== fuzz $$n ($(REAL)) for $(FUZZ_SECONDS) s"; \
+	    $(FZ)/fuzz_$$n -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
+	        -close_fd_mask=2 $(FZ)/corpus-$$n tests/fuzz/corpus/$$n > $(FZ)/$$n.log 2>&1 \
+	        || { tail -n 60 $(FZ)/$$n.log; exit 1; }; \
+	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(FZ)/$$n.log \
+	        | sed "s/^/  $$n /"; \
+	done
+
+# ---- valgrind memcheck ---------------------------------------------------------
+# Every test binary (incl. the corpus replays) and a few CLI runs; any error or leak fails.
+VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
+memcheck: $(TEST_BIN) $(CLI)
+	@set -e; for t in $(TEST_BIN); do \
+	    printf '  memcheck %-40s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
+	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
+	done; \
+	for args in "version" "laxity --dof ir --flexion 90 --torque 1,5" "params" \
+	            "params --file tests/fuzz/corpus/params/bom_crlf.csv"; do \
+	    printf '  memcheck %-40s' "pst $$args"; $(VALGRIND) ./$(CLI) $$args > /dev/null 2> $(B)/memcheck.log \
+	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; echo clean; \
+	done; echo "memcheck: clean"
+
+# ---- cppcheck ------------------------------------------------------------------
+# The library with every check but the information class; --error-exitcode makes
+# any finding fail. Then the MISRA C:2012 addon over src/: its findings are
+# counted per rule and compared with the deviation list docs/misra-deviations.md
+# (a rule not listed there fails the target).
+CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
+            --inline-suppr --error-exitcode=1 -Iinclude
+cppcheck:
+	$(CPPCHECK) -DPST_REAL_FLOAT src/
+	$(CPPCHECK) src/
+	$(CPPCHECK) -Iport/cli port/cli/ tests/fuzz/
+	@mkdir -p build/misra
+	@cppcheck --quiet --std=c99 -Iinclude --dump --cppcheck-build-dir=build/misra src/*.c >/dev/null 2>&1 || true
+	@python3 tools/misra_check.py docs/misra-deviations.md src/*.c
+
+# ---- coverage ------------------------------------------------------------------
+# gcc --coverage build of the test suite; lcov reports lines and branches of src/.
+COV := build/cov-$(REAL)
+LCOV := lcov --quiet --rc lcov_branch_coverage=1
+coverage:
+	rm -rf $(COV)
+	$(MAKE) --no-print-directory B=$(COV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
+	    LDLIBS="-lm --coverage" CLI=$(COV)/pst test > $(COV).log 2>&1 || { tail -n 30 $(COV).log; exit 1; }
+	@tail -n 1 $(COV).log
+	$(LCOV) --capture --directory $(COV)/obj --output-file $(COV)/all.info
+	$(LCOV) --extract $(COV)/all.info "$(CURDIR)/src/*" --output-file $(COV)/src.info
+	$(LCOV) --list $(COV)/src.info
+	@$(LCOV) --summary $(COV)/src.info 2>&1 | grep -E 'lines|functions|branches'
+	@if command -v genhtml >/dev/null 2>&1; then \
+	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
