@@ -62,12 +62,13 @@ fuzz: $(FUZZ_BIN)
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
 memcheck: $(TEST_BIN) $(CLI)
 	@set -e; for t in $(TEST_BIN); do \
-	    printf '  memcheck %-40s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
+	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
 	done; \
-	for args in "version" "laxity --dof ir --flexion 90 --torque 1,5" "params" \
-	            "params --file tests/fuzz/corpus/params/bom_crlf.csv"; do \
-	    printf '  memcheck %-40s' "pst $$args"; $(VALGRIND) ./$(CLI) $$args > /dev/null 2> $(B)/memcheck.log \
+	for args in "params" "laxity --params tests/fuzz/corpus/params/bom_crlf.csv" \
+	            "curve --dof er --flexion 30 --torques 1:5:1" \
+	            "recruit --dof ir --flexion 90 --torque 5" "population --trials 8"; do \
+	    printf '  memcheck %-62s' "pst $$args"; $(VALGRIND) ./$(CLI) $$args > /dev/null 2> $(B)/memcheck.log \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; echo clean; \
 	done; echo "memcheck: clean"
 
@@ -78,13 +79,15 @@ memcheck: $(TEST_BIN) $(CLI)
 # (a rule not listed there fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
             --inline-suppr --error-exitcode=1 -Iinclude
+# Style findings in the CLI that are judgement calls (variable scope in C89-style
+# declarations; a sizeof comparison that is constant per configuration).
+CPPCHECK_CLI_SUPPRESS := --suppress=variableScope:port/cli/* --suppress=duplicateExpression:port/cli/population.c
 cppcheck:
+	$(CPPCHECK) -UPST_REAL_FLOAT src/
 	$(CPPCHECK) -DPST_REAL_FLOAT src/
-	$(CPPCHECK) src/
-	$(CPPCHECK) -Iport/cli port/cli/ tests/fuzz/
-	@mkdir -p build/misra
-	@cppcheck --quiet --std=c99 -Iinclude --dump --cppcheck-build-dir=build/misra src/*.c >/dev/null 2>&1 || true
-	@python3 tools/misra_check.py docs/misra-deviations.md src/*.c
+	$(CPPCHECK) -UPST_REAL_FLOAT -Iport/cli $(CPPCHECK_CLI_SUPPRESS) port/cli/ tests/fuzz/
+	python3 tools/misra_check.py docs/misra-deviations.md $(LIB_SRC)
+	@echo "cppcheck: clean"
 
 # ---- coverage ------------------------------------------------------------------
 # gcc --coverage build of the test suite; lcov reports lines and branches of src/.

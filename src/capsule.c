@@ -67,7 +67,9 @@ static void place_centre(pst_ellipse *e, pst_real offset, pst_real du, pst_real 
     n[0] = PST_M(sin)(w);
     n[1] = PST_M(cos)(i) * PST_M(cos)(w);
     n[2] = PST_M(sin)(i) * PST_M(cos)(w);
-    e->centre[0] = e->centre[1] = e->centre[2] = PST_R(0.0);
+    e->centre[0] = PST_R(0.0);
+    e->centre[1] = PST_R(0.0);
+    e->centre[2] = PST_R(0.0);
     if (ellipse_frame(e, u, v) != PST_OK) return; /* not reached for the nominal angles */
     for (k = 0; k < 3; k++) e->centre[k] = offset * n[k] + du * u[k] + dv * v[k];
 }
@@ -221,7 +223,9 @@ static int capsule_eval(const pst_capsule *cap, const pst_pose *pose, pst_rigid 
     if (cap == NULL || pose == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
     if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, rigid->rotation)) != PST_OK) return rc;
-    rigid->translation[0] = rigid->translation[1] = rigid->translation[2] = PST_R(0.0);
+    rigid->translation[0] = PST_R(0.0);
+    rigid->translation[1] = PST_R(0.0);
+    rigid->translation[2] = PST_R(0.0);
     return pst_bundle_eval(cap->fibre, PST_CAPSULE_FIBRES, rigid, bl, tensions);
 }
 

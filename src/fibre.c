@@ -83,7 +83,7 @@ static void tangent_direction(const pst_real p[3], pst_real np, pst_real tp, pst
 
 int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst_path *out)
 {
-    pst_real d[3], c[3];
+    pst_real d[3];
     pst_real na, nb, len;
     if (a == NULL || b == NULL || out == NULL) return PST_E_NULL;
     if (!pst_finite3(a) || !pst_finite3(b) || !pst_is_finite(radius)) return PST_E_NONFINITE;
@@ -98,7 +98,7 @@ int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst
     len = pst_norm3(d);
     if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
     if (radius > PST_R(0.0)) {
-        pst_real sc, theta, alpha, beta;
+        pst_real c[3], sc, theta, alpha, beta;
         pst_cross3(a, b, c);
         sc = pst_norm3(c);
         theta = PST_M(atan2)(sc, pst_dot3(a, b));
@@ -161,9 +161,10 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
  * so a caller never reads a partial or non-finite set (load stays untouched). */
 static int bundle_fail(pst_real *tensions, unsigned n, int rc)
 {
-    unsigned i;
-    if (tensions != NULL)
+    if (tensions != NULL) {
+        unsigned i;
         for (i = 0; i < n; i++) tensions[i] = PST_R(0.0);
+    }
     return rc;
 }
 
@@ -178,15 +179,15 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
     for (i = 0; i < 9; i++)
         if (!pst_is_finite(pose->rotation[i])) return PST_E_NONFINITE;
     if (!pst_finite3(pose->translation)) return PST_E_NONFINITE;
-    translated = pose->translation[0] != PST_R(0.0) || pose->translation[1] != PST_R(0.0) ||
-                 pose->translation[2] != PST_R(0.0);
+    translated = (pose->translation[0] != PST_R(0.0) || pose->translation[1] != PST_R(0.0) ||
+                  pose->translation[2] != PST_R(0.0)) ? 1 : 0;
     for (i = 0; i < n; i++) { /* bound: n <= 4096 */
         const pst_fibre *f = &fibres[i];
         const pst_real *a = f->origin;
         pst_real b[3], c[3], d[3], grad_a[3], arm[3];
         pst_real len, inv_len, strain, ab;
         pst_fibre_law_out law;
-        if (f->wraps && translated) return bundle_fail(tensions, n, PST_E_ARG);
+        if (f->wraps != 0 && translated != 0) return bundle_fail(tensions, n, PST_E_ARG);
         pst_mat_vec(pose->rotation, f->insertion, b);
         b[0] += pose->translation[0];
         b[1] += pose->translation[1];
@@ -206,7 +207,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         arm[0] = c[0] * inv_len;
         arm[1] = c[1] * inv_len;
         arm[2] = c[2] * inv_len;
-        if (f->wraps) {
+        if (f->wraps != 0) {
             /* tangent - arc - tangent in the plane of a, b and the centre (unit
              * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
              * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|, used when the chord would cut

@@ -71,7 +71,8 @@ int pst_dof_restoring_torque(const pst_capsule *cap, pst_dof dof, pst_real flexi
 
 static pst_real scan_angle(int k)
 {
-    return (pst_real)(k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG);
+    int deg = k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG;
+    return (pst_real)deg;
 }
 
 /* Error exit once results may have been written: every point marked invalid. */
@@ -108,15 +109,15 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     for (i = 0; i < n; i++) {
         pst_real tau = torques[i];
         pst_real a, b, fa, fb, x = PST_R(0.0);
-        int it, side = 0, first = -1;
+        int it, side = 0, first = 0; /* first scan point at or above tau; 0 = none */
         angles[i] = PST_R(0.0);
         if (h[0] >= tau) {
             status[i] = PST_E_PRELOADED;
             continue;
         }
-        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first < 0; k++)
+        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
             if (h[k] >= tau) first = k;
-        if (first < 0) {
+        if (first == 0) {
             status[i] = PST_E_UNREACHED;
             continue;
         }

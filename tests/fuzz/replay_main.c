@@ -49,11 +49,12 @@ int main(int argc, char **argv)
 {
     static unsigned char buf[MAX_INPUT];
     unsigned long count = 0;
-    int i, bad = 0;
+    int bad = 0;
     if (getenv("FUZZ_VERBOSE") == NULL && freopen("/dev/null", "w", stderr) == NULL) return 1;
     (void)LLVMFuzzerTestOneInput(buf, 0);
     count++;
     if (argc > 1) {
+        int i;
         for (i = 1; i < argc; i++) bad |= replay_dir(argv[i], buf, &count) != 0;
     } else {
         bad |= replay_dir(FUZZ_CORPUS, buf, &count) != 0;
