@@ -104,3 +104,40 @@ coverage:
 	@$(LCOV) --summary $(COV)/src.info 2>&1 | grep -E 'lines|functions|branches'
 	@if command -v genhtml >/dev/null 2>&1; then \
 	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
+
+# ---- static bounds: no recursion, stack per public function, size ---------------
+# gcc writes NAME.su (own frame) and NAME.ci (call graph with frames) beside
+# each object; tools/callgraph.py merges them. Host: the build's precision at
+# -O2; target: the Cortex-M4F float build (-Os), with newlib's libm frames
+# estimated from its disassembly.
+SU_FLAGS := -fstack-usage -fcallgraph-info=su
+STACK_LIMIT ?= 2048
+SH := build/stack-host-$(REAL)
+SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
+$(SH)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@$(CC) $(WARN) $(REALDEF) -Iinclude -O2 $(SU_FLAGS) -c $< -o $@
+SM4 := build/stack-m4
+SM4_OBJ := $(patsubst src/%.c,$(SM4)/%.o,$(LIB_SRC))
+$(SM4)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@$(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude $(ARM_FLAGS) $(SU_FLAGS) -c $< -o $@
+M4_LIBM := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libm.a 2>/dev/null)
+M4_LIBC := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libc.a 2>/dev/null)
+
+# CI gate: fails on recursion, dynamic frames or indirect calls, host and target.
+callgraph-check: $(SH_OBJ) $(SM4_OBJ)
+	python3 tools/callgraph.py --no-recursion --title "host $(REAL)" $(SH_OBJ:.o=.ci)
+	python3 tools/callgraph.py --no-recursion --title "cortex-m4f float" $(SM4_OBJ:.o=.ci)
+
+stack: $(SH_OBJ) $(SM4_OBJ)
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "host x86-64 $(REAL) -O2" $(SH_OBJ:.o=.ci)
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "Cortex-M4F float -Os" \
+	    --objdump arm-none-eabi-objdump --archive $(M4_LIBM) --archive $(M4_LIBC) $(SM4_OBJ:.o=.ci)
+
+# Flash = text + data, RAM = data + bss, per module of the Cortex-M4F library.
+size: $(M4)/libpst-float.a
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk 'NR == 1 { printf "%-14s %8s %8s %8s %8s\n", "module (M4F)", "text", "data", "bss", "flash"; next } \
+	    { name = ($$6 == "(TOTALS)") ? "total" : $$6; sub(/.*\//, "", name); \
+	      printf "%-14s %8d %8d %8d %8d   RAM %d\n", name, $$1, $$2, $$3, $$1 + $$2, $$2 + $$3 }'
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 96 KiB budget, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 98304) exit 1 }'
