@@ -101,7 +101,7 @@ coverage:
 	$(LCOV) --capture --directory $(COV)/obj --output-file $(COV)/all.info
 	$(LCOV) --extract $(COV)/all.info "$(CURDIR)/src/*" --output-file $(COV)/src.info
 	$(LCOV) --list $(COV)/src.info
-	@$(LCOV) --summary $(COV)/src.info 2>&1 | grep -E 'lines|functions|branches'
+	@lcov --rc lcov_branch_coverage=1 --summary $(COV)/src.info 2>&1 | grep -E '^ +(lines|functions|branches)'
 	@if command -v genhtml >/dev/null 2>&1; then \
 	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
 
