@@ -141,3 +141,42 @@ size: $(M4)/libpst-float.a
 	    { name = ($$6 == "(TOTALS)") ? "total" : $$6; sub(/.*\//, "", name); \
 	      printf "%-14s %8d %8d %8d %8d   RAM %d\n", name, $$1, $$2, $$3, $$1 + $$2, $$2 + $$3 }'
 	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 96 KiB budget, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 98304) exit 1 }'
+
+# ---- soft-float core -------------------------------------------------------------
+# Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
+M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections
+M0 := build/cortex-m0plus
+$(M0)/float/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
+$(M0)/double/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude $(M0_FLAGS) -c $< -o $@
+$(M0)/libpst-float.a: $(patsubst src/%.c,$(M0)/float/%.o,$(LIB_SRC))
+	@rm -f $@; arm-none-eabi-ar rcs $@ $^
+$(M0)/libpst-double.a: $(patsubst src/%.c,$(M0)/double/%.o,$(LIB_SRC))
+	@rm -f $@; arm-none-eabi-ar rcs $@ $^
+cortex-m0plus: $(M0)/libpst-float.a $(M0)/libpst-double.a
+	arm-none-eabi-size -t $(M0)/libpst-float.a | tail -n 1
+	arm-none-eabi-size -t $(M0)/libpst-double.a | tail -n 1
+
+# ---- determinism -------------------------------------------------------------------
+# The same program at -O0 and -O2 (gcc, and clang when present) must print the
+# same digits: tolerance 0 in double and in float (bit-identical) -- x86-64 has
+# no FMA contraction at the default -march. Float against double is reported
+# with a bound: 0.05 deg on the laxity angles, 1e-3 relative on the loads.
+DET := build/determinism
+DET_SRC := tests/determinism/metrics_dump.c $(LIB_SRC)
+DET_CCS := gcc $(shell command -v clang >/dev/null 2>&1 && echo clang)
+determinism:
+	@mkdir -p $(DET)
+	@set -e; for cc in $(DET_CCS); do for r in double float; do for o in O0 O2; do \
+	    case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
+	    $$cc -std=c99 -$$o $$d -Iinclude $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
+	    ./$(DET)/dump-$$cc-$$r-$$o > $(DET)/$$cc-$$r-$$o.txt; done; \
+	    python3 tools/compare_dump.py --label "$$cc $$r -O0 vs -O2" $(DET)/$$cc-$$r-O0.txt $(DET)/$$cc-$$r-O2.txt; \
+	done; done; \
+	python3 tools/compare_dump.py --label "gcc float vs double (-O2)" --abs-angle 0.05 --rel 1e-3 \
+	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt; \
+	if [ -f $(DET)/clang-double-O2.txt ]; then python3 tools/compare_dump.py --label "gcc vs clang double -O2 (reported)" \
+	    --abs-angle 1e-9 --rel 1e-12 $(DET)/gcc-double-O2.txt $(DET)/clang-double-O2.txt; fi
