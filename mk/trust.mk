@@ -180,3 +180,34 @@ determinism:
 	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt; \
 	if [ -f $(DET)/clang-double-O2.txt ]; then python3 tools/compare_dump.py --label "gcc vs clang double -O2 (reported)" \
 	    --abs-angle 1e-9 --rel 1e-12 $(DET)/gcc-double-O2.txt $(DET)/clang-double-O2.txt; fi
+
+# ---- core tests on an emulated Cortex-M4F ------------------------------------------
+# qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
+# (--specs=rdimon.specs), tests/qemu/mps2.ld + startup.c. Every tests/test_*.c
+# that does not use the CLI's population module is built for the target (float,
+# -O2) and run; the summary lines are summed. Then instruction counts per call
+# under -icount shift=0 (tests/qemu/icount_m4.c).
+QEMU := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+        -semihosting-config enable=on,target=native
+QEMU_TIMEOUT ?= 600
+QB := build/qemu
+QEMU_TEST_SRC := $(shell grep -L 'population.h' tests/test_*.c)
+QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
+QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Itests \
+               --specs=rdimon.specs -T tests/qemu/mps2.ld
+$(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_SRC) $(wildcard include/*.h)
+	@mkdir -p $(dir $@)
+	@echo "  ARM-LD  $@"; $(ARM_CC) $(QEMU_CFLAGS) tests/qemu/startup.c $< $(LIB_SRC) -lm -o $@
+$(QB)/icount_m4.elf: tests/qemu/icount_m4.c tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_SRC) $(wildcard include/*.h)
+	@mkdir -p $(dir $@)
+	@echo "  ARM-LD  $@"; $(ARM_CC) $(QEMU_CFLAGS) tests/qemu/startup.c $< $(LIB_SRC) -lm -o $@
+qemu-test: $(QEMU_TEST_ELF) $(QB)/icount_m4.elf
+	@p=0; f=0; for e in $(QEMU_TEST_ELF); do \
+	    line=$$(timeout $(QEMU_TIMEOUT) $(QEMU) -kernel $$e 2>&1 | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1); \
+	    [ -n "$$line" ] || line="$$(basename $$e .elf): 0 passed, 1 failed (no summary: crash or timeout)"; \
+	    echo "  qemu $$line"; \
+	    p=$$((p + $$(echo "$$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'))); \
+	    f=$$((f + $$(echo "$$line" | sed -E 's/.* ([0-9]+) failed.*/\1/'))); \
+	done; echo "qemu mps2-an386 (Cortex-M4F, float):"; echo "$$p passed, $$f failed"; [ $$f -eq 0 ]
+	@timeout $(QEMU_TIMEOUT) $(QEMU) -icount shift=0 -kernel $(QB)/icount_m4.elf 2>&1 | grep -E '^(calibration|m4f)'
+	@arm-none-eabi-size $(QB)/icount_m4.elf | awk 'NR == 2 { printf "linked image (library + newlib libm/libc + semihosting stdio): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3 }'
