@@ -106,8 +106,9 @@ typedef struct pst_bundle_load {
 } pst_bundle_load;
 
 /* Evaluate n fibres (n <= 4096) at a pose. tensions (optional, n entries) gets
- * each fibre's tension in N. Errors: PST_E_NULL, PST_E_ARG (n, or translation
- * with a wrapping fibre), PST_E_NONFINITE, PST_E_GEOMETRY (a zero-length fibre),
+ * each fibre's tension in N. Errors: PST_E_NULL, PST_E_ARG (n, a translation
+ * with a wrapping fibre, or a fibre whose strain_length is not > 0),
+ * PST_E_NONFINITE, PST_E_GEOMETRY (a zero-length fibre),
  * PST_E_NUMERIC (a non-finite sum, e.g. from a fibre with non-finite fields).
  * On error *load is untouched; tensions is untouched for argument errors and
  * all 0 for the errors found while evaluating (GEOMETRY, NUMERIC, ARG per fibre). */

@@ -188,6 +188,8 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         pst_real len, inv_len, strain, ab;
         pst_fibre_law_out law;
         if (f->wraps != 0 && translated != 0) return bundle_fail(tensions, n, PST_E_ARG);
+        /* the strain divides by it: never divide by zero (also catches NaN) */
+        if (!(f->strain_length > PST_R(0.0))) return bundle_fail(tensions, n, PST_E_ARG);
         pst_mat_vec(pose->rotation, f->insertion, b);
         b[0] += pose->translation[0];
         b[1] += pose->translation[1];

@@ -193,8 +193,14 @@ static void test_bundle(void)
     REJECT(pst_bundle_eval(f, 2, &pose, &o, t), PST_E_NUMERIC, &o, &c, sizeof o);
     CHECK(memcmp(t, zero, sizeof t) == 0);
     f[1].stiffness = 1000;
-    f[1].strain_length = 0; /* division by zero inside */
-    REJECT(pst_bundle_eval(f, 2, &pose, &o, NULL), PST_E_NUMERIC, &o, &c, sizeof o);
+    f[1].strain_length = 0; /* the strain would divide by zero */
+    memset(t, SENTINEL, sizeof t);
+    REJECT(pst_bundle_eval(f, 2, &pose, &o, t), PST_E_ARG, &o, &c, sizeof o);
+    CHECK(memcmp(t, zero, sizeof t) == 0);
+    f[1].strain_length = nan_();
+    REJECT(pst_bundle_eval(f, 2, &pose, &o, NULL), PST_E_ARG, &o, &c, sizeof o);
+    f[1].strain_length = -1;
+    REJECT(pst_bundle_eval(f, 2, &pose, &o, NULL), PST_E_ARG, &o, &c, sizeof o);
 }
 
 static void nominal_inputs(pst_capsule_params *p, pst_geometry *g)
