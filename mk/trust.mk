@@ -12,7 +12,7 @@
 #   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
 #   make determinism           -O0 against -O2 results, and float against double
 
-.PHONY: fuzz fuzz-build memcheck cppcheck coverage stack size cortex-m0plus qemu-test \
+.PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
         determinism callgraph-check
 
 # ---- fuzzing -----------------------------------------------------------------
@@ -59,8 +59,11 @@ fuzz: $(FUZZ_BIN)
 
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary (incl. the corpus replays) and a few CLI runs; any error or leak fails.
+# Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
-memcheck: $(TEST_BIN) $(CLI)
+memcheck:
+	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
+memcheck-run: $(TEST_BIN) $(CLI)
 	@set -e; for t in $(TEST_BIN); do \
 	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \

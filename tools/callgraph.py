@@ -211,11 +211,11 @@ def main():
         print("%s: recursion: %s" % ("FAIL" if a.no_recursion else "note", " -> ".join(c)))
     if cycles and a.no_recursion:
         failed = True
-    if a.no_recursion and not cycles:
+    if a.no_recursion and not cycles and not failed:
         print("callgraph%s: %d functions, %d calls, no recursion" %
               (" (" + a.title + ")" if a.title else "", len(defined),
                sum(len(e) for e in edges.values())))
-    if cycles:
+    if cycles or a.no_recursion:
         return 1 if failed else 0
 
     external = sorted(v for v in edges if v not in defined)
