@@ -127,7 +127,10 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
         fb = h[first] - tau;     /* >= 0 */
         for (it = 0; it < PST_LAXITY_REFINE; it++) {
             pst_real fx;
-            x = (a * fb - b * fa) / (fb - fa);
+            pst_real den = fb - fa;
+            /* fa < 0 <= fb, but halving fa can underflow it to -0 once fb is an
+             * exact 0 (found by fuzz_numeric, float): then b is the root */
+            x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
             if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK)
                 return curve_fail(n, angles, status, rc);
             fx -= tau;
