@@ -50,7 +50,7 @@ fuzz: $(FUZZ_BIN)
 	@for n in $(FUZZ_NAMES); do \
 	    mkdir -p $(FZ)/corpus-$$n; \
 	    echo "== fuzz $$n ($(REAL)) for $(FUZZ_SECONDS) s"; \
-	    $(FZ)/fuzz_$$n -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
+	    $(FZ)/fuzz_$$n -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 -artifact_prefix=$(FZ)/ \
 	        -close_fd_mask=2 $(FZ)/corpus-$$n tests/fuzz/corpus/$$n > $(FZ)/$$n.log 2>&1 \
 	        || { tail -n 60 $(FZ)/$$n.log; exit 1; }; \
 	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(FZ)/$$n.log \
