@@ -26,9 +26,17 @@ int pst_fibre_law(pst_real stiffness, pst_real strain, pst_fibre_law_out *out)
 {
     if (out == NULL) return PST_E_NULL;
     if (!pst_is_finite(stiffness) || !pst_is_finite(strain)) return PST_E_NONFINITE;
-    if (stiffness < PST_R(0.0)) return PST_E_RANGE;
+    if (!(stiffness >= PST_R(0.0) && stiffness <= PST_FIBRE_STIFFNESS_MAX)) return PST_E_RANGE;
+    if (PST_M(fabs)(strain) > PST_FIBRE_STRAIN_MAX) return PST_E_RANGE;
     pst_law_eval(stiffness, strain, out);
     return PST_OK;
+}
+
+/* every coordinate within +-PST_COORD_MAX (finite already checked) */
+static int coords_in_range(const pst_real v[3])
+{
+    return PST_M(fabs)(v[0]) <= PST_COORD_MAX && PST_M(fabs)(v[1]) <= PST_COORD_MAX &&
+           PST_M(fabs)(v[2]) <= PST_COORD_MAX;
 }
 
 /* Unit normal of the plane through a, b and the centre; when a and b are
@@ -75,11 +83,12 @@ static void tangent_direction(const pst_real p[3], pst_real np, pst_real tp, pst
 
 int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst_path *out)
 {
-    pst_real d[3], c[3];
+    pst_real d[3];
     pst_real na, nb, len;
     if (a == NULL || b == NULL || out == NULL) return PST_E_NULL;
     if (!pst_finite3(a) || !pst_finite3(b) || !pst_is_finite(radius)) return PST_E_NONFINITE;
-    if (radius < PST_R(0.0)) return PST_E_RANGE;
+    if (radius < PST_R(0.0) || radius > PST_COORD_MAX || !coords_in_range(a) || !coords_in_range(b))
+        return PST_E_RANGE;
     na = pst_norm3(a);
     nb = pst_norm3(b);
     if (radius > PST_R(0.0) && (na <= radius || nb <= radius)) return PST_E_INSIDE;
@@ -89,7 +98,7 @@ int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst
     len = pst_norm3(d);
     if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
     if (radius > PST_R(0.0)) {
-        pst_real sc, theta, alpha, beta;
+        pst_real c[3], sc, theta, alpha, beta;
         pst_cross3(a, b, c);
         sc = pst_norm3(c);
         theta = PST_M(atan2)(sc, pst_dot3(a, b));
@@ -122,14 +131,17 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
     if (f == NULL) return PST_E_NULL;
     if (!pst_finite3(f->origin) || !pst_finite3(f->insertion) || !pst_is_finite(radius))
         return PST_E_NONFINITE;
-    if (radius < PST_R(0.0)) return PST_E_RANGE;
+    if (radius < PST_R(0.0) || radius > PST_COORD_MAX || !coords_in_range(f->origin) ||
+        !coords_in_range(f->insertion))
+        return PST_E_RANGE;
     na = pst_norm3(f->origin);
     nb = pst_norm3(f->insertion);
+    /* reject before writing: on error the fibre is left as it was */
+    if (radius > PST_R(0.0) && (na <= radius || nb <= radius)) return PST_E_INSIDE;
     f->origin_norm = na;
     f->insertion_norm = nb;
     f->radius = radius;
     if (radius > PST_R(0.0)) {
-        if (na <= radius || nb <= radius) return PST_E_INSIDE;
         f->wrap_angle = PST_M(acos)(radius / na) + PST_M(acos)(radius / nb);
         f->cos_wrap = PST_M(cos)(f->wrap_angle);
         f->tangent_origin = PST_M(sqrt)(na * na - radius * radius);
@@ -145,6 +157,17 @@ int pst_fibre_prepare(pst_fibre *f, pst_real radius)
     return PST_OK;
 }
 
+/* Error exit of pst_bundle_eval once tensions may have been written: clear them
+ * so a caller never reads a partial or non-finite set (load stays untouched). */
+static int bundle_fail(pst_real *tensions, unsigned n, int rc)
+{
+    if (tensions != NULL) {
+        unsigned i;
+        for (i = 0; i < n; i++) tensions[i] = PST_R(0.0);
+    }
+    return rc;
+}
+
 int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
                     pst_bundle_load *load, pst_real *tensions)
 {
@@ -156,15 +179,17 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
     for (i = 0; i < 9; i++)
         if (!pst_is_finite(pose->rotation[i])) return PST_E_NONFINITE;
     if (!pst_finite3(pose->translation)) return PST_E_NONFINITE;
-    translated = pose->translation[0] != PST_R(0.0) || pose->translation[1] != PST_R(0.0) ||
-                 pose->translation[2] != PST_R(0.0);
+    translated = (pose->translation[0] != PST_R(0.0) || pose->translation[1] != PST_R(0.0) ||
+                  pose->translation[2] != PST_R(0.0)) ? 1 : 0;
     for (i = 0; i < n; i++) { /* bound: n <= 4096 */
         const pst_fibre *f = &fibres[i];
         const pst_real *a = f->origin;
         pst_real b[3], c[3], d[3], grad_a[3], arm[3];
         pst_real len, inv_len, strain, ab;
         pst_fibre_law_out law;
-        if (f->wraps && translated) return PST_E_ARG;
+        if (f->wraps != 0 && translated != 0) return bundle_fail(tensions, n, PST_E_ARG);
+        /* the strain divides by it: never divide by zero (also catches NaN) */
+        if (!(f->strain_length > PST_R(0.0))) return bundle_fail(tensions, n, PST_E_ARG);
         pst_mat_vec(pose->rotation, f->insertion, b);
         b[0] += pose->translation[0];
         b[1] += pose->translation[1];
@@ -175,7 +200,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         d[1] = b[1] - a[1];
         d[2] = b[2] - a[2];
         len = pst_norm3(d);
-        if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+        if (!(len > PST_R(0.0))) return bundle_fail(tensions, n, PST_E_GEOMETRY);
         inv_len = PST_R(1.0) / len;
         /* straight: dL/da = -d/L and b x dL/db = (a x b)/L */
         grad_a[0] = -d[0] * inv_len;
@@ -184,7 +209,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         arm[0] = c[0] * inv_len;
         arm[1] = c[1] * inv_len;
         arm[2] = c[2] * inv_len;
-        if (f->wraps) {
+        if (f->wraps != 0) {
             /* tangent - arc - tangent in the plane of a, b and the centre (unit
              * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
              * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|, used when the chord would cut
@@ -218,7 +243,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         if (tensions != NULL) tensions[i] = law.tension;
     }
     if (!pst_finite3(acc.force) || !pst_finite3(acc.moment) || !pst_is_finite(acc.energy))
-        return PST_E_NUMERIC;
+        return bundle_fail(tensions, n, PST_E_NUMERIC);
     *load = acc;
     return PST_OK;
 }

@@ -66,7 +66,19 @@ int pst_dof_restoring_torque(const pst_capsule *cap, pst_dof dof, pst_real flexi
 
 static pst_real scan_angle(int k)
 {
-    return (pst_real)(k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG);
+    int deg = k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG;
+    return (pst_real)deg;
+}
+
+/* Error exit once results may have been written: every point marked invalid. */
+static int curve_fail(unsigned n, pst_real *angles, int *status, int rc)
+{
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        angles[i] = PST_R(0.0);
+        status[i] = rc;
+    }
+    return rc;
 }
 
 int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
@@ -92,15 +104,15 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     for (i = 0; i < n; i++) {
         pst_real tau = torques[i];
         pst_real a, b, fa, fb, x = PST_R(0.0);
-        int it, side = 0, first = -1;
+        int it, side = 0, first = 0; /* first scan point at or above tau; 0 = none */
         angles[i] = PST_R(0.0);
         if (h[0] >= tau) {
             status[i] = PST_E_PRELOADED;
             continue;
         }
-        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first < 0; k++)
+        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
             if (h[k] >= tau) first = k;
-        if (first < 0) {
+        if (first == 0) {
             status[i] = PST_E_UNREACHED;
             continue;
         }
@@ -110,12 +122,16 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
         fb = h[first] - tau;     /* >= 0 */
         for (it = 0; it < PST_LAXITY_REFINE; it++) {
             pst_real fx;
-            x = (a * fb - b * fa) / (fb - fa);
-            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK) return rc;
+            pst_real den = fb - fa;
+            /* fa < 0 <= fb, but halving fa can underflow it to -0 once fb is an
+             * exact 0 (found by fuzz_numeric, float): then b is the root */
+            x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
+            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK)
+                return curve_fail(n, angles, status, rc);
             fx -= tau;
             pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);
         }
-        if (!pst_is_finite(x)) return PST_E_NUMERIC;
+        if (!pst_is_finite(x)) return curve_fail(n, angles, status, PST_E_NUMERIC);
         angles[i] = x;
         status[i] = PST_OK;
     }

@@ -1,0 +1,224 @@
+# mk/trust.mk - issue 7, "Firmware trust": fuzzing, memcheck, cppcheck,
+# coverage, stack and size bounds, extra targets, determinism. Included at the
+# end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c
+# and the public headers by wildcard, so new modules and parsers need no edit.
+#   make fuzz FUZZ_SECONDS=N   each libFuzzer harness for N s (clang)
+#   make memcheck              test binaries under valgrind memcheck
+#   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
+#   make coverage              line + branch coverage of src/ (gcov + lcov)
+#   make stack                 worst call-path stack per public function, host and Cortex-M4F
+#   make size                  flash / RAM per module, Cortex-M4F
+#   make cortex-m0plus         soft-float Cortex-M0+ cross-build
+#   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
+#   make determinism           -O0 against -O2 results, and float against double
+
+.PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
+        determinism callgraph-check
+
+# ---- fuzzing -----------------------------------------------------------------
+# tests/fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput; its seeds are in
+# tests/fuzz/corpus/NAME/. It may use any CLI module (all of port/cli but main).
+FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(FUZZ_SRC))
+CLI_LIB_SRC := $(filter-out port/cli/pst_main.c,$(CLI_SRC))
+CLI_LIB_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_LIB_SRC))
+FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
+
+# make test replays every corpus with a plain driver (any compiler)
+TEST_BIN += $(FUZZ_REPLAY_BIN)
+test: $(FUZZ_REPLAY_BIN)
+
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L \
+	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
+	    $(CLI_LIB_OBJ) $(LIB) $(LDLIBS) -o $@
+
+FUZZ_SECONDS ?= 60
+FUZZ_CC ?= clang
+FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
+            -fno-sanitize-recover=all
+# the library as single-command builds see it: src/ plus the generated tables
+LIB_ALL_SRC := $(LIB_SRC) $(TABLE_SRC)
+FZ := build/fuzz-$(REAL)
+FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(wildcard include/*.h) $(wildcard port/cli/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Itables -Iport/cli \
+	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) -lm -o $@
+fuzz-build: $(FUZZ_BIN)
+# New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
+fuzz: $(FUZZ_BIN)
+	@for n in $(FUZZ_NAMES); do \
+	    mkdir -p $(FZ)/corpus-$$n; \
+	    echo "== fuzz $$n ($(REAL)) for $(FUZZ_SECONDS) s"; \
+	    $(FZ)/fuzz_$$n -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 -artifact_prefix=$(FZ)/ \
+	        -close_fd_mask=2 $(FZ)/corpus-$$n tests/fuzz/corpus/$$n > $(FZ)/$$n.log 2>&1 \
+	        || { tail -n 60 $(FZ)/$$n.log; exit 1; }; \
+	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(FZ)/$$n.log \
+	        | sed "s/^/  $$n /"; \
+	done
+
+# ---- valgrind memcheck ---------------------------------------------------------
+# Every test binary (incl. the corpus replays) and a few CLI runs; any error or leak fails.
+# Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
+VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
+memcheck:
+	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
+memcheck-run: $(TEST_BIN) $(CLI)
+	@set -e; for t in $(TEST_BIN); do \
+	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
+	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
+	done; \
+	for args in "params" "laxity --params tests/fuzz/corpus/params/bom_crlf.csv" \
+	            "curve --dof er --flexion 30 --torques 1:5:1" \
+	            "recruit --dof ir --flexion 90 --torque 5" "population --trials 8"; do \
+	    printf '  memcheck %-62s' "pst $$args"; $(VALGRIND) ./$(CLI) $$args > /dev/null 2> $(B)/memcheck.log \
+	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; echo clean; \
+	done; echo "memcheck: clean"
+
+# ---- cppcheck ------------------------------------------------------------------
+# The library with every check but the information class; --error-exitcode makes
+# any finding fail. Then the MISRA C:2012 addon over src/: its findings are
+# counted per rule and compared with the deviation list docs/misra-deviations.md
+# (a rule not listed there fails the target).
+CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
+            --inline-suppr --error-exitcode=1 -Iinclude
+# Style findings in the CLI that are judgement calls (variable scope in C89-style
+# declarations; a sizeof comparison that is constant per configuration).
+CPPCHECK_CLI_SUPPRESS := --suppress=variableScope:port/cli/* --suppress=duplicateExpression:port/cli/population.c
+cppcheck:
+	$(CPPCHECK) -UPST_REAL_FLOAT src/
+	$(CPPCHECK) -DPST_REAL_FLOAT src/
+	$(CPPCHECK) -UPST_REAL_FLOAT -Iport/cli $(CPPCHECK_CLI_SUPPRESS) port/cli/ tests/fuzz/
+	python3 tools/misra_check.py docs/misra-deviations.md $(LIB_SRC)
+	@echo "cppcheck: clean"
+
+# ---- coverage ------------------------------------------------------------------
+# gcc --coverage build of the test suite; lcov reports lines and branches of src/.
+COV := build/cov-$(REAL)
+LCOV := lcov --quiet --rc lcov_branch_coverage=1
+coverage:
+	rm -rf $(COV)
+	$(MAKE) --no-print-directory B=$(COV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
+	    LDLIBS="-lm --coverage" CLI=$(COV)/pst test > $(COV).log 2>&1 || { tail -n 30 $(COV).log; exit 1; }
+	@tail -n 1 $(COV).log
+	$(LCOV) --capture --directory $(COV)/obj --output-file $(COV)/all.info
+	$(LCOV) --extract $(COV)/all.info "$(CURDIR)/src/*" --output-file $(COV)/src.info
+	$(LCOV) --list $(COV)/src.info
+	@lcov --rc lcov_branch_coverage=1 --summary $(COV)/src.info 2>&1 | grep -E '^ +(lines|functions|branches)'
+	@if command -v genhtml >/dev/null 2>&1; then \
+	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
+
+# ---- static bounds: no recursion, stack per public function, size ---------------
+# gcc writes NAME.su (own frame) and NAME.ci (call graph with frames) beside
+# each object; tools/callgraph.py merges them. Host: the build's precision at
+# -O2; target: the Cortex-M4F float build (-Os), with newlib's libm frames
+# estimated from its disassembly.
+SU_FLAGS := -fstack-usage -fcallgraph-info=su
+STACK_LIMIT ?= 2048
+SH := build/stack-host-$(REAL)
+SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
+$(SH)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@$(CC) $(WARN) $(REALDEF) -Iinclude -Itables -O2 $(SU_FLAGS) -c $< -o $@
+SM4 := build/stack-m4
+SM4_OBJ := $(patsubst src/%.c,$(SM4)/%.o,$(LIB_SRC))
+$(SM4)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@$(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) $(SU_FLAGS) -c $< -o $@
+M4_LIBM := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libm.a 2>/dev/null)
+M4_LIBC := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libc.a 2>/dev/null)
+
+# CI gate: fails on recursion, dynamic frames or indirect calls, host and target.
+callgraph-check: $(SH_OBJ) $(SM4_OBJ)
+	python3 tools/callgraph.py --no-recursion --title "host $(REAL)" $(SH_OBJ:.o=.ci)
+	python3 tools/callgraph.py --no-recursion --title "cortex-m4f float" $(SM4_OBJ:.o=.ci)
+
+stack: $(SH_OBJ) $(SM4_OBJ)
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "host x86-64 $(REAL) -O2" $(SH_OBJ:.o=.ci)
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "Cortex-M4F float -Os" \
+	    --objdump arm-none-eabi-objdump --archive $(M4_LIBM) --archive $(M4_LIBC) $(SM4_OBJ:.o=.ci)
+
+# Flash = text + data, RAM = data + bss, per module of the Cortex-M4F library.
+size: $(M4)/libpst-float.a
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk 'NR == 1 { printf "%-14s %8s %8s %8s %8s\n", "module (M4F)", "text", "data", "bss", "flash"; next } \
+	    { name = ($$6 == "(TOTALS)") ? "total" : $$6; sub(/.*\//, "", name); \
+	      printf "%-14s %8d %8d %8d %8d   RAM %d\n", name, $$1, $$2, $$3, $$1 + $$2, $$2 + $$3 }'
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 96 KiB budget, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 98304) exit 1 }'
+
+# ---- soft-float core -------------------------------------------------------------
+# Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
+M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections
+M0 := build/cortex-m0plus
+$(M0)/float/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
+$(M0)/double/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Itables $(M0_FLAGS) -c $< -o $@
+$(M0)/float/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
+$(M0)/double/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@mkdir -p $(dir $@)
+	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Itables $(M0_FLAGS) -c $< -o $@
+$(M0)/libpst-float.a: $(patsubst src/%.c,$(M0)/float/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M0)/float/tables/%.o,$(TABLE_SRC))
+	@rm -f $@; arm-none-eabi-ar rcs $@ $^
+$(M0)/libpst-double.a: $(patsubst src/%.c,$(M0)/double/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M0)/double/tables/%.o,$(TABLE_SRC))
+	@rm -f $@; arm-none-eabi-ar rcs $@ $^
+cortex-m0plus: $(M0)/libpst-float.a $(M0)/libpst-double.a
+	arm-none-eabi-size -t $(M0)/libpst-float.a | tail -n 1
+	arm-none-eabi-size -t $(M0)/libpst-double.a | tail -n 1
+
+# ---- determinism -------------------------------------------------------------------
+# The same program at -O0 and -O2 (gcc, and clang when present) must print the
+# same digits: tolerance 0 in double and in float (bit-identical) -- x86-64 has
+# no FMA contraction at the default -march. Float against double is reported
+# with a bound: 0.05 deg on the laxity angles, 1e-3 relative on the loads.
+DET := build/determinism
+DET_SRC := tests/determinism/metrics_dump.c $(LIB_ALL_SRC)
+DET_CCS := gcc $(shell command -v clang >/dev/null 2>&1 && echo clang)
+determinism:
+	@mkdir -p $(DET)
+	@set -e; for cc in $(DET_CCS); do for r in double float; do for o in O0 O2; do \
+	    case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
+	    $$cc -std=c99 -$$o $$d -Iinclude -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
+	    ./$(DET)/dump-$$cc-$$r-$$o > $(DET)/$$cc-$$r-$$o.txt; done; \
+	    python3 tools/compare_dump.py --label "$$cc $$r -O0 vs -O2" $(DET)/$$cc-$$r-O0.txt $(DET)/$$cc-$$r-O2.txt; \
+	done; done; \
+	python3 tools/compare_dump.py --label "gcc float vs double (-O2)" --abs-angle 0.05 --rel 1e-3 \
+	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt; \
+	if [ -f $(DET)/clang-double-O2.txt ]; then python3 tools/compare_dump.py --label "gcc vs clang double -O2 (reported)" \
+	    --abs-angle 1e-9 --rel 1e-12 $(DET)/gcc-double-O2.txt $(DET)/clang-double-O2.txt; fi
+
+# ---- core tests on an emulated Cortex-M4F ------------------------------------------
+# qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
+# (--specs=rdimon.specs), tests/qemu/mps2.ld + startup.c. Every tests/test_*.c
+# that does not use the CLI's population module is built for the target (float,
+# -O2) and run; the summary lines are summed. Then instruction counts per call
+# under -icount shift=0 (tests/qemu/icount_m4.c).
+QEMU := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+        -semihosting-config enable=on,target=native
+QEMU_TIMEOUT ?= 600
+QB := build/qemu
+QEMU_TEST_SRC := $(shell grep -L -E 'population.h|regress.h|stepwise.h|measured.h' tests/test_*.c)
+QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
+QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Itables -Itests \
+               --specs=rdimon.specs -T tests/qemu/mps2.ld
+$(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
+	@mkdir -p $(dir $@)
+	@echo "  ARM-LD  $@"; $(ARM_CC) $(QEMU_CFLAGS) tests/qemu/startup.c $< $(LIB_ALL_SRC) -lm -o $@
+$(QB)/icount_m4.elf: tests/qemu/icount_m4.c tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
+	@mkdir -p $(dir $@)
+	@echo "  ARM-LD  $@"; $(ARM_CC) $(QEMU_CFLAGS) tests/qemu/startup.c $< $(LIB_ALL_SRC) -lm -o $@
+qemu-test: $(QEMU_TEST_ELF) $(QB)/icount_m4.elf
+	@p=0; f=0; for e in $(QEMU_TEST_ELF); do \
+	    line=$$(timeout $(QEMU_TIMEOUT) $(QEMU) -kernel $$e 2>&1 | grep -E '[0-9]+ passed, [0-9]+ failed' | tail -n 1); \
+	    [ -n "$$line" ] || line="$$(basename $$e .elf): 0 passed, 1 failed (no summary: crash or timeout)"; \
+	    echo "  qemu $$line"; \
+	    p=$$((p + $$(echo "$$line" | sed -E 's/.* ([0-9]+) passed.*/\1/'))); \
+	    f=$$((f + $$(echo "$$line" | sed -E 's/.* ([0-9]+) failed.*/\1/'))); \
+	done; echo "qemu mps2-an386 (Cortex-M4F, float):"; echo "$$p passed, $$f failed"; [ $$f -eq 0 ]
+	@timeout $(QEMU_TIMEOUT) $(QEMU) -icount shift=0 -kernel $(QB)/icount_m4.elf 2>&1 | grep -E '^(calibration|m4f)'
+	@arm-none-eabi-size $(QB)/icount_m4.elf | awk 'NR == 2 { printf "linked image (library + newlib libm/libc + semihosting stdio): text %d, data %d, bss %d bytes\n", $$1, $$2, $$3 }'
