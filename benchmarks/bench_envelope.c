@@ -10,6 +10,9 @@
 #include "pst.h"
 #include "bench_util.h"
 
+/* pst_whatif_eval's scratch: two capsules, kept off the stack */
+static pst_whatif_work whatif_work;
+
 static unsigned long long rng = 0x9E3779B97F4A7C15ull;
 static double urand(void) { return bench_urand(&rng); }
 static int fixed_bearing; /* argv[1] == "fixed-bearing" */
@@ -140,7 +143,7 @@ int main(int argc, char **argv)
             for (k = 0; k < (RUNNING_ON_VALGRIND ? 1 : 2); k++) {
                 CALLGRIND_ZERO_STATS;
                 a = now_ns();
-                if (pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, ALTS, res, order) != PST_OK) return 1;
+                if (pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, ALTS, res, order, &whatif_work) != PST_OK) return 1;
                 b = now_ns();
                 CALLGRIND_DUMP_STATS_AT("whatif");
                 if (b - a < tm_wi[i / 10]) tm_wi[i / 10] = b - a;

@@ -199,18 +199,27 @@ typedef struct pst_whatif_result {
     int rank;                           /* 1 = best */
 } pst_whatif_result;
 
+/* Caller-owned scratch of pst_whatif_eval: the calibrated capsule and the one
+ * re-wrapped on each alternative's implant (kept off the stack so the call's
+ * worst stack stays within the firmware budget). sizeof = 2 * sizeof(pst_capsule)
+ * (double 9824 B, float 5208 B). */
+typedef struct pst_whatif_work {
+    pst_capsule calibrated;
+    pst_capsule implanted;
+} pst_whatif_work;
+
 /* Evaluate n alternatives (1..PST_WHATIF_MAX) of a plan and rank them: order[k]
  * is the index of the k-th best (largest worst-case margin; alternatives with a
  * status other than PST_OK last; ties keep list order). A per-alternative
  * failure (a change taking the implant or capsule out of range) is reported in
  * its status, not as the call's result.
- * Stack: two pst_capsule (about 10 KB double, 5.3 KB float on Cortex-M4) plus a
- * manoeuvre's sample arrays; `make cortex-m4` users should size the stack for it.
+ * work: caller's scratch (contents on return unspecified).
  * Errors: PST_E_NULL, PST_E_ARG (n, side), the plan's own capsule/implant errors. */
 PST_NODISCARD int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geometry,
                                   pst_side side, const pst_implant *implant,
                                   const pst_alternative *alts, unsigned n,
-                                  pst_whatif_result *results, unsigned *order);
+                                  pst_whatif_result *results, unsigned *order,
+                                  pst_whatif_work *work);
 
 /* The default set for a plan (what `pst whatif` ranks): baseline, cup anteversion
  * and inclination +-5, +-10, heads, liners, posterior/anterior repair and

@@ -156,9 +156,15 @@ static int torque_partials(const pst_capsule *cap, const pst_capsule_params *p, 
     return PST_OK;
 }
 
+/* Points per laxity scan in solve_points: a measured curve (0.5..5 N*m in 0.5
+ * steps) fits in one scan; a longer group takes several. Kept small so the
+ * scan buffers stay within the firmware stack budget (make stack). */
+#define SOLVE_CHUNK 16
+
 /* Solve the rotation of n points, grouping points of the same dof and flexion
- * into one laxity curve (one scan). Bound: n <= PST_CALIB_MAX_OBS, each point
- * joins exactly one group. done[]: n ints of scratch. */
+ * into laxity curves of up to SOLVE_CHUNK points (one scan each). Bound:
+ * n <= PST_CALIB_MAX_OBS, each point joins exactly one group. done[]: n ints
+ * of scratch. */
 static int solve_points(const pst_capsule *cap, const pst_observation *pts, unsigned n,
                         pst_real *angles, int *status, int *done)
 {
@@ -166,11 +172,11 @@ static int solve_points(const pst_capsule *cap, const pst_observation *pts, unsi
     int rc;
     for (i = 0; i < n; i++) done[i] = 0;
     for (i = 0; i < n; i++) {
-        pst_real tq[PST_CURVE_MAX_POINTS], an[PST_CURVE_MAX_POINTS];
-        int st[PST_CURVE_MAX_POINTS];
-        unsigned idx[PST_CURVE_MAX_POINTS], m = 0, k;
+        pst_real tq[SOLVE_CHUNK], an[SOLVE_CHUNK];
+        int st[SOLVE_CHUNK];
+        unsigned idx[SOLVE_CHUNK], m = 0, k;
         if (done[i]) continue;
-        for (j = i; j < n && m < PST_CURVE_MAX_POINTS; j++) {
+        for (j = i; j < n && m < SOLVE_CHUNK; j++) {
             if (done[j] || pts[j].dof != pts[i].dof || pts[j].flexion_deg != pts[i].flexion_deg)
                 continue;
             idx[m] = j;
@@ -198,26 +204,29 @@ static int jacobian(const pst_capsule_params *p, const pst_geometry *g, int side
                     const int *status, pst_capsule *scratch, pst_real *tplus, pst_real *tminus,
                     pst_real *jac)
 {
-    pst_real dth[PST_CALIB_MAX_OBS];
     unsigned i;
     int j, rc;
     if ((rc = pst_capsule_init(scratch, p, g, (pst_side)side)) != PST_OK) return rc;
+    /* dT/dtheta of point i waits in its row's twist column (no stack array):
+     * the twist pass below reads it, otherwise it is cleared */
     for (i = 0; i < n; i++) {
-        pst_real T, dk[NS], dp[NS], *row = &jac[i * NP];
+        pst_real T, dth = PST_R(0.0), dk[NS], dp[NS], *row = &jac[i * NP];
         for (j = 0; j < NP; j++) row[j] = PST_R(0.0);
-        dth[i] = PST_R(0.0);
         if (status[i] != PST_OK) continue;
-        rc = torque_partials(scratch, p, pts[i].dof, pts[i].flexion_deg, angles[i], &T, &dth[i],
+        rc = torque_partials(scratch, p, pts[i].dof, pts[i].flexion_deg, angles[i], &T, &dth,
                              dk, dp);
         if (rc != PST_OK) return rc;
+        row[2 * NS] = dth;
         /* a torque that does not rise through the solution carries no information
          * in the linearisation: leave the row at 0 */
-        if (!(dth[i] > PST_R(1e-9))) continue;
+        if (!(dth > PST_R(1e-9))) continue;
         for (j = 0; j < NS; j++) {
-            row[j] = -dk[j] / dth[i] * PST_CALIB_SCALE_K;
-            row[NS + j] = -dp[j] / dth[i] * PST_CALIB_SCALE_P;
+            row[j] = -dk[j] / dth * PST_CALIB_SCALE_K;
+            row[NS + j] = -dp[j] / dth * PST_CALIB_SCALE_P;
         }
     }
+    if (!with_twist)
+        for (i = 0; i < n; i++) jac[i * NP + 2 * NS] = PST_R(0.0);
     if (with_twist) {
         pst_capsule_params q = *p;
         pst_real hp = TWIST_STEP_DEG, hm = TWIST_STEP_DEG;
@@ -235,13 +244,15 @@ static int jacobian(const pst_capsule_params *p, const pst_geometry *g, int side
         q.twist_deg = p->twist_deg - hm;
         if ((rc = pst_capsule_init(scratch, &q, g, (pst_side)side)) != PST_OK) return rc;
         for (i = 0; i < n; i++) {
+            pst_real dth = jac[i * NP + 2 * NS];
+            jac[i * NP + 2 * NS] = PST_R(0.0);
             tminus[i] = PST_R(0.0);
-            if (status[i] != PST_OK || !(dth[i] > PST_R(1e-9))) continue;
+            if (status[i] != PST_OK || !(dth > PST_R(1e-9))) continue;
             rc = pst_dof_restoring_torque(scratch, (pst_dof)pts[i].dof, pts[i].flexion_deg,
                                           angles[i], &tminus[i]);
             if (rc != PST_OK) return rc;
             jac[i * NP + 2 * NS] =
-                -((tplus[i] - tminus[i]) / (hp + hm)) / dth[i] * PST_CALIB_SCALE_TWIST;
+                -((tplus[i] - tminus[i]) / (hp + hm)) / dth * PST_CALIB_SCALE_TWIST;
         }
         if ((rc = pst_capsule_init(scratch, p, g, (pst_side)side)) != PST_OK) return rc;
     }

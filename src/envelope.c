@@ -374,7 +374,7 @@ static int apply_alt(const pst_alternative *a, pst_capsule_params *p, pst_implan
     return PST_OK;
 }
 
-/* cal, cap: caller's scratch (two capsules on the stack in all: ~9.8 KB double, 5.2 KB float) */
+/* cal, cap: the caller's pst_whatif_work */
 static int eval_plan(const pst_capsule_params *p, const pst_geometry *g, pst_side side,
                      const pst_implant *im, pst_capsule *cal, pst_capsule *cap,
                      pst_whatif_result *r)
@@ -407,19 +407,18 @@ static int better(const pst_whatif_result *a, unsigned ia, const pst_whatif_resu
 
 int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geometry, pst_side side,
                     const pst_implant *implant, const pst_alternative *alts, unsigned n,
-                    pst_whatif_result *results, unsigned *order)
+                    pst_whatif_result *results, unsigned *order, pst_whatif_work *work)
 {
-    pst_capsule cal, cap;
     unsigned i, j, base = n;
     int rc;
     if (params == NULL || geometry == NULL || implant == NULL || alts == NULL ||
-        results == NULL || order == NULL)
+        results == NULL || order == NULL || work == NULL)
         return PST_E_NULL;
     if (n == 0 || n > PST_WHATIF_MAX) return PST_E_ARG;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     /* the plan itself must be valid: its errors are the call's */
     if ((rc = pst_implant_check(implant)) != PST_OK) return rc;
-    if ((rc = pst_capsule_init(&cal, params, geometry, side)) != PST_OK) return rc;
+    if ((rc = pst_capsule_init(&work->calibrated, params, geometry, side)) != PST_OK) return rc;
     for (i = 0; i < n; i++) { /* bound: n <= PST_WHATIF_MAX */
         pst_capsule_params p = *params;
         pst_implant im = *implant;
@@ -429,7 +428,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
         r->worst = 0;
         r->rank = 0;
         rc = apply_alt(&alts[i], &p, &im);
-        if (rc == PST_OK) rc = eval_plan(&p, geometry, side, &im, &cal, &cap, r);
+        if (rc == PST_OK) rc = eval_plan(&p, geometry, side, &im, &work->calibrated, &work->implanted, r);
         if (rc != PST_OK) {
             int m;
             for (m = 0; m < 2; m++) { /* defined contents for a failed alternative */

@@ -5,6 +5,9 @@
 #include "check.h"
 #include "pst.h"
 
+/* pst_whatif_eval's scratch: two capsules, kept off the stack */
+static pst_whatif_work whatif_work;
+
 #if defined(PST_REAL_FLOAT)
 #define TOL_DEG 2e-3
 #define TOL_NM 2e-3
@@ -380,7 +383,7 @@ static void test_release_repair(void)
     alts[1] = alts[0];
     alts[1].kind = PST_ALT_REPAIR;
     alts[1].sectors = 0x30;
-    CHECK_RC(pst_whatif_eval(&weak.p, &weak.g, PST_SIDE_RIGHT, &weak.im, alts, 2, res, order), PST_OK);
+    CHECK_RC(pst_whatif_eval(&weak.p, &weak.g, PST_SIDE_RIGHT, &weak.im, alts, 2, res, order, &whatif_work), PST_OK);
     CHECK(res[0].status == PST_OK && res[1].status == PST_OK);
     CHECK_NEAR(res[1].manoeuvre[1].torque_at_impingement_Nm, rn.torque_at_impingement_Nm, TOL_NM);
     CHECK_NEAR(res[1].manoeuvre[1].capsule_limit_deg, rn.capsule_limit_deg, TOL_DEG);
@@ -404,7 +407,7 @@ static void test_whatif(void)
     CHECK(n >= 15 && n <= PST_WHATIF_DEFAULT_MAX);
     CHECK_RC(pst_whatif_default_set(&pl.im, alts, 3, &n), PST_E_ARG);
     CHECK_RC(pst_whatif_default_set(&pl.im, alts, PST_WHATIF_DEFAULT_MAX, &n), PST_OK);
-    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order), PST_OK);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, &whatif_work), PST_OK);
     for (i = 0; i < n; i++) {
         CHECK(res[order[i]].rank == (int)i + 1);
         if (i > 0 && res[order[i]].status == PST_OK)
@@ -416,13 +419,13 @@ static void test_whatif(void)
         }
     }
     CHECK(res[0].d_impingement_deg == PST_R(0.0) && res[0].d_capsule_deg == PST_R(0.0));
-    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, 0, res, order), PST_E_ARG);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, 0, res, order, &whatif_work), PST_E_ARG);
     CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, PST_WHATIF_MAX + 1, res,
-                             order), PST_E_ARG);
+                             order, &whatif_work), PST_E_ARG);
     /* an alternative out of range fails alone and ranks last */
     alts[1].kind = PST_ALT_CUP_INCLINATION;
     alts[1].value = PST_R(45.0);
-    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order), PST_OK);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, &whatif_work), PST_OK);
     CHECK(res[1].status == PST_E_RANGE);
     for (i = 0; i < n; i++)
         if (res[i].status != PST_OK && i != 1) printf("  alternative %u kind %d: %s\n", i, alts[i].kind, pst_strerror(res[i].status));

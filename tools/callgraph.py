@@ -11,8 +11,11 @@ merged across translation units (static functions keep their file-qualified
 names). Then:
   * any cycle (direct or mutual recursion) is printed and, with
     --no-recursion, fails (exit 1);
-  * any frame marked "dynamic" (alloca, VLA) or an indirect call fails,
-    since neither has a static bound;
+  * any frame marked "dynamic" without "bounded" (alloca, VLA) or an indirect
+    call fails, since neither has a static bound; gcc's "dynamic,bounded"
+    (the frame moves within the function, e.g. arguments pushed for a call
+    with more than six of them, by at most the size printed) counts with
+    that size;
   * for every public function (a non-static function whose name appears in a
     header under --headers, default include/) the worst call-path stack is
     printed: own frame plus the deepest callee chain, with the path.
@@ -198,8 +201,8 @@ def main():
     frames, kinds, edges, defined = read_ci(a.ci)
     failed = False
     for name, kind in sorted(kinds.items()):
-        if "dynamic" in kind:
-            print("FAIL: %s has a dynamic stack frame (%s)" % (name, kind))
+        if "dynamic" in kind and "bounded" not in kind:
+            print("FAIL: %s has an unbounded dynamic stack frame (%s)" % (name, kind))
             failed = True
     for v in sorted(edges):
         for w in edges[v]:

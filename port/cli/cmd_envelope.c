@@ -19,6 +19,9 @@
 #include "params.h"
 #include "pst.h"
 
+/* pst_whatif_eval's scratch: two capsules, kept off the stack */
+static pst_whatif_work whatif_work;
+
 void envelope_usage(FILE *out)
 {
     fprintf(out,
@@ -550,7 +553,7 @@ int cmd_whatif(int argc, char **argv)
         return rc;
     if ((rc = load("whatif", v, &s)) >= 0) return rc;
     if ((rc = pst_whatif_default_set(&s.im, alts, PST_WHATIF_DEFAULT_MAX, &n)) != PST_OK ||
-        (rc = pst_whatif_eval(&s.set.params, &s.set.geometry, s.side, &s.im, alts, n, res, order)) != PST_OK) {
+        (rc = pst_whatif_eval(&s.set.params, &s.set.geometry, s.side, &s.im, alts, n, res, order, &whatif_work)) != PST_OK) {
         cli_error("whatif: %s", pst_strerror(rc));
         return CLI_EXIT_DATA;
     }
