@@ -27,6 +27,8 @@
 #include "pst_shape.h"
 #include "pst_predict.h"
 #include "pst_calibrate.h"
+#include "pst_implant.h"
+#include "pst_envelope.h"
 
 /* Version of the binary interface (struct layouts, signatures). */
 #define PST_ABI_VERSION 1
@@ -53,8 +55,17 @@ typedef enum pst_abi_kind {
     PST_ABI_CALIBRATE_OPTIONS = 17, /* pst_calibrate_options */
     PST_ABI_CALIBRATE_RESULT = 18,  /* pst_calibrate_result */
     PST_ABI_CALIBRATE_WORK = 19,    /* pst_calibrate_work */
-    PST_ABI_CALIB_NEXT = 20         /* pst_calib_next */
-    /* next: 21 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_CALIB_NEXT = 20,        /* pst_calib_next */
+    PST_ABI_IMPLANT = 21,           /* pst_implant */
+    PST_ABI_HALF_ANGLES = 22,       /* pst_half_angles */
+    PST_ABI_IMPINGEMENT = 23,       /* pst_impingement */
+    PST_ABI_PATH_TORQUE = 24,       /* pst_path_torque */
+    PST_ABI_MANOEUVRE_RESULT = 25,  /* pst_manoeuvre_result */
+    PST_ABI_MAP_DIR = 26,           /* pst_map_dir */
+    PST_ABI_ENVELOPE_MAP = 27,      /* pst_envelope_map */
+    PST_ABI_ALTERNATIVE = 28,       /* pst_alternative */
+    PST_ABI_WHATIF_RESULT = 29      /* pst_whatif_result */
+    /* next: 30 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -66,10 +77,13 @@ typedef enum pst_abi_kind {
             sizeof(pst_pose), sizeof(pst_capsule_load), sizeof(pst_laxity_metrics),       \
             sizeof(pst_shape_info), sizeof(pst_regression_set), sizeof(pst_prediction),   \
             sizeof(pst_observation), sizeof(pst_calibrate_options),                       \
-            sizeof(pst_calibrate_result), sizeof(pst_calibrate_work), sizeof(pst_calib_next) \
+            sizeof(pst_calibrate_result), sizeof(pst_calibrate_work), sizeof(pst_calib_next), \
+            sizeof(pst_implant), sizeof(pst_half_angles), sizeof(pst_impingement),            \
+            sizeof(pst_path_torque), sizeof(pst_manoeuvre_result), sizeof(pst_map_dir),       \
+            sizeof(pst_envelope_map), sizeof(pst_alternative), sizeof(pst_whatif_result)      \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
-#define PST_ABI_SIZES_COUNT 21
+#define PST_ABI_SIZES_COUNT 30
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -24,6 +24,16 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_CALIBRATE_RESULT) == sizeof(pst_calibrate_result));
     CHECK(pst_abi_sizeof(PST_ABI_CALIBRATE_WORK) == sizeof(pst_calibrate_work));
     CHECK(pst_abi_sizeof(PST_ABI_CALIB_NEXT) == sizeof(pst_calib_next));
+    CHECK(pst_abi_sizeof(PST_ABI_IMPLANT) == sizeof(pst_implant));
+    CHECK(pst_abi_sizeof(PST_ABI_HALF_ANGLES) == sizeof(pst_half_angles));
+    CHECK(pst_abi_sizeof(PST_ABI_IMPINGEMENT) == sizeof(pst_impingement));
+    CHECK(pst_abi_sizeof(PST_ABI_PATH_TORQUE) == sizeof(pst_path_torque));
+    CHECK(pst_abi_sizeof(PST_ABI_MANOEUVRE_RESULT) == sizeof(pst_manoeuvre_result));
+    CHECK(pst_abi_sizeof(PST_ABI_MAP_DIR) == sizeof(pst_map_dir));
+    CHECK(pst_abi_sizeof(PST_ABI_ENVELOPE_MAP) == sizeof(pst_envelope_map));
+    CHECK(pst_abi_sizeof(PST_ABI_ALTERNATIVE) == sizeof(pst_alternative));
+    CHECK(pst_abi_sizeof(PST_ABI_WHATIF_RESULT) == sizeof(pst_whatif_result));
+    CHECK(PST_ABI_WHATIF_RESULT + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);
@@ -33,6 +43,8 @@ int main(void)
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, 1), PST_OK);
     /* a caller built before the shape, prediction and calibration kinds (13 entries) */
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_LAXITY_METRICS + 1), PST_OK);
+    /* a caller built before the implant and envelope kinds (21 entries) */
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_CALIB_NEXT + 1), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 0), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 1), PST_E_NULL);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION + 1, sizes, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
@@ -43,5 +55,10 @@ int main(void)
     bad[PST_ABI_REAL] = sizes[PST_ABI_REAL];
     bad[PST_ABI_CAPSULE] += 8;
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    bad[PST_ABI_CAPSULE] = sizes[PST_ABI_CAPSULE];
+    /* a mismatch in one of the envelope kinds is caught too */
+    bad[PST_ABI_MANOEUVRE_RESULT] += 4;
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_CALIB_NEXT + 1), PST_OK);
     return check_report("test_abi");
 }
