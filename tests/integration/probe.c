@@ -3,7 +3,7 @@
  * with %.17g so two builds can be compared exactly.
  * Built against the installed copy (test_install.sh), against the single-file
  * build (test_single.sh) and read by the ctypes test (tests/ctypes).
- * New modules (envelope) add a print_* function and a line in main. */
+ * New modules add a print_* function and a line in main. */
 #include <stdio.h>
 
 #include <pst.h>
@@ -81,6 +81,50 @@ static int print_load(const pst_capsule *capsule)
     return PST_OK;
 }
 
+/* the nominal specimen's shape (PC scores 0): the predicted capsule of the
+ * envelope lines, as in port/firmware/main.c */
+static const pst_real zero_scores[PST_SHAPE_MODES] = {PST_R(0.0), PST_R(0.0), PST_R(0.0),
+                                                      PST_R(0.0)};
+
+/* "envelope WHICH M capsule_limit impingement margin torque_at_impingement
+ * torques_at_impingement(3) sector_forces(6) torque_at_profile_end capsule_status
+ * impingement_status margin_kind feature" for both manoeuvres (M 0 anterior,
+ * 1 posterior) of `calibrated` on pst_implant_nominal; WHICH names the capsule */
+static int print_envelope(const char *which, const pst_capsule *calibrated)
+{
+    static pst_capsule on_implant;
+    pst_implant implant;
+    pst_manoeuvre_result r;
+    int m, j, rc;
+    pst_implant_nominal(&implant);
+    if ((rc = pst_implant_capsule(calibrated, &implant, &on_implant)) != PST_OK) return rc;
+    for (m = PST_MANOEUVRE_ANTERIOR; m <= PST_MANOEUVRE_POSTERIOR; m++) {
+        if ((rc = pst_manoeuvre_eval(&on_implant, &implant, (pst_manoeuvre)m, &r)) != PST_OK) return rc;
+        printf("envelope %s %d %.17g %.17g %.17g %.17g", which, m, (double)r.capsule_limit_deg,
+               (double)r.impingement_deg, (double)r.margin_deg, (double)r.torque_at_impingement_Nm);
+        for (j = 0; j < 3; j++) printf(" %.17g", (double)r.torques_at_impingement_Nm[j]);
+        for (j = 0; j < PST_SECTORS; j++) printf(" %.17g", (double)r.sector_forces_N[j]);
+        printf(" %.17g %d %d %d %d\n", (double)r.torque_at_profile_end_Nm, r.capsule_status,
+               r.impingement_status, r.margin_kind, r.feature);
+    }
+    return PST_OK;
+}
+
+/* the envelope of the nominal capsule, then of the capsule predicted (set 1,
+ * scores 0) from the nominal capsule's metrics, on the nominal geometry */
+static int print_envelopes(const pst_capsule *nominal, const pst_laxity_metrics *m)
+{
+    static pst_capsule predicted;
+    pst_prediction p;
+    pst_geometry g;
+    int rc;
+    if ((rc = print_envelope("nominal", nominal)) != PST_OK) return rc;
+    if ((rc = pst_predict(1, m->angle_deg, zero_scores, &p)) != PST_OK) return rc;
+    pst_geometry_nominal(&g);
+    if ((rc = pst_capsule_init(&predicted, &p.params, &g, PST_SIDE_RIGHT)) != PST_OK) return rc;
+    return print_envelope("predicted", &predicted);
+}
+
 int main(void)
 {
     static pst_capsule capsule;
@@ -97,7 +141,7 @@ int main(void)
     if ((rc = print_shape_geometry()) != PST_OK) goto fail;
     if ((rc = print_prediction(&metrics, 1)) != PST_OK) goto fail;
     if ((rc = print_prediction(&metrics, 8)) != PST_OK) goto fail;
-    /* TODO(envelope): print_envelope() here */
+    if ((rc = print_envelopes(&capsule, &metrics)) != PST_OK) goto fail;
     return 0;
 fail:
     fprintf(stderr, "probe: %s\n", pst_strerror(rc));
