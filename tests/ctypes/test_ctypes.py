@@ -14,7 +14,7 @@ the C side of every comparison.
 2. Each CASE calls the library through ctypes and compares with the probe,
    exactly (the same compiled code; %.17g round-trips).
 
-Adding a module (the envelope): mirror its structs in make_types(),
+Adding a module: mirror its structs in make_types(),
 append them to ABI_KINDS in pst_abi_kind order, declare the functions in
 PROTOTYPES, add a print_* line to probe.c and a @case function here.
 Ends with "test_ctypes (REAL): N passed, N failed"; exit 0 only if none failed.
@@ -36,9 +36,13 @@ PST_PREDICT_MAX_TERMS = PST_PREDICT_MAX_METRICS + PST_SHAPE_MODES
 PST_CALIB_PARAMS = 13
 PST_CALIB_MAX_OBS = 128
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
+PST_MAP_FLEXIONS = 16
+PST_MAP_ADDUCTIONS = 5
+PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
+PST_LINER_DUAL_MOBILITY = 2
 # the probe's shape-model scores (tests/integration/probe.c, probe_scores)
 PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
-PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_UNSUPPORTED = 0, -1, -3, -10
+PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_ARG, PST_E_UNSUPPORTED = 0, -1, -3, -4, -10
 PST_SIDE_RIGHT = 0
 
 passed = 0
@@ -130,7 +134,37 @@ def make_types(real):
         [(n, real * (NP * NP)) for n in ("a", "m", "v", "cov")] +
         [(n, real * NP) for n in ("g", "x", "xt", "step", "eig")] +
         [("staged", t["pst_calibrate_result"])])
-    # TODO(envelope): mirror its structs here
+    # pst_implant.h
+    t["pst_implant"] = s("pst_implant", [(n, real) for n in (
+        "cup_inclination_deg", "cup_anteversion_deg", "stem_anteversion_deg", "neck_shaft_deg",
+        "head_diameter_mm", "neck_diameter_mm", "lip_height_mm", "lip_position_deg",
+        "outer_diameter_mm", "head_offset_mm", "bone_flexion_max_deg", "bone_extension_max_deg",
+        "bone_ir_max_deg", "bone_er_max_deg")] + [("liner", C.c_int), ("bone_limits", C.c_int)])
+    t["pst_half_angles"] = s("pst_half_angles", [(n, real) for n in (
+        "rim_deg", "lip_deg", "inner_deg", "arc_deg")])
+    t["pst_impingement"] = s("pst_impingement", [("clearance_deg", real), ("neck_cup_deg", real),
+                                                 ("azimuth_deg", real), ("feature", C.c_int)])
+    # pst_envelope.h
+    t["pst_path_torque"] = s("pst_path_torque", [(n, real) for n in (
+        "flexion_Nm", "adduction_Nm", "internal_rotation_Nm", "combined_Nm")])
+    t["pst_manoeuvre_result"] = s("pst_manoeuvre_result", [
+        ("capsule_limit_deg", real), ("impingement_deg", real), ("margin_deg", real),
+        ("torque_at_impingement_Nm", real), ("torques_at_impingement_Nm", real * 3),
+        ("sector_forces_N", real * PST_SECTORS), ("torque_at_profile_end_Nm", real)] +
+        [(n, C.c_int) for n in ("capsule_status", "impingement_status", "margin_kind", "feature")])
+    t["pst_map_dir"] = s("pst_map_dir", [("capsule_deg", real), ("impingement_deg", real),
+                                         ("margin_deg", real)] +
+                         [(n, C.c_int) for n in ("capsule_status", "impingement_status",
+                                                 "margin_kind", "protection")])
+    t["pst_envelope_map"] = s("pst_envelope_map", [
+        ("threshold_Nm", real), ("worst_margin_deg", real),
+        ("cell", ((t["pst_map_dir"] * 2) * PST_MAP_ADDUCTIONS) * PST_MAP_FLEXIONS)])
+    t["pst_alternative"] = s("pst_alternative", [("kind", C.c_int), ("sectors", C.c_int),
+                                                 ("value", real), ("value2", real)])
+    t["pst_whatif_result"] = s("pst_whatif_result", [
+        ("manoeuvre", t["pst_manoeuvre_result"] * 2), ("worst_margin_deg", real),
+        ("d_impingement_deg", real), ("d_capsule_deg", real)] +
+        [(n, C.c_int) for n in ("worst", "status", "rank")])
     return t
 
 
@@ -139,7 +173,9 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_capsule_params", "pst_ellipse", "pst_geometry", "pst_capsule", "pst_pose",
              "pst_capsule_load", "pst_laxity_metrics", "pst_shape_info", "pst_regression_set",
              "pst_prediction", "pst_observation", "pst_calibrate_options", "pst_calibrate_result",
-             "pst_calibrate_work", "pst_calib_next"]
+             "pst_calibrate_work", "pst_calib_next", "pst_implant", "pst_half_angles",
+             "pst_impingement", "pst_path_torque", "pst_manoeuvre_result", "pst_map_dir",
+             "pst_envelope_map", "pst_alternative", "pst_whatif_result"]
 
 
 def PROTOTYPES(t, real):
@@ -160,7 +196,12 @@ def PROTOTYPES(t, real):
         "pst_shape_table_info": (P(t["pst_shape_info"]), []),
         "pst_shape_geometry": (C.c_int, [P(real), real, P(t["pst_geometry"])]),
         "pst_predict": (C.c_int, [C.c_int, P(real), P(real), P(t["pst_prediction"])]),
-        # TODO(envelope): declare its functions here
+        "pst_implant_nominal": (None, [P(t["pst_implant"])]),
+        "pst_implant_check": (C.c_int, [P(t["pst_implant"])]),
+        "pst_implant_capsule": (C.c_int, [P(t["pst_capsule"]), P(t["pst_implant"]),
+                                          P(t["pst_capsule"])]),
+        "pst_manoeuvre_eval": (C.c_int, [P(t["pst_capsule"]), P(t["pst_implant"]), C.c_int,
+                                         P(t["pst_manoeuvre_result"])]),
     }
 
 
@@ -316,7 +357,69 @@ def prediction(lib, t, real, ref):
           "pst_predict set 0: PST_E_RANGE, output untouched")
 
 
-# TODO(envelope):   @case def envelope(...): envelope check on the predicted capsule, probe "envelope"
+ZERO_SCORES = (0.0, 0.0, 0.0, 0.0)  # the probe's zero_scores: the predicted capsule's shape
+
+
+def manoeuvre_values(r):
+    reals = [r.capsule_limit_deg, r.impingement_deg, r.margin_deg, r.torque_at_impingement_Nm] + \
+        list(r.torques_at_impingement_Nm) + list(r.sector_forces_N) + [r.torque_at_profile_end_Nm]
+    ints = [r.capsule_status, r.impingement_status, r.margin_kind, r.feature]
+    return reals, ints
+
+
+@case
+def envelope(lib, t, real, ref):
+    """The dislocation-envelope check from Python: pst_implant_nominal,
+    pst_implant_capsule, both manoeuvres, on the nominal capsule and on the
+    capsule predicted (set 1, scores 0) from its metrics; the probe's
+    "envelope nominal|predicted M ..." lines, exactly."""
+    nominal = nominal_capsule(lib, t)
+    m = t["pst_laxity_metrics"]()
+    check(lib.pst_laxity_metrics_eval(C.byref(nominal), C.byref(m)) == PST_OK, "metrics_eval")
+    p = t["pst_prediction"]()
+    scores = (real * PST_SHAPE_MODES)(*ZERO_SCORES)
+    check(lib.pst_predict(1, m.angle_deg, scores, C.byref(p)) == PST_OK, "pst_predict set 1, scores 0")
+    g = t["pst_geometry"]()
+    lib.pst_geometry_nominal(C.byref(g))
+    predicted = t["pst_capsule"]()
+    rc = lib.pst_capsule_init(C.byref(predicted), C.byref(p.params), C.byref(g), PST_SIDE_RIGHT)
+    check(rc == PST_OK, "pst_capsule_init (predicted params): %d" % rc)
+    implant = t["pst_implant"]()
+    lib.pst_implant_nominal(C.byref(implant))
+    check(lib.pst_implant_check(C.byref(implant)) == PST_OK, "pst_implant_check(nominal)")
+    check(implant.liner == PST_LINER_DUAL_MOBILITY, "pst_implant_nominal: dual mobility")
+    rows = {(r[0], int(r[1])): r[2:] for r in ref.get("envelope", [])}
+    margins = {}
+    for name, cal in (("nominal", nominal), ("predicted", predicted)):
+        on_implant = t["pst_capsule"]()
+        rc = lib.pst_implant_capsule(C.byref(cal), C.byref(implant), C.byref(on_implant))
+        check(rc == PST_OK, "pst_implant_capsule (%s): %d" % (name, rc))
+        for which in (PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR):
+            r = t["pst_manoeuvre_result"]()
+            rc = lib.pst_manoeuvre_eval(C.byref(on_implant), C.byref(implant), which, C.byref(r))
+            check(rc == PST_OK, "pst_manoeuvre_eval (%s, %d): %d" % (name, which, rc))
+            if (name, which) not in rows:
+                check(False, "probe printed no envelope line for %s %d" % (name, which))
+                continue
+            theirs = rows[(name, which)]
+            reals, ints = manoeuvre_values(r)
+            check(len(theirs) == len(reals) + len(ints),
+                  "probe envelope %s %d: %d values" % (name, which, len(theirs)))
+            worst = max(abs(a - float(b)) for a, b in zip(reals, theirs))
+            check(worst == 0.0, "envelope %s %d: ctypes vs C, max |diff| %.3g" % (name, which, worst))
+            check(ints == [int(v) for v in theirs[len(reals):]],
+                  "envelope %s %d: statuses, margin kind, feature" % (name, which))
+            margins[(name, which)] = r.margin_deg
+    check(len(margins) == 4 and margins[("nominal", 1)] != margins[("predicted", 1)],
+          "the predicted capsule's envelope differs from the nominal one")
+    # an invalid manoeuvre is refused and leaves the output untouched
+    on_implant = t["pst_capsule"]()
+    check(lib.pst_implant_capsule(C.byref(nominal), C.byref(implant), C.byref(on_implant)) == PST_OK,
+          "pst_implant_capsule")
+    r = t["pst_manoeuvre_result"]()
+    r.feature = 77
+    check(lib.pst_manoeuvre_eval(C.byref(on_implant), C.byref(implant), 2, C.byref(r)) == PST_E_ARG
+          and r.feature == 77, "pst_manoeuvre_eval manoeuvre 2: PST_E_ARG, output untouched")
 
 
 def main():
