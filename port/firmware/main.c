@@ -1,8 +1,8 @@
 /* main.c - pst on a Cortex-M4F, as navigation firmware would use it: every
  * object in static memory (no heap), the ABI checked at start-up, the capsule
- * built, its 40 laxity metrics evaluated and the Chapter-4 regression (set 1)
- * applied to them, each step timed with the DWT cycle counter when the core
- * has one.
+ * built, its 40 laxity metrics evaluated, the Chapter-4 regression (set 1)
+ * applied to them and the dislocation envelope of the predicted capsule
+ * checked, each step timed with the DWT cycle counter when the core has one.
  *
  * Output (semihosting console): "key value [unit]" lines, angles in
  * millidegrees (no printf, so no float formatting and no heap), then
@@ -11,15 +11,29 @@
  * Prediction: pst_predict(set 1, the 40 metrics, PC scores 0 = the nominal
  * specimen's shape) -> capsule params, printed as "predict k1 N mN/mm"
  * (stiffness x 1000) and "predict p1 N ppm" (pre-strain x 1e6), truncated.
- * TODO(envelope): when that module lands, the job ends with
- *   pst_envelope_...(capsule, ...)                 [dislocation-envelope decision]
- * between a now() pair like the steps below. */
+ *
+ * Envelope: the predicted parameters on the nominal geometry
+ * (pst_capsule_init), that capsule on pst_implant_nominal (pst_implant_capsule),
+ * then pst_manoeuvre_eval for the anterior and the posterior manoeuvre, each
+ * call between a now() pair. Printed per manoeuvre: "envelope anterior
+ * capsule N mdeg", "... impingement N mdeg", "... margin N mdeg" (truncated),
+ * "... margin kind N", "... status C I" as two lines ("... capsule status",
+ * "... impingement status"), "... feature N"; then "envelope decision": 1 when
+ * the capsule is taut before the neck impinges on both manoeuvres (both
+ * margins exact and positive), else 0. The host's float probe prints the same
+ * capsule's "envelope predicted" lines (test_firmware.sh compares them). */
 #include <pst.h>
 
 #include "fw.h"
 
-/* the whole model state: 2604 B capsule + 320 B metrics + 256 B prediction, in .bss */
+/* the whole model state: 2604 B capsule + 320 B metrics + 256 B prediction, and for
+ * the envelope two more capsules (predicted, and on the implant) + 2 x 72 B results,
+ * in .bss */
 static pst_capsule capsule;
+static pst_capsule predicted;
+static pst_capsule on_implant;
+static pst_implant implant;
+static pst_manoeuvre_result manoeuvre[2];
 static pst_laxity_metrics metrics;
 static pst_capsule_params params;
 static pst_geometry geometry;
@@ -28,6 +42,20 @@ static const pst_real nominal_scores[PST_SHAPE_MODES] = {PST_R(0.0), PST_R(0.0),
                                                          PST_R(0.0)};
 
 static int have_cycles;
+
+/* "envelope NAME WHAT" labels (no snprintf in the image) */
+static void put_envelope(const char *name, const char *what, long value, const char *unit)
+{
+    char label[48];
+    const char *parts[3] = {"envelope ", name, what};
+    unsigned i = 0, k;
+    for (k = 0; k < 3; k++) {
+        const char *p;
+        for (p = parts[k]; *p && i < sizeof label - 1; p++) label[i++] = *p;
+    }
+    label[i] = '\0';
+    pst_fw_put_int(label, value, unit);
+}
 
 static uint32_t now(void) { return have_cycles ? pst_fw_cycles() : 0u; }
 
@@ -123,8 +151,44 @@ int main(void)
     }
     pst_fw_put_int("predict extrapolated", prediction.n_extrapolated, "terms");
     pst_fw_put_int("predict out of bounds", prediction.n_out_of_bounds, "params");
+
+    /* the dislocation envelope of the predicted capsule on the nominal implant */
+    t0 = now();
+    rc = pst_capsule_init(&predicted, &prediction.params, &geometry, PST_SIDE_RIGHT);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_capsule_init (predicted)", rc);
+    report_cycles("pst_capsule_init (predicted)", t0, t1);
+
+    pst_implant_nominal(&implant);
+    t0 = now();
+    rc = pst_implant_capsule(&predicted, &implant, &on_implant);
+    t1 = now();
+    if (rc != PST_OK) return fail("pst_implant_capsule", rc);
+    report_cycles("pst_implant_capsule", t0, t1);
+
+    {
+        static const char *const names[2] = {"anterior", "posterior"};
+        int m, protected_both = 1;
+        for (m = 0; m < 2; m++) {
+            const pst_manoeuvre_result *r = &manoeuvre[m];
+            t0 = now();
+            rc = pst_manoeuvre_eval(&on_implant, &implant, (pst_manoeuvre)m, &manoeuvre[m]);
+            t1 = now();
+            if (rc != PST_OK) return fail("pst_manoeuvre_eval", rc);
+            report_cycles(m == 0 ? "pst_manoeuvre_eval anterior" : "pst_manoeuvre_eval posterior",
+                          t0, t1);
+            put_envelope(names[m], " capsule", (long)(r->capsule_limit_deg * PST_R(1000.0)), "mdeg");
+            put_envelope(names[m], " impingement", (long)(r->impingement_deg * PST_R(1000.0)), "mdeg");
+            put_envelope(names[m], " margin", (long)(r->margin_deg * PST_R(1000.0)), "mdeg");
+            put_envelope(names[m], " margin kind", (long)r->margin_kind, "");
+            put_envelope(names[m], " capsule status", (long)r->capsule_status, "");
+            put_envelope(names[m], " impingement status", (long)r->impingement_status, "");
+            put_envelope(names[m], " feature", (long)r->feature, "");
+            if (!(r->margin_kind == PST_MARGIN_EXACT && r->margin_deg > PST_R(0.0))) protected_both = 0;
+        }
+        pst_fw_put_int("envelope decision", protected_both, "(1 = capsule taut first on both)");
+    }
     pst_fw_put_int("stack used", (long)pst_fw_stack_used(), "B");
-    /* TODO(envelope): see the header comment */
     pst_fw_puts("firmware: ok\n");
     return 0;
 }
