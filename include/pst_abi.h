@@ -64,8 +64,9 @@ typedef enum pst_abi_kind {
     PST_ABI_MAP_DIR = 26,           /* pst_map_dir */
     PST_ABI_ENVELOPE_MAP = 27,      /* pst_envelope_map */
     PST_ABI_ALTERNATIVE = 28,       /* pst_alternative */
-    PST_ABI_WHATIF_RESULT = 29      /* pst_whatif_result */
-    /* next: 30 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_WHATIF_RESULT = 29,     /* pst_whatif_result */
+    PST_ABI_WHATIF_WORK = 30        /* pst_whatif_work */
+    /* next: 31 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -80,10 +81,11 @@ typedef enum pst_abi_kind {
             sizeof(pst_calibrate_result), sizeof(pst_calibrate_work), sizeof(pst_calib_next), \
             sizeof(pst_implant), sizeof(pst_half_angles), sizeof(pst_impingement),            \
             sizeof(pst_path_torque), sizeof(pst_manoeuvre_result), sizeof(pst_map_dir),       \
-            sizeof(pst_envelope_map), sizeof(pst_alternative), sizeof(pst_whatif_result)      \
+            sizeof(pst_envelope_map), sizeof(pst_alternative), sizeof(pst_whatif_result),     \
+            sizeof(pst_whatif_work)                                                         \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
-#define PST_ABI_SIZES_COUNT 30
+#define PST_ABI_SIZES_COUNT 31
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -33,7 +33,8 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_ENVELOPE_MAP) == sizeof(pst_envelope_map));
     CHECK(pst_abi_sizeof(PST_ABI_ALTERNATIVE) == sizeof(pst_alternative));
     CHECK(pst_abi_sizeof(PST_ABI_WHATIF_RESULT) == sizeof(pst_whatif_result));
-    CHECK(PST_ABI_WHATIF_RESULT + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_WHATIF_WORK) == sizeof(pst_whatif_work));
+    CHECK(PST_ABI_WHATIF_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -165,6 +165,8 @@ def make_types(real):
         ("manoeuvre", t["pst_manoeuvre_result"] * 2), ("worst_margin_deg", real),
         ("d_impingement_deg", real), ("d_capsule_deg", real)] +
         [(n, C.c_int) for n in ("worst", "status", "rank")])
+    t["pst_whatif_work"] = s("pst_whatif_work", [("calibrated", t["pst_capsule"]),
+                                                 ("implanted", t["pst_capsule"])])
     return t
 
 
@@ -175,7 +177,7 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_prediction", "pst_observation", "pst_calibrate_options", "pst_calibrate_result",
              "pst_calibrate_work", "pst_calib_next", "pst_implant", "pst_half_angles",
              "pst_impingement", "pst_path_torque", "pst_manoeuvre_result", "pst_map_dir",
-             "pst_envelope_map", "pst_alternative", "pst_whatif_result"]
+             "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work"]
 
 
 def PROTOTYPES(t, real):
