@@ -115,16 +115,24 @@ static int parse_line(char *line, const char *name, unsigned long lineno, pst_im
 
 int imp_read_file(const char *path, pst_implant *im)
 {
+    FILE *in = fopen(path, "r");
+    int rc;
+    if (in == NULL) {
+        cli_error("%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    rc = imp_read_stream(in, path, im);
+    fclose(in);
+    return rc;
+}
+
+int imp_read_stream(FILE *in, const char *path, pst_implant *im)
+{
     unsigned long seen[NIKEYS], lineno = 0;
     char *buf = NULL;
     size_t cap = 0;
     ssize_t len;
     int first = 1, rc = 0, i;
-    FILE *in = fopen(path, "r");
-    if (in == NULL) {
-        cli_error("%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
     for (i = 0; i < NIKEYS; i++) seen[i] = 0;
     pst_implant_nominal(im);
     errno = 0;
@@ -155,7 +163,6 @@ int imp_read_file(const char *path, pst_implant *im)
         rc = -1;
     }
     free(buf);
-    fclose(in);
     if (rc == 0 && (i = pst_implant_check(im)) != PST_OK) {
         cli_error("%s: implant refused: %s (neck_diameter_mm <= 0.8 head_diameter_mm; dual "
                   "mobility: outer_diameter_mm >= head_diameter_mm + 8; lipped: lip must leave "

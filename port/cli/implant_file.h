@@ -25,6 +25,8 @@
 
 /* 0 on success; on error prints "pst: FILE:LINE: KEY ..." and returns -1. */
 int imp_read_file(const char *path, pst_implant *implant);
+/* The same from an open stream; `name` is used in the messages. */
+int imp_read_stream(FILE *in, const char *name, pst_implant *implant);
 void imp_write(FILE *out, const pst_implant *implant);
 const char *imp_liner_name(int liner);
 
