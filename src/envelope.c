@@ -83,9 +83,10 @@ static int refine(const search_ctx *c, int kind, pst_real a, pst_real b, pst_rea
                   int iters, pst_real *root)
 {
     pst_real x = b;
-    int it, side = 0, rc;
+    int it, side = 0;
     for (it = 0; it < iters; it++) {
         pst_real fx;
+        int rc;
         x = (a * fb - b * fa) / (fb - fa);
         if ((rc = fn_eval(c, kind, x, &fx)) != PST_OK) return rc;
         pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);
@@ -409,7 +410,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
                     const pst_implant *implant, const pst_alternative *alts, unsigned n,
                     pst_whatif_result *results, unsigned *order, pst_whatif_work *work)
 {
-    unsigned i, j, base = n;
+    unsigned i, base = n;
     int rc;
     if (params == NULL || geometry == NULL || implant == NULL || alts == NULL ||
         results == NULL || order == NULL || work == NULL)
@@ -462,7 +463,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
     }
     /* insertion sort of the indices (n <= PST_WHATIF_MAX: at most 2016 comparisons) */
     for (i = 0; i < n; i++) {
-        unsigned v = i;
+        unsigned v = i, j;
         j = i;
         while (j > 0 && better(&results[v], v, &results[order[j - 1]], order[j - 1])) {
             order[j] = order[j - 1];

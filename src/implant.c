@@ -37,9 +37,9 @@ static pst_real asin_deg(pst_real s) { return PST_M(asin)(s) / PST_DEG; }
 
 int pst_implant_check(const pst_implant *im)
 {
-    int i;
     if (im == NULL) return PST_E_NULL;
     {
+        int i;
         const pst_real v[14] = {im->cup_inclination_deg, im->cup_anteversion_deg,
                                 im->stem_anteversion_deg, im->neck_shaft_deg, im->head_diameter_mm,
                                 im->neck_diameter_mm, im->lip_height_mm, im->lip_position_deg,

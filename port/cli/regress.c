@@ -96,7 +96,7 @@ static double output_value(const pst_capsule_params *p, int o)
 
 int rg_train(int set, const rg_trial *trials, unsigned n_train, pst_regression_set *model)
 {
-    int metric[PST_PREDICT_MAX_METRICS], o, j, rc = -1, p;
+    int metric[PST_PREDICT_MAX_METRICS] = {0}, o, j, rc = -1, p;
     unsigned n_metrics, i, rows = 0;
     double *X = NULL, *y = NULL, coef[PST_PREDICT_MAX_TERMS];
     int in_model[PST_PREDICT_MAX_TERMS];

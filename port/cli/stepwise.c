@@ -184,7 +184,7 @@ int sw_stepwise(const double *X, int n, int p, const double *y, const sw_options
     if (!cols || !a || !beta || !qty || !qtx || !coef || !pval || !rinv || n < 3 || p < 0) goto done;
     memset(r->in_model, 0, sizeof *r->in_model * (size_t)p);
     for (;;) {
-        int q = m + 1, best = -1;
+        int q, best = -1;
         double sse = 0, best_p = 2.0;
         for (i = 0, m = 0; i < p; i++)
             if (r->in_model[i]) cols[m++] = i;

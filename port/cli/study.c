@@ -250,7 +250,7 @@ int study_shape(const pst_real *pcs, cli_format format)
             return CLI_EXIT_DATA;
         }
         if (!pcs) {
-            double d[4] = {(double)g[r].rim.inclination_deg, (double)g[r].rim.version_deg,
+            const double d[4] = {(double)g[r].rim.inclination_deg, (double)g[r].rim.version_deg,
                            (double)g[r].femoral.inclination_deg, (double)g[r].femoral.version_deg};
             for (j = 0; j < 4; j++) worst = fmax(worst, fabs(d[j] - table41[r][j]));
         }
@@ -312,7 +312,7 @@ int study_validate(int json)
     rg_trial *trials = malloc(sizeof *trials * RG_TRIALS);
     static double rmse[PST_TRAINING_SETS][NV];
     double mean[PST_TRAINING_SETS], sd[PST_TRAINING_SETS], pval[PST_TRAINING_SETS], tval[PST_TRAINING_SETS];
-    double cmean[5], csd[5], per_metric[PST_METRIC_COUNT], conv_rmse[NV];
+    double cmean[5], csd[5], per_metric[PST_METRIC_COUNT] = {0}, conv_rmse[NV];
     unsigned used[PST_TRAINING_SETS], failed[PST_TRAINING_SETS], excluded, df, k, cused[5], cfailed[5];
     static pst_regression_set model;
     int s, c, j, reproduced = 1, code = CLI_EXIT_DATA;
