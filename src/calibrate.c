@@ -642,6 +642,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     pst_real cost, lambda, sigma, factor, dmax;
     unsigned i;
     int np, j, k, it, rc, ok, side, max_iter, fit_twist, freeze[NP];
+    memset(&pf, 0, sizeof pf); /* padding too: it is copied into the result */
     if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
         return PST_E_NULL;
     if (opt == NULL) opt = &defaults;
