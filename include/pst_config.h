@@ -52,6 +52,18 @@ typedef double pst_real;
 #ifndef PST_LAXITY_STEP_DEG
 #define PST_LAXITY_STEP_DEG 10     /* scan step, degrees */
 #endif
+/* 1 (default): a fibre that can wrap computes its wrapped path at every
+ * evaluation, wrapped by that pose or not, so the work of a torque evaluation
+ * does not depend on the pose or the head size (instruction count max/min
+ * 1.03 for the envelope check against 1.16 with 0) at about twice the cost of a
+ * torque evaluation. 0: the wrapped path only when the pose wraps the fibre. */
+#ifndef PST_WRAP_FIXED_WORK
+#define PST_WRAP_FIXED_WORK 1
+#endif
+#if PST_WRAP_FIXED_WORK != 0 && PST_WRAP_FIXED_WORK != 1
+#error "PST_WRAP_FIXED_WORK must be 0 or 1"
+#endif
+
 #ifndef PST_LAXITY_REFINE
 #define PST_LAXITY_REFINE 8        /* Illinois iterations per torque (7 reach 1e-7 N*m relative) */
 #endif

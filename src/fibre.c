@@ -209,22 +209,29 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
         arm[0] = c[0] * inv_len;
         arm[1] = c[1] * inv_len;
         arm[2] = c[2] * inv_len;
-        if (f->wraps != 0) {
-            /* tangent - arc - tangent in the plane of a, b and the centre (unit
-             * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
-             * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|, used when the chord would cut
-             * the sphere. The extra work is bounded per fibre (worst case: all wrap). */
+        /* tangent - arc - tangent in the plane of a, b and the centre (unit
+         * normal m): L = t_a + t_b + r (theta - wrap_angle), b x dL/db = r m,
+         * dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|, used when the chord would cut
+         * the sphere. With PST_WRAP_FIXED_WORK it is computed for every fibre
+         * that can wrap, whether or not this pose makes it wrap, so the work per
+         * call does not depend on the pose or the head size. */
+        if (f->wraps != 0 &&
+            (PST_WRAP_FIXED_WORK || ab < f->cos_wrap * f->origin_norm * f->insertion_norm)) {
+            pst_real m[3], q[3], wg[3], sc, wl, ia = PST_R(1.0) / f->origin_norm;
+            pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
+            sc = pst_norm3(c);
+            wrap_plane_normal(a, c, sc, f->origin_norm, m);
+            pst_cross3(ah, m, q);
+            wl = f->tangent_origin + f->tangent_insertion +
+                 f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
+            wg[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
+            wg[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;
+            wg[2] = (f->tangent_origin * ah[2] + f->radius * q[2]) * ia;
             if (ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
-                pst_real m[3], q[3], sc, ia = PST_R(1.0) / f->origin_norm;
-                pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
-                sc = pst_norm3(c);
-                wrap_plane_normal(a, c, sc, f->origin_norm, m);
-                pst_cross3(ah, m, q);
-                len = f->tangent_origin + f->tangent_insertion +
-                      f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
-                grad_a[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
-                grad_a[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;
-                grad_a[2] = (f->tangent_origin * ah[2] + f->radius * q[2]) * ia;
+                len = wl;
+                grad_a[0] = wg[0];
+                grad_a[1] = wg[1];
+                grad_a[2] = wg[2];
                 arm[0] = f->radius * m[0];
                 arm[1] = f->radius * m[1];
                 arm[2] = f->radius * m[2];
