@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_calibrate.h"
 #include "demo.h"
 #include "output.h"
 #include "params.h"
@@ -85,6 +86,7 @@ static void usage(FILE *out)
             "  validate    Chapter 4 with pst's own model: per-set validation RMSE with paired\n"
             "              t-tests against set 1, the convergence study, per-metric errors\n"
             "              [--format text|json]\n"
+            CMD_CALIBRATE_USAGE
             , out);
     fprintf(out,
             "  params      print the default params file (with --params FILE: that file, checked)\n"
@@ -634,6 +636,8 @@ int main(int argc, char **argv)
         rc = cmd_shape(argc - 2, argv + 2);
     } else if (strcmp(cmd, "validate") == 0) {
         rc = cmd_validate(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "calibrate") == 0) {
+        rc = cmd_calibrate(argc - 2, argv + 2);
     } else if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(argc - 2, argv + 2);
     } else if (strcmp(cmd, "demo") == 0) {
