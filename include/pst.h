@@ -10,6 +10,7 @@
 #include "pst_laxity.h"
 #include "pst_shape.h"
 #include "pst_predict.h"
+#include "pst_effects.h"
 #include "pst_calibrate.h"
 
 #endif /* PST_H */

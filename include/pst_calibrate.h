@@ -6,6 +6,10 @@
  *   0..5  k1..k6   sector stiffness, N/mm
  *   6..11 p1..p6   sector pre-strain
  *   12    twist    degrees (only with pst_calibrate_options.fit_twist)
+ *   (13)  effect   the one extension of pst_effects.h named by
+ *                  pst_calibrate_options.fit_effect, in its units (issue 6); its
+ *                  value, standard error and status are in the result's effect_*
+ *                  fields (the 13-wide arrays stay as they were)
  *
  * Method (fixed work bounds, no heap, caller-owned workspace):
  *  - Residual r_i = model rotation - measured rotation (degrees) for each
@@ -16,6 +20,10 @@
  *    law slope and the analytic derivative of each fibre's moment arm (straight
  *    and wrapped paths). The twist column alone is a central difference of the
  *    torque (the fibre ends move along the femoral ellipse), 2 capsule builds.
+ *    Effects: the matrix stiffness k_m adds k_m to dT/dtheta in every row and
+ *    its own column is -theta/(dT/dtheta + k_m); the neutral offset's column is
+ *    +-1 (IR/ER); the wrap radius's is a central difference of the torque
+ *    (2 capsule builds), like the twist.
  *  - Levenberg-Marquardt in scaled units (each parameter divided by its
  *    population SD: PST_CALIB_SCALE_*), box bounds PST_CALIB_*_MIN/MAX by an
  *    active set (a parameter on its bound whose gradient pushes outward is
@@ -41,10 +49,12 @@
 #ifndef PST_CALIBRATE_H
 #define PST_CALIBRATE_H
 
+#include "pst_effects.h"
 #include "pst_laxity.h"
 
-#define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist */
-#define PST_CALIB_MAX_OBS 128      /* observations per calibration */
+#define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist: the per-parameter result arrays */
+#define PST_CALIB_FIT_MAX 14       /* + one effect: the fitted vector and the work arrays */
+#define PST_CALIB_MAX_OBS 160      /* observations per calibration (IE + AdAb, 4 flexions, 10 torques) */
 #define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit) */
 #define PST_CALIB_MAX_TRIES 12     /* trial steps per iteration */
 /* Residual evaluations (a laxity solve of every observation) in one fit, all
@@ -65,6 +75,14 @@
 #define PST_CALIB_SCALE_K PST_R(15.0)
 #define PST_CALIB_SCALE_P PST_R(0.05)
 #define PST_CALIB_SCALE_TWIST PST_R(10.0)
+/* Bounds and scales of a fitted effect (pst_effects.h units). */
+#define PST_CALIB_OFFSET_MAX PST_R(20.0)
+#define PST_CALIB_WRAP_MIN PST_R(-6.0)
+#define PST_CALIB_WRAP_MAX PST_R(10.0)
+#define PST_CALIB_MATRIX_MAX PST_R(0.3)
+#define PST_CALIB_SCALE_OFFSET PST_R(5.0)
+#define PST_CALIB_SCALE_WRAP PST_R(3.0)
+#define PST_CALIB_SCALE_MATRIX PST_R(0.03)
 /* Uncertainty constants (see the method above). */
 #define PST_CALIB_NOISE_FLOOR_DEG PST_R(0.05)
 #define PST_CALIB_NULL_SD PST_R(10.0)
@@ -89,12 +107,16 @@ typedef struct pst_observation {
     pst_real angle_deg;     /* rotation from neutral in the dof's direction, [-180, 180] */
 } pst_observation;
 
-/* Zero value = defaults. sizeof = sizeof(pst_real) + 3 * sizeof(int) (+ padding). */
+/* Zero value = defaults. sizeof = 5 * sizeof(pst_real) + 4 * sizeof(int) (+ padding). */
 typedef struct pst_calibrate_options {
     int fit_twist;          /* 0: twist held at start->twist_deg; 1: fitted (13 params) */
     int side;               /* a pst_side */
     int max_iterations;     /* 0 = PST_CALIB_MAX_ITER; else 1..PST_CALIB_MAX_ITER */
     pst_real noise_deg;     /* 0 = estimate from the residuals; else > 0, <= 45 */
+    int fit_effect;         /* a pst_effect fitted too (index 13); PST_EFFECT_TWIST = fit_twist */
+    pst_effects effects;    /* effects applied throughout (twist_deg must be 0: the twist is a
+                             * parameter); the fitted one starts from its value here, which must
+                             * lie inside the PST_CALIB bounds of that effect */
 } pst_calibrate_options;
 
 /* How result.noise_deg was obtained. */
@@ -123,7 +145,7 @@ typedef struct pst_calib_next {
 
 /*
  * Result of a calibration.
- * sizeof (x86-64) = 4584 bytes double, 2412 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 5160 bytes double, 2700 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
@@ -148,15 +170,20 @@ typedef struct pst_calibrate_result {
     pst_real metric_band_deg[PST_METRIC_COUNT];/* 95 % half-width; 0 when status != OK */
     int metric_status[PST_METRIC_COUNT];
     pst_calib_next next;
+    int effect;                                /* the fitted pst_effect (0 none; twist: 1) */
+    pst_effects effects;                       /* effects at the fit (the fitted one updated) */
+    pst_real effect_value;                     /* fitted effect (effect > PST_EFFECT_TWIST), else 0 */
+    pst_real effect_std_error;                 /* its standard error, effect units */
+    int effect_determined;                     /* PST_CALIB_DETERMINED / _UNDETERMINED / _FIXED */
 } pst_calibrate_result;
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 52160 bytes double, 26860 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 60744 bytes double, 31280 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;
-    pst_real jac[PST_CALIB_MAX_OBS * PST_CALIB_PARAMS];   /* scaled units */
+    pst_real jac[PST_CALIB_MAX_OBS * PST_CALIB_FIT_MAX];   /* scaled units */
     pst_real resid[PST_CALIB_MAX_OBS];
     pst_real trial_angle[PST_CALIB_MAX_OBS];
     pst_real angle[PST_CALIB_MAX_OBS];
@@ -166,16 +193,16 @@ typedef struct pst_calibrate_work {
     int done[PST_CALIB_MAX_OBS];
     pst_observation cand[PST_CALIB_CAND_POINTS];
     pst_real cand_angle[PST_CALIB_CAND_POINTS];
-    pst_real cand_jac[PST_CALIB_CAND_POINTS * PST_CALIB_PARAMS];
-    pst_real a[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
-    pst_real m[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
-    pst_real v[PST_CALIB_PARAMS * PST_CALIB_PARAMS];
-    pst_real cov[PST_CALIB_PARAMS * PST_CALIB_PARAMS];   /* scaled units */
-    pst_real g[PST_CALIB_PARAMS];
-    pst_real x[PST_CALIB_PARAMS];
-    pst_real xt[PST_CALIB_PARAMS];
-    pst_real step[PST_CALIB_PARAMS];
-    pst_real eig[PST_CALIB_PARAMS];
+    pst_real cand_jac[PST_CALIB_CAND_POINTS * PST_CALIB_FIT_MAX];
+    pst_real a[PST_CALIB_FIT_MAX * PST_CALIB_FIT_MAX];
+    pst_real m[PST_CALIB_FIT_MAX * PST_CALIB_FIT_MAX];
+    pst_real v[PST_CALIB_FIT_MAX * PST_CALIB_FIT_MAX];
+    pst_real cov[PST_CALIB_FIT_MAX * PST_CALIB_FIT_MAX];   /* scaled units */
+    pst_real g[PST_CALIB_FIT_MAX];
+    pst_real x[PST_CALIB_FIT_MAX];
+    pst_real xt[PST_CALIB_FIT_MAX];
+    pst_real step[PST_CALIB_FIT_MAX];
+    pst_real eig[PST_CALIB_FIT_MAX];
     pst_calibrate_result staged;   /* copied to *result on success only */
 } pst_calibrate_work;
 

@@ -5,7 +5,8 @@
 
 #include "pst_internal.h"
 
-#define NP PST_CALIB_PARAMS
+#define NP PST_CALIB_FIT_MAX      /* stride of the work matrices */
+#define NR PST_CALIB_PARAMS       /* result arrays */
 #define out (w->staged)
 #define NS PST_SECTORS
 /* central difference of the torque in twist: small, because the torque has
@@ -16,6 +17,11 @@
 #else
 #define TWIST_STEP_DEG PST_R(0.01)
 #endif
+#ifdef PST_REAL_FLOAT
+#define WRAP_STEP_MM PST_R(0.05)
+#else
+#define WRAP_STEP_MM PST_R(0.01)
+#endif
 #define JACOBI_SWEEPS 40                /* cyclic Jacobi sweeps (13x13 converges in < 12) */
 
 const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT] = {
@@ -23,44 +29,112 @@ const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT] = {
 
 const char *pst_calib_param_name(int j)
 {
-    static const char *const names[NP] = {"k1", "k2", "k3", "k4", "k5", "k6", "p1",
+    static const char *const names[NR] = {"k1", "k2", "k3", "k4", "k5", "k6", "p1",
                                           "p2", "p3", "p4", "p5", "p6", "twist"};
-    if (j < 0 || j >= NP) return NULL;
+    if (j < 0 || j >= NR) return NULL;
     return names[j];
 }
 
-static pst_real param_lo(int j)
+/*
+ * Which parameters are fitted and where they sit in the compact vector x:
+ * x[0..11] the sector parameters, then the twist (when fitted), then the
+ * effect (when fitted). Result arrays use the fixed order of pst_calibrate.h
+ * (12 twist, 13 effect): res_index maps a slot to it.
+ */
+typedef struct layout {
+    int np;               /* fitted parameters */
+    int twist_slot;       /* -1: twist fixed at twist_fixed */
+    int effect;           /* fitted pst_effect other than twist; PST_EFFECT_NONE */
+    int effect_slot;      /* -1 when no effect is fitted */
+    int convention;
+    int side;
+    pst_real twist_fixed;
+    pst_effects fx;       /* fixed effects; the fitted one is read from x */
+    const pst_geometry *g0;
+} layout;
+
+static void layout_base(layout *l, int with_twist, const pst_capsule_params *p,
+                        const pst_geometry *g, int side)
 {
-    return j < NS ? PST_CALIB_K_MIN : (j < 2 * NS ? PST_CALIB_P_MIN : -PST_CALIB_TWIST_MAX);
-}
-static pst_real param_hi(int j)
-{
-    return j < NS ? PST_CALIB_K_MAX : (j < 2 * NS ? PST_CALIB_P_MAX : PST_CALIB_TWIST_MAX);
-}
-static pst_real param_scale(int j)
-{
-    return j < NS ? PST_CALIB_SCALE_K : (j < 2 * NS ? PST_CALIB_SCALE_P : PST_CALIB_SCALE_TWIST);
+    l->side = side;
+    l->np = 2 * NS + (with_twist ? 1 : 0);
+    l->twist_slot = with_twist ? 2 * NS : -1;
+    l->effect = PST_EFFECT_NONE;
+    l->effect_slot = -1;
+    l->convention = p->convention;
+    l->twist_fixed = p->twist_deg;
+    pst_effects_zero(&l->fx);
+    l->g0 = g;
 }
 
-static void params_to_x(const pst_capsule_params *p, pst_real x[NP])
+static int res_index(const layout *l, int j)
+{
+    return j < 2 * NS ? j : (j == l->twist_slot ? 2 * NS : 2 * NS + 1);
+}
+
+static pst_real param_lo(const layout *l, int j)
+{
+    if (j < NS) return PST_CALIB_K_MIN;
+    if (j < 2 * NS) return PST_CALIB_P_MIN;
+    if (j == l->twist_slot) return -PST_CALIB_TWIST_MAX;
+    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return -PST_CALIB_OFFSET_MAX;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_WRAP_MIN;
+    return PST_R(0.0);
+}
+static pst_real param_hi(const layout *l, int j)
+{
+    if (j < NS) return PST_CALIB_K_MAX;
+    if (j < 2 * NS) return PST_CALIB_P_MAX;
+    if (j == l->twist_slot) return PST_CALIB_TWIST_MAX;
+    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return PST_CALIB_OFFSET_MAX;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_WRAP_MAX;
+    return PST_CALIB_MATRIX_MAX;
+}
+static pst_real param_scale(const layout *l, int j)
+{
+    if (j < NS) return PST_CALIB_SCALE_K;
+    if (j < 2 * NS) return PST_CALIB_SCALE_P;
+    if (j == l->twist_slot) return PST_CALIB_SCALE_TWIST;
+    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return PST_CALIB_SCALE_OFFSET;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_SCALE_WRAP;
+    return PST_CALIB_SCALE_MATRIX;
+}
+
+static void params_to_x(const layout *l, const pst_capsule_params *p, pst_real x[NP])
 {
     int s;
+    for (s = 0; s < NP; s++) x[s] = PST_R(0.0);
     for (s = 0; s < NS; s++) {
         x[s] = p->stiffness[s];
         x[NS + s] = p->prestrain[s];
     }
-    x[2 * NS] = p->twist_deg;
+    if (l->twist_slot >= 0) x[l->twist_slot] = p->twist_deg;
+    if (l->effect_slot >= 0) x[l->effect_slot] = pst_effects_get(&l->fx, l->effect);
 }
 
-static void x_to_params(const pst_real x[NP], int convention, pst_capsule_params *p)
+static void x_to_params(const layout *l, const pst_real x[NP], pst_capsule_params *p)
 {
     int s;
     for (s = 0; s < NS; s++) {
         p->stiffness[s] = x[s];
         p->prestrain[s] = x[NS + s];
     }
-    p->twist_deg = x[2 * NS];
-    p->convention = convention;
+    p->twist_deg = l->twist_slot >= 0 ? x[l->twist_slot] : l->twist_fixed;
+    p->convention = l->convention;
+}
+
+/* The whole model at x: params, the geometry with the wrap effect, the effects. */
+static void x_to_model(const layout *l, const pst_real x[NP], pst_capsule_params *p,
+                       pst_geometry *g, pst_effects *fx)
+{
+    x_to_params(l, x, p);
+    *fx = l->fx;
+    if (l->effect_slot >= 0) {
+        int rc = pst_effects_set(fx, l->effect, x[l->effect_slot]); /* a valid id: PST_OK */
+        (void)rc;
+    }
+    *g = *l->g0;
+    g->wrap_diameter = l->g0->wrap_diameter + PST_R(2.0) * fx->wrap_radius_mm;
 }
 
 static pst_real dof_sign(int dof)
@@ -164,8 +238,8 @@ static int torque_partials(const pst_capsule *cap, const pst_capsule_params *p, 
 /* Solve the rotation of n points, grouping points of the same dof and flexion
  * into one laxity curve (one scan). Bound: n <= PST_CALIB_MAX_OBS, each point
  * joins exactly one group. done[]: n ints of scratch. */
-static int solve_points(const pst_capsule *cap, const pst_observation *pts, unsigned n,
-                        pst_real *angles, int *status, int *done)
+static int solve_points(const pst_capsule *cap, const pst_effects *fx, const pst_observation *pts,
+                        unsigned n, pst_real *angles, int *status, int *done)
 {
     unsigned i, j;
     int rc;
@@ -183,7 +257,8 @@ static int solve_points(const pst_capsule *cap, const pst_observation *pts, unsi
             done[j] = 1;
             m++;
         }
-        rc = pst_laxity_curve(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m, an, st);
+        rc = pst_effects_laxity_curve(cap, fx, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m, an,
+                                      st);
         if (rc != PST_OK) return rc;
         for (k = 0; k < m; k++) {
             angles[idx[k]] = an[k];
@@ -193,63 +268,109 @@ static int solve_points(const pst_capsule *cap, const pst_observation *pts, unsi
     return PST_OK;
 }
 
-/*
- * Jacobian rows d(angle)/d(x_j) * scale_j (scaled units) of n solved points;
- * rows of points whose status is not OK are 0. With twist, the capsule in
- * *scratch is rebuilt at twist +- h and finally left at *p.
- */
-static int jacobian(const pst_capsule_params *p, const pst_geometry *g, int side, int with_twist,
-                    const pst_observation *pts, unsigned n, const pst_real *angles,
-                    const int *status, pst_capsule *scratch, pst_real *tplus, pst_real *tminus,
-                    pst_real *jac)
+/* capsule torques at the model angles of the n points (0 where skip[i]) */
+static int torques_at(const pst_capsule *cap, const pst_observation *pts, unsigned n,
+                      const pst_real *theta, const int *status, pst_real *t)
 {
-    pst_real dth[PST_CALIB_MAX_OBS];
     unsigned i;
-    int j, rc;
-    if ((rc = pst_capsule_init(scratch, p, g, (pst_side)side)) != PST_OK) return rc;
+    int rc;
+    for (i = 0; i < n; i++) {
+        t[i] = PST_R(0.0);
+        if (status[i] != PST_OK) continue;
+        rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        if (rc != PST_OK) return rc;
+    }
+    return PST_OK;
+}
+
+/*
+ * Jacobian rows d(angle)/d(x_j) * scale_j (scaled units) of n solved points
+ * (measured-space angles, i.e. with the neutral offset) at the model x of
+ * layout l; rows of points whose status is not OK are 0. The capsule in
+ * *scratch is rebuilt for the central differences (twist, wrap radius) and
+ * finally left at x.
+ */
+static int jacobian(const layout *l, const pst_real *x, const pst_observation *pts, unsigned n,
+                    const pst_real *angles, const int *status, pst_capsule *scratch,
+                    pst_real *tplus, pst_real *tminus, pst_real *jac)
+{
+    pst_real dth[PST_CALIB_MAX_OBS], theta[PST_CALIB_MAX_OBS];
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
+    unsigned i;
+    int j, rc, live[PST_CALIB_MAX_OBS];
+    pst_real km;
+    x_to_model(l, x, &p, &g, &fx);
+    km = fx.matrix_stiffness_Nm_deg;
+    if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_real T, dk[NS], dp[NS], *row = &jac[i * NP];
         for (j = 0; j < NP; j++) row[j] = PST_R(0.0);
         dth[i] = PST_R(0.0);
+        live[i] = PST_E_NUMERIC;
+        theta[i] = angles[i] - fx.neutral_offset_deg * pst_effects_offset_sign(pts[i].dof);
         if (status[i] != PST_OK) continue;
-        rc = torque_partials(scratch, p, pts[i].dof, pts[i].flexion_deg, angles[i], &T, &dth[i],
+        rc = torque_partials(scratch, &p, pts[i].dof, pts[i].flexion_deg, theta[i], &T, &dth[i],
                              dk, dp);
         if (rc != PST_OK) return rc;
+        dth[i] += km; /* the matrix stiffness adds to the torque's slope */
         /* a torque that does not rise through the solution carries no information
          * in the linearisation: leave the row at 0 */
         if (!(dth[i] > PST_R(1e-9))) continue;
+        live[i] = PST_OK;
         for (j = 0; j < NS; j++) {
             row[j] = -dk[j] / dth[i] * PST_CALIB_SCALE_K;
             row[NS + j] = -dp[j] / dth[i] * PST_CALIB_SCALE_P;
         }
+        if (l->effect == PST_EFFECT_NEUTRAL_OFFSET)
+            row[l->effect_slot] = pst_effects_offset_sign(pts[i].dof) * PST_CALIB_SCALE_OFFSET;
+        else if (l->effect == PST_EFFECT_MATRIX_STIFFNESS)
+            row[l->effect_slot] = -theta[i] / dth[i] * PST_CALIB_SCALE_MATRIX;
     }
-    if (with_twist) {
-        pst_capsule_params q = *p;
+    if (l->twist_slot >= 0) {
+        pst_capsule_params q = p;
         pst_real hp = TWIST_STEP_DEG, hm = TWIST_STEP_DEG;
-        if (p->twist_deg + hp > PST_TWIST_MAX_DEG) hp = PST_R(0.0);
-        if (p->twist_deg - hm < -PST_TWIST_MAX_DEG) hm = PST_R(0.0);
-        q.twist_deg = p->twist_deg + hp;
-        if ((rc = pst_capsule_init(scratch, &q, g, (pst_side)side)) != PST_OK) return rc;
-        for (i = 0; i < n; i++) {
-            tplus[i] = PST_R(0.0);
-            if (status[i] != PST_OK) continue;
-            rc = pst_dof_restoring_torque(scratch, (pst_dof)pts[i].dof, pts[i].flexion_deg,
-                                          angles[i], &tplus[i]);
-            if (rc != PST_OK) return rc;
-        }
-        q.twist_deg = p->twist_deg - hm;
-        if ((rc = pst_capsule_init(scratch, &q, g, (pst_side)side)) != PST_OK) return rc;
-        for (i = 0; i < n; i++) {
-            tminus[i] = PST_R(0.0);
-            if (status[i] != PST_OK || !(dth[i] > PST_R(1e-9))) continue;
-            rc = pst_dof_restoring_torque(scratch, (pst_dof)pts[i].dof, pts[i].flexion_deg,
-                                          angles[i], &tminus[i]);
-            if (rc != PST_OK) return rc;
-            jac[i * NP + 2 * NS] =
-                -((tplus[i] - tminus[i]) / (hp + hm)) / dth[i] * PST_CALIB_SCALE_TWIST;
-        }
-        if ((rc = pst_capsule_init(scratch, p, g, (pst_side)side)) != PST_OK) return rc;
+        if (p.twist_deg + hp > PST_TWIST_MAX_DEG) hp = PST_R(0.0);
+        if (p.twist_deg - hm < -PST_TWIST_MAX_DEG) hm = PST_R(0.0);
+        q.twist_deg = p.twist_deg + hp;
+        if ((rc = pst_capsule_init(scratch, &q, &g, (pst_side)l->side)) != PST_OK) return rc;
+        if ((rc = torques_at(scratch, pts, n, theta, live, tplus)) != PST_OK) return rc;
+        q.twist_deg = p.twist_deg - hm;
+        if ((rc = pst_capsule_init(scratch, &q, &g, (pst_side)l->side)) != PST_OK) return rc;
+        if ((rc = torques_at(scratch, pts, n, theta, live, tminus)) != PST_OK) return rc;
+        for (i = 0; i < n; i++)
+            if (live[i] == PST_OK)
+                jac[i * NP + l->twist_slot] =
+                    -((tplus[i] - tminus[i]) / (hp + hm)) / dth[i] * PST_CALIB_SCALE_TWIST;
     }
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) {
+        /* one-sided at a bound or where the larger sphere swallows an attachment */
+        pst_geometry q = g;
+        pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM;
+        q.wrap_diameter = g.wrap_diameter + PST_R(2.0) * hp;
+        rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX
+                 ? pst_capsule_init(scratch, &p, &q, (pst_side)l->side)
+                 : PST_E_RANGE;
+        if (rc != PST_OK) {
+            hp = PST_R(0.0);
+            if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+        }
+        if ((rc = torques_at(scratch, pts, n, theta, live, tplus)) != PST_OK) return rc;
+        q.wrap_diameter = g.wrap_diameter - PST_R(2.0) * hm;
+        if (q.wrap_diameter < PST_WRAP_DIAMETER_MIN) {
+            hm = PST_R(0.0);
+            q.wrap_diameter = g.wrap_diameter;
+        }
+        if ((rc = pst_capsule_init(scratch, &p, &q, (pst_side)l->side)) != PST_OK) return rc;
+        if ((rc = torques_at(scratch, pts, n, theta, live, tminus)) != PST_OK) return rc;
+        for (i = 0; i < n; i++)
+            if (live[i] == PST_OK && hp + hm > PST_R(0.0))
+                jac[i * NP + l->effect_slot] =
+                    -((tplus[i] - tminus[i]) / (hp + hm)) / dth[i] * PST_CALIB_SCALE_WRAP;
+    }
+    if (l->twist_slot >= 0 || l->effect == PST_EFFECT_WRAP_RADIUS)
+        if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
     return PST_OK;
 }
 
@@ -361,19 +482,21 @@ static int check_obs(const pst_observation *o)
 
 int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry *geometry,
                            int side, int with_twist, const pst_observation *point,
-                           pst_capsule *scratch, pst_real *angle_deg, pst_real grad[NP])
+                           pst_capsule *scratch, pst_real *angle_deg, pst_real grad[NR])
 {
-    pst_real ang, tp, tm, jac[NP];
+    pst_real ang, tp, tm, jac[NP], x[NP];
     int st, done, rc, j;
+    layout l;
     if (params == NULL || geometry == NULL || point == NULL || scratch == NULL ||
         angle_deg == NULL || grad == NULL)
         return PST_E_NULL;
     if ((rc = check_obs(point)) != PST_OK) return rc;
     if ((rc = pst_capsule_init(scratch, params, geometry, (pst_side)side)) != PST_OK) return rc;
-    if ((rc = solve_points(scratch, point, 1, &ang, &st, &done)) != PST_OK) return rc;
+    if ((rc = solve_points(scratch, NULL, point, 1, &ang, &st, &done)) != PST_OK) return rc;
     if (st != PST_OK) return st;
-    rc = jacobian(params, geometry, side, with_twist != 0, point, 1, &ang, &st, scratch, &tp, &tm,
-                  jac);
+    layout_base(&l, with_twist != 0, params, geometry, side);
+    params_to_x(&l, params, x);
+    rc = jacobian(&l, x, point, 1, &ang, &st, scratch, &tp, &tm, jac);
     if (rc != PST_OK) return rc;
     {
         /* the torque must rise through the solution for the derivative to exist */
@@ -382,7 +505,8 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
         if (rc != PST_OK) return rc;
         if (!(dth > PST_R(1e-9))) return PST_E_NUMERIC;
     }
-    for (j = 0; j < NP; j++) grad[j] = jac[j] / param_scale(j);
+    for (j = 0; j < NR; j++) grad[j] = PST_R(0.0);
+    for (j = 0; j < l.np; j++) grad[res_index(&l, j)] = jac[j] / param_scale(&l, j);
     *angle_deg = ang;
     return PST_OK;
 }
@@ -402,17 +526,19 @@ static pst_real residuals(const pst_observation *obs, unsigned n, const pst_real
 
 /* residual evaluation at x: capsule + solve; returns PST_OK with *ok = 1 when
  * every observation is reached (status OK). */
-static int eval_at(const pst_real x[NP], int convention, const pst_geometry *g, int side,
-                   const pst_observation *obs, unsigned n, pst_calibrate_work *w,
-                   pst_real *angles, int *ok, unsigned *bad)
+static int eval_at(const layout *l, const pst_real x[NP], const pst_observation *obs, unsigned n,
+                   pst_calibrate_work *w, pst_real *angles, int *ok, unsigned *bad)
 {
     pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
     unsigned i;
     int rc;
     *ok = 0;
-    x_to_params(x, convention, &p);
-    if ((rc = pst_capsule_init(&w->capsule, &p, g, (pst_side)side)) != PST_OK) return rc;
-    if ((rc = solve_points(&w->capsule, obs, n, angles, w->status, w->done)) != PST_OK) return rc;
+    x_to_model(l, x, &p, &g, &fx);
+    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    if ((rc = solve_points(&w->capsule, &fx, obs, n, angles, w->status, w->done)) != PST_OK)
+        return rc;
     for (i = 0; i < n; i++) {
         if (w->status[i] != PST_OK) {
             if (bad != NULL) *bad = i;
@@ -564,19 +690,22 @@ static pst_real log_det_gain(const pst_calibrate_work *w, const int *rows, int m
 }
 
 /* Predicted metrics with bands and the best next measurement at the fit. */
-static int advise(const pst_capsule_params *p, const pst_geometry *g, int side, int with_twist,
-                  int np, pst_real sigma, pst_real factor, pst_calibrate_work *w,
-                  pst_calibrate_result *res)
+static int advise(const layout *l, const pst_real *x, pst_real sigma, pst_real factor,
+                  pst_calibrate_work *w, pst_calibrate_result *res)
 {
-    int rc, i, c, best = -1;
+    int rc, i, c, best = -1, np = l->np;
     pst_real best_gain = PST_R(-1.0);
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
     candidate_points(w);
-    if ((rc = pst_capsule_init(&w->capsule, p, g, (pst_side)side)) != PST_OK) return rc;
-    rc = solve_points(&w->capsule, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status,
+    x_to_model(l, x, &p, &g, &fx);
+    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    rc = solve_points(&w->capsule, &fx, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status,
                       w->done);
     if (rc != PST_OK) return rc;
-    rc = jacobian(p, g, side, with_twist, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status,
-                  &w->capsule, w->tplus, w->tminus, w->cand_jac);
+    rc = jacobian(l, x, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status, &w->capsule,
+                  w->tplus, w->tminus, w->cand_jac);
     if (rc != PST_OK) return rc;
     for (i = 0; i < PST_METRIC_COUNT; i++) {
         res->metric_status[i] = w->status[i];
@@ -630,19 +759,28 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
                   const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
                   pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
 {
-    static const pst_calibrate_options defaults = {0, 0, 0, PST_R(0.0)};
+    pst_calibrate_options defaults;
     pst_capsule_params pf;
+    pst_geometry gf;
+    pst_effects fxf;
     pst_real cost, lambda, sigma, factor, dmax;
     unsigned i;
-    int np, j, k, it, rc, ok, side, max_iter, fit_twist, freeze[NP];
+    int np, j, k, it, rc, ok, max_iter, fit_twist, freeze[NP];
+    layout lay;
     if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
         return PST_E_NULL;
-    if (opt == NULL) opt = &defaults;
+    if (opt == NULL) {
+        memset(&defaults, 0, sizeof defaults);
+        opt = &defaults;
+    }
     if (n == 0 || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
     if ((opt->fit_twist != 0 && opt->fit_twist != 1) ||
         (unsigned)opt->side > (unsigned)PST_SIDE_LEFT || opt->max_iterations < 0 ||
-        opt->max_iterations > PST_CALIB_MAX_ITER)
+        opt->max_iterations > PST_CALIB_MAX_ITER || opt->fit_effect < PST_EFFECT_NONE ||
+        opt->fit_effect >= PST_EFFECT_COUNT)
         return PST_E_ARG;
+    if ((rc = pst_effects_check(&opt->effects)) != PST_OK) return rc;
+    if (opt->effects.twist_deg != PST_R(0.0)) return PST_E_ARG; /* the twist is a parameter */
     if (!pst_is_finite(opt->noise_deg)) return PST_E_NONFINITE;
     if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0)) return PST_E_RANGE;
     for (i = 0; i < n; i++)
@@ -653,19 +791,24 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     if (start->convention != PST_PRESTRAIN_OFFSET && start->convention != PST_PRESTRAIN_RATIO)
         return PST_E_ARG;
     memset(&out, 0, sizeof out); /* padding too: results compare with memcmp */
-    params_to_x(start, w->x);
-    for (j = 0; j < NP; j++) {
-        if (!pst_is_finite(w->x[j])) return PST_E_NONFINITE;
-        if (j < 2 * NS || opt->fit_twist) {
-            if (w->x[j] < param_lo(j) || w->x[j] > param_hi(j)) return PST_E_RANGE;
-        }
+    fit_twist = opt->fit_twist || opt->fit_effect == PST_EFFECT_TWIST;
+    layout_base(&lay, fit_twist, start, geometry, opt->side);
+    lay.fx = opt->effects;
+    if (opt->fit_effect > PST_EFFECT_TWIST) {
+        lay.effect = opt->fit_effect;
+        lay.effect_slot = lay.np;
+        lay.np++;
     }
-    side = opt->side;
-    fit_twist = opt->fit_twist;
-    np = fit_twist ? NP : 2 * NS;
+    np = lay.np;
+    if (!pst_is_finite(start->twist_deg)) return PST_E_NONFINITE;
+    params_to_x(&lay, start, w->x);
+    for (j = 0; j < np; j++) {
+        if (!pst_is_finite(w->x[j])) return PST_E_NONFINITE;
+        if (w->x[j] < param_lo(&lay, j) || w->x[j] > param_hi(&lay, j)) return PST_E_RANGE;
+    }
     max_iter = opt->max_iterations > 0 ? opt->max_iterations : PST_CALIB_MAX_ITER;
 
-    rc = eval_at(w->x, start->convention, geometry, side, obs, n, w, w->angle, &ok, bad_obs);
+    rc = eval_at(&lay, w->x, obs, n, w, w->angle, &ok, bad_obs);
     if (rc != PST_OK) return rc;
     cost = residuals(obs, n, w->angle, w->resid);
     out.start_rmse_deg = PST_M(sqrt)(cost / (pst_real)n);
@@ -677,9 +820,8 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
         int accepted = 0, tries;
         pst_real new_cost = cost;
         for (i = 0; i < n; i++) w->status[i] = PST_OK; /* rejected trials overwrote it */
-        x_to_params(w->x, start->convention, &pf);
-        rc = jacobian(&pf, geometry, side, fit_twist, obs, n, w->angle, w->status, &w->capsule,
-                      w->tplus, w->tminus, w->jac);
+        rc = jacobian(&lay, w->x, obs, n, w->angle, w->status, &w->capsule, w->tplus, w->tminus,
+                      w->jac);
         if (rc != PST_OK) return rc;
         normal_equations(w->jac, w->resid, n, np, w->a, w->g);
         if (lambda < PST_R(0.0)) {
@@ -690,9 +832,9 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
         }
         /* active set: on a bound with the descent direction pointing out */
         for (j = 0; j < np; j++) {
-            pst_real s = param_scale(j);
-            freeze[j] = (w->x[j] <= param_lo(j) + PST_R(1e-6) * s && w->g[j] > PST_R(0.0)) ||
-                        (w->x[j] >= param_hi(j) - PST_R(1e-6) * s && w->g[j] < PST_R(0.0));
+            pst_real s = param_scale(&lay, j);
+            freeze[j] = (w->x[j] <= param_lo(&lay, j) + PST_R(1e-6) * s && w->g[j] > PST_R(0.0)) ||
+                        (w->x[j] >= param_hi(&lay, j) - PST_R(1e-6) * s && w->g[j] < PST_R(0.0));
         }
         for (tries = 0; tries < PST_CALIB_MAX_TRIES && !accepted &&
                         out.evaluations < PST_CALIB_MAX_EVALS;
@@ -704,18 +846,20 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
             }
             for (j = 0; j < NP; j++) w->xt[j] = w->x[j];
             for (j = 0; j < np; j++) {
-                pst_real v = w->x[j] + w->step[j] * param_scale(j);
-                if (v < param_lo(j)) v = param_lo(j);
-                if (v > param_hi(j)) v = param_hi(j);
-                if (PST_M(fabs)(v - w->x[j]) / param_scale(j) > smax)
-                    smax = PST_M(fabs)(v - w->x[j]) / param_scale(j);
+                pst_real sc = param_scale(&lay, j), v = w->x[j] + w->step[j] * sc;
+                if (v < param_lo(&lay, j)) v = param_lo(&lay, j);
+                if (v > param_hi(&lay, j)) v = param_hi(&lay, j);
+                if (PST_M(fabs)(v - w->x[j]) / sc > smax) smax = PST_M(fabs)(v - w->x[j]) / sc;
                 w->xt[j] = v;
             }
             if (!(smax > PST_R(1e-7))) break; /* no move left: stationary */
-            rc = eval_at(w->xt, start->convention, geometry, side, obs, n, w, w->trial_angle, &ok,
-                         NULL);
+            rc = eval_at(&lay, w->xt, obs, n, w, w->trial_angle, &ok, NULL);
             out.evaluations++;
-            if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_PRELOADED) return rc;
+            /* a trial the model cannot take (torque not reached, or a larger wrap
+             * sphere swallowing an attachment) is a rejected step */
+            if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_PRELOADED &&
+                !(rc == PST_E_INSIDE && lay.effect == PST_EFFECT_WRAP_RADIUS))
+                return rc;
             if (ok) {
                 pst_real r2 = PST_R(0.0);
                 for (i = 0; i < n; i++) {
@@ -747,9 +891,9 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     }
     /* uncertainty at the final point (every observation is reached there) */
     for (i = 0; i < n; i++) w->status[i] = PST_OK;
-    x_to_params(w->x, start->convention, &pf);
-    rc = jacobian(&pf, geometry, side, fit_twist, obs, n, w->angle, w->status, &w->capsule,
-                  w->tplus, w->tminus, w->jac);
+    x_to_model(&lay, w->x, &pf, &gf, &fxf);
+    rc = jacobian(&lay, w->x, obs, n, w->angle, w->status, &w->capsule, w->tplus, w->tminus,
+                  w->jac);
     if (rc != PST_OK) return rc;
     normal_equations(w->jac, w->resid, n, np, w->a, w->g);
     out.rmse_deg = PST_M(sqrt)(cost / (pst_real)n);
@@ -773,21 +917,29 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     out.noise_deg = sigma;
     out.interval_factor = factor;
     covariance(w, np, sigma, &out.rank, &out.condition);
-    for (j = 0; j < NP; j++) {
-        for (k = 0; k < NP; k++) out.correlation[j * NP + k] = PST_R(0.0);
-        if (j >= np) {
-            out.std_error[j] = PST_R(0.0);
-            out.determined[j] = PST_CALIB_FIXED;
+    for (j = 0; j < NR; j++) {
+        for (k = 0; k < NR; k++) out.correlation[j * NR + k] = PST_R(0.0);
+        out.std_error[j] = PST_R(0.0);
+        out.determined[j] = PST_CALIB_FIXED;
+    }
+    out.effect_determined = PST_CALIB_FIXED;
+    for (j = 0; j < np; j++) {
+        int rj = res_index(&lay, j);
+        pst_real se = PST_M(sqrt)(w->cov[j * NP + j]) * param_scale(&lay, j);
+        int det = w->cov[j * NP + j] <= PST_R(1.0) ? PST_CALIB_DETERMINED : PST_CALIB_UNDETERMINED;
+        if (rj >= NR) { /* the effect: its own fields */
+            out.effect_value = w->x[j];
+            out.effect_std_error = se;
+            out.effect_determined = det;
             continue;
         }
-        out.std_error[j] = PST_M(sqrt)(w->cov[j * NP + j]) * param_scale(j);
-        out.determined[j] = w->cov[j * NP + j] <= PST_R(1.0) ? PST_CALIB_DETERMINED
-                                                             : PST_CALIB_UNDETERMINED;
-    }
-    for (j = 0; j < np; j++)
+        out.std_error[rj] = se;
+        out.determined[rj] = det;
         for (k = 0; k < np; k++)
-            out.correlation[j * NP + k] =
-                w->cov[j * NP + k] / PST_M(sqrt)(w->cov[j * NP + j] * w->cov[k * NP + k]);
+            if (res_index(&lay, k) < NR)
+                out.correlation[rj * NR + res_index(&lay, k)] =
+                    w->cov[j * NP + k] / PST_M(sqrt)(w->cov[j * NP + j] * w->cov[k * NP + k]);
+    }
     for (i = 0; i < n; i++) {
         out.fitted_deg[i] = w->angle[i];
         out.fitted_band_deg[i] = factor * PST_M(sqrt)(quad_form(w, &w->jac[i * NP], np));
@@ -796,13 +948,16 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     out.params = pf;
     out.n_params = np;
     out.n_obs = (int)n;
-    if ((rc = advise(&pf, geometry, side, fit_twist, np, sigma, factor, w, &out)) != PST_OK)
-        return rc;
-    for (j = 0; j < NP * NP; j++)
+    out.effect = lay.effect != PST_EFFECT_NONE ? lay.effect
+                                               : (fit_twist ? PST_EFFECT_TWIST : PST_EFFECT_NONE);
+    out.effects = fxf;
+    if ((rc = advise(&lay, w->x, sigma, factor, w, &out)) != PST_OK) return rc;
+    for (j = 0; j < NR * NR; j++)
         if (!pst_is_finite(out.correlation[j])) return PST_E_NUMERIC;
-    for (j = 0; j < NP; j++)
+    for (j = 0; j < NR; j++)
         if (!pst_is_finite(out.std_error[j])) return PST_E_NUMERIC;
     if (!pst_is_finite(out.rmse_deg) || !pst_is_finite(out.condition) ||
+        !pst_is_finite(out.effect_value) || !pst_is_finite(out.effect_std_error) ||
         !pst_is_finite(out.next.gain))
         return PST_E_NUMERIC;
     memcpy(res, &out, sizeof out);

@@ -77,6 +77,21 @@ static pst_real scan_angle(int k)
 int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                      const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
+    return pst_laxity_curve_matrix(cap, dof, flexion_deg, PST_R(0.0), torques, n, angles, status);
+}
+
+/* restoring torque of the capsule plus the linear matrix stiffness km (N*m/deg) */
+static int restoring_km(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
+                        pst_real angle, pst_real *out)
+{
+    int rc = restoring(cap, dof, flexion, angle, out);
+    *out += km * angle;
+    return rc;
+}
+
+int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                            const pst_real *torques, unsigned n, pst_real *angles, int *status)
+{
     pst_real h[PST_LAXITY_SCAN_POINTS];
     unsigned i;
     int k, rc;
@@ -85,13 +100,15 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
     if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
     if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG) return PST_E_RANGE;
+    if (!pst_is_finite(km)) return PST_E_NONFINITE;
+    if (km < PST_R(0.0)) return PST_E_RANGE;
     for (i = 0; i < n; i++) {
         if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = restoring(cap, dof, flexion_deg, scan_angle(k), &h[k]);
+        rc = restoring_km(cap, dof, flexion_deg, km, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
@@ -116,7 +133,7 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
         for (it = 0; it < PST_LAXITY_REFINE; it++) {
             pst_real fx;
             x = (a * fb - b * fa) / (fb - fa);
-            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK) return rc;
+            if ((rc = restoring_km(cap, dof, flexion_deg, km, x, &fx)) != PST_OK) return rc;
             fx -= tau;
             if (fx >= PST_R(0.0)) {
                 b = x;

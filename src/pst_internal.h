@@ -47,4 +47,10 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
 void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
+/* pst_laxity_curve with an added linear rotational stiffness km >= 0 (N*m per
+ * degree in the dof's direction): balances torque = capsule + km * angle.
+ * km = 0 is pst_laxity_curve exactly. Same work bound. */
+int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                            const pst_real *torques, unsigned n, pst_real *angles, int *status);
+
 #endif /* PST_INTERNAL_H */

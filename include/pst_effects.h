@@ -1,0 +1,106 @@
+/*
+ * pst_effects.h - one-parameter extensions of the base capsule model: the
+ * physical or experimental effects the fibre-only model lacks (issue 6).
+ * Each is a first-class part of the forward model (pst_effects_apply,
+ * pst_effects_laxity_curve) and of the calibration (pst_calibrate_options
+ * .fit_effect fits one of them together with the capsule parameters).
+ *
+ *   twist            deg      the fibre twist differs from the params' twist:
+ *                             twist used = params.twist_deg + value. In a
+ *                             calibration the twist is a capsule parameter
+ *                             (fit_twist / PST_EFFECT_TWIST), so a fixed
+ *                             effects.twist_deg must be 0 there.
+ *   neutral_offset   deg      the experiment's neutral internal-external
+ *                             rotation is mis-registered by a constant angle:
+ *                             measured = model + value for IR, model - value
+ *                             for ER (value > 0: the recorded neutral lies in
+ *                             external rotation of the true one, so IR reads
+ *                             larger and ER smaller). Ad/ab are unaffected.
+ *   wrap_radius      mm       the capsule wraps a sphere larger than the head
+ *                             (dual-mobility liner, capsule thickness): radius
+ *                             used = geometry.wrap_diameter / 2 + value.
+ *   matrix_stiffness N*m/deg  the membrane matrix adds an isotropic linear
+ *                             rotational stiffness about neutral: the laxity
+ *                             solve balances torque = capsule + value * angle
+ *                             (angle in the dof's direction), every dof.
+ *
+ * Ranges (checked, never clamped): PST_EFFECT_*_MIN/MAX below.
+ * No heap, no recursion, fixed work (the laxity solve of pst_laxity.h).
+ */
+#ifndef PST_EFFECTS_H
+#define PST_EFFECTS_H
+
+#include "pst_laxity.h"
+
+typedef enum pst_effect {
+    PST_EFFECT_NONE = 0,
+    PST_EFFECT_TWIST = 1,
+    PST_EFFECT_NEUTRAL_OFFSET = 2,
+    PST_EFFECT_WRAP_RADIUS = 3,
+    PST_EFFECT_MATRIX_STIFFNESS = 4
+} pst_effect;
+#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE */
+
+#define PST_EFFECT_TWIST_MIN PST_R(-90.0)
+#define PST_EFFECT_TWIST_MAX PST_R(90.0)
+#define PST_EFFECT_OFFSET_MIN PST_R(-30.0)
+#define PST_EFFECT_OFFSET_MAX PST_R(30.0)
+#define PST_EFFECT_WRAP_MIN PST_R(-8.0)
+#define PST_EFFECT_WRAP_MAX PST_R(12.0)
+#define PST_EFFECT_MATRIX_MIN PST_R(0.0)
+#define PST_EFFECT_MATRIX_MAX PST_R(0.5)
+
+/* The effect values; all 0 (the zero value) = the base model.
+ * sizeof = 4 * sizeof(pst_real). */
+typedef struct pst_effects {
+    pst_real twist_deg;              /* added to params.twist_deg */
+    pst_real neutral_offset_deg;     /* IE neutral mis-registration, sign above */
+    pst_real wrap_radius_mm;         /* added to the wrapped sphere's radius */
+    pst_real matrix_stiffness_Nm_deg;/* isotropic rotational stiffness, >= 0 */
+} pst_effects;
+
+/* All zero. */
+void pst_effects_zero(pst_effects *fx);
+
+/* PST_OK, PST_E_NULL, PST_E_NONFINITE or PST_E_RANGE. */
+PST_NODISCARD int pst_effects_check(const pst_effects *fx);
+
+/* Value of one effect (0 for PST_EFFECT_NONE or an invalid id); set one
+ * (PST_E_ARG for an invalid id or NONE; the value is not range-checked here). */
+pst_real pst_effects_get(const pst_effects *fx, int effect);
+PST_NODISCARD int pst_effects_set(pst_effects *fx, int effect, pst_real value);
+
+/* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness"; NULL
+ * for an invalid id. pst_effect_from_name returns the id or -1. */
+const char *pst_effect_name(int effect);
+const char *pst_effect_unit(int effect);
+int pst_effect_from_name(const char *name);
+
+/* The capsule parameters and geometry with the twist and wrap-radius effects
+ * applied (the other two act in the laxity solve). Outputs may alias inputs.
+ * Errors: NULL, pst_effects_check's, PST_E_RANGE when the resulting twist or
+ * wrap diameter leaves the capsule's range. */
+PST_NODISCARD int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geometry,
+                                    const pst_effects *fx, pst_capsule_params *params_out,
+                                    pst_geometry *geometry_out);
+
+/* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER, 0 ad/ab. */
+pst_real pst_effects_offset_sign(int dof);
+
+/*
+ * pst_laxity_curve with the neutral-offset and matrix-stiffness effects of *fx
+ * (the capsule already built with pst_effects_apply's params and geometry):
+ * the rotation theta balancing torque = capsule(theta) + k_m theta, reported
+ * as theta + offset_sign(dof) * neutral_offset. Same work, statuses and
+ * errors as pst_laxity_curve; fx NULL = the base model.
+ */
+PST_NODISCARD int pst_effects_laxity_curve(const pst_capsule *capsule, const pst_effects *fx,
+                                           pst_dof dof, pst_real flexion_deg,
+                                           const pst_real *torques_Nm, unsigned n,
+                                           pst_real *angles_deg, int *status);
+
+/* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval). */
+PST_NODISCARD int pst_effects_metrics_eval(const pst_capsule *capsule, const pst_effects *fx,
+                                           pst_laxity_metrics *metrics);
+
+#endif /* PST_EFFECTS_H */

@@ -1,0 +1,144 @@
+/* effects.c - one-parameter extensions of the base model (pst_effects.h). */
+#include <string.h>
+
+#include "pst_internal.h"
+
+static const char *const effect_names[PST_EFFECT_COUNT] = {"none", "twist", "neutral_offset",
+                                                           "wrap_radius", "matrix_stiffness"};
+static const char *const effect_units[PST_EFFECT_COUNT] = {"", "deg", "deg", "mm", "N*m/deg"};
+
+void pst_effects_zero(pst_effects *fx)
+{
+    if (fx == NULL) return;
+    fx->twist_deg = PST_R(0.0);
+    fx->neutral_offset_deg = PST_R(0.0);
+    fx->wrap_radius_mm = PST_R(0.0);
+    fx->matrix_stiffness_Nm_deg = PST_R(0.0);
+}
+
+int pst_effects_check(const pst_effects *fx)
+{
+    if (fx == NULL) return PST_E_NULL;
+    if (!pst_is_finite(fx->twist_deg) || !pst_is_finite(fx->neutral_offset_deg) ||
+        !pst_is_finite(fx->wrap_radius_mm) || !pst_is_finite(fx->matrix_stiffness_Nm_deg))
+        return PST_E_NONFINITE;
+    if (fx->twist_deg < PST_EFFECT_TWIST_MIN || fx->twist_deg > PST_EFFECT_TWIST_MAX ||
+        fx->neutral_offset_deg < PST_EFFECT_OFFSET_MIN ||
+        fx->neutral_offset_deg > PST_EFFECT_OFFSET_MAX || fx->wrap_radius_mm < PST_EFFECT_WRAP_MIN ||
+        fx->wrap_radius_mm > PST_EFFECT_WRAP_MAX ||
+        fx->matrix_stiffness_Nm_deg < PST_EFFECT_MATRIX_MIN ||
+        fx->matrix_stiffness_Nm_deg > PST_EFFECT_MATRIX_MAX)
+        return PST_E_RANGE;
+    return PST_OK;
+}
+
+pst_real pst_effects_get(const pst_effects *fx, int effect)
+{
+    if (fx == NULL) return PST_R(0.0);
+    switch (effect) {
+    case PST_EFFECT_TWIST: return fx->twist_deg;
+    case PST_EFFECT_NEUTRAL_OFFSET: return fx->neutral_offset_deg;
+    case PST_EFFECT_WRAP_RADIUS: return fx->wrap_radius_mm;
+    case PST_EFFECT_MATRIX_STIFFNESS: return fx->matrix_stiffness_Nm_deg;
+    default: break;
+    }
+    return PST_R(0.0);
+}
+
+int pst_effects_set(pst_effects *fx, int effect, pst_real value)
+{
+    if (fx == NULL) return PST_E_NULL;
+    switch (effect) {
+    case PST_EFFECT_TWIST: fx->twist_deg = value; break;
+    case PST_EFFECT_NEUTRAL_OFFSET: fx->neutral_offset_deg = value; break;
+    case PST_EFFECT_WRAP_RADIUS: fx->wrap_radius_mm = value; break;
+    case PST_EFFECT_MATRIX_STIFFNESS: fx->matrix_stiffness_Nm_deg = value; break;
+    default: return PST_E_ARG;
+    }
+    return PST_OK;
+}
+
+const char *pst_effect_name(int effect)
+{
+    if (effect < 0 || effect >= PST_EFFECT_COUNT) return NULL;
+    return effect_names[effect];
+}
+
+const char *pst_effect_unit(int effect)
+{
+    if (effect < 0 || effect >= PST_EFFECT_COUNT) return NULL;
+    return effect_units[effect];
+}
+
+int pst_effect_from_name(const char *name)
+{
+    int e;
+    if (name == NULL) return -1;
+    for (e = 0; e < PST_EFFECT_COUNT; e++) /* bound: PST_EFFECT_COUNT */
+        if (strcmp(name, effect_names[e]) == 0) return e;
+    return -1;
+}
+
+int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geometry,
+                      const pst_effects *fx, pst_capsule_params *params_out,
+                      pst_geometry *geometry_out)
+{
+    pst_real twist, diameter;
+    int rc;
+    if (params == NULL || geometry == NULL || params_out == NULL || geometry_out == NULL)
+        return PST_E_NULL;
+    if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
+    if (!pst_is_finite(params->twist_deg) || !pst_is_finite(geometry->wrap_diameter))
+        return PST_E_NONFINITE;
+    twist = params->twist_deg + fx->twist_deg;
+    diameter = geometry->wrap_diameter + PST_R(2.0) * fx->wrap_radius_mm;
+    if (twist < -PST_TWIST_MAX_DEG || twist > PST_TWIST_MAX_DEG) return PST_E_RANGE;
+    if (diameter < PST_WRAP_DIAMETER_MIN || diameter > PST_WRAP_DIAMETER_MAX) return PST_E_RANGE;
+    if (params_out != params) *params_out = *params;
+    if (geometry_out != geometry) *geometry_out = *geometry;
+    params_out->twist_deg = twist;
+    geometry_out->wrap_diameter = diameter;
+    return PST_OK;
+}
+
+pst_real pst_effects_offset_sign(int dof)
+{
+    if (dof == PST_DOF_IR) return PST_R(1.0);
+    if (dof == PST_DOF_ER) return PST_R(-1.0);
+    return PST_R(0.0);
+}
+
+int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
+                             pst_real flexion_deg, const pst_real *torques, unsigned n,
+                             pst_real *angles, int *status)
+{
+    pst_real km = PST_R(0.0), off = PST_R(0.0);
+    unsigned i;
+    int rc;
+    if (fx != NULL) {
+        if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
+        km = fx->matrix_stiffness_Nm_deg;
+        off = fx->neutral_offset_deg * pst_effects_offset_sign((int)dof);
+    }
+    rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
+    if (rc != PST_OK) return rc;
+    for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
+        if (status[i] == PST_OK) angles[i] += off;
+    return PST_OK;
+}
+
+int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_laxity_metrics *m)
+{
+    int d, f, rc;
+    if (cap == NULL || m == NULL) return PST_E_NULL;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+            rc = pst_effects_laxity_curve(cap, fx, (pst_dof)d, pst_metric_flexion_deg[f],
+                                          pst_metric_torque_Nm, PST_METRIC_TORQUES,
+                                          &m->angle_deg[idx], &m->status[idx]);
+            if (rc != PST_OK) return rc;
+        }
+    }
+    return PST_OK;
+}
