@@ -12,5 +12,6 @@
 #include "pst_predict.h"
 #include "pst_effects.h"
 #include "pst_calibrate.h"
+#include "pst_diagnose.h"
 
 #endif /* PST_H */

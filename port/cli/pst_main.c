@@ -16,6 +16,8 @@
 
 #include "cli.h"
 #include "cmd_calibrate.h"
+#include "cmd_diagnose.h"
+#include "cmd_simulate.h"
 #include "demo.h"
 #include "output.h"
 #include "params.h"
@@ -87,6 +89,8 @@ static void usage(FILE *out)
             "              t-tests against set 1, the convergence study, per-metric errors\n"
             "              [--format text|json]\n"
             CMD_CALIBRATE_USAGE
+            CMD_SIMULATE_USAGE
+            CMD_DIAGNOSE_USAGE
             , out);
     fprintf(out,
             "  params      print the default params file (with --params FILE: that file, checked)\n"
@@ -638,6 +642,10 @@ int main(int argc, char **argv)
         rc = cmd_validate(argc - 2, argv + 2);
     } else if (strcmp(cmd, "calibrate") == 0) {
         rc = cmd_calibrate(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "simulate") == 0) {
+        rc = cmd_simulate(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "diagnose") == 0) {
+        rc = cmd_diagnose(argc - 2, argv + 2);
     } else if (strcmp(cmd, "params") == 0) {
         rc = cmd_params(argc - 2, argv + 2);
     } else if (strcmp(cmd, "demo") == 0) {

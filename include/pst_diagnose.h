@@ -1,0 +1,112 @@
+/*
+ * pst_diagnose.h - what the base model gets wrong on measured laxity, and which
+ * one-parameter extension (pst_effects.h) explains it (issue 6).
+ *
+ * Procedure (fixed work bound, no heap, caller-owned work):
+ *  1. Baseline: pst_calibrate of the 12 sector parameters from *start.
+ *  2. Each candidate extension, PST_DIAG_CANDIDATES of them (twist,
+ *     neutral_offset, wrap_radius, matrix_stiffness): the same fit with that
+ *     one parameter added (pst_calibrate_options.fit_effect), from *start and
+ *     the effect at 0.
+ *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12 or 13).
+ *  4. Held-out prediction, leave one interior flexion out: for each flexion
+ *     strictly inside the measured range (30 and 60 deg of the Chapter-3
+ *     protocol 0/30/60/90), fit every model (baseline and candidates, from
+ *     *start) to the other flexions and predict the held-out one; the held-out
+ *     RMSE pools those points. (Extrapolating to 0 or 90 deg is not asked: a
+ *     12-parameter capsule fitted without its end flexion is not determined
+ *     there, whatever the model.) Without an interior flexion: two folds,
+ *     observations of even and odd index. A held-out point the trained model
+ *     cannot reach counts with the solver's range end as its prediction.
+ *  5. Cause: the candidate with the lowest BIC, provided its BIC is below the
+ *     baseline's by more than PST_DIAG_BIC_MARGIN and its held-out RMSE is
+ *     below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's; else none.
+ * Work: (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
+ * PST_DIAG_MAX_FOLDS; each calibration is bounded by pst_calibrate.h.
+ */
+#ifndef PST_DIAGNOSE_H
+#define PST_DIAGNOSE_H
+
+#include "pst_calibrate.h"
+
+#define PST_DIAG_CANDIDATES 4
+#define PST_DIAG_MAX_FOLDS 8           /* distinct flexions held out one at a time */
+#define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
+#define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
+
+/* sizeof = 6 * sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
+typedef struct pst_diag_candidate {
+    int effect;                /* a pst_effect */
+    int status;                /* PST_OK, or the calibration's error (then the rest is 0) */
+    pst_real criterion;        /* BIC of the fit on all the data */
+    pst_real rmse_deg;         /* fit on all the data */
+    pst_real heldout_rmse_deg; /* pooled over the folds; +inf-free: 0 when status != OK */
+    pst_real value;            /* effect estimate (twist: fitted minus start twist), effect units */
+    pst_real std_error;
+    pst_real reserved;
+} pst_diag_candidate;
+
+/* Zero value = defaults. sizeof = sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
+typedef struct pst_diagnose_options {
+    int side;                  /* a pst_side */
+    int max_iterations;        /* per calibration, as pst_calibrate_options */
+    pst_real noise_deg;        /* as pst_calibrate_options (only for the standard errors) */
+} pst_diagnose_options;
+
+/* sizeof (x86-64) = documented in README "Diagnosing model error" (test checks it). */
+typedef struct pst_diagnose_result {
+    int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
+    int n_obs;
+    int folds;
+    int split;                                 /* 0: leave one interior flexion out; 1: even/odd index */
+    int heldout_points;                        /* observations predicted held out */
+    pst_real effect_value;                     /* of the cause; 0 for none */
+    pst_real effect_std_error;
+    pst_real baseline_criterion;               /* BIC */
+    pst_real baseline_rmse_deg;
+    pst_real extended_rmse_deg;                /* = baseline for none */
+    pst_real heldout_baseline_rmse_deg;
+    pst_real heldout_extended_rmse_deg;        /* = baseline for none */
+    pst_diag_candidate candidate[PST_DIAG_CANDIDATES];
+    pst_capsule_params baseline_params;
+    pst_capsule_params extended_params;
+    pst_effects extended_effects;
+    pst_real baseline_fitted_deg[PST_CALIB_MAX_OBS];  /* model angle per observation */
+    pst_real extended_fitted_deg[PST_CALIB_MAX_OBS];
+    pst_real heldout_baseline_deg[PST_CALIB_MAX_OBS]; /* held-out predictions */
+    pst_real heldout_extended_deg[PST_CALIB_MAX_OBS];
+    int heldout[PST_CALIB_MAX_OBS];                   /* 1 when the point was held out */
+} pst_diagnose_result;
+
+/* Caller-owned scratch; contents meaningless between calls. */
+typedef struct pst_diagnose_work {
+    pst_calibrate_work calib;
+    pst_calibrate_result fit;
+    pst_observation train[PST_CALIB_MAX_OBS];
+    unsigned train_index[PST_CALIB_MAX_OBS];
+    pst_real pred[PST_DIAG_CANDIDATES + 1][PST_CALIB_MAX_OBS];
+    pst_diagnose_result staged;
+} pst_diagnose_work;
+
+/*
+ * Diagnose n observations (PST_CALIB_PARAMS < n <= PST_CALIB_MAX_OBS) on
+ * `geometry` from *start (the regression seed or the nominal params).
+ * Errors: PST_E_NULL; PST_E_ARG (n, options); the baseline calibration's errors
+ * (a candidate's failure is recorded in its status instead). *result written
+ * only on success.
+ */
+PST_NODISCARD int pst_diagnose(const pst_geometry *geometry, const pst_capsule_params *start,
+                               const pst_observation *obs, unsigned n,
+                               const pst_diagnose_options *opt, pst_diagnose_work *work,
+                               pst_diagnose_result *result);
+
+/* Model angles of n points for params + effects on geometry (the capsule built
+ * into *scratch): measured-space angles (with the neutral offset). status[i]
+ * as pst_laxity_curve. Errors as pst_effects_apply, pst_capsule_init,
+ * pst_effects_laxity_curve. */
+PST_NODISCARD int pst_effects_predict(const pst_capsule_params *params,
+                                      const pst_geometry *geometry, const pst_effects *fx,
+                                      int side, const pst_observation *pts, unsigned n,
+                                      pst_capsule *scratch, pst_real *angles, int *status);
+
+#endif /* PST_DIAGNOSE_H */
