@@ -86,12 +86,19 @@ $(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(B)/cli/population.o
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
 
+# hidden-effect study of pst diagnose (issue 6): confusion matrix, FDR, held-out gain, ms
+DIAG_BENCH := $(B)/bench/bench_diagnose
+$(DIAG_BENCH): benchmarks/bench_diagnose.c benchmarks/diag_cases.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(TOOL_CFLAGS) -Ibenchmarks -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
+
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
-bench: $(BENCH_BIN) $(CALIB_BENCH)
+bench: $(BENCH_BIN) $(CALIB_BENCH) $(DIAG_BENCH)
 	@for b in $(BENCH_BIN); do $$b || exit 1; \
 	if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $$b; \
 	else echo "valgrind not installed: no instruction counts"; fi; done
 	$(CALIB_BENCH)
+	$(DIAG_BENCH) 100
 
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
