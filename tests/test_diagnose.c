@@ -1,0 +1,195 @@
+/* test_diagnose.c - the effects of pst_effects.h, the effect fit of
+ * pst_calibrate, and pst_diagnose on data with a hidden effect (issue 6). */
+#include <string.h>
+#include <time.h>
+
+#include "../benchmarks/diag_cases.h"
+#include "check.h"
+#include "pst.h"
+
+#ifdef PST_REAL_FLOAT
+#define TOL_DEG 2e-3
+#else
+#define TOL_DEG 1e-6
+#endif
+
+static pst_capsule cap;
+static pst_calibrate_work cwork;
+static pst_calibrate_result cres;
+static pst_diagnose_work dwork;
+static pst_diagnose_result dres, dres2;
+static dc_case cs;
+
+static void test_effects_forward(void)
+{
+    pst_geometry g, g2;
+    pst_capsule_params p, p2;
+    pst_effects fx;
+    pst_real tq[3] = {PST_R(1.0), PST_R(3.0), PST_R(5.0)}, a0[3], a1[3];
+    int s0[3], s1[3], d, i;
+    pst_geometry_nominal(&g);
+    pst_capsule_params_nominal(&p);
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    /* neutral offset: +value on IR, -value on ER, nothing on ad/ab */
+    pst_effects_zero(&fx);
+    fx.neutral_offset_deg = PST_R(5.0);
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        pst_real want = d == PST_DOF_IR ? PST_R(5.0) : (d == PST_DOF_ER ? PST_R(-5.0) : PST_R(0.0));
+        CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, PST_R(30.0), tq, 3, a0, s0), PST_OK);
+        CHECK_RC(pst_effects_laxity_curve(&cap, &fx, (pst_dof)d, PST_R(30.0), tq, 3, a1, s1), PST_OK);
+        for (i = 0; i < 3; i++) CHECK_NEAR(a1[i] - a0[i], want, TOL_DEG);
+    }
+    /* matrix stiffness: capsule torque + k theta balances the applied torque;
+     * stiffer, so smaller angles */
+    pst_effects_zero(&fx);
+    fx.matrix_stiffness_Nm_deg = PST_R(0.04);
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, PST_R(60.0), tq, 3, a0, s0), PST_OK);
+        CHECK_RC(pst_effects_laxity_curve(&cap, &fx, (pst_dof)d, PST_R(60.0), tq, 3, a1, s1), PST_OK);
+        for (i = 0; i < 3; i++) {
+            pst_real t;
+            CHECK(s1[i] == PST_OK && a1[i] < a0[i]);
+            CHECK_RC(pst_dof_restoring_torque(&cap, (pst_dof)d, PST_R(60.0), a1[i], &t), PST_OK);
+            CHECK_NEAR(t + PST_R(0.04) * a1[i], tq[i], 2e-3);
+        }
+    }
+    /* zero effects = the base model exactly */
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_AB, PST_R(0.0), tq, 3, a0, s0), PST_OK);
+    CHECK_RC(pst_effects_laxity_curve(&cap, &fx, PST_DOF_AB, PST_R(0.0), tq, 3, a1, s1), PST_OK);
+    CHECK(memcmp(a0, a1, sizeof a0) == 0);
+    /* twist and wrap radius act on params and geometry */
+    fx.twist_deg = PST_R(-20.0);
+    fx.wrap_radius_mm = PST_R(3.0);
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &p2, &g2), PST_OK);
+    CHECK_NEAR(p2.twist_deg, p.twist_deg - PST_R(20.0), 1e-6);
+    CHECK_NEAR(g2.wrap_diameter, g.wrap_diameter + PST_R(6.0), 1e-6);
+    /* ranges, NaN, names */
+    fx.matrix_stiffness_Nm_deg = PST_R(-0.01);
+    CHECK_RC(pst_effects_check(&fx), PST_E_RANGE);
+    fx.matrix_stiffness_Nm_deg = (pst_real)NAN;
+    CHECK_RC(pst_effects_check(&fx), PST_E_NONFINITE);
+    CHECK_RC(pst_effects_check(NULL), PST_E_NULL);
+    CHECK_RC(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, PST_R(0.0), tq, 3, a1, s1),
+             PST_E_NONFINITE);
+    pst_effects_zero(&fx);
+    fx.twist_deg = PST_R(80.0);
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &p2, &g2), PST_E_RANGE); /* 33.5 + 80 > 90 */
+    for (d = 0; d < PST_EFFECT_COUNT; d++) CHECK(pst_effect_from_name(pst_effect_name(d)) == d);
+    CHECK(pst_effect_from_name("matrix") == -1 && pst_effect_name(PST_EFFECT_COUNT) == NULL);
+    CHECK_RC(pst_effects_set(&fx, PST_EFFECT_NONE, PST_R(1.0)), PST_E_ARG);
+}
+
+/* Noise-free data with one effect, fit from the true capsule with the effect at 0:
+ * the effect is recovered and the fit is exact. */
+static void test_effect_fit(void)
+{
+    static const struct { int effect; double value, head, tol; } c[] = {
+        {PST_EFFECT_NEUTRAL_OFFSET, -6.0, 32.0, 0.01},
+        {PST_EFFECT_MATRIX_STIFFNESS, 0.045, 32.0, 1e-4},
+        {PST_EFFECT_WRAP_RADIUS, 3.5, 38.0, 0.05}, /* where the larger sphere is touched */
+        {PST_EFFECT_TWIST, 18.0, 32.0, 0.05}};
+    unsigned k;
+    for (k = 0; k < sizeof c / sizeof c[0]; k++) {
+        pst_geometry g;
+        pst_calibrate_options o;
+        unsigned bad = 0, i;
+        CHECK(dc_make(4242u + k, PST_EFFECT_NONE, 1, &cs) == 0);
+        dc_geometry(&g);
+        g.wrap_diameter = (pst_real)c[k].head;
+        pst_effects_zero(&cs.fx);
+        CHECK_RC(pst_effects_set(&cs.fx, c[k].effect, (pst_real)c[k].value), PST_OK);
+        CHECK_RC(pst_effects_predict(&cs.truth, &g, &cs.fx, PST_SIDE_RIGHT, cs.obs, cs.n, &cap,
+                                     cwork.angle, cwork.status),
+                 PST_OK);
+        for (i = 0; i < cs.n; i++) {
+            CHECK(cwork.status[i] == PST_OK);
+            cs.obs[i].angle_deg = cwork.angle[i];
+        }
+        memset(&o, 0, sizeof o);
+        o.fit_effect = c[k].effect;
+        CHECK_RC(pst_calibrate(&g, &cs.truth, cs.obs, cs.n, &o, &cwork, &cres, &bad), PST_OK);
+        if (c[k].effect == PST_EFFECT_TWIST) {
+            CHECK_NEAR(cres.params.twist_deg - cs.truth.twist_deg, c[k].value, c[k].tol);
+            CHECK(cres.n_params == 13 && cres.effect == PST_EFFECT_TWIST);
+        } else {
+            CHECK_NEAR(cres.effect_value, c[k].value, c[k].tol);
+            CHECK_NEAR(pst_effects_get(&cres.effects, c[k].effect), c[k].value, c[k].tol);
+            CHECK(cres.n_params == 13 && cres.effect == c[k].effect);
+            CHECK(cres.effect_determined == PST_CALIB_DETERMINED);
+        }
+        CHECK(cres.rmse_deg < 0.05);
+        if (cres.rmse_deg >= 0.05)
+            printf("  effect fit %s: rmse %g, value %g\n", pst_effect_name(c[k].effect),
+                   (double)cres.rmse_deg, (double)cres.effect_value);
+    }
+}
+
+/* Hidden effects at the design sizes, fixed seeds: named, and the held-out
+ * error improves; effect-free data gives none. The wrap radius is
+ * unidentifiable on this geometry (README): it must not be blamed on another cause. */
+static void test_hidden(void)
+{
+    pst_geometry g;
+    pst_capsule_params start;
+    int e, k, named = 0, total = 0;
+    double worst_ms = 0.0;
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    for (e = 0; e < PST_EFFECT_COUNT; e++) {
+        int cases = e == PST_EFFECT_NONE ? 4 : (e == PST_EFFECT_WRAP_RADIUS ? 1 : 3);
+        for (k = 0; k < cases; k++) {
+            uint64_t seed = 910000u + 100u * (uint64_t)e + (uint64_t)k;
+            clock_t t0;
+            double ms;
+            CHECK(dc_make(seed, e, k % 2, &cs) == 0);
+            t0 = clock();
+            CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+            ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
+            if (ms > worst_ms) worst_ms = ms;
+            if (e == PST_EFFECT_WRAP_RADIUS) {
+                CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_WRAP_RADIUS);
+                continue;
+            }
+            total++;
+            named += dres.cause == e;
+            CHECK(dres.cause == e);
+            if (dres.cause != e)
+                printf("  hidden %s %.4g (seed %lu): named %s\n", pst_effect_name(e), cs.size,
+                       (unsigned long)seed, pst_effect_name(dres.cause));
+            if (e == PST_EFFECT_NONE) continue;
+            /* held-out error at least 40 % lower, the estimate within 10 % (or 4 SE) */
+            CHECK(dres.heldout_extended_rmse_deg < 0.6 * dres.heldout_baseline_rmse_deg);
+            CHECK(fabs((double)dres.effect_value - cs.size) <
+                  fmax(0.1 * fabs(cs.size), 4.0 * (double)dres.effect_std_error));
+            CHECK(dres.extended_rmse_deg < 2.0 * cs.noise);
+        }
+    }
+    printf("  hidden effects: %d / %d named; worst CPU per diagnose %.0f ms\n", named, total,
+           worst_ms);
+    CHECK(worst_ms < 1000.0);
+    /* determinism and errors */
+    CHECK(dc_make(910001u, PST_EFFECT_TWIST, 0, &cs) == 0);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres2), PST_OK);
+    CHECK(memcmp(&dres, &dres2, sizeof dres) == 0);
+    CHECK(dres.split == 0 && dres.folds == 2 && dres.heldout_points > 0);
+    memset(&dres2, 0x5a, sizeof dres2);
+    memcpy(&dres, &dres2, sizeof dres);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, PST_CALIB_PARAMS, NULL, &dwork, &dres), PST_E_ARG);
+    CHECK_RC(pst_diagnose(NULL, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_E_NULL);
+    CHECK(memcmp(&dres, &dres2, sizeof dres) == 0); /* untouched on error */
+}
+
+int main(void)
+{
+    test_effects_forward();
+    test_effect_fit();
+    test_hidden();
+    printf("  sizeof(pst_diagnose_work) = %u, sizeof(pst_diagnose_result) = %u, "
+           "sizeof(pst_effects) = %u\n",
+           (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),
+           (unsigned)sizeof(pst_effects));
+    CHECK(sizeof(pst_effects) == 4 * sizeof(pst_real));
+    return check_report("test_diagnose");
+}
