@@ -756,6 +756,56 @@ check "measured: 2 rows read" json_check "$T/out" 'd["n_measurements"] == 2'
 check "--help lists calibrate" grep -q '^  calibrate ' "$T/help"
 # ============================================== calibrate (issue 5) end ====
 
+# ================================== simulate / diagnose (issue 6) begin ====
+run_ok "simulate defaults" simulate
+check "simulate: pst-measured v1 header, 80 rows ir/er" sh -c \
+    'head -n 1 "$1" | grep -qx "# pst-measured v1" && grep -qx "dof,flexion_deg,torque_Nm,angle_deg" "$1" &&
+     [ "$(grep -c "^[ie]r," "$1")" -eq 80 ]' sh "$T/out"
+cp "$T/out" "$T/sim0.csv"
+run_ok "simulate with an effect, noise, seed, drop" simulate --effect neutral_offset=6 --noise 0.3 --seed 7 --drop 0.1 --dof ir,er,ad,ab
+cp "$T/out" "$T/sim1.csv"
+check "simulate: 10 % of 160 rows dropped" sh -c '[ "$(grep -c "^[a-z][a-z]," "$1")" -eq 144 ]' sh "$T/sim1.csv"
+check "simulate: no trace of the effect" sh -c '! grep -qi "offset\|effect\|noise\|seed" "$1"' sh "$T/sim1.csv"
+check "simulate: rows shuffled (not in generation order)" sh -c \
+    '! grep "^[a-z]" "$1" | sed 1d | sort -c -t, -k1,1 -k2,2n -k3,3n 2>/dev/null' sh "$T/sim1.csv"
+run_ok "simulate again, same seed" simulate --effect neutral_offset=6 --noise 0.3 --seed 7 --drop 0.1 --dof ir,er,ad,ab
+check "simulate: deterministic for a seed" cmp -s "$T/out" "$T/sim1.csv"
+run_ok "simulate: effect-free, noise-free equals pst curve" simulate --dof ab --flexion 30 --torques 1:5:1
+check "simulate: matches pst curve" sh -c '
+    "$1" curve --dof ab --flexion 30 --torques 1:5:1 | sed 1d | sort >"$2/c1"
+    grep "^ab," "$3" | awk -F, "{print \$3\",\"\$4}" | sort >"$2/c2"
+    awk -F, "NR==FNR{a[\$1]=\$2;next} {d=a[\$1]-\$2; if (d<0) d=-d; if (d>1e-3) bad=1} END{exit bad}" "$2/c1" "$2/c2"' \
+    sh "$PST" "$T" "$T/out"
+expect_fail 2 "simulate: unknown effect" "unknown effect" simulate --effect shear=1
+expect_fail 2 "simulate: effect out of range" "out of range" simulate --effect matrix_stiffness=-1
+expect_fail 2 "simulate: effect given twice" "twice" simulate --effect twist=1 --effect twist=2
+expect_fail 2 "simulate: bad dof list" "--dof" simulate --dof ir,xx
+expect_fail 2 "simulate: bad torques" "--torques" simulate --torques 5:1:1
+expect_fail 2 "simulate: bad drop" "--drop" simulate --drop 1
+expect_fail 2 "simulate: bad noise" "--noise" simulate --noise -1
+expect_fail 2 "simulate: unknown option" "unexpected argument" simulate --bogus
+run_ok "diagnose json" diagnose "$T/sim1.csv" --format json --svg "$T/d.svg"
+check "diagnose: names neutral_offset" json_check "$T/out" 'd["cause"] == "neutral_offset"'
+check "diagnose: JSON fields" json_check "$T/out" \
+    'all(k in d for k in ("cause", "effect_estimate", "baseline_rmse_deg", "extended_rmse_deg", "heldout_baseline_rmse_deg", "heldout_extended_rmse_deg", "candidates")) and set(d["effect_estimate"]) >= {"value", "stderr"} and all(set(c) >= {"name", "criterion", "heldout_rmse_deg"} for c in d["candidates"])'
+check "diagnose: estimate near the hidden 6 deg" json_check "$T/out" 'abs(d["effect_estimate"]["value"] - 6) < 0.5'
+check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_deg"] < 0.6 * d["heldout_baseline_rmse_deg"]'
+check "diagnose: the four candidates" json_check "$T/out" \
+    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness"]'
+check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
+run_ok "diagnose effect-free data" diagnose "$T/sim0.csv" --format json
+check "diagnose: effect-free gives none" json_check "$T/out" 'd["cause"] == "none" and d["effect_estimate"]["value"] == 0'
+run_ok "diagnose text" diagnose "$T/sim1.csv"
+check "diagnose text: residuals, reading, cause" sh -c \
+    'grep -q "by flexion" "$1" && grep -q "^Reading:" "$1" && grep -q "^cause: neutral_offset" "$1"' sh "$T/out"
+expect_fail 2 "diagnose: no file" "FILE is required" diagnose
+expect_fail 2 "diagnose: bad format" "--format" diagnose "$T/sim1.csv" --format csv
+expect_fail 1 "diagnose: missing file" "cannot open" diagnose "$T/nonexistent.csv"
+printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n' >"$T/few.csv"
+expect_fail 1 "diagnose: too few rows" "diagnose takes" diagnose "$T/few.csv"
+check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
+# ==================================== simulate / diagnose (issue 6) end ====
+
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then
     "$PST" laxity >/dev/full 2>"$T/err"
