@@ -8,6 +8,9 @@
  * data (RMS of the noise-free change it makes) and how much of it the
  * baseline absorbs, and CPU time per diagnose.
  *   build/double/bench/bench_diagnose [N] [adab: 0 | 1 | -1 random (default)]
+ *                                     [HEAD_MM WRAP_MAX_MM] [EFFECT]
+ * e.g. "100 -1 38 4 3": the wrap radius alone, 3-4 mm on the nominal 38 mm
+ * sphere (6 mm would put the rim inside it).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,13 +72,18 @@ int main(int argc, char **argv)
     long runs = 0;
     pst_geometry g;
     pst_capsule_params start;
+    int only = argc > 5 ? atoi(argv[5]) : -1;
+    if (argc > 4) {
+        dc_head_mm = atof(argv[3]);
+        dc_wrap_max_mm = atof(argv[4]);
+    }
     if (n < 1 || n > MAXN) n = 100;
     memset(conf, 0, sizeof conf);
     memset(cnt, 0, sizeof cnt);
     dc_geometry(&g);
     pst_capsule_params_nominal(&start);
     for (e = 0; e < NE; e++) {
-        for (k = 0; k < n; k++) {
+        for (k = 0; k < n && (only < 0 || only == e); k++) {
             uint64_t seed = 7000000u + (uint64_t)e * 100000u + (uint64_t)k;
             clock_t t0;
             double ms;
@@ -111,8 +119,8 @@ int main(int argc, char **argv)
         }
     }
     printf("bench_diagnose: %d cases per effect, adab %s, nominal geometry with a %.0f mm head, "
-           "start nominal params\n", n, adab < 0 ? "random half" : (adab ? "all" : "none"),
-           DC_HEAD_MM);
+           "wrap radius 3-%.0f mm, start nominal params\n", n,
+           adab < 0 ? "random half" : (adab ? "all" : "none"), dc_head_mm, dc_wrap_max_mm);
     printf("confusion matrix (rows: hidden effect, columns: named cause)\n%18s", "");
     for (c = 0; c < NE; c++) printf(" %16s", pst_effect_name(c));
     printf("   correct\n");

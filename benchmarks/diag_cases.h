@@ -22,10 +22,12 @@
 /* The geometry of every case: the nominal one with a 32 mm head (so that a
  * wrap radius 3-6 mm larger, 38-44 mm, still clears the rim). */
 #define DC_HEAD_MM 32.0
+static double dc_head_mm = DC_HEAD_MM;       /* a study may change these two */
+static double dc_wrap_max_mm = 6.0;          /* wrap radius drawn from [3, dc_wrap_max_mm] */
 static void dc_geometry(pst_geometry *g)
 {
     pst_geometry_nominal(g);
-    g->wrap_diameter = (pst_real)DC_HEAD_MM;
+    g->wrap_diameter = (pst_real)dc_head_mm;
 }
 
 typedef struct dc_rng { uint64_t s; } dc_rng;
@@ -89,7 +91,7 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
     switch (c->effect) {
     case PST_EFFECT_TWIST: c->size = sign * (15.0 + 15.0 * dc_uniform(&r)); break;
     case PST_EFFECT_NEUTRAL_OFFSET: c->size = sign * (3.0 + 5.0 * dc_uniform(&r)); break;
-    case PST_EFFECT_WRAP_RADIUS: c->size = 3.0 + 3.0 * dc_uniform(&r); break;
+    case PST_EFFECT_WRAP_RADIUS: c->size = 3.0 + (dc_wrap_max_mm - 3.0) * dc_uniform(&r); break;
     case PST_EFFECT_MATRIX_STIFFNESS: c->size = 0.02 + 0.04 * dc_uniform(&r); break;
     default: c->size = 0.0; (void)dc_uniform(&r); break;
     }
