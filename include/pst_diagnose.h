@@ -91,7 +91,9 @@ typedef struct pst_diagnose_work {
 /*
  * Diagnose n observations (PST_CALIB_PARAMS < n <= PST_CALIB_MAX_OBS) on
  * `geometry` from *start (the regression seed or the nominal params).
- * Errors: PST_E_NULL; PST_E_ARG (n, options); the baseline calibration's errors
+ * Errors: PST_E_NULL; PST_E_ARG (n, options, or a held-out fold leaves
+ * PST_CALIB_PARAMS + 1 observations or fewer to train on); the baseline
+ * calibration's errors
  * (a candidate's failure is recorded in its status instead). *result written
  * only on success.
  */

@@ -149,10 +149,8 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
             unsigned nh = 0;
             pst_observation *held = w->train + nt; /* the tail of train[] as scratch */
             if (!model_ok[c + 1]) continue;
-            if (nt <= (unsigned)PST_CALIB_PARAMS + 1u) {
-                model_ok[c + 1] = 0;
-                continue;
-            }
+            /* every fold must leave enough to fit the largest model */
+            if (nt <= (unsigned)PST_CALIB_PARAMS + 1u) return PST_E_ARG;
             rc = fit_model(g, start, w->train, nt, opt, c, w);
             if (rc != PST_OK) {
                 if (c < 0) return rc; /* the baseline must train on every fold */
@@ -198,6 +196,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     }
     if (n <= (unsigned)PST_CALIB_PARAMS || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
     memset(&out, 0, sizeof out);
+    memset(w->pred, 0, sizeof w->pred);
     out.n_obs = (int)n;
     /* 1. baseline on all data */
     if ((rc = fit_model(g, start, obs, n, opt, -1, w)) != PST_OK) return rc;

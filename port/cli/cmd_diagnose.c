@@ -467,6 +467,11 @@ int cmd_diagnose(int argc, char **argv)
         seed_set = 0;
         rc = pst_diagnose(&g, &start, obs, measured.n, &opt, &work, &result);
     }
+    if (rc == PST_E_ARG) {
+        cli_error("%s: diagnose: too few measurements outside a held-out fold (each fold must "
+                  "leave at least %d to fit)", path, PST_CALIB_PARAMS + 2);
+        return CLI_EXIT_DATA;
+    }
     if (rc != PST_OK) {
         cli_error("%s: diagnose: %s", path, pst_strerror(rc));
         return CLI_EXIT_DATA;
