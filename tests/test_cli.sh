@@ -803,7 +803,7 @@ expect_fail 2 "diagnose: bad format" "--format" diagnose "$T/sim1.csv" --format 
 expect_fail 1 "diagnose: missing file" "cannot open" diagnose "$T/nonexistent.csv"
 printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n' >"$T/few.csv"
 expect_fail 1 "diagnose: too few rows" "diagnose takes" diagnose "$T/few.csv"
-run simulate --flexion 45 --torques 1:5:1
+run simulate --flexion 45
 cp "$T/out" "$T/one.csv"
 expect_fail 1 "diagnose: folds too small to train" "too few measurements outside a held-out fold" diagnose "$T/one.csv"
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
