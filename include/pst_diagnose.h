@@ -53,7 +53,7 @@ typedef struct pst_diagnose_options {
     pst_real noise_deg;        /* as pst_calibrate_options (only for the standard errors) */
 } pst_diagnose_options;
 
-/* sizeof (x86-64) = documented in README "Diagnosing model error" (test checks it). */
+/* sizeof (x86-64) = 6320 bytes double, 3504 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_result {
     int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
     int n_obs;
@@ -78,7 +78,8 @@ typedef struct pst_diagnose_result {
     int heldout[PST_CALIB_MAX_OBS];                   /* 1 when the point was held out */
 } pst_diagnose_result;
 
-/* Caller-owned scratch; contents meaningless between calls. */
+/* Caller-owned scratch; contents meaningless between calls.
+ * sizeof (x86-64) = 84384 bytes double, 43884 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
