@@ -856,9 +856,10 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
             rc = eval_at(&lay, w->xt, obs, n, w, w->trial_angle, &ok, NULL);
             out.evaluations++;
             /* a trial the model cannot take (torque not reached, or a larger wrap
-             * sphere swallowing an attachment) is a rejected step */
+             * sphere swallowing an attachment, or a sphere outside the diameter
+             * range) is a rejected step */
             if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_PRELOADED &&
-                !(rc == PST_E_INSIDE && lay.effect == PST_EFFECT_WRAP_RADIUS))
+                !((rc == PST_E_INSIDE || rc == PST_E_RANGE) && lay.effect == PST_EFFECT_WRAP_RADIUS))
                 return rc;
             if (ok) {
                 pst_real r2 = PST_R(0.0);
