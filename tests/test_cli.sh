@@ -841,6 +841,9 @@ expect_fail 1 "diagnose: too few rows" "diagnose takes" diagnose "$T/few.csv"
 run simulate --flexion 45
 cp "$T/out" "$T/one.csv"
 expect_fail 1 "diagnose: folds too small to train" "too few measurements outside a held-out fold" diagnose "$T/one.csv"
+"$PST" laxity | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"} NR>1 && $5=="ok"{print $1","$2","$3","$4}' >"$T/lx40.csv"
+run_ok "calibrate the 40 metrics" calibrate --measured "$T/lx40.csv"
+check "calibrate: starts from the regression (set 1)" grep -q "^start: regression, training set 1" "$T/out"
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
 # ==================================== simulate / diagnose (issue 6) end ====
 

@@ -10,24 +10,33 @@
 #include "measured.h"
 #include "output.h"
 #include "pst.h"
+#include "seed.h"
 
 static msr_data measured;            /* 40 KB: static, not on the stack */
 static pst_calibrate_work work;
 static pst_calibrate_result result;
 
 /*
- * THE START OF THE FIT. For now the nominal params (Table 4.2 means, nominal
- * twist). When the regression (issue 3: pst_predict from laxity + PC scores)
- * lands, this is the one place to call it: seed from the measured rows and pcs.
+ * THE START OF THE FIT: the Chapter-4 regression (pst_predict) with the first
+ * training set whose metrics the measured rows contain (seed.h), else the
+ * nominal params (Table 4.2 means, nominal twist). seed_set records which.
  */
-static int calib_seed(const msr_data *m, const pst_geometry *g, pst_capsule_params *start)
+static int seed_set;
+static int calib_seed(const msr_data *m, const pst_observation *o, pst_capsule_params *start)
 {
-    (void)m;
-    (void)g;
-    pst_capsule_params_nominal(start);
+    pst_real pcs[PST_SHAPE_MODES];
+    int k;
+    for (k = 0; k < PST_SHAPE_MODES; k++) pcs[k] = (pst_real)m->pcs[k];
+    cli_regression_seed(o, m->n, pcs, start, &seed_set);
     return 0;
 }
-#define CALIB_SEED_NAME "nominal params (Table 4.2 means)"
+static const char *seed_name(void)
+{
+    static char buf[64];
+    if (seed_set == 0) return "nominal params (Table 4.2 means)";
+    snprintf(buf, sizeof buf, "regression, training set %d", seed_set);
+    return buf;
+}
 
 /*
  * THE GEOMETRY. Nominal, with the measured head diameter. Non-zero shape-model
@@ -139,7 +148,7 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
     fprintf(out, "pst calibrate: %s, %d measurements, %s hip, %d parameters%s\n", path, r->n_obs,
             cli_side_name((pst_side)m->side), r->n_params,
             r->n_params == 12 ? " (twist held at the start's value)" : " (twist fitted)");
-    fprintf(out, "start: %s, laxity RMSE %.3f deg\n", CALIB_SEED_NAME, (double)r->start_rmse_deg);
+    fprintf(out, "start: %s, laxity RMSE %.3f deg\n", seed_name(), (double)r->start_rmse_deg);
     fprintf(out, "fit:   %d Levenberg-Marquardt iterations (%d evaluations, %s), RMSE %.3f deg\n",
             r->iterations, r->evaluations, r->converged ? "converged" : "iteration limit",
             (double)r->rmse_deg);
@@ -306,7 +315,6 @@ int cmd_calibrate(int argc, char **argv)
         return CLI_EXIT_DATA;
     }
     if (calib_geometry(&measured, path, &g) != 0) return CLI_EXIT_DATA;
-    if (calib_seed(&measured, &g, &start) != 0) return CLI_EXIT_DATA;
     opt.side = measured.side;
     for (i = 0; i < measured.n; i++) {
         obs[i].dof = measured.row[i].dof;
@@ -314,8 +322,15 @@ int cmd_calibrate(int argc, char **argv)
         obs[i].torque_Nm = (pst_real)measured.row[i].torque_Nm;
         obs[i].angle_deg = (pst_real)measured.row[i].angle_deg;
     }
+    if (calib_seed(&measured, obs, &start) != 0) return CLI_EXIT_DATA;
     bad = measured.n;
     rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
+    if (rc != PST_OK && seed_set > 0) { /* the regression start failed: the nominal one */
+        pst_capsule_params_nominal(&start);
+        seed_set = 0;
+        bad = measured.n;
+        rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
+    }
     if (rc != PST_OK) {
         if (bad < measured.n)
             cli_error("%s:%lu: calibrate: %s (at the start of the fit)", path,
