@@ -11,8 +11,9 @@ int cmd_calibrate(int argc, char **argv);
     "              --measured FILE [--twist] [--noise DEG] [--format text|json]\n" \
     "              FILE: pst-measured v1 (# pcs=a,b,c,d / # side=right|left /\n" \
     "              # head_diameter_mm=D header lines, then dof,flexion_deg,torque_Nm,\n" \
-    "              angle_deg rows; at most 128). Start: the nominal params (the\n" \
-    "              regression seed once available); bounded Levenberg-Marquardt.\n" \
+    "              angle_deg rows; at most 160). Start: the regression seed (first\n" \
+    "              training set the rows support), else the nominal params; bounded\n" \
+    "              Levenberg-Marquardt.\n" \
     "              --noise: measurement SD in deg (default: from the residuals).\n" \
     "              Prints the fit, standard errors, correlations, the parameters the\n" \
     "              data leaves undetermined, 95%% laxity bands and the next measurement.\n"
