@@ -844,6 +844,10 @@ expect_fail 1 "diagnose: folds too small to train" "too few measurements outside
 "$PST" laxity | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"} NR>1 && $5=="ok"{print $1","$2","$3","$4}' >"$T/lx40.csv"
 run_ok "calibrate the 40 metrics" calibrate --measured "$T/lx40.csv"
 check "calibrate: starts from the regression (set 1)" grep -q "^start: regression, training set 1" "$T/out"
+run_ok "calibrate --effect neutral_offset" calibrate --measured "$T/sim1.csv" --effect neutral_offset --format json
+check "calibrate --effect: the effect in the JSON, no twist" json_check "$T/out" \
+    'd["effect"]["name"] == "neutral_offset" and abs(d["effect"]["value"] - 6) < 0.5 and "twist" not in d["stderr"] and d["n_params"] == 13'
+expect_fail 2 "calibrate --effect: unknown" "--effect must be" calibrate --measured "$T/sim1.csv" --effect shear
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
 # ==================================== simulate / diagnose (issue 6) end ====
 

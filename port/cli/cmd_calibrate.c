@@ -103,13 +103,22 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
         fprintf(out, "%s\"%s\":%s", j ? "," : "", pst_calib_param_name(j), buf);
     }
     fprintf(out, "},\"stderr\":{");
-    for (j = 0, first = 1; j < r->n_params; j++, first = 0)
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
+        if (r->determined[j] == PST_CALIB_FIXED) continue; /* the twist when held */
         fprintf(out, "%s\"%s\":%.6g", first ? "" : ",", pst_calib_param_name(j), (double)r->std_error[j]);
+        first = 0;
+    }
     fprintf(out, "},\"correlation\":{");
-    for (j = 0; j < r->n_params; j++) {
-        fprintf(out, "%s\"%s\":[", j ? "," : "", pst_calib_param_name(j));
-        for (k = 0; k < r->n_params; k++)
-            fprintf(out, "%s%.4f", k ? "," : "", (double)r->correlation[j * PST_CALIB_PARAMS + k]);
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
+        int kf = 1;
+        if (r->determined[j] == PST_CALIB_FIXED) continue;
+        fprintf(out, "%s\"%s\":[", first ? "" : ",", pst_calib_param_name(j));
+        first = 0;
+        for (k = 0; k < PST_CALIB_PARAMS; k++) {
+            if (r->determined[k] == PST_CALIB_FIXED) continue;
+            fprintf(out, "%s%.4f", kf ? "" : ",", (double)r->correlation[j * PST_CALIB_PARAMS + k]);
+            kf = 0;
+        }
         fputc(']', out);
     }
     fprintf(out, "},\"start_rmse_deg\":%.6f,\"rmse_deg\":%.6f,\"iterations\":%d,\"evaluations\":%d,"
@@ -118,12 +127,18 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
             (double)r->start_rmse_deg, (double)r->rmse_deg, r->iterations, r->evaluations,
             r->converged ? "true" : "false", (double)r->noise_deg, noise_key(r->noise_source),
             (double)r->interval_factor, r->rank, (double)r->condition);
-    for (j = 0, first = 1; j < r->n_params; j++)
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++)
         if (r->determined[j] == PST_CALIB_UNDETERMINED) {
             fprintf(out, "%s\"%s\"", first ? "" : ",", pst_calib_param_name(j));
             first = 0;
         }
-    fprintf(out, "],\"next_measurement\":{\"kind\":\"%s\",\"dof\":\"%s\",\"flexion_deg\":%g,"
+    if (r->effect > PST_EFFECT_TWIST)
+        fprintf(out, "],\"effect\":{\"name\":\"%s\",\"value\":%.6g,\"stderr\":%.6g,\"unit\":\"%s\"}",
+                pst_effect_name(r->effect), (double)r->effect_value, (double)r->effect_std_error,
+                pst_effect_unit(r->effect));
+    else
+        fprintf(out, "],\"effect\":null");
+    fprintf(out, ",\"next_measurement\":{\"kind\":\"%s\",\"dof\":\"%s\",\"flexion_deg\":%g,"
                  "\"torque_Nm\":%g,\"gain\":%.6f},\"metrics\":[",
             r->next.kind ? "curve" : "metric", pst_dof_name((pst_dof)r->next.dof),
             (double)r->next.flexion_deg, (double)r->next.torque_Nm, (double)r->next.gain);
@@ -147,7 +162,12 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
     int j, k, und = 0, shown = 0;
     fprintf(out, "pst calibrate: %s, %d measurements, %s hip, %d parameters%s\n", path, r->n_obs,
             cli_side_name((pst_side)m->side), r->n_params,
-            r->n_params == 12 ? " (twist held at the start's value)" : " (twist fitted)");
+            r->determined[12] == PST_CALIB_FIXED ? " (twist held at the start's value)" : " (twist fitted)");
+    if (r->effect > PST_EFFECT_TWIST)
+        fprintf(out, "effect: %s fitted too (pst_effects.h): %.6g +- %.3g %s%s\n",
+                pst_effect_name(r->effect), (double)r->effect_value, (double)r->effect_std_error,
+                pst_effect_unit(r->effect),
+                r->effect_determined == PST_CALIB_DETERMINED ? "" : " (UNDETERMINED)");
     fprintf(out, "start: %s, laxity RMSE %.3f deg\n", seed_name(), (double)r->start_rmse_deg);
     fprintf(out, "fit:   %d Levenberg-Marquardt iterations (%d evaluations, %s), RMSE %.3f deg\n",
             r->iterations, r->evaluations, r->converged ? "converged" : "iteration limit",
@@ -181,15 +201,15 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
     if (und > 0) {
         fprintf(out, "Undetermined (standard error above the population SD, so these measurements\n"
                      "do not tell this hip's value apart from an average hip's):");
-        for (j = 0; j < r->n_params; j++)
+        for (j = 0; j < PST_CALIB_PARAMS; j++)
             if (r->determined[j] == PST_CALIB_UNDETERMINED) fprintf(out, " %s", pst_calib_param_name(j));
         fprintf(out, "\n");
     } else {
         fprintf(out, "Every fitted parameter is determined.\n");
     }
     fprintf(out, "Strong correlations (|r| >= 0.9: the data fixes a combination, not each):");
-    for (j = 0; j < r->n_params; j++)
-        for (k = j + 1; k < r->n_params; k++) {
+    for (j = 0; j < PST_CALIB_PARAMS; j++)
+        for (k = j + 1; k < PST_CALIB_PARAMS; k++) {
             double c = (double)r->correlation[j * PST_CALIB_PARAMS + k];
             if (c >= 0.9 || c <= -0.9) {
                 fprintf(out, " %s-%s %+.2f", pst_calib_param_name(j), pst_calib_param_name(k), c);
@@ -240,7 +260,7 @@ static int value_of(const char *cmd, int argc, char **argv, int *i, const char *
 
 int cmd_calibrate(int argc, char **argv)
 {
-    const char *path = NULL, *noise = NULL, *format = NULL;
+    const char *path = NULL, *noise = NULL, *format = NULL, *effect = NULL;
     pst_calibrate_options opt;
     pst_capsule_params start;
     pst_geometry g;
@@ -269,7 +289,10 @@ int cmd_calibrate(int argc, char **argv)
             cli_error("calibrate: --twist takes no value");
             return CLI_EXIT_USAGE;
         }
-        if (strcmp(a, "--measured") == 0 || strncmp(a, "--measured=", 11) == 0) {
+        if (strcmp(a, "--effect") == 0 || strncmp(a, "--effect=", 9) == 0) {
+            dst = &effect;
+            name = "effect";
+        } else if (strcmp(a, "--measured") == 0 || strncmp(a, "--measured=", 11) == 0) {
             dst = &path;
             name = "measured";
         } else if (strcmp(a, "--noise") == 0 || strncmp(a, "--noise=", 8) == 0) {
@@ -298,6 +321,15 @@ int cmd_calibrate(int argc, char **argv)
             cli_error("calibrate: --format must be text or json, not \"%s\"", format);
             return CLI_EXIT_USAGE;
         }
+    }
+    if (effect != NULL) {
+        int e = pst_effect_from_name(effect);
+        if (e <= PST_EFFECT_NONE) {
+            cli_error("calibrate: --effect must be twist, neutral_offset, wrap_radius or "
+                      "matrix_stiffness, not \"%s\"", effect);
+            return CLI_EXIT_USAGE;
+        }
+        opt.fit_effect = e;
     }
     if (noise != NULL) {
         double v;

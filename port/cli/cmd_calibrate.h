@@ -8,13 +8,15 @@ int cmd_calibrate(int argc, char **argv);
 /* The usage lines of the command (part of `pst --help`). */
 #define CMD_CALIBRATE_USAGE \
     "  calibrate   fit k1..k6, p1..p6 (and the twist) to measured laxity\n" \
-    "              --measured FILE [--twist] [--noise DEG] [--format text|json]\n" \
+    "              --measured FILE [--twist] [--effect NAME] [--noise DEG] [--format text|json]\n" \
     "              FILE: pst-measured v1 (# pcs=a,b,c,d / # side=right|left /\n" \
     "              # head_diameter_mm=D header lines, then dof,flexion_deg,torque_Nm,\n" \
     "              angle_deg rows; at most 160). Start: the regression seed (first\n" \
     "              training set the rows support), else the nominal params; bounded\n" \
     "              Levenberg-Marquardt.\n" \
     "              --noise: measurement SD in deg (default: from the residuals).\n" \
+    "              --effect NAME: fit one extension too (twist, neutral_offset,\n" \
+    "              wrap_radius, matrix_stiffness; see pst diagnose).\n" \
     "              Prints the fit, standard errors, correlations, the parameters the\n" \
     "              data leaves undetermined, 95%% laxity bands and the next measurement.\n"
 
