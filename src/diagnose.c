@@ -54,6 +54,19 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     return PST_OK;
 }
 
+/* field by field, so that the zeroed padding of the result stays zero
+ * (results compare with memcmp) */
+static void copy_params(pst_capsule_params *dst, const pst_capsule_params *src)
+{
+    int s;
+    for (s = 0; s < PST_SECTORS; s++) {
+        dst->stiffness[s] = src->stiffness[s];
+        dst->prestrain[s] = src->prestrain[s];
+    }
+    dst->twist_deg = src->twist_deg;
+    dst->convention = src->convention;
+}
+
 static pst_real bic(pst_real rss, unsigned n, int np)
 {
     pst_real nn = (pst_real)n, r = rss / nn;
@@ -200,7 +213,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     out.n_obs = (int)n;
     /* 1. baseline on all data */
     if ((rc = fit_model(g, start, obs, n, opt, -1, w)) != PST_OK) return rc;
-    out.baseline_params = w->fit.params;
+    copy_params(&out.baseline_params, &w->fit.params);
     out.baseline_rmse_deg = w->fit.rmse_deg;
     for (i = 0; i < n; i++) out.baseline_fitted_deg[i] = w->fit.fitted_deg[i];
     out.baseline_criterion = bic(rss_of(obs, n, w->fit.fitted_deg), n, w->fit.n_params);
@@ -270,7 +283,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     }
     /* 5. the cause */
     out.cause = PST_EFFECT_NONE;
-    out.extended_params = out.baseline_params;
+    copy_params(&out.extended_params, &out.baseline_params);
     pst_effects_zero(&out.extended_effects);
     out.extended_rmse_deg = out.baseline_rmse_deg;
     out.heldout_extended_rmse_deg = out.heldout_baseline_rmse_deg;
@@ -289,7 +302,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
         for (i = 0; i < n; i++) out.heldout_extended_deg[i] = w->pred[best + 1][i];
         /* refit on all data for the extended parameters and fitted curves */
         if ((rc = fit_model(g, start, obs, n, opt, best, w)) != PST_OK) return rc;
-        out.extended_params = w->fit.params;
+        copy_params(&out.extended_params, &w->fit.params);
         out.extended_effects = w->fit.effects;
         out.extended_rmse_deg = w->fit.rmse_deg;
         for (i = 0; i < n; i++) out.extended_fitted_deg[i] = w->fit.fitted_deg[i];
