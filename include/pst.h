@@ -17,7 +17,9 @@ extern "C" {
 #include "pst_laxity.h"
 #include "pst_shape.h"
 #include "pst_predict.h"
+#include "pst_effects.h"
 #include "pst_calibrate.h"
+#include "pst_diagnose.h"
 #include "pst_implant.h"
 #include "pst_envelope.h"
 /* new module headers go above this line: pst_abi.h names every public struct */

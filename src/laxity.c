@@ -84,6 +84,21 @@ static int curve_fail(unsigned n, pst_real *angles, int *status, int rc)
 int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                      const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
+    return pst_laxity_curve_matrix(cap, dof, flexion_deg, PST_R(0.0), torques, n, angles, status);
+}
+
+/* restoring torque of the capsule plus the linear matrix stiffness km (N*m/deg) */
+static int restoring_km(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
+                        pst_real angle, pst_real *out)
+{
+    int rc = restoring(cap, dof, flexion, angle, out);
+    *out += km * angle;
+    return rc;
+}
+
+int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                            const pst_real *torques, unsigned n, pst_real *angles, int *status)
+{
     pst_real h[PST_LAXITY_SCAN_POINTS];
     unsigned i;
     int k, rc;
@@ -92,13 +107,15 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
     if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
     if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG) return PST_E_RANGE;
+    if (!pst_is_finite(km)) return PST_E_NONFINITE;
+    if (km < PST_R(0.0)) return PST_E_RANGE;
     for (i = 0; i < n; i++) {
         if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = restoring(cap, dof, flexion_deg, scan_angle(k), &h[k]);
+        rc = restoring_km(cap, dof, flexion_deg, km, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
@@ -126,7 +143,7 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
             /* fa < 0 <= fb, but halving fa can underflow it to -0 once fb is an
              * exact 0 (found by fuzz_numeric, float): then b is the root */
             x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
-            if ((rc = restoring(cap, dof, flexion_deg, x, &fx)) != PST_OK)
+            if ((rc = restoring_km(cap, dof, flexion_deg, km, x, &fx)) != PST_OK)
                 return curve_fail(n, angles, status, rc);
             fx -= tau;
             pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);

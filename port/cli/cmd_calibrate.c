@@ -10,42 +10,54 @@
 #include "measured.h"
 #include "output.h"
 #include "pst.h"
+#include "seed.h"
 
 static msr_data measured;            /* 40 KB: static, not on the stack */
 static pst_calibrate_work work;
 static pst_calibrate_result result;
 
 /*
- * THE START OF THE FIT. For now the nominal params (Table 4.2 means, nominal
- * twist). When the regression (issue 3: pst_predict from laxity + PC scores)
- * lands, this is the one place to call it: seed from the measured rows and pcs.
+ * THE START OF THE FIT: the Chapter-4 regression (pst_predict) with the first
+ * training set whose metrics the measured rows contain (seed.h), else the
+ * nominal params (Table 4.2 means, nominal twist). seed_set records which.
  */
-static int calib_seed(const msr_data *m, const pst_geometry *g, pst_capsule_params *start)
+static int seed_set;
+static int calib_seed(const msr_data *m, const pst_observation *o, pst_capsule_params *start)
 {
-    (void)m;
-    (void)g;
-    pst_capsule_params_nominal(start);
+    pst_real pcs[PST_SHAPE_MODES];
+    int k;
+    for (k = 0; k < PST_SHAPE_MODES; k++) pcs[k] = (pst_real)m->pcs[k];
+    cli_regression_seed(o, m->n, pcs, start, &seed_set);
     return 0;
 }
-#define CALIB_SEED_NAME "nominal params (Table 4.2 means)"
+static const char *seed_name(void)
+{
+    static char buf[64];
+    if (seed_set == 0) return "nominal params (Table 4.2 means)";
+    snprintf(buf, sizeof buf, "regression, training set %d", seed_set);
+    return buf;
+}
 
 /*
- * THE GEOMETRY. Nominal, with the measured head diameter. Non-zero shape-model
- * scores need pst_geometry_from_pcs (issue 3): until it exists they are refused
- * here, the one place to replace.
+ * The geometry: the shape model's (pst_shape_geometry) for the file's pcs, or
+ * the nominal specimen when there are none (all zero), with the measured head
+ * diameter.
  */
 static int calib_geometry(const msr_data *m, const char *path, pst_geometry *g)
 {
-    int i;
+    pst_real pcs[MSR_PCS];
+    int i, any = 0, rc;
     pst_geometry_nominal(g);
     if (m->has_head) g->wrap_diameter = (pst_real)m->head_diameter_mm;
-    if (m->has_pcs)
-        for (i = 0; i < MSR_PCS; i++)
-            if (m->pcs[i] != 0.0) {
-                cli_error("%s: pcs: shape model not available in this build (only pcs=0,0,0,0 "
-                          "is accepted)", path);
-                return -1;
-            }
+    for (i = 0; i < MSR_PCS; i++) {
+        pcs[i] = m->has_pcs ? (pst_real)m->pcs[i] : PST_R(0.0);
+        any |= pcs[i] != PST_R(0.0);
+    }
+    if (!any) return 0;
+    if ((rc = pst_shape_geometry(pcs, g->wrap_diameter, g)) != PST_OK) {
+        cli_error("%s: pcs: no valid attachment geometry for these scores: %s", path, pst_strerror(rc));
+        return -1;
+    }
     return 0;
 }
 
@@ -94,13 +106,22 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
         fprintf(out, "%s\"%s\":%s", j ? "," : "", pst_calib_param_name(j), buf);
     }
     fprintf(out, "},\"stderr\":{");
-    for (j = 0, first = 1; j < r->n_params; j++, first = 0)
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
+        if (r->determined[j] == PST_CALIB_FIXED) continue; /* the twist when held */
         fprintf(out, "%s\"%s\":%.6g", first ? "" : ",", pst_calib_param_name(j), (double)r->std_error[j]);
+        first = 0;
+    }
     fprintf(out, "},\"correlation\":{");
-    for (j = 0; j < r->n_params; j++) {
-        fprintf(out, "%s\"%s\":[", j ? "," : "", pst_calib_param_name(j));
-        for (k = 0; k < r->n_params; k++)
-            fprintf(out, "%s%.4f", k ? "," : "", (double)r->correlation[j * PST_CALIB_PARAMS + k]);
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
+        int kf = 1;
+        if (r->determined[j] == PST_CALIB_FIXED) continue;
+        fprintf(out, "%s\"%s\":[", first ? "" : ",", pst_calib_param_name(j));
+        first = 0;
+        for (k = 0; k < PST_CALIB_PARAMS; k++) {
+            if (r->determined[k] == PST_CALIB_FIXED) continue;
+            fprintf(out, "%s%.4f", kf ? "" : ",", (double)r->correlation[j * PST_CALIB_PARAMS + k]);
+            kf = 0;
+        }
         fputc(']', out);
     }
     fprintf(out, "},\"start_rmse_deg\":%.6f,\"rmse_deg\":%.6f,\"iterations\":%d,\"evaluations\":%d,"
@@ -109,12 +130,18 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
             (double)r->start_rmse_deg, (double)r->rmse_deg, r->iterations, r->evaluations,
             r->converged ? "true" : "false", (double)r->noise_deg, noise_key(r->noise_source),
             (double)r->interval_factor, r->rank, (double)r->condition);
-    for (j = 0, first = 1; j < r->n_params; j++)
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++)
         if (r->determined[j] == PST_CALIB_UNDETERMINED) {
             fprintf(out, "%s\"%s\"", first ? "" : ",", pst_calib_param_name(j));
             first = 0;
         }
-    fprintf(out, "],\"next_measurement\":{\"kind\":\"%s\",\"dof\":\"%s\",\"flexion_deg\":%g,"
+    if (r->effect > PST_EFFECT_TWIST)
+        fprintf(out, "],\"effect\":{\"name\":\"%s\",\"value\":%.6g,\"stderr\":%.6g,\"unit\":\"%s\"}",
+                pst_effect_name(r->effect), (double)r->effect_value, (double)r->effect_std_error,
+                pst_effect_unit(r->effect));
+    else
+        fprintf(out, "],\"effect\":null");
+    fprintf(out, ",\"next_measurement\":{\"kind\":\"%s\",\"dof\":\"%s\",\"flexion_deg\":%g,"
                  "\"torque_Nm\":%g,\"gain\":%.6f},\"metrics\":[",
             r->next.kind ? "curve" : "metric", pst_dof_name((pst_dof)r->next.dof),
             (double)r->next.flexion_deg, (double)r->next.torque_Nm, (double)r->next.gain);
@@ -138,8 +165,13 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
     int j, k, und = 0, shown = 0;
     fprintf(out, "pst calibrate: %s, %d measurements, %s hip, %d parameters%s\n", path, r->n_obs,
             cli_side_name((pst_side)m->side), r->n_params,
-            r->n_params == 12 ? " (twist held at the start's value)" : " (twist fitted)");
-    fprintf(out, "start: %s, laxity RMSE %.3f deg\n", CALIB_SEED_NAME, (double)r->start_rmse_deg);
+            r->determined[12] == PST_CALIB_FIXED ? " (twist held at the start's value)" : " (twist fitted)");
+    if (r->effect > PST_EFFECT_TWIST)
+        fprintf(out, "effect: %s fitted too (pst_effects.h): %.6g +- %.3g %s%s\n",
+                pst_effect_name(r->effect), (double)r->effect_value, (double)r->effect_std_error,
+                pst_effect_unit(r->effect),
+                r->effect_determined == PST_CALIB_DETERMINED ? "" : " (UNDETERMINED)");
+    fprintf(out, "start: %s, laxity RMSE %.3f deg\n", seed_name(), (double)r->start_rmse_deg);
     fprintf(out, "fit:   %d Levenberg-Marquardt iterations (%d evaluations, %s), RMSE %.3f deg\n",
             r->iterations, r->evaluations, r->converged ? "converged" : "iteration limit",
             (double)r->rmse_deg);
@@ -172,15 +204,15 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
     if (und > 0) {
         fprintf(out, "Undetermined (standard error above the population SD, so these measurements\n"
                      "do not tell this hip's value apart from an average hip's):");
-        for (j = 0; j < r->n_params; j++)
+        for (j = 0; j < PST_CALIB_PARAMS; j++)
             if (r->determined[j] == PST_CALIB_UNDETERMINED) fprintf(out, " %s", pst_calib_param_name(j));
         fprintf(out, "\n");
     } else {
         fprintf(out, "Every fitted parameter is determined.\n");
     }
     fprintf(out, "Strong correlations (|r| >= 0.9: the data fixes a combination, not each):");
-    for (j = 0; j < r->n_params; j++)
-        for (k = j + 1; k < r->n_params; k++) {
+    for (j = 0; j < PST_CALIB_PARAMS; j++)
+        for (k = j + 1; k < PST_CALIB_PARAMS; k++) {
             double c = (double)r->correlation[j * PST_CALIB_PARAMS + k];
             if (c >= 0.9 || c <= -0.9) {
                 fprintf(out, " %s-%s %+.2f", pst_calib_param_name(j), pst_calib_param_name(k), c);
@@ -231,7 +263,7 @@ static int value_of(const char *cmd, int argc, char **argv, int *i, const char *
 
 int cmd_calibrate(int argc, char **argv)
 {
-    const char *path = NULL, *noise = NULL, *format = NULL;
+    const char *path = NULL, *noise = NULL, *format = NULL, *effect = NULL;
     pst_calibrate_options opt;
     pst_capsule_params start;
     pst_geometry g;
@@ -260,7 +292,10 @@ int cmd_calibrate(int argc, char **argv)
             cli_error("calibrate: --twist takes no value");
             return CLI_EXIT_USAGE;
         }
-        if (strcmp(a, "--measured") == 0 || strncmp(a, "--measured=", 11) == 0) {
+        if (strcmp(a, "--effect") == 0 || strncmp(a, "--effect=", 9) == 0) {
+            dst = &effect;
+            name = "effect";
+        } else if (strcmp(a, "--measured") == 0 || strncmp(a, "--measured=", 11) == 0) {
             dst = &path;
             name = "measured";
         } else if (strcmp(a, "--noise") == 0 || strncmp(a, "--noise=", 8) == 0) {
@@ -290,6 +325,15 @@ int cmd_calibrate(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
+    if (effect != NULL) {
+        int e = pst_effect_from_name(effect);
+        if (e <= PST_EFFECT_NONE) {
+            cli_error("calibrate: --effect must be twist, neutral_offset, wrap_radius or "
+                      "matrix_stiffness, not \"%s\"", effect);
+            return CLI_EXIT_USAGE;
+        }
+        opt.fit_effect = e;
+    }
     if (noise != NULL) {
         double v;
         int prc = cli_parse_double(noise, &v);
@@ -306,7 +350,6 @@ int cmd_calibrate(int argc, char **argv)
         return CLI_EXIT_DATA;
     }
     if (calib_geometry(&measured, path, &g) != 0) return CLI_EXIT_DATA;
-    if (calib_seed(&measured, &g, &start) != 0) return CLI_EXIT_DATA;
     opt.side = measured.side;
     for (i = 0; i < measured.n; i++) {
         obs[i].dof = measured.row[i].dof;
@@ -314,8 +357,15 @@ int cmd_calibrate(int argc, char **argv)
         obs[i].torque_Nm = (pst_real)measured.row[i].torque_Nm;
         obs[i].angle_deg = (pst_real)measured.row[i].angle_deg;
     }
+    if (calib_seed(&measured, obs, &start) != 0) return CLI_EXIT_DATA;
     bad = measured.n;
     rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
+    if (rc != PST_OK && seed_set > 0) { /* the regression start failed: the nominal one */
+        pst_capsule_params_nominal(&start);
+        seed_set = 0;
+        bad = measured.n;
+        rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
+    }
     if (rc != PST_OK) {
         if (bad < measured.n)
             cli_error("%s:%lu: calibrate: %s (at the start of the fit)", path,
