@@ -179,7 +179,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 60744 bytes double, 31280 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 63944 bytes double, 33200 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;
@@ -204,6 +204,9 @@ typedef struct pst_calibrate_work {
     pst_real step[PST_CALIB_FIT_MAX];
     pst_real eig[PST_CALIB_FIT_MAX];
     pst_calibrate_result staged;   /* copied to *result on success only */
+    pst_real jac_dth[PST_CALIB_MAX_OBS];   /* Jacobian scratch: dT/dtheta, model angle, row status */
+    pst_real jac_theta[PST_CALIB_MAX_OBS];
+    int jac_live[PST_CALIB_MAX_OBS];
 } pst_calibrate_work;
 
 /*

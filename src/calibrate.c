@@ -297,14 +297,14 @@ static int torques_at(const pst_capsule *cap, const pst_observation *pts, unsign
  */
 static int jacobian(const layout *l, const pst_real *x, const pst_observation *pts, unsigned n,
                     const pst_real *angles, const int *status, pst_capsule *scratch,
-                    pst_real *tplus, pst_real *tminus, pst_real *jac)
+                    pst_real *tplus, pst_real *tminus, pst_real *jac, pst_real *dth,
+                    pst_real *theta, int *live)
 {
-    pst_real dth[PST_CALIB_MAX_OBS], theta[PST_CALIB_MAX_OBS];
     pst_capsule_params p;
     pst_geometry g;
     pst_effects fx;
     unsigned i;
-    int j, rc, live[PST_CALIB_MAX_OBS];
+    int j, rc;
     pst_real km;
     x_to_model(l, x, &p, &g, &fx);
     km = fx.matrix_stiffness_Nm_deg;
@@ -489,8 +489,8 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
                            int side, int with_twist, const pst_observation *point,
                            pst_capsule *scratch, pst_real *angle_deg, pst_real grad[NR])
 {
-    pst_real ang, tp, tm, jac[NP], x[NP];
-    int st, done, rc, j;
+    pst_real ang, tp, tm, jac[NP], x[NP], jdth, jtheta;
+    int st, done, rc, j, jlive;
     layout l;
     if (params == NULL || geometry == NULL || point == NULL || scratch == NULL ||
         angle_deg == NULL || grad == NULL)
@@ -501,7 +501,7 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
     if (st != PST_OK) return st;
     layout_base(&l, with_twist != 0, params, geometry, side);
     params_to_x(&l, params, x);
-    rc = jacobian(&l, x, point, 1, &ang, &st, scratch, &tp, &tm, jac);
+    rc = jacobian(&l, x, point, 1, &ang, &st, scratch, &tp, &tm, jac, &jdth, &jtheta, &jlive);
     if (rc != PST_OK) return rc;
     {
         /* the torque must rise through the solution for the derivative to exist */
@@ -710,7 +710,7 @@ static int advise(const layout *l, const pst_real *x, pst_real sigma, pst_real f
                       w->done);
     if (rc != PST_OK) return rc;
     rc = jacobian(l, x, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status, &w->capsule,
-                  w->tplus, w->tminus, w->cand_jac);
+                  w->tplus, w->tminus, w->cand_jac, w->jac_dth, w->jac_theta, w->jac_live);
     if (rc != PST_OK) return rc;
     for (i = 0; i < PST_METRIC_COUNT; i++) {
         res->metric_status[i] = w->status[i];
@@ -827,7 +827,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
         pst_real new_cost = cost;
         for (i = 0; i < n; i++) w->status[i] = PST_OK; /* rejected trials overwrote it */
         rc = jacobian(&lay, w->x, obs, n, w->angle, w->status, &w->capsule, w->tplus, w->tminus,
-                      w->jac);
+                      w->jac, w->jac_dth, w->jac_theta, w->jac_live);
         if (rc != PST_OK) return rc;
         normal_equations(w->jac, w->resid, n, np, w->a, w->g);
         if (lambda < PST_R(0.0)) {
@@ -900,7 +900,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     for (i = 0; i < n; i++) w->status[i] = PST_OK;
     x_to_model(&lay, w->x, &pf, &gf, &fxf);
     rc = jacobian(&lay, w->x, obs, n, w->angle, w->status, &w->capsule, w->tplus, w->tminus,
-                  w->jac);
+                  w->jac, w->jac_dth, w->jac_theta, w->jac_live);
     if (rc != PST_OK) return rc;
     normal_equations(w->jac, w->resid, n, np, w->a, w->g);
     out.rmse_deg = PST_M(sqrt)(cost / (pst_real)n);

@@ -34,7 +34,8 @@ PST_PREDICT_OUTPUTS = 2 * PST_SECTORS
 PST_PREDICT_MAX_METRICS = 32
 PST_PREDICT_MAX_TERMS = PST_PREDICT_MAX_METRICS + PST_SHAPE_MODES
 PST_CALIB_PARAMS = 13
-PST_CALIB_MAX_OBS = 128
+PST_CALIB_MAX_OBS = 160
+PST_CALIB_FIT_MAX = 14
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
 PST_MAP_FLEXIONS = 16
 PST_MAP_ADDUCTIONS = 5
@@ -124,16 +125,18 @@ def make_types(real):
         ("fitted_deg", real * NO), ("fitted_band_deg", real * NO),
         ("metric_deg", real * PST_METRIC_COUNT), ("metric_band_deg", real * PST_METRIC_COUNT),
         ("metric_status", C.c_int * PST_METRIC_COUNT), ("next", t["pst_calib_next"])])
+    NF = PST_CALIB_FIT_MAX
     t["pst_calibrate_work"] = s("pst_calibrate_work", [
-        ("capsule", t["pst_capsule"]), ("jac", real * (NO * NP))] +
+        ("capsule", t["pst_capsule"]), ("jac", real * (NO * NF))] +
         [(n, real * NO) for n in ("resid", "trial_angle", "angle", "tplus", "tminus")] +
         [("status", C.c_int * NO), ("done", C.c_int * NO),
          ("cand", t["pst_observation"] * PST_CALIB_CAND_POINTS),
          ("cand_angle", real * PST_CALIB_CAND_POINTS),
-         ("cand_jac", real * (PST_CALIB_CAND_POINTS * NP))] +
-        [(n, real * (NP * NP)) for n in ("a", "m", "v", "cov")] +
-        [(n, real * NP) for n in ("g", "x", "xt", "step", "eig")] +
-        [("staged", t["pst_calibrate_result"])])
+         ("cand_jac", real * (PST_CALIB_CAND_POINTS * NF))] +
+        [(n, real * (NF * NF)) for n in ("a", "m", "v", "cov")] +
+        [(n, real * NF) for n in ("g", "x", "xt", "step", "eig")] +
+        [("staged", t["pst_calibrate_result"]), ("jac_dth", real * NO), ("jac_theta", real * NO),
+         ("jac_live", C.c_int * NO)])
     # pst_implant.h
     t["pst_implant"] = s("pst_implant", [(n, real) for n in (
         "cup_inclination_deg", "cup_anteversion_deg", "stem_anteversion_deg", "neck_shaft_deg",
