@@ -188,10 +188,11 @@ static int torque_partials(const pst_capsule *cap, const pst_capsule_params *p, 
         pst_cross3(a, eb, cd); /* d(a x b)/dq */
         ab = pst_dot3(a, b);
         if (f->wraps && ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
-            pst_real sc = pst_norm3(c), em, mc, m[3];
+            pst_real sc = pst_norm3(c);
             len = f->tangent_origin + f->tangent_insertion +
                   f->radius * (PST_M(atan2)(sc, ab) - f->wrap_angle);
             if (sc > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm) {
+                pst_real em, mc, m[3];
                 m[0] = c[0] / sc;
                 m[1] = c[1] / sc;
                 m[2] = c[2] / sc;

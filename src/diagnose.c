@@ -121,7 +121,7 @@ static pst_real rss_of(const pst_observation *pts, unsigned n, const pst_real *f
  * PST_DIAG_MAX_FOLDS + 1 when there are more. */
 static int interior_flexions(const pst_observation *obs, unsigned n, pst_real *fl)
 {
-    pst_real lo = obs[0].flexion_deg, hi = obs[0].flexion_deg;
+    pst_real lo = obs[0].flexion_deg, hi = lo;
     unsigned i;
     int k, m = 0;
     for (i = 1; i < n; i++) {
@@ -151,9 +151,9 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                    int split, int folds, const pst_real *fl, int *model_ok, pst_diagnose_work *w)
 {
     int f, c, rc;
-    unsigned i, nt;
+    unsigned i;
     for (f = 0; f < folds; f++) { /* bound: folds <= PST_DIAG_MAX_FOLDS */
-        nt = 0;
+        unsigned nt = 0;
         for (i = 0; i < n; i++)
             if (!in_fold(&obs[i], i, split, f, fl)) w->train[nt++] = obs[i];
         for (c = -1; c < NC; c++) {

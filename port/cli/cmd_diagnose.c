@@ -302,7 +302,7 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
     }
     for (d = 0; d < PST_DOF_COUNT; d++) panels += s->dof[d].n > 0;
     for (i = 0; i < (unsigned)r->n_obs; i++) {
-        double v[3] = {(double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i],
+        const double v[3] = {(double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i],
                        (double)r->extended_fitted_deg[i]};
         int k;
         if ((double)obs[i].torque_Nm > tmax) tmax = (double)obs[i].torque_Nm;
