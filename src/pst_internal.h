@@ -86,7 +86,7 @@ PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_la
 /* pst_laxity_curve with an added linear rotational stiffness km >= 0 (N*m per
  * degree in the dof's direction): balances torque = capsule + km * angle.
  * km = 0 is pst_laxity_curve exactly. Same work bound. */
-int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                             const pst_real *torques, unsigned n, pst_real *angles, int *status);
 
 #endif /* PST_INTERNAL_H */

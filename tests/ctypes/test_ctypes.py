@@ -109,9 +109,11 @@ def make_types(real):
         ("n_out_of_bounds", C.c_int)])
     t["pst_observation"] = s("pst_observation", [("dof", C.c_int), ("flexion_deg", real),
                                                  ("torque_Nm", real), ("angle_deg", real)])
+    t["pst_effects"] = s("pst_effects", [(n, real) for n in (
+        "twist_deg", "neutral_offset_deg", "wrap_radius_mm", "matrix_stiffness_Nm_deg")])
     t["pst_calibrate_options"] = s("pst_calibrate_options", [
         ("fit_twist", C.c_int), ("side", C.c_int), ("max_iterations", C.c_int),
-        ("noise_deg", real)])
+        ("noise_deg", real), ("fit_effect", C.c_int), ("effects", t["pst_effects"])])
     t["pst_calib_next"] = s("pst_calib_next", [("kind", C.c_int), ("dof", C.c_int),
                                                ("flexion_deg", real), ("torque_Nm", real),
                                                ("gain", real), ("log_det_gain", real)])
@@ -124,7 +126,9 @@ def make_types(real):
         ("iterations", C.c_int), ("evaluations", C.c_int), ("converged", C.c_int),
         ("fitted_deg", real * NO), ("fitted_band_deg", real * NO),
         ("metric_deg", real * PST_METRIC_COUNT), ("metric_band_deg", real * PST_METRIC_COUNT),
-        ("metric_status", C.c_int * PST_METRIC_COUNT), ("next", t["pst_calib_next"])])
+        ("metric_status", C.c_int * PST_METRIC_COUNT), ("next", t["pst_calib_next"]),
+        ("effect", C.c_int), ("effects", t["pst_effects"]), ("effect_value", real),
+        ("effect_std_error", real), ("effect_determined", C.c_int)])
     NF = PST_CALIB_FIT_MAX
     t["pst_calibrate_work"] = s("pst_calibrate_work", [
         ("capsule", t["pst_capsule"]), ("jac", real * (NO * NF))] +
