@@ -208,7 +208,9 @@ QEMU := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
         -semihosting-config enable=on,target=native
 QEMU_TIMEOUT ?= 600
 QB := build/qemu
-QEMU_TEST_SRC := $(shell grep -L -E 'population.h|regress.h|stepwise.h|measured.h' tests/test_*.c)
+# test_diagnose is a host-side study (hundreds of calibrations): minutes under
+# qemu's emulation, so it runs on the host only
+QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -E 'population.h|regress.h|stepwise.h|measured.h' tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
 QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
