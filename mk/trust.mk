@@ -60,13 +60,15 @@ fuzz: $(FUZZ_BIN)
 	done
 
 # ---- valgrind memcheck ---------------------------------------------------------
-# Every test binary (incl. the corpus replays) and a few CLI runs; any error or leak fails.
+# Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.
 # Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
 memcheck:
 	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
+# test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
+# make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@set -e; for t in $(TEST_BIN); do \
+	@set -e; for t in $(filter-out %/test_diagnose,$(TEST_BIN)); do \
 	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
 	done; \
