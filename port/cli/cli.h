@@ -53,4 +53,10 @@ const char *cli_side_name(pst_side side);
 typedef enum cli_format { CLI_CSV = 0, CLI_JSON = 1 } cli_format;
 int cli_parse_format(const char *s, cli_format *format);
 
+/* The value of option --NAME at argv[*i] (which starts "--NAME"): after '='
+ * in the same argument, or the next argument (*i advances). 0, or -1 with
+ * "pst: CMD: --NAME needs a value". */
+int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *name,
+                     const char **out);
+
 #endif /* PST_CLI_CLI_H */

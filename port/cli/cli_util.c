@@ -98,3 +98,20 @@ int cli_parse_format(const char *s, cli_format *format)
     }
     return -1;
 }
+
+int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *name,
+                     const char **out)
+{
+    const char *arg = argv[*i] + 2;
+    size_t len = strlen(name);
+    if (arg[len] == '=') {
+        *out = arg + len + 1;
+        return 0;
+    }
+    if (*i + 1 >= argc) {
+        cli_error("%s: --%s needs a value", cmd, name);
+        return -1;
+    }
+    *out = argv[++*i];
+    return 0;
+}

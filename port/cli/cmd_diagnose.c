@@ -373,22 +373,6 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
     return 0;
 }
 
-static int value_of(int argc, char **argv, int *i, const char *name, const char **out)
-{
-    const char *arg = argv[*i] + 2;
-    size_t len = strlen(name);
-    if (arg[len] == '=') {
-        *out = arg + len + 1;
-        return 0;
-    }
-    if (*i + 1 >= argc) {
-        cli_error("diagnose: --%s needs a value", name);
-        return -1;
-    }
-    *out = argv[++*i];
-    return 0;
-}
-
 int cmd_diagnose(int argc, char **argv)
 {
     const char *path = NULL, *format = NULL, *svg = NULL;
@@ -410,13 +394,13 @@ int cmd_diagnose(int argc, char **argv)
                 cli_error("diagnose: --format given twice");
                 return CLI_EXIT_USAGE;
             }
-            if (value_of(argc, argv, &k, "format", &format) != 0) return CLI_EXIT_USAGE;
+            if (cli_option_value("diagnose", argc, argv, &k, "format", &format) != 0) return CLI_EXIT_USAGE;
         } else if (strcmp(a, "--svg") == 0 || strncmp(a, "--svg=", 6) == 0) {
             if (svg != NULL) {
                 cli_error("diagnose: --svg given twice");
                 return CLI_EXIT_USAGE;
             }
-            if (value_of(argc, argv, &k, "svg", &svg) != 0) return CLI_EXIT_USAGE;
+            if (cli_option_value("diagnose", argc, argv, &k, "svg", &svg) != 0) return CLI_EXIT_USAGE;
         } else if (strncmp(a, "--", 2) == 0 || path != NULL) {
             cli_error("diagnose: unexpected argument \"%s\" (see pst diagnose --help)", a);
             return CLI_EXIT_USAGE;

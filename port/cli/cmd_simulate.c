@@ -34,22 +34,6 @@ static double sim_normal(sim_rng *r)
     return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
 }
 
-static int value_of(int argc, char **argv, int *i, const char *name, const char **out)
-{
-    const char *arg = argv[*i] + 2;
-    size_t len = strlen(name);
-    if (arg[len] == '=') {
-        *out = arg + len + 1;
-        return 0;
-    }
-    if (*i + 1 >= argc) {
-        cli_error("simulate: --%s needs a value", name);
-        return -1;
-    }
-    *out = argv[++*i];
-    return 0;
-}
-
 static int is_opt(const char *a, const char *name)
 {
     size_t len = strlen(name);
@@ -209,7 +193,7 @@ int cmd_simulate(int argc, char **argv)
         name = names[o];
         if (dsts[o] == NULL) { /* --effect, repeatable */
             const char *v;
-            if (value_of(argc, argv, &k, name, &v) != 0) return CLI_EXIT_USAGE;
+            if (cli_option_value("simulate", argc, argv, &k, name, &v) != 0) return CLI_EXIT_USAGE;
             if (effect_arg(v, &fx, seen) != 0) return CLI_EXIT_USAGE;
             continue;
         }
@@ -218,7 +202,7 @@ int cmd_simulate(int argc, char **argv)
             cli_error("simulate: --%s given twice", name);
             return CLI_EXIT_USAGE;
         }
-        if (value_of(argc, argv, &k, name, dst) != 0) return CLI_EXIT_USAGE;
+        if (cli_option_value("simulate", argc, argv, &k, name, dst) != 0) return CLI_EXIT_USAGE;
     }
     if (side_s != NULL && cli_parse_side(side_s, &side) != 0) {
         cli_error("simulate: --side must be right or left, not \"%s\"", side_s);
