@@ -4,10 +4,30 @@
  *
  * Objective: the mean 5 N*m laxity of a Monte-Carlo population over Table 4.2
  * (stiffness SD 15 N/mm, pre-strain SD 0.05, normal truncated at +-1.96 SD,
- * fixed seed) against the six Chapter-4 population means, with each geometry
- * parameter kept inside a plausible anatomical box. Nelder-Mead, fixed budget.
+ * fixed seed) against the six Chapter-4 population means. Nelder-Mead with
+ * random restarts, fixed budget.
  *
- * usage: tune_nominal [ratio] [trials]   (ratio: use the PST_PRESTRAIN_RATIO reading)
+ * Anatomy is imposed on the attachment points, not on the parameters (which
+ * only bound the search), as penalties (Radiopaedia "hip joint capsule"; Gray's
+ * femoral neck ~5 cm):
+ *   - acetabular origin 22-38 mm from the head centre: the capsule arises
+ *     5-6 mm beyond the labrum, inferiorly from the transverse acetabular
+ *     ligament and the rim of the obturator foramen;
+ *   - femoral insertion 32-52 mm from the head centre: the base of the neck,
+ *     the intertrochanteric line in front, near the lesser trochanter below;
+ *   - free flexion: the mean specimen's capsule resists flexion with less than
+ *     0.5 N*m from 0 to 90 deg (neutral ab/adduction and rotation), the arc
+ *     every laxity test passes through. The six laxity means alone do not see
+ *     this: without it the search finds capsules that block flexion.
+ * Sector roles as the text reports them (Chapter 4 discussion, after
+ * Anantha Krishnan et al. 2023 and van Arkel et al. 2014): the dominant pair
+ * of sectors at 5 N*m for ER 0/90, IR 0/90, abduction 0/90, adduction 0/90 is
+ * 1&2, 1&6, 1&6, 4&5, 3&4, 1&2, 1&2, 2&3. On the mean specimen the named pair
+ * must carry at least ROLE_SHARE of the total sector force, else a penalty.
+ *
+ * usage: tune_nominal [offset|ratio] [trials] [restarts] [restart-seed]
+ *        (ratio: use the PST_PRESTRAIN_RATIO reading; the seed only moves the
+ *        random restarts, the population is the same)
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,13 +39,20 @@
 static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", "fem_perp",
                                 "fem_dist", "wrap_diam", "twist", "rim_shift_u", "rim_shift_v",
                                 "fem_shift_u", "fem_shift_v"};
-/* plausible anatomy: rim just beyond the labrum (acetabular diameter 46-60 mm,
- * rim plane up to 10 mm out of the head centre), insertion along the
- * intertrochanteric line from the greater to the lesser trochanter (superior-
- * inferior 30-70 mm, AP 20-44 mm, centre up to 15 mm below the neck axis),
- * dual-mobility liner 38-52 mm */
-static const double lo[NP] = {23, 23, -2, 15, 10, 18, 38, 33.5, -8, -8, -15, -10};
-static const double hi[NP] = {30, 30, 10, 35, 22, 40, 52, 33.5, 8, 8, 10, 10};
+/* search box (anatomy is checked on the points, see above); dual-mobility
+ * liner 36-52 mm */
+static const double lo[NP] = {18, 18, -5, 10, 5, 12, 36, 33.5, -16, -16, -22, -16};
+static const double hi[NP] = {36, 36, 18, 40, 26, 46, 52, 33.5, 16, 16, 16, 16};
+#define RIM_MIN_MM 22.0
+#define RIM_MAX_MM 38.0
+#define FEM_MIN_MM 32.0
+#define FEM_MAX_MM 52.0
+#define FREE_FLEXION_NM 0.5
+#define ROLE_SHARE 0.5
+#define ROLE_WEIGHT 20.0
+/* dof (0 ir, 1 er, 2 ad, 3 ab), flexion index (0 = 0 deg, 4 = 90 deg), the pair (1-based) */
+static const int roles[8][4] = {{1, 0, 1, 2}, {1, 4, 1, 6}, {0, 0, 1, 6}, {0, 4, 4, 5},
+                                {3, 0, 3, 4}, {3, 4, 1, 2}, {2, 0, 1, 2}, {2, 4, 2, 3}};
 /* twist is not tuned: fixed at the Table 3.1 mean (33.5 deg), the documented nominal */
 /* targets: ER0, ER90, IR0, IR90, AB0, AB90 (5 N*m) and their SDs */
 static const double target[6] = {25.2, 47.5, 35.7, 22.5, 32.5, 54.4};
@@ -94,6 +121,65 @@ static void make_geometry(const double *x, pst_geometry *g)
     }
 }
 
+static double outside(double d, double a, double b)
+{
+    return d < a ? a - d : (d > b ? d - b : 0.0);
+}
+
+/* squared distance (mm, N*m) by which the geometry leaves the anatomy above */
+static double anatomy_penalty(const pst_geometry *g, int verbose)
+{
+    pst_capsule_params p;
+    pst_capsule cap;
+    double pen = 0, rim_lo = 1e9, rim_hi = 0, fem_lo = 1e9, fem_hi = 0, flex_max = 0;
+    int i, k, f;
+    pst_capsule_params_nominal(&p);
+    if (pst_capsule_init(&cap, &p, g, PST_SIDE_RIGHT) != PST_OK) return 1e9;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) {
+        double ro = 0, fi = 0;
+        for (k = 0; k < 3; k++) {
+            ro += (double)cap.fibre[i].origin[k] * cap.fibre[i].origin[k];
+            fi += (double)cap.fibre[i].insertion[k] * cap.fibre[i].insertion[k];
+        }
+        ro = sqrt(ro);
+        fi = sqrt(fi);
+        rim_lo = fmin(rim_lo, ro); rim_hi = fmax(rim_hi, ro);
+        fem_lo = fmin(fem_lo, fi); fem_hi = fmax(fem_hi, fi);
+        pen += pow(outside(ro, RIM_MIN_MM, RIM_MAX_MM), 2) + pow(outside(fi, FEM_MIN_MM, FEM_MAX_MM), 2);
+    }
+    for (f = 0; f <= 90; f += 10) {
+        pst_pose q = {0, 0, 0};
+        pst_capsule_load load;
+        q.flexion_deg = (pst_real)f;
+        if (pst_capsule_load_at(&cap, &q, &load) != PST_OK) return 1e9;
+        flex_max = fmax(flex_max, fabs((double)load.flexion_Nm));
+    }
+    pen += 100 * pow(outside(flex_max, 0, FREE_FLEXION_NM), 2);
+    {
+        pst_laxity_metrics m;
+        if (pst_laxity_metrics_eval(&cap, &m) != PST_OK) return 1e9;
+        for (i = 0; i < 8; i++) {
+            int idx = (roles[i][0] * 5 + roles[i][1]) * 2 + 1;
+            pst_real force[PST_SECTORS];
+            double total = 0, share;
+            pst_pose q;
+            if (m.status[idx] != PST_OK) { pen += ROLE_WEIGHT; continue; }
+            if (pst_dof_pose((pst_dof)roles[i][0], pst_metric_flexion_deg[roles[i][1]], m.angle_deg[idx], &q) != PST_OK ||
+                pst_capsule_sector_forces(&cap, &q, force) != PST_OK) return 1e9;
+            for (k = 0; k < PST_SECTORS; k++) total += force[k];
+            share = total > 0 ? (force[roles[i][2] - 1] + force[roles[i][3] - 1]) / total : 0;
+            pen += ROLE_WEIGHT * pow(outside(share, ROLE_SHARE, 1.0), 2);
+            if (verbose) printf("  %s %2.0f deg: sectors %d&%d carry %3.0f %%\n",
+                                pst_dof_name((pst_dof)roles[i][0]), (double)pst_metric_flexion_deg[roles[i][1]],
+                                roles[i][2], roles[i][3], 100 * share);
+        }
+    }
+    if (verbose)
+        printf("  origin %.1f-%.1f mm, insertion %.1f-%.1f mm from the head centre, "
+               "flexion torque 0..90 deg <= %.2f N*m\n", rim_lo, rim_hi, fem_lo, fem_hi, flex_max);
+    return pen;
+}
+
 /* population means of the six targets; returns the objective */
 static double evaluate(const double *x, double means[6], int verbose)
 {
@@ -103,6 +189,8 @@ static double evaluate(const double *x, double means[6], int verbose)
     for (j = 0; j < NP; j++)
         if (x[j] < lo[j] || x[j] > hi[j]) obj += 100 * pow(x[j] < lo[j] ? lo[j] - x[j] : x[j] - hi[j], 2);
     make_geometry(x, &g);
+    obj += anatomy_penalty(&g, verbose);
+    if (obj >= 1e9) return 1e9;
     for (t = 0; t < ntrials; t++) {
         pst_capsule cap;
         pst_laxity_metrics m;
@@ -188,7 +276,7 @@ static void nelder_mead(double *x0, double step, int iters)
 
 int main(int argc, char **argv)
 {
-    double x[NP] = {30, 29.75, 10, 29, 11.5, 33, 41, 33.5, -8, 4.4, -11.5, -1.8}, m[6], best[NP], fbest = 1e30;
+    double x[NP] = {25.7, 20.2, 16.1, 25.3, 14.0, 33.5, 44.9, 33.5, -8.7, 1.8, -13.0, -5.5}, m[6], best[NP], fbest = 1e30;
     int t, s, start, restarts = 6;
     if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
     if (argc > 2) ntrials = atoi(argv[2]);
@@ -204,6 +292,7 @@ int main(int argc, char **argv)
     printf("start:\n");
     evaluate(x, m, 1);
     if (argc > 3) restarts = atoi(argv[3]);
+    if (argc > 4) rng ^= (unsigned long long)strtoull(argv[4], NULL, 10) * 0x9E3779B97F4A7C15ull;
     for (start = 0; start < restarts; start++) {
         double f;
         int j;
