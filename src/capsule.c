@@ -98,31 +98,28 @@ static void place_centre(pst_ellipse *e, pst_real offset, pst_real du, pst_real 
 
 /*
  * Nominal specimen (README "Nominal specimen"): Table 4.1 mean orientations;
- * sizes and positions chosen by tools/tune_nominal.c so that the Table 4.2
- * population approaches the Chapter-4 population laxity, with the attachment
- * points kept where the capsule attaches (origin 22-38 mm, insertion 32-52 mm
- * from the head centre), flexion from 0 to 90 deg left free and the sector
- * roles the text reports weighed in. The rim: 51.4 x 40.4 mm, its plane
- * 16.1 mm out of the head centre, shifted 8.7 mm inferior and 1.8 mm
- * anterior. The insertion: 50.6 mm superior-inferior (greater to lesser
- * trochanter) by 28 mm antero-posterior, 33.5 mm down the neck, its centre
- * 13 mm below and 5.5 mm behind the neck axis. Wrapped sphere: a 44.9 mm
- * dual-mobility liner.
+ * sizes and positions chosen by tools/tune_nominal.c inside a plausible
+ * anatomical box so that the Table 4.2 population approaches the Chapter-4
+ * population laxity. The rim: 60 x 60 mm just beyond the labrum, its plane
+ * 10 mm out of the head centre, shifted 8 mm inferior and 4.3 mm anterior.
+ * The insertion: 56 mm superior-inferior (greater to lesser trochanter) by
+ * 20 mm antero-posterior, 33.3 mm down the neck, its centre 11.1 mm below
+ * the neck axis. Wrapped sphere: a 38 mm dual-mobility liner.
  */
 void pst_geometry_nominal(pst_geometry *g)
 {
     if (g == NULL) return;
     g->rim.inclination_deg = PST_R(137.9);
     g->rim.version_deg = PST_R(18.5);
-    g->rim.semi_ref = PST_R(25.7);
-    g->rim.semi_perp = PST_R(20.2);
-    place_centre(&g->rim, PST_R(16.1), PST_R(-8.7), PST_R(1.8));
+    g->rim.semi_ref = PST_R(29.9);
+    g->rim.semi_perp = PST_R(30.0);
+    place_centre(&g->rim, PST_R(10.0), PST_R(-8.0), PST_R(4.3));
     g->femoral.inclination_deg = PST_R(124.1);
     g->femoral.version_deg = PST_R(0.0);
-    g->femoral.semi_ref = PST_R(25.3);
-    g->femoral.semi_perp = PST_R(14.0);
-    place_centre(&g->femoral, PST_R(33.5), PST_R(-13.0), PST_R(-5.5));
-    g->wrap_diameter = PST_R(44.9);
+    g->femoral.semi_ref = PST_R(28.0);
+    g->femoral.semi_perp = PST_R(10.0);
+    place_centre(&g->femoral, PST_R(33.3), PST_R(-11.1), PST_R(-1.3));
+    g->wrap_diameter = PST_R(38.0);
 }
 
 static void ellipse_point(const pst_ellipse *e, const pst_real u[3], const pst_real v[3],

@@ -418,6 +418,7 @@ static void test_errors(void)
     pst_calibrate_options opt;
     pst_calibrate_result before;
     unsigned bad_obs = 99;
+    int j;
     pst_geometry_nominal(&g);
     pst_capsule_params_nominal(&nominal);
     memset(&result, 0x5a, sizeof result);
@@ -470,16 +471,14 @@ static void test_errors(void)
     opt.fit_twist = 0;
     opt.side = 2;
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_ARG);
-    /* a torque the start capsule cannot reach within the searched range */
+    /* a torque the start capsule cannot reach within the searched range: a
+     * start at the fit box's softest stiffness holds no 10 N*m anywhere */
     memcpy(q, o, sizeof q);
     q[1].torque_Nm = PST_TORQUE_MAX_NM;
-    q[1].flexion_deg = PST_R(0.0);
-    q[1].dof = PST_DOF_AB;
-    {
-        int rc = pst_calibrate(&g, &nominal, q, 2, NULL, &work, &result, &bad_obs);
-        CHECK(rc == PST_E_UNREACHED || rc == PST_OK);
-        if (rc == PST_E_UNREACHED) CHECK(bad_obs == 1);
-    }
+    bad = nominal;
+    for (j = 0; j < PST_SECTORS; j++) bad.stiffness[j] = PST_CALIB_K_MIN;
+    CHECK_RC(pst_calibrate(&g, &bad, q, 2, NULL, &work, &result, &bad_obs), PST_E_UNREACHED);
+    CHECK(bad_obs == 1);
     CHECK(memcmp(&before, &result, sizeof result) == 0); /* untouched on every error */
     /* sensitivity errors */
     {

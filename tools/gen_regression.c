@@ -85,7 +85,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (rg_dataset(RG_TRIALS, seed, trials, &excluded) != 0) return 1;
-    fprintf(stderr, "  dataset: %d trials, %u excluded (a metric unreached or preloaded)\n", RG_TRIALS, excluded);
+    fprintf(stderr, "  dataset: %d trials, %u excluded (an attachment inside the head, or a metric unreached or preloaded)\n", RG_TRIALS, excluded);
     for (s = 1; s <= PST_TRAINING_SETS; s++) {
         unsigned used, failed, k;
         double mean, sd, terms = 0;

@@ -5,28 +5,40 @@
  * Objective: the mean 5 N*m laxity of a Monte-Carlo population over Table 4.2
  * (stiffness SD 15 N/mm, pre-strain SD 0.05, normal truncated at +-1.96 SD,
  * fixed seed) against the six Chapter-4 population means. Nelder-Mead with
- * random restarts, fixed budget.
+ * random restarts, fixed budget. Table 4.1 mean orientations are fixed.
  *
- * Anatomy is imposed on the attachment points, not on the parameters (which
- * only bound the search), as penalties (Radiopaedia "hip joint capsule"; Gray's
- * femoral neck ~5 cm):
- *   - acetabular origin 22-38 mm from the head centre: the capsule arises
- *     5-6 mm beyond the labrum, inferiorly from the transverse acetabular
- *     ligament and the rim of the obturator foramen;
- *   - femoral insertion 32-52 mm from the head centre: the base of the neck,
- *     the intertrochanteric line in front, near the lesser trochanter below;
- *   - free flexion: the mean specimen's capsule resists flexion with less than
- *     0.5 N*m from 0 to 90 deg (neutral ab/adduction and rotation), the arc
- *     every laxity test passes through. The six laxity means alone do not see
- *     this: without it the search finds capsules that block flexion.
- * Sector roles as the text reports them (Chapter 4 discussion, after
- * Anantha Krishnan et al. 2023 and van Arkel et al. 2014): the dominant pair
- * of sectors at 5 N*m for ER 0/90, IR 0/90, abduction 0/90, adduction 0/90 is
- * 1&2, 1&6, 1&6, 4&5, 3&4, 1&2, 1&2, 2&3. On the mean specimen the named pair
- * must carry at least ROLE_SHARE of the total sector force, else a penalty.
+ * The default search box is the one behind the shipped nominal: rim just
+ * beyond the labrum (acetabular diameter 46-60 mm), its plane at most 10 mm
+ * lateral of the head centre (the acetabulum covers about a hemisphere),
+ * insertion along the intertrochanteric line (superior-inferior 30-70 mm,
+ * AP 20-44 mm, centre up to 15 mm below the neck axis), dual-mobility liner
+ * 38-52 mm. --wide opens every bound (rim plane up to 18 mm out, shifts to
+ * +-16 mm, liner fixed at 38 mm: a larger one swallows the attachments of the
+ * smaller shape-model hips).
  *
- * usage: tune_nominal [offset|ratio] [trials] [restarts] [restart-seed]
- *        (ratio: use the PST_PRESTRAIN_RATIO reading; the seed only moves the
+ * --constrained adds, as penalties, what the six means cannot see (always
+ * printed for the start and the results):
+ *   - attachment points where the capsule attaches (Radiopaedia "hip joint
+ *     capsule"; Gray's femoral neck ~5 cm): origin 22-38 mm from the head
+ *     centre (5-6 mm beyond the labrum; inferiorly the transverse acetabular
+ *     ligament and the obturator rim), insertion 32-52 mm (the neck base, the
+ *     intertrochanteric line, near the lesser trochanter below);
+ *   - free flexion: the mean specimen resists flexion with less than 0.5 N*m
+ *     from 0 to 90 deg at neutral ab/adduction and rotation (otherwise the
+ *     search finds capsules that block flexion);
+ *   - sector roles as the text reports them (Chapter 4 discussion, after
+ *     Anantha Krishnan et al. 2023 and van Arkel et al. 2014): the dominant
+ *     pair at 5 N*m for ER 0/90, IR 0/90, abduction 0/90, adduction 0/90 is
+ *     1&2, 1&6, 1&6, 4&5, 3&4, 1&2, 1&2, 2&3; on the mean specimen the named
+ *     pair must carry at least ROLE_SHARE of the sector force;
+ *   - the capsule wraps the liner: at one of those eight equilibria a fibre of
+ *     the dominant pair touches it (else a penalty on the clearance, mm).
+ * --twist-free searches the twist over the Table 3.1 range (18.7-63.9 deg)
+ * instead of fixing it at the nominal 33.5 deg.
+ *
+ * usage: tune_nominal [--wide] [--constrained] [--twist-free]
+ *                     [offset|ratio] [trials] [restarts] [restart-seed]
+ *        (ratio: the PST_PRESTRAIN_RATIO reading; the seed moves only the
  *        random restarts, the population is the same)
  */
 #include <stdio.h>
@@ -39,10 +51,12 @@
 static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", "fem_perp",
                                 "fem_dist", "wrap_diam", "twist", "rim_shift_u", "rim_shift_v",
                                 "fem_shift_u", "fem_shift_v"};
-/* search box (anatomy is checked on the points, see above); dual-mobility
- * liner 36-52 mm */
-static const double lo[NP] = {18, 18, -5, 10, 5, 12, 36, 33.5, -16, -16, -22, -16};
-static const double hi[NP] = {36, 36, 18, 40, 26, 46, 52, 33.5, 16, 16, 16, 16};
+/* search boxes (see the header) */
+static double lo[NP] = {23, 23, -2, 15, 10, 18, 38, 33.5, -8, -8, -15, -10};
+static double hi[NP] = {30, 30, 10, 35, 22, 40, 52, 33.5, 8, 8, 10, 10};
+static const double wide_lo[NP] = {18, 18, -5, 10, 5, 12, 38, 33.5, -16, -16, -22, -16};
+static const double wide_hi[NP] = {36, 36, 18, 40, 26, 46, 38, 33.5, 16, 16, 16, 16};
+static int constrained = 0;
 #define RIM_MIN_MM 22.0
 #define RIM_MAX_MM 38.0
 #define FEM_MIN_MM 32.0
@@ -50,10 +64,11 @@ static const double hi[NP] = {36, 36, 18, 40, 26, 46, 52, 33.5, 16, 16, 16, 16};
 #define FREE_FLEXION_NM 0.5
 #define ROLE_SHARE 0.5
 #define ROLE_WEIGHT 20.0
+#define WRAP_WEIGHT 1.0
 /* dof (0 ir, 1 er, 2 ad, 3 ab), flexion index (0 = 0 deg, 4 = 90 deg), the pair (1-based) */
 static const int roles[8][4] = {{1, 0, 1, 2}, {1, 4, 1, 6}, {0, 0, 1, 6}, {0, 4, 4, 5},
                                 {3, 0, 3, 4}, {3, 4, 1, 2}, {2, 0, 1, 2}, {2, 4, 2, 3}};
-/* twist is not tuned: fixed at the Table 3.1 mean (33.5 deg), the documented nominal */
+/* twist is not tuned unless --twist-free: fixed at the Table 3.1 mean (33.5 deg), the documented nominal */
 /* targets: ER0, ER90, IR0, IR90, AB0, AB90 (5 N*m) and their SDs */
 static const double target[6] = {25.2, 47.5, 35.7, 22.5, 32.5, 54.4};
 static const double tsd[6] = {11.3, 6.1, 6.7, 20.0, 5.8, 6.1};
@@ -126,6 +141,36 @@ static double outside(double d, double a, double b)
     return d < a ? a - d : (d > b ? d - b : 0.0);
 }
 
+/* smallest distance, less the liner radius, from the head centre to the
+ * straight path of any fibre of sectors a, b at a pose (<= 0: it wraps) */
+static double pair_clearance(const pst_capsule *cap, const pst_pose *q, int a, int b)
+{
+    pst_real r[9];
+    double best = 1e9;
+    int i, k;
+    if (pst_pose_rotation(q, PST_SIDE_RIGHT, r) != PST_OK) return 1e9;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) {
+        const pst_fibre *f = &cap->fibre[i];
+        double o[3], p[3], d[3], t, dd = 0, od = 0, c[3], dist = 0;
+        int s = i / PST_FIBRES_PER_SECTOR;
+        if (s != a && s != b) continue;
+        for (k = 0; k < 3; k++) {
+            o[k] = f->origin[k];
+            p[k] = r[3 * k] * f->insertion[0] + r[3 * k + 1] * f->insertion[1] + r[3 * k + 2] * f->insertion[2];
+            d[k] = p[k] - o[k];
+            dd += d[k] * d[k];
+            od += o[k] * d[k];
+        }
+        t = dd > 0 ? fmin(1.0, fmax(0.0, -od / dd)) : 0.0;
+        for (k = 0; k < 3; k++) {
+            c[k] = o[k] + t * d[k];
+            dist += c[k] * c[k];
+        }
+        best = fmin(best, sqrt(dist) - cap->wrap_radius);
+    }
+    return best;
+}
+
 /* squared distance (mm, N*m) by which the geometry leaves the anatomy above */
 static double anatomy_penalty(const pst_geometry *g, int verbose)
 {
@@ -157,6 +202,7 @@ static double anatomy_penalty(const pst_geometry *g, int verbose)
     pen += 100 * pow(outside(flex_max, 0, FREE_FLEXION_NM), 2);
     {
         pst_laxity_metrics m;
+        double clearance = 1e9;
         if (pst_laxity_metrics_eval(&cap, &m) != PST_OK) return 1e9;
         for (i = 0; i < 8; i++) {
             int idx = (roles[i][0] * 5 + roles[i][1]) * 2 + 1;
@@ -167,12 +213,15 @@ static double anatomy_penalty(const pst_geometry *g, int verbose)
             if (pst_dof_pose((pst_dof)roles[i][0], pst_metric_flexion_deg[roles[i][1]], m.angle_deg[idx], &q) != PST_OK ||
                 pst_capsule_sector_forces(&cap, &q, force) != PST_OK) return 1e9;
             for (k = 0; k < PST_SECTORS; k++) total += force[k];
+            clearance = fmin(clearance, pair_clearance(&cap, &q, roles[i][2] - 1, roles[i][3] - 1));
             share = total > 0 ? (force[roles[i][2] - 1] + force[roles[i][3] - 1]) / total : 0;
             pen += ROLE_WEIGHT * pow(outside(share, ROLE_SHARE, 1.0), 2);
             if (verbose) printf("  %s %2.0f deg: sectors %d&%d carry %3.0f %%\n",
                                 pst_dof_name((pst_dof)roles[i][0]), (double)pst_metric_flexion_deg[roles[i][1]],
                                 roles[i][2], roles[i][3], 100 * share);
         }
+        if (verbose) printf("  closest dominant-sector fibre passes %.2f mm outside the liner\n", clearance);
+        pen += WRAP_WEIGHT * pow(outside(clearance, -1e9, 0.0), 2);
     }
     if (verbose)
         printf("  origin %.1f-%.1f mm, insertion %.1f-%.1f mm from the head centre, "
@@ -189,8 +238,11 @@ static double evaluate(const double *x, double means[6], int verbose)
     for (j = 0; j < NP; j++)
         if (x[j] < lo[j] || x[j] > hi[j]) obj += 100 * pow(x[j] < lo[j] ? lo[j] - x[j] : x[j] - hi[j], 2);
     make_geometry(x, &g);
-    obj += anatomy_penalty(&g, verbose);
-    if (obj >= 1e9) return 1e9;
+    {
+        double pen = anatomy_penalty(&g, verbose);
+        if (pen >= 1e9) return 1e9;
+        if (constrained) obj += pen;
+    }
     for (t = 0; t < ntrials; t++) {
         pst_capsule cap;
         pst_laxity_metrics m;
@@ -276,8 +328,25 @@ static void nelder_mead(double *x0, double step, int iters)
 
 int main(int argc, char **argv)
 {
-    double x[NP] = {25.7, 20.2, 16.1, 25.3, 14.0, 33.5, 44.9, 33.5, -8.7, 1.8, -13.0, -5.5}, m[6], best[NP], fbest = 1e30;
-    int t, s, start, restarts = 6;
+    /* start: the shipped nominal (pst_geometry_nominal) */
+    double x[NP] = {29.9, 30.0, 10, 28.0, 10.0, 33.3, 38, 33.5, -8, 4.3, -11.1, -1.3}, m[6], best[NP], fbest = 1e30;
+    int t, s, start, restarts = 6, a = 1;
+    for (; a < argc && strncmp(argv[a], "--", 2) == 0; a++) {
+        if (strcmp(argv[a], "--wide") == 0) {
+            memcpy(lo, wide_lo, sizeof lo);
+            memcpy(hi, wide_hi, sizeof hi);
+        } else if (strcmp(argv[a], "--constrained") == 0) {
+            constrained = 1;
+        } else if (strcmp(argv[a], "--twist-free") == 0) {
+            lo[7] = 18.7;
+            hi[7] = 63.9;
+        } else {
+            fprintf(stderr, "tune_nominal: unknown option %s\n", argv[a]);
+            return 2;
+        }
+    }
+    argc -= a - 1;
+    argv += a - 1;
     if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
     if (argc > 2) ntrials = atoi(argv[2]);
     trials = calloc((size_t)ntrials, sizeof *trials);
@@ -296,8 +365,13 @@ int main(int argc, char **argv)
     for (start = 0; start < restarts; start++) {
         double f;
         int j;
-        if (start > 0)
-            for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * urand();
+        if (start > 0) {
+            /* a random start that builds a capsule (most of the box does not) */
+            int tries = 0;
+            do {
+                for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * urand();
+            } while (evaluate(x, m, 0) >= 1e9 && ++tries < 1000);
+        }
         nelder_mead(x, 0.2, 250);
         nelder_mead(x, 0.05, 250);
         printf("restart %d:\n", start);

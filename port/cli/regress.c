@@ -19,6 +19,14 @@ void rg_set_masks(int set, int *dof_mask, int *flexion_mask)
 }
 
 /* Stratified truncated-normal scores, as pop_sample does for the 12 inputs. */
+/* the sphere every trial wraps: the nominal specimen's */
+static pst_real nominal_wrap_diameter(void)
+{
+    pst_geometry g;
+    pst_geometry_nominal(&g);
+    return g.wrap_diameter;
+}
+
 static int sample_scores(unsigned n, uint64_t seed, rg_trial *out)
 {
     unsigned *perm = malloc(sizeof *perm * n), i;
@@ -61,7 +69,7 @@ int rg_dataset(unsigned n, uint64_t seed, rg_trial *out, unsigned *excluded)
         out[i].params = p[i];
         out[i].ok = 0;
         for (k = 0; k < PST_METRIC_COUNT; k++) out[i].metric[k] = (pst_real)0;
-        if ((rc = pst_shape_geometry(out[i].pcs, (pst_real)RG_WRAP_DIAMETER_MM, &g)) != PST_OK ||
+        if ((rc = pst_shape_geometry(out[i].pcs, nominal_wrap_diameter(), &g)) != PST_OK ||
             (rc = pst_capsule_init(&cap, &p[i], &g, PST_SIDE_RIGHT)) != PST_OK) {
             /* an attachment inside the wrapped head: no capsule to simulate */
             if (rc == PST_E_INSIDE) {
@@ -182,7 +190,7 @@ int rg_validate(const pst_regression_set *model, const rg_trial *trials, unsigne
             return -1;
         }
         if (pr.n_out_of_bounds > 0 ||
-            pst_shape_geometry(trials[t].pcs, (pst_real)RG_WRAP_DIAMETER_MM, &g) != PST_OK ||
+            pst_shape_geometry(trials[t].pcs, nominal_wrap_diameter(), &g) != PST_OK ||
             pst_capsule_init(&cap, &pr.params, &g, PST_SIDE_RIGHT) != PST_OK ||
             pst_laxity_metrics_eval(&cap, &m) != PST_OK) {
             (*failed)++;

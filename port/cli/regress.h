@@ -10,7 +10,7 @@
  *   - PC1..PC4: the same stratified scheme with an RNG seeded RG_SEED + 1,
  *     standard normal truncated to +-2 SD ("PC scores within +-2.0 SD").
  *   Twist stays at PST_NOMINAL_TWIST_DEG (Table 4.2 has none); right hip;
- *   wrap diameter RG_WRAP_DIAMETER_MM. Each trial: pst_shape_geometry for its
+ *   the nominal wrap diameter (pst_geometry_nominal). Each trial: pst_shape_geometry for its
  *   scores, pst_capsule_init, the 40 metrics (pst_laxity_metrics_eval).
  *   A trial whose geometry puts an attachment inside the wrapped head
  *   (PST_E_INSIDE), or with any metric not PST_OK (unreached within the solver
@@ -28,7 +28,6 @@
 #define RG_TRIALS 500
 #define RG_TRAIN 450
 #define RG_SEED 20240037u
-#define RG_WRAP_DIAMETER_MM 38.0
 
 typedef struct rg_trial {
     pst_capsule_params params;

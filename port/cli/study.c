@@ -231,12 +231,13 @@ static const double table41[9][4] = {
 
 int study_shape(const pst_real *pcs, cli_format format)
 {
-    pst_geometry g[9];
+    pst_geometry g[9], nominal;
     pst_real s[9][PST_SHAPE_MODES];
     char label[9][24];
     const pst_shape_info *info = pst_shape_table_info();
     int rows = pcs ? 1 : 9, r, j, rc;
     double worst = 0;
+    pst_geometry_nominal(&nominal);
     for (r = 0; r < rows; r++) {
         for (j = 0; j < PST_SHAPE_MODES; j++) s[r][j] = pcs ? pcs[j] : PST_R(0.0);
         if (pcs) snprintf(label[r], 24, "pcs");
@@ -245,7 +246,7 @@ int study_shape(const pst_real *pcs, cli_format format)
             s[r][(r - 1) / 2] = (r % 2) ? PST_R(2.0) : PST_R(-2.0);
             snprintf(label[r], 24, "pc%d%s", (r - 1) / 2 + 1, (r % 2) ? "+2sd" : "-2sd");
         }
-        if ((rc = pst_shape_geometry(s[r], PST_R(38.0), &g[r])) != PST_OK) {
+        if ((rc = pst_shape_geometry(s[r], nominal.wrap_diameter, &g[r])) != PST_OK) {
             cli_error("shape: %s", pst_strerror(rc));
             return CLI_EXIT_DATA;
         }
