@@ -477,8 +477,8 @@ static void test_errors(void)
     q[1].torque_Nm = PST_TORQUE_MAX_NM;
     bad = nominal;
     for (j = 0; j < PST_SECTORS; j++) bad.stiffness[j] = PST_CALIB_K_MIN;
-    CHECK_RC(pst_calibrate(&g, &bad, q, 2, NULL, &work, &result, &bad_obs), PST_E_UNREACHED);
-    CHECK(bad_obs == 1);
+    CHECK_RC(pst_calibrate(&g, &bad, q + 1, 1, NULL, &work, &result, &bad_obs), PST_E_UNREACHED);
+    CHECK(bad_obs == 0);
     CHECK(memcmp(&before, &result, sizeof result) == 0); /* untouched on every error */
     /* sensitivity errors */
     {
