@@ -4,6 +4,7 @@
 #define PST_CLI_CLI_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include "pst.h"
 
@@ -58,5 +59,21 @@ int cli_parse_format(const char *s, cli_format *format);
  * "pst: CMD: --NAME needs a value". */
 int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *name,
                      const char **out);
+
+/* Line reader shared by the CSV readers (params, implant, measured data):
+ * each line without its LF / CRLF, a UTF-8 byte-order mark dropped from the
+ * first, blanks trimmed. cli_lines_next returns 1 with *line set, 0 at the end
+ * of the input, -1 after reporting "NAME:LINE: line contains a NUL byte" or
+ * "NAME: read error: ...". lineno is the number of the line returned last. */
+typedef struct cli_lines {
+    FILE *in;
+    const char *name;
+    char *buf;
+    size_t cap;
+    unsigned long lineno;
+} cli_lines;
+void cli_lines_open(cli_lines *r, FILE *in, const char *name);
+int cli_lines_next(cli_lines *r, char **line);
+void cli_lines_close(cli_lines *r);
 
 #endif /* PST_CLI_CLI_H */

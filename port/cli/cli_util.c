@@ -1,4 +1,4 @@
-/* cli_util.c - error reporting, strict number parsing, names. See cli.h. */
+/* cli_util.c - error reporting, strict number parsing, names, the line reader. See cli.h. */
 #include "cli.h"
 
 #include <errno.h>
@@ -114,4 +114,49 @@ int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char 
     }
     *out = argv[++*i];
     return 0;
+}
+
+void cli_lines_open(cli_lines *r, FILE *in, const char *name)
+{
+    r->in = in;
+    r->name = name;
+    r->buf = NULL;
+    r->cap = 0;
+    r->lineno = 0;
+    errno = 0;
+}
+
+int cli_lines_next(cli_lines *r, char **line)
+{
+    ssize_t len = getline(&r->buf, &r->cap, r->in);
+    char *s;
+    size_t n;
+    if (len < 0) {
+        if (ferror(r->in)) {
+            cli_error("%s: read error: %s", r->name, strerror(errno != 0 ? errno : EIO));
+            return -1;
+        }
+        return 0;
+    }
+    s = r->buf;
+    n = (size_t)len;
+    r->lineno++;
+    if (strlen(s) != n) {
+        cli_error("%s:%lu: line contains a NUL byte", r->name, r->lineno);
+        return -1;
+    }
+    if (n > 0 && s[n - 1] == '\n') s[--n] = '\0';
+    if (n > 0 && s[n - 1] == '\r') s[--n] = '\0';
+    if (r->lineno == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
+        (unsigned char)s[2] == 0xBF)
+        s += 3;
+    *line = cli_trim(s);
+    return 1;
+}
+
+void cli_lines_close(cli_lines *r)
+{
+    free(r->buf);
+    r->buf = NULL;
+    r->cap = 0;
 }

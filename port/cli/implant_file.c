@@ -128,41 +128,23 @@ int imp_read_file(const char *path, pst_implant *im)
 
 int imp_read_stream(FILE *in, const char *path, pst_implant *im)
 {
-    unsigned long seen[NIKEYS], lineno = 0;
-    char *buf = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    int first = 1, rc = 0, i;
+    unsigned long seen[NIKEYS];
+    cli_lines r;
+    char *line;
+    int first = 1, rc = 0, got, i;
     for (i = 0; i < NIKEYS; i++) seen[i] = 0;
     pst_implant_nominal(im);
-    errno = 0;
-    while ((len = getline(&buf, &cap, in)) >= 0) {
-        char *line = buf;
-        size_t n = (size_t)len;
-        lineno++;
-        if (strlen(buf) != n) {
-            cli_error("%s:%lu: line contains a NUL byte", path, lineno);
-            rc = -1;
-            break;
-        }
-        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
-        if (n > 0 && line[n - 1] == '\r') line[--n] = '\0';
-        if (lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
-            (unsigned char)line[2] == 0xBF)
-            line += 3;
-        line = cli_trim(line);
+    cli_lines_open(&r, in, path);
+    while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0' || *line == '#') continue;
-        if (parse_line(line, path, lineno, im, seen, first) != 0) {
+        if (parse_line(line, path, r.lineno, im, seen, first) != 0) {
             rc = -1;
             break;
         }
         first = 0;
     }
-    if (rc == 0 && ferror(in)) {
-        cli_error("%s: read error: %s", path, strerror(errno != 0 ? errno : EIO));
-        rc = -1;
-    }
-    free(buf);
+    if (got < 0) rc = -1;
+    cli_lines_close(&r);
     if (rc == 0 && (i = pst_implant_check(im)) != PST_OK) {
         cli_error("%s: implant refused: %s (neck_diameter_mm <= 0.8 head_diameter_mm; dual "
                   "mobility: outer_diameter_mm >= head_diameter_mm + 8; lipped: lip must leave "

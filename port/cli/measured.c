@@ -158,35 +158,19 @@ static int data_row(char *text, const char *name, unsigned long line, msr_data *
 int msr_read_stream(FILE *in, const char *name, msr_data *d)
 {
     unsigned long seen[3] = {0, 0, 0};
-    unsigned long lineno = 0;
-    char *buf = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    int have_header = 0, rc = 0, i;
+    cli_lines r;
+    char *line;
+    int have_header = 0, rc = 0, got, i;
     d->has_pcs = d->has_side = d->has_head = 0;
     for (i = 0; i < MSR_PCS; i++) d->pcs[i] = 0.0;
     d->side = (int)PST_SIDE_RIGHT;
     d->head_diameter_mm = 0.0;
     d->n = 0;
-    errno = 0;
-    while ((len = getline(&buf, &cap, in)) >= 0) {
-        char *line = buf;
-        size_t n = (size_t)len;
-        lineno++;
-        if (strlen(buf) != n) {
-            cli_error("%s:%lu: line contains a NUL byte", name, lineno);
-            rc = -1;
-            break;
-        }
-        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
-        if (n > 0 && line[n - 1] == '\r') line[--n] = '\0';
-        if (lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
-            (unsigned char)line[2] == 0xBF)
-            line += 3;
-        line = cli_trim(line);
+    cli_lines_open(&r, in, name);
+    while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0') continue;
         if (*line == '#') {
-            if (key_line(line, name, lineno, have_header, seen, d) < 0) {
+            if (key_line(line, name, r.lineno, have_header, seen, d) < 0) {
                 rc = -1;
                 break;
             }
@@ -205,22 +189,20 @@ int msr_read_stream(FILE *in, const char *name, msr_data *d)
             match = nf == 4;
             for (k = 0; match && k < 4; k++) match = strcmp(cli_trim(f[k]), cols[k]) == 0;
             if (!match) {
-                cli_error("%s:%lu: expected the column header \"%s\"", name, lineno, HEADER);
+                cli_error("%s:%lu: expected the column header \"%s\"", name, r.lineno, HEADER);
                 rc = -1;
                 break;
             }
             have_header = 1;
             continue;
         }
-        if (data_row(line, name, lineno, d) != 0) {
+        if (data_row(line, name, r.lineno, d) != 0) {
             rc = -1;
             break;
         }
     }
-    if (rc == 0 && ferror(in)) {
-        cli_error("%s: read error: %s", name, strerror(errno != 0 ? errno : EIO));
-        rc = -1;
-    }
+    if (got < 0) rc = -1;
+    cli_lines_close(&r);
     if (rc == 0 && !have_header) {
         cli_error("%s: no column header \"%s\"", name, HEADER);
         rc = -1;
@@ -229,7 +211,6 @@ int msr_read_stream(FILE *in, const char *name, msr_data *d)
         cli_error("%s: no measurements after the column header", name);
         rc = -1;
     }
-    free(buf);
     return rc;
 }
 

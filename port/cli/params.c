@@ -182,41 +182,22 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
 int prm_read_stream(FILE *in, const char *name, prm_set *set)
 {
     unsigned long seen[NKEYS];
-    unsigned long lineno = 0;
-    char *buf = NULL;
-    size_t cap = 0;
-    ssize_t len;
-    int first_content = 1, rc = 0, i;
+    cli_lines r;
+    char *line;
+    int first_content = 1, rc = 0, got, i;
     for (i = 0; i < NKEYS; i++) seen[i] = 0;
     prm_defaults(set);
-    errno = 0;
-    while ((len = getline(&buf, &cap, in)) >= 0) {
-        char *line = buf;
-        size_t n = (size_t)len;
-        lineno++;
-        if (strlen(buf) != n) {
-            cli_error("%s:%lu: line contains a NUL byte", name, lineno);
-            rc = -1;
-            break;
-        }
-        if (n > 0 && line[n - 1] == '\n') line[--n] = '\0';
-        if (n > 0 && line[n - 1] == '\r') line[--n] = '\0';
-        if (lineno == 1 && (unsigned char)line[0] == 0xEF && (unsigned char)line[1] == 0xBB &&
-            (unsigned char)line[2] == 0xBF)
-            line += 3;
-        line = cli_trim(line);
+    cli_lines_open(&r, in, name);
+    while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0' || *line == '#') continue;
-        if (parse_line(line, name, lineno, set, seen, first_content) != 0) {
+        if (parse_line(line, name, r.lineno, set, seen, first_content) != 0) {
             rc = -1;
             break;
         }
         first_content = 0;
     }
-    if (rc == 0 && ferror(in)) {
-        cli_error("%s: read error: %s", name, strerror(errno != 0 ? errno : EIO));
-        rc = -1;
-    }
-    free(buf);
+    if (got < 0) rc = -1;
+    cli_lines_close(&r);
     if (rc == 0 && prm_apply_shape(set) != 0) {
         cli_error("%s: pc1..pc4 give no valid attachment geometry", name);
         rc = -1;
