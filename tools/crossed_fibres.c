@@ -19,25 +19,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include "pst.h"
+#include "tool_population.h"
 
 #define TRIALS 40
-
-static unsigned long long rng = 88172645463325252ull;
-static double urand(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
-}
-static double trunc_normal(void)
-{
-    for (;;) {
-        double u1 = urand(), u2 = urand();
-        double z = sqrt(-2.0 * log(u1 + 1e-300)) * cos(6.283185307179586 * u2);
-        if (fabs(z) <= 1.96) return z;
-    }
-}
 
 /* restoring torque of the capsule plus the second family (NULL: none) */
 static double torque(const pst_capsule *a, const pst_capsule *b, pst_dof d, double flexion, double angle)
@@ -78,7 +62,7 @@ int main(int argc, char **argv)
     double k, p, twist, sum[6] = {0};
     int mask = 63, cnt[6] = {0}, t, s, j;
     pst_geometry g;
-    pst_capsule_params fp;
+    pst_capsule_params fp, trials[TRIALS];
     pst_capsule family;
     if (argc < 4) {
         fprintf(stderr, "usage: crossed_fibres K_NMM PRESTRAIN TWIST_DEG [SECTOR_MASK]\n");
@@ -101,15 +85,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "crossed_fibres: the family's capsule is invalid\n");
         return 1;
     }
+    tool_population(trials, TRIALS, PST_PRESTRAIN_OFFSET);
     for (t = 0; t < TRIALS; t++) {
-        pst_capsule_params tp;
         pst_capsule cap;
-        pst_capsule_params_nominal(&tp);
-        for (s = 0; s < PST_SECTORS; s++) {
-            tp.stiffness[s] += (pst_real)(15.0 * trunc_normal());
-            tp.prestrain[s] += (pst_real)(0.05 * trunc_normal());
-        }
-        if (pst_capsule_init(&cap, &tp, &g, PST_SIDE_RIGHT) != PST_OK) return 1;
+        if (pst_capsule_init(&cap, &trials[t], &g, PST_SIDE_RIGHT) != PST_OK) return 1;
         for (j = 0; j < 6; j++) {
             double a = solve(&cap, k > 0 ? &family : NULL, dof[j], flexion[j], 5.0);
             if (!isnan(a)) {

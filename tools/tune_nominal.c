@@ -46,6 +46,7 @@
 #include <string.h>
 #include <math.h>
 #include "pst.h"
+#include "tool_population.h"
 
 #define NP 12
 static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", "fem_perp",
@@ -78,23 +79,6 @@ static const int tidx[6] = {(1 * 5 + 0) * 2 + 1, (1 * 5 + 4) * 2 + 1, (0 * 5 + 0
 static int convention = PST_PRESTRAIN_OFFSET;
 static int ntrials = 40;
 static pst_capsule_params *trials;
-
-static unsigned long long rng = 88172645463325252ull;
-static double urand(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
-}
-static double trunc_normal(void)
-{
-    for (;;) {
-        double u1 = urand(), u2 = urand();
-        double z = sqrt(-2.0 * log(u1 + 1e-300)) * cos(6.283185307179586 * u2);
-        if (fabs(z) <= 1.96) return z;
-    }
-}
 
 /* in-plane axes of an ellipse as the library defines them (u lateral-most, v = u x n) */
 static void plane_axes(const pst_ellipse *e, double u[3], double v[3])
@@ -330,7 +314,7 @@ int main(int argc, char **argv)
 {
     /* start: the shipped nominal (pst_geometry_nominal) */
     double x[NP] = {29.9, 30.0, 10, 28.0, 10.0, 33.3, 38, 33.5, -8, 4.3, -11.1, -1.3}, m[6], best[NP], fbest = 1e30;
-    int t, s, start, restarts = 6, a = 1;
+    int start, restarts = 6, a = 1;
     for (; a < argc && strncmp(argv[a], "--", 2) == 0; a++) {
         if (strcmp(argv[a], "--wide") == 0) {
             memcpy(lo, wide_lo, sizeof lo);
@@ -350,18 +334,11 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
     if (argc > 2) ntrials = atoi(argv[2]);
     trials = calloc((size_t)ntrials, sizeof *trials);
-    for (t = 0; t < ntrials; t++) {
-        pst_capsule_params_nominal(&trials[t]);
-        trials[t].convention = convention;
-        for (s = 0; s < PST_SECTORS; s++) {
-            trials[t].stiffness[s] += (pst_real)(15.0 * trunc_normal());
-            trials[t].prestrain[s] += (pst_real)(0.05 * trunc_normal());
-        }
-    }
+    tool_population(trials, ntrials, convention);
     printf("start:\n");
     evaluate(x, m, 1);
     if (argc > 3) restarts = atoi(argv[3]);
-    if (argc > 4) rng ^= (unsigned long long)strtoull(argv[4], NULL, 10) * 0x9E3779B97F4A7C15ull;
+    if (argc > 4) tool_rng ^= (unsigned long long)strtoull(argv[4], NULL, 10) * 0x9E3779B97F4A7C15ull;
     for (start = 0; start < restarts; start++) {
         double f;
         int j;
@@ -369,7 +346,7 @@ int main(int argc, char **argv)
             /* a random start that builds a capsule (most of the box does not) */
             int tries = 0;
             do {
-                for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * urand();
+                for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * tool_urand();
             } while (evaluate(x, m, 0) >= 1e9 && ++tries < 1000);
         }
         nelder_mead(x, 0.2, 250);
