@@ -60,6 +60,15 @@ int cli_parse_format(const char *s, cli_format *format);
 int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *name,
                      const char **out);
 
+/* "--name value" / "--name=value" options of one command. names[0..count)
+ * are the option names (count <= 32), allowed a bit mask of those the command
+ * takes; v[o] receives the value of names[o] or NULL. --help / -h anywhere
+ * prints usage(stdout) and returns CLI_EXIT_OK. An argument that is not an
+ * option, an unknown or repeated option, or a missing value is reported as
+ * "pst: CMD: ..." and returns CLI_EXIT_USAGE. -1 when the command should run. */
+int cli_parse_options(const char *cmd, int argc, char **argv, const char *const *names, int count,
+                      unsigned allowed, const char **v, void (*usage)(FILE *));
+
 /* Line reader shared by the CSV readers (params, implant, measured data):
  * each line without its LF / CRLF, a UTF-8 byte-order mark dropped from the
  * first, blanks trimmed. cli_lines_next returns 1 with *line set, 0 at the end

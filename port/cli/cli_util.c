@@ -116,6 +116,49 @@ int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char 
     return 0;
 }
 
+int cli_parse_options(const char *cmd, int argc, char **argv, const char *const *names, int count,
+                      unsigned allowed, const char **v, void (*usage)(FILE *))
+{
+    int i, o;
+    for (o = 0; o < count; o++) v[o] = NULL;
+    for (i = 0; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return CLI_EXIT_OK;
+        }
+    for (i = 0; i < argc; i++) {
+        const char *arg = argv[i], *name, *eq;
+        size_t len;
+        if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
+            cli_error("%s: unexpected argument \"%s\" (see pst --help)", cmd, arg);
+            return CLI_EXIT_USAGE;
+        }
+        name = arg + 2;
+        eq = strchr(name, '=');
+        len = eq != NULL ? (size_t)(eq - name) : strlen(name);
+        for (o = 0; o < count; o++)
+            if ((allowed & (1u << o)) && strlen(names[o]) == len && strncmp(name, names[o], len) == 0)
+                break;
+        if (o == count) {
+            cli_error("%s: unknown option --%.*s (see pst --help)", cmd, (int)len, name);
+            return CLI_EXIT_USAGE;
+        }
+        if (v[o] != NULL) {
+            cli_error("%s: option --%s given twice", cmd, names[o]);
+            return CLI_EXIT_USAGE;
+        }
+        if (eq != NULL) {
+            v[o] = eq + 1;
+        } else if (i + 1 < argc) {
+            v[o] = argv[++i];
+        } else {
+            cli_error("%s: option --%s needs a value", cmd, names[o]);
+            return CLI_EXIT_USAGE;
+        }
+    }
+    return -1;
+}
+
 void cli_lines_open(cli_lines *r, FILE *in, const char *name)
 {
     r->in = in;

@@ -244,23 +244,6 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
             100.0 * (double)r->next.gain);
 }
 
-static int value_of(const char *cmd, int argc, char **argv, int *i, const char *name,
-                    const char **out)
-{
-    const char *arg = argv[*i] + 2;
-    size_t len = strlen(name);
-    if (arg[len] == '=') {
-        *out = arg + len + 1;
-        return 0;
-    }
-    if (*i + 1 >= argc) {
-        cli_error("%s: --%s needs a value", cmd, name);
-        return -1;
-    }
-    *out = argv[++*i];
-    return 0;
-}
-
 int cmd_calibrate(int argc, char **argv)
 {
     const char *path = NULL, *noise = NULL, *format = NULL, *effect = NULL;
@@ -312,7 +295,7 @@ int cmd_calibrate(int argc, char **argv)
             cli_error("calibrate: --%s given twice", name);
             return CLI_EXIT_USAGE;
         }
-        if (value_of("calibrate", argc, argv, &rc, name, dst) != 0) return CLI_EXIT_USAGE;
+        if (cli_option_value("calibrate", argc, argv, &rc, name, dst) != 0) return CLI_EXIT_USAGE;
     }
     if (path == NULL) {
         cli_error("calibrate: --measured FILE is required");

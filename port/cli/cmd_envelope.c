@@ -56,42 +56,7 @@ static const char *const oname[O_COUNT] = {"params", "implant", "side", "format"
 
 static int parse(const char *cmd, int argc, char **argv, unsigned allowed, const char *v[O_COUNT])
 {
-    int i, o;
-    for (o = 0; o < O_COUNT; o++) v[o] = NULL;
-    for (i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            envelope_usage(stdout);
-            return CLI_EXIT_OK;
-        }
-    for (i = 0; i < argc; i++) {
-        const char *arg = argv[i], *name, *eq;
-        size_t len;
-        if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
-            cli_error("%s: unexpected argument \"%s\" (see pst --help)", cmd, arg);
-            return CLI_EXIT_USAGE;
-        }
-        name = arg + 2;
-        eq = strchr(name, '=');
-        len = eq != NULL ? (size_t)(eq - name) : strlen(name);
-        for (o = 0; o < O_COUNT; o++)
-            if ((allowed & OB(o)) && strlen(oname[o]) == len && strncmp(name, oname[o], len) == 0)
-                break;
-        if (o == O_COUNT) {
-            cli_error("%s: unknown option --%.*s (see pst --help)", cmd, (int)len, name);
-            return CLI_EXIT_USAGE;
-        }
-        if (v[o] != NULL) {
-            cli_error("%s: option --%s given twice", cmd, oname[o]);
-            return CLI_EXIT_USAGE;
-        }
-        if (eq != NULL) v[o] = eq + 1;
-        else if (i + 1 < argc) v[o] = argv[++i];
-        else {
-            cli_error("%s: option --%s needs a value", cmd, oname[o]);
-            return CLI_EXIT_USAGE;
-        }
-    }
-    return -1;
+    return cli_parse_options(cmd, argc, argv, oname, O_COUNT, allowed, v, envelope_usage);
 }
 
 typedef struct setup {

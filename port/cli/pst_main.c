@@ -144,49 +144,12 @@ static const char *const opt_name[OPT_COUNT] = {"params",  "side",   "format", "
 typedef struct args {
     const char *v[OPT_COUNT];
 } args;
+typedef char opt_bits_fit[OPT_COUNT <= 32 ? 1 : -1]; /* the allowed masks are 32-bit */
 
 /* Returns -1 when the command should run, else the exit status (0: help shown). */
 static int parse_args(const char *cmd, int argc, char **argv, unsigned allowed, args *a)
 {
-    int i, o;
-    for (o = 0; o < OPT_COUNT; o++) a->v[o] = NULL;
-    for (i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            usage(stdout);
-            return CLI_EXIT_OK;
-        }
-    }
-    for (i = 0; i < argc; i++) {
-        const char *arg = argv[i], *name, *eq;
-        size_t len;
-        if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
-            cli_error("%s: unexpected argument \"%s\" (see pst --help)", cmd, arg);
-            return CLI_EXIT_USAGE;
-        }
-        name = arg + 2;
-        eq = strchr(name, '=');
-        len = eq != NULL ? (size_t)(eq - name) : strlen(name);
-        for (o = 0; o < OPT_COUNT; o++)
-            if ((allowed & BIT(o)) && strlen(opt_name[o]) == len && strncmp(name, opt_name[o], len) == 0)
-                break;
-        if (o == OPT_COUNT) {
-            cli_error("%s: unknown option --%.*s (see pst --help)", cmd, (int)len, name);
-            return CLI_EXIT_USAGE;
-        }
-        if (a->v[o] != NULL) {
-            cli_error("%s: option --%s given twice", cmd, opt_name[o]);
-            return CLI_EXIT_USAGE;
-        }
-        if (eq != NULL) {
-            a->v[o] = eq + 1;
-        } else if (i + 1 < argc) {
-            a->v[o] = argv[++i];
-        } else {
-            cli_error("%s: option --%s needs a value", cmd, opt_name[o]);
-            return CLI_EXIT_USAGE;
-        }
-    }
-    return -1;
+    return cli_parse_options(cmd, argc, argv, opt_name, OPT_COUNT, allowed, a->v, usage);
 }
 
 static int need(const char *cmd, const args *a, enum opt_id o)
