@@ -46,9 +46,10 @@ static void wrap_plane_normal(const pst_real a[3], const pst_real c[3], pst_real
                               pst_real m[3])
 {
     if (sc > PST_R(64.0) * PST_REAL_EPS * na * na) {
-        m[0] = c[0] / sc;
-        m[1] = c[1] / sc;
-        m[2] = c[2] / sc;
+        pst_real inv = PST_R(1.0) / sc; /* one division, not three: this runs for every wrap-capable fibre */
+        m[0] = c[0] * inv;
+        m[1] = c[1] * inv;
+        m[2] = c[2] * inv;
         return;
     }
     {
