@@ -65,8 +65,13 @@ typedef enum pst_abi_kind {
     PST_ABI_ENVELOPE_MAP = 27,      /* pst_envelope_map */
     PST_ABI_ALTERNATIVE = 28,       /* pst_alternative */
     PST_ABI_WHATIF_RESULT = 29,     /* pst_whatif_result */
-    PST_ABI_WHATIF_WORK = 30        /* pst_whatif_work */
-    /* next: 31 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_WHATIF_WORK = 30,       /* pst_whatif_work */
+    PST_ABI_EFFECTS = 31,           /* pst_effects */
+    PST_ABI_DIAG_CANDIDATE = 32,    /* pst_diag_candidate */
+    PST_ABI_DIAGNOSE_OPTIONS = 33,  /* pst_diagnose_options */
+    PST_ABI_DIAGNOSE_RESULT = 34,   /* pst_diagnose_result */
+    PST_ABI_DIAGNOSE_WORK = 35      /* pst_diagnose_work */
+    /* next: 36 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -82,10 +87,11 @@ typedef enum pst_abi_kind {
             sizeof(pst_implant), sizeof(pst_half_angles), sizeof(pst_impingement),            \
             sizeof(pst_path_torque), sizeof(pst_manoeuvre_result), sizeof(pst_map_dir),       \
             sizeof(pst_envelope_map), sizeof(pst_alternative), sizeof(pst_whatif_result),     \
-            sizeof(pst_whatif_work)                                                         \
+            sizeof(pst_whatif_work), sizeof(pst_effects), sizeof(pst_diag_candidate),        \
+            sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work) \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
-#define PST_ABI_SIZES_COUNT 31
+#define PST_ABI_SIZES_COUNT 36
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

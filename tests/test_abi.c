@@ -34,7 +34,12 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_ALTERNATIVE) == sizeof(pst_alternative));
     CHECK(pst_abi_sizeof(PST_ABI_WHATIF_RESULT) == sizeof(pst_whatif_result));
     CHECK(pst_abi_sizeof(PST_ABI_WHATIF_WORK) == sizeof(pst_whatif_work));
-    CHECK(PST_ABI_WHATIF_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_EFFECTS) == sizeof(pst_effects));
+    CHECK(pst_abi_sizeof(PST_ABI_DIAG_CANDIDATE) == sizeof(pst_diag_candidate));
+    CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_OPTIONS) == sizeof(pst_diagnose_options));
+    CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_RESULT) == sizeof(pst_diagnose_result));
+    CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_WORK) == sizeof(pst_diagnose_work));
+    CHECK(PST_ABI_DIAGNOSE_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);
@@ -46,6 +51,8 @@ int main(void)
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_LAXITY_METRICS + 1), PST_OK);
     /* a caller built before the implant and envelope kinds (21 entries) */
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_CALIB_NEXT + 1), PST_OK);
+    /* a caller built before the effect and diagnosis kinds (31 entries) */
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, sizes, PST_ABI_WHATIF_WORK + 1), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 0), PST_OK);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, NULL, 1), PST_E_NULL);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION + 1, sizes, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
@@ -61,5 +68,10 @@ int main(void)
     bad[PST_ABI_MANOEUVRE_RESULT] += 4;
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
     CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_CALIB_NEXT + 1), PST_OK);
+    bad[PST_ABI_MANOEUVRE_RESULT] = sizes[PST_ABI_MANOEUVRE_RESULT];
+    /* and in a diagnosis kind, which an older caller does not check */
+    bad[PST_ABI_DIAGNOSE_RESULT] += 8;
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_SIZES_COUNT), PST_E_UNSUPPORTED);
+    CHECK_RC(pst_abi_check(PST_ABI_VERSION, bad, PST_ABI_WHATIF_WORK + 1), PST_OK);
     return check_report("test_abi");
 }

@@ -38,6 +38,7 @@ PST_CALIB_MAX_OBS = 160
 PST_CALIB_FIT_MAX = 14
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
 PST_MAP_FLEXIONS = 16
+PST_DIAG_CANDIDATES = 4
 PST_MAP_ADDUCTIONS = 5
 PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
 PST_LINER_DUAL_MOBILITY = 2
@@ -174,6 +175,28 @@ def make_types(real):
         [(n, C.c_int) for n in ("worst", "status", "rank")])
     t["pst_whatif_work"] = s("pst_whatif_work", [("calibrated", t["pst_capsule"]),
                                                  ("implanted", t["pst_capsule"])])
+    # pst_diagnose.h
+    t["pst_diag_candidate"] = s("pst_diag_candidate", [("effect", C.c_int), ("status", C.c_int)] +
+                                [(n, real) for n in ("criterion", "rmse_deg", "heldout_rmse_deg",
+                                                     "value", "std_error", "reserved")])
+    t["pst_diagnose_options"] = s("pst_diagnose_options", [("side", C.c_int),
+                                                           ("max_iterations", C.c_int),
+                                                           ("noise_deg", real)])
+    t["pst_diagnose_result"] = s("pst_diagnose_result", [
+        (n, C.c_int) for n in ("cause", "n_obs", "folds", "split", "heldout_points")] +
+        [(n, real) for n in ("effect_value", "effect_std_error", "baseline_criterion",
+                             "baseline_rmse_deg", "extended_rmse_deg", "heldout_baseline_rmse_deg",
+                             "heldout_extended_rmse_deg")] +
+        [("candidate", t["pst_diag_candidate"] * PST_DIAG_CANDIDATES),
+         ("baseline_params", t["pst_capsule_params"]), ("extended_params", t["pst_capsule_params"]),
+         ("extended_effects", t["pst_effects"])] +
+        [(n, real * NO) for n in ("baseline_fitted_deg", "extended_fitted_deg",
+                                  "heldout_baseline_deg", "heldout_extended_deg")] +
+        [("heldout", C.c_int * NO)])
+    t["pst_diagnose_work"] = s("pst_diagnose_work", [
+        ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
+        ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
+        ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"])])
     return t
 
 
@@ -184,7 +207,9 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_prediction", "pst_observation", "pst_calibrate_options", "pst_calibrate_result",
              "pst_calibrate_work", "pst_calib_next", "pst_implant", "pst_half_angles",
              "pst_impingement", "pst_path_torque", "pst_manoeuvre_result", "pst_map_dir",
-             "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work"]
+             "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
+             "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
+             "pst_diagnose_work"]
 
 
 def PROTOTYPES(t, real):
