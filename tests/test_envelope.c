@@ -132,6 +132,50 @@ static void test_angle_formula(void)
     }
 }
 
+/* The two implant axes against their definitions: the cup axis at radiographic
+ * inclination RI (from the inferior vertical towards lateral, coronal) and
+ * anteversion RA (out of the coronal plane, anterior); the neck axis at the
+ * neck-shaft angle from the shaft, running from the head down the neck
+ * (lateral, inferior) and posterior when the stem is anteverted (head in
+ * front). At neutral the neck-to-cup angle pst_impingement_at reports is the
+ * angle between the two. */
+static void test_implant_axes(void)
+{
+    pst_implant im, bad;
+    pst_real a[3], d[3], a0[3] = {9, 9, 9}, d0[3] = {9, 9, 9};
+    pst_pose neutral = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    pst_impingement imp;
+    double tol = sizeof(pst_real) == 8 ? 1e-9 : 1e-4, dot;
+    pst_implant_nominal(&im);
+    im.cup_inclination_deg = PST_R(45.0);
+    im.cup_anteversion_deg = PST_R(15.0);
+    im.stem_anteversion_deg = PST_R(12.0);
+    im.neck_shaft_deg = PST_R(130.0);
+    CHECK_RC(pst_implant_axes(&im, a, d), PST_OK);
+    CHECK_NEAR(a[0] * a[0] + a[1] * a[1] + a[2] * a[2], 1.0, tol);
+    CHECK_NEAR(d[0] * d[0] + d[1] * d[1] + d[2] * d[2], 1.0, tol);
+    CHECK_NEAR(asin((double)a[0]) / DEG, 15.0, 1e4 * tol);
+    CHECK_NEAR(atan2((double)a[2], -(double)a[1]) / DEG, 45.0, 1e4 * tol);
+    CHECK_NEAR(acos((double)d[1]) / DEG, 130.0, 1e4 * tol); /* from the shaft axis (+y) */
+    CHECK_NEAR(atan2(-(double)d[0], (double)d[2]) / DEG, 12.0, 1e4 * tol);
+    CHECK(d[0] < 0 && d[1] < 0 && d[2] > 0);
+    CHECK(a[1] < 0 && a[2] > 0 && a[0] > 0); /* the cup opens inferior, lateral, anterior */
+    CHECK_RC(pst_impingement_at(&im, &neutral, &imp), PST_OK);
+    dot = (double)(a[0] * d[0] + a[1] * d[1] + a[2] * d[2]);
+    CHECK_NEAR(imp.neck_cup_deg, acos(dot) / DEG, 1e5 * tol);
+    /* errors: outputs untouched */
+    CHECK_RC(pst_implant_axes(NULL, a0, d0), PST_E_NULL);
+    CHECK_RC(pst_implant_axes(&im, NULL, d0), PST_E_NULL);
+    CHECK_RC(pst_implant_axes(&im, a0, NULL), PST_E_NULL);
+    bad = im;
+    bad.neck_shaft_deg = (pst_real)NAN;
+    CHECK_RC(pst_implant_axes(&bad, a0, d0), PST_E_NONFINITE);
+    bad = im;
+    bad.cup_inclination_deg = PST_R(71.0);
+    CHECK_RC(pst_implant_axes(&bad, a0, d0), PST_E_RANGE);
+    CHECK(a0[0] == 9 && a0[1] == 9 && a0[2] == 9 && d0[0] == 9 && d0[1] == 9 && d0[2] == 9);
+}
+
 static void test_errors(void)
 {
     pst_implant im, bad;
@@ -474,6 +518,7 @@ int main(void)
     test_hand_cases();
     test_angle_formula();
     test_errors();
+    test_implant_axes();
     test_manoeuvres();
     test_monotone_range();
     test_release_repair();

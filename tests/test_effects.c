@@ -1,0 +1,197 @@
+/* test_effects.c - the effect extensions as forward-model features
+ * (pst_effects.h): what each effect does to the 40 metrics, the torque
+ * balance behind the matrix stiffness, the name/unit/get/set tables, and
+ * rejected inputs leaving the outputs untouched. */
+#include <string.h>
+
+#include "check.h"
+#include "pst.h"
+
+#define IDX(d, f, t) (((d) * PST_METRIC_FLEXIONS + (f)) * PST_METRIC_TORQUES + (t))
+
+static void nominal_capsule(pst_capsule *cap)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_capsule_params_nominal(&p);
+    pst_geometry_nominal(&g);
+    CHECK_RC(pst_capsule_init(cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+}
+
+/* no effects (NULL or all zero) is the base model, bit for bit */
+static void test_base_model(const pst_capsule *cap, const pst_laxity_metrics *base)
+{
+    pst_laxity_metrics m;
+    pst_effects fx;
+    int i;
+    CHECK_RC(pst_effects_metrics_eval(cap, NULL, &m), PST_OK);
+    CHECK(memcmp(m.angle_deg, base->angle_deg, sizeof m.angle_deg) == 0);
+    CHECK(memcmp(m.status, base->status, sizeof m.status) == 0);
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_OK);
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        CHECK(m.status[i] == base->status[i]);
+        CHECK(m.angle_deg[i] == base->angle_deg[i]);
+    }
+}
+
+/* the offset moves IR up and ER down by exactly its value; Ad/Ab untouched */
+static void test_neutral_offset(const pst_capsule *cap, const pst_laxity_metrics *base)
+{
+    pst_laxity_metrics m;
+    pst_effects fx;
+    int d, f, t, n = 0;
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_effects_set(&fx, PST_EFFECT_NEUTRAL_OFFSET, PST_R(12.5)), PST_OK);
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_OK);
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++)
+            for (t = 0; t < PST_METRIC_TORQUES; t++) {
+                int i = IDX(d, f, t);
+                double want = (double)base->angle_deg[i] +
+                              12.5 * (double)pst_effects_offset_sign(d);
+                CHECK(m.status[i] == base->status[i]);
+                if (m.status[i] != PST_OK) continue;
+                CHECK_NEAR(m.angle_deg[i], want, 1e-9 * (1.0 + fabs(want)) + 2e-5);
+                n++;
+            }
+    CHECK(n == PST_METRIC_COUNT);
+    CHECK(pst_effects_offset_sign(PST_DOF_IR) == PST_R(1.0));
+    CHECK(pst_effects_offset_sign(PST_DOF_ER) == PST_R(-1.0));
+    CHECK(pst_effects_offset_sign(PST_DOF_AD) == PST_R(0.0));
+    CHECK(pst_effects_offset_sign(PST_DOF_AB) == PST_R(0.0));
+}
+
+/* the matrix stiffness pulls every metric towards neutral (the nominal holds
+ * IR at 90 deg, 1 N*m, on the external side of neutral: that one moves up),
+ * and the reported angle balances capsule + k * angle against the torque */
+static void test_matrix_stiffness(const pst_capsule *cap, const pst_laxity_metrics *base)
+{
+    pst_laxity_metrics m;
+    pst_effects fx;
+    const pst_real k = PST_R(0.05);
+    int d, f, t, smaller = 0;
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_effects_set(&fx, PST_EFFECT_MATRIX_STIFFNESS, k), PST_OK);
+    CHECK(pst_effects_get(&fx, PST_EFFECT_MATRIX_STIFFNESS) == k);
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_OK);
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++)
+            for (t = 0; t < PST_METRIC_TORQUES; t++) {
+                int i = IDX(d, f, t);
+                pst_real capsule_torque;
+                double applied = (double)pst_metric_torque_Nm[t], total;
+                if (m.status[i] != PST_OK || base->status[i] != PST_OK) {
+                    CHECK(0); /* every nominal metric is reached, with or without the matrix */
+                    continue;
+                }
+                CHECK((m.angle_deg[i] >= PST_R(0.0)) == (base->angle_deg[i] >= PST_R(0.0)));
+                CHECK(PST_M(fabs)(m.angle_deg[i]) <= PST_M(fabs)(base->angle_deg[i]));
+                if (PST_M(fabs)(m.angle_deg[i]) < PST_M(fabs)(base->angle_deg[i]) - PST_R(0.01))
+                    smaller++;
+                CHECK_RC(pst_dof_restoring_torque(cap, (pst_dof)d, pst_metric_flexion_deg[f],
+                                                  m.angle_deg[i], &capsule_torque),
+                         PST_OK);
+                total = (double)capsule_torque + (double)k * (double)m.angle_deg[i];
+                CHECK_NEAR(total, applied, sizeof(pst_real) == 8 ? 1e-5 : 2e-3);
+            }
+    CHECK(smaller == PST_METRIC_COUNT);
+}
+
+/* rejected calls: status, and the metrics left as they were */
+static void test_errors(const pst_capsule *cap)
+{
+    pst_laxity_metrics m, before;
+    pst_effects fx;
+    pst_capsule_params p, po;
+    pst_geometry g, go;
+    memset(&m, 0x5a, sizeof m);
+    before = m;
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_effects_metrics_eval(NULL, &fx, &m), PST_E_NULL);
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, NULL), PST_E_NULL);
+    fx.matrix_stiffness_Nm_deg = (pst_real)NAN;
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_E_NONFINITE);
+    pst_effects_zero(&fx);
+    fx.neutral_offset_deg = PST_EFFECT_OFFSET_MAX + PST_R(1.0);
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_E_RANGE);
+    pst_effects_zero(&fx);
+    fx.matrix_stiffness_Nm_deg = PST_R(-0.01); /* a softening matrix is out of range, not clamped */
+    CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_E_RANGE);
+    CHECK(memcmp(&m, &before, sizeof m) == 0);
+
+    /* pst_effects_apply: twist added, wrap diameter grows by twice the radius */
+    pst_capsule_params_nominal(&p);
+    pst_geometry_nominal(&g);
+    pst_effects_zero(&fx);
+    fx.twist_deg = PST_R(-10.0);
+    fx.wrap_radius_mm = PST_R(2.5);
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &po, &go), PST_OK);
+    CHECK_NEAR(po.twist_deg, p.twist_deg - PST_R(10.0), 1e-5);
+    CHECK_NEAR(go.wrap_diameter, g.wrap_diameter + PST_R(5.0), 1e-5);
+    CHECK(memcmp(po.stiffness, p.stiffness, sizeof p.stiffness) == 0);
+    CHECK(memcmp(&go.rim, &g.rim, sizeof g.rim) == 0);
+    /* in place */
+    po = p;
+    go = g;
+    CHECK_RC(pst_effects_apply(&po, &go, &fx, &po, &go), PST_OK);
+    CHECK_NEAR(po.twist_deg, p.twist_deg - PST_R(10.0), 1e-5);
+    CHECK_NEAR(go.wrap_diameter, g.wrap_diameter + PST_R(5.0), 1e-5);
+    /* a total twist or sphere outside the model's ranges is refused, outputs untouched */
+    po = p;
+    go = g;
+    fx.twist_deg = PST_TWIST_MAX_DEG; /* nominal 33.5 + 90 > 90 */
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &po, &go), PST_E_RANGE);
+    CHECK(po.twist_deg == p.twist_deg && go.wrap_diameter == g.wrap_diameter);
+    pst_effects_zero(&fx);
+    fx.wrap_radius_mm = PST_EFFECT_WRAP_MIN;
+    g.wrap_diameter = PST_WRAP_DIAMETER_MIN; /* 20 mm - 16 mm: below the smallest sphere */
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &po, &go), PST_E_RANGE);
+    CHECK_RC(pst_effects_apply(NULL, &g, &fx, &po, &go), PST_E_NULL);
+    CHECK_RC(pst_effects_apply(&p, &g, NULL, &po, &go), PST_E_NULL);
+    g.wrap_diameter = (pst_real)INFINITY;
+    pst_effects_zero(&fx);
+    CHECK_RC(pst_effects_apply(&p, &g, &fx, &po, &go), PST_E_NONFINITE);
+}
+
+/* names, units, ids */
+static void test_tables(void)
+{
+    pst_effects fx;
+    int e;
+    for (e = 0; e < PST_EFFECT_COUNT; e++) {
+        CHECK(pst_effect_name(e) != NULL);
+        CHECK(pst_effect_unit(e) != NULL);
+        CHECK(pst_effect_from_name(pst_effect_name(e)) == e);
+    }
+    CHECK(strcmp(pst_effect_name(PST_EFFECT_WRAP_RADIUS), "wrap_radius") == 0);
+    CHECK(strcmp(pst_effect_unit(PST_EFFECT_MATRIX_STIFFNESS), "N*m/deg") == 0);
+    CHECK(pst_effect_name(-1) == NULL && pst_effect_name(PST_EFFECT_COUNT) == NULL);
+    CHECK(pst_effect_unit(PST_EFFECT_COUNT) == NULL);
+    CHECK(pst_effect_from_name("membrane") == -1 && pst_effect_from_name(NULL) == -1);
+    pst_effects_zero(&fx);
+    for (e = PST_EFFECT_TWIST; e < PST_EFFECT_COUNT; e++) {
+        CHECK_RC(pst_effects_set(&fx, e, PST_R(0.25) * (pst_real)e), PST_OK);
+        CHECK(pst_effects_get(&fx, e) == PST_R(0.25) * (pst_real)e);
+    }
+    CHECK_RC(pst_effects_set(&fx, PST_EFFECT_NONE, PST_R(1.0)), PST_E_ARG);
+    CHECK_RC(pst_effects_set(&fx, PST_EFFECT_COUNT, PST_R(1.0)), PST_E_ARG);
+    CHECK_RC(pst_effects_set(NULL, PST_EFFECT_TWIST, PST_R(1.0)), PST_E_NULL);
+    CHECK(pst_effects_get(&fx, PST_EFFECT_NONE) == PST_R(0.0));
+    CHECK(pst_effects_get(NULL, PST_EFFECT_TWIST) == PST_R(0.0));
+    CHECK_RC(pst_effects_check(NULL), PST_E_NULL);
+}
+
+int main(void)
+{
+    pst_capsule cap;
+    pst_laxity_metrics base;
+    nominal_capsule(&cap);
+    CHECK_RC(pst_laxity_metrics_eval(&cap, &base), PST_OK);
+    test_base_model(&cap, &base);
+    test_neutral_offset(&cap, &base);
+    test_matrix_stiffness(&cap, &base);
+    test_errors(&cap);
+    test_tables();
+    return check_report("test_effects");
+}
