@@ -478,6 +478,134 @@ static void test_whatif(void)
 }
 
 /* pst's resistance figures beside the literature's (reported, not asserted) */
+/* Each kind of alternative does what pst_envelope.h says: its result equals
+ * the manoeuvres evaluated by hand on the changed plan, bit for bit; invalid
+ * alternatives fail in their own status and rank last. */
+static void whatif_by_hand(const plan *base, const pst_implant *im, const pst_capsule_params *p,
+                           const pst_whatif_result *r)
+{
+    plan pl = *base;
+    pst_manoeuvre_result want;
+    int m;
+    pl.im = *im;
+    pl.p = *p;
+    CHECK_RC(build(&pl, PST_SIDE_RIGHT), PST_OK);
+    CHECK_RC(r->status, PST_OK);
+    for (m = 0; m < 2; m++) {
+        CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &want), PST_OK);
+        CHECK(r->manoeuvre[m].margin_deg == want.margin_deg);
+        CHECK(r->manoeuvre[m].capsule_limit_deg == want.capsule_limit_deg);
+        CHECK(r->manoeuvre[m].impingement_deg == want.impingement_deg);
+    }
+}
+
+static void test_whatif_kinds(void)
+{
+    static pst_whatif_work work;
+    plan pl;
+    pst_alternative alts[9] = {
+        {PST_ALT_BASELINE, 0, 0, 0},
+        {PST_ALT_HEAD_DIAMETER, 0, PST_R(36.0), 0},        /* standard liner: the head */
+        {PST_ALT_DUAL_MOBILITY, 0, PST_R(44.0), PST_R(28.0)},
+        {PST_ALT_RELEASE, 1 << 4, PST_R(0.5), 0},          /* sector 5 at half stiffness */
+        {PST_ALT_REPAIR, 0, 0, 0},                         /* no sector: invalid */
+        {PST_ALT_RELEASE, 1 << 4, PST_R(0.0), 0},          /* release to nothing: out of range */
+        {(pst_alt_kind)99, 0, 0, 0},                       /* unknown kind */
+        {PST_ALT_CUP_INCLINATION, 0, PST_R(40.0), 0},      /* 80 deg cup: the implant refuses */
+        {PST_ALT_OFFSET, 0, PST_R(4.0), 0},
+    };
+    pst_whatif_result res[9];
+    unsigned order[9], i, n = 9;
+    pst_implant im;
+    pst_capsule_params p;
+    int nd = 0;
+    nominal_plan(&pl);
+    pl.im.liner = PST_LINER_STANDARD;
+    pl.im.head_diameter_mm = PST_R(32.0);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, &work),
+             PST_OK);
+    whatif_by_hand(&pl, &pl.im, &pl.p, &res[0]);
+    im = pl.im;
+    im.head_diameter_mm = PST_R(36.0);
+    whatif_by_hand(&pl, &im, &pl.p, &res[1]);
+    im = pl.im;
+    im.liner = PST_LINER_DUAL_MOBILITY;
+    im.outer_diameter_mm = PST_R(44.0);
+    im.head_diameter_mm = PST_R(28.0);
+    whatif_by_hand(&pl, &im, &pl.p, &res[2]);
+    p = pl.p;
+    p.stiffness[4] *= PST_R(0.5);
+    whatif_by_hand(&pl, &pl.im, &p, &res[3]);
+    im = pl.im;
+    im.head_offset_mm = PST_R(4.0);
+    whatif_by_hand(&pl, &im, &pl.p, &res[8]);
+    CHECK_RC(res[4].status, PST_E_ARG);
+    CHECK_RC(res[5].status, PST_E_RANGE);
+    CHECK_RC(res[6].status, PST_E_ARG);
+    CHECK_RC(res[7].status, PST_E_RANGE);
+    for (i = 4; i < 8; i++) CHECK(res[i].manoeuvre[0].margin_kind == PST_MARGIN_NONE);
+    /* failed alternatives rank after every valid one */
+    for (i = 0; i < n; i++) {
+        if (res[order[i]].status != PST_OK) nd++;
+        else CHECK(nd == 0);
+    }
+    CHECK(nd == 4);
+    /* the call's own errors */
+    CHECK_RC(pst_whatif_eval(NULL, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, NULL, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, NULL, alts, n, res, order, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, NULL, n, res, order, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, NULL, order, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, NULL, &work), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, n, res, order, NULL), PST_E_NULL);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, 0, res, order, &work), PST_E_ARG);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, PST_SIDE_RIGHT, &pl.im, alts, PST_WHATIF_MAX + 1, res, order,
+                             &work), PST_E_ARG);
+    CHECK_RC(pst_whatif_eval(&pl.p, &pl.g, (pst_side)2, &pl.im, alts, n, res, order, &work), PST_E_ARG);
+    /* the default set offers dual mobility for a standard plan, and not for a dual-mobility one */
+    {
+        pst_alternative set[PST_WHATIF_DEFAULT_MAX];
+        unsigned ns, k, dm = 0, st = 0;
+        CHECK_RC(pst_whatif_default_set(&pl.im, set, PST_WHATIF_DEFAULT_MAX, &ns), PST_OK);
+        for (k = 0; k < ns; k++) {
+            dm += set[k].kind == PST_ALT_DUAL_MOBILITY;
+            st += set[k].kind == PST_ALT_STANDARD;
+            if (set[k].kind == PST_ALT_DUAL_MOBILITY) {
+                CHECK_NEAR(set[k].value, 40.0, 1e-6);  /* same cup: the 32 mm bearing + 8 */
+                CHECK_NEAR(set[k].value2, 22.0, 1e-6);
+            }
+        }
+        CHECK(dm == 1 && st == 0);
+        pst_implant_nominal(&im);
+        CHECK_RC(pst_whatif_default_set(&im, set, PST_WHATIF_DEFAULT_MAX, &ns), PST_OK);
+        for (dm = st = 0, k = 0; k < ns; k++) {
+            dm += set[k].kind == PST_ALT_DUAL_MOBILITY;
+            st += set[k].kind == PST_ALT_STANDARD;
+        }
+        CHECK(dm == 0 && st == 1);
+    }
+}
+
+/* A capsule too soft to reach the threshold on either path: the margin is
+ * then only bounded, impingement minus the end of the path (AT_MOST). */
+static void test_soft_capsule(void)
+{
+    plan pl;
+    pst_manoeuvre_result r;
+    int m, s;
+    nominal_plan(&pl);
+    for (s = 0; s < PST_SECTORS; s++) pl.p.stiffness[s] = PST_R(1.0);
+    CHECK_RC(build(&pl, PST_SIDE_RIGHT), PST_OK);
+    for (m = 0; m < 2; m++) {
+        CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &r), PST_OK);
+        CHECK_RC(r.capsule_status, PST_E_UNREACHED);
+        CHECK_RC(r.impingement_status, PST_OK);
+        CHECK(r.margin_kind == PST_MARGIN_AT_MOST);
+        CHECK_NEAR(r.margin_deg, r.impingement_deg - (pst_real)PST_PATH_SPAN_DEG, 1e-9);
+        CHECK(r.capsule_limit_deg == PST_R(0.0));
+    }
+}
+
 static void report_literature(void)
 {
     plan pl;
@@ -523,6 +651,8 @@ int main(void)
     test_monotone_range();
     test_release_repair();
     test_whatif();
+    test_whatif_kinds();
+    test_soft_capsule();
     report_literature();
     return check_report("test_envelope");
 }
