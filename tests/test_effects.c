@@ -154,6 +154,55 @@ static void test_errors(const pst_capsule *cap)
     CHECK_RC(pst_effects_apply(&p, &g, &fx, &po, &go), PST_E_NONFINITE);
 }
 
+/* pst_effects_predict: arbitrary points, in any order, get the angles of the
+ * matching metrics (same curves, same solver); the offset shows on IR/ER */
+static void test_predict(const pst_laxity_metrics *base)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_capsule scratch;
+    pst_observation pts[PST_METRIC_COUNT];
+    pst_real angles[PST_METRIC_COUNT];
+    int status[PST_METRIC_COUNT], which[PST_METRIC_COUNT];
+    pst_effects fx;
+    int i, k;
+    pst_capsule_params_nominal(&p);
+    pst_geometry_nominal(&g);
+    /* metric i goes to slot (7 i) mod 40: a shuffled order */
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        int d = i / (PST_METRIC_FLEXIONS * PST_METRIC_TORQUES);
+        int f = (i / PST_METRIC_TORQUES) % PST_METRIC_FLEXIONS, t = i % PST_METRIC_TORQUES;
+        k = (7 * i) % PST_METRIC_COUNT;
+        which[k] = i;
+        pts[k].dof = d;
+        pts[k].flexion_deg = pst_metric_flexion_deg[f];
+        pts[k].torque_Nm = pst_metric_torque_Nm[t];
+        pts[k].angle_deg = PST_R(0.0);
+    }
+    CHECK_RC(pst_effects_predict(&p, &g, NULL, PST_SIDE_RIGHT, pts, PST_METRIC_COUNT, &scratch,
+                                 angles, status), PST_OK);
+    for (k = 0; k < PST_METRIC_COUNT; k++) {
+        CHECK(status[k] == base->status[which[k]]);
+        CHECK(angles[k] == base->angle_deg[which[k]]);
+    }
+    pst_effects_zero(&fx);
+    fx.neutral_offset_deg = PST_R(-4.0);
+    CHECK_RC(pst_effects_predict(&p, &g, &fx, PST_SIDE_RIGHT, pts, PST_METRIC_COUNT, &scratch,
+                                 angles, status), PST_OK);
+    for (k = 0; k < PST_METRIC_COUNT; k++)
+        CHECK_NEAR(angles[k], (double)base->angle_deg[which[k]] -
+                                  4.0 * (double)pst_effects_offset_sign(pts[k].dof), 2e-5);
+    CHECK_RC(pst_effects_predict(NULL, &g, NULL, 0, pts, 1, &scratch, angles, status), PST_E_NULL);
+    CHECK_RC(pst_effects_predict(&p, NULL, NULL, 0, pts, 1, &scratch, angles, status), PST_E_NULL);
+    CHECK_RC(pst_effects_predict(&p, &g, NULL, 0, NULL, 1, &scratch, angles, status), PST_E_NULL);
+    CHECK_RC(pst_effects_predict(&p, &g, NULL, 0, pts, 1, NULL, angles, status), PST_E_NULL);
+    CHECK_RC(pst_effects_predict(&p, &g, NULL, 0, pts, 1, &scratch, NULL, status), PST_E_NULL);
+    CHECK_RC(pst_effects_predict(&p, &g, NULL, 0, pts, 1, &scratch, angles, NULL), PST_E_NULL);
+    fx.neutral_offset_deg = (pst_real)NAN;
+    CHECK_RC(pst_effects_predict(&p, &g, &fx, 0, pts, 1, &scratch, angles, status), PST_E_NONFINITE);
+    CHECK(pst_effects_predict(&p, &g, NULL, 5, pts, 1, &scratch, angles, status) != PST_OK);
+}
+
 /* names, units, ids */
 static void test_tables(void)
 {
@@ -192,6 +241,7 @@ int main(void)
     test_neutral_offset(&cap, &base);
     test_matrix_stiffness(&cap, &base);
     test_errors(&cap);
+    test_predict(&base);
     test_tables();
     return check_report("test_effects");
 }
