@@ -204,7 +204,29 @@ static double anatomy_penalty(const pst_geometry *g, int verbose)
                                 pst_dof_name((pst_dof)roles[i][0]), (double)pst_metric_flexion_deg[roles[i][1]],
                                 roles[i][2], roles[i][3], 100 * share);
         }
-        if (verbose) printf("  closest dominant-sector fibre passes %.2f mm outside the liner\n", clearance);
+        if (verbose) {
+            /* how much the bearing size matters: the metrics on a 4 mm larger sphere (printed only) */
+            pst_geometry big = *g;
+            pst_capsule cap2;
+            pst_laxity_metrics m2;
+            double ss = 0;
+            int nm = 0;
+            big.wrap_diameter += (pst_real)4.0;
+            printf("  closest dominant-sector fibre passes %.2f mm outside the liner\n", clearance);
+            if (pst_capsule_init(&cap2, &p, &big, PST_SIDE_RIGHT) == PST_OK &&
+                pst_laxity_metrics_eval(&cap2, &m2) == PST_OK) {
+                for (k = 0; k < PST_METRIC_COUNT; k++)
+                    if (m.status[k] == PST_OK && m2.status[k] == PST_OK) {
+                        double dd = (double)m.angle_deg[k] - m2.angle_deg[k];
+                        ss += dd * dd;
+                        nm++;
+                    }
+                printf("  a 4 mm larger sphere moves the mean specimen's 40 metrics by %.3f deg RMS\n",
+                       nm ? sqrt(ss / nm) : 0.0);
+            } else {
+                printf("  a 4 mm larger sphere swallows an attachment\n");
+            }
+        }
         pen += WRAP_WEIGHT * pow(outside(clearance, -1e9, 0.0), 2);
     }
     if (verbose)
