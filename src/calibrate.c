@@ -72,33 +72,28 @@ static int res_index(const layout *l, int j)
     return j < 2 * NS ? j : (j == l->twist_slot ? 2 * NS : 2 * NS + 1);
 }
 
-static pst_real param_lo(const layout *l, int j)
+/* What slot j of the fitted vector holds, and its box and scale. */
+enum { SLOT_K, SLOT_P, SLOT_TWIST, SLOT_OFFSET, SLOT_WRAP, SLOT_MATRIX, SLOT_KINDS };
+static const pst_real slot_lo[SLOT_KINDS] = {PST_CALIB_K_MIN, PST_CALIB_P_MIN, -PST_CALIB_TWIST_MAX,
+                                             -PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MIN, PST_R(0.0)};
+static const pst_real slot_hi[SLOT_KINDS] = {PST_CALIB_K_MAX, PST_CALIB_P_MAX, PST_CALIB_TWIST_MAX,
+                                             PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MAX,
+                                             PST_CALIB_MATRIX_MAX};
+static const pst_real slot_scale[SLOT_KINDS] = {PST_CALIB_SCALE_K, PST_CALIB_SCALE_P,
+                                                PST_CALIB_SCALE_TWIST, PST_CALIB_SCALE_OFFSET,
+                                                PST_CALIB_SCALE_WRAP, PST_CALIB_SCALE_MATRIX};
+static int slot_kind(const layout *l, int j)
 {
-    if (j < NS) return PST_CALIB_K_MIN;
-    if (j < 2 * NS) return PST_CALIB_P_MIN;
-    if (j == l->twist_slot) return -PST_CALIB_TWIST_MAX;
-    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return -PST_CALIB_OFFSET_MAX;
-    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_WRAP_MIN;
-    return PST_R(0.0);
+    if (j < NS) return SLOT_K;
+    if (j < 2 * NS) return SLOT_P;
+    if (j == l->twist_slot) return SLOT_TWIST;
+    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return SLOT_OFFSET;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) return SLOT_WRAP;
+    return SLOT_MATRIX;
 }
-static pst_real param_hi(const layout *l, int j)
-{
-    if (j < NS) return PST_CALIB_K_MAX;
-    if (j < 2 * NS) return PST_CALIB_P_MAX;
-    if (j == l->twist_slot) return PST_CALIB_TWIST_MAX;
-    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return PST_CALIB_OFFSET_MAX;
-    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_WRAP_MAX;
-    return PST_CALIB_MATRIX_MAX;
-}
-static pst_real param_scale(const layout *l, int j)
-{
-    if (j < NS) return PST_CALIB_SCALE_K;
-    if (j < 2 * NS) return PST_CALIB_SCALE_P;
-    if (j == l->twist_slot) return PST_CALIB_SCALE_TWIST;
-    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return PST_CALIB_SCALE_OFFSET;
-    if (l->effect == PST_EFFECT_WRAP_RADIUS) return PST_CALIB_SCALE_WRAP;
-    return PST_CALIB_SCALE_MATRIX;
-}
+static pst_real param_lo(const layout *l, int j) { return slot_lo[slot_kind(l, j)]; }
+static pst_real param_hi(const layout *l, int j) { return slot_hi[slot_kind(l, j)]; }
+static pst_real param_scale(const layout *l, int j) { return slot_scale[slot_kind(l, j)]; }
 
 static void params_to_x(const layout *l, const pst_capsule_params *p, pst_real x[NP])
 {

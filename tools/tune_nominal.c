@@ -244,7 +244,7 @@ static double evaluate(const double *x, double means[6], int verbose)
     for (j = 0; j < NP; j++)
         if (x[j] < lo[j] || x[j] > hi[j]) obj += 100 * pow(x[j] < lo[j] ? lo[j] - x[j] : x[j] - hi[j], 2);
     make_geometry(x, &g);
-    {
+    if (constrained || verbose) { /* printed for every result; costs a capsule's 40 metrics */
         double pen = anatomy_penalty(&g, verbose);
         if (pen >= 1e9) return 1e9;
         if (constrained) obj += pen;

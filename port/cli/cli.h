@@ -54,6 +54,10 @@ const char *cli_side_name(pst_side side);
 typedef enum cli_format { CLI_CSV = 0, CLI_JSON = 1 } cli_format;
 int cli_parse_format(const char *s, cli_format *format);
 
+/* --format text|json of the report commands: *json = 1 for json, unchanged for
+ * text or s NULL. 0, or -1 with "pst: CMD: --format must be text or json, ...". */
+int cli_parse_text_json(const char *cmd, const char *s, int *json);
+
 /* The value of option --NAME at argv[*i] (which starts "--NAME"): after '='
  * in the same argument, or the next argument (*i advances). 0, or -1 with
  * "pst: CMD: --NAME needs a value". */

@@ -99,6 +99,17 @@ int cli_parse_format(const char *s, cli_format *format)
     return -1;
 }
 
+int cli_parse_text_json(const char *cmd, const char *s, int *json)
+{
+    if (s == NULL || strcmp(s, "text") == 0) return 0;
+    if (strcmp(s, "json") == 0) {
+        *json = 1;
+        return 0;
+    }
+    cli_error("%s: --format must be text or json, not \"%s\"", cmd, s);
+    return -1;
+}
+
 int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *name,
                      const char **out)
 {

@@ -301,13 +301,7 @@ int cmd_calibrate(int argc, char **argv)
         cli_error("calibrate: --measured FILE is required");
         return CLI_EXIT_USAGE;
     }
-    if (format != NULL) {
-        if (strcmp(format, "json") == 0) json = 1;
-        else if (strcmp(format, "text") != 0) {
-            cli_error("calibrate: --format must be text or json, not \"%s\"", format);
-            return CLI_EXIT_USAGE;
-        }
-    }
+    if (cli_parse_text_json("calibrate", format, &json) != 0) return CLI_EXIT_USAGE;
     if (effect != NULL) {
         int e = pst_effect_from_name(effect);
         if (e <= PST_EFFECT_NONE) {

@@ -45,6 +45,23 @@ typedef struct summary {
     double slope[PST_DOF_COUNT]; /* least-squares slope of residual on torque, deg per N*m */
 } summary;
 
+/* insertion sort (n <= MAXT) of key[0..n), carrying each dof's group along */
+static void sort_by_key(double *key, int n, grp *rows[PST_DOF_COUNT])
+{
+    int a, b, d;
+    for (a = 1; a < n; a++)
+        for (b = a; b > 0 && key[b - 1] > key[b]; b--) {
+            double t = key[b];
+            key[b] = key[b - 1];
+            key[b - 1] = t;
+            for (d = 0; d < PST_DOF_COUNT; d++) {
+                grp g = rows[d][b];
+                rows[d][b] = rows[d][b - 1];
+                rows[d][b - 1] = g;
+            }
+        }
+}
+
 static int index_of(double *v, int *n, int max, double x)
 {
     int k;
@@ -80,31 +97,13 @@ static void summarise(const pst_real *fitted, unsigned n, summary *s)
         double den = m * stt[d] - st[d] * st[d];
         s->slope[d] = m > 1 && den > 0.0 ? (m * str[d] - st[d] * sr[d]) / den : 0.0;
     }
-    /* sort flexions and torques for printing (insertion sort, small) */
+    /* sort flexions and torques for printing */
     {
-        int a, b;
-        for (a = 1; a < s->nflex; a++)
-            for (b = a; b > 0 && s->flex[b - 1] > s->flex[b]; b--) {
-                double t = s->flex[b];
-                for (d = 0; d < PST_DOF_COUNT; d++) {
-                    grp gt = s->by_flex[d][b];
-                    s->by_flex[d][b] = s->by_flex[d][b - 1];
-                    s->by_flex[d][b - 1] = gt;
-                }
-                s->flex[b] = s->flex[b - 1];
-                s->flex[b - 1] = t;
-            }
-        for (a = 1; a < s->ntorque; a++)
-            for (b = a; b > 0 && s->torque[b - 1] > s->torque[b]; b--) {
-                double t = s->torque[b];
-                for (d = 0; d < PST_DOF_COUNT; d++) {
-                    grp gt = s->by_torque[d][b];
-                    s->by_torque[d][b] = s->by_torque[d][b - 1];
-                    s->by_torque[d][b - 1] = gt;
-                }
-                s->torque[b] = s->torque[b - 1];
-                s->torque[b - 1] = t;
-            }
+        grp *rows[PST_DOF_COUNT];
+        for (d = 0; d < PST_DOF_COUNT; d++) rows[d] = s->by_flex[d];
+        sort_by_key(s->flex, s->nflex, rows);
+        for (d = 0; d < PST_DOF_COUNT; d++) rows[d] = s->by_torque[d];
+        sort_by_key(s->torque, s->ntorque, rows);
     }
 }
 
@@ -412,13 +411,7 @@ int cmd_diagnose(int argc, char **argv)
         cli_error("diagnose: a measured FILE is required");
         return CLI_EXIT_USAGE;
     }
-    if (format != NULL) {
-        if (strcmp(format, "json") == 0) json = 1;
-        else if (strcmp(format, "text") != 0) {
-            cli_error("diagnose: --format must be text or json, not \"%s\"", format);
-            return CLI_EXIT_USAGE;
-        }
-    }
+    if (cli_parse_text_json("diagnose", format, &json) != 0) return CLI_EXIT_USAGE;
     if (msr_read_file(path, &measured) != 0) return CLI_EXIT_DATA;
     if (measured.n > PST_CALIB_MAX_OBS || measured.n <= PST_CALIB_PARAMS) {
         cli_error("%s: %u measurements; diagnose takes %d to %d", path, measured.n,

@@ -78,13 +78,7 @@ static int load(const char *cmd, const char *v[O_COUNT], setup *s)
         cli_error("%s: --side must be right or left, not \"%s\"", cmd, v[O_SIDE]);
         return CLI_EXIT_USAGE;
     }
-    if (v[O_FORMAT] != NULL) {
-        if (strcmp(v[O_FORMAT], "json") == 0) s->json = 1;
-        else if (strcmp(v[O_FORMAT], "text") != 0) {
-            cli_error("%s: --format must be text or json, not \"%s\"", cmd, v[O_FORMAT]);
-            return CLI_EXIT_USAGE;
-        }
-    }
+    if (cli_parse_text_json(cmd, v[O_FORMAT], &s->json) != 0) return CLI_EXIT_USAGE;
     if (v[O_SVG] != NULL && v[O_SVG][0] == '\0') {
         cli_error("%s: --svg needs a file name", cmd);
         return CLI_EXIT_USAGE;

@@ -546,13 +546,7 @@ static int cmd_validate(int argc, char **argv)
     args a;
     int rc, json = 0;
     if ((rc = parse_args("validate", argc, argv, BIT(OPT_FORMAT), &a)) >= 0) return rc;
-    if (a.v[OPT_FORMAT] != NULL) {
-        if (strcmp(a.v[OPT_FORMAT], "json") == 0) json = 1;
-        else if (strcmp(a.v[OPT_FORMAT], "text") != 0) {
-            cli_error("validate: --format must be text or json, not \"%s\"", a.v[OPT_FORMAT]);
-            return CLI_EXIT_USAGE;
-        }
-    }
+    if (cli_parse_text_json("validate", a.v[OPT_FORMAT], &json) != 0) return CLI_EXIT_USAGE;
     return study_validate(json);
 }
 
