@@ -21,13 +21,14 @@ else
 $(error REAL must be double or float)
 endif
 CFLAGS ?= $(OPT) -g
-ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Itables $(CFLAGS)
+ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Isrc -Itables $(CFLAGS)
 TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Iport/cli $(CFLAGS)
 LDLIBS := -lm
 
 B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
-LIB_SRC := $(wildcard src/*.c)
+LIB_SRC := $(wildcard src/*.c src/*/*.c)
+LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
 TABLE_SRC := tables/shape_modes.c tables/regression.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
@@ -48,11 +49,11 @@ all: lib cli
 lib: $(LIB)
 cli: $(CLI)
 
-$(B)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+$(B)/obj/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(B)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+$(B)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
 
@@ -128,12 +129,12 @@ ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os \
              -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
 M4 := build/cortex-m4
 M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M4)/obj/tables/%.o,$(TABLE_SRC))
-$(M4)/obj/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+$(M4)/obj/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) -c $< -o $@
-$(M4)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Isrc -Itables $(ARM_FLAGS) -c $< -o $@
+$(M4)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) -c $< -o $@
+	@echo "  ARM-CC  $<"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Isrc -Itables $(ARM_FLAGS) -c $< -o $@
 $(M4)/libpst-float.a: $(M4_OBJ)
 	@rm -f $@
 	arm-none-eabi-ar rcs $@ $^
@@ -160,10 +161,10 @@ SHLIB := $(B)/libpst-$(REAL).so.$(VERSION)
 PIC_OBJ := $(patsubst src/%.c,$(B)/pic/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/pic/tables/%.o,$(TABLE_SRC))
 PUB_H := $(wildcard include/*.h)
 
-$(B)/pic/%.o: src/%.c $(PUB_H) src/pst_internal.h tables/pst_tables.h
+$(B)/pic/%.o: src/%.c $(PUB_H) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC-PIC  $<"; $(CC) $(ALL_CFLAGS) -fPIC -c $< -o $@
-$(B)/pic/tables/%.o: tables/%.c $(PUB_H) tables/pst_tables.h
+$(B)/pic/tables/%.o: tables/%.c $(PUB_H) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC-PIC  $<"; $(CC) $(ALL_CFLAGS) -fPIC -c $< -o $@
 
@@ -203,7 +204,7 @@ uninstall:
 
 # one .c with every module, for projects that drop sources in (needs python3)
 single: build/pst_single.c
-build/pst_single.c: $(LIB_SRC) $(wildcard src/*.h) tools/amalgamate.py
+build/pst_single.c: $(LIB_SRC) $(LIB_HDR) tools/amalgamate.py
 	python3 tools/amalgamate.py -o $@
 
 # user-side checks: install + pkg-config, single-file, ctypes, docs (README "Installing and linking")
@@ -215,6 +216,12 @@ integration: $(LIB) $(SHLIB) $(B)/integration/probe
 
 check-docs:
 	python3 tools/check_docs.py
+
+# the layering of docs/architecture.md and the size of every library function
+.PHONY: check-layers
+check-layers:
+	python3 tools/check_layers.py
+	python3 tools/check_functions.py $(LIB_SRC)
 
 # Cortex-M4F firmware example: make firmware, make firmware-run (qemu)
 include port/firmware/firmware.mk

@@ -179,7 +179,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 63944 bytes double, 33200 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 63640 bytes double, 32728 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;
@@ -190,7 +190,6 @@ typedef struct pst_calibrate_work {
     pst_real tplus[PST_CALIB_MAX_OBS];
     pst_real tminus[PST_CALIB_MAX_OBS];
     int status[PST_CALIB_MAX_OBS];
-    int done[PST_CALIB_MAX_OBS];
     pst_observation cand[PST_CALIB_CAND_POINTS];
     pst_real cand_angle[PST_CALIB_CAND_POINTS];
     pst_real cand_jac[PST_CALIB_CAND_POINTS * PST_CALIB_FIT_MAX];
@@ -203,6 +202,9 @@ typedef struct pst_calibrate_work {
     pst_real xt[PST_CALIB_FIT_MAX];
     pst_real step[PST_CALIB_FIT_MAX];
     pst_real eig[PST_CALIB_FIT_MAX];
+    pst_real lo[PST_CALIB_FIT_MAX];      /* box and scale of each fitted parameter */
+    pst_real hi[PST_CALIB_FIT_MAX];
+    pst_real scale[PST_CALIB_FIT_MAX];
     pst_calibrate_result staged;   /* copied to *result on success only */
     pst_real jac_dth[PST_CALIB_MAX_OBS];   /* Jacobian scratch: dT/dtheta, model angle, row status */
     pst_real jac_theta[PST_CALIB_MAX_OBS];

@@ -79,7 +79,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 87584 bytes double, 45804 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 87280 bytes double, 45332 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;

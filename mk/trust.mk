@@ -44,7 +44,7 @@ FZ := build/fuzz-$(REAL)
 FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(wildcard include/*.h) $(wildcard port/cli/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Itables -Iport/cli \
+	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli \
 	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
@@ -85,7 +85,7 @@ memcheck-run: $(TEST_BIN) $(CLI)
 # counted per rule and compared with the deviation list docs/misra-deviations.md
 # (a rule not listed there fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
-            --inline-suppr --error-exitcode=1 -Iinclude
+            --inline-suppr --error-exitcode=1 -Iinclude -Isrc -Itables
 # Style findings in the CLI that are judgement calls (variable scope in C89-style
 # declarations; a sizeof comparison that is constant per configuration).
 CPPCHECK_CLI_SUPPRESS := --suppress=variableScope:port/cli/* --suppress=duplicateExpression:port/cli/population.c
@@ -127,14 +127,14 @@ STACK_LIMIT ?= 3584
 STACK_LIMIT_HOST ?= 7168
 SH := build/stack-host-$(REAL)
 SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
-$(SH)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+$(SH)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@$(CC) $(WARN) $(REALDEF) -Iinclude -Itables -O2 $(SU_FLAGS) -c $< -o $@
+	@$(CC) $(WARN) $(REALDEF) -Iinclude -Isrc -Itables -O2 $(SU_FLAGS) -c $< -o $@
 SM4 := build/stack-m4
 SM4_OBJ := $(patsubst src/%.c,$(SM4)/%.o,$(LIB_SRC))
-$(SM4)/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+$(SM4)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@$(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(ARM_FLAGS) $(SU_FLAGS) -c $< -o $@
+	@$(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Isrc -Itables $(ARM_FLAGS) $(SU_FLAGS) -c $< -o $@
 M4_LIBM := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libm.a 2>/dev/null)
 M4_LIBC := $(shell $(ARM_CC) $(filter -m%,$(ARM_FLAGS)) -print-file-name=libc.a 2>/dev/null)
 
@@ -159,18 +159,18 @@ size: $(M4)/libpst-float.a
 # Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
 M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections
 M0 := build/cortex-m0plus
-$(M0)/float/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+$(M0)/float/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
-$(M0)/double/%.o: src/%.c $(wildcard include/*.h) src/pst_internal.h
+	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Isrc -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
+$(M0)/double/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Itables $(M0_FLAGS) -c $< -o $@
-$(M0)/float/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Isrc -Itables $(M0_FLAGS) -c $< -o $@
+$(M0)/float/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
-$(M0)/double/tables/%.o: tables/%.c $(wildcard include/*.h) tables/pst_tables.h
+	@echo "  M0+-CC  $< (float)"; $(ARM_CC) $(WARN) -Wdouble-promotion -Iinclude -Isrc -Itables $(M0_FLAGS) -DPST_REAL_FLOAT -c $< -o $@
+$(M0)/double/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Itables $(M0_FLAGS) -c $< -o $@
+	@echo "  M0+-CC  $< (double)"; $(ARM_CC) $(WARN) -Iinclude -Isrc -Itables $(M0_FLAGS) -c $< -o $@
 $(M0)/libpst-float.a: $(patsubst src/%.c,$(M0)/float/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M0)/float/tables/%.o,$(TABLE_SRC))
 	@rm -f $@; arm-none-eabi-ar rcs $@ $^
 $(M0)/libpst-double.a: $(patsubst src/%.c,$(M0)/double/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M0)/double/tables/%.o,$(TABLE_SRC))
@@ -191,7 +191,7 @@ determinism:
 	@mkdir -p $(DET)
 	@set -e; for cc in $(DET_CCS); do for r in double float; do for o in O0 O2; do \
 	    case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
-	    $$cc -std=c99 -$$o $$d -Iinclude -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
+	    $$cc -std=c99 -$$o $$d -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
 	    ./$(DET)/dump-$$cc-$$r-$$o > $(DET)/$$cc-$$r-$$o.txt; done; \
 	    python3 tools/compare_dump.py --label "$$cc $$r -O0 vs -O2" $(DET)/$$cc-$$r-O0.txt $(DET)/$$cc-$$r-O2.txt; \
 	done; done; \
@@ -214,7 +214,7 @@ QB := build/qemu
 # qemu's emulation, so it runs on the host only
 QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -E 'population.h|regress.h|stepwise.h|measured.h' tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
-QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Itables -Itests \
+QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
 $(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
 	@mkdir -p $(dir $@)

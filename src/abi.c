@@ -1,5 +1,6 @@
 /* abi.c - struct sizes and ABI version of the built library (pst_abi.h). */
-#include "pst_internal.h"
+#include "core/core.h"
+#include "pst.h"
 
 /* the library's own PST_ABI_SIZES; its length must be PST_ABI_SIZES_COUNT */
 static const unsigned long abi_sizes[] = PST_ABI_SIZES;

@@ -192,7 +192,7 @@ int main(void)
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 4 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 87584u : 45804u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 87280u : 45332u));
         CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 6320u : 3504u));
     }
     return check_report("test_diagnose");

@@ -6,7 +6,8 @@
 The result compiles with the public headers alone (include/*.h, via pst.h):
 src-local headers (pst_internal.h and any other src/*.h) are inlined once, at
 their first #include; public includes stay as they are. Every module is taken
-in name order, so a new src/*.c is picked up without editing this script.
+in path order (subfolders included), so a new module is picked up without
+editing this script.
 Each module is preceded by a #line directive (diagnostics name the original
 file and line) and followed by #undef of the macros it defined, so a file-local
 macro cannot leak into the next module. Two modules defining the same
@@ -39,14 +40,24 @@ def main():
     args = ap.parse_args()
 
     dirs = args.src or ["src", "tables"]
-    modules = [(d, f) for d in dirs for f in sorted(os.listdir(d)) if f.endswith(".c")]
+
+    def files(d, ext):
+        """Paths relative to d of its files ending in ext, subfolders included, in name order."""
+        found = []
+        for root, _, names in os.walk(d):
+            for f in names:
+                if f.endswith(ext):
+                    found.append(os.path.relpath(os.path.join(root, f), d))
+        return sorted(found)
+
+    modules = [(d, f) for d in dirs for f in files(d, ".c")]
     if not modules:
         sys.exit("amalgamate: no .c files in %s" % ", ".join(dirs))
+    # src-local headers by the name they are included with ("core/core.h")
     header_dir = {}
     for d in dirs:
-        for f in os.listdir(d):
-            if f.endswith(".h"):
-                header_dir.setdefault(f, d)
+        for f in files(d, ".h"):
+            header_dir.setdefault(f, d)
     local_headers = set(header_dir)
     inlined = set()
     owner = {}  # file-scope name -> module that defines it

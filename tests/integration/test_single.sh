@@ -19,10 +19,10 @@ DEF=; [ "$REAL" = float ] && DEF="-DPST_REAL_FLOAT -Wdouble-promotion"
 WARN="-std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wvla -Wconversion -Wno-sign-conversion"
 
 check "amalgamate" sh -c "python3 tools/amalgamate.py -o '$T/pst_single.c' >/dev/null"
-for f in src/*.c; do
+for f in src/*.c src/*/*.c; do
     check "$f in pst_single.c" grep -q "^/\* ==== $f ==== \*/" "$T/pst_single.c"
 done
-check "no src-local include left" sh -c "! grep -q '^[[:space:]]*#[[:space:]]*include \"pst_internal.h\"' '$T/pst_single.c'"
+check "no src-local include left" sh -c "! grep -Eq '^[[:space:]]*#[[:space:]]*include \"(core|hip|infer)/' '$T/pst_single.c'"
 mkdir -p "$T/inc" && cp include/*.h "$T/inc/"
 check "pst_single.c compiles with the public headers alone" \
     $CC $WARN $DEF -O2 -I"$T/inc" -c "$T/pst_single.c" -o "$T/single.o"

@@ -1,5 +1,5 @@
 /* status.c - status strings and version. */
-#include "pst_internal.h"
+#include "core/core.h"
 
 const char *pst_strerror(int status)
 {

@@ -1,7 +1,7 @@
 /* envelope.c - Chapter-3 manoeuvres, the envelope map and the what-if ranking.
  * Fixed work everywhere: fixed scans and fixed Illinois iterations, no early exit
  * (an unbracketed search still spends its refinement on a dummy bracket). */
-#include "pst_internal.h"
+#include "hip/hip.h"
 
 /* ------------------------------------------------------------ searches ---- */
 

@@ -1,7 +1,8 @@
 /* predict.c - capsule parameters from laxity and PC scores: the stepwise
  * linear models of tables/regression.c evaluated in fixed work. */
-#include "pst_internal.h"
-#include "pst_tables.h"
+#include "hip/hip.h"
+#include "pst_predict.h"
+#include "regression_tables.h"
 
 const pst_regression_set *pst_regression_table_set(int set)
 {
@@ -106,16 +107,10 @@ static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_ME
 
     /* written straight into *out: every check is done, nothing can fail now.
      * Work: 12 x n_terms multiply-adds, fixed per set. */
-    out->n_extrapolated = 0;
-    for (j = 0; j < PST_PREDICT_MAX_TERMS; j++) {
-        out->extrapolated[j] = (j < t->n_terms) && (in[j] < t->input_min[j] || in[j] > t->input_max[j]);
-        out->n_extrapolated += out->extrapolated[j];
-    }
-    /* terms outer, outputs inner: 12 independent sums advance together instead
-     * of one dependent chain per output (same order per output, same result) */
-    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) acc[o] = t->intercept[o];
-    for (j = 0; j < t->n_terms; j++)
-        for (o = 0; o < PST_PREDICT_OUTPUTS; o++) acc[o] += t->coef[o][j] * in[j];
+    out->n_extrapolated = pst_linear_model_extrapolated(in, t->input_min, t->input_max, t->n_terms,
+                                                        PST_PREDICT_MAX_TERMS, out->extrapolated);
+    pst_linear_model_eval(t->intercept, &t->coef[0][0], PST_PREDICT_MAX_TERMS, PST_PREDICT_OUTPUTS,
+                          t->n_terms, in, acc);
     out->n_out_of_bounds = 0;
     for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
         pst_real y = acc[o];

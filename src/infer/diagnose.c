@@ -2,10 +2,10 @@
  * prediction, the named cause (pst_diagnose.h). */
 #include <string.h>
 
-#include "pst_internal.h"
+#include "infer/model.h"
+#include "pst_diagnose.h"
 
 #define NC PST_DIAG_CANDIDATES
-#define out (w->staged)
 
 static const int candidate_effect[NC] = {PST_EFFECT_TWIST, PST_EFFECT_NEUTRAL_OFFSET,
                                          PST_EFFECT_WRAP_RADIUS, PST_EFFECT_MATRIX_STIFFNESS};
@@ -17,7 +17,6 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     pst_capsule_params p;
     pst_geometry g;
     pst_effects zero;
-    unsigned i, j;
     int rc;
     if (params == NULL || geometry == NULL || pts == NULL || scratch == NULL || angles == NULL ||
         status == NULL)
@@ -28,30 +27,7 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     }
     if ((rc = pst_effects_apply(params, geometry, fx, &p, &g)) != PST_OK) return rc;
     if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)side)) != PST_OK) return rc;
-    for (i = 0; i < n; i++) status[i] = 1; /* not yet solved */
-    for (i = 0; i < n; i++) {              /* bound: every point joins one curve */
-        pst_real tq[PST_CURVE_MAX_POINTS], an[PST_CURVE_MAX_POINTS];
-        int st[PST_CURVE_MAX_POINTS];
-        unsigned idx[PST_CURVE_MAX_POINTS], m = 0, k;
-        if (status[i] != 1) continue;
-        for (j = i; j < n && m < PST_CURVE_MAX_POINTS; j++) {
-            if (status[j] != 1 || pts[j].dof != pts[i].dof ||
-                pts[j].flexion_deg != pts[i].flexion_deg)
-                continue;
-            idx[m] = j;
-            tq[m] = pts[j].torque_Nm;
-            status[j] = 2;
-            m++;
-        }
-        rc = pst_effects_laxity_curve(scratch, fx, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m,
-                                      an, st);
-        if (rc != PST_OK) return rc;
-        for (k = 0; k < m; k++) {
-            angles[idx[k]] = an[k];
-            status[idx[k]] = st[k];
-        }
-    }
-    return PST_OK;
+    return pst_model_solve_points(scratch, fx, pts, n, angles, status);
 }
 
 /* field by field, so that the zeroed padding of the result stays zero
@@ -100,18 +76,6 @@ static pst_real rss_masked(const pst_observation *pts, unsigned n, const pst_rea
     for (i = 0; i < n; i++) {
         pst_real d = pred[i] - pts[i].angle_deg;
         if (mask == NULL || mask[i]) s += d * d;
-    }
-    return s;
-}
-
-/* fitted angles -> RSS against the observations */
-static pst_real rss_of(const pst_observation *pts, unsigned n, const pst_real *fitted)
-{
-    pst_real s = PST_R(0.0);
-    unsigned i;
-    for (i = 0; i < n; i++) {
-        pst_real d = fitted[i] - pts[i].angle_deg;
-        s += d * d;
     }
     return s;
 }
@@ -194,39 +158,28 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
-int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
-                 const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                 pst_diagnose_work *w, pst_diagnose_result *res)
+/* 1-3. The baseline and each extension on all data; model_ok[c + 1]: the
+ * extension c could be fitted. */
+static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
+                   const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                   int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
 {
-    pst_diagnose_options defaults;
-    pst_real fl[PST_DIAG_MAX_FOLDS + 1], best_bic = PST_R(0.0);
-    int model_ok[NC + 1], c, rc, split, folds, best = -1;
     unsigned i;
-    if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
-    if (opt == NULL) {
-        memset(&defaults, 0, sizeof defaults);
-        opt = &defaults;
-    }
-    if (n <= (unsigned)PST_CALIB_PARAMS || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
-    memset(&out, 0, sizeof out);
-    memset(w->pred, 0, sizeof w->pred);
-    out.n_obs = (int)n;
-    /* 1. baseline on all data */
+    int c, rc;
     if ((rc = fit_model(g, start, obs, n, opt, -1, w)) != PST_OK) return rc;
-    copy_params(&out.baseline_params, &w->fit.params);
-    out.baseline_rmse_deg = w->fit.rmse_deg;
-    for (i = 0; i < n; i++) out.baseline_fitted_deg[i] = w->fit.fitted_deg[i];
-    out.baseline_criterion = bic(rss_of(obs, n, w->fit.fitted_deg), n, w->fit.n_params);
-    /* 2-3. each extension on all data */
+    copy_params(&out->baseline_params, &w->fit.params);
+    out->baseline_rmse_deg = w->fit.rmse_deg;
+    for (i = 0; i < n; i++) out->baseline_fitted_deg[i] = w->fit.fitted_deg[i];
+    out->baseline_criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     model_ok[0] = 1;
     for (c = 0; c < NC; c++) {
-        pst_diag_candidate *cd = &out.candidate[c];
+        pst_diag_candidate *cd = &out->candidate[c];
         cd->effect = candidate_effect[c];
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
         cd->rmse_deg = w->fit.rmse_deg;
-        cd->criterion = bic(rss_of(obs, n, w->fit.fitted_deg), n, w->fit.n_params);
+        cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
         if (candidate_effect[c] == PST_EFFECT_TWIST) {
             cd->value = w->fit.params.twist_deg - start->twist_deg;
             cd->std_error = w->fit.std_error[2 * PST_SECTORS];
@@ -234,81 +187,123 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
             cd->value = w->fit.effect_value;
             cd->std_error = w->fit.effect_std_error;
         }
-        if (best < 0 || cd->criterion < best_bic) {
-            best = c;
-            best_bic = cd->criterion;
-        }
     }
-    /* 4. held-out prediction */
-    folds = interior_flexions(obs, n, fl);
-    split = 0;
+    return PST_OK;
+}
+
+/* 4. Held-out prediction: leave one interior flexion out (else alternate
+ * points), each model's RMSE pooled over the held-out points. A candidate
+ * that fails on a fold is dropped (model_ok 0, status PST_E_NUMERIC). */
+static int heldout_summary(const pst_geometry *g, const pst_capsule_params *start,
+                           const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                           int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real fl[PST_DIAG_MAX_FOLDS + 1];
+    unsigned i;
+    int c, rc, split = 0, folds = interior_flexions(obs, n, fl);
     if (folds < 1 || folds > PST_DIAG_MAX_FOLDS) {
         split = 1;
         folds = 2;
     }
-    out.split = split;
-    out.folds = folds;
+    out->split = split;
+    out->folds = folds;
     if ((rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, w)) != PST_OK) return rc;
-    out.heldout_points = 0;
+    out->heldout_points = 0;
     for (i = 0; i < n; i++) {
         int f, h = 0;
         for (f = 0; f < folds; f++)
             if (in_fold(&obs[i], i, split, f, fl)) h = 1;
-        out.heldout[i] = h;
-        out.heldout_points += h;
+        out->heldout[i] = h;
+        out->heldout_points += h;
         if (!h) /* not held out: the all-data fit stands in */
-            for (c = 0; c <= NC; c++) w->pred[c][i] = out.baseline_fitted_deg[i];
+            for (c = 0; c <= NC; c++) w->pred[c][i] = out->baseline_fitted_deg[i];
     }
-    if (out.heldout_points == 0) return PST_E_ARG;
-    out.heldout_baseline_rmse_deg =
-        PST_M(sqrt)(rss_masked(obs, n, w->pred[0], out.heldout) / (pst_real)out.heldout_points);
-    for (i = 0; i < n; i++) out.heldout_baseline_deg[i] = w->pred[0][i];
-    /* pooled over the held-out points only (split 0: the interior flexions) */
+    if (out->heldout_points == 0) return PST_E_ARG;
+    out->heldout_baseline_rmse_deg =
+        PST_M(sqrt)(rss_masked(obs, n, w->pred[0], out->heldout) / (pst_real)out->heldout_points);
+    for (i = 0; i < n; i++) out->heldout_baseline_deg[i] = w->pred[0][i];
     for (c = 0; c < NC; c++) {
         if (!model_ok[c + 1]) {
-            if (out.candidate[c].status == PST_OK) out.candidate[c].status = PST_E_NUMERIC;
-            if (best == c) best = -1;
+            if (out->candidate[c].status == PST_OK) out->candidate[c].status = PST_E_NUMERIC;
             continue;
         }
-        out.candidate[c].heldout_rmse_deg =
-            PST_M(sqrt)(rss_masked(obs, n, w->pred[c + 1], out.heldout) /
-                        (pst_real)out.heldout_points);
+        out->candidate[c].heldout_rmse_deg =
+            PST_M(sqrt)(rss_masked(obs, n, w->pred[c + 1], out->heldout) /
+                        (pst_real)out->heldout_points);
     }
-    if (best < 0) { /* the best failed on a fold: the next best that did not */
-        for (c = 0; c < NC; c++)
-            if (model_ok[c + 1] && (best < 0 || out.candidate[c].criterion < best_bic)) {
-                best = c;
-                best_bic = out.candidate[c].criterion;
-            }
-    }
-    /* 5. the cause */
-    out.cause = PST_EFFECT_NONE;
-    copy_params(&out.extended_params, &out.baseline_params);
-    pst_effects_zero(&out.extended_effects);
-    out.extended_rmse_deg = out.baseline_rmse_deg;
-    out.heldout_extended_rmse_deg = out.heldout_baseline_rmse_deg;
+    return PST_OK;
+}
+
+/* The candidate of least BIC among those fitted on every fold, or -1. */
+static int best_candidate(const pst_diagnose_result *out, const int *model_ok)
+{
+    int c, best = -1;
+    for (c = 0; c < NC; c++)
+        if (model_ok[c + 1] &&
+            (best < 0 || out->candidate[c].criterion < out->candidate[best].criterion))
+            best = c;
+    return best;
+}
+
+/* 5. The cause: the best extension when it beats the baseline on BIC by the
+ * margin and on held-out prediction by the minimum gain, refitted on all data. */
+static int decide(const pst_geometry *g, const pst_capsule_params *start,
+                  const pst_observation *obs, unsigned n, const pst_diagnose_options *opt, int best,
+                  pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    unsigned i;
+    int rc;
+    out->cause = PST_EFFECT_NONE;
+    copy_params(&out->extended_params, &out->baseline_params);
+    pst_effects_zero(&out->extended_effects);
+    out->extended_rmse_deg = out->baseline_rmse_deg;
+    out->heldout_extended_rmse_deg = out->heldout_baseline_rmse_deg;
     for (i = 0; i < n; i++) {
-        out.extended_fitted_deg[i] = out.baseline_fitted_deg[i];
-        out.heldout_extended_deg[i] = out.heldout_baseline_deg[i];
+        out->extended_fitted_deg[i] = out->baseline_fitted_deg[i];
+        out->heldout_extended_deg[i] = out->heldout_baseline_deg[i];
     }
-    if (best >= 0 && out.candidate[best].criterion < out.baseline_criterion - PST_DIAG_BIC_MARGIN &&
-        out.candidate[best].heldout_rmse_deg <
-            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out.heldout_baseline_rmse_deg) {
-        pst_diag_candidate *cd = &out.candidate[best];
-        out.cause = cd->effect;
-        out.effect_value = cd->value;
-        out.effect_std_error = cd->std_error;
-        out.heldout_extended_rmse_deg = cd->heldout_rmse_deg;
-        for (i = 0; i < n; i++) out.heldout_extended_deg[i] = w->pred[best + 1][i];
-        /* refit on all data for the extended parameters and fitted curves */
+    if (best >= 0 &&
+        out->candidate[best].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
+        out->candidate[best].heldout_rmse_deg <
+            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out->heldout_baseline_rmse_deg) {
+        pst_diag_candidate *cd = &out->candidate[best];
+        out->cause = cd->effect;
+        out->effect_value = cd->value;
+        out->effect_std_error = cd->std_error;
+        out->heldout_extended_rmse_deg = cd->heldout_rmse_deg;
+        for (i = 0; i < n; i++) out->heldout_extended_deg[i] = w->pred[best + 1][i];
         if ((rc = fit_model(g, start, obs, n, opt, best, w)) != PST_OK) return rc;
-        copy_params(&out.extended_params, &w->fit.params);
-        out.extended_effects = w->fit.effects;
-        out.extended_rmse_deg = w->fit.rmse_deg;
-        for (i = 0; i < n; i++) out.extended_fitted_deg[i] = w->fit.fitted_deg[i];
+        copy_params(&out->extended_params, &w->fit.params);
+        out->extended_effects = w->fit.effects;
+        out->extended_rmse_deg = w->fit.rmse_deg;
+        for (i = 0; i < n; i++) out->extended_fitted_deg[i] = w->fit.fitted_deg[i];
     }
-    if (!pst_is_finite(out.heldout_baseline_rmse_deg) || !pst_is_finite(out.baseline_criterion))
+    return PST_OK;
+}
+
+int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
+                 const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                 pst_diagnose_work *w, pst_diagnose_result *res)
+{
+    pst_diagnose_options defaults;
+    pst_diagnose_result *out;
+    int model_ok[NC + 1], rc;
+    if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
+    if (opt == NULL) {
+        memset(&defaults, 0, sizeof defaults);
+        opt = &defaults;
+    }
+    if (n <= (unsigned)PST_CALIB_PARAMS || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
+    out = &w->staged;
+    memset(out, 0, sizeof *out);
+    memset(w->pred, 0, sizeof w->pred);
+    out->n_obs = (int)n;
+    if ((rc = fit_all(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
+    if ((rc = heldout_summary(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
+    rc = decide(g, start, obs, n, opt, best_candidate(out, model_ok), w, out);
+    if (rc != PST_OK) return rc;
+    if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion))
         return PST_E_NUMERIC;
-    memcpy(res, &out, sizeof out);
+    memcpy(res, out, sizeof *out);
     return PST_OK;
 }

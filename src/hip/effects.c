@@ -1,7 +1,7 @@
 /* effects.c - one-parameter extensions of the base model (pst_effects.h). */
 #include <string.h>
 
-#include "pst_internal.h"
+#include "hip/hip.h"
 
 static const char *const effect_names[PST_EFFECT_COUNT] = {"none", "twist", "neutral_offset",
                                                            "wrap_radius", "matrix_stiffness"};

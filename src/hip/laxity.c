@@ -1,5 +1,5 @@
 /* laxity.c - rotation balancing an applied torque: fixed scan + fixed Illinois refinement. */
-#include "pst_internal.h"
+#include "hip/hip.h"
 
 const pst_real pst_metric_flexion_deg[PST_METRIC_FLEXIONS] = {PST_R(0.0), PST_R(30.0), PST_R(45.0),
                                                               PST_R(60.0), PST_R(90.0)};
@@ -168,5 +168,68 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
             if (rc != PST_OK) return rc;
         }
     }
+    return PST_OK;
+}
+
+/*
+ * For a fibre with tension t and moment arm about the dof's axis e
+ * (ae = e . arm = dL/dq), T = sign * 1e-3 * sum t ae and
+ * dT/dq = sign * 1e-3 * sum (slope/L_n ae^2 + t d(ae)/dq), with db/dq = e x b.
+ * Straight: arm = (a x b)/L, d(ae)/dq = e.(a x (e x b))/L - ae^2/L.
+ * Wrapped: arm = r m, m = (a x b)/|a x b|, d(ae)/dq = r (e.c' - (e.m)(m.c'))/|a x b|.
+ */
+int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
+                            pst_real flexion, pst_real angle, pst_torque_partials *out)
+{
+    pst_pose pose;
+    pst_real r[9], e[3], st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
+    int rc, i, s;
+    if ((rc = pst_dof_pose((pst_dof)dof, flexion, angle, &pose)) != PST_OK) return rc;
+    if ((rc = pst_pose_rotation(&pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    pst_dof_axis(cap->side, dof, flexion, r, e);
+    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        pst_real b[3], eb[3], cd[3], ae, dae, strain;
+        pst_path_state path;
+        pst_fibre_law_out law;
+        s = f->group;
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
+        pst_cross3(e, b, eb);
+        pst_cross3(f->origin, eb, cd); /* d(a x b)/dq */
+        if (path.wrapped && path.plane_unique) {
+            /* the normal by three divisions, not the kernel's reciprocal: the
+             * same vector, rounded as the calibration results were pinned */
+            pst_real m[3] = {path.c[0] / path.sc, path.c[1] / path.sc, path.c[2] / path.sc};
+            pst_real em = pst_dot3(e, m), mc = pst_dot3(m, cd);
+            ae = f->radius * em;
+            dae = f->radius * (pst_dot3(e, cd) - em * mc) / path.sc;
+        } else if (path.wrapped) {
+            /* a, b and the centre collinear: plane not unique, no moment arm
+             * about any axis through the centre can be defined smoothly */
+            ae = PST_R(0.0);
+            dae = PST_R(0.0);
+        } else {
+            ae = pst_dot3(e, path.c) / path.length;
+            dae = pst_dot3(e, cd) / path.length - ae * ae / path.length;
+        }
+        strain = (path.length - f->slack_length) / f->strain_length;
+        pst_law_eval(f->stiffness, strain, &law);
+        st[s] += law.tension * ae;
+        sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], path.length,
+                                               f->slack_length, &law) * ae;
+        sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
+    }
+    sgn = pst_dof_sign(dof) * PST_R(1e-3);
+    out->torque = PST_R(0.0);
+    for (s = 0; s < PST_SECTORS; s++) {
+        out->torque += sgn * st[s];
+        out->d_stiffness[s] = sgn * st[s] / p->stiffness[s];
+        out->d_prestrain[s] = sgn * sp[s];
+    }
+    /* theta = sign * q_deg: dT/dtheta = sign * dT/dq_deg = 1e-3 * DEG * sq */
+    out->d_angle = PST_R(1e-3) * PST_DEG * sq;
+    if (!pst_is_finite(out->torque) || !pst_is_finite(out->d_angle)) return PST_E_NUMERIC;
     return PST_OK;
 }

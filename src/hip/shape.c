@@ -1,7 +1,7 @@
 /* shape.c - attachment-site shape model: node reconstruction from PC scores and
  * the plane-ellipse fit that turns nodes into a pst_ellipse. */
-#include "pst_internal.h"
-#include "pst_tables.h"
+#include "hip/hip.h"
+#include "shape_tables.h"
 
 const pst_shape_info *pst_shape_table_info(void) { return &pst_shape_table; }
 
@@ -39,52 +39,19 @@ int pst_shape_node(const pst_real scores[PST_SHAPE_MODES], int site, int node, p
 
 /* Eigenvector of the least eigenvalue of a symmetric 3x3 matrix (row-major),
  * cyclic Jacobi. Each sweep annihilates the three off-diagonal entries; the
- * convergence is quadratic, so PST_JACOBI_SWEEPS = 12 sweeps take any input to
- * rounding level (the loop stops early only when the matrix is already diagonal). */
-#define PST_JACOBI_SWEEPS 12
+ * convergence is quadratic, so 12 sweeps take any input to rounding level
+ * (the loop stops early only when the matrix is already diagonal). */
+#define SHAPE_JACOBI_SWEEPS 12
 static void least_eigenvector(const pst_real c[9], pst_real out[3])
 {
-    static const int pp[3] = {0, 0, 1}, qq[3] = {1, 2, 2};
-    pst_real a[3][3], v[3][3];
-    int i, j, sweep, r, best;
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++) {
-            a[i][j] = c[3 * i + j];
-            v[i][j] = (i == j) ? PST_R(1.0) : PST_R(0.0);
-        }
-    for (sweep = 0; sweep < PST_JACOBI_SWEEPS; sweep++) {
-        pst_real off = PST_M(fabs)(a[0][1]) + PST_M(fabs)(a[0][2]) + PST_M(fabs)(a[1][2]);
-        if (off == PST_R(0.0)) break;
-        for (r = 0; r < 3; r++) {
-            int p = pp[r], q = qq[r], k;
-            pst_real theta, t, cs, sn;
-            if (a[p][q] == PST_R(0.0)) continue;
-            theta = (a[q][q] - a[p][p]) / (PST_R(2.0) * a[p][q]);
-            t = PST_R(1.0) / (PST_M(fabs)(theta) + PST_M(sqrt)(theta * theta + PST_R(1.0)));
-            if (theta < PST_R(0.0)) t = -t;
-            cs = PST_R(1.0) / PST_M(sqrt)(t * t + PST_R(1.0));
-            sn = t * cs;
-            for (k = 0; k < 3; k++) { /* A <- A J */
-                pst_real akp = a[k][p], akq = a[k][q];
-                a[k][p] = cs * akp - sn * akq;
-                a[k][q] = sn * akp + cs * akq;
-            }
-            for (k = 0; k < 3; k++) { /* A <- J^T A */
-                pst_real apk = a[p][k], aqk = a[q][k];
-                a[p][k] = cs * apk - sn * aqk;
-                a[q][k] = sn * apk + cs * aqk;
-            }
-            for (k = 0; k < 3; k++) { /* V <- V J */
-                pst_real vkp = v[k][p], vkq = v[k][q];
-                v[k][p] = cs * vkp - sn * vkq;
-                v[k][q] = sn * vkp + cs * vkq;
-            }
-        }
-    }
+    pst_real a[9], v[9], eig[3];
+    int i, best;
+    for (i = 0; i < 9; i++) a[i] = c[i];
+    pst_jacobi_eigen(a, 3, 3, SHAPE_JACOBI_SWEEPS, PST_R(0.0), eig, v);
     best = 0;
     for (i = 1; i < 3; i++)
-        if (a[i][i] < a[best][best]) best = i;
-    for (i = 0; i < 3; i++) out[i] = v[i][best];
+        if (eig[i] < eig[best]) best = i;
+    for (i = 0; i < 3; i++) out[i] = v[i * 3 + best];
 }
 
 /* Ellipse from centroid and covariance (sums over n nodes about the centroid). */

@@ -1,6 +1,6 @@
 /* capsule.c - hip capsule geometry (attachment ellipses, sectors, twist), joint
  * kinematics and the capsule's generalised torques. */
-#include "pst_internal.h"
+#include "hip/hip.h"
 
 void pst_capsule_params_nominal(pst_capsule_params *p)
 {
@@ -150,6 +150,28 @@ static int check_params(const pst_capsule_params *p)
     return PST_OK;
 }
 
+void pst_prestrain_lengths(int convention, pst_real pre, pst_real neutral_length,
+                           pst_real *slack_length, pst_real *strain_length)
+{
+    if (convention == PST_PRESTRAIN_OFFSET) {
+        /* strain = L / L_ref - 2 + p: slack (2 - p) L_ref, normalised by L_ref */
+        *slack_length = (PST_R(2.0) - pre) * neutral_length;
+        *strain_length = neutral_length;
+    } else {
+        /* ratio: slack = L_ref / p, strain = L p / L_ref - 1 */
+        *slack_length = neutral_length / pre;
+        *strain_length = *slack_length;
+    }
+}
+
+pst_real pst_prestrain_tension_partial(int convention, pst_real pre, pst_real len,
+                                       pst_real slack_length, const pst_fibre_law_out *law)
+{
+    if (convention == PST_PRESTRAIN_OFFSET) return law->slope; /* d strain / d p = 1 */
+    /* stiffness k L_ref / p and strain L p / L_ref - 1 both depend on p */
+    return -law->tension / pre + law->slope * len / (slack_length * pre);
+}
+
 int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
                      pst_side side)
 {
@@ -178,7 +200,7 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
             pst_real t = (PST_R(60.0) * (pst_real)s +
                           PST_R(60.0) * ((pst_real)j + PST_R(0.5)) / (pst_real)PST_FIBRES_PER_SECTOR) *
                          PST_DEG;
-            pst_path path;
+            pst_path_state path;
             ellipse_point(&g->rim, ur, vr, t, f->origin);
             ellipse_point(&g->femoral, uf, vf, t + p->twist_deg * PST_DEG, f->insertion);
             if (side == PST_SIDE_LEFT) { /* mirror through the sagittal plane */
@@ -187,14 +209,10 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
             }
             f->group = s;
             if ((rc = pst_fibre_prepare(f, radius)) != PST_OK) return rc;
-            if ((rc = pst_path_wrap(f->origin, f->insertion, radius, &path)) != PST_OK) return rc;
-            if (p->convention == PST_PRESTRAIN_OFFSET) {
-                f->slack_length = (PST_R(2.0) - pre) * path.length;
-                f->strain_length = path.length;
-            } else {
-                f->slack_length = path.length / pre;
-                f->strain_length = f->slack_length;
-            }
+            /* the neutral path, by the kernel every evaluation uses */
+            if ((rc = pst_path_eval(f, f->insertion, &path)) != PST_OK) return rc;
+            pst_prestrain_lengths(p->convention, pre, path.length, &f->slack_length,
+                                  &f->strain_length);
             f->stiffness = k_fibre * f->strain_length;
         }
     }
@@ -237,6 +255,20 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
     return PST_OK;
 }
 
+void pst_dof_axis(int side, int dof, pst_real flexion_deg, const pst_real r[9], pst_real e[3])
+{
+    pst_real sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    if (dof == PST_DOF_IR || dof == PST_DOF_ER) {
+        e[0] = sg * r[1];
+        e[1] = sg * r[4];
+        e[2] = sg * r[7];
+    } else {
+        e[0] = sg * PST_M(cos)(flexion_deg * PST_DEG);
+        e[1] = sg * PST_M(sin)(flexion_deg * PST_DEG);
+        e[2] = PST_R(0.0);
+    }
+}
+
 /* Evaluate the fibres at a pose: bundle load, rotation and per-fibre tensions. */
 static int capsule_eval(const pst_capsule *cap, const pst_pose *pose, pst_rigid *rigid,
                         pst_bundle_load *bl, pst_real *tensions)
@@ -256,20 +288,13 @@ int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsul
     pst_rigid rigid;
     pst_bundle_load bl;
     pst_real tensions[PST_CAPSULE_FIBRES];
-    pst_real sg, cf, sf, e_add[3], e_rot[3], tmax;
+    pst_real e_add[3], e_rot[3], tmax;
     int rc, i;
     if (load == NULL) return PST_E_NULL;
     if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
-    sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
-    cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
-    sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
     /* angular velocity per unit rate of each coordinate: z; sg*Rz x; sg*R y */
-    e_add[0] = sg * cf;
-    e_add[1] = sg * sf;
-    e_add[2] = PST_R(0.0);
-    e_rot[0] = sg * rigid.rotation[1];
-    e_rot[1] = sg * rigid.rotation[4];
-    e_rot[2] = sg * rigid.rotation[7];
+    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, rigid.rotation, e_add);
+    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, rigid.rotation, e_rot);
     load->moment_Nm[0] = bl.moment[0] * PST_R(1e-3);
     load->moment_Nm[1] = bl.moment[1] * PST_R(1e-3);
     load->moment_Nm[2] = bl.moment[2] * PST_R(1e-3);

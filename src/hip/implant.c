@@ -1,6 +1,6 @@
 /* implant.c - implant description, closed-form neck-on-liner impingement, and the
  * calibrated capsule placed on an implant. Conventions in pst_implant.h. */
-#include "pst_internal.h"
+#include "hip/hip.h"
 
 void pst_implant_nominal(pst_implant *im)
 {

@@ -1,0 +1,192 @@
+/* core.h - the joint-agnostic core's internal interface (not installed):
+ * vector helpers, the force law, the one path kernel, dense linear algebra and
+ * the bounded Levenberg-Marquardt solver. Includes only the core's public
+ * headers; a joint (src/hip, a future src/knee) builds on it, never the reverse
+ * (docs/architecture.md, checked by tools/check_layers.py). */
+#ifndef PST_CORE_H
+#define PST_CORE_H
+
+#include <stddef.h>
+
+#include "pst_config.h"
+#include "pst_status.h"
+#include "pst_version.h"
+#include "pst_fibre.h"
+
+/* Library-internal functions shared between modules: not exported from the
+ * shared library (the exported set is exactly the headers' functions, checked
+ * by tests/integration/test_install.sh). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define PST_INTERNAL
+#endif
+
+#define PST_PI PST_R(3.14159265358979323846)
+#define PST_DEG (PST_PI / PST_R(180.0))
+
+static inline int pst_is_finite(pst_real x) { return isfinite(x) != 0; }
+
+static inline int pst_finite3(const pst_real v[3])
+{
+    return pst_is_finite(v[0]) && pst_is_finite(v[1]) && pst_is_finite(v[2]);
+}
+
+static inline pst_real pst_dot3(const pst_real a[3], const pst_real b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real out[3])
+{
+    pst_real x = a[1] * b[2] - a[2] * b[1];
+    pst_real y = a[2] * b[0] - a[0] * b[2];
+    pst_real z = a[0] * b[1] - a[1] * b[0];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+static inline pst_real pst_norm3(const pst_real v[3]) { return PST_M(sqrt)(pst_dot3(v, v)); }
+
+/* One Illinois (modified regula falsi) bracket update after evaluating f(x) = fx,
+ * for a bracket with f(a) < 0 <= f(b): the end on fx's side moves to x; when the
+ * same end moves twice running, the other end's value is halved. *side remembers
+ * which end moved last (-1 b, +1 a, 0 none yet). */
+static inline void pst_illinois_update(pst_real x, pst_real fx, pst_real *a, pst_real *fa, pst_real *b,
+                                       pst_real *fb, int *side)
+{
+    if (fx >= PST_R(0.0)) {
+        *b = x;
+        *fb = fx;
+        if (*side == -1) *fa *= PST_R(0.5);
+        *side = -1;
+    } else {
+        *a = x;
+        *fa = fx;
+        if (*side == 1) *fb *= PST_R(0.5);
+        *side = 1;
+    }
+}
+
+/* out = m * v, m row-major 3x3 */
+static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
+{
+    pst_real x = m[0] * v[0] + m[1] * v[1] + m[2] * v[2];
+    pst_real y = m[3] * v[0] + m[4] * v[1] + m[5] * v[2];
+    pst_real z = m[6] * v[0] + m[7] * v[1] + m[8] * v[2];
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+}
+
+/* Force law without checks (hot path); energy is the strain-integral of tension. */
+PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
+
+/* ---- path.c: the one path kernel ------------------------------------------ */
+
+/* A prepared fibre's path at one position b of its insertion (body-A frame). */
+typedef struct pst_path_state {
+    pst_real length;          /* mm, the path (wrapped or straight) */
+    pst_real straight_length; /* mm, |b - a| */
+    pst_real grad_a[3];       /* dL/da, unit for a straight path */
+    pst_real arm[3];          /* b x dL/db, mm: moment arm vector about the origin */
+    pst_real c[3];            /* a x b */
+    pst_real ab;              /* a . b */
+    pst_real normal[3];       /* unit normal of the wrap plane (wrap-capable fibres) */
+    pst_real sc;              /* |a x b| (wrap-capable fibres) */
+    pst_real arc;             /* mm of arc beyond the tangents (wrap-capable fibres) */
+    int wrapped;              /* 1: tangent - arc - tangent */
+    int plane_unique;         /* 0: a, b and the centre collinear, normal chosen */
+} pst_path_state;
+
+/* Path of fibre f (pst_fibre_prepare'd) to b. PST_E_GEOMETRY when b == origin.
+ * Fixed work per fibre kind (PST_WRAP_FIXED_WORK). */
+PST_INTERNAL int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p);
+
+/* ---- linalg.c: dense linear algebra (row-major blocks, row stride ld) ---- */
+
+#define PST_JACOBI_SWEEPS 40        /* cyclic Jacobi sweeps of the covariance (14 x 14 converges in < 12) */
+#define PST_Z975 PST_R(1.959963985) /* two-sided 95 %: the normal 97.5 % quantile */
+
+/* In-place Cholesky of the n x n block: 0, or -1 when not positive definite. */
+PST_INTERNAL int pst_cholesky_factor(pst_real *m, int n, int ld);
+/* Solve m x = b by Cholesky; m is overwritten by its factor. 0, or -1. */
+PST_INTERNAL int pst_cholesky_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x);
+/* Eigen-decomposition of the symmetric block a (destroyed) by cyclic Jacobi:
+ * eigenvalues in eig, eigenvectors in the columns of v. At most `sweeps`
+ * sweeps; stops when the off-diagonal sum of squares is <= tol times the
+ * diagonal's (tol 0: only when exactly diagonal). */
+PST_INTERNAL void pst_jacobi_eigen(pst_real *a, int n, int ld, int sweeps, pst_real tol,
+                                   pst_real *eig, pst_real *v);
+/* a = J^T J (n x n) and g = J^T r over `rows` rows of J (row stride ld). */
+PST_INTERNAL void pst_normal_equations(const pst_real *jac, const pst_real *r, unsigned rows, int n,
+                                       int ld, pst_real *a, pst_real *g);
+/* cov = sigma^2 V diag(1 / max(eig, sigma^2 / null_sd^2)) V^T of the normal
+ * matrix a: a direction the data do not determine keeps a prior SD of null_sd
+ * (scaled units). rank: eigenvalues above sigma^2; cond: eig max / min.
+ * work, v: n x n scratch blocks; eig: n. */
+PST_INTERNAL void pst_floored_covariance(const pst_real *a, int n, int ld, pst_real sigma,
+                                         pst_real null_sd, pst_real *work, pst_real *v,
+                                         pst_real *eig, pst_real *cov, int *rank, pst_real *cond);
+/* x^T c x, never below 0. */
+PST_INTERNAL pst_real pst_quad_form(const pst_real *c, int n, int ld, const pst_real *x);
+/* Two-sided 97.5 % quantile of Student's t with nu degrees of freedom
+ * (Cornish-Fisher about PST_Z975; error < 1e-3 for nu >= 3). */
+PST_INTERNAL pst_real pst_t975(int nu);
+
+/* ---- linear_model.c: the stepwise-prediction table format ---------------- */
+
+/* flags[j] = 1 for the first n_terms inputs outside [lo, hi], 0 up to
+ * max_terms; returns the count. */
+PST_INTERNAL int pst_linear_model_extrapolated(const pst_real *x, const pst_real *lo,
+                                               const pst_real *hi, int n_terms, int max_terms,
+                                               int *flags);
+/* y[o] = intercept[o] + sum_{j < n_terms} coef[o * ld + j] x[j], o < n_outputs.
+ * Work: n_outputs x n_terms multiply-adds. */
+PST_INTERNAL void pst_linear_model_eval(const pst_real *intercept, const pst_real *coef, int ld,
+                                        int n_outputs, int n_terms, const pst_real *x, pst_real *y);
+
+/* ---- lm.c: bounded Levenberg-Marquardt by reverse communication -------------
+ *
+ *   fill x (np values inside [lo, hi]), r and the cost at x, then
+ *   for (req = pst_lm_start(&s, cost); req != PST_LM_DONE; req = pst_lm_next(&s, ok, c))
+ *       JACOBIAN: fill jac (n rows, d r / d x_j * scale_j) at x;  ok, c unused
+ *       TRIAL:    evaluate the model at xt; ok = 1 and c = its cost when it
+ *                 could (0: the model cannot take that point, a rejected step)
+ *       ACCEPT:   x is now the trial point: refill r at x, c = its cost
+ * Bound: at most max_iter JACOBIAN and ACCEPT requests and max_evals - 1
+ * TRIAL requests, so a caller's loop runs at most
+ * 2 * max_iter + max_evals requests. */
+
+#define PST_LM_MAX_PARAMS 16           /* fitted parameters (stack arrays of lm_step) */
+#define PST_LM_LAMBDA_START PST_R(1e-3) /* first damping, times the largest diagonal of J^T J */
+#define PST_LM_LAMBDA_UP PST_R(4.0)    /* damping factor after a rejected trial */
+#define PST_LM_LAMBDA_DOWN PST_R(3.0)  /* damping divisor after an accepted one */
+#define PST_LM_LAMBDA_MIN PST_R(1e-12) /* smallest damping */
+#define PST_LM_MIN_STEP PST_R(1e-7)    /* a step below this (scaled units): stationary */
+#define PST_LM_BOUND_TOL PST_R(1e-6)   /* on a bound within this (scaled units) */
+#define PST_LM_COST_FLOOR PST_R(1e-12) /* converged when cost <= floor * n */
+
+enum { PST_LM_DONE = 0, PST_LM_JACOBIAN = 1, PST_LM_TRIAL = 2, PST_LM_ACCEPT = 3 };
+
+typedef struct pst_lm {
+    /* the problem, set by the caller */
+    int np;                 /* fitted parameters, <= ld, <= PST_LM_MAX_PARAMS */
+    int ld;                 /* row stride of jac, a, m (the x, xt arrays hold ld values) */
+    unsigned n;             /* residuals */
+    int max_iter, max_tries, max_evals;
+    pst_real rel_drop;      /* converged when the cost drops by <= rel_drop * cost */
+    const pst_real *lo, *hi, *scale; /* np: box and scale of each parameter */
+    pst_real *x, *xt, *r, *jac, *a, *g, *m, *step;
+    /* the state */
+    pst_real cost, new_cost, lambda;
+    int it, tries, phase;
+    int evaluations, iterations, converged;
+    int freeze[PST_LM_MAX_PARAMS];
+} pst_lm;
+
+PST_INTERNAL int pst_lm_start(pst_lm *s, pst_real cost);
+PST_INTERNAL int pst_lm_next(pst_lm *s, int ok, pst_real cost);
+
+#endif /* PST_CORE_H */

@@ -1,0 +1,61 @@
+/* hip.h - the hip's internal interface (not installed): joint kinematics
+ * shared by the capsule, laxity and envelope modules, the pre-strain
+ * conventions, the matrix-stiffness laxity solver and the torque partials
+ * calibration needs. Builds on the core (core/core.h) and the hip's public
+ * headers only (docs/architecture.md). */
+#ifndef PST_HIP_H
+#define PST_HIP_H
+
+#include "core/core.h"
+#include "pst_capsule.h"
+#include "pst_laxity.h"
+#include "pst_effects.h"
+#include "pst_implant.h"
+#include "pst_envelope.h"
+#include "pst_shape.h"
+
+/* +1 for the dofs whose rotation is a positive joint coordinate (IR, AD),
+ * -1 for ER and AB: the angle in a dof's direction times this is the coordinate. */
+static inline pst_real pst_dof_sign(int dof)
+{
+    return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
+}
+
+/* capsule.c: angular velocity of the femur per unit rate of the dof's joint
+ * coordinate (IR/ER: the femoral axis, sg R y; AD/AB: sg Rz(flexion) x), for
+ * the pose rotation r of a hip on `side`. */
+PST_INTERNAL void pst_dof_axis(int side, int dof, pst_real flexion_deg, const pst_real r[9],
+                               pst_real e[3]);
+
+/* capsule.c: the pre-strain conventions (pst_capsule.h). From a fibre's
+ * neutral path length and its sector pre-strain: the slack length and the
+ * length that normalises the strain. */
+PST_INTERNAL void pst_prestrain_lengths(int convention, pst_real prestrain, pst_real neutral_length,
+                                        pst_real *slack_length, pst_real *strain_length);
+/* ... and d(tension)/d(pre-strain) of that fibre at path length len, from its
+ * force law result. */
+PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real prestrain, pst_real len,
+                                                    pst_real slack_length,
+                                                    const pst_fibre_law_out *law);
+
+/* laxity.c: pst_laxity_curve with an added linear rotational stiffness
+ * km >= 0 (N*m per degree in the dof's direction): balances torque =
+ * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */
+PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
+                                         pst_real km, const pst_real *torques, unsigned n,
+                                         pst_real *angles, int *status);
+
+/* laxity.c: the restoring torque T (N*m) of dof at (flexion, angle) and its
+ * partials: dT/dtheta per degree, dT/dk per N/mm and dT/dp per unit pre-strain
+ * of each sector. params: the ones cap was built from (convention, k, p). */
+typedef struct pst_torque_partials {
+    pst_real torque;
+    pst_real d_angle;
+    pst_real d_stiffness[PST_SECTORS];
+    pst_real d_prestrain[PST_SECTORS];
+} pst_torque_partials;
+PST_INTERNAL int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *params,
+                                         int dof, pst_real flexion_deg, pst_real angle_deg,
+                                         pst_torque_partials *out);
+
+#endif /* PST_HIP_H */

@@ -1,0 +1,305 @@
+/* calibrate.c - calibration of the capsule to measured laxity: the hip model
+ * (model.h) fitted by the bounded Levenberg-Marquardt solver (core/lm.c), then
+ * the fit's uncertainty, the metrics' bands and the next measurement
+ * (advise.c). See pst_calibrate.h for the method. */
+#include <string.h>
+
+#include "infer/model.h"
+
+#define NP PST_MODEL_NP       /* stride of the work matrices */
+#define NR PST_CALIB_PARAMS   /* result arrays */
+/* largest number of solver requests: max_iter Jacobians and accepts, and the trials */
+#define LM_REQUESTS (2 * PST_CALIB_MAX_ITER + PST_CALIB_MAX_EVALS)
+
+const char *pst_calib_param_name(int j)
+{
+    static const char *const names[NR] = {"k1", "k2", "k3", "k4", "k5", "k6", "p1",
+                                          "p2", "p3", "p4", "p5", "p6", "twist"};
+    if (j < 0 || j >= NR) return NULL;
+    return names[j];
+}
+
+/* The arguments and options of pst_calibrate (opt not NULL). */
+static int check_request(const pst_capsule_params *start, const pst_observation *obs, unsigned n,
+                         const pst_calibrate_options *opt, unsigned *bad_obs)
+{
+    unsigned i;
+    int rc;
+    if (n == 0 || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
+    if ((opt->fit_twist != 0 && opt->fit_twist != 1) ||
+        (unsigned)opt->side > (unsigned)PST_SIDE_LEFT || opt->max_iterations < 0 ||
+        opt->max_iterations > PST_CALIB_MAX_ITER || opt->fit_effect < PST_EFFECT_NONE ||
+        opt->fit_effect >= PST_EFFECT_COUNT)
+        return PST_E_ARG;
+    if ((rc = pst_effects_check(&opt->effects)) != PST_OK) return rc;
+    if (opt->effects.twist_deg != PST_R(0.0)) return PST_E_ARG; /* the twist is a parameter */
+    if (!pst_is_finite(opt->noise_deg)) return PST_E_NONFINITE;
+    if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0)) return PST_E_RANGE;
+    for (i = 0; i < n; i++)
+        if ((rc = pst_model_check_obs(&obs[i])) != PST_OK) {
+            if (bad_obs != NULL) *bad_obs = i;
+            return rc;
+        }
+    if (start->convention != PST_PRESTRAIN_OFFSET && start->convention != PST_PRESTRAIN_RATIO)
+        return PST_E_ARG;
+    if (!pst_is_finite(start->twist_deg)) return PST_E_NONFINITE;
+    return PST_OK;
+}
+
+/* The fitted layout, the start vector in w->x and the box of every slot. */
+static int setup(pst_hip_model *lay, const pst_geometry *geometry, const pst_capsule_params *start,
+                 const pst_calibrate_options *opt, pst_calibrate_work *w)
+{
+    int j, fit_twist = opt->fit_twist || opt->fit_effect == PST_EFFECT_TWIST;
+    pst_model_init(lay, fit_twist, start, geometry, opt->side);
+    lay->fx = opt->effects;
+    if (opt->fit_effect > PST_EFFECT_TWIST) {
+        lay->effect = opt->fit_effect;
+        lay->effect_slot = lay->np;
+        lay->np++;
+    }
+    pst_model_params_to_x(lay, start, w->x);
+    for (j = 0; j < lay->np; j++) {
+        w->lo[j] = pst_model_lo(lay, j);
+        w->hi[j] = pst_model_hi(lay, j);
+        w->scale[j] = pst_model_scale(lay, j);
+        if (!pst_is_finite(w->x[j])) return PST_E_NONFINITE;
+        if (w->x[j] < w->lo[j] || w->x[j] > w->hi[j]) return PST_E_RANGE;
+    }
+    return PST_OK;
+}
+
+/* A trial the model cannot take (torque not reached, or a larger wrap sphere
+ * swallowing an attachment, or a sphere outside the diameter range) is a
+ * rejected step, not an error. */
+static int trial_rejected(const pst_hip_model *lay, int rc)
+{
+    return rc == PST_E_UNREACHED || rc == PST_E_PRELOADED ||
+           ((rc == PST_E_INSIDE || rc == PST_E_RANGE) && lay->effect == PST_EFFECT_WRAP_RADIUS);
+}
+
+/* The fit from w->x: the solver's requests answered by the hip model. On
+ * return w->x, w->angle and w->resid are at the final point, *cost its cost. */
+static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
+               pst_calibrate_work *w, pst_calibrate_result *out, pst_real *cost, unsigned *bad)
+{
+    pst_lm s;
+    pst_model_scratch sc;
+    unsigned i;
+    int rc, ok, req, k;
+    s.np = lay->np;
+    s.ld = NP;
+    s.n = n;
+    s.max_iter = max_iter;
+    s.max_tries = PST_CALIB_MAX_TRIES;
+    s.max_evals = PST_CALIB_MAX_EVALS;
+    s.rel_drop = PST_CALIB_REL_DROP;
+    s.lo = w->lo;
+    s.hi = w->hi;
+    s.scale = w->scale;
+    s.x = w->x;
+    s.xt = w->xt;
+    s.r = w->resid;
+    s.jac = w->jac;
+    s.a = w->a;
+    s.g = w->g;
+    s.m = w->m;
+    s.step = w->step;
+    pst_model_scratch_of(w, &sc);
+    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK) return rc;
+    *cost = pst_model_residuals(obs, n, w->angle, w->resid);
+    out->start_rmse_deg = PST_M(sqrt)(*cost / (pst_real)n);
+    req = pst_lm_start(&s, *cost);
+    for (k = 0; req != PST_LM_DONE && k < LM_REQUESTS; k++) { /* bound: see LM_REQUESTS */
+        pst_real c = PST_R(0.0);
+        ok = 0;
+        if (req == PST_LM_JACOBIAN) {
+            for (i = 0; i < n; i++) w->status[i] = PST_OK; /* rejected trials overwrote it */
+            rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
+            if (rc != PST_OK) return rc;
+        } else if (req == PST_LM_TRIAL) {
+            rc = pst_model_solve_at(lay, w->xt, obs, n, w, w->trial_angle, &ok, NULL);
+            if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
+            if (ok) c = pst_model_residuals(obs, n, w->trial_angle, NULL);
+        } else { /* PST_LM_ACCEPT: x is the trial point */
+            for (i = 0; i < n; i++) w->angle[i] = w->trial_angle[i];
+            c = pst_model_residuals(obs, n, w->angle, w->resid);
+        }
+        req = pst_lm_next(&s, ok, c);
+    }
+    *cost = s.cost;
+    out->evaluations = s.evaluations;
+    out->iterations = s.iterations;
+    out->converged = req == PST_LM_DONE && s.converged;
+    return PST_OK;
+}
+
+/* Measurement noise: given, estimated from the residuals (floored), or assumed
+ * when the data leave no degrees of freedom; and the 95 % interval factor. */
+static void noise_model(const pst_calibrate_options *opt, unsigned n, int np, pst_real cost,
+                        pst_calibrate_result *out)
+{
+    if (opt->noise_deg > PST_R(0.0)) {
+        out->noise_deg = opt->noise_deg;
+        out->noise_source = PST_CALIB_NOISE_GIVEN;
+        out->interval_factor = PST_Z975;
+    } else if ((int)n > np) {
+        out->noise_deg = PST_M(sqrt)(cost / (pst_real)((int)n - np));
+        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
+        if (out->noise_deg < PST_CALIB_NOISE_FLOOR_DEG) {
+            out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
+            out->noise_source = PST_CALIB_NOISE_FLOORED;
+        }
+        out->interval_factor = pst_t975((int)n - np);
+    } else {
+        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
+        out->noise_source = PST_CALIB_NOISE_ASSUMED;
+        out->interval_factor = PST_Z975;
+    }
+}
+
+/* Standard errors, determinacy and correlations of the fitted slots from
+ * w->cov, in the result's fixed order; the effect in its own fields. */
+static void parameter_errors(const pst_hip_model *lay, const pst_calibrate_work *w,
+                             pst_calibrate_result *out)
+{
+    int j, k, np = lay->np;
+    for (j = 0; j < NR; j++) {
+        for (k = 0; k < NR; k++) out->correlation[j * NR + k] = PST_R(0.0);
+        out->std_error[j] = PST_R(0.0);
+        out->determined[j] = PST_CALIB_FIXED;
+    }
+    out->effect_determined = PST_CALIB_FIXED;
+    for (j = 0; j < np; j++) {
+        int rj = pst_model_result_index(lay, j);
+        pst_real se = PST_M(sqrt)(w->cov[j * NP + j]) * pst_model_scale(lay, j);
+        int det = w->cov[j * NP + j] <= PST_R(1.0) ? PST_CALIB_DETERMINED : PST_CALIB_UNDETERMINED;
+        if (rj >= NR) { /* the effect: its own fields */
+            out->effect_value = w->x[j];
+            out->effect_std_error = se;
+            out->effect_determined = det;
+            continue;
+        }
+        out->std_error[rj] = se;
+        out->determined[rj] = det;
+        for (k = 0; k < np; k++)
+            if (pst_model_result_index(lay, k) < NR)
+                out->correlation[rj * NR + pst_model_result_index(lay, k)] =
+                    w->cov[j * NP + k] / PST_M(sqrt)(w->cov[j * NP + j] * w->cov[k * NP + k]);
+    }
+}
+
+/* The fit's uncertainty at the final point (every observation is reached there). */
+static int uncertainty(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
+                       const pst_calibrate_options *opt, pst_real cost, pst_calibrate_work *w,
+                       pst_calibrate_result *out)
+{
+    pst_model_scratch sc;
+    unsigned i;
+    int rc, np = lay->np;
+    for (i = 0; i < n; i++) w->status[i] = PST_OK;
+    pst_model_scratch_of(w, &sc);
+    rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
+    if (rc != PST_OK) return rc;
+    pst_normal_equations(w->jac, w->resid, n, np, NP, w->a, w->g);
+    out->rmse_deg = PST_M(sqrt)(cost / (pst_real)n);
+    noise_model(opt, n, np, cost, out);
+    pst_floored_covariance(w->a, np, NP, out->noise_deg, PST_CALIB_NULL_SD, w->m, w->v, w->eig,
+                           w->cov, &out->rank, &out->condition);
+    parameter_errors(lay, w, out);
+    for (i = 0; i < n; i++) {
+        out->fitted_deg[i] = w->angle[i];
+        out->fitted_band_deg[i] =
+            out->interval_factor * PST_M(sqrt)(pst_quad_form(w->cov, np, NP, &w->jac[i * NP]));
+    }
+    for (; i < PST_CALIB_MAX_OBS; i++) out->fitted_deg[i] = out->fitted_band_deg[i] = PST_R(0.0);
+    return PST_OK;
+}
+
+/* Nothing non-finite leaves pst_calibrate with status OK. */
+static int result_finite(const pst_calibrate_result *out)
+{
+    int j;
+    for (j = 0; j < NR * NR; j++)
+        if (!pst_is_finite(out->correlation[j])) return 0;
+    for (j = 0; j < NR; j++)
+        if (!pst_is_finite(out->std_error[j])) return 0;
+    return pst_is_finite(out->rmse_deg) && pst_is_finite(out->condition) &&
+           pst_is_finite(out->effect_value) && pst_is_finite(out->effect_std_error) &&
+           pst_is_finite(out->next.gain);
+}
+
+int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
+                  const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                  pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
+{
+    pst_calibrate_options defaults;
+    pst_calibrate_result *out;
+    pst_capsule_params pf;
+    pst_geometry gf;
+    pst_real cost;
+    int rc;
+    pst_hip_model lay;
+    memset(&pf, 0, sizeof pf); /* padding too: it is copied into the result */
+    if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
+        return PST_E_NULL;
+    if (opt == NULL) {
+        memset(&defaults, 0, sizeof defaults);
+        opt = &defaults;
+    }
+    if ((rc = check_request(start, obs, n, opt, bad_obs)) != PST_OK) return rc;
+    out = &w->staged;
+    memset(out, 0, sizeof *out); /* padding too: results compare with memcmp */
+    if ((rc = setup(&lay, geometry, start, opt, w)) != PST_OK) return rc;
+    rc = fit(&lay, obs, n, opt->max_iterations > 0 ? opt->max_iterations : PST_CALIB_MAX_ITER, w,
+             out, &cost, bad_obs);
+    if (rc != PST_OK) return rc;
+    if ((rc = uncertainty(&lay, obs, n, opt, cost, w, out)) != PST_OK) return rc;
+    pst_model_at(&lay, w->x, &pf, &gf, &out->effects);
+    out->params = pf;
+    out->n_params = lay.np;
+    out->n_obs = (int)n;
+    out->effect = lay.effect != PST_EFFECT_NONE ? lay.effect
+                                                : (lay.twist_slot >= 0 ? PST_EFFECT_TWIST
+                                                                       : PST_EFFECT_NONE);
+    rc = pst_calib_advise(&lay, w->x, out->noise_deg, out->interval_factor, w, out);
+    if (rc != PST_OK) return rc;
+    if (!result_finite(out)) return PST_E_NUMERIC;
+    memcpy(res, out, sizeof *out);
+    return PST_OK;
+}
+
+int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry *geometry,
+                           int side, int with_twist, const pst_observation *point,
+                           pst_capsule *scratch, pst_real *angle_deg, pst_real grad[NR])
+{
+    pst_real ang, tp, tm, jac[NP], x[NP], jdth, jtheta;
+    int st, rc, j, jlive;
+    pst_hip_model l;
+    pst_model_scratch sc;
+    pst_torque_partials tq;
+    if (params == NULL || geometry == NULL || point == NULL || scratch == NULL ||
+        angle_deg == NULL || grad == NULL)
+        return PST_E_NULL;
+    if ((rc = pst_model_check_obs(point)) != PST_OK) return rc;
+    if ((rc = pst_capsule_init(scratch, params, geometry, (pst_side)side)) != PST_OK) return rc;
+    if ((rc = pst_model_solve_points(scratch, NULL, point, 1, &ang, &st)) != PST_OK) return rc;
+    if (st != PST_OK) return st;
+    pst_model_init(&l, with_twist != 0, params, geometry, side);
+    pst_model_params_to_x(&l, params, x);
+    sc.capsule = scratch;
+    sc.tplus = &tp;
+    sc.tminus = &tm;
+    sc.dth = &jdth;
+    sc.theta = &jtheta;
+    sc.live = &jlive;
+    if ((rc = pst_model_jacobian(&l, x, point, 1, &ang, &st, &sc, jac)) != PST_OK) return rc;
+    /* the torque must rise through the solution for the derivative to exist */
+    rc = pst_dof_torque_partials(scratch, params, point->dof, point->flexion_deg, ang, &tq);
+    if (rc != PST_OK) return rc;
+    if (!(tq.d_angle > PST_R(1e-9))) return PST_E_NUMERIC;
+    for (j = 0; j < NR; j++) grad[j] = PST_R(0.0);
+    for (j = 0; j < l.np; j++) grad[pst_model_result_index(&l, j)] = jac[j] / pst_model_scale(&l, j);
+    *angle_deg = ang;
+    return PST_OK;
+}

@@ -1,0 +1,328 @@
+/* hip_model.c - the hip as a least-squares model for calibration and
+ * diagnosis (model.h): the fitted vector's layout, box and scales, solved
+ * laxity at a parameter vector, and its implicit-derivative Jacobian. */
+#include "infer/model.h"
+
+#define NP PST_MODEL_NP
+#define NS PST_SECTORS
+/* central difference of the torque in twist: small, because the torque has
+ * kinks in twist (a fibre crossing the toe-region end or a wrap transition at
+ * neutral) where a 0.5 deg step is 2 % off; float needs a larger step */
+#ifdef PST_REAL_FLOAT
+#define TWIST_STEP_DEG PST_R(0.05)
+#define WRAP_STEP_MM PST_R(0.05)
+#else
+#define TWIST_STEP_DEG PST_R(0.01)
+#define WRAP_STEP_MM PST_R(0.01)
+#endif
+
+void pst_model_init(pst_hip_model *l, int with_twist, const pst_capsule_params *p,
+                    const pst_geometry *g, int side)
+{
+    l->side = side;
+    l->np = 2 * NS + (with_twist ? 1 : 0);
+    l->twist_slot = with_twist ? 2 * NS : -1;
+    l->effect = PST_EFFECT_NONE;
+    l->effect_slot = -1;
+    l->convention = p->convention;
+    l->twist_fixed = p->twist_deg;
+    pst_effects_zero(&l->fx);
+    l->g0 = g;
+}
+
+int pst_model_result_index(const pst_hip_model *l, int j)
+{
+    return j < 2 * NS ? j : (j == l->twist_slot ? 2 * NS : 2 * NS + 1);
+}
+
+/* What slot j of the fitted vector holds, and its box and scale. */
+enum { SLOT_K, SLOT_P, SLOT_TWIST, SLOT_OFFSET, SLOT_WRAP, SLOT_MATRIX, SLOT_KINDS };
+static const pst_real slot_lo[SLOT_KINDS] = {PST_CALIB_K_MIN, PST_CALIB_P_MIN, -PST_CALIB_TWIST_MAX,
+                                             -PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MIN, PST_R(0.0)};
+static const pst_real slot_hi[SLOT_KINDS] = {PST_CALIB_K_MAX, PST_CALIB_P_MAX, PST_CALIB_TWIST_MAX,
+                                             PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MAX,
+                                             PST_CALIB_MATRIX_MAX};
+static const pst_real slot_scale[SLOT_KINDS] = {PST_CALIB_SCALE_K, PST_CALIB_SCALE_P,
+                                                PST_CALIB_SCALE_TWIST, PST_CALIB_SCALE_OFFSET,
+                                                PST_CALIB_SCALE_WRAP, PST_CALIB_SCALE_MATRIX};
+static int slot_kind(const pst_hip_model *l, int j)
+{
+    if (j < NS) return SLOT_K;
+    if (j < 2 * NS) return SLOT_P;
+    if (j == l->twist_slot) return SLOT_TWIST;
+    if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return SLOT_OFFSET;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS) return SLOT_WRAP;
+    return SLOT_MATRIX;
+}
+pst_real pst_model_lo(const pst_hip_model *l, int j) { return slot_lo[slot_kind(l, j)]; }
+pst_real pst_model_hi(const pst_hip_model *l, int j) { return slot_hi[slot_kind(l, j)]; }
+pst_real pst_model_scale(const pst_hip_model *l, int j) { return slot_scale[slot_kind(l, j)]; }
+
+void pst_model_params_to_x(const pst_hip_model *l, const pst_capsule_params *p, pst_real x[NP])
+{
+    int s;
+    for (s = 0; s < NP; s++) x[s] = PST_R(0.0);
+    for (s = 0; s < NS; s++) {
+        x[s] = p->stiffness[s];
+        x[NS + s] = p->prestrain[s];
+    }
+    if (l->twist_slot >= 0) x[l->twist_slot] = p->twist_deg;
+    if (l->effect_slot >= 0) x[l->effect_slot] = pst_effects_get(&l->fx, l->effect);
+}
+
+static void x_to_params(const pst_hip_model *l, const pst_real x[NP], pst_capsule_params *p)
+{
+    int s;
+    for (s = 0; s < NS; s++) {
+        p->stiffness[s] = x[s];
+        p->prestrain[s] = x[NS + s];
+    }
+    p->twist_deg = l->twist_slot >= 0 ? x[l->twist_slot] : l->twist_fixed;
+    p->convention = l->convention;
+}
+
+/* The whole model at x: params, the geometry with the wrap effect, the effects. */
+void pst_model_at(const pst_hip_model *l, const pst_real x[NP], pst_capsule_params *p,
+                       pst_geometry *g, pst_effects *fx)
+{
+    x_to_params(l, x, p);
+    *fx = l->fx;
+    if (l->effect_slot >= 0) {
+        int rc = pst_effects_set(fx, l->effect, x[l->effect_slot]); /* a valid id: PST_OK */
+        (void)rc;
+    }
+    *g = *l->g0;
+    g->wrap_diameter = l->g0->wrap_diameter + PST_R(2.0) * fx->wrap_radius_mm;
+}
+
+int pst_model_check_obs(const pst_observation *o)
+{
+    if ((unsigned)o->dof > (unsigned)PST_DOF_AB) return PST_E_ARG;
+    if (!pst_is_finite(o->flexion_deg) || !pst_is_finite(o->torque_Nm) ||
+        !pst_is_finite(o->angle_deg))
+        return PST_E_NONFINITE;
+    if (o->flexion_deg < PST_FLEXION_MIN_DEG || o->flexion_deg > PST_FLEXION_MAX_DEG ||
+        !(o->torque_Nm > PST_R(0.0) && o->torque_Nm <= PST_TORQUE_MAX_NM) ||
+        o->angle_deg < PST_R(-180.0) || o->angle_deg > PST_R(180.0))
+        return PST_E_RANGE;
+    return PST_OK;
+}
+
+/* Points per laxity scan: a measured curve (0.5..5 N*m in 0.5 steps) fits in
+ * one scan; a longer group takes several (the same angles: each torque is
+ * solved on its own from the shared scan). Kept small so the scan buffers
+ * stay within the firmware stack budget (make stack). */
+#define SOLVE_CHUNK 16
+#define POINT_PENDING 1 /* status[] while solving: statuses are 0 or negative */
+#define POINT_TAKEN 2
+
+/* Bound: every point joins exactly one group of at most SOLVE_CHUNK. */
+int pst_model_solve_points(const pst_capsule *cap, const pst_effects *fx,
+                           const pst_observation *pts, unsigned n, pst_real *angles, int *status)
+{
+    unsigned i, j;
+    int rc;
+    for (i = 0; i < n; i++) status[i] = POINT_PENDING;
+    for (i = 0; i < n; i++) {
+        pst_real tq[SOLVE_CHUNK], an[SOLVE_CHUNK];
+        int st[SOLVE_CHUNK];
+        unsigned idx[SOLVE_CHUNK], m = 0, k;
+        if (status[i] != POINT_PENDING) continue;
+        for (j = i; j < n && m < SOLVE_CHUNK; j++) {
+            if (status[j] != POINT_PENDING || pts[j].dof != pts[i].dof ||
+                pts[j].flexion_deg != pts[i].flexion_deg)
+                continue;
+            idx[m] = j;
+            tq[m] = pts[j].torque_Nm;
+            status[j] = POINT_TAKEN;
+            m++;
+        }
+        rc = pst_effects_laxity_curve(cap, fx, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m, an,
+                                      st);
+        if (rc != PST_OK) return rc;
+        for (k = 0; k < m; k++) {
+            angles[idx[k]] = an[k];
+            status[idx[k]] = st[k];
+        }
+    }
+    return PST_OK;
+}
+
+/* capsule torques at the model angles of the n points (0 where skip[i]) */
+static int torques_at(const pst_capsule *cap, const pst_observation *pts, unsigned n,
+                      const pst_real *theta, const int *status, pst_real *t)
+{
+    unsigned i;
+    int rc;
+    for (i = 0; i < n; i++) {
+        t[i] = PST_R(0.0);
+        if (status[i] != PST_OK) continue;
+        rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        if (rc != PST_OK) return rc;
+    }
+    return PST_OK;
+}
+
+void pst_model_scratch_of(pst_calibrate_work *w, pst_model_scratch *s)
+{
+    s->capsule = &w->capsule;
+    s->tplus = w->tplus;
+    s->tminus = w->tminus;
+    s->dth = w->jac_dth;
+    s->theta = w->jac_theta;
+    s->live = w->jac_live;
+}
+
+/* Central-difference column `slot` from the torques at the two steps (hp + hm
+ * apart) of the live rows. */
+static void difference_column(const pst_model_scratch *sc, unsigned n, pst_real h, int slot,
+                              pst_real scale, pst_real *jac)
+{
+    unsigned i;
+    for (i = 0; i < n; i++)
+        if (sc->live[i] == PST_OK && h > PST_R(0.0))
+            jac[i * NP + slot] = -((sc->tplus[i] - sc->tminus[i]) / h) / sc->dth[i] * scale;
+}
+
+/* Torques at the model angles of the live points on the capsule of (p, g). */
+static int torques_of(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
+                      const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
+                      pst_real *t)
+{
+    int rc = pst_capsule_init(sc->capsule, p, g, (pst_side)l->side);
+    if (rc != PST_OK) return rc;
+    return torques_at(sc->capsule, pts, n, sc->theta, sc->live, t);
+}
+
+/* The twist column: torques at twist +-TWIST_STEP_DEG (one-sided at the range). */
+static int twist_column(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
+                        const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
+                        pst_real *jac)
+{
+    pst_capsule_params q = *p;
+    pst_real hp = TWIST_STEP_DEG, hm = TWIST_STEP_DEG;
+    int rc;
+    if (p->twist_deg + hp > PST_TWIST_MAX_DEG) hp = PST_R(0.0);
+    if (p->twist_deg - hm < -PST_TWIST_MAX_DEG) hm = PST_R(0.0);
+    q.twist_deg = p->twist_deg + hp;
+    if ((rc = torques_of(l, &q, g, pts, n, sc, sc->tplus)) != PST_OK) return rc;
+    q.twist_deg = p->twist_deg - hm;
+    if ((rc = torques_of(l, &q, g, pts, n, sc, sc->tminus)) != PST_OK) return rc;
+    difference_column(sc, n, hp + hm, l->twist_slot, PST_CALIB_SCALE_TWIST, jac);
+    return PST_OK;
+}
+
+/* The wrap-radius column: one-sided at a bound or where the larger sphere
+ * swallows an attachment. */
+static int wrap_column(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
+                       const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
+                       pst_real *jac)
+{
+    pst_geometry q = *g;
+    pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM;
+    int rc;
+    q.wrap_diameter = g->wrap_diameter + PST_R(2.0) * hp;
+    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX
+             ? pst_capsule_init(sc->capsule, p, &q, (pst_side)l->side)
+             : PST_E_RANGE;
+    if (rc != PST_OK) {
+        hp = PST_R(0.0);
+        if ((rc = pst_capsule_init(sc->capsule, p, g, (pst_side)l->side)) != PST_OK) return rc;
+    }
+    if ((rc = torques_at(sc->capsule, pts, n, sc->theta, sc->live, sc->tplus)) != PST_OK) return rc;
+    q.wrap_diameter = g->wrap_diameter - PST_R(2.0) * hm;
+    if (q.wrap_diameter < PST_WRAP_DIAMETER_MIN) {
+        hm = PST_R(0.0);
+        q.wrap_diameter = g->wrap_diameter;
+    }
+    if ((rc = torques_of(l, p, &q, pts, n, sc, sc->tminus)) != PST_OK) return rc;
+    difference_column(sc, n, hp + hm, l->effect_slot, PST_CALIB_SCALE_WRAP, jac);
+    return PST_OK;
+}
+
+/* Implicit derivatives: the solved angle keeps T(theta, x) = applied torque,
+ * so d theta / d x = -(dT/dx) / (dT/dtheta); analytic for k and p, central
+ * differences for the twist and the wrap radius. */
+int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_observation *pts,
+                       unsigned n, const pst_real *angles, const int *status,
+                       const pst_model_scratch *sc, pst_real *jac)
+{
+    pst_real *dth = sc->dth, *theta = sc->theta, km;
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
+    unsigned i;
+    int j, rc;
+    pst_model_at(l, x, &p, &g, &fx);
+    km = fx.matrix_stiffness_Nm_deg;
+    if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    for (i = 0; i < n; i++) {
+        pst_torque_partials tp;
+        pst_real *row = &jac[i * NP];
+        for (j = 0; j < NP; j++) row[j] = PST_R(0.0);
+        dth[i] = PST_R(0.0);
+        sc->live[i] = PST_E_NUMERIC;
+        theta[i] = angles[i] - fx.neutral_offset_deg * pst_effects_offset_sign(pts[i].dof);
+        if (status[i] != PST_OK) continue;
+        rc = pst_dof_torque_partials(sc->capsule, &p, pts[i].dof, pts[i].flexion_deg, theta[i],
+                                     &tp);
+        if (rc != PST_OK) return rc;
+        dth[i] = tp.d_angle + km; /* the matrix stiffness adds to the torque's slope */
+        /* a torque that does not rise through the solution carries no information
+         * in the linearisation: leave the row at 0 */
+        if (!(dth[i] > PST_R(1e-9))) continue;
+        sc->live[i] = PST_OK;
+        for (j = 0; j < NS; j++) {
+            row[j] = -tp.d_stiffness[j] / dth[i] * PST_CALIB_SCALE_K;
+            row[NS + j] = -tp.d_prestrain[j] / dth[i] * PST_CALIB_SCALE_P;
+        }
+        if (l->effect == PST_EFFECT_NEUTRAL_OFFSET)
+            row[l->effect_slot] = pst_effects_offset_sign(pts[i].dof) * PST_CALIB_SCALE_OFFSET;
+        else if (l->effect == PST_EFFECT_MATRIX_STIFFNESS)
+            row[l->effect_slot] = -theta[i] / dth[i] * PST_CALIB_SCALE_MATRIX;
+    }
+    if (l->twist_slot >= 0 && (rc = twist_column(l, &p, &g, pts, n, sc, jac)) != PST_OK) return rc;
+    if (l->effect == PST_EFFECT_WRAP_RADIUS && (rc = wrap_column(l, &p, &g, pts, n, sc, jac)) != PST_OK)
+        return rc;
+    if (l->twist_slot >= 0 || l->effect == PST_EFFECT_WRAP_RADIUS)
+        if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    return PST_OK;
+}
+
+/* sum of squared residuals of solved angles against the observations */
+pst_real pst_model_residuals(const pst_observation *obs, unsigned n, const pst_real *ang,
+                             pst_real *r)
+{
+    pst_real ss = PST_R(0.0);
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        pst_real d = ang[i] - obs[i].angle_deg;
+        if (r != NULL) r[i] = d;
+        ss += d * d;
+    }
+    return ss;
+}
+
+int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_observation *obs,
+                       unsigned n, pst_calibrate_work *w, pst_real *angles, int *ok, unsigned *bad)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
+    unsigned i;
+    int rc;
+    *ok = 0;
+    pst_model_at(l, x, &p, &g, &fx);
+    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    if ((rc = pst_model_solve_points(&w->capsule, &fx, obs, n, angles, w->status)) != PST_OK)
+        return rc;
+    for (i = 0; i < n; i++) {
+        if (w->status[i] != PST_OK) {
+            if (bad != NULL) *bad = i;
+            return w->status[i];
+        }
+    }
+    *ok = 1;
+    return PST_OK;
+}
+

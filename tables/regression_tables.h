@@ -1,0 +1,21 @@
+/* regression_tables.h - the generated regression tables compiled into the
+ * library (private; the public view is pst_predict.h). Used by
+ * src/infer/predict.c. */
+#ifndef PST_REGRESSION_TABLES_H
+#define PST_REGRESSION_TABLES_H
+
+#include "pst_predict.h"
+
+#ifndef PST_INTERNAL
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_INTERNAL __attribute__((visibility("hidden")))
+#else
+#define PST_INTERNAL
+#endif
+#endif
+
+/* tables/regression.c (tools/gen_regression.c): see pst_predict.h. */
+PST_INTERNAL extern const pst_regression_set pst_regression_table[PST_TRAINING_SETS];
+PST_INTERNAL extern const char pst_regression_source[];
+
+#endif /* PST_REGRESSION_TABLES_H */
