@@ -252,7 +252,6 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
                   pst_diagnose_work *w, pst_diagnose_result *out)
 {
     unsigned i;
-    int rc;
     out->cause = PST_EFFECT_NONE;
     copy_params(&out->extended_params, &out->baseline_params);
     pst_effects_zero(&out->extended_effects);
@@ -267,6 +266,7 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
         out->candidate[best].heldout_rmse_deg <
             (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out->heldout_baseline_rmse_deg) {
         pst_diag_candidate *cd = &out->candidate[best];
+        int rc;
         out->cause = cd->effect;
         out->effect_value = cd->value;
         out->effect_std_error = cd->std_error;

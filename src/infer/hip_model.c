@@ -189,9 +189,11 @@ static int torques_of(const pst_hip_model *l, const pst_capsule_params *p, const
                       const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
                       pst_real *t)
 {
-    int rc = pst_capsule_init(sc->capsule, p, g, (pst_side)l->side);
+    pst_capsule *cap = sc->capsule;
+    pst_side side = (pst_side)l->side;
+    int rc = pst_capsule_init(cap, p, g, side);
     if (rc != PST_OK) return rc;
-    return torques_at(sc->capsule, pts, n, sc->theta, sc->live, t);
+    return torques_at(cap, pts, n, sc->theta, sc->live, t);
 }
 
 /* The twist column: torques at twist +-TWIST_STEP_DEG (one-sided at the range). */
@@ -220,16 +222,16 @@ static int wrap_column(const pst_hip_model *l, const pst_capsule_params *p, cons
 {
     pst_geometry q = *g;
     pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM;
+    pst_capsule *cap = sc->capsule;
+    pst_side side = (pst_side)l->side;
     int rc;
     q.wrap_diameter = g->wrap_diameter + PST_R(2.0) * hp;
-    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX
-             ? pst_capsule_init(sc->capsule, p, &q, (pst_side)l->side)
-             : PST_E_RANGE;
+    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX ? pst_capsule_init(cap, p, &q, side) : PST_E_RANGE;
     if (rc != PST_OK) {
         hp = PST_R(0.0);
-        if ((rc = pst_capsule_init(sc->capsule, p, g, (pst_side)l->side)) != PST_OK) return rc;
+        if ((rc = pst_capsule_init(cap, p, g, side)) != PST_OK) return rc;
     }
-    if ((rc = torques_at(sc->capsule, pts, n, sc->theta, sc->live, sc->tplus)) != PST_OK) return rc;
+    if ((rc = torques_at(cap, pts, n, sc->theta, sc->live, sc->tplus)) != PST_OK) return rc;
     q.wrap_diameter = g->wrap_diameter - PST_R(2.0) * hm;
     if (q.wrap_diameter < PST_WRAP_DIAMETER_MIN) {
         hm = PST_R(0.0);
