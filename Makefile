@@ -81,13 +81,13 @@ $(B)/bench/%: benchmarks/%.c benchmarks/bench_util.h $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
 
-# calibration targets (issue 5): held-out specimens, coverage study, ms per fit
+# calibration benchmark: held-out specimens, coverage study, ms per fit
 CALIB_BENCH := $(B)/bench/bench_calibrate
 $(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(B)/cli/population.o
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
 
-# hidden-effect study of pst diagnose (issue 6): confusion matrix, FDR, held-out gain, ms
+# hidden-effect study of pst diagnose: confusion matrix, FDR, held-out gain, ms
 DIAG_BENCH := $(B)/bench/bench_diagnose
 $(DIAG_BENCH): benchmarks/bench_diagnose.c benchmarks/diag_cases.h $(LIB)
 	@mkdir -p $(dir $@)
@@ -103,14 +103,14 @@ bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN) $(DIAG_BENCH)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_ENV_BIN); fi
 	$(DIAG_BENCH) 100
 
-# Offline geometry search behind the nominal specimen (README "Nominal specimen"):
+# Offline geometry search behind the nominal specimen (docs/findings.md "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
 $(B)/tools/%: tools/%.c $(LIB) $(TOOL_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
 
-# Regenerate the const tables (README "Tables"): shape model, then the
+# Regenerate the const tables (docs/findings.md "Shape model and regression"): shape model, then the
 # regression trained on the library that contains it. Double build; CI checks
 # the result is byte-identical to the committed files.
 tables:
@@ -145,7 +145,7 @@ SAN := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow -fn
 sanitize:
 	$(MAKE) B=build/san-$(REAL) CFLAGS="-O1 -g $(SAN)" LDLIBS="-lm $(SAN)" CLI=build/san-$(REAL)/pst test
 
-# ---- issue 8: shared library, install, single-file build, integration checks (begin) ----
+# ---- shared library, install, single-file build, integration checks ----
 #   make shared                      build/$(REAL)/libpst-$(REAL).so.$(VERSION) (+ soname links)
 #   make install PREFIX=/opt/pst     headers in include/pst/, static + shared library, pst-$(REAL).pc
 #   make uninstall PREFIX=/opt/pst   removes what install put there (headers once no precision is left)
@@ -206,7 +206,7 @@ single: build/pst_single.c
 build/pst_single.c: $(LIB_SRC) $(wildcard src/*.h) tools/amalgamate.py
 	python3 tools/amalgamate.py -o $@
 
-# user-side checks: install + pkg-config, single-file, ctypes, docs (README "Installing and linking")
+# user-side checks: install + pkg-config, single-file, ctypes, guide, docs (README "Installing and linking")
 $(B)/integration/probe: tests/integration/probe.c $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) $< $(LIB) $(LDLIBS) -o $@
@@ -219,11 +219,11 @@ check-docs:
 # Cortex-M4F firmware example: make firmware, make firmware-run (qemu)
 include port/firmware/firmware.mk
 
-# ---- issue 8 (end) ----
+# ---- end of shared library, install, single-file build, integration checks ----
 
 clean:
 	rm -rf build
 
-# ---- issue 7: firmware trust (fuzz, memcheck, cppcheck, coverage, stack, size,
-# cortex-m0plus, qemu-test, determinism); kept in its own file for merging.
+# ---- firmware trust (fuzz, memcheck, cppcheck, coverage, stack, size,
+# cortex-m0plus, qemu-test, determinism); kept in its own file.
 include mk/trust.mk

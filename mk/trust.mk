@@ -1,4 +1,4 @@
-# mk/trust.mk - issue 7, "Firmware trust": fuzzing, memcheck, cppcheck,
+# mk/trust.mk - firmware trust (docs/findings.md "Firmware trust"): fuzzing, memcheck, cppcheck,
 # coverage, stack and size bounds, extra targets, determinism. Included at the
 # end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c
 # and the public headers by wildcard, so new modules and parsers need no edit.
@@ -118,10 +118,10 @@ coverage:
 # -O2; target: the Cortex-M4F float build (-Os), with newlib's libm frames
 # estimated from its disassembly.
 SU_FLAGS := -fstack-usage -fcallgraph-info=su
-# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB. The issue's aim is
+# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB. The aim is
 # 2 KiB; pst_diagnose (3520 B: a calibration inside a diagnosis, a console-side
 # call) and pst_calibrate (2544 B) exceed it, each including ~330 B estimated for
-# newlib sinf's large-argument reduction path (README "Firmware trust"). The host
+# newlib sinf's large-argument reduction path (docs/findings.md "Firmware trust"). The host
 # build is gated at twice that (double reals, x86-64 frames).
 STACK_LIMIT ?= 3584
 STACK_LIMIT_HOST ?= 7168
