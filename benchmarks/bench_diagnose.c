@@ -1,5 +1,5 @@
 /*
- * bench_diagnose.c - hidden-effect study of pst_diagnose (issue 6):
+ * bench_diagnose.c - hidden-effect study of pst_diagnose (docs/findings.md):
  * N cases per true effect (default 100; none, twist, neutral_offset,
  * wrap_radius, matrix_stiffness), design sizes and noise of diag_cases.h,
  * ad-abduction curves in a random half of the cases. Prints the confusion

@@ -1,6 +1,6 @@
 /*
  * diag_cases.h - hidden-effect cases for the diagnose test and benchmark
- * (issue 6 design sizes). Header-only, deterministic from the seed.
+ * (the design sizes of the diagnosis study). Header-only, deterministic from the seed.
  *
  * A case: a Table 4.2 specimen (normal, truncated at +-1.96 SD) on the nominal
  * geometry with a 32 mm head, one effect or none, chosen uniformly (or forced), of a size drawn

@@ -194,7 +194,7 @@ static void test_twist(void)
 }
 
 /* 0.5 deg noise: the 95 % bands cover the true laxity and the true (determined)
- * parameters at a rate inside [0.90, 0.99], the issue target (small study; bench:
+ * parameters at a rate inside [0.90, 0.99], the design target (small study; bench:
  * >= 200). Scaling the covariance by 0.6 or 1.6 makes it fail. */
 static void test_coverage(void)
 {

@@ -646,7 +646,7 @@ check "validate JSON: 9 sets, convergence 100..450, set 1 <= 1.8 deg, tables rep
 d["sets"][0]["rmse_deg"] <= 1.8 and all(s["rmse_deg"] > 0 and s["sd_deg"] >= 0 for s in d["sets"]) and
 d["tables_reproduced"] in (True, None) and d["dataset"]["trials"] == 500 and len(d["per_metric_set1"]) == 32'
 expect_fail 2 "validate --format csv" "text or json" validate --format csv
-# ============================================ calibrate (issue 5) begin ====
+# ==================================================== calibrate begin ====
 # measured file from a params file: the ok rows of `pst laxity`, optional header lines
 to_measured() { # PARAMS_FILE SIDE HEADER_LINES... > measured
     p=$1; s=$2; shift 2
@@ -659,7 +659,7 @@ to_measured "$T/cal.csv" right "# pst-measured v1" "# side=right" "# pcs=0,0,0,0
 check "measured file has 40 rows" sh -c '[ "$(grep -c "^[a-z][a-z]," "$1")" -eq 40 ]' sh "$T/m.csv"
 run_ok "calibrate json" calibrate --measured "$T/m.csv" --format json
 cp "$T/out" "$T/cal.json"
-check "calibrate json: issue keys" json_check "$T/cal.json" \
+check "calibrate json: documented keys" json_check "$T/cal.json" \
     'all(k in d for k in ("params","stderr","rmse_deg","iterations","undetermined","next_measurement"))'
 check "calibrate json: params k1..k6 p1..p6 twist" json_check "$T/cal.json" \
     'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist"])'
@@ -789,9 +789,9 @@ PYEOF
     done
 }
 check "calibrate: 100 fuzzed measured files exit 0 or 1 cleanly" calib_fuzz
-# ============================================== calibrate (issue 5) end ====
+# ====================================================== calibrate end ====
 
-# ================================== simulate / diagnose (issue 6) begin ====
+# ========================================== simulate / diagnose begin ====
 run_ok "simulate defaults" simulate
 check "simulate: pst-measured v1 header, 80 rows ir/er" sh -c \
     'head -n 1 "$1" | grep -qx "# pst-measured v1" && grep -qx "dof,flexion_deg,torque_Nm,angle_deg" "$1" &&
@@ -849,7 +849,7 @@ check "calibrate --effect: the effect in the JSON, no twist" json_check "$T/out"
     'd["effect"]["name"] == "neutral_offset" and abs(d["effect"]["value"] - 6) < 0.5 and "twist" not in d["stderr"] and d["n_params"] == 13'
 expect_fail 2 "calibrate --effect: unknown" "--effect must be" calibrate --measured "$T/sim1.csv" --effect shear
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
-# ==================================== simulate / diagnose (issue 6) end ====
+# ============================================ simulate / diagnose end ====
 
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then

@@ -1,6 +1,6 @@
 #!/bin/sh
 # tests/test_cli_envelope.sh - contract tests of `pst envelope`, `pst whatif`,
-# `pst implant` (issue 4).   sh tests/test_cli_envelope.sh PATH_TO_PST_BINARY
+# `pst implant`.   sh tests/test_cli_envelope.sh PATH_TO_PST_BINARY
 # Ends with one line "N passed, N failed". Needs POSIX sh and python3.
 # No model numbers are hard-coded: formats, consistency and invariants only.
 PST=$1

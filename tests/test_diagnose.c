@@ -1,5 +1,5 @@
 /* test_diagnose.c - the effects of pst_effects.h, the effect fit of
- * pst_calibrate, and pst_diagnose on data with a hidden effect (issue 6). */
+ * pst_calibrate, and pst_diagnose on data with a hidden effect. */
 #include <string.h>
 #include <time.h>
 
@@ -127,7 +127,7 @@ static void test_effect_fit(void)
 
 /* Hidden effects at the design sizes, fixed seeds: named, and the held-out
  * error improves; effect-free data gives none. The wrap radius is
- * unidentifiable on this geometry (README): it must not be blamed on another cause. */
+ * unidentifiable on this geometry (docs/findings.md): it must not be blamed on another cause. */
 static void test_hidden(void)
 {
     pst_geometry g;

@@ -1,6 +1,6 @@
 /*
  * test_reproduction.c - the Chapter-4 population response reproduced by the
- * nominal specimen (README "Nominal specimen"): a 500-trial Latin-hypercube
+ * nominal specimen (docs/findings.md "Nominal specimen"): a 500-trial Latin-hypercube
  * population over Table 4.2, twist at the nominal, shape-model scores at 0.
  *
  * Tolerances are what pst claims, not what the dissertation asks for: five of
