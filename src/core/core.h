@@ -83,7 +83,13 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
 PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
-/* ---- path.c: the one path kernel ------------------------------------------ */
+/* ---- the one path kernel (pst_path_wrap and pst_fibre_prepare: path.c) ------
+ * Defined here, static inline, because it runs for every fibre at every
+ * evaluation: behind a call it cost 8 % more instructions for the 40 metrics
+ * on x86-64 (no callee-saved FP registers: everything live across atan2
+ * spills) and 20 % more on the Cortex-M4F (make qemu-test). One definition,
+ * inlined at its four call sites (bundles, neutral lengths, partials,
+ * pst_path_wrap). */
 
 /* A prepared fibre's path at one position b of its insertion (body-A frame). */
 typedef struct pst_path_state {
@@ -100,9 +106,94 @@ typedef struct pst_path_state {
     int plane_unique;         /* 0: a, b and the centre collinear, normal chosen */
 } pst_path_state;
 
-/* Path of fibre f (pst_fibre_prepare'd) to b. PST_E_GEOMETRY when b == origin.
- * Fixed work per fibre kind (PST_WRAP_FIXED_WORK). */
-PST_INTERNAL int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p);
+/* Unit normal of the plane through a, b and the centre (c = a x b, sc = |c|);
+ * when a and b are collinear with the centre, the plane through a and the
+ * global axis least aligned with a (deterministic choice; any plane gives the
+ * same length). Returns 1 when the plane is the unique one. */
+static inline int pst_wrap_plane_normal(const pst_real a[3], const pst_real c[3], pst_real sc, pst_real na,
+                             pst_real m[3])
+{
+    if (sc > PST_R(64.0) * PST_REAL_EPS * na * na) {
+        pst_real inv = PST_R(1.0) / sc; /* one division, not three: this runs for every wrap-capable fibre */
+        m[0] = c[0] * inv;
+        m[1] = c[1] * inv;
+        m[2] = c[2] * inv;
+        return 1;
+    }
+    {
+        pst_real axis[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+        pst_real ax = PST_M(fabs)(a[0]), ay = PST_M(fabs)(a[1]), az = PST_M(fabs)(a[2]);
+        pst_real n;
+        int k = (ax <= ay && ax <= az) ? 0 : (ay <= az ? 1 : 2);
+        axis[k] = PST_R(1.0);
+        pst_cross3(a, axis, m);
+        n = pst_norm3(m);
+        m[0] /= n;
+        m[1] /= n;
+        m[2] /= n;
+    }
+    return 0;
+}
+
+/*
+ * Straight: L = |b - a|, dL/da = -(b - a)/L, b x dL/db = (a x b)/L.
+ * Wrapped (the chord would cut the sphere): tangent - arc - tangent in the
+ * plane of a, b and the centre (unit normal m): L = t_a + t_b + r (theta -
+ * wrap_angle), b x dL/db = r m, dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. With
+ * PST_WRAP_FIXED_WORK the wrapped path is computed for every fibre that can
+ * wrap, whether or not this pose makes it wrap, so the work per call does not
+ * depend on the pose or the head size.
+ */
+static inline int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+{
+    const pst_real *a = f->origin;
+    pst_real d[3], len, inv_len;
+    p->ab = pst_dot3(a, b);
+    pst_cross3(a, b, p->c);
+    d[0] = b[0] - a[0];
+    d[1] = b[1] - a[1];
+    d[2] = b[2] - a[2];
+    len = pst_norm3(d);
+    if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+    inv_len = PST_R(1.0) / len;
+    p->straight_length = len;
+    p->length = len;
+    p->grad_a[0] = -d[0] * inv_len;
+    p->grad_a[1] = -d[1] * inv_len;
+    p->grad_a[2] = -d[2] * inv_len;
+    p->arm[0] = p->c[0] * inv_len;
+    p->arm[1] = p->c[1] * inv_len;
+    p->arm[2] = p->c[2] * inv_len;
+    p->wrapped = 0;
+    p->plane_unique = 0;
+    p->arc = PST_R(0.0);
+    if (f->wraps != 0 &&
+        (PST_WRAP_FIXED_WORK || p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm)) {
+        pst_real q[3], wg[3], wl, ia = PST_R(1.0) / f->origin_norm;
+        pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
+        p->sc = pst_norm3(p->c);
+        p->plane_unique = pst_wrap_plane_normal(a, p->c, p->sc, f->origin_norm, p->normal);
+        pst_cross3(ah, p->normal, q);
+        p->arc = f->radius * (PST_M(atan2)(p->sc, p->ab) - f->wrap_angle);
+        wl = f->tangent_origin + f->tangent_insertion + p->arc;
+        wg[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
+        wg[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;
+        wg[2] = (f->tangent_origin * ah[2] + f->radius * q[2]) * ia;
+        if (p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
+            p->wrapped = 1;
+            p->length = wl;
+            p->grad_a[0] = wg[0];
+            p->grad_a[1] = wg[1];
+            p->grad_a[2] = wg[2];
+            p->arm[0] = f->radius * p->normal[0];
+            p->arm[1] = f->radius * p->normal[1];
+            p->arm[2] = f->radius * p->normal[2];
+        }
+    }
+    return PST_OK;
+}
+
+
 
 /* ---- linalg.c: dense linear algebra (row-major blocks, row stride ld) ---- */
 
