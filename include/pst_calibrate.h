@@ -7,9 +7,9 @@
  *   6..11 p1..p6   sector pre-strain
  *   12    twist    degrees (only with pst_calibrate_options.fit_twist)
  *   (13)  effect   the one extension of pst_effects.h named by
- *                  pst_calibrate_options.fit_effect, in its units (issue 6); its
+ *                  pst_calibrate_options.fit_effect, in its units; its
  *                  value, standard error and status are in the result's effect_*
- *                  fields (the 13-wide arrays stay as they were)
+ *                  fields (the per-parameter arrays are 13 wide)
  *
  * Method (fixed work bounds, no heap, caller-owned workspace):
  *  - Residual r_i = model rotation - measured rotation (degrees) for each

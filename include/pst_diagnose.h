@@ -1,6 +1,6 @@
 /*
  * pst_diagnose.h - what the base model gets wrong on measured laxity, and which
- * one-parameter extension (pst_effects.h) explains it (issue 6).
+ * one-parameter extension (pst_effects.h) explains it.
  *
  * Procedure (fixed work bound, no heap, caller-owned work):
  *  1. Baseline: pst_calibrate of the 12 sector parameters from *start.

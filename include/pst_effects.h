@@ -1,6 +1,6 @@
 /*
  * pst_effects.h - one-parameter extensions of the base capsule model: the
- * physical or experimental effects the fibre-only model lacks (issue 6).
+ * physical or experimental effects the fibre-only model lacks.
  * Each is a first-class part of the forward model (pst_effects_apply,
  * pst_effects_laxity_curve) and of the calibration (pst_calibrate_options
  * .fit_effect fits one of them together with the capsule parameters).
