@@ -90,7 +90,7 @@ typedef enum pst_abi_kind {
             sizeof(pst_whatif_work), sizeof(pst_effects), sizeof(pst_diag_candidate),        \
             sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work) \
     }
-/* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
+/* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
 #define PST_ABI_SIZES_COUNT 36
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */

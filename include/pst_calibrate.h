@@ -49,18 +49,16 @@
 #ifndef PST_CALIBRATE_H
 #define PST_CALIBRATE_H
 
+#include "pst_config.h"
 #include "pst_effects.h"
 #include "pst_laxity.h"
 
+/* Fixed by the model (not options): the parameters and the work arrays' stride. */
 #define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist: the per-parameter result arrays */
 #define PST_CALIB_FIT_MAX 14       /* + one effect: the fitted vector and the work arrays */
-#define PST_CALIB_MAX_OBS 160      /* observations per calibration (IE + AdAb, 4 flexions, 10 torques) */
-#define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit) */
-#define PST_CALIB_MAX_TRIES 12     /* trial steps per iteration */
-/* Residual evaluations (a laxity solve of every observation) in one fit, all
- * iterations together: the hard bound on the work (about 0.35 ms each for the
- * 40 metrics on the benchmark machine). */
-#define PST_CALIB_MAX_EVALS 100
+/* PST_CALIB_MAX_OBS (default 160: IE + AdAb, 4 flexions, 10 torques),
+ * PST_CALIB_MAX_ITER, PST_CALIB_MAX_TRIES and PST_CALIB_MAX_EVALS (the hard
+ * bound on the work of one fit): build options, pst_config.h. */
 /* Stop when an accepted step lowers the sum of squares by less than this
  * fraction (1e-6 of the RSS moves the fit by far less than its standard errors). */
 #define PST_CALIB_REL_DROP PST_R(1e-6)
@@ -88,7 +86,8 @@
 #define PST_CALIB_NULL_SD PST_R(10.0)
 /* The noise assumed when it can be neither given nor estimated (n <= n_params). */
 #define PST_CALIB_DEFAULT_NOISE_DEG PST_R(0.5)
-/* Candidate whole curves for the next measurement: every dof at these flexions. */
+/* Candidate whole curves for the next measurement: every dof at these flexions.
+ * Fixed by the candidate design (pst_calib_curve_flexion_deg, 1..5 N*m). Not options. */
 #define PST_CALIB_CURVE_FLEXION_COUNT 4
 #define PST_CALIB_CURVE_POINTS 5
 #define PST_CALIB_CANDIDATES (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT)
@@ -96,6 +95,12 @@
     (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT * PST_CALIB_CURVE_POINTS)
 #if PST_CALIB_CAND_POINTS > PST_CALIB_MAX_OBS
 #error "PST_CALIB_MAX_OBS must hold the candidate points"
+#endif
+#if PST_CALIB_FIT_MAX < PST_CALIB_PARAMS + 1
+#error "PST_CALIB_FIT_MAX (the work arrays' stride) must hold the parameters and one effect"
+#endif
+#if PST_CALIB_MAX_OBS > INT_MAX / PST_CALIB_FIT_MAX
+#error "PST_CALIB_MAX_OBS too large: the Jacobian index (observation x PST_CALIB_FIT_MAX) overflows int"
 #endif
 extern const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT];
 

@@ -16,6 +16,7 @@
 #ifndef PST_CAPSULE_H
 #define PST_CAPSULE_H
 
+#include "pst_config.h"
 #include "pst_fibre.h"
 
 typedef enum pst_side { PST_SIDE_RIGHT = 0, PST_SIDE_LEFT = 1 } pst_side;

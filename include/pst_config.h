@@ -1,8 +1,34 @@
 /*
  * pst_config.h - compile-time configuration of the pst library.
  *
- * Every setting has a documented default and may be overridden with -D on the
- * compiler command line. Inconsistent settings are refused with #error.
+ * Every build option below has a documented default and is guarded by
+ * #ifndef, so it can be set in either of two ways:
+ *  - one at a time with -D on the compiler command line (-DPST_WHATIF_MAX=32);
+ *  - several at once in a header of your own, named on the command line:
+ *        -DPST_USER_CONFIG_FILE='"my_pst_config.h"'
+ *    (as Mbed TLS's MBEDTLS_USER_CONFIG_FILE). The name is looked up as any
+ *    #include "..." from this header is: give its directory with -I. That
+ *    file is included first, before any default, and may #define any option
+ *    guarded by #ifndef below; what it leaves undefined keeps its default.
+ *    The #error consistency checks run after it: here for the options among
+ *    themselves, and in the module headers for an option against a constant
+ *    of the model declared there (e.g. PST_CALIB_MAX_OBS against the
+ *    candidate points of pst_calibrate.h). tests/config/user_config.h is an
+ *    example.
+ *
+ * The library and every program using it must be compiled with the same
+ * options: most of them size public structs. PST_ABI_CHECK() (pst_abi.h)
+ * catches a mismatch at start-up. Memory figures below: "double / float",
+ * the double build on x86-64 and the float build (x86-64 and Cortex-M alike).
+
+ *
+ * Not options: constants fixed by the model or by the compiled-in tables
+ * (PST_SECTORS here; PST_DOF_COUNT, PST_METRIC_COUNT, PST_CALIB_PARAMS,
+ * PST_SHAPE_MODES, PST_TRAINING_SETS, ... in their module headers) and the
+ * physical input ranges. Quantities derived from options (PST_CAPSULE_FIBRES,
+ * PST_LAXITY_SCAN_POINTS, PST_PATH_SAMPLES, PST_MAP_IMP_POINTS,
+ * PST_PREDICT_MAX_TERMS) follow them.
+ *
  * A float and a double build are NOT ABI compatible: the library file name
  * carries the scalar type (libpst-double.a / libpst-float.a) so they cannot
  * be mixed up at link time.
@@ -10,6 +36,12 @@
 #ifndef PST_CONFIG_H
 #define PST_CONFIG_H
 
+/* The user's configuration file, before any default. */
+#if defined(PST_USER_CONFIG_FILE)
+#include PST_USER_CONFIG_FILE
+#endif
+
+#include <limits.h>
 #include <math.h>
 
 /* Scalar type. Define PST_REAL_FLOAT for single precision (Cortex-M4F). */
@@ -27,19 +59,24 @@ typedef double pst_real;
 #define PST_REAL_EPS 2.220446049250313e-16
 #endif
 
-/* Capsule sectors: fixed by the model (Chapter 3: six 60-degree sectors). */
+/* Capsule sectors: fixed by the model (Chapter 3: six 60-degree sectors). Not an option. */
 #define PST_SECTORS 6
+
+/* ---- capsule ------------------------------------------------------------ */
 
 /* Fibre lines per sector (parallel). Each carries 1/M of the sector stiffness.
  * Default 6: 36 fibres, 10-degree spacing on the attachment ellipses.
  * Convergence against M = 24 is reported by tests/test_capsule.c. */
 #ifndef PST_FIBRES_PER_SECTOR
-#define PST_FIBRES_PER_SECTOR 6
+#define PST_FIBRES_PER_SECTOR 6    /* 1..64; each adds 6 fibres: pst_capsule +816 / +432 B (and every work struct
+                                    * holding one), and the work of every torque evaluation */
 #endif
 #define PST_CAPSULE_FIBRES (PST_SECTORS * PST_FIBRES_PER_SECTOR)
 
-/* Laxity solver: a fixed scan of the rotation range followed by a fixed
- * number of Illinois (modified regula falsi) steps inside the bracket.
+/* ---- laxity solver ------------------------------------------------------ */
+
+/* A fixed scan of the rotation range followed by a fixed number of Illinois
+ * (modified regula falsi) steps inside the bracket.
  * Torque evaluations per laxity curve =
  * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
  * + PST_LAXITY_REFINE * (number of torques on the curve). */
@@ -60,20 +97,99 @@ typedef double pst_real;
 #ifndef PST_WRAP_FIXED_WORK
 #define PST_WRAP_FIXED_WORK 1
 #endif
-#if PST_WRAP_FIXED_WORK != 0 && PST_WRAP_FIXED_WORK != 1
-#error "PST_WRAP_FIXED_WORK must be 0 or 1"
-#endif
-
 #ifndef PST_LAXITY_REFINE
 #define PST_LAXITY_REFINE 8        /* Illinois iterations per torque (7 reach 1e-7 N*m relative) */
 #endif
+/* Scan points per curve; each is one pst_real of stack in the laxity and map solvers. */
 #define PST_LAXITY_SCAN_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG + 1)
 
 /* Longest torque list accepted by one pst_laxity_curve call. */
 #ifndef PST_CURVE_MAX_POINTS
-#define PST_CURVE_MAX_POINTS 64
+#define PST_CURVE_MAX_POINTS 64    /* >= 16; no struct, 24 / 16 B of stack per point in pst_effects_predict */
 #endif
 
+/* ---- dislocation envelope (pst_envelope.h) ------------------------------- */
+
+#ifndef PST_PATH_SPAN_DEG
+#define PST_PATH_SPAN_DEG 60       /* manoeuvre path followed this far, degrees (30..90) */
+#endif
+#ifndef PST_PATH_STEP_DEG
+#define PST_PATH_STEP_DEG 1        /* path sample spacing, degrees; one capsule torque per sample */
+#endif
+#ifndef PST_PATH_REFINE
+#define PST_PATH_REFINE 8          /* Illinois steps on the combined torque */
+#endif
+#ifndef PST_PATH_IMP_REFINE
+#define PST_PATH_IMP_REFINE 24     /* Illinois steps on the impingement clearance (paths and map) */
+#endif
+
+/* Map grid, degrees: PST_MAP_FLEXIONS flexions from PST_MAP_FLEXION_MIN in
+ * PST_MAP_FLEXION_STEP steps (default -30 .. 120), likewise adductions
+ * (default -20 .. 20). Each cell costs 2 pst_map_dir in pst_envelope_map and
+ * 2 directions of map work. */
+#ifndef PST_MAP_FLEXION_MIN
+#define PST_MAP_FLEXION_MIN (-30)  /* first flexion of the map grid */
+#endif
+#ifndef PST_MAP_FLEXION_STEP
+#define PST_MAP_FLEXION_STEP 10    /* flexion spacing of the map grid */
+#endif
+#ifndef PST_MAP_FLEXIONS
+#define PST_MAP_FLEXIONS 16        /* flexions of the map grid; each costs pst_envelope_map +400 / +280 B */
+#endif
+#ifndef PST_MAP_ADDUCTION_MIN
+#define PST_MAP_ADDUCTION_MIN (-20) /* first adduction of the map grid */
+#endif
+#ifndef PST_MAP_ADDUCTION_STEP
+#define PST_MAP_ADDUCTION_STEP 10  /* adduction spacing of the map grid */
+#endif
+#ifndef PST_MAP_ADDUCTIONS
+#define PST_MAP_ADDUCTIONS 5       /* adductions of the map grid; each costs pst_envelope_map +1280 / +896 B */
+#endif
+#ifndef PST_MAP_IMP_STEP
+#define PST_MAP_IMP_STEP 5         /* map impingement scan step, degrees (0 .. PST_LAXITY_MAX_DEG); stack 1 pst_real per point */
+#endif
+
+#ifndef PST_WHATIF_MAX
+#define PST_WHATIF_MAX 64          /* alternatives per pst_whatif_eval call (>= PST_WHATIF_DEFAULT_MAX); no struct, bounds the work */
+#endif
+
+/* ---- calibration (pst_calibrate.h) and diagnosis (pst_diagnose.h) -------- */
+
+#ifndef PST_CALIB_MAX_OBS
+#define PST_CALIB_MAX_OBS 160      /* observations per calibration (>= the 120 candidate points); each costs
+                                    * pst_calibrate_work +196 / +104 B, pst_calibrate_result +16 / +8 B,
+                                    * pst_diagnose_work +324 / +172 B, pst_diagnose_result +36 / +20 B,
+                                    * 4 B of stack in pst_diagnose */
+#endif
+#ifndef PST_CALIB_MAX_ITER
+#define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit of max_iterations); no memory */
+#endif
+#ifndef PST_CALIB_MAX_TRIES
+#define PST_CALIB_MAX_TRIES 12     /* trial steps per LM iteration; no memory */
+#endif
+/* Residual evaluations (a laxity solve of every observation) in one fit, all
+ * iterations together: the hard bound on the work (about 0.35 ms each for the
+ * 40 metrics on the benchmark machine). */
+#ifndef PST_CALIB_MAX_EVALS
+#define PST_CALIB_MAX_EVALS 100    /* >= 2 (the start and one trial step); no memory */
+#endif
+#ifndef PST_DIAG_MAX_FOLDS
+#define PST_DIAG_MAX_FOLDS 8       /* interior flexions held out one at a time; 1 pst_real of stack each,
+                                    * and up to 5 calibrations each; more flexions: the even/odd split */
+#endif
+
+/* ---- prediction (pst_predict.h) ------------------------------------------ */
+
+#ifndef PST_PREDICT_MAX_METRICS
+#define PST_PREDICT_MAX_METRICS 32 /* laxity metrics one regression set may use (32..40: the shipped set 1
+                                    * uses 32); each costs pst_regression_set +116 / +60 B, pst_prediction +4 B */
+#endif
+
+/* ---- consistency checks (after the user's file and the defaults) ---------- */
+
+#if PST_WRAP_FIXED_WORK != 0 && PST_WRAP_FIXED_WORK != 1
+#error "PST_WRAP_FIXED_WORK must be 0 or 1"
+#endif
 #if PST_FIBRES_PER_SECTOR < 1 || PST_FIBRES_PER_SECTOR > 64
 #error "PST_FIBRES_PER_SECTOR must be in 1..64"
 #endif
@@ -88,6 +204,51 @@ typedef double pst_real;
 #endif
 #if PST_LAXITY_REFINE < 1 || PST_LAXITY_REFINE > 60
 #error "PST_LAXITY_REFINE must be in 1..60"
+#endif
+/* pst_calibrate and pst_diagnose solve up to 16 points of one curve per call. */
+#if PST_CURVE_MAX_POINTS < 16 || PST_CURVE_MAX_POINTS > INT_MAX / 2
+#error "PST_CURVE_MAX_POINTS must be at least 16 (the points pst_calibrate solves in one curve)"
+#endif
+
+#if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || PST_PATH_SPAN_DEG > 90
+#error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
+#endif
+#if PST_PATH_REFINE < 1 || PST_PATH_REFINE > 60 || PST_PATH_IMP_REFINE < 1 || PST_PATH_IMP_REFINE > 60
+#error "PST_PATH_REFINE and PST_PATH_IMP_REFINE must be in 1..60"
+#endif
+#if PST_MAP_IMP_STEP < 1 || (PST_LAXITY_MAX_DEG % PST_MAP_IMP_STEP) != 0
+#error "PST_LAXITY_MAX_DEG must be a multiple of PST_MAP_IMP_STEP"
+#endif
+/* Map poses stay inside pst_pose's [-180, 180] (this also keeps the grid
+ * values' int arithmetic far from overflow). */
+#if PST_MAP_FLEXIONS < 1 || PST_MAP_FLEXION_STEP < 1 || PST_MAP_FLEXION_MIN < -180 || \
+    PST_MAP_FLEXION_MIN + (PST_MAP_FLEXIONS - 1) * PST_MAP_FLEXION_STEP > 180
+#error "PST_MAP_FLEXIONS, PST_MAP_FLEXION_STEP must be >= 1 and the flexion grid inside -180..180"
+#endif
+/* The adduction grid must contain neutral adduction (0): the row the
+ * envelope summary reads. */
+#if PST_MAP_ADDUCTIONS < 1 || PST_MAP_ADDUCTION_STEP < 1 || PST_MAP_ADDUCTION_MIN > 0 || \
+    PST_MAP_ADDUCTION_MIN < -180 || ((0 - PST_MAP_ADDUCTION_MIN) % PST_MAP_ADDUCTION_STEP) != 0 || \
+    PST_MAP_ADDUCTION_MIN + (PST_MAP_ADDUCTIONS - 1) * PST_MAP_ADDUCTION_STEP < 0 || \
+    PST_MAP_ADDUCTION_MIN + (PST_MAP_ADDUCTIONS - 1) * PST_MAP_ADDUCTION_STEP > 180
+#error "PST_MAP_ADDUCTION_*: the adduction grid must lie inside -180..180 and contain 0"
+#endif
+#if PST_WHATIF_MAX < 1 || PST_WHATIF_MAX > INT_MAX
+#error "PST_WHATIF_MAX must be in 1..INT_MAX"
+#endif
+
+#if PST_CALIB_MAX_OBS < 1 || PST_CALIB_MAX_ITER < 1 || PST_CALIB_MAX_TRIES < 1
+#error "PST_CALIB_MAX_OBS, PST_CALIB_MAX_ITER and PST_CALIB_MAX_TRIES must be positive"
+#endif
+#if PST_CALIB_MAX_EVALS < 2 || PST_CALIB_MAX_EVALS > INT_MAX
+#error "PST_CALIB_MAX_EVALS must be at least 2 (the start and one trial step)"
+#endif
+#if PST_DIAG_MAX_FOLDS < 1 || PST_DIAG_MAX_FOLDS > INT_MAX - 1
+#error "PST_DIAG_MAX_FOLDS must be positive"
+#endif
+/* The compiled-in regression tables (tables/regression.c): set 1 uses 32 metrics. */
+#if PST_PREDICT_MAX_METRICS < 32
+#error "PST_PREDICT_MAX_METRICS must be at least 32 (the metrics of the shipped training set 1)"
 #endif
 
 /* Mark fallible functions so ignoring their status is a warning. */

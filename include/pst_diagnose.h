@@ -27,10 +27,13 @@
 #ifndef PST_DIAGNOSE_H
 #define PST_DIAGNOSE_H
 
+#include "pst_config.h"
 #include "pst_calibrate.h"
 
+/* Fixed by the model (not options): the four extensions of pst_effects.h and
+ * the decision thresholds. PST_DIAG_MAX_FOLDS (distinct flexions held out one
+ * at a time, default 8) is a build option, pst_config.h. */
 #define PST_DIAG_CANDIDATES 4
-#define PST_DIAG_MAX_FOLDS 8           /* distinct flexions held out one at a time */
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 

@@ -39,7 +39,7 @@ typedef enum pst_effect {
     PST_EFFECT_WRAP_RADIUS = 3,
     PST_EFFECT_MATRIX_STIFFNESS = 4
 } pst_effect;
-#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE */
+#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE; fixed by the model, not an option */
 
 #define PST_EFFECT_TWIST_MIN PST_R(-90.0)
 #define PST_EFFECT_TWIST_MAX PST_R(90.0)

@@ -32,6 +32,7 @@
 #ifndef PST_ENVELOPE_H
 #define PST_ENVELOPE_H
 
+#include "pst_config.h"
 #include "pst_implant.h"
 #include "pst_laxity.h"
 
@@ -40,46 +41,25 @@ typedef enum pst_manoeuvre {
     PST_MANOEUVRE_POSTERIOR = 1
 } pst_manoeuvre;
 
+/* Fixed by the model: the Chapter-3 profiles end here. Not an option. */
 #define PST_PATH_PROFILE_DEG 30   /* Chapter-3 end of both profiles */
-#ifndef PST_PATH_SPAN_DEG
-#define PST_PATH_SPAN_DEG 60      /* path followed this far, degrees */
-#endif
-#ifndef PST_PATH_STEP_DEG
-#define PST_PATH_STEP_DEG 1       /* sample spacing, degrees */
-#endif
-#ifndef PST_PATH_REFINE
-#define PST_PATH_REFINE 8         /* Illinois steps on the combined torque */
-#endif
-#ifndef PST_PATH_IMP_REFINE
-#define PST_PATH_IMP_REFINE 24    /* Illinois steps on the impingement clearance */
-#endif
+/* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_REFINE, PST_PATH_IMP_REFINE:
+ * build options, pst_config.h. */
 #define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)
+/* Fixed by the model: the Chapter-3 10 N*m stop. */
 #define PST_DISLOCATION_TORQUE_NM PST_R(10.0)
 
-/* Map grid (degrees). */
-#define PST_MAP_FLEXION_MIN (-30)
-#define PST_MAP_FLEXION_STEP 10
-#define PST_MAP_FLEXIONS 16       /* -30 .. 120 */
-#define PST_MAP_ADDUCTION_MIN (-20)
-#define PST_MAP_ADDUCTION_STEP 10
-#define PST_MAP_ADDUCTIONS 5      /* -20 .. 20 */
-#define PST_MAP_IMP_STEP 5        /* impingement scan 0 .. PST_LAXITY_MAX_DEG */
+/* Map grid (degrees): PST_MAP_FLEXION_MIN, PST_MAP_FLEXION_STEP,
+ * PST_MAP_FLEXIONS, PST_MAP_ADDUCTION_MIN, PST_MAP_ADDUCTION_STEP,
+ * PST_MAP_ADDUCTIONS and the impingement scan step PST_MAP_IMP_STEP are build
+ * options (pst_config.h; default grid flexion -30 .. 120, adduction -20 .. 20). */
 #define PST_MAP_IMP_POINTS (PST_LAXITY_MAX_DEG / PST_MAP_IMP_STEP + 1)
 #define PST_MAP_THRESHOLD_NM PST_R(5.0)   /* default threshold */
 
-#ifndef PST_WHATIF_MAX
-#define PST_WHATIF_MAX 64
-#endif
+/* PST_WHATIF_MAX: build option, pst_config.h. */
 
-#if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || \
-    PST_PATH_SPAN_DEG < PST_PATH_PROFILE_DEG || PST_PATH_SPAN_DEG > 90
-#error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
-#endif
-#if PST_PATH_REFINE < 1 || PST_PATH_REFINE > 60 || PST_PATH_IMP_REFINE < 1 || PST_PATH_IMP_REFINE > 60
-#error "PST_PATH_REFINE and PST_PATH_IMP_REFINE must be in 1..60"
-#endif
-#if (PST_LAXITY_MAX_DEG % PST_MAP_IMP_STEP) != 0
-#error "PST_LAXITY_MAX_DEG must be a multiple of PST_MAP_IMP_STEP"
+#if PST_PATH_SPAN_DEG < PST_PATH_PROFILE_DEG
+#error "PST_PATH_SPAN_DEG must be at least PST_PATH_PROFILE_DEG (30)"
 #endif
 
 /* How a margin with an event not found by PST_PATH_SPAN_DEG (or beyond the map's
@@ -176,7 +156,7 @@ typedef enum pst_alt_kind {
                                       the Table 4.2 mean where below it */
     PST_ALT_RELEASE = 10           /* sectors as REPAIR; stiffness times value in [0.01, 1] */
 } pst_alt_kind;
-#define PST_ALT_KINDS 11
+#define PST_ALT_KINDS 11 /* fixed: the pst_alt_kind values. Not an option. */
 
 /* sizeof = 2 * sizeof(pst_real) + 2 * sizeof(int). */
 typedef struct pst_alternative {
@@ -225,7 +205,10 @@ PST_NODISCARD int pst_whatif_eval(const pst_capsule_params *params, const pst_ge
  * and inclination +-5, +-10, heads, liners, posterior/anterior repair and
  * release. Writes at most max entries; *n gets the count.
  * Errors: PST_E_NULL, PST_E_ARG (max < 24), implant errors. */
-#define PST_WHATIF_DEFAULT_MAX 24
+#define PST_WHATIF_DEFAULT_MAX 24 /* fixed: the size of the built-in set. Not an option. */
+#if PST_WHATIF_MAX < PST_WHATIF_DEFAULT_MAX
+#error "PST_WHATIF_MAX must be at least PST_WHATIF_DEFAULT_MAX (the default set is ranked in one call)"
+#endif
 PST_NODISCARD int pst_whatif_default_set(const pst_implant *implant, pst_alternative *alts,
                                          unsigned max, unsigned *n);
 

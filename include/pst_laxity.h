@@ -18,6 +18,7 @@
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H
 
+#include "pst_config.h"
 #include "pst_capsule.h"
 
 typedef enum pst_dof {
@@ -35,7 +36,8 @@ typedef enum pst_dof {
 #define PST_TORQUE_MAX_NM PST_R(50.0)
 
 /* The 40 Chapter-4 metrics: index = (dof * 5 + flexion_index) * 2 + torque_index,
- * flexions 0, 30, 45, 60, 90 degrees, torques 1 and 5 N*m. */
+ * flexions 0, 30, 45, 60, 90 degrees, torques 1 and 5 N*m. Fixed by the model
+ * (as PST_DOF_COUNT). Not options. */
 #define PST_METRIC_FLEXIONS 5
 #define PST_METRIC_TORQUES 2
 #define PST_METRIC_COUNT (PST_DOF_COUNT * PST_METRIC_FLEXIONS * PST_METRIC_TORQUES)

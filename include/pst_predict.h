@@ -11,14 +11,19 @@
 #ifndef PST_PREDICT_H
 #define PST_PREDICT_H
 
+#include "pst_config.h"
 #include "pst_laxity.h"
 #include "pst_shape.h"
 
+/* Fixed by the model and the compiled-in tables (not options). */
 #define PST_TRAINING_SETS 9
 #define PST_PREDICT_OUTPUTS (2 * PST_SECTORS) /* k1..k6, p1..p6 */
-/* Most laxity metrics a set uses (set 1: 4 dofs x 4 flexions x 2 torques). */
-#define PST_PREDICT_MAX_METRICS 32
+/* PST_PREDICT_MAX_METRICS, the most laxity metrics a set may use (default 32:
+ * set 1, 4 dofs x 4 flexions x 2 torques), is a build option, pst_config.h. */
 #define PST_PREDICT_MAX_TERMS (PST_PREDICT_MAX_METRICS + PST_SHAPE_MODES)
+#if PST_PREDICT_MAX_METRICS > PST_METRIC_COUNT
+#error "PST_PREDICT_MAX_METRICS must not exceed PST_METRIC_COUNT (40)"
+#endif
 
 /*
  * One training set's model (a generated const table). Terms, in order: the

@@ -22,6 +22,7 @@
 
 #include "pst_capsule.h"
 
+/* Fixed by the compiled-in shape tables (tables/shape_modes.c). Not options. */
 #define PST_SHAPE_MODES 4
 #define PST_SHAPE_SITES 2
 #define PST_SHAPE_NODES 360
