@@ -2,13 +2,10 @@
 #ifndef PST_H
 #define PST_H
 
-/* C++: C linkage for every declaration. <math.h> first, outside the block:
+/* C++: every header gives its own declarations C linkage (an extern "C"
+ * block after its #includes), so each can be included alone. The standard
+ * headers (<limits.h>, <math.h> from pst_config.h) stay outside those blocks:
  * C++'s <math.h> declares templates, which cannot have C linkage. */
-#include <math.h>
-#ifdef __cplusplus
-extern "C" {
-#endif
-
 #include "pst_config.h"
 #include "pst_status.h"
 #include "pst_version.h"
@@ -24,9 +21,5 @@ extern "C" {
 #include "pst_envelope.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
-
-#ifdef __cplusplus
-}
-#endif
 
 #endif /* PST_H */

@@ -29,6 +29,11 @@
 #include "pst_calibrate.h"
 #include "pst_implant.h"
 #include "pst_envelope.h"
+#include "pst_diagnose.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Version of the binary interface (struct layouts, signatures). */
 #define PST_ABI_VERSION 1
@@ -115,5 +120,9 @@ static inline int pst_abi_check_here_(void)
     static const unsigned long sizes[] = PST_ABI_SIZES;
     return pst_abi_check(PST_ABI_VERSION, sizes, (unsigned)(sizeof sizes / sizeof sizes[0]));
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_ABI_H */

@@ -53,6 +53,10 @@
 #include "pst_effects.h"
 #include "pst_laxity.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Fixed by the model (not options): the parameters and the work arrays' stride. */
 #define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist: the per-parameter result arrays */
 #define PST_CALIB_FIT_MAX 14       /* + one effect: the fitted vector and the work arrays */
@@ -249,5 +253,9 @@ PST_NODISCARD int pst_laxity_sensitivity(const pst_capsule_params *params,
 
 /* "k1".."k6", "p1".."p6", "twist"; NULL outside 0..12. */
 const char *pst_calib_param_name(int j);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_CALIBRATE_H */

@@ -19,6 +19,10 @@
 #include "pst_config.h"
 #include "pst_fibre.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_side { PST_SIDE_RIGHT = 0, PST_SIDE_LEFT = 1 } pst_side;
 
 /*
@@ -146,5 +150,9 @@ PST_NODISCARD int pst_capsule_load_at(const pst_capsule *capsule, const pst_pose
 /* Sum of fibre tensions per sector (N) at a pose (the recruitment view, Fig. 3.7). */
 PST_NODISCARD int pst_capsule_sector_forces(const pst_capsule *capsule, const pst_pose *pose,
                                             pst_real forces_N[PST_SECTORS]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_CAPSULE_H */

@@ -20,7 +20,10 @@
  * options: most of them size public structs. PST_ABI_CHECK() (pst_abi.h)
  * catches a mismatch at start-up. Memory figures below: "double / float",
  * the double build on x86-64 and the float build (x86-64 and Cortex-M alike).
-
+ *
+ * C++: this header declares no function or object (a typedef and macros), so
+ * it has no extern "C" block; the other headers include it, with the standard
+ * headers, outside theirs.
  *
  * Not options: constants fixed by the model or by the compiled-in tables
  * (PST_SECTORS here; PST_DOF_COUNT, PST_METRIC_COUNT, PST_CALIB_PARAMS,

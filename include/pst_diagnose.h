@@ -30,6 +30,10 @@
 #include "pst_config.h"
 #include "pst_calibrate.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Fixed by the model (not options): the four extensions of pst_effects.h and
  * the decision thresholds. PST_DIAG_MAX_FOLDS (distinct flexions held out one
  * at a time, default 8) is a build option, pst_config.h. */
@@ -114,5 +118,9 @@ PST_NODISCARD int pst_effects_predict(const pst_capsule_params *params,
                                       const pst_geometry *geometry, const pst_effects *fx,
                                       int side, const pst_observation *pts, unsigned n,
                                       pst_capsule *scratch, pst_real *angles, int *status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_DIAGNOSE_H */

@@ -32,6 +32,10 @@
 
 #include "pst_laxity.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_effect {
     PST_EFFECT_NONE = 0,
     PST_EFFECT_TWIST = 1,
@@ -102,5 +106,9 @@ PST_NODISCARD int pst_effects_laxity_curve(const pst_capsule *capsule, const pst
 /* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval). */
 PST_NODISCARD int pst_effects_metrics_eval(const pst_capsule *capsule, const pst_effects *fx,
                                            pst_laxity_metrics *metrics);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_EFFECTS_H */

@@ -36,6 +36,10 @@
 #include "pst_implant.h"
 #include "pst_laxity.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_manoeuvre {
     PST_MANOEUVRE_ANTERIOR = 0,
     PST_MANOEUVRE_POSTERIOR = 1
@@ -211,5 +215,9 @@ PST_NODISCARD int pst_whatif_eval(const pst_capsule_params *params, const pst_ge
 #endif
 PST_NODISCARD int pst_whatif_default_set(const pst_implant *implant, pst_alternative *alts,
                                          unsigned max, unsigned *n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_ENVELOPE_H */

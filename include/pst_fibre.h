@@ -19,6 +19,10 @@
 #include "pst_config.h"
 #include "pst_status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define PST_FIBRE_TOE_STRAIN PST_R(0.03)
 
 /* Result of the force law at one strain. sizeof = 3 * sizeof(pst_real). */
@@ -114,5 +118,9 @@ typedef struct pst_bundle_load {
  * all 0 for the errors found while evaluating (GEOMETRY, NUMERIC, ARG per fibre). */
 PST_NODISCARD int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
                                   pst_bundle_load *load, pst_real *tensions);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_FIBRE_H */

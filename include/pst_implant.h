@@ -56,6 +56,10 @@
 
 #include "pst_capsule.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_liner {
     PST_LINER_STANDARD = 0,
     PST_LINER_LIPPED = 1,
@@ -149,5 +153,9 @@ PST_NODISCARD int pst_implant_capsule(const pst_capsule *calibrated, const pst_i
 
 /* Diameter of the sphere the capsule wraps on this implant, mm. */
 PST_NODISCARD int pst_implant_bearing_diameter(const pst_implant *implant, pst_real *diameter_mm);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_IMPLANT_H */

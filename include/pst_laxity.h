@@ -21,6 +21,10 @@
 #include "pst_config.h"
 #include "pst_capsule.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_dof {
     PST_DOF_IR = 0,  /* internal rotation */
     PST_DOF_ER = 1,  /* external rotation */
@@ -78,5 +82,9 @@ PST_NODISCARD int pst_dof_restoring_torque(const pst_capsule *capsule, pst_dof d
 
 /* "ir", "er", "ad", "ab"; NULL for an invalid dof. */
 const char *pst_dof_name(pst_dof dof);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_LAXITY_H */

@@ -15,6 +15,10 @@
 #include "pst_laxity.h"
 #include "pst_shape.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Fixed by the model and the compiled-in tables (not options). */
 #define PST_TRAINING_SETS 9
 #define PST_PREDICT_OUTPUTS (2 * PST_SECTORS) /* k1..k6, p1..p6 */
@@ -95,5 +99,9 @@ PST_NODISCARD int pst_predict_with(const pst_regression_set *model,
 
 /* The compiled-in model of a set (1..9), or NULL. */
 const pst_regression_set *pst_regression_table_set(int set);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_PREDICT_H */

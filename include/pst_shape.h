@@ -22,6 +22,10 @@
 
 #include "pst_capsule.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Fixed by the compiled-in shape tables (tables/shape_modes.c). Not options. */
 #define PST_SHAPE_MODES 4
 #define PST_SHAPE_SITES 2
@@ -74,5 +78,9 @@ PST_NODISCARD int pst_ellipse_fit(const pst_real (*nodes)[3], unsigned n, pst_el
  */
 PST_NODISCARD int pst_shape_geometry(const pst_real scores[PST_SHAPE_MODES],
                                      pst_real wrap_diameter, pst_geometry *geometry);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_SHAPE_H */

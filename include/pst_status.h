@@ -5,6 +5,10 @@
 #ifndef PST_STATUS_H
 #define PST_STATUS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_status {
     PST_OK = 0,
     PST_E_NULL = -1,        /* a required pointer argument is NULL */
@@ -23,5 +27,9 @@ typedef enum pst_status {
 
 /* Human-readable, static, never NULL; unknown codes give "unknown status". */
 const char *pst_strerror(int status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_STATUS_H */

@@ -2,6 +2,10 @@
 #ifndef PST_VERSION_H
 #define PST_VERSION_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define PST_VERSION_MAJOR 0
 #define PST_VERSION_MINOR 1
 #define PST_VERSION_PATCH 0
@@ -13,5 +17,9 @@
 int pst_version(void);
 /* "0.1.0 double" or "0.1.0 float": version and scalar type of the linked library. */
 const char *pst_version_string(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_VERSION_H */
