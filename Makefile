@@ -73,8 +73,10 @@ $(B)/tests/%: tests/%.c tests/check.h $(LIB) $(TOOL_OBJ)
 	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
+# tests/config/test_config.sh builds with the same compiler and flags.
 test: $(TEST_BIN) $(CLI)
-	@sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
+	@CC="$(CC)" REAL="$(REAL)" PST_LIB="$(LIB)" PST_CFLAGS="$(CFLAGS)" PST_LDLIBS="$(LDLIBS)" \
+	    sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
 HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
 $(B)/bench/%: benchmarks/%.c benchmarks/bench_util.h $(LIB)

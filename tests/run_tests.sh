@@ -12,7 +12,7 @@ for t in "$@"; do
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))
 done
-for cs in tests/test_cli.sh tests/test_cli_envelope.sh; do
+for cs in tests/test_cli.sh tests/test_cli_envelope.sh tests/config/test_config.sh; do
 [ -f "$cs" ] || continue
     out=$(sh "$cs" "$cli" 2>&1); rc=$?
     printf '%s\n' "$out" | sed 's/^/  /'
