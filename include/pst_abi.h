@@ -29,6 +29,11 @@
 #include "pst_calibrate.h"
 #include "pst_implant.h"
 #include "pst_envelope.h"
+#include "pst_diagnose.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Version of the binary interface (struct layouts, signatures). */
 #define PST_ABI_VERSION 1
@@ -90,7 +95,7 @@ typedef enum pst_abi_kind {
             sizeof(pst_whatif_work), sizeof(pst_effects), sizeof(pst_diag_candidate),        \
             sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work) \
     }
-/* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values). */
+/* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
 #define PST_ABI_SIZES_COUNT 36
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
@@ -115,5 +120,9 @@ static inline int pst_abi_check_here_(void)
     static const unsigned long sizes[] = PST_ABI_SIZES;
     return pst_abi_check(PST_ABI_VERSION, sizes, (unsigned)(sizeof sizes / sizeof sizes[0]));
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_ABI_H */

@@ -7,9 +7,9 @@
  *   6..11 p1..p6   sector pre-strain
  *   12    twist    degrees (only with pst_calibrate_options.fit_twist)
  *   (13)  effect   the one extension of pst_effects.h named by
- *                  pst_calibrate_options.fit_effect, in its units (issue 6); its
+ *                  pst_calibrate_options.fit_effect, in its units; its
  *                  value, standard error and status are in the result's effect_*
- *                  fields (the 13-wide arrays stay as they were)
+ *                  fields (the per-parameter arrays are 13 wide)
  *
  * Method (fixed work bounds, no heap, caller-owned workspace):
  *  - Residual r_i = model rotation - measured rotation (degrees) for each
@@ -49,18 +49,20 @@
 #ifndef PST_CALIBRATE_H
 #define PST_CALIBRATE_H
 
+#include "pst_config.h"
 #include "pst_effects.h"
 #include "pst_laxity.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Fixed by the model (not options): the parameters and the work arrays' stride. */
 #define PST_CALIB_PARAMS 13        /* k1..k6, p1..p6, twist: the per-parameter result arrays */
 #define PST_CALIB_FIT_MAX 14       /* + one effect: the fitted vector and the work arrays */
-#define PST_CALIB_MAX_OBS 160      /* observations per calibration (IE + AdAb, 4 flexions, 10 torques) */
-#define PST_CALIB_MAX_ITER 40      /* LM iterations (default and upper limit) */
-#define PST_CALIB_MAX_TRIES 12     /* trial steps per iteration */
-/* Residual evaluations (a laxity solve of every observation) in one fit, all
- * iterations together: the hard bound on the work (about 0.35 ms each for the
- * 40 metrics on the benchmark machine). */
-#define PST_CALIB_MAX_EVALS 100
+/* PST_CALIB_MAX_OBS (default 160: IE + AdAb, 4 flexions, 10 torques),
+ * PST_CALIB_MAX_ITER, PST_CALIB_MAX_TRIES and PST_CALIB_MAX_EVALS (the hard
+ * bound on the work of one fit): build options, pst_config.h. */
 /* Stop when an accepted step lowers the sum of squares by less than this
  * fraction (1e-6 of the RSS moves the fit by far less than its standard errors). */
 #define PST_CALIB_REL_DROP PST_R(1e-6)
@@ -88,7 +90,8 @@
 #define PST_CALIB_NULL_SD PST_R(10.0)
 /* The noise assumed when it can be neither given nor estimated (n <= n_params). */
 #define PST_CALIB_DEFAULT_NOISE_DEG PST_R(0.5)
-/* Candidate whole curves for the next measurement: every dof at these flexions. */
+/* Candidate whole curves for the next measurement: every dof at these flexions.
+ * Fixed by the candidate design (pst_calib_curve_flexion_deg, 1..5 N*m). Not options. */
 #define PST_CALIB_CURVE_FLEXION_COUNT 4
 #define PST_CALIB_CURVE_POINTS 5
 #define PST_CALIB_CANDIDATES (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT)
@@ -96,6 +99,12 @@
     (PST_METRIC_COUNT + PST_DOF_COUNT * PST_CALIB_CURVE_FLEXION_COUNT * PST_CALIB_CURVE_POINTS)
 #if PST_CALIB_CAND_POINTS > PST_CALIB_MAX_OBS
 #error "PST_CALIB_MAX_OBS must hold the candidate points"
+#endif
+#if PST_CALIB_FIT_MAX < PST_CALIB_PARAMS + 1
+#error "PST_CALIB_FIT_MAX (the work arrays' stride) must hold the parameters and one effect"
+#endif
+#if PST_CALIB_MAX_OBS > INT_MAX / PST_CALIB_FIT_MAX
+#error "PST_CALIB_MAX_OBS too large: the Jacobian index (observation x PST_CALIB_FIT_MAX) overflows int"
 #endif
 extern const pst_real pst_calib_curve_flexion_deg[PST_CALIB_CURVE_FLEXION_COUNT];
 
@@ -246,5 +255,9 @@ PST_NODISCARD int pst_laxity_sensitivity(const pst_capsule_params *params,
 
 /* "k1".."k6", "p1".."p6", "twist"; NULL outside 0..12. */
 const char *pst_calib_param_name(int j);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_CALIBRATE_H */

@@ -1,6 +1,6 @@
 /*
  * pst_diagnose.h - what the base model gets wrong on measured laxity, and which
- * one-parameter extension (pst_effects.h) explains it (issue 6).
+ * one-parameter extension (pst_effects.h) explains it.
  *
  * Procedure (fixed work bound, no heap, caller-owned work):
  *  1. Baseline: pst_calibrate of the 12 sector parameters from *start.
@@ -27,10 +27,17 @@
 #ifndef PST_DIAGNOSE_H
 #define PST_DIAGNOSE_H
 
+#include "pst_config.h"
 #include "pst_calibrate.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Fixed by the model (not options): the four extensions of pst_effects.h and
+ * the decision thresholds. PST_DIAG_MAX_FOLDS (distinct flexions held out one
+ * at a time, default 8) is a build option, pst_config.h. */
 #define PST_DIAG_CANDIDATES 4
-#define PST_DIAG_MAX_FOLDS 8           /* distinct flexions held out one at a time */
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 
@@ -111,5 +118,9 @@ PST_NODISCARD int pst_effects_predict(const pst_capsule_params *params,
                                       const pst_geometry *geometry, const pst_effects *fx,
                                       int side, const pst_observation *pts, unsigned n,
                                       pst_capsule *scratch, pst_real *angles, int *status);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_DIAGNOSE_H */

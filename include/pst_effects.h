@@ -1,6 +1,6 @@
 /*
  * pst_effects.h - one-parameter extensions of the base capsule model: the
- * physical or experimental effects the fibre-only model lacks (issue 6).
+ * physical or experimental effects the fibre-only model lacks.
  * Each is a first-class part of the forward model (pst_effects_apply,
  * pst_effects_laxity_curve) and of the calibration (pst_calibrate_options
  * .fit_effect fits one of them together with the capsule parameters).
@@ -32,6 +32,10 @@
 
 #include "pst_laxity.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum pst_effect {
     PST_EFFECT_NONE = 0,
     PST_EFFECT_TWIST = 1,
@@ -39,7 +43,7 @@ typedef enum pst_effect {
     PST_EFFECT_WRAP_RADIUS = 3,
     PST_EFFECT_MATRIX_STIFFNESS = 4
 } pst_effect;
-#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE */
+#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE; fixed by the model, not an option */
 
 #define PST_EFFECT_TWIST_MIN PST_R(-90.0)
 #define PST_EFFECT_TWIST_MAX PST_R(90.0)
@@ -102,5 +106,9 @@ PST_NODISCARD int pst_effects_laxity_curve(const pst_capsule *capsule, const pst
 /* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval). */
 PST_NODISCARD int pst_effects_metrics_eval(const pst_capsule *capsule, const pst_effects *fx,
                                            pst_laxity_metrics *metrics);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PST_EFFECTS_H */
