@@ -22,7 +22,7 @@ $(error REAL must be double or float)
 endif
 CFLAGS ?= $(OPT) -g
 ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Itables $(CFLAGS)
-TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Iport/cli $(CFLAGS)
+TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Istudy $(CFLAGS)
 LDLIBS := -lm
 
 B ?= build/$(REAL)
@@ -32,12 +32,16 @@ TABLE_SRC := tables/shape_modes.c tables/regression.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
+# the study library (study/): host-side offline statistics behind the tables,
+# linked by the CLI, the tools, the tests and the benchmarks
+STUDY_SRC := $(wildcard study/*.c)
+STUDY_OBJ := $(patsubst study/%.c,$(B)/study/%.o,$(STUDY_SRC))
+STUDY_LIB := $(B)/libpst-study-$(REAL).a
 ifeq ($(REAL),double)
 CLI ?= build/pst
 else
 CLI ?= build/pst-$(REAL)
 endif
-TOOL_OBJ := $(B)/cli/population.o $(B)/cli/cli_util.o $(B)/cli/stepwise.o $(B)/cli/regress.o
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
 BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict
@@ -60,38 +64,46 @@ $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h)
+$(B)/study/%.o: study/%.c $(wildcard include/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 
-$(CLI): $(CLI_OBJ) $(LIB)
-	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+$(STUDY_LIB): $(STUDY_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
 
-# tests may use the CLI's offline modules (population sampler, stepwise, regress; no main)
-$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(TOOL_OBJ)
+$(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
+
+$(CLI): $(CLI_OBJ) $(STUDY_LIB) $(LIB)
+	$(CC) $(CFLAGS) $(CLI_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+
+# tests may use the study library (population sampler, stepwise, regress)
+$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(STUDY_LIB)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 test: $(TEST_BIN) $(CLI)
 	@sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
 HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
-$(B)/bench/%: benchmarks/%.c benchmarks/bench_util.h $(LIB)
+$(B)/bench/%: benchmarks/%.c benchmarks/bench_util.h $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) $(HAVE_CALLGRIND) -D_POSIX_C_SOURCE=200809L $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
-# calibration targets (issue 5): held-out specimens, coverage study, ms per fit
+# calibration targets: held-out specimens, coverage study, ms per fit
 CALIB_BENCH := $(B)/bench/bench_calibrate
-$(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(B)/cli/population.o
+$(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(B)/cli/population.o $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
-# hidden-effect study of pst diagnose (issue 6): confusion matrix, FDR, held-out gain, ms
+# hidden-effect study of pst diagnose: confusion matrix, FDR, held-out gain, ms
 DIAG_BENCH := $(B)/bench/bench_diagnose
-$(DIAG_BENCH): benchmarks/bench_diagnose.c benchmarks/diag_cases.h $(LIB)
+$(DIAG_BENCH): benchmarks/bench_diagnose.c benchmarks/diag_cases.h $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -Ibenchmarks -D_POSIX_C_SOURCE=200809L $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) -Ibenchmarks -D_POSIX_C_SOURCE=200809L $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 # Wall-clock figures, then instruction counts under callgrind when valgrind is installed.
 bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN) $(DIAG_BENCH)
@@ -106,9 +118,9 @@ bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN) $(DIAG_BENCH)
 # Offline geometry search behind the nominal specimen (README "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
-$(B)/tools/%: tools/%.c $(LIB) $(TOOL_OBJ)
+$(B)/tools/%: tools/%.c $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(TOOL_OBJ) $(LIB) $(LDLIBS) -o $@
+	$(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 # Regenerate the const tables (README "Tables"): shape model, then the
 # regression trained on the library that contains it. Double build; CI checks

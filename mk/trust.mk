@@ -17,7 +17,8 @@
 
 # ---- fuzzing -----------------------------------------------------------------
 # tests/fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput; its seeds are in
-# tests/fuzz/corpus/NAME/. It may use any CLI module (all of port/cli but main).
+# tests/fuzz/corpus/NAME/. It may use any CLI module (all of port/cli but main)
+# and the study library (study/) they build on.
 FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_NAMES := $(patsubst tests/fuzz/fuzz_%.c,%,$(FUZZ_SRC))
 CLI_LIB_SRC := $(filter-out port/cli/pst_main.c,$(CLI_SRC))
@@ -28,11 +29,11 @@ FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
 TEST_BIN += $(FUZZ_REPLAY_BIN)
 test: $(FUZZ_REPLAY_BIN)
 
-$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ)
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L \
+	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -Iport/cli -D_POSIX_C_SOURCE=200809L \
 	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
-	    $(CLI_LIB_OBJ) $(LIB) $(LDLIBS) -o $@
+	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
@@ -42,10 +43,11 @@ FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-
 LIB_ALL_SRC := $(LIB_SRC) $(TABLE_SRC)
 FZ := build/fuzz-$(REAL)
 FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
-$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(wildcard include/*.h) $(wildcard port/cli/*.h)
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
+              $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Itables -Iport/cli \
-	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) -lm -o $@
+	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Itables -Iport/cli -Istudy \
+	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
 fuzz: $(FUZZ_BIN)
@@ -86,13 +88,15 @@ memcheck-run: $(TEST_BIN) $(CLI)
 # (a rule not listed there fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
             --inline-suppr --error-exitcode=1 -Iinclude
-# Style findings in the CLI that are judgement calls (variable scope in C89-style
-# declarations; a sizeof comparison that is constant per configuration).
-CPPCHECK_CLI_SUPPRESS := --suppress=variableScope:port/cli/* --suppress=duplicateExpression:port/cli/population.c
+# Style findings in the CLI and the study library that are judgement calls
+# (variable scope in C89-style declarations; a sizeof comparison that is
+# constant per configuration).
+CPPCHECK_CLI_SUPPRESS := --suppress=variableScope:port/cli/* --suppress=variableScope:study/* \
+                         --suppress=duplicateExpression:study/population.c
 cppcheck:
 	$(CPPCHECK) -UPST_REAL_FLOAT src/
 	$(CPPCHECK) -DPST_REAL_FLOAT src/
-	$(CPPCHECK) -UPST_REAL_FLOAT -Iport/cli $(CPPCHECK_CLI_SUPPRESS) port/cli/ tests/fuzz/
+	$(CPPCHECK) -UPST_REAL_FLOAT -Iport/cli -Istudy $(CPPCHECK_CLI_SUPPRESS) port/cli/ study/ tests/fuzz/
 	python3 tools/misra_check.py docs/misra-deviations.md $(LIB_SRC)
 	@echo "cppcheck: clean"
 
@@ -203,7 +207,7 @@ determinism:
 # ---- core tests on an emulated Cortex-M4F ------------------------------------------
 # qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
 # (--specs=rdimon.specs), tests/qemu/mps2.ld + startup.c. Every tests/test_*.c
-# that does not use the CLI's population module is built for the target (float,
+# that includes no header of the host-only study library is built for the target (float,
 # -O2) and run; the summary lines are summed. Then instruction counts per call
 # under -icount shift=0 (tests/qemu/icount_m4.c).
 QEMU := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
@@ -212,7 +216,7 @@ QEMU_TIMEOUT ?= 600
 QB := build/qemu
 # test_diagnose is a host-side study (hundreds of calibrations): minutes under
 # qemu's emulation, so it runs on the host only
-QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -E 'population.h|regress.h|stepwise.h|measured.h' tests/test_*.c))
+QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
 QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld

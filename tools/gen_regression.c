@@ -5,15 +5,15 @@
  *   gen_regression --out tables/regression.c [--seed N]
  *
  * Inputs: the forward model and the shape table compiled into the library,
- * the 500-trial dataset of port/cli/regress.h (seed RG_SEED), trials 0..449.
- * Stepwise per output (port/cli/stepwise.h: p-enter 0.05, p-remove 0.10).
+ * the 500-trial dataset of study/regress.h (seed RG_SEED), trials 0..449.
+ * Stepwise per output (study/stepwise.h: p-enter 0.05, p-remove 0.10).
  * Needs the double build. Prints a validation summary to stderr.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "strnum.h"
 #include "regress.h"
 
 #ifdef PST_REAL_FLOAT
@@ -71,7 +71,7 @@ int main(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
         else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-            if (cli_parse_uint(argv[++i], UINT64_MAX, &seed) != 0) {
+            if (strnum_uint(argv[++i], UINT64_MAX, &seed) != 0) {
                 fprintf(stderr, "gen_regression: bad --seed\n");
                 return 2;
             }

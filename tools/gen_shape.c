@@ -60,7 +60,7 @@
 #include <string.h>
 
 #include "pst.h"
-#include "cli.h"
+#include "strnum.h"
 #include "population.h"
 
 #ifdef PST_REAL_FLOAT
@@ -565,7 +565,7 @@ static double *read_cohort(const char *path, int *n_out)
         for (k = 0; k < 3; k++) {
             double v;
             static const char *const name[3] = {"x_mm", "y_mm", "z_mm"};
-            if (cli_parse_double(tok[3 + k], &v) != CLI_NUM_OK) {
+            if (strnum_double(tok[3 + k], &v) != STRNUM_OK) {
                 fprintf(stderr, "gen_shape: %s:%d: field %s: '%s' is not a finite number\n", path, lineno,
                         name[k], tok[3 + k]);
                 exit(1);
@@ -819,7 +819,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--cohort-out") == 0 && i + 1 < argc) cohort_out = argv[++i];
         else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) out = argv[++i];
         else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-            if (cli_parse_uint(argv[++i], UINT64_MAX, &seed) != 0) die("bad --seed");
+            if (strnum_uint(argv[++i], UINT64_MAX, &seed) != 0) die("bad --seed");
         } else {
             fprintf(stderr, "usage: gen_shape (--synthetic [--seed N] [--cohort-out FILE] | --cohort FILE) --out FILE\n");
             return 2;

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "pst.h"
+#include "strnum.h"
 
 /* The rotation range the laxity solver searches, degrees in the dof's
  * direction (pst_laxity.h): from CLI_LAXITY_MIN_DEG (negative: the capsule,
@@ -32,15 +33,16 @@
 /* Print "pst: <message>\n" to stderr. */
 void cli_error(const char *fmt, ...) CLI_PRINTF(1, 2);
 
-/* Strict decimal number: the whole string is consumed by strtod, no leading
- * or trailing blanks, no hexadecimal. Returns CLI_NUM_OK, CLI_NUM_BAD (not a
- * number) or CLI_NUM_NONFINITE (nan, inf, or overflows a double). */
-#define CLI_NUM_OK 0
-#define CLI_NUM_BAD 1
-#define CLI_NUM_NONFINITE 2
+/* Strict decimal number (strnum_double of the study library, strnum.h): the
+ * whole string is consumed by strtod, no leading or trailing blanks, no
+ * hexadecimal. Returns CLI_NUM_OK, CLI_NUM_BAD (not a number) or
+ * CLI_NUM_NONFINITE (nan, inf, or overflows a double). */
+#define CLI_NUM_OK STRNUM_OK
+#define CLI_NUM_BAD STRNUM_BAD
+#define CLI_NUM_NONFINITE STRNUM_NONFINITE
 int cli_parse_double(const char *s, double *out);
 
-/* Unsigned decimal integer, digits only, <= max. Returns 0 or -1. */
+/* Unsigned decimal integer, digits only, <= max (strnum_uint). Returns 0 or -1. */
 int cli_parse_uint(const char *s, uint64_t max, uint64_t *out);
 
 /* Trim blanks (space, tab) at both ends, in place; returns the start. */

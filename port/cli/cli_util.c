@@ -2,7 +2,6 @@
 #include "cli.h"
 
 #include <errno.h>
-#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,37 +17,9 @@ void cli_error(const char *fmt, ...)
     fputc('\n', stderr);
 }
 
-int cli_parse_double(const char *s, double *out)
-{
-    char *end;
-    double v;
-    if (s == NULL || *s == '\0' || *s == ' ' || *s == '\t' || *s == '\n' || *s == '\r' ||
-        *s == '\f' || *s == '\v')
-        return CLI_NUM_BAD;
-    errno = 0;
-    v = strtod(s, &end);
-    if (end == s || *end != '\0') return CLI_NUM_BAD;
-    if (!isfinite(v)) return CLI_NUM_NONFINITE; /* nan, inf, infinity, 1e999 */
-    /* strtod also reads hexadecimal ("0x1p3"): not a number in a params file */
-    if (strspn(s, "0123456789+-.eE") != strlen(s)) return CLI_NUM_BAD;
-    *out = v;
-    return CLI_NUM_OK;
-}
+int cli_parse_double(const char *s, double *out) { return strnum_double(s, out); }
 
-int cli_parse_uint(const char *s, uint64_t max, uint64_t *out)
-{
-    uint64_t v = 0;
-    if (s == NULL || *s == '\0') return -1;
-    for (; *s != '\0'; s++) {
-        unsigned d;
-        if (*s < '0' || *s > '9') return -1;
-        d = (unsigned)(*s - '0');
-        if (d > max || v > (max - d) / 10) return -1;
-        v = v * 10 + d;
-    }
-    *out = v;
-    return 0;
-}
+int cli_parse_uint(const char *s, uint64_t max, uint64_t *out) { return strnum_uint(s, max, out); }
 
 char *cli_trim(char *s)
 {

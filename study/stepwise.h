@@ -4,8 +4,8 @@
  * upper model ('constant' start, 'linear' upper, Criterion 'sse').
  * Offline code (the table generator, pst validate): double precision, heap.
  */
-#ifndef PST_CLI_STEPWISE_H
-#define PST_CLI_STEPWISE_H
+#ifndef PST_STUDY_STEPWISE_H
+#define PST_STUDY_STEPWISE_H
 
 /* Regularised incomplete beta I_x(a, b), a, b > 0, x in [0, 1]: continued
  * fraction (modified Lentz, at most 300 terms, relative step 1e-15) on the
@@ -53,4 +53,4 @@ typedef struct sw_result {
  */
 int sw_stepwise(const double *X, int n, int p, const double *y, const sw_options *o, sw_result *r);
 
-#endif /* PST_CLI_STEPWISE_H */
+#endif /* PST_STUDY_STEPWISE_H */

@@ -18,8 +18,8 @@
  * Split (the text's 90/10): trials 0..449 train, 450..499 validate; the
  * convergence study trains on the first 100, 200, 300, 400, 450.
  */
-#ifndef PST_CLI_REGRESS_H
-#define PST_CLI_REGRESS_H
+#ifndef PST_STUDY_REGRESS_H
+#define PST_STUDY_REGRESS_H
 
 #include <stdint.h>
 
@@ -62,4 +62,4 @@ unsigned rg_mean_sd(const double *x, unsigned n, double *mean, double *sd);
 /* Two-sided paired Student t-test over entries finite in both; p-value. */
 double rg_paired_t(const double *a, const double *b, unsigned n, double *t_out, unsigned *df_out);
 
-#endif /* PST_CLI_REGRESS_H */
+#endif /* PST_STUDY_REGRESS_H */

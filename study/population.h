@@ -7,8 +7,8 @@
  * (integer RNG, fixed draw order, libm only for log/sqrt/exp/erfc), so a later
  * tool can regenerate exactly the same trials (e.g. a 500-trial training set).
  */
-#ifndef PST_CLI_POPULATION_H
-#define PST_CLI_POPULATION_H
+#ifndef PST_STUDY_POPULATION_H
+#define PST_STUDY_POPULATION_H
 
 #include <stdint.h>
 #include <stdio.h>
@@ -107,4 +107,4 @@ int pop_evaluate(const pst_capsule_params *trials, unsigned n, const pst_geometr
  * number of failed checks. */
 int pop_selftest(FILE *out);
 
-#endif /* PST_CLI_POPULATION_H */
+#endif /* PST_STUDY_POPULATION_H */
