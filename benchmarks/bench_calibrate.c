@@ -73,12 +73,12 @@ static void run_study(int n, double noise, int give_noise, int twist, study *st)
 {
     pst_geometry g;
     pst_capsule_params nominal;
-    pop_rng rng;
+    rng_xoshiro rng;
     int i, j;
     memset(st, 0, sizeof *st);
     pst_geometry_nominal(&g);
     pst_capsule_params_nominal(&nominal);
-    pop_rng_seed(&rng, NOISE_SEED + (uint64_t)(twist * 2 + give_noise));
+    rng_xoshiro_seed(&rng, NOISE_SEED + (uint64_t)(twist * 2 + give_noise));
     for (i = 0; i < n; i++) {
         pst_capsule_params truth = trials[i];
         pst_capsule cap;
@@ -87,7 +87,7 @@ static void run_study(int n, double noise, int give_noise, int twist, study *st)
         pst_calibrate_options opt;
         double t0, t1, c0, c1, se = 0.0;
         int k = 0, ne = 0, rc;
-        if (twist) truth.twist_deg = (pst_real)(33.5 + 10.0 * (2.0 * pop_rng_uniform(&rng) - 1.0));
+        if (twist) truth.twist_deg = (pst_real)(33.5 + 10.0 * (2.0 * rng_xoshiro_uniform(&rng) - 1.0));
         if (pst_capsule_init(&cap, &truth, &g, PST_SIDE_RIGHT) != PST_OK ||
             pst_laxity_metrics_eval(&cap, &m) != PST_OK) {
             st->failed++;
@@ -97,7 +97,7 @@ static void run_study(int n, double noise, int give_noise, int twist, study *st)
             double z = 0.0;
             if (m.status[j] != PST_OK) continue;
             if (noise > 0.0)
-                z = pop_norm_quantile(pop_rng_uniform(&rng) * (1.0 - 1e-12) + 5e-13);
+                z = pop_norm_quantile(rng_xoshiro_uniform(&rng) * (1.0 - 1e-12) + 5e-13);
             o[k].dof = j / 10;
             o[k].flexion_deg = pst_metric_flexion_deg[(j / 2) % 5];
             o[k].torque_Nm = pst_metric_torque_Nm[j % 2];

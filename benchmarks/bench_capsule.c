@@ -12,8 +12,8 @@
 
 #define SPECIMENS 1000
 
-static unsigned long long rng = 0x9E3779B97F4A7C15ull;
-static double urand(void) { return bench_urand(&rng); }
+static rng_xorshift_star rng = {0x9E3779B97F4A7C15ull};
+static double urand(void) { return rng_xorshift_star_uniform(&rng); }
 
 static double now_ns(void) { return bench_now_ns(); }
 

@@ -13,8 +13,8 @@
 /* pst_whatif_eval's scratch: two capsules, kept off the stack */
 static pst_whatif_work whatif_work;
 
-static unsigned long long rng = 0x9E3779B97F4A7C15ull;
-static double urand(void) { return bench_urand(&rng); }
+static rng_xorshift_star rng = {0x9E3779B97F4A7C15ull};
+static double urand(void) { return rng_xorshift_star_uniform(&rng); }
 static int fixed_bearing; /* argv[1] == "fixed-bearing" */
 static double uni(double lo, double hi) { return lo + (hi - lo) * urand(); }
 

@@ -12,8 +12,8 @@
 
 #define SPECIMENS 200
 
-static unsigned long long rng = 0x2545F4914F6CDD1Dull;
-static double urand(void) { return bench_urand(&rng); }
+static rng_xorshift_star rng = {0x2545F4914F6CDD1Dull};
+static double urand(void) { return rng_xorshift_star_uniform(&rng); }
 
 static double now_ns(void) { return bench_now_ns(); }
 

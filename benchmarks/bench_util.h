@@ -1,10 +1,13 @@
-/* bench_util.h - what every benchmark needs: a seedable uniform generator, a
- * monotonic clock, and the callgrind client requests (no-ops without valgrind's
- * header) that benchmarks/instructions.sh reads. */
+/* bench_util.h - what every benchmark needs: a seedable uniform generator
+ * (rng_xorshift_star of the study library, rng.h), a monotonic clock, and the
+ * callgrind client requests (no-ops without valgrind's header) that
+ * benchmarks/instructions.sh reads. */
 #ifndef PST_BENCH_UTIL_H
 #define PST_BENCH_UTIL_H
 
 #include <time.h>
+
+#include "rng.h"
 
 #if defined(PST_HAVE_CALLGRIND)
 #include <valgrind/callgrind.h>
@@ -13,15 +16,6 @@
 #define CALLGRIND_ZERO_STATS
 #define CALLGRIND_DUMP_STATS_AT(s) ((void)(s))
 #endif
-
-/* xorshift64* : uniform double in [0, 1) from a caller-held state (never 0) */
-static inline double bench_urand(unsigned long long *s)
-{
-    *s ^= *s >> 12;
-    *s ^= *s << 25;
-    *s ^= *s >> 27;
-    return (double)((*s * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 static inline double bench_now_ns(void)
 {

@@ -1,11 +1,12 @@
 /*
- * diag_cases.h - hidden-effect cases for the diagnose test and benchmark
- * (issue 6 design sizes). Header-only, deterministic from the seed.
+ * diag_cases.h - hidden-effect cases for the diagnose test and benchmark (the
+ * design sizes of pst diagnose). Header-only, deterministic from the seed.
  *
- * A case: a Table 4.2 specimen (normal, truncated at +-1.96 SD) on the nominal
- * geometry with a 32 mm head, one effect or none, chosen uniformly (or forced), of a size drawn
- * uniformly from the design range (twist 15-30 deg and neutral offset 3-8 deg
- * either way, wrap radius +3 to +6 mm, matrix stiffness 0.02-0.06 N*m/deg),
+ * A case: a Table 4.2 specimen (pop_mc_specimen of the study library: normal,
+ * truncated at +-1.96 SD) on the nominal geometry with a 32 mm head, one effect
+ * or none, chosen uniformly (or forced), of a size drawn uniformly from the
+ * design range (twist 15-30 deg and neutral offset 3-8 deg either way, wrap
+ * radius +3 to +6 mm, matrix stiffness 0.02-0.06 N*m/deg),
  * rotation noise of SD uniform in 0.2-0.5 deg, internal-external curves at
  * 0/30/60/90 deg flexion with torques 0.5-5 N*m in 0.5 steps, with the
  * ad-abduction curves too when adab (80 or 160 points). Points the specimen
@@ -17,7 +18,9 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "population.h"
 #include "pst.h"
+#include "rng.h"
 
 /* The geometry of every case: the nominal one with a 32 mm head (so that a
  * wrap radius 3-6 mm larger, 38-44 mm, still clears the rim). */
@@ -28,31 +31,6 @@ static void dc_geometry(pst_geometry *g)
 {
     pst_geometry_nominal(g);
     g->wrap_diameter = (pst_real)dc_head_mm;
-}
-
-typedef struct dc_rng { uint64_t s; } dc_rng;
-
-static double dc_uniform(dc_rng *r)
-{
-    r->s = r->s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return (double)(r->s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double dc_normal(dc_rng *r)
-{
-    double u, v;
-    do {
-        u = dc_uniform(r);
-        v = dc_uniform(r);
-    } while (u <= 0.0);
-    return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
-}
-
-static double dc_trunc(dc_rng *r)
-{
-    double z;
-    do z = dc_normal(r); while (fabs(z) > 1.96);
-    return z;
 }
 
 typedef struct dc_case {
@@ -74,32 +52,27 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
     pst_geometry g;
     pst_observation pts[PST_CALIB_MAX_OBS];
     pst_real ang[PST_CALIB_MAX_OBS];
-    int st[PST_CALIB_MAX_OBS], s, d, f, t, rc;
+    int st[PST_CALIB_MAX_OBS], d, f, t, rc;
     unsigned i, m = 0;
-    dc_rng r;
+    rng_lcg r;
     double sign;
-    r.s = seed * 2862933555777941757ULL + 3037000493ULL;
-    dc_uniform(&r);
-    pst_capsule_params_nominal(&c->truth);
-    for (s = 0; s < PST_SECTORS; s++) {
-        c->truth.stiffness[s] += (pst_real)(15.0 * dc_trunc(&r));
-        c->truth.prestrain[s] += (pst_real)(0.05 * dc_trunc(&r));
-    }
-    c->effect = effect >= 0 ? effect : (int)(dc_uniform(&r) * PST_EFFECT_COUNT) % PST_EFFECT_COUNT;
-    sign = dc_uniform(&r) < 0.5 ? -1.0 : 1.0;
+    rng_lcg_seed(&r, seed);
+    pop_mc_specimen(&r, &c->truth);
+    c->effect = effect >= 0 ? effect : (int)(rng_lcg_uniform(&r) * PST_EFFECT_COUNT) % PST_EFFECT_COUNT;
+    sign = rng_lcg_uniform(&r) < 0.5 ? -1.0 : 1.0;
     pst_effects_zero(&c->fx);
     switch (c->effect) {
-    case PST_EFFECT_TWIST: c->size = sign * (15.0 + 15.0 * dc_uniform(&r)); break;
-    case PST_EFFECT_NEUTRAL_OFFSET: c->size = sign * (3.0 + 5.0 * dc_uniform(&r)); break;
-    case PST_EFFECT_WRAP_RADIUS: c->size = 3.0 + (dc_wrap_max_mm - 3.0) * dc_uniform(&r); break;
-    case PST_EFFECT_MATRIX_STIFFNESS: c->size = 0.02 + 0.04 * dc_uniform(&r); break;
-    default: c->size = 0.0; (void)dc_uniform(&r); break;
+    case PST_EFFECT_TWIST: c->size = sign * (15.0 + 15.0 * rng_lcg_uniform(&r)); break;
+    case PST_EFFECT_NEUTRAL_OFFSET: c->size = sign * (3.0 + 5.0 * rng_lcg_uniform(&r)); break;
+    case PST_EFFECT_WRAP_RADIUS: c->size = 3.0 + (dc_wrap_max_mm - 3.0) * rng_lcg_uniform(&r); break;
+    case PST_EFFECT_MATRIX_STIFFNESS: c->size = 0.02 + 0.04 * rng_lcg_uniform(&r); break;
+    default: c->size = 0.0; (void)rng_lcg_uniform(&r); break;
     }
     if (c->effect != PST_EFFECT_NONE &&
         pst_effects_set(&c->fx, c->effect, (pst_real)c->size) != PST_OK)
         return -1;
-    c->noise = 0.2 + 0.3 * dc_uniform(&r);
-    c->adab = adab >= 0 ? adab : dc_uniform(&r) < 0.5;
+    c->noise = 0.2 + 0.3 * rng_lcg_uniform(&r);
+    c->adab = adab >= 0 ? adab : rng_lcg_uniform(&r) < 0.5;
     for (d = 0; d < (c->adab ? 4 : 2); d++)
         for (f = 0; f < 4; f++)
             for (t = 1; t <= 10; t++) {
@@ -116,7 +89,7 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
     for (i = 0; i < m; i++) {
         if (st[i] != PST_OK) continue;
         c->obs[c->n] = pts[i];
-        c->obs[c->n].angle_deg = (pst_real)((double)ang[i] + c->noise * dc_normal(&r));
+        c->obs[c->n].angle_deg = (pst_real)((double)ang[i] + c->noise * rng_lcg_normal(&r));
         c->n++;
     }
     return c->n > 20 ? 0 : -1;

@@ -1,58 +1,9 @@
-/* population.c - RNG, inverse normal CDF, Latin-hypercube sampling of the
- * Table 4.2 population and its per-metric summary. See population.h. */
+/* population.c - inverse normal CDF, Latin-hypercube and Monte-Carlo sampling
+ * of the Table 4.2 population and its per-metric summary. See population.h. */
 #include "population.h"
 
 #include <math.h>
 #include <stdlib.h>
-
-/* ---------------------------------------------------------------- RNG ---- */
-
-uint64_t pop_splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += UINT64_C(0x9e3779b97f4a7c15));
-    z = (z ^ (z >> 30)) * UINT64_C(0xbf58476d1ce4e5b9);
-    z = (z ^ (z >> 27)) * UINT64_C(0x94d049bb133111eb);
-    return z ^ (z >> 31);
-}
-
-void pop_rng_seed(pop_rng *rng, uint64_t seed)
-{
-    uint64_t x = seed;
-    int i;
-    for (i = 0; i < 4; i++) rng->s[i] = pop_splitmix64(&x);
-}
-
-static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-uint64_t pop_rng_next(pop_rng *rng)
-{
-    uint64_t *s = rng->s;
-    uint64_t result = rotl(s[1] * 5, 7) * 9;
-    uint64_t t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return result;
-}
-
-double pop_rng_uniform(pop_rng *rng)
-{
-    return (double)(pop_rng_next(rng) >> 11) * (1.0 / 9007199254740992.0); /* 2^-53 */
-}
-
-uint64_t pop_rng_below(pop_rng *rng, uint64_t bound)
-{
-    uint64_t threshold, r;
-    if (bound <= 1) return 0;
-    threshold = (UINT64_C(0) - bound) % bound; /* (2^64 - bound) mod bound */
-    do {
-        r = pop_rng_next(rng);
-    } while (r < threshold);
-    return r % bound;
-}
 
 /* ------------------------------------------------------- normal quantile ---- */
 
@@ -111,31 +62,46 @@ double pop_input_mean(const pst_capsule_params *mean, int j)
     return j < PST_SECTORS ? (double)mean->stiffness[j] : (double)mean->prestrain[j - PST_SECTORS];
 }
 
+void pop_lhs_column(rng_xoshiro *rng, unsigned n, double u_lo, double u_hi, unsigned *perm,
+                    double *z)
+{
+    unsigned i, t;
+    for (i = 0; i < n; i++) perm[i] = i;
+    for (i = n - 1; i > 0; i--) {
+        unsigned r = (unsigned)rng_xoshiro_below(rng, (uint64_t)i + 1);
+        unsigned tmp = perm[i];
+        perm[i] = perm[r];
+        perm[r] = tmp;
+    }
+    for (t = 0; t < n; t++) {
+        double u = u_lo + (u_hi - u_lo) * ((double)perm[t] + rng_xoshiro_uniform(rng)) / (double)n;
+        z[t] = pop_norm_quantile(u);
+    }
+}
+
 int pop_sample(const pst_capsule_params *mean, unsigned n, uint64_t seed,
                pst_capsule_params *out)
 {
-    pop_rng rng;
+    rng_xoshiro rng;
     unsigned *perm;
-    unsigned i, t;
+    double *z;
+    unsigned t;
     int j;
     if (mean == NULL || out == NULL || n < POP_TRIALS_MIN || n > POP_TRIALS_MAX) return -1;
     perm = malloc(n * sizeof *perm);
-    if (perm == NULL) return -1;
+    z = malloc(n * sizeof *z);
+    if (perm == NULL || z == NULL) {
+        free(perm);
+        free(z);
+        return -1;
+    }
     for (t = 0; t < n; t++) out[t] = *mean;
-    pop_rng_seed(&rng, seed);
+    rng_xoshiro_seed(&rng, seed);
     for (j = 0; j < POP_INPUTS; j++) {
         double m = pop_input_mean(mean, j), sd = pop_input_sd(j);
-        for (i = 0; i < n; i++) perm[i] = i;
-        for (i = n - 1; i > 0; i--) {
-            unsigned r = (unsigned)pop_rng_below(&rng, (uint64_t)i + 1);
-            unsigned tmp = perm[i];
-            perm[i] = perm[r];
-            perm[r] = tmp;
-        }
+        pop_lhs_column(&rng, n, POP_U_LO, POP_U_HI, perm, z);
         for (t = 0; t < n; t++) {
-            double u = POP_U_LO + (POP_U_HI - POP_U_LO) * ((double)perm[t] + pop_rng_uniform(&rng)) /
-                                      (double)n;
-            double x = m + sd * pop_norm_quantile(u);
+            double x = m + sd * z[t];
             if (j < PST_SECTORS)
                 out[t].stiffness[j] = (pst_real)x;
             else
@@ -143,8 +109,45 @@ int pop_sample(const pst_capsule_params *mean, unsigned n, uint64_t seed,
         }
     }
     free(perm);
+    free(z);
     return 0;
 }
+
+/* ------------------------------------------------------------ Monte Carlo ---- */
+
+/* the normal source of one stream */
+typedef double (*mc_normal)(void *rng);
+static double mc_xorshift(void *rng) { return rng_xorshift_normal(rng); }
+static double mc_lcg(void *rng) { return rng_lcg_normal(rng); }
+
+static double mc_trunc(mc_normal normal, void *rng)
+{
+    for (;;) {
+        double z = normal(rng);
+        if (fabs(z) <= POP_TRUNC_Z) return z;
+    }
+}
+
+static void mc_specimen(mc_normal normal, void *rng, pst_capsule_params *p)
+{
+    int s;
+    pst_capsule_params_nominal(p);
+    for (s = 0; s < PST_SECTORS; s++) {
+        p->stiffness[s] += (pst_real)(POP_STIFFNESS_SD * mc_trunc(normal, rng));
+        p->prestrain[s] += (pst_real)(POP_PRESTRAIN_SD * mc_trunc(normal, rng));
+    }
+}
+
+void pop_mc_population(rng_xorshift *rng, int n, int convention, pst_capsule_params *out)
+{
+    int t;
+    for (t = 0; t < n; t++) {
+        mc_specimen(mc_xorshift, rng, &out[t]);
+        out[t].convention = convention;
+    }
+}
+
+void pop_mc_specimen(rng_lcg *rng, pst_capsule_params *out) { mc_specimen(mc_lcg, rng, out); }
 
 /* ------------------------------------------------------------- summary ---- */
 
@@ -236,14 +239,14 @@ int pop_selftest(FILE *out)
         {1e-10, -6.3613409024040557},
         {1e-300, -37.047096299361201}};
     uint64_t x;
-    pop_rng rng;
+    rng_xoshiro rng;
     int i, ok;
     double worst, prev;
     st_failed = 0;
 
     x = 1234567;
     ok = 1;
-    for (i = 0; i < 5; i++) ok &= pop_splitmix64(&x) == sm_want[i];
+    for (i = 0; i < 5; i++) ok &= rng_splitmix64(&x) == sm_want[i];
     st_check(out, ok, "splitmix64 reference vector (seed 1234567)");
 
     rng.s[0] = 1;
@@ -251,14 +254,14 @@ int pop_selftest(FILE *out)
     rng.s[2] = 3;
     rng.s[3] = 4;
     ok = 1;
-    for (i = 0; i < 6; i++) ok &= pop_rng_next(&rng) == xo_want[i];
+    for (i = 0; i < 6; i++) ok &= rng_xoshiro_next(&rng) == xo_want[i];
     st_check(out, ok, "xoshiro256** reference vector (state 1,2,3,4)");
 
-    pop_rng_seed(&rng, 7);
+    rng_xoshiro_seed(&rng, 7);
     ok = 1;
     for (i = 0; i < 10000; i++) {
-        double u = pop_rng_uniform(&rng);
-        uint64_t r = pop_rng_below(&rng, 7);
+        double u = rng_xoshiro_uniform(&rng);
+        uint64_t r = rng_xoshiro_below(&rng, 7);
         ok &= u >= 0.0 && u < 1.0 && r < 7;
     }
     st_check(out, ok, "uniform in [0,1) and bounded integers in range");

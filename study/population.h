@@ -1,11 +1,13 @@
 /*
- * population.h - the Chapter-4 capsule population: a portable seedable RNG,
- * the inverse normal CDF, Latin-hypercube sampling of the 12 Table 4.2 inputs
- * and the per-metric summary over a population.
+ * population.h - the Chapter-4 capsule population: the inverse normal CDF,
+ * Latin-hypercube sampling of the 12 Table 4.2 inputs, the Monte-Carlo
+ * specimens of the tools and the diagnose cases, and the per-metric summary
+ * over a population.
  *
  * Everything here is deterministic and platform independent for a given seed
- * (integer RNG, fixed draw order, libm only for log/sqrt/exp/erfc), so a later
- * tool can regenerate exactly the same trials (e.g. a 500-trial training set).
+ * (the integer generators of rng.h, fixed draw order, libm only for
+ * log/sqrt/exp/erfc), so a later tool can regenerate exactly the same trials
+ * (e.g. a 500-trial training set).
  */
 #ifndef PST_STUDY_POPULATION_H
 #define PST_STUDY_POPULATION_H
@@ -14,23 +16,7 @@
 #include <stdio.h>
 
 #include "pst.h"
-
-/* ---- RNG: xoshiro256** (Blackman & Vigna 2018), state seeded by SplitMix64. ----
- * pop_rng_seed(seed): s[0..3] = four successive SplitMix64 outputs from state
- * `seed` (the recommended seeding; never all zero). */
-typedef struct pop_rng {
-    uint64_t s[4];
-} pop_rng;
-
-/* One SplitMix64 step: *state += 0x9e3779b97f4a7c15, return the mixed value. */
-uint64_t pop_splitmix64(uint64_t *state);
-void pop_rng_seed(pop_rng *rng, uint64_t seed);
-uint64_t pop_rng_next(pop_rng *rng);
-/* Uniform double in [0, 1): the top 53 bits of one output times 2^-53. */
-double pop_rng_uniform(pop_rng *rng);
-/* Uniform integer in [0, bound), bound >= 1, unbiased: draw r until
- * r >= (2^64 - bound) mod bound, return r mod bound. */
-uint64_t pop_rng_below(pop_rng *rng, uint64_t bound);
+#include "rng.h"
 
 /* ---- Standard normal distribution (double precision whatever pst_real is). ---- */
 /* Phi(x) = erfc(-x / sqrt 2) / 2. */
@@ -54,6 +40,7 @@ double pop_norm_quantile(double p);
 #define POP_INPUTS (2 * PST_SECTORS)
 #define POP_STIFFNESS_SD 15.0  /* N/mm, Table 4.2 */
 #define POP_PRESTRAIN_SD 0.05  /* Table 4.2 */
+#define POP_TRUNC_Z 1.96       /* central 95 %, as a bound on |z| (rejection sampling) */
 #define POP_U_LO 0.025         /* central 95 % of the normal */
 #define POP_U_HI 0.975
 #define POP_TRIALS_MIN 2u
@@ -65,13 +52,22 @@ double pop_input_sd(int j);
 double pop_input_mean(const pst_capsule_params *mean, int j);
 
 /*
- * Latin-hypercube sample of n trials (POP_TRIALS_MIN..POP_TRIALS_MAX).
- * For each input j = 0..11 in turn, with one RNG seeded once with `seed`:
+ * One Latin-hypercube column of n standard-normal values, truncated to
+ * [Phi^-1(u_lo), Phi^-1(u_hi)]:
  *   1. perm = 0..n-1, shuffled by Fisher-Yates: for i = n-1 down to 1,
- *      r = pop_rng_below(i + 1), swap perm[i], perm[r];
- *   2. for trial t = 0..n-1: u = POP_U_LO + (POP_U_HI - POP_U_LO) *
- *      (perm[t] + pop_rng_uniform()) / n, and the value is
- *      mean_j + SD_j * pop_norm_quantile(u).
+ *      r = rng_xoshiro_below(i + 1), swap perm[i], perm[r];
+ *   2. for t = 0..n-1: u = u_lo + (u_hi - u_lo) * (perm[t] +
+ *      rng_xoshiro_uniform()) / n, z[t] = pop_norm_quantile(u).
+ * perm: n entries of scratch. n >= 1.
+ */
+void pop_lhs_column(rng_xoshiro *rng, unsigned n, double u_lo, double u_hi, unsigned *perm,
+                    double *z);
+
+/*
+ * Latin-hypercube sample of n trials (POP_TRIALS_MIN..POP_TRIALS_MAX).
+ * With one generator seeded once with `seed` (rng_xoshiro_seed), for each
+ * input j = 0..11 in turn one pop_lhs_column over [POP_U_LO, POP_U_HI]; trial
+ * t's value is mean_j + SD_j * z[t].
  * So every input has exactly one trial in each of n equal-probability strata of
  * the truncated normal. twist_deg and convention are copied from *mean (the
  * four shape-model scores, not in pst_capsule_params, stay 0).
@@ -79,6 +75,21 @@ double pop_input_mean(const pst_capsule_params *mean, int j);
  */
 int pop_sample(const pst_capsule_params *mean, unsigned n, uint64_t seed,
                pst_capsule_params *out);
+
+/*
+ * Monte-Carlo Table 4.2 specimens (rejection sampling, not stratified): the
+ * nominal params (pst_capsule_params_nominal), then for each sector in turn
+ * stiffness += POP_STIFFNESS_SD * z, pre-strain += POP_PRESTRAIN_SD * z, each
+ * z a fresh normal deviate drawn until |z| <= POP_TRUNC_Z. Two streams, as
+ * committed figures come from both:
+ *   pop_mc_population: n specimens with the given pre-strain convention, z
+ *     from rng_xorshift_normal (tune_nominal and crossed_fibres, which start
+ *     rng at RNG_XORSHIFT_SEED so both see the same specimens);
+ *   pop_mc_specimen: one specimen, z from rng_lcg_normal (the hidden-effect
+ *     cases of pst diagnose, benchmarks/diag_cases.h).
+ */
+void pop_mc_population(rng_xorshift *rng, int n, int convention, pst_capsule_params *out);
+void pop_mc_specimen(rng_lcg *rng, pst_capsule_params *out);
 
 /* Summary of one metric over a population: statistics over the trials whose
  * status is PST_OK. sd is the sample SD (n - 1); 0 when n < 2. */

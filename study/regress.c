@@ -18,7 +18,6 @@ void rg_set_masks(int set, int *dof_mask, int *flexion_mask)
     *flexion_mask = flex[set - 1];
 }
 
-/* Stratified truncated-normal scores, as pop_sample does for the 12 inputs. */
 /* the sphere every trial wraps: the nominal specimen's */
 static pst_real nominal_wrap_diameter(void)
 {
@@ -27,27 +26,26 @@ static pst_real nominal_wrap_diameter(void)
     return g.wrap_diameter;
 }
 
+/* Stratified truncated-normal scores, as pop_sample does for the 12 inputs. */
 static int sample_scores(unsigned n, uint64_t seed, rg_trial *out)
 {
     unsigned *perm = malloc(sizeof *perm * n), i;
+    double *z = malloc(sizeof *z * n);
     double lo = pop_norm_cdf(-2.0), hi = pop_norm_cdf(2.0);
-    pop_rng rng;
+    rng_xoshiro rng;
     int j;
-    if (perm == NULL) return -1;
-    pop_rng_seed(&rng, seed);
+    if (perm == NULL || z == NULL) {
+        free(perm);
+        free(z);
+        return -1;
+    }
+    rng_xoshiro_seed(&rng, seed);
     for (j = 0; j < PST_SHAPE_MODES; j++) {
-        for (i = 0; i < n; i++) perm[i] = i;
-        for (i = n - 1; i >= 1; i--) {
-            unsigned r = (unsigned)pop_rng_below(&rng, (uint64_t)i + 1), t = perm[i];
-            perm[i] = perm[r];
-            perm[r] = t;
-        }
-        for (i = 0; i < n; i++) {
-            double u = lo + (hi - lo) * (perm[i] + pop_rng_uniform(&rng)) / n;
-            out[i].pcs[j] = (pst_real)pop_norm_quantile(u);
-        }
+        pop_lhs_column(&rng, n, lo, hi, perm, z);
+        for (i = 0; i < n; i++) out[i].pcs[j] = (pst_real)z[i];
     }
     free(perm);
+    free(z);
     return 0;
 }
 

@@ -201,13 +201,13 @@ static void test_coverage(void)
     enum { N = 40 };
     pst_capsule_params trials[N], nominal;
     pst_geometry g;
-    pop_rng rng;
+    rng_xoshiro rng;
     long cm = 0, nm = 0, cp = 0, np = 0;
     int i, j;
     pst_geometry_nominal(&g);
     pst_capsule_params_nominal(&nominal);
     CHECK(pop_sample(&nominal, N, HELDOUT_SEED + 1u, trials) == 0);
-    pop_rng_seed(&rng, NOISE_SEED);
+    rng_xoshiro_seed(&rng, NOISE_SEED);
     for (i = 0; i < N; i++) {
         pst_capsule cap;
         pst_laxity_metrics truth;
@@ -218,7 +218,7 @@ static void test_coverage(void)
         n = metric_obs(&truth, NULL, o);
         for (k = 0; k < n; k++)
             o[k].angle_deg = (pst_real)((double)o[k].angle_deg +
-                                        0.5 * pop_norm_quantile(pop_rng_uniform(&rng) * (1.0 - 1e-12) + 5e-13));
+                                        0.5 * pop_norm_quantile(rng_xoshiro_uniform(&rng) * (1.0 - 1e-12) + 5e-13));
         rc = pst_calibrate(&g, &nominal, o, (unsigned)n, NULL, &work, &result, NULL);
         CHECK_RC(rc, PST_OK);
         if (rc != PST_OK) continue;

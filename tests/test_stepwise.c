@@ -72,19 +72,19 @@ static void test_lsq_and_stepwise(void)
     double coef[P + 1], sse, coef_sw[P];
     long double ref[P + 1];
     int cols[P], in_model[P], i, j, rep, exact_terms = 0, spurious = 0;
-    pop_rng rng;
+    rng_xoshiro rng;
     sw_options o;
     sw_result r;
-    pop_rng_seed(&rng, 99);
+    rng_xoshiro_seed(&rng, 99);
     sw_options_default(&o);
     CHECK(o.p_enter == 0.05 && o.p_remove == 0.10);
     for (rep = 0; rep < 20; rep++) {
-        for (i = 0; i < N * P; i++) X[i] = pop_norm_quantile(0.001 + 0.998 * pop_rng_uniform(&rng));
+        for (i = 0; i < N * P; i++) X[i] = pop_norm_quantile(0.001 + 0.998 * rng_xoshiro_uniform(&rng));
         /* x5 nearly collinear with x1 + x2 (stepwise must pick the true ones) */
         for (i = 0; i < N; i++) X[i * P + 5] = X[i * P + 1] + X[i * P + 2] + 0.3 * X[i * P + 5];
         for (i = 0; i < N; i++)
             y[i] = 2.0 + 3.0 * X[i * P + 0] - 1.5 * X[i * P + 3] + 0.8 * X[i * P + 7] +
-                   0.5 * pop_norm_quantile(0.001 + 0.998 * pop_rng_uniform(&rng));
+                   0.5 * pop_norm_quantile(0.001 + 0.998 * rng_xoshiro_uniform(&rng));
         /* QR least squares on a term set vs normal equations */
         for (j = 0; j < 6; j++) cols[j] = j * 2;
         CHECK_RC(sw_lsq(X, N, P, cols, 6, y, coef, &sse), 0);

@@ -18,8 +18,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include "population.h"
 #include "pst.h"
-#include "tool_population.h"
 
 #define TRIALS 40
 
@@ -64,6 +64,7 @@ int main(int argc, char **argv)
     pst_geometry g;
     pst_capsule_params fp, trials[TRIALS];
     pst_capsule family;
+    rng_xorshift rng = {RNG_XORSHIFT_SEED}; /* the population of tune_nominal */
     if (argc < 4) {
         fprintf(stderr, "usage: crossed_fibres K_NMM PRESTRAIN TWIST_DEG [SECTOR_MASK]\n");
         return 2;
@@ -85,7 +86,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "crossed_fibres: the family's capsule is invalid\n");
         return 1;
     }
-    tool_population(trials, TRIALS, PST_PRESTRAIN_OFFSET);
+    pop_mc_population(&rng, TRIALS, PST_PRESTRAIN_OFFSET, trials);
     for (t = 0; t < TRIALS; t++) {
         pst_capsule cap;
         if (pst_capsule_init(&cap, &trials[t], &g, PST_SIDE_RIGHT) != PST_OK) return 1;

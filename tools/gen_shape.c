@@ -387,10 +387,10 @@ static void solve_design(const design *d, double *x)
 }
 
 /* ---- synthetic cohort ---- */
-static double normal(pop_rng *rng)
+static double normal(rng_xoshiro *rng)
 {
-    double u = pop_rng_uniform(rng);
-    while (u <= 0.0) u = pop_rng_uniform(rng);
+    double u = rng_xoshiro_uniform(rng);
+    while (u <= 0.0) u = rng_xoshiro_uniform(rng);
     return pop_norm_quantile(u);
 }
 
@@ -413,9 +413,9 @@ static double *synthetic_cohort(const design *d, const double modes[MODES][DIM],
 {
     double *X = alloc((size_t)COHORT * DIM), *scores = alloc((size_t)(MODES + RESID) * COHORT);
     double *resid = alloc((size_t)RESID * DIM), total = 0, w;
-    pop_rng rng;
+    rng_xoshiro rng;
     int j, k, i, h, s;
-    pop_rng_seed(&rng, seed);
+    rng_xoshiro_seed(&rng, seed);
     /* the design gives PC1 36.8 % of the total; the rest beyond PC4 is residual */
     total = dot(modes[0], modes[0], DIM) / target_fraction[0];
     w = (1.0 - target_fraction[0] - target_fraction[1] - target_fraction[2] - target_fraction[3]) *
@@ -656,7 +656,7 @@ static void pca(const double *X, int n, pca_result *out)
 {
     double *Q = alloc((size_t)BLOCK * DIM), *W = alloc((size_t)BLOCK * DIM), *tmp = alloc(DIM);
     double h[BLOCK * BLOCK], v[BLOCK * BLOCK], prev[MODES] = {0};
-    pop_rng rng;
+    rng_xoshiro rng;
     int i, k, j, it, order[BLOCK];
     memset(out->mean, 0, sizeof out->mean);
     for (i = 0; i < n; i++) axpy(out->mean, 1.0 / n, X + (size_t)i * DIM, DIM);
@@ -665,8 +665,8 @@ static void pca(const double *X, int n, pca_result *out)
         for (k = 0; k < DIM; k++) tmp[k] = X[(size_t)i * DIM + k] - out->mean[k];
         out->total += dot(tmp, tmp, DIM) / (n - 1.0);
     }
-    pop_rng_seed(&rng, 12345);
-    for (k = 0; k < BLOCK * DIM; k++) Q[k] = pop_rng_uniform(&rng) - 0.5;
+    rng_xoshiro_seed(&rng, 12345);
+    for (k = 0; k < BLOCK * DIM; k++) Q[k] = rng_xoshiro_uniform(&rng) - 0.5;
     for (it = 0; it < 2000; it++) {
         double change = 0;
         /* orthonormalise Q (modified Gram-Schmidt, twice for stability) */

@@ -45,8 +45,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
+#include "population.h"
 #include "pst.h"
-#include "tool_population.h"
 
 #define NP 12
 static const char *names[NP] = {"rim_ref", "rim_perp", "rim_offset", "fem_ref", "fem_perp",
@@ -79,6 +79,8 @@ static const int tidx[6] = {(1 * 5 + 0) * 2 + 1, (1 * 5 + 4) * 2 + 1, (0 * 5 + 0
 static int convention = PST_PRESTRAIN_OFFSET;
 static int ntrials = 40;
 static pst_capsule_params *trials;
+/* the population and the random restarts (pop_mc_population: the same specimens as crossed_fibres) */
+static rng_xorshift rng = {RNG_XORSHIFT_SEED};
 
 /* in-plane axes of an ellipse as the library defines them (u lateral-most, v = u x n) */
 static void plane_axes(const pst_ellipse *e, double u[3], double v[3])
@@ -356,11 +358,11 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(argv[1], "ratio") == 0) convention = PST_PRESTRAIN_RATIO;
     if (argc > 2) ntrials = atoi(argv[2]);
     trials = calloc((size_t)ntrials, sizeof *trials);
-    tool_population(trials, ntrials, convention);
+    pop_mc_population(&rng, ntrials, convention, trials);
     printf("start:\n");
     evaluate(x, m, 1);
     if (argc > 3) restarts = atoi(argv[3]);
-    if (argc > 4) tool_rng ^= (unsigned long long)strtoull(argv[4], NULL, 10) * 0x9E3779B97F4A7C15ull;
+    if (argc > 4) rng.s ^= (uint64_t)strtoull(argv[4], NULL, 10) * UINT64_C(0x9E3779B97F4A7C15);
     for (start = 0; start < restarts; start++) {
         double f;
         int j;
@@ -368,7 +370,7 @@ int main(int argc, char **argv)
             /* a random start that builds a capsule (most of the box does not) */
             int tries = 0;
             do {
-                for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * tool_urand();
+                for (j = 0; j < NP; j++) x[j] = lo[j] + (hi[j] - lo[j]) * rng_xorshift_uniform(&rng);
             } while (evaluate(x, m, 0) >= 1e9 && ++tries < 1000);
         }
         nelder_mead(x, 0.2, 250);

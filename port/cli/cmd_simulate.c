@@ -11,28 +11,13 @@
 #include "cli.h"
 #include "params.h"
 #include "pst.h"
+#include "rng.h"
 
 #define SIM_MAX_FLEXIONS 16
 #define SIM_MAX_ROWS (PST_DOF_COUNT * SIM_MAX_FLEXIONS * PST_CURVE_MAX_POINTS)
 
 static pst_capsule capsule;
 static pst_observation rows[SIM_MAX_ROWS];
-
-typedef struct sim_rng { uint64_t s; } sim_rng;
-
-static double sim_uniform(sim_rng *r) /* [0, 1), PCG-style LCG, top 53 bits */
-{
-    r->s = r->s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return (double)(r->s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double sim_normal(sim_rng *r)
-{
-    double u, v;
-    do u = sim_uniform(r); while (u <= 0.0);
-    v = sim_uniform(r);
-    return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
-}
 
 static int is_opt(const char *a, const char *name)
 {
@@ -171,7 +156,7 @@ int cmd_simulate(int argc, char **argv)
     uint64_t seed = 1;
     unsigned nt = 0, n = 0, i, kept;
     int nf = 0, d, f, k, rc;
-    sim_rng rng;
+    rng_lcg rng; /* the noise, the shuffle and the drops */
     pst_effects_zero(&fx);
     for (k = 0; k < argc; k++) {
         const char *a = argv[k], **dst = NULL, *name = NULL;
@@ -269,8 +254,7 @@ int cmd_simulate(int argc, char **argv)
         cli_error("simulate: the specimen with these effects: %s", pst_strerror(rc));
         return CLI_EXIT_DATA;
     }
-    rng.s = seed * 2862933555777941757ULL + 3037000493ULL;
-    (void)sim_uniform(&rng);
+    rng_lcg_seed(&rng, seed);
     for (d = 0; d < PST_DOF_COUNT; d++) {
         if (!used[d]) continue;
         for (f = 0; f < nf; f++) {
@@ -293,9 +277,9 @@ int cmd_simulate(int argc, char **argv)
     }
     /* noise in generation order, then shuffle (Fisher-Yates), then drop */
     for (i = 0; i < n; i++)
-        rows[i].angle_deg = (pst_real)((double)rows[i].angle_deg + noise * sim_normal(&rng));
+        rows[i].angle_deg = (pst_real)((double)rows[i].angle_deg + noise * rng_lcg_normal(&rng));
     for (i = n; i > 1; i--) {
-        unsigned j = (unsigned)(sim_uniform(&rng) * (double)i);
+        unsigned j = (unsigned)(rng_lcg_uniform(&rng) * (double)i);
         pst_observation t = rows[i - 1];
         if (j >= i) j = i - 1;
         rows[i - 1] = rows[j];
