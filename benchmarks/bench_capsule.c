@@ -9,6 +9,7 @@
 #include <string.h>
 #include "pst.h"
 #include "bench_util.h"
+#include "table4_2.h"
 
 #define SPECIMENS 1000
 
@@ -23,8 +24,8 @@ static void random_specimen(pst_capsule_params *p)
     int s;
     pst_capsule_params_nominal(p);
     for (s = 0; s < PST_SECTORS; s++) {
-        p->stiffness[s] = (pst_real)(p->stiffness[s] + 30.0 * (2 * urand() - 1));
-        p->prestrain[s] = (pst_real)(p->prestrain[s] + 0.10 * (2 * urand() - 1));
+        p->stiffness[s] = (pst_real)(p->stiffness[s] + 2.0 * POP_STIFFNESS_SD * (2 * urand() - 1));
+        p->prestrain[s] = (pst_real)(p->prestrain[s] + 2.0 * POP_PRESTRAIN_SD * (2 * urand() - 1));
     }
     p->twist_deg = (pst_real)(18.7 + (63.9 - 18.7) * urand());
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 #include "pst.h"
 #include "bench_util.h"
+#include "table4_2.h"
 
 /* pst_whatif_eval's scratch: two capsules, kept off the stack */
 static pst_whatif_work whatif_work;
@@ -27,8 +28,8 @@ static void random_case(pst_capsule_params *p, pst_implant *im)
     int s;
     pst_capsule_params_nominal(p);
     for (s = 0; s < PST_SECTORS; s++) {
-        p->stiffness[s] = (pst_real)(p->stiffness[s] + 30.0 * (2 * urand() - 1));
-        p->prestrain[s] = (pst_real)(p->prestrain[s] + 0.10 * (2 * urand() - 1));
+        p->stiffness[s] = (pst_real)(p->stiffness[s] + 2.0 * POP_STIFFNESS_SD * (2 * urand() - 1));
+        p->prestrain[s] = (pst_real)(p->prestrain[s] + 2.0 * POP_PRESTRAIN_SD * (2 * urand() - 1));
     }
     p->twist_deg = (pst_real)uni(18.7, 63.9);
     pst_implant_nominal(im);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include "pst.h"
 #include "bench_util.h"
+#include "table4_2.h"
 
 #define SPECIMENS 200
 
@@ -33,8 +34,8 @@ int main(void)
     while (n < SPECIMENS) {
         pst_capsule_params_nominal(&p);
         for (k = 0; k < PST_SECTORS; k++) {
-            p.stiffness[k] = (pst_real)(p.stiffness[k] + 22.5 * (2 * urand() - 1));
-            p.prestrain[k] = (pst_real)(p.prestrain[k] + 0.075 * (2 * urand() - 1));
+            p.stiffness[k] = (pst_real)(p.stiffness[k] + 1.5 * POP_STIFFNESS_SD * (2 * urand() - 1));
+            p.prestrain[k] = (pst_real)(p.prestrain[k] + 1.5 * POP_PRESTRAIN_SD * (2 * urand() - 1));
         }
         for (j = 0; j < PST_SHAPE_MODES; j++) pcs[n][j] = (pst_real)(1.5 * (2 * urand() - 1));
         if (pst_shape_geometry(pcs[n], PST_R(38.0), &g) != PST_OK ||

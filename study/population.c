@@ -302,7 +302,7 @@ int pop_selftest(FILE *out)
 
     {
         /* Latin hypercube: for each input, map the values back to stratum
-         * coordinates k = (Phi((x - mean) / SD) - 0.025) / 0.95 * N; sorted, the
+         * coordinates k = (Phi((x - mean) / SD) - U_LO) / (U_HI - U_LO) * N; sorted, the
          * i-th must lie in stratum i, [i, i + 1) (tolerance 1e-3 of a stratum for
          * the rounding of the stored value to pst_real in a float build). */
         enum { N = 97 };

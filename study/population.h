@@ -17,6 +17,7 @@
 
 #include "pst.h"
 #include "rng.h"
+#include "table4_2.h"
 
 /* ---- Standard normal distribution (double precision whatever pst_real is). ---- */
 /* Phi(x) = erfc(-x / sqrt 2) / 2. */
@@ -32,17 +33,9 @@ double pop_norm_quantile(double p);
 
 /* ---- Table 4.2 population (Chapter 4 of the dissertation) ----
  * 12 inputs, in this order: stiffness k1..k6 (N/mm), pre-strain p1..p6.
- * Means: pst_capsule_params_nominal() (the Table 4.2 means). Standard
- * deviations: Table 4.2 gives 15.0 N/mm for every stiffness and 0.05 for every
- * pre-strain. "Each sample was selected from a normal distribution representing
- * 95% of the population" is read as: normal(mean, SD) truncated to its central
- * 95 % (mean +- 1.96 SD). */
+ * Means: pst_capsule_params_nominal() (the Table 4.2 means); standard
+ * deviations and truncation: table4_2.h. */
 #define POP_INPUTS (2 * PST_SECTORS)
-#define POP_STIFFNESS_SD 15.0  /* N/mm, Table 4.2 */
-#define POP_PRESTRAIN_SD 0.05  /* Table 4.2 */
-#define POP_TRUNC_Z 1.96       /* central 95 %, as a bound on |z| (rejection sampling) */
-#define POP_U_LO 0.025         /* central 95 % of the normal */
-#define POP_U_HI 0.975
 #define POP_TRIALS_MIN 2u
 #define POP_TRIALS_MAX 100000u
 

@@ -31,7 +31,7 @@ static int sample_scores(unsigned n, uint64_t seed, rg_trial *out)
 {
     unsigned *perm = malloc(sizeof *perm * n), i;
     double *z = malloc(sizeof *z * n);
-    double lo = pop_norm_cdf(-2.0), hi = pop_norm_cdf(2.0);
+    double lo = pop_norm_cdf(-POP_PC_TRUNC_Z), hi = pop_norm_cdf(POP_PC_TRUNC_Z);
     rng_xoshiro rng;
     int j;
     if (perm == NULL || z == NULL) {

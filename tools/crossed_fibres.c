@@ -3,9 +3,9 @@
  * stays too lax". Not part of the library.
  *
  * Adds a second family of fibres to every capsule of a Monte-Carlo population
- * over Table 4.2 (the same population as tools/tune_nominal.c: 40 specimens,
- * stiffness SD 15 N/mm, pre-strain SD 0.05, truncated at +-1.96 SD, fixed seed),
- * on the nominal geometry: a stand-in for the membrane matrix the FE capsule
+ * over Table 4.2 (the same population as tools/tune_nominal.c: 40 specimens of
+ * pop_mc_population, the SDs of study/table4_2.h, truncated at +-1.96 SD, fixed
+ * seed), on the nominal geometry: a stand-in for the membrane matrix the FE capsule
  * has and pst has not. The family has one stiffness (N/mm per sector), one
  * pre-strain and its own twist, and lives only in the sectors of a bit mask
  * (bit 0 = sector 1; 63 = all). The laxity (5 N*m) is solved on the sum of the

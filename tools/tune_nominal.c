@@ -3,9 +3,10 @@
  * (README "Nominal specimen"). Not part of the library.
  *
  * Objective: the mean 5 N*m laxity of a Monte-Carlo population over Table 4.2
- * (stiffness SD 15 N/mm, pre-strain SD 0.05, normal truncated at +-1.96 SD,
- * fixed seed) against the six Chapter-4 population means. Nelder-Mead with
- * random restarts, fixed budget. Table 4.1 mean orientations are fixed.
+ * (pop_mc_population of the study library: the SDs of study/table4_2.h, normal
+ * truncated at +-1.96 SD, fixed seed) against the six Chapter-4 population
+ * means. Nelder-Mead with random restarts, fixed budget. Table 4.1 mean
+ * orientations are fixed.
  *
  * The default search box is the one behind the shipped nominal: rim just
  * beyond the labrum (acetabular diameter 46-60 mm), its plane at most 10 mm
