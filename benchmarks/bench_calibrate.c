@@ -1,5 +1,5 @@
 /*
- * bench_calibrate.c - the calibration targets of issue 5 over held-out
+ * bench_calibrate.c - the calibration targets (pst_calibrate) over held-out
  * synthetic specimens (Table 4.2 Latin hypercube, a seed the CLI population
  * and its training trials (seed 1) do not use):
  *   1. noise-free: laxity RMSE over the 40 metrics after refinement

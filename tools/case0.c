@@ -1,5 +1,6 @@
 /*
- * case0.c - Case 0 of issue 6: the dissertation's own measurements.
+ * case0.c - Case 0 of the hidden-effect study (pst diagnose): the
+ * dissertation's own measurements.
  *
  * Part A: the ten Table 3.1 specimens (their calibrated k, p and twist, on the
  * nominal geometry) against the Chapter-3 measured 5 N*m laxity means (IR 76.0
