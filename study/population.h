@@ -39,7 +39,7 @@ double pop_norm_quantile(double p);
 #define POP_TRIALS_MIN 2u
 #define POP_TRIALS_MAX 100000u
 
-/* SD of input j (0..11) as listed above. */
+/* SD of input j (0..11): POP_STIFFNESS_SD for k1..k6, POP_PRESTRAIN_SD for p1..p6. */
 double pop_input_sd(int j);
 /* Mean of input j taken from *mean (k_{j+1} or p_{j-5}). */
 double pop_input_mean(const pst_capsule_params *mean, int j);
@@ -105,7 +105,7 @@ int pop_evaluate(const pst_capsule_params *trials, unsigned n, const pst_geometr
                  pst_side side, pop_metric_summary summary[PST_METRIC_COUNT],
                  unsigned *failed_trial, const char **stage);
 
-/* Checks of the RNG (published SplitMix64 / xoshiro256** vectors), the inverse
+/* Checks of the generator (published SplitMix64 / xoshiro256** vectors), the inverse
  * normal CDF (reference quantiles to 1e-12, round trip, monotonicity) and the
  * Latin-hypercube property. Prints one line per check to out; returns the
  * number of failed checks. */
