@@ -9,11 +9,12 @@
 #include <string.h>
 #include "pst.h"
 #include "bench_util.h"
+#include "table4_2.h"
 
 #define SPECIMENS 1000
 
-static unsigned long long rng = 0x9E3779B97F4A7C15ull;
-static double urand(void) { return bench_urand(&rng); }
+static rng_xorshift_star rng = {0x9E3779B97F4A7C15ull};
+static double urand(void) { return rng_xorshift_star_uniform(&rng); }
 
 static double now_ns(void) { return bench_now_ns(); }
 
@@ -23,8 +24,8 @@ static void random_specimen(pst_capsule_params *p)
     int s;
     pst_capsule_params_nominal(p);
     for (s = 0; s < PST_SECTORS; s++) {
-        p->stiffness[s] = (pst_real)(p->stiffness[s] + 30.0 * (2 * urand() - 1));
-        p->prestrain[s] = (pst_real)(p->prestrain[s] + 0.10 * (2 * urand() - 1));
+        p->stiffness[s] = (pst_real)(p->stiffness[s] + 2.0 * POP_STIFFNESS_SD * (2 * urand() - 1));
+        p->prestrain[s] = (pst_real)(p->prestrain[s] + 2.0 * POP_PRESTRAIN_SD * (2 * urand() - 1));
     }
     p->twist_deg = (pst_real)(18.7 + (63.9 - 18.7) * urand());
 }
