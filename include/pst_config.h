@@ -208,7 +208,8 @@ typedef double pst_real;
 #if PST_LAXITY_REFINE < 1 || PST_LAXITY_REFINE > 60
 #error "PST_LAXITY_REFINE must be in 1..60"
 #endif
-/* pst_calibrate and pst_diagnose solve up to 16 points of one curve per call. */
+/* pst_calibrate and pst_diagnose solve up to 16 points of one curve per call
+ * (SOLVE_CHUNK in src/infer/hip_model.c). */
 #if PST_CURVE_MAX_POINTS < 16 || PST_CURVE_MAX_POINTS > INT_MAX / 2
 #error "PST_CURVE_MAX_POINTS must be at least 16 (the points pst_calibrate solves in one curve)"
 #endif

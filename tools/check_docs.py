@@ -38,6 +38,8 @@ def public_api(include_dir):
     for h in sorted(f for f in os.listdir(include_dir) if f.endswith(".h")):
         with open(os.path.join(include_dir, h), encoding="utf-8") as f:
             text = join_continuations(strip_comments(f.read()))
+        # a header's extern "C" { ... } block is not a struct body
+        text = re.sub(r'\bextern\s+"C"\s*\{', "", text)
         code = []
         for line in text.splitlines():
             m = re.match(r"\s*#\s*define\s+([A-Za-z_]\w*)", line)
