@@ -4,15 +4,8 @@
 #ifndef PST_REGRESSION_TABLES_H
 #define PST_REGRESSION_TABLES_H
 
+#include "core/core.h" /* PST_INTERNAL: not exported from the shared library */
 #include "pst_predict.h"
-
-#ifndef PST_INTERNAL
-#if defined(__GNUC__) || defined(__clang__)
-#define PST_INTERNAL __attribute__((visibility("hidden")))
-#else
-#define PST_INTERNAL
-#endif
-#endif
 
 /* tables/regression.c (tools/gen_regression.c): see pst_predict.h. */
 PST_INTERNAL extern const pst_regression_set pst_regression_table[PST_TRAINING_SETS];

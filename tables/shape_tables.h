@@ -3,16 +3,8 @@
 #ifndef PST_SHAPE_TABLES_H
 #define PST_SHAPE_TABLES_H
 
+#include "core/core.h" /* PST_INTERNAL: not exported from the shared library */
 #include "pst_shape.h"
-
-/* Not exported from the shared library (as src/core/core.h's helpers). */
-#ifndef PST_INTERNAL
-#if defined(__GNUC__) || defined(__clang__)
-#define PST_INTERNAL __attribute__((visibility("hidden")))
-#else
-#define PST_INTERNAL
-#endif
-#endif
 
 /* tables/shape_modes.c (tools/gen_shape.c): mm, right-hip coordinates. */
 PST_INTERNAL extern const pst_real pst_shape_mean[PST_SHAPE_SITES][PST_SHAPE_NODES][3];
