@@ -87,7 +87,8 @@ memcheck-run: $(TEST_BIN) $(CLI)
 # counted per rule and compared with the deviation list docs/misra-deviations.md
 # (a rule not listed there fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
-            --inline-suppr --error-exitcode=1 -Iinclude -Isrc -Itables
+            --inline-suppr --error-exitcode=1 -Iinclude -Isrc -Itables -UPST_USER_CONFIG_FILE \
+            -DINT_MAX=2147483647 # cppcheck reads no system header: the #error checks need INT_MAX
 # Style findings in the CLI and the study library that are judgement calls
 # (variable scope in C89-style declarations; a sizeof comparison that is
 # constant per configuration).

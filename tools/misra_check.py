@@ -17,7 +17,7 @@ import sys
 
 
 def findings(files, define):
-    cmd = ["cppcheck", "--quiet", "--std=c99", "-Iinclude", "-Isrc", "-Itables", define, "--addon=misra",
+    cmd = ["cppcheck", "--quiet", "--std=c99", "-Iinclude", "-Isrc", "-Itables", "-UPST_USER_CONFIG_FILE", "-DINT_MAX=2147483647", define, "--addon=misra",
            "--template={file}:{line}:{id}"] + files
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     hits = set()

@@ -68,13 +68,13 @@ fi
 # the library and the probe with the user file
 mkdir -p "$T/obj"
 built=1
-for src in src/*.c tables/shape_modes.c tables/regression.c; do # in parallel
+for src in src/*.c src/*/*.c tables/shape_modes.c tables/regression.c; do # in parallel
     b=$(basename "$src" .c)
-    ($CC $WARN $REALDEF $PST_CFLAGS $USER_CFG -Iinclude -Itables -c "$src" -o "$T/obj/$b.o" \
+    ($CC $WARN $REALDEF $PST_CFLAGS $USER_CFG -Iinclude -Isrc -Itables -c "$src" -o "$T/obj/$b.o" \
         2>"$T/obj/$b.err" || echo "$src" >"$T/obj/$b.failed") &
 done
 wait
-for src in src/*.c tables/shape_modes.c tables/regression.c; do
+for src in src/*.c src/*/*.c tables/shape_modes.c tables/regression.c; do
     b=$(basename "$src" .c)
     if [ -f "$T/obj/$b.failed" ] || [ ! -f "$T/obj/$b.o" ]; then
         built=0
