@@ -134,12 +134,12 @@ def make_types(real):
     t["pst_calibrate_work"] = s("pst_calibrate_work", [
         ("capsule", t["pst_capsule"]), ("jac", real * (NO * NF))] +
         [(n, real * NO) for n in ("resid", "trial_angle", "angle", "tplus", "tminus")] +
-        [("status", C.c_int * NO), ("done", C.c_int * NO),
+        [("status", C.c_int * NO),
          ("cand", t["pst_observation"] * PST_CALIB_CAND_POINTS),
          ("cand_angle", real * PST_CALIB_CAND_POINTS),
          ("cand_jac", real * (PST_CALIB_CAND_POINTS * NF))] +
         [(n, real * (NF * NF)) for n in ("a", "m", "v", "cov")] +
-        [(n, real * NF) for n in ("g", "x", "xt", "step", "eig")] +
+        [(n, real * NF) for n in ("g", "x", "xt", "step", "eig", "lo", "hi", "scale")] +
         [("staged", t["pst_calibrate_result"]), ("jac_dth", real * NO), ("jac_theta", real * NO),
          ("jac_live", C.c_int * NO)])
     # pst_implant.h
