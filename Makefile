@@ -83,7 +83,7 @@ $(CLI): $(CLI_OBJ) $(STUDY_LIB) $(LIB)
 # tests may use the study library (population sampler, stepwise, regress)
 $(B)/tests/%: tests/%.c tests/check.h $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests -Isrc $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 # tests/config/test_config.sh builds with the same compiler and flags.

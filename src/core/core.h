@@ -83,6 +83,12 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
 PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
+/* ---- fastmath.c ------------------------------------------------------------- */
+
+/* atan2(y, x) of finite arguments in fixed work, within a few ulp of libm
+ * (tests/test_fastmath.c); 0 for (0, 0). */
+PST_INTERNAL pst_real pst_atan2(pst_real y, pst_real x);
+
 /* ---- the one path kernel (pst_path_wrap and pst_fibre_prepare: path.c) ------
  * Defined here, static inline, because it runs for every fibre at every
  * evaluation: behind a call it cost 8 % more instructions for the 40 metrics
@@ -174,7 +180,7 @@ static inline int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_pat
         p->sc = pst_norm3(p->c);
         p->plane_unique = pst_wrap_plane_normal(a, p->c, p->sc, f->origin_norm, p->normal);
         pst_cross3(ah, p->normal, q);
-        p->arc = f->radius * (PST_M(atan2)(p->sc, p->ab) - f->wrap_angle);
+        p->arc = f->radius * (pst_atan2(p->sc, p->ab) - f->wrap_angle);
         wl = f->tangent_origin + f->tangent_insertion + p->arc;
         wg[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
         wg[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;

@@ -1,0 +1,74 @@
+/* test_fastmath.c - the library's fixed-work atan2 against libm: exact
+ * values, every quadrant and axis, and random arguments over 14 decades. */
+#include <math.h>
+#include <stdio.h>
+
+#include "check.h"
+#include "core/core.h"
+
+#ifdef PST_REAL_FLOAT
+#define LIBM_ATAN2(y, x) atan2f(y, x)
+#define ULP_OF(v) ((double)(nextafterf((float)(v), INFINITY) - (float)(v)))
+#define MAX_ULP 3.0
+#else
+#define LIBM_ATAN2(y, x) atan2(y, x)
+#define ULP_OF(v) (nextafter((v), INFINITY) - (v))
+#define MAX_ULP 3.0
+#endif
+
+static unsigned long long rng = 0x9E3779B97F4A7C15ull;
+static double urand(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* error of pst_atan2(y, x) in ulp of libm's result */
+static double ulp_error(pst_real y, pst_real x)
+{
+    pst_real want = LIBM_ATAN2(y, x), got = pst_atan2(y, x);
+    double aw = fabs((double)want);
+    double ulp = aw > 0.0 ? ULP_OF(fabs(want)) : ULP_OF((pst_real)1e-30);
+    return fabs((double)got - (double)want) / ulp;
+}
+
+int main(void)
+{
+    const double pi = 3.14159265358979323846;
+    double worst = 0.0;
+    int i;
+    /* exact values and the axes */
+    CHECK(pst_atan2(PST_R(0.0), PST_R(0.0)) == PST_R(0.0));
+    CHECK(pst_atan2(PST_R(0.0), PST_R(2.0)) == PST_R(0.0));
+    CHECK_NEAR(pst_atan2(PST_R(1.0), PST_R(1.0)), pi / 4, 2 * PST_REAL_EPS);
+    CHECK_NEAR(pst_atan2(PST_R(3.0), PST_R(0.0)), pi / 2, 2 * PST_REAL_EPS);
+    CHECK_NEAR(pst_atan2(PST_R(0.0), PST_R(-1.0)), pi, 4 * PST_REAL_EPS);
+    CHECK_NEAR(pst_atan2(PST_R(-1.0), PST_R(-1.0)), -3 * pi / 4, 4 * PST_REAL_EPS);
+    CHECK_NEAR(pst_atan2(PST_R(-2.0), PST_R(0.0)), -pi / 2, 2 * PST_REAL_EPS);
+    CHECK(pst_atan2(PST_R(-1e-30), PST_R(1.0)) < PST_R(0.0));
+    /* the reduction's interval ends, both sides */
+    {
+        static const double ends[] = {0.19891236737965800691, 0.66817863791929891999, 1.0};
+        int k, s;
+        for (k = 0; k < 3; k++)
+            for (s = -2; s <= 2; s++) {
+                double t = ends[k] * (1.0 + s * 1e-7);
+                double e = ulp_error((pst_real)t, PST_R(1.0));
+                if (e > worst) worst = e;
+                CHECK(e <= MAX_ULP);
+            }
+    }
+    /* random arguments, all quadrants, magnitudes 1e-7 .. 1e7 */
+    for (i = 0; i < 200000; i++) {
+        pst_real y = (pst_real)((2.0 * urand() - 1.0) * pow(10.0, 14.0 * urand() - 7.0));
+        pst_real x = (pst_real)((2.0 * urand() - 1.0) * pow(10.0, 14.0 * urand() - 7.0));
+        double e = ulp_error(y, x);
+        if (e > worst) worst = e;
+        if (e > MAX_ULP) CHECK(e <= MAX_ULP); /* one line per bad case */
+    }
+    CHECK(worst <= MAX_ULP);
+    printf("  pst_atan2 against libm: worst %.2f ulp over 200,015 arguments\n", worst);
+    return check_report("test_fastmath");
+}
