@@ -78,11 +78,14 @@ typedef double pst_real;
 
 /* ---- laxity solver ------------------------------------------------------ */
 
-/* A fixed scan of the rotation range followed by a fixed number of Illinois
- * (modified regula falsi) steps inside the bracket.
+/* A fixed scan of the rotation range, then for each torque a fixed number of
+ * safeguarded Newton steps on the torque's analytic slope inside the bracket.
  * Torque evaluations per laxity curve =
  * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
- * + PST_LAXITY_REFINE * (number of torques on the curve). */
+ * + PST_LAXITY_REFINE * (number of torques on the curve), a Newton step
+ * costing about 1.3 scan evaluations (the slope). Defaults: 9 scan points and
+ * 7 steps, within 5e-14 deg of the converged root on 12,000 metrics
+ * (docs/findings.md "Benchmarks"). */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
 #endif
@@ -90,7 +93,7 @@ typedef double pst_real;
 #define PST_LAXITY_NEG_DEG 40      /* scan starts this far on the other side of neutral */
 #endif
 #ifndef PST_LAXITY_STEP_DEG
-#define PST_LAXITY_STEP_DEG 10     /* scan step, degrees */
+#define PST_LAXITY_STEP_DEG 20     /* scan step, degrees */
 #endif
 /* 1 (default): a fibre that can wrap computes its wrapped path at every
  * evaluation, wrapped by that pose or not, so the work of a torque evaluation
@@ -101,7 +104,7 @@ typedef double pst_real;
 #define PST_WRAP_FIXED_WORK 1
 #endif
 #ifndef PST_LAXITY_REFINE
-#define PST_LAXITY_REFINE 8        /* Illinois iterations per torque (7 reach 1e-7 N*m relative) */
+#define PST_LAXITY_REFINE 7        /* Newton steps per torque (6: 2e-8 deg, 7: 5e-14 deg worst) */
 #endif
 /* Scan points per curve; each is one pst_real of stack in the laxity and map solvers. */
 #define PST_LAXITY_SCAN_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG + 1)
@@ -148,6 +151,13 @@ typedef double pst_real;
 #ifndef PST_MAP_ADDUCTIONS
 #define PST_MAP_ADDUCTIONS 5       /* adductions of the map grid; each costs pst_envelope_map +1280 / +896 B */
 #endif
+#ifndef PST_MAP_ROT_STEP_DEG
+#define PST_MAP_ROT_STEP_DEG 10    /* map: scan step of the rotation where the capsule reaches the threshold */
+#endif
+#ifndef PST_MAP_ROT_REFINE
+#define PST_MAP_ROT_REFINE 8       /* map: Illinois steps on that bracket */
+#endif
+#define PST_MAP_ROT_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_MAP_ROT_STEP_DEG + 1)
 #ifndef PST_MAP_IMP_STEP
 #define PST_MAP_IMP_STEP 5         /* map impingement scan step, degrees (0 .. PST_LAXITY_MAX_DEG); stack 1 pst_real per point */
 #endif
@@ -219,6 +229,13 @@ typedef double pst_real;
 #endif
 #if PST_PATH_REFINE < 1 || PST_PATH_REFINE > 60 || PST_PATH_IMP_REFINE < 1 || PST_PATH_IMP_REFINE > 60
 #error "PST_PATH_REFINE and PST_PATH_IMP_REFINE must be in 1..60"
+#endif
+#if PST_MAP_ROT_STEP_DEG < 1 || (PST_LAXITY_MAX_DEG % PST_MAP_ROT_STEP_DEG) != 0 || \
+    (PST_LAXITY_NEG_DEG % PST_MAP_ROT_STEP_DEG) != 0
+#error "PST_LAXITY_MAX_DEG and PST_LAXITY_NEG_DEG must be multiples of PST_MAP_ROT_STEP_DEG"
+#endif
+#if PST_MAP_ROT_REFINE < 1 || PST_MAP_ROT_REFINE > 60
+#error "PST_MAP_ROT_REFINE must be in 1..60"
 #endif
 #if PST_MAP_IMP_STEP < 1 || (PST_LAXITY_MAX_DEG % PST_MAP_IMP_STEP) != 0
 #error "PST_LAXITY_MAX_DEG must be a multiple of PST_MAP_IMP_STEP"

@@ -5,8 +5,10 @@
 
 #if defined(PST_REAL_FLOAT)
 #define TQ_TOL 2e-3
+#define ROOT_TOL 2e-4
 #else
 #define TQ_TOL 1e-7
+#define ROOT_TOL 1e-10 /* the Newton steps' root, relative torque residual */
 #endif
 
 static void build(pst_capsule *cap, const pst_capsule_params *p)
@@ -47,6 +49,56 @@ static void test_metrics_accuracy(void)
         }
         if (i % 2 == 1) CHECK(m.angle_deg[i] > m.angle_deg[i - 1]); /* 5 N*m beyond 1 N*m */
     }
+}
+
+/* the same over random specimens of the whole calibration box, both sides:
+ * the Newton steps land on the root to rounding, not merely near it */
+static unsigned long long rng_state = 0x2545F4914F6CDD1Dull;
+static double urand(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static void test_random_accuracy(void)
+{
+    pst_geometry g;
+    double worst = 0.0;
+    int s, i, j, solved = 0;
+    pst_geometry_nominal(&g);
+    for (s = 0; s < 24; s++) {
+        pst_capsule_params p;
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        pst_capsule_params_nominal(&p);
+        for (j = 0; j < PST_SECTORS; j++) {
+            p.stiffness[j] = (pst_real)(5.0 + 195.0 * urand());
+            p.prestrain[j] = (pst_real)(0.3 + 0.9 * urand());
+        }
+        p.twist_deg = (pst_real)(-60.0 + 120.0 * urand());
+        CHECK_RC(pst_capsule_init(&cap, &p, &g, (pst_side)(s & 1)), PST_OK);
+        CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+        for (i = 0; i < PST_METRIC_COUNT; i++) {
+            pst_dof dof = (pst_dof)(i / (PST_METRIC_FLEXIONS * PST_METRIC_TORQUES));
+            pst_real flex = pst_metric_flexion_deg[(i / PST_METRIC_TORQUES) % PST_METRIC_FLEXIONS];
+            pst_real tau = pst_metric_torque_Nm[i % PST_METRIC_TORQUES], t;
+            double e;
+            if (m.status[i] != PST_OK) {
+                CHECK(m.angle_deg[i] == PST_R(0.0)); /* no value beside a failed status */
+                continue;
+            }
+            solved++;
+            CHECK_RC(pst_dof_restoring_torque(&cap, dof, flex, m.angle_deg[i], &t), PST_OK);
+            e = fabs((double)t - (double)tau) / (double)tau;
+            if (e > worst) worst = e;
+            CHECK(e <= ROOT_TOL);
+        }
+    }
+    CHECK(solved > 24 * PST_METRIC_COUNT / 2);
+    printf("  random specimens: %d metrics solved, worst relative torque residual %.2g\n", solved,
+           worst);
 }
 
 static void test_curve(void)
@@ -223,6 +275,7 @@ static void test_errors(void)
 int main(void)
 {
     test_metrics_accuracy();
+    test_random_accuracy();
     test_curve();
     test_unreached_and_preloaded();
     test_monotone_once_engaged();

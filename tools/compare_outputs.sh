@@ -32,8 +32,8 @@ run() {
     else
         fail=$((fail + 1))
         echo "DIFFERS: pst $*"
-        diff "$tmp/o.out" "$tmp/n.out" | head -5 | cut -c1-200 || true
-        diff "$tmp/o.err" "$tmp/n.err" | head -5 | cut -c1-200 || true
+        diff "$tmp/o.out" "$tmp/n.out" | head -9 | cut -c1-160 || true
+        diff "$tmp/o.err" "$tmp/n.err" | head -9 | cut -c1-160 || true
     fi
 }
 for p in p1 p2 p3; do

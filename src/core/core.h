@@ -22,6 +22,13 @@
 #define PST_INTERNAL
 #endif
 
+/* A hot-path helper inlined at every call site (else static inline). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define PST_ALWAYS_INLINE static inline
+#endif
+
 #define PST_PI PST_R(3.14159265358979323846)
 #define PST_DEG (PST_PI / PST_R(180.0))
 
@@ -150,7 +157,7 @@ static inline int pst_wrap_plane_normal(const pst_real a[3], const pst_real c[3]
  * wrap, whether or not this pose makes it wrap, so the work per call does not
  * depend on the pose or the head size.
  */
-static inline int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
 {
     const pst_real *a = f->origin;
     pst_real d[3], len, inv_len;

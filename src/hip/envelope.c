@@ -253,17 +253,17 @@ pst_real pst_map_adduction_deg(int j)
 
 static int map_direction(search_ctx *c, pst_map_dir *d)
 {
-    pst_real h[PST_LAXITY_SCAN_POINTS], g[PST_MAP_IMP_POINTS];
+    pst_real h[PST_MAP_ROT_POINTS], g[PST_MAP_IMP_POINTS];
     int k, rc;
-    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        pst_real x = (pst_real)(k * PST_LAXITY_STEP_DEG - PST_LAXITY_NEG_DEG);
+    for (k = 0; k < PST_MAP_ROT_POINTS; k++) {
+        pst_real x = (pst_real)(k * PST_MAP_ROT_STEP_DEG - PST_LAXITY_NEG_DEG);
         if ((rc = fn_eval(c, FN_ROT_TORQUE, x, &h[k])) != PST_OK) return rc;
     }
     for (k = 0; k < PST_MAP_IMP_POINTS; k++)
         if ((rc = fn_eval(c, FN_ROT_CLEAR, (pst_real)(k * PST_MAP_IMP_STEP), &g[k])) != PST_OK)
             return rc;
-    if ((rc = locate(c, FN_ROT_TORQUE, h, PST_LAXITY_SCAN_POINTS, (pst_real)(-PST_LAXITY_NEG_DEG),
-                     (pst_real)PST_LAXITY_STEP_DEG, PST_LAXITY_REFINE, PST_E_PRELOADED,
+    if ((rc = locate(c, FN_ROT_TORQUE, h, PST_MAP_ROT_POINTS, (pst_real)(-PST_LAXITY_NEG_DEG),
+                     (pst_real)PST_MAP_ROT_STEP_DEG, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
                      &d->capsule_deg, &d->capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(c, FN_ROT_CLEAR, g, PST_MAP_IMP_POINTS, PST_R(0.0),

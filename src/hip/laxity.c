@@ -87,13 +87,163 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     return pst_laxity_curve_matrix(cap, dof, flexion_deg, PST_R(0.0), torques, n, angles, status);
 }
 
-/* restoring torque of the capsule plus the linear matrix stiffness km (N*m/deg) */
-static int restoring_km(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
-                        pst_real angle, pst_real *out)
+int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
 {
-    int rc = restoring(cap, dof, flexion, angle, out);
-    *out += km * angle;
-    return rc;
+    int d, f, rc;
+    if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+            rc = pst_laxity_curve(cap, (pst_dof)d, pst_metric_flexion_deg[f], pst_metric_torque_Nm,
+                                  PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
+            if (rc != PST_OK) return rc;
+        }
+    }
+    return PST_OK;
+}
+
+/*
+ * Moment arm of a fibre about the dof's axis e through the centre, ae = e . arm
+ * = dL/dq, and its derivative d(ae)/dq, with db/dq = e x b.
+ * Straight: arm = (a x b)/L, d(ae)/dq = e.(a x (e x b))/L - ae^2/L.
+ * Wrapped: arm = r m, m = (a x b)/|a x b|, d(ae)/dq = r (e.c' - (e.m)(m.c'))/|a x b|,
+ * c' = a x (e x b); 0 when a, b and the centre are collinear (the plane, and
+ * so the arm, is not a smooth function of q there).
+ */
+static void axis_arm(const pst_fibre *f, const pst_real e[3], const pst_real b[3],
+                     const pst_path_state *path, pst_real *ae, pst_real *dae)
+{
+    pst_real eb[3], cd[3];
+    pst_cross3(e, b, eb);
+    pst_cross3(f->origin, eb, cd); /* d(a x b)/dq */
+    *ae = pst_dot3(e, path->arm);
+    if (!path->wrapped) {
+        *dae = pst_dot3(e, cd) / path->length - *ae * *ae / path->length;
+    } else if (path->plane_unique) {
+        pst_real em = pst_dot3(e, path->normal), mc = pst_dot3(path->normal, cd);
+        *dae = f->radius * (pst_dot3(e, cd) - em * mc) / path->sc;
+    } else {
+        *dae = PST_R(0.0);
+    }
+}
+
+/* The pose rotation r and the dof's axis e at (flexion, angle), checked. */
+static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real angle,
+                     pst_real r[9], pst_real e[3])
+{
+    pst_pose pose;
+    int rc;
+    if ((rc = pst_dof_pose((pst_dof)dof, flexion, angle, &pose)) != PST_OK) return rc;
+    if ((rc = pst_pose_rotation(&pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    pst_dof_axis(cap->side, dof, flexion, r, e);
+    return PST_OK;
+}
+
+/*
+ * T = sign * 1e-3 * sum t ae over the fibres (t the tension), and
+ * dT/dq = sign * 1e-3 * sum (slope/L_n ae^2 + t d(ae)/dq); with theta = sign *
+ * q_deg, dT/dtheta = 1e-3 * DEG * sum (...).
+ */
+int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
+                            pst_real flexion, pst_real angle, pst_torque_partials *out)
+{
+    pst_real r[9], e[3], st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
+    int rc, i, s;
+    if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
+    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        pst_real b[3], ae, dae, strain;
+        pst_path_state path;
+        pst_fibre_law_out law;
+        s = f->group;
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
+        axis_arm(f, e, b, &path, &ae, &dae);
+        strain = (path.length - f->slack_length) / f->strain_length;
+        pst_law_eval(f->stiffness, strain, &law);
+        st[s] += law.tension * ae;
+        sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], path.length,
+                                               f->slack_length, &law) * ae;
+        sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
+    }
+    sgn = pst_dof_sign(dof) * PST_R(1e-3);
+    out->torque = PST_R(0.0);
+    for (s = 0; s < PST_SECTORS; s++) {
+        out->torque += sgn * st[s];
+        out->d_stiffness[s] = sgn * st[s] / p->stiffness[s];
+        out->d_prestrain[s] = sgn * sp[s];
+    }
+    out->d_angle = PST_R(1e-3) * PST_DEG * sq;
+    if (!pst_is_finite(out->torque) || !pst_is_finite(out->d_angle)) return PST_E_NUMERIC;
+    return PST_OK;
+}
+
+/* The restoring torque of the capsule plus km * angle and, when slope is not
+ * NULL, its slope per degree: what the laxity solver needs, nothing more (no
+ * force, energy or tensions). */
+static int torque_slope(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
+                        pst_real angle, pst_real *torque, pst_real *slope)
+{
+    pst_real r[9], e[3], t = PST_R(0.0), sq = PST_R(0.0);
+    int rc, i;
+    if ((rc = dof_frame(cap, (int)dof, flexion, angle, r, e)) != PST_OK) return rc;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        pst_real b[3], ae, dae;
+        pst_path_state path;
+        pst_fibre_law_out law;
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
+        pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
+        if (slope != NULL) {
+            axis_arm(f, e, b, &path, &ae, &dae);
+            sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
+        } else {
+            ae = pst_dot3(e, path.arm);
+        }
+        t += law.tension * ae;
+    }
+    *torque = pst_dof_sign((int)dof) * PST_R(1e-3) * t + km * angle;
+    if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
+    if (slope != NULL) {
+        *slope = PST_R(1e-3) * PST_DEG * sq + km;
+        if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
+    }
+    return PST_OK;
+}
+
+/*
+ * The root of T(x) = tau in the scan bracket [a, b] (f(a) < 0 <= f(b)):
+ * safeguarded Newton on the analytic slope from the secant point, exactly
+ * PST_LAXITY_REFINE evaluations (no early exit: fixed work). A Newton step that
+ * leaves the bracket, or a slope that is not positive (a kink), is replaced by
+ * the bracket's midpoint, so every step at least halves the uncertainty when
+ * Newton cannot be trusted.
+ */
+static int refine_root(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
+                       pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
+                       pst_real *root)
+{
+    pst_real den = fb - fa, x;
+    int it, rc;
+    x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
+    for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
+        pst_real t, slope, f, next;
+        if ((rc = torque_slope(cap, dof, flexion, km, x, &t, &slope)) != PST_OK) return rc;
+        f = t - tau;
+        if (f >= PST_R(0.0)) {
+            b = x;
+        } else {
+            a = x;
+        }
+        next = slope > PST_R(0.0) ? x - f / slope : a - PST_R(1.0);
+        x = (next >= a && next <= b) ? next : PST_R(0.5) * (a + b);
+    }
+    if (!pst_is_finite(x)) return PST_E_NUMERIC;
+    *root = x;
+    return PST_OK;
 }
 
 int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
@@ -115,121 +265,25 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     }
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = restoring_km(cap, dof, flexion_deg, km, scan_angle(k), &h[k]);
+        rc = torque_slope(cap, dof, flexion_deg, km, scan_angle(k), &h[k], NULL);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
         pst_real tau = torques[i];
-        pst_real a, b, fa, fb, x = PST_R(0.0);
-        int it, side = 0, first = 0; /* first scan point at or above tau; 0 = none */
+        int first = 0; /* first scan point at or above tau; 0 = none */
         angles[i] = PST_R(0.0);
-        if (h[0] >= tau) {
-            status[i] = PST_E_PRELOADED;
-            continue;
-        }
         for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
             if (h[k] >= tau) first = k;
-        if (first == 0) {
-            status[i] = PST_E_UNREACHED;
-            continue;
+        status[i] = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
+        if (status[i] == PST_OK) {
+            rc = refine_root(cap, dof, flexion_deg, km, tau, scan_angle(first - 1),
+                             scan_angle(first), h[first - 1] - tau, h[first] - tau, &angles[i]);
+        } else { /* the same work on a dummy bracket, result discarded: fixed work */
+            rc = refine_root(cap, dof, flexion_deg, km, tau, scan_angle(0), scan_angle(1),
+                             PST_R(-1.0), PST_R(1.0), &angles[i]);
+            angles[i] = PST_R(0.0);
         }
-        a = scan_angle(first - 1);
-        b = scan_angle(first);
-        fa = h[first - 1] - tau; /* < 0 */
-        fb = h[first] - tau;     /* >= 0 */
-        for (it = 0; it < PST_LAXITY_REFINE; it++) {
-            pst_real fx;
-            pst_real den = fb - fa;
-            /* fa < 0 <= fb, but halving fa can underflow it to -0 once fb is an
-             * exact 0 (found by fuzz_numeric, float): then b is the root */
-            x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
-            if ((rc = restoring_km(cap, dof, flexion_deg, km, x, &fx)) != PST_OK)
-                return curve_fail(n, angles, status, rc);
-            fx -= tau;
-            pst_illinois_update(x, fx, &a, &fa, &b, &fb, &side);
-        }
-        if (!pst_is_finite(x)) return curve_fail(n, angles, status, PST_E_NUMERIC);
-        angles[i] = x;
-        status[i] = PST_OK;
+        if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
-    return PST_OK;
-}
-
-int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
-{
-    int d, f, rc;
-    if (cap == NULL || m == NULL) return PST_E_NULL;
-    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
-    for (d = 0; d < PST_DOF_COUNT; d++) {
-        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
-            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
-            rc = pst_laxity_curve(cap, (pst_dof)d, pst_metric_flexion_deg[f], pst_metric_torque_Nm,
-                                  PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
-            if (rc != PST_OK) return rc;
-        }
-    }
-    return PST_OK;
-}
-
-/*
- * For a fibre with tension t and moment arm about the dof's axis e
- * (ae = e . arm = dL/dq), T = sign * 1e-3 * sum t ae and
- * dT/dq = sign * 1e-3 * sum (slope/L_n ae^2 + t d(ae)/dq), with db/dq = e x b.
- * Straight: arm = (a x b)/L, d(ae)/dq = e.(a x (e x b))/L - ae^2/L.
- * Wrapped: arm = r m, m = (a x b)/|a x b|, d(ae)/dq = r (e.c' - (e.m)(m.c'))/|a x b|.
- */
-int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
-                            pst_real flexion, pst_real angle, pst_torque_partials *out)
-{
-    pst_pose pose;
-    pst_real r[9], e[3], st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
-    int rc, i, s;
-    if ((rc = pst_dof_pose((pst_dof)dof, flexion, angle, &pose)) != PST_OK) return rc;
-    if ((rc = pst_pose_rotation(&pose, (pst_side)cap->side, r)) != PST_OK) return rc;
-    pst_dof_axis(cap->side, dof, flexion, r, e);
-    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
-    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
-        const pst_fibre *f = &cap->fibre[i];
-        pst_real b[3], eb[3], cd[3], ae, dae, strain;
-        pst_path_state path;
-        pst_fibre_law_out law;
-        s = f->group;
-        pst_mat_vec(r, f->insertion, b);
-        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
-        pst_cross3(e, b, eb);
-        pst_cross3(f->origin, eb, cd); /* d(a x b)/dq */
-        if (path.wrapped && path.plane_unique) {
-            /* the normal by three divisions, not the kernel's reciprocal: the
-             * same vector, rounded as the calibration results were pinned */
-            pst_real m[3] = {path.c[0] / path.sc, path.c[1] / path.sc, path.c[2] / path.sc};
-            pst_real em = pst_dot3(e, m), mc = pst_dot3(m, cd);
-            ae = f->radius * em;
-            dae = f->radius * (pst_dot3(e, cd) - em * mc) / path.sc;
-        } else if (path.wrapped) {
-            /* a, b and the centre collinear: plane not unique, no moment arm
-             * about any axis through the centre can be defined smoothly */
-            ae = PST_R(0.0);
-            dae = PST_R(0.0);
-        } else {
-            ae = pst_dot3(e, path.c) / path.length;
-            dae = pst_dot3(e, cd) / path.length - ae * ae / path.length;
-        }
-        strain = (path.length - f->slack_length) / f->strain_length;
-        pst_law_eval(f->stiffness, strain, &law);
-        st[s] += law.tension * ae;
-        sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], path.length,
-                                               f->slack_length, &law) * ae;
-        sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
-    }
-    sgn = pst_dof_sign(dof) * PST_R(1e-3);
-    out->torque = PST_R(0.0);
-    for (s = 0; s < PST_SECTORS; s++) {
-        out->torque += sgn * st[s];
-        out->d_stiffness[s] = sgn * st[s] / p->stiffness[s];
-        out->d_prestrain[s] = sgn * sp[s];
-    }
-    /* theta = sign * q_deg: dT/dtheta = sign * dT/dq_deg = 1e-3 * DEG * sq */
-    out->d_angle = PST_R(1e-3) * PST_DEG * sq;
-    if (!pst_is_finite(out->torque) || !pst_is_finite(out->d_angle)) return PST_E_NUMERIC;
     return PST_OK;
 }
