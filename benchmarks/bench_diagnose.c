@@ -9,6 +9,12 @@
  * baseline absorbs, and CPU time per diagnose.
  *   build/double/bench/bench_diagnose [N] [adab: 0 | 1 | -1 random (default)]
  *                                     [HEAD_MM WRAP_MAX_MM] [EFFECT]
+ *   build/double/bench/bench_diagnose oof [N] [adab] [GIVEN_NOISE: 0 | 1]
+ * The verdict columns: adequate, a named cause, unexplained (the goodness of
+ * fit). "oof": N cases per mechanism outside the candidate list
+ * (dc_make_oof), the verdicts, how many with a baseline worse than 1.5 x the
+ * noise are unexplained with the worst cell where the mechanism acts, the
+ * outlier rows found.
  * e.g. "100 -1 38 4 3": the wrap radius alone, 3-4 mm on the nominal 38 mm
  * sphere (6 mm would put the rim inside it).
  */
@@ -64,15 +70,141 @@ static double effect_size_rms(const dc_case *c)
     return n ? sqrt(s / n) : -1.0;
 }
 
+/* columns of the verdict tables: adequate, a cause per candidate, unexplained */
+#define NV (NE + 1)
+static int verdict_column(const pst_diagnose_result *r)
+{
+    if (r->verdict == PST_DIAG_UNEXPLAINED) return NE;
+    return r->verdict == PST_DIAG_CAUSE ? r->cause : 0;
+}
+
+static void verdict_header(void)
+{
+    int c;
+    printf("%18s %12s", "", "adequate");
+    for (c = 1; c < NE; c++) printf(" %16s", pst_effect_name(c));
+    printf(" %12s", "unexplained");
+}
+
+/* 1 when the worst baseline cell lies where the mechanism's own noise-free
+ * change (clean - base, mean per dof x flexion) is at least half its largest */
+static int right_region(const dc_case *c, const pst_diagnose_result *r)
+{
+    double eff[PST_DOF_COUNT][4] = {{0}}, big = 0.0;
+    int cnt[PST_DOF_COUNT][4] = {{0}}, d, f, w = r->worst_cell;
+    unsigned i;
+    if (w < 0) return 0;
+    for (i = 0; i < c->n; i++) {
+        int ff = (int)(c->obs[i].flexion_deg / 30);
+        eff[c->obs[i].dof][ff] += c->clean[i] - c->base[i];
+        cnt[c->obs[i].dof][ff]++;
+    }
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (f = 0; f < 4; f++) {
+            if (cnt[d][f]) eff[d][f] /= cnt[d][f];
+            if (fabs(eff[d][f]) > big) big = fabs(eff[d][f]);
+        }
+    f = (int)(r->cell_flexion_deg[w] / 30);
+    return fabs(eff[r->cell_dof[w]][f]) >= 0.5 * big;
+}
+
+/* Out-of-family study: mechanisms outside the candidate list (diag_cases.h). */
+static int out_of_family(int n, int adab, int given_noise)
+{
+    int conf[DC_OOF_COUNT][NV], cnt[DC_OOF_COUNT], bad[DC_OOF_COUNT], bad_unexpl[DC_OOF_COUNT],
+        region[DC_OOF_COUNT], m, k, c, fails = 0, wrong = 0, total = 0, out_hit = 0, out_true = 0,
+        out_false = 0;
+    double cpu_max = 0.0, cpu = 0.0;
+    pst_geometry g;
+    pst_capsule_params start;
+    pst_diagnose_options opt;
+    memset(conf, 0, sizeof conf);
+    memset(cnt, 0, sizeof cnt);
+    memset(bad, 0, sizeof bad);
+    memset(bad_unexpl, 0, sizeof bad_unexpl);
+    memset(region, 0, sizeof region);
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    for (m = 0; m < DC_OOF_COUNT; m++)
+        for (k = 0; k < n; k++) {
+            uint64_t seed = 8000000u + (uint64_t)m * 100000u + (uint64_t)k;
+            clock_t t0;
+            double ms;
+            unsigned i;
+            int rc, tries = 0;
+            while (dc_make_oof(seed, m, adab, &cs) != 0 && tries < 10) {
+                seed += 50000u;
+                tries++;
+            }
+            if (tries == 10) {
+                fails++;
+                continue;
+            }
+            memset(&opt, 0, sizeof opt);
+            if (given_noise) opt.noise_deg = (pst_real)cs.noise;
+            t0 = clock();
+            rc = pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &work, &res);
+            ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
+            cpu += ms;
+            if (ms > cpu_max) cpu_max = ms;
+            if (rc != PST_OK) {
+                fails++;
+                continue;
+            }
+            cnt[m]++;
+            total++;
+            c = verdict_column(&res);
+            conf[m][c]++;
+            if (res.verdict == PST_DIAG_CAUSE) wrong++;
+            if ((double)res.baseline_rmse_deg > 1.5 * cs.noise) {
+                bad[m]++;
+                if (res.verdict == PST_DIAG_UNEXPLAINED) {
+                    bad_unexpl[m]++;
+                    region[m] += right_region(&cs, &res);
+                }
+            }
+            for (i = 0; i < cs.n; i++) {
+                out_true += cs.outlier[i];
+                out_hit += cs.outlier[i] && res.outlier[i];
+                out_false += !cs.outlier[i] && res.outlier[i];
+            }
+        }
+    printf("bench_diagnose oof: %d cases per mechanism outside the candidate list, adab %s, "
+           "noise %s\n", n, adab < 0 ? "random half" : (adab ? "all" : "none"),
+           given_noise ? "given (the true SD)" : "estimated from the curves");
+    printf("verdicts (rows: hidden mechanism)\n");
+    verdict_header();
+    printf("   baseline>1.5 noise: unexplained, right region\n");
+    for (m = 0; m < DC_OOF_COUNT; m++) {
+        printf("%18s %12d", dc_oof_name[m], conf[m][0]);
+        for (c = 1; c < NE; c++) printf(" %16d", conf[m][c]);
+        printf(" %12d   %3d: %3d (%5.1f %%), %3d\n", conf[m][NE], bad[m], bad_unexpl[m],
+               bad[m] ? 100.0 * bad_unexpl[m] / bad[m] : 0.0, region[m]);
+    }
+    printf("attributed to a candidate: %d / %d = %.1f %%\n", wrong, total,
+           total ? 100.0 * wrong / total : 0.0);
+    printf("outlier rows: %d of %d flagged; %d good rows flagged\n", out_hit, out_true, out_false);
+    printf("CPU per diagnose: mean %.1f ms, worst %.1f ms; failures %d\n",
+           total ? cpu / total : 0.0, cpu_max, fails);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    int n = argc > 1 ? atoi(argv[1]) : 100, adab = argc > 2 ? atoi(argv[2]) : -1;
-    int conf[NE][NE], cnt[NE], e, k, c, fails = 0;
+    int n, adab;
+    int conf[NE][NV], cnt[NE], e, k, c, fails = 0;
     double cpu = 0.0, cpu_max = 0.0;
     long runs = 0;
     pst_geometry g;
     pst_capsule_params start;
     int only = argc > 5 ? atoi(argv[5]) : -1;
+    if (argc > 1 && strcmp(argv[1], "oof") == 0) {
+        n = argc > 2 ? atoi(argv[2]) : 50;
+        if (n < 1 || n > MAXN) n = 50;
+        return out_of_family(n, argc > 3 ? atoi(argv[3]) : -1, argc > 4 ? atoi(argv[4]) : 0);
+    }
+    n = argc > 1 ? atoi(argv[1]) : 100;
+    adab = argc > 2 ? atoi(argv[2]) : -1;
     if (argc > 4) {
         dc_head_mm = atof(argv[3]);
         dc_wrap_max_mm = atof(argv[4]);
@@ -106,7 +238,7 @@ int main(int argc, char **argv)
                 fails++;
                 continue;
             }
-            conf[e][res.cause]++;
+            conf[e][verdict_column(&res)]++;
             gain[e][cnt[e]] = res.heldout_baseline_rmse_deg > 0
                                   ? 1.0 - (double)res.heldout_extended_rmse_deg /
                                               (double)res.heldout_baseline_rmse_deg
@@ -114,38 +246,40 @@ int main(int argc, char **argv)
             est_err[e][cnt[e]] = res.cause == e ? fabs((double)res.effect_value - cs.size) : -1.0;
             effect_rms[e][cnt[e]] = effect_size_rms(&cs);
             base_rmse[e][cnt[e]] = (double)res.baseline_rmse_deg;
-            noise[e][cnt[e]] = cs.noise;
+            noise[e][cnt[e]] = (double)res.noise_deg / cs.noise;
             cnt[e]++;
         }
     }
     printf("bench_diagnose: %d cases per effect, adab %s, nominal geometry with a %.0f mm head, "
-           "wrap radius 3-%.0f mm, start nominal params\n", n,
+           "wrap radius 3-%.0f mm, start nominal params, noise estimated\n", n,
            adab < 0 ? "random half" : (adab ? "all" : "none"), dc_head_mm, dc_wrap_max_mm);
-    printf("confusion matrix (rows: hidden effect, columns: named cause)\n%18s", "");
-    for (c = 0; c < NE; c++) printf(" %16s", pst_effect_name(c));
+    printf("verdicts (rows: hidden effect; columns: adequate, the named cause, unexplained)\n");
+    verdict_header();
     printf("   correct\n");
     for (e = 0; e < NE; e++) {
-        printf("%18s", pst_effect_name(e));
-        for (c = 0; c < NE; c++) printf(" %16d", conf[e][c]);
-        printf("   %5.1f %%\n", cnt[e] ? 100.0 * conf[e][e] / cnt[e] : 0.0);
+        printf("%18s %12d", pst_effect_name(e), conf[e][0]);
+        for (c = 1; c < NE; c++) printf(" %16d", conf[e][c]);
+        printf(" %12d   %5.1f %%\n", conf[e][NE], cnt[e] ? 100.0 * conf[e][e] / cnt[e] : 0.0);
     }
-    printf("false discoveries on effect-free data: %d / %d = %.1f %%\n", cnt[0] - conf[0][0],
-           cnt[0], cnt[0] ? 100.0 * (cnt[0] - conf[0][0]) / cnt[0] : 0.0);
-    printf("%18s %14s %16s %16s %16s %12s\n", "effect", "median gain", "median |est-true|",
-           "effect in data", "baseline RMSE", "noise SD");
+    printf("false discoveries on effect-free data (a cause named): %d / %d = %.1f %%; "
+           "unexplained: %d\n", cnt[0] - conf[0][0] - conf[0][NE], cnt[0],
+           cnt[0] ? 100.0 * (cnt[0] - conf[0][0] - conf[0][NE]) / cnt[0] : 0.0, conf[0][NE]);
+    printf("%18s %14s %16s %16s %16s %14s\n", "effect", "median gain", "median |est-true|",
+           "effect in data", "baseline RMSE", "noise est/true");
     for (e = 0; e < NE; e++) {
         double ee[MAXN];
         int m = 0, i;
         for (i = 0; i < cnt[e]; i++)
             if (est_err[e][i] >= 0.0) ee[m++] = est_err[e][i];
-        printf("%18s %13.1f%% %16.4g %15.3f° %15.3f° %11.3f°\n", pst_effect_name(e),
+        printf("%18s %13.1f%% %16.4g %15.3f° %15.3f° %14.3f\n", pst_effect_name(e),
                100.0 * median(gain[e], cnt[e]), e ? median(ee, m) : 0.0,
                median(effect_rms[e], cnt[e]), median(base_rmse[e], cnt[e]),
                median(noise[e], cnt[e]));
     }
     printf("(gain = 1 - held-out extended / held-out baseline RMSE, medians over all cases of the "
            "row; effect in data = RMS change the hidden effect makes, noise-free; baseline RMSE = "
-           "after calibrating the 12 sector parameters)\n");
+           "after calibrating the 12 sector parameters; noise est/true = median ratio of the "
+           "diagnosis's noise estimate to the true SD)\n");
     printf("CPU per diagnose: mean %.1f ms, worst %.1f ms over %ld runs; failures %d\n",
            runs ? cpu / runs : 0.0, cpu_max, runs, fails);
     return 0;

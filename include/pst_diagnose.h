@@ -20,9 +20,28 @@
  *     cannot reach counts with the solver's range end as its prediction.
  *  5. Cause: the candidate with the lowest BIC, provided its BIC is below the
  *     baseline's by more than PST_DIAG_BIC_MARGIN and its held-out RMSE is
- *     below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's; else none.
+ *     below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's, and its fit
+ *     passes the goodness-of-fit test (6).
+ *  0. Outliers (before 1): on the residuals of a first baseline fit, a row
+ *     whose residual departs from the line through its curve's neighbours
+ *     (same dof and flexion, nearest torques) by more than PST_DIAG_OUTLIER_Z
+ *     robust SDs is flagged, the largest first, at most n / 10 rows; steps
+ *     1-6 then run on the rows kept (a skipped, i.e. hard-rejecting robust
+ *     loss). Flagged rows are reported, never fitted.
+ *  6. Goodness of fit of every model against the measurement noise: given
+ *     (opt->noise_deg > 0), chi2 = RSS / noise^2 on n - p degrees of freedom
+ *     and its upper-tail p; else estimated from the roughness of the
+ *     baseline residuals along torque within each curve (second differences,
+ *     effective dof m / 1.944 for m interior points) and the F test of
+ *     (RSS / (n - p)) / noise^2; with fewer than PST_DIAG_MIN_NOISE_POINTS
+ *     interior points, PST_CALIB_DEFAULT_NOISE_DEG assumed. A fit passes when
+ *     p >= PST_DIAG_ALPHA. Verdict: cause (5 holds); else adequate (the
+ *     baseline passes); else unexplained, with the baseline residual per dof
+ *     x flexion (mean, its z against the noise, the sense: too stiff or too
+ *     lax) and the candidate of least chi2 (the closest).
  * Work: (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
- * PST_DIAG_MAX_FOLDS; each calibration is bounded by pst_calibrate.h.
+ * PST_DIAG_MAX_FOLDS, plus one when outliers are flagged; each calibration is
+ * bounded by pst_calibrate.h; the outlier search O(n^3 / 10), the rest O(n^2).
  */
 #ifndef PST_DIAGNOSE_H
 #define PST_DIAGNOSE_H
@@ -40,6 +59,19 @@ extern "C" {
 #define PST_DIAG_CANDIDATES 4
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
+#define PST_DIAG_ALPHA PST_R(0.01)        /* level of the goodness-of-fit test */
+#define PST_DIAG_OUTLIER_Z PST_R(6.0)     /* robust SDs off the curve's local line */
+#define PST_DIAG_MAX_OUTLIER_DIV 10u      /* at most n / 10 rows flagged */
+#define PST_DIAG_MIN_NOISE_POINTS 8u      /* interior points to estimate the noise */
+#define PST_DIAG_CELL_Z PST_R(3.0)        /* |z| of a cell that counts as a miss */
+#define PST_DIAG_CELLS 40                 /* dof x flexion cells reported, at most */
+
+/* The verdict of pst_diagnose. */
+typedef enum pst_diag_verdict {
+    PST_DIAG_ADEQUATE = 0,    /* the base model fits within the noise */
+    PST_DIAG_CAUSE = 1,       /* an extension fits within the noise and earns its parameter */
+    PST_DIAG_UNEXPLAINED = 2  /* no model reaches the noise */
+} pst_diag_verdict;
 
 /* sizeof = 6 * sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
 typedef struct pst_diag_candidate {
@@ -57,10 +89,11 @@ typedef struct pst_diag_candidate {
 typedef struct pst_diagnose_options {
     int side;                  /* a pst_side */
     int max_iterations;        /* per calibration, as pst_calibrate_options */
-    pst_real noise_deg;        /* as pst_calibrate_options (only for the standard errors) */
+    pst_real noise_deg;        /* measurement noise SD, deg; 0: estimated (step 6); also the
+                                  calibrations' standard errors */
 } pst_diagnose_options;
 
-/* sizeof (x86-64) = 6320 bytes double, 3504 bytes float (tests/test_diagnose.c checks it). */
+/* sizeof (x86-64) = 8552 bytes double, 5192 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_result {
     int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
     int n_obs;
@@ -83,10 +116,35 @@ typedef struct pst_diagnose_result {
     pst_real heldout_baseline_deg[PST_CALIB_MAX_OBS]; /* held-out predictions */
     pst_real heldout_extended_deg[PST_CALIB_MAX_OBS];
     int heldout[PST_CALIB_MAX_OBS];                   /* 1 when the point was held out */
+    /* goodness of fit (step 6) and outliers (step 0) */
+    int verdict;                               /* a pst_diag_verdict */
+    int noise_source;                          /* PST_CALIB_NOISE_GIVEN, _ESTIMATED or _ASSUMED */
+    int closest;                               /* the candidate of least chi2 (a pst_effect); NONE */
+    int n_outliers;                            /* rows flagged in outlier[] */
+    int n_cells;                               /* entries of the cell_* arrays */
+    int worst_cell;                            /* cell of largest |z|; -1 when none */
+    pst_real noise_deg;                        /* noise SD of the test */
+    pst_real noise_dof;                        /* its degrees of freedom; 0 when given or assumed */
+    pst_real noise_std_error_deg;              /* noise_deg / sqrt(2 noise_dof); 0 likewise */
+    pst_real baseline_chi2;                    /* RSS / noise^2 */
+    pst_real baseline_chi2_dof;                /* n - n_outliers - 12 */
+    pst_real baseline_p;
+    pst_real extended_chi2;                    /* of the cause; = baseline otherwise */
+    pst_real extended_p;
+    pst_real candidate_chi2[PST_DIAG_CANDIDATES]; /* on n - n_outliers - 13 dof; 0 when failed */
+    pst_real candidate_p[PST_DIAG_CANDIDATES];
+    int cell_dof[PST_DIAG_CELLS];              /* baseline residual by dof x flexion */
+    int cell_n[PST_DIAG_CELLS];
+    int cell_sense[PST_DIAG_CELLS];            /* +1 model too stiff (mean > 0, |z| >= CELL_Z),
+                                                  -1 too lax, 0 within the noise */
+    pst_real cell_flexion_deg[PST_DIAG_CELLS];
+    pst_real cell_mean_deg[PST_DIAG_CELLS];    /* mean of measured - model */
+    pst_real cell_z[PST_DIAG_CELLS];           /* mean / (noise / sqrt(cell_n)) */
+    int outlier[PST_CALIB_MAX_OBS];            /* 1 for a flagged row */
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 87280 bytes double, 45332 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 95912 bytes double, 50220 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -94,6 +152,8 @@ typedef struct pst_diagnose_work {
     unsigned train_index[PST_CALIB_MAX_OBS];
     pst_real pred[PST_DIAG_CANDIDATES + 1][PST_CALIB_MAX_OBS];
     pst_diagnose_result staged;
+    pst_observation kept[PST_CALIB_MAX_OBS];   /* the rows not flagged as outliers */
+    pst_real resid[PST_CALIB_MAX_OBS];         /* measured - model of the first baseline */
 } pst_diagnose_work;
 
 /*

@@ -13,6 +13,10 @@
 #define TOL_DEG 1e-6
 #endif
 
+/* internal to the library (src/infer/gof.h), tested here for their values */
+pst_real pst_gof_chi2_p(pst_real chi2, pst_real nu);
+pst_real pst_gof_f_p(pst_real f, pst_real nu1, pst_real nu2);
+
 static pst_capsule cap;
 static pst_calibrate_work cwork;
 static pst_calibrate_result cres;
@@ -154,6 +158,14 @@ static void test_hidden(void)
             total++;
             named += dres.cause == e;
             CHECK(dres.cause == e);
+            /* in family: the base model (none) or the named extension fits within the noise */
+            CHECK(dres.verdict == (e == PST_EFFECT_NONE ? PST_DIAG_ADEQUATE : PST_DIAG_CAUSE));
+            CHECK(dres.noise_source == PST_CALIB_NOISE_ESTIMATED && dres.n_outliers == 0);
+            /* the noise from the curves' roughness: near the truth without misfit (a misfit
+             * curved in torque inflates it: conservative) */
+            if (e == PST_EFFECT_NONE)
+                CHECK(dres.noise_deg > 0.7 * cs.noise && dres.noise_deg < 1.4 * cs.noise);
+            CHECK(dres.extended_p >= PST_DIAG_ALPHA);
             if (dres.cause != e)
                 printf("  hidden %s %.4g (seed %lu): named %s\n", pst_effect_name(e), cs.size,
                        (unsigned long)seed, pst_effect_name(dres.cause));
@@ -181,10 +193,89 @@ static void test_hidden(void)
     CHECK(memcmp(&dres, &dres2, sizeof dres) == 0); /* untouched on error */
 }
 
+/* The tail probabilities against tabulated quantiles. */
+static void test_gof_stats(void)
+{
+    CHECK_NEAR(pst_gof_chi2_p(PST_R(3.841459), PST_R(1.0)), 0.05, 1e-4);
+    CHECK_NEAR(pst_gof_chi2_p(PST_R(18.307), PST_R(10.0)), 0.05, 1e-4);
+    CHECK_NEAR(pst_gof_chi2_p(PST_R(100.425), PST_R(70.0)), 0.01, 2e-4);
+    CHECK_NEAR(pst_gof_chi2_p(PST_R(23.5), PST_R(3.0)) / 3.18e-5, 1.0, 0.02);
+    CHECK(pst_gof_chi2_p(PST_R(0.0), PST_R(5.0)) == PST_R(1.0));
+    CHECK_NEAR(pst_gof_f_p(PST_R(1.0), PST_R(10.0), PST_R(10.0)), 0.5, 1e-4);
+    CHECK_NEAR(pst_gof_f_p(PST_R(2.978), PST_R(10.0), PST_R(10.0)), 0.05, 2e-4);
+    CHECK_NEAR(pst_gof_f_p(PST_R(1.53), PST_R(60.0), PST_R(120.0)), 0.025, 2e-3);
+    CHECK(pst_gof_f_p(PST_R(50.0), PST_R(60.0), PST_R(40.0)) < 1e-10);
+}
+
+/* Mechanisms outside the candidate list (diag_cases.h, dc_make_oof): never a
+ * named cause; where the baseline misses by more than 1.5 x the noise the
+ * verdict is unexplained, the closest candidate's fit rejected too, and the
+ * worst residual cell sits where the mechanism acts (pubofemoral: abduction
+ * at the ends of the flexion range). Gross errors are flagged as outliers, not
+ * taken as physics. */
+static void test_open_world(void)
+{
+    pst_geometry g;
+    pst_capsule_params start;
+    pst_diagnose_options opt;
+    int m, k, unexplained = 0, bad = 0;
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    for (m = 0; m < DC_OOF_COUNT; m++)
+        for (k = 0; k < 2; k++) {
+            uint64_t seed = 930000u + 100u * (uint64_t)m + (uint64_t)k;
+            unsigned i, hit = 0, want = 0, wrong = 0;
+            CHECK(dc_make_oof(seed, m, k % 2, &cs) == 0);
+            memset(&opt, 0, sizeof opt);
+            if (k == 1) opt.noise_deg = (pst_real)cs.noise; /* stated in the file */
+            CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_OK);
+            /* a torque-sensor offset can pass for a matrix stiffness (docs/findings.md:
+             * the confusion the benchmark measures); any other name is wrong */
+            if (m != DC_OOF_TORQUE_OFFSET)
+                CHECK(dres.verdict != PST_DIAG_CAUSE && dres.cause == PST_EFFECT_NONE);
+            else
+                CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_MATRIX_STIFFNESS);
+            if (dres.verdict == PST_DIAG_CAUSE)
+                printf("  %s (seed %lu): named %s\n", dc_oof_name[m], (unsigned long)seed,
+                       pst_effect_name(dres.cause));
+            CHECK(dres.noise_source == (k == 1 ? PST_CALIB_NOISE_GIVEN : PST_CALIB_NOISE_ESTIMATED));
+            for (i = 0; i < cs.n; i++) {
+                want += cs.outlier[i];
+                hit += cs.outlier[i] && dres.outlier[i];
+                wrong += !cs.outlier[i] && dres.outlier[i];
+            }
+            if (m == DC_OOF_OUTLIERS) {
+                CHECK(hit * 4 >= want * 3 && wrong <= 1);
+                CHECK((unsigned)dres.n_outliers == hit + wrong);
+                continue;
+            }
+            CHECK(wrong <= 1);
+            if (!((double)dres.baseline_rmse_deg > 1.5 * cs.noise) || dres.verdict == PST_DIAG_CAUSE)
+                continue;
+            bad++;
+            unexplained += dres.verdict == PST_DIAG_UNEXPLAINED;
+            CHECK(dres.verdict == PST_DIAG_UNEXPLAINED);
+            CHECK(dres.baseline_p < PST_DIAG_ALPHA && dres.closest != PST_EFFECT_NONE);
+            CHECK(dres.candidate_p[dres.closest - 1] < PST_DIAG_ALPHA);
+            CHECK(dres.worst_cell >= 0 && dres.worst_cell < dres.n_cells);
+            if (dres.worst_cell < 0) continue;
+            if (m == DC_OOF_PUBOFEMORAL) {
+                CHECK(dres.cell_dof[dres.worst_cell] == PST_DOF_AB);
+                CHECK(dres.cell_flexion_deg[dres.worst_cell] == PST_R(0.0) ||
+                      dres.cell_flexion_deg[dres.worst_cell] == PST_R(90.0));
+            }
+        }
+    printf("  out of family: %d / %d with a baseline worse than 1.5 x noise unexplained\n",
+           unexplained, bad);
+    CHECK(bad >= 4);
+}
+
 int main(void)
 {
     test_effects_forward();
     test_effect_fit();
+    test_gof_stats();
+    test_open_world();
     test_hidden();
     printf("  sizeof(pst_diagnose_work) = %u, sizeof(pst_diagnose_result) = %u, "
            "sizeof(pst_effects) = %u\n",
@@ -192,8 +283,8 @@ int main(void)
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 4 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 87280u : 45332u));
-        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 6320u : 3504u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 95912u : 50220u));
+        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8552u : 5192u));
     }
     return check_report("test_diagnose");
 }

@@ -1,7 +1,9 @@
-/* diagnose.c - baseline fit, one-parameter extensions, BIC and held-out
- * prediction, the named cause (pst_diagnose.h). */
+/* diagnose.c - outlier rows, baseline fit, one-parameter extensions, BIC and
+ * held-out prediction, goodness of fit against the noise, the verdict and the
+ * named cause (pst_diagnose.h). */
 #include <string.h>
 
+#include "infer/gof.h"
 #include "infer/model.h"
 #include "pst_diagnose.h"
 
@@ -178,6 +180,7 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
+        for (i = 0; i < n; i++) w->pred[c + 1][i] = w->fit.fitted_deg[i]; /* for the outliers */
         cd->rmse_deg = w->fit.rmse_deg;
         cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
         if (candidate_effect[c] == PST_EFFECT_TWIST) {
@@ -245,8 +248,111 @@ static int best_candidate(const pst_diagnose_result *out, const int *model_ok)
     return best;
 }
 
+/* The upper-tail p of a fit's chi2 on dof degrees of freedom against the
+ * noise of the test: chi-square when the noise is given or assumed, F when it
+ * is estimated (on out->noise_dof degrees of freedom). */
+static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof)
+{
+    if (!(dof > PST_R(0.0))) return PST_R(1.0);
+    if (out->noise_source == PST_CALIB_NOISE_ESTIMATED)
+        return pst_gof_f_p(chi2 / dof, dof, out->noise_dof);
+    return pst_gof_chi2_p(chi2, dof);
+}
+
+/* 6a. The noise of the test: given, estimated from the baseline residuals'
+ * roughness along torque (w->resid, measured - model), or assumed. */
+static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                          pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real sd, dof;
+    unsigned i, m;
+    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
+    if (opt->noise_deg > PST_R(0.0)) {
+        out->noise_source = PST_CALIB_NOISE_GIVEN;
+        out->noise_deg = opt->noise_deg;
+        return;
+    }
+    m = pst_gof_noise(obs, n, w->resid, NULL, &sd, &dof);
+    if (m >= PST_DIAG_MIN_NOISE_POINTS && sd >= PST_CALIB_NOISE_FLOOR_DEG) {
+        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
+        out->noise_deg = sd;
+        out->noise_dof = dof;
+        out->noise_std_error_deg = sd / PST_M(sqrt)(PST_R(2.0) * dof);
+    } else if (m >= PST_DIAG_MIN_NOISE_POINTS) { /* rougher than the floor: not estimable */
+        out->noise_source = PST_CALIB_NOISE_FLOORED;
+        out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
+    } else {
+        out->noise_source = PST_CALIB_NOISE_ASSUMED;
+        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
+    }
+}
+
+/* 6b. The baseline residual by dof x flexion (w->resid), flexions ascending. */
+static void residual_cells(const pst_observation *obs, unsigned n, const pst_real *resid,
+                           pst_diagnose_result *out)
+{
+    pst_real last = -PST_R(1e30), worst = PST_R(-1.0);
+    int d, k = 0;
+    unsigned i, pass;
+    out->worst_cell = -1;
+    for (pass = 0; pass < n && k < PST_DIAG_CELLS; pass++) { /* one per distinct flexion */
+        pst_real f = PST_R(1e30);
+        for (i = 0; i < n; i++)
+            if (obs[i].flexion_deg > last && obs[i].flexion_deg < f) f = obs[i].flexion_deg;
+        if (!(f < PST_R(1e30))) break;
+        last = f;
+        for (d = 0; d < PST_DOF_COUNT && k < PST_DIAG_CELLS; d++) {
+            pst_real sum = PST_R(0.0), z;
+            int m = 0;
+            for (i = 0; i < n; i++)
+                if (obs[i].dof == d && obs[i].flexion_deg == f) {
+                    sum += resid[i];
+                    m++;
+                }
+            if (m == 0) continue;
+            out->cell_dof[k] = d;
+            out->cell_n[k] = m;
+            out->cell_flexion_deg[k] = f;
+            out->cell_mean_deg[k] = sum / (pst_real)m;
+            z = out->cell_mean_deg[k] * PST_M(sqrt)((pst_real)m) / out->noise_deg;
+            out->cell_z[k] = z;
+            out->cell_sense[k] = z >= PST_DIAG_CELL_Z ? 1 : (z <= -PST_DIAG_CELL_Z ? -1 : 0);
+            if (PST_M(fabs)(z) > worst) {
+                worst = PST_M(fabs)(z);
+                out->worst_cell = k;
+            }
+            k++;
+        }
+    }
+    out->n_cells = k;
+}
+
+/* 6. Every fit against the noise; the closest candidate (least chi2). */
+static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                     const int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real s2, dof;
+    int c, best = -1;
+    noise_of_test(obs, n, opt, w, out);
+    s2 = out->noise_deg * out->noise_deg;
+    dof = (pst_real)n - (pst_real)(2 * PST_SECTORS);
+    out->baseline_chi2 = (pst_real)n * out->baseline_rmse_deg * out->baseline_rmse_deg / s2;
+    out->baseline_chi2_dof = dof;
+    out->baseline_p = fit_p(out, out->baseline_chi2, dof);
+    for (c = 0; c < NC; c++) {
+        const pst_diag_candidate *cd = &out->candidate[c];
+        if (cd->status != PST_OK || !model_ok[c + 1]) continue;
+        out->candidate_chi2[c] = (pst_real)n * cd->rmse_deg * cd->rmse_deg / s2;
+        out->candidate_p[c] = fit_p(out, out->candidate_chi2[c], dof - PST_R(1.0));
+        if (best < 0 || out->candidate_chi2[c] < out->candidate_chi2[best]) best = c;
+    }
+    out->closest = best < 0 ? PST_EFFECT_NONE : candidate_effect[best];
+    residual_cells(obs, n, w->resid, out);
+}
+
 /* 5. The cause: the best extension when it beats the baseline on BIC by the
- * margin and on held-out prediction by the minimum gain, refitted on all data. */
+ * margin and on held-out prediction by the minimum gain and fits within the
+ * noise, refitted on all data; then the verdict. */
 static int decide(const pst_geometry *g, const pst_capsule_params *start,
                   const pst_observation *obs, unsigned n, const pst_diagnose_options *opt, int best,
                   pst_diagnose_work *w, pst_diagnose_result *out)
@@ -257,20 +363,27 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
     pst_effects_zero(&out->extended_effects);
     out->extended_rmse_deg = out->baseline_rmse_deg;
     out->heldout_extended_rmse_deg = out->heldout_baseline_rmse_deg;
+    out->extended_chi2 = out->baseline_chi2;
+    out->extended_p = out->baseline_p;
     for (i = 0; i < n; i++) {
         out->extended_fitted_deg[i] = out->baseline_fitted_deg[i];
         out->heldout_extended_deg[i] = out->heldout_baseline_deg[i];
     }
+    out->verdict = out->baseline_p >= PST_DIAG_ALPHA ? PST_DIAG_ADEQUATE : PST_DIAG_UNEXPLAINED;
     if (best >= 0 &&
         out->candidate[best].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
         out->candidate[best].heldout_rmse_deg <
-            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out->heldout_baseline_rmse_deg) {
+            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out->heldout_baseline_rmse_deg &&
+        out->candidate_p[best] >= PST_DIAG_ALPHA) {
         pst_diag_candidate *cd = &out->candidate[best];
         int rc;
+        out->verdict = PST_DIAG_CAUSE;
         out->cause = cd->effect;
         out->effect_value = cd->value;
         out->effect_std_error = cd->std_error;
         out->heldout_extended_rmse_deg = cd->heldout_rmse_deg;
+        out->extended_chi2 = out->candidate_chi2[best];
+        out->extended_p = out->candidate_p[best];
         for (i = 0; i < n; i++) out->heldout_extended_deg[i] = w->pred[best + 1][i];
         if ((rc = fit_model(g, start, obs, n, opt, best, w)) != PST_OK) return rc;
         copy_params(&out->extended_params, &w->fit.params);
@@ -281,13 +394,86 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
+/* 0. The outlier rows (out->outlier) from the fits of every model on every
+ * row (fit_all: the baseline's angles in out, each candidate's in w->pred): a
+ * row is flagged only when it is an outlier to every model that could be
+ * fitted, so that a misfit one of the models explains is not taken for a
+ * gross error. The rows kept in w->kept. Returns the count flagged. */
+static unsigned flag_outliers(const pst_observation *obs, unsigned n, const int *model_ok,
+                              pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    unsigned i, k = 0, count = 0;
+    int c;
+    for (i = 0; i < n; i++) out->outlier[i] = 1;
+    for (c = -1; c < NC; c++) {
+        const pst_real *fitted = c < 0 ? out->baseline_fitted_deg : w->pred[c + 1];
+        if (!model_ok[c + 1]) continue;
+        for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - fitted[i];
+        (void)pst_gof_outliers(obs, n, w->resid, PST_DIAG_OUTLIER_Z,
+                               n / PST_DIAG_MAX_OUTLIER_DIV, w->calib.trial_angle, w->train_index,
+                               w->calib.status, out->heldout);
+        for (i = 0; i < n; i++) out->outlier[i] &= out->heldout[i];
+    }
+    for (i = 0; i < n; i++) {
+        out->heldout[i] = 0;
+        count += (unsigned)out->outlier[i];
+        if (!out->outlier[i]) w->kept[k++] = obs[i];
+    }
+    out->n_outliers = (int)count;
+    return count;
+}
+
+/* A solved angle, or the solver's range end where it was not reached. */
+static pst_real reached(pst_real a, int st)
+{
+    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
+    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
+    return a;
+}
+
+/* The per-row arrays, computed on the kept rows, back in the rows' order;
+ * an outlier row gets the baseline's and the extended model's angles. */
+static int expand_rows(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                       const pst_diagnose_options *opt, pst_diagnose_work *w,
+                       pst_diagnose_result *out)
+{
+    pst_calibrate_work *cw = &w->calib;
+    unsigned i, k = n - (unsigned)out->n_outliers;
+    int rc;
+    rc = pst_effects_predict(&out->baseline_params, g, NULL, opt->side, obs, n, &cw->capsule,
+                             cw->trial_angle, cw->status);
+    if (rc != PST_OK) return rc;
+    for (i = 0; i < n; i++) cw->trial_angle[i] = reached(cw->trial_angle[i], cw->status[i]);
+    rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs, n,
+                             &cw->capsule, cw->angle, cw->status);
+    if (rc != PST_OK) return rc;
+    for (i = n; i-- > 0;) { /* backwards: the kept index k never passes i */
+        if (!out->outlier[i]) {
+            k--;
+            out->baseline_fitted_deg[i] = out->baseline_fitted_deg[k];
+            out->extended_fitted_deg[i] = out->extended_fitted_deg[k];
+            out->heldout_baseline_deg[i] = out->heldout_baseline_deg[k];
+            out->heldout_extended_deg[i] = out->heldout_extended_deg[k];
+            out->heldout[i] = out->heldout[k];
+            continue;
+        }
+        out->baseline_fitted_deg[i] = out->heldout_baseline_deg[i] = cw->trial_angle[i];
+        out->extended_fitted_deg[i] = out->heldout_extended_deg[i] =
+            reached(cw->angle[i], cw->status[i]);
+        out->heldout[i] = 0;
+    }
+    return PST_OK;
+}
+
 int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
                  const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                  pst_diagnose_work *w, pst_diagnose_result *res)
 {
     pst_diagnose_options defaults;
     pst_diagnose_result *out;
+    const pst_observation *use = obs;
     int model_ok[NC + 1], rc;
+    unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
     if (opt == NULL) {
         memset(&defaults, 0, sizeof defaults);
@@ -299,10 +485,21 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     memset(w->pred, 0, sizeof w->pred);
     out->n_obs = (int)n;
     if ((rc = fit_all(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
-    if ((rc = heldout_summary(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
-    rc = decide(g, start, obs, n, opt, best_candidate(out, model_ok), w, out);
+    n_out = flag_outliers(obs, n, model_ok, w, out);
+    nk = n - n_out;
+    if (n_out > 0) { /* everything again on the rows kept */
+        use = w->kept;
+        memset(out->candidate, 0, sizeof out->candidate);
+        if (nk <= (unsigned)PST_CALIB_PARAMS) return PST_E_ARG;
+        if ((rc = fit_all(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
+    }
+    if ((rc = heldout_summary(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
+    goodness(use, nk, opt, model_ok, w, out);
+    rc = decide(g, start, use, nk, opt, best_candidate(out, model_ok), w, out);
     if (rc != PST_OK) return rc;
-    if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion))
+    if (n_out > 0 && (rc = expand_rows(g, obs, n, opt, w, out)) != PST_OK) return rc;
+    if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion) ||
+        !pst_is_finite(out->baseline_chi2) || !pst_is_finite(out->baseline_p))
         return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);
     return PST_OK;

@@ -39,6 +39,7 @@ PST_CALIB_FIT_MAX = 14
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
 PST_MAP_FLEXIONS = 16
 PST_DIAG_CANDIDATES = 4
+PST_DIAG_CELLS = 40
 PST_MAP_ADDUCTIONS = 5
 PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
 PST_LINER_DUAL_MOBILITY = 2
@@ -192,11 +193,20 @@ def make_types(real):
          ("extended_effects", t["pst_effects"])] +
         [(n, real * NO) for n in ("baseline_fitted_deg", "extended_fitted_deg",
                                   "heldout_baseline_deg", "heldout_extended_deg")] +
-        [("heldout", C.c_int * NO)])
+        [("heldout", C.c_int * NO)] +
+        [(n, C.c_int) for n in ("verdict", "noise_source", "closest", "n_outliers", "n_cells",
+                                "worst_cell")] +
+        [(n, real) for n in ("noise_deg", "noise_dof", "noise_std_error_deg", "baseline_chi2",
+                             "baseline_chi2_dof", "baseline_p", "extended_chi2", "extended_p")] +
+        [("candidate_chi2", real * PST_DIAG_CANDIDATES), ("candidate_p", real * PST_DIAG_CANDIDATES)] +
+        [(n, C.c_int * PST_DIAG_CELLS) for n in ("cell_dof", "cell_n", "cell_sense")] +
+        [(n, real * PST_DIAG_CELLS) for n in ("cell_flexion_deg", "cell_mean_deg", "cell_z")] +
+        [("outlier", C.c_int * NO)])
     t["pst_diagnose_work"] = s("pst_diagnose_work", [
         ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
-        ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"])])
+        ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"]),
+        ("kept", t["pst_observation"] * NO), ("resid", real * NO)])
     return t
 
 
