@@ -1,6 +1,10 @@
-/* cmd_diagnose.c - `pst diagnose FILE [--format text|json] [--svg FILE]`:
+/* cmd_diagnose.c - `pst diagnose FILE [--noise DEG] [--format text|json] [--svg FILE]`:
  * baseline calibration, residuals, the extensions of pst_effects.h compared by
- * BIC and held-out prediction (pst_diagnose.h), the named cause and the gain. */
+ * BIC and held-out prediction (pst_diagnose.h), the goodness of fit against
+ * the measurement noise, outlier rows, the verdict (adequate, a named cause,
+ * or unexplained with the residual's shape) and the gain.
+ * The noise: --noise, else a "# noise_deg=D" line of the file (read here and
+ * blanked before the measured-file reader sees the file), else estimated. */
 #include "cmd_diagnose.h"
 
 #include <math.h>
@@ -82,6 +86,7 @@ static void summarise(const pst_real *fitted, unsigned n, summary *s)
     for (i = 0; i < n; i++) {
         double r = (double)obs[i].angle_deg - (double)fitted[i];
         int dd = obs[i].dof;
+        if (result.outlier[i]) continue; /* reported on their own */
         int f = index_of(s->flex, &s->nflex, MAXF, (double)obs[i].flexion_deg);
         int t = index_of(s->torque, &s->ntorque, MAXT, (double)obs[i].torque_Nm);
         grp_add(&s->dof[dd], r);
@@ -153,8 +158,16 @@ static void reading(FILE *out, const summary *s, const pst_diagnose_result *r)
                          "its position, is wrong",
                     a, b);
     }
-    fprintf(out, ". %s: %s", r->cause == PST_EFFECT_NONE ? "Verdict" : "Cause",
-            cause_text(r->cause));
+    if (r->verdict == PST_DIAG_ADEQUATE)
+        fprintf(out, ". Verdict: adequate, the base model fits within the noise (p = %.3g)",
+                (double)r->baseline_p);
+    else if (r->verdict == PST_DIAG_UNEXPLAINED)
+        fprintf(out, ". Verdict: unexplained, no candidate fits within the noise (closest %s, "
+                     "p = %.3g): the model is wrong in a way it cannot name",
+                pst_effect_name(r->closest),
+                r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
+    else
+        fprintf(out, ". Cause: %s", cause_text(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " (BIC %.1f below the baseline; held-out RMSE %.2f -> %.2f deg)",
                 (double)(r->baseline_criterion - r->candidate[r->cause - 1].criterion),
@@ -166,6 +179,71 @@ static const char *split_text(const pst_diagnose_result *r)
 {
     return r->split == 0 ? "leave one interior flexion out (fit on the other flexions, predict it)"
                          : "two folds, observations of even and odd index";
+}
+
+static const char *noise_text(int source)
+{
+    switch (source) {
+    case PST_CALIB_NOISE_GIVEN: return "given";
+    case PST_CALIB_NOISE_ESTIMATED: return "estimated";
+    case PST_CALIB_NOISE_FLOORED: return "floored";
+    default: return "assumed";
+    }
+}
+
+static const char *verdict_name(int v)
+{
+    return v == PST_DIAG_CAUSE ? "cause" : (v == PST_DIAG_UNEXPLAINED ? "unexplained" : "adequate");
+}
+
+static const char *sense_text(int sense)
+{
+    return sense > 0 ? "model too stiff" : (sense < 0 ? "model too lax" : "within noise");
+}
+
+static void print_noise(FILE *out, const pst_diagnose_result *r)
+{
+    fprintf(out, "\nnoise: %.3f deg (%s", (double)r->noise_deg, noise_text(r->noise_source));
+    if (r->noise_source == PST_CALIB_NOISE_ESTIMATED)
+        fprintf(out, " from the roughness of the residuals along torque, +- %.3f deg, %.0f dof",
+                (double)r->noise_std_error_deg, (double)r->noise_dof);
+    fprintf(out, "); test: %s, level %g\n",
+            r->noise_source == PST_CALIB_NOISE_ESTIMATED ? "F of (RSS / dof) / noise^2"
+                                                           : "chi2 = RSS / noise^2",
+            (double)PST_DIAG_ALPHA);
+    fprintf(out, "baseline: chi2 %.1f on %.0f dof, p = %.3g (%s)\n", (double)r->baseline_chi2,
+            (double)r->baseline_chi2_dof, (double)r->baseline_p,
+            r->baseline_p >= PST_DIAG_ALPHA ? "within the noise" : "rejected");
+}
+
+/* The baseline residual by dof x flexion, as pst_diagnose reports it. */
+static void print_cells(FILE *out, const pst_diagnose_result *r)
+{
+    int k;
+    fprintf(out, "\nresidual structure (baseline, measured - model; z = mean / (noise / sqrt n)):\n");
+    for (k = 0; k < r->n_cells; k++)
+        fprintf(out, "  %-3s %5g deg: %+7.2f deg  z %+7.1f  %-15s%s\n",
+                pst_dof_name((pst_dof)r->cell_dof[k]), (double)r->cell_flexion_deg[k],
+                (double)r->cell_mean_deg[k], (double)r->cell_z[k], sense_text(r->cell_sense[k]),
+                k == r->worst_cell ? "  <- largest" : "");
+}
+
+static void print_outliers(FILE *out, const pst_diagnose_result *r)
+{
+    int i;
+    if (r->n_outliers == 0) {
+        fprintf(out, "\noutliers: none flagged\n");
+        return;
+    }
+    fprintf(out, "\noutliers: %d rows flagged (off their curve by more than %g robust SDs for "
+                 "every model; left out of every fit):\n",
+            r->n_outliers, (double)PST_DIAG_OUTLIER_Z);
+    for (i = 0; i < r->n_obs; i++)
+        if (r->outlier[i])
+            fprintf(out, "  line %lu: %s %g deg flexion, %g N*m: measured %.2f, baseline %.2f deg\n",
+                    measured.row[i].line, pst_dof_name((pst_dof)obs[i].dof),
+                    (double)obs[i].flexion_deg, (double)obs[i].torque_Nm,
+                    (double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i]);
 }
 
 static void print_text(FILE *out, const char *path, const summary *s, const pst_diagnose_result *r,
@@ -202,33 +280,44 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
                         grp_mean(&s->by_torque[d][t]), grp_rms(&s->by_torque[d][t]));
         fprintf(out, "\n");
     }
+    print_noise(out, r);
+    print_outliers(out, r);
     fprintf(out, "\n");
     reading(out, s, r);
     fprintf(out, "\ncandidates (one parameter each; held-out split: %s, %d folds, %d points):\n",
             split_text(r), r->folds, r->heldout_points);
-    fprintf(out, "  %-17s %9s %9s %10s %12s %10s\n", "name", "RMSE", "BIC", "dBIC", "held-out",
-                 "estimate");
-    fprintf(out, "  %-17s %9.3f %9.1f %10s %12.3f\n", "none (baseline)",
+    fprintf(out, "  %-17s %9s %9s %10s %12s %9s %9s  %s\n", "name", "RMSE", "BIC", "dBIC",
+            "held-out", "chi2", "p", "estimate");
+    fprintf(out, "  %-17s %9.3f %9.1f %10s %12.3f %9.1f %9.2g\n", "none (baseline)",
             (double)r->baseline_rmse_deg, (double)r->baseline_criterion, "",
-            (double)r->heldout_baseline_rmse_deg);
+            (double)r->heldout_baseline_rmse_deg, (double)r->baseline_chi2,
+            (double)r->baseline_p);
     for (c = 0; c < PST_DIAG_CANDIDATES; c++) {
         const pst_diag_candidate *cd = &r->candidate[c];
         if (cd->status != PST_OK) {
             fprintf(out, "  %-17s failed: %s\n", pst_effect_name(cd->effect), pst_strerror(cd->status));
             continue;
         }
-        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12.3f %10.4g +- %.2g %s\n",
+        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12.3f %9.1f %9.2g  %.4g +- %.2g %s\n",
                 pst_effect_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
                 (double)(cd->criterion - r->baseline_criterion), (double)cd->heldout_rmse_deg,
-                (double)cd->value, (double)cd->std_error, pst_effect_unit(cd->effect));
+                (double)r->candidate_chi2[c], (double)r->candidate_p[c], (double)cd->value,
+                (double)cd->std_error, pst_effect_unit(cd->effect));
     }
+    fprintf(out, "\nverdict: %s", verdict_name(r->verdict));
+    if (r->verdict == PST_DIAG_UNEXPLAINED)
+        fprintf(out, " (no model fits within the noise; closest: %s, chi2 %.1f, p = %.3g)",
+                pst_effect_name(r->closest),
+                r->closest > 0 ? (double)r->candidate_chi2[r->closest - 1] : 0.0,
+                r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
     fprintf(out, "\ncause: %s", pst_effect_name(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " = %.4g +- %.2g %s", (double)r->effect_value, (double)r->effect_std_error,
                 pst_effect_unit(r->cause));
-    fprintf(out, "\n  rule: lowest BIC, more than %g below the baseline, and held-out RMSE at least "
-                 "%g%% below the baseline's\n",
-            (double)PST_DIAG_BIC_MARGIN, 100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN);
+    fprintf(out, "\n  rule: lowest BIC, more than %g below the baseline, held-out RMSE at least "
+                 "%g%% below the baseline's, and its fit within the noise (p >= %g)\n",
+            (double)PST_DIAG_BIC_MARGIN, 100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN,
+            (double)PST_DIAG_ALPHA);
     fprintf(out, "extended fit: RMSE %.3f deg (baseline %.3f); held-out %.3f deg (baseline %.3f), "
                  "gain %.1f%%\n",
             (double)r->extended_rmse_deg, (double)r->baseline_rmse_deg,
@@ -237,16 +326,63 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
                 ? 100.0 * (1.0 - (double)r->heldout_extended_rmse_deg /
                                      (double)r->heldout_baseline_rmse_deg)
                 : 0.0);
+    if (r->verdict != PST_DIAG_ADEQUATE || r->baseline_p < PST_DIAG_ALPHA) print_cells(out, r);
 }
 
 static void json_str(FILE *out, const char *s) { fprintf(out, "\"%s\"", s); }
+
+/* goodness of fit, the closest candidate and the outlier rows */
+static void print_json_fit(FILE *out, const pst_diagnose_result *r)
+{
+    int i, k = 0;
+    fprintf(out, "  \"noise\": {\"deg\": %.6g, \"source\": \"%s\", \"dof\": %.6g, \"stderr\": %.6g},\n",
+            (double)r->noise_deg, noise_text(r->noise_source), (double)r->noise_dof,
+            (double)r->noise_std_error_deg);
+    fprintf(out, "  \"test\": \"%s\",\n  \"alpha\": %g,\n",
+            r->noise_source == PST_CALIB_NOISE_ESTIMATED ? "F" : "chi2", (double)PST_DIAG_ALPHA);
+    fprintf(out, "  \"baseline_chi2\": %.6g,\n  \"baseline_chi2_dof\": %.6g,\n  \"baseline_p\": %.6g,\n",
+            (double)r->baseline_chi2, (double)r->baseline_chi2_dof, (double)r->baseline_p);
+    fprintf(out, "  \"extended_chi2\": %.6g,\n  \"extended_p\": %.6g,\n", (double)r->extended_chi2,
+            (double)r->extended_p);
+    fprintf(out, "  \"closest\": {\"name\": \"%s\", \"chi2\": %.6g, \"p\": %.6g},\n",
+            pst_effect_name(r->closest),
+            r->closest > 0 ? (double)r->candidate_chi2[r->closest - 1] : 0.0,
+            r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
+    fprintf(out, "  \"outliers\": [");
+    for (i = 0; i < r->n_obs; i++)
+        if (r->outlier[i])
+            fprintf(out, "%s\n    {\"row\": %d, \"line\": %lu, \"dof\": \"%s\", \"flexion_deg\": %g, "
+                         "\"torque_Nm\": %g, \"angle_deg\": %.6g, \"baseline_deg\": %.6g}",
+                    k++ ? "," : "", i, measured.row[i].line, pst_dof_name((pst_dof)obs[i].dof),
+                    (double)obs[i].flexion_deg, (double)obs[i].torque_Nm,
+                    (double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i]);
+    fprintf(out, "%s],\n", k ? "\n  " : "");
+}
+
+/* the residual structure: baseline residual per dof x flexion against the noise */
+static void print_json_cells(FILE *out, const pst_diagnose_result *r)
+{
+    int k;
+    fprintf(out, "  \"structure\": [");
+    for (k = 0; k < r->n_cells; k++)
+        fprintf(out, "%s\n    {\"dof\": \"%s\", \"flexion_deg\": %g, \"n\": %d, \"mean_deg\": %.4f, "
+                     "\"z\": %.3f, \"sense\": \"%s\", \"largest\": %s}",
+                k ? "," : "", pst_dof_name((pst_dof)r->cell_dof[k]),
+                (double)r->cell_flexion_deg[k], r->cell_n[k], (double)r->cell_mean_deg[k],
+                (double)r->cell_z[k],
+                r->cell_sense[k] > 0 ? "too_stiff" : (r->cell_sense[k] < 0 ? "too_lax" : "within_noise"),
+                k == r->worst_cell ? "true" : "false");
+    fprintf(out, "\n  ]\n");
+}
 
 static void print_json(FILE *out, const char *path, const summary *s, const pst_diagnose_result *r,
                        int seed_set)
 {
     int c, d, f;
     (void)path;
-    fprintf(out, "{\n  \"cause\": ");
+    fprintf(out, "{\n  \"verdict\": ");
+    json_str(out, verdict_name(r->verdict));
+    fprintf(out, ",\n  \"cause\": ");
     json_str(out, pst_effect_name(r->cause));
     fprintf(out, ",\n  \"effect_estimate\": {\"value\": %.6g, \"stderr\": %.6g},\n",
             (double)r->effect_value, (double)r->effect_std_error);
@@ -261,14 +397,17 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
             r->split == 0 ? "leave_one_interior_flexion_out" : "even_odd", r->heldout_points);
     fprintf(out, "  \"start\": \"%s\",\n  \"start_set\": %d,\n  \"n\": %d,\n",
             seed_set > 0 ? "regression" : "nominal", seed_set, r->n_obs);
+    print_json_fit(out, r);
     fprintf(out, "  \"candidates\": [");
     for (c = 0; c < PST_DIAG_CANDIDATES; c++) {
         const pst_diag_candidate *cd = &r->candidate[c];
         fprintf(out, "%s\n    {\"name\": \"%s\", \"criterion\": %.6g, \"heldout_rmse_deg\": %.6g, "
-                     "\"rmse_deg\": %.6g, \"value\": %.6g, \"stderr\": %.6g, \"ok\": %s}",
+                     "\"rmse_deg\": %.6g, \"value\": %.6g, \"stderr\": %.6g, \"chi2\": %.6g, "
+                     "\"p\": %.6g, \"ok\": %s}",
                 c ? "," : "", pst_effect_name(cd->effect), (double)cd->criterion,
                 (double)cd->heldout_rmse_deg, (double)cd->rmse_deg, (double)cd->value,
-                (double)cd->std_error, cd->status == PST_OK ? "true" : "false");
+                (double)cd->std_error, (double)r->candidate_chi2[c], (double)r->candidate_p[c],
+                cd->status == PST_OK ? "true" : "false");
     }
     fprintf(out, "\n  ],\n  \"residuals\": [");
     c = 0;
@@ -281,7 +420,9 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
                         grp_mean(&s->by_flex[d][f]), grp_rms(&s->by_flex[d][f]),
                         s->by_flex[d][f].n);
             }
-    fprintf(out, "\n  ]\n}\n");
+    fprintf(out, "\n  ],\n");
+    print_json_cells(out, r);
+    fprintf(out, "}\n");
 }
 
 /* SVG: one panel per dof; x torque, y angle; measured points, baseline (dashed)
@@ -372,9 +513,72 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
     return 0;
 }
 
+/* A "# noise_deg=D" line (blanks allowed around the key and the value):
+ * 1 with *value set, 0 for another line, -1 (message printed) for a bad value. */
+static int noise_line(const char *line, const char *path, unsigned long lineno, double *value)
+{
+    char buf[256], *key, *eq, *val;
+    size_t len = strlen(line);
+    if (line[0] != '#' || len >= sizeof buf) return 0;
+    memcpy(buf, line + 1, len);
+    buf[strcspn(buf, "\r\n")] = '\0';
+    if ((eq = strchr(buf, '=')) == NULL) return 0;
+    *eq = '\0';
+    key = cli_trim(buf);
+    if (strcmp(key, "noise_deg") != 0) return 0;
+    val = cli_trim(eq + 1);
+    if (cli_parse_double(val, value) != CLI_NUM_OK || !(*value > 0.0) || *value > 45.0) {
+        cli_error("%s:%lu: noise_deg: \"%s\" is not a number in (0, 45] degrees", path, lineno, val);
+        return -1;
+    }
+    return 1;
+}
+
+/* The measured file with its "# noise_deg=" line read here (*noise, 0 when
+ * absent) and blanked to "#" for the measured-file reader (line numbers kept). */
+static int read_measured(const char *path, msr_data *d, double *noise)
+{
+    char line[4096];
+    unsigned long lineno = 0;
+    int at_start = 1, rc, seen = 0, bad = 0;
+    FILE *in = fopen(path, "rb"), *tmp;
+    *noise = 0.0;
+    if (in == NULL) return msr_read_file(path, d); /* the reader's own message */
+    if ((tmp = tmpfile()) == NULL) {
+        fclose(in);
+        cli_error("%s: cannot make a temporary copy", path);
+        return -1;
+    }
+    while (!bad && fgets(line, sizeof line, in) != NULL) { /* bound: the file's length */
+        int got = 0;
+        size_t len = strlen(line);
+        if (at_start) {
+            lineno++;
+            got = noise_line(line, path, lineno, noise);
+            if (got < 0) bad = 1;
+            if (got > 0 && seen++) {
+                cli_error("%s:%lu: duplicate header key noise_deg", path, lineno);
+                bad = 1;
+            }
+        }
+        fputs(got > 0 ? "#\n" : line, tmp);
+        at_start = len > 0 && line[len - 1] == '\n';
+    }
+    fclose(in);
+    if (bad || ferror(tmp)) {
+        fclose(tmp);
+        return -1;
+    }
+    rewind(tmp);
+    rc = msr_read_stream(tmp, path, d);
+    fclose(tmp);
+    return rc;
+}
+
 int cmd_diagnose(int argc, char **argv)
 {
-    const char *path = NULL, *format = NULL, *svg = NULL;
+    const char *path = NULL, *format = NULL, *svg = NULL, *noise_arg = NULL;
+    double noise_file = 0.0, noise_opt = 0.0;
     pst_geometry g;
     pst_capsule_params start;
     pst_diagnose_options opt;
@@ -394,6 +598,18 @@ int cmd_diagnose(int argc, char **argv)
                 return CLI_EXIT_USAGE;
             }
             if (cli_option_value("diagnose", argc, argv, &k, "format", &format) != 0) return CLI_EXIT_USAGE;
+        } else if (strcmp(a, "--noise") == 0 || strncmp(a, "--noise=", 8) == 0) {
+            if (noise_arg != NULL) {
+                cli_error("diagnose: --noise given twice");
+                return CLI_EXIT_USAGE;
+            }
+            if (cli_option_value("diagnose", argc, argv, &k, "noise", &noise_arg) != 0)
+                return CLI_EXIT_USAGE;
+            if (cli_parse_double(noise_arg, &noise_opt) != CLI_NUM_OK || !(noise_opt > 0.0) ||
+                noise_opt > 45.0) {
+                cli_error("diagnose: --noise \"%s\": a number in (0, 45] degrees", noise_arg);
+                return CLI_EXIT_USAGE;
+            }
         } else if (strcmp(a, "--svg") == 0 || strncmp(a, "--svg=", 6) == 0) {
             if (svg != NULL) {
                 cli_error("diagnose: --svg given twice");
@@ -412,7 +628,7 @@ int cmd_diagnose(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     if (cli_parse_text_json("diagnose", format, &json) != 0) return CLI_EXIT_USAGE;
-    if (msr_read_file(path, &measured) != 0) return CLI_EXIT_DATA;
+    if (read_measured(path, &measured, &noise_file) != 0) return CLI_EXIT_DATA;
     if (measured.n > PST_CALIB_MAX_OBS || measured.n <= PST_CALIB_PARAMS) {
         cli_error("%s: %u measurements; diagnose takes %d to %d", path, measured.n,
                   PST_CALIB_PARAMS + 1, PST_CALIB_MAX_OBS);
@@ -438,6 +654,7 @@ int cmd_diagnose(int argc, char **argv)
     cli_regression_seed(obs, measured.n, pcs, &start, &seed_set);
     memset(&opt, 0, sizeof opt);
     opt.side = measured.side;
+    opt.noise_deg = (pst_real)(noise_arg != NULL ? noise_opt : noise_file); /* 0: estimated */
     rc = pst_diagnose(&g, &start, obs, measured.n, &opt, &work, &result);
     if (rc != PST_OK && seed_set > 0) { /* the regression start failed: the nominal one */
         pst_capsule_params_nominal(&start);

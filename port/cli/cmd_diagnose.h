@@ -6,11 +6,14 @@
 int cmd_diagnose(int argc, char **argv);
 
 #define CMD_DIAGNOSE_USAGE \
-    "  diagnose    FILE [--format text|json] [--svg FILE]: calibrate the base model to a\n" \
-    "              pst-measured v1 file, show its residuals (by dof, flexion, torque),\n" \
-    "              fit each extension (twist, neutral_offset, wrap_radius,\n" \
-    "              matrix_stiffness), choose by BIC and held-out prediction (leave one\n" \
-    "              interior flexion out), name the cause or none, report the gain.\n" \
+    "  diagnose    FILE [--noise DEG] [--format text|json] [--svg FILE]: calibrate the\n" \
+    "              base model to a pst-measured v1 file, show its residuals (by dof,\n" \
+    "              flexion, torque), flag outlier rows, fit each extension (twist,\n" \
+    "              neutral_offset, wrap_radius, matrix_stiffness), choose by BIC and\n" \
+    "              held-out prediction (leave one interior flexion out), test every fit\n" \
+    "              against the measurement noise (--noise, else a \"# noise_deg=D\" line\n" \
+    "              of the file, else estimated from the curves) and give the verdict:\n" \
+    "              adequate, the cause, or unexplained with the residual's shape.\n" \
     "              --svg: measured against simulated curves.\n"
 
 #endif /* PST_CLI_CMD_DIAGNOSE_H */
