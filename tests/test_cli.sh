@@ -833,6 +833,20 @@ check "diagnose: effect-free gives none" json_check "$T/out" 'd["cause"] == "non
 run_ok "diagnose text" diagnose "$T/sim1.csv"
 check "diagnose text: residuals, reading, cause" sh -c \
     'grep -q "by flexion" "$1" && grep -q "^Reading:" "$1" && grep -q "^cause: neutral_offset" "$1"' sh "$T/out"
+check "diagnose: verdicts" sh -c '"$1" diagnose "$2" --format json | python3 -c "import json,sys; d=json.load(sys.stdin); sys.exit(not (d[\"verdict\"] == \"cause\" and d[\"extended_p\"] >= d[\"alpha\"] and d[\"baseline_p\"] < d[\"alpha\"] and d[\"noise\"][\"source\"] == \"estimated\"))"' sh "$PST" "$T/sim1.csv"
+run_ok "simulate noisy effect-free data" simulate --noise 0.3 --seed 5 --dof ir,er,ad,ab
+awk -F, 'BEGIN{OFS=","} /^ab,30,2.5,/{$4=$4+10} {print}' "$T/out" >"$T/out1.csv"
+awk 'NR==2{print "# noise_deg = 0.3"} {print}' "$T/out1.csv" >"$T/noise.csv"
+grep -n "^ab,30,2.5," "$T/noise.csv" | cut -d: -f1 >"$T/lines"
+run_ok "diagnose: a file stating its noise, one gross error" diagnose "$T/noise.csv" --format json
+check "diagnose: noise_deg read, the gross error flagged by its line, adequate" json_check "$T/out" \
+    'd["noise"]["source"] == "given" and d["noise"]["deg"] == 0.3 and d["verdict"] == "adequate" and [o["line"] for o in d["outliers"]] == [int(l) for l in open("'"$T"'/lines")]'
+run_ok "diagnose --noise overrides the file" diagnose "$T/noise.csv" --noise 0.6
+check "diagnose text: given noise, outlier line, verdict" sh -c \
+    'grep -q "^noise: 0.600 deg (given)" "$1" && grep -q "^outliers: 1 rows flagged" "$1" && grep -q "^verdict: adequate" "$1"' sh "$T/out"
+awk 'NR==2{print "# noise_deg=-1"} {print}' "$T/out1.csv" >"$T/badnoise.csv"
+expect_fail 1 "diagnose: bad noise_deg" "noise_deg" diagnose "$T/badnoise.csv"
+expect_fail 2 "diagnose: bad --noise" "--noise" diagnose "$T/sim1.csv" --noise 0
 expect_fail 2 "diagnose: no file" "FILE is required" diagnose
 expect_fail 2 "diagnose: bad format" "--format" diagnose "$T/sim1.csv" --format csv
 expect_fail 1 "diagnose: missing file" "cannot open" diagnose "$T/nonexistent.csv"
