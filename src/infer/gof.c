@@ -62,7 +62,9 @@ pst_real pst_gof_chi2_p(pst_real chi2, pst_real nu)
 /* Continued fraction of the incomplete beta (modified Lentz). */
 static pst_real beta_cf(pst_real a, pst_real b, pst_real x)
 {
-    pst_real qab = a + b, qap = a + PST_R(1.0), qam = a - PST_R(1.0), c = PST_R(1.0);
+    pst_real qab = a + b, qap = a + PST_R(1.0), qam = a - PST_R(1.0);
+    /* cppcheck-suppress variableScope ; c carries from one iteration to the next */
+    pst_real c = PST_R(1.0);
     pst_real d = PST_R(1.0) - qab * x / qap, h;
     int m;
     if (PST_M(fabs)(d) < GOF_TINY) d = GOF_TINY;
