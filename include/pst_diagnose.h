@@ -7,7 +7,10 @@
  *  2. Each candidate extension, PST_DIAG_CANDIDATES of them (twist,
  *     neutral_offset, wrap_radius, matrix_stiffness): the same fit with that
  *     one parameter added (pst_calibrate_options.fit_effect), from *start and
- *     the effect at 0.
+ *     the effect at 0. The twist, when its fit misses by more than
+ *     PST_DIAG_RESTART_FACTOR x the noise (step 6's, from the baseline), is
+ *     fitted again from the start twist +- PST_DIAG_TWIST_RESTART_DEG; the best
+ *     start is kept for its held-out fits too.
  *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12 or 13).
  *  4. Held-out prediction, leave one interior flexion out: for each flexion
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
@@ -65,6 +68,8 @@ extern "C" {
 #define PST_DIAG_MIN_NOISE_POINTS 8u      /* interior points to estimate the noise */
 #define PST_DIAG_CELL_Z PST_R(3.0)        /* |z| of a cell that counts as a miss */
 #define PST_DIAG_CELLS 40                 /* dof x flexion cells reported, at most */
+#define PST_DIAG_RESTART_FACTOR PST_R(1.5) /* twist fit worse than this x noise: restarts */
+#define PST_DIAG_TWIST_RESTART_DEG PST_R(20.0) /* the restarts' start twists, +- */
 
 /* The verdict of pst_diagnose. */
 typedef enum pst_diag_verdict {
@@ -144,7 +149,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 95912 bytes double, 50220 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 95920 bytes double, 50224 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -153,7 +158,8 @@ typedef struct pst_diagnose_work {
     pst_real pred[PST_DIAG_CANDIDATES + 1][PST_CALIB_MAX_OBS];
     pst_diagnose_result staged;
     pst_observation kept[PST_CALIB_MAX_OBS];   /* the rows not flagged as outliers */
-    pst_real resid[PST_CALIB_MAX_OBS];         /* measured - model of the first baseline */
+    pst_real resid[PST_CALIB_MAX_OBS];         /* measured - model of the model tested */
+    pst_real twist_shift_deg;                  /* start twist of the twist candidate, + start's */
 } pst_diagnose_work;
 
 /*

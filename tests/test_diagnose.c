@@ -283,7 +283,7 @@ int main(void)
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 4 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 95912u : 50220u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 95920u : 50224u));
         CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8552u : 5192u));
     }
     return check_report("test_diagnose");

@@ -59,7 +59,13 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
                      int c, pst_diagnose_work *w)
 {
     pst_calibrate_options co;
+    pst_capsule_params shifted;
     unsigned bad = 0;
+    if (c >= 0 && candidate_effect[c] == PST_EFFECT_TWIST && w->twist_shift_deg != PST_R(0.0)) {
+        shifted = *start; /* the twist's start of twist_restarts */
+        shifted.twist_deg += w->twist_shift_deg;
+        start = &shifted;
+    }
     memset(&co, 0, sizeof co);
     co.side = opt->side;
     co.max_iterations = opt->max_iterations;
@@ -160,6 +166,53 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
+/* Candidate c's fields from its fit in w->fit (on obs, n). */
+static void record_candidate(int c, const pst_observation *obs, unsigned n,
+                             const pst_capsule_params *start, pst_diagnose_work *w,
+                             pst_diagnose_result *out)
+{
+    pst_diag_candidate *cd = &out->candidate[c];
+    unsigned i;
+    for (i = 0; i < n; i++) w->pred[c + 1][i] = w->fit.fitted_deg[i]; /* for the outliers */
+    cd->rmse_deg = w->fit.rmse_deg;
+    cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
+    if (candidate_effect[c] == PST_EFFECT_TWIST) {
+        cd->value = w->fit.params.twist_deg - start->twist_deg;
+        cd->std_error = w->fit.std_error[2 * PST_SECTORS];
+    } else {
+        cd->value = w->fit.effect_value;
+        cd->std_error = w->fit.effect_std_error;
+    }
+}
+
+/* The twist's fit can stop in a local minimum (a twist 25-30 deg off, with
+ * ad-abduction measured). When it misses by more than
+ * PST_DIAG_RESTART_FACTOR x the noise (given, or the baseline curves'
+ * roughness), it is fitted again from the start twist +- PST_DIAG_TWIST_RESTART_DEG
+ * and the best of the starts kept (w->twist_shift_deg: every later fit of the
+ * twist starts there). */
+static void twist_restarts(const pst_geometry *g, const pst_capsule_params *start,
+                           const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                           int c, pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real noise = opt->noise_deg, dof, best = out->candidate[c].rmse_deg, shift = PST_R(0.0);
+    int k;
+    if (!(noise > PST_R(0.0))) {
+        unsigned i;
+        for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
+        if (pst_gof_noise(obs, n, w->resid, NULL, &noise, &dof) < PST_DIAG_MIN_NOISE_POINTS) return;
+    }
+    if (!(best > PST_DIAG_RESTART_FACTOR * noise)) return;
+    for (k = 0; k < 2; k++) {
+        w->twist_shift_deg = k == 0 ? PST_DIAG_TWIST_RESTART_DEG : -PST_DIAG_TWIST_RESTART_DEG;
+        if (fit_model(g, start, obs, n, opt, c, w) != PST_OK || !(w->fit.rmse_deg < best)) continue;
+        best = w->fit.rmse_deg;
+        shift = w->twist_shift_deg;
+        record_candidate(c, obs, n, start, w, out);
+    }
+    w->twist_shift_deg = shift;
+}
+
 /* 1-3. The baseline and each extension on all data; model_ok[c + 1]: the
  * extension c could be fitted. */
 static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
@@ -168,6 +221,7 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
 {
     unsigned i;
     int c, rc;
+    w->twist_shift_deg = PST_R(0.0);
     if ((rc = fit_model(g, start, obs, n, opt, -1, w)) != PST_OK) return rc;
     copy_params(&out->baseline_params, &w->fit.params);
     out->baseline_rmse_deg = w->fit.rmse_deg;
@@ -180,16 +234,8 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
-        for (i = 0; i < n; i++) w->pred[c + 1][i] = w->fit.fitted_deg[i]; /* for the outliers */
-        cd->rmse_deg = w->fit.rmse_deg;
-        cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
-        if (candidate_effect[c] == PST_EFFECT_TWIST) {
-            cd->value = w->fit.params.twist_deg - start->twist_deg;
-            cd->std_error = w->fit.std_error[2 * PST_SECTORS];
-        } else {
-            cd->value = w->fit.effect_value;
-            cd->std_error = w->fit.effect_std_error;
-        }
+        record_candidate(c, obs, n, start, w, out);
+        if (candidate_effect[c] == PST_EFFECT_TWIST) twist_restarts(g, start, obs, n, opt, c, w, out);
     }
     return PST_OK;
 }
@@ -438,7 +484,7 @@ static int expand_rows(const pst_geometry *g, const pst_observation *obs, unsign
                        pst_diagnose_result *out)
 {
     pst_calibrate_work *cw = &w->calib;
-    unsigned i, k = n - (unsigned)out->n_outliers;
+    unsigned i, j, k = n - (unsigned)out->n_outliers;
     int rc;
     rc = pst_effects_predict(&out->baseline_params, g, NULL, opt->side, obs, n, &cw->capsule,
                              cw->trial_angle, cw->status);
@@ -447,7 +493,8 @@ static int expand_rows(const pst_geometry *g, const pst_observation *obs, unsign
     rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs, n,
                              &cw->capsule, cw->angle, cw->status);
     if (rc != PST_OK) return rc;
-    for (i = n; i-- > 0;) { /* backwards: the kept index k never passes i */
+    for (j = 0; j < n; j++) { /* backwards: the kept index k never passes i */
+        i = n - 1u - j;
         if (!out->outlier[i]) {
             k--;
             out->baseline_fitted_deg[i] = out->baseline_fitted_deg[k];

@@ -206,7 +206,7 @@ def make_types(real):
         ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
         ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"]),
-        ("kept", t["pst_observation"] * NO), ("resid", real * NO)])
+        ("kept", t["pst_observation"] * NO), ("resid", real * NO), ("twist_shift_deg", real)])
     return t
 
 
