@@ -29,7 +29,7 @@ B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c src/*/*.c)
 LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
-TABLE_SRC := tables/shape_modes.c tables/regression.c
+TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
@@ -133,6 +133,8 @@ tables:
 	build/double/tools/gen_shape --synthetic --out tables/shape_modes.c
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_regression
 	build/double/tools/gen_regression --out tables/regression.c
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee
+	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv >tables/knee_anchor.c
 
 demo: $(CLI)
 	./$(CLI) demo

@@ -19,6 +19,7 @@
 #include "pst_diagnose.h"
 #include "pst_implant.h"
 #include "pst_envelope.h"
+#include "pst_knee.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 

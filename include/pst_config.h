@@ -188,6 +188,15 @@ typedef double pst_real;
                                     * uses 32); each costs pst_regression_set +116 / +60 B, pst_prediction +4 B */
 #endif
 
+/* ---- knee (pst_knee.h) ----------------------------------------------------- */
+
+/* Ligament bundles one pst_knee holds (the anchor knee has 89). Each costs
+ * pst_knee +136 / +72 B (one pst_fibre) and pst_knee_state +8 / +4 B (its
+ * tension), and one fibre of work per equilibrium evaluation. */
+#ifndef PST_KNEE_MAX_BUNDLES
+#define PST_KNEE_MAX_BUNDLES 96    /* 1..4096 (pst_bundle_eval's bound); >= 89 to load the anchor knee */
+#endif
+
 /* ---- consistency checks (after the user's file and the defaults) ---------- */
 
 #if PST_WRAP_FIXED_WORK != 0 && PST_WRAP_FIXED_WORK != 1
@@ -253,6 +262,10 @@ typedef double pst_real;
 /* The compiled-in regression tables (tables/regression.c): set 1 uses 32 metrics. */
 #if PST_PREDICT_MAX_METRICS < 32
 #error "PST_PREDICT_MAX_METRICS must be at least 32 (the metrics of the shipped training set 1)"
+#endif
+
+#if PST_KNEE_MAX_BUNDLES < 1 || PST_KNEE_MAX_BUNDLES > 4096
+#error "PST_KNEE_MAX_BUNDLES must be in 1..4096"
 #endif
 
 /* Mark fallible functions so ignoring their status is a warning. */

@@ -1,0 +1,232 @@
+/* solve.c - the knee at a pose (pst_knee_eval) and its quasi-static
+ * equilibrium (pst_knee_solve): damped Newton on the five free coordinates,
+ * forward-difference Jacobian, backtracking on the scaled residual. */
+#include <string.h>
+
+#include "core/lu.h"
+#include "knee/knee.h"
+
+#if defined(PST_REAL_FLOAT)
+#define FD_STEP PST_R(1e-3) /* rad or mm */
+#define FD_CENTRAL 1        /* central differences: float's rounding needs the larger step */
+#else
+#define FD_STEP PST_R(1e-6)
+#define FD_CENTRAL 0
+#endif
+#define STEP_ROT_MAX PST_R(0.1)    /* rad per Newton step */
+#define STEP_TR_MAX PST_R(3.0)     /* mm per Newton step */
+#define BACKTRACKS 10              /* step halvings per iteration */
+#define ARM PST_R(25.0)            /* mm: torque / ARM is weighed against force in the step control */
+#define DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
+#define DISLOCATED_TR PST_R(50.0)  /* mm */
+#define START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
+
+static int loads_ok(const pst_knee_loads *l)
+{
+    if (!pst_is_finite(l->compression) || !pst_is_finite(l->vv) || !pst_is_finite(l->ie) ||
+        !pst_is_finite(l->ap) || !pst_is_finite(l->ml))
+        return PST_E_NONFINITE;
+    if (PST_M(fabs)(l->compression) > PST_KNEE_FORCE_MAX || PST_M(fabs)(l->ap) > PST_KNEE_FORCE_MAX ||
+        PST_M(fabs)(l->ml) > PST_KNEE_FORCE_MAX || PST_M(fabs)(l->vv) > PST_KNEE_TORQUE_MAX ||
+        PST_M(fabs)(l->ie) > PST_KNEE_TORQUE_MAX)
+        return PST_E_RANGE;
+    return PST_OK;
+}
+
+static void to_internal(int side, const pst_knee_coords *c, const pst_knee_loads *l, pst_real q[5],
+                        pst_knee_iload *il)
+{
+    pst_real s = (pst_real)side;
+    if (c != NULL) {
+        q[0] = s * c->vv * PST_DEG;
+        q[1] = s * c->ie * PST_DEG;
+        q[2] = c->ap;
+        q[3] = c->si;
+        q[4] = s * c->ml;
+    }
+    il->compression = l->compression;
+    il->vv = s * l->vv * PST_R(1000.0);
+    il->ie = s * l->ie * PST_R(1000.0);
+    il->ap = l->ap;
+    il->ml = s * l->ml;
+}
+
+/* q and the internal residual into the caller's coordinates and units. */
+static void to_public(int side, pst_real phi, const pst_real q[5], const pst_real r[5], pst_knee_state *st)
+{
+    pst_real s = (pst_real)side;
+    st->coords.flexion = phi / PST_DEG;
+    st->coords.vv = s * q[0] / PST_DEG;
+    st->coords.ie = s * q[1] / PST_DEG;
+    st->coords.ap = q[2];
+    st->coords.si = q[3];
+    st->coords.ml = s * q[4];
+    st->residual[0] = s * r[0] / PST_R(1000.0);
+    st->residual[1] = s * r[1] / PST_R(1000.0);
+    st->residual[2] = r[2];
+    st->residual[3] = r[3];
+    st->residual[4] = s * r[4];
+}
+
+int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst_knee_loads *loads,
+                  pst_knee_state *out)
+{
+    pst_rigid pose;
+    pst_knee_state st;
+    pst_knee_iload il;
+    pst_real q[5], r[5];
+    int rc;
+    if (knee == NULL || coords == NULL || loads == NULL || out == NULL) return PST_E_NULL;
+    if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
+    if ((rc = loads_ok(loads)) != PST_OK) return rc;
+    if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+        return PST_E_ARG;
+    memset(&st, 0, sizeof st);
+    to_internal(knee->side, coords, loads, q, &il);
+    if ((rc = pst_knee_residual(knee, coords->flexion * PST_DEG, q, &il, r, &st)) != PST_OK) return rc;
+    to_public(knee->side, coords->flexion * PST_DEG, q, r, &st);
+    *out = st;
+    return PST_OK;
+}
+
+static pst_real scaled_norm2(const pst_real r[5])
+{
+    pst_real a = r[0] / ARM, b = r[1] / ARM;
+    return a * a + b * b + r[2] * r[2] + r[3] * r[3] + r[4] * r[4];
+}
+
+static int balanced(const pst_real r[5])
+{
+    return PST_M(fabs)(r[0]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
+           PST_M(fabs)(r[1]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
+           PST_M(fabs)(r[2]) <= PST_KNEE_TOL_FORCE && PST_M(fabs)(r[3]) <= PST_KNEE_TOL_FORCE &&
+           PST_M(fabs)(r[4]) <= PST_KNEE_TOL_FORCE;
+}
+
+/* Default start: vv = ie = ap = ml = 0 and the superior translation at which
+ * the later of the two condyles touches its dish, plus START_OVERLAP (so that
+ * both carry load and the Jacobian is regular). */
+static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
+{
+    pst_real rot[9], best = -PST_KNEE_COORD_MAX;
+    int c;
+    pst_knee_rotation(phi, PST_R(0.0), PST_R(0.0), rot);
+    for (c = 0; c < 2; c++) {
+        const pst_knee_compartment *m = &knee->implant.compartment[c];
+        pst_real w[3], g = m->insert_radius - m->femur_radius, h2, ty;
+        pst_mat_vec(rot, m->insert_centre, w);
+        w[0] -= m->femur_centre[0];
+        w[1] -= m->femur_centre[1];
+        w[2] -= m->femur_centre[2];
+        h2 = g * g - w[0] * w[0] - w[2] * w[2];
+        ty = -w[1] + (h2 > PST_R(0.0) ? PST_M(sqrt)(h2) : PST_R(0.0));
+        if (ty > best) best = ty;
+    }
+    q[0] = q[1] = q[2] = q[4] = PST_R(0.0);
+    q[3] = best + START_OVERLAP;
+}
+
+/* The Newton step at q (residual r): solve J dq = -r, J by forward
+ * differences (5 evaluations); a singular J gets a small diagonal shift once.
+ * Then scaled so no rotation exceeds STEP_ROT_MAX and no translation STEP_TR_MAX. */
+static int newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
+                       const pst_knee_iload *il, pst_real dq[5])
+{
+    pst_real jac[25], keep[25], rh[5], qh[5], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
+    int i, j, rc;
+    for (j = 0; j < 5; j++) {
+        memcpy(qh, q, sizeof qh);
+        qh[j] += FD_STEP;
+        if ((rc = pst_knee_residual(knee, phi, qh, il, rh, NULL)) != PST_OK) return rc;
+#if FD_CENTRAL
+        {
+            pst_real rl[5];
+            qh[j] = q[j] - FD_STEP;
+            if ((rc = pst_knee_residual(knee, phi, qh, il, rl, NULL)) != PST_OK) return rc;
+            for (i = 0; i < 5; i++) jac[5 * i + j] = (rh[i] - rl[i]) / (PST_R(2.0) * FD_STEP);
+        }
+#else
+        for (i = 0; i < 5; i++) jac[5 * i + j] = (rh[i] - r[i]) / FD_STEP;
+#endif
+    }
+    for (i = 0; i < 5; i++) {
+        rhs[i] = -r[i];
+        if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
+    }
+    memcpy(keep, jac, sizeof keep);
+    if (pst_lu_solve(jac, 5, 5, rhs, dq) != 0) {
+        for (i = 0; i < 5; i++) keep[6 * i] += PST_R(1e-6) * big + PST_REAL_EPS;
+        if (pst_lu_solve(keep, 5, 5, rhs, dq) != 0) return PST_E_NUMERIC;
+    }
+    for (j = 0; j < 5; j++) {
+        pst_real lim = j < 2 ? STEP_ROT_MAX : STEP_TR_MAX;
+        if (!pst_is_finite(dq[j])) return PST_E_NUMERIC;
+        if (PST_M(fabs)(dq[j]) * scale > lim) scale = lim / PST_M(fabs)(dq[j]);
+    }
+    for (j = 0; j < 5; j++) dq[j] *= scale;
+    return PST_OK;
+}
+
+/* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
+ * residual; the last one tried when none does. q and r updated. */
+static int line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
+                       pst_real q[5], pst_real r[5])
+{
+    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = scaled_norm2(r);
+    int k, j, rc;
+    for (k = 0; k < BACKTRACKS; k++, lam *= PST_R(0.5)) {
+        for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
+        if ((rc = pst_knee_residual(knee, phi, qt, il, rt, NULL)) != PST_OK) return rc;
+        if (scaled_norm2(rt) < n0) break;
+    }
+    memcpy(q, qt, sizeof qt);
+    memcpy(r, rt, sizeof rt);
+    return PST_OK;
+}
+
+static int dislocated(const pst_real q[5], const pst_real q0[5])
+{
+    return PST_M(fabs)(q[0]) > DISLOCATED_ROT || PST_M(fabs)(q[1]) > DISLOCATED_ROT ||
+           PST_M(fabs)(q[2] - q0[2]) > DISLOCATED_TR || PST_M(fabs)(q[3] - q0[3]) > DISLOCATED_TR ||
+           PST_M(fabs)(q[4] - q0[4]) > DISLOCATED_TR;
+}
+
+int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
+                   const pst_knee_coords *start, pst_knee_state *out)
+{
+    pst_knee_coords c0;
+    pst_knee_iload il;
+    pst_knee_state st;
+    pst_real q[5], q0[5], r[5], dq[5], phi;
+    int it, rc, ok = 0;
+    if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
+    if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
+    if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
+    if ((rc = loads_ok(loads)) != PST_OK) return rc;
+    if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+        return PST_E_ARG;
+    phi = flexion * PST_DEG;
+    if (start != NULL) {
+        pst_rigid pose;
+        c0 = *start;
+        c0.flexion = flexion;
+        if ((rc = pst_knee_pose(knee->side, &c0, &pose)) != PST_OK) return rc;
+    }
+    to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
+    if (start == NULL) default_start(knee, phi, q);
+    memcpy(q0, q, sizeof q0);
+    if ((rc = pst_knee_residual(knee, phi, q, &il, r, NULL)) != PST_OK) return rc;
+    for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
+        if ((ok = balanced(r)) != 0 || dislocated(q, q0)) break;
+        if ((rc = newton_step(knee, phi, q, r, &il, dq)) != PST_OK) break;
+        if ((rc = line_search(knee, phi, &il, dq, q, r)) != PST_OK) break;
+    }
+    if (ok == 0) ok = balanced(r);
+    memset(&st, 0, sizeof st);
+    if (pst_knee_residual(knee, phi, q, &il, r, &st) != PST_OK) return PST_E_UNREACHED;
+    to_public(knee->side, phi, q, r, &st);
+    st.iterations = it;
+    st.converged = ok;
+    *out = st;
+    return ok != 0 ? PST_OK : PST_E_UNREACHED;
+}
