@@ -8,7 +8,9 @@
 /* Contact of one compartment, femoral frame: a sphere (centre cf, radius rf)
  * in a dish (centre ci = R ci_T + t, radius ri). Overlap d = |ci - cf| + rf - ri;
  * force foundation * d^2 on the tibia along -n, n = (ci - cf) / |ci - cf|, its
- * line of action through both centres. */
+ * line of action through both centres. A dish centre below the condyle's
+ * (along the tibial axis) is no contact; its overlap is reported as
+ * -(|d| + 1) mm. */
 static void contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst_real force[3],
                          pst_real moment[3], pst_knee_state *st)
 {
@@ -24,6 +26,10 @@ static void contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst
     } else {
         n[0] = PST_R(0.0); n[1] = PST_R(1.0); n[2] = PST_R(0.0);
     }
+    /* the dish is the part of its sphere below the centre: contact only with
+     * the dish centre above the condyle's along the tibial axis (column 1 of R) */
+    if (n[0] * pose->rotation[1] + n[1] * pose->rotation[4] + n[2] * pose->rotation[7] <= PST_R(0.0))
+        d = -PST_M(fabs)(d) - PST_R(1.0);
     if (d > PST_R(0.0)) f = knee->foundation[c] * d * d;
     for (j = 0; j < 3; j++) force[j] = -f * n[j];
     pst_cross3(m->femur_centre, force, moment);
