@@ -62,7 +62,7 @@ typedef enum pst_knee_structure {
 #define PST_KNEE_FORCE_MAX PST_R(1e4)       /* N, |any external force| */
 #define PST_KNEE_TORQUE_MAX PST_R(1e3)      /* N*m, |any external torque| */
 
-/* One bundle. sizeof = 9 * sizeof(pst_real) + sizeof(int) (80 / 40 B). */
+/* One bundle. sizeof = 8 * sizeof(pst_real) + sizeof(int), padded (72 / 36 B). */
 typedef struct pst_knee_bundle {
     int structure;            /* pst_knee_structure */
     pst_real femur[3];        /* mm, femoral attachment, femoral frame */
@@ -95,7 +95,7 @@ typedef struct pst_knee_implant {
  * Caller-owned; fill with pst_knee_init / pst_knee_add_bundle /
  * pst_knee_set_implant, or pst_knee_anchor.
  * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_fibre) + sizeof(pst_knee_implant)
- *          + 2 * sizeof(pst_real) + 2 * sizeof(int) (13216 / 7000 B by default). */
+ *          + 2 * sizeof(pst_real) + 2 * sizeof(int) (13232 / 7004 B by default). */
 typedef struct pst_knee {
     pst_fibre fibre[PST_KNEE_MAX_BUNDLES];
     pst_knee_implant implant;
@@ -122,7 +122,7 @@ typedef struct pst_knee_loads {
 } pst_knee_loads;
 
 /* Everything at one pose. sizeof = (PST_KNEE_MAX_BUNDLES + 31) * sizeof(pst_real)
- * + 2 * sizeof(int) (1032 / 516 B by default). */
+ * + 2 * sizeof(int) (1024 / 516 B by default). */
 typedef struct pst_knee_state {
     pst_knee_coords coords;                     /* the pose */
     pst_real tension[PST_KNEE_MAX_BUNDLES];     /* N per bundle */

@@ -39,7 +39,9 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_OPTIONS) == sizeof(pst_diagnose_options));
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_RESULT) == sizeof(pst_diagnose_result));
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_WORK) == sizeof(pst_diagnose_work));
-    CHECK(PST_ABI_DIAGNOSE_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE) == sizeof(pst_knee));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_STATE) == sizeof(pst_knee_state));
+    CHECK(PST_ABI_KNEE_STATE + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -50,7 +50,7 @@ static void contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst
 static void load_eval(const pst_real rot[9], pst_real phi, const pst_knee_iload *l, pst_real force[3],
                       pst_real moment[3])
 {
-    pst_real floating[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)}; /* Rz(-phi) x */
+    const pst_real floating[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)}; /* Rz(-phi) x */
     int j;
     for (j = 0; j < 3; j++) {
         /* tibial axes are the columns of rot */
@@ -75,11 +75,11 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     pst_rigid pose;
     pst_bundle_load lig = {{0, 0, 0}, {0, 0, 0}, 0};
     pst_real f[3], m[3], cf[3], cm[3], mt[3], wa[3], wr[3];
-    int c, j, rc;
+    int c, j;
     pst_knee_rotation(phi, q[0], q[1], pose.rotation);
     for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
     if (knee->n_bundles > 0) {
-        rc = pst_bundle_eval(knee->fibre, knee->n_bundles, &pose, &lig, st != NULL ? st->tension : NULL);
+        int rc = pst_bundle_eval(knee->fibre, knee->n_bundles, &pose, &lig, st != NULL ? st->tension : NULL);
         if (rc != PST_OK) return rc;
     }
     load_eval(pose.rotation, phi, load, f, m);

@@ -62,10 +62,12 @@ static int compartment_ok(const pst_knee_compartment *c)
 int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
 {
     pst_real nu, k;
-    int c, rc;
+    int c;
     if (knee == NULL || imp == NULL) return PST_E_NULL;
-    for (c = 0; c < 2; c++)
-        if ((rc = compartment_ok(&imp->compartment[c])) != PST_OK) return rc;
+    for (c = 0; c < 2; c++) {
+        int rc = compartment_ok(&imp->compartment[c]);
+        if (rc != PST_OK) return rc;
+    }
     if (!pst_is_finite(imp->modulus) || !pst_is_finite(imp->poisson) || !pst_is_finite(imp->thickness))
         return PST_E_NONFINITE;
     if (!(imp->modulus > PST_R(0.0)) || imp->modulus > PST_R(1e6) || !(imp->poisson >= PST_R(0.0)) ||
@@ -124,7 +126,7 @@ void pst_knee_rotation(pst_real phi, pst_real a, pst_real r, pst_real m[9])
     pst_real cf = PST_M(cos)(phi), sf = -PST_M(sin)(phi); /* Rz(-phi) */
     pst_real ca = PST_M(cos)(a), sa = PST_M(sin)(a), cr = PST_M(cos)(r), sr = PST_M(sin)(r);
     /* Rx(a) Ry(r) */
-    pst_real xy[9] = {cr, PST_R(0.0), sr, sa * sr, ca, -sa * cr, -ca * sr, sa, ca * cr};
+    const pst_real xy[9] = {cr, PST_R(0.0), sr, sa * sr, ca, -sa * cr, -ca * sr, sa, ca * cr};
     int j;
     for (j = 0; j < 3; j++) {
         m[j] = cf * xy[j] - sf * xy[3 + j];
@@ -156,10 +158,12 @@ int pst_knee_pose(int side, const pst_knee_coords *q, pst_rigid *out)
 
 int pst_knee_conformity(const pst_knee_implant *imp, pst_real ratio[2])
 {
-    int c, rc;
+    int c;
     if (imp == NULL || ratio == NULL) return PST_E_NULL;
-    for (c = 0; c < 2; c++)
-        if ((rc = compartment_ok(&imp->compartment[c])) != PST_OK) return rc;
+    for (c = 0; c < 2; c++) {
+        int rc = compartment_ok(&imp->compartment[c]);
+        if (rc != PST_OK) return rc;
+    }
     for (c = 0; c < 2; c++)
         ratio[c] = imp->compartment[c].femur_radius / imp->compartment[c].insert_radius;
     return PST_OK;

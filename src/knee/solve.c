@@ -173,8 +173,9 @@ static int line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload 
                        pst_real q[5], pst_real r[5])
 {
     pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = scaled_norm2(r);
-    int k, j, rc;
+    int k, j;
     for (k = 0; k < BACKTRACKS; k++, lam *= PST_R(0.5)) {
+        int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
         if ((rc = pst_knee_residual(knee, phi, qt, il, rt, NULL)) != PST_OK) return rc;
         if (scaled_norm2(rt) < n0) break;
@@ -218,8 +219,8 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if ((rc = pst_knee_residual(knee, phi, q, &il, r, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = balanced(r)) != 0 || dislocated(q, q0)) break;
-        if ((rc = newton_step(knee, phi, q, r, &il, dq)) != PST_OK) break;
-        if ((rc = line_search(knee, phi, &il, dq, q, r)) != PST_OK) break;
+        if (newton_step(knee, phi, q, r, &il, dq) != PST_OK) break;
+        if (line_search(knee, phi, &il, dq, q, r) != PST_OK) break;
     }
     if (ok == 0) ok = balanced(r);
     memset(&st, 0, sizeof st);

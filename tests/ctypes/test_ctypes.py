@@ -42,6 +42,8 @@ PST_DIAG_CANDIDATES = 4
 PST_MAP_ADDUCTIONS = 5
 PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
 PST_LINER_DUAL_MOBILITY = 2
+PST_KNEE_MAX_BUNDLES = 96
+PST_KNEE_STRUCTURES = 10
 # the probe's shape-model scores (tests/integration/probe.c, probe_scores)
 PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
 PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_ARG, PST_E_UNSUPPORTED = 0, -1, -3, -4, -10
@@ -197,6 +199,27 @@ def make_types(real):
         ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
         ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"])])
+    # pst_knee.h
+    t["pst_knee_bundle"] = s("pst_knee_bundle", [("structure", C.c_int), ("femur", real * 3),
+                                                 ("tibia", real * 3), ("stiffness", real),
+                                                 ("slack_length", real)])
+    t["pst_knee_compartment"] = s("pst_knee_compartment", [
+        ("femur_centre", real * 3), ("femur_radius", real), ("insert_centre", real * 3),
+        ("insert_radius", real)])
+    t["pst_knee_implant"] = s("pst_knee_implant", [("compartment", t["pst_knee_compartment"] * 2)] +
+                              [(n, real) for n in ("modulus", "poisson", "thickness")])
+    t["pst_knee"] = s("pst_knee", [("fibre", t["pst_fibre"] * PST_KNEE_MAX_BUNDLES),
+                                   ("implant", t["pst_knee_implant"]), ("foundation", real * 2),
+                                   ("n_bundles", C.c_uint), ("side", C.c_int)])
+    t["pst_knee_coords"] = s("pst_knee_coords", [(n, real) for n in (
+        "flexion", "vv", "ie", "ap", "si", "ml")])
+    t["pst_knee_loads"] = s("pst_knee_loads", [(n, real) for n in (
+        "compression", "vv", "ie", "ap", "ml")])
+    t["pst_knee_state"] = s("pst_knee_state", [
+        ("coords", t["pst_knee_coords"]), ("tension", real * PST_KNEE_MAX_BUNDLES),
+        ("structure_force", real * PST_KNEE_STRUCTURES), ("contact_force", real * 2),
+        ("contact_centre", (real * 3) * 2), ("overlap", real * 2), ("residual", real * 5),
+        ("iterations", C.c_int), ("converged", C.c_int)])
     return t
 
 
@@ -209,7 +232,8 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_impingement", "pst_path_torque", "pst_manoeuvre_result", "pst_map_dir",
              "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
              "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
-             "pst_diagnose_work"]
+             "pst_diagnose_work", "pst_knee_bundle", "pst_knee_compartment", "pst_knee_implant",
+             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state"]
 
 
 def PROTOTYPES(t, real):
