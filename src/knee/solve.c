@@ -103,27 +103,23 @@ static int balanced(const pst_real r[5])
            PST_M(fabs)(r[4]) <= PST_KNEE_TOL_FORCE;
 }
 
-/* Default start: vv = ie = ap = ml = 0 and the superior translation at which
- * the later of the two condyles touches its dish, plus START_OVERLAP (so that
- * both carry load and the Jacobian is regular). */
+/* Default start: vv = ie = 0 and the translation that puts each dish centre,
+ * on average over the two compartments, at g - START_OVERLAP (g = insert minus
+ * condyle radius) above its condyle centre along the tibial axis: both
+ * condyles about START_OVERLAP into their dishes, so that both carry load and
+ * the Jacobian is regular. */
 static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 {
-    pst_real rot[9], best = -PST_KNEE_COORD_MAX;
-    int c;
+    pst_real rot[9];
+    int c, j;
     pst_knee_rotation(phi, PST_R(0.0), PST_R(0.0), rot);
+    q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
-        pst_real w[3], g = m->insert_radius - m->femur_radius, h2, ty;
+        pst_real w[3], g = m->insert_radius - m->femur_radius - START_OVERLAP;
         pst_mat_vec(rot, m->insert_centre, w);
-        w[0] -= m->femur_centre[0];
-        w[1] -= m->femur_centre[1];
-        w[2] -= m->femur_centre[2];
-        h2 = g * g - w[0] * w[0] - w[2] * w[2];
-        ty = -w[1] + (h2 > PST_R(0.0) ? PST_M(sqrt)(h2) : PST_R(0.0));
-        if (ty > best) best = ty;
+        for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (m->femur_centre[j] + g * rot[3 * j + 1] - w[j]);
     }
-    q[0] = q[1] = q[2] = q[4] = PST_R(0.0);
-    q[3] = best + START_OVERLAP;
 }
 
 /* The Newton step at q (residual r): solve J dq = -r, J by forward
