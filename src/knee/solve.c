@@ -104,7 +104,7 @@ static int balanced(const pst_real r[5])
 }
 
 /* Default start: vv = ie = 0 and the translation that puts each dish centre,
- * on average over the two compartments, at g - START_OVERLAP (g = insert minus
+ * on average over the two compartments, at g + START_OVERLAP (g = insert minus
  * condyle radius) above its condyle centre along the tibial axis: both
  * condyles about START_OVERLAP into their dishes, so that both carry load and
  * the Jacobian is regular. */
@@ -116,7 +116,7 @@ static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
-        pst_real w[3], g = m->insert_radius - m->femur_radius - START_OVERLAP;
+        pst_real w[3], g = m->insert_radius - m->femur_radius + START_OVERLAP;
         pst_mat_vec(rot, m->insert_centre, w);
         for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (m->femur_centre[j] + g * rot[3 * j + 1] - w[j]);
     }
