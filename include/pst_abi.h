@@ -83,8 +83,9 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE = 39,              /* pst_knee */
     PST_ABI_KNEE_COORDS = 40,       /* pst_knee_coords */
     PST_ABI_KNEE_LOADS = 41,        /* pst_knee_loads */
-    PST_ABI_KNEE_STATE = 42         /* pst_knee_state */
-    /* next: 43 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_KNEE_STATE = 42,        /* pst_knee_state */
+    PST_ABI_KNEE_LAXITY = 43        /* pst_knee_laxity */
+    /* next: 44 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -103,10 +104,11 @@ typedef enum pst_abi_kind {
             sizeof(pst_whatif_work), sizeof(pst_effects), sizeof(pst_diag_candidate),        \
             sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work), \
             sizeof(pst_knee_bundle), sizeof(pst_knee_compartment), sizeof(pst_knee_implant),     \
-            sizeof(pst_knee), sizeof(pst_knee_coords), sizeof(pst_knee_loads), sizeof(pst_knee_state) \
+            sizeof(pst_knee), sizeof(pst_knee_coords), sizeof(pst_knee_loads), sizeof(pst_knee_state), \
+            sizeof(pst_knee_laxity) \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 43
+#define PST_ABI_SIZES_COUNT 44
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -199,6 +199,35 @@ PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coo
 PST_NODISCARD int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
                                  const pst_knee_coords *start, pst_knee_state *out);
 
+/* ---- the laxity protocol (Chapter 6) ----------------------------------------
+ * VV: torques -5..+5 N*m in 1 N*m steps at 0, 30, 60, 90 degrees of flexion;
+ * AP: forces -50..+50 N in 10 N steps at 0, 30, 60 degrees; both under 200 N
+ * of compression, the other loads zero. Each flexion starts from the unloaded
+ * balance and steps outwards, each solve from the previous pose. Fixed, not
+ * options. */
+#define PST_KNEE_VV_FLEXIONS 4
+#define PST_KNEE_AP_FLEXIONS 3
+#define PST_KNEE_LAXITY_STEPS 11
+#define PST_KNEE_LAXITY_COMPRESSION PST_R(200.0) /* N */
+
+/* The knee laxity metric set: 77 values. vv_deg[f][i] is the VV angle at
+ * flexion 30 f degrees and torque (i - 5) N*m; ap_mm[f][i] the AP translation
+ * at flexion 30 f and force 10 (i - 5) N; index 5 is the unloaded balance.
+ * ok[f][i] = 1 where the solve converged (VV rows 0..3, then AP rows 4..6);
+ * a value whose solve failed is its last iterate. failed counts them.
+ * sizeof = 77 * sizeof(pst_real) + 78 * sizeof(int) (928 / 620 B). */
+typedef struct pst_knee_laxity {
+    pst_real vv_deg[PST_KNEE_VV_FLEXIONS][PST_KNEE_LAXITY_STEPS];
+    pst_real ap_mm[PST_KNEE_AP_FLEXIONS][PST_KNEE_LAXITY_STEPS];
+    int ok[PST_KNEE_VV_FLEXIONS + PST_KNEE_AP_FLEXIONS][PST_KNEE_LAXITY_STEPS];
+    int failed;
+} pst_knee_laxity;
+
+/* Run the protocol (77 equilibrium solves). Returns PST_OK when every solve
+ * converged, PST_E_UNREACHED when some did not (out filled, failed > 0);
+ * errors of pst_knee_solve otherwise. */
+PST_NODISCARD int pst_knee_laxity_eval(const pst_knee *knee, pst_knee_laxity *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -41,7 +41,8 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_WORK) == sizeof(pst_diagnose_work));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE) == sizeof(pst_knee));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_STATE) == sizeof(pst_knee_state));
-    CHECK(PST_ABI_KNEE_STATE + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_LAXITY) == sizeof(pst_knee_laxity));
+    CHECK(PST_ABI_KNEE_LAXITY + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -284,6 +284,31 @@ static void test_errors(void)
     CHECK_RC(pst_knee_conformity(NULL, NULL), PST_E_NULL);
 }
 
+/* The protocol on the anchor knee: every solve converges, each curve rises
+ * with its load, index 5 is the unloaded balance and every point balances. */
+static void test_laxity(void)
+{
+    static pst_knee_laxity lx;
+    pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
+    pst_knee_state st;
+    int f, i;
+    CHECK_RC(pst_knee_anchor(&knee_a), PST_OK);
+    CHECK_RC(pst_knee_laxity_eval(&knee_a, &lx), PST_OK);
+    CHECK(lx.failed == 0);
+    for (f = 0; f < PST_KNEE_VV_FLEXIONS; f++)
+        for (i = 1; i < PST_KNEE_LAXITY_STEPS; i++) CHECK(lx.vv_deg[f][i] > lx.vv_deg[f][i - 1]);
+    for (f = 0; f < PST_KNEE_AP_FLEXIONS; f++)
+        for (i = 1; i < PST_KNEE_LAXITY_STEPS; i++) CHECK(lx.ap_mm[f][i] > lx.ap_mm[f][i - 1]);
+    CHECK_RC(pst_knee_solve(&knee_a, 30, &l, NULL, &st), PST_OK);
+    CHECK_NEAR(lx.vv_deg[1][5], st.coords.vv, 10 * MIRROR);
+    CHECK_NEAR(lx.ap_mm[1][5], st.coords.ap, 10 * MIRROR);
+    l.vv = 3; /* a point of the curve is a balanced pose under its load */
+    st.coords.vv = lx.vv_deg[2][8];
+    CHECK_RC(pst_knee_solve(&knee_a, 60, &l, NULL, &st), PST_OK);
+    CHECK_NEAR(st.coords.vv, lx.vv_deg[2][8], 10 * MIRROR);
+    CHECK_RC(pst_knee_laxity_eval(NULL, &lx), PST_E_NULL);
+}
+
 int main(void)
 {
     test_pose();
@@ -293,5 +318,6 @@ int main(void)
     test_anchor();
     test_mirror();
     test_errors();
+    test_laxity();
     return check_report("test_knee");
 }

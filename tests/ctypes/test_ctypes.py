@@ -220,6 +220,8 @@ def make_types(real):
         ("structure_force", real * PST_KNEE_STRUCTURES), ("contact_force", real * 2),
         ("contact_centre", (real * 3) * 2), ("overlap", real * 2), ("residual", real * 5),
         ("iterations", C.c_int), ("converged", C.c_int)])
+    t["pst_knee_laxity"] = s("pst_knee_laxity", [("vv_deg", (real * 11) * 4), ("ap_mm", (real * 11) * 3),
+                                                 ("ok", (C.c_int * 11) * 7), ("failed", C.c_int)])
     return t
 
 
@@ -233,7 +235,7 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
              "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
              "pst_diagnose_work", "pst_knee_bundle", "pst_knee_compartment", "pst_knee_implant",
-             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state"]
+             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity"]
 
 
 def PROTOTYPES(t, real):
