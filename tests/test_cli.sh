@@ -851,6 +851,21 @@ expect_fail 2 "calibrate --effect: unknown" "--effect must be" calibrate --measu
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
 # ============================================ simulate / diagnose end ====
 
+# ----------------------------------------------------------------- knee ----
+run_ok "knee laxity" knee laxity
+cp "$T/out" "$T/knee.csv"
+check "knee laxity: header and 77 rows, all ok" sh -c \
+    'head -n 1 "$1" | grep -qx "test,flexion_deg,load,value,status" && [ "$(tail -n +2 "$1" | grep -c ",ok$")" -eq 77 ]' sh "$T/knee.csv"
+check "knee laxity: each VV and AP curve rises with its load" awk -F, \
+    'NR > 1 { k = $1 "," $2; if ((k in last) && $4 + 0 <= last[k]) bad = 1; last[k] = $4 + 0 } END { exit bad }' "$T/knee.csv"
+run_ok "knee laxity --side left" knee laxity --side left
+check "knee laxity: the left knee (mirror image) gives the same clinical values" awk -F, \
+    'NR == FNR { v[FNR] = $4; next } { d = $4 - v[FNR]; if (d < 0) d = -d; if (FNR > 1 && d > 1e-6) bad = 1 } END { exit bad }' "$T/knee.csv" "$T/out"
+run_ok "knee laxity --format json" knee laxity --format json
+check "knee laxity JSON: 77 metrics, none failed" json_check "$T/out" 'len(d["metrics"]) == 77 and d["failed"] == 0'
+expect_fail 2 "knee: no subcommand" "expected a subcommand" knee
+expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
+
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then
     "$PST" laxity >/dev/full 2>"$T/err"

@@ -17,6 +17,7 @@
 #include "cli.h"
 #include "cmd_calibrate.h"
 #include "cmd_envelope.h"
+#include "cmd_knee.h"
 #include "cmd_diagnose.h"
 #include "cmd_simulate.h"
 #include "demo.h"
@@ -114,6 +115,8 @@ static void usage(FILE *out)
             (double)PST_WRAP_DIAMETER_MAX);
     fputs("\ndislocation envelope commands:\n", out);
     envelope_usage(out);
+    fputs("\nknee commands:\n", out);
+    knee_usage(out);
 }
 
 /* ------------------------------------------------------------- options ---- */
@@ -608,6 +611,8 @@ int main(int argc, char **argv)
         rc = cmd_whatif(argc - 2, argv + 2);
     } else if (strcmp(cmd, "implant") == 0) {
         rc = cmd_implant(argc - 2, argv + 2);
+    } else if (strcmp(cmd, "knee") == 0) {
+        rc = cmd_knee(argc - 2, argv + 2);
     } else if (strcmp(cmd, "simulate") == 0) {
         rc = cmd_simulate(argc - 2, argv + 2);
     } else if (strcmp(cmd, "diagnose") == 0) {

@@ -1,0 +1,10 @@
+/* cmd_knee.h - `pst knee` (the reduced total knee, pst_knee.h). */
+#ifndef PST_CLI_CMD_KNEE_H
+#define PST_CLI_CMD_KNEE_H
+
+#include <stdio.h>
+
+int cmd_knee(int argc, char **argv);
+void knee_usage(FILE *out);
+
+#endif /* PST_CLI_CMD_KNEE_H */
