@@ -1,0 +1,55 @@
+/*
+ * bench_knee.c - cost of the knee: one equilibrium solve of the anchor knee
+ * (pst_knee_solve, 200 N compression, VV torque -5..5 N*m, flexion 0..90 deg)
+ * and the laxity metric set (pst_knee_laxity_eval, 77 solves), wall-clock us
+ * on this machine and, under callgrind (benchmarks/instructions.sh),
+ * instructions per call over the cases (worst/best ratio). Reported figures,
+ * not pass/fail tests.
+ */
+#include <stdio.h>
+#include "pst.h"
+#include "bench_util.h"
+
+static pst_knee knee;
+static volatile double sink;
+
+int main(void)
+{
+    pst_knee_state st;
+    pst_knee_laxity lx;
+    pst_knee_loads l = {200, 0, 0, 0, 0};
+    int f, t, r, reps = 200, solves = 0, iters = 0, maxit = 0;
+    double t0, t1;
+    if (pst_knee_anchor(&knee) != PST_OK) return 1;
+    if (RUNNING_ON_VALGRIND) reps = 1;
+    t0 = bench_now_ns();
+    for (r = 0; r < reps; r++)
+        for (f = 0; f <= 90; f += 10)
+            for (t = -5; t <= 5; t++) {
+                l.vv = (pst_real)t;
+                CALLGRIND_ZERO_STATS;
+                if (pst_knee_solve(&knee, (pst_real)f, &l, NULL, &st) != PST_OK) return 1;
+                CALLGRIND_DUMP_STATS_AT("solve");
+                sink += (double)st.coords.vv;
+                solves++;
+                iters += st.iterations;
+                if (st.iterations > maxit) maxit = st.iterations;
+            }
+    t1 = bench_now_ns();
+    printf("knee solve (%s): %.1f us per solve over %d solves (flexion 0..90, VV -5..5 N*m, 200 N); "
+           "Newton iterations mean %.1f, max %d\n",
+           PST_REAL_NAME, (t1 - t0) / solves / 1e3, solves, (double)iters / solves, maxit);
+    reps = RUNNING_ON_VALGRIND ? 1 : 20;
+    t0 = bench_now_ns();
+    for (r = 0; r < reps; r++) {
+        CALLGRIND_ZERO_STATS;
+        if (pst_knee_laxity_eval(&knee, &lx) != PST_OK) return 1;
+        CALLGRIND_DUMP_STATS_AT("laxity");
+        sink += (double)lx.vv_deg[0][0];
+    }
+    t1 = bench_now_ns();
+    printf("knee laxity metric set (%s): %.2f ms per set (77 solves)\n", PST_REAL_NAME, (t1 - t0) / reps / 1e6);
+    printf("sizeof(pst_knee) %lu B, sizeof(pst_knee_state) %lu B\n", (unsigned long)sizeof(pst_knee),
+           (unsigned long)sizeof(pst_knee_state));
+    return 0;
+}
