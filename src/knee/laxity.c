@@ -9,19 +9,18 @@
 static int laxity_row(const pst_knee *knee, pst_real flexion, int vv_row, pst_real step, pst_real *value,
                       int *ok, int *failed)
 {
-    pst_knee_state st, neutral;
+    pst_knee_state st;
+    pst_knee_coords neutral;
     pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
-    int k, rc = pst_knee_solve(knee, flexion, &l, NULL, &neutral);
+    int k, rc = pst_knee_solve(knee, flexion, &l, NULL, &st);
     if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
+    neutral = st.coords;
     for (k = 0; k < PST_KNEE_LAXITY_STEPS; k++) { /* bound: 11 */
         /* k = 0: unloaded; 1..5: +1..+5 steps; 6..10: -1..-5 steps */
         int i = k == 0 ? 5 : (k <= 5 ? 5 + k : 10 - k);
         pst_real load = step * (pst_real)(i - 5);
-        if (k == 0) {
-            st = neutral;
-        } else {
-            const pst_knee_coords *from = (k == 1 || k == 6) ? &neutral.coords : &st.coords;
-            pst_knee_coords start = *from;
+        if (k > 0) {
+            pst_knee_coords start = (k == 1 || k == 6) ? neutral : st.coords;
             if (vv_row) l.vv = load; else l.ap = load;
             rc = pst_knee_solve(knee, flexion, &l, &start, &st);
             if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
