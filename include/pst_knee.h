@@ -135,8 +135,9 @@ typedef struct pst_knee_state {
     int converged;                              /* 1 when |residual| is within the tolerance */
 } pst_knee_state;
 
-/* Newton iterations of pst_knee_solve (each 6 evaluations of every bundle
- * and both compartments), and the balance it stops at. Fixed, not options. */
+/* Newton iterations of pst_knee_solve (each a Jacobian and one or more
+ * residual evaluations of every bundle and both compartments), and the balance
+ * it stops at. Fixed, not options. */
 #define PST_KNEE_NEWTON_ITER 80
 #if defined(PST_REAL_FLOAT)
 #define PST_KNEE_TOL_FORCE PST_R(0.1)   /* N: float rounds the contact overlap to ~1e-5 mm */
@@ -188,7 +189,7 @@ PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coo
                                 const pst_knee_loads *loads, pst_knee_state *out);
 
 /* The pose at the given flexion where ligaments, contact and loads balance:
- * damped Newton on the 5 free coordinates with a forward-difference Jacobian,
+ * damped Newton on the 5 free coordinates with the analytic Jacobian,
  * at most PST_KNEE_NEWTON_ITER iterations, from `start` (its flexion is
  * ignored; NULL: the condyles touching the insert at vv = ie = ap = ml = 0).
  * Returns PST_OK with out->converged = 1, or PST_E_UNREACHED (out holds the

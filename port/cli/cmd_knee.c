@@ -40,15 +40,15 @@ static void row(FILE *out, cli_format format, int first, const char *test, int f
 
 static void write_laxity(FILE *out, cli_format format, pst_side side, const pst_knee_laxity *lx)
 {
-    int f, i, first = 1;
+    int f, i;
     if (format == CLI_CSV)
         fputs("test,flexion_deg,load,value,status\n", out);
     else
         fprintf(out, "{\n  \"side\": \"%s\",\n  \"compression_N\": %g,\n  \"failed\": %d,\n  \"metrics\": [\n",
                 cli_side_name(side), (double)PST_KNEE_LAXITY_COMPRESSION, lx->failed);
     for (f = 0; f < PST_KNEE_VV_FLEXIONS; f++)
-        for (i = 0; i < PST_KNEE_LAXITY_STEPS; i++, first = 0)
-            row(out, format, first, "vv", 30 * f, (double)(i - 5), lx->vv_deg[f][i], lx->ok[f][i]);
+        for (i = 0; i < PST_KNEE_LAXITY_STEPS; i++)
+            row(out, format, f == 0 && i == 0, "vv", 30 * f, (double)(i - 5), lx->vv_deg[f][i], lx->ok[f][i]);
     for (f = 0; f < PST_KNEE_AP_FLEXIONS; f++)
         for (i = 0; i < PST_KNEE_LAXITY_STEPS; i++)
             row(out, format, 0, "ap", 30 * f, 10.0 * (i - 5), lx->ap_mm[f][i],

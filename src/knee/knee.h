@@ -30,4 +30,9 @@ PST_INTERNAL int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst
                                    const pst_knee_iload *load, pst_real res[PST_KNEE_DOF],
                                    pst_knee_state *st);
 
+/* d res / d q (row-major 5 x 5, res as pst_knee_residual) in closed form
+ * (jacobian.c). The contact's on/off switch is not differentiated. */
+PST_INTERNAL void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                                    const pst_knee_iload *load, pst_real jac[25]);
+
 #endif /* PST_KNEE_INTERNAL_H */

@@ -1,18 +1,11 @@
 /* solve.c - the knee at a pose (pst_knee_eval) and its quasi-static
  * equilibrium (pst_knee_solve): damped Newton on the five free coordinates,
- * forward-difference Jacobian, backtracking on the scaled residual. */
+ * analytic Jacobian (jacobian.c), backtracking on the scaled residual. */
 #include <string.h>
 
 #include "core/lu.h"
 #include "knee/knee.h"
 
-#if defined(PST_REAL_FLOAT)
-#define FD_STEP PST_R(1e-3) /* rad or mm */
-#define FD_CENTRAL 1        /* central differences: float's rounding needs the larger step */
-#else
-#define FD_STEP PST_R(1e-6)
-#define FD_CENTRAL 0
-#endif
 #define STEP_ROT_MAX PST_R(0.1)    /* rad per Newton step */
 #define STEP_TR_MAX PST_R(3.0)     /* mm per Newton step */
 #define BACKTRACKS 10              /* step halvings per iteration */
@@ -122,29 +115,15 @@ static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
     }
 }
 
-/* The Newton step at q (residual r): solve J dq = -r, J by forward
- * differences (5 evaluations); a singular J gets a small diagonal shift once.
- * Then scaled so no rotation exceeds STEP_ROT_MAX and no translation STEP_TR_MAX. */
+/* The Newton step at q (residual r): solve J dq = -r with the analytic J
+ * (jacobian.c); a singular J gets a small diagonal shift once. Then scaled so
+ * no rotation exceeds STEP_ROT_MAX and no translation STEP_TR_MAX. */
 static int newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
                        const pst_knee_iload *il, pst_real dq[5])
 {
-    pst_real jac[25], keep[25], rh[5], qh[5], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
-    int i, j, rc;
-    for (j = 0; j < 5; j++) {
-        memcpy(qh, q, sizeof qh);
-        qh[j] += FD_STEP;
-        if ((rc = pst_knee_residual(knee, phi, qh, il, rh, NULL)) != PST_OK) return rc;
-#if FD_CENTRAL
-        {
-            pst_real rl[5];
-            qh[j] = q[j] - FD_STEP;
-            if ((rc = pst_knee_residual(knee, phi, qh, il, rl, NULL)) != PST_OK) return rc;
-            for (i = 0; i < 5; i++) jac[5 * i + j] = (rh[i] - rl[i]) / (PST_R(2.0) * FD_STEP);
-        }
-#else
-        for (i = 0; i < 5; i++) jac[5 * i + j] = (rh[i] - r[i]) / FD_STEP;
-#endif
-    }
+    pst_real jac[25], keep[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
+    int i, j;
+    pst_knee_jacobian(knee, phi, q, il, jac);
     for (i = 0; i < 5; i++) {
         rhs[i] = -r[i];
         if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
