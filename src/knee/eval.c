@@ -11,7 +11,7 @@
  * line of action through both centres. A dish centre below the condyle's
  * (along the tibial axis) is no contact; its overlap is reported as
  * -(|d| + 1) mm. */
-static void contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst_real force[3],
+static void knee_contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst_real force[3],
                          pst_real moment[3], pst_knee_state *st)
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
@@ -47,7 +47,7 @@ static void contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst
 }
 
 /* External loads as a force at the tibial origin and a pure moment (femoral frame). */
-static void load_eval(const pst_real rot[9], pst_real phi, const pst_knee_iload *l, pst_real force[3],
+static void knee_load_eval(const pst_real rot[9], pst_real phi, const pst_knee_iload *l, pst_real force[3],
                       pst_real moment[3])
 {
     const pst_real floating[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)}; /* Rz(-phi) x */
@@ -59,7 +59,7 @@ static void load_eval(const pst_real rot[9], pst_real phi, const pst_knee_iload 
     }
 }
 
-static void structure_sums(const pst_knee *knee, pst_knee_state *st)
+static void knee_structure_sums(const pst_knee *knee, pst_knee_state *st)
 {
     unsigned i;
     for (i = 0; i < (unsigned)PST_KNEE_STRUCTURES; i++) st->structure_force[i] = PST_R(0.0);
@@ -82,14 +82,14 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
         int rc = pst_bundle_eval(knee->fibre, knee->n_bundles, &pose, &lig, st != NULL ? st->tension : NULL);
         if (rc != PST_OK) return rc;
     }
-    load_eval(pose.rotation, phi, load, f, m);
+    knee_load_eval(pose.rotation, phi, load, f, m);
     pst_cross3(pose.translation, f, mt); /* the load's force acts at the tibial origin t */
     for (j = 0; j < 3; j++) {
         m[j] += mt[j] + lig.moment[j];
         f[j] += lig.force[j];
     }
     for (c = 0; c < 2; c++) {
-        contact_eval(knee, c, &pose, cf, cm, st);
+        knee_contact_eval(knee, c, &pose, cf, cm, st);
         for (j = 0; j < 3; j++) { f[j] += cf[j]; m[j] += cm[j]; }
     }
     /* rotations are about axes through t: moment about t = m - t x f */
@@ -102,6 +102,6 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     for (j = 0; j < 3; j++) res[2 + j] = f[j];
     for (j = 0; j < PST_KNEE_DOF; j++)
         if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
-    if (st != NULL) structure_sums(knee, st);
+    if (st != NULL) knee_structure_sums(knee, st);
     return PST_OK;
 }

@@ -16,12 +16,12 @@
  * constant Q. Cost: one path and one law evaluation per bundle. */
 #include "knee/knee.h"
 
-typedef struct axes {
+typedef struct knee_axes {
     pst_real w[2][3];  /* omega_a, omega_r */
     pst_real dwr_da[3];
-} axes;
+} knee_axes;
 
-static void element(const axes *ax, const pst_real p[3], const pst_real x[3], const pst_real t[3],
+static void knee_element(const knee_axes *ax, const pst_real p[3], const pst_real x[3], const pst_real t[3],
                     pst_real tension, pst_real slope_per_mm, pst_real jac[25])
 {
     pst_real d[3], u[3], v[5][3], uv[5], len, r[3];
@@ -52,7 +52,7 @@ static void element(const axes *ax, const pst_real p[3], const pst_real x[3], co
         }
 }
 
-static void ligaments(const pst_knee *knee, const axes *ax, const pst_rigid *pose, pst_real jac[25])
+static void knee_ligaments(const pst_knee *knee, const knee_axes *ax, const pst_rigid *pose, pst_real jac[25])
 {
     unsigned i;
     for (i = 0; i < knee->n_bundles; i++) { /* bound: n_bundles <= PST_KNEE_MAX_BUNDLES */
@@ -67,11 +67,11 @@ static void ligaments(const pst_knee *knee, const axes *ax, const pst_rigid *pos
         if (pst_path_eval(f, b, &path) != PST_OK) continue;
         pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
         if (law.slope > PST_R(0.0) || law.tension > PST_R(0.0))
-            element(ax, f->origin, b, pose->translation, law.tension, law.slope / f->strain_length, jac);
+            knee_element(ax, f->origin, b, pose->translation, law.tension, law.slope / f->strain_length, jac);
     }
 }
 
-static void contacts(const pst_knee *knee, const axes *ax, const pst_rigid *pose, pst_real jac[25])
+static void knee_contacts(const pst_knee *knee, const knee_axes *ax, const pst_rigid *pose, pst_real jac[25])
 {
     int c, i;
     for (c = 0; c < 2; c++) {
@@ -86,7 +86,7 @@ static void contacts(const pst_knee *knee, const axes *ax, const pst_rigid *pose
         d = dist + m->femur_radius - m->insert_radius;
         /* loaded, and the dish centre above the condyle's along the tibial axis */
         if (d > PST_R(0.0) && w[0] * pose->rotation[1] + w[1] * pose->rotation[4] + w[2] * pose->rotation[7] > PST_R(0.0))
-            element(ax, m->femur_centre, x, pose->translation, knee->foundation[c] * d * d,
+            knee_element(ax, m->femur_centre, x, pose->translation, knee->foundation[c] * d * d,
                     PST_R(2.0) * knee->foundation[c] * d, jac);
     }
 }
@@ -95,7 +95,7 @@ void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_
                        const pst_knee_iload *load, pst_real jac[25])
 {
     pst_rigid pose;
-    axes ax;
+    knee_axes ax;
     pst_real f[3], wf[3];
     int i, k;
     pst_knee_rotation(phi, q[0], q[1], pose.rotation);
@@ -106,8 +106,8 @@ void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_
     for (i = 0; i < 3; i++) ax.w[1][i] = pose.rotation[3 * i + 1];
     pst_cross3(ax.w[0], ax.w[1], ax.dwr_da);
     for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
-    ligaments(knee, &ax, &pose, jac);
-    contacts(knee, &ax, &pose, jac);
+    knee_ligaments(knee, &ax, &pose, jac);
+    knee_contacts(knee, &ax, &pose, jac);
     for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
         f[i] = load->compression * pose.rotation[3 * i + 1] + load->ap * pose.rotation[3 * i] +
                load->ml * pose.rotation[3 * i + 2];

@@ -5,7 +5,7 @@
 #include "knee/knee.h"
 #include "knee_tables.h"
 
-static int coord_ok(const pst_real v[3])
+static int knee_coord_ok(const pst_real v[3])
 {
     if (!pst_finite3(v)) return PST_E_NONFINITE;
     if (PST_M(fabs)(v[0]) > PST_KNEE_COORD_MAX || PST_M(fabs)(v[1]) > PST_KNEE_COORD_MAX ||
@@ -30,7 +30,7 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
     if (knee == NULL || b == NULL) return PST_E_NULL;
     if (knee->n_bundles >= (unsigned)PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
     if (b->structure < 0 || b->structure >= PST_KNEE_STRUCTURES) return PST_E_ARG;
-    if ((rc = coord_ok(b->femur)) != PST_OK || (rc = coord_ok(b->tibia)) != PST_OK) return rc;
+    if ((rc = knee_coord_ok(b->femur)) != PST_OK || (rc = knee_coord_ok(b->tibia)) != PST_OK) return rc;
     if (!pst_is_finite(b->stiffness) || !pst_is_finite(b->slack_length)) return PST_E_NONFINITE;
     if (b->stiffness < PST_R(0.0) || b->stiffness > PST_FIBRE_STIFFNESS_MAX) return PST_E_RANGE;
     if (!(b->slack_length > PST_R(0.0)) || b->slack_length > PST_R(4.0) * PST_KNEE_COORD_MAX)
@@ -47,10 +47,10 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
     return PST_OK;
 }
 
-static int compartment_ok(const pst_knee_compartment *c)
+static int knee_compartment_ok(const pst_knee_compartment *c)
 {
     int rc;
-    if ((rc = coord_ok(c->femur_centre)) != PST_OK || (rc = coord_ok(c->insert_centre)) != PST_OK)
+    if ((rc = knee_coord_ok(c->femur_centre)) != PST_OK || (rc = knee_coord_ok(c->insert_centre)) != PST_OK)
         return rc;
     if (!pst_is_finite(c->femur_radius) || !pst_is_finite(c->insert_radius)) return PST_E_NONFINITE;
     if (!(c->femur_radius > PST_R(0.0)) || !(c->insert_radius > c->femur_radius) ||
@@ -65,7 +65,7 @@ int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
     int c;
     if (knee == NULL || imp == NULL) return PST_E_NULL;
     for (c = 0; c < 2; c++) {
-        int rc = compartment_ok(&imp->compartment[c]);
+        int rc = knee_compartment_ok(&imp->compartment[c]);
         if (rc != PST_OK) return rc;
     }
     if (!pst_is_finite(imp->modulus) || !pst_is_finite(imp->poisson) || !pst_is_finite(imp->thickness))
@@ -161,7 +161,7 @@ int pst_knee_conformity(const pst_knee_implant *imp, pst_real ratio[2])
     int c;
     if (imp == NULL || ratio == NULL) return PST_E_NULL;
     for (c = 0; c < 2; c++) {
-        int rc = compartment_ok(&imp->compartment[c]);
+        int rc = knee_compartment_ok(&imp->compartment[c]);
         if (rc != PST_OK) return rc;
     }
     for (c = 0; c < 2; c++)

@@ -6,15 +6,15 @@
 #include "core/lu.h"
 #include "knee/knee.h"
 
-#define STEP_ROT_MAX PST_R(0.1)    /* rad per Newton step */
-#define STEP_TR_MAX PST_R(3.0)     /* mm per Newton step */
-#define BACKTRACKS 10              /* step halvings per iteration */
-#define ARM PST_R(25.0)            /* mm: torque / ARM is weighed against force in the step control */
-#define DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
-#define DISLOCATED_TR PST_R(50.0)  /* mm */
-#define START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
+#define KNEE_STEP_ROT_MAX PST_R(0.1)    /* rad per Newton step */
+#define KNEE_STEP_TR_MAX PST_R(3.0)     /* mm per Newton step */
+#define KNEE_BACKTRACKS 10              /* step halvings per iteration */
+#define KNEE_ARM PST_R(25.0)            /* mm: torque / KNEE_ARM is weighed against force in the step control */
+#define KNEE_DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
+#define KNEE_DISLOCATED_TR PST_R(50.0)  /* mm */
+#define KNEE_START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
 
-static int loads_ok(const pst_knee_loads *l)
+static int knee_loads_ok(const pst_knee_loads *l)
 {
     if (!pst_is_finite(l->compression) || !pst_is_finite(l->vv) || !pst_is_finite(l->ie) ||
         !pst_is_finite(l->ap) || !pst_is_finite(l->ml))
@@ -26,7 +26,7 @@ static int loads_ok(const pst_knee_loads *l)
     return PST_OK;
 }
 
-static void to_internal(int side, const pst_knee_coords *c, const pst_knee_loads *l, pst_real q[5],
+static void knee_to_internal(int side, const pst_knee_coords *c, const pst_knee_loads *l, pst_real q[5],
                         pst_knee_iload *il)
 {
     pst_real s = (pst_real)side;
@@ -45,7 +45,7 @@ static void to_internal(int side, const pst_knee_coords *c, const pst_knee_loads
 }
 
 /* q and the internal residual into the caller's coordinates and units. */
-static void to_public(int side, pst_real phi, const pst_real q[5], const pst_real r[5], pst_knee_state *st)
+static void knee_to_public(int side, pst_real phi, const pst_real q[5], const pst_real r[5], pst_knee_state *st)
 {
     pst_real s = (pst_real)side;
     st->coords.flexion = phi / PST_DEG;
@@ -71,24 +71,24 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     int rc;
     if (knee == NULL || coords == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
-    if ((rc = loads_ok(loads)) != PST_OK) return rc;
+    if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
     if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
         return PST_E_ARG;
     memset(&st, 0, sizeof st);
-    to_internal(knee->side, coords, loads, q, &il);
+    knee_to_internal(knee->side, coords, loads, q, &il);
     if ((rc = pst_knee_residual(knee, coords->flexion * PST_DEG, q, &il, r, &st)) != PST_OK) return rc;
-    to_public(knee->side, coords->flexion * PST_DEG, q, r, &st);
+    knee_to_public(knee->side, coords->flexion * PST_DEG, q, r, &st);
     *out = st;
     return PST_OK;
 }
 
-static pst_real scaled_norm2(const pst_real r[5])
+static pst_real knee_scaled_norm2(const pst_real r[5])
 {
-    pst_real a = r[0] / ARM, b = r[1] / ARM;
+    pst_real a = r[0] / KNEE_ARM, b = r[1] / KNEE_ARM;
     return a * a + b * b + r[2] * r[2] + r[3] * r[3] + r[4] * r[4];
 }
 
-static int balanced(const pst_real r[5])
+static int knee_balanced(const pst_real r[5])
 {
     return PST_M(fabs)(r[0]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
            PST_M(fabs)(r[1]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
@@ -97,11 +97,11 @@ static int balanced(const pst_real r[5])
 }
 
 /* Default start: vv = ie = 0 and the translation that puts each dish centre,
- * on average over the two compartments, at g + START_OVERLAP (g = insert minus
+ * on average over the two compartments, at g + KNEE_START_OVERLAP (g = insert minus
  * condyle radius) above its condyle centre along the tibial axis: both
- * condyles about START_OVERLAP into their dishes, so that both carry load and
+ * condyles about KNEE_START_OVERLAP into their dishes, so that both carry load and
  * the Jacobian is regular. */
-static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
+static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 {
     pst_real rot[9];
     int c, j;
@@ -109,7 +109,7 @@ static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
-        pst_real w[3], g = m->insert_radius - m->femur_radius + START_OVERLAP;
+        pst_real w[3], g = m->insert_radius - m->femur_radius + KNEE_START_OVERLAP;
         pst_mat_vec(rot, m->insert_centre, w);
         for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (m->femur_centre[j] + g * rot[3 * j + 1] - w[j]);
     }
@@ -117,8 +117,8 @@ static void default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 
 /* The Newton step at q (residual r): solve J dq = -r with the analytic J
  * (jacobian.c); a singular J gets a small diagonal shift once. Then scaled so
- * no rotation exceeds STEP_ROT_MAX and no translation STEP_TR_MAX. */
-static int newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
+ * no rotation exceeds KNEE_STEP_ROT_MAX and no translation KNEE_STEP_TR_MAX. */
+static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
                        const pst_knee_iload *il, pst_real dq[5])
 {
     pst_real jac[25], keep[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
@@ -134,7 +134,7 @@ static int newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], 
         if (pst_lu_solve(keep, 5, 5, rhs, dq) != 0) return PST_E_NUMERIC;
     }
     for (j = 0; j < 5; j++) {
-        pst_real lim = j < 2 ? STEP_ROT_MAX : STEP_TR_MAX;
+        pst_real lim = j < 2 ? KNEE_STEP_ROT_MAX : KNEE_STEP_TR_MAX;
         if (!pst_is_finite(dq[j])) return PST_E_NUMERIC;
         if (PST_M(fabs)(dq[j]) * scale > lim) scale = lim / PST_M(fabs)(dq[j]);
     }
@@ -144,27 +144,27 @@ static int newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], 
 
 /* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
  * residual; the last one tried when none does. q and r updated. */
-static int line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
+static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
                        pst_real q[5], pst_real r[5])
 {
-    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = scaled_norm2(r);
+    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
     int k, j;
-    for (k = 0; k < BACKTRACKS; k++, lam *= PST_R(0.5)) {
+    for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
         if ((rc = pst_knee_residual(knee, phi, qt, il, rt, NULL)) != PST_OK) return rc;
-        if (scaled_norm2(rt) < n0) break;
+        if (knee_scaled_norm2(rt) < n0) break;
     }
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
 }
 
-static int dislocated(const pst_real q[5], const pst_real q0[5])
+static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
 {
-    return PST_M(fabs)(q[0]) > DISLOCATED_ROT || PST_M(fabs)(q[1]) > DISLOCATED_ROT ||
-           PST_M(fabs)(q[2] - q0[2]) > DISLOCATED_TR || PST_M(fabs)(q[3] - q0[3]) > DISLOCATED_TR ||
-           PST_M(fabs)(q[4] - q0[4]) > DISLOCATED_TR;
+    return PST_M(fabs)(q[0]) > KNEE_DISLOCATED_ROT || PST_M(fabs)(q[1]) > KNEE_DISLOCATED_ROT ||
+           PST_M(fabs)(q[2] - q0[2]) > KNEE_DISLOCATED_TR || PST_M(fabs)(q[3] - q0[3]) > KNEE_DISLOCATED_TR ||
+           PST_M(fabs)(q[4] - q0[4]) > KNEE_DISLOCATED_TR;
 }
 
 int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
@@ -178,7 +178,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
     if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
-    if ((rc = loads_ok(loads)) != PST_OK) return rc;
+    if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
     if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
         return PST_E_ARG;
     phi = flexion * PST_DEG;
@@ -188,19 +188,19 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
         c0.flexion = flexion;
         if ((rc = pst_knee_pose(knee->side, &c0, &pose)) != PST_OK) return rc;
     }
-    to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
-    if (start == NULL) default_start(knee, phi, q);
+    knee_to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
+    if (start == NULL) knee_default_start(knee, phi, q);
     memcpy(q0, q, sizeof q0);
     if ((rc = pst_knee_residual(knee, phi, q, &il, r, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
-        if ((ok = balanced(r)) != 0 || dislocated(q, q0)) break;
-        if (newton_step(knee, phi, q, r, &il, dq) != PST_OK) break;
-        if (line_search(knee, phi, &il, dq, q, r) != PST_OK) break;
+        if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
+        if (knee_newton_step(knee, phi, q, r, &il, dq) != PST_OK) break;
+        if (knee_line_search(knee, phi, &il, dq, q, r) != PST_OK) break;
     }
-    if (ok == 0) ok = balanced(r);
+    if (ok == 0) ok = knee_balanced(r);
     memset(&st, 0, sizeof st);
     if (pst_knee_residual(knee, phi, q, &il, r, &st) != PST_OK) return PST_E_UNREACHED;
-    to_public(knee->side, phi, q, r, &st);
+    knee_to_public(knee->side, phi, q, r, &st);
     st.iterations = it;
     st.converged = ok;
     *out = st;
