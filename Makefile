@@ -29,7 +29,7 @@ B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c src/*/*.c)
 LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
-TABLE_SRC := tables/shape_modes.c tables/regression.c
+TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
@@ -45,7 +45,7 @@ CLI ?= build/pst-$(REAL)
 endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
-BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict
+BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee
 BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
@@ -133,6 +133,8 @@ tables:
 	build/double/tools/gen_shape --synthetic --out tables/shape_modes.c
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_regression
 	build/double/tools/gen_regression --out tables/regression.c
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee
+	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv >tables/knee_anchor.c
 
 demo: $(CLI)
 	./$(CLI) demo
