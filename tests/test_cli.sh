@@ -327,11 +327,11 @@ printf 'twist_deg,0\npc1,0\npc2,-0\npc3,0.0\npc4,0e0\n' >"$T/pc0.csv"
 run_ok "params file with pc scores 0 and twist 0" laxity --params "$T/pc0.csv"
 check "changing twist_deg changes the laxity output" differ "$T/out" "$T/lax_right.csv"
 printf '' >"$T/empty.csv"
-run_ok "empty params file" laxity --params "$T/empty.csv"
-check "empty params file = defaults" same "$T/out" "$T/lax_right.csv"
+# a file that sets no key is an error (a failed export must not become the nominal patient)
+expect_fail 1 "empty params file refused" "sets no key" laxity --params "$T/empty.csv"
+expect_fail 1 "params /dev/null refused" "sets no key" laxity --params /dev/null
 printf 'name,value' >"$T/hdr.csv"
-run_ok "params file with only a header, no newline" laxity --params "$T/hdr.csv"
-check "header-only params file = defaults" same "$T/out" "$T/lax_right.csv"
+expect_fail 1 "header-only params file refused" "sets no key" laxity --params "$T/hdr.csv"
 
 # perr LINE KEY PATTERN CONTENT...: a params file (lines given as arguments)
 # whose error is on LINE: exit 1, nothing on stdout, "FILE:LINE:", the key
@@ -619,7 +619,7 @@ expect_fail 2 "predict without --laxity" "--laxity is required" predict --set 1
 expect_fail 2 "predict --pcs out of range" "outside" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 0,0,0,-3.01
 expect_fail 1 "predict: no such file" "cannot open" predict --set 1 --laxity "$T/nonexistent.csv"
 printf 'dof,flexion,torque,angle,status\n' >"$T/badlax.csv"
-expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the header" predict --set 1 --laxity "$T/badlax.csv"
+expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the column header" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,/ir,31,1,/' "$T/spec_lax.csv" >"$T/badlax.csv"
 expect_fail 1 "predict: flexion not a metric flexion" "flexion_deg" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,\([^,]*\),/ir,30,1,nan,/' "$T/spec_lax.csv" >"$T/badlax.csv"
@@ -850,6 +850,72 @@ check "calibrate --effect: the effect in the JSON, no twist" json_check "$T/out"
 expect_fail 2 "calibrate --effect: unknown" "--effect must be" calibrate --measured "$T/sim1.csv" --effect shear
 check "--help lists simulate and diagnose" sh -c 'grep -q "^  simulate " "$1" && grep -q "^  diagnose " "$1"' sh "$T/help"
 # ============================================ simulate / diagnose end ====
+
+# ================================================= readers (inputs) ====
+# Every reader: bounded line and file size, read errors are errors, "-" is
+# standard input, BOM and CRLF alike, the format tag checked, nothing set is an
+# error, a bad value echoed clipped.
+if command -v timeout >/dev/null 2>&1; then
+    (ulimit -v 200000; timeout 10 "$PST" laxity --params /dev/zero >"$T/out" 2>"$T/err")
+    rc=$?
+    check "laxity --params /dev/zero: an error, bounded memory, no hang" sh -c \
+        '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "^pst: /dev/zero:1: line contains a NUL byte" "$3"' sh "$rc" "$T/out" "$T/err"
+fi
+{ printf '# '; head -c 50000000 /dev/zero | tr '\0' 'x'; printf '\nk1,70\n'; } >"$T/longline.csv"
+(ulimit -v 60000; "$PST" laxity --params "$T/longline.csv" >"$T/out" 2>"$T/err")
+rc=$?
+check "a 50 MB comment line under ulimit -v: an error, no nominal metrics" sh -c \
+    '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "longline.csv:1: line longer than 4096 bytes" "$3"' sh "$rc" "$T/out" "$T/err"
+rm -f "$T/longline.csv"
+awk 'BEGIN { for (i = 0; i < 70000; i++) print "# a comment line of sixty-odd characters, repeated to pass 4 MiB"; print "k1,70" }' >"$T/big.csv"
+expect_fail 1 "a params file over 4 MiB refused" "larger than 4194304 bytes" laxity --params "$T/big.csv"
+"$PST" simulate >"$T/m40.csv"
+n40=$(grep -c '^[a-z][a-z],' "$T/m40.csv")
+awk -v n="$n40" '/^[a-z][a-z],/ { k++ } { print } k == int(n / 2) && !done { done = 1; printf "# "; for (i = 0; i < 5000; i++) printf "y"; print "" }' \
+    "$T/m40.csv" >"$T/m40long.csv"
+expect_fail 1 "measured file with a long line mid-file: not fitted on the first half" "line longer than" calibrate --measured "$T/m40long.csv"
+printf '' >"$T/empty_implant.csv"
+expect_fail 1 "empty implant file refused" "sets no key" envelope --implant "$T/empty_implant.csv"
+printf 'name,value\n# nothing\n' >"$T/hdr_implant.csv"
+expect_fail 1 "header-only implant file refused" "sets no key" envelope --implant "$T/hdr_implant.csv"
+"$PST" laxity --params "$T/p5.csv" >"$T/lax_p5"
+"$PST" laxity --params - <"$T/p5.csv" >"$T/out" 2>"$T/err"
+check "--params - reads standard input" same "$T/out" "$T/lax_p5"
+printf '\357\273\277name,value\r\np5,1.2\r\n' >"$T/p5bom.csv"
+run_ok "params with BOM and CRLF" laxity --params "$T/p5bom.csv"
+check "params with BOM and CRLF = plain" same "$T/out" "$T/lax_p5"
+"$PST" implant | sed 's/^cup_inclination_deg,.*/cup_inclination_deg,50/' >"$T/imp50.csv"
+"$PST" implant --implant "$T/imp50.csv" >"$T/imp50.out"
+{ printf '\357\273\277'; sed 's/$/\r/' "$T/imp50.csv"; } >"$T/imp50bom.csv"
+run_ok "implant with BOM and CRLF" implant --implant "$T/imp50bom.csv"
+check "implant with BOM and CRLF = plain" same "$T/out" "$T/imp50.out"
+"$PST" implant --implant - <"$T/imp50.csv" >"$T/out"
+check "--implant - reads standard input" same "$T/out" "$T/imp50.out"
+{ printf '\357\273\277'; sed 's/$/\r/' "$T/m40.csv"; } >"$T/m40bom.csv"
+run_ok "calibrate: measured with BOM and CRLF" calibrate --measured "$T/m40bom.csv" --format json
+cp "$T/out" "$T/cal_bom.json"
+"$PST" calibrate --measured - --format json <"$T/m40.csv" >"$T/out" 2>"$T/err"
+cp "$T/out" "$T/cal_stdin.json"
+check "calibrate --measured - = the file with BOM and CRLF" python3 -c '
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+sys.exit(0 if a["params"] == b["params"] and a["n_measurements"] == b["n_measurements"] and b["measured"] == "-" else 1)
+' "$T/cal_bom.json" "$T/cal_stdin.json"
+{ echo '# pst-measured v2'; grep -v '^# pst-measured' "$T/m40.csv"; } >"$T/v2.csv"
+expect_fail 1 "measured file tagged v2 refused" "pst-measured version v2 is not supported" calibrate --measured "$T/v2.csv"
+{ echo '# pst-measured v1'; cat "$T/p5.csv"; } >"$T/wrongtag.csv"
+expect_fail 1 "params reader refuses a pst-measured file" "a \"pst-measured\" file, not one this command reads (pst-params v1)" laxity --params "$T/wrongtag.csv"
+{ echo '# pst-params v1'; cat "$T/p5.csv"; } >"$T/p5tag.csv"
+run_ok "params tagged pst-params v1" laxity --params "$T/p5tag.csv"
+check "params tagged pst-params v1 = untagged" same "$T/out" "$T/lax_p5"
+long=$(awk 'BEGIN { for (i = 0; i < 500; i++) printf "9"; }')
+printf 'k1,%s\n' "$long" >"$T/longval.csv"
+expect_fail 1 "a long bad value is refused" "k1: " laxity --params "$T/longval.csv"
+check "a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 "$1" | wc -c)" -lt 160 ] && grep -q "\.\.\." "$1"' sh "$T/err"
+printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,%s\n' "$long" >"$T/longval.csv"
+expect_fail 1 "measured: a long bad value is refused" "angle_deg" calibrate --measured "$T/longval.csv"
+check "measured: a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 "$1" | wc -c)" -lt 160 ]' sh "$T/err"
+# ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then

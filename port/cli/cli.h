@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "pst.h"
 #include "strnum.h"
@@ -75,20 +76,44 @@ int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char 
 int cli_parse_options(const char *cmd, int argc, char **argv, const char *const *names, int count,
                       unsigned allowed, const char **v, void (*usage)(FILE *));
 
-/* Line reader shared by the CSV readers (params, implant, measured data):
- * each line without its LF / CRLF, a UTF-8 byte-order mark dropped from the
- * first, blanks trimmed. cli_lines_next returns 1 with *line set, 0 at the end
- * of the input, -1 after reporting "NAME:LINE: line contains a NUL byte" or
- * "NAME: read error: ...". lineno is the number of the line returned last. */
+/* Line reader shared by every file reader of the CLI (params, implant,
+ * measured data, laxity):
+ *   - at most CLI_LINE_MAX bytes per line (without its line end) and
+ *     CLI_FILE_MAX bytes per file: beyond either, "NAME:LINE: line longer
+ *     than ..." / "NAME: larger than ..." and -1 (the reader holds one line in
+ *     a fixed buffer: no allocation, so no out-of-memory case);
+ *   - each line without its LF / CRLF, a UTF-8 byte-order mark dropped from
+ *     the first, blanks trimmed; a NUL byte is an error;
+ *   - a read error is an error ("NAME: read error: ..."), never the end of
+ *     the file;
+ *   - a comment "# pst-KIND vN" is a format tag: KIND must be one of the
+ *     reader's kinds (tags, NULL-terminated; NULL accepts none) and N 1,
+ *     otherwise "NAME:LINE: ... not a ... file" and -1.
+ * cli_lines_next returns 1 with *line set, 0 at the end of the input, -1 after
+ * reporting the error. lineno is the number of the line returned last. */
+#define CLI_LINE_MAX 4096
+#define CLI_FILE_MAX (4L * 1024L * 1024L)
 typedef struct cli_lines {
     FILE *in;
     const char *name;
-    char *buf;
-    size_t cap;
+    const char *const *tags;
     unsigned long lineno;
+    long bytes;
+    char buf[CLI_LINE_MAX + 1];
 } cli_lines;
-void cli_lines_open(cli_lines *r, FILE *in, const char *name);
+void cli_lines_open(cli_lines *r, FILE *in, const char *name, const char *const *tags);
 int cli_lines_next(cli_lines *r, char **line);
 void cli_lines_close(cli_lines *r);
+
+/* Open a file to read: "-" is standard input (*name becomes "<stdin>"),
+ * otherwise *name = path. NULL after "pst: PATH: cannot open: ...".
+ * cli_close_input closes it unless it is stdin. */
+FILE *cli_open_input(const char *path, const char **name);
+void cli_close_input(FILE *in);
+
+/* A value echoed in a message, clipped: use "%.*s%s" with CLI_CLIP(s); at
+ * most CLI_CLIP_MAX characters, then "..." when s was longer. */
+#define CLI_CLIP_MAX 60
+#define CLI_CLIP(s) CLI_CLIP_MAX, (s), (strlen(s) > (size_t)CLI_CLIP_MAX ? "..." : "")
 
 #endif /* PST_CLI_CLI_H */

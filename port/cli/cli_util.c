@@ -141,47 +141,123 @@ int cli_parse_options(const char *cmd, int argc, char **argv, const char *const 
     return -1;
 }
 
-void cli_lines_open(cli_lines *r, FILE *in, const char *name)
+void cli_lines_open(cli_lines *r, FILE *in, const char *name, const char *const *tags)
 {
     r->in = in;
     r->name = name;
-    r->buf = NULL;
-    r->cap = 0;
+    r->tags = tags;
     r->lineno = 0;
-    errno = 0;
+    r->bytes = 0;
+    r->buf[0] = '\0';
+}
+
+/* "# pst-KIND vN ...": 0 when the line is no tag or an accepted one, -1 after
+ * the message. */
+static int check_tag(const cli_lines *r, const char *s)
+{
+    const char *kind, *v;
+    size_t klen;
+    int i;
+    s++;
+    while (*s == ' ' || *s == '\t') s++;
+    if (strncmp(s, "pst-", 4) != 0) return 0;
+    kind = s;
+    klen = strspn(kind + 4, "abcdefghijklmnopqrstuvwxyz_") + 4;
+    if (klen == 4 || kind[klen] != ' ' || kind[klen + 1] != 'v') return 0;
+    v = kind + klen + 2;
+    if (strspn(v, "0123456789") == 0) return 0;
+    for (i = 0; r->tags != NULL && r->tags[i] != NULL; i++)
+        if (strlen(r->tags[i]) == klen && strncmp(kind, r->tags[i], klen) == 0) break;
+    if (r->tags == NULL || r->tags[i] == NULL) {
+        char want[128];
+        size_t used = 0;
+        want[0] = '\0';
+        for (i = 0; r->tags != NULL && r->tags[i] != NULL && used < sizeof want; i++)
+            used += (size_t)snprintf(want + used, sizeof want - used, "%s%s v1", i ? " or " : "",
+                                     r->tags[i]);
+        cli_error("%s:%lu: a \"%.*s\" file, not one this command reads%s%s%s", r->name,
+                  r->lineno, (int)klen, kind, used ? " (" : "", want, used ? ")" : "");
+        return -1;
+    }
+    if (strncmp(v, "1", 1) != 0 || (v[1] >= '0' && v[1] <= '9')) {
+        cli_error("%s:%lu: %.*s version v%.*s is not supported (this pst reads v1)", r->name,
+                  r->lineno, (int)klen, kind, (int)strspn(v, "0123456789"), v);
+        return -1;
+    }
+    return 0;
+}
+
+/* Read one raw line into r->buf; its length, or -1 (error) / -2 (end of input). */
+static long read_raw(cli_lines *r)
+{
+    long n = 0;
+    int c;
+    for (;;) { /* bounded: at most CLI_LINE_MAX + 1 bytes */
+        c = getc(r->in);
+        if (c == EOF) break;
+        if (++r->bytes > CLI_FILE_MAX) {
+            cli_error("%s: larger than %ld bytes (the limit of a pst input file)", r->name,
+                      (long)CLI_FILE_MAX);
+            return -1;
+        }
+        if (c == '\n') {
+            r->buf[n] = '\0';
+            return n;
+        }
+        if (c == '\0') {
+            cli_error("%s:%lu: line contains a NUL byte", r->name, r->lineno + 1);
+            return -1;
+        }
+        if (n == CLI_LINE_MAX) {
+            cli_error("%s:%lu: line longer than %d bytes", r->name, r->lineno + 1, CLI_LINE_MAX);
+            return -1;
+        }
+        r->buf[n++] = (char)c;
+    }
+    if (ferror(r->in)) {
+        cli_error("%s: read error: %s", r->name, strerror(errno != 0 ? errno : EIO));
+        return -1;
+    }
+    r->buf[n] = '\0';
+    return n > 0 ? n : -2;
 }
 
 int cli_lines_next(cli_lines *r, char **line)
 {
-    ssize_t len = getline(&r->buf, &r->cap, r->in);
+    long n;
     char *s;
-    size_t n;
-    if (len < 0) {
-        if (ferror(r->in)) {
-            cli_error("%s: read error: %s", r->name, strerror(errno != 0 ? errno : EIO));
-            return -1;
-        }
-        return 0;
-    }
-    s = r->buf;
-    n = (size_t)len;
+    errno = 0;
+    n = read_raw(r);
+    if (n == -2) return 0;
+    if (n < 0) return -1;
     r->lineno++;
-    if (strlen(s) != n) {
-        cli_error("%s:%lu: line contains a NUL byte", r->name, r->lineno);
-        return -1;
-    }
-    if (n > 0 && s[n - 1] == '\n') s[--n] = '\0';
+    s = r->buf;
     if (n > 0 && s[n - 1] == '\r') s[--n] = '\0';
-    if (r->lineno == 1 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
+    if (r->lineno == 1 && n >= 3 && (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB &&
         (unsigned char)s[2] == 0xBF)
         s += 3;
-    *line = cli_trim(s);
+    s = cli_trim(s);
+    if (*s == '#' && check_tag(r, s) != 0) return -1;
+    *line = s;
     return 1;
 }
 
-void cli_lines_close(cli_lines *r)
+void cli_lines_close(cli_lines *r) { r->buf[0] = '\0'; }
+
+FILE *cli_open_input(const char *path, const char **name)
 {
-    free(r->buf);
-    r->buf = NULL;
-    r->cap = 0;
+    FILE *in;
+    if (strcmp(path, "-") == 0) {
+        *name = "<stdin>";
+        return stdin;
+    }
+    *name = path;
+    in = fopen(path, "r");
+    if (in == NULL) cli_error("%s: cannot open: %s", path, strerror(errno));
+    return in;
+}
+
+void cli_close_input(FILE *in)
+{
+    if (in != NULL && in != stdin) fclose(in);
 }

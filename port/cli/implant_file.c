@@ -66,7 +66,8 @@ static int parse_line(char *line, const char *name, unsigned long lineno, pst_im
             break;
         }
     if (k == NULL) {
-        cli_error("%s:%lu: unknown key \"%s\" (see pst --help, implant file)", name, lineno, key);
+        cli_error("%s:%lu: unknown key \"%.*s%s\" (see pst --help, implant file)", name, lineno,
+                  CLI_CLIP(key));
         return -1;
     }
     if (seen[i] != 0) {
@@ -88,22 +89,25 @@ static int parse_line(char *line, const char *name, unsigned long lineno, pst_im
                 im->liner = i;
                 return 0;
             }
-        cli_error("%s:%lu: liner: \"%s\" is not standard, lipped or dual_mobility", name, lineno, value);
+        cli_error("%s:%lu: liner: \"%.*s%s\" is not standard, lipped or dual_mobility", name,
+                  lineno, CLI_CLIP(value));
         return -1;
     }
     rc = cli_parse_double(value, &d);
     if (rc != CLI_NUM_OK) {
-        cli_error("%s:%lu: %s: \"%s\" is not a %s", name, lineno, key, value,
+        cli_error("%s:%lu: %s: \"%.*s%s\" is not a %s", name, lineno, key, CLI_CLIP(value),
                   rc == CLI_NUM_NONFINITE ? "finite number" : "number");
         return -1;
     }
     if (!(d >= k->lo && d <= k->hi)) {
-        cli_error("%s:%lu: %s = %s is outside [%g, %g]", name, lineno, key, value, k->lo, k->hi);
+        cli_error("%s:%lu: %s = %.*s%s is outside [%g, %g]", name, lineno, key, CLI_CLIP(value),
+                  k->lo, k->hi);
         return -1;
     }
     if (k->offset == (size_t)-2) {
         if (d != 0.0 && d != 1.0) {
-            cli_error("%s:%lu: bone_limits must be 0 or 1, not \"%s\"", name, lineno, value);
+            cli_error("%s:%lu: bone_limits must be 0 or 1, not \"%.*s%s\"", name, lineno,
+                      CLI_CLIP(value));
             return -1;
         }
         im->bone_limits = (int)d;
@@ -115,26 +119,26 @@ static int parse_line(char *line, const char *name, unsigned long lineno, pst_im
 
 int imp_read_file(const char *path, pst_implant *im)
 {
-    FILE *in = fopen(path, "r");
+    const char *name;
+    FILE *in = cli_open_input(path, &name);
     int rc;
-    if (in == NULL) {
-        cli_error("%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    rc = imp_read_stream(in, path, im);
-    fclose(in);
+    if (in == NULL) return -1;
+    rc = imp_read_stream(in, name, im);
+    cli_close_input(in);
     return rc;
 }
 
+static const char *const imp_tags[] = {"pst-implant", NULL};
+
 int imp_read_stream(FILE *in, const char *path, pst_implant *im)
 {
-    unsigned long seen[NIKEYS];
+    unsigned long seen[NIKEYS], any = 0;
     cli_lines r;
     char *line;
     int first = 1, rc = 0, got, i;
     for (i = 0; i < NIKEYS; i++) seen[i] = 0;
     pst_implant_nominal(im);
-    cli_lines_open(&r, in, path);
+    cli_lines_open(&r, in, path, imp_tags);
     while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0' || *line == '#') continue;
         if (parse_line(line, path, r.lineno, im, seen, first) != 0) {
@@ -145,6 +149,12 @@ int imp_read_stream(FILE *in, const char *path, pst_implant *im)
     }
     if (got < 0) rc = -1;
     cli_lines_close(&r);
+    for (i = 0; i < NIKEYS; i++) any |= seen[i];
+    if (rc == 0 && any == 0) {
+        cli_error("%s: sets no key (an empty or failed export?); for the nominal implant leave "
+                  "out --implant, or give it `pst implant` output", path);
+        rc = -1;
+    }
     if (rc == 0 && (i = pst_implant_check(im)) != PST_OK) {
         cli_error("%s: implant refused: %s (neck_diameter_mm <= 0.8 head_diameter_mm; dual "
                   "mobility: outer_diameter_mm >= head_diameter_mm + 8; lipped: lip must leave "

@@ -24,12 +24,12 @@ static int number_field(const char *name, unsigned long line, const char *field,
     }
     rc = cli_parse_double(text, &v);
     if (rc != CLI_NUM_OK) {
-        cli_error("%s:%lu: %s: \"%s\" is not a %s", name, line, field, text,
+        cli_error("%s:%lu: %s: \"%.*s%s\" is not a %s", name, line, field, CLI_CLIP(text),
                   rc == CLI_NUM_NONFINITE ? "finite number" : "number");
         return -1;
     }
     if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-        cli_error("%s:%lu: %s = %s is outside %c%g, %g]", name, line, field, text,
+        cli_error("%s:%lu: %s = %.*s%s is outside %c%g, %g]", name, line, field, CLI_CLIP(text),
                   lo_open ? '(' : '[', lo, hi);
         return -1;
     }
@@ -72,8 +72,8 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
     for (k = 0; k < 3; k++)
         if (strcmp(key, keys[k]) == 0) break;
     if (k == 3) {
-        cli_error("%s:%lu: unknown header key \"%s\" (known: pcs, side, head_diameter_mm)", name,
-                  line, key);
+        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: pcs, side, head_diameter_mm)",
+                  name, line, CLI_CLIP(key));
         return -1;
     }
     if (after_header) {
@@ -103,7 +103,8 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
     } else if (k == 1) {
         pst_side side;
         if (cli_parse_side(value, &side) != 0) {
-            cli_error("%s:%lu: side: must be right or left, not \"%s\"", name, line, value);
+            cli_error("%s:%lu: side: must be right or left, not \"%.*s%s\"", name, line,
+                      CLI_CLIP(value));
             return -1;
         }
         d->side = (int)side;
@@ -117,98 +118,132 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
     return 1;
 }
 
-static int data_row(char *text, const char *name, unsigned long line, msr_data *d)
+/* One data row; ncol 4 (pst-measured) or 5 (pst laxity output, with status:
+ * rows not "ok" are kept apart in d->unreached). */
+static int data_row(char *text, const char *name, unsigned long line, int ncol, msr_data *d)
 {
-    char *f[5];
-    int n = split(text, f, 4);
+    char *f[6];
+    int n = split(text, f, ncol), ok = 1;
     pst_dof dof;
-    msr_row *r;
-    if (n != 4) {
-        cli_error("%s:%lu: expected 4 fields dof,flexion_deg,torque_Nm,angle_deg, got %s", name,
-                  line, n > 4 ? "more" : "fewer");
+    msr_row *r, tmp;
+    if (n != ncol) {
+        cli_error("%s:%lu: expected %d fields %s, got %s", name, line, ncol,
+                  ncol == 4 ? HEADER : HEADER ",status", n > ncol ? "more" : "fewer");
         return -1;
     }
-    if (d->n >= MSR_MAX_ROWS) {
+    if (ncol == 5) {
+        f[4] = cli_trim(f[4]);
+        if (strcmp(f[4], "unreached") == 0 || strcmp(f[4], "preloaded") == 0) {
+            ok = 0;
+        } else if (strcmp(f[4], "ok") != 0) {
+            cli_error("%s:%lu: status: \"%.*s%s\" is not ok, unreached or preloaded", name, line,
+                      CLI_CLIP(f[4]));
+            return -1;
+        }
+    }
+    if (d->n + d->n_unreached >= MSR_MAX_ROWS) {
         cli_error("%s:%lu: more than %d rows", name, line, MSR_MAX_ROWS);
         return -1;
     }
-    r = &d->row[d->n];
+    r = ok ? &d->row[d->n] : &tmp;
     f[0] = cli_trim(f[0]);
     if (cli_parse_dof(f[0], &dof) != 0) {
-        cli_error("%s:%lu: dof: must be ir, er, ad or ab, not \"%s\"", name, line, f[0]);
+        cli_error("%s:%lu: dof: must be ir, er, ad or ab, not \"%.*s%s\"", name, line,
+                  CLI_CLIP(f[0]));
         return -1;
     }
     r->dof = (int)dof;
     if (number_field(name, line, "flexion_deg", f[1], (double)PST_FLEXION_MIN_DEG,
                      (double)PST_FLEXION_MAX_DEG, 0, &r->flexion_deg) != 0 ||
         number_field(name, line, "torque_Nm", f[2], 0.0, (double)PST_TORQUE_MAX_NM, 1,
-                     &r->torque_Nm) != 0 ||
-        number_field(name, line, "angle_deg", f[3], -180.0, 180.0, 0, &r->angle_deg) != 0)
+                     &r->torque_Nm) != 0)
         return -1;
+    /* the angle: inside what the laxity solver can return (an unreached row's is not read) */
+    if (ok && number_field(name, line, "angle_deg", f[3], (double)CLI_LAXITY_MIN_DEG,
+                           (double)PST_LAXITY_MAX_DEG, 0, &r->angle_deg) != 0) {
+        cli_error("%s:%lu: angle_deg: the model's laxity lies in [%d, %d] deg; a value outside "
+                  "is a unit or sign mistake or a joint the model cannot represent",
+                  name, line, CLI_LAXITY_MIN_DEG, PST_LAXITY_MAX_DEG);
+        return -1;
+    }
     /* a float build must see a torque above 0 too */
     if (!((pst_real)r->torque_Nm > PST_R(0.0))) {
         cli_error("%s:%lu: torque_Nm: %g N*m is not above 0 in this build", name, line, r->torque_Nm);
         return -1;
     }
     r->line = line;
-    d->n++;
+    if (ok) {
+        d->n++;
+    } else {
+        r->angle_deg = 0.0;
+        if (d->n_unreached < MSR_MAX_UNREACHED) d->unreached[d->n_unreached] = *r;
+        d->n_unreached++;
+    }
     return 0;
 }
+
+/* The column header: 4 (pst-measured), 5 (pst laxity output) or 0 (neither). */
+static int header_columns(const char *line)
+{
+    char *f[6], copy[80];
+    int nf, k;
+    static const char *const cols[5] = {"dof", "flexion_deg", "torque_Nm", "angle_deg", "status"};
+    if (strlen(line) >= sizeof copy) return 0;
+    strcpy(copy, line);
+    nf = split(copy, f, 5);
+    if (nf != 4 && nf != 5) return 0;
+    for (k = 0; k < nf; k++)
+        if (strcmp(cli_trim(f[k]), cols[k]) != 0) return 0;
+    return nf;
+}
+
+static const char *const msr_tags[] = {"pst-measured", "pst-laxity", NULL};
 
 int msr_read_stream(FILE *in, const char *name, msr_data *d)
 {
     unsigned long seen[3] = {0, 0, 0};
     cli_lines r;
     char *line;
-    int have_header = 0, rc = 0, got, i;
+    int ncol = 0, rc = 0, got, i;
     d->has_pcs = d->has_side = d->has_head = 0;
     for (i = 0; i < MSR_PCS; i++) d->pcs[i] = 0.0;
     d->side = (int)PST_SIDE_RIGHT;
     d->head_diameter_mm = 0.0;
     d->n = 0;
-    cli_lines_open(&r, in, name);
+    d->n_unreached = 0;
+    cli_lines_open(&r, in, name, msr_tags);
     while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0') continue;
         if (*line == '#') {
-            if (key_line(line, name, r.lineno, have_header, seen, d) < 0) {
+            if (key_line(line, name, r.lineno, ncol != 0, seen, d) < 0) {
                 rc = -1;
                 break;
             }
             continue;
         }
-        if (!have_header) {
-            char *f[5], copy[64];
-            int nf, k, match;
-            static const char *const cols[4] = {"dof", "flexion_deg", "torque_Nm", "angle_deg"};
-            if (strlen(line) >= sizeof copy) {
-                nf = 5;
-            } else {
-                strcpy(copy, line);
-                nf = split(copy, f, 4);
-            }
-            match = nf == 4;
-            for (k = 0; match && k < 4; k++) match = strcmp(cli_trim(f[k]), cols[k]) == 0;
-            if (!match) {
-                cli_error("%s:%lu: expected the column header \"%s\"", name, r.lineno, HEADER);
+        if (ncol == 0) {
+            if ((ncol = header_columns(line)) == 0) {
+                cli_error("%s:%lu: expected the column header \"%s\" (or pst laxity's \"%s,status\")",
+                          name, r.lineno, HEADER, HEADER);
                 rc = -1;
                 break;
             }
-            have_header = 1;
             continue;
         }
-        if (data_row(line, name, r.lineno, d) != 0) {
+        if (data_row(line, name, r.lineno, ncol, d) != 0) {
             rc = -1;
             break;
         }
     }
     if (got < 0) rc = -1;
     cli_lines_close(&r);
-    if (rc == 0 && !have_header) {
+    if (rc == 0 && ncol == 0) {
         cli_error("%s: no column header \"%s\"", name, HEADER);
         rc = -1;
     }
     if (rc == 0 && d->n == 0) {
-        cli_error("%s: no measurements after the column header", name);
+        cli_error("%s: no measurements after the column header%s", name,
+                  d->n_unreached ? " (every row is unreached or preloaded)" : "");
         rc = -1;
     }
     return rc;
@@ -216,13 +251,11 @@ int msr_read_stream(FILE *in, const char *name, msr_data *d)
 
 int msr_read_file(const char *path, msr_data *d)
 {
-    FILE *in = fopen(path, "r");
+    const char *name;
+    FILE *in = cli_open_input(path, &name);
     int rc;
-    if (in == NULL) {
-        cli_error("%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    rc = msr_read_stream(in, path, d);
-    fclose(in);
+    if (in == NULL) return -1;
+    rc = msr_read_stream(in, name, d);
+    cli_close_input(in);
     return rc;
 }

@@ -11,17 +11,23 @@
  *     each key at most once; other "#" lines (no '=' right after a key name,
  *     e.g. "# pst-measured v1" or a remark) are comments, anywhere in the file.
  *   - the column header, exactly: dof,flexion_deg,torque_Nm,angle_deg
+ *     or pst laxity's output header dof,flexion_deg,torque_Nm,angle_deg,status,
+ *     whose rows carry a status: "ok" rows are measurements, "unreached" and
+ *     "preloaded" rows are kept apart (msr_data.unreached), anything else is an
+ *     error. So `pst laxity` output is a measured file as it stands.
  *   - one row per measurement: dof (ir, er, ad, ab), flexion in degrees
  *     [-45, 135], applied torque in N*m (0, 50], angle = rotation from neutral in
- *     that direction in degrees [-180, 180] (negative: the joint stayed on the
- *     other side of neutral).
+ *     that direction in degrees, inside what the laxity solver can return,
+ *     [-PST_LAXITY_NEG_DEG, PST_LAXITY_MAX_DEG] = [-40, 120] (negative: the
+ *     joint stayed on the other side of neutral); outside it is refused.
+ *   - a "# pst-measured vN" or "# pst-laxity vN" comment is a format tag: N
+ *     must be 1; another pst-KIND tag is refused.
+ *   - the limits of every CLI reader (cli.h): lines of at most 4096 bytes,
+ *     files of at most 4 MiB; "-" reads standard input.
  *   - blanks around fields are trimmed; blank lines are skipped; LF or CRLF; a
  *     UTF-8 byte-order mark is skipped; numbers as in params files (decimal,
- *     no nan/inf/hex). At least one row, at most MSR_MAX_ROWS.
+ *     no nan/inf/hex). At least one measurement, at most MSR_MAX_ROWS rows.
  * Every error names the file, the line and the field.
- * A file with the same rows can be made from a params file with
- *   pst laxity --params P.csv | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"}
- *       NR>1 && $5=="ok"{print $1","$2","$3","$4}'
  */
 #ifndef PST_CLI_MEASURED_H
 #define PST_CLI_MEASURED_H
@@ -31,6 +37,7 @@
 #include "pst.h"
 
 #define MSR_MAX_ROWS 1024
+#define MSR_MAX_UNREACHED 64
 #define MSR_PCS 4
 #define MSR_PC_LIMIT 3.0
 
@@ -51,6 +58,8 @@ typedef struct msr_data {
     double head_diameter_mm; /* 0 unless has_head */
     unsigned n;
     msr_row row[MSR_MAX_ROWS];
+    unsigned n_unreached;    /* rows of pst laxity output whose status is not ok */
+    msr_row unreached[MSR_MAX_UNREACHED]; /* the first MSR_MAX_UNREACHED of them, angle 0 */
 } msr_data;
 
 /* Read a measured file. On error prints "pst: FILE:LINE: FIELD ..." and returns -1

@@ -144,9 +144,9 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
         }
     }
     if (k == NULL) {
-        cli_error("%s:%lu: unknown key \"%s\" (known: k1..k6, p1..p6, twist_deg, pc1..pc4, "
+        cli_error("%s:%lu: unknown key \"%.*s%s\" (known: k1..k6, p1..p6, twist_deg, pc1..pc4, "
                   "head_diameter_mm)",
-                  name, lineno, key);
+                  name, lineno, CLI_CLIP(key));
         return -1;
     }
     if (seen[i] != 0) {
@@ -160,18 +160,19 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
     }
     rc = cli_parse_double(value, &d);
     if (rc == CLI_NUM_NONFINITE) {
-        cli_error("%s:%lu: %s: \"%s\" is not a finite number", name, lineno, key, value);
+        cli_error("%s:%lu: %s: \"%.*s%s\" is not a finite number", name, lineno, key,
+                  CLI_CLIP(value));
         return -1;
     }
     if (rc != CLI_NUM_OK) {
-        cli_error("%s:%lu: %s: \"%s\" is not a number", name, lineno, key, value);
+        cli_error("%s:%lu: %s: \"%.*s%s\" is not a number", name, lineno, key, CLI_CLIP(value));
         return -1;
     }
     key_range(k->kind, &lo, &hi, &lo_open);
     /* every range is small: avoid converting a huge double to float */
     v = fabs(d) > 1e30 ? (pst_real)(d > 0 ? 1e30 : -1e30) : (pst_real)d;
     if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-        cli_error("%s:%lu: %s = %s is outside %c%g, %g]", name, lineno, key, value,
+        cli_error("%s:%lu: %s = %.*s%s is outside %c%g, %g]", name, lineno, key, CLI_CLIP(value),
                   lo_open ? '(' : '[', (double)lo, (double)hi);
         return -1;
     }
@@ -179,15 +180,17 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
     return 0;
 }
 
+static const char *const prm_tags[] = {"pst-params", NULL};
+
 int prm_read_stream(FILE *in, const char *name, prm_set *set)
 {
-    unsigned long seen[NKEYS];
+    unsigned long seen[NKEYS], any = 0;
     cli_lines r;
     char *line;
     int first_content = 1, rc = 0, got, i;
     for (i = 0; i < NKEYS; i++) seen[i] = 0;
     prm_defaults(set);
-    cli_lines_open(&r, in, name);
+    cli_lines_open(&r, in, name, prm_tags);
     while ((got = cli_lines_next(&r, &line)) > 0) {
         if (*line == '\0' || *line == '#') continue;
         if (parse_line(line, name, r.lineno, set, seen, first_content) != 0) {
@@ -198,6 +201,12 @@ int prm_read_stream(FILE *in, const char *name, prm_set *set)
     }
     if (got < 0) rc = -1;
     cli_lines_close(&r);
+    for (i = 0; i < NKEYS; i++) any |= seen[i];
+    if (rc == 0 && any == 0) {
+        cli_error("%s: sets no key (an empty or failed export?); for the nominal specimen leave "
+                  "out --params, or give it `pst params` output", name);
+        rc = -1;
+    }
     if (rc == 0 && prm_apply_shape(set) != 0) {
         cli_error("%s: pc1..pc4 give no valid attachment geometry", name);
         rc = -1;
@@ -207,14 +216,12 @@ int prm_read_stream(FILE *in, const char *name, prm_set *set)
 
 int prm_read_file(const char *path, prm_set *set)
 {
-    FILE *in = fopen(path, "r");
+    const char *name;
+    FILE *in = cli_open_input(path, &name);
     int rc;
-    if (in == NULL) {
-        cli_error("%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    rc = prm_read_stream(in, path, set);
-    fclose(in);
+    if (in == NULL) return -1;
+    rc = prm_read_stream(in, name, set);
+    cli_close_input(in);
     return rc;
 }
 

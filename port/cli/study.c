@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "measured.h"
 #include "output.h"
 #include "regress.h"
 
@@ -30,113 +31,69 @@ static int find_index(const pst_real *list, int n, double v)
     return -1;
 }
 
+/* The metric index of a measured row, or -1 after the message. */
+static int row_metric(const msr_row *r, const char *name, int present[PST_METRIC_COUNT])
+{
+    int f = find_index(pst_metric_flexion_deg, PST_METRIC_FLEXIONS, r->flexion_deg);
+    int q = find_index(pst_metric_torque_Nm, PST_METRIC_TORQUES, r->torque_Nm), idx;
+    if (f < 0) {
+        cli_error("%s:%lu: flexion_deg: %g is not one of 0, 30, 45, 60, 90 (the regression's "
+                  "metrics)", name, r->line, r->flexion_deg);
+        return -1;
+    }
+    if (q < 0) {
+        cli_error("%s:%lu: torque_Nm: %g is not 1 or 5 (the regression's metrics)", name, r->line,
+                  r->torque_Nm);
+        return -1;
+    }
+    idx = (r->dof * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES + q;
+    if (present[idx]) {
+        cli_error("%s:%lu: %s at %g deg, %g N*m given twice", name, r->line,
+                  pst_dof_name((pst_dof)r->dof), r->flexion_deg, r->torque_Nm);
+        return -1;
+    }
+    return idx;
+}
+
+static msr_data laxity_rows; /* 50 KB: static, not on the stack */
+
+static int laxity_from_rows(const msr_data *d, const char *name, pst_real angle[PST_METRIC_COUNT],
+                            int present[PST_METRIC_COUNT])
+{
+    unsigned i;
+    int idx;
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        present[i] = 0;
+        angle[i] = PST_R(0.0);
+    }
+    if (d->n_unreached > MSR_MAX_UNREACHED) {
+        cli_error("%s: more than %d rows not reached", name, MSR_MAX_UNREACHED);
+        return -1;
+    }
+    for (i = 0; i < d->n; i++) {
+        if ((idx = row_metric(&d->row[i], name, present)) < 0) return -1;
+        angle[idx] = (pst_real)d->row[i].angle_deg;
+        present[idx] = 1;
+    }
+    for (i = 0; i < d->n_unreached; i++) {
+        if ((idx = row_metric(&d->unreached[i], name, present)) < 0) return -1;
+        present[idx] = 2;
+    }
+    return 0;
+}
+
 int study_read_laxity(const char *path, pst_real angle[PST_METRIC_COUNT],
                       int present[PST_METRIC_COUNT])
 {
-    FILE *in = fopen(path, "r");
-    int rc;
-    if (in == NULL) {
-        cli_error("%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    rc = study_read_laxity_stream(in, path, angle, present);
-    fclose(in);
-    return rc;
+    if (msr_read_file(path, &laxity_rows) != 0) return -1;
+    return laxity_from_rows(&laxity_rows, strcmp(path, "-") == 0 ? "<stdin>" : path, angle, present);
 }
 
 int study_read_laxity_stream(FILE *in, const char *path, pst_real angle[PST_METRIC_COUNT],
                              int present[PST_METRIC_COUNT])
 {
-    char line[256];
-    unsigned long lineno = 0;
-    int header = 0, i;
-    for (i = 0; i < PST_METRIC_COUNT; i++) {
-        present[i] = 0;
-        angle[i] = PST_R(0.0);
-    }
-    while (fgets(line, sizeof line, in) != NULL) {
-        char *field[5], *p, *t;
-        int nf = 0, f, q, idx;
-        pst_dof dof;
-        double fl, tq, an = 0;
-        lineno++;
-        if (strchr(line, '\n') == NULL && !feof(in)) {
-            cli_error("%s:%lu: line too long", path, lineno);
-            goto fail;
-        }
-        line[strcspn(line, "\r\n")] = '\0';
-        t = cli_trim(line);
-        if (*t == '\0' || *t == '#') continue;
-        if (!header) {
-            if (strcmp(t, "dof,flexion_deg,torque_Nm,angle_deg,status") != 0) {
-                cli_error("%s:%lu: expected the header dof,flexion_deg,torque_Nm,angle_deg,status", path, lineno);
-                goto fail;
-            }
-            header = 1;
-            continue;
-        }
-        for (p = t; nf < 5;) {
-            field[nf++] = p;
-            p = strchr(p, ',');
-            if (p == NULL) break;
-            *p++ = '\0';
-        }
-        if (nf != 5 || p != NULL) {
-            cli_error("%s:%lu: expected 5 fields (dof,flexion_deg,torque_Nm,angle_deg,status)", path, lineno);
-            goto fail;
-        }
-        for (f = 0; f < 5; f++) field[f] = cli_trim(field[f]);
-        if (cli_parse_dof(field[0], &dof) != 0) {
-            cli_error("%s:%lu: dof: \"%s\" is not ir, er, ad or ab", path, lineno, field[0]);
-            goto fail;
-        }
-        if (cli_parse_double(field[1], &fl) != CLI_NUM_OK ||
-            (f = find_index(pst_metric_flexion_deg, PST_METRIC_FLEXIONS, fl)) < 0) {
-            cli_error("%s:%lu: flexion_deg: \"%s\" is not one of 0, 30, 45, 60, 90", path, lineno, field[1]);
-            goto fail;
-        }
-        if (cli_parse_double(field[2], &tq) != CLI_NUM_OK ||
-            (q = find_index(pst_metric_torque_Nm, PST_METRIC_TORQUES, tq)) < 0) {
-            cli_error("%s:%lu: torque_Nm: \"%s\" is not 1 or 5", path, lineno, field[2]);
-            goto fail;
-        }
-        idx = ((int)dof * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES + q;
-        if (present[idx]) {
-            cli_error("%s:%lu: %s at %s deg, %s N*m given twice", path, lineno, field[0], field[1], field[2]);
-            goto fail;
-        }
-        if (strcmp(field[4], "ok") == 0) {
-            int rc = cli_parse_double(field[3], &an);
-            if (rc != CLI_NUM_OK) {
-                cli_error("%s:%lu: angle_deg: \"%s\" is not a %s", path, lineno, field[3],
-                          rc == CLI_NUM_NONFINITE ? "finite number" : "number");
-                goto fail;
-            }
-            if (!(an >= -PST_LAXITY_NEG_DEG && an <= PST_LAXITY_MAX_DEG)) {
-                cli_error("%s:%lu: angle_deg: %s is outside [%d, %d] deg", path, lineno, field[3],
-                          -PST_LAXITY_NEG_DEG, PST_LAXITY_MAX_DEG);
-                goto fail;
-            }
-            angle[idx] = (pst_real)an;
-            present[idx] = 1;
-        } else if (strcmp(field[4], "unreached") == 0 || strcmp(field[4], "preloaded") == 0) {
-            present[idx] = 2;
-        } else {
-            cli_error("%s:%lu: status: \"%s\" is not ok, unreached or preloaded", path, lineno, field[4]);
-            goto fail;
-        }
-    }
-    if (ferror(in)) {
-        cli_error("%s: read error", path);
-        goto fail;
-    }
-    if (!header) {
-        cli_error("%s: no header line (dof,flexion_deg,torque_Nm,angle_deg,status)", path);
-        goto fail;
-    }
-    return 0;
-fail:
-    return -1;
+    if (msr_read_stream(in, path, &laxity_rows) != 0) return -1;
+    return laxity_from_rows(&laxity_rows, path, angle, present);
 }
 
 static void param_name(int o, char buf[8]) { snprintf(buf, 8, "%c%d", o < PST_SECTORS ? 'k' : 'p', o % PST_SECTORS + 1); }
