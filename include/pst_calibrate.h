@@ -121,7 +121,8 @@ typedef struct pst_calibrate_options {
     int fit_twist;          /* 0: twist held at start->twist_deg; 1: fitted (13 params) */
     int side;               /* a pst_side */
     int max_iterations;     /* 0 = PST_CALIB_MAX_ITER; else 1..PST_CALIB_MAX_ITER */
-    pst_real noise_deg;     /* 0 = estimate from the residuals; else > 0, <= 45 */
+    pst_real noise_deg;     /* 0 = estimate from the residuals; else in
+                             * [PST_CALIB_NOISE_MIN_DEG, 45] */
     int fit_effect;         /* a pst_effect fitted too (index 13); PST_EFFECT_TWIST = fit_twist */
     pst_effects effects;    /* effects applied throughout (twist_deg must be 0: the twist is a
                              * parameter); the fitted one starts from its value here, which must
@@ -255,6 +256,12 @@ PST_NODISCARD int pst_laxity_sensitivity(const pst_capsule_params *params,
 
 /* "k1".."k6", "p1".."p6", "twist"; NULL outside 0..12. */
 const char *pst_calib_param_name(int j);
+
+/* The smallest noise a caller may give (pst_calibrate_options.noise_deg):
+ * below it the covariance (sigma squared over eigenvalues) leaves the range of a
+ * float; far below any goniometer's resolution. pst_calibrate returns
+ * PST_E_RANGE for 0 < noise_deg < PST_CALIB_NOISE_MIN_DEG. */
+#define PST_CALIB_NOISE_MIN_DEG PST_R(1e-6)
 
 #ifdef __cplusplus
 }

@@ -662,9 +662,9 @@ cp "$T/out" "$T/cal.json"
 check "calibrate json: documented keys" json_check "$T/cal.json" \
     'all(k in d for k in ("params","stderr","rmse_deg","iterations","undetermined","next_measurement"))'
 check "calibrate json: params k1..k6 p1..p6 twist" json_check "$T/cal.json" \
-    'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist"])'
+    'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist_deg"])'
 check "calibrate json: stderr of the 12 fitted, finite, >= 0" json_check "$T/cal.json" \
-    'len(d["stderr"]) == 12 and "twist" not in d["stderr"] and all(v >= 0 and v < 1e6 for v in d["stderr"].values())'
+    'len(d["stderr"]) == 12 and "twist_deg" not in d["stderr"] and all(v >= 0 and v < 1e6 for v in d["stderr"].values())'
 check "calibrate json: noise-free fit, rmse <= 0.2 deg" json_check "$T/cal.json" 'd["rmse_deg"] <= 0.2'
 check "calibrate json: recovers k1 = 75 and p3 = 0.66 (determined ones)" json_check "$T/cal.json" \
     'abs(d["params"]["k1"] - 75) < 0.5 and abs(d["params"]["p3"] - 0.66) < 0.005'
@@ -687,7 +687,7 @@ check "calibrate text: the rank statement" grep -q 'independent parameter combin
 check "calibrate text: no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "calibrate --twist --noise 0.5" calibrate --measured "$T/m.csv" --twist --noise=0.5 --format json
 check "calibrate --twist: 13 parameters, twist has a standard error" json_check "$T/out" \
-    'd["n_params"] == 13 and "twist" in d["stderr"] and d["noise_source"] == "given" and d["noise_deg"] == 0.5'
+    'd["n_params"] == 13 and "twist_deg" in d["stderr"] and d["noise_source"] == "given" and d["noise_deg"] == 0.5'
 to_measured "$T/cal.csv" left "# side=left" "# head_diameter_mm=38" >"$T/ml.csv"
 run_ok "calibrate a left hip" calibrate --measured "$T/ml.csv" --format json
 check "calibrate left: rmse <= 0.2 deg" json_check "$T/out" 'd["rmse_deg"] <= 0.2'
@@ -701,7 +701,7 @@ check "calibrate 8: noise assumed, several undetermined" json_check "$T/out" \
 # usage errors
 expect_fail 2 "calibrate without --measured" "--measured" calibrate
 expect_fail 2 "calibrate unknown option" "--bogus" calibrate --measured "$T/m.csv" --bogus
-expect_fail 2 "calibrate --format csv" "text or json" calibrate --measured "$T/m.csv" --format csv
+expect_fail 2 "calibrate --format csv" "text, json or params" calibrate --measured "$T/m.csv" --format csv
 expect_fail 2 "calibrate --noise 0" "--noise" calibrate --measured "$T/m.csv" --noise 0
 expect_fail 2 "calibrate --noise nan" "--noise" calibrate --measured "$T/m.csv" --noise nan
 expect_fail 2 "calibrate --noise without value" "--noise" calibrate --measured "$T/m.csv" --noise
@@ -915,6 +915,44 @@ check "a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 
 printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,%s\n' "$long" >"$T/longval.csv"
 expect_fail 1 "measured: a long bad value is refused" "angle_deg" calibrate --measured "$T/longval.csv"
 check "measured: a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 "$1" | wc -c)" -lt 160 ]' sh "$T/err"
+# data the model cannot produce: refused or flagged before fitting
+"$PST" laxity | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"} NR>1 && $5=="ok"{print $1","$2","$3","$4}' >"$T/lx.csv"
+awk -F, 'NR == 2 { print $1","$2","$3",-180"; next } { print }' "$T/lx.csv" >"$T/m180.csv"
+expect_fail 1 "calibrate: an angle of -180 deg refused (outside the model)" "m180.csv:2: angle_deg = -180 is outside [-40, 120]" calibrate --measured "$T/m180.csv"
+awk -F, 'NR == 3 { $4 = $4 - 20 } { OFS = ","; print }' "$T/lx.csv" >"$T/mswap.csv"
+expect_fail 1 "calibrate: a 5 N*m angle below the 1 N*m angle refused" "laxity cannot fall as the torque rises" calibrate --measured "$T/mswap.csv"
+awk -F, 'NR == 1 { print; next } { printf "%s,%s,%s,%.5f\n", $1, $2, $3, $4 / 57.29578 }' "$T/lx.csv" >"$T/mrad.csv"
+run_ok "calibrate on angles in radians runs" calibrate --measured "$T/mrad.csv" --format json
+check "calibrate on radians: warned, degrees expected" grep -q "mrad.csv:2: warning: every angle is below pi.*degrees expected" "$T/err"
+check "calibrate on radians: parameters at a bound flagged in JSON" json_check "$T/out" 'len(d["at_bound"]) > 0 and all(b["bound"] in ("lower", "upper") for b in d["at_bound"])'
+run_ok "calibrate text on radians" calibrate --measured "$T/mrad.csv"
+check "calibrate text on radians: AT BOUND flagged" sh -c 'grep -q "AT BOUND" "$1" && grep -q "on a bound of the fit" "$2"' sh "$T/out" "$T/err"
+run_ok "calibrate on the nominal metrics" calibrate --measured "$T/lx.csv" --format json
+check "calibrate on good data: nothing at a bound" json_check "$T/out" 'd["at_bound"] == []'
+printf 'name,value\nk1,0.06\n' >"$T/kn.csv"
+run_ok "params with k1 = 0.06 (kN/mm) still read" laxity --params "$T/kn.csv"
+check "params with k1 = 0.06: warned, N/mm expected" grep -q "kn.csv:2: warning: k1 = 0.06 is below 1 N/mm: N/mm expected" "$T/err"
+expect_fail 2 "calibrate --noise 1e-100: refused with the documented range" "[1e-06, 45]" calibrate --measured "$T/lx.csv" --noise 1e-100
+run_ok "calibrate --noise 1e-6 (the smallest allowed) works" calibrate --measured "$T/lx.csv" --noise 1e-6 --format json
+check "calibrate --noise 1e-6: finite standard errors" json_check "$T/out" 'd["noise_deg"] == 1e-06 and all(v == v for v in d["stderr"].values())'
+# calibrate writes a params file that the other commands read back
+run_ok "calibrate --format params" calibrate --measured "$T/lx.csv" --format params
+cp "$T/out" "$T/calp.csv"
+run_ok "laxity reads calibrate's params file" laxity --params "$T/calp.csv"
+check "calibrate's params reproduce the measured laxity (0.05 deg)" python3 -c '
+import sys
+a = [l.split(",") for l in open(sys.argv[1]).read().split("\n")[1:] if l]
+b = [l.split(",") for l in open(sys.argv[2]).read().split("\n")[1:] if l]
+m = {tuple(r[:3]): float(r[3]) for r in a}
+sys.exit(0 if len(b) == 40 and all(r[4] != "ok" or abs(float(r[3]) - m[tuple(r[:3])]) < 0.05 for r in b) else 1)
+' "$T/lx.csv" "$T/out"
+run_ok "calibrate -o FILE with the text report" calibrate --measured "$T/lx.csv" -o "$T/calo.csv"
+check "calibrate -o: the same params file, the report on stdout" sh -c 'cmp -s "$1" "$2" && grep -q "^pst calibrate:" "$3"' sh "$T/calo.csv" "$T/calp.csv" "$T/out"
+run_ok "envelope reads calibrate's params file" envelope --params "$T/calp.csv"
+run_ok "whatif reads calibrate's params file" whatif --params "$T/calp.csv"
+"$PST" laxity >"$T/laxout.csv"
+run_ok "calibrate reads pst laxity output as measured data" calibrate --measured "$T/laxout.csv" --format json
+check "calibrate on laxity output: the ok rows" json_check "$T/out" 'd["n_measurements"] == 40'
 # ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----

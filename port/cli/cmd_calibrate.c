@@ -3,12 +3,14 @@
  * its uncertainty and the advised next measurement (pst_calibrate.h). */
 #include "cmd_calibrate.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "measured.h"
 #include "output.h"
+#include "params.h"
 #include "pst.h"
 #include "seed.h"
 
@@ -87,6 +89,52 @@ static double param_of(const pst_capsule_params *p, int j)
                  : (j < 12 ? (double)p->prestrain[j - 6] : (double)p->twist_deg);
 }
 
+/* The key of parameter j in reports and params files (the twist: twist_deg). */
+static const char *key_of(int j) { return j == 12 ? "twist_deg" : pst_calib_param_name(j); }
+
+/* -1 / +1 when fitted parameter j ends on the lower / upper bound of the fit's
+ * box (within 1e-6 of its scale), else 0. */
+static int at_bound(const pst_calibrate_result *r, int j)
+{
+    double v = param_of(&r->params, j), lo, hi, tol;
+    if (r->determined[j] == PST_CALIB_FIXED) return 0;
+    if (j < 6) {
+        lo = (double)PST_CALIB_K_MIN;
+        hi = (double)PST_CALIB_K_MAX;
+        tol = 1e-6 * (double)PST_CALIB_SCALE_K;
+    } else if (j < 12) {
+        lo = (double)PST_CALIB_P_MIN;
+        hi = (double)PST_CALIB_P_MAX;
+        tol = 1e-6 * (double)PST_CALIB_SCALE_P;
+    } else {
+        lo = -(double)PST_CALIB_TWIST_MAX;
+        hi = (double)PST_CALIB_TWIST_MAX;
+        tol = 1e-6 * (double)PST_CALIB_SCALE_TWIST;
+    }
+    if ((double)(pst_real)(lo + tol) >= v) return -1;
+    if ((double)(pst_real)(hi - tol) <= v) return 1;
+    return 0;
+}
+
+static int count_at_bound(const pst_calibrate_result *r)
+{
+    int j, n = 0;
+    for (j = 0; j < PST_CALIB_PARAMS; j++) n += at_bound(r, j) != 0;
+    return n;
+}
+
+/* The fitted capsule as a params file, with the measured file's pcs and head. */
+static void write_params(FILE *out, const msr_data *m, const pst_calibrate_result *r)
+{
+    prm_set set;
+    int k;
+    prm_defaults(&set);
+    set.params = r->params;
+    if (m->has_head) set.geometry.wrap_diameter = (pst_real)m->head_diameter_mm;
+    for (k = 0; k < PRM_PCS; k++) set.pc[k] = m->has_pcs ? m->pcs[k] : 0.0;
+    prm_write(out, &set);
+}
+
 static const char *unit_of(int j) { return j < 6 ? "N/mm" : (j < 12 ? "" : "deg"); }
 
 static void print_json(FILE *out, const char *path, const pst_calibrate_result *r)
@@ -103,19 +151,19 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
     fprintf(out, "\",\"n_measurements\":%d,\"n_params\":%d,\"params\":{", r->n_obs, r->n_params);
     for (j = 0; j < PST_CALIB_PARAMS; j++) {
         out_shortest(buf, (pst_real)param_of(&r->params, j));
-        fprintf(out, "%s\"%s\":%s", j ? "," : "", pst_calib_param_name(j), buf);
+        fprintf(out, "%s\"%s\":%s", j ? "," : "", key_of(j), buf);
     }
     fprintf(out, "},\"stderr\":{");
     for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
         if (r->determined[j] == PST_CALIB_FIXED) continue; /* the twist when held */
-        fprintf(out, "%s\"%s\":%.6g", first ? "" : ",", pst_calib_param_name(j), (double)r->std_error[j]);
+        fprintf(out, "%s\"%s\":%.6g", first ? "" : ",", key_of(j), (double)r->std_error[j]);
         first = 0;
     }
     fprintf(out, "},\"correlation\":{");
     for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++) {
         int kf = 1;
         if (r->determined[j] == PST_CALIB_FIXED) continue;
-        fprintf(out, "%s\"%s\":[", first ? "" : ",", pst_calib_param_name(j));
+        fprintf(out, "%s\"%s\":[", first ? "" : ",", key_of(j));
         first = 0;
         for (k = 0; k < PST_CALIB_PARAMS; k++) {
             if (r->determined[k] == PST_CALIB_FIXED) continue;
@@ -132,7 +180,14 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
             (double)r->interval_factor, r->rank, (double)r->condition);
     for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++)
         if (r->determined[j] == PST_CALIB_UNDETERMINED) {
-            fprintf(out, "%s\"%s\"", first ? "" : ",", pst_calib_param_name(j));
+            fprintf(out, "%s\"%s\"", first ? "" : ",", key_of(j));
+            first = 0;
+        }
+    fprintf(out, "],\"at_bound\":[");
+    for (j = 0, first = 1; j < PST_CALIB_PARAMS; j++)
+        if (at_bound(r, j) != 0) {
+            fprintf(out, "%s{\"param\":\"%s\",\"bound\":\"%s\"}", first ? "" : ",", key_of(j),
+                    at_bound(r, j) < 0 ? "lower" : "upper");
             first = 0;
         }
     if (r->effect > PST_EFFECT_TWIST)
@@ -187,11 +242,12 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
             continue;
         }
         if (r->determined[j] == PST_CALIB_DETERMINED)
-            fprintf(out, "%-6s %11.4f %-5s %8.4f   [%9.4f, %9.4f]   determined\n",
-                    pst_calib_param_name(j), v, unit_of(j), se, v - h, v + h);
+            fprintf(out, "%-6s %11.4f %-5s %8.4f   [%9.4f, %9.4f]   determined%s\n",
+                    pst_calib_param_name(j), v, unit_of(j), se, v - h, v + h,
+                    at_bound(r, j) ? ", AT BOUND" : "");
         else /* the linear interval would leave the physical range: not printed */
-            fprintf(out, "%-6s %11.4f %-5s %8.4f   (not pinned by these data)  UNDETERMINED\n",
-                    pst_calib_param_name(j), v, unit_of(j), se);
+            fprintf(out, "%-6s %11.4f %-5s %8.4f   (not pinned by these data)  UNDETERMINED%s\n",
+                    pst_calib_param_name(j), v, unit_of(j), se, at_bound(r, j) ? ", AT BOUND" : "");
         und += r->determined[j] == PST_CALIB_UNDETERMINED;
     }
     fprintf(out, "\nWhat the data pins down: %d of %d independent parameter combinations are\n"
@@ -209,6 +265,14 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
         fprintf(out, "\n");
     } else {
         fprintf(out, "Every fitted parameter is determined.\n");
+    }
+    if (count_at_bound(r) > 0) {
+        fprintf(out, "AT BOUND (the fit stopped on the edge of the allowed box, so the data ask for\n"
+                     "a value the model does not allow: check units and signs):");
+        for (j = 0; j < PST_CALIB_PARAMS; j++)
+            if (at_bound(r, j) != 0)
+                fprintf(out, " %s (%s)", key_of(j), at_bound(r, j) < 0 ? "lower" : "upper");
+        fprintf(out, "\n");
     }
     fprintf(out, "Strong correlations (|r| >= 0.9: the data fixes a combination, not each):");
     for (j = 0; j < PST_CALIB_PARAMS; j++)
@@ -246,7 +310,7 @@ static void print_text(FILE *out, const char *path, const msr_data *m, const pst
 
 int cmd_calibrate(int argc, char **argv)
 {
-    const char *path = NULL, *noise = NULL, *format = NULL, *effect = NULL;
+    const char *path = NULL, *noise = NULL, *format = NULL, *effect = NULL, *ofile = NULL;
     pst_calibrate_options opt;
     pst_capsule_params start;
     pst_geometry g;
@@ -287,6 +351,13 @@ int cmd_calibrate(int argc, char **argv)
         } else if (strcmp(a, "--format") == 0 || strncmp(a, "--format=", 9) == 0) {
             dst = &format;
             name = "format";
+        } else if (strcmp(a, "-o") == 0) {
+            if (ofile != NULL || rc + 1 >= argc) {
+                cli_error("calibrate: -o %s", ofile != NULL ? "given twice" : "needs a file name");
+                return CLI_EXIT_USAGE;
+            }
+            ofile = argv[++rc];
+            continue;
         } else {
             cli_error("calibrate: unexpected argument \"%s\" (see pst calibrate --help)", a);
             return CLI_EXIT_USAGE;
@@ -301,7 +372,12 @@ int cmd_calibrate(int argc, char **argv)
         cli_error("calibrate: --measured FILE is required");
         return CLI_EXIT_USAGE;
     }
-    if (cli_parse_text_json("calibrate", format, &json) != 0) return CLI_EXIT_USAGE;
+    if (format != NULL && strcmp(format, "params") == 0) json = 2;
+    else if (format != NULL && strcmp(format, "text") != 0 && strcmp(format, "json") != 0) {
+        cli_error("calibrate: --format must be text, json or params, not \"%.*s%s\"",
+                  CLI_CLIP(format));
+        return CLI_EXIT_USAGE;
+    } else if (cli_parse_text_json("calibrate", format, &json) != 0) return CLI_EXIT_USAGE;
     if (effect != NULL) {
         int e = pst_effect_from_name(effect);
         if (e <= PST_EFFECT_NONE) {
@@ -314,13 +390,15 @@ int cmd_calibrate(int argc, char **argv)
     if (noise != NULL) {
         double v;
         int prc = cli_parse_double(noise, &v);
-        if (prc != CLI_NUM_OK || !(v > 0.0) || !(v <= 45.0)) {
-            cli_error("calibrate: --noise must be a number of degrees in (0, 45], not \"%s\"", noise);
+        if (prc != CLI_NUM_OK || !(v >= (double)PST_CALIB_NOISE_MIN_DEG) || !(v <= 45.0)) {
+            cli_error("calibrate: --noise must be a number of degrees in [%g, 45], not \"%.*s%s\"",
+                      (double)PST_CALIB_NOISE_MIN_DEG, CLI_CLIP(noise));
             return CLI_EXIT_USAGE;
         }
         opt.noise_deg = (pst_real)v;
     }
     if (msr_read_file(path, &measured) != 0) return CLI_EXIT_DATA;
+    if (msr_check_model(&measured, path) != 0) return CLI_EXIT_DATA;
     if (measured.n > PST_CALIB_MAX_OBS) {
         cli_error("%s: %u measurements; calibrate takes at most %d", path, measured.n,
                   PST_CALIB_MAX_OBS);
@@ -351,7 +429,25 @@ int cmd_calibrate(int argc, char **argv)
             cli_error("%s: calibrate: %s", path, pst_strerror(rc));
         return CLI_EXIT_DATA;
     }
-    if (json) print_json(stdout, path, &result);
+    if (count_at_bound(&result) > 0)
+        cli_error("%s: warning: %d fitted parameter(s) on a bound of the fit's box (at_bound)",
+                  path, count_at_bound(&result));
+    if (ofile != NULL) {
+        FILE *o = fopen(ofile, "w");
+        int bad_write;
+        if (o == NULL) {
+            cli_error("calibrate: %s: cannot write: %s", ofile, strerror(errno));
+            return CLI_EXIT_DATA;
+        }
+        write_params(o, &measured, &result);
+        bad_write = ferror(o);
+        if (fclose(o) != 0 || bad_write) {
+            cli_error("calibrate: %s: write error", ofile);
+            return CLI_EXIT_DATA;
+        }
+    }
+    if (json == 2) write_params(stdout, &measured, &result);
+    else if (json) print_json(stdout, path, &result);
     else print_text(stdout, path, &measured, &result);
     return CLI_EXIT_OK;
 }

@@ -259,3 +259,38 @@ int msr_read_file(const char *path, msr_data *d)
     cli_close_input(in);
     return rc;
 }
+
+/* Rows at the same dof and flexion whose angle falls by more than
+ * MSR_MONOTONE_TOL_DEG as the torque rises: -1 at the first, after the message. */
+static int check_monotone(const msr_data *d, const char *name)
+{
+    unsigned i, j;
+    for (i = 0; i < d->n; i++) /* bounded: n <= MSR_MAX_ROWS */
+        for (j = 0; j < d->n; j++) {
+            const msr_row *a = &d->row[i], *b = &d->row[j];
+            if (a->dof != b->dof || a->flexion_deg != b->flexion_deg || !(a->torque_Nm < b->torque_Nm))
+                continue;
+            if (b->angle_deg < a->angle_deg - MSR_MONOTONE_TOL_DEG) {
+                cli_error("%s:%lu: %s at %g deg flexion: %g deg at %g N*m is below the %g deg at "
+                          "%g N*m of line %lu; laxity cannot fall as the torque rises (rows "
+                          "swapped or mislabelled?)",
+                          name, b->line, pst_dof_name((pst_dof)b->dof), b->flexion_deg,
+                          b->angle_deg, b->torque_Nm, a->angle_deg, a->torque_Nm, a->line);
+                return -1;
+            }
+        }
+    return 0;
+}
+
+int msr_check_model(const msr_data *d, const char *name)
+{
+    unsigned i;
+    double amax = 0.0;
+    if (check_monotone(d, name) != 0) return -1;
+    for (i = 0; i < d->n; i++)
+        if (fabs(d->row[i].angle_deg) > amax) amax = fabs(d->row[i].angle_deg);
+    if (d->n >= 4 && amax < 3.1416)
+        cli_error("%s:%lu: warning: every angle is below pi (largest %g): degrees expected, "
+                  "these look like radians", name, d->row[0].line, amax);
+    return 0;
+}

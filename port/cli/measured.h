@@ -67,4 +67,12 @@ typedef struct msr_data {
 int msr_read_file(const char *path, msr_data *data);
 int msr_read_stream(FILE *in, const char *name, msr_data *data);
 
+/* What the model cannot produce, checked before a fit: rows at one dof and
+ * flexion whose angle falls by more than MSR_MONOTONE_TOL_DEG while the torque
+ * rises are refused ("NAME:LINE: ... laxity cannot fall as the torque rises",
+ * -1); every angle below pi (radians typed for degrees) is a warning naming the
+ * file and line. 0 otherwise. */
+#define MSR_MONOTONE_TOL_DEG 1.0
+int msr_check_model(const msr_data *data, const char *name);
+
 #endif /* PST_CLI_MEASURED_H */

@@ -177,6 +177,9 @@ static int parse_line(char *line, const char *name, unsigned long lineno, prm_se
         return -1;
     }
     key_store(set, k, v);
+    if (k->kind == KEY_STIFFNESS && v < PST_R(1.0))
+        cli_error("%s:%lu: warning: %s = %.*s%s is below 1 N/mm: N/mm expected (kN/mm typed?)",
+                  name, lineno, key, CLI_CLIP(value));
     return 0;
 }
 

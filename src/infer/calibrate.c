@@ -34,7 +34,9 @@ static int check_request(const pst_capsule_params *start, const pst_observation 
     if ((rc = pst_effects_check(&opt->effects)) != PST_OK) return rc;
     if (opt->effects.twist_deg != PST_R(0.0)) return PST_E_ARG; /* the twist is a parameter */
     if (!pst_is_finite(opt->noise_deg)) return PST_E_NONFINITE;
-    if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0)) return PST_E_RANGE;
+    if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0) ||
+        (opt->noise_deg > PST_R(0.0) && opt->noise_deg < PST_CALIB_NOISE_MIN_DEG))
+        return PST_E_RANGE;
     for (i = 0; i < n; i++)
         if ((rc = pst_model_check_obs(&obs[i])) != PST_OK) {
             if (bad_obs != NULL) *bad_obs = i;
