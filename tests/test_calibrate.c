@@ -462,6 +462,9 @@ static void test_errors(void)
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_RANGE);
     opt.noise_deg = (pst_real)NAN;
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_NONFINITE);
+    /* a given noise below the floor (1e-100 once gave an internal non-finite result) */
+    opt.noise_deg = PST_CALIB_NOISE_MIN_DEG * PST_R(0.5);
+    CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_RANGE);
     memset(&opt, 0, sizeof opt);
     opt.max_iterations = PST_CALIB_MAX_ITER + 1;
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_ARG);
@@ -480,6 +483,10 @@ static void test_errors(void)
     CHECK_RC(pst_calibrate(&g, &bad, q + 1, 1, NULL, &work, &result, &bad_obs), PST_E_UNREACHED);
     CHECK(bad_obs == 0);
     CHECK(memcmp(&before, &result, sizeof result) == 0); /* untouched on every error */
+    memset(&opt, 0, sizeof opt);
+    opt.noise_deg = PST_CALIB_NOISE_MIN_DEG; /* the smallest given noise works */
+    CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_OK);
+    CHECK(isfinite((double)result.std_error[0]));
     /* sensitivity errors */
     {
         pst_capsule scratch;
