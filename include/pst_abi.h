@@ -75,8 +75,9 @@ typedef enum pst_abi_kind {
     PST_ABI_DIAG_CANDIDATE = 32,    /* pst_diag_candidate */
     PST_ABI_DIAGNOSE_OPTIONS = 33,  /* pst_diagnose_options */
     PST_ABI_DIAGNOSE_RESULT = 34,   /* pst_diagnose_result */
-    PST_ABI_DIAGNOSE_WORK = 35      /* pst_diagnose_work */
-    /* next: 36 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_DIAGNOSE_WORK = 35,     /* pst_diagnose_work */
+    PST_ABI_PREDICTION_CHECK = 36   /* pst_prediction_check */
+    /* next: 37 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -93,10 +94,11 @@ typedef enum pst_abi_kind {
             sizeof(pst_path_torque), sizeof(pst_manoeuvre_result), sizeof(pst_map_dir),       \
             sizeof(pst_envelope_map), sizeof(pst_alternative), sizeof(pst_whatif_result),     \
             sizeof(pst_whatif_work), sizeof(pst_effects), sizeof(pst_diag_candidate),        \
-            sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work) \
+            sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work), \
+            sizeof(pst_prediction_check)                                                  \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 36
+#define PST_ABI_SIZES_COUNT 37
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

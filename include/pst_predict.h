@@ -100,6 +100,62 @@ PST_NODISCARD int pst_predict_with(const pst_regression_set *model,
 /* The compiled-in model of a set (1..9), or NULL. */
 const pst_regression_set *pst_regression_table_set(int set);
 
+/*
+ * THE SELF-CHECK OF A PREDICTION. The regression is linear and was trained on
+ * the central part of the population: outside it a prediction can be
+ * confidently wrong while every input laxity is in range. pst_predict_check
+ * re-simulates the predicted capsule (twist nominal) on the geometry the
+ * regression was trained on (pst_shape_geometry of the scores, nominal wrap
+ * diameter, right side) with one pst_laxity_metrics_eval, and compares the
+ * result with the input laxity over the set's metrics.
+ *
+ * unreliable = 1 when the consistency residual rms_deg exceeds
+ * PST_PREDICT_CHECK_RMS_DEG, when a set metric the input has is not reached by
+ * the predicted capsule, or when the prediction cannot be built (a parameter
+ * out of bounds: no re-simulation, rms_deg 0). Then calibrate instead
+ * (pst_calibrate.h, started from this prediction).
+ *
+ * uninformed[o] = 1 when the laxity does not inform output o (k1..k6,
+ * p1..p6): over their training ranges (input_min..input_max) the set's laxity
+ * terms move it by less than one population SD (PST_CALIB_SCALE_K, _P of
+ * pst_calibrate.h; bound summed term by term), so its prediction is the
+ * training prior (intercept and PC terms) whatever the laxity says. A property
+ * of the set (with the shipped tables: k2 and k3 in set 1, sector 2 being
+ * slack in every metric), reported so that a caller does not read it as
+ * measured.
+ *
+ * sizeof = 42 * sizeof(pst_real) + 58 * sizeof(int)
+ * (double: 568 bytes; float: 400).
+ */
+#define PST_PREDICT_CHECK_RMS_DEG PST_R(3.0)
+typedef struct pst_prediction_check {
+    pst_real resid_deg[PST_METRIC_COUNT]; /* re-simulated - input, degrees; 0 where not compared */
+    int compared[PST_METRIC_COUNT];       /* 1: a set metric, reached by the prediction */
+    pst_real rms_deg;                     /* RMS of resid_deg over the compared metrics */
+    pst_real max_abs_deg;                 /* the largest |resid_deg| */
+    int worst_metric;                     /* its metric index; -1 when nothing was compared */
+    int n_compared;
+    int n_unreached;                      /* set metrics the predicted capsule does not reach */
+    int buildable;                        /* 0: a parameter out of bounds, no re-simulation */
+    int unreliable;                       /* 1: see above; calibrate instead */
+    int n_uninformed;
+    int uninformed[PST_PREDICT_OUTPUTS];  /* 1: the laxity does not inform output o (the prior) */
+} pst_prediction_check;
+
+/*
+ * The self-check of `prediction`, which pst_predict(set, laxity_deg, scores)
+ * returned. scratch: a caller-owned capsule (overwritten). Fixed work: one
+ * pst_capsule_init and one pst_laxity_metrics_eval (40 metrics).
+ * Errors (*out untouched): PST_E_NULL; PST_E_RANGE (set, |score| >
+ * PST_SHAPE_SCORE_MAX); PST_E_NONFINITE (a read metric or score);
+ * the errors of pst_shape_geometry, of pst_capsule_init other than
+ * PST_E_RANGE, and of pst_laxity_metrics_eval.
+ */
+PST_NODISCARD int pst_predict_check(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
+                                    const pst_real scores[PST_SHAPE_MODES],
+                                    const pst_prediction *prediction, pst_capsule *scratch,
+                                    pst_prediction_check *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -39,7 +39,8 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_OPTIONS) == sizeof(pst_diagnose_options));
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_RESULT) == sizeof(pst_diagnose_result));
     CHECK(pst_abi_sizeof(PST_ABI_DIAGNOSE_WORK) == sizeof(pst_diagnose_work));
-    CHECK(PST_ABI_DIAGNOSE_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_PREDICTION_CHECK) == sizeof(pst_prediction_check));
+    CHECK(PST_ABI_PREDICTION_CHECK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

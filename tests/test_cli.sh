@@ -591,7 +591,7 @@ check "pc scores change the laxity" differ "$T/spec_lax.csv" "$T/def_lax.csv"
 run_ok "predict set 1 (specimen)" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 1,0,-0.5,0
 cp "$T/out" "$T/pred.csv"
 check "predict CSV: name,value + k1..k6, p1..p6, pc1..pc4" sh -c '
-[ "$(cut -d, -f1 "$1" | tr "\n" " ")" = "name k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 pc1 pc2 pc3 pc4 " ]' sh "$T/pred.csv"
+[ "$(grep -v "^#" "$1" | cut -d, -f1 | tr "\n" " ")" = "name k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 pc1 pc2 pc3 pc4 " ]' sh "$T/pred.csv"
 run_ok "predicted params feed back into laxity" laxity --params "$T/pred.csv"
 check "re-simulated set-1 laxity within 2 deg RMS of the input" has_python
 python3 -c '
@@ -621,7 +621,7 @@ expect_fail 1 "predict: no such file" "cannot open" predict --set 1 --laxity "$T
 printf 'dof,flexion,torque,angle,status\n' >"$T/badlax.csv"
 expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the column header" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,/ir,31,1,/' "$T/spec_lax.csv" >"$T/badlax.csv"
-expect_fail 1 "predict: flexion not a metric flexion" "flexion_deg" predict --set 1 --laxity "$T/badlax.csv"
+expect_fail 1 "predict: a row off the metric flexions leaves its metric missing" "needs ir_30_1, which is missing" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,\([^,]*\),/ir,30,1,nan,/' "$T/spec_lax.csv" >"$T/badlax.csv"
 expect_fail 1 "predict: nan angle" "angle_deg: \"nan\" is not a finite number" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,\([^,]*\),/ir,30,1,200,/' "$T/spec_lax.csv" >"$T/badlax.csv"
@@ -953,6 +953,38 @@ run_ok "whatif reads calibrate's params file" whatif --params "$T/calp.csv"
 "$PST" laxity >"$T/laxout.csv"
 run_ok "calibrate reads pst laxity output as measured data" calibrate --measured "$T/laxout.csv" --format json
 check "calibrate on laxity output: the ok rows" json_check "$T/out" 'd["n_measurements"] == 40'
+# the prediction checks itself (pst_predict_check): by default, text and JSON
+"$PST" laxity >"$T/nomlax.csv"
+run_ok "predict the nominal specimen" predict --set 1 --laxity "$T/nomlax.csv" --format json
+check "predict JSON: self-check consistent for a central specimen" json_check "$T/out" \
+    'd["self_check"]["unreliable"] is False and d["self_check"]["rms_deg"] < d["self_check"]["threshold_deg"] and d["self_check"]["n_compared"] == 32'
+check "predict JSON: k2 is reported as not informed by the laxity" json_check "$T/out" '"k2" in d["self_check"]["uninformed"] and "k1" not in d["self_check"]["uninformed"]'
+printf 'name,value\nk1,26\np5,0.60\n' >"$T/outlier.csv"
+"$PST" laxity --params "$T/outlier.csv" >"$T/outlier_lax.csv"
+check "the outlier's laxity is all in range (nothing to warn about there)" sh -c '! grep -v ",ok$" "$1" | grep -q "^[a-z][a-z],"' sh "$T/outlier_lax.csv"
+run_ok "predict the outlier (k1 26 N/mm, p5 0.60)" predict --set 1 --laxity "$T/outlier_lax.csv" --format json
+cp "$T/out" "$T/outlier_pred.json"
+check "predict the outlier: flagged unreliable in JSON" json_check "$T/outlier_pred.json" \
+    'd["self_check"]["unreliable"] is True and d["self_check"]["rms_deg"] > d["self_check"]["threshold_deg"]'
+check "predict the outlier: a warning that says to calibrate" grep -q "UNRELIABLE prediction.*calibrate instead: pst calibrate --measured" "$T/err"
+run_ok "predict the outlier, CSV" predict --set 1 --laxity "$T/outlier_lax.csv"
+cp "$T/out" "$T/outlier_pred.csv"
+check "predict CSV: the self-check is a comment of the params file" grep -q "^# self-check: .*UNRELIABLE" "$T/outlier_pred.csv"
+run_ok "the flagged prediction still reads back as a params file" laxity --params "$T/outlier_pred.csv"
+check "the self-check residual is the re-simulation's (0.05 deg)" python3 -c '
+import json, sys, math
+inp = {tuple(l.split(",")[:3]): float(l.split(",")[3]) for l in open(sys.argv[1]).read().split("\n")[1:] if l}
+sim = {tuple(l.split(",")[:3]): l.split(",") for l in open(sys.argv[2]).read().split("\n")[1:] if l}
+d = json.load(open(sys.argv[3]))
+keys = [k for k in inp if k[1] != "45"]
+r = [float(sim[k][3]) - inp[k] for k in keys if sim[k][4] == "ok"]
+rms = math.sqrt(sum(x * x for x in r) / len(r))
+sys.exit(0 if len(keys) == 32 and abs(rms - d["self_check"]["rms_deg"]) < 0.05 else 1)
+' "$T/outlier_lax.csv" "$T/out" "$T/outlier_pred.json"
+# one measured format: predict reads pst-measured v1 (4 columns) and its # pcs=
+awk -F, 'NR == 1 { print "# pst-measured v1"; print "# pcs=1,0,-0.5,0"; print "dof,flexion_deg,torque_Nm,angle_deg"; next } $5 == "ok" { print $1","$2","$3","$4 }' "$T/spec_lax.csv" >"$T/spec_msr.csv"
+run_ok "predict reads a pst-measured v1 file" predict --set 1 --laxity "$T/spec_msr.csv"
+check "predict: pst-measured v1 with # pcs = pst laxity output with --pcs" same "$T/out" "$T/pred.csv"
 # ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----

@@ -154,10 +154,125 @@ static void test_fresh_specimens(void)
     }
 }
 
+/* The laxity of params on the shape-model geometry of zero scores, computed here
+ * independently of pst_predict_check; 0 when not every metric is reached. */
+static int specimen_metrics(const pst_capsule_params *p, pst_laxity_metrics *m)
+{
+    static pst_capsule cap;
+    pst_real zero[PST_SHAPE_MODES] = {0, 0, 0, 0};
+    pst_geometry g;
+    int i, ok = 1;
+    pst_geometry_nominal(&g);
+    if (pst_shape_geometry(zero, g.wrap_diameter, &g) != PST_OK) return 0;
+    if (pst_capsule_init(&cap, p, &g, PST_SIDE_RIGHT) != PST_OK) return 0;
+    if (pst_laxity_metrics_eval(&cap, m) != PST_OK) return 0;
+    for (i = 0; i < PST_METRIC_COUNT; i++) ok &= m->status[i] == PST_OK;
+    return ok;
+}
+
+/* One specimen through predict and its self-check; the check's residual is
+ * recomputed from an independent re-simulation of the prediction. Returns the
+ * check's unreliable flag (-1 when the specimen is unusable). */
+static int self_check_one(const pst_capsule_params *truth, pst_prediction_check *c)
+{
+    static pst_capsule scratch;
+    pst_real zero[PST_SHAPE_MODES] = {0, 0, 0, 0};
+    pst_laxity_metrics in, sim;
+    pst_prediction pr;
+    int metric[PST_PREDICT_MAX_METRICS], i, reached;
+    unsigned n;
+    double ss = 0.0;
+    if (!specimen_metrics(truth, &in) || pst_predict(1, in.angle_deg, zero, &pr) != PST_OK) return -1;
+    CHECK_RC(pst_predict_check(1, in.angle_deg, zero, &pr, &scratch, c), PST_OK);
+    CHECK_RC(pst_predict_set_metrics(1, metric, &n), PST_OK);
+    if (pr.n_out_of_bounds > 0) {
+        CHECK(c->buildable == 0 && c->unreliable == 1);
+        return c->unreliable;
+    }
+    reached = specimen_metrics(&pr.params, &sim);
+    CHECK(c->buildable == 1);
+    CHECK(c->n_compared + c->n_unreached == (int)n);
+    if (reached) {
+        for (i = 0; i < (int)n; i++) {
+            double r = (double)sim.angle_deg[metric[i]] - (double)in.angle_deg[metric[i]];
+            CHECK(c->compared[metric[i]] == 1);
+            CHECK_NEAR(c->resid_deg[metric[i]], r, 1e-4);
+            ss += r * r;
+        }
+        CHECK_NEAR(c->rms_deg, sqrt(ss / (double)n), 1e-4);
+    }
+    CHECK(c->unreliable == (c->n_unreached > 0 || c->rms_deg > PST_PREDICT_CHECK_RMS_DEG));
+    return c->unreliable;
+}
+
+static void test_self_check(void)
+{
+    pst_capsule_params p;
+    pst_prediction_check c;
+    pst_prediction pr;
+    pst_laxity_metrics m;
+    pst_real zero[PST_SHAPE_MODES] = {0, 0, 0, 0};
+    static pst_capsule scratch;
+    int a, b, sa, sb, flagged = 0, tried = 0, s, o, j;
+    /* the population mean: consistent */
+    pst_capsule_params_nominal(&p);
+    CHECK(self_check_one(&p, &c) == 0);
+    CHECK(c.rms_deg < PST_PREDICT_CHECK_RMS_DEG && c.n_compared == 32 && c.worst_metric >= 0);
+    /* outside the central 95 % of Table 4.2 (k1 -2.3 SD, p5 +2.4 SD): every input
+     * laxity in range, the prediction inconsistent with it */
+    p.stiffness[0] = PST_R(26.0);
+    p.prestrain[4] = PST_R(0.60);
+    CHECK(self_check_one(&p, &c) == 1);
+    CHECK(c.rms_deg > PST_PREDICT_CHECK_RMS_DEG);
+    /* every pair of parameters at +-2.4 SD: the flag follows the residual */
+    for (a = 0; a < 12; a++)
+        for (b = a + 1; b < 12; b++)
+            for (sa = -1; sa <= 1; sa += 2)
+                for (sb = -1; sb <= 1; sb += 2) {
+                    int f;
+                    pst_capsule_params_nominal(&p);
+                    if (a < 6) p.stiffness[a] += (pst_real)(sa * 2.4 * 15.0);
+                    else p.prestrain[a - 6] += (pst_real)(sa * 2.4 * 0.05);
+                    if (b < 6) p.stiffness[b] += (pst_real)(sb * 2.4 * 15.0);
+                    else p.prestrain[b - 6] += (pst_real)(sb * 2.4 * 0.05);
+                    if ((f = self_check_one(&p, &c)) < 0) continue;
+                    tried++;
+                    flagged += f;
+                }
+    CHECK(tried > 200 && flagged > 0 && flagged < tried);
+    printf("ok self-check: %d of %d specimens with two parameters at 2.4 SD flagged\n", flagged, tried);
+    /* uninformed: an output with no laxity term is always flagged; set 1 informs k1 */
+    for (s = 1; s <= PST_TRAINING_SETS; s++) {
+        const pst_regression_set *t = pst_regression_table_set(s);
+        nominal_metrics(&m);
+        CHECK_RC(pst_predict(s, m.angle_deg, zero, &pr), PST_OK);
+        CHECK_RC(pst_predict_check(s, m.angle_deg, zero, &pr, &scratch, &c), PST_OK);
+        for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+            int any = 0;
+            for (j = 0; j < t->n_terms - PST_SHAPE_MODES; j++) any |= t->coef[o][j] != PST_R(0.0);
+            if (!any) CHECK(c.uninformed[o] == 1);
+        }
+        if (s == 1) CHECK(c.uninformed[0] == 0 && c.uninformed[1] == 1 && c.n_uninformed >= 1);
+    }
+    /* errors leave *out untouched */
+    nominal_metrics(&m);
+    CHECK_RC(pst_predict(1, m.angle_deg, zero, &pr), PST_OK);
+    memset(&c, 0x5a, sizeof c);
+    CHECK_RC(pst_predict_check(1, NULL, zero, &pr, &scratch, &c), PST_E_NULL);
+    CHECK_RC(pst_predict_check(1, m.angle_deg, zero, &pr, NULL, &c), PST_E_NULL);
+    CHECK_RC(pst_predict_check(0, m.angle_deg, zero, &pr, &scratch, &c), PST_E_RANGE);
+    CHECK_RC(pst_predict_check(PST_TRAINING_SETS + 1, m.angle_deg, zero, &pr, &scratch, &c), PST_E_RANGE);
+    m.angle_deg[1] = (pst_real)NAN;
+    CHECK_RC(pst_predict_check(1, m.angle_deg, zero, &pr, &scratch, &c), PST_E_NONFINITE);
+    CHECK(((unsigned char *)&c)[0] == 0x5a && ((unsigned char *)&c)[sizeof c - 1] == 0x5a);
+    CHECK(sizeof(pst_prediction_check) == (sizeof(pst_real) == 8 ? 568u : 400u));
+}
+
 int main(void)
 {
     test_tables();
     test_errors();
     test_fresh_specimens();
+    test_self_check();
     return check_report("test_predict");
 }

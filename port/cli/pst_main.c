@@ -523,7 +523,7 @@ static int cmd_predict(int argc, char **argv)
         cli_error("predict: --format must be csv or json, not \"%s\"", a.v[OPT_FORMAT]);
         return CLI_EXIT_USAGE;
     }
-    return study_predict((int)set, a.v[OPT_LAXITY], pcs, format);
+    return study_predict((int)set, a.v[OPT_LAXITY], a.v[OPT_PCS] != NULL ? pcs : NULL, format);
 }
 
 static int cmd_shape(int argc, char **argv)

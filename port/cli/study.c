@@ -31,21 +31,13 @@ static int find_index(const pst_real *list, int n, double v)
     return -1;
 }
 
-/* The metric index of a measured row, or -1 after the message. */
+/* The metric index of a measured row; -2 when the row is at no metric's
+ * flexion and torque (ignored), -1 after the message (given twice). */
 static int row_metric(const msr_row *r, const char *name, int present[PST_METRIC_COUNT])
 {
     int f = find_index(pst_metric_flexion_deg, PST_METRIC_FLEXIONS, r->flexion_deg);
     int q = find_index(pst_metric_torque_Nm, PST_METRIC_TORQUES, r->torque_Nm), idx;
-    if (f < 0) {
-        cli_error("%s:%lu: flexion_deg: %g is not one of 0, 30, 45, 60, 90 (the regression's "
-                  "metrics)", name, r->line, r->flexion_deg);
-        return -1;
-    }
-    if (q < 0) {
-        cli_error("%s:%lu: torque_Nm: %g is not 1 or 5 (the regression's metrics)", name, r->line,
-                  r->torque_Nm);
-        return -1;
-    }
+    if (f < 0 || q < 0) return -2;
     idx = (r->dof * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES + q;
     if (present[idx]) {
         cli_error("%s:%lu: %s at %g deg, %g N*m given twice", name, r->line,
@@ -60,7 +52,7 @@ static msr_data laxity_rows; /* 50 KB: static, not on the stack */
 static int laxity_from_rows(const msr_data *d, const char *name, pst_real angle[PST_METRIC_COUNT],
                             int present[PST_METRIC_COUNT])
 {
-    unsigned i;
+    unsigned i, ignored = 0;
     int idx;
     for (i = 0; i < PST_METRIC_COUNT; i++) {
         present[i] = 0;
@@ -70,15 +62,19 @@ static int laxity_from_rows(const msr_data *d, const char *name, pst_real angle[
         cli_error("%s: more than %d rows not reached", name, MSR_MAX_UNREACHED);
         return -1;
     }
-    for (i = 0; i < d->n; i++) {
-        if ((idx = row_metric(&d->row[i], name, present)) < 0) return -1;
-        angle[idx] = (pst_real)d->row[i].angle_deg;
-        present[idx] = 1;
+    for (i = 0; i < d->n + d->n_unreached; i++) {
+        const msr_row *r = i < d->n ? &d->row[i] : &d->unreached[i - d->n];
+        if ((idx = row_metric(r, name, present)) == -1) return -1;
+        if (idx == -2) {
+            ignored++;
+            continue;
+        }
+        angle[idx] = i < d->n ? (pst_real)r->angle_deg : PST_R(0.0);
+        present[idx] = i < d->n ? 1 : 2;
     }
-    for (i = 0; i < d->n_unreached; i++) {
-        if ((idx = row_metric(&d->unreached[i], name, present)) < 0) return -1;
-        present[idx] = 2;
-    }
+    if (ignored > 0)
+        cli_error("%s: note: %u rows are not at a metric's flexion (0, 30, 45, 60, 90 deg) and "
+                  "torque (1, 5 N*m); the regression reads none of them", name, ignored);
     return 0;
 }
 
@@ -104,28 +100,149 @@ static void term_name(const int *metric, unsigned n, int j, char buf[24])
     else snprintf(buf, 24, "pc%d", j - (int)n + 1);
 }
 
-int study_predict(int set, const char *laxity_path, const pst_real pcs[PST_SHAPE_MODES], cli_format format)
+/* The self-check's parameters not informed by the laxity, space-separated
+ * (JSON: quoted, comma-separated). */
+static void print_uninformed(const pst_prediction_check *c, int json)
 {
-    pst_real angle[PST_METRIC_COUNT];
-    int present[PST_METRIC_COUNT], metric[PST_PREDICT_MAX_METRICS], rc, o, j;
-    unsigned n, i;
-    pst_prediction pr;
+    char name[8];
+    int o, k = 0;
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++)
+        if (c->uninformed[o]) {
+            param_name(o, name);
+            printf(json ? "%s\"%s\"" : "%s%s", k++ ? (json ? ", " : " ") : "", name);
+        }
+}
+
+static void print_check_json(const pst_prediction_check *c)
+{
+    char name[24];
+    if (c->worst_metric >= 0) study_metric_name(c->worst_metric, name);
+    printf(", \"self_check\": {\"rms_deg\": %.4f, \"max_abs_deg\": %.4f, \"worst_metric\": %s%s%s, "
+           "\"n_compared\": %d, \"n_unreached\": %d, \"buildable\": %s, \"threshold_deg\": %g, "
+           "\"unreliable\": %s, \"uninformed\": [",
+           (double)c->rms_deg, (double)c->max_abs_deg, c->worst_metric >= 0 ? "\"" : "",
+           c->worst_metric >= 0 ? name : "null", c->worst_metric >= 0 ? "\"" : "", c->n_compared,
+           c->n_unreached, c->buildable ? "true" : "false", (double)PST_PREDICT_CHECK_RMS_DEG,
+           c->unreliable ? "true" : "false");
+    print_uninformed(c, 1);
+    printf("]}");
+}
+
+/* The self-check as comment lines of the params file (ignored when read back). */
+static void print_check_comments(const pst_prediction_check *c)
+{
+    char name[24];
+    if (!c->buildable) {
+        printf("# self-check: UNRELIABLE: a predicted parameter is outside the physiological range; "
+               "calibrate instead\n");
+    } else {
+        if (c->worst_metric >= 0) study_metric_name(c->worst_metric, name);
+        printf("# self-check: the predicted capsule re-simulated gives laxity %.2f deg RMS from the "
+               "input over %d metrics (worst %s, %.2f deg)%s; %s (threshold %g deg RMS)\n",
+               (double)c->rms_deg, c->n_compared, c->worst_metric >= 0 ? name : "none",
+               (double)c->max_abs_deg, c->n_unreached ? ", some metrics not reached" : "",
+               c->unreliable ? "UNRELIABLE: calibrate instead" : "consistent",
+               (double)PST_PREDICT_CHECK_RMS_DEG);
+    }
+    if (c->n_uninformed > 0) {
+        printf("# not informed by the laxity (the training prior): ");
+        print_uninformed(c, 0);
+        printf("\n");
+    }
+}
+
+static void print_prediction_json(int set, const pst_prediction *pr, const pst_real pcs[PST_SHAPE_MODES],
+                                  const int *metric, unsigned n, const pst_prediction_check *c)
+{
     char name[24], num[OUT_REAL_CHARS];
-    if (study_read_laxity(laxity_path, angle, present) != 0) return CLI_EXIT_DATA;
-    if (pst_predict_set_metrics(set, metric, &n) != PST_OK) {
+    int o, j;
+    unsigned i;
+    printf("{\"set\": %d, \"params\": {", set);
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+        param_name(o, name);
+        out_shortest(num, o < PST_SECTORS ? pr->params.stiffness[o] : pr->params.prestrain[o - PST_SECTORS]);
+        printf("%s\"%s\": %s", o ? ", " : "", name, num);
+    }
+    printf("}, \"pcs\": [");
+    for (j = 0; j < PST_SHAPE_MODES; j++) {
+        out_shortest(num, pcs[j]);
+        printf("%s%s", j ? ", " : "", num);
+    }
+    printf("], \"extrapolated\": [");
+    for (j = 0, i = 0; j < PST_PREDICT_MAX_TERMS; j++)
+        if (pr->extrapolated[j]) {
+            term_name(metric, n, j, name);
+            printf("%s\"%s\"", i++ ? ", " : "", name);
+        }
+    printf("], \"out_of_bounds\": [");
+    for (o = 0, i = 0; o < PST_PREDICT_OUTPUTS; o++)
+        if (pr->out_of_bounds[o]) {
+            param_name(o, name);
+            printf("%s\"%s\"", i++ ? ", " : "", name);
+        }
+    printf("]");
+    print_check_json(c);
+    printf("}\n");
+}
+
+static void print_prediction_csv(const pst_prediction *pr, const pst_real pcs[PST_SHAPE_MODES],
+                                 const pst_prediction_check *c)
+{
+    char name[24], num[OUT_REAL_CHARS];
+    int o, j;
+    printf("name,value\n");
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+        param_name(o, name);
+        out_shortest(num, o < PST_SECTORS ? pr->params.stiffness[o] : pr->params.prestrain[o - PST_SECTORS]);
+        printf("%s,%s\n", name, num);
+    }
+    /* the scores, so the file fed back to --params rebuilds the same geometry */
+    for (j = 0; j < PST_SHAPE_MODES; j++) {
+        out_shortest(num, pcs[j]);
+        printf("pc%d,%s\n", j + 1, num);
+    }
+    print_check_comments(c);
+}
+
+static int predict_needs(int set, const char *laxity_path, const int present[PST_METRIC_COUNT],
+                         int *metric, unsigned *n)
+{
+    char name[24];
+    unsigned i;
+    if (pst_predict_set_metrics(set, metric, n) != PST_OK) {
         cli_error("predict: no training set %d", set);
         return CLI_EXIT_USAGE;
     }
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < *n; i++)
         if (present[metric[i]] != 1) {
             study_metric_name(metric[i], name);
-            cli_error("%s: set %d needs %s (dof %s), which is %s", laxity_path, set, name, name,
+            cli_error("%s: set %d needs %s, which is %s", laxity_path, set, name,
                       present[metric[i]] == 0 ? "missing" : "not reached (status not ok)");
             return CLI_EXIT_DATA;
         }
-    }
+    return 0;
+}
+
+int study_predict(int set, const char *laxity_path, const pst_real *pcs_given, cli_format format)
+{
+    static pst_capsule scratch;
+    pst_real angle[PST_METRIC_COUNT], pcs[PST_SHAPE_MODES];
+    int present[PST_METRIC_COUNT], metric[PST_PREDICT_MAX_METRICS], rc, o, j;
+    unsigned n;
+    pst_prediction pr;
+    pst_prediction_check chk;
+    char name[24];
+    if (study_read_laxity(laxity_path, angle, present) != 0) return CLI_EXIT_DATA;
+    for (j = 0; j < PST_SHAPE_MODES; j++) /* --pcs, else the measured file's # pcs= */
+        pcs[j] = pcs_given != NULL ? pcs_given[j]
+                 : (laxity_rows.has_pcs ? (pst_real)laxity_rows.pcs[j] : PST_R(0.0));
+    if ((rc = predict_needs(set, laxity_path, present, metric, &n)) != 0) return rc;
     if ((rc = pst_predict(set, angle, pcs, &pr)) != PST_OK) {
         cli_error("predict: %s", pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    if ((rc = pst_predict_check(set, angle, pcs, &pr, &scratch, &chk)) != PST_OK) {
+        cli_error("predict: self-check: %s", pst_strerror(rc));
         return CLI_EXIT_DATA;
     }
     for (j = 0; j < PST_PREDICT_MAX_TERMS; j++)
@@ -138,44 +255,16 @@ int study_predict(int set, const char *laxity_path, const pst_real pcs[PST_SHAPE
             param_name(o, name);
             cli_error("predict: warning: predicted %s is outside the physiological range (reported, not clamped)", name);
         }
-    if (format == CLI_JSON) {
-        printf("{\"set\": %d, \"params\": {", set);
-        for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
-            param_name(o, name);
-            out_shortest(num, o < PST_SECTORS ? pr.params.stiffness[o] : pr.params.prestrain[o - PST_SECTORS]);
-            printf("%s\"%s\": %s", o ? ", " : "", name, num);
-        }
-        printf("}, \"pcs\": [");
-        for (j = 0; j < PST_SHAPE_MODES; j++) {
-            out_shortest(num, pcs[j]);
-            printf("%s%s", j ? ", " : "", num);
-        }
-        printf("], \"extrapolated\": [");
-        for (j = 0, i = 0; j < PST_PREDICT_MAX_TERMS; j++)
-            if (pr.extrapolated[j]) {
-                term_name(metric, n, j, name);
-                printf("%s\"%s\"", i++ ? ", " : "", name);
-            }
-        printf("], \"out_of_bounds\": [");
-        for (o = 0, i = 0; o < PST_PREDICT_OUTPUTS; o++)
-            if (pr.out_of_bounds[o]) {
-                param_name(o, name);
-                printf("%s\"%s\"", i++ ? ", " : "", name);
-            }
-        printf("]}\n");
-        return CLI_EXIT_OK;
-    }
-    printf("name,value\n");
-    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
-        param_name(o, name);
-        out_shortest(num, o < PST_SECTORS ? pr.params.stiffness[o] : pr.params.prestrain[o - PST_SECTORS]);
-        printf("%s,%s\n", name, num);
-    }
-    /* the scores, so the file fed back to --params rebuilds the same geometry */
-    for (j = 0; j < PST_SHAPE_MODES; j++) {
-        out_shortest(num, pcs[j]);
-        printf("pc%d,%s\n", j + 1, num);
-    }
+    if (chk.unreliable)
+        cli_error("predict: warning: UNRELIABLE prediction: the predicted capsule %s; calibrate "
+                  "instead: pst calibrate --measured %s",
+                  chk.buildable ? "re-simulated does not reproduce the input laxity" : "cannot be built",
+                  laxity_path);
+    if (chk.buildable && chk.unreliable)
+        cli_error("predict: self-check residual %.2f deg RMS over %d metrics (threshold %g)",
+                  (double)chk.rms_deg, chk.n_compared, (double)PST_PREDICT_CHECK_RMS_DEG);
+    if (format == CLI_JSON) print_prediction_json(set, &pr, pcs, metric, n, &chk);
+    else print_prediction_csv(&pr, pcs, &chk);
     return CLI_EXIT_OK;
 }
 

@@ -25,7 +25,10 @@ int study_read_laxity_stream(FILE *in, const char *name, pst_real angle[PST_METR
 /* "ir_30_5" style name of metric i (dof, flexion, torque). */
 void study_metric_name(int metric, char buf[24]);
 
-int study_predict(int set, const char *laxity_path, const pst_real pcs[PST_SHAPE_MODES],
+/* The Chapter-4 prediction with its self-check (pst_predict_check): a params
+ * file (CSV, the check as comment lines) or JSON ("self_check"). pcs NULL: the
+ * laxity file's "# pcs=" scores, else 0. */
+int study_predict(int set, const char *laxity_path, const pst_real *pcs,
                   cli_format format);
 /* pcs NULL: the Table 4.1 rows (mean, +-2 SD of each PC) beside the text's. */
 int study_shape(const pst_real *pcs, cli_format format);

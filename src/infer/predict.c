@@ -1,6 +1,7 @@
 /* predict.c - capsule parameters from laxity and PC scores: the stepwise
  * linear models of tables/regression.c evaluated in fixed work. */
 #include "hip/hip.h"
+#include "pst_calibrate.h"
 #include "pst_predict.h"
 #include "regression_tables.h"
 
@@ -125,5 +126,86 @@ static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_ME
     }
     out->params.twist_deg = PST_NOMINAL_TWIST_DEG;
     out->params.convention = PST_PRESTRAIN_OFFSET;
+    return PST_OK;
+}
+
+/* Outputs the laxity does not inform: over their training ranges the laxity
+ * terms move the output by less than one population SD (the calibration
+ * scales, Table 4.2), an upper bound summed term by term; so the prediction is
+ * the prior (intercept and PC terms) whatever the laxity says. */
+static int set_uninformed(const pst_regression_set *t, int uninformed[PST_PREDICT_OUTPUTS])
+{
+    int n = t->n_terms - PST_SHAPE_MODES, o, j, count = 0;
+    for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
+        pst_real reach = PST_R(0.0);
+        pst_real sd = o < PST_SECTORS ? PST_CALIB_SCALE_K : PST_CALIB_SCALE_P;
+        for (j = 0; j < n; j++)
+            reach += PST_M(fabs)(t->coef[o][j]) * (t->input_max[j] - t->input_min[j]);
+        uninformed[o] = reach < sd;
+        count += uninformed[o];
+    }
+    return count;
+}
+
+/* The comparison of re-simulated and input laxity over the set's metrics. */
+static void compare_metrics(const pst_regression_set *t, const pst_real laxity_deg[PST_METRIC_COUNT],
+                            const pst_laxity_metrics *sim, pst_prediction_check *c)
+{
+    int n = t->n_terms - PST_SHAPE_MODES, i;
+    pst_real ss = PST_R(0.0);
+    for (i = 0; i < n; i++) {
+        int m = t->metric[i];
+        pst_real r, a;
+        if (sim->status[m] != PST_OK) {
+            c->n_unreached++;
+            continue;
+        }
+        r = sim->angle_deg[m] - laxity_deg[m];
+        a = PST_M(fabs)(r);
+        c->resid_deg[m] = r;
+        c->compared[m] = 1;
+        c->n_compared++;
+        ss += r * r;
+        if (a > c->max_abs_deg || c->worst_metric < 0) {
+            c->max_abs_deg = a;
+            c->worst_metric = m;
+        }
+    }
+    c->rms_deg = c->n_compared > 0 ? PST_M(sqrt)(ss / (pst_real)c->n_compared) : PST_R(0.0);
+}
+
+int pst_predict_check(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
+                      const pst_real scores[PST_SHAPE_MODES], const pst_prediction *prediction,
+                      pst_capsule *scratch, pst_prediction_check *out)
+{
+    const pst_regression_set *t = pst_regression_table_set(set);
+    pst_prediction_check c;
+    pst_laxity_metrics sim;
+    pst_geometry g;
+    int i, rc;
+    if (laxity_deg == NULL || scores == NULL || prediction == NULL || scratch == NULL || out == NULL)
+        return PST_E_NULL;
+    if (t == NULL) return PST_E_RANGE;
+    for (i = 0; i < t->n_terms - PST_SHAPE_MODES; i++)
+        if (!pst_is_finite(laxity_deg[t->metric[i]])) return PST_E_NONFINITE;
+    for (i = 0; i < PST_METRIC_COUNT; i++) {
+        c.resid_deg[i] = PST_R(0.0);
+        c.compared[i] = 0;
+    }
+    c.rms_deg = c.max_abs_deg = PST_R(0.0);
+    c.worst_metric = -1;
+    c.n_compared = c.n_unreached = 0;
+    c.n_uninformed = set_uninformed(t, c.uninformed);
+    pst_geometry_nominal(&g);
+    if ((rc = pst_shape_geometry(scores, g.wrap_diameter, &g)) != PST_OK) return rc;
+    rc = pst_capsule_init(scratch, &prediction->params, &g, PST_SIDE_RIGHT);
+    c.buildable = rc == PST_OK;
+    if (rc != PST_OK && rc != PST_E_RANGE) return rc;
+    if (c.buildable) {
+        if ((rc = pst_laxity_metrics_eval(scratch, &sim)) != PST_OK) return rc;
+        compare_metrics(t, laxity_deg, &sim, &c);
+    }
+    c.unreliable = !c.buildable || c.n_unreached > 0 || c.rms_deg > PST_PREDICT_CHECK_RMS_DEG;
+    *out = c;
     return PST_OK;
 }

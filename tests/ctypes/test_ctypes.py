@@ -108,6 +108,12 @@ def make_types(real):
         ("params", t["pst_capsule_params"]), ("extrapolated", C.c_int * PST_PREDICT_MAX_TERMS),
         ("out_of_bounds", C.c_int * PST_PREDICT_OUTPUTS), ("n_extrapolated", C.c_int),
         ("n_out_of_bounds", C.c_int)])
+    t["pst_prediction_check"] = s("pst_prediction_check", [
+        ("resid_deg", real * PST_METRIC_COUNT), ("compared", C.c_int * PST_METRIC_COUNT),
+        ("rms_deg", real), ("max_abs_deg", real), ("worst_metric", C.c_int),
+        ("n_compared", C.c_int), ("n_unreached", C.c_int), ("buildable", C.c_int),
+        ("unreliable", C.c_int), ("n_uninformed", C.c_int),
+        ("uninformed", C.c_int * PST_PREDICT_OUTPUTS)])
     t["pst_observation"] = s("pst_observation", [("dof", C.c_int), ("flexion_deg", real),
                                                  ("torque_Nm", real), ("angle_deg", real)])
     t["pst_effects"] = s("pst_effects", [(n, real) for n in (
@@ -209,7 +215,7 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_impingement", "pst_path_torque", "pst_manoeuvre_result", "pst_map_dir",
              "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
              "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
-             "pst_diagnose_work"]
+             "pst_diagnose_work", "pst_prediction_check"]
 
 
 def PROTOTYPES(t, real):
