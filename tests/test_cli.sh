@@ -985,6 +985,18 @@ sys.exit(0 if len(keys) == 32 and abs(rms - d["self_check"]["rms_deg"]) < 0.05 e
 awk -F, 'NR == 1 { print "# pst-measured v1"; print "# pcs=1,0,-0.5,0"; print "dof,flexion_deg,torque_Nm,angle_deg"; next } $5 == "ok" { print $1","$2","$3","$4 }' "$T/spec_lax.csv" >"$T/spec_msr.csv"
 run_ok "predict reads a pst-measured v1 file" predict --set 1 --laxity "$T/spec_msr.csv"
 check "predict: pst-measured v1 with # pcs = pst laxity output with --pcs" same "$T/out" "$T/pred.csv"
+# the envelope carries its decision (text and JSON)
+run_ok "envelope JSON" envelope --format json
+check "envelope JSON: a decision per manoeuvre that follows the margins" json_check "$T/out" '
+all(d["decision"][m] == ("protected" if (d[m]["margin_kind"] == "at_least" or (d[m]["margin_kind"] == "exact" and d[m]["margin_deg"] > 0)) else "at risk") for m in ("anterior", "posterior"))
+and d["decision"]["inside_envelope"] == all(d["decision"][m] == "protected" for m in ("anterior", "posterior"))
+and sorted(d["decision"]["at_risk"]) == sorted(m for m in ("anterior", "posterior") if d["decision"][m] == "at risk")'
+run_ok "envelope text" envelope
+check "envelope text: one decision line with both margins" sh -c '[ "$(grep -c "^decision: " "$1")" -eq 1 ] && grep "^decision: " "$1" | grep -q "anterior .*posterior "' sh "$T/out"
+printf 'name,value\nk1,0.06\nk2,0.06\nk3,0.06\nk4,0.06\nk5,0.06\nk6,0.06\n' >"$T/kn6.csv"
+run_ok "envelope with stiffness typed in kN/mm" envelope --params "$T/kn6.csv" --format json
+check "envelope kN/mm: warned, and the decision is at risk, not protected" sh -c \
+    'grep -q "N/mm expected" "$1" && python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d[\"decision\"][\"overall\"] == \"at risk\" else 1)" "$2"' sh "$T/err" "$T/out"
 # ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----

@@ -122,6 +122,59 @@ static const char *status_word(int st)
     }
 }
 
+/* The decision of one manoeuvre (docs/guide.md, section 6; the map's
+ * pst_protection rule): 1 protected (the capsule taut first), 0 at risk
+ * (impingement first, or the capsule never reaches the dislocation torque),
+ * -1 no decision (neither event within the path). */
+static int man_decision(const pst_manoeuvre_result *r)
+{
+    if (r->margin_kind == PST_MARGIN_NONE) return -1;
+    if (r->margin_kind == PST_MARGIN_AT_LEAST) return 1;
+    if (r->margin_kind == PST_MARGIN_EXACT && r->margin_deg > PST_R(0.0)) return 1;
+    return 0;
+}
+
+static const char *decision_word(int d) { return d > 0 ? "protected" : d == 0 ? "at risk" : "no decision"; }
+
+/* Both protected: inside the envelope; any at risk: at risk; else no decision. */
+static int overall_decision(const pst_manoeuvre_result r[2])
+{
+    int a = man_decision(&r[0]), p = man_decision(&r[1]);
+    if (a == 0 || p == 0) return 0;
+    return a > 0 && p > 0 ? 1 : -1;
+}
+
+static void json_decision(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, n = 0, d = overall_decision(r);
+    fprintf(o, ",\n \"decision\": {\"overall\": \"%s\", \"inside_envelope\": %s, \"anterior\": \"%s\", "
+               "\"posterior\": \"%s\", \"at_risk\": [",
+            d > 0 ? "inside the envelope" : decision_word(d), d > 0 ? "true" : "false",
+            decision_word(man_decision(&r[0])), decision_word(man_decision(&r[1])));
+    for (k = 0; k < 2; k++)
+        if (man_decision(&r[k]) == 0) fprintf(o, "%s\"%s\"", n++ ? ", " : "", k ? "posterior" : "anterior");
+    fputs("]}", o);
+}
+
+static void text_decision(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, d = overall_decision(r);
+    fprintf(o, "decision: %s", d > 0 ? "INSIDE THE ENVELOPE (capsule taut before impingement in both "
+                                       "manoeuvres)" : d == 0 ? "AT RISK" : "NO DECISION");
+    for (k = 0; k < 2; k++) {
+        const char *name = k ? "posterior" : "anterior";
+        int m = man_decision(&r[k]);
+        if (r[k].margin_kind == PST_MARGIN_NONE)
+            fprintf(o, "; %s: neither event within %d deg", name, PST_PATH_SPAN_DEG);
+        else if (m == 0 && r[k].margin_kind == PST_MARGIN_AT_MOST)
+            fprintf(o, "; %s at risk: the capsule never holds 10 N*m before impingement", name);
+        else
+            fprintf(o, "; %s %s, margin %s%+.1f deg", name, decision_word(m),
+                    r[k].margin_kind == PST_MARGIN_AT_LEAST ? ">=" : "", (double)r[k].margin_deg);
+    }
+    fputc('\n', o);
+}
+
 /* a number or JSON null */
 static void jnum(FILE *o, int present, double v)
 {
@@ -417,6 +470,7 @@ int cmd_envelope(int argc, char **argv)
         json_manoeuvre(o, &r[0]);
         fputs(",\n \"posterior\": ", o);
         json_manoeuvre(o, &r[1]);
+        json_decision(o, r);
         fprintf(o, ",\n \"map\": {\"threshold_Nm\": %g, \"worst_margin_deg\": %.4f, \"unprotected\": %d, "
                    "\"directions\": %d, \"cells\": [\n", (double)map.threshold_Nm,
                 (double)map.worst_margin_deg, unprot, total);
@@ -445,6 +499,7 @@ int cmd_envelope(int argc, char **argv)
                 PST_PATH_SPAN_DEG, PST_PATH_PROFILE_DEG);
         text_manoeuvre(o, "anterior", &r[0]);
         text_manoeuvre(o, "posterior", &r[1]);
+        text_decision(o, r);
         fprintf(o, "\nmap at adduction 0 (deg from neutral rotation; capsule = %g N*m restoring I-E torque):\n"
                    "flexion   IR capsule  IR impinge  IR class     ER capsule  ER impinge  ER class\n",
                 (double)map.threshold_Nm);
