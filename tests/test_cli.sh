@@ -548,13 +548,12 @@ check "population mean / sample SD / n = those of the dumped trials' laxity" pop
 # ------------------------------------------------------- demo, selftest ----
 run_ok "demo" demo
 check "demo prints the version" grep -qF "$VERSION" "$T/out"
-check "demo prints the nominal stiffness row" grep -q 'stiffness' "$T/out"
-check "demo prints the pre-strain convention" grep -q 'pre-strain convention' "$T/out"
-check "demo prints the laxity table rows IR/ER/Ad/Ab" sh -c 'for r in IR ER Ad Ab; do grep -qE "^  $r +[0-9-]" "$1" || exit 1; done' sh "$T/out"
-check "demo prints the recruitment" grep -q 'Recruitment' "$T/out"
-check "demo compares six Chapter-4 references" sh -c '
-for v in "25.2 +- 11.3" "47.5 +- 6.1" "35.7 +- 6.7" "22.5 +- 20.0" "32.5 +- 5.8" "54.4 +- 6.1"; do
-  grep -F "$v" "$1" | grep -qE "(yes|no)\$" || exit 1; done' sh "$T/out"
+check "demo prints the measured laxity rows IR/ER/Ad/Ab" sh -c 'for r in IR ER Ad Ab; do grep -qE "^  $r +[0-9-]" "$1" || exit 1; done' sh "$T/out"
+check "demo: the predicted capsule with its self-check" sh -c 'grep -q "^2. Predicted capsule" "$1" && grep -q "self-check:" "$1" && grep -q "deg RMS over [0-9]* metrics" "$1" && grep -q "not informed by this laxity" "$1"' sh "$T/out"
+check "demo: the calibrated capsule with its uncertainty" sh -c 'grep -q "^3. Calibrated capsule" "$1" && grep -qE "^   k1 +[0-9.]+ N/mm +\+- " "$1"' sh "$T/out"
+check "demo: the envelope decision with both margins" sh -c 'grep -qE "^   anterior .*margin [-+]" "$1" && grep -qE "^   posterior .*margin [-+]" "$1" && grep -qE "^   Decision: (INSIDE|AT RISK|NO DECISION)" "$1"' sh "$T/out"
+check "demo: what would change it (the best what-if)" grep -qE "^   (best: |no single change)" "$T/out"
+check "demo: decision support, not dissertation terms" sh -c '! grep -qE "Table 4|L_ref|Chapter" "$1"' sh "$T/out"
 check "demo prints no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "selftest" selftest
 check "selftest: 0 failed" grep -qx 'selftest: 0 failed' "$T/out"

@@ -126,7 +126,7 @@ static const char *status_word(int st)
  * pst_protection rule): 1 protected (the capsule taut first), 0 at risk
  * (impingement first, or the capsule never reaches the dislocation torque),
  * -1 no decision (neither event within the path). */
-static int man_decision(const pst_manoeuvre_result *r)
+int envelope_decision(const pst_manoeuvre_result *r)
 {
     if (r->margin_kind == PST_MARGIN_NONE) return -1;
     if (r->margin_kind == PST_MARGIN_AT_LEAST) return 1;
@@ -139,7 +139,7 @@ static const char *decision_word(int d) { return d > 0 ? "protected" : d == 0 ? 
 /* Both protected: inside the envelope; any at risk: at risk; else no decision. */
 static int overall_decision(const pst_manoeuvre_result r[2])
 {
-    int a = man_decision(&r[0]), p = man_decision(&r[1]);
+    int a = envelope_decision(&r[0]), p = envelope_decision(&r[1]);
     if (a == 0 || p == 0) return 0;
     return a > 0 && p > 0 ? 1 : -1;
 }
@@ -150,9 +150,9 @@ static void json_decision(FILE *o, const pst_manoeuvre_result r[2])
     fprintf(o, ",\n \"decision\": {\"overall\": \"%s\", \"inside_envelope\": %s, \"anterior\": \"%s\", "
                "\"posterior\": \"%s\", \"at_risk\": [",
             d > 0 ? "inside the envelope" : decision_word(d), d > 0 ? "true" : "false",
-            decision_word(man_decision(&r[0])), decision_word(man_decision(&r[1])));
+            decision_word(envelope_decision(&r[0])), decision_word(envelope_decision(&r[1])));
     for (k = 0; k < 2; k++)
-        if (man_decision(&r[k]) == 0) fprintf(o, "%s\"%s\"", n++ ? ", " : "", k ? "posterior" : "anterior");
+        if (envelope_decision(&r[k]) == 0) fprintf(o, "%s\"%s\"", n++ ? ", " : "", k ? "posterior" : "anterior");
     fputs("]}", o);
 }
 
@@ -163,7 +163,7 @@ static void text_decision(FILE *o, const pst_manoeuvre_result r[2])
                                        "manoeuvres)" : d == 0 ? "AT RISK" : "NO DECISION");
     for (k = 0; k < 2; k++) {
         const char *name = k ? "posterior" : "anterior";
-        int m = man_decision(&r[k]);
+        int m = envelope_decision(&r[k]);
         if (r[k].margin_kind == PST_MARGIN_NONE)
             fprintf(o, "; %s: neither event within %d deg", name, PST_PATH_SPAN_DEG);
         else if (m == 0 && r[k].margin_kind == PST_MARGIN_AT_MOST)
@@ -521,7 +521,7 @@ int cmd_envelope(int argc, char **argv)
     return CLI_EXIT_OK;
 }
 
-static void describe_alt(char *buf, size_t n, const pst_alternative *a, const pst_implant *im)
+void envelope_describe_alt(char *buf, size_t n, const pst_alternative *a, const pst_implant *im)
 {
     switch (a->kind) {
     case PST_ALT_BASELINE: snprintf(buf, n, "plan as given"); break;
@@ -575,7 +575,7 @@ int cmd_whatif(int argc, char **argv)
     else printf("rank  worst margin  anterior  posterior  alternative  -- reason\n");
     for (k = 0; k < n; k++) {
         const pst_whatif_result *r = &res[order[k]];
-        describe_alt(desc, sizeof desc, &alts[order[k]], &s.im);
+        envelope_describe_alt(desc, sizeof desc, &alts[order[k]], &s.im);
         if (r->status == PST_OK) reason(why, sizeof why, r);
         else snprintf(why, sizeof why, "not buildable: %s", pst_strerror(r->status));
         if (s.json) {
