@@ -248,3 +248,24 @@ clean:
 # ---- firmware trust (fuzz, memcheck, cppcheck, coverage, stack, size,
 # cortex-m0plus, qemu-test, determinism); kept in its own file.
 include mk/trust.mk
+
+# ---- examples, CLI install ----
+#   make examples      build/$(REAL)/examples/firmware_decision and tablet_calibrate (examples/)
+#   make examples-run  build and run both (the tablet one on its built-in points)
+#   make install       also installs the CLI as $(PREFIX)/bin/pst (install-cli)
+.PHONY: examples examples-run install-cli
+EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(wildcard examples/*.c))
+$(B)/examples/%: examples/%.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes $< $(LIB) $(LDLIBS) -o $@
+examples: $(EXAMPLE_BIN)
+examples-run: examples
+	$(B)/examples/firmware_decision
+	$(B)/examples/tablet_calibrate --builtin
+BINDIR ?= $(PREFIX)/bin
+install-cli: $(CLI)
+	install -d $(DESTDIR)$(BINDIR)
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/$(notdir $(CLI))
+install: install-cli
+# make test builds the examples; tests/run_tests.sh runs them
+test: examples

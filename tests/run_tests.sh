@@ -22,6 +22,12 @@ for cs in tests/test_cli.sh tests/test_cli_envelope.sh tests/config/test_config.
     [ "$rc" -eq 0 ] || bad=1
     total_p=$((total_p + p)); total_f=$((total_f + f))
 done
+# the examples (make examples, built by make test): each runs and exits 0
+exdir=$(dirname "${PST_LIB:-build/$real/x}")/examples
+for ex in "$exdir"/firmware_decision "$exdir"/tablet_calibrate; do
+    [ -x "$ex" ] || continue
+    if "$ex" --builtin >/dev/null 2>&1; then total_p=$((total_p + 1)); else total_f=$((total_f + 1)); echo "  FAIL: example $ex"; fi
+done
 echo "pst tests ($real):"
 echo "$total_p passed, $total_f failed"
 [ "$total_f" -eq 0 ] && [ "$bad" -eq 0 ]

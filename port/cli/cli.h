@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cli.h - small helpers shared by the pst command-line tool: error reporting,
  * strict number parsing and the names of sides, dofs and formats. */
 #ifndef PST_CLI_CLI_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cli_util.c - error reporting, strict number parsing, names, the line reader. See cli.h. */
 #include "cli.h"
 

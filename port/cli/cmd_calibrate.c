@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_calibrate.c - `pst calibrate --measured FILE [--twist] [--noise DEG]
  * [--format text|json]`: calibration of the capsule to measured laxity with
  * its uncertainty and the advised next measurement (pst_calibrate.h). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_calibrate.h - `pst calibrate`: fit the capsule to a measured-laxity file. */
 #ifndef PST_CLI_CMD_CALIBRATE_H
 #define PST_CLI_CMD_CALIBRATE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_diagnose.h - `pst diagnose`: what the base model gets wrong on measured laxity. */
 #ifndef PST_CLI_CMD_DIAGNOSE_H
 #define PST_CLI_CMD_DIAGNOSE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * cmd_envelope.c - the dislocation-envelope commands:
  *   pst envelope [--params FILE] [--implant FILE] [--side right|left]

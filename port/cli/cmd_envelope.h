@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_envelope.h - `pst envelope`, `pst whatif`, `pst implant` (dislocation envelope). */
 #ifndef PST_CLI_CMD_ENVELOPE_H
 #define PST_CLI_CMD_ENVELOPE_H

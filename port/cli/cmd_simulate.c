@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_simulate.c - `pst simulate`: measured-laxity data (pst-measured v1) from
  * a params file or shape scores, with effects of pst_effects.h hidden in it,
  * Gaussian rotation noise, shuffled rows and optionally dropped rows. */

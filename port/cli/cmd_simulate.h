@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_simulate.h - `pst simulate`: pst-measured v1 data for a specimen, with hidden effects. */
 #ifndef PST_CLI_CMD_SIMULATE_H
 #define PST_CLI_CMD_SIMULATE_H

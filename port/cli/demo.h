@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* demo.h - `pst demo`: a readable tour on the built-in nominal specimen. */
 #ifndef PST_CLI_DEMO_H
 #define PST_CLI_DEMO_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* implant_file.c - read and write implant files. See implant_file.h. */
 #include "implant_file.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * implant_file.h - the implant file of the pst CLI (`--implant FILE`): the
  * same CSV "name,value" format as the params file (params.h): optional

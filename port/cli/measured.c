@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* measured.c - reader of "pst-measured v1" files. See measured.h for the format. */
 #include "measured.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * measured.h - the measured-laxity file of the pst CLI, format "pst-measured v1"
  * (read by `pst calibrate`; meant for the discrepancy work too).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* output.c - CSV / JSON writers of the pst CLI. See output.h. */
 #include "output.h"
 

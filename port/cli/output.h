@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * output.h - the machine-readable outputs of the pst CLI (a contract other
  * tools parse). CSV lines end with "\n"; angles "%.4f", forces "%.3f",

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* params.c - read and write params files. See params.h for the format. */
 #include "params.h"
 

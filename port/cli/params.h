@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * params.h - the params file of the pst CLI: one specimen's capsule parameters
  * and wrap diameter as CSV "name,value" lines.

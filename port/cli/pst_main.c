@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_main.c - the pst command-line tool: main, option parsing and the
  * subcommands. `pst --help` documents the commands and their output formats.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* seed.c - regression seed of a calibration (seed.h). */
 #include "seed.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* seed.h - the start of a fit from measured rows: the Chapter-4 regression
  * (pst_predict) with the first training set, in Table 4.3 order (set 1 =
  * IE + AdAb at 0/30/60/90, set 2 = IE only, ...), whose metrics the rows all

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* study.c - pst predict, pst shape, pst validate (Chapter 4). */
 #include "study.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * study.h - the Chapter-4 commands of the pst tool: predict (capsule
  * parameters from a laxity file), shape (Table 4.1 from the shape table) and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* predict.c - capsule parameters from laxity and PC scores: the stepwise
  * linear models of tables/regression.c evaluated in fixed work. */
 #include "hip/hip.h"
