@@ -269,3 +269,14 @@ install-cli: $(CLI)
 install: install-cli
 # make test builds the examples; tests/run_tests.sh runs them
 test: examples
+
+# the stdlib-only Python binding (bindings/python), this precision's shared library
+#   make binding-test          regenerate-check + the binding's checks (make REAL=float binding-test too)
+.PHONY: binding-test
+binding-test: $(SHLIB)
+	PST_LIB=$(SHLIB) python3 bindings/python/test_binding.py
+.PHONY: uninstall-cli
+uninstall-cli:
+	rm -f $(DESTDIR)$(BINDIR)/$(notdir $(CLI))
+	@rmdir $(DESTDIR)$(BINDIR) 2>/dev/null || true
+uninstall: uninstall-cli

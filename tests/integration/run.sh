@@ -17,6 +17,7 @@ run() {
 run sh tests/integration/test_install.sh "$real"
 run sh tests/integration/test_single.sh "$real"
 run python3 tests/ctypes/test_ctypes.py "$shlib" "$probe"
+run env PST_LIB="$shlib" python3 bindings/python/test_binding.py
 run sh tests/integration/test_guide.sh "$real"
 [ -f tools/check_docs.py ] && run python3 tools/check_docs.py
 echo "pst tests (integration, $real, ${CC:-cc}):"

@@ -20,6 +20,10 @@ CFLAGS_USER="-std=c99 -Wall -Wextra -Wpedantic -Werror"
 mk() { $MAKE --no-print-directory CC="$CC" "$@" >"$T/make.log" 2>&1 || { cat "$T/make.log"; return 1; }; }
 check "make install REAL=$REAL" mk install PREFIX="$P" REAL="$REAL"
 check "make install REAL=$OTHER" mk install PREFIX="$P" REAL="$OTHER"
+cli_name=pst; [ "$REAL" = float ] && cli_name=pst-float
+check "make install installs the CLI ($cli_name)" sh -c '"$1" demo | grep -q "Decision: "' sh "$P/bin/$cli_name"
+check "the Python binding example runs from the installed library" sh -c \
+    'PST_LIB="$1" PYTHONPATH=bindings/python python3 bindings/python/example.py | grep -q "self-check"' sh "$P/lib/libpst-$REAL.so"
 export PKG_CONFIG_PATH="$P/lib/pkgconfig"
 unset PKG_CONFIG_LIBDIR PKG_CONFIG_SYSROOT_DIR
 check "pkg-config finds pst-$REAL" pkg-config --exists "pst-$REAL"
