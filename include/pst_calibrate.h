@@ -263,6 +263,10 @@ const char *pst_calib_param_name(int j);
  * PST_E_RANGE for 0 < noise_deg < PST_CALIB_NOISE_MIN_DEG. */
 #define PST_CALIB_NOISE_MIN_DEG PST_R(1e-6)
 
+/* pst_calibrate also returns PST_E_RANGE (with *bad_obs) for an observation
+ * angle outside the laxity solver's range [-PST_LAXITY_NEG_DEG,
+ * PST_LAXITY_MAX_DEG]: no capsule produces it, so no fit can explain it. */
+
 #ifdef __cplusplus
 }
 #endif

@@ -462,6 +462,14 @@ static void test_errors(void)
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_RANGE);
     opt.noise_deg = (pst_real)NAN;
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_NONFINITE);
+    /* an angle the laxity solver cannot return (once accepted and "fitted") */
+    memcpy(q, o, sizeof q);
+    q[1].angle_deg = (pst_real)(PST_LAXITY_MAX_DEG + 1);
+    bad_obs = 99;
+    CHECK_RC(pst_calibrate(&g, &nominal, q, 2, NULL, &work, &result, &bad_obs), PST_E_RANGE);
+    CHECK(bad_obs == 1);
+    q[1].angle_deg = (pst_real)(-PST_LAXITY_NEG_DEG - 1);
+    CHECK_RC(pst_calibrate(&g, &nominal, q, 2, NULL, &work, &result, &bad_obs), PST_E_RANGE);
     /* a given noise below the floor (1e-100 once gave an internal non-finite result) */
     opt.noise_deg = PST_CALIB_NOISE_MIN_DEG * PST_R(0.5);
     CHECK_RC(pst_calibrate(&g, &nominal, o, 2, &opt, &work, &result, NULL), PST_E_RANGE);

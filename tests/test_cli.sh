@@ -996,6 +996,8 @@ printf 'name,value\nk1,0.06\nk2,0.06\nk3,0.06\nk4,0.06\nk5,0.06\nk6,0.06\n' >"$T
 run_ok "envelope with stiffness typed in kN/mm" envelope --params "$T/kn6.csv" --format json
 check "envelope kN/mm: warned, and the decision is at risk, not protected" sh -c \
     'grep -q "N/mm expected" "$1" && python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d[\"decision\"][\"overall\"] == \"at risk\" else 1)" "$2"' sh "$T/err" "$T/out"
+run_ok "envelope --svg" envelope --svg "$T/env.svg"
+check "envelope SVG: the decision is its caption" grep -q ">Decision: .*anterior .*margin .*posterior .*margin" "$T/env.svg"
 # ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----

@@ -315,6 +315,22 @@ static void svg_line(FILE *o, const pst_envelope_map *m, int j, int dir, int imp
     if (open) fprintf(o, "\"/>\n");
 }
 
+/* The decision as the picture's caption (the text output's rule). */
+static void svg_caption(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, d = overall_decision(r);
+    fprintf(o, "<text x=\"450\" y=\"512\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\" "
+               "fill=\"%s\">Decision: %s", d > 0 ? "#2e7d32" : d == 0 ? "#c62828" : "black",
+            d > 0 ? "inside the envelope" : d == 0 ? "AT RISK" : "no decision");
+    for (k = 0; k < 2; k++) {
+        if (r[k].margin_kind == PST_MARGIN_NONE) fprintf(o, "; %s: neither event", man_name[k]);
+        else fprintf(o, "; %s %s (margin %s%+.1f deg)", man_name[k], decision_word(envelope_decision(&r[k])),
+                     r[k].margin_kind == PST_MARGIN_AT_LEAST ? ">=" : r[k].margin_kind == PST_MARGIN_AT_MOST ? "<=" : "",
+                     (double)r[k].margin_deg);
+    }
+    fputs("</text>\n", o);
+}
+
 static int write_svg(const char *path, const setup *s, const pst_manoeuvre_result r[2],
                      const pst_envelope_map *m)
 {
@@ -396,6 +412,7 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
                 sx((double)p2.flexion_deg) + (k == 0 ? 4 : -150), sy((double)p2.internal_rotation_deg) + (k == 0 ? 16 : -8),
                 col, man_name[k], (double)r[k].margin_deg);
     }
+    svg_caption(o, r);
     /* legend */
     fprintf(o,
             "<g transform=\"translate(705,60)\">\n"

@@ -37,11 +37,18 @@ static int check_request(const pst_capsule_params *start, const pst_observation 
     if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0) ||
         (opt->noise_deg > PST_R(0.0) && opt->noise_deg < PST_CALIB_NOISE_MIN_DEG))
         return PST_E_RANGE;
-    for (i = 0; i < n; i++)
+    for (i = 0; i < n; i++) {
         if ((rc = pst_model_check_obs(&obs[i])) != PST_OK) {
             if (bad_obs != NULL) *bad_obs = i;
             return rc;
         }
+        /* an angle the laxity solver cannot return: no capsule explains it */
+        if (obs[i].angle_deg < -(pst_real)PST_LAXITY_NEG_DEG ||
+            obs[i].angle_deg > (pst_real)PST_LAXITY_MAX_DEG) {
+            if (bad_obs != NULL) *bad_obs = i;
+            return PST_E_RANGE;
+        }
+    }
     if (start->convention != PST_PRESTRAIN_OFFSET && start->convention != PST_PRESTRAIN_RATIO)
         return PST_E_ARG;
     if (!pst_is_finite(start->twist_deg)) return PST_E_NONFINITE;
