@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
-/* demo.h - `pst demo`: a readable tour on the built-in nominal specimen. */
+/* demo.h - `pst demo`: the main job (measured laxity to a dislocation decision) on a built-in example. */
 #ifndef PST_CLI_DEMO_H
 #define PST_CLI_DEMO_H
 
