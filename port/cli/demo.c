@@ -206,6 +206,15 @@ static void print_margin(const char *name, const pst_manoeuvre_result *m)
                d > 0 ? "protected" : "AT RISK");
 }
 
+static const char *decision_text(int d0, int d1)
+{
+    if (d0 > 0 && d1 > 0)
+        return "INSIDE THE ENVELOPE (the capsule is taut before impingement in both manoeuvres)";
+    if (d0 == 0) return d1 == 0 ? "AT RISK in both manoeuvres" : "AT RISK on the anterior manoeuvre";
+    if (d1 == 0) return "AT RISK on the posterior manoeuvre";
+    return "NO DECISION";
+}
+
 static void print_decision(void)
 {
     const pst_whatif_result *best = &st.whatif[st.order[0]];
@@ -216,12 +225,7 @@ static void print_decision(void)
            (double)st.implant.cup_anteversion_deg);
     print_margin("anterior", &st.man[0]);
     print_margin("posterior", &st.man[1]);
-    printf("   Decision: %s\n", d0 > 0 && d1 > 0 ? "INSIDE THE ENVELOPE (the capsule is taut before "
-                                                   "impingement in both manoeuvres)"
-                              : d0 == 0 && d1 == 0 ? "AT RISK in both manoeuvres"
-                              : d0 == 0            ? "AT RISK on the anterior manoeuvre"
-                              : d1 == 0            ? "AT RISK on the posterior manoeuvre"
-                                                   : "NO DECISION");
+    printf("   Decision: %s\n", decision_text(d0, d1));
     envelope_describe_alt(desc, sizeof desc, &st.alts[st.order[0]], &st.implant);
     printf("\n5. What would change it (`pst whatif`: %u one-change alternatives, ranked by the\n"
            "   worse manoeuvre's margin)\n", st.n_alts);
