@@ -998,6 +998,16 @@ check "envelope kN/mm: warned, and the decision is at risk, not protected" sh -c
     'grep -q "N/mm expected" "$1" && python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d[\"decision\"][\"overall\"] == \"at risk\" else 1)" "$2"' sh "$T/err" "$T/out"
 run_ok "envelope --svg" envelope --svg "$T/env.svg"
 check "envelope SVG: the decision is its caption" grep -q ">Decision: .*anterior .*margin .*posterior .*margin" "$T/env.svg"
+check "envelope SVG: no margin label runs into the legend (x >= 705)" python3 -c '
+import re, sys
+ok = True
+for m in re.finditer(r"<text x=\"([0-9.]+)\"[^>]*?(?:text-anchor=\"(\w+)\")?>(\w+): margin [^<]*</text>", open(sys.argv[1]).read()):
+    x, anchor, text = float(m.group(1)), m.group(2) or "start", m.group(0)
+    width = 7.0 * len(re.sub("<[^>]*>", "", text))
+    right = x if anchor == "end" else x + width
+    ok = ok and right < 705
+sys.exit(0 if ok else 1)
+' "$T/env.svg"
 # ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----

@@ -408,9 +408,10 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
             pst_manoeuvre_pose((pst_manoeuvre)k, r[k].impingement_deg, &p1) == PST_OK)
             fprintf(o, "<rect x=\"%.1f\" y=\"%.1f\" width=\"11\" height=\"11\" fill=\"#c62828\" stroke=\"black\"/>\n",
                     sx((double)p1.flexion_deg) - 5.5, sy((double)p1.internal_rotation_deg) - 5.5);
-        fprintf(o, "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\">%s: margin %+.1f deg</text>\n",
-                sx((double)p2.flexion_deg) + (k == 0 ? 4 : -150), sy((double)p2.internal_rotation_deg) + (k == 0 ? 16 : -8),
-                col, man_name[k], (double)r[k].margin_deg);
+        /* the posterior label ends left of its path's end: never over the legend */
+        fprintf(o, "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\" text-anchor=\"%s\">%s: margin %+.1f deg</text>\n",
+                sx((double)p2.flexion_deg) + (k == 0 ? 4 : -8), sy((double)p2.internal_rotation_deg) + (k == 0 ? 16 : -8),
+                col, k == 0 ? "start" : "end", man_name[k], (double)r[k].margin_deg);
     }
     svg_caption(o, r);
     /* legend */
