@@ -250,3 +250,35 @@ clean:
 # ---- firmware trust (fuzz, memcheck, cppcheck, coverage, stack, size,
 # cortex-m0plus, qemu-test, determinism); kept in its own file.
 include mk/trust.mk
+
+# ---- examples, CLI install ----
+#   make examples      build/$(REAL)/examples/firmware_decision and tablet_calibrate (examples/)
+#   make examples-run  build and run both (the tablet one on its built-in points)
+#   make install       also installs the CLI as $(PREFIX)/bin/pst (install-cli)
+.PHONY: examples examples-run install-cli
+EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(wildcard examples/*.c))
+$(B)/examples/%: examples/%.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Wno-missing-prototypes $< $(LIB) $(LDLIBS) -o $@
+examples: $(EXAMPLE_BIN)
+examples-run: examples
+	$(B)/examples/firmware_decision
+	$(B)/examples/tablet_calibrate --builtin
+BINDIR ?= $(PREFIX)/bin
+install-cli: $(CLI)
+	install -d $(DESTDIR)$(BINDIR)
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/$(notdir $(CLI))
+install: install-cli
+# make test builds the examples; tests/run_tests.sh runs them
+test: examples
+
+# the stdlib-only Python binding (bindings/python), this precision's shared library
+#   make binding-test          regenerate-check + the binding's checks (make REAL=float binding-test too)
+.PHONY: binding-test
+binding-test: $(SHLIB)
+	PST_LIB=$(SHLIB) python3 bindings/python/test_binding.py
+.PHONY: uninstall-cli
+uninstall-cli:
+	rm -f $(DESTDIR)$(BINDIR)/$(notdir $(CLI))
+	@rmdir $(DESTDIR)$(BINDIR) 2>/dev/null || true
+uninstall: uninstall-cli

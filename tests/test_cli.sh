@@ -327,11 +327,11 @@ printf 'twist_deg,0\npc1,0\npc2,-0\npc3,0.0\npc4,0e0\n' >"$T/pc0.csv"
 run_ok "params file with pc scores 0 and twist 0" laxity --params "$T/pc0.csv"
 check "changing twist_deg changes the laxity output" differ "$T/out" "$T/lax_right.csv"
 printf '' >"$T/empty.csv"
-run_ok "empty params file" laxity --params "$T/empty.csv"
-check "empty params file = defaults" same "$T/out" "$T/lax_right.csv"
+# a file that sets no key is an error (a failed export must not become the nominal patient)
+expect_fail 1 "empty params file refused" "sets no key" laxity --params "$T/empty.csv"
+expect_fail 1 "params /dev/null refused" "sets no key" laxity --params /dev/null
 printf 'name,value' >"$T/hdr.csv"
-run_ok "params file with only a header, no newline" laxity --params "$T/hdr.csv"
-check "header-only params file = defaults" same "$T/out" "$T/lax_right.csv"
+expect_fail 1 "header-only params file refused" "sets no key" laxity --params "$T/hdr.csv"
 
 # perr LINE KEY PATTERN CONTENT...: a params file (lines given as arguments)
 # whose error is on LINE: exit 1, nothing on stdout, "FILE:LINE:", the key
@@ -548,13 +548,12 @@ check "population mean / sample SD / n = those of the dumped trials' laxity" pop
 # ------------------------------------------------------- demo, selftest ----
 run_ok "demo" demo
 check "demo prints the version" grep -qF "$VERSION" "$T/out"
-check "demo prints the nominal stiffness row" grep -q 'stiffness' "$T/out"
-check "demo prints the pre-strain convention" grep -q 'pre-strain convention' "$T/out"
-check "demo prints the laxity table rows IR/ER/Ad/Ab" sh -c 'for r in IR ER Ad Ab; do grep -qE "^  $r +[0-9-]" "$1" || exit 1; done' sh "$T/out"
-check "demo prints the recruitment" grep -q 'Recruitment' "$T/out"
-check "demo compares six Chapter-4 references" sh -c '
-for v in "25.2 +- 11.3" "47.5 +- 6.1" "35.7 +- 6.7" "22.5 +- 20.0" "32.5 +- 5.8" "54.4 +- 6.1"; do
-  grep -F "$v" "$1" | grep -qE "(yes|no)\$" || exit 1; done' sh "$T/out"
+check "demo prints the measured laxity rows IR/ER/Ad/Ab" sh -c 'for r in IR ER Ad Ab; do grep -qE "^  $r +[0-9-]" "$1" || exit 1; done' sh "$T/out"
+check "demo: the predicted capsule with its self-check" sh -c 'grep -q "^2. Predicted capsule" "$1" && grep -q "self-check:" "$1" && grep -q "deg RMS over [0-9]* metrics" "$1" && grep -q "not informed by this laxity" "$1"' sh "$T/out"
+check "demo: the calibrated capsule with its uncertainty" sh -c 'grep -q "^3. Calibrated capsule" "$1" && grep -qE "^   k1 +[0-9.]+ N/mm +\+- " "$1"' sh "$T/out"
+check "demo: the envelope decision with both margins" sh -c 'grep -qE "^   anterior .*margin [-+]" "$1" && grep -qE "^   posterior .*margin [-+]" "$1" && grep -qE "^   Decision: (INSIDE|AT RISK|NO DECISION)" "$1"' sh "$T/out"
+check "demo: what would change it (the best what-if)" grep -qE "^   (best: |no single change)" "$T/out"
+check "demo: decision support, not dissertation terms" sh -c '! grep -qE "Table 4|L_ref|Chapter" "$1"' sh "$T/out"
 check "demo prints no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "selftest" selftest
 check "selftest: 0 failed" grep -qx 'selftest: 0 failed' "$T/out"
@@ -591,7 +590,7 @@ check "pc scores change the laxity" differ "$T/spec_lax.csv" "$T/def_lax.csv"
 run_ok "predict set 1 (specimen)" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 1,0,-0.5,0
 cp "$T/out" "$T/pred.csv"
 check "predict CSV: name,value + k1..k6, p1..p6, pc1..pc4" sh -c '
-[ "$(cut -d, -f1 "$1" | tr "\n" " ")" = "name k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 pc1 pc2 pc3 pc4 " ]' sh "$T/pred.csv"
+[ "$(grep -v "^#" "$1" | cut -d, -f1 | tr "\n" " ")" = "name k1 k2 k3 k4 k5 k6 p1 p2 p3 p4 p5 p6 pc1 pc2 pc3 pc4 " ]' sh "$T/pred.csv"
 run_ok "predicted params feed back into laxity" laxity --params "$T/pred.csv"
 check "re-simulated set-1 laxity within 2 deg RMS of the input" has_python
 python3 -c '
@@ -619,9 +618,9 @@ expect_fail 2 "predict without --laxity" "--laxity is required" predict --set 1
 expect_fail 2 "predict --pcs out of range" "outside" predict --set 1 --laxity "$T/spec_lax.csv" --pcs 0,0,0,-3.01
 expect_fail 1 "predict: no such file" "cannot open" predict --set 1 --laxity "$T/nonexistent.csv"
 printf 'dof,flexion,torque,angle,status\n' >"$T/badlax.csv"
-expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the header" predict --set 1 --laxity "$T/badlax.csv"
+expect_fail 1 "predict: wrong header" "$T/badlax.csv:1: expected the column header" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,/ir,31,1,/' "$T/spec_lax.csv" >"$T/badlax.csv"
-expect_fail 1 "predict: flexion not a metric flexion" "flexion_deg" predict --set 1 --laxity "$T/badlax.csv"
+expect_fail 1 "predict: a row off the metric flexions leaves its metric missing" "needs ir_30_1, which is missing" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,\([^,]*\),/ir,30,1,nan,/' "$T/spec_lax.csv" >"$T/badlax.csv"
 expect_fail 1 "predict: nan angle" "angle_deg: \"nan\" is not a finite number" predict --set 1 --laxity "$T/badlax.csv"
 sed 's/^ir,30,1,\([^,]*\),/ir,30,1,200,/' "$T/spec_lax.csv" >"$T/badlax.csv"
@@ -662,9 +661,9 @@ cp "$T/out" "$T/cal.json"
 check "calibrate json: documented keys" json_check "$T/cal.json" \
     'all(k in d for k in ("params","stderr","rmse_deg","iterations","undetermined","next_measurement"))'
 check "calibrate json: params k1..k6 p1..p6 twist" json_check "$T/cal.json" \
-    'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist"])'
+    'sorted(d["params"]) == sorted(["k%d" % i for i in range(1,7)] + ["p%d" % i for i in range(1,7)] + ["twist_deg"])'
 check "calibrate json: stderr of the 12 fitted, finite, >= 0" json_check "$T/cal.json" \
-    'len(d["stderr"]) == 12 and "twist" not in d["stderr"] and all(v >= 0 and v < 1e6 for v in d["stderr"].values())'
+    'len(d["stderr"]) == 12 and "twist_deg" not in d["stderr"] and all(v >= 0 and v < 1e6 for v in d["stderr"].values())'
 check "calibrate json: noise-free fit, rmse <= 0.2 deg" json_check "$T/cal.json" 'd["rmse_deg"] <= 0.2'
 check "calibrate json: recovers k1 = 75 and p3 = 0.66 (determined ones)" json_check "$T/cal.json" \
     'abs(d["params"]["k1"] - 75) < 0.5 and abs(d["params"]["p3"] - 0.66) < 0.005'
@@ -687,7 +686,7 @@ check "calibrate text: the rank statement" grep -q 'independent parameter combin
 check "calibrate text: no nan" sh -c '! grep -qi nan "$1"' sh "$T/out"
 run_ok "calibrate --twist --noise 0.5" calibrate --measured "$T/m.csv" --twist --noise=0.5 --format json
 check "calibrate --twist: 13 parameters, twist has a standard error" json_check "$T/out" \
-    'd["n_params"] == 13 and "twist" in d["stderr"] and d["noise_source"] == "given" and d["noise_deg"] == 0.5'
+    'd["n_params"] == 13 and "twist_deg" in d["stderr"] and d["noise_source"] == "given" and d["noise_deg"] == 0.5'
 to_measured "$T/cal.csv" left "# side=left" "# head_diameter_mm=38" >"$T/ml.csv"
 run_ok "calibrate a left hip" calibrate --measured "$T/ml.csv" --format json
 check "calibrate left: rmse <= 0.2 deg" json_check "$T/out" 'd["rmse_deg"] <= 0.2'
@@ -701,7 +700,7 @@ check "calibrate 8: noise assumed, several undetermined" json_check "$T/out" \
 # usage errors
 expect_fail 2 "calibrate without --measured" "--measured" calibrate
 expect_fail 2 "calibrate unknown option" "--bogus" calibrate --measured "$T/m.csv" --bogus
-expect_fail 2 "calibrate --format csv" "text or json" calibrate --measured "$T/m.csv" --format csv
+expect_fail 2 "calibrate --format csv" "text, json or params" calibrate --measured "$T/m.csv" --format csv
 expect_fail 2 "calibrate --noise 0" "--noise" calibrate --measured "$T/m.csv" --noise 0
 expect_fail 2 "calibrate --noise nan" "--noise" calibrate --measured "$T/m.csv" --noise nan
 expect_fail 2 "calibrate --noise without value" "--noise" calibrate --measured "$T/m.csv" --noise
@@ -879,6 +878,165 @@ run_ok "knee laxity --format json" knee laxity --format json
 check "knee laxity JSON: 77 metrics, none failed" json_check "$T/out" 'len(d["metrics"]) == 77 and d["failed"] == 0'
 expect_fail 2 "knee: no subcommand" "expected a subcommand" knee
 expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
+# ================================================= readers (inputs) ====
+# Every reader: bounded line and file size, read errors are errors, "-" is
+# standard input, BOM and CRLF alike, the format tag checked, nothing set is an
+# error, a bad value echoed clipped.
+if command -v timeout >/dev/null 2>&1; then
+    (ulimit -v 200000; timeout 10 "$PST" laxity --params /dev/zero >"$T/out" 2>"$T/err")
+    rc=$?
+    check "laxity --params /dev/zero: an error, bounded memory, no hang" sh -c \
+        '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "^pst: /dev/zero:1: line contains a NUL byte" "$3"' sh "$rc" "$T/out" "$T/err"
+fi
+{ printf '# '; head -c 50000000 /dev/zero | tr '\0' 'x'; printf '\nk1,70\n'; } >"$T/longline.csv"
+(ulimit -v 60000; "$PST" laxity --params "$T/longline.csv" >"$T/out" 2>"$T/err")
+rc=$?
+check "a 50 MB comment line under ulimit -v: an error, no nominal metrics" sh -c \
+    '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "longline.csv:1: line longer than 4096 bytes" "$3"' sh "$rc" "$T/out" "$T/err"
+rm -f "$T/longline.csv"
+awk 'BEGIN { for (i = 0; i < 70000; i++) print "# a comment line of sixty-odd characters, repeated to pass 4 MiB"; print "k1,70" }' >"$T/big.csv"
+expect_fail 1 "a params file over 4 MiB refused" "larger than 4194304 bytes" laxity --params "$T/big.csv"
+"$PST" simulate >"$T/m40.csv"
+n40=$(grep -c '^[a-z][a-z],' "$T/m40.csv")
+awk -v n="$n40" '/^[a-z][a-z],/ { k++ } { print } k == int(n / 2) && !done { done = 1; printf "# "; for (i = 0; i < 5000; i++) printf "y"; print "" }' \
+    "$T/m40.csv" >"$T/m40long.csv"
+expect_fail 1 "measured file with a long line mid-file: not fitted on the first half" "line longer than" calibrate --measured "$T/m40long.csv"
+printf '' >"$T/empty_implant.csv"
+expect_fail 1 "empty implant file refused" "sets no key" envelope --implant "$T/empty_implant.csv"
+printf 'name,value\n# nothing\n' >"$T/hdr_implant.csv"
+expect_fail 1 "header-only implant file refused" "sets no key" envelope --implant "$T/hdr_implant.csv"
+"$PST" laxity --params "$T/p5.csv" >"$T/lax_p5"
+"$PST" laxity --params - <"$T/p5.csv" >"$T/out" 2>"$T/err"
+check "--params - reads standard input" same "$T/out" "$T/lax_p5"
+printf '\357\273\277name,value\r\np5,1.2\r\n' >"$T/p5bom.csv"
+run_ok "params with BOM and CRLF" laxity --params "$T/p5bom.csv"
+check "params with BOM and CRLF = plain" same "$T/out" "$T/lax_p5"
+"$PST" implant | sed 's/^cup_inclination_deg,.*/cup_inclination_deg,50/' >"$T/imp50.csv"
+"$PST" implant --implant "$T/imp50.csv" >"$T/imp50.out"
+{ printf '\357\273\277'; sed 's/$/\r/' "$T/imp50.csv"; } >"$T/imp50bom.csv"
+run_ok "implant with BOM and CRLF" implant --implant "$T/imp50bom.csv"
+check "implant with BOM and CRLF = plain" same "$T/out" "$T/imp50.out"
+"$PST" implant --implant - <"$T/imp50.csv" >"$T/out"
+check "--implant - reads standard input" same "$T/out" "$T/imp50.out"
+{ printf '\357\273\277'; sed 's/$/\r/' "$T/m40.csv"; } >"$T/m40bom.csv"
+run_ok "calibrate: measured with BOM and CRLF" calibrate --measured "$T/m40bom.csv" --format json
+cp "$T/out" "$T/cal_bom.json"
+"$PST" calibrate --measured - --format json <"$T/m40.csv" >"$T/out" 2>"$T/err"
+cp "$T/out" "$T/cal_stdin.json"
+check "calibrate --measured - = the file with BOM and CRLF" python3 -c '
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+sys.exit(0 if a["params"] == b["params"] and a["n_measurements"] == b["n_measurements"] and b["measured"] == "-" else 1)
+' "$T/cal_bom.json" "$T/cal_stdin.json"
+{ echo '# pst-measured v2'; grep -v '^# pst-measured' "$T/m40.csv"; } >"$T/v2.csv"
+expect_fail 1 "measured file tagged v2 refused" "pst-measured version v2 is not supported" calibrate --measured "$T/v2.csv"
+{ echo '# pst-measured v1'; cat "$T/p5.csv"; } >"$T/wrongtag.csv"
+expect_fail 1 "params reader refuses a pst-measured file" "a \"pst-measured\" file, not one this command reads (pst-params v1)" laxity --params "$T/wrongtag.csv"
+{ echo '# pst-params v1'; cat "$T/p5.csv"; } >"$T/p5tag.csv"
+run_ok "params tagged pst-params v1" laxity --params "$T/p5tag.csv"
+check "params tagged pst-params v1 = untagged" same "$T/out" "$T/lax_p5"
+long=$(awk 'BEGIN { for (i = 0; i < 500; i++) printf "9"; }')
+printf 'k1,%s\n' "$long" >"$T/longval.csv"
+expect_fail 1 "a long bad value is refused" "k1: " laxity --params "$T/longval.csv"
+check "a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 "$1" | wc -c)" -lt 160 ] && grep -q "\.\.\." "$1"' sh "$T/err"
+printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,%s\n' "$long" >"$T/longval.csv"
+expect_fail 1 "measured: a long bad value is refused" "angle_deg" calibrate --measured "$T/longval.csv"
+check "measured: a long bad value is echoed at most ~60 characters" sh -c '[ "$(head -n 1 "$1" | wc -c)" -lt 160 ]' sh "$T/err"
+# data the model cannot produce: refused or flagged before fitting
+"$PST" laxity | awk -F, 'NR==1{print "dof,flexion_deg,torque_Nm,angle_deg"} NR>1 && $5=="ok"{print $1","$2","$3","$4}' >"$T/lx.csv"
+awk -F, 'NR == 2 { print $1","$2","$3",-180"; next } { print }' "$T/lx.csv" >"$T/m180.csv"
+expect_fail 1 "calibrate: an angle of -180 deg refused (outside the model)" "m180.csv:2: angle_deg = -180 is outside [-40, 120]" calibrate --measured "$T/m180.csv"
+awk -F, 'NR == 3 { $4 = $4 - 20 } { OFS = ","; print }' "$T/lx.csv" >"$T/mswap.csv"
+expect_fail 1 "calibrate: a 5 N*m angle below the 1 N*m angle refused" "laxity cannot fall as the torque rises" calibrate --measured "$T/mswap.csv"
+awk -F, 'NR == 1 { print; next } { printf "%s,%s,%s,%.5f\n", $1, $2, $3, $4 / 57.29578 }' "$T/lx.csv" >"$T/mrad.csv"
+run_ok "calibrate on angles in radians runs" calibrate --measured "$T/mrad.csv" --format json
+check "calibrate on radians: warned, degrees expected" grep -q "mrad.csv:2: warning: every angle is below pi.*degrees expected" "$T/err"
+check "calibrate on radians: parameters at a bound flagged in JSON" json_check "$T/out" 'len(d["at_bound"]) > 0 and all(b["bound"] in ("lower", "upper") for b in d["at_bound"])'
+run_ok "calibrate text on radians" calibrate --measured "$T/mrad.csv"
+check "calibrate text on radians: AT BOUND flagged" sh -c 'grep -q "AT BOUND" "$1" && grep -q "on a bound of the fit" "$2"' sh "$T/out" "$T/err"
+run_ok "calibrate on the nominal metrics" calibrate --measured "$T/lx.csv" --format json
+check "calibrate on good data: nothing at a bound" json_check "$T/out" 'd["at_bound"] == []'
+printf 'name,value\nk1,0.06\n' >"$T/kn.csv"
+run_ok "params with k1 = 0.06 (kN/mm) still read" laxity --params "$T/kn.csv"
+check "params with k1 = 0.06: warned, N/mm expected" grep -q "kn.csv:2: warning: k1 = 0.06 is below 1 N/mm: N/mm expected" "$T/err"
+expect_fail 2 "calibrate --noise 1e-100: refused with the documented range" "[1e-06, 45]" calibrate --measured "$T/lx.csv" --noise 1e-100
+run_ok "calibrate --noise 1e-6 (the smallest allowed) works" calibrate --measured "$T/lx.csv" --noise 1e-6 --format json
+check "calibrate --noise 1e-6: finite standard errors" json_check "$T/out" 'd["noise_deg"] == 1e-06 and all(v == v for v in d["stderr"].values())'
+# calibrate writes a params file that the other commands read back
+run_ok "calibrate --format params" calibrate --measured "$T/lx.csv" --format params
+cp "$T/out" "$T/calp.csv"
+run_ok "laxity reads calibrate's params file" laxity --params "$T/calp.csv"
+check "calibrate's params reproduce the measured laxity (0.05 deg)" python3 -c '
+import sys
+a = [l.split(",") for l in open(sys.argv[1]).read().split("\n")[1:] if l]
+b = [l.split(",") for l in open(sys.argv[2]).read().split("\n")[1:] if l]
+m = {tuple(r[:3]): float(r[3]) for r in a}
+sys.exit(0 if len(b) == 40 and all(r[4] != "ok" or abs(float(r[3]) - m[tuple(r[:3])]) < 0.05 for r in b) else 1)
+' "$T/lx.csv" "$T/out"
+run_ok "calibrate -o FILE with the text report" calibrate --measured "$T/lx.csv" -o "$T/calo.csv"
+check "calibrate -o: the same params file, the report on stdout" sh -c 'cmp -s "$1" "$2" && grep -q "^pst calibrate:" "$3"' sh "$T/calo.csv" "$T/calp.csv" "$T/out"
+run_ok "envelope reads calibrate's params file" envelope --params "$T/calp.csv"
+run_ok "whatif reads calibrate's params file" whatif --params "$T/calp.csv"
+"$PST" laxity >"$T/laxout.csv"
+run_ok "calibrate reads pst laxity output as measured data" calibrate --measured "$T/laxout.csv" --format json
+check "calibrate on laxity output: the ok rows" json_check "$T/out" 'd["n_measurements"] == 40'
+# the prediction checks itself (pst_predict_check): by default, text and JSON
+"$PST" laxity >"$T/nomlax.csv"
+run_ok "predict the nominal specimen" predict --set 1 --laxity "$T/nomlax.csv" --format json
+check "predict JSON: self-check consistent for a central specimen" json_check "$T/out" \
+    'd["self_check"]["unreliable"] is False and d["self_check"]["rms_deg"] < d["self_check"]["threshold_deg"] and d["self_check"]["n_compared"] == 32'
+check "predict JSON: k2 is reported as not informed by the laxity" json_check "$T/out" '"k2" in d["self_check"]["uninformed"] and "k1" not in d["self_check"]["uninformed"]'
+printf 'name,value\nk1,26\np5,0.60\n' >"$T/outlier.csv"
+"$PST" laxity --params "$T/outlier.csv" >"$T/outlier_lax.csv"
+check "the outlier's laxity is all in range (nothing to warn about there)" sh -c '! grep -v ",ok$" "$1" | grep -q "^[a-z][a-z],"' sh "$T/outlier_lax.csv"
+run_ok "predict the outlier (k1 26 N/mm, p5 0.60)" predict --set 1 --laxity "$T/outlier_lax.csv" --format json
+cp "$T/out" "$T/outlier_pred.json"
+check "predict the outlier: flagged unreliable in JSON" json_check "$T/outlier_pred.json" \
+    'd["self_check"]["unreliable"] is True and d["self_check"]["rms_deg"] > d["self_check"]["threshold_deg"]'
+check "predict the outlier: a warning that says to calibrate" grep -q "UNRELIABLE prediction.*calibrate instead: pst calibrate --measured" "$T/err"
+run_ok "predict the outlier, CSV" predict --set 1 --laxity "$T/outlier_lax.csv"
+cp "$T/out" "$T/outlier_pred.csv"
+check "predict CSV: the self-check is a comment of the params file" grep -q "^# self-check: .*UNRELIABLE" "$T/outlier_pred.csv"
+run_ok "the flagged prediction still reads back as a params file" laxity --params "$T/outlier_pred.csv"
+check "the self-check residual is the re-simulation's (0.05 deg)" python3 -c '
+import json, sys, math
+inp = {tuple(l.split(",")[:3]): float(l.split(",")[3]) for l in open(sys.argv[1]).read().split("\n")[1:] if l}
+sim = {tuple(l.split(",")[:3]): l.split(",") for l in open(sys.argv[2]).read().split("\n")[1:] if l}
+d = json.load(open(sys.argv[3]))
+keys = [k for k in inp if k[1] != "45"]
+r = [float(sim[k][3]) - inp[k] for k in keys if sim[k][4] == "ok"]
+rms = math.sqrt(sum(x * x for x in r) / len(r))
+sys.exit(0 if len(keys) == 32 and abs(rms - d["self_check"]["rms_deg"]) < 0.05 else 1)
+' "$T/outlier_lax.csv" "$T/out" "$T/outlier_pred.json"
+# one measured format: predict reads pst-measured v1 (4 columns) and its # pcs=
+awk -F, 'NR == 1 { print "# pst-measured v1"; print "# pcs=1,0,-0.5,0"; print "dof,flexion_deg,torque_Nm,angle_deg"; next } $5 == "ok" { print $1","$2","$3","$4 }' "$T/spec_lax.csv" >"$T/spec_msr.csv"
+run_ok "predict reads a pst-measured v1 file" predict --set 1 --laxity "$T/spec_msr.csv"
+check "predict: pst-measured v1 with # pcs = pst laxity output with --pcs" same "$T/out" "$T/pred.csv"
+# the envelope carries its decision (text and JSON)
+run_ok "envelope JSON" envelope --format json
+check "envelope JSON: a decision per manoeuvre that follows the margins" json_check "$T/out" '
+all(d["decision"][m] == ("protected" if (d[m]["margin_kind"] == "at_least" or (d[m]["margin_kind"] == "exact" and d[m]["margin_deg"] > 0)) else "at risk") for m in ("anterior", "posterior"))
+and d["decision"]["inside_envelope"] == all(d["decision"][m] == "protected" for m in ("anterior", "posterior"))
+and sorted(d["decision"]["at_risk"]) == sorted(m for m in ("anterior", "posterior") if d["decision"][m] == "at risk")'
+run_ok "envelope text" envelope
+check "envelope text: one decision line with both margins" sh -c '[ "$(grep -c "^decision: " "$1")" -eq 1 ] && grep "^decision: " "$1" | grep -q "anterior .*posterior "' sh "$T/out"
+printf 'name,value\nk1,0.06\nk2,0.06\nk3,0.06\nk4,0.06\nk5,0.06\nk6,0.06\n' >"$T/kn6.csv"
+run_ok "envelope with stiffness typed in kN/mm" envelope --params "$T/kn6.csv" --format json
+check "envelope kN/mm: warned, and the decision is at risk, not protected" sh -c \
+    'grep -q "N/mm expected" "$1" && python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d[\"decision\"][\"overall\"] == \"at risk\" else 1)" "$2"' sh "$T/err" "$T/out"
+run_ok "envelope --svg" envelope --svg "$T/env.svg"
+check "envelope SVG: the decision is its caption" grep -q ">Decision: .*anterior .*margin .*posterior .*margin" "$T/env.svg"
+check "envelope SVG: no margin label runs into the legend (x >= 705)" python3 -c '
+import re, sys
+ok = True
+for m in re.finditer(r"<text x=\"([0-9.]+)\"[^>]*?(?:text-anchor=\"(\w+)\")?>(\w+): margin [^<]*</text>", open(sys.argv[1]).read()):
+    x, anchor, text = float(m.group(1)), m.group(2) or "start", m.group(0)
+    width = 7.0 * len(re.sub("<[^>]*>", "", text))
+    right = x if anchor == "end" else x + width
+    ok = ok and right < 705
+sys.exit(0 if ok else 1)
+' "$T/env.svg"
+# ========================================================= readers end ====
 
 # ---------------------------------------------------------- write error ----
 if [ -w /dev/full ]; then

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * cmd_envelope.c - the dislocation-envelope commands:
  *   pst envelope [--params FILE] [--implant FILE] [--side right|left]
@@ -120,6 +121,59 @@ static const char *status_word(int st)
     case PST_E_IMPINGED: return "impinged_at_start";
     default: return "error";
     }
+}
+
+/* The decision of one manoeuvre (docs/guide.md, section 6; the map's
+ * pst_protection rule): 1 protected (the capsule taut first), 0 at risk
+ * (impingement first, or the capsule never reaches the dislocation torque),
+ * -1 no decision (neither event within the path). */
+int envelope_decision(const pst_manoeuvre_result *r)
+{
+    if (r->margin_kind == PST_MARGIN_NONE) return -1;
+    if (r->margin_kind == PST_MARGIN_AT_LEAST) return 1;
+    if (r->margin_kind == PST_MARGIN_EXACT && r->margin_deg > PST_R(0.0)) return 1;
+    return 0;
+}
+
+static const char *decision_word(int d) { return d > 0 ? "protected" : d == 0 ? "at risk" : "no decision"; }
+
+/* Both protected: inside the envelope; any at risk: at risk; else no decision. */
+static int overall_decision(const pst_manoeuvre_result r[2])
+{
+    int a = envelope_decision(&r[0]), p = envelope_decision(&r[1]);
+    if (a == 0 || p == 0) return 0;
+    return a > 0 && p > 0 ? 1 : -1;
+}
+
+static void json_decision(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, n = 0, d = overall_decision(r);
+    fprintf(o, ",\n \"decision\": {\"overall\": \"%s\", \"inside_envelope\": %s, \"anterior\": \"%s\", "
+               "\"posterior\": \"%s\", \"at_risk\": [",
+            d > 0 ? "inside the envelope" : decision_word(d), d > 0 ? "true" : "false",
+            decision_word(envelope_decision(&r[0])), decision_word(envelope_decision(&r[1])));
+    for (k = 0; k < 2; k++)
+        if (envelope_decision(&r[k]) == 0) fprintf(o, "%s\"%s\"", n++ ? ", " : "", k ? "posterior" : "anterior");
+    fputs("]}", o);
+}
+
+static void text_decision(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, d = overall_decision(r);
+    fprintf(o, "decision: %s", d > 0 ? "INSIDE THE ENVELOPE (capsule taut before impingement in both "
+                                       "manoeuvres)" : d == 0 ? "AT RISK" : "NO DECISION");
+    for (k = 0; k < 2; k++) {
+        const char *name = k ? "posterior" : "anterior";
+        int m = envelope_decision(&r[k]);
+        if (r[k].margin_kind == PST_MARGIN_NONE)
+            fprintf(o, "; %s: neither event within %d deg", name, PST_PATH_SPAN_DEG);
+        else if (m == 0 && r[k].margin_kind == PST_MARGIN_AT_MOST)
+            fprintf(o, "; %s at risk: the capsule never holds 10 N*m before impingement", name);
+        else
+            fprintf(o, "; %s %s, margin %s%+.1f deg", name, decision_word(m),
+                    r[k].margin_kind == PST_MARGIN_AT_LEAST ? ">=" : "", (double)r[k].margin_deg);
+    }
+    fputc('\n', o);
 }
 
 /* a number or JSON null */
@@ -261,6 +315,22 @@ static void svg_line(FILE *o, const pst_envelope_map *m, int j, int dir, int imp
     if (open) fprintf(o, "\"/>\n");
 }
 
+/* The decision as the picture's caption (the text output's rule). */
+static void svg_caption(FILE *o, const pst_manoeuvre_result r[2])
+{
+    int k, d = overall_decision(r);
+    fprintf(o, "<text x=\"450\" y=\"512\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\" "
+               "fill=\"%s\">Decision: %s", d > 0 ? "#2e7d32" : d == 0 ? "#c62828" : "black",
+            d > 0 ? "inside the envelope" : d == 0 ? "AT RISK" : "no decision");
+    for (k = 0; k < 2; k++) {
+        if (r[k].margin_kind == PST_MARGIN_NONE) fprintf(o, "; %s: neither event", man_name[k]);
+        else fprintf(o, "; %s %s (margin %s%+.1f deg)", man_name[k], decision_word(envelope_decision(&r[k])),
+                     r[k].margin_kind == PST_MARGIN_AT_LEAST ? ">=" : r[k].margin_kind == PST_MARGIN_AT_MOST ? "<=" : "",
+                     (double)r[k].margin_deg);
+    }
+    fputs("</text>\n", o);
+}
+
 static int write_svg(const char *path, const setup *s, const pst_manoeuvre_result r[2],
                      const pst_envelope_map *m)
 {
@@ -338,10 +408,12 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
             pst_manoeuvre_pose((pst_manoeuvre)k, r[k].impingement_deg, &p1) == PST_OK)
             fprintf(o, "<rect x=\"%.1f\" y=\"%.1f\" width=\"11\" height=\"11\" fill=\"#c62828\" stroke=\"black\"/>\n",
                     sx((double)p1.flexion_deg) - 5.5, sy((double)p1.internal_rotation_deg) - 5.5);
-        fprintf(o, "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\">%s: margin %+.1f deg</text>\n",
-                sx((double)p2.flexion_deg) + (k == 0 ? 4 : -150), sy((double)p2.internal_rotation_deg) + (k == 0 ? 16 : -8),
-                col, man_name[k], (double)r[k].margin_deg);
+        /* the posterior label ends left of its path's end: never over the legend */
+        fprintf(o, "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\" text-anchor=\"%s\">%s: margin %+.1f deg</text>\n",
+                sx((double)p2.flexion_deg) + (k == 0 ? 4 : -8), sy((double)p2.internal_rotation_deg) + (k == 0 ? 16 : -8),
+                col, k == 0 ? "start" : "end", man_name[k], (double)r[k].margin_deg);
     }
+    svg_caption(o, r);
     /* legend */
     fprintf(o,
             "<g transform=\"translate(705,60)\">\n"
@@ -417,6 +489,7 @@ int cmd_envelope(int argc, char **argv)
         json_manoeuvre(o, &r[0]);
         fputs(",\n \"posterior\": ", o);
         json_manoeuvre(o, &r[1]);
+        json_decision(o, r);
         fprintf(o, ",\n \"map\": {\"threshold_Nm\": %g, \"worst_margin_deg\": %.4f, \"unprotected\": %d, "
                    "\"directions\": %d, \"cells\": [\n", (double)map.threshold_Nm,
                 (double)map.worst_margin_deg, unprot, total);
@@ -445,6 +518,7 @@ int cmd_envelope(int argc, char **argv)
                 PST_PATH_SPAN_DEG, PST_PATH_PROFILE_DEG);
         text_manoeuvre(o, "anterior", &r[0]);
         text_manoeuvre(o, "posterior", &r[1]);
+        text_decision(o, r);
         fprintf(o, "\nmap at adduction 0 (deg from neutral rotation; capsule = %g N*m restoring I-E torque):\n"
                    "flexion   IR capsule  IR impinge  IR class     ER capsule  ER impinge  ER class\n",
                 (double)map.threshold_Nm);
@@ -466,7 +540,7 @@ int cmd_envelope(int argc, char **argv)
     return CLI_EXIT_OK;
 }
 
-static void describe_alt(char *buf, size_t n, const pst_alternative *a, const pst_implant *im)
+void envelope_describe_alt(char *buf, size_t n, const pst_alternative *a, const pst_implant *im)
 {
     switch (a->kind) {
     case PST_ALT_BASELINE: snprintf(buf, n, "plan as given"); break;
@@ -520,7 +594,7 @@ int cmd_whatif(int argc, char **argv)
     else printf("rank  worst margin  anterior  posterior  alternative  -- reason\n");
     for (k = 0; k < n; k++) {
         const pst_whatif_result *r = &res[order[k]];
-        describe_alt(desc, sizeof desc, &alts[order[k]], &s.im);
+        envelope_describe_alt(desc, sizeof desc, &alts[order[k]], &s.im);
         if (r->status == PST_OK) reason(why, sizeof why, r);
         else snprintf(why, sizeof why, "not buildable: %s", pst_strerror(r->status));
         if (s.json) {

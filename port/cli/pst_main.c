@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_main.c - the pst command-line tool: main, option parsing and the
  * subcommands. `pst --help` documents the commands and their output formats.
@@ -78,12 +79,16 @@ static void usage(FILE *out)
             "  predict     the 12 capsule parameters from laxity (Chapter 4 regression)\n"
             "              --set N (1..9, Table 4.3) --laxity FILE [--pcs a,b,c,d]\n"
             "              [--format csv|json]\n"
-            "              FILE: the `pst laxity` CSV; the rows the set uses must be there with\n"
-            "              status ok, others are ignored. --pcs: shape scores, SDs in [-3, 3]\n"
-            "              (default 0,0,0,0). CSV: name,value rows k1..k6, p1..p6, pc1..pc4\n"
+            "              FILE: the `pst laxity` CSV or a pst-measured v1 file (- is stdin);\n"
+            "              the rows the set uses must be there (status ok), others are\n"
+            "              ignored. --pcs: shape scores, SDs in [-3, 3] (default: the file's\n"
+            "              # pcs=, else 0). CSV: name,value rows k1..k6, p1..p6, pc1..pc4\n"
             "              (a params file). Inputs outside the training range and parameters\n"
             "              outside the physiological range are warned about on stderr (JSON:\n"
-            "              extrapolated, out_of_bounds), never clamped.\n"
+            "              extrapolated, out_of_bounds), never clamped. The self-check\n"
+            "              re-simulates the prediction: above 3 deg RMS from the input it is\n"
+            "              UNRELIABLE (calibrate instead); parameters the laxity does not\n"
+            "              inform are listed (JSON self_check; CSV # comments).\n"
             "  shape       attachment ellipse orientations from the (SYNTHETIC) shape model\n"
             "              [--pcs a,b,c,d] [--format csv|json]; without --pcs the Table 4.1\n"
             "              rows (mean, +-2 SD of each PC) beside the dissertation's values\n"
@@ -96,7 +101,8 @@ static void usage(FILE *out)
             , out);
     fprintf(out,
             "  params      print the default params file (with --params FILE: that file, checked)\n"
-            "  demo        a readable tour on the built-in nominal specimen\n"
+            "  demo        the main job on a built-in example: measured laxity, prediction\n"
+            "              and its self-check, calibration, envelope decision, best what-if\n"
             "  selftest    check the RNG, the inverse normal CDF and the Latin hypercube\n"
             "  help        this text (also --help, -h; COMMAND --help)\n"
             "  --version   print the library version and scalar type\n"
@@ -106,7 +112,12 @@ static void usage(FILE *out)
             "  k1..k6 stiffness N/mm (0, %g]      p1..p6 pre-strain [%g, %g]\n"
             "  twist_deg [%g, %g]                 head_diameter_mm wrap diameter [%g, %g]\n"
             "  pc1..pc4 shape-model scores, SDs [-3, 3] (the attachment geometry)\n"
-            "Missing keys keep the defaults (`pst params`).\n"
+            "Missing keys keep the defaults (`pst params`); a file that sets no key is an\n"
+            "error (for the nominal specimen leave --params out). A stiffness below 1 N/mm\n"
+            "is warned about (N/mm expected).\n"
+            "Every input file (params, implant, measured, laxity): - reads stdin; lines of\n"
+            "at most 4096 bytes, files of at most 4 MiB; UTF-8 BOM and CRLF accepted; a\n"
+            "# pst-KIND vN tag must name the file's kind and v1.\n"
             "\n"
             "exit status: 0 ok, 1 data or computation error, 2 usage error.\n",
             (double)PST_STIFFNESS_MAX,
@@ -526,7 +537,7 @@ static int cmd_predict(int argc, char **argv)
         cli_error("predict: --format must be csv or json, not \"%s\"", a.v[OPT_FORMAT]);
         return CLI_EXIT_USAGE;
     }
-    return study_predict((int)set, a.v[OPT_LAXITY], pcs, format);
+    return study_predict((int)set, a.v[OPT_LAXITY], a.v[OPT_PCS] != NULL ? pcs : NULL, format);
 }
 
 static int cmd_shape(int argc, char **argv)
