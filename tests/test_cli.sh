@@ -882,14 +882,18 @@ expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
 # Every reader: bounded line and file size, read errors are errors, "-" is
 # standard input, BOM and CRLF alike, the format tag checked, nothing set is an
 # error, a bad value echoed clipped.
+# AddressSanitizer reserves terabytes of address space, so a sanitizer build
+# runs these without the ulimit -v bound (the error and the empty output are
+# still checked; the memory bound is checked by the plain builds).
+vlimit() { if nm "$PST" 2>/dev/null | grep -q __asan_init; then :; else ulimit -v "$1"; fi; }
 if command -v timeout >/dev/null 2>&1; then
-    (ulimit -v 200000; timeout 10 "$PST" laxity --params /dev/zero >"$T/out" 2>"$T/err")
+    (vlimit 200000; timeout 10 "$PST" laxity --params /dev/zero >"$T/out" 2>"$T/err")
     rc=$?
     check "laxity --params /dev/zero: an error, bounded memory, no hang" sh -c \
         '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "^pst: /dev/zero:1: line contains a NUL byte" "$3"' sh "$rc" "$T/out" "$T/err"
 fi
 { printf '# '; head -c 50000000 /dev/zero | tr '\0' 'x'; printf '\nk1,70\n'; } >"$T/longline.csv"
-(ulimit -v 60000; "$PST" laxity --params "$T/longline.csv" >"$T/out" 2>"$T/err")
+(vlimit 60000; "$PST" laxity --params "$T/longline.csv" >"$T/out" 2>"$T/err")
 rc=$?
 check "a 50 MB comment line under ulimit -v: an error, no nominal metrics" sh -c \
     '[ "$1" -eq 1 ] && [ ! -s "$2" ] && grep -q "longline.csv:1: line longer than 4096 bytes" "$3"' sh "$rc" "$T/out" "$T/err"
