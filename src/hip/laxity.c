@@ -227,11 +227,12 @@ static int refine_root(const pst_capsule *cap, pst_dof dof, pst_real flexion, ps
                        pst_real *root)
 {
     pst_real den = fb - fa, x;
-    int it, rc;
+    int it;
     x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
         pst_real t, slope, f, next;
-        if ((rc = torque_slope(cap, dof, flexion, km, x, &t, &slope)) != PST_OK) return rc;
+        int rc = torque_slope(cap, dof, flexion, km, x, &t, &slope);
+        if (rc != PST_OK) return rc;
         f = t - tau;
         if (f >= PST_R(0.0)) {
             b = x;
