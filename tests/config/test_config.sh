@@ -69,13 +69,13 @@ fi
 mkdir -p "$T/obj"
 built=1
 for src in src/*.c src/*/*.c tables/shape_modes.c tables/regression.c; do # in parallel
-    b=$(basename "$src" .c)
+    b=$(echo "${src%.c}" | tr / _)
     ($CC $WARN $REALDEF $PST_CFLAGS $USER_CFG -Iinclude -Isrc -Itables -c "$src" -o "$T/obj/$b.o" \
         2>"$T/obj/$b.err" || echo "$src" >"$T/obj/$b.failed") &
 done
 wait
 for src in src/*.c src/*/*.c tables/shape_modes.c tables/regression.c; do
-    b=$(basename "$src" .c)
+    b=$(echo "${src%.c}" | tr / _)
     if [ -f "$T/obj/$b.failed" ] || [ ! -f "$T/obj/$b.o" ]; then
         built=0
         bad "library source $src builds with tests/config/user_config.h: $(head -n 3 "$T/obj/$b.err")"
