@@ -107,7 +107,6 @@ PST_INTERNAL pst_real pst_atan2(pst_real y, pst_real x);
 /* A prepared fibre's path at one position b of its insertion (body-A frame). */
 typedef struct pst_path_state {
     pst_real length;          /* mm, the path (wrapped or straight) */
-    pst_real straight_length; /* mm, |b - a| */
     pst_real grad_a[3];       /* dL/da, unit for a straight path */
     pst_real arm[3];          /* b x dL/db, mm: moment arm vector about the origin */
     pst_real c[3];            /* a x b */
@@ -169,7 +168,6 @@ PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst
     len = pst_norm3(d);
     if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
     inv_len = PST_R(1.0) / len;
-    p->straight_length = len;
     p->length = len;
     p->grad_a[0] = -d[0] * inv_len;
     p->grad_a[1] = -d[1] * inv_len;
