@@ -827,6 +827,42 @@ check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_de
 check "diagnose: the four candidates" json_check "$T/out" \
     '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
+check "diagnose: svg with tick labels, gridlines and a residual panel per dof" python3 - "$T/d.svg" <<'PYEOF'
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+ns = "{http://www.w3.org/2000/svg}"
+W, H = float(r.get("width")), float(r.get("height"))
+texts = [t.text or "" for t in r.iter(ns + "text")]
+assert texts.count("residual: measured - fit") == 4 and texts.count("torque (N*m)") == 8, texts
+ticks = [t for t in r.iter(ns + "text") if t.get("text-anchor") in ("end", "middle") and (t.text or "").lstrip("-").replace(".", "").isdigit()]
+assert len(ticks) >= 8 * 5, len(ticks)
+assert len([l for l in r.iter(ns + "line") if l.get("stroke") == "#e4e4e4"]) >= 8 * 6
+for e in r.iter():
+    for a in ("x", "cx", "x1", "x2"):
+        if e.get(a) is not None: assert 0 <= float(e.get(a)) <= W, (a, e.get(a))
+    for a in ("y", "cy", "y1", "y2"):
+        if e.get(a) is not None: assert 0 <= float(e.get(a)) <= H, (a, e.get(a))
+PYEOF
+run_ok "diagnose --format params (a cause the params file cannot carry)" diagnose "$T/sim1.csv" --format params
+check "diagnose params: read back by laxity, the uncarried cause said in the file and on stderr" sh -c \
+    '"$1" laxity --params "$2" >/dev/null && grep -q "^# the cause neutral_offset = .* is not carried by a params file" "$2" &&
+     grep -q "warning: the cause neutral_offset" "$3"' sh "$PST" "$T/out" "$T/err"
+run simulate --effect twist=8 --noise 0.3 --seed 3 --dof ir,er,ad,ab
+cp "$T/out" "$T/simt.csv"
+run_ok "diagnose -o with a twist cause" diagnose "$T/simt.csv" --format json -o "$T/dp.csv"
+check "diagnose -o: the twist cause folded into twist_deg, no remark" sh -c \
+    'tw=$(grep "^twist_deg," "$1" | cut -d, -f2); ! grep -q "^#" "$1" &&
+     python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(not (d[\"cause\"] == \"twist\" and abs(float(sys.argv[2]) - 33.5 - 8) < 1.0))" "$2" "$tw"' \
+    sh "$T/dp.csv" "$T/out"
+expect_fail 2 "diagnose: -o without a file" "-o needs a file name" diagnose "$T/simt.csv" -o
+expect_fail 1 "diagnose: -o to an unwritable path" "cannot write" diagnose "$T/simt.csv" -o /nonexistent/dir/p.csv
+awk 'NR==2{print "# noise_deg=0.3"} {print}' "$T/simt.csv" >"$T/simtn.csv"
+check "diagnose: the noise_deg header read from standard input" sh -c \
+    '"$1" diagnose - --format json <"$2" | python3 -c "import json,sys; d=json.load(sys.stdin); sys.exit(not (d[\"noise\"][\"source\"] == \"given\" and d[\"noise\"][\"deg\"] == 0.3))"' \
+    sh "$PST" "$T/simtn.csv"
+check "calibrate: the file's noise_deg is the given noise" sh -c \
+    '"$1" calibrate --measured "$2" --format json | python3 -c "import json,sys; d=json.load(sys.stdin); sys.exit(not (d[\"noise_source\"] == \"given\" and d[\"noise_deg\"] == 0.3))"' \
+    sh "$PST" "$T/simtn.csv"
 run_ok "diagnose effect-free data" diagnose "$T/sim0.csv" --format json
 check "diagnose: effect-free gives none" json_check "$T/out" 'd["cause"] == "none" and d["effect_estimate"]["value"] == 0'
 run_ok "diagnose text" diagnose "$T/sim1.csv"
@@ -848,6 +884,7 @@ expect_fail 1 "diagnose: bad noise_deg" "noise_deg" diagnose "$T/badnoise.csv"
 expect_fail 2 "diagnose: bad --noise" "--noise" diagnose "$T/sim1.csv" --noise 0
 expect_fail 2 "diagnose: no file" "FILE is required" diagnose
 expect_fail 2 "diagnose: bad format" "--format" diagnose "$T/sim1.csv" --format csv
+expect_fail 2 "diagnose: --noise below the calibration floor" "--noise must be" diagnose "$T/sim1.csv" --noise 1e-100
 expect_fail 1 "diagnose: missing file" "cannot open" diagnose "$T/nonexistent.csv"
 printf 'dof,flexion_deg,torque_Nm,angle_deg\nir,0,5,30\n' >"$T/few.csv"
 expect_fail 1 "diagnose: too few rows" "diagnose takes" diagnose "$T/few.csv"

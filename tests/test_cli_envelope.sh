@@ -119,6 +119,25 @@ assert len(r.findall(".//" + ns + "polyline")) >= 4
 texts = " ".join(t.text or "" for t in r.iter(ns + "text"))
 assert "flexion (deg" in texts and "rotation (deg" in texts and "anterior" in texts and "posterior" in texts
 PYEOF
+check "svg: the solid capsule line at the markers' 10 N*m, the 5 N*m threshold dashed" python3 - "$T/env.svg" <<'PYEOF'
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+ns = "{http://www.w3.org/2000/svg}"
+texts = [t.text or "" for t in r.iter(ns + "text")]
+assert "capsule at 10 N*m (markers)" in texts and "capsule at 5 N*m (map)" in texts, texts
+solid = [p for p in r.iter(ns + "polyline") if p.get("stroke") == "#1f5fbf" and p.get("stroke-dasharray") is None]
+dashed = [p for p in r.iter(ns + "polyline") if p.get("stroke") == "#1f5fbf" and p.get("stroke-dasharray") == "2 2"]
+assert solid and dashed and solid[0].get("points") != dashed[0].get("points")
+PYEOF
+run_ok "envelope --threshold 10 --svg" envelope --threshold 10 --svg "$T/env10.svg"
+check "svg at a 10 N*m threshold: one capsule line" python3 - "$T/env10.svg" <<'PYEOF'
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+ns = "{http://www.w3.org/2000/svg}"
+texts = [t.text or "" for t in r.iter(ns + "text")]
+assert "capsule at 10 N*m" in texts and not any("(map)" in t for t in texts), texts
+assert not [p for p in r.iter(ns + "polyline") if p.get("stroke-dasharray") == "2 2"]
+PYEOF
 expect_fail 1 "svg to an unwritable path" "cannot write" envelope --svg /nonexistent/dir/x.svg
 
 # --------------------------------------------------------------- whatif ----

@@ -46,28 +46,10 @@ static const char *seed_name(void)
  * the nominal specimen when there are none (all zero), with the measured head
  * diameter.
  */
-static int calib_geometry(const msr_data *m, const char *path, pst_geometry *g)
-{
-    pst_real pcs[MSR_PCS];
-    int i, any = 0, rc;
-    pst_geometry_nominal(g);
-    if (m->has_head) g->wrap_diameter = (pst_real)m->head_diameter_mm;
-    for (i = 0; i < MSR_PCS; i++) {
-        pcs[i] = m->has_pcs ? (pst_real)m->pcs[i] : PST_R(0.0);
-        any |= pcs[i] != PST_R(0.0);
-    }
-    if (!any) return 0;
-    if ((rc = pst_shape_geometry(pcs, g->wrap_diameter, g)) != PST_OK) {
-        cli_error("%s: pcs: no valid attachment geometry for these scores: %s", path, pst_strerror(rc));
-        return -1;
-    }
-    return 0;
-}
-
 static const char *noise_text(int source)
 {
     switch (source) {
-    case PST_CALIB_NOISE_GIVEN: return "given (--noise)";
+    case PST_CALIB_NOISE_GIVEN: return "given (--noise or the file's noise_deg)";
     case PST_CALIB_NOISE_ESTIMATED: return "estimated from the residuals";
     case PST_CALIB_NOISE_FLOORED: return "residuals smaller: floored at the measurement resolution";
     default: return "assumed: too few measurements to estimate it";
@@ -122,18 +104,6 @@ static int count_at_bound(const pst_calibrate_result *r)
     int j, n = 0;
     for (j = 0; j < PST_CALIB_PARAMS; j++) n += at_bound(r, j) != 0;
     return n;
-}
-
-/* The fitted capsule as a params file, with the measured file's pcs and head. */
-static void write_params(FILE *out, const msr_data *m, const pst_calibrate_result *r)
-{
-    prm_set set;
-    int k;
-    prm_defaults(&set);
-    set.params = r->params;
-    if (m->has_head) set.geometry.wrap_diameter = (pst_real)m->head_diameter_mm;
-    for (k = 0; k < PRM_PCS; k++) set.pc[k] = m->has_pcs ? m->pcs[k] : 0.0;
-    prm_write(out, &set);
 }
 
 static const char *unit_of(int j) { return j < 6 ? "N/mm" : (j < 12 ? "" : "deg"); }
@@ -316,7 +286,7 @@ int cmd_calibrate(int argc, char **argv)
     pst_capsule_params start;
     pst_geometry g;
     pst_observation obs[PST_CALIB_MAX_OBS];
-    unsigned i, bad = 0;
+    unsigned bad = 0;
     int json = 0, rc;
     memset(&opt, 0, sizeof opt);
     for (rc = 0; rc < argc; rc++)
@@ -400,19 +370,15 @@ int cmd_calibrate(int argc, char **argv)
     }
     if (msr_read_file(path, &measured) != 0) return CLI_EXIT_DATA;
     if (msr_check_model(&measured, path) != 0) return CLI_EXIT_DATA;
+    if (noise == NULL && measured.has_noise) opt.noise_deg = (pst_real)measured.noise_deg;
     if (measured.n > PST_CALIB_MAX_OBS) {
         cli_error("%s: %u measurements; calibrate takes at most %d", path, measured.n,
                   PST_CALIB_MAX_OBS);
         return CLI_EXIT_DATA;
     }
-    if (calib_geometry(&measured, path, &g) != 0) return CLI_EXIT_DATA;
+    if (msr_geometry(&measured, path, &g) != 0) return CLI_EXIT_DATA;
     opt.side = measured.side;
-    for (i = 0; i < measured.n; i++) {
-        obs[i].dof = measured.row[i].dof;
-        obs[i].flexion_deg = (pst_real)measured.row[i].flexion_deg;
-        obs[i].torque_Nm = (pst_real)measured.row[i].torque_Nm;
-        obs[i].angle_deg = (pst_real)measured.row[i].angle_deg;
-    }
+    msr_observations(&measured, obs);
     if (calib_seed(&measured, obs, &start) != 0) return CLI_EXIT_DATA;
     bad = measured.n;
     rc = pst_calibrate(&g, &start, obs, measured.n, &opt, &work, &result, &bad);
@@ -433,22 +399,13 @@ int cmd_calibrate(int argc, char **argv)
     if (count_at_bound(&result) > 0)
         cli_error("%s: warning: %d fitted parameter(s) on a bound of the fit's box (at_bound)",
                   path, count_at_bound(&result));
-    if (ofile != NULL) {
-        FILE *o = fopen(ofile, "w");
-        int bad_write;
-        if (o == NULL) {
-            cli_error("calibrate: %s: cannot write: %s", ofile, strerror(errno));
+    if (ofile != NULL &&
+        msr_write_params("calibrate", ofile, &measured, &result.params, 0.0, NULL) != 0)
+        return CLI_EXIT_DATA;
+    if (json == 2) {
+        if (msr_write_params("calibrate", NULL, &measured, &result.params, 0.0, NULL) != 0)
             return CLI_EXIT_DATA;
-        }
-        write_params(o, &measured, &result);
-        bad_write = ferror(o);
-        if (fclose(o) != 0 || bad_write) {
-            cli_error("calibrate: %s: write error", ofile);
-            return CLI_EXIT_DATA;
-        }
-    }
-    if (json == 2) write_params(stdout, &measured, &result);
-    else if (json) print_json(stdout, path, &result);
+    } else if (json) print_json(stdout, path, &result);
     else print_text(stdout, path, &measured, &result);
     return CLI_EXIT_OK;
 }

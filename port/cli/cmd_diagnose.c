@@ -3,8 +3,7 @@
  * BIC and held-out prediction (pst_diagnose.h), the goodness of fit against
  * the measurement noise, outlier rows, the verdict (adequate, a named cause,
  * or unexplained with the residual's shape) and the gain.
- * The noise: --noise, else a "# noise_deg=D" line of the file (read here and
- * blanked before the measured-file reader sees the file), else estimated. */
+ * The noise: --noise, else the file's "# noise_deg=D" header key, else estimated. */
 #include "cmd_diagnose.h"
 
 #include <math.h>
@@ -427,252 +426,332 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
 
 /* SVG: one panel per dof; x torque, y angle; measured points, baseline (dashed)
  * and extended (solid) fitted curves per flexion. */
-static int write_svg(const char *path, const summary *s, const pst_diagnose_result *r)
+/* The SVG's plot frames: angle vs torque above, residual vs torque below. */
+typedef struct svg_frame {
+    double x0, y0, w, h;     /* pixels */
+    double xmax, ylo, yhi;   /* data range: torque 0..xmax, value ylo..yhi */
+} svg_frame;
+
+static double svg_x(const svg_frame *f, double t) { return f->x0 + f->w * t / f->xmax; }
+static double svg_y(const svg_frame *f, double v)
+{
+    return f->y0 + f->h * (f->yhi - v) / (f->yhi - f->ylo);
+}
+
+/* A tick step of 1, 2 or 5 times a power of ten giving at most 8 intervals. */
+static double nice_step(double span)
+{
+    double p = pow(10.0, floor(log10(span / 8.0))), m;
+    for (m = 1.0; m < 10.0 && span / (m * p) > 8.0;) m = m < 2.0 ? 2.0 : (m < 5.0 ? 5.0 : 10.0);
+    return m * p;
+}
+
+/* Frame, gridlines and tick labels on both axes, the title above, the axis
+ * titles. Tick loops are bounded: at most 8 intervals by nice_step (+1). */
+static void svg_axes(FILE *out, const svg_frame *f, const char *title, const char *ylabel)
+{
+    double sx = nice_step(f->xmax), sy = nice_step(f->yhi - f->ylo), v;
+    int k;
+    fprintf(out, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" stroke=\"#999\"/>\n",
+            f->x0, f->y0, f->w, f->h);
+    for (k = 0, v = 0.0; k <= 9 && v <= f->xmax + 1e-9 * sx; k++, v = k * sx)
+        fprintf(out, "<line x1=\"%.1f\" y1=\"%g\" x2=\"%.1f\" y2=\"%g\" stroke=\"#e4e4e4\"/>"
+                     "<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%g</text>\n",
+                svg_x(f, v), f->y0, svg_x(f, v), f->y0 + f->h, svg_x(f, v), f->y0 + f->h + 12, v);
+    for (k = 0, v = ceil(f->ylo / sy) * sy; k <= 9 && v <= f->yhi + 1e-9 * sy; k++, v += sy)
+        fprintf(out, "<line x1=\"%g\" y1=\"%.1f\" x2=\"%g\" y2=\"%.1f\" stroke=\"%s\"/>"
+                     "<text x=\"%g\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n",
+                f->x0, svg_y(f, v), f->x0 + f->w, svg_y(f, v), fabs(v) < 1e-9 * sy ? "#aaa" : "#e4e4e4",
+                f->x0 - 3, svg_y(f, v) + 4, fabs(v) < 1e-9 * sy ? 0.0 : v);
+    fprintf(out, "<text x=\"%g\" y=\"%g\">%s</text>\n", f->x0, f->y0 - 6, title);
+    fprintf(out, "<text x=\"%g\" y=\"%g\" text-anchor=\"middle\">torque (N*m)</text>\n",
+            f->x0 + f->w / 2, f->y0 + f->h + 26);
+    fprintf(out, "<text transform=\"translate(%g,%g) rotate(-90)\" text-anchor=\"middle\">%s</text>\n",
+            f->x0 - 30, f->y0 + f->h / 2, ylabel);
+}
+
+/* One fitted curve of dof d at flexion flex, in increasing torque (bounded:
+ * n_obs passes over n_obs). */
+static void svg_curve(FILE *out, const svg_frame *f, const pst_real *fit, int n, int d, double flex,
+                      const char *colour, int dashed)
+{
+    double tprev = -1.0;
+    int first = 1, i;
+    fprintf(out, "<polyline fill=\"none\" stroke=\"%s\"%s points=\"", colour,
+            dashed ? " stroke-dasharray=\"4 3\"" : "");
+    for (;;) {
+        double tnext = 1e300;
+        int found = -1;
+        for (i = 0; i < n; i++)
+            if (obs[i].dof == d && (double)obs[i].flexion_deg == flex &&
+                (double)obs[i].torque_Nm > tprev && (double)obs[i].torque_Nm < tnext) {
+                tnext = (double)obs[i].torque_Nm;
+                found = i;
+            }
+        if (found < 0) break;
+        fprintf(out, "%s%.1f,%.1f", first ? "" : " ", svg_x(f, tnext), svg_y(f, (double)fit[found]));
+        first = 0;
+        tprev = tnext;
+    }
+    fprintf(out, "\"/>\n");
+}
+
+/* The ranges of the SVG: largest torque, angle range (10-degree multiples),
+ * largest |residual| of either fit (at least 1 degree). */
+static void svg_ranges(const pst_diagnose_result *r, double *tmax, double *amin, double *amax,
+                       double *rmax)
+{
+    int i, k;
+    *tmax = 0.0;
+    *amin = 1e9;
+    *amax = -1e9;
+    *rmax = 1.0;
+    for (i = 0; i < r->n_obs; i++) {
+        const double m = (double)obs[i].angle_deg, b = (double)r->baseline_fitted_deg[i],
+                     e = (double)r->extended_fitted_deg[i], v[3] = {m, b, e};
+        if ((double)obs[i].torque_Nm > *tmax) *tmax = (double)obs[i].torque_Nm;
+        for (k = 0; k < 3; k++) {
+            if (v[k] < *amin) *amin = v[k];
+            if (v[k] > *amax) *amax = v[k];
+        }
+        if (fabs(m - b) > *rmax) *rmax = fabs(m - b);
+        if (fabs(m - e) > *rmax) *rmax = fabs(m - e);
+    }
+    *amin = floor(*amin / 10.0) * 10.0;
+    *amax = ceil(*amax / 10.0) * 10.0;
+    if (!(*amax > *amin)) *amax = *amin + 10.0;
+    if (!(*tmax > 0.0)) *tmax = 1.0;
+    *rmax = ceil(*rmax);
+}
+
+/* The panels of dof d: curves, measured points, then the residual panel with
+ * measured - baseline (open) and measured - extended (filled) per point. */
+static void svg_dof(FILE *out, const summary *s, const pst_diagnose_result *r, int d,
+                    const svg_frame *top, const svg_frame *bottom)
 {
     static const char *const colour[8] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
                                           "#66a61e", "#e6ab02", "#a6761d", "#666666"};
+    char title[96];
+    int f, i;
+    snprintf(title, sizeof title, "%s", pst_dof_name((pst_dof)d));
+    svg_axes(out, top, title, "angle (deg)");
+    svg_axes(out, bottom, "residual: measured - fit", "residual (deg)");
+    for (f = 0; f < s->nflex && f < 8; f++) {
+        svg_curve(out, top, r->baseline_fitted_deg, r->n_obs, d, s->flex[f], colour[f], 1);
+        svg_curve(out, top, r->extended_fitted_deg, r->n_obs, d, s->flex[f], colour[f], 0);
+        for (i = 0; i < r->n_obs; i++) {
+            double t = (double)obs[i].torque_Nm, m = (double)obs[i].angle_deg;
+            if (obs[i].dof != d || (double)obs[i].flexion_deg != s->flex[f]) continue;
+            fprintf(out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.2\" fill=\"%s\"/>\n", svg_x(top, t),
+                    svg_y(top, m), colour[f]);
+            fprintf(out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.2\" fill=\"none\" stroke=\"%s\"/>"
+                         "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.6\" fill=\"%s\"/>\n",
+                    svg_x(bottom, t), svg_y(bottom, m - (double)r->baseline_fitted_deg[i]), colour[f],
+                    svg_x(bottom, t), svg_y(bottom, m - (double)r->extended_fitted_deg[i]), colour[f]);
+        }
+        fprintf(out, "<text x=\"%g\" y=\"%g\" fill=\"%s\">%g deg</text>\n", top->x0 + 6,
+                top->y0 + 14 + 12 * f, colour[f], s->flex[f]);
+    }
+}
+
+static int write_svg(const char *path, const summary *s, const pst_diagnose_result *r)
+{
     FILE *out = fopen(path, "w");
-    int d, f, panels = 0, p = 0, pass;
-    double tmax = 0.0, amin = 1e9, amax = -1e9;
-    const double pw = 360.0, ph = 300.0, m = 45.0;
-    unsigned i;
+    int d, panels = 0, p = 0, bad;
+    double tmax, amin, amax, rmax;
+    const double pw = 360.0, ph = 300.0, rh = 120.0, m = 60.0;
     if (out == NULL) {
         cli_error("diagnose: --svg %s: cannot open for writing", path);
         return -1;
     }
     for (d = 0; d < PST_DOF_COUNT; d++) panels += s->dof[d].n > 0;
-    for (i = 0; i < (unsigned)r->n_obs; i++) {
-        const double v[3] = {(double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i],
-                       (double)r->extended_fitted_deg[i]};
-        int k;
-        if ((double)obs[i].torque_Nm > tmax) tmax = (double)obs[i].torque_Nm;
-        for (k = 0; k < 3; k++) {
-            if (v[k] < amin) amin = v[k];
-            if (v[k] > amax) amax = v[k];
-        }
-    }
-    amin = floor(amin / 10.0) * 10.0;
-    amax = ceil(amax / 10.0) * 10.0;
-    if (!(amax > amin)) amax = amin + 10.0;
-    if (!(tmax > 0.0)) tmax = 1.0;
+    svg_ranges(r, &tmax, &amin, &amax, &rmax);
     fprintf(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
                  "font-family=\"sans-serif\" font-size=\"11\">\n",
-            panels * (pw + m) + m, ph + 2 * m + 20);
-    fprintf(out, "<text x=\"%g\" y=\"16\">measured (points), baseline fit (dashed), extended fit: %s "
-                 "(solid); colour = flexion</text>\n",
-            m, pst_effect_name(r->cause));
+            panels * (pw + m) + m, ph + rh + 3 * m + 30);
+    fprintf(out, "<text x=\"%g\" y=\"16\">measured (points), baseline fit (dashed; residual: open), "
+                 "extended fit: %s (solid; residual: filled); colour = flexion; verdict: %s</text>\n",
+            m, pst_effect_name(r->cause), verdict_name(r->verdict));
     for (d = 0; d < PST_DOF_COUNT; d++) {
-        double x0, y0;
+        svg_frame top, bottom;
         if (!s->dof[d].n) continue;
-        x0 = m + p * (pw + m);
-        y0 = m;
+        top.x0 = bottom.x0 = m + p * (pw + m);
+        top.y0 = m;
+        bottom.y0 = m + ph + m;
+        top.w = bottom.w = pw;
+        top.h = ph;
+        bottom.h = rh;
+        top.xmax = bottom.xmax = tmax;
+        top.ylo = amin;
+        top.yhi = amax;
+        bottom.ylo = -rmax;
+        bottom.yhi = rmax;
+        svg_dof(out, s, r, d, &top, &bottom);
         p++;
-        fprintf(out, "<rect x=\"%g\" y=\"%g\" width=\"%g\" height=\"%g\" fill=\"none\" "
-                     "stroke=\"#999\"/>\n", x0, y0, pw, ph);
-        fprintf(out, "<text x=\"%g\" y=\"%g\">%s: angle (deg, %g..%g) vs torque (N*m, 0..%g)</text>\n",
-                x0, y0 - 6, pst_dof_name((pst_dof)d), amin, amax, tmax);
-        for (f = 0; f < s->nflex && f < 8; f++) {
-            for (pass = 0; pass < 2; pass++) {
-                const pst_real *fit = pass ? r->extended_fitted_deg : r->baseline_fitted_deg;
-                double tprev = -1.0;
-                int first = 1;
-                fprintf(out, "<polyline fill=\"none\" stroke=\"%s\"%s points=\"", colour[f],
-                        pass ? "" : " stroke-dasharray=\"4 3\"");
-                /* points in increasing torque (bounded: n_obs passes over n_obs) */
-                for (;;) {
-                    double tnext = 1e300;
-                    int found = -1;
-                    for (i = 0; i < (unsigned)r->n_obs; i++)
-                        if (obs[i].dof == d && (double)obs[i].flexion_deg == s->flex[f] &&
-                            (double)obs[i].torque_Nm > tprev && (double)obs[i].torque_Nm < tnext) {
-                            tnext = (double)obs[i].torque_Nm;
-                            found = (int)i;
-                        }
-                    if (found < 0) break;
-                    fprintf(out, "%s%.1f,%.1f", first ? "" : " ", x0 + pw * tnext / tmax,
-                            y0 + ph * (amax - (double)fit[found]) / (amax - amin));
-                    first = 0;
-                    tprev = tnext;
-                }
-                fprintf(out, "\"/>\n");
-            }
-            for (i = 0; i < (unsigned)r->n_obs; i++)
-                if (obs[i].dof == d && (double)obs[i].flexion_deg == s->flex[f])
-                    fprintf(out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.2\" fill=\"%s\"/>\n",
-                            x0 + pw * (double)obs[i].torque_Nm / tmax,
-                            y0 + ph * (amax - (double)obs[i].angle_deg) / (amax - amin), colour[f]);
-            fprintf(out, "<text x=\"%g\" y=\"%g\" fill=\"%s\">%g deg</text>\n", x0 + 6,
-                    y0 + 14 + 12 * f, colour[f], s->flex[f]);
-        }
     }
     fprintf(out, "</svg>\n");
-    if (fclose(out) != 0) {
+    bad = ferror(out);
+    if (fclose(out) != 0 || bad) {
         cli_error("diagnose: --svg %s: write failed", path);
         return -1;
     }
     return 0;
 }
 
-/* A "# noise_deg=D" line (blanks allowed around the key and the value):
- * 1 with *value set, 0 for another line, -1 (message printed) for a bad value. */
-static int noise_line(const char *line, const char *path, unsigned long lineno, double *value)
+/* The command line of diagnose. */
+typedef struct diag_args {
+    const char *path, *format, *svg, *noise, *ofile;
+    double noise_deg;                        /* 0 unless noise */
+    int mode;                                /* 0 text, 1 json, 2 params */
+} diag_args;
+
+/* One "--name VALUE" / "--name=VALUE" option into *dst (once). 1 matched, 0 not, -1 error. */
+static int diag_option(int argc, char **argv, int *k, const char *name, const char **dst)
 {
-    char buf[256], *key, *eq, *val;
-    size_t len = strlen(line);
-    if (line[0] != '#' || len >= sizeof buf) return 0;
-    memcpy(buf, line + 1, len);
-    buf[strcspn(buf, "\r\n")] = '\0';
-    if ((eq = strchr(buf, '=')) == NULL) return 0;
-    *eq = '\0';
-    key = cli_trim(buf);
-    if (strcmp(key, "noise_deg") != 0) return 0;
-    val = cli_trim(eq + 1);
-    if (cli_parse_double(val, value) != CLI_NUM_OK || !(*value > 0.0) || *value > 45.0) {
-        cli_error("%s:%lu: noise_deg: \"%s\" is not a number in (0, 45] degrees", path, lineno, val);
+    size_t len = strlen(name);
+    const char *a = argv[*k];
+    if (strncmp(a, "--", 2) != 0 || strncmp(a + 2, name, len) != 0 ||
+        (a[2 + len] != '\0' && a[2 + len] != '='))
+        return 0;
+    if (*dst != NULL) {
+        cli_error("diagnose: --%s given twice", name);
         return -1;
     }
-    return 1;
+    return cli_option_value("diagnose", argc, argv, k, name, dst) != 0 ? -1 : 1;
 }
 
-/* The measured file with its "# noise_deg=" line read here (*noise, 0 when
- * absent) and blanked to "#" for the measured-file reader (line numbers kept). */
-static int read_measured(const char *path, msr_data *d, double *noise)
+/* 0, 1 for --help (printed), -1 for a usage error (message printed). */
+static int diag_parse(int argc, char **argv, diag_args *o)
 {
-    char line[4096];
-    unsigned long lineno = 0;
-    int at_start = 1, rc, seen = 0, bad = 0;
-    FILE *in = fopen(path, "rb"), *tmp;
-    *noise = 0.0;
-    if (in == NULL) return msr_read_file(path, d); /* the reader's own message */
-    if ((tmp = tmpfile()) == NULL) {
-        fclose(in);
-        cli_error("%s: cannot make a temporary copy", path);
-        return -1;
-    }
-    while (!bad && fgets(line, sizeof line, in) != NULL) { /* bound: the file's length */
-        int got = 0;
-        size_t len = strlen(line);
-        if (at_start) {
-            lineno++;
-            got = noise_line(line, path, lineno, noise);
-            if (got < 0) bad = 1;
-            if (got > 0 && seen++) {
-                cli_error("%s:%lu: duplicate header key noise_deg", path, lineno);
-                bad = 1;
-            }
+    static const char *const names[3] = {"format", "noise", "svg"};
+    int k, j, got = 0;
+    memset(o, 0, sizeof *o);
+    for (k = 0; k < argc; k++)
+        if (strcmp(argv[k], "--help") == 0 || strcmp(argv[k], "-h") == 0) {
+            printf(CMD_DIAGNOSE_USAGE);
+            return 1;
         }
-        fputs(got > 0 ? "#\n" : line, tmp);
-        at_start = len > 0 && line[len - 1] == '\n';
+    for (k = 0; k < argc; k++) {
+        const char **dst[3];
+        dst[0] = &o->format;
+        dst[1] = &o->noise;
+        dst[2] = &o->svg;
+        for (j = 0, got = 0; j < 3 && got == 0; j++) got = diag_option(argc, argv, &k, names[j], dst[j]);
+        if (got < 0) return -1;
+        if (got > 0) continue;
+        if (strcmp(argv[k], "-o") == 0) {
+            if (o->ofile != NULL || k + 1 >= argc) {
+                cli_error("diagnose: -o %s", o->ofile != NULL ? "given twice" : "needs a file name");
+                return -1;
+            }
+            o->ofile = argv[++k];
+        } else if (strncmp(argv[k], "--", 2) == 0 || o->path != NULL) {
+            cli_error("diagnose: unexpected argument \"%s\" (see pst diagnose --help)", argv[k]);
+            return -1;
+        } else {
+            o->path = argv[k];
+        }
     }
-    fclose(in);
-    if (bad || ferror(tmp)) {
-        fclose(tmp);
+    if (o->path == NULL) {
+        cli_error("diagnose: a measured FILE is required");
         return -1;
     }
-    rewind(tmp);
-    rc = msr_read_stream(tmp, path, d);
-    fclose(tmp);
-    return rc;
+    if (o->noise != NULL &&
+        (cli_parse_double(o->noise, &o->noise_deg) != CLI_NUM_OK ||
+         !(o->noise_deg >= (double)PST_CALIB_NOISE_MIN_DEG) || !(o->noise_deg <= 45.0))) {
+        cli_error("diagnose: --noise must be a number of degrees in [%g, 45], not \"%.*s%s\"",
+                  (double)PST_CALIB_NOISE_MIN_DEG, CLI_CLIP(o->noise));
+        return -1;
+    }
+    if (o->format != NULL && strcmp(o->format, "params") == 0) {
+        o->mode = 2;
+        return 0;
+    }
+    if (o->format != NULL && strcmp(o->format, "text") != 0 && strcmp(o->format, "json") != 0) {
+        cli_error("diagnose: --format must be text, json or params, not \"%.*s%s\"", CLI_CLIP(o->format));
+        return -1;
+    }
+    return cli_parse_text_json("diagnose", o->format, &o->mode) != 0 ? -1 : 0;
+}
+
+/* The params file of the verdict's model: the extended fit for a cause (the
+ * twist and wrap-radius effects folded into twist_deg and head_diameter_mm),
+ * the baseline fit otherwise. An effect a params file cannot carry (it acts in
+ * the laxity solve) and a model the verdict rejects are said on stderr and in
+ * a remark of the file, never dropped silently. */
+static int diag_params(const char *cmd_path, const char *ofile, const pst_geometry *g,
+                       const pst_diagnose_result *r)
+{
+    pst_capsule_params p = r->baseline_params;
+    pst_geometry ge = *g;
+    pst_effects fx = r->extended_effects;
+    char remark[160] = "";
+    if (r->verdict == PST_DIAG_CAUSE) {
+        if (pst_effects_apply(&r->extended_params, g, &fx, &p, &ge) != PST_OK) {
+            cli_error("%s: diagnose: the extended model's parameters: cannot build them", cmd_path);
+            return -1;
+        }
+        if (pst_effects_get(&fx, r->cause) != PST_R(0.0) && r->cause != PST_EFFECT_TWIST &&
+            r->cause != PST_EFFECT_WRAP_RADIUS)
+            snprintf(remark, sizeof remark, "the cause %s = %.6g %s is not carried by a params file",
+                     pst_effect_name(r->cause), (double)pst_effects_get(&fx, r->cause),
+                     pst_effect_unit(r->cause));
+    } else if (r->verdict == PST_DIAG_UNEXPLAINED) {
+        snprintf(remark, sizeof remark, "verdict unexplained: these params are the baseline fit, "
+                 "which does not reach the noise");
+    }
+    if (remark[0] != '\0') cli_error("%s: warning: %s", cmd_path, remark);
+    return msr_write_params("diagnose", ofile, &measured, &p, (double)ge.wrap_diameter,
+                            remark[0] != '\0' ? remark : NULL);
+}
+
+/* The fit, from the regression seed, else (when that start fails) the nominal params. */
+static int diag_run(const diag_args *o, const pst_geometry *g, int *seed_set)
+{
+    pst_capsule_params start;
+    pst_diagnose_options opt;
+    pst_real pcs[PST_SHAPE_MODES];
+    int k, rc;
+    for (k = 0; k < PST_SHAPE_MODES; k++) pcs[k] = (pst_real)measured.pcs[k];
+    msr_observations(&measured, obs);
+    cli_regression_seed(obs, measured.n, pcs, &start, seed_set);
+    memset(&opt, 0, sizeof opt);
+    opt.side = measured.side;
+    opt.noise_deg = (pst_real)(o->noise != NULL ? o->noise_deg : measured.noise_deg); /* 0: estimated */
+    rc = pst_diagnose(g, &start, obs, measured.n, &opt, &work, &result);
+    if (rc != PST_OK && *seed_set > 0) {
+        pst_capsule_params_nominal(&start);
+        *seed_set = 0;
+        rc = pst_diagnose(g, &start, obs, measured.n, &opt, &work, &result);
+    }
+    if (rc == PST_E_ARG)
+        cli_error("%s: diagnose: too few measurements outside a held-out fold (each fold must "
+                  "leave at least %d to fit)", o->path, PST_CALIB_PARAMS + 2);
+    else if (rc != PST_OK)
+        cli_error("%s: diagnose: %s", o->path, pst_strerror(rc));
+    return rc == PST_OK ? 0 : -1;
 }
 
 int cmd_diagnose(int argc, char **argv)
 {
-    const char *path = NULL, *format = NULL, *svg = NULL, *noise_arg = NULL;
-    double noise_file = 0.0, noise_opt = 0.0;
+    diag_args o;
     pst_geometry g;
-    pst_capsule_params start;
-    pst_diagnose_options opt;
-    pst_real pcs[PST_SHAPE_MODES];
     static summary sum;
-    int json = 0, k, rc, seed_set = 0;
-    unsigned i;
-    for (k = 0; k < argc; k++) {
-        const char *a = argv[k];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            printf(CMD_DIAGNOSE_USAGE);
-            return CLI_EXIT_OK;
-        }
-        if (strcmp(a, "--format") == 0 || strncmp(a, "--format=", 9) == 0) {
-            if (format != NULL) {
-                cli_error("diagnose: --format given twice");
-                return CLI_EXIT_USAGE;
-            }
-            if (cli_option_value("diagnose", argc, argv, &k, "format", &format) != 0) return CLI_EXIT_USAGE;
-        } else if (strcmp(a, "--noise") == 0 || strncmp(a, "--noise=", 8) == 0) {
-            if (noise_arg != NULL) {
-                cli_error("diagnose: --noise given twice");
-                return CLI_EXIT_USAGE;
-            }
-            if (cli_option_value("diagnose", argc, argv, &k, "noise", &noise_arg) != 0)
-                return CLI_EXIT_USAGE;
-            if (cli_parse_double(noise_arg, &noise_opt) != CLI_NUM_OK || !(noise_opt > 0.0) ||
-                noise_opt > 45.0) {
-                cli_error("diagnose: --noise \"%s\": a number in (0, 45] degrees", noise_arg);
-                return CLI_EXIT_USAGE;
-            }
-        } else if (strcmp(a, "--svg") == 0 || strncmp(a, "--svg=", 6) == 0) {
-            if (svg != NULL) {
-                cli_error("diagnose: --svg given twice");
-                return CLI_EXIT_USAGE;
-            }
-            if (cli_option_value("diagnose", argc, argv, &k, "svg", &svg) != 0) return CLI_EXIT_USAGE;
-        } else if (strncmp(a, "--", 2) == 0 || path != NULL) {
-            cli_error("diagnose: unexpected argument \"%s\" (see pst diagnose --help)", a);
-            return CLI_EXIT_USAGE;
-        } else {
-            path = a;
-        }
-    }
-    if (path == NULL) {
-        cli_error("diagnose: a measured FILE is required");
-        return CLI_EXIT_USAGE;
-    }
-    if (cli_parse_text_json("diagnose", format, &json) != 0) return CLI_EXIT_USAGE;
-    if (read_measured(path, &measured, &noise_file) != 0) return CLI_EXIT_DATA;
+    int seed_set = 0, rc = diag_parse(argc, argv, &o);
+    if (rc != 0) return rc > 0 ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    if (msr_read_file(o.path, &measured) != 0) return CLI_EXIT_DATA;
     if (measured.n > PST_CALIB_MAX_OBS || measured.n <= PST_CALIB_PARAMS) {
-        cli_error("%s: %u measurements; diagnose takes %d to %d", path, measured.n,
+        cli_error("%s: %u measurements; diagnose takes %d to %d", o.path, measured.n,
                   PST_CALIB_PARAMS + 1, PST_CALIB_MAX_OBS);
         return CLI_EXIT_DATA;
     }
-    pst_geometry_nominal(&g);
-    if (measured.has_head) g.wrap_diameter = (pst_real)measured.head_diameter_mm;
-    for (k = 0; k < PST_SHAPE_MODES; k++) pcs[k] = (pst_real)measured.pcs[k];
-    if (measured.has_pcs) {
-        int any = 0;
-        for (k = 0; k < PST_SHAPE_MODES; k++) any |= pcs[k] != PST_R(0.0);
-        if (any && (rc = pst_shape_geometry(pcs, g.wrap_diameter, &g)) != PST_OK) {
-            cli_error("%s: pcs: %s", path, pst_strerror(rc));
-            return CLI_EXIT_DATA;
-        }
-    }
-    for (i = 0; i < measured.n; i++) {
-        obs[i].dof = measured.row[i].dof;
-        obs[i].flexion_deg = (pst_real)measured.row[i].flexion_deg;
-        obs[i].torque_Nm = (pst_real)measured.row[i].torque_Nm;
-        obs[i].angle_deg = (pst_real)measured.row[i].angle_deg;
-    }
-    cli_regression_seed(obs, measured.n, pcs, &start, &seed_set);
-    memset(&opt, 0, sizeof opt);
-    opt.side = measured.side;
-    opt.noise_deg = (pst_real)(noise_arg != NULL ? noise_opt : noise_file); /* 0: estimated */
-    rc = pst_diagnose(&g, &start, obs, measured.n, &opt, &work, &result);
-    if (rc != PST_OK && seed_set > 0) { /* the regression start failed: the nominal one */
-        pst_capsule_params_nominal(&start);
-        seed_set = 0;
-        rc = pst_diagnose(&g, &start, obs, measured.n, &opt, &work, &result);
-    }
-    if (rc == PST_E_ARG) {
-        cli_error("%s: diagnose: too few measurements outside a held-out fold (each fold must "
-                  "leave at least %d to fit)", path, PST_CALIB_PARAMS + 2);
-        return CLI_EXIT_DATA;
-    }
-    if (rc != PST_OK) {
-        cli_error("%s: diagnose: %s", path, pst_strerror(rc));
-        return CLI_EXIT_DATA;
-    }
+    if (msr_geometry(&measured, o.path, &g) != 0) return CLI_EXIT_DATA;
+    if (diag_run(&o, &g, &seed_set) != 0) return CLI_EXIT_DATA;
     summarise(result.baseline_fitted_deg, measured.n, &sum);
-    if (svg != NULL && write_svg(svg, &sum, &result) != 0) return CLI_EXIT_DATA;
-    if (json) print_json(stdout, path, &sum, &result, seed_set);
-    else print_text(stdout, path, &sum, &result, seed_set);
+    if (o.svg != NULL && write_svg(o.svg, &sum, &result) != 0) return CLI_EXIT_DATA;
+    if (o.ofile != NULL && diag_params(o.path, o.ofile, &g, &result) != 0) return CLI_EXIT_DATA;
+    if (o.mode == 2) return diag_params(o.path, NULL, &g, &result) != 0 ? CLI_EXIT_DATA : CLI_EXIT_OK;
+    if (o.mode == 1) print_json(stdout, o.path, &sum, &result, seed_set);
+    else print_text(stdout, o.path, &sum, &result, seed_set);
     return CLI_EXIT_OK;
 }

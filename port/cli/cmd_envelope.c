@@ -331,12 +331,20 @@ static void svg_caption(FILE *o, const pst_manoeuvre_result r[2])
     fputs("</text>\n", o);
 }
 
+/* m: the map at the threshold (shading, dashed capsule line); m10: the map at
+ * the path markers' 10 N*m (the solid capsule line; m itself when the
+ * threshold is 10 N*m), so the line the markers sit on is drawn at their torque. */
 static int write_svg(const char *path, const setup *s, const pst_manoeuvre_result r[2],
-                     const pst_envelope_map *m)
+                     const pst_envelope_map *m, const pst_envelope_map *m10)
 {
     FILE *o = fopen(path, "w");
     int i, dir, j0 = (0 - PST_MAP_ADDUCTION_MIN) / PST_MAP_ADDUCTION_STEP, k, bad;
     double f;
+    char dashed[160] = "";
+    if (m10 != m)
+        snprintf(dashed, sizeof dashed, "<line x1=\"0\" y1=\"228\" x2=\"24\" y2=\"228\" stroke=\"#1f5fbf\" "
+                 "stroke-dasharray=\"2 2\"/><text x=\"30\" y=\"232\">capsule at %g N*m (map)</text>\n",
+                 (double)m->threshold_Nm);
     if (o == NULL) {
         cli_error("%s: cannot write: %s", path, strerror(errno));
         return -1;
@@ -381,7 +389,8 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
                "+ internal, - external)</text>\n", (SY0 + SY1) / 2);
     /* boundaries */
     for (dir = 0; dir < 2; dir++) {
-        svg_line(o, m, j0, dir, 0, "stroke=\"#1f5fbf\" stroke-width=\"2.5\"");
+        svg_line(o, m10, j0, dir, 0, "stroke=\"#1f5fbf\" stroke-width=\"2.5\"");
+        if (m10 != m) svg_line(o, m, j0, dir, 0, "stroke=\"#1f5fbf\" stroke-width=\"1\" stroke-dasharray=\"2 2\"");
         svg_line(o, m, j0, dir, 1, "stroke=\"#c62828\" stroke-width=\"2.5\"");
         svg_line(o, m, PST_MAP_ADDUCTIONS - 1, dir, 1, "stroke=\"#c62828\" stroke-width=\"1\" stroke-dasharray=\"4 3\"");
     }
@@ -417,7 +426,7 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
     /* legend */
     fprintf(o,
             "<g transform=\"translate(705,60)\">\n"
-            "<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"#1f5fbf\" stroke-width=\"2.5\"/><text x=\"30\" y=\"4\">capsule taut (%g N*m)</text>\n"
+            "<line x1=\"0\" y1=\"0\" x2=\"24\" y2=\"0\" stroke=\"#1f5fbf\" stroke-width=\"2.5\"/><text x=\"30\" y=\"4\">capsule at %g N*m%s</text>\n"
             "<line x1=\"0\" y1=\"22\" x2=\"24\" y2=\"22\" stroke=\"#c62828\" stroke-width=\"2.5\"/><text x=\"30\" y=\"26\">impingement</text>\n"
             "<line x1=\"0\" y1=\"44\" x2=\"24\" y2=\"44\" stroke=\"#c62828\" stroke-dasharray=\"4 3\"/><text x=\"30\" y=\"48\">impingement, add. +20</text>\n"
             "<rect x=\"0\" y=\"58\" width=\"24\" height=\"12\" fill=\"#f4a6a6\"/><text x=\"30\" y=\"68\">unprotected</text>\n"
@@ -428,8 +437,8 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
             "<rect x=\"6\" y=\"166\" width=\"11\" height=\"11\" fill=\"#c62828\" stroke=\"black\"/><text x=\"30\" y=\"176\">impingement on path</text>\n"
             "<text x=\"0\" y=\"200\" font-size=\"10\">dashed paths: beyond the</text>\n"
             "<text x=\"0\" y=\"212\" font-size=\"10\">Chapter-3 30 deg end</text>\n"
-            "</g>\n</svg>\n",
-            (double)m->threshold_Nm);
+            "%s</g>\n</svg>\n",
+            (double)m10->threshold_Nm, m10 != m ? " (markers)" : "", dashed);
     bad = ferror(o);
     if (fclose(o) != 0 || bad) {
         cli_error("%s: write error", path);
@@ -444,7 +453,7 @@ int cmd_envelope(int argc, char **argv)
 {
     const char *v[O_COUNT];
     static setup s;
-    static pst_envelope_map map;
+    static pst_envelope_map map, map10;
     pst_manoeuvre_result r[2];
     pst_real threshold = PST_MAP_THRESHOLD_NM;
     int rc, k, i, j, d, unprot = 0, total = 0;
@@ -472,7 +481,14 @@ int cmd_envelope(int argc, char **argv)
         cli_error("envelope: map: %s", pst_strerror(rc));
         return CLI_EXIT_DATA;
     }
-    if (v[O_SVG] != NULL && write_svg(v[O_SVG], &s, r, &map) != 0) return CLI_EXIT_DATA;
+    if (v[O_SVG] != NULL && threshold != PST_DISLOCATION_TORQUE_NM &&
+        (rc = pst_envelope_map_eval(&s.cap, &s.im, PST_DISLOCATION_TORQUE_NM, &map10)) != PST_OK) {
+        cli_error("envelope: map at %g N*m: %s", (double)PST_DISLOCATION_TORQUE_NM, pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    if (v[O_SVG] != NULL &&
+        write_svg(v[O_SVG], &s, r, &map, threshold != PST_DISLOCATION_TORQUE_NM ? &map10 : &map) != 0)
+        return CLI_EXIT_DATA;
     for (i = 0; i < PST_MAP_FLEXIONS; i++)
         for (j = 0; j < PST_MAP_ADDUCTIONS; j++)
             for (d = 0; d < 2; d++) {

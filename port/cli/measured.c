@@ -9,6 +9,7 @@
 #include <sys/types.h>
 
 #include "cli.h"
+#include "params.h"
 
 #define HEADER "dof,flexion_deg,torque_Nm,angle_deg"
 
@@ -55,9 +56,9 @@ static int split(char *s, char **f, int max)
 /* "# key=value": 1 when it is a header key line (parsed into *d), 0 for a
  * comment, -1 on error. */
 static int key_line(char *text, const char *name, unsigned long line, int after_header,
-                    unsigned long seen[3], msr_data *d)
+                    unsigned long seen[MSR_KEYS], msr_data *d)
 {
-    static const char *const keys[3] = {"pcs", "side", "head_diameter_mm"};
+    static const char *const keys[MSR_KEYS] = {"pcs", "side", "head_diameter_mm", "noise_deg"};
     char *eq, *key, *value;
     int k;
     text = cli_trim(text + 1);
@@ -70,10 +71,11 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
         *eq = '=';
         return 0; /* a remark that happens to contain '=' */
     }
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < MSR_KEYS; k++)
         if (strcmp(key, keys[k]) == 0) break;
-    if (k == 3) {
-        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: pcs, side, head_diameter_mm)",
+    if (k == MSR_KEYS) {
+        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: pcs, side, head_diameter_mm, "
+                  "noise_deg)",
                   name, line, CLI_CLIP(key));
         return -1;
     }
@@ -110,11 +112,16 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
         }
         d->side = (int)side;
         d->has_side = 1;
-    } else {
+    } else if (k == 2) {
         if (number_field(name, line, "head_diameter_mm", value, (double)PST_WRAP_DIAMETER_MIN,
                          (double)PST_WRAP_DIAMETER_MAX, 0, &d->head_diameter_mm) != 0)
             return -1;
         d->has_head = 1;
+    } else {
+        if (number_field(name, line, "noise_deg", value, (double)PST_CALIB_NOISE_MIN_DEG,
+                         MSR_NOISE_MAX_DEG, 0, &d->noise_deg) != 0)
+            return -1;
+        d->has_noise = 1;
     }
     return 1;
 }
@@ -202,11 +209,12 @@ static const char *const msr_tags[] = {"pst-measured", "pst-laxity", NULL};
 
 int msr_read_stream(FILE *in, const char *name, msr_data *d)
 {
-    unsigned long seen[3] = {0, 0, 0};
+    unsigned long seen[MSR_KEYS] = {0, 0, 0, 0};
     cli_lines r;
     char *line;
     int ncol = 0, rc = 0, got, i;
-    d->has_pcs = d->has_side = d->has_head = 0;
+    d->has_pcs = d->has_side = d->has_head = d->has_noise = 0;
+    d->noise_deg = 0.0;
     for (i = 0; i < MSR_PCS; i++) d->pcs[i] = 0.0;
     d->side = (int)PST_SIDE_RIGHT;
     d->head_diameter_mm = 0.0;
@@ -293,5 +301,60 @@ int msr_check_model(const msr_data *d, const char *name)
     if (d->n >= 4 && amax < 3.1416)
         cli_error("%s:%lu: warning: every angle is below pi (largest %g): degrees expected, "
                   "these look like radians", name, d->row[0].line, amax);
+    return 0;
+}
+
+int msr_geometry(const msr_data *m, const char *name, pst_geometry *g)
+{
+    pst_real pcs[MSR_PCS];
+    int i, any = 0, rc;
+    pst_geometry_nominal(g);
+    if (m->has_head) g->wrap_diameter = (pst_real)m->head_diameter_mm;
+    for (i = 0; i < MSR_PCS; i++) {
+        pcs[i] = m->has_pcs ? (pst_real)m->pcs[i] : PST_R(0.0);
+        any |= pcs[i] != PST_R(0.0);
+    }
+    if (!any) return 0;
+    if ((rc = pst_shape_geometry(pcs, g->wrap_diameter, g)) != PST_OK) {
+        cli_error("%s: pcs: no valid attachment geometry for these scores: %s", name, pst_strerror(rc));
+        return -1;
+    }
+    return 0;
+}
+
+void msr_observations(const msr_data *m, pst_observation *obs)
+{
+    unsigned i;
+    for (i = 0; i < m->n; i++) {
+        obs[i].dof = m->row[i].dof;
+        obs[i].flexion_deg = (pst_real)m->row[i].flexion_deg;
+        obs[i].torque_Nm = (pst_real)m->row[i].torque_Nm;
+        obs[i].angle_deg = (pst_real)m->row[i].angle_deg;
+    }
+}
+
+int msr_write_params(const char *cmd, const char *path, const msr_data *m,
+                     const pst_capsule_params *params, double wrap_diameter_mm, const char *remark)
+{
+    prm_set set;
+    FILE *out = path != NULL ? fopen(path, "w") : stdout;
+    int k, bad;
+    if (out == NULL) {
+        cli_error("%s: %s: cannot write: %s", cmd, path, strerror(errno));
+        return -1;
+    }
+    prm_defaults(&set);
+    set.params = *params;
+    if (m->has_head) set.geometry.wrap_diameter = (pst_real)m->head_diameter_mm;
+    if (wrap_diameter_mm > 0.0) set.geometry.wrap_diameter = (pst_real)wrap_diameter_mm;
+    for (k = 0; k < PRM_PCS; k++) set.pc[k] = m->has_pcs ? m->pcs[k] : 0.0;
+    prm_write(out, &set);
+    if (remark != NULL) fprintf(out, "# %s\n", remark);
+    bad = ferror(out) || fflush(out) != 0;
+    if (path != NULL && fclose(out) != 0) bad = 1;
+    if (bad) {
+        cli_error("%s: %s: write error", cmd, path != NULL ? path : "standard output");
+        return -1;
+    }
     return 0;
 }

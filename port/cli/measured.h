@@ -9,6 +9,9 @@
  *       side=right|left    the hip (default right)
  *       head_diameter_mm=D diameter of the wrapped sphere, [20, 70] (default:
  *                          the nominal geometry's)
+ *       noise_deg=S        the measurement noise SD in degrees,
+ *                          [PST_CALIB_NOISE_MIN_DEG, 45] = [1e-6, 45]; calibrate and
+ *                          diagnose test the fit against it (their --noise wins)
  *     each key at most once; other "#" lines (no '=' right after a key name,
  *     e.g. "# pst-measured v1" or a remark) are comments, anywhere in the file.
  *   - the column header, exactly: dof,flexion_deg,torque_Nm,angle_deg
@@ -41,6 +44,8 @@
 #define MSR_MAX_UNREACHED 64
 #define MSR_PCS 4
 #define MSR_PC_LIMIT 3.0
+#define MSR_NOISE_MAX_DEG 45.0
+#define MSR_KEYS 4               /* header keys: pcs, side, head_diameter_mm, noise_deg */
 
 typedef struct msr_row {
     int dof;                 /* a pst_dof */
@@ -57,6 +62,8 @@ typedef struct msr_data {
     int side;                /* a pst_side; right unless has_side */
     int has_head;
     double head_diameter_mm; /* 0 unless has_head */
+    int has_noise;
+    double noise_deg;        /* 0 unless has_noise */
     unsigned n;
     msr_row row[MSR_MAX_ROWS];
     unsigned n_unreached;    /* rows of pst laxity output whose status is not ok */
@@ -75,5 +82,19 @@ int msr_read_stream(FILE *in, const char *name, msr_data *data);
  * file and line. 0 otherwise. */
 #define MSR_MONOTONE_TOL_DEG 1.0
 int msr_check_model(const msr_data *data, const char *name);
+
+/* The attachment geometry of the file: nominal, the head diameter, the pcs
+ * scores (pst_shape_geometry). 0, or -1 with a message naming `name`. */
+int msr_geometry(const msr_data *m, const char *name, pst_geometry *g);
+
+/* The measurements as pst_observation rows (obs holds m->n). */
+void msr_observations(const msr_data *m, pst_observation *obs);
+
+/* A fitted capsule as a params file (params.h) with the file's pcs and head
+ * diameter (wrap_diameter_mm instead when > 0), then "# remark" when remark is
+ * not NULL; path NULL writes standard output. 0, or -1 with a message naming
+ * cmd when the file cannot be opened or written. */
+int msr_write_params(const char *cmd, const char *path, const msr_data *m,
+                     const pst_capsule_params *params, double wrap_diameter_mm, const char *remark);
 
 #endif /* PST_CLI_MEASURED_H */
