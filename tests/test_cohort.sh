@@ -44,5 +44,11 @@ expect "node out of range" "field node" "$T/b6.csv"
 { sed -n 1,2p "$T/cohort.csv"; grep -E '^S00[1-3],' "$T/cohort.csv"; } >"$T/b7.csv"
 expect "too few hips" "at least 6 hips" "$T/b7.csv"
 expect "no such file" "No such file" "$T/nonexistent.csv"
+{ printf 'hip,site,node,x_mm,y_mm,z_mm\n'; head -c 600 /dev/zero | tr '\0' '#'; printf '\n'; } >"$T/b8.csv"
+expect "line too long" "line longer than" "$T/b8.csv"
+expect "a directory (read error)" "read error" "$T"
+{ printf '\357\273\277'; sed 's/$/\r/' "$T/cohort.csv"; } >"$T/bom.csv"
+"$GEN" --cohort "$T/bom.csv" --out "$T/bom.c" 2>/dev/null && sed "s|bom.csv|cohort.csv|" "$T/bom.c" | cmp -s - "$T/real.c" && ok ||
+    bad "a UTF-8 BOM and CRLF line ends read as the plain file"
 echo "test_cohort: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -484,6 +484,10 @@ static void write_cohort(const char *path, const double *X, int n)
     if (fclose(f) != 0) die("error writing the cohort file");
 }
 
+/* The cohort file's limits: lines of at most 510 bytes, 64 MiB in all; a
+ * UTF-8 byte-order mark and CRLF line ends are accepted; a read error is an error. */
+#define COHORT_MAX_BYTES (64 * 1024 * 1024)
+
 static double *read_cohort(const char *path, int *n_out)
 {
     FILE *f = fopen(path, "r");
@@ -491,18 +495,25 @@ static double *read_cohort(const char *path, int *n_out)
     double *X = NULL;
     unsigned char *seen = NULL;
     int n = 0, cap = 0, lineno = 0, header = 0;
+    size_t bytes = 0;
     if (f == NULL) {
         fprintf(stderr, "gen_shape: %s: %s\n", path, strerror(errno));
         exit(1);
     }
-    while (fgets(line, sizeof line, f)) {
+    while (fgets(line, sizeof line, f)) { /* bound: COHORT_MAX_BYTES of input */
         int nt = 0, node, site, k;
         char *p = line, *end;
         lineno++;
-        if (strchr(line, '\n') == NULL && !feof(f)) {
-            fprintf(stderr, "gen_shape: %s:%d: line too long\n", path, lineno);
+        bytes += strlen(line);
+        if (bytes > COHORT_MAX_BYTES) {
+            fprintf(stderr, "gen_shape: %s:%d: file larger than %d bytes\n", path, lineno, COHORT_MAX_BYTES);
             exit(1);
         }
+        if (strchr(line, '\n') == NULL && !feof(f)) {
+            fprintf(stderr, "gen_shape: %s:%d: line longer than %d bytes\n", path, lineno, (int)sizeof line - 2);
+            exit(1);
+        }
+        if (lineno == 1 && memcmp(line, "\xEF\xBB\xBF", 3) == 0) memmove(line, line + 3, strlen(line + 3) + 1);
         line[strcspn(line, "\r\n")] = 0;
         if (line[0] == '#' || line[0] == 0) continue;
         if (!header) {
@@ -572,6 +583,10 @@ static double *read_cohort(const char *path, int *n_out)
             }
             X[(size_t)(n - 1) * DIM + (size_t)(site * NODES + node) * 3 + (size_t)k] = v;
         }
+    }
+    if (ferror(f)) {
+        fprintf(stderr, "gen_shape: %s:%d: read error\n", path, lineno);
+        exit(1);
     }
     fclose(f);
     if (!header) die("cohort file has no header");
