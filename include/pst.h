@@ -20,6 +20,7 @@
 #include "pst_implant.h"
 #include "pst_envelope.h"
 #include "pst_knee.h"
+#include "pst_knee_calibrate.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 

@@ -1,0 +1,220 @@
+/*
+ * pst_knee_calibrate.h - the knee's ligaments fitted to measured laxity, in
+ * Chapter 6's three sequential steps, with standard errors and what the
+ * protocol cannot see. docs/knee.md describes the method.
+ *
+ * Parameters. Per structure s (pst_knee_structure, except PST_KNEE_OTHER):
+ *   log_stiffness[s]  ln of a multiplier of every bundle's stiffness of s
+ *                     (0: the nominal knee's); box [PST_KNEE_CALIB_LOGK_MIN,
+ *                     PST_KNEE_CALIB_LOGK_MAX]
+ *   prestrain[s]      a shift of every bundle's pre-strain at the reference
+ *                     pose (all joint coordinates 0: tibial and femoral frames
+ *                     coincide), e_ref = L_ref / L0 - 1, so L0 = L_ref /
+ *                     (1 + e_ref_nominal + shift); box +-PST_KNEE_CALIB_SHIFT_MAX
+ * A structure without bundles in the knee is not fitted.
+ *
+ * Steps (Chapter 6; each a bounded Levenberg-Marquardt fit of its structures
+ * with the others held at the previous steps' values). Each minimises
+ *     sum over its rows (model - measured)^2 + sum over its parameters
+ *     (sigma_p (x - nominal) / prior SD)^2,
+ * sigma_p the step's given noise, else PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM:
+ * the most probable parameters under a Gaussian prior, so a structure the
+ * rows hardly see stays near the nominal knee instead of drifting to a bound
+ * and spoiling the next step. The steps:
+ *   1  ALS, LCL, PFL, MCL (superficial and deep), POL on the VV rows
+ *   2  the posterior capsule on the AP rows of the PCL-resected knee
+ *   3  the PCL bundles (AL, PM) on the AP rows of the PCL-intact knee
+ * A step without rows leaves its structures nominal (fitted = 0). The rows of
+ * one step also feel the other steps' structures (the PCL and the capsule
+ * act on VV laxity too), so the three steps are swept PST_KNEE_CALIB_PASSES
+ * times, each from the previous values (block coordinate descent); the
+ * result's step records are the last sweep's, except start_rmse (the
+ * first sweep's: the nominal knee's misfit).
+ *
+ * Forward model of a row: the balance of pst_knee_solve at the row's flexion
+ * under PST_KNEE_LAXITY_COMPRESSION and the row's load (VV torque, or AP
+ * force), the other loads zero; the response is the pose's vv (deg) or ap
+ * (mm) coordinate, as pst_knee_laxity_eval reports it. Rows of one protocol,
+ * PCL state and flexion are solved from the unloaded balance outwards in
+ * |load|, each from the previous pose (as the laxity protocol does). A
+ * resected PCL is the knee with its PCL bundles' stiffness 0.
+ *
+ * Uncertainty, per step: sigma = the caller's noise for the step's protocol,
+ * else sqrt(RSS / (n - p)) (floored at PST_KNEE_CALIB_NOISE_FLOOR), else
+ * assumed (PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM) when n <= p; covariance
+ * sigma^2 (J^T J)^-1 in units of the prior SDs with every eigenvalue floored
+ * so a direction the data do not see keeps one prior SD
+ * (PST_KNEE_CALIB_PRIOR_SD_LOGK, _SHIFT). A parameter is "determined" when
+ * its standard error is below half its prior SD and it is not on a bound of
+ * its box (at_bound; there the local covariance says nothing). Determined
+ * means the data pin that parameter; a fit whose laxity matches the data can
+ * still trade undetermined structures against each other.
+ */
+#ifndef PST_KNEE_CALIBRATE_H
+#define PST_KNEE_CALIBRATE_H
+
+#include "pst_config.h"
+#include "pst_knee.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef PST_KNEE_CALIB_MAX_OBS
+#define PST_KNEE_CALIB_MAX_OBS 160       /* rows of one calibration */
+#endif
+#define PST_KNEE_CALIB_STEPS 3
+#ifndef PST_KNEE_CALIB_PASSES
+#define PST_KNEE_CALIB_PASSES 3          /* sweeps of the three steps */
+#endif
+#ifndef PST_KNEE_CALIB_MAX_ITER
+#define PST_KNEE_CALIB_MAX_ITER 30       /* LM iterations per step */
+#endif
+#define PST_KNEE_CALIB_MAX_TRIES 8       /* trial steps per iteration */
+#ifndef PST_KNEE_CALIB_MAX_EVALS
+#define PST_KNEE_CALIB_MAX_EVALS 120     /* residual evaluations per step */
+#endif
+
+/* The parameter box and the prior SDs (scales of the fit). The stiffness
+ * multiplier spans x1/4..x4 of the nominal; Table 2.1's knee pre-strains
+ * spread over about 0.92-1.14, so +-0.15 covers it. */
+#define PST_KNEE_CALIB_LOGK_MIN PST_R(-1.3862943611198906) /* ln 1/4 */
+#define PST_KNEE_CALIB_LOGK_MAX PST_R(1.3862943611198906)  /* ln 4 */
+#define PST_KNEE_CALIB_SHIFT_MAX PST_R(0.15)
+#define PST_KNEE_CALIB_PRIOR_SD_LOGK PST_R(0.5)
+#define PST_KNEE_CALIB_PRIOR_SD_SHIFT PST_R(0.05)
+
+/* Row ranges: flexion [0, 120] deg, |VV torque| <= 10 N*m, |AP force| <= 100 N,
+ * |response| <= 45 deg or 45 mm. */
+#define PST_KNEE_CALIB_FLEXION_MAX PST_R(120.0)
+#define PST_KNEE_CALIB_VV_LOAD_MAX PST_R(10.0)
+#define PST_KNEE_CALIB_AP_LOAD_MAX PST_R(100.0)
+#define PST_KNEE_CALIB_RESPONSE_MAX PST_R(45.0)
+
+/* Noise: floor of an estimate, and the assumed value when n <= p. */
+#define PST_KNEE_CALIB_NOISE_FLOOR PST_R(1e-3)   /* deg or mm */
+#define PST_KNEE_CALIB_NOISE_VV_DEG PST_R(0.5)
+#define PST_KNEE_CALIB_NOISE_AP_MM PST_R(1.0)
+#define PST_KNEE_CALIB_NOISE_MAX PST_R(45.0)
+
+typedef enum pst_knee_protocol {
+    PST_KNEE_PROTOCOL_VV = 0,   /* load: VV torque, N*m (varus +); response: vv, deg */
+    PST_KNEE_PROTOCOL_AP = 1    /* load: AP force, N (anterior +); response: ap, mm */
+} pst_knee_protocol;
+
+/* One measured row. sizeof = 2 * sizeof(int) + 3 * sizeof(pst_real) (32 / 20 B). */
+typedef struct pst_knee_observation {
+    int protocol;             /* a pst_knee_protocol */
+    int pcl_resected;         /* 0 intact, 1 resected */
+    pst_real flexion_deg;
+    pst_real load;
+    pst_real response;
+} pst_knee_observation;
+
+/* Options. noise_vv_deg / noise_ap_mm: 0 = estimate; else in
+ * [PST_KNEE_CALIB_NOISE_FLOOR, PST_KNEE_CALIB_NOISE_MAX]. steps: bit k runs
+ * step k + 1 (0 = all three). sizeof = 2 * sizeof(pst_real) + sizeof(int), padded. */
+typedef struct pst_knee_calib_options {
+    pst_real noise_vv_deg;
+    pst_real noise_ap_mm;
+    int steps;
+} pst_knee_calib_options;
+
+/* Noise sources (per step). */
+typedef enum pst_knee_noise_source {
+    PST_KNEE_NOISE_GIVEN = 0,      /* the options' noise */
+    PST_KNEE_NOISE_ESTIMATED = 1,  /* sqrt(RSS / (n - p)) */
+    PST_KNEE_NOISE_FLOORED = 2,    /* an estimate below PST_KNEE_CALIB_NOISE_FLOOR, floored */
+    PST_KNEE_NOISE_ASSUMED = 3     /* n <= p: PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM */
+} pst_knee_noise_source;
+
+/* One step's fit. sizeof = 6 * sizeof(int) + 3 * sizeof(pst_real), padded. */
+typedef struct pst_knee_calib_step {
+    int n_obs;                /* rows the step fitted */
+    int n_params;             /* parameters it fitted (2 per structure present) */
+    int iterations, evaluations, converged;
+    int noise_source;         /* PST_KNEE_NOISE_* */
+    pst_real start_rmse;      /* deg (step 1) or mm (2, 3), at the nominal start */
+    pst_real rmse;            /* at the fit */
+    pst_real noise;           /* sigma of the step's uncertainty */
+} pst_knee_calib_step;
+
+/* The fit. sizeof (x86-64) = 1952 B double, 1112 B float (tests/test_knee_calibrate.c prints it). */
+typedef struct pst_knee_calib_result {
+    pst_real log_stiffness[PST_KNEE_STRUCTURES];
+    pst_real prestrain[PST_KNEE_STRUCTURES];
+    pst_real se_log_stiffness[PST_KNEE_STRUCTURES]; /* 0 where not fitted */
+    pst_real se_prestrain[PST_KNEE_STRUCTURES];
+    int fitted[PST_KNEE_STRUCTURES];     /* the step (1..3) that fitted s; 0 none */
+    int determined[PST_KNEE_STRUCTURES][2]; /* [s][0] stiffness, [s][1] pre-strain */
+    int at_bound[PST_KNEE_STRUCTURES][2];
+    pst_knee_calib_step step[PST_KNEE_CALIB_STEPS];
+    int n_obs;
+    pst_real fitted_response[PST_KNEE_CALIB_MAX_OBS]; /* the model's response per row at the fit */
+} pst_knee_calib_result;
+
+/* Scratch of one calibration (caller-owned; contents unspecified after).
+ * sizeof (x86-64) = 51352 B double, 26856 B float (tests/test_knee_calibrate.c prints it). */
+#define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
+typedef struct pst_knee_calib_work {
+    pst_knee knee;
+    pst_knee_state state;
+    pst_knee_implant implant;
+    unsigned n_bundles;
+    pst_knee_bundle bundle[PST_KNEE_MAX_BUNDLES];
+    pst_real ref_prestrain[PST_KNEE_MAX_BUNDLES];
+    int order[PST_KNEE_CALIB_MAX_OBS];
+    int rows[PST_KNEE_CALIB_MAX_OBS];
+    pst_real resp[PST_KNEE_CALIB_MAX_OBS], trial[PST_KNEE_CALIB_MAX_OBS];
+    pst_real resid[PST_KNEE_CALIB_MAX_OBS + PST_KNEE_CALIB_PARAMS];        /* rows, then the prior's */
+    pst_real jac[(PST_KNEE_CALIB_MAX_OBS + PST_KNEE_CALIB_PARAMS) * PST_KNEE_CALIB_PARAMS];
+    pst_real prior_weight;              /* sigma_p of the step (header comment) */
+    unsigned step_rows;                 /* rows of the step being fitted */
+    pst_real x[PST_KNEE_CALIB_PARAMS], xt[PST_KNEE_CALIB_PARAMS], lo[PST_KNEE_CALIB_PARAMS];
+    pst_real hi[PST_KNEE_CALIB_PARAMS], scale[PST_KNEE_CALIB_PARAMS], g[PST_KNEE_CALIB_PARAMS];
+    pst_real step[PST_KNEE_CALIB_PARAMS], eig[PST_KNEE_CALIB_PARAMS];
+    pst_real a[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS], m[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS];
+    pst_real cov[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS], v[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS];
+    int structure[PST_KNEE_CALIB_PARAMS / 2]; /* the structures of the step being fitted */
+    pst_knee_calib_result staged;       /* the result until it is complete */
+    pst_real logk[PST_KNEE_STRUCTURES], shift[PST_KNEE_STRUCTURES];
+} pst_knee_calib_work;
+
+/* Fit the ligaments of a knee given by its n_bundles bundles, its implant and
+ * side (+1 right, -1 left) to n measured rows. Returns PST_OK (out filled),
+ * or: PST_E_NULL; PST_E_ARG (n = 0 or > PST_KNEE_CALIB_MAX_OBS, n_bundles 0
+ * or > PST_KNEE_MAX_BUNDLES, an unknown protocol, pcl_resected not 0/1,
+ * options.steps outside 0..7; *bad = the row); PST_E_NONFINITE, PST_E_RANGE
+ * (a row or option outside its range; *bad = the row, or n for an option);
+ * the errors of pst_knee_add_bundle and pst_knee_set_implant; PST_E_UNREACHED
+ * when a row cannot be solved at the nominal start (*bad = the row); out
+ * untouched on every error. bad may be NULL. */
+PST_NODISCARD int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                     const pst_knee_implant *implant, int side,
+                                     const pst_knee_observation *obs, unsigned n,
+                                     const pst_knee_calib_options *options,
+                                     pst_knee_calib_work *work, pst_knee_calib_result *out,
+                                     unsigned *bad);
+
+/* The calibrated bundles: bundles with the fit's multipliers and pre-strain
+ * shifts applied (out may alias bundles). Errors: PST_E_NULL, PST_E_ARG
+ * (n_bundles 0 or > PST_KNEE_MAX_BUNDLES), PST_E_RANGE (a shift that leaves
+ * no positive slack length). */
+PST_NODISCARD int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                       const pst_knee_calib_result *fit, pst_knee_bundle *out);
+
+/* The model's responses to n rows for a knee given by its bundles, implant
+ * and side (the forward model of the fit; work as for pst_knee_calibrate).
+ * Errors as pst_knee_calibrate's argument checks, and PST_E_UNREACHED (*bad
+ * = the row) when a row's balance is not reached. */
+PST_NODISCARD int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                          const pst_knee_implant *implant, int side,
+                                          const pst_knee_observation *obs, unsigned n,
+                                          pst_knee_calib_work *work, pst_real *response,
+                                          unsigned *bad);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PST_KNEE_CALIBRATE_H */

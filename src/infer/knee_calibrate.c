@@ -1,0 +1,376 @@
+/* knee_calibrate.c - Chapter 6's sequential ligament calibration as bounded
+ * least squares on the core's Levenberg-Marquardt: per step the structures'
+ * stiffness multipliers and pre-strain shifts, the rows the step sees, a
+ * forward-difference Jacobian of the equilibrium responses, then the
+ * uncertainty (pst_knee_calibrate.h). */
+#include <string.h>
+
+#include "infer/knee_model.h"
+
+#define NP PST_KNEE_CALIB_PARAMS
+#define LM_REQUESTS (2 * PST_KNEE_CALIB_MAX_ITER + PST_KNEE_CALIB_MAX_EVALS)
+#define REL_DROP PST_R(1e-6)
+
+/* Forward-difference step in prior SDs: float's solver balances to 0.1 N,
+ * so its responses carry ~1e-3 of noise and need a longer step. */
+#ifndef FD_STEP
+#if defined(PST_REAL_FLOAT)
+#define FD_STEP PST_R(0.05)
+#else
+#define FD_STEP PST_R(1e-4)
+#endif
+#endif
+
+/* The structures of each step (Chapter 6), and the rows each step sees. */
+static const int step_structures[PST_KNEE_CALIB_STEPS][NP / 2] = {
+    {PST_KNEE_ALS, PST_KNEE_LCL, PST_KNEE_PFL, PST_KNEE_MCL_SUPERFICIAL, PST_KNEE_MCL_DEEP, PST_KNEE_POL},
+    {PST_KNEE_PCAP, -1, -1, -1, -1, -1},
+    {PST_KNEE_PCL_AL, PST_KNEE_PCL_PM, -1, -1, -1, -1}};
+
+static int step_row(int step, const pst_knee_observation *o)
+{
+    if (step == 0) return o->protocol == PST_KNEE_PROTOCOL_VV;
+    if (step == 1) return o->protocol == PST_KNEE_PROTOCOL_AP && o->pcl_resected;
+    return o->protocol == PST_KNEE_PROTOCOL_AP && !o->pcl_resected;
+}
+
+/* x (2 per structure of the step) onto w->logk, w->shift. */
+static void set_params(pst_knee_calib_work *w, int np, const pst_real *x)
+{
+    int p;
+    for (p = 0; p < np / 2; p++) {
+        w->logk[w->structure[p]] = x[2 * p];
+        w->shift[w->structure[p]] = x[2 * p + 1];
+    }
+}
+
+/* The cost over the step's rows of responses resp (resid: model - measured
+ * per used row, compacted; may be NULL). */
+static pst_real residuals(const pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned n,
+                          const pst_real *resp, pst_real *resid)
+{
+    unsigned i, k = 0;
+    pst_real ss = PST_R(0.0);
+    for (i = 0; i < n; i++)
+        if (w->rows[i]) {
+            pst_real d = resp[i] - obs[i].response;
+            if (resid != NULL) resid[k] = d;
+            k++;
+            ss += d * d;
+        }
+    return ss;
+}
+
+/* The prior's residuals of x after the k rows' (resid may be NULL) and their sum of squares. */
+static pst_real prior_residuals(const pst_knee_calib_work *w, int np, const pst_real *x, unsigned k,
+                                pst_real *resid)
+{
+    pst_real ss = PST_R(0.0);
+    int j;
+    for (j = 0; j < np; j++) { /* the nominal is x = 0 */
+        pst_real d = w->prior_weight * x[j] / w->scale[j];
+        if (resid != NULL) resid[k + (unsigned)j] = d;
+        ss += d * d;
+    }
+    return ss;
+}
+
+/* Responses at x (into resp) and the cost: the rows' and the prior's. */
+static int cost_at(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
+                   const pst_real *x, pst_real *resp, pst_real *resid, pst_real *cost, unsigned *bad)
+{
+    int rc;
+    set_params(w, np, x);
+    if ((rc = pst_knee_model_responses(w, side, obs, n, w->rows, resp, bad)) != PST_OK) return rc;
+    *cost = residuals(w, obs, n, resp, resid) + prior_residuals(w, np, x, w->step_rows, resid);
+    return PST_OK;
+}
+
+/* Forward differences at w->x, scaled (d r / d x_j * scale_j), then the
+ * prior's rows (sigma_p on the diagonal); a column the model cannot take
+ * either way is zero in the rows (the covariance then keeps the prior). */
+static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np)
+{
+    pst_real c;
+    int j, rc, dir;
+    for (j = 0; j < np; j++) { /* bound: NP */
+        unsigned i, k = 0;
+        pst_real h = FD_STEP * w->scale[j];
+        for (i = 0; i < (unsigned)np; i++) w->xt[i] = w->x[i];
+        rc = PST_E_UNREACHED;
+        for (dir = 0; dir < 2 && rc != PST_OK; dir++) { /* inward first, then the other way */
+            pst_real hs = (w->x[j] + h > w->hi[j]) != (dir == 1) ? -h : h;
+            w->xt[j] = w->x[j] + hs;
+            rc = cost_at(w, side, obs, n, np, w->xt, w->trial, NULL, &c, NULL);
+            if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_RANGE) return rc;
+            if (rc == PST_OK) h = hs;
+        }
+        for (i = 0; i < n; i++)
+            if (w->rows[i]) {
+                w->jac[k * NP + (unsigned)j] =
+                    rc == PST_OK ? (w->trial[i] - w->resp[i]) / h * w->scale[j] : PST_R(0.0);
+                k++;
+            }
+        for (i = 0; i < (unsigned)np; i++)
+            w->jac[(k + i) * NP + (unsigned)j] = i == (unsigned)j ? w->prior_weight : PST_R(0.0);
+    }
+    set_params(w, np, w->x);
+    return PST_OK;
+}
+
+static void lm_setup(pst_knee_calib_work *w, int np, unsigned rows, pst_lm *s)
+{
+    s->np = np;
+    s->ld = NP;
+    s->n = rows + (unsigned)np;
+    s->max_iter = PST_KNEE_CALIB_MAX_ITER;
+    s->max_tries = PST_KNEE_CALIB_MAX_TRIES;
+    s->max_evals = PST_KNEE_CALIB_MAX_EVALS;
+    s->rel_drop = REL_DROP;
+    s->lo = w->lo;
+    s->hi = w->hi;
+    s->scale = w->scale;
+    s->x = w->x;
+    s->xt = w->xt;
+    s->r = w->resid;
+    s->jac = w->jac;
+    s->a = w->a;
+    s->g = w->g;
+    s->m = w->m;
+    s->step = w->step;
+}
+
+/* The step's fit from w->x; on return w->x, w->resp, w->resid at the end. */
+static int fit(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
+               unsigned rows, pst_knee_calib_step *st, pst_real *cost)
+{
+    pst_lm s;
+    int req, k, rc, ok;
+    lm_setup(w, np, rows, &s);
+    req = pst_lm_start(&s, *cost);
+    for (k = 0; req != PST_LM_DONE && k < LM_REQUESTS; k++) { /* bound: LM_REQUESTS */
+        pst_real c = PST_R(0.0);
+        ok = 0;
+        if (req == PST_LM_JACOBIAN) {
+            if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
+        } else if (req == PST_LM_TRIAL) {
+            rc = cost_at(w, side, obs, n, np, w->xt, w->trial, NULL, &c, NULL);
+            if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_RANGE) return rc;
+            ok = rc == PST_OK;
+        } else { /* ACCEPT: x is the trial point, whose responses are in w->trial */
+            memcpy(w->resp, w->trial, n * sizeof w->resp[0]);
+            c = residuals(w, obs, n, w->resp, w->resid) + prior_residuals(w, np, w->x, rows, w->resid);
+        }
+        req = pst_lm_next(&s, ok, c);
+    }
+    *cost = s.cost;
+    st->iterations = s.iterations;
+    st->evaluations = s.evaluations;
+    st->converged = req == PST_LM_DONE && s.converged;
+    return PST_OK;
+}
+
+/* sigma of the step: given, estimated (floored), or assumed when n <= p. */
+static void step_noise(const pst_knee_calib_options *opt, int step, unsigned rows, int np, pst_real cost,
+                       pst_knee_calib_step *st)
+{
+    pst_real given = step == 0 ? opt->noise_vv_deg : opt->noise_ap_mm;
+    if (given > PST_R(0.0)) {
+        st->noise = given;
+        st->noise_source = PST_KNEE_NOISE_GIVEN;
+    } else if ((int)rows > np) {
+        st->noise = PST_M(sqrt)(cost / (pst_real)((int)rows - np));
+        st->noise_source = PST_KNEE_NOISE_ESTIMATED;
+        if (st->noise < PST_KNEE_CALIB_NOISE_FLOOR) {
+            st->noise = PST_KNEE_CALIB_NOISE_FLOOR;
+            st->noise_source = PST_KNEE_NOISE_FLOORED;
+        }
+    } else {
+        st->noise = step == 0 ? PST_KNEE_CALIB_NOISE_VV_DEG : PST_KNEE_CALIB_NOISE_AP_MM;
+        st->noise_source = PST_KNEE_NOISE_ASSUMED;
+    }
+}
+
+/* Standard errors, determined and at-bound flags of the step's parameters. */
+static void step_errors(pst_knee_calib_work *w, int step, int np, unsigned rows, pst_knee_calib_result *out)
+{
+    int p, rank, k;
+    pst_real cond;
+    const pst_knee_calib_step *st = &out->step[step];
+    pst_normal_equations(w->jac, w->resid, rows, np, NP, w->a, w->g);
+    pst_floored_covariance(w->a, np, NP, st->noise, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
+    for (p = 0; p < np / 2; p++) {
+        int s = w->structure[p];
+        out->fitted[s] = step + 1;
+        out->log_stiffness[s] = w->x[2 * p];
+        out->prestrain[s] = w->x[2 * p + 1];
+        out->se_log_stiffness[s] = PST_M(sqrt)(w->cov[(2 * p) * NP + 2 * p]) * w->scale[2 * p];
+        out->se_prestrain[s] = PST_M(sqrt)(w->cov[(2 * p + 1) * NP + 2 * p + 1]) * w->scale[2 * p + 1];
+        for (k = 0; k < 2; k++) { /* at a bound the local covariance says nothing: not determined */
+            pst_real x = w->x[2 * p + k], tol = PST_LM_BOUND_TOL * w->scale[2 * p + k];
+            pst_real se = k == 0 ? out->se_log_stiffness[s] : out->se_prestrain[s];
+            out->at_bound[s][k] = x <= w->lo[2 * p + k] + tol || x >= w->hi[2 * p + k] - tol;
+            out->determined[s][k] = !out->at_bound[s][k] && se < PST_R(0.5) * w->scale[2 * p + k];
+        }
+    }
+}
+
+/* The parameters of step: structures present in the knee, their box and scale. */
+static int step_params(pst_knee_calib_work *w, int step)
+{
+    int p, np = 0;
+    unsigned i;
+    for (p = 0; p < NP / 2; p++) {
+        int s = step_structures[step][p], present = 0;
+        if (s < 0) break;
+        for (i = 0; i < w->n_bundles; i++) present |= w->bundle[i].structure == s;
+        if (!present) continue;
+        w->structure[np / 2] = s;
+        w->x[np] = w->logk[s];
+        w->lo[np] = PST_KNEE_CALIB_LOGK_MIN;
+        w->hi[np] = PST_KNEE_CALIB_LOGK_MAX;
+        w->scale[np] = PST_KNEE_CALIB_PRIOR_SD_LOGK;
+        w->x[np + 1] = w->shift[s];
+        w->lo[np + 1] = -PST_KNEE_CALIB_SHIFT_MAX;
+        w->hi[np + 1] = PST_KNEE_CALIB_SHIFT_MAX;
+        w->scale[np + 1] = PST_KNEE_CALIB_PRIOR_SD_SHIFT;
+        np += 2;
+    }
+    return np;
+}
+
+/* One step: its rows, the fit, the uncertainty. A step without rows or
+ * parameters leaves its structures as they are. */
+static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                    const pst_knee_calib_options *opt, int step, int first, pst_knee_calib_result *out,
+                    unsigned *bad)
+{
+    pst_knee_calib_step *st = &out->step[step];
+    unsigned i, rows = 0;
+    pst_real cost;
+    int np = step_params(w, step), rc;
+    for (i = 0; i < n; i++) rows += (unsigned)(w->rows[i] = step_row(step, &obs[i]));
+    if (rows == 0 || np == 0) return PST_OK;
+    st->n_obs = (int)rows;
+    st->n_params = np;
+    w->step_rows = rows;
+    w->prior_weight = step == 0 ? opt->noise_vv_deg : opt->noise_ap_mm;
+    if (!(w->prior_weight > PST_R(0.0)))
+        w->prior_weight = step == 0 ? PST_KNEE_CALIB_NOISE_VV_DEG : PST_KNEE_CALIB_NOISE_AP_MM;
+    rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost, bad);
+    if (rc != PST_OK) return rc;
+    if (first) st->start_rmse = PST_M(sqrt)(residuals(w, obs, n, w->resp, NULL) / (pst_real)rows);
+    {   /* phase 1: the pre-strain shifts alone (the stiffness box closed at 0) */
+        int j;
+        pst_knee_calib_step st1 = *st;
+        for (j = 0; j < np; j += 2) w->lo[j] = w->hi[j] = PST_R(0.0);
+        if ((rc = fit(w, side, obs, n, np, rows, &st1, &cost)) != PST_OK) return rc;
+        for (j = 0; j < np; j += 2) {
+            w->lo[j] = PST_KNEE_CALIB_LOGK_MIN;
+            w->hi[j] = PST_KNEE_CALIB_LOGK_MAX;
+        }
+    }
+    if ((rc = fit(w, side, obs, n, np, rows, st, &cost)) != PST_OK) return rc;
+    if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
+    cost = residuals(w, obs, n, w->resp, w->resid); /* the rows alone from here on */
+    st->rmse = PST_M(sqrt)(cost / (pst_real)rows);
+    step_noise(opt, step, rows, np, cost, st);
+    step_errors(w, step, np, rows, out);
+    return PST_OK;
+}
+
+static int options_check(const pst_knee_calib_options *opt)
+{
+    int k;
+    const pst_real v[2] = {opt->noise_vv_deg, opt->noise_ap_mm};
+    if (opt->steps < 0 || opt->steps > 7) return PST_E_ARG;
+    for (k = 0; k < 2; k++) {
+        if (!pst_is_finite(v[k])) return PST_E_NONFINITE;
+        if (v[k] != PST_R(0.0) && !(v[k] >= PST_KNEE_CALIB_NOISE_FLOOR && v[k] <= PST_KNEE_CALIB_NOISE_MAX))
+            return PST_E_RANGE;
+    }
+    return PST_OK;
+}
+
+static int result_finite(const pst_knee_calib_result *r)
+{
+    int s, k;
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+        if (!pst_is_finite(r->se_log_stiffness[s]) || !pst_is_finite(r->se_prestrain[s])) return 0;
+    for (k = 0; k < PST_KNEE_CALIB_STEPS; k++)
+        if (!pst_is_finite(r->step[k].rmse) || !pst_is_finite(r->step[k].start_rmse)) return 0;
+    for (k = 0; k < r->n_obs; k++)
+        if (!pst_is_finite(r->fitted_response[k])) return 0;
+    return 1;
+}
+
+int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
+                       int side, const pst_knee_observation *obs, unsigned n,
+                       const pst_knee_calib_options *options, pst_knee_calib_work *w,
+                       pst_knee_calib_result *out, unsigned *bad)
+{
+    static pst_knee_calib_options const defaults = {PST_R(0.0), PST_R(0.0), 0};
+    pst_knee_calib_result *r;
+    const pst_knee_calib_options *opt = options != NULL ? options : &defaults;
+    int rc, step, steps, pass;
+    if (bundles == NULL || implant == NULL || obs == NULL || w == NULL || out == NULL) return PST_E_NULL;
+    if (n == 0 || n > PST_KNEE_CALIB_MAX_OBS) return PST_E_ARG;
+    if ((rc = options_check(opt)) != PST_OK) {
+        if (bad != NULL) *bad = n;
+        return rc;
+    }
+    if ((rc = pst_knee_rows_check(obs, n, bad)) != PST_OK) return rc;
+    if ((rc = pst_knee_model_setup(w, bundles, n_bundles, implant, side, obs, n)) != PST_OK) return rc;
+    r = &w->staged;
+    memset(r, 0, sizeof *r);
+    r->n_obs = (int)n;
+    steps = opt->steps == 0 ? 7 : opt->steps;
+    for (pass = 0; pass < PST_KNEE_CALIB_PASSES; pass++) /* bound: passes x steps */
+        for (step = 0; step < PST_KNEE_CALIB_STEPS; step++)
+            if ((steps >> step) & 1)
+                if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
+    if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;
+    if (!result_finite(r)) return PST_E_NUMERIC;
+    *out = *r;
+    return PST_OK;
+}
+
+int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_calib_result *fit,
+                         pst_knee_bundle *out)
+{
+    unsigned i;
+    int rc;
+    if (bundles == NULL || fit == NULL || out == NULL) return PST_E_NULL;
+    if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
+    for (i = 0; i < n_bundles; i++) { /* check all before writing: out may alias bundles */
+        pst_knee_bundle nb;
+        int s = bundles[i].structure;
+        if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
+        if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
+        rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), fit->log_stiffness[s],
+                                   fit->prestrain[s], 0, &nb);
+        if (rc != PST_OK) return rc;
+    }
+    for (i = 0; i < n_bundles; i++) {
+        int s = bundles[i].structure;
+        pst_knee_bundle nb;
+        (void)pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), fit->log_stiffness[s],
+                                    fit->prestrain[s], 0, &nb);
+        out[i] = nb;
+    }
+    return PST_OK;
+}
+
+int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
+                            int side, const pst_knee_observation *obs, unsigned n, pst_knee_calib_work *w,
+                            pst_real *response, unsigned *bad)
+{
+    int rc;
+    if (bundles == NULL || implant == NULL || obs == NULL || w == NULL || response == NULL) return PST_E_NULL;
+    if (n == 0 || n > PST_KNEE_CALIB_MAX_OBS) return PST_E_ARG;
+    if ((rc = pst_knee_rows_check(obs, n, bad)) != PST_OK) return rc;
+    if ((rc = pst_knee_model_setup(w, bundles, n_bundles, implant, side, obs, n)) != PST_OK) return rc;
+    if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, w->resp, bad)) != PST_OK) return rc;
+    memcpy(response, w->resp, n * sizeof *response);
+    return PST_OK;
+}

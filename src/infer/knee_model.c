@@ -1,0 +1,195 @@
+/* knee_model.c - the knee as a least-squares model: structure parameters
+ * onto bundles, and measured rows answered by equilibrium solves continued
+ * outwards from the unloaded balance (as the laxity protocol does). */
+#include <string.h>
+
+#include "infer/knee_model.h"
+
+static pst_real load_max(int protocol)
+{
+    return protocol == PST_KNEE_PROTOCOL_VV ? PST_KNEE_CALIB_VV_LOAD_MAX : PST_KNEE_CALIB_AP_LOAD_MAX;
+}
+
+int pst_knee_rows_check(const pst_knee_observation *obs, unsigned n, unsigned *bad)
+{
+    unsigned i;
+    for (i = 0; i < n; i++) { /* bound: n */
+        const pst_knee_observation *o = &obs[i];
+        int rc = PST_OK;
+        if ((o->protocol != PST_KNEE_PROTOCOL_VV && o->protocol != PST_KNEE_PROTOCOL_AP) ||
+            (o->pcl_resected != 0 && o->pcl_resected != 1))
+            rc = PST_E_ARG;
+        else if (!pst_is_finite(o->flexion_deg) || !pst_is_finite(o->load) || !pst_is_finite(o->response))
+            rc = PST_E_NONFINITE;
+        else if (o->flexion_deg < PST_R(0.0) || o->flexion_deg > PST_KNEE_CALIB_FLEXION_MAX ||
+                 PST_M(fabs)(o->load) > load_max(o->protocol) ||
+                 PST_M(fabs)(o->response) > PST_KNEE_CALIB_RESPONSE_MAX)
+            rc = PST_E_RANGE;
+        if (rc != PST_OK) {
+            if (bad != NULL) *bad = i;
+            return rc;
+        }
+    }
+    return PST_OK;
+}
+
+/* Solve order: PCL state, protocol, flexion, then the non-negative loads
+ * ascending, then the negative ones by ascending magnitude. */
+static int row_before(const pst_knee_observation *a, const pst_knee_observation *b)
+{
+    int na = a->load < PST_R(0.0), nb = b->load < PST_R(0.0);
+    if (a->pcl_resected != b->pcl_resected) return a->pcl_resected < b->pcl_resected;
+    if (a->protocol != b->protocol) return a->protocol < b->protocol;
+    if (a->flexion_deg != b->flexion_deg) return a->flexion_deg < b->flexion_deg;
+    if (na != nb) return na < nb;
+    return PST_M(fabs)(a->load) < PST_M(fabs)(b->load);
+}
+
+static int same_group(const pst_knee_observation *a, const pst_knee_observation *b)
+{
+    return a->pcl_resected == b->pcl_resected && a->protocol == b->protocol &&
+           a->flexion_deg == b->flexion_deg;
+}
+
+/* The bundle's length at the reference pose (all joint coordinates 0: the
+ * tibial frame on the femoral one). */
+static pst_real ref_length(const pst_knee_bundle *b)
+{
+    pst_real d0 = b->femur[0] - b->tibia[0], d1 = b->femur[1] - b->tibia[1], d2 = b->femur[2] - b->tibia[2];
+    return PST_M(sqrt)(d0 * d0 + d1 * d1 + d2 * d2);
+}
+
+pst_real pst_knee_ref_prestrain(const pst_knee_bundle *b)
+{
+    return ref_length(b) / b->slack_length - PST_R(1.0);
+}
+
+int pst_knee_model_bundle(const pst_knee_bundle *b, pst_real ref_prestrain, pst_real logk, pst_real shift,
+                          int pcl_resected, pst_knee_bundle *out)
+{
+    pst_real ref = ref_length(b);
+    pst_real denom = PST_R(1.0) + ref_prestrain + shift;
+    *out = *b;
+    if (logk != PST_R(0.0)) out->stiffness = b->stiffness * PST_M(exp)(logk);
+    if (shift != PST_R(0.0)) {
+        /* a coincident-attachment bundle has no reference length: keep its L0 */
+        if (!(denom > PST_R(0.05))) return PST_E_RANGE;
+        if (ref > PST_R(0.0)) out->slack_length = ref / denom;
+    }
+    if (pcl_resected && (b->structure == PST_KNEE_PCL_AL || b->structure == PST_KNEE_PCL_PM))
+        out->stiffness = PST_R(0.0);
+    return PST_OK;
+}
+
+/* w->knee from the bundles at w->logk, w->shift and the PCL state. */
+static int build_knee(pst_knee_calib_work *w, int side, int pcl_resected)
+{
+    unsigned i;
+    int rc = pst_knee_init(&w->knee, side);
+    for (i = 0; rc == PST_OK && i < w->n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
+        const pst_knee_bundle *b = &w->bundle[i];
+        pst_knee_bundle nb;
+        int s = b->structure;
+        rc = pst_knee_model_bundle(b, w->ref_prestrain[i], w->logk[s], w->shift[s], pcl_resected, &nb);
+        if (rc == PST_OK) rc = pst_knee_add_bundle(&w->knee, &nb);
+    }
+    if (rc == PST_OK) rc = pst_knee_set_implant(&w->knee, &w->implant);
+    return rc;
+}
+
+int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles, unsigned n_bundles,
+                         const pst_knee_implant *implant, int side, const pst_knee_observation *obs,
+                         unsigned n)
+{
+    unsigned i, j;
+    int s;
+    if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
+    memcpy(w->bundle, bundles, n_bundles * sizeof *bundles);
+    w->n_bundles = n_bundles;
+    w->implant = *implant;
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++) w->logk[s] = w->shift[s] = PST_R(0.0);
+    for (i = 0; i < n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
+        const pst_knee_bundle *b = &bundles[i];
+        if (!pst_is_finite(b->slack_length)) return PST_E_NONFINITE;
+        if (!(b->slack_length > PST_R(0.0))) return PST_E_RANGE;
+        w->ref_prestrain[i] = pst_knee_ref_prestrain(b);
+    }
+    for (i = 0; i < n; i++) w->order[i] = (int)i;
+    for (i = 1; i < n; i++) /* insertion sort, bound: n^2 / 2 */
+        for (j = i; j > 0 && row_before(&obs[w->order[j]], &obs[w->order[j - 1]]); j--) {
+            int t = w->order[j];
+            w->order[j] = w->order[j - 1];
+            w->order[j - 1] = t;
+        }
+    return build_knee(w, side, 0); /* the argument checks of bundles and implant */
+}
+
+/* One solve of a row's loads from start (NULL: the unloaded default). */
+static int solve_row(pst_knee_calib_work *w, const pst_knee_observation *o, const pst_knee_coords *start,
+                     pst_real load)
+{
+    pst_knee_loads l;
+    memset(&l, 0, sizeof l);
+    l.compression = PST_KNEE_LAXITY_COMPRESSION;
+    if (o->protocol == PST_KNEE_PROTOCOL_VV) l.vv = load;
+    else l.ap = load;
+    return pst_knee_solve(&w->knee, o->flexion_deg, &l, start, &w->state);
+}
+
+static pst_real response_of(const pst_knee_observation *o, const pst_knee_coords *c)
+{
+    return o->protocol == PST_KNEE_PROTOCOL_VV ? c->vv : c->ap;
+}
+
+/* The rows order[g0..g1) of one group: the unloaded balance, then each row
+ * from the previous pose of its sign (the first of a sign from the unloaded). */
+static int solve_group(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned g0, unsigned g1,
+                       pst_real *resp, unsigned *bad)
+{
+    pst_knee_coords neutral, prev;
+    int prev_sign = 0, rc;
+    unsigned j;
+    rc = solve_row(w, &obs[w->order[g0]], NULL, PST_R(0.0));
+    if (rc != PST_OK) {
+        if (bad != NULL) *bad = (unsigned)w->order[g0];
+        return rc;
+    }
+    neutral = prev = w->state.coords;
+    for (j = g0; j < g1; j++) { /* bound: the group's rows */
+        const pst_knee_observation *o = &obs[w->order[j]];
+        int sign = o->load > PST_R(0.0) ? 1 : (o->load < PST_R(0.0) ? -1 : 0);
+        if (sign == 0) {
+            resp[w->order[j]] = response_of(o, &neutral);
+            continue;
+        }
+        rc = solve_row(w, o, sign == prev_sign ? &prev : &neutral, o->load);
+        if (rc != PST_OK) {
+            if (bad != NULL) *bad = (unsigned)w->order[j];
+            return rc;
+        }
+        prev = w->state.coords;
+        prev_sign = sign;
+        resp[w->order[j]] = response_of(o, &prev);
+    }
+    return PST_OK;
+}
+
+int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                             const int *use, pst_real *resp, unsigned *bad)
+{
+    unsigned k = 0;
+    int built = -1, rc;
+    while (k < n) { /* bound: every pass consumes one group, at least one row */
+        unsigned g0 = k;
+        int any = 0;
+        const pst_knee_observation *o0 = &obs[w->order[g0]];
+        for (; k < n && same_group(o0, &obs[w->order[k]]); k++) any |= use == NULL || use[w->order[k]];
+        if (!any) continue;
+        if (built != o0->pcl_resected) {
+            if ((rc = build_knee(w, side, o0->pcl_resected)) != PST_OK) return rc;
+            built = o0->pcl_resected;
+        }
+        if ((rc = solve_group(w, obs, g0, k, resp, bad)) != PST_OK) return rc;
+    }
+    return PST_OK;
+}

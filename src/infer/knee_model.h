@@ -1,0 +1,40 @@
+/* knee_model.h - the knee as a least-squares model (internal): the
+ * parameter mapping (structure stiffness multipliers and pre-strain shifts
+ * onto the bundles) and the forward model of measured rows, for
+ * knee_calibrate.c. */
+#ifndef PST_INFER_KNEE_MODEL_H
+#define PST_INFER_KNEE_MODEL_H
+
+#include "core/core.h"
+#include "pst_knee_calibrate.h"
+
+/* The rows' contract (pst_knee_calibrate's argument checks): PST_OK, or the
+ * error with *bad the row. */
+PST_INTERNAL int pst_knee_rows_check(const pst_knee_observation *obs, unsigned n, unsigned *bad);
+
+/* The knee's definition into w: bundles copied, their reference pre-strains,
+ * the solve order of the rows. Errors of pst_knee_add_bundle /
+ * pst_knee_set_implant (a trial build), PST_E_ARG. */
+PST_INTERNAL int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
+                                      unsigned n_bundles, const pst_knee_implant *implant, int side,
+                                      const pst_knee_observation *obs, unsigned n);
+
+/* Pre-strain of a bundle at the reference pose (all joint coordinates 0):
+ * L_ref / L0 - 1. slack_length > 0 (the caller checks). */
+PST_INTERNAL pst_real pst_knee_ref_prestrain(const pst_knee_bundle *b);
+
+/* One bundle with structure parameters logk, shift applied (and stiffness 0
+ * for a PCL bundle when pcl_resected). PST_OK or PST_E_RANGE (no positive
+ * slack length). */
+PST_INTERNAL int pst_knee_model_bundle(const pst_knee_bundle *b, pst_real ref_prestrain, pst_real logk,
+                                       pst_real shift, int pcl_resected, pst_knee_bundle *out);
+
+/* Responses of the rows i with use[i] != 0 (use NULL: all) at the structure
+ * parameters w->logk, w->shift, into resp[i]. PST_OK; PST_E_UNREACHED with
+ * *bad the first row not solved; PST_E_RANGE for parameters that leave no
+ * positive slack length; other errors of pst_knee_solve. */
+PST_INTERNAL int pst_knee_model_responses(pst_knee_calib_work *w, int side,
+                                          const pst_knee_observation *obs, unsigned n,
+                                          const int *use, pst_real *resp, unsigned *bad);
+
+#endif /* PST_INFER_KNEE_MODEL_H */

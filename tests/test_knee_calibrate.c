@@ -1,0 +1,271 @@
+/* test_knee_calibrate.c - the knee's sequential ligament calibration: the
+ * forward model against the laxity protocol, hidden ligament changes
+ * recovered from data made by an independent path (bundles edited by hand,
+ * pst_knee_laxity_eval), what a protocol cannot see, bad input. */
+#include <string.h>
+
+#include "check.h"
+#include "pst.h"
+
+#if defined(PST_REAL_FLOAT)
+#define TOL_RESP 2e-2   /* float balances to 0.1 N */
+#define TOL_FIT 0.1
+#else
+#define TOL_RESP 1e-6
+#define TOL_FIT 0.05
+#endif
+
+static pst_knee_bundle nominal[PST_KNEE_ANCHOR_BUNDLES], truth[PST_KNEE_ANCHOR_BUNDLES];
+static pst_knee knee;
+static pst_knee_calib_work work;
+static pst_knee_calib_result fit;
+static pst_knee_observation obs[PST_KNEE_CALIB_MAX_OBS];
+static pst_real resp[PST_KNEE_CALIB_MAX_OBS];
+
+static void load_anchor(void)
+{
+    unsigned i;
+    CHECK_RC(pst_knee_anchor(&knee), PST_OK);
+    for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) CHECK_RC(pst_knee_anchor_bundle(i, &nominal[i]), PST_OK);
+}
+
+/* The truth by hand: a structure's stiffness times mult, its pre-strain at the
+ * reference pose (the frames coinciding) shifted by shift. */
+static void edit(pst_knee_bundle *b, unsigned n, int s, double mult, double shift)
+{
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        double d0 = b[i].femur[0] - b[i].tibia[0], d1 = b[i].femur[1] - b[i].tibia[1];
+        double d2 = b[i].femur[2] - b[i].tibia[2], ref = sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+        if (b[i].structure != s) continue;
+        b[i].stiffness = (pst_real)(b[i].stiffness * mult);
+        b[i].slack_length = (pst_real)(ref / (ref / b[i].slack_length + shift));
+    }
+}
+
+/* The protocol rows of a knee made from bundles b (PCL stiffness 0 for the
+ * resected rows): VV at 0/30/60 and AP at 30/60 intact, AP at 0 resected. */
+static unsigned protocol_rows(const pst_knee_bundle *b, int with_ap)
+{
+    static pst_knee k;
+    pst_knee_laxity lx;
+    unsigned i, n = 0, pass;
+    int f, j;
+    for (pass = 0; pass < (with_ap ? 2u : 1u); pass++) {
+        CHECK_RC(pst_knee_init(&k, 1), PST_OK);
+        for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) {
+            pst_knee_bundle x = b[i];
+            if (pass == 1 && (x.structure == PST_KNEE_PCL_AL || x.structure == PST_KNEE_PCL_PM)) x.stiffness = 0;
+            CHECK_RC(pst_knee_add_bundle(&k, &x), PST_OK);
+        }
+        CHECK_RC(pst_knee_set_implant(&k, &knee.implant), PST_OK);
+        CHECK_RC(pst_knee_laxity_eval(&k, &lx), PST_OK);
+        for (f = 0; f < 3; f++)
+            for (j = 0; j < PST_KNEE_LAXITY_STEPS; j++) {
+                pst_knee_observation o;
+                o.pcl_resected = (int)pass;
+                o.flexion_deg = (pst_real)(30 * f);
+                if (pass == 0) {
+                    o.protocol = PST_KNEE_PROTOCOL_VV;
+                    o.load = (pst_real)(j - 5);
+                    o.response = lx.vv_deg[f][j];
+                    obs[n++] = o;
+                }
+                if ((pass == 0 && with_ap && f > 0) || (pass == 1 && f == 0)) {
+                    o.protocol = PST_KNEE_PROTOCOL_AP;
+                    o.load = (pst_real)(10 * (j - 5));
+                    o.response = lx.ap_mm[f][j];
+                    obs[n++] = o;
+                }
+            }
+    }
+    return n;
+}
+
+static void test_forward_model(void)
+{
+    unsigned n = protocol_rows(nominal, 1), i, bad = 99;
+    double worst = 0;
+    CHECK(n == 66);
+    CHECK_RC(pst_knee_calib_simulate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &work, resp,
+                                     &bad), PST_OK);
+    for (i = 0; i < n; i++)
+        if (fabs((double)(resp[i] - obs[i].response)) > worst) worst = fabs((double)(resp[i] - obs[i].response));
+    CHECK_NEAR(worst, 0, TOL_RESP); /* the same solves as the laxity protocol, in the same order */
+    /* rows in any order give the same responses */
+    {
+        pst_knee_observation o = obs[0];
+        pst_real first = resp[0];
+        obs[0] = obs[n - 1];
+        obs[n - 1] = o;
+        CHECK_RC(pst_knee_calib_simulate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &work,
+                                         resp, &bad), PST_OK);
+        CHECK_NEAR(resp[n - 1], first, TOL_RESP);
+    }
+}
+
+static void print_fit(const char *what)
+{
+    int s;
+    printf("%s: rmse %.4g -> %.4g deg, %.4g -> %.4g mm, %.4g -> %.4g mm\n", what,
+           (double)fit.step[0].start_rmse, (double)fit.step[0].rmse, (double)fit.step[1].start_rmse,
+           (double)fit.step[1].rmse, (double)fit.step[2].start_rmse, (double)fit.step[2].rmse);
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+        if (fit.fitted[s])
+            printf("  structure %d (step %d): ln k %+.4f +- %.4f%s%s, shift %+.4f +- %.4f%s%s\n", s, fit.fitted[s],
+                   (double)fit.log_stiffness[s], (double)fit.se_log_stiffness[s], fit.determined[s][0] ? "" : " undetermined",
+                   fit.at_bound[s][0] ? " at bound" : "", (double)fit.prestrain[s], (double)fit.se_prestrain[s],
+                   fit.determined[s][1] ? "" : " undetermined", fit.at_bound[s][1] ? " at bound" : "");
+}
+
+static const double true_shift[PST_KNEE_STRUCTURES] = {0, 0, 0, 0, -0.04, 0, 0.04, 0, -0.04, 0};
+
+static void make_truth(void)
+{
+    int s;
+    memcpy(truth, nominal, sizeof truth);
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+        if (true_shift[s] != 0) edit(truth, PST_KNEE_ANCHOR_BUNDLES, s, 1.0, true_shift[s]);
+}
+
+/* Nearly noise-free rows: the laxity is matched, the well-seen change found. */
+static void test_recovery(void)
+{
+    unsigned n, bad = 0, i;
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0}; /* a weak prior */
+    pst_knee_bundle cal[PST_KNEE_ANCHOR_BUNDLES];
+    double worst = 0;
+    make_truth();
+    n = protocol_rows(truth, 1);
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit,
+                                &bad), PST_OK);
+    print_fit("knee calibrate, 3 hidden pre-strain shifts");
+    CHECK(fit.step[0].n_obs == 33 && fit.step[1].n_obs == 11 && fit.step[2].n_obs == 22);
+    CHECK(fit.step[0].noise_source == PST_KNEE_NOISE_GIVEN);
+    CHECK(fit.fitted[PST_KNEE_LCL] == 1 && fit.fitted[PST_KNEE_PCAP] == 2 && fit.fitted[PST_KNEE_PCL_PM] == 3);
+    CHECK(fit.fitted[PST_KNEE_ALS] == 0 && fit.fitted[PST_KNEE_OTHER] == 0); /* no ALS in the anchor */
+    /* the laxity is matched far inside any measurement noise */
+    CHECK(fit.step[0].rmse < TOL_FIT && fit.step[1].rmse < TOL_FIT && fit.step[2].rmse < TOL_FIT);
+    CHECK(fit.step[2].rmse < 0.1 * fit.step[2].start_rmse || fit.step[2].start_rmse < TOL_FIT);
+    /* the PCL change is what step 3's rows see best */
+    CHECK(fit.determined[PST_KNEE_PCL_AL][1]);
+    CHECK_NEAR(fit.prestrain[PST_KNEE_PCL_AL], 0.04, 0.005);
+    /* the fitted responses are the calibrated knee's */
+    CHECK_RC(pst_knee_calib_apply(nominal, PST_KNEE_ANCHOR_BUNDLES, &fit, cal), PST_OK);
+    CHECK_RC(pst_knee_calib_simulate(cal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &work, resp, &bad),
+             PST_OK);
+    for (i = 0; i < n; i++)
+        if (fabs((double)(resp[i] - fit.fitted_response[i])) > worst)
+            worst = fabs((double)(resp[i] - fit.fitted_response[i]));
+    CHECK_NEAR(worst, 0, TOL_RESP);
+}
+
+/* Seeded noise at a clinical level: every determined parameter's interval
+ * holds the truth, and the noise estimate is near the noise added. */
+static void test_noisy(void)
+{
+    unsigned n, bad = 0, i, seed = 12345u;
+    int s, k, covered = 0, determined = 0;
+    const double sd_vv = 0.3, sd_ap = 0.5;
+    pst_knee_calib_options opt = {0, 0, 0};
+    make_truth();
+    n = protocol_rows(truth, 1);
+    for (i = 0; i < n; i++) { /* Box-Muller on a fixed LCG: reproducible */
+        double u1, u2, z;
+        seed = seed * 1103515245u + 12345u;
+        u1 = ((seed >> 8) + 0.5) / 16777216.0;
+        seed = seed * 1103515245u + 12345u;
+        u2 = ((seed >> 8) + 0.5) / 16777216.0;
+        z = sqrt(-2 * log(u1)) * cos(6.283185307179586 * u2);
+        obs[i].response += (pst_real)(z * (obs[i].protocol == PST_KNEE_PROTOCOL_VV ? sd_vv : sd_ap));
+    }
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit,
+                                &bad), PST_OK);
+    print_fit("knee calibrate, the same with noise 0.3 deg / 0.5 mm");
+    CHECK(fit.step[0].noise_source == PST_KNEE_NOISE_ESTIMATED);
+    CHECK(fit.step[0].noise > 0.5 * sd_vv && fit.step[0].noise < 1.6 * sd_vv);
+    CHECK(fit.step[2].noise > 0.5 * sd_ap && fit.step[2].noise < 1.6 * sd_ap);
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+        for (k = 0; k < 2; k++) {
+            double est = k ? (double)fit.prestrain[s] : (double)fit.log_stiffness[s];
+            double se = k ? (double)fit.se_prestrain[s] : (double)fit.se_log_stiffness[s];
+            double t = k ? true_shift[s] : 0.0;
+            if (!fit.fitted[s] || !fit.determined[s][k]) continue;
+            determined++;
+            covered += fabs(est - t) <= 3 * se;
+        }
+    printf("  determined %d, truth inside 3 SE: %d\n", determined, covered);
+    CHECK(determined >= 1 && covered == determined);
+    /* fewer parameters are determined than with nearly noise-free rows */
+    CHECK(!fit.determined[PST_KNEE_POL][1] && !fit.determined[PST_KNEE_MCL_SUPERFICIAL][0]);
+}
+
+/* VV rows alone: the capsule and the PCL are not fitted, and say so. */
+static void test_protocol_sees(void)
+{
+    unsigned n = protocol_rows(nominal, 0), bad = 0;
+    CHECK(n == 33);
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, NULL, &work, &fit, &bad),
+             PST_OK);
+    CHECK(fit.fitted[PST_KNEE_MCL_DEEP] == 1 && fit.fitted[PST_KNEE_PCAP] == 0 && fit.fitted[PST_KNEE_PCL_AL] == 0);
+    CHECK(fit.step[1].n_obs == 0 && fit.step[2].n_obs == 0 && fit.se_prestrain[PST_KNEE_PCAP] == 0);
+    CHECK_NEAR(fit.step[0].rmse, 0, TOL_RESP * 10); /* the nominal knee's own rows */
+}
+
+static void test_bad_input(void)
+{
+    static pst_knee_calib_result sentinel;
+    pst_knee_calib_options opt = {0, 0, 0};
+    unsigned n = protocol_rows(nominal, 1), bad = 999;
+    pst_knee_observation keep;
+    memset(&sentinel, 0xA5, sizeof sentinel);
+    fit = sentinel;
+#define CALL(o, nn) pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, nn, o, &work, &fit, &bad)
+    CHECK_RC(CALL(&opt, 0), PST_E_ARG);
+    CHECK_RC(CALL(&opt, PST_KNEE_CALIB_MAX_OBS + 1), PST_E_ARG);
+    CHECK_RC(pst_knee_calibrate(NULL, 1, &knee.implant, 1, obs, n, &opt, &work, &fit, &bad), PST_E_NULL);
+    CHECK_RC(pst_knee_calibrate(nominal, 0, &knee.implant, 1, obs, n, &opt, &work, &fit, &bad), PST_E_ARG);
+    keep = obs[7];
+    obs[7].response = (pst_real)NAN;
+    CHECK_RC(CALL(&opt, n), PST_E_NONFINITE);
+    CHECK(bad == 7);
+    obs[7] = keep;
+    obs[9].flexion_deg = PST_R(130.0);
+    CHECK_RC(CALL(&opt, n), PST_E_RANGE);
+    CHECK(bad == 9);
+    obs[9] = keep;
+    obs[9].flexion_deg = obs[9].flexion_deg; /* restore the row fully */
+    obs[9] = obs[9];
+    obs[3].protocol = 2;
+    CHECK_RC(CALL(&opt, n), PST_E_ARG);
+    obs[3].protocol = PST_KNEE_PROTOCOL_VV;
+    obs[3].pcl_resected = 2;
+    CHECK_RC(CALL(&opt, n), PST_E_ARG);
+    obs[3].pcl_resected = 0;
+    obs[4].load = PST_R(10.5); /* beyond the VV torque range */
+    CHECK_RC(CALL(&opt, n), PST_E_RANGE);
+    obs[4].load = PST_R(-1.0);
+    opt.noise_vv_deg = PST_R(1e-9);
+    CHECK_RC(CALL(&opt, n), PST_E_RANGE);
+    CHECK(bad == n);
+    opt.noise_vv_deg = (pst_real)INFINITY;
+    CHECK_RC(CALL(&opt, n), PST_E_NONFINITE);
+    opt.noise_vv_deg = 0;
+    opt.steps = 8;
+    CHECK_RC(CALL(&opt, n), PST_E_ARG);
+#undef CALL
+    CHECK(memcmp(&fit, &sentinel, sizeof fit) == 0); /* untouched on every error */
+}
+
+int main(void)
+{
+    load_anchor();
+    test_forward_model();
+    test_recovery();
+    test_noisy();
+    test_protocol_sees();
+    test_bad_input();
+    printf("sizeof pst_knee_calib_work %u B, pst_knee_calib_result %u B\n", (unsigned)sizeof work,
+           (unsigned)sizeof fit);
+    return check_report("test_knee_calibrate");
+}
