@@ -92,12 +92,12 @@ static int cost_at(pst_knee_calib_work *w, int side, const pst_knee_observation 
 static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np)
 {
     pst_real c;
-    int j, rc, dir;
+    int j, dir;
     for (j = 0; j < np; j++) { /* bound: NP */
         unsigned i, k = 0;
         pst_real h = FD_STEP * w->scale[j];
+        int rc = PST_E_UNREACHED;
         for (i = 0; i < (unsigned)np; i++) w->xt[i] = w->x[i];
-        rc = PST_E_UNREACHED;
         for (dir = 0; dir < 2 && rc != PST_OK; dir++) { /* inward first, then the other way */
             pst_real hs = (w->x[j] + h > w->hi[j]) != (dir == 1) ? -h : h;
             w->xt[j] = w->x[j] + hs;
@@ -145,12 +145,12 @@ static int fit(pst_knee_calib_work *w, int side, const pst_knee_observation *obs
                unsigned rows, pst_knee_calib_step *st, pst_real *cost)
 {
     pst_lm s;
-    int req, k, rc, ok;
+    int req, k, rc;
     lm_setup(w, np, rows, &s);
     req = pst_lm_start(&s, *cost);
     for (k = 0; req != PST_LM_DONE && k < LM_REQUESTS; k++) { /* bound: LM_REQUESTS */
         pst_real c = PST_R(0.0);
-        ok = 0;
+        int ok = 0;
         if (req == PST_LM_JACOBIAN) {
             if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
         } else if (req == PST_LM_TRIAL) {
@@ -339,12 +339,11 @@ int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles, con
                          pst_knee_bundle *out)
 {
     unsigned i;
-    int rc;
     if (bundles == NULL || fit == NULL || out == NULL) return PST_E_NULL;
     if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
     for (i = 0; i < n_bundles; i++) { /* check all before writing: out may alias bundles */
         pst_knee_bundle nb;
-        int s = bundles[i].structure;
+        int s = bundles[i].structure, rc;
         if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
         if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
         rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), fit->log_stiffness[s],
