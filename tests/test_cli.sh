@@ -915,6 +915,34 @@ run_ok "knee laxity --format json" knee laxity --format json
 check "knee laxity JSON: 77 metrics, none failed" json_check "$T/out" 'len(d["metrics"]) == 77 and d["failed"] == 0'
 expect_fail 2 "knee: no subcommand" "expected a subcommand" knee
 expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
+run_ok "knee calibrate on pst knee laxity output" knee calibrate --measured "$T/knee.csv" --format json
+check "knee calibrate: the anchor's own laxity fits at the nominal, PCAP not fitted (no resected rows)" json_check "$T/out" \
+    'd["rows"] == 77 and d["steps"][0]["rows"] == 44 and d["steps"][1]["rows"] == 0 and d["steps"][2]["rows"] == 33 and d["steps"][0]["rmse"] < 0.01 and "PCAP" not in [s["name"] for s in d["structures"]] and all(abs(s["prestrain_shift"]) < 0.01 for s in d["structures"])'
+{ printf '# pst-knee-measured v1\n# side=left\n# noise_vv_deg=0.4\n# noise_ap_mm=0.8\ntest,flexion_deg,load,response,pcl\n'
+  "$PST" knee laxity --side left | awk -F, 'NR > 1 && $1 == "vv" { print $1","$2","$3","$4",intact" }'
+  "$PST" knee laxity --side left | awk -F, 'NR > 1 && $1 == "ap" && $2 == 0 { print $1","$2","$3","$4 - 0.5",resected" }'; } >"$T/kneem.csv"
+run_ok "knee calibrate a pst-knee-measured file (left knee, given noise, resected rows)" knee calibrate --measured - <"$T/kneem.csv"
+check "knee calibrate text: steps, given noise, PCAP fitted in step 2, PCL not fitted" sh -c \
+    'grep -q "^step 1 (collaterals.*noise 0.400 deg (given)" "$1" && grep -q "^PCAP  *2 " "$1" && grep -q "^not fitted: PCL-AL (no rows for its step)" "$1"' sh "$T/out"
+printf 'test,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/k1.csv"
+expect_fail 2 "knee calibrate: --measured required" "--measured FILE is required" knee calibrate
+printf 'test,flexion_deg,load,response,pcl\nxx,0,5,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: bad test" "test: must be vv or ap" knee calibrate --measured "$T/kb.csv"
+printf 'test,flexion_deg,load,response,pcl\nvv,0,5,1,torn\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: bad pcl" "pcl: must be intact or resected" knee calibrate --measured "$T/kb.csv"
+printf 'test,flexion_deg,load,response,pcl\nvv,130,5,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: flexion out of range" "flexion_deg" knee calibrate --measured "$T/kb.csv"
+printf 'test,flexion_deg,load,response,pcl\nap,0,500,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: AP load out of range" "load" knee calibrate --measured "$T/kb.csv"
+printf '# noise=1\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: unknown header key" "unknown header key" knee calibrate --measured "$T/kb.csv"
+printf '# side=left\n# side=right\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: duplicate key" "given twice" knee calibrate --measured "$T/kb.csv"
+printf 'test,flexion_deg,load,response,pcl\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: no rows" "no measurements" knee calibrate --measured "$T/kb.csv"
+printf '# pst-measured v1\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee calibrate: a hip file's tag" "pst-measured" knee calibrate --measured "$T/kb.csv"
+expect_fail 2 "knee calibrate: bad format" "--format" knee calibrate --measured "$T/k1.csv" --format csv
 # ================================================= readers (inputs) ====
 # Every reader: bounded line and file size, read errors are errors, "-" is
 # standard input, BOM and CRLF alike, the format tag checked, nothing set is an

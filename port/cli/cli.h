@@ -77,6 +77,19 @@ int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char 
 int cli_parse_options(const char *cmd, int argc, char **argv, const char *const *names, int count,
                       unsigned allowed, const char **v, void (*usage)(FILE *));
 
+/* s as a JSON string literal, quotes included. */
+void cli_json_string(FILE *out, const char *s);
+
+/* A number field of a data file: finite, inside [lo, hi] (lo open when
+ * lo_open); 0 with *out set, or -1 after "NAME:LINE: FIELD: ...". text is
+ * trimmed in place. */
+int cli_number_field(const char *name, unsigned long line, const char *field, char *text, double lo,
+                     double hi, int lo_open, double *out);
+
+/* Split s at commas into at most max fields (s is cut in place); returns the
+ * count, max + 1 when there are more. */
+int cli_split(char *s, char **f, int max);
+
 /* Line reader shared by every file reader of the CLI (params, implant,
  * measured data, laxity):
  *   - at most CLI_LINE_MAX bytes per line (without its line end) and

@@ -262,3 +262,55 @@ void cli_close_input(FILE *in)
 {
     if (in != NULL && in != stdin) fclose(in);
 }
+
+/* A number field: finite, inside [lo, hi] (lo open when lo_open). */
+int cli_number_field(const char *name, unsigned long line, const char *field, char *text,
+                        double lo, double hi, int lo_open, double *out)
+{
+    double v;
+    int rc;
+    text = cli_trim(text);
+    if (*text == '\0') {
+        cli_error("%s:%lu: %s: missing value", name, line, field);
+        return -1;
+    }
+    rc = cli_parse_double(text, &v);
+    if (rc != CLI_NUM_OK) {
+        cli_error("%s:%lu: %s: \"%.*s%s\" is not a %s", name, line, field, CLI_CLIP(text),
+                  rc == CLI_NUM_NONFINITE ? "finite number" : "number");
+        return -1;
+    }
+    if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+        cli_error("%s:%lu: %s = %.*s%s is outside %c%g, %g]", name, line, field, CLI_CLIP(text),
+                  lo_open ? '(' : '[', lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* Split s at commas into at most max fields; returns the count (max + 1 when more). */
+int cli_split(char *s, char **f, int max)
+{
+    int n = 0;
+    for (;;) {
+        char *c = strchr(s, ',');
+        if (n == max) return max + 1;
+        f[n++] = s;
+        if (c == NULL) return n;
+        *c = '\0';
+        s = c + 1;
+    }
+}
+
+void cli_json_string(FILE *out, const char *s)
+{
+    fputc('"', out);
+    for (; *s != '\0'; s++) { /* bound: the string's length */
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') fprintf(out, "\\%c", c);
+        else if (c < 0x20) fprintf(out, "\\u%04x", c);
+        else fputc(c, out);
+    }
+    fputc('"', out);
+}

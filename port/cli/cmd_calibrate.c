@@ -112,14 +112,9 @@ static void print_json(FILE *out, const char *path, const pst_calibrate_result *
 {
     char buf[OUT_REAL_CHARS];
     int j, k, first;
-    fprintf(out, "{\"measured\":\"");
-    for (; *path != '\0'; path++) { /* JSON string escape of the file name */
-        unsigned char c = (unsigned char)*path;
-        if (c == '"' || c == '\\') fprintf(out, "\\%c", c);
-        else if (c < 0x20) fprintf(out, "\\u%04x", c);
-        else fputc(c, out);
-    }
-    fprintf(out, "\",\"n_measurements\":%d,\"n_params\":%d,\"params\":{", r->n_obs, r->n_params);
+    fprintf(out, "{\"measured\":");
+    cli_json_string(out, path);
+    fprintf(out, ",\"n_measurements\":%d,\"n_params\":%d,\"params\":{", r->n_obs, r->n_params);
     for (j = 0; j < PST_CALIB_PARAMS; j++) {
         out_shortest(buf, (pst_real)param_of(&r->params, j));
         fprintf(out, "%s\"%s\":%s", j ? "," : "", key_of(j), buf);

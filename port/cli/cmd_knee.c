@@ -22,6 +22,7 @@ void knee_usage(FILE *out)
             "              N*m, value deg varus +; test ap: load N, value mm anterior +;\n"
             "              status ok|unreached: the last iterate when unreached)\n",
             (double)PST_KNEE_LAXITY_COMPRESSION);
+    knee_calibrate_usage(out);
 }
 
 static void usage_stdout(FILE *out) { knee_usage(out); }
@@ -87,10 +88,11 @@ static int knee_laxity(int argc, char **argv)
 int cmd_knee(int argc, char **argv)
 {
     if (argc >= 1 && strcmp(argv[0], "laxity") == 0) return knee_laxity(argc - 1, argv + 1);
+    if (argc >= 1 && strcmp(argv[0], "calibrate") == 0) return knee_calibrate(argc - 1, argv + 1);
     if (argc >= 1 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
         knee_usage(stdout);
         return CLI_EXIT_OK;
     }
-    cli_error("knee: expected a subcommand: laxity (pst knee --help)");
+    cli_error("knee: expected a subcommand: laxity or calibrate (pst knee --help)");
     return CLI_EXIT_USAGE;
 }

@@ -7,4 +7,8 @@
 int cmd_knee(int argc, char **argv);
 void knee_usage(FILE *out);
 
+/* `pst knee calibrate` (cmd_knee_calibrate.c). */
+int knee_calibrate(int argc, char **argv);
+void knee_calibrate_usage(FILE *out);
+
 #endif /* PST_CLI_CMD_KNEE_H */

@@ -13,46 +13,6 @@
 
 #define HEADER "dof,flexion_deg,torque_Nm,angle_deg"
 
-/* A number field: finite, inside [lo, hi] (lo open when lo_open). */
-static int number_field(const char *name, unsigned long line, const char *field, char *text,
-                        double lo, double hi, int lo_open, double *out)
-{
-    double v;
-    int rc;
-    text = cli_trim(text);
-    if (*text == '\0') {
-        cli_error("%s:%lu: %s: missing value", name, line, field);
-        return -1;
-    }
-    rc = cli_parse_double(text, &v);
-    if (rc != CLI_NUM_OK) {
-        cli_error("%s:%lu: %s: \"%.*s%s\" is not a %s", name, line, field, CLI_CLIP(text),
-                  rc == CLI_NUM_NONFINITE ? "finite number" : "number");
-        return -1;
-    }
-    if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
-        cli_error("%s:%lu: %s = %.*s%s is outside %c%g, %g]", name, line, field, CLI_CLIP(text),
-                  lo_open ? '(' : '[', lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
-/* Split s at commas into at most max fields; returns the count (max + 1 when more). */
-static int split(char *s, char **f, int max)
-{
-    int n = 0;
-    for (;;) {
-        char *c = strchr(s, ',');
-        if (n == max) return max + 1;
-        f[n++] = s;
-        if (c == NULL) return n;
-        *c = '\0';
-        s = c + 1;
-    }
-}
-
 /* "# key=value": 1 when it is a header key line (parsed into *d), 0 for a
  * comment, -1 on error. */
 static int key_line(char *text, const char *name, unsigned long line, int after_header,
@@ -91,7 +51,7 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
     seen[k] = line;
     if (k == 0) {
         char *f[MSR_PCS + 1];
-        int n = split(value, f, MSR_PCS), i;
+        int n = cli_split(value, f, MSR_PCS), i;
         if (n != MSR_PCS) {
             cli_error("%s:%lu: pcs: expected 4 comma-separated scores pc1,pc2,pc3,pc4", name, line);
             return -1;
@@ -99,7 +59,7 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
         for (i = 0; i < MSR_PCS; i++) {
             char field[16];
             snprintf(field, sizeof field, "pc%d", i + 1);
-            if (number_field(name, line, field, f[i], -MSR_PC_LIMIT, MSR_PC_LIMIT, 0, &d->pcs[i]) != 0)
+            if (cli_number_field(name, line, field, f[i], -MSR_PC_LIMIT, MSR_PC_LIMIT, 0, &d->pcs[i]) != 0)
                 return -1;
         }
         d->has_pcs = 1;
@@ -113,12 +73,12 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
         d->side = (int)side;
         d->has_side = 1;
     } else if (k == 2) {
-        if (number_field(name, line, "head_diameter_mm", value, (double)PST_WRAP_DIAMETER_MIN,
+        if (cli_number_field(name, line, "head_diameter_mm", value, (double)PST_WRAP_DIAMETER_MIN,
                          (double)PST_WRAP_DIAMETER_MAX, 0, &d->head_diameter_mm) != 0)
             return -1;
         d->has_head = 1;
     } else {
-        if (number_field(name, line, "noise_deg", value, (double)PST_CALIB_NOISE_MIN_DEG,
+        if (cli_number_field(name, line, "noise_deg", value, (double)PST_CALIB_NOISE_MIN_DEG,
                          MSR_NOISE_MAX_DEG, 0, &d->noise_deg) != 0)
             return -1;
         d->has_noise = 1;
@@ -131,7 +91,7 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
 static int data_row(char *text, const char *name, unsigned long line, int ncol, msr_data *d)
 {
     char *f[6];
-    int n = split(text, f, ncol), ok = 1;
+    int n = cli_split(text, f, ncol), ok = 1;
     pst_dof dof;
     msr_row *r, tmp;
     if (n != ncol) {
@@ -161,13 +121,13 @@ static int data_row(char *text, const char *name, unsigned long line, int ncol, 
         return -1;
     }
     r->dof = (int)dof;
-    if (number_field(name, line, "flexion_deg", f[1], (double)PST_FLEXION_MIN_DEG,
+    if (cli_number_field(name, line, "flexion_deg", f[1], (double)PST_FLEXION_MIN_DEG,
                      (double)PST_FLEXION_MAX_DEG, 0, &r->flexion_deg) != 0 ||
-        number_field(name, line, "torque_Nm", f[2], 0.0, (double)PST_TORQUE_MAX_NM, 1,
+        cli_number_field(name, line, "torque_Nm", f[2], 0.0, (double)PST_TORQUE_MAX_NM, 1,
                      &r->torque_Nm) != 0)
         return -1;
     /* the angle: inside what the laxity solver can return (an unreached row's is not read) */
-    if (ok && number_field(name, line, "angle_deg", f[3], (double)CLI_LAXITY_MIN_DEG,
+    if (ok && cli_number_field(name, line, "angle_deg", f[3], (double)CLI_LAXITY_MIN_DEG,
                            (double)PST_LAXITY_MAX_DEG, 0, &r->angle_deg) != 0) {
         cli_error("%s:%lu: angle_deg: the model's laxity lies in [%d, %d] deg; a value outside "
                   "is a unit or sign mistake or a joint the model cannot represent",
@@ -198,7 +158,7 @@ static int header_columns(const char *line)
     static const char *const cols[5] = {"dof", "flexion_deg", "torque_Nm", "angle_deg", "status"};
     if (strlen(line) >= sizeof copy) return 0;
     strcpy(copy, line);
-    nf = split(copy, f, 5);
+    nf = cli_split(copy, f, 5);
     if (nf != 4 && nf != 5) return 0;
     for (k = 0; k < nf; k++)
         if (strcmp(cli_trim(f[k]), cols[k]) != 0) return 0;

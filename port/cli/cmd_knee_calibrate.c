@@ -1,0 +1,150 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
+/* cmd_knee_calibrate.c - `pst knee calibrate`: the anchor knee's ligaments
+ * fitted to a measured knee-laxity file (pst_knee_calibrate.h), with standard
+ * errors and what the protocol cannot see. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cmd_knee.h"
+#include "knee_measured.h"
+#include "pst.h"
+
+static kmsr_data measured;
+static pst_knee knee;
+static pst_knee_bundle bundles[PST_KNEE_ANCHOR_BUNDLES];
+static pst_knee_calib_work work;
+static pst_knee_calib_result fit;
+
+static const char *const structure_name[PST_KNEE_STRUCTURES] = {
+    "ALS", "LCL", "PFL", "MCL-superficial", "MCL-deep", "POL", "PCL-AL", "PCL-PM", "PCAP", "other"};
+static const char *const step_what[PST_KNEE_CALIB_STEPS] = {
+    "collaterals and corners on the VV rows", "posterior capsule on the PCL-resected AP rows",
+    "PCL bundles on the PCL-intact AP rows"};
+
+void knee_calibrate_usage(FILE *out)
+{
+    fputs("  knee calibrate --measured FILE [--format text|json]: fit the anchor knee's\n"
+          "              ligaments (stiffness multiplier and pre-strain shift per structure)\n"
+          "              to measured laxity in Chapter 6's three steps: collaterals on VV,\n"
+          "              posterior capsule on PCL-resected AP, PCL on PCL-intact AP rows.\n"
+          "              FILE: pst-knee-measured v1 (# side= / # noise_vv_deg= /\n"
+          "              # noise_ap_mm= header lines, then test,flexion_deg,load,response,pcl\n"
+          "              rows), or pst knee laxity output; - is stdin. Reports each fit with\n"
+          "              standard errors, the parameters the rows do not determine and those\n"
+          "              on a bound of the box.\n", out);
+}
+
+static const char *noise_name(int source)
+{
+    static const char *const n[4] = {"given", "estimated", "floored", "assumed"};
+    return source >= 0 && source < 4 ? n[source] : "?";
+}
+
+static void print_text(FILE *out, const char *path)
+{
+    int k, s;
+    fprintf(out, "knee calibrate: %s, %u rows (%s knee, anchor geometry and implant)\n", path, measured.n,
+            measured.side == (int)PST_SIDE_LEFT ? "left" : "right");
+    for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) {
+        const pst_knee_calib_step *st = &fit.step[k];
+        const char *u = k == 0 ? "deg" : "mm";
+        if (st->n_obs == 0) {
+            fprintf(out, "step %d (%s): no rows: its structures stay nominal\n", k + 1, step_what[k]);
+            continue;
+        }
+        fprintf(out, "step %d (%s): %d rows, %d parameters, rmse %.3f -> %.3f %s, noise %.3f %s (%s)%s\n",
+                k + 1, step_what[k], st->n_obs, st->n_params, (double)st->start_rmse, (double)st->rmse, u,
+                (double)st->noise, u, noise_name(st->noise_source), st->converged ? "" : ", NOT converged");
+    }
+    fprintf(out, "\nstructure          step  stiffness x (95%% range)      pre-strain shift (+- 1.96 SE)\n");
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++) {
+        double lk = (double)fit.log_stiffness[s], se = (double)fit.se_log_stiffness[s];
+        if (!fit.fitted[s]) continue;
+        fprintf(out, "%-18s %4d  %5.2f (%4.2f..%5.2f)%-14s %+7.4f +- %.4f%s\n", structure_name[s], fit.fitted[s],
+                exp(lk), exp(lk - 1.96 * se), exp(lk + 1.96 * se),
+                fit.at_bound[s][0] ? " AT BOUND" : fit.determined[s][0] ? "" : " undetermined",
+                (double)fit.prestrain[s], 1.96 * (double)fit.se_prestrain[s],
+                fit.at_bound[s][1] ? " AT BOUND" : fit.determined[s][1] ? "" : " undetermined");
+    }
+    fputs("\nundetermined: the rows pin it no better than its prior (stiffness x/ 1.65, shift +- 0.05);\n"
+          "such structures can trade against each other while the laxity still matches.\n", out);
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+        if (!fit.fitted[s] && s != PST_KNEE_OTHER)
+            fprintf(out, "not fitted: %s (%s)\n", structure_name[s],
+                    s == PST_KNEE_ALS ? "no bundles in the knee" : "no rows for its step");
+    if (measured.unreached > 0)
+        fprintf(out, "skipped: %u unreached rows of the laxity file\n", measured.unreached);
+}
+
+static void print_json(FILE *out, const char *path)
+{
+    int k, s, first = 1;
+    fputs("{\"measured\":", out);
+    cli_json_string(out, path);
+    fprintf(out, ",\"rows\":%u,\"side\":\"%s\",\"steps\":[", measured.n,
+            measured.side == (int)PST_SIDE_LEFT ? "left" : "right");
+    for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) {
+        const pst_knee_calib_step *st = &fit.step[k];
+        fprintf(out, "%s{\"step\":%d,\"rows\":%d,\"params\":%d,\"start_rmse\":%.6g,\"rmse\":%.6g,"
+                     "\"noise\":%.6g,\"noise_source\":\"%s\",\"iterations\":%d,\"converged\":%s}",
+                k ? "," : "", k + 1, st->n_obs, st->n_params, (double)st->start_rmse, (double)st->rmse,
+                (double)st->noise, noise_name(st->noise_source), st->iterations, st->converged ? "true" : "false");
+    }
+    fputs("],\"structures\":[", out);
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++) {
+        if (!fit.fitted[s]) continue;
+        fprintf(out, "%s{\"name\":\"%s\",\"step\":%d,\"log_stiffness\":%.6g,\"log_stiffness_se\":%.6g,"
+                     "\"prestrain_shift\":%.6g,\"prestrain_shift_se\":%.6g,\"determined\":[%s,%s],"
+                     "\"at_bound\":[%s,%s]}",
+                first ? "" : ",", structure_name[s], fit.fitted[s], (double)fit.log_stiffness[s],
+                (double)fit.se_log_stiffness[s], (double)fit.prestrain[s], (double)fit.se_prestrain[s],
+                fit.determined[s][0] ? "true" : "false", fit.determined[s][1] ? "true" : "false",
+                fit.at_bound[s][0] ? "true" : "false", fit.at_bound[s][1] ? "true" : "false");
+        first = 0;
+    }
+    fprintf(out, "],\"skipped_unreached\":%u}\n", measured.unreached);
+}
+
+int knee_calibrate(int argc, char **argv)
+{
+    static const char *const names[] = {"measured", "format"};
+    const char *v[2];
+    pst_knee_calib_options opt;
+    unsigned i, bad = 0;
+    int json = 0, rc = cli_parse_options("knee calibrate", argc, argv, names, 2, 3u, v, knee_calibrate_usage);
+    if (rc >= 0) return rc;
+    if (v[0] == NULL) {
+        cli_error("knee calibrate: --measured FILE is required");
+        return CLI_EXIT_USAGE;
+    }
+    if (cli_parse_text_json("knee calibrate", v[1], &json) != 0) return CLI_EXIT_USAGE;
+    if (kmsr_read_file(v[0], &measured) != 0) return CLI_EXIT_DATA;
+    if ((rc = pst_knee_anchor(&knee)) == PST_OK && measured.side == (int)PST_SIDE_LEFT) rc = pst_knee_mirror(&knee);
+    for (i = 0; rc == PST_OK && i < PST_KNEE_ANCHOR_BUNDLES; i++) rc = pst_knee_anchor_bundle(i, &bundles[i]);
+    if (rc == PST_OK && measured.side == (int)PST_SIDE_LEFT)
+        for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) { /* the mirror image, as pst_knee_mirror */
+            bundles[i].femur[2] = -bundles[i].femur[2];
+            bundles[i].tibia[2] = -bundles[i].tibia[2];
+        }
+    if (rc != PST_OK) {
+        cli_error("knee calibrate: the anchor knee: %s", pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    memset(&opt, 0, sizeof opt);
+    opt.noise_vv_deg = (pst_real)measured.noise_vv_deg;
+    opt.noise_ap_mm = (pst_real)measured.noise_ap_mm;
+    rc = pst_knee_calibrate(bundles, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, knee.side, measured.row, measured.n,
+                            &opt, &work, &fit, &bad);
+    if (rc != PST_OK) {
+        if (bad < measured.n)
+            cli_error("%s:%lu: knee calibrate: %s", v[0], measured.line[bad], pst_strerror(rc));
+        else
+            cli_error("%s: knee calibrate: %s", v[0], pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    if (json) print_json(stdout, v[0]);
+    else print_text(stdout, v[0]);
+    return CLI_EXIT_OK;
+}
