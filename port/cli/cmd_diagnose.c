@@ -624,7 +624,7 @@ static int diag_option(int argc, char **argv, int *k, const char *name, const ch
 static int diag_parse(int argc, char **argv, diag_args *o)
 {
     static const char *const names[3] = {"format", "noise", "svg"};
-    int k, j, got = 0;
+    int k, j;
     memset(o, 0, sizeof *o);
     for (k = 0; k < argc; k++)
         if (strcmp(argv[k], "--help") == 0 || strcmp(argv[k], "-h") == 0) {
@@ -633,10 +633,11 @@ static int diag_parse(int argc, char **argv, diag_args *o)
         }
     for (k = 0; k < argc; k++) {
         const char **dst[3];
+        int got = 0;
         dst[0] = &o->format;
         dst[1] = &o->noise;
         dst[2] = &o->svg;
-        for (j = 0, got = 0; j < 3 && got == 0; j++) got = diag_option(argc, argv, &k, names[j], dst[j]);
+        for (j = 0; j < 3 && got == 0; j++) got = diag_option(argc, argv, &k, names[j], dst[j]);
         if (got < 0) return -1;
         if (got > 0) continue;
         if (strcmp(argv[k], "-o") == 0) {

@@ -56,13 +56,13 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
 static int header_kind(const char *line)
 {
     char copy[64], *f[6];
-    int n, k, kind;
+    int k, kind;
     static const char *const cols[2][5] = {{"test", "flexion_deg", "load", "response", "pcl"},
                                            {"test", "flexion_deg", "load", "value", "status"}};
     if (strlen(line) >= sizeof copy) return 0;
     for (kind = 0; kind < 2; kind++) {
         strcpy(copy, line);
-        if ((n = cli_split(copy, f, 5)) != 5) return 0;
+        if (cli_split(copy, f, 5) != 5) return 0;
         for (k = 0; k < 5 && strcmp(cli_trim(f[k]), cols[kind][k]) == 0; k++) {}
         if (k == 5) return kind + 1;
     }
