@@ -139,7 +139,27 @@ typedef struct pst_knee_calib_step {
     pst_real noise;           /* sigma of the step's uncertainty */
 } pst_knee_calib_step;
 
-/* The fit. sizeof (x86-64) = 1952 B double, 1112 B float (tests/test_knee_calibrate.c prints it). */
+/* The next measurement: the curve (protocol, PCL state, flexion; loads 1..5
+ * N*m or 10..50 N each way, the protocol's steps) that most shrinks the
+ * standard error of the least-determined fitted parameter (largest SE / prior
+ * SD, not on a bound) among those some candidate curve informs (shrinks by at
+ * least PST_KNEE_CALIB_NEXT_GAIN), by the linearised update C' = C - C G^T
+ * (s^2 I + G C G^T)^-1 G C of its step's covariance (G the curve's
+ * sensitivities). Candidates: every curve of the step's kind at 0, 30, 60
+ * and 90 degrees. structure = -1 when no parameter is informed; uninformable
+ * counts the fitted parameters no candidate informs.
+ * sizeof = 5 * sizeof(int) + 3 * sizeof(pst_real), padded. */
+#define PST_KNEE_CALIB_NEXT_GAIN PST_R(0.1)
+typedef struct pst_knee_calib_next {
+    int structure;            /* the parameter's structure, -1: none */
+    int parameter;            /* 0 stiffness, 1 pre-strain */
+    int protocol, pcl_resected;
+    int uninformable;
+    pst_real flexion_deg;
+    pst_real se_before, se_after; /* that parameter's SE now, and with the curve added */
+} pst_knee_calib_next;
+
+/* The fit. sizeof (x86-64) = 2000 B double, 1144 B float (tests/test_knee_calibrate.c prints it). */
 typedef struct pst_knee_calib_result {
     pst_real log_stiffness[PST_KNEE_STRUCTURES];
     pst_real prestrain[PST_KNEE_STRUCTURES];
@@ -149,12 +169,13 @@ typedef struct pst_knee_calib_result {
     int determined[PST_KNEE_STRUCTURES][2]; /* [s][0] stiffness, [s][1] pre-strain */
     int at_bound[PST_KNEE_STRUCTURES][2];
     pst_knee_calib_step step[PST_KNEE_CALIB_STEPS];
+    pst_knee_calib_next next;
     int n_obs;
     pst_real fitted_response[PST_KNEE_CALIB_MAX_OBS]; /* the model's response per row at the fit */
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 51352 B double, 26856 B float (tests/test_knee_calibrate.c prints it). */
+ * sizeof (x86-64) = 55096 B double, 28776 B float (tests/test_knee_calibrate.c prints it). */
 #define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
 typedef struct pst_knee_calib_work {
     pst_knee knee;
@@ -177,6 +198,11 @@ typedef struct pst_knee_calib_work {
     pst_real cov[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS], v[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS];
     int structure[PST_KNEE_CALIB_PARAMS / 2]; /* the structures of the step being fitted */
     pst_knee_calib_result staged;       /* the result until it is complete */
+    pst_knee_observation curve[10];     /* a candidate curve of the next measurement */
+    pst_real curve_resp[PST_KNEE_CALIB_PARAMS + 1][10]; /* its responses at x and each x + h e_j */
+    pst_real gc[10 * PST_KNEE_CALIB_PARAMS], sgc[10 * 10]; /* G C and s^2 I + G C G^T */
+    pst_real best_se[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS];      /* per parameter, the best curve's SE */
+    pst_real best_flexion[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS]; /* and its flexion; -1: none helps */
     pst_real logk[PST_KNEE_STRUCTURES], shift[PST_KNEE_STRUCTURES];
 } pst_knee_calib_work;
 

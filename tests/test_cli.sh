@@ -917,13 +917,13 @@ expect_fail 2 "knee: no subcommand" "expected a subcommand" knee
 expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
 run_ok "knee calibrate on pst knee laxity output" knee calibrate --measured "$T/knee.csv" --format json
 check "knee calibrate: the anchor's own laxity fits at the nominal, PCAP not fitted (no resected rows)" json_check "$T/out" \
-    'd["rows"] == 77 and d["steps"][0]["rows"] == 44 and d["steps"][1]["rows"] == 0 and d["steps"][2]["rows"] == 33 and d["steps"][0]["rmse"] < 0.01 and "PCAP" not in [s["name"] for s in d["structures"]] and all(abs(s["prestrain_shift"]) < 0.01 for s in d["structures"])'
+    'd["rows"] == 77 and d["steps"][0]["rows"] == 44 and d["steps"][1]["rows"] == 0 and d["steps"][2]["rows"] == 33 and d["steps"][0]["rmse"] < 0.01 and "PCAP" not in [s["name"] for s in d["structures"]] and all(abs(s["prestrain_shift"]) < 0.01 for s in d["structures"]) and (d["next"] is None or d["next"]["se_after"] <= d["next"]["se_before"])'
 { printf '# pst-knee-measured v1\n# side=left\n# noise_vv_deg=0.4\n# noise_ap_mm=0.8\ntest,flexion_deg,load,response,pcl\n'
   "$PST" knee laxity --side left | awk -F, 'NR > 1 && $1 == "vv" { print $1","$2","$3","$4",intact" }'
   "$PST" knee laxity --side left | awk -F, 'NR > 1 && $1 == "ap" && $2 == 0 { print $1","$2","$3","$4 - 0.5",resected" }'; } >"$T/kneem.csv"
 run_ok "knee calibrate a pst-knee-measured file (left knee, given noise, resected rows)" knee calibrate --measured - <"$T/kneem.csv"
-check "knee calibrate text: steps, given noise, PCAP fitted in step 2, PCL not fitted" sh -c \
-    'grep -q "^step 1 (collaterals.*noise 0.400 deg (given)" "$1" && grep -q "^PCAP  *2 " "$1" && grep -q "^not fitted: PCL-AL (no rows for its step)" "$1"' sh "$T/out"
+check "knee calibrate text: steps, given noise, PCAP fitted in step 2, PCL not fitted, next measurement" sh -c \
+    'grep -q "^step 1 (collaterals.*noise 0.400 deg (given)" "$1" && grep -q "^PCAP  *2 " "$1" && grep -q "^not fitted: PCL-AL (no rows for its step)" "$1" && grep -q "^next measurement: " "$1"' sh "$T/out"
 printf 'test,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/k1.csv"
 expect_fail 2 "knee calibrate: --measured required" "--measured FILE is required" knee calibrate
 printf 'test,flexion_deg,load,response,pcl\nxx,0,5,1,intact\n' >"$T/kb.csv"

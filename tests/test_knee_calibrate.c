@@ -160,6 +160,39 @@ static void test_recovery(void)
     CHECK_NEAR(worst, 0, TOL_RESP);
 }
 
+/* The suggested curve, measured on the truth and added, shrinks that
+ * parameter's standard error in the refit (as the linearised update said). */
+static void next_measurement_refit(unsigned n, const pst_knee_calib_options *opt)
+{
+    pst_knee_calib_next nx = fit.next;
+    unsigned i, bad = 0;
+    int s = nx.structure, k = nx.parameter;
+    double before, after;
+    printf("  next measurement: %s at %g deg%s for structure %d's %s: SE %.4f -> %.4f predicted\n",
+           nx.protocol == PST_KNEE_PROTOCOL_VV ? "VV" : "AP", (double)nx.flexion_deg,
+           nx.pcl_resected ? " (PCL resected)" : "", s, k ? "pre-strain" : "stiffness", (double)nx.se_before,
+           (double)nx.se_after);
+    CHECK(s >= 0 && s < PST_KNEE_STRUCTURES && fit.fitted[s] && !fit.at_bound[s][k]);
+    CHECK(nx.se_after <= nx.se_before);
+    if (s < 0 || n + 10 > PST_KNEE_CALIB_MAX_OBS) return;
+    before = k ? (double)fit.se_prestrain[s] : (double)fit.se_log_stiffness[s];
+    for (i = 0; i < 10; i++) {
+        pst_knee_observation *o = &obs[n + i];
+        o->protocol = nx.protocol;
+        o->pcl_resected = nx.pcl_resected;
+        o->flexion_deg = nx.flexion_deg;
+        o->load = (pst_real)(i < 5 ? (int)i + 1 : 4 - (int)i) * (nx.protocol == PST_KNEE_PROTOCOL_VV ? 1 : 10);
+    }
+    CHECK_RC(pst_knee_calib_simulate(truth, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs + n, 10, &work, resp,
+                                     &bad), PST_OK);
+    for (i = 0; i < 10; i++) obs[n + i].response = resp[i];
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n + 10, opt, &work, &fit,
+                                &bad), PST_OK);
+    after = k ? (double)fit.se_prestrain[s] : (double)fit.se_log_stiffness[s];
+    printf("  refit with it: SE %.4f -> %.4f\n", before, after);
+    CHECK(after < before);
+}
+
 /* Seeded noise at a clinical level: every determined parameter's interval
  * holds the truth, and the noise estimate is near the noise added. */
 static void test_noisy(void)
@@ -196,6 +229,7 @@ static void test_noisy(void)
         }
     printf("  determined %d, truth inside 3 SE: %d\n", determined, covered);
     CHECK(determined >= 1 && covered == determined);
+    next_measurement_refit(n, &opt);
     /* fewer parameters are determined than with nearly noise-free rows */
     CHECK(!fit.determined[PST_KNEE_POL][1] && !fit.determined[PST_KNEE_MCL_SUPERFICIAL][0]);
 }

@@ -33,13 +33,32 @@ void knee_calibrate_usage(FILE *out)
           "              # noise_ap_mm= header lines, then test,flexion_deg,load,response,pcl\n"
           "              rows), or pst knee laxity output; - is stdin. Reports each fit with\n"
           "              standard errors, the parameters the rows do not determine and those\n"
-          "              on a bound of the box.\n", out);
+          "              on a bound of the box, and the next measurement: the protocol curve\n"
+          "              that most informs the least-determined parameter it can inform.\n", out);
 }
 
 static const char *noise_name(int source)
 {
     static const char *const n[4] = {"given", "estimated", "floored", "assumed"};
     return source >= 0 && source < 4 ? n[source] : "?";
+}
+
+static void print_next(FILE *out)
+{
+    const pst_knee_calib_next *nx = &fit.next;
+    if (nx->structure < 0) {
+        fprintf(out, "\nnext measurement: no curve of the protocol informs any fitted parameter by %.0f%%\n",
+                100.0 * (double)PST_KNEE_CALIB_NEXT_GAIN);
+        return;
+    }
+    fprintf(out, "\nnext measurement: the %s curve at %g deg flexion%s (%s, each way)\n"
+                 "  would shrink the SE of %s's %s from %.4f to %.4f (linearised);\n"
+                 "  %d fitted parameter(s) no protocol curve informs\n",
+            nx->protocol == PST_KNEE_PROTOCOL_VV ? "VV" : "AP", (double)nx->flexion_deg,
+            nx->pcl_resected ? ", PCL resected" : "",
+            nx->protocol == PST_KNEE_PROTOCOL_VV ? "1..5 N*m" : "10..50 N", structure_name[nx->structure],
+            nx->parameter ? "pre-strain shift" : "log stiffness", (double)nx->se_before, (double)nx->se_after,
+            nx->uninformable);
 }
 
 static void print_text(FILE *out, const char *path)
@@ -76,6 +95,7 @@ static void print_text(FILE *out, const char *path)
                     s == PST_KNEE_ALS ? "no bundles in the knee" : "no rows for its step");
     if (measured.unreached > 0)
         fprintf(out, "skipped: %u unreached rows of the laxity file\n", measured.unreached);
+    print_next(out);
 }
 
 static void print_json(FILE *out, const char *path)
@@ -104,7 +124,17 @@ static void print_json(FILE *out, const char *path)
                 fit.at_bound[s][0] ? "true" : "false", fit.at_bound[s][1] ? "true" : "false");
         first = 0;
     }
-    fprintf(out, "],\"skipped_unreached\":%u}\n", measured.unreached);
+    fprintf(out, "],\"skipped_unreached\":%u,\"next\":", measured.unreached);
+    if (fit.next.structure < 0) {
+        fprintf(out, "null}\n");
+        return;
+    }
+    fprintf(out, "{\"test\":\"%s\",\"flexion_deg\":%g,\"pcl\":\"%s\",\"structure\":\"%s\",\"parameter\":\"%s\","
+                 "\"se_before\":%.6g,\"se_after\":%.6g,\"uninformable\":%d}}\n",
+            fit.next.protocol == PST_KNEE_PROTOCOL_VV ? "vv" : "ap", (double)fit.next.flexion_deg,
+            fit.next.pcl_resected ? "resected" : "intact", structure_name[fit.next.structure],
+            fit.next.parameter ? "prestrain_shift" : "log_stiffness", (double)fit.next.se_before,
+            (double)fit.next.se_after, fit.next.uninformable);
 }
 
 int knee_calibrate(int argc, char **argv)

@@ -279,6 +279,150 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     return PST_OK;
 }
 
+/* ---- the next measurement ------------------------------------------------ */
+
+/* The step's covariance at the fit, again (each step overwrote w->cov). */
+static int step_covariance(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                           int step, pst_real sigma, int *np)
+{
+    unsigned i, rows = 0;
+    int rank, rc;
+    pst_real cost, cond;
+    *np = step_params(w, step);
+    for (i = 0; i < n; i++) rows += (unsigned)(w->rows[i] = step_row(step, &obs[i]));
+    w->step_rows = rows;
+    if ((rc = cost_at(w, side, obs, n, *np, w->x, w->resp, w->resid, &cost, NULL)) != PST_OK) return rc;
+    if ((rc = jacobian(w, side, obs, n, *np)) != PST_OK) return rc;
+    pst_normal_equations(w->jac, w->resid, rows, *np, NP, w->a, w->g);
+    pst_floored_covariance(w->a, *np, NP, sigma, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
+    return PST_OK;
+}
+
+/* The candidate curve of step at flexion: 10 rows, loads 1..5 steps each way. */
+static void candidate_curve(pst_knee_calib_work *w, int step, pst_real flexion)
+{
+    int i;
+    for (i = 0; i < 10; i++) {
+        pst_knee_observation *o = &w->curve[i];
+        o->protocol = step == 0 ? PST_KNEE_PROTOCOL_VV : PST_KNEE_PROTOCOL_AP;
+        o->pcl_resected = step == 1;
+        o->flexion_deg = flexion;
+        o->load = (pst_real)(i < 5 ? i + 1 : 4 - i) * (step == 0 ? PST_R(1.0) : PST_R(10.0));
+        o->response = PST_R(0.0);
+    }
+}
+
+/* The candidate curve's responses at w->x and its scaled sensitivities
+ * (curve_resp[1 + p]; a side the model cannot take: 0). -1 when the curve
+ * itself cannot be solved. */
+static int curve_sensitivities(pst_knee_calib_work *w, int side, int np)
+{
+    int p, r, q;
+    set_params(w, np, w->x);
+    pst_knee_model_order(w, w->curve, 10);
+    if (pst_knee_model_responses(w, side, w->curve, 10, NULL, w->curve_resp[0], NULL) != PST_OK) return -1;
+    for (p = 0; p < np; p++) {
+        pst_real h = FD_STEP * w->scale[p];
+        for (q = 0; q < np; q++) w->xt[q] = w->x[q];
+        w->xt[p] = w->x[p] + (w->x[p] + h > w->hi[p] ? -h : h);
+        set_params(w, np, w->xt);
+        if (pst_knee_model_responses(w, side, w->curve, 10, NULL, w->curve_resp[p + 1], NULL) != PST_OK)
+            for (r = 0; r < 10; r++) w->curve_resp[p + 1][r] = w->curve_resp[0][r];
+        for (r = 0; r < 10; r++)
+            w->curve_resp[p + 1][r] = (w->curve_resp[p + 1][r] - w->curve_resp[0][r]) / (w->xt[p] - w->x[p]) *
+                                      w->scale[p];
+    }
+    set_params(w, np, w->x);
+    for (r = 0; r < 10; r++) /* G C */
+        for (q = 0; q < np; q++) {
+            pst_real acc = PST_R(0.0);
+            for (p = 0; p < np; p++) acc += w->curve_resp[p + 1][r] * w->cov[p * NP + q];
+            w->gc[r * NP + q] = acc;
+        }
+    return 0;
+}
+
+/* SE of parameter j after adding the curve: C_jj - c^T S^-1 c with c = (G C)_j,
+ * S = s^2 I + G C G^T; -1 when S is not positive definite. */
+static pst_real se_after_curve(pst_knee_calib_work *w, int np, int j, pst_real sigma)
+{
+    pst_real y[10], col[10], var;
+    int p, r, q;
+    for (r = 0; r < 10; r++)
+        for (q = 0; q < 10; q++) {
+            pst_real acc = r == q ? sigma * sigma : PST_R(0.0);
+            for (p = 0; p < np; p++) acc += w->gc[r * NP + p] * w->curve_resp[p + 1][q];
+            w->sgc[r * 10 + q] = acc;
+        }
+    for (r = 0; r < 10; r++) col[r] = w->gc[r * NP + j];
+    if (pst_cholesky_solve(w->sgc, 10, 10, col, y) != 0) return PST_R(-1.0);
+    var = w->cov[j * NP + j];
+    for (r = 0; r < 10; r++) var -= col[r] * y[r];
+    return PST_M(sqrt)(var > PST_R(0.0) ? var : PST_R(0.0)) * w->scale[j];
+}
+
+/* Every parameter of step: its SE now and the best curve's (w->best_*). */
+static int step_candidates(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                           int step, pst_real sigma)
+{
+    int np, f, j, rc = step_covariance(w, side, obs, n, step, sigma, &np);
+    if (rc != PST_OK) return rc;
+    for (j = 0; j < np; j++) {
+        w->best_se[step][j] = PST_M(sqrt)(w->cov[j * NP + j]) * w->scale[j];
+        w->best_flexion[step][j] = PST_R(-1.0);
+    }
+    for (f = 0; f < 4; f++) { /* candidates: 0, 30, 60, 90 degrees */
+        candidate_curve(w, step, PST_R(30.0) * (pst_real)f);
+        if (curve_sensitivities(w, side, np) != 0) continue;
+        for (j = 0; j < np; j++) {
+            pst_real se = se_after_curve(w, np, j, sigma);
+            if (se >= PST_R(0.0) && se < w->best_se[step][j]) {
+                w->best_se[step][j] = se;
+                w->best_flexion[step][j] = PST_R(30.0) * (pst_real)f;
+            }
+        }
+    }
+    return PST_OK;
+}
+
+/* The next measurement of the fit r (its steps done, w->logk / w->shift at the
+ * fit): the least-determined parameter some candidate curve informs (SE down
+ * by PST_KNEE_CALIB_NEXT_GAIN at least); the others are counted uninformable. */
+static int next_measurement(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                            pst_knee_calib_result *r)
+{
+    pst_knee_calib_next *nx = &r->next;
+    pst_real worst = PST_R(-1.0);
+    int step, p, k, rc;
+    memset(nx, 0, sizeof *nx);
+    nx->structure = -1;
+    for (step = 0; step < PST_KNEE_CALIB_STEPS; step++) {
+        if (r->step[step].n_obs == 0 || r->step[step].n_params == 0) continue;
+        if ((rc = step_candidates(w, side, obs, n, step, r->step[step].noise)) != PST_OK) return rc;
+        for (p = 0; p < r->step[step].n_params / 2; p++)
+            for (k = 0; k < 2; k++) {
+                int s = w->structure[p], j = 2 * p + k;
+                pst_real se = k == 0 ? r->se_log_stiffness[s] : r->se_prestrain[s];
+                pst_real ratio = se / w->scale[j];
+                if (r->at_bound[s][k]) continue;
+                if (!(w->best_se[step][j] <= (PST_R(1.0) - PST_KNEE_CALIB_NEXT_GAIN) * se)) {
+                    nx->uninformable++;
+                    continue;
+                }
+                if (!(ratio > worst)) continue;
+                worst = ratio;
+                nx->structure = s;
+                nx->parameter = k;
+                nx->protocol = step == 0 ? PST_KNEE_PROTOCOL_VV : PST_KNEE_PROTOCOL_AP;
+                nx->pcl_resected = step == 1;
+                nx->flexion_deg = w->best_flexion[step][j];
+                nx->se_before = se;
+                nx->se_after = w->best_se[step][j];
+            }
+    }
+    return PST_OK;
+}
+
 static int options_check(const pst_knee_calib_options *opt)
 {
     int k;
@@ -301,7 +445,7 @@ static int result_finite(const pst_knee_calib_result *r)
         if (!pst_is_finite(r->step[k].rmse) || !pst_is_finite(r->step[k].start_rmse)) return 0;
     for (k = 0; k < r->n_obs; k++)
         if (!pst_is_finite(r->fitted_response[k])) return 0;
-    return 1;
+    return pst_is_finite(r->next.se_before) && pst_is_finite(r->next.se_after);
 }
 
 int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
@@ -330,6 +474,7 @@ int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const
             if ((steps >> step) & 1)
                 if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;
+    if ((rc = next_measurement(w, side, obs, n, r)) != PST_OK) return rc;
     if (!result_finite(r)) return PST_E_NUMERIC;
     *out = *r;
     return PST_OK;

@@ -101,7 +101,7 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
                          const pst_knee_implant *implant, int side, const pst_knee_observation *obs,
                          unsigned n)
 {
-    unsigned i, j;
+    unsigned i;
     int s;
     if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
     memcpy(w->bundle, bundles, n_bundles * sizeof *bundles);
@@ -114,6 +114,13 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
         if (!(b->slack_length > PST_R(0.0))) return PST_E_RANGE;
         w->ref_prestrain[i] = pst_knee_ref_prestrain(b);
     }
+    pst_knee_model_order(w, obs, n);
+    return build_knee(w, side, 0); /* the argument checks of bundles and implant */
+}
+
+void pst_knee_model_order(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned n)
+{
+    unsigned i, j;
     for (i = 0; i < n; i++) w->order[i] = (int)i;
     for (i = 1; i < n; i++) /* insertion sort, bound: n^2 / 2 */
         for (j = i; j > 0 && row_before(&obs[w->order[j]], &obs[w->order[j - 1]]); j--) {
@@ -121,7 +128,6 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
             w->order[j] = w->order[j - 1];
             w->order[j - 1] = t;
         }
-    return build_knee(w, side, 0); /* the argument checks of bundles and implant */
 }
 
 /* One solve of a row's loads from start (NULL: the unloaded default). */

@@ -19,6 +19,9 @@ PST_INTERNAL int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bun
                                       unsigned n_bundles, const pst_knee_implant *implant, int side,
                                       const pst_knee_observation *obs, unsigned n);
 
+/* The solve order of n rows into w->order (setup does it for the fit's rows). */
+PST_INTERNAL void pst_knee_model_order(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned n);
+
 /* Pre-strain of a bundle at the reference pose (all joint coordinates 0):
  * L_ref / L0 - 1. slack_length > 0 (the caller checks). */
 PST_INTERNAL pst_real pst_knee_ref_prestrain(const pst_knee_bundle *b);
