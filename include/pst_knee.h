@@ -71,19 +71,33 @@ typedef struct pst_knee_bundle {
     pst_real slack_length;    /* mm, L0 > 0 */
 } pst_knee_bundle;
 
-/* One compartment: a spherical femoral condyle on a spherical insert dish
- * (insert_radius > femur_radius: the condyle sits inside the dish).
- * sizeof = 8 * sizeof(pst_real) (64 / 32 B). */
+/* Sagittal arcs per femoral condyle (a multi-radius profile). Fixed. */
+#define PST_KNEE_ARCS 6
+
+/* One compartment: a femoral condyle with a multi-radius sagittal profile and
+ * one coronal radius, on an insert dish with one sagittal and one coronal
+ * radius (both surfaces toroidal; equal sagittal and coronal radii make them
+ * spheres). Sagittal profile in the femoral x-y plane: arc k spans flexion
+ * angles [arc_end[k-1], arc_end[k]) (arc 0 from -inf, the last used arc to
+ * +inf); at flexion phi the condyle's point facing the tibia (outward normal
+ * (-sin phi, -cos phi, 0)) is on the arc spanning phi. Arcs join tangentially,
+ * so their centres follow from arc 0's (femur_centre).
+ * Conformity ratios (pst_knee_conformity): femoral radius / insert radius.
+ * sizeof = 21 * sizeof(pst_real) + sizeof(int), padded (176 / 88 B). */
 typedef struct pst_knee_compartment {
-    pst_real femur_centre[3]; /* mm, femoral frame */
-    pst_real femur_radius;    /* mm */
-    pst_real insert_centre[3];/* mm, tibial frame (above the dish) */
-    pst_real insert_radius;   /* mm */
+    pst_real femur_centre[3];             /* mm, femoral frame: centre of sagittal arc 0 */
+    pst_real femur_radius[PST_KNEE_ARCS]; /* mm, sagittal radius of arc k (>= femur_coronal) */
+    pst_real arc_end[PST_KNEE_ARCS];      /* degrees: arc k ends (ascending, arc_end[0] > 0; the last used one ignored) */
+    pst_real femur_coronal;               /* mm, coronal radius of the condyle */
+    pst_real insert_centre[3];            /* mm, tibial frame: centre of the dish's sagittal arc (above the dish) */
+    pst_real insert_radius;               /* mm, sagittal radius of the dish (> every femur_radius, >= insert_coronal) */
+    pst_real insert_coronal;              /* mm, coronal radius of the dish (> femur_coronal) */
+    int n_arcs;                           /* sagittal arcs used, 1..PST_KNEE_ARCS */
 } pst_knee_compartment;
 
 /* The implant: two compartments and the insert's elastic foundation
  * (linear: pressure = K * local overlap, K = (1 - nu) E / ((1 + nu)(1 - 2 nu) h)).
- * sizeof = 19 * sizeof(pst_real) (152 / 76 B). */
+ * sizeof = 2 * sizeof(pst_knee_compartment) + 3 * sizeof(pst_real) (376 / 188 B). */
 typedef struct pst_knee_implant {
     pst_knee_compartment compartment[2]; /* PST_KNEE_MEDIAL, PST_KNEE_LATERAL */
     pst_real modulus;         /* MPa (N/mm^2), > 0 */
@@ -91,15 +105,24 @@ typedef struct pst_knee_implant {
     pst_real thickness;       /* mm, > 0 */
 } pst_knee_implant;
 
+/* The bundled implant designs (pst_knee_design). */
+typedef enum pst_knee_design_id {
+    PST_KNEE_DESIGN_ANCHOR = 0, /* the anchor knee's, spheres fitted to its STL */
+    PST_KNEE_DESIGN_MC = 1,     /* moderate conformity: gradually varying sagittal radius */
+    PST_KNEE_DESIGN_LC = 2      /* low conformity: single sagittal radius */
+} pst_knee_design_id;
+#define PST_KNEE_DESIGNS 3
+
 /* A knee: bundles as prepared fibres (group = structure) and an implant.
  * Caller-owned; fill with pst_knee_init / pst_knee_add_bundle /
  * pst_knee_set_implant, or pst_knee_anchor.
  * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_fibre) + sizeof(pst_knee_implant)
- *          + 2 * sizeof(pst_real) + 2 * sizeof(int) (13232 / 7004 B by default). */
+ *          + 6 * PST_KNEE_ARCS * sizeof(pst_real) + 2 * sizeof(int) (13728 / 7252 B by default). */
 typedef struct pst_knee {
     pst_fibre fibre[PST_KNEE_MAX_BUNDLES];
     pst_knee_implant implant;
-    pst_real foundation[2];   /* N/mm^2: pi K R* per compartment (force = foundation * overlap^2) */
+    pst_real arc_centre[2][PST_KNEE_ARCS][2]; /* mm: x, y of each sagittal arc's centre (z: femur_centre's) */
+    pst_real foundation[2][PST_KNEE_ARCS];    /* N/mm^2: pi K sqrt(Rs* Rc*) per compartment and arc (force = foundation * overlap^2) */
     unsigned n_bundles;
     int side;                 /* +1 right, -1 left */
 } pst_knee;
@@ -121,14 +144,15 @@ typedef struct pst_knee_loads {
     pst_real ap, ml;          /* N */
 } pst_knee_loads;
 
-/* Everything at one pose. sizeof = (PST_KNEE_MAX_BUNDLES + 31) * sizeof(pst_real)
- * + 2 * sizeof(int) (1024 / 516 B by default). */
+/* Everything at one pose. sizeof = (PST_KNEE_MAX_BUNDLES + 37) * sizeof(pst_real)
+ * + 2 * sizeof(int) (1072 / 540 B by default). */
 typedef struct pst_knee_state {
     pst_knee_coords coords;                     /* the pose */
     pst_real tension[PST_KNEE_MAX_BUNDLES];     /* N per bundle */
     pst_real structure_force[PST_KNEE_STRUCTURES]; /* N, sum of its bundles' tensions */
     pst_real contact_force[2];                  /* N, magnitude; 0 = lifted off */
-    pst_real contact_centre[2][3];              /* mm, tibial frame (on the line of centres) */
+    pst_real contact_centre[2][3];              /* mm, tibial frame (mid-overlap, on the contact normal) */
+    pst_real low_point[2][3];                   /* mm, tibial frame: the condyle's point nearest the insert (deepest when in contact) */
     pst_real overlap[2];                        /* mm; <= 0 lifted off */
     pst_real residual[5];                       /* unbalanced generalised load: vv, ie (N*m), ap, si, ml (N) */
     int iterations;                             /* Newton iterations (pst_knee_solve) */
@@ -177,9 +201,18 @@ PST_NODISCARD int pst_knee_mirror(pst_knee *knee);
  * |vv| or |ie| > 90, a translation beyond PST_KNEE_COORD_MAX), PST_E_ARG (side). */
 PST_NODISCARD int pst_knee_pose(int side, const pst_knee_coords *coords, pst_rigid *out);
 
-/* Conformity ratio per compartment: femoral / insert radius (sagittal and
- * coronal alike for spherical surfaces). Errors: PST_E_NULL, PST_E_RANGE. */
-PST_NODISCARD int pst_knee_conformity(const pst_knee_implant *implant, pst_real ratio[2]);
+/* Conformity ratios per compartment at a flexion angle, the dissertation's
+ * convention (femoral radius of curvature / insert radius of curvature at the
+ * contact, 1 = fully conforming): sagittal[c] = femoral sagittal radius of the
+ * arc spanning `flexion` / insert sagittal radius; coronal[c] = femoral coronal
+ * / insert coronal radius. Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE
+ * (flexion outside its range, or an implant pst_knee_set_implant refuses). */
+PST_NODISCARD int pst_knee_conformity(const pst_knee_implant *implant, pst_real flexion, pst_real sagittal[2],
+                                      pst_real coronal[2]);
+
+/* A bundled implant design (pst_knee_design_id), right knee, placed on the
+ * anchor knee's joint line (docs/knee.md). Errors: PST_E_NULL, PST_E_ARG. */
+PST_NODISCARD int pst_knee_design(int design, pst_knee_implant *out);
 
 /* Evaluate ligaments, contact and loads at a pose; out->residual is the
  * unbalanced generalised load (0 at equilibrium). iterations and converged

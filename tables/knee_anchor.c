@@ -2,7 +2,8 @@
  * From: tables/knee_anchor/ligaments.csv (OpenSim-JAM Grand Challenge subject DM,
  * Apache-2.0: tables/knee_anchor/LICENSE-jam-resources) and
  * tables/knee_anchor/implant.csv (tools/fit_knee_implant.c, spheres fitted to the
- * model's STL contact surfaces). mm, right-knee joint frames; stiffness N per
+ * model's STL contact surfaces) and tables/knee_designs.csv (the moderate- and
+ * low-conformity designs). mm, right-knee joint frames; stiffness N per
  * unit strain; straight paths (the wrap objects are not used). */
 #include "pst_tables.h"
 
@@ -98,10 +99,21 @@ const pst_knee_bundle pst_knee_anchor_table[PST_KNEE_ANCHOR_BUNDLES] = {
     {PST_KNEE_PFL, {PST_R(-1.340), PST_R(0.868), PST_R(39.255)}, {PST_R(-16.890), PST_R(-48.510), PST_R(36.160)}, PST_R(300.0), PST_R(45.2940)}, /* PFL10 */
 };
 
-/* per compartment: RMS / largest distance of the STL surface to its fitted sphere */
-const pst_knee_implant pst_knee_anchor_implant = {
-    {
-        {{PST_R(7.113), PST_R(2.202), PST_R(-26.104)}, PST_R(28.381), {PST_R(14.564), PST_R(23.468), PST_R(-21.173)}, PST_R(56.564)}, /* medial: femur 0.437 / 1.260, insert 0.267 / 0.780 mm */
-        {{PST_R(6.551), PST_R(0.948), PST_R(21.388)}, PST_R(27.897), {PST_R(15.682), PST_R(-2.841), PST_R(27.885)}, PST_R(33.433)}, /* lateral: femur 0.618 / 2.465, insert 0.786 / 3.166 mm */
-    },
-    PST_R(46.3), PST_R(0.46), PST_R(5.0)};
+/* by pst_knee_design_id */
+const pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS] = {
+    /* the anchor's: spheres; per compartment the RMS / largest distance of the STL surface to its sphere */
+    {{
+        {{PST_R(7.113), PST_R(2.202), PST_R(-26.104)}, {PST_R(28.381)}, {PST_R(0.0)}, PST_R(28.381), {PST_R(14.564), PST_R(23.468), PST_R(-21.173)}, PST_R(56.564), PST_R(56.564), 1}, /* medial: femur 0.437 / 1.260, insert 0.267 / 0.780 mm */
+        {{PST_R(6.551), PST_R(0.948), PST_R(21.388)}, {PST_R(27.897)}, {PST_R(0.0)}, PST_R(27.897), {PST_R(15.682), PST_R(-2.841), PST_R(27.885)}, PST_R(33.433), PST_R(33.433), 1}, /* lateral: femur 0.618 / 2.465, insert 0.786 / 3.166 mm */
+     }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
+    /* moderate conformity (MC) (designs.csv) */
+    {{
+        {{PST_R(7.113), PST_R(-26.179) + PST_R(24.486), PST_R(-26.104)}, {PST_R(24.486), PST_R(30.96), PST_R(37.443), PST_R(31.395), PST_R(32.183), PST_R(26.0)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(22.0), {PST_R(14.564), PST_R(-33.096) + PST_R(42.0), PST_R(-21.173)}, PST_R(42.0), PST_R(24.45), 6}, /* medial */
+        {{PST_R(6.551), PST_R(-26.949) + PST_R(24.486), PST_R(21.388)}, {PST_R(24.486), PST_R(30.96), PST_R(37.443), PST_R(31.395), PST_R(32.183), PST_R(26.0)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(22.0), {PST_R(15.682), PST_R(-36.274) + PST_R(42.0), PST_R(27.885)}, PST_R(42.0), PST_R(24.45), 6}, /* lateral */
+     }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
+    /* low conformity (LC) (designs.csv) */
+    {{
+        {{PST_R(7.113), PST_R(-26.179) + PST_R(25.0), PST_R(-26.104)}, {PST_R(25.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(22.0), {PST_R(14.564), PST_R(-33.096) + PST_R(100.0), PST_R(-21.173)}, PST_R(100.0), PST_R(44.8), 1}, /* medial */
+        {{PST_R(6.551), PST_R(-26.949) + PST_R(25.0), PST_R(21.388)}, {PST_R(25.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(22.0), {PST_R(15.682), PST_R(-36.274) + PST_R(100.0), PST_R(27.885)}, PST_R(100.0), PST_R(44.8), 1}, /* lateral */
+     }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
+};

@@ -9,6 +9,8 @@
 /* tables/knee_anchor.c (tools/gen_knee.c from the CSV files in tables/knee_anchor/):
  * mm, right-knee joint frames; stiffness N per unit strain. */
 PST_INTERNAL extern const pst_knee_bundle pst_knee_anchor_table[PST_KNEE_ANCHOR_BUNDLES];
-PST_INTERNAL extern const pst_knee_implant pst_knee_anchor_implant;
+/* The implant designs by pst_knee_design_id: the anchor's sphere fit
+ * (implant.csv) and the moderate- and low-conformity designs (designs.csv). */
+PST_INTERNAL extern const pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS];
 
 #endif /* PST_KNEE_TABLES_H */

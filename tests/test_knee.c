@@ -31,10 +31,13 @@ static pst_knee_implant sym_implant(double s, double rf, double ri, double e, do
     for (c = 0; c < 2; c++) {
         double z = (c == PST_KNEE_MEDIAL ? -0.5 : 0.5) * s;
         m.compartment[c].femur_centre[2] = (pst_real)z;
-        m.compartment[c].femur_radius = (pst_real)rf;
+        m.compartment[c].femur_radius[0] = (pst_real)rf;
+        m.compartment[c].femur_coronal = (pst_real)rf;
+        m.compartment[c].n_arcs = 1;
         m.compartment[c].insert_centre[1] = (pst_real)(ri - rf + (c == PST_KNEE_MEDIAL ? lift_med : lift_lat));
         m.compartment[c].insert_centre[2] = (pst_real)z;
         m.compartment[c].insert_radius = (pst_real)ri;
+        m.compartment[c].insert_coronal = (pst_real)ri;
     }
     m.modulus = (pst_real)e;
     m.poisson = 0; /* K = E / h */
@@ -107,7 +110,7 @@ static void test_one_compartment(void)
     pst_knee_coords q = {0, 0, 0, 0, (pst_real)d, 0};
     pst_knee_loads l = {0, 0, 0, 0, 0};
     pst_knee_state st;
-    pst_real ratio[2];
+    pst_real ratio[2], coronal[2];
     CHECK_RC(pst_knee_init(&knee_a, 1), PST_OK);
     CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_OK);
     CHECK_RC(pst_knee_eval(&knee_a, &q, &l, &st), PST_OK);
@@ -118,8 +121,9 @@ static void test_one_compartment(void)
     CHECK_NEAR(st.residual[0], -0.5 * s * f / 1000, f * 1e-5);   /* at z = -s/2: N*m */
     CHECK_NEAR(st.contact_centre[0][1], -(rf - d / 2) - d, 1e-4); /* mid-overlap, tibial frame */
     CHECK_NEAR(st.contact_centre[0][2], -s / 2, 1e-4);
-    CHECK_RC(pst_knee_conformity(&m, ratio), PST_OK);
+    CHECK_RC(pst_knee_conformity(&m, 45, ratio, coronal), PST_OK);
     CHECK_NEAR(ratio[0], rf / ri, 1e-6);
+    CHECK_NEAR(coronal[1], rf / ri, 1e-6);
 }
 
 /* Two compartments, no ligaments: compression C splits evenly; under a varus
@@ -176,7 +180,7 @@ static void test_anchor(void)
                            (pst_real)-9.608};
     pst_rigid p;
     double lo[PST_KNEE_STRUCTURES], hi[PST_KNEE_STRUCTURES];
-    pst_real ratio[2];
+    pst_real ratio[2], coronal[2];
     CHECK_RC(pst_knee_anchor(&knee_a), PST_OK);
     CHECK(knee_a.n_bundles == 89);
     CHECK_RC(pst_knee_pose(1, &def, &p), PST_OK);
@@ -200,8 +204,9 @@ static void test_anchor(void)
     CHECK(hi[PST_KNEE_LCL] - lo[PST_KNEE_LCL] < 0.002);
     CHECK(hi[PST_KNEE_PCL_AL] - lo[PST_KNEE_PCL_AL] < 0.002);
     CHECK(hi[PST_KNEE_PFL] - lo[PST_KNEE_PFL] < 0.002);
-    CHECK_RC(pst_knee_conformity(&knee_a.implant, ratio), PST_OK);
+    CHECK_RC(pst_knee_conformity(&knee_a.implant, 0, ratio, coronal), PST_OK);
     CHECK(ratio[0] > 0 && ratio[0] < 1 && ratio[1] > ratio[0]); /* the lateral dish is the closer fit */
+    CHECK(coronal[0] == ratio[0] && coronal[1] == ratio[1]);    /* spheres */
     for (fl = 0; fl <= 90; fl += 30) {
         pst_knee_loads l = {200, 0, 0, 0, 0};
         pst_knee_state st;
@@ -267,6 +272,18 @@ static void test_errors(void)
     m.compartment[1].insert_radius = 20;                     /* not above the condyle's */
     CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_RANGE);
     m = sym_implant(40, 20, 25, 10, 0, 0);
+    m.compartment[0].n_arcs = 2;                             /* arc 1's radius 0 */
+    CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_RANGE);
+    m.compartment[0].femur_radius[1] = 21;
+    m.compartment[0].arc_end[0] = -5;                        /* arc 0 must contain 0 degrees */
+    CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_RANGE);
+    m.compartment[0].arc_end[0] = 30;
+    m.compartment[0].arc_end[4] = (pst_real)NAN;
+    CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_NONFINITE);
+    m.compartment[0].arc_end[4] = 0;
+    m.compartment[0].insert_coronal = 19;                    /* the dish tighter than the condyle */
+    CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_RANGE);
+    m = sym_implant(40, 20, 25, 10, 0, 0);
     m.poisson = (pst_real)0.5;
     CHECK_RC(pst_knee_set_implant(&knee_a, &m), PST_E_RANGE);
     m.poisson = 0;
@@ -281,7 +298,11 @@ static void test_errors(void)
     CHECK_RC(pst_knee_anchor_bundle(89, &b), PST_E_ARG);
     CHECK_RC(pst_knee_anchor_bundle(0, &b), PST_OK);
     CHECK(b.structure == PST_KNEE_PCAP && b.stiffness == 500);
-    CHECK_RC(pst_knee_conformity(NULL, NULL), PST_E_NULL);
+    CHECK_RC(pst_knee_conformity(NULL, 0, NULL, NULL), PST_E_NULL);
+    CHECK_RC(pst_knee_conformity(&m, 200, st.overlap, st.overlap), PST_E_RANGE);
+    CHECK_RC(pst_knee_conformity(&m, (pst_real)NAN, st.overlap, st.overlap), PST_E_NONFINITE);
+    CHECK_RC(pst_knee_design(3, &m), PST_E_ARG);
+    CHECK_RC(pst_knee_design(0, NULL), PST_E_NULL);
 }
 
 /* The protocol on the anchor knee: every solve converges, each curve rises

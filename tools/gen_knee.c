@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAXF 16
+#define MAXF 32
 #define LINE 1024
 
 static const struct { const char *csv, *tag; } STRUCTURES[] = {
@@ -91,23 +91,51 @@ static void implant(FILE *in)
     char line[LINE], *f[MAXF];
     int c;
     if (fgets(line, sizeof line, in) == NULL) exit(1);
-    printf("\n/* per compartment: RMS / largest distance of the STL surface to its fitted sphere */\n");
-    printf("const pst_knee_implant pst_knee_anchor_implant = {\n    {\n");
+    printf("\n/* by pst_knee_design_id */\nconst pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS] = {\n");
+    printf("    /* the anchor's: spheres; per compartment the RMS / largest distance of the STL surface to its sphere */\n");
+    printf("    {{\n");
     for (c = 0; c < 2; c++) {
         if (fgets(line, sizeof line, in) == NULL || split(line, f) < 13) exit(1);
-        printf("        {{PST_R(%s), PST_R(%s), PST_R(%s)}, PST_R(%s), {PST_R(%s), PST_R(%s), PST_R(%s)}, PST_R(%s)},"
-               " /* %s: femur %s / %s, insert %s / %s mm */\n",
-               num(f[1]), num(f[2]), num(f[3]), num(f[4]), num(f[7]), num(f[8]), num(f[9]), num(f[10]), f[0],
-               num(f[5]), num(f[6]), num(f[11]), num(f[12]));
+        printf("        {{PST_R(%s), PST_R(%s), PST_R(%s)}, {PST_R(%s)}, {PST_R(0.0)}, PST_R(%s), {PST_R(%s), PST_R(%s), PST_R(%s)},"
+               " PST_R(%s), PST_R(%s), 1}, /* %s: femur %s / %s, insert %s / %s mm */\n",
+               num(f[1]), num(f[2]), num(f[3]), num(f[4]), num(f[4]), num(f[7]), num(f[8]), num(f[9]), num(f[10]),
+               num(f[10]), f[0], num(f[5]), num(f[6]), num(f[11]), num(f[12]));
     }
-    printf("    },\n    PST_R(46.3), PST_R(0.46), PST_R(5.0)};\n");
+    printf("     }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},\n");
+}
+
+/* designs.csv: per design two rows (medial, lateral): the condyle's distal
+ * point (its arc-0 centre is this + radius_1 along y), the arcs, the coronal
+ * radius, the dish's dwell point (its sagittal centre is this + the insert's
+ * sagittal radius along y) and radii. */
+static void designs(FILE *in)
+{
+    char line[LINE], *f[MAXF];
+    int r, k;
+    if (fgets(line, sizeof line, in) == NULL) exit(1);
+    for (r = 0; r < 4; r++) {
+        int n;
+        if (fgets(line, sizeof line, in) == NULL || split(line, f) < 23) { fprintf(stderr, "designs.csv: short row\n"); exit(1); }
+        n = atoi(f[5]);
+        if (n < 1 || n > 6) { fprintf(stderr, "designs.csv: n_arcs\n"); exit(1); }
+        if (r % 2 == 0) printf("    /* %s (designs.csv) */\n    {{\n", f[0]);
+        printf("        {{PST_R(%s), PST_R(%s) + PST_R(%s), PST_R(%s)}, {", num(f[2]), num(f[3]), num(f[6]), num(f[4]));
+        for (k = 0; k < 6; k++) printf("%sPST_R(%s)", k ? ", " : "", k < n ? num(f[6 + k]) : "0.0");
+        printf("}, {");
+        for (k = 0; k < 6; k++) printf("%sPST_R(%s)", k ? ", " : "", k < n - 1 ? num(f[12 + k]) : "0.0");
+        printf("}, PST_R(%s), {PST_R(%s), PST_R(%s) + PST_R(%s), PST_R(%s)}, PST_R(%s), PST_R(%s), %d}, /* %s */\n",
+               num(f[17]), num(f[18]), num(f[19]), num(f[21]), num(f[20]), num(f[21]), num(f[22]), n, f[1]);
+        if (r % 2 == 1) printf("     }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},\n");
+    }
+    printf("};\n");
 }
 
 int main(int argc, char **argv)
 {
-    FILE *lig, *imp;
-    if (argc != 3) { fprintf(stderr, "usage: %s ligaments.csv implant.csv\n", argv[0]); return 2; }
-    if ((lig = fopen(argv[1], "r")) == NULL || (imp = fopen(argv[2], "r")) == NULL) {
+    FILE *lig, *imp, *des;
+    if (argc != 4) { fprintf(stderr, "usage: %s ligaments.csv implant.csv designs.csv\n", argv[0]); return 2; }
+    if ((lig = fopen(argv[1], "r")) == NULL || (imp = fopen(argv[2], "r")) == NULL ||
+        (des = fopen(argv[3], "r")) == NULL) {
         fprintf(stderr, "cannot open the inputs\n");
         return 1;
     }
@@ -115,12 +143,15 @@ int main(int argc, char **argv)
            " * From: tables/knee_anchor/ligaments.csv (OpenSim-JAM Grand Challenge subject DM,\n"
            " * Apache-2.0: tables/knee_anchor/LICENSE-jam-resources) and\n"
            " * tables/knee_anchor/implant.csv (tools/fit_knee_implant.c, spheres fitted to the\n"
-           " * model's STL contact surfaces). mm, right-knee joint frames; stiffness N per\n"
+           " * model's STL contact surfaces) and tables/knee_designs.csv (the moderate- and\n"
+           " * low-conformity designs). mm, right-knee joint frames; stiffness N per\n"
            " * unit strain; straight paths (the wrap objects are not used). */\n"
            "#include \"pst_tables.h\"\n\n");
     ligaments(lig);
     implant(imp);
+    designs(des);
     fclose(lig);
     fclose(imp);
+    fclose(des);
     return 0;
 }

@@ -5,44 +5,113 @@
 
 #include "knee/knee.h"
 
-/* Contact of one compartment, femoral frame: a sphere (centre cf, radius rf)
- * in a dish (centre ci = R ci_T + t, radius ri). Overlap d = |ci - cf| + rf - ri;
- * force foundation * d^2 on the tibia along -n, n = (ci - cf) / |ci - cf|, its
- * line of action through both centres. A dish centre below the condyle's
- * (along the tibial axis) is no contact; its overlap is reported as
- * -(|d| + 1) mm. */
-static void knee_contact_eval(const pst_knee *knee, int c, const pst_rigid *pose, pst_real force[3],
-                         pst_real moment[3], pst_knee_state *st)
+/* Unit vector of u (length out) and its derivative along du; a zero u gives
+ * the fallback direction and no derivative. */
+static pst_real knee_unit(const pst_real u[3], const pst_real fallback[3], pst_real m[3])
+{
+    pst_real n = pst_norm3(u);
+    int i;
+    for (i = 0; i < 3; i++) m[i] = n > PST_R(0.0) ? u[i] / n : fallback[i];
+    return n;
+}
+
+static void knee_unit_d(const pst_real m[3], pst_real n, const pst_real du[3], pst_real dm[3])
+{
+    pst_real k = pst_dot3(m, du);
+    int i;
+    for (i = 0; i < 3; i++) dm[i] = n > PST_R(0.0) ? (du[i] - k * m[i]) / n : PST_R(0.0);
+}
+
+/* dd/dq_j for the contact geometry of pst_knee_contact_at (knee.h). */
+static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_real x[3], const pst_real w[3],
+                              const pst_real mf[3], pst_real sf, const pst_real mt[3], pst_real st,
+                              const pst_real vhat[3], pst_real a, pst_real b, pst_real grad[5])
+{
+    const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
+    const pst_real z[3] = {pose->rotation[2], pose->rotation[5], pose->rotation[8]};
+    const pst_real wr[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
+    pst_real r[3], zw = pst_dot3(z, w);
+    int i, j;
+    for (i = 0; i < 3; i++) r[i] = x[i] - pose->translation[i];
+    for (j = 0; j < 5; j++) {
+        pst_real vel[3] = {0, 0, 0}, dz[3] = {0, 0, 0}, du[3], dmf[3], dmt[3], k;
+        if (j < 2) {
+            pst_cross3(j == 0 ? wa : wr, r, vel);
+            pst_cross3(j == 0 ? wa : wr, z, dz);
+        } else {
+            vel[j - 2] = PST_R(1.0);
+        }
+        du[0] = vel[0]; du[1] = vel[1]; du[2] = PST_R(0.0);
+        knee_unit_d(mf, sf, du, dmf);
+        k = pst_dot3(dz, w) + pst_dot3(z, vel);
+        for (i = 0; i < 3; i++) du[i] = vel[i] - dz[i] * zw - z[i] * k;
+        knee_unit_d(mt, st, du, dmt);
+        for (i = 0; i < 3; i++) du[i] = vel[i] + a * dmf[i] - b * dmt[i];
+        grad[j] = pst_dot3(vhat, du);
+    }
+}
+
+void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose, pst_knee_contact *out)
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
-    pst_real ci[3], n[3], dist, d, f = PST_R(0.0);
+    const pst_real yt[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
+    pst_knee_surface s;
+    pst_real x[3], w[3], u[3], mf[3], mt[3], v[3], sf, st, len, a, b, zw;
     int j;
-    pst_mat_vec(pose->rotation, m->insert_centre, ci);
-    for (j = 0; j < 3; j++) n[j] = ci[j] + pose->translation[j] - m->femur_centre[j];
-    dist = pst_norm3(n);
-    d = dist + m->femur_radius - m->insert_radius;
-    if (dist > PST_R(0.0)) {
-        for (j = 0; j < 3; j++) n[j] /= dist;
-    } else {
-        n[0] = PST_R(0.0); n[1] = PST_R(1.0); n[2] = PST_R(0.0);
+    pst_knee_surface_at(knee, c, phi, &s);
+    a = s.rs - s.rc;
+    b = s.ri - s.ric;
+    pst_mat_vec(pose->rotation, m->insert_centre, x);
+    for (j = 0; j < 3; j++) { x[j] += pose->translation[j]; w[j] = x[j] - s.centre[j]; }
+    u[0] = w[0]; u[1] = w[1]; u[2] = PST_R(0.0);
+    sf = knee_unit(u, yt, mf);
+    zw = w[0] * pose->rotation[2] + w[1] * pose->rotation[5] + w[2] * pose->rotation[8];
+    for (j = 0; j < 3; j++) u[j] = w[j] - pose->rotation[3 * j + 2] * zw;
+    st = knee_unit(u, yt, mt);
+    for (j = 0; j < 3; j++) v[j] = w[j] + a * mf[j] - b * mt[j];
+    len = knee_unit(v, yt, out->normal);
+    out->d = len - (s.ric - s.rc);
+    /* the dish is the part of the insert below its centre: contact only with
+     * the dish centre above the condyle's along the tibial axis */
+    if (pst_dot3(w, yt) <= PST_R(0.0)) out->d = -PST_M(fabs)(out->d) - PST_R(1.0);
+    out->force = out->slope = PST_R(0.0);
+    if (out->d > PST_R(0.0)) {
+        out->force = s.foundation * out->d * out->d;
+        out->slope = PST_R(2.0) * s.foundation * out->d;
     }
-    /* the dish is the part of its sphere below the centre: contact only with
-     * the dish centre above the condyle's along the tibial axis (column 1 of R) */
-    if (n[0] * pose->rotation[1] + n[1] * pose->rotation[4] + n[2] * pose->rotation[7] <= PST_R(0.0))
-        d = -PST_M(fabs)(d) - PST_R(1.0);
-    if (d > PST_R(0.0)) f = knee->foundation[c] * d * d;
-    for (j = 0; j < 3; j++) force[j] = -f * n[j];
-    pst_cross3(m->femur_centre, force, moment);
+    for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - a * mf[j];
+    out->rc = s.rc;
+    knee_contact_grad(pose, phi, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
+}
+
+/* A femoral-frame point in the tibial frame. */
+static void knee_to_tibia(const pst_rigid *pose, const pst_real p[3], pst_real out[3])
+{
+    pst_real d[3], rt[9];
+    int i, j;
+    for (j = 0; j < 3; j++) d[j] = p[j] - pose->translation[j];
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) rt[3 * i + j] = pose->rotation[3 * j + i];
+    pst_mat_vec(rt, d, out);
+}
+
+/* Contact of compartment c: its generalised load -F dd/dq added to res;
+ * force, centre, low point and overlap into st. */
+static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
+                              pst_real res[5], pst_knee_state *st)
+{
+    pst_knee_contact k;
+    int j;
+    pst_knee_contact_at(knee, c, phi, pose, &k);
+    for (j = 0; j < 5; j++) res[j] -= k.force * k.grad[j];
     if (st != NULL) {
-        pst_real p[3], rt[9];
-        int i;
-        for (j = 0; j < 3; j++) /* mid-overlap point on the line of centres, femoral frame */
-            p[j] = m->femur_centre[j] - (m->femur_radius - PST_R(0.5) * d) * n[j] - pose->translation[j];
-        for (i = 0; i < 3; i++)
-            for (j = 0; j < 3; j++) rt[3 * i + j] = pose->rotation[3 * j + i];
-        pst_mat_vec(rt, p, st->contact_centre[c]);
-        st->contact_force[c] = f;
-        st->overlap[c] = d;
+        pst_real p[3];
+        for (j = 0; j < 3; j++) p[j] = k.femur_coronal[j] - (k.rc - PST_R(0.5) * k.d) * k.normal[j];
+        knee_to_tibia(pose, p, st->contact_centre[c]);
+        for (j = 0; j < 3; j++) p[j] = k.femur_coronal[j] - k.rc * k.normal[j];
+        knee_to_tibia(pose, p, st->low_point[c]);
+        st->contact_force[c] = k.force;
+        st->overlap[c] = k.d;
     }
 }
 
@@ -74,7 +143,7 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
 {
     pst_rigid pose;
     pst_bundle_load lig = {{0, 0, 0}, {0, 0, 0}, 0};
-    pst_real f[3], m[3], cf[3], cm[3], mt[3], wa[3], wr[3];
+    pst_real f[3], m[3], mt[3], wa[3], wr[3];
     int c, j;
     pst_knee_rotation(phi, q[0], q[1], pose.rotation);
     for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
@@ -88,10 +157,6 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
         m[j] += mt[j] + lig.moment[j];
         f[j] += lig.force[j];
     }
-    for (c = 0; c < 2; c++) {
-        knee_contact_eval(knee, c, &pose, cf, cm, st);
-        for (j = 0; j < 3; j++) { f[j] += cf[j]; m[j] += cm[j]; }
-    }
     /* rotations are about axes through t: moment about t = m - t x f */
     pst_cross3(pose.translation, f, mt);
     for (j = 0; j < 3; j++) mt[j] = m[j] - mt[j];
@@ -100,6 +165,7 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     res[0] = pst_dot3(wa, mt);
     res[1] = pst_dot3(wr, mt);
     for (j = 0; j < 3; j++) res[2 + j] = f[j];
+    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
     for (j = 0; j < PST_KNEE_DOF; j++)
         if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
     if (st != NULL) knee_structure_sums(knee, st);

@@ -13,7 +13,8 @@
  * omega_a = Rz(-phi) e_x (constant), omega_r = R e_y, domega_r/da = omega_a x omega_r,
  * and no second derivative for a translation. The external force turns with
  * the tibia (dF/dq_k = omega_k x F for the rotations); its pure moments give
- * constant Q. Cost: one path and one law evaluation per bundle. */
+ * constant Q. Cost: one path and one law evaluation per bundle. A toroidal
+ * compartment (pst_knee_contact_at) is differenced instead (knee_contacts). */
 #include "knee/knee.h"
 
 typedef struct knee_axes {
@@ -71,23 +72,60 @@ static void knee_ligaments(const pst_knee *knee, const knee_axes *ax, const pst_
     }
 }
 
-static void knee_contacts(const pst_knee *knee, const knee_axes *ax, const pst_rigid *pose, pst_real jac[25])
+/* Central-difference steps for a toroidal compartment's contact (rad, mm). */
+#if defined(PST_REAL_FLOAT)
+#define KNEE_FD_TR PST_R(1e-2)
+#else
+#define KNEE_FD_TR PST_R(1e-5)
+#endif
+#define KNEE_FD_ROT (KNEE_FD_TR / PST_R(50.0))
+
+/* The contact generalised load -F dd/dq of compartment c at q. */
+static void knee_contact_q(const pst_knee *knee, int c, pst_real phi, const pst_real q[5], pst_real out[5])
 {
-    int c, i;
+    pst_rigid pose;
+    pst_knee_contact k;
+    int j;
+    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
+    for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
+    pst_knee_contact_at(knee, c, phi, &pose, &k);
+    for (j = 0; j < 5; j++) out[j] = -k.force * k.grad[j];
+}
+
+/* A spherical compartment is a tension element between the condyle and dish
+ * centres (closed form); a toroidal one's contact Jacobian is the central
+ * difference of its closed-form generalised load (10 contact evaluations). */
+static void knee_contacts(const pst_knee *knee, const knee_axes *ax, pst_real phi, const pst_real q[5],
+                          const pst_rigid *pose, pst_real jac[25])
+{
+    int c, i, k;
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
+        pst_knee_surface s;
         pst_real x[3], w[3], dist, d;
+        pst_knee_surface_at(knee, c, phi, &s);
+        if (s.rs != s.rc || s.ri != s.ric) {
+            for (k = 0; k < 5; k++) {
+                pst_real qp[5], qm[5], fp[5], fm[5], h = k < 2 ? KNEE_FD_ROT : KNEE_FD_TR;
+                for (i = 0; i < 5; i++) qp[i] = qm[i] = q[i];
+                qp[k] += h;
+                qm[k] -= h;
+                knee_contact_q(knee, c, phi, qp, fp);
+                knee_contact_q(knee, c, phi, qm, fm);
+                for (i = 0; i < 5; i++) jac[5 * i + k] += (fp[i] - fm[i]) / (PST_R(2.0) * h);
+            }
+            continue;
+        }
         pst_mat_vec(pose->rotation, m->insert_centre, x);
         for (i = 0; i < 3; i++) {
             x[i] += pose->translation[i];
-            w[i] = x[i] - m->femur_centre[i];
+            w[i] = x[i] - s.centre[i];
         }
         dist = pst_norm3(w);
-        d = dist + m->femur_radius - m->insert_radius;
+        d = dist + s.rs - s.ri;
         /* loaded, and the dish centre above the condyle's along the tibial axis */
         if (d > PST_R(0.0) && w[0] * pose->rotation[1] + w[1] * pose->rotation[4] + w[2] * pose->rotation[7] > PST_R(0.0))
-            knee_element(ax, m->femur_centre, x, pose->translation, knee->foundation[c] * d * d,
-                    PST_R(2.0) * knee->foundation[c] * d, jac);
+            knee_element(ax, s.centre, x, pose->translation, s.foundation * d * d, PST_R(2.0) * s.foundation * d, jac);
     }
 }
 
@@ -107,7 +145,7 @@ void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_
     pst_cross3(ax.w[0], ax.w[1], ax.dwr_da);
     for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
     knee_ligaments(knee, &ax, &pose, jac);
-    knee_contacts(knee, &ax, &pose, jac);
+    knee_contacts(knee, &ax, phi, q, &pose, jac);
     for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
         f[i] = load->compression * pose.rotation[3 * i + 1] + load->ap * pose.rotation[3 * i] +
                load->ml * pose.rotation[3 * i + 2];

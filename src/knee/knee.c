@@ -49,14 +49,66 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
 
 static int knee_compartment_ok(const pst_knee_compartment *c)
 {
-    int rc;
+    int rc, k;
     if ((rc = knee_coord_ok(c->femur_centre)) != PST_OK || (rc = knee_coord_ok(c->insert_centre)) != PST_OK)
         return rc;
-    if (!pst_is_finite(c->femur_radius) || !pst_is_finite(c->insert_radius)) return PST_E_NONFINITE;
-    if (!(c->femur_radius > PST_R(0.0)) || !(c->insert_radius > c->femur_radius) ||
-        c->insert_radius > PST_KNEE_COORD_MAX)
+    if (!pst_is_finite(c->femur_coronal) || !pst_is_finite(c->insert_radius) || !pst_is_finite(c->insert_coronal))
+        return PST_E_NONFINITE;
+    for (k = 0; k < PST_KNEE_ARCS; k++)
+        if (!pst_is_finite(c->femur_radius[k]) || !pst_is_finite(c->arc_end[k])) return PST_E_NONFINITE;
+    if (c->n_arcs < 1 || c->n_arcs > PST_KNEE_ARCS) return PST_E_RANGE;
+    if (!(c->femur_coronal > PST_R(0.0)) || !(c->insert_coronal > c->femur_coronal) ||
+        c->insert_coronal > c->insert_radius || c->insert_radius > PST_KNEE_COORD_MAX)
         return PST_E_RANGE;
+    for (k = 0; k < c->n_arcs; k++) { /* bound: PST_KNEE_ARCS */
+        if (c->femur_radius[k] < c->femur_coronal || !(c->insert_radius > c->femur_radius[k])) return PST_E_RANGE;
+        if (k + 1 < c->n_arcs &&
+            (c->arc_end[k] > PST_KNEE_FLEXION_MAX || !(c->arc_end[k] > (k == 0 ? PST_R(0.0) : c->arc_end[k - 1]))))
+            return PST_E_RANGE;
+    }
     return PST_OK;
+}
+
+/* Arc centres (tangent arcs: c_{k+1} = c_k + (R_k - R_{k+1}) n(end_k), n the
+ * outward normal at the joint's angle) and foundation constants
+ * pi K sqrt(Rs* Rc*), R* = R_f R_i / (R_i - R_f) per direction. */
+static void knee_arcs(pst_knee *knee, int c, pst_real k_found)
+{
+    const pst_knee_compartment *m = &knee->implant.compartment[c];
+    pst_real rc = m->femur_coronal * m->insert_coronal / (m->insert_coronal - m->femur_coronal);
+    int k;
+    knee->arc_centre[c][0][0] = m->femur_centre[0];
+    knee->arc_centre[c][0][1] = m->femur_centre[1];
+    for (k = 0; k < PST_KNEE_ARCS; k++) { /* bound: PST_KNEE_ARCS */
+        pst_real rs;
+        if (k >= m->n_arcs) {
+            knee->arc_centre[c][k][0] = knee->arc_centre[c][k][1] = knee->foundation[c][k] = PST_R(0.0);
+            continue;
+        }
+        if (k > 0) {
+            pst_real e = m->arc_end[k - 1] * PST_DEG, dr = m->femur_radius[k - 1] - m->femur_radius[k];
+            knee->arc_centre[c][k][0] = knee->arc_centre[c][k - 1][0] - dr * PST_M(sin)(e);
+            knee->arc_centre[c][k][1] = knee->arc_centre[c][k - 1][1] - dr * PST_M(cos)(e);
+        }
+        rs = m->femur_radius[k] * m->insert_radius / (m->insert_radius - m->femur_radius[k]);
+        knee->foundation[c][k] = PST_PI * k_found * PST_M(sqrt)(rs * rc);
+    }
+}
+
+void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s)
+{
+    const pst_knee_compartment *m = &knee->implant.compartment[c];
+    pst_real deg = phi / PST_DEG;
+    int k = 0;
+    while (k + 1 < m->n_arcs && k + 1 < PST_KNEE_ARCS && !(deg < m->arc_end[k])) k++; /* bound: PST_KNEE_ARCS */
+    s->centre[0] = knee->arc_centre[c][k][0];
+    s->centre[1] = knee->arc_centre[c][k][1];
+    s->centre[2] = m->femur_centre[2];
+    s->rs = m->femur_radius[k];
+    s->rc = m->femur_coronal;
+    s->ri = m->insert_radius;
+    s->ric = m->insert_coronal;
+    s->foundation = knee->foundation[c][k];
 }
 
 int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
@@ -76,11 +128,7 @@ int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
     nu = imp->poisson;
     k = (PST_R(1.0) - nu) * imp->modulus / ((PST_R(1.0) + nu) * (PST_R(1.0) - PST_R(2.0) * nu) * imp->thickness);
     knee->implant = *imp;
-    for (c = 0; c < 2; c++) { /* F = pi K R* d^2 for a sphere in a spherical dish (conforming) */
-        const pst_knee_compartment *m = &imp->compartment[c];
-        pst_real rstar = m->femur_radius * m->insert_radius / (m->insert_radius - m->femur_radius);
-        knee->foundation[c] = PST_PI * k * rstar;
-    }
+    for (c = 0; c < 2; c++) knee_arcs(knee, c, k);
     return PST_OK;
 }
 
@@ -101,7 +149,7 @@ int pst_knee_anchor(pst_knee *knee)
     if ((rc = pst_knee_init(knee, 1)) != PST_OK) return rc;
     for (i = 0; i < (unsigned)PST_KNEE_ANCHOR_BUNDLES; i++) /* bound: 89 */
         if ((rc = pst_knee_add_bundle(knee, &pst_knee_anchor_table[i])) != PST_OK) return rc;
-    return pst_knee_set_implant(knee, &pst_knee_anchor_implant);
+    return pst_knee_set_implant(knee, &pst_knee_design_table[PST_KNEE_DESIGN_ANCHOR]);
 }
 
 int pst_knee_mirror(pst_knee *knee)
@@ -156,15 +204,27 @@ int pst_knee_pose(int side, const pst_knee_coords *q, pst_rigid *out)
     return PST_OK;
 }
 
-int pst_knee_conformity(const pst_knee_implant *imp, pst_real ratio[2])
+int pst_knee_conformity(const pst_knee_implant *imp, pst_real flexion, pst_real sagittal[2], pst_real coronal[2])
 {
     int c;
-    if (imp == NULL || ratio == NULL) return PST_E_NULL;
+    if (imp == NULL || sagittal == NULL || coronal == NULL) return PST_E_NULL;
+    if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
+    if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
     for (c = 0; c < 2; c++) {
-        int rc = knee_compartment_ok(&imp->compartment[c]);
+        const pst_knee_compartment *m = &imp->compartment[c];
+        int k = 0, rc = knee_compartment_ok(m);
         if (rc != PST_OK) return rc;
+        while (k + 1 < m->n_arcs && !(flexion < m->arc_end[k])) k++; /* bound: n_arcs <= PST_KNEE_ARCS */
+        sagittal[c] = m->femur_radius[k] / m->insert_radius;
+        coronal[c] = m->femur_coronal / m->insert_coronal;
     }
-    for (c = 0; c < 2; c++)
-        ratio[c] = imp->compartment[c].femur_radius / imp->compartment[c].insert_radius;
+    return PST_OK;
+}
+
+int pst_knee_design(int design, pst_knee_implant *out)
+{
+    if (out == NULL) return PST_E_NULL;
+    if (design < 0 || design >= PST_KNEE_DESIGNS) return PST_E_ARG;
+    *out = pst_knee_design_table[design];
     return PST_OK;
 }

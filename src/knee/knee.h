@@ -22,6 +22,34 @@ typedef struct pst_knee_iload {
     pst_real compression, vv, ie, ap, ml;
 } pst_knee_iload;
 
+/* The surfaces of compartment c in contact at flexion phi (rad): the
+ * femoral arc spanning phi (its centre, femoral frame), the radii and the
+ * foundation constant. */
+typedef struct pst_knee_surface {
+    pst_real centre[3];         /* mm, femoral sagittal centre of the arc */
+    pst_real rs, rc;            /* mm, femoral sagittal and coronal radius */
+    pst_real ri, ric;           /* mm, insert sagittal and coronal radius */
+    pst_real foundation;        /* N/mm^2 */
+} pst_knee_surface;
+PST_INTERNAL void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s);
+
+/* One compartment's contact at a pose (eval.c). With w = x - c (x the dish's
+ * sagittal centre, c the femoral arc's, femoral frame), m_F and m_T its unit
+ * projections on the femoral and the tibial sagittal planes, the coronal
+ * centres are p = c - (rs - rc) m_F (femur) and x - (ri - ric) m_T (insert);
+ * v = their difference, overlap d = |v| - (ric - rc), force foundation d^2
+ * along -v/|v| on the tibia. Exact for spheres and for aligned tori. */
+typedef struct pst_knee_contact {
+    pst_real d;                 /* mm overlap; a dish not facing its condyle: -(|d| + 1) */
+    pst_real force, slope;      /* N, N/mm (dF/dd) */
+    pst_real grad[PST_KNEE_DOF];/* dd/dq */
+    pst_real normal[3];         /* v / |v|, femoral frame */
+    pst_real femur_coronal[3];  /* p, femoral frame */
+    pst_real rc;                /* mm, femoral coronal radius */
+} pst_knee_contact;
+PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
+                                      pst_knee_contact *out);
+
 /* Generalised load at q: res = (vv, ie: N*mm; x, y, z: N), the virtual work
  * of ligaments, contact and loads per unit change of each coordinate.
  * st (may be NULL) gets tensions, structure sums and contact. No argument

@@ -72,7 +72,7 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     if (knee == NULL || coords == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
     if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
-    if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
         return PST_E_ARG;
     memset(&st, 0, sizeof st);
     knee_to_internal(knee->side, coords, loads, q, &il);
@@ -108,10 +108,12 @@ static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5]
     pst_knee_rotation(phi, PST_R(0.0), PST_R(0.0), rot);
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
     for (c = 0; c < 2; c++) {
-        const pst_knee_compartment *m = &knee->implant.compartment[c];
-        pst_real w[3], g = m->insert_radius - m->femur_radius + KNEE_START_OVERLAP;
-        pst_mat_vec(rot, m->insert_centre, w);
-        for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (m->femur_centre[j] + g * rot[3 * j + 1] - w[j]);
+        pst_knee_surface sf;
+        pst_real w[3], g;
+        pst_knee_surface_at(knee, c, phi, &sf);
+        g = sf.ri - sf.rs + KNEE_START_OVERLAP;
+        pst_mat_vec(rot, knee->implant.compartment[c].insert_centre, w);
+        for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (sf.centre[j] + g * rot[3 * j + 1] - w[j]);
     }
 }
 
@@ -179,7 +181,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
     if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
     if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
-    if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
         return PST_E_ARG;
     phi = flexion * PST_DEG;
     if (start != NULL) {
