@@ -108,12 +108,12 @@ const pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS] = {
      }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
     /* moderate conformity (MC) (designs.csv) */
     {{
-        {{PST_R(7.113), PST_R(-26.179) + PST_R(24.486), PST_R(-26.104)}, {PST_R(24.486), PST_R(30.96), PST_R(37.443), PST_R(31.395), PST_R(32.183), PST_R(26.0)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(22.0), {PST_R(14.564), PST_R(-33.096) + PST_R(42.0), PST_R(-21.173)}, PST_R(42.0), PST_R(24.45), 6}, /* medial */
-        {{PST_R(6.551), PST_R(-26.949) + PST_R(24.486), PST_R(21.388)}, {PST_R(24.486), PST_R(30.96), PST_R(37.443), PST_R(31.395), PST_R(32.183), PST_R(26.0)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(22.0), {PST_R(15.682), PST_R(-36.274) + PST_R(42.0), PST_R(27.885)}, PST_R(42.0), PST_R(24.45), 6}, /* lateral */
+        {{PST_R(7.113), PST_R(-26.179) + PST_R(21.478), PST_R(-26.104)}, {PST_R(21.478), PST_R(27.16), PST_R(32.843), PST_R(27.538), PST_R(28.229), PST_R(23.9)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(20.0), {PST_R(14.564), PST_R(-33.096) + PST_R(36.84), PST_R(-21.173)}, PST_R(36.84), PST_R(22.227), 6}, /* medial */
+        {{PST_R(6.551), PST_R(-26.949) + PST_R(21.478), PST_R(21.388)}, {PST_R(21.478), PST_R(27.16), PST_R(32.843), PST_R(27.538), PST_R(28.229), PST_R(23.9)}, {PST_R(10.0), PST_R(20.0), PST_R(45.0), PST_R(75.0), PST_R(105.0), PST_R(0.0)}, PST_R(20.0), {PST_R(15.682), PST_R(-36.274) + PST_R(36.84), PST_R(27.885)}, PST_R(36.84), PST_R(22.227), 6}, /* lateral */
      }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
     /* low conformity (LC) (designs.csv) */
     {{
-        {{PST_R(7.113), PST_R(-26.179) + PST_R(25.0), PST_R(-26.104)}, {PST_R(25.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(22.0), {PST_R(14.564), PST_R(-33.096) + PST_R(100.0), PST_R(-21.173)}, PST_R(100.0), PST_R(44.8), 1}, /* medial */
-        {{PST_R(6.551), PST_R(-26.949) + PST_R(25.0), PST_R(21.388)}, {PST_R(25.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(22.0), {PST_R(15.682), PST_R(-36.274) + PST_R(100.0), PST_R(27.885)}, PST_R(100.0), PST_R(44.8), 1}, /* lateral */
+        {{PST_R(7.113), PST_R(-26.179) + PST_R(28.381), PST_R(-26.104)}, {PST_R(28.381), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(20.0), {PST_R(14.564), PST_R(-33.096) + PST_R(113.524), PST_R(-21.173)}, PST_R(113.524), PST_R(40.727), 1}, /* medial */
+        {{PST_R(6.551), PST_R(-26.949) + PST_R(27.897), PST_R(21.388)}, {PST_R(27.897), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(20.0), {PST_R(15.682), PST_R(-36.274) + PST_R(111.588), PST_R(27.885)}, PST_R(111.588), PST_R(40.727), 1}, /* lateral */
      }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
 };
