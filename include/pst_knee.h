@@ -117,12 +117,13 @@ typedef enum pst_knee_design_id {
  * Caller-owned; fill with pst_knee_init / pst_knee_add_bundle /
  * pst_knee_set_implant, or pst_knee_anchor.
  * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_fibre) + sizeof(pst_knee_implant)
- *          + 6 * PST_KNEE_ARCS * sizeof(pst_real) + 2 * sizeof(int) (13728 / 7252 B by default). */
+ *          + (6 * PST_KNEE_ARCS + 12) * sizeof(pst_real) + 2 * sizeof(int) (13824 / 7300 B by default). */
 typedef struct pst_knee {
     pst_fibre fibre[PST_KNEE_MAX_BUNDLES];
     pst_knee_implant implant;
     pst_real arc_centre[2][PST_KNEE_ARCS][2]; /* mm: x, y of each sagittal arc's centre (z: femur_centre's) */
     pst_real foundation[2][PST_KNEE_ARCS];    /* N/mm^2: pi K sqrt(Rs* Rc*) per compartment and arc (force = foundation * overlap^2) */
+    pst_rigid component;      /* the femoral component's placement on the femur (identity unless pst_knee_realign) */
     unsigned n_bundles;
     int side;                 /* +1 right, -1 left */
 } pst_knee;
@@ -261,6 +262,95 @@ typedef struct pst_knee_laxity {
  * converged, PST_E_UNREACHED when some did not (out filled, failed > 0);
  * errors of pst_knee_solve otherwise. */
 PST_NODISCARD int pst_knee_laxity_eval(const pst_knee *knee, pst_knee_laxity *out);
+
+/* ---- passive flexion --------------------------------------------------------
+ * 0..120 degrees in 1 degree steps under PST_KNEE_PASSIVE_COMPRESSION along
+ * the tibial axis and no other load (secondary kinematics), each solve from
+ * the previous pose. Fixed, not options. */
+#define PST_KNEE_PASSIVE_STEPS 121
+#define PST_KNEE_PASSIVE_COMPRESSION PST_R(20.0) /* N */
+
+/* Passive flexion: row i is flexion i degrees. low_ap[i][c] is the AP (tibial
+ * x) position of compartment c's condylar low point, mm. ok[i] = 1 where the
+ * solve converged; failed counts the others.
+ * sizeof = 7 * 121 * sizeof(pst_real) + 122 * sizeof(int) (7264 / 3876 B). */
+typedef struct pst_knee_passive {
+    pst_real vv[PST_KNEE_PASSIVE_STEPS], ie[PST_KNEE_PASSIVE_STEPS]; /* degrees */
+    pst_real ap[PST_KNEE_PASSIVE_STEPS], si[PST_KNEE_PASSIVE_STEPS], ml[PST_KNEE_PASSIVE_STEPS]; /* mm */
+    pst_real low_ap[PST_KNEE_PASSIVE_STEPS][2];                          /* mm */
+    int ok[PST_KNEE_PASSIVE_STEPS];
+    int failed;
+} pst_knee_passive;
+
+/* Run passive flexion (121 solves). PST_OK when all converged,
+ * PST_E_UNREACHED when some did not (out filled); errors of pst_knee_solve. */
+PST_NODISCARD int pst_knee_passive_eval(const pst_knee *knee, pst_knee_passive *out);
+
+/* ---- balance: gaps, VV laxity at 0 and 90 degrees, ligament forces ------------
+ * Gaps: the tibia pulled off the femur by PST_KNEE_GAP_DISTRACTION along its
+ * axis through its origin, other loads zero (VV, IE, AP, ML free, as a
+ * spreader that pushes both compartments equally); the gap of a compartment
+ * is the clearance between condyle and dish (-overlap), mm. VV laxity as the
+ * protocol (-5..+5 N*m, 200 N) at 0 and 90 degrees; structure forces and
+ * contact forces at the unloaded 200 N balance. Fixed, not options. */
+#define PST_KNEE_GAP_DISTRACTION PST_R(200.0) /* N (a tensor: 100 N per compartment) */
+#define PST_KNEE_BALANCE_FLEXIONS 2           /* 0 and 90 degrees */
+
+/* sizeof = (4 + 22 + 2 * PST_KNEE_STRUCTURES + 4) * sizeof(pst_real) + sizeof(int), padded (408 / 204 B). */
+typedef struct pst_knee_balance {
+    pst_real gap[PST_KNEE_BALANCE_FLEXIONS][2];     /* mm, [0 / 90 degrees][medial, lateral] */
+    pst_real vv_deg[PST_KNEE_BALANCE_FLEXIONS][PST_KNEE_LAXITY_STEPS]; /* degrees at (i - 5) N*m */
+    pst_real structure_force[PST_KNEE_BALANCE_FLEXIONS][PST_KNEE_STRUCTURES]; /* N */
+    pst_real contact_force[PST_KNEE_BALANCE_FLEXIONS][2];                  /* N */
+    int failed;                                     /* solves that did not converge */
+} pst_knee_balance;
+
+/* Evaluate the balance (26 solves). PST_OK, or PST_E_UNREACHED when some
+ * solve did not converge (out filled, failed > 0); errors of pst_knee_solve. */
+PST_NODISCARD int pst_knee_balance_eval(const pst_knee *knee, pst_knee_balance *out);
+
+/* Realignments of the femoral component (Table 6.2 of the dissertation). For
+ * a right knee (a left one is the mirror image):
+ *  MEDIAL_SLACK: valgus by `amount` degrees about the lateral condyle's
+ *    inferior-most point (its surface point at 0 degrees: the medial condyle
+ *    rises), then external rotation by `amount` about the lateral condyle's
+ *    posterior-most point (at 90 degrees: the medial posterior condyle moves
+ *    anterior); both points of the component as designed.
+ *  LATERAL_SLACK: the mirror: varus about the medial inferior-most point,
+ *    internal rotation about the medial posterior-most point.
+ *  BICONDYLAR_SLACK: translation by `amount` mm anterior and `amount` mm superior.
+ *  NONE: as designed. */
+typedef enum pst_knee_realignment {
+    PST_KNEE_REALIGN_NONE = 0,
+    PST_KNEE_REALIGN_MEDIAL_SLACK = 1,
+    PST_KNEE_REALIGN_LATERAL_SLACK = 2,
+    PST_KNEE_REALIGN_BICONDYLAR_SLACK = 3
+} pst_knee_realignment;
+#define PST_KNEE_REALIGNMENTS 4
+#define PST_KNEE_REALIGN_MAX PST_R(4.0)  /* degrees or mm: the search starts here */
+#define PST_KNEE_REALIGN_STEP PST_R(0.5) /* and steps down by this */
+
+/* Place the femoral component (knee->component) by a realignment of the
+ * design, replacing any earlier one. Errors: PST_E_NULL, PST_E_ARG (kind, or
+ * no implant set), PST_E_NONFINITE, PST_E_RANGE (amount outside [0, 10]). */
+PST_NODISCARD int pst_knee_realign(pst_knee *knee, int kind, pst_real amount);
+
+/* A what-if: the largest amount of PST_KNEE_REALIGN_MAX, MAX - STEP, ...,
+ * STEP at which the knee does not dislocate (every solve of flexion 0..120 in
+ * 10 degree steps under 200 N and of the balance converges), and its balance.
+ * amount 0 when none is stable (balance then of the design). `work` is the
+ * caller's scratch knee. sizeof = sizeof(pst_knee_balance) + sizeof(pst_real)
+ * + 2 * sizeof(int), padded (424 / 216 B). */
+typedef struct pst_knee_whatif {
+    int kind;                   /* pst_knee_realignment */
+    int tried;                  /* amounts tried */
+    pst_real amount;            /* degrees (MEDIAL / LATERAL) or mm (BICONDYLAR) */
+    pst_knee_balance balance;
+} pst_knee_whatif;
+
+/* Errors: PST_E_NULL, PST_E_ARG (kind NONE or unknown, work == knee), errors
+ * of pst_knee_solve. */
+PST_NODISCARD int pst_knee_whatif_eval(const pst_knee *knee, int kind, pst_knee *work, pst_knee_whatif *out);
 
 #ifdef __cplusplus
 }

@@ -23,7 +23,8 @@ static void knee_unit_d(const pst_real m[3], pst_real n, const pst_real du[3], p
 }
 
 /* dd/dq_j for the contact geometry of pst_knee_contact_at (knee.h). */
-static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_real x[3], const pst_real w[3],
+static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_real axis[3], const pst_real x[3],
+                              const pst_real w[3],
                               const pst_real mf[3], pst_real sf, const pst_real mt[3], pst_real st,
                               const pst_real vhat[3], pst_real a, pst_real b, pst_real grad[5])
 {
@@ -41,7 +42,8 @@ static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_rea
         } else {
             vel[j - 2] = PST_R(1.0);
         }
-        du[0] = vel[0]; du[1] = vel[1]; du[2] = PST_R(0.0);
+        k = pst_dot3(axis, vel);
+        for (i = 0; i < 3; i++) du[i] = vel[i] - axis[i] * k;
         knee_unit_d(mf, sf, du, dmf);
         k = pst_dot3(dz, w) + pst_dot3(z, vel);
         for (i = 0; i < 3; i++) du[i] = vel[i] - dz[i] * zw - z[i] * k;
@@ -63,7 +65,8 @@ void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_ri
     b = s.ri - s.ric;
     pst_mat_vec(pose->rotation, m->insert_centre, x);
     for (j = 0; j < 3; j++) { x[j] += pose->translation[j]; w[j] = x[j] - s.centre[j]; }
-    u[0] = w[0]; u[1] = w[1]; u[2] = PST_R(0.0);
+    zw = pst_dot3(w, s.axis);
+    for (j = 0; j < 3; j++) u[j] = w[j] - s.axis[j] * zw;
     sf = knee_unit(u, yt, mf);
     zw = w[0] * pose->rotation[2] + w[1] * pose->rotation[5] + w[2] * pose->rotation[8];
     for (j = 0; j < 3; j++) u[j] = w[j] - pose->rotation[3 * j + 2] * zw;
@@ -81,7 +84,7 @@ void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_ri
     }
     for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - a * mf[j];
     out->rc = s.rc;
-    knee_contact_grad(pose, phi, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
+    knee_contact_grad(pose, phi, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
 }
 
 /* A femoral-frame point in the tibial frame. */

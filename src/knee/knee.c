@@ -20,6 +20,7 @@ int pst_knee_init(pst_knee *knee, int side)
     if (side != 1 && side != -1) return PST_E_ARG;
     memset(knee, 0, sizeof *knee);
     knee->side = side;
+    knee->component.rotation[0] = knee->component.rotation[4] = knee->component.rotation[8] = PST_R(1.0);
     return PST_OK;
 }
 
@@ -95,7 +96,7 @@ static void knee_arcs(pst_knee *knee, int c, pst_real k_found)
     }
 }
 
-void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s)
+void pst_knee_surface_design(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s)
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
     pst_real deg = phi / PST_DEG;
@@ -104,11 +105,27 @@ void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_sur
     s->centre[0] = knee->arc_centre[c][k][0];
     s->centre[1] = knee->arc_centre[c][k][1];
     s->centre[2] = m->femur_centre[2];
+    s->axis[0] = s->axis[1] = PST_R(0.0);
+    s->axis[2] = PST_R(1.0);
     s->rs = m->femur_radius[k];
     s->rc = m->femur_coronal;
     s->ri = m->insert_radius;
     s->ric = m->insert_coronal;
     s->foundation = knee->foundation[c][k];
+}
+
+void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s)
+{
+    const pst_real *r = knee->component.rotation;
+    pst_real local[3];
+    int j;
+    pst_knee_surface_design(knee, c, phi, s);
+    memcpy(local, s->centre, sizeof local);
+    pst_mat_vec(r, local, s->centre);
+    for (j = 0; j < 3; j++) {
+        s->centre[j] += knee->component.translation[j];
+        s->axis[j] = r[3 * j + 2];
+    }
 }
 
 int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
@@ -128,6 +145,8 @@ int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *imp)
     nu = imp->poisson;
     k = (PST_R(1.0) - nu) * imp->modulus / ((PST_R(1.0) + nu) * (PST_R(1.0) - PST_R(2.0) * nu) * imp->thickness);
     knee->implant = *imp;
+    memset(&knee->component, 0, sizeof knee->component); /* a new component sits as designed */
+    knee->component.rotation[0] = knee->component.rotation[4] = knee->component.rotation[8] = PST_R(1.0);
     for (c = 0; c < 2; c++) knee_arcs(knee, c, k);
     return PST_OK;
 }
@@ -165,6 +184,10 @@ int pst_knee_mirror(pst_knee *knee)
         knee->implant.compartment[c].femur_centre[2] = -knee->implant.compartment[c].femur_centre[2];
         knee->implant.compartment[c].insert_centre[2] = -knee->implant.compartment[c].insert_centre[2];
     }
+    /* the component's placement as seen in the mirror: M R M, M t (M: z -> -z) */
+    for (c = 0; c < 9; c++)
+        if ((c % 3 == 2) != (c / 3 == 2)) knee->component.rotation[c] = -knee->component.rotation[c];
+    knee->component.translation[2] = -knee->component.translation[2];
     knee->side = -knee->side;
     return PST_OK;
 }

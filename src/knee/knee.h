@@ -26,17 +26,21 @@ typedef struct pst_knee_iload {
  * femoral arc spanning phi (its centre, femoral frame), the radii and the
  * foundation constant. */
 typedef struct pst_knee_surface {
-    pst_real centre[3];         /* mm, femoral sagittal centre of the arc */
+    pst_real centre[3];         /* mm, femoral sagittal centre of the arc (component placement applied) */
+    pst_real axis[3];           /* the condyle's medio-lateral axis (normal of its sagittal plane), femoral frame */
     pst_real rs, rc;            /* mm, femoral sagittal and coronal radius */
     pst_real ri, ric;           /* mm, insert sagittal and coronal radius */
     pst_real foundation;        /* N/mm^2 */
 } pst_knee_surface;
 PST_INTERNAL void pst_knee_surface_at(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s);
+/* The same for the component as designed (knee->component not applied). */
+PST_INTERNAL void pst_knee_surface_design(const pst_knee *knee, int c, pst_real phi, pst_knee_surface *s);
 
 /* One compartment's contact at a pose (eval.c). With w = x - c (x the dish's
  * sagittal centre, c the femoral arc's, femoral frame), m_F and m_T its unit
  * projections on the femoral and the tibial sagittal planes, the coronal
  * centres are p = c - (rs - rc) m_F (femur) and x - (ri - ric) m_T (insert);
+ * m_F in the condyle's sagittal plane (normal `axis`, pst_knee_surface);
  * v = their difference, overlap d = |v| - (ric - rc), force foundation d^2
  * along -v/|v| on the tibia. Exact for spheres and for aligned tori. */
 typedef struct pst_knee_contact {
@@ -62,5 +66,12 @@ PST_INTERNAL int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst
  * (jacobian.c). The contact's on/off switch is not differentiated. */
 PST_INTERNAL void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                                     const pst_knee_iload *load, pst_real jac[25]);
+
+/* One laxity curve (laxity.c): at `flexion` under the protocol's compression,
+ * the VV torque (vv_row) or AP force step * (i - 5), i = 0..10, continued
+ * outwards from the unloaded balance; value[i] the VV angle or AP
+ * translation, ok[i] converged, *failed counts the others. */
+PST_INTERNAL int pst_knee_laxity_row(const pst_knee *knee, pst_real flexion, int vv_row, pst_real step,
+                                     pst_real *value, int *ok, int *failed);
 
 #endif /* PST_KNEE_INTERNAL_H */

@@ -6,7 +6,7 @@
 
 /* One row: loads (vv torque when vv_row, else ap force) at step * (i - 5),
  * i = 5, 6..10, then 4..0, each solve from the previous one's pose. */
-static int knee_laxity_row(const pst_knee *knee, pst_real flexion, int vv_row, pst_real step, pst_real *value,
+int pst_knee_laxity_row(const pst_knee *knee, pst_real flexion, int vv_row, pst_real step, pst_real *value,
                       int *ok, int *failed)
 {
     pst_knee_state st;
@@ -39,11 +39,11 @@ int pst_knee_laxity_eval(const pst_knee *knee, pst_knee_laxity *out)
     if (knee == NULL || out == NULL) return PST_E_NULL;
     memset(&lx, 0, sizeof lx);
     for (f = 0; f < PST_KNEE_VV_FLEXIONS; f++)
-        if ((rc = knee_laxity_row(knee, PST_R(30.0) * (pst_real)f, 1, PST_R(1.0), lx.vv_deg[f], lx.ok[f],
+        if ((rc = pst_knee_laxity_row(knee, PST_R(30.0) * (pst_real)f, 1, PST_R(1.0), lx.vv_deg[f], lx.ok[f],
                              &lx.failed)) != PST_OK)
             return rc;
     for (f = 0; f < PST_KNEE_AP_FLEXIONS; f++)
-        if ((rc = knee_laxity_row(knee, PST_R(30.0) * (pst_real)f, 0, PST_R(10.0), lx.ap_mm[f],
+        if ((rc = pst_knee_laxity_row(knee, PST_R(30.0) * (pst_real)f, 0, PST_R(10.0), lx.ap_mm[f],
                              lx.ok[PST_KNEE_VV_FLEXIONS + f], &lx.failed)) != PST_OK)
             return rc;
     *out = lx;
