@@ -134,7 +134,8 @@ tables:
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_regression
 	build/double/tools/gen_regression --out tables/regression.c
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee
-	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv tables/knee_designs.csv >tables/knee_anchor.c
+	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv tables/knee_designs.csv \
+	    tables/knee_adl/gait.csv tables/knee_adl/stair_descent.csv tables/knee_adl/sit_to_stand.csv >tables/knee_anchor.c
 
 demo: $(CLI)
 	./$(CLI) demo

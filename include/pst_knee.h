@@ -352,6 +352,49 @@ typedef struct pst_knee_whatif {
  * of pst_knee_solve. */
 PST_NODISCARD int pst_knee_whatif_eval(const pst_knee *knee, int kind, pst_knee *work, pst_knee_whatif *out);
 
+/* ---- stability in daily activities ------------------------------------------
+ * A cycle of frames (flexion and loads), each solved quasi-statically from the
+ * previous pose; the stability measure is the AP range of each condylar low
+ * point (tibial x) over the cycle. Bundled profiles (tables/knee_adl/, cited
+ * approximations: docs/knee.md): key points resampled linearly to
+ * PST_KNEE_ADL_FRAMES frames 1 % apart. */
+typedef enum pst_knee_activity {
+    PST_KNEE_ADL_GAIT = 0,          /* ISO 14243-1 force-controlled walking */
+    PST_KNEE_ADL_STAIR_DESCENT = 1, /* after Kutzner et al. 2010 / Bergmann et al. 2014 */
+    PST_KNEE_ADL_SIT_TO_STAND = 2   /* after Kutzner et al. 2010 */
+} pst_knee_activity;
+#define PST_KNEE_ADLS 3
+#define PST_KNEE_ADL_FRAMES 100
+#define PST_KNEE_ADL_KEYS 16
+
+/* One frame (or key point) of a cycle. sizeof = 7 * sizeof(pst_real) (56 / 28 B). */
+typedef struct pst_knee_frame {
+    pst_real percent;         /* of the cycle, [0, 100] */
+    pst_real flexion;         /* degrees */
+    pst_knee_loads loads;
+} pst_knee_frame;
+
+/* The bundled profile of an activity, resampled. Errors: PST_E_NULL, PST_E_ARG. */
+PST_NODISCARD int pst_knee_adl_profile(int activity, pst_knee_frame frames[PST_KNEE_ADL_FRAMES]);
+
+/* A cycle's result. low_ap[i][c]: AP position of compartment c's low point
+ * at frame i (mm, tibial frame); ap_range[c] = max - min over the converged
+ * frames; peak_structure_force the largest force of each structure.
+ * sizeof = (2 * PST_KNEE_ADL_FRAMES + 2 + PST_KNEE_STRUCTURES) * sizeof(pst_real)
+ * + sizeof(int), padded (1704 / 852 B). */
+typedef struct pst_knee_adl {
+    pst_real low_ap[PST_KNEE_ADL_FRAMES][2];
+    pst_real ap_range[2];
+    pst_real peak_structure_force[PST_KNEE_STRUCTURES];
+    int failed;               /* frames whose solve did not converge */
+} pst_knee_adl;
+
+/* Run n (1..PST_KNEE_ADL_FRAMES) frames. PST_OK, or PST_E_UNREACHED when some
+ * frame did not converge (out filled); errors: PST_E_NULL, PST_E_ARG (n),
+ * those of pst_knee_solve for a frame's flexion or loads. */
+PST_NODISCARD int pst_knee_adl_eval(const pst_knee *knee, const pst_knee_frame *frames, unsigned n,
+                                    pst_knee_adl *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -3,7 +3,7 @@
  * Apache-2.0: tables/knee_anchor/LICENSE-jam-resources) and
  * tables/knee_anchor/implant.csv (tools/fit_knee_implant.c, spheres fitted to the
  * model's STL contact surfaces) and tables/knee_designs.csv (the moderate- and
- * low-conformity designs). mm, right-knee joint frames; stiffness N per
+ * low-conformity designs) and tables/knee_adl/ (daily-activity key points). mm, right-knee joint frames; stiffness N per
  * unit strain; straight paths (the wrap objects are not used). */
 #include "pst_tables.h"
 
@@ -117,3 +117,35 @@ const pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS] = {
         {{PST_R(6.551), PST_R(-26.949) + PST_R(27.897), PST_R(21.388)}, {PST_R(27.897), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, {PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}, PST_R(20.0), {PST_R(15.682), PST_R(-36.274) + PST_R(111.588), PST_R(27.885)}, PST_R(111.588), PST_R(40.727), 1}, /* lateral */
      }, PST_R(46.3), PST_R(0.46), PST_R(5.0)},
 };
+
+/* by pst_knee_activity: percent, flexion, loads (tables/knee_adl/README.md) */
+const pst_knee_frame pst_knee_adl_keys[PST_KNEE_ADLS][PST_KNEE_ADL_KEYS] = {
+    { /* tables/knee_adl/gait.csv */
+        {PST_R(0.0), PST_R(0.0), {PST_R(168.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(13.0), PST_R(18.0), {PST_R(2600.0), PST_R(0.0), PST_R(4.0), PST_R(-265.0), PST_R(0.0)}},
+        {PST_R(15.0), PST_R(20.0), {PST_R(2450.0), PST_R(0.0), PST_R(6.0), PST_R(-200.0), PST_R(0.0)}},
+        {PST_R(30.0), PST_R(8.0), {PST_R(1150.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(40.0), PST_R(5.0), {PST_R(2000.0), PST_R(0.0), PST_R(-1.0), PST_R(60.0), PST_R(0.0)}},
+        {PST_R(45.0), PST_R(6.0), {PST_R(2600.0), PST_R(0.0), PST_R(0.0), PST_R(110.0), PST_R(0.0)}},
+        {PST_R(55.0), PST_R(25.0), {PST_R(800.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(62.0), PST_R(45.0), {PST_R(168.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(73.0), PST_R(58.0), {PST_R(168.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(100.0), PST_R(0.0), {PST_R(168.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+    },
+    { /* tables/knee_adl/stair_descent.csv */
+        {PST_R(0.0), PST_R(10.0), {PST_R(200.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(15.0), PST_R(25.0), {PST_R(2100.0), PST_R(0.0), PST_R(3.0), PST_R(150.0), PST_R(0.0)}},
+        {PST_R(35.0), PST_R(35.0), {PST_R(1500.0), PST_R(0.0), PST_R(0.0), PST_R(100.0), PST_R(0.0)}},
+        {PST_R(55.0), PST_R(45.0), {PST_R(2595.0), PST_R(0.0), PST_R(-2.0), PST_R(215.0), PST_R(0.0)}},
+        {PST_R(65.0), PST_R(60.0), {PST_R(300.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(80.0), PST_R(90.0), {PST_R(150.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(100.0), PST_R(10.0), {PST_R(200.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+    },
+    { /* tables/knee_adl/sit_to_stand.csv */
+        {PST_R(0.0), PST_R(90.0), {PST_R(300.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+        {PST_R(30.0), PST_R(85.0), {PST_R(1845.0), PST_R(0.0), PST_R(1.5), PST_R(150.0), PST_R(0.0)}},
+        {PST_R(70.0), PST_R(20.0), {PST_R(900.0), PST_R(0.0), PST_R(0.0), PST_R(50.0), PST_R(0.0)}},
+        {PST_R(100.0), PST_R(0.0), {PST_R(400.0), PST_R(0.0), PST_R(0.0), PST_R(0.0), PST_R(0.0)}},
+    },
+};
+const int pst_knee_adl_nkeys[PST_KNEE_ADLS] = {10, 7, 4};

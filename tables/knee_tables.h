@@ -13,4 +13,8 @@ PST_INTERNAL extern const pst_knee_bundle pst_knee_anchor_table[PST_KNEE_ANCHOR_
  * (implant.csv) and the moderate- and low-conformity designs (designs.csv). */
 PST_INTERNAL extern const pst_knee_implant pst_knee_design_table[PST_KNEE_DESIGNS];
 
+/* The daily-activity key points (tables/knee_adl/, one CSV per activity) by pst_knee_activity. */
+PST_INTERNAL extern const pst_knee_frame pst_knee_adl_keys[PST_KNEE_ADLS][PST_KNEE_ADL_KEYS];
+PST_INTERNAL extern const int pst_knee_adl_nkeys[PST_KNEE_ADLS];
+
 #endif /* PST_KNEE_TABLES_H */

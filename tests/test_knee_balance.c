@@ -169,8 +169,59 @@ static void test_whatif(void)
     CHECK_RC(pst_knee_passive_eval(&knee_a, NULL), PST_E_NULL);
 }
 
+/* The bundled profiles pass through their key points (the cited values,
+ * e.g. ISO 14243-1's 2600 N at 13 % and 168 N in swing) and are linear in
+ * between; a constant cycle has no AP range; every converged frame balances
+ * and its low point is the solve's. */
+static void test_adl(void)
+{
+    static pst_knee_frame fr[PST_KNEE_ADL_FRAMES];
+    static pst_knee_adl a;
+    pst_knee_state st;
+    int i, act;
+    CHECK_RC(pst_knee_adl_profile(PST_KNEE_ADL_GAIT, fr), PST_OK);
+    CHECK_NEAR(fr[13].loads.compression, 2600, 1e-3);
+    CHECK_NEAR(fr[80].loads.compression, 168, 1e-3);
+    CHECK_NEAR(fr[73].flexion, 58, 1e-4);
+    CHECK_NEAR(fr[14].loads.compression, 0.5 * (2600 + 2450), 1e-3);
+    CHECK_NEAR(fr[7].loads.ap, -265.0 * 7 / 13, 1e-3);
+    CHECK_RC(pst_knee_adl_profile(PST_KNEE_ADL_STAIR_DESCENT, fr), PST_OK);
+    CHECK_NEAR(fr[55].loads.compression, 2595, 1e-3);
+    CHECK_RC(pst_knee_adl_profile(3, fr), PST_E_ARG);
+    CHECK_RC(pst_knee_adl_profile(0, NULL), PST_E_NULL);
+    set_design(&knee_a, PST_KNEE_DESIGN_MC);
+    for (i = 0; i < 10; i++) {
+        fr[i].flexion = 30;
+        fr[i].loads.compression = 500;
+        fr[i].loads.vv = fr[i].loads.ie = fr[i].loads.ap = fr[i].loads.ml = 0;
+    }
+    CHECK_RC(pst_knee_adl_eval(&knee_a, fr, 10, &a), PST_OK);
+    CHECK(a.failed == 0);
+    CHECK_NEAR(a.ap_range[0], 0, 1e3 * SAME);
+    CHECK_NEAR(a.ap_range[1], 0, 1e3 * SAME);
+    CHECK_RC(pst_knee_adl_eval(&knee_a, fr, 0, &a), PST_E_ARG);
+    CHECK_RC(pst_knee_adl_eval(&knee_a, fr, PST_KNEE_ADL_FRAMES + 1, &a), PST_E_ARG);
+    for (act = 0; act < PST_KNEE_ADLS; act++) {
+        double lo = 1e9, hi = -1e9;
+        CHECK_RC(pst_knee_adl_profile(act, fr), PST_OK);
+        CHECK_RC(pst_knee_adl_eval(&knee_a, fr, PST_KNEE_ADL_FRAMES, &a), a.failed == 0 ? PST_OK : PST_E_UNREACHED);
+        CHECK(a.failed <= 4);
+        for (i = 0; i < PST_KNEE_ADL_FRAMES; i += 11) {
+            CHECK_RC(pst_knee_solve(&knee_a, fr[i].flexion, &fr[i].loads, NULL, &st),
+                     st.converged ? PST_OK : PST_E_UNREACHED);
+            if (st.converged) CHECK_NEAR(st.low_point[0][0], a.low_ap[i][0], 1e4 * SAME);
+        }
+        for (i = 0; i < PST_KNEE_ADL_FRAMES; i++) {
+            if (a.low_ap[i][1] < lo) lo = a.low_ap[i][1];
+            if (a.low_ap[i][1] > hi) hi = a.low_ap[i][1];
+        }
+        CHECK(a.ap_range[1] > 0 && a.ap_range[1] <= hi - lo + 1e-9);
+    }
+}
+
 int main(void)
 {
+    test_adl();
     test_passive();
     test_realign_translation();
     test_realign_mirror();

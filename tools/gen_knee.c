@@ -130,10 +130,33 @@ static void designs(FILE *in)
     printf("};\n");
 }
 
+/* tables/knee_adl/<activity>.csv: key points percent, flexion, compression,
+ * ap, ie, vv (the loads in pst_knee_loads order: compression, vv, ie, ap, ml). */
+static int adl(FILE *in, const char *name)
+{
+    char line[LINE], *f[MAXF];
+    int n = 0;
+    if (fgets(line, sizeof line, in) == NULL) exit(1);
+    printf("    { /* %s */\n", name);
+    while (fgets(line, sizeof line, in) != NULL) {
+        if (split(line, f) < 6 || n >= 16) { fprintf(stderr, "%s: bad row %d\n", name, n + 1); exit(1); }
+        printf("        {PST_R(%s), PST_R(%s), {PST_R(%s), PST_R(%s), PST_R(%s), PST_R(%s), PST_R(0.0)}},\n", num(f[0]),
+               num(f[1]), num(f[2]), num(f[5]), num(f[4]), num(f[3]));
+        n++;
+    }
+    printf("    },\n");
+    return n;
+}
+
 int main(int argc, char **argv)
 {
     FILE *lig, *imp, *des;
-    if (argc != 4) { fprintf(stderr, "usage: %s ligaments.csv implant.csv designs.csv\n", argv[0]); return 2; }
+    int a, nk[3];
+    if (argc != 7) {
+        fprintf(stderr, "usage: %s ligaments.csv implant.csv designs.csv gait.csv stair_descent.csv sit_to_stand.csv\n",
+                argv[0]);
+        return 2;
+    }
     if ((lig = fopen(argv[1], "r")) == NULL || (imp = fopen(argv[2], "r")) == NULL ||
         (des = fopen(argv[3], "r")) == NULL) {
         fprintf(stderr, "cannot open the inputs\n");
@@ -144,12 +167,21 @@ int main(int argc, char **argv)
            " * Apache-2.0: tables/knee_anchor/LICENSE-jam-resources) and\n"
            " * tables/knee_anchor/implant.csv (tools/fit_knee_implant.c, spheres fitted to the\n"
            " * model's STL contact surfaces) and tables/knee_designs.csv (the moderate- and\n"
-           " * low-conformity designs). mm, right-knee joint frames; stiffness N per\n"
+           " * low-conformity designs) and tables/knee_adl/ (daily-activity key points). mm, right-knee joint frames; stiffness N per\n"
            " * unit strain; straight paths (the wrap objects are not used). */\n"
            "#include \"pst_tables.h\"\n\n");
     ligaments(lig);
     implant(imp);
     designs(des);
+    printf("\n/* by pst_knee_activity: percent, flexion, loads (tables/knee_adl/README.md) */\n"
+           "const pst_knee_frame pst_knee_adl_keys[PST_KNEE_ADLS][PST_KNEE_ADL_KEYS] = {\n");
+    for (a = 0; a < 3; a++) {
+        FILE *in = fopen(argv[4 + a], "r");
+        if (in == NULL) { fprintf(stderr, "cannot open %s\n", argv[4 + a]); return 1; }
+        nk[a] = adl(in, argv[4 + a]);
+        fclose(in);
+    }
+    printf("};\nconst int pst_knee_adl_nkeys[PST_KNEE_ADLS] = {%d, %d, %d};\n", nk[0], nk[1], nk[2]);
     fclose(lig);
     fclose(imp);
     fclose(des);

@@ -129,7 +129,7 @@ static int knee_flexes(const pst_knee *knee, int *stable)
     int f;
     *stable = 1;
     for (f = 0; f <= 120; f += KNEE_WHATIF_FLEX_STEP) { /* bound: 13 */
-        int rc = pst_knee_solve(knee, (pst_real)f, &l, f == 0 ? NULL : &last, &st);
+        int rc = pst_knee_solve_from(knee, (pst_real)f, &l, f == 0 ? NULL : &last, &st);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
         if (st.converged == 0) { *stable = 0; return PST_OK; }
         last = st.coords;

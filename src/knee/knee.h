@@ -74,4 +74,10 @@ PST_INTERNAL void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const ps
 PST_INTERNAL int pst_knee_laxity_row(const pst_knee *knee, pst_real flexion, int vv_row, pst_real step,
                                      pst_real *value, int *ok, int *failed);
 
+/* pst_knee_solve from `start`, and once more from the default start when
+ * that does not converge (continuation across a branch the step control
+ * cannot follow). */
+PST_INTERNAL int pst_knee_solve_from(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
+                                     const pst_knee_coords *start, pst_knee_state *out);
+
 #endif /* PST_KNEE_INTERNAL_H */

@@ -14,7 +14,7 @@ int pst_knee_passive_eval(const pst_knee *knee, pst_knee_passive *out)
     if (knee == NULL || out == NULL) return PST_E_NULL;
     memset(&p, 0, sizeof p);
     for (i = 0; i < PST_KNEE_PASSIVE_STEPS; i++) { /* bound: 121 */
-        int rc = pst_knee_solve(knee, (pst_real)i, &l, have ? &last : NULL, &st);
+        int rc = pst_knee_solve_from(knee, (pst_real)i, &l, have ? &last : NULL, &st);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
         p.vv[i] = st.coords.vv;
         p.ie[i] = st.coords.ie;

@@ -208,3 +208,11 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     *out = st;
     return ok != 0 ? PST_OK : PST_E_UNREACHED;
 }
+
+int pst_knee_solve_from(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
+                        const pst_knee_coords *start, pst_knee_state *out)
+{
+    int rc = pst_knee_solve(knee, flexion, loads, start, out);
+    if (rc == PST_E_UNREACHED && start != NULL) rc = pst_knee_solve(knee, flexion, loads, NULL, out);
+    return rc;
+}
