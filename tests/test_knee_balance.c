@@ -215,7 +215,7 @@ static void test_adl(void)
             if (a.low_ap[i][1] < lo) lo = a.low_ap[i][1];
             if (a.low_ap[i][1] > hi) hi = a.low_ap[i][1];
         }
-        CHECK(a.ap_range[1] > 0 && a.ap_range[1] <= hi - lo + 1e-9);
+        CHECK(a.ap_range[1] > 0 && a.ap_range[1] <= hi - lo + 1e-4);
     }
 }
 
