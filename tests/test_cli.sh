@@ -878,6 +878,39 @@ run_ok "knee laxity --format json" knee laxity --format json
 check "knee laxity JSON: 77 metrics, none failed" json_check "$T/out" 'len(d["metrics"]) == 77 and d["failed"] == 0'
 expect_fail 2 "knee: no subcommand" "expected a subcommand" knee
 expect_fail 2 "knee laxity --side up" "--side must be" knee laxity --side up
+run_ok "knee conformity --design mc" knee conformity --design mc
+cp "$T/out" "$T/kmc.csv"
+run_ok "knee conformity --design lc" knee conformity --design lc
+check "knee conformity: MC above LC by 133.2/256.6/199.0/206.5 % sagittal and 83.2 % coronal at 0/30/60/90" awk -F, \
+    'NR == FNR { s[FNR] = $3; c[FNR] = $4; next } FNR > 1 && $1 % 30 == 0 && $1 <= 90 {
+       want = $1 == 0 ? 133.2 : $1 == 30 ? 256.6 : $1 == 60 ? 199.0 : 206.5
+       ds = 100 * (s[FNR] / $3 - 1) - want; dc = 100 * (c[FNR] / $4 - 1) - 83.2
+       if (ds < -0.05 || ds > 0.05 || dc < -0.05 || dc > 0.05) bad = 1; n++ } END { exit bad || n != 8 }' "$T/kmc.csv" "$T/out"
+run_ok "knee passive --design lc" knee passive --design lc
+check "knee passive: 121 rows 0..120 deg, all ok" sh -c \
+    '[ "$(tail -n +2 "$1" | grep -c ",ok$")" -eq 121 ] && tail -n 1 "$1" | grep -q "^120,"' sh "$T/out"
+run_ok "knee passive --side left --format json" knee passive --side left --format json
+check "knee passive JSON: 121 rows" json_check "$T/out" 'len(d["rows"]) == 121 and d["side"] == "left"'
+run_ok "knee recruitment --svg" knee recruitment --svg "$T/krec.svg"
+check "knee recruitment: 13 rows and an SVG with a curve per recruited structure" sh -c \
+    '[ "$(tail -n +2 "$1" | wc -l)" -eq 13 ] && grep -q "<svg" "$2" && [ "$(grep -c "<polyline" "$2")" -ge 3 ]' sh "$T/out" "$T/krec.svg"
+run_ok "knee laxity --design mc --svg" knee laxity --design mc --svg "$T/klax.svg"
+check "knee laxity --svg: VV (4) and AP (3) curves" sh -c '[ "$(grep -c "<polyline" "$1")" -eq 7 ]' sh "$T/klax.svg"
+run_ok "knee gaps" knee gaps
+cp "$T/out" "$T/kgap.csv"
+run_ok "knee gaps --realign medial --amount 4" knee gaps --realign medial --amount 4
+check "knee gaps: medial slack opens the medial extension gap by > 1 mm" awk -F, \
+    'NR == FNR { if (FNR == 2) g = $4; next } FNR == 2 { exit !($4 > g + 1) }' "$T/kgap.csv" "$T/out"
+run_ok "knee whatif --format json" knee whatif --format json
+check "knee whatif JSON: baseline and three realignments at 0 and 90 deg, amounts in 0.5..4" json_check "$T/out" \
+    'len(d["rows"]) == 8 and all(0.5 <= r["amount"] <= 4 for r in d["rows"][2:]) and d["rows"][0]["case"] == "none"'
+run_ok "knee adl --design mc --activity stair_descent" knee adl --design mc --activity stair_descent
+check "knee adl: one activity row, AP ranges > 0" awk -F, \
+    'NR == 2 { ok = $1 == "stair_descent" && $2 > 0 && $3 > 0 } END { exit !(ok && NR == 2) }' "$T/out"
+expect_fail 2 "knee gaps --realign without --amount" "go together" knee gaps --realign medial
+expect_fail 2 "knee passive --design xx" "--design must be" knee passive --design xx
+expect_fail 2 "knee adl --activity run" "--activity must be" knee adl --activity run
+expect_fail 2 "knee gaps --amount 20" "--amount must be" knee gaps --realign lateral --amount 20
 # ================================================= readers (inputs) ====
 # Every reader: bounded line and file size, read errors are errors, "-" is
 # standard input, BOM and CRLF alike, the format tag checked, nothing set is an
