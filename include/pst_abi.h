@@ -85,8 +85,13 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE_LOADS = 41,        /* pst_knee_loads */
     PST_ABI_KNEE_STATE = 42,        /* pst_knee_state */
     PST_ABI_KNEE_LAXITY = 43,       /* pst_knee_laxity */
-    PST_ABI_PREDICTION_CHECK = 44   /* pst_prediction_check */
-    /* next: 45 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_PREDICTION_CHECK = 44,  /* pst_prediction_check */
+    PST_ABI_KNEE_PASSIVE = 45,      /* pst_knee_passive */
+    PST_ABI_KNEE_BALANCE = 46,      /* pst_knee_balance */
+    PST_ABI_KNEE_WHATIF = 47,       /* pst_knee_whatif */
+    PST_ABI_KNEE_FRAME = 48,        /* pst_knee_frame */
+    PST_ABI_KNEE_ADL = 49           /* pst_knee_adl */
+    /* next: 50 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -106,10 +111,11 @@ typedef enum pst_abi_kind {
             sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work), \
             sizeof(pst_knee_bundle), sizeof(pst_knee_compartment), sizeof(pst_knee_implant),     \
             sizeof(pst_knee), sizeof(pst_knee_coords), sizeof(pst_knee_loads), sizeof(pst_knee_state), \
-            sizeof(pst_knee_laxity), sizeof(pst_prediction_check) \
+            sizeof(pst_knee_laxity), sizeof(pst_prediction_check), sizeof(pst_knee_passive),          \
+            sizeof(pst_knee_balance), sizeof(pst_knee_whatif), sizeof(pst_knee_frame), sizeof(pst_knee_adl) \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 45
+#define PST_ABI_SIZES_COUNT 50
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

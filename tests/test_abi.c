@@ -43,7 +43,9 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_STATE) == sizeof(pst_knee_state));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_LAXITY) == sizeof(pst_knee_laxity));
     CHECK(pst_abi_sizeof(PST_ABI_PREDICTION_CHECK) == sizeof(pst_prediction_check));
-    CHECK(PST_ABI_PREDICTION_CHECK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_ADL) == sizeof(pst_knee_adl));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_WHATIF) == sizeof(pst_knee_whatif));
+    CHECK(PST_ABI_KNEE_ADL + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

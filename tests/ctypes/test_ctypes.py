@@ -45,6 +45,7 @@ PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
 PST_LINER_DUAL_MOBILITY = 2
 PST_KNEE_MAX_BUNDLES = 96
 PST_KNEE_STRUCTURES = 10
+PST_KNEE_ARCS = 6
 # the probe's shape-model scores (tests/integration/probe.c, probe_scores)
 PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
 PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_ARG, PST_E_UNSUPPORTED = 0, -1, -3, -4, -10
@@ -220,12 +221,15 @@ def make_types(real):
                                                  ("tibia", real * 3), ("stiffness", real),
                                                  ("slack_length", real)])
     t["pst_knee_compartment"] = s("pst_knee_compartment", [
-        ("femur_centre", real * 3), ("femur_radius", real), ("insert_centre", real * 3),
-        ("insert_radius", real)])
+        ("femur_centre", real * 3), ("femur_radius", real * PST_KNEE_ARCS), ("arc_end", real * PST_KNEE_ARCS),
+        ("femur_coronal", real), ("insert_centre", real * 3), ("insert_radius", real),
+        ("insert_coronal", real), ("n_arcs", C.c_int)])
     t["pst_knee_implant"] = s("pst_knee_implant", [("compartment", t["pst_knee_compartment"] * 2)] +
                               [(n, real) for n in ("modulus", "poisson", "thickness")])
     t["pst_knee"] = s("pst_knee", [("fibre", t["pst_fibre"] * PST_KNEE_MAX_BUNDLES),
-                                   ("implant", t["pst_knee_implant"]), ("foundation", real * 2),
+                                   ("implant", t["pst_knee_implant"]),
+                                   ("arc_centre", ((real * 2) * PST_KNEE_ARCS) * 2),
+                                   ("foundation", (real * PST_KNEE_ARCS) * 2), ("component", t["pst_rigid"]),
                                    ("n_bundles", C.c_uint), ("side", C.c_int)])
     t["pst_knee_coords"] = s("pst_knee_coords", [(n, real) for n in (
         "flexion", "vv", "ie", "ap", "si", "ml")])
@@ -234,10 +238,20 @@ def make_types(real):
     t["pst_knee_state"] = s("pst_knee_state", [
         ("coords", t["pst_knee_coords"]), ("tension", real * PST_KNEE_MAX_BUNDLES),
         ("structure_force", real * PST_KNEE_STRUCTURES), ("contact_force", real * 2),
-        ("contact_centre", (real * 3) * 2), ("overlap", real * 2), ("residual", real * 5),
-        ("iterations", C.c_int), ("converged", C.c_int)])
+        ("contact_centre", (real * 3) * 2), ("low_point", (real * 3) * 2), ("overlap", real * 2),
+        ("residual", real * 5), ("iterations", C.c_int), ("converged", C.c_int)])
     t["pst_knee_laxity"] = s("pst_knee_laxity", [("vv_deg", (real * 11) * 4), ("ap_mm", (real * 11) * 3),
                                                  ("ok", (C.c_int * 11) * 7), ("failed", C.c_int)])
+    t["pst_knee_passive"] = s("pst_knee_passive", [(n, real * 121) for n in ("vv", "ie", "ap", "si", "ml")] +
+                              [("low_ap", (real * 2) * 121), ("ok", C.c_int * 121), ("failed", C.c_int)])
+    t["pst_knee_balance"] = s("pst_knee_balance", [
+        ("gap", (real * 2) * 2), ("vv_deg", (real * 11) * 2), ("structure_force", (real * PST_KNEE_STRUCTURES) * 2),
+        ("contact_force", (real * 2) * 2), ("failed", C.c_int)])
+    t["pst_knee_whatif"] = s("pst_knee_whatif", [("kind", C.c_int), ("tried", C.c_int), ("amount", real),
+                                                 ("balance", t["pst_knee_balance"])])
+    t["pst_knee_frame"] = s("pst_knee_frame", [("percent", real), ("flexion", real), ("loads", t["pst_knee_loads"])])
+    t["pst_knee_adl"] = s("pst_knee_adl", [("low_ap", (real * 2) * 100), ("ap_range", real * 2),
+                                           ("peak_structure_force", real * PST_KNEE_STRUCTURES), ("failed", C.c_int)])
     return t
 
 
@@ -251,7 +265,8 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
              "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
              "pst_diagnose_work", "pst_knee_bundle", "pst_knee_compartment", "pst_knee_implant",
-             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check"]
+             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check",
+             "pst_knee_passive", "pst_knee_balance", "pst_knee_whatif", "pst_knee_frame", "pst_knee_adl"]
 
 
 def PROTOTYPES(t, real):

@@ -27,13 +27,18 @@ CONSTANTS = {
     "PST_ABI_IMPINGEMENT": 23,
     "PST_ABI_IMPLANT": 21,
     "PST_ABI_KNEE": 39,
+    "PST_ABI_KNEE_ADL": 49,
+    "PST_ABI_KNEE_BALANCE": 46,
     "PST_ABI_KNEE_BUNDLE": 36,
     "PST_ABI_KNEE_COMPARTMENT": 37,
     "PST_ABI_KNEE_COORDS": 40,
+    "PST_ABI_KNEE_FRAME": 48,
     "PST_ABI_KNEE_IMPLANT": 38,
     "PST_ABI_KNEE_LAXITY": 43,
     "PST_ABI_KNEE_LOADS": 41,
+    "PST_ABI_KNEE_PASSIVE": 45,
     "PST_ABI_KNEE_STATE": 42,
+    "PST_ABI_KNEE_WHATIF": 47,
     "PST_ABI_LAXITY_METRICS": 12,
     "PST_ABI_MANOEUVRE_RESULT": 25,
     "PST_ABI_MAP_DIR": 26,
@@ -47,7 +52,7 @@ CONSTANTS = {
     "PST_ABI_REGRESSION_SET": 14,
     "PST_ABI_RIGID": 4,
     "PST_ABI_SHAPE_INFO": 13,
-    "PST_ABI_SIZES_COUNT": 45,
+    "PST_ABI_SIZES_COUNT": 50,
     "PST_ABI_VERSION": 1,
     "PST_ABI_WHATIF_RESULT": 29,
     "PST_ABI_WHATIF_WORK": 30,
@@ -119,9 +124,21 @@ CONSTANTS = {
     "PST_IMP_BONE": 2,
     "PST_IMP_LIP": 1,
     "PST_IMP_RIM": 0,
+    "PST_KNEE_ADLS": 3,
+    "PST_KNEE_ADL_FRAMES": 100,
+    "PST_KNEE_ADL_GAIT": 0,
+    "PST_KNEE_ADL_KEYS": 16,
+    "PST_KNEE_ADL_SIT_TO_STAND": 2,
+    "PST_KNEE_ADL_STAIR_DESCENT": 1,
     "PST_KNEE_ALS": 0,
     "PST_KNEE_ANCHOR_BUNDLES": 89,
     "PST_KNEE_AP_FLEXIONS": 3,
+    "PST_KNEE_ARCS": 6,
+    "PST_KNEE_BALANCE_FLEXIONS": 2,
+    "PST_KNEE_DESIGNS": 3,
+    "PST_KNEE_DESIGN_ANCHOR": 0,
+    "PST_KNEE_DESIGN_LC": 2,
+    "PST_KNEE_DESIGN_MC": 1,
     "PST_KNEE_LATERAL": 1,
     "PST_KNEE_LAXITY_STEPS": 11,
     "PST_KNEE_LCL": 1,
@@ -131,11 +148,17 @@ CONSTANTS = {
     "PST_KNEE_MEDIAL": 0,
     "PST_KNEE_NEWTON_ITER": 80,
     "PST_KNEE_OTHER": 9,
+    "PST_KNEE_PASSIVE_STEPS": 121,
     "PST_KNEE_PCAP": 8,
     "PST_KNEE_PCL_AL": 6,
     "PST_KNEE_PCL_PM": 7,
     "PST_KNEE_PFL": 2,
     "PST_KNEE_POL": 5,
+    "PST_KNEE_REALIGNMENTS": 4,
+    "PST_KNEE_REALIGN_BICONDYLAR_SLACK": 3,
+    "PST_KNEE_REALIGN_LATERAL_SLACK": 2,
+    "PST_KNEE_REALIGN_MEDIAL_SLACK": 1,
+    "PST_KNEE_REALIGN_NONE": 0,
     "PST_KNEE_STRUCTURES": 10,
     "PST_KNEE_VV_FLEXIONS": 4,
     "PST_LAXITY_MAX_DEG": 120,
@@ -197,7 +220,7 @@ CONSTANTS = {
 }
 
 # pst_abi_kind order (pst_abi.h); None = sizeof(pst_real)
-ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check']
+ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl']
 
 
 def metric_index(dof, flexion_index, torque_index):
@@ -595,9 +618,13 @@ def structs(real):
     class pst_knee_compartment(C.Structure):
         _fields_ = [
             ("femur_centre", (real * 3)),
-            ("femur_radius", real),
+            ("femur_radius", (real * 6)),
+            ("arc_end", (real * 6)),
+            ("femur_coronal", real),
             ("insert_centre", (real * 3)),
             ("insert_radius", real),
+            ("insert_coronal", real),
+            ("n_arcs", C.c_int),
         ]
     t["pst_knee_compartment"] = pst_knee_compartment
     class pst_knee_implant(C.Structure):
@@ -612,7 +639,9 @@ def structs(real):
         _fields_ = [
             ("fibre", (t["pst_fibre"] * 96)),
             ("implant", t["pst_knee_implant"]),
-            ("foundation", (real * 2)),
+            ("arc_centre", (((real * 2) * 6) * 2)),
+            ("foundation", ((real * 6) * 2)),
+            ("component", t["pst_rigid"]),
             ("n_bundles", C.c_uint),
             ("side", C.c_int),
         ]
@@ -643,6 +672,7 @@ def structs(real):
             ("structure_force", (real * 10)),
             ("contact_force", (real * 2)),
             ("contact_centre", ((real * 3) * 2)),
+            ("low_point", ((real * 3) * 2)),
             ("overlap", (real * 2)),
             ("residual", (real * 5)),
             ("iterations", C.c_int),
@@ -657,6 +687,50 @@ def structs(real):
             ("failed", C.c_int),
         ]
     t["pst_knee_laxity"] = pst_knee_laxity
+    class pst_knee_passive(C.Structure):
+        _fields_ = [
+            ("vv", (real * 121)),
+            ("ie", (real * 121)),
+            ("ap", (real * 121)),
+            ("si", (real * 121)),
+            ("ml", (real * 121)),
+            ("low_ap", ((real * 2) * 121)),
+            ("ok", (C.c_int * 121)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_passive"] = pst_knee_passive
+    class pst_knee_balance(C.Structure):
+        _fields_ = [
+            ("gap", ((real * 2) * 2)),
+            ("vv_deg", ((real * 11) * 2)),
+            ("structure_force", ((real * 10) * 2)),
+            ("contact_force", ((real * 2) * 2)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_balance"] = pst_knee_balance
+    class pst_knee_whatif(C.Structure):
+        _fields_ = [
+            ("kind", C.c_int),
+            ("tried", C.c_int),
+            ("amount", real),
+            ("balance", t["pst_knee_balance"]),
+        ]
+    t["pst_knee_whatif"] = pst_knee_whatif
+    class pst_knee_frame(C.Structure):
+        _fields_ = [
+            ("percent", real),
+            ("flexion", real),
+            ("loads", t["pst_knee_loads"]),
+        ]
+    t["pst_knee_frame"] = pst_knee_frame
+    class pst_knee_adl(C.Structure):
+        _fields_ = [
+            ("low_ap", ((real * 2) * 100)),
+            ("ap_range", (real * 2)),
+            ("peak_structure_force", (real * 10)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_adl"] = pst_knee_adl
     class pst_laxity_metrics(C.Structure):
         _fields_ = [
             ("angle_deg", (real * 40)),
