@@ -337,7 +337,8 @@ PST_NODISCARD int pst_knee_realign(pst_knee *knee, int kind, pst_real amount);
 
 /* A what-if: the largest amount of PST_KNEE_REALIGN_MAX, MAX - STEP, ...,
  * STEP at which the knee does not dislocate (every solve of flexion 0..120 in
- * 10 degree steps under 200 N and of the balance converges), and its balance.
+ * 10 degree steps under 200 N and of the VV laxity rows at 0 and 90 degrees
+ * converges), and its balance (balance.failed counts its unconverged solves).
  * amount 0 when none is stable (balance then of the design). `work` is the
  * caller's scratch knee. sizeof = sizeof(pst_knee_balance) + sizeof(pst_real)
  * + 2 * sizeof(int), padded (424 / 216 B). */

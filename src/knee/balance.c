@@ -8,9 +8,10 @@
 
 #define KNEE_WHATIF_FLEX_STEP 10 /* degrees: the dislocation check flexes 0..120 in these steps */
 #define KNEE_REALIGN_LIMIT PST_R(10.0)
+#define KNEE_GAP_RAMP 8 /* compression steps from +200 N to the distraction */
 
 /* The unloaded 200 N balance at `flexion` (forces into b at row f), then the
- * distracted pose from it (gaps). */
+ * distracted pose reached from it (gaps), then the VV row. */
 static int knee_balance_at(const pst_knee *knee, pst_real flexion, int f, pst_knee_balance *b)
 {
     pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
@@ -22,10 +23,15 @@ static int knee_balance_at(const pst_knee *knee, pst_real flexion, int f, pst_kn
     memcpy(b->structure_force[f], st.structure_force, sizeof b->structure_force[f]);
     b->contact_force[f][0] = st.contact_force[0];
     b->contact_force[f][1] = st.contact_force[1];
-    start = st.coords;
-    l.compression = -PST_KNEE_GAP_DISTRACTION;
-    rc = pst_knee_solve(knee, flexion, &l, &start, &st);
-    if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
+    /* the distraction reached in KNEE_GAP_RAMP steps from the 200 N balance,
+     * each solve from the previous pose (ligaments take over from the contact) */
+    for (c = 1; c <= KNEE_GAP_RAMP; c++) { /* bound: KNEE_GAP_RAMP */
+        start = st.coords;
+        l.compression = PST_KNEE_LAXITY_COMPRESSION -
+                        (PST_KNEE_LAXITY_COMPRESSION + PST_KNEE_GAP_DISTRACTION) * (pst_real)c / (pst_real)KNEE_GAP_RAMP;
+        rc = pst_knee_solve(knee, flexion, &l, &start, &st);
+        if (rc != PST_OK && rc != PST_E_UNREACHED) return rc; /* an unconverged step goes on from its iterate */
+    }
     if (st.converged == 0) b->failed++;
     for (c = 0; c < 2; c++) b->gap[f][c] = -st.overlap[c];
     {
@@ -119,21 +125,29 @@ int pst_knee_realign(pst_knee *knee, int kind, pst_real amount)
     return PST_OK;
 }
 
-/* Flexion 0..120 in KNEE_WHATIF_FLEX_STEP steps under the protocol's
- * compression, continued: 1 when every solve converges. */
-static int knee_flexes(const pst_knee *knee, int *stable)
+/* The dissertation's dislocation check: flexion 0..120 in
+ * KNEE_WHATIF_FLEX_STEP steps under the protocol's compression, continued,
+ * and the VV laxity rows at 0 and 90 degrees; *stable = 1 when every solve
+ * converges. */
+static int knee_stable(const pst_knee *knee, int *stable)
 {
     pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
     pst_knee_state st;
     pst_knee_coords last;
-    int f;
-    *stable = 1;
+    pst_real vv[PST_KNEE_LAXITY_STEPS];
+    int ok[PST_KNEE_LAXITY_STEPS], f, failed = 0;
+    *stable = 0;
     for (f = 0; f <= 120; f += KNEE_WHATIF_FLEX_STEP) { /* bound: 13 */
         int rc = pst_knee_solve_from(knee, (pst_real)f, &l, f == 0 ? NULL : &last, &st);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
-        if (st.converged == 0) { *stable = 0; return PST_OK; }
+        if (st.converged == 0) return PST_OK;
         last = st.coords;
     }
+    for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++) {
+        int rc = pst_knee_laxity_row(knee, PST_R(90.0) * (pst_real)f, 1, PST_R(1.0), vv, ok, &failed);
+        if (rc != PST_OK) return rc;
+    }
+    *stable = failed == 0;
     return PST_OK;
 }
 
@@ -151,11 +165,12 @@ int pst_knee_whatif_eval(const pst_knee *knee, int kind, pst_knee *work, pst_kne
         *work = *knee;
         if ((rc = pst_knee_realign(work, kind, amount)) != PST_OK) return rc;
         w.tried++;
-        if ((rc = knee_flexes(work, &stable)) != PST_OK) return rc;
+        if ((rc = knee_stable(work, &stable)) != PST_OK) return rc;
         if (stable == 0) continue;
         rc = pst_knee_balance_eval(work, &w.balance);
-        if (rc == PST_OK) { w.amount = amount; break; }
-        if (rc != PST_E_UNREACHED) return rc;
+        if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
+        w.amount = amount;
+        break;
     }
     if (w.amount == PST_R(0.0)) {
         *work = *knee;
