@@ -34,7 +34,6 @@ int pst_knee_adl_profile(int activity, pst_knee_frame frames[PST_KNEE_ADL_FRAMES
 
 int pst_knee_adl_eval(const pst_knee *knee, const pst_knee_frame *frames, unsigned n, pst_knee_adl *out)
 {
-    pst_knee_adl a;
     pst_knee_state st;
     pst_knee_coords last;
     pst_real lo[2], hi[2];
@@ -42,22 +41,21 @@ int pst_knee_adl_eval(const pst_knee *knee, const pst_knee_frame *frames, unsign
     int c, have = 0;
     if (knee == NULL || frames == NULL || out == NULL) return PST_E_NULL;
     if (n < 1 || n > (unsigned)PST_KNEE_ADL_FRAMES) return PST_E_ARG;
-    memset(&a, 0, sizeof a);
+    memset(out, 0, sizeof *out); /* filled in place (not on the stack) */
     for (i = 0; i < n; i++) { /* bound: PST_KNEE_ADL_FRAMES */
         int rc = pst_knee_solve_from(knee, frames[i].flexion, &frames[i].loads, have ? &last : NULL, &st);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
-        for (c = 0; c < 2; c++) a.low_ap[i][c] = st.low_point[c][0];
-        if (st.converged == 0) { a.failed++; continue; }
+        for (c = 0; c < 2; c++) out->low_ap[i][c] = st.low_point[c][0];
+        if (st.converged == 0) { out->failed++; continue; }
         for (c = 0; c < 2; c++) {
             if (have == 0 || st.low_point[c][0] < lo[c]) lo[c] = st.low_point[c][0];
             if (have == 0 || st.low_point[c][0] > hi[c]) hi[c] = st.low_point[c][0];
         }
         for (c = 0; c < PST_KNEE_STRUCTURES; c++)
-            if (st.structure_force[c] > a.peak_structure_force[c]) a.peak_structure_force[c] = st.structure_force[c];
+            if (st.structure_force[c] > out->peak_structure_force[c]) out->peak_structure_force[c] = st.structure_force[c];
         last = st.coords;
         have = 1;
     }
-    for (c = 0; c < 2 && have != 0; c++) a.ap_range[c] = hi[c] - lo[c];
-    *out = a;
-    return a.failed == 0 ? PST_OK : PST_E_UNREACHED;
+    for (c = 0; c < 2 && have != 0; c++) out->ap_range[c] = hi[c] - lo[c];
+    return out->failed == 0 ? PST_OK : PST_E_UNREACHED;
 }

@@ -43,14 +43,12 @@ static int knee_balance_at(const pst_knee *knee, pst_real flexion, int f, pst_kn
 
 int pst_knee_balance_eval(const pst_knee *knee, pst_knee_balance *out)
 {
-    pst_knee_balance b;
     int f, rc;
     if (knee == NULL || out == NULL) return PST_E_NULL;
-    memset(&b, 0, sizeof b);
+    memset(out, 0, sizeof *out); /* filled in place */
     for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++)
-        if ((rc = knee_balance_at(knee, PST_R(90.0) * (pst_real)f, f, &b)) != PST_OK) return rc;
-    *out = b;
-    return b.failed == 0 ? PST_OK : PST_E_UNREACHED;
+        if ((rc = knee_balance_at(knee, PST_R(90.0) * (pst_real)f, f, out)) != PST_OK) return rc;
+    return out->failed == 0 ? PST_OK : PST_E_UNREACHED;
 }
 
 /* Row-major rotations about x and y. */
@@ -153,31 +151,29 @@ static int knee_stable(const pst_knee *knee, int *stable)
 
 int pst_knee_whatif_eval(const pst_knee *knee, int kind, pst_knee *work, pst_knee_whatif *out)
 {
-    pst_knee_whatif w;
     int n, rc;
     if (knee == NULL || work == NULL || out == NULL) return PST_E_NULL;
     if (kind <= PST_KNEE_REALIGN_NONE || kind >= PST_KNEE_REALIGNMENTS || work == knee) return PST_E_ARG;
-    memset(&w, 0, sizeof w);
-    w.kind = kind;
+    memset(out, 0, sizeof *out); /* filled in place */
+    out->kind = kind;
     for (n = 0; n < 8; n++) { /* bound: 8 amounts, 4.0 down to 0.5 */
         pst_real amount = PST_KNEE_REALIGN_MAX - PST_KNEE_REALIGN_STEP * (pst_real)n;
         int stable;
         *work = *knee;
         if ((rc = pst_knee_realign(work, kind, amount)) != PST_OK) return rc;
-        w.tried++;
+        out->tried++;
         if ((rc = knee_stable(work, &stable)) != PST_OK) return rc;
         if (stable == 0) continue;
-        rc = pst_knee_balance_eval(work, &w.balance);
+        rc = pst_knee_balance_eval(work, &out->balance);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
-        w.amount = amount;
+        out->amount = amount;
         break;
     }
-    if (w.amount == PST_R(0.0)) {
+    if (out->amount == PST_R(0.0)) {
         *work = *knee;
         if ((rc = pst_knee_realign(work, PST_KNEE_REALIGN_NONE, PST_R(0.0))) != PST_OK) return rc;
-        rc = pst_knee_balance_eval(work, &w.balance);
+        rc = pst_knee_balance_eval(work, &out->balance);
         if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
     }
-    *out = w;
     return PST_OK;
 }
