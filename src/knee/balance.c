@@ -43,11 +43,13 @@ static int knee_balance_at(const pst_knee *knee, pst_real flexion, int f, pst_kn
 
 int pst_knee_balance_eval(const pst_knee *knee, pst_knee_balance *out)
 {
-    int f, rc;
+    int f;
     if (knee == NULL || out == NULL) return PST_E_NULL;
     memset(out, 0, sizeof *out); /* filled in place */
-    for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++)
-        if ((rc = knee_balance_at(knee, PST_R(90.0) * (pst_real)f, f, out)) != PST_OK) return rc;
+    for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++) {
+        int rc = knee_balance_at(knee, PST_R(90.0) * (pst_real)f, f, out);
+        if (rc != PST_OK) return rc;
+    }
     return out->failed == 0 ? PST_OK : PST_E_UNREACHED;
 }
 
