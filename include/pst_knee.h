@@ -181,9 +181,12 @@ PST_NODISCARD int pst_knee_init(pst_knee *knee, int side);
  * attachments at the identity pose is allowed; slack length <= 0 is not). */
 PST_NODISCARD int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *bundle);
 
-/* Set the implant. Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE
- * (a radius <= 0, insert_radius <= femur_radius, modulus or thickness <= 0,
- * poisson outside [0, 0.5)). */
+/* Set the implant (the component at its designed placement: any
+ * realignment is reset). Errors: PST_E_NULL, PST_E_NONFINITE (any entry of
+ * the arc arrays too), PST_E_RANGE (a radius <= 0, insert_radius <= a
+ * femur_radius, a coronal radius above its sagittal one, insert_coronal <=
+ * femur_coronal, n_arcs outside 1..PST_KNEE_ARCS, arc ends not ascending or
+ * arc_end[0] <= 0, modulus or thickness <= 0, poisson outside [0, 0.5)). */
 PST_NODISCARD int pst_knee_set_implant(pst_knee *knee, const pst_knee_implant *implant);
 
 /* The anchor knee (right): its 89 bundles and the implant fitted to its STL
@@ -223,7 +226,9 @@ PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coo
                                 const pst_knee_loads *loads, pst_knee_state *out);
 
 /* The pose at the given flexion where ligaments, contact and loads balance:
- * damped Newton on the 5 free coordinates with the analytic Jacobian,
+ * damped Newton on the 5 free coordinates with the analytic Jacobian (a
+ * toroidal compartment's contact block by central differences of its
+ * closed-form generalised load),
  * at most PST_KNEE_NEWTON_ITER iterations, from `start` (its flexion is
  * ignored; NULL: the condyles touching the insert at vv = ie = ap = ml = 0).
  * Returns PST_OK with out->converged = 1, or PST_E_UNREACHED (out holds the
