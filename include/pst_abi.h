@@ -85,8 +85,19 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE_LOADS = 41,        /* pst_knee_loads */
     PST_ABI_KNEE_STATE = 42,        /* pst_knee_state */
     PST_ABI_KNEE_LAXITY = 43,       /* pst_knee_laxity */
-    PST_ABI_PREDICTION_CHECK = 44   /* pst_prediction_check */
-    /* next: 45 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_PREDICTION_CHECK = 44,  /* pst_prediction_check */
+    PST_ABI_KNEE_PASSIVE = 45,      /* pst_knee_passive */
+    PST_ABI_KNEE_BALANCE = 46,      /* pst_knee_balance */
+    PST_ABI_KNEE_WHATIF = 47,       /* pst_knee_whatif */
+    PST_ABI_KNEE_FRAME = 48,        /* pst_knee_frame */
+    PST_ABI_KNEE_ADL = 49,          /* pst_knee_adl */
+    PST_ABI_KNEE_OBSERVATION = 50,  /* pst_knee_observation */
+    PST_ABI_KNEE_CALIB_OPTIONS = 51, /* pst_knee_calib_options */
+    PST_ABI_KNEE_CALIB_STEP = 52,   /* pst_knee_calib_step */
+    PST_ABI_KNEE_CALIB_NEXT = 53,   /* pst_knee_calib_next */
+    PST_ABI_KNEE_CALIB_RESULT = 54, /* pst_knee_calib_result */
+    PST_ABI_KNEE_CALIB_WORK = 55    /* pst_knee_calib_work */
+    /* next: 56 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -106,10 +117,13 @@ typedef enum pst_abi_kind {
             sizeof(pst_diagnose_options), sizeof(pst_diagnose_result), sizeof(pst_diagnose_work), \
             sizeof(pst_knee_bundle), sizeof(pst_knee_compartment), sizeof(pst_knee_implant),     \
             sizeof(pst_knee), sizeof(pst_knee_coords), sizeof(pst_knee_loads), sizeof(pst_knee_state), \
-            sizeof(pst_knee_laxity), sizeof(pst_prediction_check) \
+            sizeof(pst_knee_laxity), sizeof(pst_prediction_check), sizeof(pst_knee_passive),          \
+            sizeof(pst_knee_balance), sizeof(pst_knee_whatif), sizeof(pst_knee_frame), sizeof(pst_knee_adl), \
+            sizeof(pst_knee_observation), sizeof(pst_knee_calib_options), sizeof(pst_knee_calib_step), \
+            sizeof(pst_knee_calib_next), sizeof(pst_knee_calib_result), sizeof(pst_knee_calib_work) \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 45
+#define PST_ABI_SIZES_COUNT 56
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -43,7 +43,12 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_STATE) == sizeof(pst_knee_state));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_LAXITY) == sizeof(pst_knee_laxity));
     CHECK(pst_abi_sizeof(PST_ABI_PREDICTION_CHECK) == sizeof(pst_prediction_check));
-    CHECK(PST_ABI_PREDICTION_CHECK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_ADL) == sizeof(pst_knee_adl));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_WHATIF) == sizeof(pst_knee_whatif));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_OBSERVATION) == sizeof(pst_knee_observation));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_RESULT) == sizeof(pst_knee_calib_result));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_WORK) == sizeof(pst_knee_calib_work));
+    CHECK(PST_ABI_KNEE_CALIB_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -45,6 +45,9 @@ PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
 PST_LINER_DUAL_MOBILITY = 2
 PST_KNEE_MAX_BUNDLES = 96
 PST_KNEE_STRUCTURES = 10
+PST_KNEE_CALIB_MAX_OBS = 160
+PST_KNEE_CALIB_PARAMS = 12
+PST_KNEE_ARCS = 6
 # the probe's shape-model scores (tests/integration/probe.c, probe_scores)
 PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
 PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_ARG, PST_E_UNSUPPORTED = 0, -1, -3, -4, -10
@@ -220,12 +223,15 @@ def make_types(real):
                                                  ("tibia", real * 3), ("stiffness", real),
                                                  ("slack_length", real)])
     t["pst_knee_compartment"] = s("pst_knee_compartment", [
-        ("femur_centre", real * 3), ("femur_radius", real), ("insert_centre", real * 3),
-        ("insert_radius", real)])
+        ("femur_centre", real * 3), ("femur_radius", real * PST_KNEE_ARCS), ("arc_end", real * PST_KNEE_ARCS),
+        ("femur_coronal", real), ("insert_centre", real * 3), ("insert_radius", real),
+        ("insert_coronal", real), ("n_arcs", C.c_int)])
     t["pst_knee_implant"] = s("pst_knee_implant", [("compartment", t["pst_knee_compartment"] * 2)] +
                               [(n, real) for n in ("modulus", "poisson", "thickness")])
     t["pst_knee"] = s("pst_knee", [("fibre", t["pst_fibre"] * PST_KNEE_MAX_BUNDLES),
-                                   ("implant", t["pst_knee_implant"]), ("foundation", real * 2),
+                                   ("implant", t["pst_knee_implant"]),
+                                   ("arc_centre", ((real * 2) * PST_KNEE_ARCS) * 2),
+                                   ("foundation", (real * PST_KNEE_ARCS) * 2), ("component", t["pst_rigid"]),
                                    ("n_bundles", C.c_uint), ("side", C.c_int)])
     t["pst_knee_coords"] = s("pst_knee_coords", [(n, real) for n in (
         "flexion", "vv", "ie", "ap", "si", "ml")])
@@ -234,10 +240,50 @@ def make_types(real):
     t["pst_knee_state"] = s("pst_knee_state", [
         ("coords", t["pst_knee_coords"]), ("tension", real * PST_KNEE_MAX_BUNDLES),
         ("structure_force", real * PST_KNEE_STRUCTURES), ("contact_force", real * 2),
-        ("contact_centre", (real * 3) * 2), ("overlap", real * 2), ("residual", real * 5),
-        ("iterations", C.c_int), ("converged", C.c_int)])
+        ("contact_centre", (real * 3) * 2), ("low_point", (real * 3) * 2), ("overlap", real * 2),
+        ("residual", real * 5), ("iterations", C.c_int), ("converged", C.c_int)])
     t["pst_knee_laxity"] = s("pst_knee_laxity", [("vv_deg", (real * 11) * 4), ("ap_mm", (real * 11) * 3),
                                                  ("ok", (C.c_int * 11) * 7), ("failed", C.c_int)])
+    t["pst_knee_passive"] = s("pst_knee_passive", [(n, real * 121) for n in ("vv", "ie", "ap", "si", "ml")] +
+                              [("low_ap", (real * 2) * 121), ("ok", C.c_int * 121), ("failed", C.c_int)])
+    t["pst_knee_balance"] = s("pst_knee_balance", [
+        ("gap", (real * 2) * 2), ("vv_deg", (real * 11) * 2), ("structure_force", (real * PST_KNEE_STRUCTURES) * 2),
+        ("contact_force", (real * 2) * 2), ("failed", C.c_int)])
+    t["pst_knee_whatif"] = s("pst_knee_whatif", [("kind", C.c_int), ("tried", C.c_int), ("amount", real),
+                                                 ("balance", t["pst_knee_balance"])])
+    t["pst_knee_frame"] = s("pst_knee_frame", [("percent", real), ("flexion", real), ("loads", t["pst_knee_loads"])])
+    t["pst_knee_adl"] = s("pst_knee_adl", [("low_ap", (real * 2) * 100), ("ap_range", real * 2),
+                                           ("peak_structure_force", real * PST_KNEE_STRUCTURES), ("failed", C.c_int)])
+    KS, KO, KP = PST_KNEE_STRUCTURES, PST_KNEE_CALIB_MAX_OBS, PST_KNEE_CALIB_PARAMS
+    t["pst_knee_observation"] = s("pst_knee_observation", [
+        ("protocol", C.c_int), ("pcl_resected", C.c_int), ("flexion_deg", real), ("load", real),
+        ("response", real)])
+    t["pst_knee_calib_options"] = s("pst_knee_calib_options", [
+        ("noise_vv_deg", real), ("noise_ap_mm", real), ("steps", C.c_int)])
+    t["pst_knee_calib_step"] = s("pst_knee_calib_step", [
+        ("n_obs", C.c_int), ("n_params", C.c_int), ("iterations", C.c_int), ("evaluations", C.c_int),
+        ("converged", C.c_int), ("noise_source", C.c_int), ("start_rmse", real), ("rmse", real),
+        ("noise", real)])
+    t["pst_knee_calib_next"] = s("pst_knee_calib_next", [
+        ("structure", C.c_int), ("parameter", C.c_int), ("protocol", C.c_int), ("pcl_resected", C.c_int),
+        ("uninformable", C.c_int), ("flexion_deg", real), ("se_before", real), ("se_after", real)])
+    t["pst_knee_calib_result"] = s("pst_knee_calib_result", [
+        ("log_stiffness", real * KS), ("prestrain", real * KS), ("se_log_stiffness", real * KS),
+        ("se_prestrain", real * KS), ("fitted", C.c_int * KS), ("determined", (C.c_int * 2) * KS),
+        ("at_bound", (C.c_int * 2) * KS), ("step", t["pst_knee_calib_step"] * 3),
+        ("next", t["pst_knee_calib_next"]), ("n_obs", C.c_int), ("fitted_response", real * KO)])
+    t["pst_knee_calib_work"] = s("pst_knee_calib_work", [
+        ("knee", t["pst_knee"]), ("state", t["pst_knee_state"]), ("implant", t["pst_knee_implant"]),
+        ("n_bundles", C.c_uint), ("bundle", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES),
+        ("ref_prestrain", real * PST_KNEE_MAX_BUNDLES), ("order", C.c_int * KO), ("rows", C.c_int * KO),
+        ("resp", real * KO), ("trial", real * KO), ("resid", real * (KO + KP)), ("jac", real * ((KO + KP) * KP)),
+        ("prior_weight", real), ("step_rows", C.c_uint), ("x", real * KP), ("xt", real * KP), ("lo", real * KP),
+        ("hi", real * KP), ("scale", real * KP), ("g", real * KP), ("step", real * KP), ("eig", real * KP),
+        ("a", real * (KP * KP)), ("m", real * (KP * KP)), ("cov", real * (KP * KP)), ("v", real * (KP * KP)),
+        ("structure", C.c_int * (KP // 2)), ("staged", t["pst_knee_calib_result"]),
+        ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
+        ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
+        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS)])
     return t
 
 
@@ -251,7 +297,10 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_envelope_map", "pst_alternative", "pst_whatif_result", "pst_whatif_work",
              "pst_effects", "pst_diag_candidate", "pst_diagnose_options", "pst_diagnose_result",
              "pst_diagnose_work", "pst_knee_bundle", "pst_knee_compartment", "pst_knee_implant",
-             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check"]
+             "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check",
+             "pst_knee_passive", "pst_knee_balance", "pst_knee_whatif", "pst_knee_frame", "pst_knee_adl",
+             "pst_knee_observation", "pst_knee_calib_options", "pst_knee_calib_step", "pst_knee_calib_next",
+             "pst_knee_calib_result", "pst_knee_calib_work"]
 
 
 def PROTOTYPES(t, real):

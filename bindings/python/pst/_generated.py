@@ -27,13 +27,24 @@ CONSTANTS = {
     "PST_ABI_IMPINGEMENT": 23,
     "PST_ABI_IMPLANT": 21,
     "PST_ABI_KNEE": 39,
+    "PST_ABI_KNEE_ADL": 49,
+    "PST_ABI_KNEE_BALANCE": 46,
     "PST_ABI_KNEE_BUNDLE": 36,
+    "PST_ABI_KNEE_CALIB_NEXT": 53,
+    "PST_ABI_KNEE_CALIB_OPTIONS": 51,
+    "PST_ABI_KNEE_CALIB_RESULT": 54,
+    "PST_ABI_KNEE_CALIB_STEP": 52,
+    "PST_ABI_KNEE_CALIB_WORK": 55,
     "PST_ABI_KNEE_COMPARTMENT": 37,
     "PST_ABI_KNEE_COORDS": 40,
+    "PST_ABI_KNEE_FRAME": 48,
     "PST_ABI_KNEE_IMPLANT": 38,
     "PST_ABI_KNEE_LAXITY": 43,
     "PST_ABI_KNEE_LOADS": 41,
+    "PST_ABI_KNEE_OBSERVATION": 50,
+    "PST_ABI_KNEE_PASSIVE": 45,
     "PST_ABI_KNEE_STATE": 42,
+    "PST_ABI_KNEE_WHATIF": 47,
     "PST_ABI_LAXITY_METRICS": 12,
     "PST_ABI_MANOEUVRE_RESULT": 25,
     "PST_ABI_MAP_DIR": 26,
@@ -47,7 +58,7 @@ CONSTANTS = {
     "PST_ABI_REGRESSION_SET": 14,
     "PST_ABI_RIGID": 4,
     "PST_ABI_SHAPE_INFO": 13,
-    "PST_ABI_SIZES_COUNT": 45,
+    "PST_ABI_SIZES_COUNT": 56,
     "PST_ABI_VERSION": 1,
     "PST_ABI_WHATIF_RESULT": 29,
     "PST_ABI_WHATIF_WORK": 30,
@@ -119,9 +130,28 @@ CONSTANTS = {
     "PST_IMP_BONE": 2,
     "PST_IMP_LIP": 1,
     "PST_IMP_RIM": 0,
+    "PST_KNEE_ADLS": 3,
+    "PST_KNEE_ADL_FRAMES": 100,
+    "PST_KNEE_ADL_GAIT": 0,
+    "PST_KNEE_ADL_KEYS": 16,
+    "PST_KNEE_ADL_SIT_TO_STAND": 2,
+    "PST_KNEE_ADL_STAIR_DESCENT": 1,
     "PST_KNEE_ALS": 0,
     "PST_KNEE_ANCHOR_BUNDLES": 89,
     "PST_KNEE_AP_FLEXIONS": 3,
+    "PST_KNEE_ARCS": 6,
+    "PST_KNEE_BALANCE_FLEXIONS": 2,
+    "PST_KNEE_CALIB_MAX_EVALS": 120,
+    "PST_KNEE_CALIB_MAX_ITER": 30,
+    "PST_KNEE_CALIB_MAX_OBS": 160,
+    "PST_KNEE_CALIB_MAX_TRIES": 8,
+    "PST_KNEE_CALIB_PARAMS": 12,
+    "PST_KNEE_CALIB_PASSES": 3,
+    "PST_KNEE_CALIB_STEPS": 3,
+    "PST_KNEE_DESIGNS": 3,
+    "PST_KNEE_DESIGN_ANCHOR": 0,
+    "PST_KNEE_DESIGN_LC": 2,
+    "PST_KNEE_DESIGN_MC": 1,
     "PST_KNEE_LATERAL": 1,
     "PST_KNEE_LAXITY_STEPS": 11,
     "PST_KNEE_LCL": 1,
@@ -130,12 +160,24 @@ CONSTANTS = {
     "PST_KNEE_MCL_SUPERFICIAL": 3,
     "PST_KNEE_MEDIAL": 0,
     "PST_KNEE_NEWTON_ITER": 80,
+    "PST_KNEE_NOISE_ASSUMED": 3,
+    "PST_KNEE_NOISE_ESTIMATED": 1,
+    "PST_KNEE_NOISE_FLOORED": 2,
+    "PST_KNEE_NOISE_GIVEN": 0,
     "PST_KNEE_OTHER": 9,
+    "PST_KNEE_PASSIVE_STEPS": 121,
     "PST_KNEE_PCAP": 8,
     "PST_KNEE_PCL_AL": 6,
     "PST_KNEE_PCL_PM": 7,
     "PST_KNEE_PFL": 2,
     "PST_KNEE_POL": 5,
+    "PST_KNEE_PROTOCOL_AP": 1,
+    "PST_KNEE_PROTOCOL_VV": 0,
+    "PST_KNEE_REALIGNMENTS": 4,
+    "PST_KNEE_REALIGN_BICONDYLAR_SLACK": 3,
+    "PST_KNEE_REALIGN_LATERAL_SLACK": 2,
+    "PST_KNEE_REALIGN_MEDIAL_SLACK": 1,
+    "PST_KNEE_REALIGN_NONE": 0,
     "PST_KNEE_STRUCTURES": 10,
     "PST_KNEE_VV_FLEXIONS": 4,
     "PST_LAXITY_MAX_DEG": 120,
@@ -197,7 +239,7 @@ CONSTANTS = {
 }
 
 # pst_abi_kind order (pst_abi.h); None = sizeof(pst_real)
-ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check']
+ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work']
 
 
 def metric_index(dof, flexion_index, torque_index):
@@ -595,9 +637,13 @@ def structs(real):
     class pst_knee_compartment(C.Structure):
         _fields_ = [
             ("femur_centre", (real * 3)),
-            ("femur_radius", real),
+            ("femur_radius", (real * 6)),
+            ("arc_end", (real * 6)),
+            ("femur_coronal", real),
             ("insert_centre", (real * 3)),
             ("insert_radius", real),
+            ("insert_coronal", real),
+            ("n_arcs", C.c_int),
         ]
     t["pst_knee_compartment"] = pst_knee_compartment
     class pst_knee_implant(C.Structure):
@@ -612,7 +658,9 @@ def structs(real):
         _fields_ = [
             ("fibre", (t["pst_fibre"] * 96)),
             ("implant", t["pst_knee_implant"]),
-            ("foundation", (real * 2)),
+            ("arc_centre", (((real * 2) * 6) * 2)),
+            ("foundation", ((real * 6) * 2)),
+            ("component", t["pst_rigid"]),
             ("n_bundles", C.c_uint),
             ("side", C.c_int),
         ]
@@ -643,6 +691,7 @@ def structs(real):
             ("structure_force", (real * 10)),
             ("contact_force", (real * 2)),
             ("contact_centre", ((real * 3) * 2)),
+            ("low_point", ((real * 3) * 2)),
             ("overlap", (real * 2)),
             ("residual", (real * 5)),
             ("iterations", C.c_int),
@@ -657,6 +706,146 @@ def structs(real):
             ("failed", C.c_int),
         ]
     t["pst_knee_laxity"] = pst_knee_laxity
+    class pst_knee_passive(C.Structure):
+        _fields_ = [
+            ("vv", (real * 121)),
+            ("ie", (real * 121)),
+            ("ap", (real * 121)),
+            ("si", (real * 121)),
+            ("ml", (real * 121)),
+            ("low_ap", ((real * 2) * 121)),
+            ("ok", (C.c_int * 121)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_passive"] = pst_knee_passive
+    class pst_knee_balance(C.Structure):
+        _fields_ = [
+            ("gap", ((real * 2) * 2)),
+            ("vv_deg", ((real * 11) * 2)),
+            ("structure_force", ((real * 10) * 2)),
+            ("contact_force", ((real * 2) * 2)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_balance"] = pst_knee_balance
+    class pst_knee_whatif(C.Structure):
+        _fields_ = [
+            ("kind", C.c_int),
+            ("tried", C.c_int),
+            ("amount", real),
+            ("balance", t["pst_knee_balance"]),
+        ]
+    t["pst_knee_whatif"] = pst_knee_whatif
+    class pst_knee_frame(C.Structure):
+        _fields_ = [
+            ("percent", real),
+            ("flexion", real),
+            ("loads", t["pst_knee_loads"]),
+        ]
+    t["pst_knee_frame"] = pst_knee_frame
+    class pst_knee_adl(C.Structure):
+        _fields_ = [
+            ("low_ap", ((real * 2) * 100)),
+            ("ap_range", (real * 2)),
+            ("peak_structure_force", (real * 10)),
+            ("failed", C.c_int),
+        ]
+    t["pst_knee_adl"] = pst_knee_adl
+    class pst_knee_observation(C.Structure):
+        _fields_ = [
+            ("protocol", C.c_int),
+            ("pcl_resected", C.c_int),
+            ("flexion_deg", real),
+            ("load", real),
+            ("response", real),
+        ]
+    t["pst_knee_observation"] = pst_knee_observation
+    class pst_knee_calib_options(C.Structure):
+        _fields_ = [
+            ("noise_vv_deg", real),
+            ("noise_ap_mm", real),
+            ("steps", C.c_int),
+        ]
+    t["pst_knee_calib_options"] = pst_knee_calib_options
+    class pst_knee_calib_step(C.Structure):
+        _fields_ = [
+            ("n_obs", C.c_int),
+            ("n_params", C.c_int),
+            ("iterations", C.c_int),
+            ("evaluations", C.c_int),
+            ("converged", C.c_int),
+            ("noise_source", C.c_int),
+            ("start_rmse", real),
+            ("rmse", real),
+            ("noise", real),
+        ]
+    t["pst_knee_calib_step"] = pst_knee_calib_step
+    class pst_knee_calib_next(C.Structure):
+        _fields_ = [
+            ("structure", C.c_int),
+            ("parameter", C.c_int),
+            ("protocol", C.c_int),
+            ("pcl_resected", C.c_int),
+            ("uninformable", C.c_int),
+            ("flexion_deg", real),
+            ("se_before", real),
+            ("se_after", real),
+        ]
+    t["pst_knee_calib_next"] = pst_knee_calib_next
+    class pst_knee_calib_result(C.Structure):
+        _fields_ = [
+            ("log_stiffness", (real * 10)),
+            ("prestrain", (real * 10)),
+            ("se_log_stiffness", (real * 10)),
+            ("se_prestrain", (real * 10)),
+            ("fitted", (C.c_int * 10)),
+            ("determined", ((C.c_int * 2) * 10)),
+            ("at_bound", ((C.c_int * 2) * 10)),
+            ("step", (t["pst_knee_calib_step"] * 3)),
+            ("next", t["pst_knee_calib_next"]),
+            ("n_obs", C.c_int),
+            ("fitted_response", (real * 160)),
+        ]
+    t["pst_knee_calib_result"] = pst_knee_calib_result
+    class pst_knee_calib_work(C.Structure):
+        _fields_ = [
+            ("knee", t["pst_knee"]),
+            ("state", t["pst_knee_state"]),
+            ("implant", t["pst_knee_implant"]),
+            ("n_bundles", C.c_uint),
+            ("bundle", (t["pst_knee_bundle"] * 96)),
+            ("ref_prestrain", (real * 96)),
+            ("order", (C.c_int * 160)),
+            ("rows", (C.c_int * 160)),
+            ("resp", (real * 160)),
+            ("trial", (real * 160)),
+            ("resid", (real * 172)),
+            ("jac", (real * 2064)),
+            ("prior_weight", real),
+            ("step_rows", C.c_uint),
+            ("x", (real * 12)),
+            ("xt", (real * 12)),
+            ("lo", (real * 12)),
+            ("hi", (real * 12)),
+            ("scale", (real * 12)),
+            ("g", (real * 12)),
+            ("step", (real * 12)),
+            ("eig", (real * 12)),
+            ("a", (real * 144)),
+            ("m", (real * 144)),
+            ("cov", (real * 144)),
+            ("v", (real * 144)),
+            ("structure", (C.c_int * 6)),
+            ("staged", t["pst_knee_calib_result"]),
+            ("curve", (t["pst_knee_observation"] * 10)),
+            ("curve_resp", ((real * 10) * 13)),
+            ("gc", (real * 120)),
+            ("sgc", (real * 100)),
+            ("best_se", ((real * 12) * 3)),
+            ("best_flexion", ((real * 12) * 3)),
+            ("logk", (real * 10)),
+            ("shift", (real * 10)),
+        ]
+    t["pst_knee_calib_work"] = pst_knee_calib_work
     class pst_laxity_metrics(C.Structure):
         _fields_ = [
             ("angle_deg", (real * 40)),
