@@ -90,121 +90,138 @@ static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_rea
 /* Force law without checks (hot path); energy is the strain-integral of tension. */
 PST_INTERNAL void pst_law_eval(pst_real stiffness, pst_real strain, pst_fibre_law_out *out);
 
-/* ---- fastmath.c ------------------------------------------------------------- */
+/* The force law's tension and slope only (what a torque and its slope need),
+ * inlined; pst_law_eval adds the energy on the same expressions. */
+PST_ALWAYS_INLINE void pst_law_tension_slope(pst_real k, pst_real e, pst_real *tension, pst_real *slope)
+{
+    const pst_real toe = PST_FIBRE_TOE_STRAIN;
+    if (e <= PST_R(0.0)) {
+        *tension = PST_R(0.0);
+        *slope = PST_R(0.0);
+    } else if (e <= PST_R(2.0) * toe) {
+        *slope = (PST_R(0.5) / toe) * k * e;
+        *tension = PST_R(0.5) * *slope * e;
+    } else {
+        *tension = k * (e - toe);
+        *slope = k;
+    }
+}
+
+/* ---- fastmath.h / fastmath.c ------------------------------------------------ */
 
 /* atan2(y, x) of finite arguments in fixed work, within a few ulp of libm
- * (tests/test_fastmath.c); 0 for (0, 0). */
+ * (tests/test_fastmath.c); 0 for (0, 0). pst_atan2_inline (fastmath.h) is the
+ * same function inlined. */
 PST_INTERNAL pst_real pst_atan2(pst_real y, pst_real x);
+#include "core/fastmath.h"
 
 /* ---- the one path kernel (pst_path_wrap and pst_fibre_prepare: path.c) ------
  * Defined here, static inline, because it runs for every fibre at every
  * evaluation: behind a call it cost 8 % more instructions for the 40 metrics
  * on x86-64 (no callee-saved FP registers: everything live across atan2
- * spills) and 20 % more on the Cortex-M4F (make qemu-test). One definition,
- * inlined at its four call sites (bundles, neutral lengths, partials,
- * pst_path_wrap). */
+ * spills) and 20 % more on the Cortex-M4F (make qemu-test). One definition in
+ * two layers: pst_path_core (length, wrap state, a x b and the one reciprocal
+ * every derived quantity scales by: what a projected torque needs) and
+ * pst_path_eval (core + the gradients a load needs), inlined at their call
+ * sites (bundles, neutral lengths, partials, the laxity solver, pst_path_wrap). */
 
 /* A prepared fibre's path at one position b of its insertion (body-A frame). */
 typedef struct pst_path_state {
+    /* pst_path_core */
     pst_real length;          /* mm, the path (wrapped or straight) */
-    pst_real grad_a[3];       /* dL/da, unit for a straight path */
-    pst_real arm[3];          /* b x dL/db, mm: moment arm vector about the origin */
     pst_real c[3];            /* a x b */
     pst_real ab;              /* a . b */
-    pst_real normal[3];       /* unit normal of the wrap plane (wrap-capable fibres) */
-    pst_real sc;              /* |a x b| (wrap-capable fibres) */
-    pst_real arc;             /* mm of arc beyond the tangents (wrap-capable fibres) */
+    pst_real sc;              /* |a x b| when wrapped, |b - a| when straight */
+    pst_real inv;             /* 1 / sc (1 when wrapped with a, b and the centre collinear) */
+    pst_real arc;             /* mm of arc beyond the tangents; 0 when straight */
     int wrapped;              /* 1: tangent - arc - tangent */
-    int plane_unique;         /* 0: a, b and the centre collinear, normal chosen */
+    int plane_unique;         /* wrapped: 0 when a, b and the centre are collinear (normal chosen) */
+    /* pst_path_eval only */
+    pst_real grad_a[3];       /* dL/da, unit for a straight path */
+    pst_real arm[3];          /* b x dL/db, mm: moment arm vector about the origin */
+    pst_real normal[3];       /* wrapped: unit normal of the wrap plane */
 } pst_path_state;
 
-/* Unit normal of the plane through a, b and the centre (c = a x b, sc = |c|);
- * when a and b are collinear with the centre, the plane through a and the
- * global axis least aligned with a (deterministic choice; any plane gives the
- * same length). Returns 1 when the plane is the unique one. */
-static inline int pst_wrap_plane_normal(const pst_real a[3], const pst_real c[3], pst_real sc, pst_real na,
-                             pst_real m[3])
+/* The plane through a and the global axis least aligned with a: the wrap
+ * plane's unit normal when a, b and the centre are collinear (deterministic
+ * choice; any plane gives the same length). */
+static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
 {
-    if (sc > PST_R(64.0) * PST_REAL_EPS * na * na) {
-        pst_real inv = PST_R(1.0) / sc; /* one division, not three: this runs for every wrap-capable fibre */
-        m[0] = c[0] * inv;
-        m[1] = c[1] * inv;
-        m[2] = c[2] * inv;
-        return 1;
-    }
-    {
-        pst_real axis[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
-        pst_real ax = PST_M(fabs)(a[0]), ay = PST_M(fabs)(a[1]), az = PST_M(fabs)(a[2]);
-        pst_real n;
-        int k = (ax <= ay && ax <= az) ? 0 : (ay <= az ? 1 : 2);
-        axis[k] = PST_R(1.0);
-        pst_cross3(a, axis, m);
-        n = pst_norm3(m);
-        m[0] /= n;
-        m[1] /= n;
-        m[2] /= n;
-    }
-    return 0;
+    pst_real axis[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    pst_real ax = PST_M(fabs)(a[0]), ay = PST_M(fabs)(a[1]), az = PST_M(fabs)(a[2]);
+    pst_real n;
+    int k = (ax <= ay && ax <= az) ? 0 : (ay <= az ? 1 : 2);
+    axis[k] = PST_R(1.0);
+    pst_cross3(a, axis, m);
+    n = pst_norm3(m);
+    m[0] /= n;
+    m[1] /= n;
+    m[2] /= n;
 }
 
 /*
  * Straight: L = |b - a|, dL/da = -(b - a)/L, b x dL/db = (a x b)/L.
- * Wrapped (the chord would cut the sphere): tangent - arc - tangent in the
- * plane of a, b and the centre (unit normal m): L = t_a + t_b + r (theta -
- * wrap_angle), b x dL/db = r m, dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. With
- * PST_WRAP_FIXED_WORK the wrapped path is computed for every fibre that can
- * wrap, whether or not this pose makes it wrap, so the work per call does not
- * depend on the pose or the head size.
+ * Wrapped (the chord would cut the sphere: a . b < cos(wrap_angle) |a| |b|):
+ * tangent - arc - tangent in the plane of a, b and the centre (unit normal
+ * m = (a x b)/|a x b|): L = t_a + t_b + r (theta - wrap_angle), theta =
+ * atan2(|a x b|, a . b). One square root and one division whichever the case
+ * (of |b - a|^2 or |a x b|^2, selected); with PST_WRAP_FIXED_WORK the atan2 runs
+ * for every fibre that can wrap, wrapped by this pose or not, so the work per
+ * call does not depend on the pose or the head size.
  */
-PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
 {
     const pst_real *a = f->origin;
-    pst_real d[3], len, inv_len;
+    pst_real d[3], dd, cc, s, arc;
     p->ab = pst_dot3(a, b);
     pst_cross3(a, b, p->c);
     d[0] = b[0] - a[0];
     d[1] = b[1] - a[1];
     d[2] = b[2] - a[2];
-    len = pst_norm3(d);
-    if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
-    inv_len = PST_R(1.0) / len;
-    p->length = len;
-    p->grad_a[0] = -d[0] * inv_len;
-    p->grad_a[1] = -d[1] * inv_len;
-    p->grad_a[2] = -d[2] * inv_len;
-    p->arm[0] = p->c[0] * inv_len;
-    p->arm[1] = p->c[1] * inv_len;
-    p->arm[2] = p->c[2] * inv_len;
-    p->wrapped = 0;
-    p->plane_unique = 0;
-    p->arc = PST_R(0.0);
-    if (f->wraps != 0 &&
-        (PST_WRAP_FIXED_WORK || p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm)) {
-        pst_real q[3], wg[3], wl, ia = PST_R(1.0) / f->origin_norm;
+    dd = pst_dot3(d, d);
+    if (!(dd > PST_R(0.0))) return PST_E_GEOMETRY;
+    cc = pst_dot3(p->c, p->c);
+    p->wrapped = (f->wraps != 0 && p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) ? 1 : 0;
+    s = PST_M(sqrt)(p->wrapped ? cc : dd);
+    p->plane_unique = s > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm ? 1 : 0;
+    p->sc = s;
+    p->inv = PST_R(1.0) / ((p->plane_unique || !p->wrapped) ? s : PST_R(1.0));
+    arc = PST_R(0.0);
+    if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped))
+        arc = f->radius * (pst_atan2_inline(s, p->ab) - f->wrap_angle);
+    p->arc = p->wrapped ? arc : PST_R(0.0);
+    p->length = p->wrapped ? f->tangent_origin + f->tangent_insertion + arc : s;
+    return PST_OK;
+}
+
+/* The core and the gradients: dL/da and the moment arm b x dL/db. Wrapped:
+ * b x dL/db = r m, dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. Both gradients are
+ * formed for a wrap-capable fibre (fixed work) and the pose's one selected. */
+PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+{
+    const pst_real *a = f->origin;
+    int rc = pst_path_core(f, b, p), k;
+    if (rc != PST_OK) return rc;
+    for (k = 0; k < 3; k++) {
+        p->grad_a[k] = (a[k] - b[k]) * p->inv;
+        p->arm[k] = p->c[k] * p->inv;
+        p->normal[k] = p->arm[k];
+    }
+    if (p->wrapped && !p->plane_unique) pst_wrap_fallback_normal(a, p->normal);
+    if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped)) {
+        pst_real q[3], wg[3], ia = PST_R(1.0) / f->origin_norm;
         pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
-        p->sc = pst_norm3(p->c);
-        p->plane_unique = pst_wrap_plane_normal(a, p->c, p->sc, f->origin_norm, p->normal);
         pst_cross3(ah, p->normal, q);
-        p->arc = f->radius * (pst_atan2(p->sc, p->ab) - f->wrap_angle);
-        wl = f->tangent_origin + f->tangent_insertion + p->arc;
-        wg[0] = (f->tangent_origin * ah[0] + f->radius * q[0]) * ia;
-        wg[1] = (f->tangent_origin * ah[1] + f->radius * q[1]) * ia;
-        wg[2] = (f->tangent_origin * ah[2] + f->radius * q[2]) * ia;
-        if (p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) {
-            p->wrapped = 1;
-            p->length = wl;
-            p->grad_a[0] = wg[0];
-            p->grad_a[1] = wg[1];
-            p->grad_a[2] = wg[2];
-            p->arm[0] = f->radius * p->normal[0];
-            p->arm[1] = f->radius * p->normal[1];
-            p->arm[2] = f->radius * p->normal[2];
+        for (k = 0; k < 3; k++) wg[k] = (f->tangent_origin * ah[k] + f->radius * q[k]) * ia;
+        if (p->wrapped) {
+            for (k = 0; k < 3; k++) {
+                p->grad_a[k] = wg[k];
+                p->arm[k] = f->radius * p->normal[k];
+            }
         }
     }
     return PST_OK;
 }
-
-
 
 /* ---- linalg.c: dense linear algebra (row-major blocks, row stride ld) ---- */
 

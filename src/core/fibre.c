@@ -5,18 +5,13 @@
 
 void pst_law_eval(pst_real k, pst_real e, pst_fibre_law_out *out)
 {
+    pst_law_tension_slope(k, e, &out->tension, &out->slope);
     if (e <= PST_R(0.0)) {
-        out->tension = PST_R(0.0);
-        out->slope = PST_R(0.0);
         out->energy = PST_R(0.0);
     } else if (e <= PST_R(2.0) * TOE) {
-        out->tension = PST_R(0.25) * k * e * e / TOE;
-        out->slope = PST_R(0.5) * k * e / TOE;
-        out->energy = k * e * e * e / (PST_R(12.0) * TOE);
+        out->energy = out->tension * e * (PST_R(1.0) / PST_R(3.0));
     } else {
         pst_real d = e - TOE;
-        out->tension = k * d;
-        out->slope = k;
         /* energy at 2*e1 is (2/3) k e1^2; the linear part adds k((e-e1)^2 - e1^2)/2 */
         out->energy = k * (TOE * TOE / PST_R(6.0) + PST_R(0.5) * d * d);
     }

@@ -1,4 +1,4 @@
-/* laxity.c - rotation balancing an applied torque: fixed scan + fixed Illinois refinement. */
+/* laxity.c - rotation balancing an applied torque: fixed scan + fixed Newton refinement. */
 #include "hip/hip.h"
 
 const pst_real pst_metric_flexion_deg[PST_METRIC_FLEXIONS] = {PST_R(0.0), PST_R(30.0), PST_R(45.0),
@@ -105,25 +105,27 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
 
 /*
  * Moment arm of a fibre about the dof's axis e through the centre, ae = e . arm
- * = dL/dq, and its derivative d(ae)/dq, with db/dq = e x b.
- * Straight: arm = (a x b)/L, d(ae)/dq = e.(a x (e x b))/L - ae^2/L.
- * Wrapped: arm = r m, m = (a x b)/|a x b|, d(ae)/dq = r (e.c' - (e.m)(m.c'))/|a x b|,
- * c' = a x (e x b); 0 when a, b and the centre are collinear (the plane, and
- * so the arm, is not a smooth function of q there).
+ * = dL/dq, and its derivative d(ae)/dq, with db/dq = e x b, from the path core
+ * alone (c = a x b, u = (e . c) / sc, and e . (a x (e x b)) = (e . e)(a . b) -
+ * (e . a)(e . b), c . (a x (e x b)) = (e . c)(a . b)):
+ * straight (sc = L): ae = u, d(ae)/dq = (e.(a x (e x b)) - u^2) / L;
+ * wrapped (sc = |a x b|, arm = r c / sc): ae = r u,
+ * d(ae)/dq = r (e.(a x (e x b)) - u^2 (a . b)) / sc;
+ * wrapped with a, b and the centre collinear: ae = r e . m (the chosen plane),
+ * d(ae)/dq = 0 (the plane, and so the arm, is not a smooth function of q there).
  */
-static void axis_arm(const pst_fibre *f, const pst_real e[3], const pst_real b[3],
+PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_real ee, const pst_real b[3],
                      const pst_path_state *path, pst_real *ae, pst_real *dae)
 {
-    pst_real eb[3], cd[3];
-    pst_cross3(e, b, eb);
-    pst_cross3(f->origin, eb, cd); /* d(a x b)/dq */
-    *ae = pst_dot3(e, path->arm);
-    if (!path->wrapped) {
-        *dae = pst_dot3(e, cd) / path->length - *ae * *ae / path->length;
-    } else if (path->plane_unique) {
-        pst_real em = pst_dot3(e, path->normal), mc = pst_dot3(path->normal, cd);
-        *dae = f->radius * (pst_dot3(e, cd) - em * mc) / path->sc;
-    } else {
+    pst_real ecd = ee * path->ab - pst_dot3(e, f->origin) * pst_dot3(e, b);
+    pst_real u = pst_dot3(e, path->c) * path->inv;
+    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
+    *ae = scale * u;
+    *dae = scale * path->inv * (ecd - u * u * (path->wrapped ? path->ab : PST_R(1.0)));
+    if (path->wrapped && !path->plane_unique) {
+        pst_real m[3];
+        pst_wrap_fallback_normal(f->origin, m);
+        *ae = f->radius * pst_dot3(e, m);
         *dae = PST_R(0.0);
     }
 }
@@ -148,9 +150,10 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
 int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
                             pst_real flexion, pst_real angle, pst_torque_partials *out)
 {
-    pst_real r[9], e[3], st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
+    pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
     int rc, i, s;
     if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
+    ee = pst_dot3(e, e);
     for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
@@ -159,8 +162,8 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
         pst_fibre_law_out law;
         s = f->group;
         pst_mat_vec(r, f->insertion, b);
-        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
-        axis_arm(f, e, b, &path, &ae, &dae);
+        if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
+        axis_arm(f, e, ee, b, &path, &ae, &dae);
         strain = (path.length - f->slack_length) / f->strain_length;
         pst_law_eval(f->stiffness, strain, &law);
         st[s] += law.tension * ae;
@@ -186,24 +189,21 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
 static int torque_slope(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
                         pst_real angle, pst_real *torque, pst_real *slope)
 {
-    pst_real r[9], e[3], t = PST_R(0.0), sq = PST_R(0.0);
+    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
     if ((rc = dof_frame(cap, (int)dof, flexion, angle, r, e)) != PST_OK) return rc;
+    ee = pst_dot3(e, e);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
-        pst_real b[3], ae, dae;
+        pst_real b[3], ae, dae, tension, law_slope, inv_ls = PST_R(1.0) / f->strain_length;
         pst_path_state path;
-        pst_fibre_law_out law;
         pst_mat_vec(r, f->insertion, b);
-        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
-        pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
-        if (slope != NULL) {
-            axis_arm(f, e, b, &path, &ae, &dae);
-            sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
-        } else {
-            ae = pst_dot3(e, path.arm);
-        }
-        t += law.tension * ae;
+        if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
+        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
+                              &law_slope);
+        axis_arm(f, e, ee, b, &path, &ae, &dae);
+        sq += law_slope * inv_ls * ae * ae + tension * dae;
+        t += tension * ae;
     }
     *torque = pst_dof_sign((int)dof) * PST_R(1e-3) * t + km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
