@@ -196,28 +196,49 @@ PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst
 
 /* The core and the gradients: dL/da and the moment arm b x dL/db. Wrapped:
  * b x dL/db = r m, dL/da = (t_a a/|a| + r (a/|a|) x m)/|a|. Both gradients are
- * formed for a wrap-capable fibre (fixed work) and the pose's one selected. */
+ * formed for a wrap-capable fibre (fixed work) and the pose's one selected.
+ * Written out in scalars: as loops over k through p, a capsule load cost 20 %
+ * more instructions (gcc -O2 neither unrolled them nor kept p's fields in
+ * registers). */
 PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
 {
     const pst_real *a = f->origin;
-    int rc = pst_path_core(f, b, p), k;
+    pst_real inv, m0, m1, m2;
+    int rc = pst_path_core(f, b, p);
     if (rc != PST_OK) return rc;
-    for (k = 0; k < 3; k++) {
-        p->grad_a[k] = (a[k] - b[k]) * p->inv;
-        p->arm[k] = p->c[k] * p->inv;
-        p->normal[k] = p->arm[k];
+    inv = p->inv;
+    m0 = p->c[0] * inv;
+    m1 = p->c[1] * inv;
+    m2 = p->c[2] * inv;
+    p->grad_a[0] = (a[0] - b[0]) * inv;
+    p->grad_a[1] = (a[1] - b[1]) * inv;
+    p->grad_a[2] = (a[2] - b[2]) * inv;
+    p->arm[0] = m0;
+    p->arm[1] = m1;
+    p->arm[2] = m2;
+    if (p->wrapped && !p->plane_unique) {
+        pst_wrap_fallback_normal(a, p->normal);
+        m0 = p->normal[0];
+        m1 = p->normal[1];
+        m2 = p->normal[2];
     }
-    if (p->wrapped && !p->plane_unique) pst_wrap_fallback_normal(a, p->normal);
+    p->normal[0] = m0;
+    p->normal[1] = m1;
+    p->normal[2] = m2;
     if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped)) {
-        pst_real q[3], wg[3], ia = PST_R(1.0) / f->origin_norm;
-        pst_real ah[3] = {a[0] * ia, a[1] * ia, a[2] * ia};
-        pst_cross3(ah, p->normal, q);
-        for (k = 0; k < 3; k++) wg[k] = (f->tangent_origin * ah[k] + f->radius * q[k]) * ia;
+        /* dL/da = (t_a a + r a x m) / |a|^2 */
+        pst_real ia = PST_R(1.0) / f->origin_norm, r = f->radius;
+        pst_real sa = f->tangent_origin * ia * ia, sr = r * ia * ia;
+        pst_real g0 = sa * a[0] + sr * (a[1] * m2 - a[2] * m1);
+        pst_real g1 = sa * a[1] + sr * (a[2] * m0 - a[0] * m2);
+        pst_real g2 = sa * a[2] + sr * (a[0] * m1 - a[1] * m0);
         if (p->wrapped) {
-            for (k = 0; k < 3; k++) {
-                p->grad_a[k] = wg[k];
-                p->arm[k] = f->radius * p->normal[k];
-            }
+            p->grad_a[0] = g0;
+            p->grad_a[1] = g1;
+            p->grad_a[2] = g2;
+            p->arm[0] = r * m0;
+            p->arm[1] = r * m1;
+            p->arm[2] = r * m2;
         }
     }
     return PST_OK;
