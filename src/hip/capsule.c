@@ -222,6 +222,21 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
     return PST_OK;
 }
 
+/* Rz(f) Rx(a) Ry(r) from the cosines and (side-signed) sines. */
+void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_real cr, pst_real sr,
+                     pst_real r[9])
+{
+    r[0] = cf * cr - sf * sa * sr;
+    r[1] = -sf * ca;
+    r[2] = cf * sr + sf * sa * cr;
+    r[3] = sf * cr + cf * sa * sr;
+    r[4] = cf * ca;
+    r[5] = sf * sr - cf * sa * cr;
+    r[6] = -ca * sr;
+    r[7] = sa;
+    r[8] = ca * cr;
+}
+
 int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
 {
     pst_real sg, cf, sf, ca, sa, cr, sr;
@@ -242,16 +257,7 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
     sa = sg * PST_M(sin)(pose->adduction_deg * PST_DEG);
     cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
     sr = sg * PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
-    /* Rz(f) Rx(a) Ry(r) */
-    r[0] = cf * cr - sf * sa * sr;
-    r[1] = -sf * ca;
-    r[2] = cf * sr + sf * sa * cr;
-    r[3] = sf * cr + cf * sa * sr;
-    r[4] = cf * ca;
-    r[5] = sf * sr - cf * sa * cr;
-    r[6] = -ca * sr;
-    r[7] = sa;
-    r[8] = ca * cr;
+    pst_rotation_cs(cf, sf, ca, sa, cr, sr, r);
     return PST_OK;
 }
 

@@ -27,6 +27,12 @@ static inline pst_real pst_dof_sign(int dof)
 PST_INTERNAL void pst_dof_axis(int side, int dof, pst_real flexion_deg, const pst_real r[9],
                                pst_real e[3]);
 
+/* capsule.c: the pose rotation Rz(f) Rx(a) Ry(r) from cos f, sin f, cos a,
+ * sg sin a, cos r, sg sin r (sg = -1 for a left hip): what pst_pose_rotation
+ * computes, for callers that hold the flexion's sine and cosine fixed. */
+PST_INTERNAL void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_real cr,
+                                  pst_real sr, pst_real r[9]);
+
 /* capsule.c: the pre-strain conventions (pst_capsule.h). From a fibre's
  * neutral path length and its sector pre-strain: the slack length and the
  * length that normalises the strain. */

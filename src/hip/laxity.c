@@ -183,18 +183,65 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
     return PST_OK;
 }
 
+/* A laxity curve's fixed part: the capsule, the dof, the flexion's cosine and
+ * sine (computed once per curve, not per evaluation) and km. */
+typedef struct dof_curve {
+    const pst_capsule *cap;
+    int dof;
+    pst_real flexion, cf, sf, sg, km;
+} dof_curve;
+
+static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
+                       dof_curve *c)
+{
+    pst_pose pose;
+    int rc;
+    if ((rc = pst_dof_pose(dof, flexion, PST_R(0.0), &pose)) != PST_OK) return rc;
+    c->cap = cap;
+    c->dof = (int)dof;
+    c->flexion = flexion;
+    c->cf = PST_M(cos)(flexion * PST_DEG);
+    c->sf = PST_M(sin)(flexion * PST_DEG);
+    c->sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    c->km = km;
+    return PST_OK;
+}
+
+/* The pose rotation and the dof's axis at angle (degrees in the dof's
+ * direction): pst_pose_rotation and pst_dof_axis of make_pose's pose, with
+ * one sine and cosine per evaluation. */
+static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_real e[3])
+{
+    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG, cq, sq;
+    if (!pst_is_finite(angle)) return PST_E_NONFINITE;
+    if (angle < PST_R(-180.0) || angle > PST_R(180.0)) return PST_E_RANGE;
+    cq = PST_M(cos)(q);
+    sq = c->sg * PST_M(sin)(q);
+    if (c->dof == PST_DOF_IR || c->dof == PST_DOF_ER) {
+        pst_rotation_cs(c->cf, c->sf, PST_R(1.0), PST_R(0.0), cq, sq, r);
+        e[0] = c->sg * r[1];
+        e[1] = c->sg * r[4];
+        e[2] = c->sg * r[7];
+    } else {
+        pst_rotation_cs(c->cf, c->sf, cq, sq, PST_R(1.0), PST_R(0.0), r);
+        e[0] = c->sg * c->cf;
+        e[1] = c->sg * c->sf;
+        e[2] = PST_R(0.0);
+    }
+    return PST_OK;
+}
+
 /* The restoring torque of the capsule plus km * angle and, when slope is not
  * NULL, its slope per degree: what the laxity solver needs, nothing more (no
  * force, energy or tensions). */
-static int torque_slope(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
-                        pst_real angle, pst_real *torque, pst_real *slope)
+static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
 {
     pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
-    if ((rc = dof_frame(cap, (int)dof, flexion, angle, r, e)) != PST_OK) return rc;
+    if ((rc = curve_frame(c, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
-        const pst_fibre *f = &cap->fibre[i];
+        const pst_fibre *f = &c->cap->fibre[i];
         pst_real b[3], ae, dae, tension, law_slope, inv_ls = PST_R(1.0) / f->strain_length;
         pst_path_state path;
         pst_mat_vec(r, f->insertion, b);
@@ -205,10 +252,10 @@ static int torque_slope(const pst_capsule *cap, pst_dof dof, pst_real flexion, p
         sq += law_slope * inv_ls * ae * ae + tension * dae;
         t += tension * ae;
     }
-    *torque = pst_dof_sign((int)dof) * PST_R(1e-3) * t + km * angle;
+    *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
     if (slope != NULL) {
-        *slope = PST_R(1e-3) * PST_DEG * sq + km;
+        *slope = PST_R(1e-3) * PST_DEG * sq + c->km;
         if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
     }
     return PST_OK;
@@ -222,8 +269,7 @@ static int torque_slope(const pst_capsule *cap, pst_dof dof, pst_real flexion, p
  * the bracket's midpoint, so every step at least halves the uncertainty when
  * Newton cannot be trusted.
  */
-static int refine_root(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
-                       pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
+static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
                        pst_real *root)
 {
     pst_real den = fb - fa, x;
@@ -231,7 +277,7 @@ static int refine_root(const pst_capsule *cap, pst_dof dof, pst_real flexion, ps
     x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
         pst_real t, slope, f, next;
-        int rc = torque_slope(cap, dof, flexion, km, x, &t, &slope);
+        int rc = torque_slope(c, x, &t, &slope);
         if (rc != PST_OK) return rc;
         f = t - tau;
         if (f >= PST_R(0.0)) {
@@ -251,6 +297,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
     pst_real h[PST_LAXITY_SCAN_POINTS];
+    dof_curve c;
     unsigned i;
     int k, rc;
     if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
@@ -264,9 +311,10 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
         if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
+    if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_slope(cap, dof, flexion_deg, km, scan_angle(k), &h[k], NULL);
+        rc = torque_slope(&c, scan_angle(k), &h[k], NULL);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
@@ -277,10 +325,10 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
             if (h[k] >= tau) first = k;
         status[i] = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
         if (status[i] == PST_OK) {
-            rc = refine_root(cap, dof, flexion_deg, km, tau, scan_angle(first - 1),
+            rc = refine_root(&c, tau, scan_angle(first - 1),
                              scan_angle(first), h[first - 1] - tau, h[first] - tau, &angles[i]);
         } else { /* the same work on a dummy bracket, result discarded: fixed work */
-            rc = refine_root(cap, dof, flexion_deg, km, tau, scan_angle(0), scan_angle(1),
+            rc = refine_root(&c, tau, scan_angle(0), scan_angle(1),
                              PST_R(-1.0), PST_R(1.0), &angles[i]);
             angles[i] = PST_R(0.0);
         }
