@@ -141,7 +141,7 @@ demo: $(CLI)
 
 # Cortex-M4F: hard float, single precision, the library only.
 ARM_CC ?= arm-none-eabi-gcc
-ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os \
+ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -fno-math-errno \
              -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
 M4 := build/cortex-m4
 M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M4)/obj/tables/%.o,$(TABLE_SRC))

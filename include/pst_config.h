@@ -82,8 +82,9 @@ typedef double pst_real;
  * safeguarded Newton steps on the torque's analytic slope inside the bracket.
  * Torque evaluations per laxity curve =
  * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
- * + PST_LAXITY_REFINE * (number of torques on the curve), a Newton step
- * costing about 1.3 scan evaluations (the slope). Defaults: 9 scan points and
+ * + PST_LAXITY_REFINE * (number of torques on the curve), each evaluation
+ * the projected torque and its slope (the same work for a scan point and a
+ * Newton step). Defaults: 9 scan points and
  * 7 steps, within 5e-14 deg of the converged root on 12,000 metrics
  * (docs/findings.md "Benchmarks"). */
 #ifndef PST_LAXITY_MAX_DEG

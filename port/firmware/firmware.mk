@@ -27,3 +27,27 @@ firmware-run: $(FW)/pst_fw.elf
 firmware-test: $(FW)/pst_fw.elf
 	@$(MAKE) --no-print-directory REAL=float build/float/integration/probe >/dev/null
 	@sh port/firmware/test_firmware.sh $< build/float/integration/probe
+
+# Cortex-M4F cycle estimate per entry point (no DWT under qemu): the firmware
+# and tests/qemu/cycles_m4.c (calibration) run under qemu with an instruction
+# trace (-d in_asm,exec,nochain), streamed through a FIFO into
+# tools/m4_cycles.py, which costs every executed block with Cortex-M4 timings
+# (its docstring: the table and the assumptions) and sums them per call from
+# main. Method and figures: port/firmware/README.md.
+CYC := build/cycles
+CYC_QEMU := $(QEMU_ARM) -M mps2-an386 -nographic -monitor none -serial none -d in_asm,exec,nochain
+.PHONY: cycles
+$(CYC)/cycles_m4.elf: tests/qemu/cycles_m4.c tests/qemu/startup.c tests/qemu/mps2.ld $(M4)/libpst-float.a
+	@mkdir -p $(CYC)
+	$(ARM_CC) $(ARM_FLAGS) -std=c99 -Iinclude --specs=rdimon.specs -T tests/qemu/mps2.ld \
+	    tests/qemu/startup.c $< $(M4)/libpst-float.a -lm -o $@
+cycles: $(FW)/pst_fw.elf $(CYC)/cycles_m4.elf
+	@mkdir -p $(CYC); rm -f $(CYC)/trace; mkfifo $(CYC)/trace
+	@python3 tools/m4_cycles.py $(CYC)/trace --exclude pst_fw_ > $(CYC)/firmware.txt & \
+	timeout 600 $(CYC_QEMU) -semihosting -kernel $(FW)/pst_fw.elf -D $(CYC)/trace > /dev/null 2>&1; wait
+	@python3 tools/m4_cycles.py $(CYC)/trace > $(CYC)/calibrate.txt & \
+	timeout 1800 $(CYC_QEMU) -semihosting-config enable=on,target=native -kernel $(CYC)/cycles_m4.elf -D $(CYC)/trace; wait
+	@rm -f $(CYC)/trace
+	@echo "Cortex-M4F cycle estimate (qemu trace x Cortex-M4 timings, zero wait states; tools/m4_cycles.py):"
+	@sed -n 1p $(CYC)/firmware.txt; cat $(CYC)/firmware.txt $(CYC)/calibrate.txt | grep -E \
+	    '^pst_(capsule_init|capsule_load_at|laxity_metrics_eval|predict|implant_capsule|manoeuvre_eval|calibrate) ' 

@@ -39,12 +39,12 @@ static inline int pst_finite3(const pst_real v[3])
     return pst_is_finite(v[0]) && pst_is_finite(v[1]) && pst_is_finite(v[2]);
 }
 
-static inline pst_real pst_dot3(const pst_real a[3], const pst_real b[3])
+PST_ALWAYS_INLINE pst_real pst_dot3(const pst_real a[3], const pst_real b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-static inline void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real out[3])
+PST_ALWAYS_INLINE void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real out[3])
 {
     pst_real x = a[1] * b[2] - a[2] * b[1];
     pst_real y = a[2] * b[0] - a[0] * b[2];
@@ -54,7 +54,7 @@ static inline void pst_cross3(const pst_real a[3], const pst_real b[3], pst_real
     out[2] = z;
 }
 
-static inline pst_real pst_norm3(const pst_real v[3]) { return PST_M(sqrt)(pst_dot3(v, v)); }
+PST_ALWAYS_INLINE pst_real pst_norm3(const pst_real v[3]) { return PST_M(sqrt)(pst_dot3(v, v)); }
 
 /* One Illinois (modified regula falsi) bracket update after evaluating f(x) = fx,
  * for a bracket with f(a) < 0 <= f(b): the end on fx's side moves to x; when the
@@ -77,7 +77,7 @@ static inline void pst_illinois_update(pst_real x, pst_real fx, pst_real *a, pst
 }
 
 /* out = m * v, m row-major 3x3 */
-static inline void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
+PST_ALWAYS_INLINE void pst_mat_vec(const pst_real m[9], const pst_real v[3], pst_real out[3])
 {
     pst_real x = m[0] * v[0] + m[1] * v[1] + m[2] * v[2];
     pst_real y = m[3] * v[0] + m[4] * v[1] + m[5] * v[2];
