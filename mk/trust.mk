@@ -228,7 +228,7 @@ QB := build/qemu
 # qemu's emulation, so it runs on the host only
 QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
-QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
+QEMU_CFLAGS := $(filter -m% -fno-math-errno,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
 $(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
 	@mkdir -p $(dir $@)
