@@ -159,7 +159,7 @@ typedef struct pst_calib_next {
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
-    int n_params;                              /* 12 or 13 */
+    int n_params;                              /* fitted: 12, + 1 with the twist, + 1 with an effect */
     int n_obs;
     pst_real std_error[PST_CALIB_PARAMS];      /* natural units; 0 for a fixed parameter */
     pst_real correlation[PST_CALIB_PARAMS * PST_CALIB_PARAMS]; /* row-major, 0 rows for fixed */

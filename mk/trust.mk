@@ -29,7 +29,10 @@ FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
 TEST_BIN += $(FUZZ_REPLAY_BIN)
 test: $(FUZZ_REPLAY_BIN)
 
-$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
+# A harness may include fuzz_util.h, another harness (fuzz_diagnose.c) or
+# pst_main.c (fuzz_cli.c, main renamed).
+FUZZ_DEPS := $(wildcard tests/fuzz/*.h tests/fuzz/fuzz_*.c) port/cli/pst_main.c $(wildcard port/cli/*.h)
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(FUZZ_DEPS) $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -Iport/cli -D_POSIX_C_SOURCE=200809L \
 	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
@@ -43,7 +46,7 @@ FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-
 LIB_ALL_SRC := $(LIB_SRC) $(TABLE_SRC)
 FZ := build/fuzz-$(REAL)
 FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
-$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DEPS) $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
