@@ -112,6 +112,18 @@ void cli_lines_close(cli_lines *r);
 FILE *cli_open_input(const char *path, const char **name);
 void cli_close_input(FILE *in);
 
+/* Output files (-o, --svg, --dump): a failed command leaves none behind.
+ * cli_output_open creates path for writing and records it (NULL with
+ * "pst: CMD: PATH: cannot write: ..."); cli_output_close checks the stream's
+ * error flag and the close, 0 or -1 with "pst: CMD: PATH: write error: ..." and
+ * the file removed; cli_outputs_discard removes every file recorded (main calls
+ * it when the command fails after writing one, e.g. on a write error on
+ * stdout). At most CLI_MAX_OUTPUTS recorded per run; path must outlive it. */
+#define CLI_MAX_OUTPUTS 4
+FILE *cli_output_open(const char *cmd, const char *path);
+int cli_output_close(const char *cmd, FILE *out, const char *path);
+void cli_outputs_discard(void);
+
 /* A value echoed in a message, clipped: use "%.*s%s" with CLI_CLIP(s); at
  * most CLI_CLIP_MAX characters, then "..." when s was longer. */
 #define CLI_CLIP_MAX 60

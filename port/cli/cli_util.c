@@ -262,3 +262,46 @@ void cli_close_input(FILE *in)
 {
     if (in != NULL && in != stdin) fclose(in);
 }
+
+static const char *outputs[CLI_MAX_OUTPUTS];
+static unsigned n_outputs;
+
+FILE *cli_output_open(const char *cmd, const char *path)
+{
+    FILE *out;
+    if (n_outputs == CLI_MAX_OUTPUTS) {
+        cli_error("%s: %s: too many output files", cmd, path);
+        return NULL;
+    }
+    errno = 0;
+    out = fopen(path, "w");
+    if (out == NULL) {
+        cli_error("%s: %s: cannot write: %s", cmd, path, strerror(errno != 0 ? errno : EIO));
+        return NULL;
+    }
+    outputs[n_outputs++] = path;
+    return out;
+}
+
+int cli_output_close(const char *cmd, FILE *out, const char *path)
+{
+    int bad, err;
+    errno = 0;
+    bad = fflush(out) != 0 || ferror(out);
+    err = errno;
+    if (fclose(out) != 0 && !bad) {
+        bad = 1;
+        err = errno;
+    }
+    if (!bad) return 0;
+    cli_error("%s: %s: write error: %s", cmd, path, strerror(err != 0 ? err : EIO));
+    (void)remove(path);
+    return -1;
+}
+
+void cli_outputs_discard(void)
+{
+    unsigned i;
+    for (i = 0; i < n_outputs; i++) (void)remove(outputs[i]);
+    n_outputs = 0;
+}

@@ -434,18 +434,10 @@ int cmd_calibrate(int argc, char **argv)
         cli_error("%s: warning: %d fitted parameter(s) on a bound of the fit's box (at_bound)",
                   path, count_at_bound(&result));
     if (ofile != NULL) {
-        FILE *o = fopen(ofile, "w");
-        int bad_write;
-        if (o == NULL) {
-            cli_error("calibrate: %s: cannot write: %s", ofile, strerror(errno));
-            return CLI_EXIT_DATA;
-        }
+        FILE *o = cli_output_open("calibrate", ofile);
+        if (o == NULL) return CLI_EXIT_DATA;
         write_params(o, &measured, &result);
-        bad_write = ferror(o);
-        if (fclose(o) != 0 || bad_write) {
-            cli_error("calibrate: %s: write error", ofile);
-            return CLI_EXIT_DATA;
-        }
+        if (cli_output_close("calibrate", o, ofile) != 0) return CLI_EXIT_DATA;
     }
     if (json == 2) write_params(stdout, &measured, &result);
     else if (json) print_json(stdout, path, &result);

@@ -431,15 +431,12 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
 {
     static const char *const colour[8] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
                                           "#66a61e", "#e6ab02", "#a6761d", "#666666"};
-    FILE *out = fopen(path, "w");
+    FILE *out = cli_output_open("diagnose", path);
     int d, f, panels = 0, p = 0, pass;
     double tmax = 0.0, amin = 1e9, amax = -1e9;
     const double pw = 360.0, ph = 300.0, m = 45.0;
     unsigned i;
-    if (out == NULL) {
-        cli_error("diagnose: --svg %s: cannot open for writing", path);
-        return -1;
-    }
+    if (out == NULL) return -1;
     for (d = 0; d < PST_DOF_COUNT; d++) panels += s->dof[d].n > 0;
     for (i = 0; i < (unsigned)r->n_obs; i++) {
         const double v[3] = {(double)obs[i].angle_deg, (double)r->baseline_fitted_deg[i],
@@ -506,11 +503,7 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
         }
     }
     fprintf(out, "</svg>\n");
-    if (fclose(out) != 0) {
-        cli_error("diagnose: --svg %s: write failed", path);
-        return -1;
-    }
-    return 0;
+    return cli_output_close("diagnose", out, path);
 }
 
 /* A "# noise_deg=D" line (blanks allowed around the key and the value):

@@ -334,13 +334,10 @@ static void svg_caption(FILE *o, const pst_manoeuvre_result r[2])
 static int write_svg(const char *path, const setup *s, const pst_manoeuvre_result r[2],
                      const pst_envelope_map *m)
 {
-    FILE *o = fopen(path, "w");
-    int i, dir, j0 = (0 - PST_MAP_ADDUCTION_MIN) / PST_MAP_ADDUCTION_STEP, k, bad;
+    FILE *o = cli_output_open("envelope", path);
+    int i, dir, j0 = (0 - PST_MAP_ADDUCTION_MIN) / PST_MAP_ADDUCTION_STEP, k;
     double f;
-    if (o == NULL) {
-        cli_error("%s: cannot write: %s", path, strerror(errno));
-        return -1;
-    }
+    if (o == NULL) return -1;
     fprintf(o, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"520\" "
                "viewBox=\"0 0 900 520\" font-family=\"sans-serif\" font-size=\"12\">\n"
                "<rect width=\"900\" height=\"520\" fill=\"white\"/>\n"
@@ -430,12 +427,7 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
             "<text x=\"0\" y=\"212\" font-size=\"10\">Chapter-3 30 deg end</text>\n"
             "</g>\n</svg>\n",
             (double)m->threshold_Nm);
-    bad = ferror(o);
-    if (fclose(o) != 0 || bad) {
-        cli_error("%s: write error", path);
-        return -1;
-    }
-    return 0;
+    return cli_output_close("envelope", o, path);
 }
 
 /* ------------------------------------------------------------- commands ---- */

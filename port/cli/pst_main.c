@@ -443,17 +443,13 @@ static int cmd_population(int argc, char **argv)
         return CLI_EXIT_DATA;
     }
     if (a.v[OPT_DUMP] != NULL) {
-        FILE *f = fopen(a.v[OPT_DUMP], "w");
-        int bad;
+        FILE *f = cli_output_open("population", a.v[OPT_DUMP]);
         if (f == NULL) {
-            cli_error("%s: cannot write: %s", a.v[OPT_DUMP], strerror(errno));
             free(sample);
             return CLI_EXIT_DATA;
         }
         out_trials(f, sample, (unsigned)trials);
-        bad = ferror(f);
-        if (fclose(f) != 0 || bad) {
-            cli_error("%s: write error", a.v[OPT_DUMP]);
+        if (cli_output_close("population", f, a.v[OPT_DUMP]) != 0) {
             free(sample);
             return CLI_EXIT_DATA;
         }
@@ -640,7 +636,8 @@ int main(int argc, char **argv)
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         cli_error("write error on standard output: %s", strerror(errno != 0 ? errno : EIO));
-        return CLI_EXIT_DATA;
+        rc = CLI_EXIT_DATA;
     }
+    if (rc != CLI_EXIT_OK) cli_outputs_discard(); /* a failed command leaves no output file */
     return rc;
 }

@@ -1,0 +1,100 @@
+#!/bin/sh
+# run.sh - fault injection over representative pst commands (make faultinject).
+#   sh tests/faultinject/run.sh PST SHIM.so WORKDIR [quick]
+# For each command: a clean run records stdout, the output file and the number
+# of failure points (fi_shim.c: every allocation and stdio call); then, for
+# each point N, the run with FI_FAIL=N must either
+#   - exit 0 with stdout and the output file byte-identical to the clean run, or
+#   - exit 1 or 2 (no crash) with "pst: " on stderr, no output file left
+#     behind and nothing on stdout (a prefix of the clean stdout when the
+#     injected failure is a write to stdout itself, which cannot be recalled).
+# Never exit 0 with a different result. "quick" skips the slow commands
+# (calibrate, diagnose, whatif, population), as make test runs it.
+# Prints per command: points, runs that recovered, runs that failed cleanly;
+# exits 1 on any bad run (its log is kept in WORKDIR).
+set -u
+abs() { (cd "$(dirname "$1")" && echo "$(pwd)/$(basename "$1")"); }
+PST=$(abs "$1")
+SHIM=$(abs "$2")
+W=$3
+MODE=${4:-full}
+C=$(pwd)/tests/fuzz/corpus
+mkdir -p "$W"
+rm -f "$W"/*
+cd "$W" || exit 1
+cp $C/measured/nominal.csv "measured.csv"
+"$PST" params > params.csv || exit 1  # the default params file
+cp $C/implant/lipped.csv "implant.csv"
+cp $C/laxity/nominal.csv "laxity.csv"
+total=0
+bad=0
+
+# check NAME OUTFILE ARGS...: OUTFILE is "-" when the command writes none.
+check() {
+    name=$1
+    ofile=$2
+    shift 2
+    rm -f "clean.out" "$ofile"
+    FI_LOG="log" LD_PRELOAD="$SHIM" "$PST" "$@" > "clean.out" 2> "clean.err"
+    rc=$?
+    if [ $rc -ne 0 ]; then
+        echo "faultinject: $name: the clean run failed (exit $rc)"; cat "clean.err"; bad=$((bad + 1)); return
+    fi
+    [ "$ofile" = "-" ] || cp "$ofile" "clean.file"
+    n=$(sed -n 's/^points //p' "log")
+    i=1; ok=0; failed=0
+    while [ "$i" -le "$n" ]; do
+        rm -f "$ofile"
+        FI_FAIL=$i FI_LOG="log" LD_PRELOAD="$SHIM" "$PST" "$@" > "run.out" 2> "run.err"
+        rc=$?
+        why=""
+        if [ $rc -eq 0 ]; then
+            cmp -s "run.out" "clean.out" || why="exit 0 with a different stdout"
+            if [ "$ofile" != "-" ] && ! cmp -s "$ofile" "clean.file"; then
+                why="exit 0 with a different $ofile"
+            fi
+            [ -n "$why" ] || ok=$((ok + 1))
+        elif [ $rc -gt 2 ]; then
+            why="exit $rc (crash or unexpected status)"
+        else
+            grep -q '^pst: ' "run.err" || why="exit $rc without a message on stderr"
+            if [ "$ofile" != "-" ] && [ -e "$ofile" ]; then why="exit $rc left $ofile behind"; fi
+            if [ -s "run.out" ]; then
+                if grep -q '^failed .* fd 1$' "log"; then
+                    s=$(wc -c < "run.out")
+                    head -c "$s" "clean.out" | cmp -s - "run.out" || why="exit $rc, stdout not a prefix of the result"
+                else
+                    why="exit $rc with a partial result on stdout"
+                fi
+            fi
+            [ -n "$why" ] || failed=$((failed + 1))
+        fi
+        if [ -n "$why" ]; then
+            echo "faultinject: $name: point $i ($(sed -n 's/^failed [0-9]* //p' "log")): $why"
+            sed 's/^/    stderr: /' "run.err" | head -n 5
+            bad=$((bad + 1))
+        fi
+        i=$((i + 1))
+    done
+    total=$((total + n))
+    printf 'faultinject: %-58s %4d points: %4d exit 0 identical, %4d clean failures\n' "$name" "$n" "$ok" "$failed"
+}
+
+check "pst params --params" - params --params params.csv
+check "pst implant --implant" - implant --implant implant.csv
+check "pst laxity --params --format json" - laxity --params params.csv --format json
+check "pst curve --params" - curve --params params.csv --dof er --flexion 30 --torques 1:5:1
+check "pst recruit" - recruit --dof ir --flexion 90 --torque 5
+check "pst predict --set 1 --laxity" - predict --set 1 --laxity laxity.csv
+check "pst simulate --params" - simulate --params params.csv --noise 0.3 --seed 4
+check "pst envelope --implant --svg" env.svg envelope --params params.csv --implant implant.csv --svg env.svg
+check "pst knee laxity --format json" - knee laxity --format json
+if [ "$MODE" != quick ]; then
+    check "pst population --trials 20 --dump" dump.csv population --trials 20 --dump dump.csv
+    check "pst calibrate --measured -o" fit.csv calibrate --measured measured.csv -o fit.csv
+    check "pst calibrate --format json" - calibrate --measured measured.csv --format json
+    check "pst whatif --implant" - whatif --params params.csv --implant implant.csv
+    check "pst diagnose --svg" diag.svg diagnose measured.csv --svg diag.svg
+fi
+echo "faultinject: $total failure points injected, $bad bad runs (exit 0 with a changed result, crash, partial output or no message)"
+[ $bad -eq 0 ]
