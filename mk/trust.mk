@@ -3,6 +3,7 @@
 # end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c
 # and the public headers by wildcard, so new modules and parsers need no edit.
 #   make fuzz FUZZ_SECONDS=N   each libFuzzer harness for N s (clang)
+#   make fuzz-coverage         src/ lines each harness reaches on replay (gcov)
 #   make memcheck              test binaries under valgrind memcheck
 #   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
 #   make coverage              line + branch coverage of src/ (gcov + lcov)
@@ -11,9 +12,10 @@
 #   make cortex-m0plus         soft-float Cortex-M0+ cross-build
 #   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
 #   make determinism           -O0 against -O2 results, and float against double
+#   make faultinject           every allocation / stdio failure point of the CLI commands
 
 .PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
-        determinism callgraph-check
+        determinism callgraph-check faultinject fuzz-coverage
 
 # ---- fuzzing -----------------------------------------------------------------
 # tests/fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput; its seeds are in
@@ -64,6 +66,33 @@ fuzz: $(FUZZ_BIN)
 	        | sed "s/^/  $$n /"; \
 	done
 
+# Lines of src/ each harness reaches on replay (gcov), over the committed
+# seeds and what make fuzz added in build/fuzz-REAL/corpus-NAME.
+FCOV := build/fuzzcov-$(REAL)
+fuzz-coverage:
+	@$(MAKE) --no-print-directory B=$(FCOV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
+	    LDLIBS="-lm --coverage" CLI=$(FCOV)/pst $(patsubst %,$(FCOV)/fuzz/replay_%,$(FUZZ_NAMES)) > $(FCOV).log 2>&1 \
+	    || { tail -n 30 $(FCOV).log; exit 1; }
+	python3 tests/fuzz/coverage.py $(FCOV) $(FUZZ_NAMES) --extra $(FZ)
+
+# ---- fault injection ------------------------------------------------------------
+# tests/faultinject/fi_shim.c (LD_PRELOAD, glibc) fails the Nth allocation or
+# stdio call; tests/faultinject/run.sh runs each CLI command once per failure
+# point: exit 0 with identical output, or a clean failure (message, no partial
+# output). make test runs the quick set (test_faultinject), make faultinject all.
+# The shim is built without the build's CFLAGS (no sanitizer, no coverage).
+FI := $(B)/faultinject
+$(FI)/fi_shim.so: tests/faultinject/fi_shim.c
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (LD_PRELOAD shim)"; $(CC) -std=gnu99 -Wall -Wextra -Werror -O2 -fPIC -shared $< -o $@ -ldl
+$(FI)/test_faultinject: tests/faultinject/run.sh $(FI)/fi_shim.so $(CLI)
+	@printf '#!/bin/sh\nexec sh tests/faultinject/run.sh %s %s %s quick\n' $(CLI) $(FI)/fi_shim.so $(FI)/quick > $@
+	@chmod +x $@
+TEST_BIN += $(FI)/test_faultinject
+test: $(FI)/test_faultinject
+faultinject: $(FI)/fi_shim.so $(CLI)
+	sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full
+
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.
 # Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
@@ -73,7 +102,7 @@ memcheck:
 # test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
 # make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@set -e; for t in $(filter-out %/test_diagnose,$(TEST_BIN)); do \
+	@set -e; for t in $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)); do \
 	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
 	done; \

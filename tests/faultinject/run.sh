@@ -10,8 +10,11 @@
 #     injected failure is a write to stdout itself, which cannot be recalled).
 # Never exit 0 with a different result. "quick" skips the slow commands
 # (calibrate, diagnose, whatif, population), as make test runs it.
-# Prints per command: points, runs that recovered, runs that failed cleanly;
-# exits 1 on any bad run (its log is kept in WORKDIR).
+# Prints per command: points, runs that recovered, runs that failed cleanly,
+# then "faultinject: N passed, M failed" (N good runs, M bad ones); exits 1
+# on any bad run (its files are kept in WORKDIR). Skipped (0 passed, 0
+# failed) where LD_PRELOAD interposition cannot work: not Linux, or a
+# sanitizer build (its runtime must come first).
 set -u
 abs() { (cd "$(dirname "$1")" && echo "$(pwd)/$(basename "$1")"); }
 PST=$(abs "$1")
@@ -19,6 +22,11 @@ SHIM=$(abs "$2")
 W=$3
 MODE=${4:-full}
 C=$(pwd)/tests/fuzz/corpus
+if [ "$(uname -s)" != Linux ] || nm "$PST" 2>/dev/null | grep -q -E '__(asan|tsan|msan)_init|__gcov_'; then
+    echo "faultinject: skipped (needs Linux/glibc and a build without sanitizers or coverage)"
+    echo "faultinject: 0 passed, 0 failed"
+    exit 0
+fi
 mkdir -p "$W"
 rm -f "$W"/*
 cd "$W" || exit 1
@@ -97,4 +105,5 @@ if [ "$MODE" != quick ]; then
     check "pst diagnose --svg" diag.svg diagnose measured.csv --svg diag.svg
 fi
 echo "faultinject: $total failure points injected, $bad bad runs (exit 0 with a changed result, crash, partial output or no message)"
+echo "faultinject: $((total - bad)) passed, $bad failed"
 [ $bad -eq 0 ]
