@@ -41,18 +41,24 @@ $(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(FUZZ_DEPS) $(
 	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 FUZZ_SECONDS ?= 60
+# Harnesses that call the library only (fuzz_util.h): linked without the CLI
+# and the study library, so that libFuzzer's PC count is the library's.
+FUZZ_LIB_ONLY := numeric metrics predict envelope calibrate diagnose knee
 FUZZ_CC ?= clang
-FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
+# A fast mode without the sanitizers (the harnesses' own contract checks
+# still abort): make fuzz FZ=build/fuzz-fast FUZZ_SAN=-fsanitize=fuzzer FUZZ_OPT=-O2
+FUZZ_OPT ?= -O1
+FUZZ_SAN ?= -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
             -fno-sanitize-recover=all
 # the library as single-command builds see it: src/ plus the generated tables
 LIB_ALL_SRC := $(LIB_SRC) $(TABLE_SRC)
-FZ := build/fuzz-$(REAL)
+FZ ?= build/fuzz-$(REAL)
 FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DEPS) $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
-	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) -lm -o $@
+	$(FUZZ_CC) -std=c99 -g $(FUZZ_OPT) $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
+	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(if $(filter $*,$(FUZZ_LIB_ONLY)),,$(CLI_LIB_SRC) $(STUDY_SRC)) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
 fuzz: $(FUZZ_BIN)

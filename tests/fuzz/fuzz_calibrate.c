@@ -8,7 +8,8 @@
  * fit_twist, fit_effect (5 invalid), diagnosis n (14..24 in the cheap mode),
  * then the dof (4 invalid) of the first NPATCH observations.
  * Observations: metric (7 i) mod 40 of the nominal capsule, its angle, so that
- * a fit starts near a solution; fields patch the first NPATCH.
+ * a fit starts near a solution (the diagnosis's cheap mode: the metrics at
+ * flexions 0, 45 and 90 only); fields patch the first NPATCH.
  * Fields: the start parameters and geometry (28, fuzz_util.h), noise_deg, the
  * four effects, flexion, torque and angle of the first NPATCH observations.
  * Calls: pst_calibrate, pst_calib_param_name; built as fuzz_diagnose.c,
@@ -64,7 +65,11 @@ static void read_case(fz_in *in, fz_case *c)
     c->n_diag = fz_byte(in) % ((c->mode & 1u) ? NOBS + 1 : 11);
     if (!(c->mode & 1u)) c->n_diag += PST_CALIB_PARAMS + 1;
     for (i = 0; i < NOBS; i++) {
-        unsigned m = (7u * i) % PST_METRIC_COUNT;
+        /* the diagnosis's cheap mode: flexions 0, 45, 90 only, so one interior
+         * flexion, one held-out fold (5 x 2 fits instead of 5 x 4) */
+        unsigned m = FZ_DIAGNOSE && !(c->mode & 1u)
+                         ? ((i / 6 % PST_DOF_COUNT) * PST_METRIC_FLEXIONS + 2 * (i / 2 % 3)) * 2 + i % 2
+                         : (7u * i) % PST_METRIC_COUNT;
         c->obs[i].dof = (int)(m / (2 * PST_METRIC_FLEXIONS));
         c->obs[i].flexion_deg = pst_metric_flexion_deg[(m / 2) % PST_METRIC_FLEXIONS];
         c->obs[i].torque_Nm = pst_metric_torque_Nm[m % 2];
