@@ -101,7 +101,7 @@ static void check_result(const pst_calibrate_result *r, const fz_case *c)
     REQUIRE(fz_in_range(r->params.stiffness, PST_SECTORS, PST_CALIB_K_MIN, PST_CALIB_K_MAX));
     REQUIRE(fz_in_range(r->params.prestrain, PST_SECTORS, PST_CALIB_P_MIN, PST_CALIB_P_MAX));
     REQUIRE(isfinite(r->params.twist_deg) && r->params.convention == c->start.convention);
-    REQUIRE(fz_in_range(r->std_error, PST_CALIB_PARAMS, 0, (pst_real)1e30));
+    REQUIRE(fz_nonneg(r->std_error, PST_CALIB_PARAMS));
     REQUIRE(fz_in_range(r->correlation, PST_CALIB_PARAMS * PST_CALIB_PARAMS, -1 - (pst_real)1e-3,
                         1 + (pst_real)1e-3));
     for (j = 0; j < PST_CALIB_PARAMS; j++) {
@@ -119,9 +119,9 @@ static void check_result(const pst_calibrate_result *r, const fz_case *c)
     REQUIRE(r->iterations >= 0 && r->evaluations >= 1 && r->evaluations <= PST_CALIB_MAX_EVALS);
     REQUIRE(c->opt.max_iterations == 0 || r->iterations <= c->opt.max_iterations);
     REQUIRE(fz_is_flag(r->converged));
-    REQUIRE(fz_finite(r->fitted_deg, c->n) && fz_in_range(r->fitted_band_deg, c->n, 0, (pst_real)1e30));
+    REQUIRE(fz_finite(r->fitted_deg, c->n) && fz_nonneg(r->fitted_band_deg, c->n));
     REQUIRE(fz_finite(r->metric_deg, PST_METRIC_COUNT));
-    REQUIRE(fz_in_range(r->metric_band_deg, PST_METRIC_COUNT, 0, (pst_real)1e30));
+    REQUIRE(fz_nonneg(r->metric_band_deg, PST_METRIC_COUNT));
     for (j = 0; j < PST_METRIC_COUNT; j++) REQUIRE(fz_point_status(r->metric_status[j]));
     REQUIRE(fz_is_flag(r->next.kind) && r->next.dof >= 0 && r->next.dof < PST_DOF_COUNT);
     REQUIRE(r->next.gain >= 0 && r->next.gain < 1 && isfinite(r->next.log_det_gain));
@@ -140,7 +140,7 @@ static void check_diagnosis(const pst_diagnose_result *r, unsigned n)
     REQUIRE(r->closest >= PST_EFFECT_NONE && r->closest < PST_EFFECT_COUNT);
     REQUIRE(r->folds >= 1 && fz_is_flag(r->split) && r->heldout_points >= 0);
     REQUIRE(isfinite(r->baseline_criterion) && isfinite(r->effect_value));
-    REQUIRE(fz_in_range(&r->baseline_rmse_deg, 4, 0, (pst_real)1e30));
+    REQUIRE(fz_nonneg(&r->baseline_rmse_deg, 4));
     REQUIRE(fz_in_range(&r->baseline_p, 1, 0, 1) && fz_in_range(&r->extended_p, 1, 0, 1));
     REQUIRE(fz_in_range(r->candidate_p, PST_DIAG_CANDIDATES, 0, 1));
     for (i = 0; i < PST_DIAG_CANDIDATES; i++) {

@@ -139,7 +139,7 @@ static void check_manoeuvre(const pst_manoeuvre_result *m)
     REQUIRE(m->margin_deg >= -span && m->margin_deg <= span);
     REQUIRE(m->margin_kind != PST_MARGIN_NONE || m->margin_deg == 0);
     REQUIRE(m->torque_at_impingement_Nm >= 0 && m->torque_at_profile_end_Nm >= 0);
-    REQUIRE(fz_in_range(m->sector_forces_N, PST_SECTORS, 0, (pst_real)1e30));
+    REQUIRE(fz_nonneg(m->sector_forces_N, PST_SECTORS));
 }
 
 static void manoeuvre_calls(const pst_capsule *cap, const fz_case *c)
@@ -192,7 +192,7 @@ static void whatif_calls(const fz_case *c, pst_alternative *alt)
     if (FZ_CALL(pst_whatif_default_set(&c->im, def, c->max_default, &n), def, sizeof def)) {
         REQUIRE(n >= 1 && n <= c->max_default && n <= PST_WHATIF_DEFAULT_MAX);
         REQUIRE(fz_untouched(def + n, (PST_WHATIF_DEFAULT_MAX + 2 - n) * sizeof *def));
-        for (k = NALT; k < n && k < NRES; k++) alt[k] = def[k]; /* the first NALT stay fuzzed */
+        for (k = NALT; k < n && k < PST_WHATIF_DEFAULT_MAX; k++) alt[k] = def[k]; /* the first NALT stay fuzzed */
     }
     fz_fill(res, sizeof res);
     fz_fill(order, sizeof order);

@@ -74,9 +74,9 @@ static void read_case(fz_in *in, fz_case *c, const pst_knee *anchor)
 static void check_state(const pst_knee_state *s, unsigned n_bundles)
 {
     REQUIRE(fz_finite(&s->coords.flexion, 6) && fz_finite(s->residual, 5));
-    REQUIRE(fz_in_range(s->tension, n_bundles, 0, (pst_real)1e30));
-    REQUIRE(fz_in_range(s->structure_force, PST_KNEE_STRUCTURES, 0, (pst_real)1e30));
-    REQUIRE(fz_in_range(s->contact_force, 2, 0, (pst_real)1e30));
+    REQUIRE(fz_nonneg(s->tension, n_bundles));
+    REQUIRE(fz_nonneg(s->structure_force, PST_KNEE_STRUCTURES));
+    REQUIRE(fz_nonneg(s->contact_force, 2));
     REQUIRE(fz_finite(&s->contact_centre[0][0], 6) && fz_finite(s->overlap, 2));
     REQUIRE(s->iterations >= 0 && s->iterations <= PST_KNEE_NEWTON_ITER && fz_is_flag(s->converged));
 }
@@ -84,7 +84,7 @@ static void check_state(const pst_knee_state *s, unsigned n_bundles)
 /* Builds *knee from the case; the calls that fail leave it as it was. */
 static void build(pst_knee *knee, const pst_knee *anchor, const fz_case *c)
 {
-    unsigned k, n0;
+    unsigned k;
     int rc;
     if (c->mode & 1u) {
         rc = pst_knee_init(knee, c->side);
@@ -94,12 +94,34 @@ static void build(pst_knee *knee, const pst_knee *anchor, const fz_case *c)
         *knee = *anchor;
     }
     for (k = 0; k < c->copies; k++) {
-        n0 = knee->n_bundles;
+        unsigned n0 = knee->n_bundles;
         rc = pst_knee_add_bundle(knee, &c->bundle);
         REQUIRE(fz_status_valid(rc) && knee->n_bundles == n0 + (rc == PST_OK));
     }
     if (c->mode & 4u) REQUIRE(fz_status_valid(pst_knee_set_implant(knee, &c->implant)));
     if (c->mode & 2u) REQUIRE(pst_knee_mirror(knee) == PST_OK);
+}
+
+/* The protocol: OK or UNREACHED fill the set (flags, finite values), any
+ * other error leaves it untouched. */
+static void laxity_call(const pst_knee *knee)
+{
+    static pst_knee_laxity lax;
+    int rc, f, i;
+    fz_fill(&lax, sizeof lax);
+    rc = pst_knee_laxity_eval(knee, &lax);
+    REQUIRE(fz_status_valid(rc));
+    if (rc != PST_OK && rc != PST_E_UNREACHED) {
+        REQUIRE(fz_untouched(&lax, sizeof lax));
+        return;
+    }
+    for (f = 0; f < PST_KNEE_VV_FLEXIONS + PST_KNEE_AP_FLEXIONS; f++)
+        for (i = 0; i < PST_KNEE_LAXITY_STEPS; i++) {
+            REQUIRE(fz_is_flag(lax.ok[f][i]));
+            REQUIRE(f < PST_KNEE_VV_FLEXIONS ? isfinite(lax.vv_deg[f][i])
+                                             : isfinite(lax.ap_mm[f - PST_KNEE_VV_FLEXIONS][i]));
+        }
+    REQUIRE((rc == PST_OK) == (lax.failed == 0));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -125,7 +147,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         REQUIRE(fz_finite(pose.rotation, 9) && fz_finite(pose.translation, 3));
     fz_fill(ratio, sizeof ratio);
     if (FZ_CALL(pst_knee_conformity(&c.implant, ratio), ratio, sizeof ratio))
-        REQUIRE(fz_in_range(ratio, 2, 0, (pst_real)1e30));
+        REQUIRE(fz_nonneg(ratio, 2));
     fz_fill(&st, sizeof st);
     if (FZ_CALL(pst_knee_eval(&knee, &c.coords, &c.loads, &st), &st, sizeof st))
         check_state(&st, knee.n_bundles);
@@ -138,23 +160,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check_state(&st, knee.n_bundles);
         REQUIRE(st.converged == 1);
     }
-    if (c.mode & 8u) {
-        static pst_knee_laxity lax;
-        fz_fill(&lax, sizeof lax);
-        {
-            int f, i;
-            rc = pst_knee_laxity_eval(&knee, &lax);
-            REQUIRE(fz_status_valid(rc));
-            if (rc == PST_OK || rc == PST_E_UNREACHED) { /* out filled */
-                for (f = 0; f < PST_KNEE_VV_FLEXIONS + PST_KNEE_AP_FLEXIONS; f++)
-                    for (i = 0; i < PST_KNEE_LAXITY_STEPS; i++) REQUIRE(fz_is_flag(lax.ok[f][i]));
-                REQUIRE(fz_finite(&lax.vv_deg[0][0], PST_KNEE_VV_FLEXIONS * PST_KNEE_LAXITY_STEPS));
-                REQUIRE(fz_finite(&lax.ap_mm[0][0], PST_KNEE_AP_FLEXIONS * PST_KNEE_LAXITY_STEPS));
-                REQUIRE((rc == PST_OK) == (lax.failed == 0));
-            } else {
-                REQUIRE(fz_untouched(&lax, sizeof lax));
-            }
-        }
-    }
+    if (c.mode & 8u) laxity_call(&knee);
     return 0;
 }

@@ -89,7 +89,7 @@ static void pose_calls(const pst_capsule *cap, const fz_case *c)
     }
     fz_fill(forces, sizeof forces);
     if (FZ_CALL(pst_capsule_sector_forces(cap, &c->pose, forces), forces, sizeof forces))
-        REQUIRE(fz_in_range(forces, PST_SECTORS, 0, (pst_real)1e30));
+        REQUIRE(fz_nonneg(forces, PST_SECTORS));
     fz_fill(&dp, sizeof dp);
     if (FZ_CALL(pst_dof_pose(c->dof, c->flexion, c->angle, &dp), &dp, sizeof dp))
         REQUIRE(isfinite(dp.flexion_deg) && isfinite(dp.adduction_deg) &&
@@ -143,12 +143,30 @@ static void curve_calls(const pst_capsule *cap, const fz_case *c)
 
 /* The effects on the parameters and geometry; with the effects applied, the
  * effects' metrics and point predictions on the re-built capsule. */
+/* pst_effects_predict at the case's point, one per torque of the curve. */
+static void predict_call(const fz_case *c, pst_capsule *scratch)
+{
+    pst_observation pts[NCURVE];
+    pst_real angles[NCURVE];
+    int st[NCURVE], rc;
+    unsigned i;
+    for (i = 0; i < c->n; i++) {
+        pts[i] = c->point;
+        pts[i].torque_Nm = c->tq[i];
+    }
+    fz_fill(angles, sizeof angles);
+    fz_fill(st, sizeof st);
+    rc = pst_effects_predict(&c->p, &c->g, &c->fx, (int)c->side, pts, c->n, scratch, angles, st);
+    REQUIRE(fz_status_valid(rc));
+    if (rc == PST_OK)
+        for (i = 0; i < c->n; i++) REQUIRE(fz_point_status(st[i]) && isfinite(angles[i]));
+}
+
 static void effects_calls(const fz_case *c, pst_capsule *scratch)
 {
     pst_capsule_params p2;
     pst_geometry g2;
-    pst_real angles[NCURVE];
-    int st[NCURVE], rc = pst_effects_check(&c->fx);
+    int rc = pst_effects_check(&c->fx);
     REQUIRE(fz_status_valid(rc));
     fz_fill(&p2, sizeof p2);
     fz_fill(&g2, sizeof g2);
@@ -167,20 +185,7 @@ static void effects_calls(const fz_case *c, pst_capsule *scratch)
             }
         }
     }
-    {
-        pst_observation pts[NCURVE];
-        unsigned i, n = c->n < NCURVE ? c->n : NCURVE;
-        for (i = 0; i < n; i++) {
-            pts[i] = c->point;
-            pts[i].torque_Nm = c->tq[i];
-        }
-        fz_fill(angles, sizeof angles);
-        fz_fill(st, sizeof st);
-        rc = pst_effects_predict(&c->p, &c->g, &c->fx, (int)c->side, pts, c->n, scratch, angles, st);
-        REQUIRE(fz_status_valid(rc));
-        if (rc == PST_OK)
-            for (i = 0; i < n; i++) REQUIRE(fz_point_status(st[i]) && isfinite(angles[i]));
-    }
+    predict_call(c, scratch);
 }
 
 static void sensitivity_call(const fz_case *c, pst_capsule *scratch)

@@ -97,8 +97,9 @@ static void check_prediction(const pst_prediction *pr, int n_terms)
     REQUIRE(fz_finite(pr->params.stiffness, PST_SECTORS) && fz_finite(pr->params.prestrain, PST_SECTORS));
     REQUIRE(pr->params.twist_deg == PST_NOMINAL_TWIST_DEG && pr->params.convention == PST_PRESTRAIN_OFFSET);
     for (o = 0; o < PST_PREDICT_MAX_TERMS; o++) {
-        REQUIRE(fz_is_flag(pr->extrapolated[o]) && (o < n_terms || pr->extrapolated[o] == 0));
-        ne += pr->extrapolated[o];
+        int x = pr->extrapolated[o];
+        REQUIRE(fz_is_flag(x) && (o < n_terms || x == 0));
+        ne += x;
     }
     for (o = 0; o < PST_SECTORS; o++) {
         pst_real k = pr->params.stiffness[o], p = pr->params.prestrain[o];

@@ -98,6 +98,15 @@ static inline int fz_in_range(const pst_real *v, size_t n, pst_real lo, pst_real
     return 1;
 }
 
+/* Finite and >= 0 (forces, tensions, standard errors: no upper bound documented). */
+static inline int fz_nonneg(const pst_real *v, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!(isfinite(v[i]) && v[i] >= 0)) return 0;
+    return 1;
+}
+
 static inline int fz_is_flag(int v)
 {
     return v == 0 || v == 1;
