@@ -39,15 +39,9 @@ static pst_laxity_metrics nominal_m;
 static void init_once(void)
 {
     static int done;
-    pst_capsule_params p;
-    pst_geometry g;
-    pst_capsule cap;
     if (done) return;
     done = 1;
-    pst_capsule_params_nominal(&p);
-    pst_geometry_nominal(&g);
-    if (pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT) != PST_OK) abort();
-    if (pst_laxity_metrics_eval(&cap, &nominal_m) != PST_OK) abort();
+    fz_nominal_metrics(&nominal_m);
 }
 
 static void read_case(fz_in *in, fz_case *c)

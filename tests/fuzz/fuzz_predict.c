@@ -37,17 +37,11 @@ static pst_real mean_nodes[PST_SHAPE_SITES][PST_SHAPE_NODES][3];
 static void init_once(void)
 {
     static int done;
-    pst_capsule_params p;
-    pst_geometry g;
-    pst_capsule cap;
     pst_real zero[PST_SHAPE_MODES] = {0, 0, 0, 0};
     int s, i;
     if (done) return;
     done = 1;
-    pst_capsule_params_nominal(&p);
-    pst_geometry_nominal(&g);
-    if (pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT) != PST_OK) abort();
-    if (pst_laxity_metrics_eval(&cap, &nominal_m) != PST_OK) abort();
+    fz_nominal_metrics(&nominal_m);
     for (s = 0; s < PST_SHAPE_SITES; s++)
         for (i = 0; i < PST_SHAPE_NODES; i++)
             if (pst_shape_node(zero, s, i, mean_nodes[s][i]) != PST_OK) abort();

@@ -165,6 +165,18 @@ static inline unsigned fz_capsule_fields(pst_capsule_params *p, pst_geometry *g,
     return nf;
 }
 
+/* The nominal specimen's 40 metrics (into *m; aborts if they fail). */
+static inline void fz_nominal_metrics(pst_laxity_metrics *m)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_capsule cap;
+    pst_capsule_params_nominal(&p);
+    pst_geometry_nominal(&g);
+    if (pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT) != PST_OK) abort();
+    if (pst_laxity_metrics_eval(&cap, m) != PST_OK) abort();
+}
+
 /* A built capsule's fibres are finite with positive lengths. */
 static inline void fz_check_capsule(const pst_capsule *c)
 {
