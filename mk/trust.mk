@@ -96,8 +96,8 @@ $(FI)/test_faultinject: tests/faultinject/run.sh $(FI)/fi_shim.so $(CLI)
 	@chmod +x $@
 TEST_BIN += $(FI)/test_faultinject
 test: $(FI)/test_faultinject
-faultinject: $(FI)/fi_shim.so $(CLI)
-	sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full
+faultinject: $(FI)/fi_shim.so $(CLI) $(B)/tools/gen_knee
+	FI_GEN_KNEE=$(B)/tools/gen_knee sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full
 
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.

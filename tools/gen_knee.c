@@ -70,11 +70,18 @@ static const char *tag(const char *structure)
     exit(1);
 }
 
+/* The message on stderr and exit 1 (a read or write error, or a malformed input). */
+static void fail(const char *what)
+{
+    fprintf(stderr, "gen_knee: %s\n", what);
+    exit(1);
+}
+
 static void ligaments(FILE *in)
 {
     char line[LINE], *f[MAXF];
     int n = 0;
-    if (fgets(line, sizeof line, in) == NULL) exit(1); /* header */
+    if (fgets(line, sizeof line, in) == NULL) fail("ligaments: no header line"); /* header */
     printf("const pst_knee_bundle pst_knee_anchor_table[PST_KNEE_ANCHOR_BUNDLES] = {\n");
     while (fgets(line, sizeof line, in) != NULL) {
         if (split(line, f) < 10) { fprintf(stderr, "short row %d\n", n + 1); exit(1); }
@@ -82,6 +89,7 @@ static void ligaments(FILE *in)
                tag(f[1]), num(f[2]), num(f[3]), num(f[4]), num(f[5]), num(f[6]), num(f[7]), num(f[8]), num(f[9]), f[0]);
         n++;
     }
+    if (ferror(in)) fail("ligaments: read error");
     printf("};\n");
     if (n != 89) { fprintf(stderr, "%d bundles, want 89\n", n); exit(1); }
 }
@@ -90,11 +98,11 @@ static void implant(FILE *in)
 {
     char line[LINE], *f[MAXF];
     int c;
-    if (fgets(line, sizeof line, in) == NULL) exit(1);
+    if (fgets(line, sizeof line, in) == NULL) fail("implant: no header line");
     printf("\n/* per compartment: RMS / largest distance of the STL surface to its fitted sphere */\n");
     printf("const pst_knee_implant pst_knee_anchor_implant = {\n    {\n");
     for (c = 0; c < 2; c++) {
-        if (fgets(line, sizeof line, in) == NULL || split(line, f) < 13) exit(1);
+        if (fgets(line, sizeof line, in) == NULL || split(line, f) < 13) fail("implant: short or missing row");
         printf("        {{PST_R(%s), PST_R(%s), PST_R(%s)}, PST_R(%s), {PST_R(%s), PST_R(%s), PST_R(%s)}, PST_R(%s)},"
                " /* %s: femur %s / %s, insert %s / %s mm */\n",
                num(f[1]), num(f[2]), num(f[3]), num(f[4]), num(f[7]), num(f[8]), num(f[9]), num(f[10]), f[0],
@@ -122,5 +130,6 @@ int main(int argc, char **argv)
     implant(imp);
     fclose(lig);
     fclose(imp);
+    if (fflush(stdout) != 0 || ferror(stdout)) fail("write error on standard output");
     return 0;
 }

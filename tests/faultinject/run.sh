@@ -9,7 +9,8 @@
 #     behind and nothing on stdout (a prefix of the clean stdout when the
 #     injected failure is a write to stdout itself, which cannot be recalled).
 # Never exit 0 with a different result. "quick" skips the slow commands
-# (calibrate, diagnose, whatif, population), as make test runs it.
+# (calibrate, diagnose, whatif, population; with FI_GEN_KNEE=path the host
+# tool gen_knee too), as make test runs it.
 # Prints per command: points, runs that recovered, runs that failed cleanly,
 # then "faultinject: N passed, M failed" (N good runs, M bad ones); exits 1
 # on any bad run (its files are kept in WORKDIR). Skipped (0 passed, 0
@@ -19,6 +20,7 @@ set -u
 abs() { (cd "$(dirname "$1")" && echo "$(pwd)/$(basename "$1")"); }
 PST=$(abs "$1")
 SHIM=$(abs "$2")
+GEN_KNEE=${FI_GEN_KNEE:+$(abs "$FI_GEN_KNEE")}
 W=$3
 MODE=${4:-full}
 C=$(pwd)/tests/fuzz/corpus
@@ -36,6 +38,9 @@ cp $C/implant/lipped.csv "implant.csv"
 cp $C/laxity/nominal.csv "laxity.csv"
 total=0
 bad=0
+BIN=$PST      # the program check runs
+MSG='^pst: '  # what its error messages start with
+STREAM=0      # 1: a generator that streams to stdout (a failed run may leave part of it)
 
 # check NAME OUTFILE ARGS...: OUTFILE is "-" when the command writes none.
 check() {
@@ -43,7 +48,7 @@ check() {
     ofile=$2
     shift 2
     rm -f "clean.out" "$ofile"
-    FI_LOG="log" LD_PRELOAD="$SHIM" "$PST" "$@" > "clean.out" 2> "clean.err"
+    FI_LOG="log" LD_PRELOAD="$SHIM" "$BIN" "$@" > "clean.out" 2> "clean.err"
     rc=$?
     if [ $rc -ne 0 ]; then
         echo "faultinject: $name: the clean run failed (exit $rc)"; cat "clean.err"; bad=$((bad + 1)); return
@@ -53,7 +58,7 @@ check() {
     i=1; ok=0; failed=0
     while [ "$i" -le "$n" ]; do
         rm -f "$ofile"
-        FI_FAIL=$i FI_LOG="log" LD_PRELOAD="$SHIM" "$PST" "$@" > "run.out" 2> "run.err"
+        FI_FAIL=$i FI_LOG="log" LD_PRELOAD="$SHIM" "$BIN" "$@" > "run.out" 2> "run.err"
         rc=$?
         why=""
         if [ $rc -eq 0 ]; then
@@ -65,9 +70,9 @@ check() {
         elif [ $rc -gt 2 ]; then
             why="exit $rc (crash or unexpected status)"
         else
-            grep -q '^pst: ' "run.err" || why="exit $rc without a message on stderr"
+            grep -q "$MSG" "run.err" || why="exit $rc without a message on stderr"
             if [ "$ofile" != "-" ] && [ -e "$ofile" ]; then why="exit $rc left $ofile behind"; fi
-            if [ -s "run.out" ]; then
+            if [ -s "run.out" ] && [ "$STREAM" -eq 0 ]; then
                 if grep -q '^failed .* fd 1$' "log"; then
                     s=$(wc -c < "run.out")
                     head -c "$s" "clean.out" | cmp -s - "run.out" || why="exit $rc, stdout not a prefix of the result"
@@ -103,6 +108,13 @@ if [ "$MODE" != quick ]; then
     check "pst calibrate --format json" - calibrate --measured measured.csv --format json
     check "pst whatif --implant" - whatif --params params.csv --implant implant.csv
     check "pst diagnose --svg" diag.svg diagnose measured.csv --svg diag.svg
+    # a host tool: tools/gen_knee (make tables), which streams C to stdout
+    if [ -n "$GEN_KNEE" ]; then
+        BIN=$GEN_KNEE; MSG='^gen_knee: \|^cannot open\|^short row\|^not a number\|^unknown structure\|bundles, want'; STREAM=1
+        cp "$C/../../../tables/knee_anchor/ligaments.csv" "$C/../../../tables/knee_anchor/implant.csv" .
+        check "tools/gen_knee (make tables)" - ligaments.csv implant.csv
+        BIN=$PST; MSG='^pst: '; STREAM=0
+    fi
 fi
 echo "faultinject: $total failure points injected, $bad bad runs (exit 0 with a changed result, crash, partial output or no message)"
 echo "faultinject: $((total - bad)) passed, $bad failed"
