@@ -2,7 +2,8 @@
  * arbitrary numbers (fuzz_util.h: header bytes, then real patches).
  * Header: side, dof (4 = invalid), curve size (0..PST_CURVE_MAX_POINTS + 2),
  * mode (bit 0: the 40-metric evaluations, the expensive part; bits 1-2: the
- * convention, 2 and 3 invalid), sensitivity twist flag.
+ * convention, 2 and 3 invalid; bit 3: a translation in pst_bundle_eval's
+ * pose), sensitivity twist flag.
  * Fields: the capsule (28, fuzz_util.h), the pose (3), flexion, angle, the
  * four effects, the observation point (flexion, torque, angle), the curve's
  * torques (PST_CURVE_MAX_POINTS).
@@ -10,7 +11,8 @@
  * pst_capsule_sector_forces, pst_dof_pose, pst_dof_restoring_torque,
  * pst_laxity_curve, pst_laxity_metrics_eval, pst_effects_check,
  * pst_effects_apply, pst_effects_laxity_curve, pst_effects_metrics_eval,
- * pst_laxity_sensitivity, pst_effects_predict.
+ * pst_laxity_sensitivity, pst_effects_predict, pst_bundle_eval,
+ * pst_fibre_prepare, pst_ellipse_frame.
  * Seeds: tests/fuzz/corpus/metrics/ (tests/fuzz/make_seeds.py). */
 #include "fuzz_util.h"
 
@@ -205,6 +207,48 @@ static void sensitivity_call(const fz_case *c, pst_capsule *scratch)
     REQUIRE(fz_untouched(&grad[PST_CALIB_PARAMS], sizeof grad[0])); /* writes 13 entries only */
 }
 
+/* The fibre-level calls on the capsule's fibres (a capsule that failed to
+ * build holds the sentinel pattern: non-finite fields): pst_bundle_eval over
+ * the first n fibres (header bit 3: a translation, which wrapping fibres
+ * reject), pst_fibre_prepare, pst_ellipse_frame of the rim. */
+static void fibre_calls(const pst_capsule *cap, const fz_case *c)
+{
+    pst_rigid rig;
+    pst_bundle_load bl;
+    pst_real t[PST_CAPSULE_FIBRES], nrm[3], u[3], v[3];
+    pst_fibre f = cap->fibre[0], f0 = cap->fibre[0];
+    unsigned i, n = c->n % (PST_CAPSULE_FIBRES + 1);
+    int rc;
+    memset(&rig, 0, sizeof rig);
+    if (pst_pose_rotation(&c->pose, c->side, rig.rotation) != PST_OK) rig.rotation[0] = c->angle;
+    if (c->mode & 8u) {
+        rig.translation[0] = c->angle;
+        rig.translation[1] = c->flexion;
+    }
+    fz_fill(&bl, sizeof bl);
+    fz_fill(t, sizeof t);
+    rc = pst_bundle_eval(cap->fibre, n, &rig, &bl, t);
+    if (FZ_CALL(rc, &bl, sizeof bl)) {
+        REQUIRE(fz_finite(bl.force, 3) && fz_finite(bl.moment, 3) && isfinite(bl.energy) && bl.energy >= 0);
+        REQUIRE(fz_nonneg(t, n) && fz_untouched(t + n, (PST_CAPSULE_FIBRES - n) * sizeof *t));
+    } else if (!fz_untouched(t, sizeof t)) {
+        for (i = 0; i < n; i++) REQUIRE(t[i] == 0);
+    }
+    rc = pst_fibre_prepare(&f, c->fx.wrap_radius_mm);
+    REQUIRE(fz_status_valid(rc) && (rc == PST_OK || memcmp(&f, &f0, sizeof f) == 0));
+    if (rc == PST_OK) REQUIRE(isfinite(f.origin_norm) && isfinite(f.insertion_norm) && isfinite(f.cos_wrap));
+    fz_fill(nrm, sizeof nrm);
+    fz_fill(u, sizeof u);
+    fz_fill(v, sizeof v);
+    if (FZ_CALL(pst_ellipse_frame(&c->g.rim, nrm, u, v), nrm, sizeof nrm)) {
+        REQUIRE(fz_in_range(nrm, 3, -1 - (pst_real)1e-4, 1 + (pst_real)1e-4));
+        REQUIRE(fz_in_range(u, 3, -1 - (pst_real)1e-4, 1 + (pst_real)1e-4));
+        REQUIRE(fz_in_range(v, 3, -1 - (pst_real)1e-4, 1 + (pst_real)1e-4));
+    } else {
+        REQUIRE(fz_untouched(u, sizeof u) && fz_untouched(v, sizeof v));
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static pst_capsule cap, scratch;
@@ -220,6 +264,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (rc == PST_OK) fz_check_capsule(&cap);
     else REQUIRE(cap.ready != PST_CAPSULE_READY);
     pose_calls(&cap, &c); /* a capsule not ready must give PST_E_ARG */
+    fibre_calls(&cap, &c);
     curve_calls(&cap, &c);
     effects_calls(&c, &scratch);
     sensitivity_call(&c, &scratch);
