@@ -3,6 +3,7 @@
 # end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c
 # and the public headers by wildcard, so new modules and parsers need no edit.
 #   make fuzz FUZZ_SECONDS=N   each libFuzzer harness for N s (clang)
+#   make fuzz-coverage         src/ lines each harness reaches on replay (gcov)
 #   make memcheck              test binaries under valgrind memcheck
 #   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
 #   make coverage              line + branch coverage of src/ (gcov + lcov)
@@ -11,9 +12,10 @@
 #   make cortex-m0plus         soft-float Cortex-M0+ cross-build
 #   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
 #   make determinism           -O0 against -O2 results, and float against double
+#   make faultinject           every allocation / stdio failure point of the CLI commands
 
 .PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
-        determinism callgraph-check
+        determinism callgraph-check faultinject fuzz-coverage
 
 # ---- fuzzing -----------------------------------------------------------------
 # tests/fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput; its seeds are in
@@ -29,25 +31,34 @@ FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
 TEST_BIN += $(FUZZ_REPLAY_BIN)
 test: $(FUZZ_REPLAY_BIN)
 
-$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
+# A harness may include fuzz_util.h, another harness (fuzz_diagnose.c) or
+# pst_main.c (fuzz_cli.c, main renamed).
+FUZZ_DEPS := $(wildcard tests/fuzz/*.h tests/fuzz/fuzz_*.c) port/cli/pst_main.c $(wildcard port/cli/*.h)
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(FUZZ_DEPS) $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -Iport/cli -D_POSIX_C_SOURCE=200809L \
 	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
 	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
 FUZZ_SECONDS ?= 60
+# Harnesses that call the library only (fuzz_util.h): linked without the CLI
+# and the study library, so that libFuzzer's PC count is the library's.
+FUZZ_LIB_ONLY := numeric metrics predict envelope calibrate diagnose knee
 FUZZ_CC ?= clang
-FUZZ_SAN := -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
+# A fast mode without the sanitizers (the harnesses' own contract checks
+# still abort): make fuzz FZ=build/fuzz-fast FUZZ_SAN=-fsanitize=fuzzer FUZZ_OPT=-O2
+FUZZ_OPT ?= -O1
+FUZZ_SAN ?= -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
             -fno-sanitize-recover=all
 # the library as single-command builds see it: src/ plus the generated tables
 LIB_ALL_SRC := $(LIB_SRC) $(TABLE_SRC)
-FZ := build/fuzz-$(REAL)
+FZ ?= build/fuzz-$(REAL)
 FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
-$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
+$(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DEPS) $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
-	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) -lm -o $@
+	$(FUZZ_CC) -std=c99 -g $(FUZZ_OPT) $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
+	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(if $(filter $*,$(FUZZ_LIB_ONLY)),,$(CLI_LIB_SRC) $(STUDY_SRC)) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
 fuzz: $(FUZZ_BIN)
@@ -61,6 +72,33 @@ fuzz: $(FUZZ_BIN)
 	        | sed "s/^/  $$n /"; \
 	done
 
+# Lines of src/ each harness reaches on replay (gcov), over the committed
+# seeds and what make fuzz added in build/fuzz-REAL/corpus-NAME.
+FCOV := build/fuzzcov-$(REAL)
+fuzz-coverage:
+	@$(MAKE) --no-print-directory B=$(FCOV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
+	    LDLIBS="-lm --coverage" CLI=$(FCOV)/pst $(patsubst %,$(FCOV)/fuzz/replay_%,$(FUZZ_NAMES)) > $(FCOV).log 2>&1 \
+	    || { tail -n 30 $(FCOV).log; exit 1; }
+	python3 tests/fuzz/coverage.py $(FCOV) $(FUZZ_NAMES) --extra $(FZ)
+
+# ---- fault injection ------------------------------------------------------------
+# tests/faultinject/fi_shim.c (LD_PRELOAD, glibc) fails the Nth allocation or
+# stdio call; tests/faultinject/run.sh runs each CLI command once per failure
+# point: exit 0 with identical output, or a clean failure (message, no partial
+# output). make test runs the quick set (test_faultinject), make faultinject all.
+# The shim is built without the build's CFLAGS (no sanitizer, no coverage).
+FI := $(B)/faultinject
+$(FI)/fi_shim.so: tests/faultinject/fi_shim.c
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (LD_PRELOAD shim)"; $(CC) -std=gnu99 -Wall -Wextra -Werror -O2 -fPIC -shared $< -o $@ -ldl
+$(FI)/test_faultinject: tests/faultinject/run.sh $(FI)/fi_shim.so $(CLI)
+	@printf '#!/bin/sh\nexec sh tests/faultinject/run.sh %s %s %s quick\n' $(CLI) $(FI)/fi_shim.so $(FI)/quick > $@
+	@chmod +x $@
+TEST_BIN += $(FI)/test_faultinject
+test: $(FI)/test_faultinject
+faultinject: $(FI)/fi_shim.so $(CLI) $(B)/tools/gen_knee
+	FI_GEN_KNEE=$(B)/tools/gen_knee sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full
+
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.
 # Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
@@ -70,7 +108,7 @@ memcheck:
 # test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
 # make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@set -e; for t in $(filter-out %/test_diagnose,$(TEST_BIN)); do \
+	@set -e; for t in $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)); do \
 	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
 	done; \

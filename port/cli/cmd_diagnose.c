@@ -556,14 +556,11 @@ static void svg_dof(FILE *out, const summary *s, const pst_diagnose_result *r, i
 
 static int write_svg(const char *path, const summary *s, const pst_diagnose_result *r)
 {
-    FILE *out = fopen(path, "w");
-    int d, panels = 0, p = 0, bad;
+    FILE *out = cli_output_open("diagnose", path);
+    int d, panels = 0, p = 0;
     double tmax, amin, amax, rmax;
     const double pw = 360.0, ph = 300.0, rh = 120.0, m = 60.0;
-    if (out == NULL) {
-        cli_error("diagnose: --svg %s: cannot open for writing", path);
-        return -1;
-    }
+    if (out == NULL) return -1;
     for (d = 0; d < PST_DOF_COUNT; d++) panels += s->dof[d].n > 0;
     svg_ranges(r, &tmax, &amin, &amax, &rmax);
     fprintf(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
@@ -590,12 +587,7 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
         p++;
     }
     fprintf(out, "</svg>\n");
-    bad = ferror(out);
-    if (fclose(out) != 0 || bad) {
-        cli_error("diagnose: --svg %s: write failed", path);
-        return -1;
-    }
-    return 0;
+    return cli_output_close("diagnose", out, path);
 }
 
 /* The command line of diagnose. */
