@@ -111,8 +111,11 @@ if [ "$MODE" != quick ]; then
     # a host tool: tools/gen_knee (make tables), which streams C to stdout
     if [ -n "$GEN_KNEE" ]; then
         BIN=$GEN_KNEE; MSG='^gen_knee: \|^cannot open\|^short row\|^not a number\|^unknown structure\|bundles, want'; STREAM=1
-        cp "$C/../../../tables/knee_anchor/ligaments.csv" "$C/../../../tables/knee_anchor/implant.csv" .
-        check "tools/gen_knee (make tables)" - ligaments.csv implant.csv
+        cp "$C/../../../tables/knee_anchor/ligaments.csv" "$C/../../../tables/knee_anchor/implant.csv" \
+            "$C/../../../tables/knee_designs.csv" "$C/../../../tables/knee_adl/gait.csv" \
+            "$C/../../../tables/knee_adl/stair_descent.csv" "$C/../../../tables/knee_adl/sit_to_stand.csv" .
+        check "tools/gen_knee (make tables)" - ligaments.csv implant.csv knee_designs.csv gait.csv \
+            stair_descent.csv sit_to_stand.csv
         BIN=$PST; MSG='^pst: '; STREAM=0
     fi
 fi
