@@ -21,8 +21,12 @@ else
 $(error REAL must be double or float)
 endif
 CFLAGS ?= $(OPT) -g
-ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Isrc -Itables $(CFLAGS)
-TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Istudy $(CFLAGS)
+# Pinned floating point: no fused multiply-add contraction in any build (host,
+# targets, tools, tests), so an FMA-capable -march gives the same bits
+# (make determinism checks it). Last, so a CFLAGS override cannot drop it.
+FP_FLAGS := -ffp-contract=off
+ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Isrc -Itables $(CFLAGS) $(FP_FLAGS)
+TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Istudy $(CFLAGS) $(FP_FLAGS)
 LDLIBS := -lm
 
 B ?= build/$(REAL)
@@ -88,7 +92,7 @@ $(B)/tests/%: tests/%.c tests/check.h $(LIB) $(STUDY_LIB)
 # Every test binary prints "N passed, N failed"; the script sums them.
 # tests/config/test_config.sh builds with the same compiler and flags.
 test: $(TEST_BIN) $(CLI)
-	@CC="$(CC)" REAL="$(REAL)" PST_LIB="$(LIB)" PST_CFLAGS="$(CFLAGS)" PST_LDLIBS="$(LDLIBS)" \
+	@CC="$(CC)" REAL="$(REAL)" PST_LIB="$(LIB)" PST_CFLAGS="$(CFLAGS) $(FP_FLAGS)" PST_LDLIBS="$(LDLIBS)" \
 	    sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
 HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
@@ -142,7 +146,7 @@ demo: $(CLI)
 # Cortex-M4F: hard float, single precision, the library only.
 ARM_CC ?= arm-none-eabi-gcc
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os \
-             -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
+             -ffunction-sections -fdata-sections -DPST_REAL_FLOAT $(FP_FLAGS)
 M4 := build/cortex-m4
 M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M4)/obj/tables/%.o,$(TABLE_SRC))
 $(M4)/obj/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)

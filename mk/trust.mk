@@ -10,7 +10,7 @@
 #   make size                  flash / RAM per module, Cortex-M4F
 #   make cortex-m0plus         soft-float Cortex-M0+ cross-build
 #   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
-#   make determinism           -O0 against -O2 results, and float against double
+#   make determinism           -O0, -O2, FMA -march, gcc, clang: bit-identical; float against double
 
 .PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
         determinism callgraph-check
@@ -46,7 +46,7 @@ FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
+	$(FUZZ_CC) -std=c99 -g -O1 $(FP_FLAGS) $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
 	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
@@ -134,7 +134,7 @@ SH := build/stack-host-$(REAL)
 SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
 $(SH)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@$(CC) $(WARN) $(REALDEF) -Iinclude -Isrc -Itables -O2 $(SU_FLAGS) -c $< -o $@
+	@$(CC) $(WARN) $(REALDEF) -Iinclude -Isrc -Itables -O2 $(FP_FLAGS) $(SU_FLAGS) -c $< -o $@
 SM4 := build/stack-m4
 SM4_OBJ := $(patsubst src/%.c,$(SM4)/%.o,$(LIB_SRC))
 $(SM4)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
@@ -171,7 +171,7 @@ size: $(M4)/libpst-float.a
 
 # ---- soft-float core -------------------------------------------------------------
 # Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
-M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections
+M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections $(FP_FLAGS)
 M0 := build/cortex-m0plus
 $(M0)/float/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
@@ -194,25 +194,44 @@ cortex-m0plus: $(M0)/libpst-float.a $(M0)/libpst-double.a
 	arm-none-eabi-size -t $(M0)/libpst-double.a | tail -n 1
 
 # ---- determinism -------------------------------------------------------------------
-# The same program at -O0 and -O2 (gcc, and clang when present) must print the
-# same digits: tolerance 0 in double and in float (bit-identical) -- x86-64 has
-# no FMA contraction at the default -march. Float against double is reported
-# with a bound: 0.05 deg on the laxity angles, 1e-3 relative on the loads.
+# tests/determinism/metrics_dump.c prints metrics, loads, predictions, shape,
+# manoeuvres, envelope map, a calibration and the knee protocol at full
+# precision. Built with gcc and clang (when present), in both precisions, at
+# -O0, at -O2 (the default build) and at -O2 -std=gnu99 with an FMA-capable
+# -march (native when the CPU has FMA; gnu99 is where gcc contracts by
+# default), all with $(FP_FLAGS): every build must print the same digits as
+# gcc's default -O2 build of its precision (tolerance 0: bit-identical). A
+# control build of the FMA variant without $(FP_FLAGS) shows how many values
+# the flag keeps (reported, not gated). Float against double is reported with
+# a bound: 0.05 deg on the laxity angles, 1e-3 relative on the other values.
 DET := build/determinism
 DET_SRC := tests/determinism/metrics_dump.c $(LIB_ALL_SRC)
 DET_CCS := gcc $(shell command -v clang >/dev/null 2>&1 && echo clang)
+DET_MARCH ?= $(shell grep -qw fma /proc/cpuinfo 2>/dev/null && echo -march=native)
+DET_FLAGS_O0 := -std=c99 -O0 $(FP_FLAGS)
+DET_FLAGS_O2 := -std=c99 -O2 $(FP_FLAGS)
+DET_FLAGS_FMA := -std=gnu99 -O2 $(DET_MARCH) $(FP_FLAGS)
+DET_VARIANTS := O2 O0 $(if $(DET_MARCH),FMA)
 determinism:
 	@mkdir -p $(DET)
-	@set -e; for cc in $(DET_CCS); do for r in double float; do for o in O0 O2; do \
-	    case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
-	    $$cc -std=c99 -$$o $$d -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
-	    ./$(DET)/dump-$$cc-$$r-$$o > $(DET)/$$cc-$$r-$$o.txt; done; \
-	    python3 tools/compare_dump.py --label "$$cc $$r -O0 vs -O2" $(DET)/$$cc-$$r-O0.txt $(DET)/$$cc-$$r-O2.txt; \
-	done; done; \
-	python3 tools/compare_dump.py --label "gcc float vs double (-O2)" --abs-angle 0.05 --rel 1e-3 \
-	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt; \
-	if [ -f $(DET)/clang-double-O2.txt ]; then python3 tools/compare_dump.py --label "gcc vs clang double -O2 (reported)" \
-	    --abs-angle 1e-9 --rel 1e-12 $(DET)/gcc-double-O2.txt $(DET)/clang-double-O2.txt; fi
+	@set -e; [ -n "$(DET_MARCH)" ] || echo "determinism: this CPU has no FMA: the FMA builds are skipped"; \
+	for r in double float; do case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
+	for cc in $(DET_CCS); do for v in $(DET_VARIANTS); do \
+	    case $$v in O0) f="$(DET_FLAGS_O0)";; O2) f="$(DET_FLAGS_O2)";; *) f="$(DET_FLAGS_FMA)";; esac; \
+	    $$cc $$f $$d -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$v; \
+	    ./$(DET)/dump-$$cc-$$r-$$v > $(DET)/$$cc-$$r-$$v.txt; \
+	    [ $$cc-$$v = gcc-O2 ] || python3 tools/compare_dump.py --label "$$r: $$cc $$f against gcc $(DET_FLAGS_O2)" \
+	        $(DET)/gcc-$$r-O2.txt $(DET)/$$cc-$$r-$$v.txt; \
+	done; done; done; \
+	if [ -n "$(DET_MARCH)" ]; then for cc in $(DET_CCS); do \
+	    $$cc $(filter-out $(FP_FLAGS),$(DET_FLAGS_FMA)) -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-double-contract; \
+	    ./$(DET)/dump-$$cc-double-contract > $(DET)/$$cc-double-contract.txt; \
+	    python3 tools/compare_dump.py --label "control (reported): double, $$cc $(filter-out $(FP_FLAGS),$(DET_FLAGS_FMA)) without $(FP_FLAGS)" \
+	        --abs-angle 1 --rel 1 $(DET)/gcc-double-O2.txt $(DET)/$$cc-double-contract.txt; \
+	done; fi; \
+	python3 tools/compare_dump.py --label "gcc float vs double (-O2, metrics and loads, with a bound)" --abs-angle 0.05 --rel 1e-3 \
+	    --only status,angle_deg,flexion_Nm,adduction_Nm,internal_rotation_Nm,energy_J \
+	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt
 
 # ---- core tests on an emulated Cortex-M4F ------------------------------------------
 # qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
@@ -228,7 +247,7 @@ QB := build/qemu
 # qemu's emulation, so it runs on the host only
 QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
-QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
+QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) $(FP_FLAGS) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
 $(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
 	@mkdir -p $(dir $@)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compare two metrics_dump outputs line by line.
 
-usage: compare_dump.py A B [--rel TOL] [--abs-angle DEG] [--label TEXT]
+usage: compare_dump.py A B [--rel TOL] [--abs-angle DEG] [--label TEXT] [--only TAG,...]
 
 Lines are "tag index value" (numbers) or other text that must match exactly
 (statuses, specimen markers). Prints the largest absolute difference of the
@@ -9,7 +9,9 @@ laxity angles (degrees) and the largest relative difference of the loads
 (relative to the largest magnitude of that quantity in A, so near-zero values
 do not inflate it), and how many values are bit-identical. Fails (exit 1) when
 the text differs, an angle differs by more than --abs-angle, or a load by
-more than --rel.
+more than --rel. --only keeps the lines of those tags (and the specimen
+markers), for comparisons where the rest is not expected to match (float
+against double: iteration counts and fits differ).
 """
 import argparse
 import sys
@@ -22,9 +24,14 @@ def main():
     ap.add_argument("--rel", type=float, default=0.0)
     ap.add_argument("--abs-angle", type=float, default=0.0)
     ap.add_argument("--label", default="")
+    ap.add_argument("--only", default="")
     x = ap.parse_args()
     la = open(x.a).read().split("\n")
     lb = open(x.b).read().split("\n")
+    if x.only:
+        keep = set(x.only.split(",")) | {"specimen", "error"}
+        la = [l for l in la if l.split()[:1] and l.split()[0] in keep]
+        lb = [l for l in lb if l.split()[:1] and l.split()[0] in keep]
     if len(la) != len(lb):
         print("%s: FAIL: %d lines against %d" % (x.label, len(la), len(lb)))
         return 1

@@ -25,7 +25,7 @@ done
 check "no src-local include left" sh -c "! grep -Eq '^[[:space:]]*#[[:space:]]*include \"(core|hip|infer)/' '$T/pst_single.c'"
 mkdir -p "$T/inc" && cp include/*.h "$T/inc/"
 check "pst_single.c compiles with the public headers alone" \
-    $CC $WARN $DEF -O2 -I"$T/inc" -c "$T/pst_single.c" -o "$T/single.o"
+    $CC $WARN $DEF -O2 -ffp-contract=off -I"$T/inc" -c "$T/pst_single.c" -o "$T/single.o"
 check "probe against pst_single.o" $CC -std=c99 -O2 ${DEF%% *} -I"$T/inc" tests/integration/probe.c "$T/single.o" -lm -o "$T/probe_single"
 check "probe against libpst-$REAL.a" $CC -std=c99 -O2 ${DEF%% *} -Iinclude tests/integration/probe.c "build/$REAL/libpst-$REAL.a" -lm -o "$T/probe_lib"
 "$T/probe_single" >"$T/single.out" 2>&1 || bad "single-file probe run"
