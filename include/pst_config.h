@@ -292,4 +292,13 @@ typedef double pst_real;
 #define PST_NODISCARD
 #endif
 
+/* An output parameter that must not overlap the inputs: the function checks
+ * the address ranges and returns PST_E_ARG (nothing written). C99 restrict;
+ * empty in C++, which has no restrict. */
+#if defined(__cplusplus)
+#define PST_RESTRICT
+#else
+#define PST_RESTRICT restrict
+#endif
+
 #endif /* PST_CONFIG_H */

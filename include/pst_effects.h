@@ -81,7 +81,9 @@ const char *pst_effect_unit(int effect);
 int pst_effect_from_name(const char *name);
 
 /* The capsule parameters and geometry with the twist and wrap-radius effects
- * applied (the other two act in the laxity solve). Outputs may alias inputs.
+ * applied (the other two act in the laxity solve). In place is supported:
+ * params_out == params and/or geometry_out == geometry; any other overlap of
+ * the outputs with the inputs or each other is PST_E_ARG (nothing written).
  * Errors: NULL, pst_effects_check's, PST_E_RANGE when the resulting twist or
  * wrap diameter leaves the capsule's range. */
 PST_NODISCARD int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geometry,

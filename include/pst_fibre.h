@@ -59,9 +59,10 @@ typedef struct pst_path {
  * contains the global axis least aligned with a (documented, deterministic).
  * Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE (radius < 0, or a
  * coordinate or the radius beyond PST_COORD_MAX), PST_E_INSIDE (|a| or
- * |b| <= radius), PST_E_GEOMETRY (a == b); *out untouched on error. */
+ * |b| <= radius), PST_E_GEOMETRY (a == b), PST_E_ARG (*out overlaps a or b);
+ * *out untouched on error. */
 PST_NODISCARD int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius,
-                                pst_path *out);
+                                pst_path *PST_RESTRICT out);
 
 /*
  * One fibre between body A (fixed, e.g. pelvis) and body B (moving, e.g. femur).

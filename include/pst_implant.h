@@ -145,11 +145,13 @@ PST_NODISCARD int pst_implant_axes(const pst_implant *implant, pst_real cup_axis
 /* The calibrated capsule on this implant: a copy of `calibrated` whose fibres
  * wrap the implant's bearing (head, or dual-mobility outer diameter) and whose
  * femoral insertions move head_offset_mm along the neck axis; slack and strain
- * lengths (the patient's tissue) are kept. *out is not ready on error.
- * Errors: PST_E_NULL, PST_E_ARG (calibrated not ready), implant errors,
- * PST_E_RANGE (bearing outside the wrap range), PST_E_INSIDE. */
+ * lengths (the patient's tissue) are kept. *out is not ready on error, except
+ * when *out overlaps *calibrated or *implant: PST_E_ARG with nothing written
+ * (pst_implant_capsule(&c, &im, &c) leaves c ready and unchanged).
+ * Errors: PST_E_NULL, PST_E_ARG (calibrated not ready; overlap), implant
+ * errors, PST_E_RANGE (bearing outside the wrap range), PST_E_INSIDE. */
 PST_NODISCARD int pst_implant_capsule(const pst_capsule *calibrated, const pst_implant *implant,
-                                      pst_capsule *out);
+                                      pst_capsule *PST_RESTRICT out);
 
 /* Diameter of the sphere the capsule wraps on this implant, mm. */
 PST_NODISCARD int pst_implant_bearing_diameter(const pst_implant *implant, pst_real *diameter_mm);

@@ -196,7 +196,9 @@ PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coo
  * last iterate, converged = 0) when the balance is not reached: no
  * equilibrium within the iterations, e.g. a compartment lifted off under a
  * VV torque the contact cannot carry (dislocation). Other errors as
- * pst_knee_eval; out untouched for argument errors. */
+ * pst_knee_eval; out untouched for argument errors. start may be
+ * &out->coords (continuation: it is copied first); any other overlap of *out
+ * with the inputs is PST_E_ARG. */
 PST_NODISCARD int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
                                  const pst_knee_coords *start, pst_knee_state *out);
 

@@ -81,10 +81,11 @@ typedef struct pst_prediction {
  * PST_SHAPE_SCORE_MAX, a read metric outside [-PST_LAXITY_NEG_DEG,
  * PST_LAXITY_MAX_DEG], the solver's range); PST_E_NONFINITE (NaN/Inf read);
  * PST_E_ARG (impossible laxity: the 5 N*m angle below the 1 N*m angle of the
- * same dof and flexion, which no tension-only capsule produces).
+ * same dof and flexion, which no tension-only capsule produces; *out
+ * overlapping laxity_deg or scores).
  */
 PST_NODISCARD int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
-                              const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
+                              const pst_real scores[PST_SHAPE_MODES], pst_prediction *PST_RESTRICT out);
 
 /*
  * The same with a caller-supplied model (e.g. one trained on a lab's own
@@ -95,7 +96,7 @@ PST_NODISCARD int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUN
  */
 PST_NODISCARD int pst_predict_with(const pst_regression_set *model,
                                    const pst_real laxity_deg[PST_METRIC_COUNT],
-                                   const pst_real scores[PST_SHAPE_MODES], pst_prediction *out);
+                                   const pst_real scores[PST_SHAPE_MODES], pst_prediction *PST_RESTRICT out);
 
 /* The compiled-in model of a set (1..9), or NULL. */
 const pst_regression_set *pst_regression_table_set(int set);

@@ -7,6 +7,7 @@
 #define PST_CORE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "pst_config.h"
 #include "pst_status.h"
@@ -28,6 +29,22 @@
 #else
 #define PST_ALWAYS_INLINE static inline
 #endif
+
+/* 1 when the byte ranges [a, a + na) and [b, b + nb) share a byte (NULL or an
+ * empty range never does). The addresses are compared as integers: relational
+ * operators on pointers into different objects are undefined in C. Used by the
+ * entry checks of every public function whose outputs must not overlap its
+ * inputs (PST_E_ARG, nothing written). */
+static inline int pst_overlaps(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t x = (uintptr_t)a, y = (uintptr_t)b;
+    if (a == NULL || b == NULL || na == 0u || nb == 0u) return 0;
+    return x < y + nb && y < x + na;
+}
+/* the same for two objects given by pointer (their pointed-to types' sizes) */
+#define PST_OVERLAP(p, q) pst_overlaps((p), sizeof *(p), (q), sizeof *(q))
+/* ... and for an object against an array of n pst_real */
+#define PST_OVERLAP_N(p, q, n) pst_overlaps((p), sizeof *(p), (q), (size_t)(n) * sizeof(pst_real))
 
 #define PST_PI PST_R(3.14159265358979323846)
 #define PST_DEG (PST_PI / PST_R(180.0))

@@ -51,6 +51,11 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
     pst_bundle_load acc = {{0, 0, 0}, {0, 0, 0}, 0};
     if (fibres == NULL || pose == NULL || load == NULL) return PST_E_NULL;
     if (n == 0 || n > 4096u) return PST_E_ARG;
+    if (pst_overlaps(load, sizeof *load, fibres, n * sizeof *fibres) || PST_OVERLAP(load, pose) ||
+        pst_overlaps(tensions, n * sizeof *tensions, fibres, n * sizeof *fibres) ||
+        pst_overlaps(tensions, n * sizeof *tensions, pose, sizeof *pose) ||
+        pst_overlaps(tensions, n * sizeof *tensions, load, sizeof *load))
+        return PST_E_ARG;
     for (i = 0; i < 9; i++)
         if (!pst_is_finite(pose->rotation[i])) return PST_E_NONFINITE;
     if (!pst_finite3(pose->translation)) return PST_E_NONFINITE;

@@ -68,6 +68,10 @@ int pst_ellipse_frame(const pst_ellipse *e, pst_real normal[3], pst_real u[3], p
     pst_real n[3], a[3], b[3];
     int rc;
     if (e == NULL || normal == NULL || u == NULL || v == NULL) return PST_E_NULL;
+    if (pst_overlaps(normal, 3 * sizeof *normal, e, sizeof *e) || pst_overlaps(u, 3 * sizeof *u, e, sizeof *e) ||
+        pst_overlaps(v, 3 * sizeof *v, e, sizeof *e) || pst_overlaps(normal, 3 * sizeof *normal, u, 3 * sizeof *u) ||
+        pst_overlaps(normal, 3 * sizeof *normal, v, 3 * sizeof *v) || pst_overlaps(u, 3 * sizeof *u, v, 3 * sizeof *v))
+        return PST_E_ARG;
     if (!pst_is_finite(e->inclination_deg) || !pst_is_finite(e->version_deg))
         return PST_E_NONFINITE;
     if ((rc = frame(e, n, a, b)) != PST_OK) return rc;
@@ -179,6 +183,7 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
     pst_real radius;
     int s, j, rc;
     if (cap == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(cap, p) || PST_OVERLAP(cap, g)) return PST_E_ARG; /* nothing written */
     cap->ready = 0;
     if (p == NULL || g == NULL) return PST_E_NULL;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
@@ -226,6 +231,7 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
 {
     pst_real sg, cf, sf, ca, sa, cr, sr;
     if (pose == NULL || r == NULL) return PST_E_NULL;
+    if (pst_overlaps(r, 9 * sizeof *r, pose, sizeof *pose)) return PST_E_ARG;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     if (!pst_is_finite(pose->flexion_deg) || !pst_is_finite(pose->adduction_deg) ||
         !pst_is_finite(pose->internal_rotation_deg))
@@ -291,6 +297,7 @@ int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsul
     pst_real e_add[3], e_rot[3], tmax;
     int rc, i;
     if (load == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(load, cap) || PST_OVERLAP(load, pose)) return PST_E_ARG;
     if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
     /* angular velocity per unit rate of each coordinate: z; sg*Rz x; sg*R y */
     pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, rigid.rotation, e_add);
@@ -317,6 +324,9 @@ int pst_capsule_sector_forces(const pst_capsule *cap, const pst_pose *pose,
     pst_real tensions[PST_CAPSULE_FIBRES];
     int rc, s, j;
     if (forces_N == NULL) return PST_E_NULL;
+    if (pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, cap, sizeof *cap) ||
+        pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, pose, sizeof *pose))
+        return PST_E_ARG;
     if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
     for (s = 0; s < PST_SECTORS; s++) {
         pst_real sum = PST_R(0.0);

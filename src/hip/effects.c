@@ -87,6 +87,11 @@ int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geom
     int rc;
     if (params == NULL || geometry == NULL || params_out == NULL || geometry_out == NULL)
         return PST_E_NULL;
+    /* in place (params_out == params, geometry_out == geometry) is supported; other overlaps not */
+    if ((params_out != params && PST_OVERLAP(params_out, params)) || PST_OVERLAP(params_out, geometry) ||
+        PST_OVERLAP(params_out, fx) || (geometry_out != geometry && PST_OVERLAP(geometry_out, geometry)) ||
+        PST_OVERLAP(geometry_out, params) || PST_OVERLAP(geometry_out, fx) || PST_OVERLAP(geometry_out, params_out))
+        return PST_E_ARG;
     if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
     if (!pst_is_finite(params->twist_deg) || !pst_is_finite(geometry->wrap_diameter))
         return PST_E_NONFINITE;
@@ -131,6 +136,7 @@ int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_
 {
     int d, f, rc;
     if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(m, cap) || PST_OVERLAP(m, fx)) return PST_E_ARG;
     for (d = 0; d < PST_DOF_COUNT; d++) {
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
             int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;

@@ -167,6 +167,7 @@ int pst_manoeuvre_torque(const pst_capsule *cap, pst_manoeuvre which, pst_real t
     pst_pose pose;
     int rc;
     if (cap == NULL || out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, cap)) return PST_E_ARG;
     if ((rc = pst_manoeuvre_pose(which, t, &pose)) != PST_OK) return rc;
     return path_torque(cap, (int)which, t, out);
 }
@@ -190,6 +191,7 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     pst_real t_imp, cap_end, forces[PST_SECTORS];
     int k, rc;
     if (out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, cap) || PST_OVERLAP(out, im)) return PST_E_ARG;
     if ((rc = check_cap_implant(cap, im)) != PST_OK) return rc;
     if (!which_valid(which)) return PST_E_ARG;
     c.cap = cap;
@@ -289,6 +291,7 @@ int pst_envelope_map_eval(const pst_capsule *cap, const pst_implant *im, pst_rea
     pst_real worst = PST_R(1e30);
     int i, j, s, rc;
     if (map == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(map, cap) || PST_OVERLAP(map, im)) return PST_E_ARG;
     if ((rc = check_cap_implant(cap, im)) != PST_OK) return rc;
     if (!pst_is_finite(threshold)) return PST_E_NONFINITE;
     if (!(threshold > PST_R(0.0) && threshold <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
@@ -406,6 +409,31 @@ static int better(const pst_whatif_result *a, unsigned ia, const pst_whatif_resu
     return ia < ib;
 }
 
+/* 1 when an output (results, order, work) overlaps an input or another output */
+static int whatif_overlaps(const pst_capsule_params *params, const pst_geometry *geometry,
+                           const pst_implant *implant, const pst_alternative *alts, unsigned n,
+                           const pst_whatif_result *results, const unsigned *order,
+                           const pst_whatif_work *work)
+{
+    const void *out[3];
+    size_t out_n[3];
+    int k;
+    out[0] = results;
+    out_n[0] = n * sizeof *results;
+    out[1] = order;
+    out_n[1] = n * sizeof *order;
+    out[2] = work;
+    out_n[2] = sizeof *work;
+    for (k = 0; k < 3; k++) /* bound: 3 outputs */
+        if (pst_overlaps(out[k], out_n[k], params, sizeof *params) ||
+            pst_overlaps(out[k], out_n[k], geometry, sizeof *geometry) ||
+            pst_overlaps(out[k], out_n[k], implant, sizeof *implant) ||
+            pst_overlaps(out[k], out_n[k], alts, n * sizeof *alts))
+            return 1;
+    return pst_overlaps(results, out_n[0], order, out_n[1]) || pst_overlaps(results, out_n[0], work, out_n[2]) ||
+           pst_overlaps(order, out_n[1], work, out_n[2]);
+}
+
 int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geometry, pst_side side,
                     const pst_implant *implant, const pst_alternative *alts, unsigned n,
                     pst_whatif_result *results, unsigned *order, pst_whatif_work *work)
@@ -417,6 +445,7 @@ int pst_whatif_eval(const pst_capsule_params *params, const pst_geometry *geomet
         return PST_E_NULL;
     if (n == 0 || n > PST_WHATIF_MAX) return PST_E_ARG;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
+    if (whatif_overlaps(params, geometry, implant, alts, n, results, order, work)) return PST_E_ARG;
     /* the plan itself must be valid: its errors are the call's */
     if ((rc = pst_implant_check(implant)) != PST_OK) return rc;
     if ((rc = pst_capsule_init(&work->calibrated, params, geometry, side)) != PST_OK) return rc;
@@ -494,6 +523,9 @@ int pst_whatif_default_set(const pst_implant *im, pst_alternative *a, unsigned m
     pst_real bearing;
     if (a == NULL || n == NULL) return PST_E_NULL;
     if (max < PST_WHATIF_DEFAULT_MAX) return PST_E_ARG;
+    if (pst_overlaps(a, PST_WHATIF_DEFAULT_MAX * sizeof *a, im, sizeof *im) || PST_OVERLAP(n, im) ||
+        pst_overlaps(n, sizeof *n, a, PST_WHATIF_DEFAULT_MAX * sizeof *a))
+        return PST_E_ARG;
     if ((rc = pst_implant_bearing_diameter(im, &bearing)) != PST_OK) return rc;
     alt(a, &k, PST_ALT_BASELINE, 0, PST_R(0.0), PST_R(0.0));
     for (i = 0; i < 4; i++) alt(a, &k, PST_ALT_CUP_ANTEVERSION, 0, steps[i], PST_R(0.0));

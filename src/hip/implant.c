@@ -82,6 +82,7 @@ int pst_implant_half_angles(const pst_implant *im, pst_half_angles *out)
     pst_real r, R, rim;
     int rc;
     if (out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, im)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
     r = PST_R(0.5) * im->neck_diameter_mm;
     R = limiting_radius(im);
@@ -114,6 +115,10 @@ int pst_implant_axes(const pst_implant *im, pst_real cup_axis[3], pst_real neck_
 {
     int rc;
     if (cup_axis == NULL || neck_femur == NULL) return PST_E_NULL;
+    if (pst_overlaps(cup_axis, 3 * sizeof *cup_axis, im, sizeof *im) ||
+        pst_overlaps(neck_femur, 3 * sizeof *neck_femur, im, sizeof *im) ||
+        pst_overlaps(cup_axis, 3 * sizeof *cup_axis, neck_femur, 3 * sizeof *neck_femur))
+        return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
     axes(im, cup_axis, neck_femur);
     return PST_OK;
@@ -157,6 +162,7 @@ int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingem
     pst_real rot[9], a[3], df[3], d[3], p1[3], p2[3], dp[3], len, cg, sg, phi, r, R, c;
     int rc, k, feature = PST_IMP_RIM;
     if (out == NULL || pose == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, im) || PST_OVERLAP(out, pose)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
     if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
     axes(im, a, df);
@@ -210,6 +216,7 @@ int pst_implant_bearing_diameter(const pst_implant *im, pst_real *diameter_mm)
 {
     int rc;
     if (diameter_mm == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(diameter_mm, im)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
     *diameter_mm = PST_R(2.0) * limiting_radius(im);
     return PST_OK;
@@ -220,6 +227,7 @@ int pst_implant_capsule(const pst_capsule *cal, const pst_implant *im, pst_capsu
     pst_real a[3], df[3], dia, radius;
     int rc, i, k;
     if (out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, cal) || PST_OVERLAP(out, im)) return PST_E_ARG; /* nothing written */
     out->ready = 0;
     if (cal == NULL) return PST_E_NULL;
     if (cal->ready != PST_CAPSULE_READY) return PST_E_ARG;

@@ -60,6 +60,7 @@ int pst_dof_restoring_torque(const pst_capsule *cap, pst_dof dof, pst_real flexi
     pst_pose pose;
     int rc;
     if (cap == NULL || torque_Nm == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(torque_Nm, cap)) return PST_E_ARG;
     if ((rc = pst_dof_pose(dof, flexion_deg, angle_deg, &pose)) != PST_OK) return rc;
     return restoring(cap, dof, flexion_deg, angle_deg, torque_Nm);
 }
@@ -91,7 +92,7 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
 {
     int d, f, rc;
     if (cap == NULL || m == NULL) return PST_E_NULL;
-    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    if (cap->ready != PST_CAPSULE_READY || PST_OVERLAP(m, cap)) return PST_E_ARG;
     for (d = 0; d < PST_DOF_COUNT; d++) {
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
             int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
@@ -256,6 +257,12 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY || !dof_valid(dof)) return PST_E_ARG;
     if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
+    if (pst_overlaps(angles, n * sizeof *angles, cap, sizeof *cap) ||
+        pst_overlaps(angles, n * sizeof *angles, torques, n * sizeof *torques) ||
+        pst_overlaps(status, n * sizeof *status, cap, sizeof *cap) ||
+        pst_overlaps(status, n * sizeof *status, torques, n * sizeof *torques) ||
+        pst_overlaps(status, n * sizeof *status, angles, n * sizeof *angles))
+        return PST_E_ARG;
     if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
     if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG) return PST_E_RANGE;
     if (!pst_is_finite(km)) return PST_E_NONFINITE;

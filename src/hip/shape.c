@@ -30,6 +30,7 @@ int pst_shape_node(const pst_real scores[PST_SHAPE_MODES], int site, int node, p
 {
     int rc;
     if (scores == NULL || out == NULL) return PST_E_NULL;
+    if (pst_overlaps(out, 3 * sizeof *out, scores, PST_SHAPE_MODES * sizeof *scores)) return PST_E_ARG;
     if ((rc = check_scores(scores)) != PST_OK) return rc;
     if (site < 0 || site >= PST_SHAPE_SITES || node < 0 || node >= PST_SHAPE_NODES)
         return PST_E_RANGE;
@@ -107,6 +108,7 @@ int pst_ellipse_fit(const pst_real (*nodes)[3], unsigned n, pst_ellipse *out)
     int k;
     if (nodes == NULL || out == NULL) return PST_E_NULL;
     if (n < 3u || n > (unsigned)PST_SHAPE_NODES) return PST_E_ARG;
+    if (pst_overlaps(out, sizeof *out, nodes, n * sizeof *nodes)) return PST_E_ARG;
     for (i = 0; i < n; i++)
         if (!pst_finite3(nodes[i])) return PST_E_NONFINITE;
     for (i = 0; i < n; i++)
@@ -146,6 +148,7 @@ int pst_shape_geometry(const pst_real scores[PST_SHAPE_MODES], pst_real wrap_dia
     pst_geometry g;
     int rc;
     if (scores == NULL || geometry == NULL) return PST_E_NULL;
+    if (PST_OVERLAP_N(geometry, scores, PST_SHAPE_MODES)) return PST_E_ARG;
     if ((rc = check_scores(scores)) != PST_OK) return rc;
     if (!pst_is_finite(wrap_diameter)) return PST_E_NONFINITE;
     if (!(wrap_diameter >= PST_WRAP_DIAMETER_MIN && wrap_diameter <= PST_WRAP_DIAMETER_MAX))

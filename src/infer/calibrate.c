@@ -238,6 +238,29 @@ static int result_finite(const pst_calibrate_result *out)
            pst_is_finite(out->next.gain);
 }
 
+/* 1 when an output (work, result, bad_obs) overlaps an input or another output */
+static int calib_overlaps(const pst_geometry *g, const pst_capsule_params *start,
+                          const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                          const pst_calibrate_work *w, const pst_calibrate_result *res,
+                          const unsigned *bad_obs)
+{
+    const void *out[3];
+    size_t out_n[3], obs_n = (n <= PST_CALIB_MAX_OBS ? n : 0u) * sizeof *obs;
+    int k;
+    out[0] = w;
+    out_n[0] = sizeof *w;
+    out[1] = res;
+    out_n[1] = sizeof *res;
+    out[2] = bad_obs;
+    out_n[2] = sizeof *bad_obs;
+    for (k = 0; k < 3; k++) /* bound: 3 outputs */
+        if (pst_overlaps(out[k], out_n[k], g, sizeof *g) || pst_overlaps(out[k], out_n[k], start, sizeof *start) ||
+            pst_overlaps(out[k], out_n[k], obs, obs_n) || pst_overlaps(out[k], out_n[k], opt, sizeof *opt))
+            return 1;
+    return pst_overlaps(w, sizeof *w, res, sizeof *res) || pst_overlaps(bad_obs, sizeof *bad_obs, w, sizeof *w) ||
+           pst_overlaps(bad_obs, sizeof *bad_obs, res, sizeof *res);
+}
+
 int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
                   const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
                   pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
@@ -252,6 +275,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     memset(&pf, 0, sizeof pf); /* padding too: it is copied into the result */
     if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
         return PST_E_NULL;
+    if (calib_overlaps(geometry, start, obs, n, opt, w, res, bad_obs)) return PST_E_ARG;
     if (opt == NULL) {
         memset(&defaults, 0, sizeof defaults);
         opt = &defaults;
@@ -290,6 +314,13 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
     if (params == NULL || geometry == NULL || point == NULL || scratch == NULL ||
         angle_deg == NULL || grad == NULL)
         return PST_E_NULL;
+    if (PST_OVERLAP(scratch, params) || PST_OVERLAP(scratch, geometry) || PST_OVERLAP(scratch, point) ||
+        PST_OVERLAP(angle_deg, scratch) || PST_OVERLAP(angle_deg, params) || PST_OVERLAP(angle_deg, geometry) ||
+        PST_OVERLAP(angle_deg, point) || pst_overlaps(grad, NR * sizeof *grad, scratch, sizeof *scratch) ||
+        pst_overlaps(grad, NR * sizeof *grad, params, sizeof *params) ||
+        pst_overlaps(grad, NR * sizeof *grad, geometry, sizeof *geometry) ||
+        pst_overlaps(grad, NR * sizeof *grad, point, sizeof *point) || PST_OVERLAP_N(angle_deg, grad, NR))
+        return PST_E_ARG;
     if ((rc = pst_model_check_obs(point)) != PST_OK) return rc;
     if ((rc = pst_capsule_init(scratch, params, geometry, (pst_side)side)) != PST_OK) return rc;
     if ((rc = pst_model_solve_points(scratch, NULL, point, 1, &ang, &st)) != PST_OK) return rc;

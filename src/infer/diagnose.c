@@ -23,6 +23,14 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     if (params == NULL || geometry == NULL || pts == NULL || scratch == NULL || angles == NULL ||
         status == NULL)
         return PST_E_NULL;
+    if (PST_OVERLAP(scratch, params) || PST_OVERLAP(scratch, geometry) || PST_OVERLAP(scratch, fx) ||
+        (n <= PST_CALIB_MAX_OBS && (pst_overlaps(scratch, sizeof *scratch, pts, n * sizeof *pts) ||
+                                    pst_overlaps(angles, n * sizeof *angles, pts, n * sizeof *pts) ||
+                                    pst_overlaps(status, n * sizeof *status, pts, n * sizeof *pts) ||
+                                    pst_overlaps(angles, n * sizeof *angles, scratch, sizeof *scratch) ||
+                                    pst_overlaps(status, n * sizeof *status, scratch, sizeof *scratch) ||
+                                    pst_overlaps(status, n * sizeof *status, angles, n * sizeof *angles))))
+        return PST_E_ARG;
     if (fx == NULL) {
         pst_effects_zero(&zero);
         fx = &zero;
@@ -522,6 +530,12 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     int model_ok[NC + 1], rc;
     unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
+    if (n <= PST_CALIB_MAX_OBS && (pst_overlaps(w, sizeof *w, obs, n * sizeof *obs) ||
+                                   pst_overlaps(res, sizeof *res, obs, n * sizeof *obs)))
+        return PST_E_ARG;
+    if (PST_OVERLAP(w, g) || PST_OVERLAP(w, start) || PST_OVERLAP(w, opt) || PST_OVERLAP(w, res) ||
+        PST_OVERLAP(res, g) || PST_OVERLAP(res, start) || PST_OVERLAP(res, opt))
+        return PST_E_ARG;
     if (opt == NULL) {
         memset(&defaults, 0, sizeof defaults);
         opt = &defaults;

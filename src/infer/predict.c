@@ -64,11 +64,18 @@ static int check_model(const pst_regression_set *t)
     return PST_OK;
 }
 
+/* the prediction written over the laxity or the scores it reads */
+static int prediction_overlaps(const pst_prediction *out, const pst_real *laxity_deg, const pst_real *scores)
+{
+    return PST_OVERLAP_N(out, laxity_deg, PST_METRIC_COUNT) || PST_OVERLAP_N(out, scores, PST_SHAPE_MODES);
+}
+
 int pst_predict(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
                 const pst_real scores[PST_SHAPE_MODES], pst_prediction *out)
 {
     const pst_regression_set *t = pst_regression_table_set(set);
     if (laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
+    if (prediction_overlaps(out, laxity_deg, scores)) return PST_E_ARG;
     if (t == NULL) return PST_E_RANGE;
     /* the compiled tables are checked by tests/test_predict.c, not per call */
     return predict(t, laxity_deg, scores, out);
@@ -79,6 +86,7 @@ int pst_predict_with(const pst_regression_set *t, const pst_real laxity_deg[PST_
 {
     int rc;
     if (t == NULL || laxity_deg == NULL || scores == NULL || out == NULL) return PST_E_NULL;
+    if (prediction_overlaps(out, laxity_deg, scores) || PST_OVERLAP(out, t)) return PST_E_ARG;
     if ((rc = check_model(t)) != PST_OK) return rc;
     return predict(t, laxity_deg, scores, out);
 }
@@ -186,6 +194,11 @@ int pst_predict_check(int set, const pst_real laxity_deg[PST_METRIC_COUNT],
     int i, rc;
     if (laxity_deg == NULL || scores == NULL || prediction == NULL || scratch == NULL || out == NULL)
         return PST_E_NULL;
+    if (PST_OVERLAP_N(out, laxity_deg, PST_METRIC_COUNT) || PST_OVERLAP_N(out, scores, PST_SHAPE_MODES) ||
+        PST_OVERLAP(out, prediction) || PST_OVERLAP(out, scratch) ||
+        PST_OVERLAP_N(scratch, laxity_deg, PST_METRIC_COUNT) || PST_OVERLAP_N(scratch, scores, PST_SHAPE_MODES) ||
+        PST_OVERLAP(scratch, prediction))
+        return PST_E_ARG;
     if (t == NULL) return PST_E_RANGE;
     for (i = 0; i < t->n_terms - PST_SHAPE_MODES; i++)
         if (!pst_is_finite(laxity_deg[t->metric[i]])) return PST_E_NONFINITE;

@@ -139,6 +139,7 @@ int pst_knee_pose(int side, const pst_knee_coords *q, pst_rigid *out)
 {
     pst_real s;
     if (q == NULL || out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, q)) return PST_E_ARG;
     if (side != 1 && side != -1) return PST_E_ARG;
     if (!pst_is_finite(q->flexion) || !pst_is_finite(q->vv) || !pst_is_finite(q->ie) ||
         !pst_is_finite(q->ap) || !pst_is_finite(q->si) || !pst_is_finite(q->ml))
@@ -160,6 +161,7 @@ int pst_knee_conformity(const pst_knee_implant *imp, pst_real ratio[2])
 {
     int c;
     if (imp == NULL || ratio == NULL) return PST_E_NULL;
+    if (pst_overlaps(ratio, 2 * sizeof *ratio, imp, sizeof *imp)) return PST_E_ARG;
     for (c = 0; c < 2; c++) {
         int rc = knee_compartment_ok(&imp->compartment[c]);
         if (rc != PST_OK) return rc;

@@ -37,6 +37,7 @@ int pst_knee_laxity_eval(const pst_knee *knee, pst_knee_laxity *out)
     pst_knee_laxity lx;
     int f, rc;
     if (knee == NULL || out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, knee)) return PST_E_ARG;
     memset(&lx, 0, sizeof lx);
     for (f = 0; f < PST_KNEE_VV_FLEXIONS; f++)
         if ((rc = knee_laxity_row(knee, PST_R(30.0) * (pst_real)f, 1, PST_R(1.0), lx.vv_deg[f], lx.ok[f],

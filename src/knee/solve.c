@@ -70,6 +70,7 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     pst_real q[5], r[5];
     int rc;
     if (knee == NULL || coords == NULL || loads == NULL || out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, coords) || PST_OVERLAP(out, loads)) return PST_E_ARG;
     if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
     if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
     if (!(knee->foundation[0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
@@ -176,6 +177,10 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_real q[5], q0[5], r[5], dq[5], phi;
     int it, rc, ok = 0;
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
+    /* start may be &out->coords: it is copied before out is written */
+    if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
+        (start != &out->coords && PST_OVERLAP(out, start)))
+        return PST_E_ARG;
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
     if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
     if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
