@@ -69,9 +69,10 @@ void pst_effects_zero(pst_effects *fx);
 /* PST_OK, PST_E_NULL, PST_E_NONFINITE or PST_E_RANGE. */
 PST_NODISCARD int pst_effects_check(const pst_effects *fx);
 
-/* Value of one effect (0 for PST_EFFECT_NONE or an invalid id); set one
- * (PST_E_ARG for an invalid id or NONE; the value is not range-checked here). */
-pst_real pst_effects_get(const pst_effects *fx, int effect);
+/* Value of one effect into *value; set one (the value is not range-checked
+ * here). Both: PST_E_NULL, PST_E_ARG for an invalid id or PST_EFFECT_NONE
+ * (*value untouched). */
+PST_NODISCARD int pst_effects_get(const pst_effects *fx, int effect, pst_real *value);
 PST_NODISCARD int pst_effects_set(pst_effects *fx, int effect, pst_real value);
 
 /* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness"; NULL
@@ -90,7 +91,8 @@ PST_NODISCARD int pst_effects_apply(const pst_capsule_params *params, const pst_
                                     const pst_effects *fx, pst_capsule_params *params_out,
                                     pst_geometry *geometry_out);
 
-/* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER, 0 ad/ab. */
+/* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER; 0 for ad/ab and
+ * for any other value (a documented sentinel: the offset enters no other dof). */
 pst_real pst_effects_offset_sign(int dof);
 
 /*

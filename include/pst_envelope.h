@@ -137,9 +137,11 @@ typedef struct pst_envelope_map {
     pst_map_dir cell[PST_MAP_FLEXIONS][PST_MAP_ADDUCTIONS][2];
 } pst_envelope_map;
 
-/* Grid values. */
-pst_real pst_map_flexion_deg(int i);
-pst_real pst_map_adduction_deg(int j);
+/* Grid values of cell[i][j]: *deg = PST_MAP_FLEXION_MIN + i PST_MAP_FLEXION_STEP
+ * (adduction likewise). Errors: PST_E_NULL, PST_E_RANGE (i outside
+ * 0..PST_MAP_FLEXIONS - 1, j outside 0..PST_MAP_ADDUCTIONS - 1); *deg untouched. */
+PST_NODISCARD int pst_map_flexion_deg(int i, pst_real *deg);
+PST_NODISCARD int pst_map_adduction_deg(int j, pst_real *deg);
 
 /* threshold_Nm in (0, PST_TORQUE_MAX_NM]. Errors as pst_manoeuvre_eval, PST_E_RANGE. */
 PST_NODISCARD int pst_envelope_map_eval(const pst_capsule *capsule, const pst_implant *implant,

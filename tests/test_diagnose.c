@@ -118,7 +118,11 @@ static void test_effect_fit(void)
             CHECK(cres.n_params == 13 && cres.effect == PST_EFFECT_TWIST);
         } else {
             CHECK_NEAR(cres.effect_value, c[k].value, c[k].tol);
-            CHECK_NEAR(pst_effects_get(&cres.effects, c[k].effect), c[k].value, c[k].tol);
+            {
+                pst_real v = PST_R(0.0);
+                CHECK_RC(pst_effects_get(&cres.effects, c[k].effect, &v), PST_OK);
+                CHECK_NEAR(v, c[k].value, c[k].tol);
+            }
             CHECK(cres.n_params == 13 && cres.effect == c[k].effect);
             CHECK(cres.effect_determined == PST_CALIB_DETERMINED);
         }

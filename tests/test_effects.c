@@ -73,7 +73,11 @@ static void test_matrix_stiffness(const pst_capsule *cap, const pst_laxity_metri
     int d, f, t, smaller = 0;
     pst_effects_zero(&fx);
     CHECK_RC(pst_effects_set(&fx, PST_EFFECT_MATRIX_STIFFNESS, k), PST_OK);
-    CHECK(pst_effects_get(&fx, PST_EFFECT_MATRIX_STIFFNESS) == k);
+    {
+        pst_real v = PST_R(0.0);
+        CHECK_RC(pst_effects_get(&fx, PST_EFFECT_MATRIX_STIFFNESS, &v), PST_OK);
+        CHECK(v == k);
+    }
     CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_OK);
     for (d = 0; d < PST_DOF_COUNT; d++)
         for (f = 0; f < PST_METRIC_FLEXIONS; f++)
@@ -207,6 +211,7 @@ static void test_predict(const pst_laxity_metrics *base)
 static void test_tables(void)
 {
     pst_effects fx;
+    pst_real v;
     int e;
     for (e = 0; e < PST_EFFECT_COUNT; e++) {
         CHECK(pst_effect_name(e) != NULL);
@@ -221,13 +226,20 @@ static void test_tables(void)
     pst_effects_zero(&fx);
     for (e = PST_EFFECT_TWIST; e < PST_EFFECT_COUNT; e++) {
         CHECK_RC(pst_effects_set(&fx, e, PST_R(0.25) * (pst_real)e), PST_OK);
-        CHECK(pst_effects_get(&fx, e) == PST_R(0.25) * (pst_real)e);
+        v = PST_R(-1.0);
+        CHECK_RC(pst_effects_get(&fx, e, &v), PST_OK);
+        CHECK(v == PST_R(0.25) * (pst_real)e);
     }
     CHECK_RC(pst_effects_set(&fx, PST_EFFECT_NONE, PST_R(1.0)), PST_E_ARG);
     CHECK_RC(pst_effects_set(&fx, PST_EFFECT_COUNT, PST_R(1.0)), PST_E_ARG);
     CHECK_RC(pst_effects_set(NULL, PST_EFFECT_TWIST, PST_R(1.0)), PST_E_NULL);
-    CHECK(pst_effects_get(&fx, PST_EFFECT_NONE) == PST_R(0.0));
-    CHECK(pst_effects_get(NULL, PST_EFFECT_TWIST) == PST_R(0.0));
+    v = PST_R(-1.0);
+    CHECK_RC(pst_effects_get(&fx, PST_EFFECT_NONE, &v), PST_E_ARG);
+    CHECK_RC(pst_effects_get(&fx, PST_EFFECT_COUNT, &v), PST_E_ARG);
+    CHECK_RC(pst_effects_get(&fx, -1, &v), PST_E_ARG);
+    CHECK(v == PST_R(-1.0));
+    CHECK_RC(pst_effects_get(NULL, PST_EFFECT_TWIST, &v), PST_E_NULL);
+    CHECK_RC(pst_effects_get(&fx, PST_EFFECT_TWIST, NULL), PST_E_NULL);
     CHECK_RC(pst_effects_check(NULL), PST_E_NULL);
 }
 

@@ -90,7 +90,24 @@ static void test_hand_cases(void)
         CHECK_RC(pst_capsule_init(&cal, &p, &g, PST_SIDE_RIGHT), PST_OK);
         CHECK_RC(pst_implant_capsule(&cal, &im, &cap), PST_OK);
         CHECK_RC(pst_envelope_map_eval(&cap, &im, PST_R(5.0), &map), PST_OK);
-        CHECK(pst_map_flexion_deg(3) == PST_R(0.0) && pst_map_adduction_deg(2) == PST_R(0.0));
+        {
+            pst_real gf = PST_R(-1.0), ga = PST_R(-1.0);
+            CHECK_RC(pst_map_flexion_deg(3, &gf), PST_OK);
+            CHECK_RC(pst_map_adduction_deg(2, &ga), PST_OK);
+            CHECK(gf == PST_R(0.0) && ga == PST_R(0.0));
+            /* outside the grid: an error, *deg untouched (was 960 for index 99) */
+            gf = ga = PST_R(-1.0);
+            CHECK_RC(pst_map_flexion_deg(99, &gf), PST_E_RANGE);
+            CHECK_RC(pst_map_flexion_deg(PST_MAP_FLEXIONS, &gf), PST_E_RANGE);
+            CHECK_RC(pst_map_flexion_deg(-1, &gf), PST_E_RANGE);
+            CHECK_RC(pst_map_adduction_deg(PST_MAP_ADDUCTIONS, &ga), PST_E_RANGE);
+            CHECK_RC(pst_map_adduction_deg(-1, &ga), PST_E_RANGE);
+            CHECK(gf == PST_R(-1.0) && ga == PST_R(-1.0));
+            CHECK_RC(pst_map_flexion_deg(0, NULL), PST_E_NULL);
+            CHECK_RC(pst_map_adduction_deg(0, NULL), PST_E_NULL);
+            CHECK_RC(pst_map_flexion_deg(PST_MAP_FLEXIONS - 1, &gf), PST_OK);
+            CHECK(gf == (pst_real)(PST_MAP_FLEXION_MIN + (PST_MAP_FLEXIONS - 1) * PST_MAP_FLEXION_STEP));
+        }
         CHECK(map.cell[3][2][0].impingement_status == PST_OK);
         CHECK_NEAR(map.cell[3][2][0].impingement_deg, star, 1e-3);
         CHECK_NEAR(map.cell[3][2][1].impingement_deg, star, 1e-3);

@@ -21,6 +21,18 @@
 #include "pst.h"
 
 /* pst_whatif_eval's scratch: two capsules, kept off the stack */
+
+/* the map's grid values of a valid index (the loops below stay inside the grid) */
+static double grid_f(int i)
+{
+    pst_real v = PST_R(0.0);
+    return pst_map_flexion_deg(i, &v) == PST_OK ? (double)v : 0.0;
+}
+static double grid_a(int j)
+{
+    pst_real v = PST_R(0.0);
+    return pst_map_adduction_deg(j, &v) == PST_OK ? (double)v : 0.0;
+}
 static pst_whatif_work whatif_work;
 
 void envelope_usage(FILE *out)
@@ -309,7 +321,7 @@ static void svg_line(FILE *o, const pst_envelope_map *m, int j, int dir, int imp
             continue;
         }
         if (!open) fprintf(o, "<polyline fill=\"none\" %s points=\"", style);
-        fprintf(o, "%.1f,%.1f ", sx((double)pst_map_flexion_deg(i)), sy(v));
+        fprintf(o, "%.1f,%.1f ", sx(grid_f(i)), sy(v));
         open = 1;
     }
     if (open) fprintf(o, "\"/>\n");
@@ -358,7 +370,7 @@ static int write_svg(const char *path, const setup *s, const pst_manoeuvre_resul
             a = d->impingement_status == PST_E_UNREACHED ? (double)PST_LAXITY_MAX_DEG : (double)d->impingement_deg;
             b = d->capsule_status == PST_E_UNREACHED ? (double)PST_LAXITY_MAX_DEG : (double)d->capsule_deg;
             if (b > (double)PST_LAXITY_MAX_DEG) b = (double)PST_LAXITY_MAX_DEG;
-            f = (double)pst_map_flexion_deg(i);
+            f = grid_f(i);
             fprintf(o, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#f4a6a6\" "
                        "fill-opacity=\"0.6\"/>\n", sx(f - 5), sy(sg > 0 ? b : -a),
                     sx(f + 5) - sx(f - 5), fabs(sy(sg * a) - sy(sg * b)));
@@ -498,8 +510,8 @@ int cmd_envelope(int argc, char **argv)
                 for (d = 0; d < 2; d++) {
                     const pst_map_dir *c = &map.cell[i][j][d];
                     fprintf(o, "  {\"flexion_deg\": %g, \"adduction_deg\": %g, \"direction\": \"%s\", "
-                               "\"capsule_deg\": ", (double)pst_map_flexion_deg(i),
-                            (double)pst_map_adduction_deg(j), d ? "er" : "ir");
+                               "\"capsule_deg\": ", grid_f(i),
+                            grid_a(j), d ? "er" : "ir");
                     jnum(o, c->capsule_status != PST_E_UNREACHED, (double)c->capsule_deg);
                     fprintf(o, ", \"capsule_status\": \"%s\", \"impingement_deg\": ", status_word(c->capsule_status));
                     jnum(o, c->impingement_status != PST_E_UNREACHED, (double)c->impingement_deg);
@@ -523,7 +535,7 @@ int cmd_envelope(int argc, char **argv)
                    "flexion   IR capsule  IR impinge  IR class     ER capsule  ER impinge  ER class\n",
                 (double)map.threshold_Nm);
         for (i = 0; i < PST_MAP_FLEXIONS; i++) {
-            fprintf(o, "%6g  ", (double)pst_map_flexion_deg(i));
+            fprintf(o, "%6g  ", grid_f(i));
             for (d = 0; d < 2; d++) {
                 const pst_map_dir *c = &map.cell[i][j0][d];
                 if (c->capsule_status == PST_E_UNREACHED) fprintf(o, "%11s", ">120");

@@ -32,17 +32,17 @@ int pst_effects_check(const pst_effects *fx)
     return PST_OK;
 }
 
-pst_real pst_effects_get(const pst_effects *fx, int effect)
+int pst_effects_get(const pst_effects *fx, int effect, pst_real *value)
 {
-    if (fx == NULL) return PST_R(0.0);
+    if (fx == NULL || value == NULL) return PST_E_NULL;
     switch (effect) {
-    case PST_EFFECT_TWIST: return fx->twist_deg;
-    case PST_EFFECT_NEUTRAL_OFFSET: return fx->neutral_offset_deg;
-    case PST_EFFECT_WRAP_RADIUS: return fx->wrap_radius_mm;
-    case PST_EFFECT_MATRIX_STIFFNESS: return fx->matrix_stiffness_Nm_deg;
-    default: break;
+    case PST_EFFECT_TWIST: *value = fx->twist_deg; break;
+    case PST_EFFECT_NEUTRAL_OFFSET: *value = fx->neutral_offset_deg; break;
+    case PST_EFFECT_WRAP_RADIUS: *value = fx->wrap_radius_mm; break;
+    case PST_EFFECT_MATRIX_STIFFNESS: *value = fx->matrix_stiffness_Nm_deg; break;
+    default: return PST_E_ARG;
     }
-    return PST_R(0.0);
+    return PST_OK;
 }
 
 int pst_effects_set(pst_effects *fx, int effect, pst_real value)

@@ -243,14 +243,23 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
 
 /* ----------------------------------------------------------------- map ---- */
 
-pst_real pst_map_flexion_deg(int i)
+static pst_real grid_flexion(int i) { return (pst_real)(PST_MAP_FLEXION_MIN + i * PST_MAP_FLEXION_STEP); }
+static pst_real grid_adduction(int j) { return (pst_real)(PST_MAP_ADDUCTION_MIN + j * PST_MAP_ADDUCTION_STEP); }
+
+int pst_map_flexion_deg(int i, pst_real *deg)
 {
-    return (pst_real)(PST_MAP_FLEXION_MIN + i * PST_MAP_FLEXION_STEP);
+    if (deg == NULL) return PST_E_NULL;
+    if (i < 0 || i >= PST_MAP_FLEXIONS) return PST_E_RANGE;
+    *deg = grid_flexion(i);
+    return PST_OK;
 }
 
-pst_real pst_map_adduction_deg(int j)
+int pst_map_adduction_deg(int j, pst_real *deg)
 {
-    return (pst_real)(PST_MAP_ADDUCTION_MIN + j * PST_MAP_ADDUCTION_STEP);
+    if (deg == NULL) return PST_E_NULL;
+    if (j < 0 || j >= PST_MAP_ADDUCTIONS) return PST_E_RANGE;
+    *deg = grid_adduction(j);
+    return PST_OK;
 }
 
 static int map_direction(search_ctx *c, pst_map_dir *d)
@@ -302,8 +311,8 @@ int pst_envelope_map_eval(const pst_capsule *cap, const pst_implant *im, pst_rea
     /* the map is written in place: on a (not expected) solver error it is marked invalid */
     for (i = 0; i < PST_MAP_FLEXIONS; i++) {
         for (j = 0; j < PST_MAP_ADDUCTIONS; j++) {
-            c.flexion = pst_map_flexion_deg(i);
-            c.adduction = pst_map_adduction_deg(j);
+            c.flexion = grid_flexion(i);
+            c.adduction = grid_adduction(j);
             for (s = 0; s < 2; s++) {
                 pst_map_dir *d = &map->cell[i][j][s];
                 c.sign = s == 0 ? PST_R(1.0) : PST_R(-1.0);

@@ -67,7 +67,9 @@ void pst_model_params_to_x(const pst_hip_model *l, const pst_capsule_params *p, 
         x[NS + s] = p->prestrain[s];
     }
     if (l->twist_slot >= 0) x[l->twist_slot] = p->twist_deg;
-    if (l->effect_slot >= 0) x[l->effect_slot] = pst_effects_get(&l->fx, l->effect);
+    /* the effect is a valid id whenever it has a slot (pst_model_init) */
+    if (l->effect_slot >= 0 && pst_effects_get(&l->fx, l->effect, &x[l->effect_slot]) != PST_OK)
+        x[l->effect_slot] = PST_R(0.0);
 }
 
 static void x_to_params(const pst_hip_model *l, const pst_real x[NP], pst_capsule_params *p)

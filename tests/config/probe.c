@@ -34,6 +34,7 @@ int main(int argc, char **argv)
     pst_laxity_metrics m;
     pst_prediction pred;
     pst_real scores[PST_SHAPE_MODES] = {0};
+    pst_real gf, ga;
     unsigned i, n = 0;
     int rc, j;
 
@@ -86,13 +87,15 @@ int main(int argc, char **argv)
     printf("whatif_25 %d\n", pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, 25, wres, order, &wwork));
 
     rc = pst_envelope_map_eval(&icap, &im, PST_MAP_THRESHOLD_NM, &map);
-    printf("map %d last cell flexion %g adduction %g\n", rc,
-           (double)pst_map_flexion_deg(PST_MAP_FLEXIONS - 1),
-           (double)pst_map_adduction_deg(PST_MAP_ADDUCTIONS - 1));
+    if (pst_map_flexion_deg(PST_MAP_FLEXIONS - 1, &gf) != PST_OK ||
+        pst_map_adduction_deg(PST_MAP_ADDUCTIONS - 1, &ga) != PST_OK)
+        return 1;
+    printf("map %d last cell flexion %g adduction %g\n", rc, (double)gf, (double)ga);
     /* the cell at flexion 30, adduction 0 exists in both grids: same result */
     for (i = 0; i < PST_MAP_FLEXIONS; i++)
         for (j = 0; j < PST_MAP_ADDUCTIONS; j++)
-            if (pst_map_flexion_deg((int)i) == 30 && pst_map_adduction_deg(j) == 0)
+            if (pst_map_flexion_deg((int)i, &gf) == PST_OK && pst_map_adduction_deg(j, &ga) == PST_OK &&
+                gf == 30 && ga == 0)
                 printf("cell f30 a0 %.6g %.6g %d\n", (double)map.cell[i][j][0].capsule_deg,
                        (double)map.cell[i][j][0].impingement_deg, map.cell[i][j][0].protection);
 
