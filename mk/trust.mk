@@ -123,12 +123,15 @@ coverage:
 # -O2; target: the Cortex-M4F float build (-Os), with newlib's libm frames
 # estimated from its disassembly.
 SU_FLAGS := -fstack-usage -fcallgraph-info=su
-# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB. The aim is
-# 2 KiB; pst_diagnose (3520 B: a calibration inside a diagnosis, a console-side
-# call) and pst_calibrate (2544 B) exceed it, each including ~330 B estimated for
-# newlib sinf's large-argument reduction path (docs/findings.md "Firmware trust"). The host
-# build is gated at twice that (double reals, x86-64 frames).
+# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB with at least
+# 512 B of it to spare (make stack fails above 3072 B). The aim is 2 KiB;
+# pst_diagnose (a calibration inside a diagnosis, a console-side call),
+# pst_knee_laxity_eval and pst_calibrate exceed it, each including ~330 B
+# estimated for newlib sinf's large-argument reduction path (docs/findings.md
+# "Firmware trust"). The host build is gated at twice the limit (double reals,
+# x86-64 frames).
 STACK_LIMIT ?= 3584
+STACK_MARGIN ?= 512
 STACK_LIMIT_HOST ?= 7168
 SH := build/stack-host-$(REAL)
 SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
@@ -150,7 +153,7 @@ callgraph-check: $(SH_OBJ) $(SM4_OBJ)
 
 stack: $(SH_OBJ) $(SM4_OBJ)
 	python3 tools/callgraph.py --limit $(STACK_LIMIT_HOST) --title "host x86-64 $(REAL) -O2" $(SH_OBJ:.o=.ci)
-	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "Cortex-M4F float -Os" \
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --margin $(STACK_MARGIN) --title "Cortex-M4F float -Os" \
 	    --objdump arm-none-eabi-objdump --archive $(M4_LIBM) --archive $(M4_LIBC) $(SM4_OBJ:.o=.ci)
 
 # Flash = text + data, RAM = data + bss, per module of the Cortex-M4F library.

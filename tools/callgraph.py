@@ -2,7 +2,7 @@
 """Static call graph and stack bounds of the pst library (python3 stdlib only).
 
 usage:
-  callgraph.py [--no-recursion] [--headers DIR] [--limit BYTES]
+  callgraph.py [--no-recursion] [--headers DIR] [--limit BYTES] [--margin BYTES]
                [--objdump TOOL --archive LIB.a ...] [--title T] FILE.ci...
 
 FILE.ci are gcc's -fcallgraph-info=su outputs (one per translation unit; each
@@ -25,7 +25,9 @@ are estimated from the disassembly: push/vpush/stmdb/sub sp per function and
 bl/b.w relocations as edges (an estimate: it assumes one frame per function
 and no dynamic stack, which holds for newlib's float libm). Without it they
 count 0 and are listed as unmeasured.
---limit BYTES fails when a public function's worst path exceeds BYTES.
+--limit BYTES fails when a public function's worst path exceeds BYTES;
+--margin BYTES also fails when the worst path leaves less than BYTES below
+the limit (a gate with required headroom).
 """
 import argparse
 import os
@@ -193,6 +195,7 @@ def main():
     ap.add_argument("--no-recursion", action="store_true")
     ap.add_argument("--headers", default="include")
     ap.add_argument("--limit", type=int, default=0)
+    ap.add_argument("--margin", type=int, default=0)
     ap.add_argument("--objdump")
     ap.add_argument("--archive", action="append", default=[])
     ap.add_argument("--title", default="")
@@ -258,14 +261,16 @@ def main():
         s, p = memo[v]
         worst = max(worst, s)
         print("  %-28s %6d  own %4d  %s" % (v, s, frames.get(v, 0), " > ".join(short(x) for x in p)))
-    print("worst: %d bytes%s" % (worst, (" (limit %d)" % a.limit) if a.limit else ""))
+    print("worst: %d bytes%s" % (worst, (" (limit %d, margin %d, required %d)" % (a.limit, a.limit - worst, a.margin))
+                                     if a.limit else ""))
     if unmeasured:
         print("unmeasured (outside the library, counted 0): " + ", ".join(unmeasured))
     elif external:
         print("library-external callees estimated from disassembly: " +
               ", ".join(sorted(v for v in external)))
-    if a.limit and worst > a.limit:
-        print("FAIL: worst stack %d > %d bytes" % (worst, a.limit))
+    if a.limit and worst > a.limit - a.margin:
+        print("FAIL: worst stack %d > %d bytes (limit %d less the required margin %d)" %
+              (worst, a.limit - a.margin, a.limit, a.margin))
         failed = True
     return 1 if failed else 0
 

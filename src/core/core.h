@@ -7,7 +7,6 @@
 #define PST_CORE_H
 
 #include <stddef.h>
-#include <stdint.h>
 
 #include "pst_config.h"
 #include "pst_status.h"
@@ -35,12 +34,7 @@
  * operators on pointers into different objects are undefined in C. Used by the
  * entry checks of every public function whose outputs must not overlap its
  * inputs (PST_E_ARG, nothing written). */
-static inline int pst_overlaps(const void *a, size_t na, const void *b, size_t nb)
-{
-    uintptr_t x = (uintptr_t)a, y = (uintptr_t)b;
-    if (a == NULL || b == NULL || na == 0u || nb == 0u) return 0;
-    return x < y + nb && y < x + na;
-}
+PST_INTERNAL int pst_overlaps(const void *a, size_t na, const void *b, size_t nb);
 /* the same for two objects given by pointer (their pointed-to types' sizes) */
 #define PST_OVERLAP(p, q) pst_overlaps((p), sizeof *(p), (q), sizeof *(q))
 /* ... and for an object against an array of n pst_real */

@@ -1,0 +1,12 @@
+/* overlap.c - the address-range test behind the entry checks that reject
+ * outputs overlapping inputs (core.h). */
+#include <stdint.h>
+
+#include "core/core.h"
+
+int pst_overlaps(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t x = (uintptr_t)a, y = (uintptr_t)b;
+    if (a == NULL || b == NULL || na == 0u || nb == 0u) return 0;
+    return x < y + nb && y < x + na;
+}
