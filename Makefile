@@ -122,6 +122,15 @@ bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN) $(DIAG_BENCH)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_ENV_BIN); fi
 	$(DIAG_BENCH) 100
 
+# Instruction counts over the whole allowed parameter box, corners included
+# (benchmarks/bench_box.c; docs/findings.md "Benchmarks"); a few minutes under callgrind.
+#   make bench-box [BOX_ARGS="CORNERS UNIFORM EXPENSIVE"]
+BOX_ARGS ?= 64 64 8
+.PHONY: bench-box
+bench-box: $(B)/bench/bench_box
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(B)/bench/bench_box $(BOX_ARGS); \
+	else $(B)/bench/bench_box $(BOX_ARGS); echo "valgrind not installed: no instruction counts"; fi
+
 # Offline geometry search behind the nominal specimen (docs/findings.md "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal

@@ -4,11 +4,13 @@
 usage: misra_check.py DEVIATIONS.md FILE.c...
 
 Runs `cppcheck --addon=misra` on the files in both scalar configurations,
-counts findings per rule and prints them. A rule is accepted when
-DEVIATIONS.md has a table row starting "| R.N |" for it; any finding of a rule
-not listed there fails (exit 1), so a new kind of deviation needs a written
-reason. Counts are printed, not gated: modules added later add findings of the
-already-deviated rules without editing the list.
+counts findings per rule (duplicates of the two configurations merged) and
+prints them beside the recorded deviation count. DEVIATIONS.md has one table
+row per deviated rule, "| R.N | COUNT | ...": a rule with findings and no row
+fails (exit 1), and so does a rule whose count exceeds its recorded COUNT, so
+a new finding of an already-deviated rule needs the count raised with its
+reason too. A count below the record is reported (lower the record to lock the
+gain in).
 """
 import collections
 import re
@@ -32,30 +34,38 @@ def main():
     if len(sys.argv) < 3:
         print(__doc__)
         return 2
-    deviations = set()
+    recorded = {}
     with open(sys.argv[1], encoding="utf-8") as f:
         for line in f:
-            m = re.match(r"^\|\s*([0-9]+\.[0-9]+)\s*\|", line)
+            m = re.match(r"^\|\s*([0-9]+\.[0-9]+)\s*\|\s*([0-9]+)\s*\|", line)
             if m:
-                deviations.add(m.group(1))
+                recorded[m.group(1)] = int(m.group(2))
     hits = findings(sys.argv[2:], "-UPST_REAL_FLOAT") | findings(sys.argv[2:], "-DPST_REAL_FLOAT")
     per_rule = collections.Counter(rule for _, _, rule in hits)
     key = lambda r: tuple(int(x) for x in r.split("."))
     bad = []
-    print("misra: %d findings (both precisions, duplicates merged) in %d rules" %
-          (len(hits), len(per_rule)))
-    for rule in sorted(per_rule, key=key):
-        listed = rule in deviations
-        print("  rule %-6s %4d  %s" % (rule, per_rule[rule], "deviation listed" if listed else "NOT LISTED"))
-        if not listed:
+    print("misra: %d findings (both precisions, duplicates merged) in %d rules; recorded %d in %d rules" %
+          (len(hits), len(per_rule), sum(recorded.values()), len(recorded)))
+    for rule in sorted(set(per_rule) | set(recorded), key=key):
+        n, cap = per_rule.get(rule, 0), recorded.get(rule)
+        if cap is None:
+            verdict = "NOT LISTED"
+        elif n > cap:
+            verdict = "ABOVE the recorded %d" % cap
+        elif n < cap:
+            verdict = "recorded %d (below: lower the record)" % cap
+        else:
+            verdict = "recorded %d" % cap
+        print("  rule %-6s %4d  %s" % (rule, n, verdict))
+        if cap is None or n > cap:
             bad.append(rule)
     if bad:
         for file, line, rule in sorted(hits):
             if rule in bad:
                 print("  %s:%d: misra-c2012-%s" % (file, line, rule))
-        print("misra: FAIL: rules without a written deviation: " + ", ".join(bad))
+        print("misra: FAIL: rules without a written deviation or above their recorded count: " + ", ".join(bad))
         return 1
-    print("misra: every finding is of a rule with a written deviation (%s)" % sys.argv[1])
+    print("misra: every rule within its recorded deviation count (%s)" % sys.argv[1])
     return 0
 
 
