@@ -84,10 +84,24 @@ $(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h) $(wi
 $(CLI): $(CLI_OBJ) $(STUDY_LIB) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
-# tests may use the study library (population sampler, stepwise, regress)
-$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(STUDY_LIB)
+# The tests link a second build of the library with the internal invariants
+# on (PST_ASSERT_ENABLE=1, pst_config.h): a violated one traps the test.
+TEST_LIB := $(B)/libpst-$(REAL)-assert.a
+TEST_LIB_OBJ := $(patsubst $(B)/obj/%,$(B)/obj-assert/%,$(LIB_OBJ))
+$(B)/obj-assert/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests -Isrc $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
+$(B)/obj-assert/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
+$(TEST_LIB): $(TEST_LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+# tests may use the study library (population sampler, stepwise, regress)
+$(B)/tests/%: tests/%.c tests/check.h $(TEST_LIB) $(STUDY_LIB)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -DPST_ASSERT_ENABLE=1 -Itests -Isrc $< $(STUDY_LIB) $(TEST_LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 # tests/config/test_config.sh builds with the same compiler and flags.

@@ -103,6 +103,15 @@ typedef double pst_real;
 #ifndef PST_WRAP_FIXED_WORK
 #define PST_WRAP_FIXED_WORK 1
 #endif
+/* 1: the library's internal invariants (PST_ASSERT in src/, a handful per
+ * module: indices inside their arrays, counts within their bounds, solver
+ * brackets and states) trap when violated (__builtin_trap on gcc/clang;
+ * elsewhere define PST_ASSERT_FAIL() too). 0 (default): compiled out. `make
+ * test` links its test binaries against a library built with 1. Not an ABI
+ * option: no struct changes. */
+#ifndef PST_ASSERT_ENABLE
+#define PST_ASSERT_ENABLE 0
+#endif
 #ifndef PST_LAXITY_REFINE
 #define PST_LAXITY_REFINE 7        /* Newton steps per torque (6: 2e-8 deg, 7: 5e-14 deg worst) */
 #endif
@@ -211,6 +220,9 @@ typedef double pst_real;
 
 #if PST_WRAP_FIXED_WORK != 0 && PST_WRAP_FIXED_WORK != 1
 #error "PST_WRAP_FIXED_WORK must be 0 or 1"
+#endif
+#if PST_ASSERT_ENABLE != 0 && PST_ASSERT_ENABLE != 1
+#error "PST_ASSERT_ENABLE must be 0 or 1"
 #endif
 #if PST_FIBRES_PER_SECTOR < 1 || PST_FIBRES_PER_SECTOR > 64
 #error "PST_FIBRES_PER_SECTOR must be in 1..64"

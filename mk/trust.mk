@@ -5,7 +5,7 @@
 #   make fuzz FUZZ_SECONDS=N   each libFuzzer harness for N s (clang)
 #   make memcheck              test binaries under valgrind memcheck
 #   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
-#   make coverage              line + branch coverage of src/ (gcov + lcov)
+#   make coverage              line + branch coverage of src/ per module (gcov), uncovered branches listed
 #   make stack                 worst call-path stack per public function, host and Cortex-M4F
 #   make size                  flash / RAM per module, Cortex-M4F
 #   make cortex-m0plus         soft-float Cortex-M0+ cross-build
@@ -29,11 +29,11 @@ FUZZ_REPLAY_BIN := $(patsubst %,$(B)/fuzz/replay_%,$(FUZZ_NAMES))
 TEST_BIN += $(FUZZ_REPLAY_BIN)
 test: $(FUZZ_REPLAY_BIN)
 
-$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(TEST_LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -Iport/cli -D_POSIX_C_SOURCE=200809L \
 	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
-	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(TEST_LIB) $(LDLIBS) -o $@
 
 FUZZ_SECONDS ?= 60
 FUZZ_CC ?= clang
@@ -46,7 +46,7 @@ FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g -O1 $(FP_FLAGS) $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
+	$(FUZZ_CC) -std=c99 -g -O1 $(FP_FLAGS) -DPST_ASSERT_ENABLE=1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
 	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
@@ -85,7 +85,8 @@ memcheck-run: $(TEST_BIN) $(CLI)
 # The library with every check but the information class; --error-exitcode makes
 # any finding fail. Then the MISRA C:2012 addon over src/: its findings are
 # counted per rule and compared with the deviation list docs/misra-deviations.md
-# (a rule not listed there fails the target).
+# (a rule not listed there, or one whose count exceeds its recorded Count,
+# fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
             --inline-suppr --error-exitcode=1 -Iinclude -Isrc -Itables -UPST_USER_CONFIG_FILE \
             -DINT_MAX=2147483647 # cppcheck reads no system header: the #error checks need INT_MAX
@@ -102,20 +103,22 @@ cppcheck:
 	@echo "cppcheck: clean"
 
 # ---- coverage ------------------------------------------------------------------
-# gcc --coverage build of the test suite; lcov reports lines and branches of src/.
+# gcc --coverage build of the test suite; gcov alone (no lcov) reports lines and
+# branches of src/ per module and file (tools/coverage_report.py), and fails
+# on a branch the tests do not take that tests/coverage/uncovered-branches.txt
+# does not list with its reason. After adding tests, or to record a reason:
+#   make coverage COVERAGE_WRITE=--write   (rewrites the list, keeping reasons)
+# genhtml, when installed, is not used: the report is text.
 COV := build/cov-$(REAL)
-LCOV := lcov --quiet --rc lcov_branch_coverage=1
+COV_LIST := tests/coverage/uncovered-branches-$(REAL).txt
+COVERAGE_WRITE ?=
 coverage:
 	rm -rf $(COV)
 	$(MAKE) --no-print-directory B=$(COV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
 	    LDLIBS="-lm --coverage" CLI=$(COV)/pst test > $(COV).log 2>&1 || { tail -n 30 $(COV).log; exit 1; }
 	@tail -n 1 $(COV).log
-	$(LCOV) --capture --directory $(COV)/obj --output-file $(COV)/all.info
-	$(LCOV) --extract $(COV)/all.info "$(CURDIR)/src/*" --output-file $(COV)/src.info
-	$(LCOV) --list $(COV)/src.info
-	@lcov --rc lcov_branch_coverage=1 --summary $(COV)/src.info 2>&1 | grep -E '^ +(lines|functions|branches)'
-	@if command -v genhtml >/dev/null 2>&1; then \
-	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
+	@python3 tools/coverage_report.py $(COV_LIST) $(COV)/obj $(COV)/obj-assert $(COVERAGE_WRITE) > $(COV)/coverage.txt; \
+	    rc=$$?; cat $(COV)/coverage.txt; exit $$rc
 
 # ---- static bounds: no recursion, stack per public function, size ---------------
 # gcc writes NAME.su (own frame) and NAME.ci (call graph with frames) beside
@@ -250,7 +253,7 @@ QB := build/qemu
 # qemu's emulation, so it runs on the host only
 QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
-QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) $(FP_FLAGS) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
+QEMU_CFLAGS := $(filter -m%,$(ARM_FLAGS)) $(FP_FLAGS) -DPST_ASSERT_ENABLE=1 -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
 $(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
 	@mkdir -p $(dir $@)

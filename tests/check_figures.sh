@@ -11,7 +11,12 @@
 #       arm-none-eabi-size -t build/cortex-m4/libpst-float.a, within 1 KiB;
 #   (c) "`pst_fn` N B" in a paragraph or table row that names `make stack`,
 #       against the worst call-path stack make -s stack reports for pst_fn
-#       (the host table if the paragraph or row says "host", else Cortex-M4F).
+#       (the host table if the paragraph or row says "host", else Cortex-M4F);
+#   (d) "N findings in M rules" (MISRA) against the sum and the number of rows
+#       of the Count column of docs/misra-deviations.md, which make cppcheck
+#       holds against cppcheck's findings (it fails when a count exceeds its row);
+#   (e) "lines X % (a/b), branches Y % (c/d)" against the report make coverage
+#       wrote (build/cov-double/coverage.txt; skipped when it is absent).
 # (b) and (c) are skipped without arm-none-eabi-gcc. Run from anywhere:
 #   sh tests/check_figures.sh
 # Ends with "pst tests (figures):" and "N passed, N failed"; exit 0 only if none failed.
@@ -188,6 +193,36 @@ else:
                 else:
                     bad("%s: %s stack %d B (%s), make stack says %s" % (path, fn, q, label, table.get(fn)))
     print("flash: %d figures against %s B; stack: %d figures against make stack" % (n_flash, flash, n_stack))
+
+# (d) MISRA totals against the deviation table
+mrows = re.findall(r"^\|\s*[0-9]+\.[0-9]+\s*\|\s*([0-9]+)\s*\|", open("docs/misra-deviations.md", encoding="utf-8").read(), re.M)
+m_total, m_rules, n_misra = sum(int(c) for c in mrows), len(mrows), 0
+for path in files:
+    for m in re.finditer(r"(\d[\d,]*) findings in (\d+) rules", open(path, encoding="utf-8").read()):
+        n_misra += 1
+        if (int(m.group(1).replace(",", "")), int(m.group(2))) == (m_total, m_rules):
+            ok("")
+        else:
+            bad("%s: %s findings in %s rules, docs/misra-deviations.md records %d in %d" %
+                (path, m.group(1), m.group(2), m_total, m_rules))
+print("misra: %d figures against the deviation table (%d findings in %d rules)" % (n_misra, m_total, m_rules))
+
+# (e) coverage totals against the last make coverage report
+cov = "build/cov-double/coverage.txt"
+CRX = r"lines (\d+\.\d) % \((\d+)/(\d+)\), branches (\d+\.\d) % \((\d+)/(\d+)\)"
+if os.path.exists(cov):
+    got = re.search(CRX, open(cov, encoding="utf-8").read())
+    n_cov = 0
+    for path in files:
+        for m in re.finditer(CRX, open(path, encoding="utf-8").read()):
+            n_cov += 1
+            if got and m.groups() == got.groups():
+                ok("")
+            else:
+                bad("%s: coverage %s, make coverage says %s" % (path, m.group(0), got.group(0) if got else "nothing"))
+    print("coverage: %d figures against %s" % (n_cov, cov))
+else:
+    print("skipped: coverage figures (no %s: run make coverage)" % cov)
 
 print("pst tests (figures):")
 print("%d passed, %d failed" % (passed, failed))

@@ -29,6 +29,21 @@
 #define PST_ALWAYS_INLINE static inline
 #endif
 
+/* An internal invariant (pst_config.h, PST_ASSERT_ENABLE): a condition the
+ * code above it guarantees, never an argument check (those return a status).
+ * Off by default; on in the library `make test` links. */
+#if PST_ASSERT_ENABLE
+#if !defined(PST_ASSERT_FAIL) && (defined(__GNUC__) || defined(__clang__))
+#define PST_ASSERT_FAIL() __builtin_trap()
+#endif
+#define PST_ASSERT(cond)            \
+    do {                            \
+        if (!(cond)) PST_ASSERT_FAIL(); \
+    } while (0)
+#else
+#define PST_ASSERT(cond) ((void)sizeof((cond) ? 1 : 0)) /* not evaluated */
+#endif
+
 /* 1 when the byte ranges [a, a + na) and [b, b + nb) share a byte (NULL or an
  * empty range never does). The addresses are compared as integers: relational
  * operators on pointers into different objects are undefined in C. Used by the

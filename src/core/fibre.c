@@ -51,6 +51,7 @@ int pst_bundle_eval(const pst_fibre *fibres, unsigned n, const pst_rigid *pose,
     pst_bundle_load acc = {{0, 0, 0}, {0, 0, 0}, 0};
     if (fibres == NULL || pose == NULL || load == NULL) return PST_E_NULL;
     if (n == 0 || n > 4096u) return PST_E_ARG;
+    PST_ASSERT(fibres != NULL && n >= 1u && n <= 4096u);
     if (pst_overlaps(load, sizeof *load, fibres, n * sizeof *fibres) || PST_OVERLAP(load, pose) ||
         pst_overlaps(tensions, n * sizeof *tensions, fibres, n * sizeof *fibres) ||
         pst_overlaps(tensions, n * sizeof *tensions, pose, sizeof *pose) ||

@@ -7,6 +7,7 @@
 int pst_cholesky_factor(pst_real *m, int n, int ld)
 {
     int i, j, k;
+    PST_ASSERT(m != NULL && n >= 1 && n <= ld);
     for (j = 0; j < n; j++) {
         pst_real d = m[j * ld + j];
         for (k = 0; k < j; k++) d -= m[j * ld + k] * m[j * ld + k];

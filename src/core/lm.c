@@ -10,6 +10,8 @@ static int lm_step(pst_lm *s)
 {
     int map[PST_LM_MAX_PARAMS], nf = 0, i, j, ld = s->ld;
     pst_real rhs[PST_LM_MAX_PARAMS], sol[PST_LM_MAX_PARAMS];
+    PST_ASSERT(s->np >= 1 && s->np <= PST_LM_MAX_PARAMS && s->np <= ld);
+    PST_ASSERT(s->lambda >= PST_R(0.0)); /* set by lm_propose before any step */
     for (j = 0; j < s->np; j++)
         if (!s->freeze[j]) map[nf++] = j;
     for (i = 0; i < nf; i++) {

@@ -12,6 +12,7 @@ int pst_lu_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x)
         pst_real piv;
         for (i = k + 1; i < n; i++)
             if (PST_M(fabs)(m[i * ld + k]) > PST_M(fabs)(m[p * ld + k])) p = i;
+        PST_ASSERT(p >= k && p < n); /* the pivot row is at or below the diagonal */
         piv = m[p * ld + k];
         if (!(PST_M(fabs)(piv) > PST_R(0.0)) || !pst_is_finite(piv)) return -1;
         if (p != k) {

@@ -65,6 +65,7 @@ int pst_path_wrap(const pst_real a[3], const pst_real b[3], pst_real radius, pst
     if (a == NULL || b == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP_N(out, a, 3) || PST_OVERLAP_N(out, b, 3)) return PST_E_ARG;
     if ((rc = check_ends(a, b, radius, &na, &nb)) != PST_OK) return rc;
+    PST_ASSERT(radius >= PST_R(0.0) && na > radius && nb > radius); /* check_ends */
     for (k = 0; k < 3; k++) {
         f.origin[k] = a[k];
         f.insertion[k] = b[k];

@@ -219,8 +219,10 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
             pst_prestrain_lengths(p->convention, pre, path.length, &f->slack_length,
                                   &f->strain_length);
             f->stiffness = k_fibre * f->strain_length;
+            PST_ASSERT(f->strain_length > PST_R(0.0) && f->stiffness >= PST_R(0.0)); /* checked params */
         }
     }
+    PST_ASSERT(radius > PST_R(0.0));
     cap->wrap_radius = radius;
     cap->side = (int)side;
     cap->ready = PST_CAPSULE_READY;

@@ -127,6 +127,7 @@ int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_
     }
     rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
     if (rc != PST_OK) return rc;
+    PST_ASSERT(n <= PST_CURVE_MAX_POINTS); /* pst_laxity_curve_matrix returned PST_OK */
     for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
         if (status[i] == PST_OK) angles[i] += off;
     return PST_OK;

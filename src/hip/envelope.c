@@ -103,6 +103,7 @@ static int locate(const search_ctx *c, int kind, const pst_real *f, int n, pst_r
 {
     int k, first = -1, rc;
     pst_real root;
+    PST_ASSERT(n >= 2 && iters >= 1 && step > PST_R(0.0));
     for (k = 1; k < n; k++)
         if (first < 0 && f[k] >= PST_R(0.0) && f[k - 1] < PST_R(0.0)) first = k;
     if (f[0] >= PST_R(0.0)) first = -1;
@@ -114,6 +115,7 @@ static int locate(const search_ctx *c, int kind, const pst_real *f, int n, pst_r
                     PST_R(-1.0), PST_R(1.0), iters, &root);
     }
     if (rc != PST_OK) return rc;
+    PST_ASSERT(first < n); /* a bracket index inside the scan */
     if (f[0] >= PST_R(0.0)) {
         *x = x0;
         *status = at_start;

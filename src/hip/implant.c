@@ -28,6 +28,7 @@ static int in(pst_real v, pst_real lo, pst_real hi) { return v >= lo && v <= hi;
 /* radius the neck articulates against at the limiting rim */
 static pst_real limiting_radius(const pst_implant *im)
 {
+    PST_ASSERT(im->head_diameter_mm > PST_R(0.0)); /* pst_implant_check ran */
     return PST_R(0.5) * (im->liner == PST_LINER_DUAL_MOBILITY ? im->outer_diameter_mm
                                                                : im->head_diameter_mm);
 }

@@ -257,6 +257,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY || !dof_valid(dof)) return PST_E_ARG;
     if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
+    PST_ASSERT(n >= 1u && n <= PST_CURVE_MAX_POINTS);
     if (pst_overlaps(angles, n * sizeof *angles, cap, sizeof *cap) ||
         pst_overlaps(angles, n * sizeof *angles, torques, n * sizeof *torques) ||
         pst_overlaps(status, n * sizeof *status, cap, sizeof *cap) ||

@@ -19,6 +19,7 @@ static int check_scores(const pst_real s[PST_SHAPE_MODES])
 static void node_at(const pst_real s[PST_SHAPE_MODES], int site, int node, pst_real out[3])
 {
     int k, j;
+    PST_ASSERT(site >= 0 && site < PST_SHAPE_SITES && node >= 0 && node < PST_SHAPE_NODES);
     for (k = 0; k < 3; k++) {
         pst_real x = pst_shape_mean[site][node][k];
         for (j = 0; j < PST_SHAPE_MODES; j++) x += s[j] * pst_shape_mode[j][site][node][k];

@@ -91,8 +91,10 @@ int pst_calib_advise(const pst_hip_model *l, const pst_real *x, pst_real sigma, 
             m = PST_CALIB_CURVE_POINTS;
             for (k = 0; k < m; k++) rows[k] = PST_METRIC_COUNT + (c - PST_METRIC_COUNT) * m + k;
         }
-        for (k = 0; k < m; k++)
+        for (k = 0; k < m; k++) {
+            PST_ASSERT(rows[k] >= 0 && rows[k] < PST_CALIB_CAND_POINTS);
             if (w->status[rows[k]] != PST_OK) ok = 0;
+        }
         if (!ok) continue;
         gain = log_det_gain(w, rows, m, np, sigma);
         if (gain > best_gain) {

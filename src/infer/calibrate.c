@@ -284,6 +284,8 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     out = &w->staged;
     memset(out, 0, sizeof *out); /* padding too: results compare with memcmp */
     if ((rc = setup(&lay, geometry, start, opt, w)) != PST_OK) return rc;
+    PST_ASSERT(lay.np >= 2 * PST_SECTORS && lay.np <= PST_CALIB_FIT_MAX);
+    PST_ASSERT(n >= 1u && n <= PST_CALIB_MAX_OBS); /* check_request */
     rc = fit(&lay, obs, n, opt->max_iterations > 0 ? opt->max_iterations : PST_CALIB_MAX_ITER, w,
              out, &cost, bad_obs);
     if (rc != PST_OK) return rc;

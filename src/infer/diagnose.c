@@ -156,6 +156,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                     w->train_index[nh] = i;
                     nh++;
                 }
+            PST_ASSERT(nt + nh <= n && n <= PST_CALIB_MAX_OBS); /* held[] is the tail of train[] */
             rc = pst_effects_predict(&w->fit.params, g, &w->fit.effects, opt->side, held, nh,
                                      &w->calib.capsule, w->calib.trial_angle, st);
             if (rc != PST_OK) {

@@ -146,9 +146,11 @@ int pst_gof_roughness(const pst_observation *obs, unsigned n, const pst_real *r,
 {
     int nb[4], a, b;
     pst_real ta, tb, t = obs[i].torque_Nm, wa, wb;
+    PST_ASSERT(i < n && n <= PST_CALIB_MAX_OBS);
     *e = PST_R(0.0);
     *interior = 0;
     neighbours(obs, n, skip, i, nb);
+    PST_ASSERT(nb[0] < (int)n && nb[1] < (int)n && nb[2] < (int)n && nb[3] < (int)n);
     if (nb[0] >= 0 && nb[2] >= 0) {
         a = nb[0];
         b = nb[2];

@@ -28,6 +28,7 @@ void pst_model_init(pst_hip_model *l, int with_twist, const pst_capsule_params *
     l->twist_fixed = p->twist_deg;
     pst_effects_zero(&l->fx);
     l->g0 = g;
+    PST_ASSERT(l->np <= PST_CALIB_PARAMS && (l->twist_slot < 0 || l->twist_slot < l->np));
 }
 
 int pst_model_result_index(const pst_hip_model *l, int j)

@@ -97,6 +97,7 @@ static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_ME
     pst_real in[PST_PREDICT_MAX_TERMS], acc[PST_PREDICT_OUTPUTS];
     const int *metric = t->metric;
     int n = t->n_terms - PST_SHAPE_MODES, i, o, j;
+    PST_ASSERT(n >= 0 && t->n_terms <= PST_PREDICT_MAX_TERMS); /* checked tables or check_model */
     for (i = 0; i < n; i++)
         if (!pst_is_finite(laxity_deg[metric[i]])) return PST_E_NONFINITE;
     for (j = 0; j < PST_SHAPE_MODES; j++)

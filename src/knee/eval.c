@@ -76,6 +76,7 @@ int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     pst_bundle_load lig = {{0, 0, 0}, {0, 0, 0}, 0};
     pst_real f[3], m[3], cf[3], cm[3], mt[3], wa[3], wr[3];
     int c, j;
+    PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0] > PST_R(0.0));
     pst_knee_rotation(phi, q[0], q[1], pose.rotation);
     for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
     if (knee->n_bundles > 0) {

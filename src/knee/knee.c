@@ -43,6 +43,7 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
     f.stiffness = b->stiffness;
     f.group = b->structure;
     if ((rc = pst_fibre_prepare(&f, PST_R(0.0))) != PST_OK) return rc; /* straight path */
+    PST_ASSERT(knee->n_bundles < (unsigned)PST_KNEE_MAX_BUNDLES);
     knee->fibre[knee->n_bundles++] = f;
     return PST_OK;
 }

@@ -202,6 +202,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
         if (knee_newton_step(knee, phi, q, r, &il, dq) != PST_OK) break;
         if (knee_line_search(knee, phi, &il, dq, q, r) != PST_OK) break;
     }
+    PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
     if (ok == 0) ok = knee_balanced(r);
     memset(&st, 0, sizeof st);
     if (pst_knee_residual(knee, phi, q, &il, r, &st) != PST_OK) return PST_E_UNREACHED;
