@@ -11,7 +11,7 @@
 #include "check.h"
 #include "pst.h"
 
-#define ARENA_BYTES (1u << 19)
+#define ARENA_BYTES (1u << 18)
 /* inputs and the overlapping output live here; aligned for any pst type */
 static union {
     double d;
@@ -83,12 +83,12 @@ static void test_capsule(void)
     REJECTS(pst_ellipse_frame(e, n, u, u));           /* u and v the same array */
     /* params and geometry in the arena, the capsule built over them */
     *AT(pst_capsule_params, 0) = nominal_p;
-    *AT(pst_geometry, 4096) = nominal_g;
-    CHECK_RC(pst_capsule_init(SPARE(pst_capsule), AT(pst_capsule_params, 0), AT(pst_geometry, 4096),
+    *AT(pst_geometry, 1024) = nominal_g; /* inside the capsule built at 0 in either precision */
+    CHECK_RC(pst_capsule_init(SPARE(pst_capsule), AT(pst_capsule_params, 0), AT(pst_geometry, 1024),
                               PST_SIDE_RIGHT), PST_OK);
-    REJECTS(pst_capsule_init(AT(pst_capsule, 0), AT(pst_capsule_params, 0), AT(pst_geometry, 4096),
+    REJECTS(pst_capsule_init(AT(pst_capsule, 0), AT(pst_capsule_params, 0), AT(pst_geometry, 1024),
                              PST_SIDE_RIGHT));
-    REJECTS(pst_capsule_init(AT(pst_capsule, 0), &nominal_p, AT(pst_geometry, 4096), PST_SIDE_RIGHT));
+    REJECTS(pst_capsule_init(AT(pst_capsule, 0), &nominal_p, AT(pst_geometry, 1024), PST_SIDE_RIGHT));
     /* pose inputs */
     memset(arena.b, 0, ARENA_BYTES);
     *AT(pst_capsule, 0) = nominal_cap;
