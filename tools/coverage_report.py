@@ -45,21 +45,28 @@ def gcov_json(objdir, src):
 
 
 def classify(text):
-    """a reason by the form of an uncovered branch's line"""
+    """a reason by the form of an uncovered branch's line (a class, not a proof)"""
     t = text.strip()
-    if "PST_E_NUMERIC" in t or ("pst_is_finite" in t and "return" in t):
+    if "PST_ASSERT" in t:
+        return "invariant: the failing side of PST_ASSERT traps by design"
+    if "pst_overlaps" in t or "PST_OVERLAP" in t:
+        return "overlap check: each overlap pair is not tested separately (tests/test_alias.c tests one per function)"
+    if "PST_E_NUMERIC" in t:
         return "defensive: a non-finite internal result; no input found reaches it (fuzzed with raw doubles)"
     if re.search(r"\(rc = [^;]*\) != PST_OK\) return rc;", t) or re.match(r"if \(rc != PST_OK\)", t):
         return "propagates a callee's error; the callee's own error paths are tested, this caller's arguments were checked before"
     if t.startswith("for (") or t.startswith("while ("):
         return "loop bound: the other exit of a loop over fixed-size or already-checked data"
-    if "PST_ASSERT" in t:
-        return "invariant: the failing side of PST_ASSERT traps by design"
-    if "pst_overlaps" in t or "PST_OVERLAP" in t:
-        return "overlap check: each overlap pair is not tested separately (tests/test_alias.c tests one per function)"
+    if "return PST_E_" in t or t.startswith("if (") and ("PST_E_" in t or t.endswith("||") or t.endswith("&&")):
+        return "to be tested: an argument check (or one condition of it) that no bad-input case reaches"
     if "&&" in t or "||" in t or "?" in t:
         return "short-circuit combination: each condition is tested, not every combination of them"
     return "to be tested: no reason recorded yet"
+
+
+def key_text(key):
+    """the source line text of a KEY (file|function|text|k; the text may hold '|')"""
+    return key.split("|", 2)[2].rsplit("|", 1)[0]
 
 
 def main():
@@ -142,10 +149,10 @@ def main():
                       "# make coverage). KEY = file|function|line text|branch number in the line, TAB, reason.\n"
                       "# make coverage fails on an uncovered branch not listed here.\n")
             for key in sorted(uncovered):
-                out.write("%s\t%s\n" % (key, listed.get(key) or classify(key.split("|")[2])))
+                out.write("%s\t%s\n" % (key, listed.get(key) or classify(key_text(key))))
         print("coverage: wrote %d uncovered branches to %s" % (len(uncovered), listfile))
         new = []
-    reasons = collections.Counter((listed.get(k) or classify(k.split("|")[2])).split(":")[0] for k in uncovered)
+    reasons = collections.Counter((listed.get(k) or classify(key_text(k))).split(":")[0] for k in uncovered)
     print("uncovered branches: %d, by reason: %s" % (len(uncovered), ", ".join(
         "%s %d" % (r, c) for r, c in reasons.most_common())))
     if gone:
