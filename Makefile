@@ -21,8 +21,12 @@ else
 $(error REAL must be double or float)
 endif
 CFLAGS ?= $(OPT) -g
-ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Isrc -Itables $(CFLAGS)
-TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Istudy $(CFLAGS)
+# Pinned floating point: no fused multiply-add contraction in any build (host,
+# targets, tools, tests), so an FMA-capable -march gives the same bits
+# (make determinism checks it). Last, so a CFLAGS override cannot drop it.
+FP_FLAGS := -ffp-contract=off
+ALL_CFLAGS := $(WARN) $(REALDEF) -Iinclude -Isrc -Itables $(CFLAGS) $(FP_FLAGS)
+TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iinclude -Istudy $(CFLAGS) $(FP_FLAGS)
 LDLIBS := -lm
 
 B ?= build/$(REAL)
@@ -80,15 +84,29 @@ $(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h) $(wi
 $(CLI): $(CLI_OBJ) $(STUDY_LIB) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
 
-# tests may use the study library (population sampler, stepwise, regress)
-$(B)/tests/%: tests/%.c tests/check.h $(LIB) $(STUDY_LIB)
+# The tests link a second build of the library with the internal invariants
+# on (PST_ASSERT_ENABLE=1, pst_config.h): a violated one traps the test.
+TEST_LIB := $(B)/libpst-$(REAL)-assert.a
+TEST_LIB_OBJ := $(patsubst $(B)/obj/%,$(B)/obj-assert/%,$(LIB_OBJ))
+$(B)/obj-assert/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -Itests -Isrc $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
+$(B)/obj-assert/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
+$(TEST_LIB): $(TEST_LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+# tests may use the study library (population sampler, stepwise, regress)
+$(B)/tests/%: tests/%.c tests/check.h $(TEST_LIB) $(STUDY_LIB)
+	@mkdir -p $(dir $@)
+	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -DPST_ASSERT_ENABLE=1 -Itests -Isrc $< $(STUDY_LIB) $(TEST_LIB) $(LDLIBS) -o $@
 
 # Every test binary prints "N passed, N failed"; the script sums them.
 # tests/config/test_config.sh builds with the same compiler and flags.
 test: $(TEST_BIN) $(CLI)
-	@CC="$(CC)" REAL="$(REAL)" PST_LIB="$(LIB)" PST_CFLAGS="$(CFLAGS)" PST_LDLIBS="$(LDLIBS)" \
+	@CC="$(CC)" REAL="$(REAL)" PST_LIB="$(LIB)" PST_CFLAGS="$(CFLAGS) $(FP_FLAGS)" PST_LDLIBS="$(LDLIBS)" \
 	    sh tests/run_tests.sh "$(REAL)" "$(CLI)" $(TEST_BIN)
 
 HAVE_CALLGRIND := $(shell test -f /usr/include/valgrind/callgrind.h && echo -DPST_HAVE_CALLGRIND)
@@ -118,6 +136,15 @@ bench: $(BENCH_BIN) $(CALIB_BENCH) $(BENCH_ENV_BIN) $(DIAG_BENCH)
 	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(BENCH_ENV_BIN); fi
 	$(DIAG_BENCH) 100
 
+# Instruction counts over the whole allowed parameter box, corners included
+# (benchmarks/bench_box.c; docs/findings.md "Benchmarks"); a few minutes under callgrind.
+#   make bench-box [BOX_ARGS="CORNERS UNIFORM EXPENSIVE"]
+BOX_ARGS ?= 64 64 8
+.PHONY: bench-box
+bench-box: $(B)/bench/bench_box
+	@if command -v valgrind >/dev/null 2>&1; then sh benchmarks/instructions.sh $(B)/bench/bench_box $(BOX_ARGS); \
+	else $(B)/bench/bench_box $(BOX_ARGS); echo "valgrind not installed: no instruction counts"; fi
+
 # Offline geometry search behind the nominal specimen (docs/findings.md "Nominal specimen"):
 #   build/double/tools/tune_nominal offset 20 5     (about 2 minutes; ratio for the other reading)
 tune: $(B)/tools/tune_nominal
@@ -143,7 +170,7 @@ demo: $(CLI)
 # Cortex-M4F: hard float, single precision, the library only.
 ARM_CC ?= arm-none-eabi-gcc
 ARM_FLAGS := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -fno-math-errno \
-             -ffunction-sections -fdata-sections -DPST_REAL_FLOAT
+             -ffunction-sections -fdata-sections -DPST_REAL_FLOAT $(FP_FLAGS)
 M4 := build/cortex-m4
 M4_OBJ := $(patsubst src/%.c,$(M4)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(M4)/obj/tables/%.o,$(TABLE_SRC))
 $(M4)/obj/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)

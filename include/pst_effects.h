@@ -69,9 +69,10 @@ void pst_effects_zero(pst_effects *fx);
 /* PST_OK, PST_E_NULL, PST_E_NONFINITE or PST_E_RANGE. */
 PST_NODISCARD int pst_effects_check(const pst_effects *fx);
 
-/* Value of one effect (0 for PST_EFFECT_NONE or an invalid id); set one
- * (PST_E_ARG for an invalid id or NONE; the value is not range-checked here). */
-pst_real pst_effects_get(const pst_effects *fx, int effect);
+/* Value of one effect into *value; set one (the value is not range-checked
+ * here). Both: PST_E_NULL, PST_E_ARG for an invalid id or PST_EFFECT_NONE
+ * (*value untouched). */
+PST_NODISCARD int pst_effects_get(const pst_effects *fx, int effect, pst_real *value);
 PST_NODISCARD int pst_effects_set(pst_effects *fx, int effect, pst_real value);
 
 /* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness"; NULL
@@ -81,14 +82,17 @@ const char *pst_effect_unit(int effect);
 int pst_effect_from_name(const char *name);
 
 /* The capsule parameters and geometry with the twist and wrap-radius effects
- * applied (the other two act in the laxity solve). Outputs may alias inputs.
+ * applied (the other two act in the laxity solve). In place is supported:
+ * params_out == params and/or geometry_out == geometry; any other overlap of
+ * the outputs with the inputs or each other is PST_E_ARG (nothing written).
  * Errors: NULL, pst_effects_check's, PST_E_RANGE when the resulting twist or
  * wrap diameter leaves the capsule's range. */
 PST_NODISCARD int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geometry,
                                     const pst_effects *fx, pst_capsule_params *params_out,
                                     pst_geometry *geometry_out);
 
-/* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER, 0 ad/ab. */
+/* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER; 0 for ad/ab and
+ * for any other value (a documented sentinel: the offset enters no other dof). */
 pst_real pst_effects_offset_sign(int dof);
 
 /*

@@ -6,12 +6,12 @@
 #   make fuzz-coverage         src/ lines each harness reaches on replay (gcov)
 #   make memcheck              test binaries under valgrind memcheck
 #   make cppcheck              cppcheck (warning/style/portability) + MISRA addon report
-#   make coverage              line + branch coverage of src/ (gcov + lcov)
+#   make coverage              line + branch coverage of src/ per module (gcov), uncovered branches listed
 #   make stack                 worst call-path stack per public function, host and Cortex-M4F
 #   make size                  flash / RAM per module, Cortex-M4F
 #   make cortex-m0plus         soft-float Cortex-M0+ cross-build
 #   make qemu-test             core tests on an emulated Cortex-M4F (qemu mps2-an386)
-#   make determinism           -O0 against -O2 results, and float against double
+#   make determinism           -O0, -O2, FMA -march, gcc, clang: bit-identical; float against double
 #   make faultinject           every allocation / stdio failure point of the CLI commands
 
 .PHONY: fuzz fuzz-build memcheck memcheck-run cppcheck coverage stack size cortex-m0plus qemu-test \
@@ -34,11 +34,11 @@ test: $(FUZZ_REPLAY_BIN)
 # A harness may include fuzz_util.h, another harness (fuzz_diagnose.c) or
 # pst_main.c (fuzz_cli.c, main renamed).
 FUZZ_DEPS := $(wildcard tests/fuzz/*.h tests/fuzz/fuzz_*.c) port/cli/pst_main.c $(wildcard port/cli/*.h)
-$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(FUZZ_DEPS) $(LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
+$(B)/fuzz/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay_main.c $(FUZZ_DEPS) $(TEST_LIB) $(CLI_LIB_OBJ) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (replay)"; $(CC) $(TOOL_CFLAGS) -Iport/cli -D_POSIX_C_SOURCE=200809L \
 	    -DFUZZ_NAME='"$*"' -DFUZZ_CORPUS='"tests/fuzz/corpus/$*"' $< tests/fuzz/replay_main.c \
-	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@
+	    $(CLI_LIB_OBJ) $(STUDY_LIB) $(TEST_LIB) $(LDLIBS) -o $@
 
 FUZZ_SECONDS ?= 60
 # Harnesses that call the library only (fuzz_util.h): linked without the CLI
@@ -57,7 +57,7 @@ FUZZ_BIN := $(patsubst %,$(FZ)/fuzz_%,$(FUZZ_NAMES))
 $(FZ)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DEPS) $(LIB_ALL_SRC) $(CLI_LIB_SRC) $(STUDY_SRC) $(wildcard include/*.h) \
               $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -std=c99 -g $(FUZZ_OPT) $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
+	$(FUZZ_CC) -std=c99 -g $(FUZZ_OPT) $(FP_FLAGS) -DPST_ASSERT_ENABLE=1 $(REALDEF) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itables -Iport/cli -Istudy \
 	    $(FUZZ_SAN) $< $(LIB_ALL_SRC) $(if $(filter $*,$(FUZZ_LIB_ONLY)),,$(CLI_LIB_SRC) $(STUDY_SRC)) -lm -o $@
 fuzz-build: $(FUZZ_BIN)
 # New inputs go to build/fuzz-REAL/corpus-NAME; the committed seeds are read only.
@@ -123,7 +123,8 @@ memcheck-run: $(TEST_BIN) $(CLI)
 # The library with every check but the information class; --error-exitcode makes
 # any finding fail. Then the MISRA C:2012 addon over src/: its findings are
 # counted per rule and compared with the deviation list docs/misra-deviations.md
-# (a rule not listed there fails the target).
+# (a rule not listed there, or one whose count exceeds its recorded Count,
+# fails the target).
 CPPCHECK := cppcheck --quiet --std=c99 --enable=warning,style,performance,portability \
             --inline-suppr --error-exitcode=1 -Iinclude -Isrc -Itables -UPST_USER_CONFIG_FILE \
             -DINT_MAX=2147483647 # cppcheck reads no system header: the #error checks need INT_MAX
@@ -140,20 +141,22 @@ cppcheck:
 	@echo "cppcheck: clean"
 
 # ---- coverage ------------------------------------------------------------------
-# gcc --coverage build of the test suite; lcov reports lines and branches of src/.
+# gcc --coverage build of the test suite; gcov alone (no lcov) reports lines and
+# branches of src/ per module and file (tools/coverage_report.py), and fails
+# on a branch the tests do not take that tests/coverage/uncovered-branches.txt
+# does not list with its reason. After adding tests, or to record a reason:
+#   make coverage COVERAGE_WRITE=--write   (rewrites the list, keeping reasons)
+# genhtml, when installed, is not used: the report is text.
 COV := build/cov-$(REAL)
-LCOV := lcov --quiet --rc lcov_branch_coverage=1
+COV_LIST := tests/coverage/uncovered-branches-$(REAL).txt
+COVERAGE_WRITE ?=
 coverage:
 	rm -rf $(COV)
 	$(MAKE) --no-print-directory B=$(COV) CC=gcc OPT=-O0 CFLAGS="-O0 -g --coverage" \
 	    LDLIBS="-lm --coverage" CLI=$(COV)/pst test > $(COV).log 2>&1 || { tail -n 30 $(COV).log; exit 1; }
 	@tail -n 1 $(COV).log
-	$(LCOV) --capture --directory $(COV)/obj --output-file $(COV)/all.info
-	$(LCOV) --extract $(COV)/all.info "$(CURDIR)/src/*" --output-file $(COV)/src.info
-	$(LCOV) --list $(COV)/src.info
-	@lcov --rc lcov_branch_coverage=1 --summary $(COV)/src.info 2>&1 | grep -E '^ +(lines|functions|branches)'
-	@if command -v genhtml >/dev/null 2>&1; then \
-	    genhtml --quiet --branch-coverage -o $(COV)/html $(COV)/src.info && echo "html: $(COV)/html/index.html"; fi
+	@python3 tools/coverage_report.py $(COV_LIST) $(COV)/obj $(COV)/obj-assert $(COVERAGE_WRITE) > $(COV)/coverage.txt; \
+	    rc=$$?; cat $(COV)/coverage.txt; exit $$rc
 
 # ---- static bounds: no recursion, stack per public function, size ---------------
 # gcc writes NAME.su (own frame) and NAME.ci (call graph with frames) beside
@@ -161,18 +164,21 @@ coverage:
 # -O2; target: the Cortex-M4F float build (-Os), with newlib's libm frames
 # estimated from its disassembly.
 SU_FLAGS := -fstack-usage -fcallgraph-info=su
-# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB. The aim is
-# 2 KiB; pst_diagnose (3520 B: a calibration inside a diagnosis, a console-side
-# call) and pst_calibrate (2544 B) exceed it, each including ~330 B estimated for
-# newlib sinf's large-argument reduction path (docs/findings.md "Firmware trust"). The host
-# build is gated at twice that (double reals, x86-64 frames).
+# Gate on the firmware target (Cortex-M4F, float): 3.5 KiB with at least
+# 512 B of it to spare (make stack fails above 3072 B). The aim is 2 KiB;
+# pst_diagnose (a calibration inside a diagnosis, a console-side call),
+# pst_knee_laxity_eval and pst_calibrate exceed it, each including ~330 B
+# estimated for newlib sinf's large-argument reduction path (docs/findings.md
+# "Firmware trust"). The host build is gated at twice the limit (double reals,
+# x86-64 frames).
 STACK_LIMIT ?= 3584
+STACK_MARGIN ?= 512
 STACK_LIMIT_HOST ?= 7168
 SH := build/stack-host-$(REAL)
 SH_OBJ := $(patsubst src/%.c,$(SH)/%.o,$(LIB_SRC))
 $(SH)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
-	@$(CC) $(WARN) $(REALDEF) -Iinclude -Isrc -Itables -O2 $(SU_FLAGS) -c $< -o $@
+	@$(CC) $(WARN) $(REALDEF) -Iinclude -Isrc -Itables -O2 $(FP_FLAGS) $(SU_FLAGS) -c $< -o $@
 SM4 := build/stack-m4
 SM4_OBJ := $(patsubst src/%.c,$(SM4)/%.o,$(LIB_SRC))
 $(SM4)/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
@@ -188,7 +194,7 @@ callgraph-check: $(SH_OBJ) $(SM4_OBJ)
 
 stack: $(SH_OBJ) $(SM4_OBJ)
 	python3 tools/callgraph.py --limit $(STACK_LIMIT_HOST) --title "host x86-64 $(REAL) -O2" $(SH_OBJ:.o=.ci)
-	python3 tools/callgraph.py --limit $(STACK_LIMIT) --title "Cortex-M4F float -Os" \
+	python3 tools/callgraph.py --limit $(STACK_LIMIT) --margin $(STACK_MARGIN) --title "Cortex-M4F float -Os" \
 	    --objdump arm-none-eabi-objdump --archive $(M4_LIBM) --archive $(M4_LIBC) $(SM4_OBJ:.o=.ci)
 
 # Flash = text + data, RAM = data + bss, per module of the Cortex-M4F library.
@@ -209,7 +215,7 @@ size: $(M4)/libpst-float.a
 
 # ---- soft-float core -------------------------------------------------------------
 # Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
-M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections
+M0_FLAGS := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft -Os -ffunction-sections -fdata-sections $(FP_FLAGS)
 M0 := build/cortex-m0plus
 $(M0)/float/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
@@ -232,25 +238,44 @@ cortex-m0plus: $(M0)/libpst-float.a $(M0)/libpst-double.a
 	arm-none-eabi-size -t $(M0)/libpst-double.a | tail -n 1
 
 # ---- determinism -------------------------------------------------------------------
-# The same program at -O0 and -O2 (gcc, and clang when present) must print the
-# same digits: tolerance 0 in double and in float (bit-identical) -- x86-64 has
-# no FMA contraction at the default -march. Float against double is reported
-# with a bound: 0.05 deg on the laxity angles, 1e-3 relative on the loads.
+# tests/determinism/metrics_dump.c prints metrics, loads, predictions, shape,
+# manoeuvres, envelope map, a calibration and the knee protocol at full
+# precision. Built with gcc and clang (when present), in both precisions, at
+# -O0, at -O2 (the default build) and at -O2 -std=gnu99 with an FMA-capable
+# -march (native when the CPU has FMA; gnu99 is where gcc contracts by
+# default), all with $(FP_FLAGS): every build must print the same digits as
+# gcc's default -O2 build of its precision (tolerance 0: bit-identical). A
+# control build of the FMA variant without $(FP_FLAGS) shows how many values
+# the flag keeps (reported, not gated). Float against double is reported with
+# a bound: 0.05 deg on the laxity angles, 1e-3 relative on the other values.
 DET := build/determinism
 DET_SRC := tests/determinism/metrics_dump.c $(LIB_ALL_SRC)
 DET_CCS := gcc $(shell command -v clang >/dev/null 2>&1 && echo clang)
+DET_MARCH ?= $(shell grep -qw fma /proc/cpuinfo 2>/dev/null && echo -march=native)
+DET_FLAGS_O0 := -std=c99 -O0 $(FP_FLAGS)
+DET_FLAGS_O2 := -std=c99 -O2 $(FP_FLAGS)
+DET_FLAGS_FMA := -std=gnu99 -O2 $(DET_MARCH) $(FP_FLAGS)
+DET_VARIANTS := O2 O0 $(if $(DET_MARCH),FMA)
 determinism:
 	@mkdir -p $(DET)
-	@set -e; for cc in $(DET_CCS); do for r in double float; do for o in O0 O2; do \
-	    case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
-	    $$cc -std=c99 -$$o $$d -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$o; \
-	    ./$(DET)/dump-$$cc-$$r-$$o > $(DET)/$$cc-$$r-$$o.txt; done; \
-	    python3 tools/compare_dump.py --label "$$cc $$r -O0 vs -O2" $(DET)/$$cc-$$r-O0.txt $(DET)/$$cc-$$r-O2.txt; \
-	done; done; \
-	python3 tools/compare_dump.py --label "gcc float vs double (-O2)" --abs-angle 0.05 --rel 1e-3 \
-	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt; \
-	if [ -f $(DET)/clang-double-O2.txt ]; then python3 tools/compare_dump.py --label "gcc vs clang double -O2 (reported)" \
-	    --abs-angle 1e-9 --rel 1e-12 $(DET)/gcc-double-O2.txt $(DET)/clang-double-O2.txt; fi
+	@set -e; [ -n "$(DET_MARCH)" ] || echo "determinism: this CPU has no FMA: the FMA builds are skipped"; \
+	for r in double float; do case $$r in float) d=-DPST_REAL_FLOAT;; *) d=;; esac; \
+	for cc in $(DET_CCS); do for v in $(DET_VARIANTS); do \
+	    case $$v in O0) f="$(DET_FLAGS_O0)";; O2) f="$(DET_FLAGS_O2)";; *) f="$(DET_FLAGS_FMA)";; esac; \
+	    $$cc $$f $$d -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-$$r-$$v; \
+	    ./$(DET)/dump-$$cc-$$r-$$v > $(DET)/$$cc-$$r-$$v.txt; \
+	    [ $$cc-$$v = gcc-O2 ] || python3 tools/compare_dump.py --label "$$r: $$cc $$f against gcc $(DET_FLAGS_O2)" \
+	        $(DET)/gcc-$$r-O2.txt $(DET)/$$cc-$$r-$$v.txt; \
+	done; done; done; \
+	if [ -n "$(DET_MARCH)" ]; then for cc in $(DET_CCS); do \
+	    $$cc $(filter-out $(FP_FLAGS),$(DET_FLAGS_FMA)) -Iinclude -Isrc -Itables $(DET_SRC) -lm -o $(DET)/dump-$$cc-double-contract; \
+	    ./$(DET)/dump-$$cc-double-contract > $(DET)/$$cc-double-contract.txt; \
+	    python3 tools/compare_dump.py --label "control (reported): double, $$cc $(filter-out $(FP_FLAGS),$(DET_FLAGS_FMA)) without $(FP_FLAGS)" \
+	        --abs-angle 1 --rel 1 $(DET)/gcc-double-O2.txt $(DET)/$$cc-double-contract.txt; \
+	done; fi; \
+	python3 tools/compare_dump.py --label "gcc float vs double (-O2, metrics and loads, with a bound)" --abs-angle 0.05 --rel 1e-3 \
+	    --only status,angle_deg,flexion_Nm,adduction_Nm,internal_rotation_Nm,energy_J \
+	    $(DET)/gcc-double-O2.txt $(DET)/gcc-float-O2.txt
 
 # ---- core tests on an emulated Cortex-M4F ------------------------------------------
 # qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
@@ -266,7 +291,7 @@ QB := build/qemu
 # qemu's emulation, so it runs on the host only
 QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
-QEMU_CFLAGS := $(filter -m% -fno-math-errno,$(ARM_FLAGS)) -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
+QEMU_CFLAGS := $(filter -m% -fno-math-errno,$(ARM_FLAGS)) $(FP_FLAGS) -DPST_ASSERT_ENABLE=1 -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
 $(QB)/%.elf: tests/%.c tests/check.h tests/qemu/startup.c tests/qemu/mps2.ld $(LIB_ALL_SRC) $(wildcard include/*.h)
 	@mkdir -p $(dir $@)

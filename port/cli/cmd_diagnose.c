@@ -680,15 +680,15 @@ static int diag_params(const char *cmd_path, const char *ofile, const pst_geomet
     pst_effects fx = r->extended_effects;
     char remark[160] = "";
     if (r->verdict == PST_DIAG_CAUSE) {
-        if (pst_effects_apply(&r->extended_params, g, &fx, &p, &ge) != PST_OK) {
+        pst_real value = PST_R(0.0);
+        if (pst_effects_apply(&r->extended_params, g, &fx, &p, &ge) != PST_OK ||
+            pst_effects_get(&fx, r->cause, &value) != PST_OK) {
             cli_error("%s: diagnose: the extended model's parameters: cannot build them", cmd_path);
             return -1;
         }
-        if (pst_effects_get(&fx, r->cause) != PST_R(0.0) && r->cause != PST_EFFECT_TWIST &&
-            r->cause != PST_EFFECT_WRAP_RADIUS)
+        if (value != PST_R(0.0) && r->cause != PST_EFFECT_TWIST && r->cause != PST_EFFECT_WRAP_RADIUS)
             snprintf(remark, sizeof remark, "the cause %s = %.6g %s is not carried by a params file",
-                     pst_effect_name(r->cause), (double)pst_effects_get(&fx, r->cause),
-                     pst_effect_unit(r->cause));
+                     pst_effect_name(r->cause), (double)value, pst_effect_unit(r->cause));
     } else if (r->verdict == PST_DIAG_UNEXPLAINED) {
         snprintf(remark, sizeof remark, "verdict unexplained: these params are the baseline fit, "
                  "which does not reach the noise");

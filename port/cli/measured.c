@@ -297,12 +297,9 @@ int msr_write_params(const char *cmd, const char *path, const msr_data *m,
                      const pst_capsule_params *params, double wrap_diameter_mm, const char *remark)
 {
     prm_set set;
-    FILE *out = path != NULL ? fopen(path, "w") : stdout;
-    int k, bad;
-    if (out == NULL) {
-        cli_error("%s: %s: cannot write: %s", cmd, path, strerror(errno));
-        return -1;
-    }
+    FILE *out = path != NULL ? cli_output_open(cmd, path) : stdout;
+    int k;
+    if (out == NULL) return -1;
     prm_defaults(&set);
     set.params = *params;
     if (m->has_head) set.geometry.wrap_diameter = (pst_real)m->head_diameter_mm;
@@ -310,10 +307,9 @@ int msr_write_params(const char *cmd, const char *path, const msr_data *m,
     for (k = 0; k < PRM_PCS; k++) set.pc[k] = m->has_pcs ? m->pcs[k] : 0.0;
     prm_write(out, &set);
     if (remark != NULL) fprintf(out, "# %s\n", remark);
-    bad = ferror(out) || fflush(out) != 0;
-    if (path != NULL && fclose(out) != 0) bad = 1;
-    if (bad) {
-        cli_error("%s: %s: write error", cmd, path != NULL ? path : "standard output");
+    if (path != NULL) return cli_output_close(cmd, out, path);
+    if (ferror(out) || fflush(out) != 0) {
+        cli_error("%s: standard output: write error", cmd);
         return -1;
     }
     return 0;

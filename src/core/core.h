@@ -29,6 +29,32 @@
 #define PST_ALWAYS_INLINE static inline
 #endif
 
+/* An internal invariant (pst_config.h, PST_ASSERT_ENABLE): a condition the
+ * code above it guarantees, never an argument check (those return a status).
+ * Off by default; on in the library `make test` links. */
+#if PST_ASSERT_ENABLE
+#if !defined(PST_ASSERT_FAIL) && (defined(__GNUC__) || defined(__clang__))
+#define PST_ASSERT_FAIL() __builtin_trap()
+#endif
+#define PST_ASSERT(cond)            \
+    do {                            \
+        if (!(cond)) PST_ASSERT_FAIL(); \
+    } while (0)
+#else
+#define PST_ASSERT(cond) ((void)sizeof((cond) ? 1 : 0)) /* not evaluated */
+#endif
+
+/* 1 when the byte ranges [a, a + na) and [b, b + nb) share a byte (NULL or an
+ * empty range never does). The addresses are compared as integers: relational
+ * operators on pointers into different objects are undefined in C. Used by the
+ * entry checks of every public function whose outputs must not overlap its
+ * inputs (PST_E_ARG, nothing written). */
+PST_INTERNAL int pst_overlaps(const void *a, size_t na, const void *b, size_t nb);
+/* the same for two objects given by pointer (their pointed-to types' sizes) */
+#define PST_OVERLAP(p, q) pst_overlaps((p), sizeof *(p), (q), sizeof *(q))
+/* ... and for an object against an array of n pst_real */
+#define PST_OVERLAP_N(p, q, n) pst_overlaps((p), sizeof *(p), (q), (size_t)(n) * sizeof(pst_real))
+
 #define PST_PI PST_R(3.14159265358979323846)
 #define PST_DEG (PST_PI / PST_R(180.0))
 

@@ -32,17 +32,17 @@ int pst_effects_check(const pst_effects *fx)
     return PST_OK;
 }
 
-pst_real pst_effects_get(const pst_effects *fx, int effect)
+int pst_effects_get(const pst_effects *fx, int effect, pst_real *value)
 {
-    if (fx == NULL) return PST_R(0.0);
+    if (fx == NULL || value == NULL) return PST_E_NULL;
     switch (effect) {
-    case PST_EFFECT_TWIST: return fx->twist_deg;
-    case PST_EFFECT_NEUTRAL_OFFSET: return fx->neutral_offset_deg;
-    case PST_EFFECT_WRAP_RADIUS: return fx->wrap_radius_mm;
-    case PST_EFFECT_MATRIX_STIFFNESS: return fx->matrix_stiffness_Nm_deg;
-    default: break;
+    case PST_EFFECT_TWIST: *value = fx->twist_deg; break;
+    case PST_EFFECT_NEUTRAL_OFFSET: *value = fx->neutral_offset_deg; break;
+    case PST_EFFECT_WRAP_RADIUS: *value = fx->wrap_radius_mm; break;
+    case PST_EFFECT_MATRIX_STIFFNESS: *value = fx->matrix_stiffness_Nm_deg; break;
+    default: return PST_E_ARG;
     }
-    return PST_R(0.0);
+    return PST_OK;
 }
 
 int pst_effects_set(pst_effects *fx, int effect, pst_real value)
@@ -87,6 +87,11 @@ int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geom
     int rc;
     if (params == NULL || geometry == NULL || params_out == NULL || geometry_out == NULL)
         return PST_E_NULL;
+    /* in place (params_out == params, geometry_out == geometry) is supported; other overlaps not */
+    if ((params_out != params && PST_OVERLAP(params_out, params)) || PST_OVERLAP(params_out, geometry) ||
+        PST_OVERLAP(params_out, fx) || (geometry_out != geometry && PST_OVERLAP(geometry_out, geometry)) ||
+        PST_OVERLAP(geometry_out, params) || PST_OVERLAP(geometry_out, fx) || PST_OVERLAP(geometry_out, params_out))
+        return PST_E_ARG;
     if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
     if (!pst_is_finite(params->twist_deg) || !pst_is_finite(geometry->wrap_diameter))
         return PST_E_NONFINITE;
@@ -122,6 +127,7 @@ int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_
     }
     rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
     if (rc != PST_OK) return rc;
+    PST_ASSERT(n <= PST_CURVE_MAX_POINTS); /* pst_laxity_curve_matrix returned PST_OK */
     for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
         if (status[i] == PST_OK) angles[i] += off;
     return PST_OK;
@@ -131,6 +137,7 @@ int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_
 {
     int d, f, rc;
     if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(m, cap) || PST_OVERLAP(m, fx)) return PST_E_ARG;
     for (d = 0; d < PST_DOF_COUNT; d++) {
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
             int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;

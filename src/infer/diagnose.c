@@ -23,6 +23,14 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     if (params == NULL || geometry == NULL || pts == NULL || scratch == NULL || angles == NULL ||
         status == NULL)
         return PST_E_NULL;
+    if (PST_OVERLAP(scratch, params) || PST_OVERLAP(scratch, geometry) || PST_OVERLAP(scratch, fx) ||
+        (n <= PST_CALIB_MAX_OBS && (pst_overlaps(scratch, sizeof *scratch, pts, n * sizeof *pts) ||
+                                    pst_overlaps(angles, n * sizeof *angles, pts, n * sizeof *pts) ||
+                                    pst_overlaps(status, n * sizeof *status, pts, n * sizeof *pts) ||
+                                    pst_overlaps(angles, n * sizeof *angles, scratch, sizeof *scratch) ||
+                                    pst_overlaps(status, n * sizeof *status, scratch, sizeof *scratch) ||
+                                    pst_overlaps(status, n * sizeof *status, angles, n * sizeof *angles))))
+        return PST_E_ARG;
     if (fx == NULL) {
         pst_effects_zero(&zero);
         fx = &zero;
@@ -130,7 +138,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
             if (!in_fold(&obs[i], i, split, f, fl)) w->train[nt++] = obs[i];
         for (c = -1; c < NC; c++) {
             pst_real *pred = w->pred[c + 1];
-            int st[PST_CALIB_MAX_OBS];
+            int *st = w->calib.status; /* free after the fit, as trial_angle (kept off the stack) */
             unsigned nh = 0;
             pst_observation *held = w->train + nt; /* the tail of train[] as scratch */
             if (!model_ok[c + 1]) continue;
@@ -148,6 +156,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                     w->train_index[nh] = i;
                     nh++;
                 }
+            PST_ASSERT(nt + nh <= n && n <= PST_CALIB_MAX_OBS); /* held[] is the tail of train[] */
             rc = pst_effects_predict(&w->fit.params, g, &w->fit.effects, opt->side, held, nh,
                                      &w->calib.capsule, w->calib.trial_angle, st);
             if (rc != PST_OK) {
@@ -522,6 +531,12 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     int model_ok[NC + 1], rc;
     unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
+    if (n <= PST_CALIB_MAX_OBS && (pst_overlaps(w, sizeof *w, obs, n * sizeof *obs) ||
+                                   pst_overlaps(res, sizeof *res, obs, n * sizeof *obs)))
+        return PST_E_ARG;
+    if (PST_OVERLAP(w, g) || PST_OVERLAP(w, start) || PST_OVERLAP(w, opt) || PST_OVERLAP(w, res) ||
+        PST_OVERLAP(res, g) || PST_OVERLAP(res, start) || PST_OVERLAP(res, opt))
+        return PST_E_ARG;
     if (opt == NULL) {
         memset(&defaults, 0, sizeof defaults);
         opt = &defaults;

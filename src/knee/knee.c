@@ -44,6 +44,7 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
     f.stiffness = b->stiffness;
     f.group = b->structure;
     if ((rc = pst_fibre_prepare(&f, PST_R(0.0))) != PST_OK) return rc; /* straight path */
+    PST_ASSERT(knee->n_bundles < (unsigned)PST_KNEE_MAX_BUNDLES);
     knee->fibre[knee->n_bundles++] = f;
     return PST_OK;
 }
@@ -210,6 +211,7 @@ int pst_knee_pose(int side, const pst_knee_coords *q, pst_rigid *out)
 {
     pst_real s;
     if (q == NULL || out == NULL) return PST_E_NULL;
+    if (PST_OVERLAP(out, q)) return PST_E_ARG;
     if (side != 1 && side != -1) return PST_E_ARG;
     if (!pst_is_finite(q->flexion) || !pst_is_finite(q->vv) || !pst_is_finite(q->ie) ||
         !pst_is_finite(q->ap) || !pst_is_finite(q->si) || !pst_is_finite(q->ml))
@@ -233,6 +235,10 @@ int pst_knee_conformity(const pst_knee_implant *imp, pst_real flexion, pst_real 
     if (imp == NULL || sagittal == NULL || coronal == NULL) return PST_E_NULL;
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
     if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
+    if (pst_overlaps(sagittal, 2 * sizeof *sagittal, imp, sizeof *imp) ||
+        pst_overlaps(coronal, 2 * sizeof *coronal, imp, sizeof *imp) ||
+        pst_overlaps(sagittal, 2 * sizeof *sagittal, coronal, 2 * sizeof *coronal))
+        return PST_E_ARG;
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &imp->compartment[c];
         int k = 0, rc = knee_compartment_ok(m);
