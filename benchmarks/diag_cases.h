@@ -6,7 +6,8 @@
  * truncated at +-1.96 SD) on the nominal geometry with a 32 mm head, one effect
  * or none, chosen uniformly (or forced), of a size drawn uniformly from the
  * design range (twist 15-30 deg and neutral offset 3-8 deg either way, wrap
- * radius +3 to +6 mm, matrix stiffness 0.02-0.06 N*m/deg),
+ * radius +3 to +6 mm, matrix stiffness 0.02-0.06 N*m/deg, torque offset
+ * 0.15-0.4 N*m and pubofemoral engagement 0.08-0.16 either way),
  * rotation noise of SD uniform in 0.2-0.5 deg, internal-external curves at
  * 0/30/60/90 deg flexion with torques 0.5-5 N*m in 0.5 steps, with the
  * ad-abduction curves too when adab (80 or 160 points). Points the specimen
@@ -89,6 +90,8 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
     case PST_EFFECT_NEUTRAL_OFFSET: c->size = sign * (3.0 + 5.0 * rng_lcg_uniform(&r)); break;
     case PST_EFFECT_WRAP_RADIUS: c->size = 3.0 + (dc_wrap_max_mm - 3.0) * rng_lcg_uniform(&r); break;
     case PST_EFFECT_MATRIX_STIFFNESS: c->size = 0.02 + 0.04 * rng_lcg_uniform(&r); break;
+    case PST_EFFECT_TORQUE_OFFSET: c->size = sign * (0.15 + 0.25 * rng_lcg_uniform(&r)); break;
+    case PST_EFFECT_PUBOFEMORAL: c->size = sign * (0.08 + 0.08 * rng_lcg_uniform(&r)); break;
     default: c->size = 0.0; (void)rng_lcg_uniform(&r); break;
     }
     if (c->effect != PST_EFFECT_NONE &&
@@ -112,8 +115,11 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
 }
 
 /*
- * Out-of-family cases: a mechanism that is not among the candidates of
- * pst_diagnose, hidden on the same specimens, grid and noise as dc_make.
+ * Out-of-family cases: a mechanism that was not among the candidates of
+ * pst_diagnose, hidden on the same specimens, grid and noise as dc_make. The
+ * torque offset and the pubofemoral engagement are candidates now
+ * (torque_offset, pubofemoral = 2 a with the sectors' pre-strain - a: the
+ * same family); dc_oof_effect gives the cause each should be named.
  *   torque_offset  the torque sensor reads T while the specimen carries
  *                  T + d, d = +-(0.15-0.4) N*m (kept > 0.05 N*m)
  *   curve_offsets  every (dof, flexion) curve shifted by its own angle,
@@ -130,6 +136,9 @@ enum { DC_OOF_TORQUE_OFFSET, DC_OOF_CURVE_OFFSETS, DC_OOF_PUBOFEMORAL, DC_OOF_GE
        DC_OOF_OUTLIERS, DC_OOF_COUNT };
 static const char *const dc_oof_name[DC_OOF_COUNT] = {"torque_offset", "curve_offsets",
                                                       "pubofemoral", "geometry", "outliers"};
+static const int dc_oof_effect[DC_OOF_COUNT] = {PST_EFFECT_TORQUE_OFFSET, PST_EFFECT_NONE,
+                                                PST_EFFECT_PUBOFEMORAL, PST_EFFECT_NONE,
+                                                PST_EFFECT_NONE};
 
 /* noise-free angles of the mechanism into ang/st (base: the truth without it) */
 static int dc_oof_clean(rng_lcg *r, int mech, const pst_capsule_params *truth, pst_observation *pts,

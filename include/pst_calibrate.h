@@ -82,9 +82,13 @@ extern "C" {
 #define PST_CALIB_WRAP_MIN PST_R(-6.0)
 #define PST_CALIB_WRAP_MAX PST_R(10.0)
 #define PST_CALIB_MATRIX_MAX PST_R(0.3)
+#define PST_CALIB_TORQUE_MAX PST_R(0.45)      /* +-: the protocol's 0.5 N*m still carries load */
+#define PST_CALIB_PUBOFEMORAL_MAX PST_R(0.3)  /* +- */
 #define PST_CALIB_SCALE_OFFSET PST_R(5.0)
 #define PST_CALIB_SCALE_WRAP PST_R(3.0)
 #define PST_CALIB_SCALE_MATRIX PST_R(0.03)
+#define PST_CALIB_SCALE_TORQUE PST_R(0.1)
+#define PST_CALIB_SCALE_PUBOFEMORAL PST_R(0.05)  /* the Table 4.2 pre-strain SD */
 /* Uncertainty constants (see the method above). */
 #define PST_CALIB_NOISE_FLOOR_DEG PST_R(0.05)
 #define PST_CALIB_NULL_SD PST_R(10.0)
@@ -116,7 +120,7 @@ typedef struct pst_observation {
     pst_real angle_deg;     /* rotation from neutral in the dof's direction, [-180, 180] */
 } pst_observation;
 
-/* Zero value = defaults. sizeof = 5 * sizeof(pst_real) + 4 * sizeof(int) (+ padding). */
+/* Zero value = defaults. sizeof = 7 * sizeof(pst_real) + 4 * sizeof(int) (+ padding). */
 typedef struct pst_calibrate_options {
     int fit_twist;          /* 0: twist held at start->twist_deg; 1: fitted (13 params) */
     int side;               /* a pst_side */
@@ -155,7 +159,7 @@ typedef struct pst_calib_next {
 
 /*
  * Result of a calibration.
- * sizeof (x86-64) = 5160 bytes double, 2700 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 5176 bytes double, 2708 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
@@ -189,7 +193,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 63640 bytes double, 32728 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 63656 bytes double, 32736 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;

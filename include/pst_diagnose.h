@@ -5,7 +5,8 @@
  * Procedure (fixed work bound, no heap, caller-owned work):
  *  1. Baseline: pst_calibrate of the 12 sector parameters from *start.
  *  2. Each candidate extension, PST_DIAG_CANDIDATES of them (twist,
- *     neutral_offset, wrap_radius, matrix_stiffness): the same fit with that
+ *     neutral_offset, wrap_radius, matrix_stiffness, torque_offset,
+ *     pubofemoral; candidate c is pst_effect c + 1): the same fit with that
  *     one parameter added (pst_calibrate_options.fit_effect), from *start and
  *     the effect at 0. The twist, when its fit misses by more than
  *     PST_DIAG_RESTART_FACTOR x the noise (step 6's, from the baseline), is
@@ -16,7 +17,9 @@
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
  *     protocol 0/30/60/90), fit every model (baseline and candidates, from
  *     *start) to the other flexions and predict the held-out one; the held-out
- *     RMSE pools those points. (Extrapolating to 0 or 90 deg is not asked: a
+ *     RMSE pools those points. Only the baseline and the candidates whose BIC
+ *     is below the baseline's by more than PST_DIAG_BIC_MARGIN (those that can
+ *     become the cause in 5) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
  *     12-parameter capsule fitted without its end flexion is not determined
  *     there, whatever the model.) Without an interior flexion: two folds,
  *     observations of even and odd index. A held-out point the trained model
@@ -42,7 +45,7 @@
  *     baseline passes); else unexplained, with the baseline residual per dof
  *     x flexion (mean, its z against the noise, the sense: too stiff or too
  *     lax) and the candidate of least chi2 (the closest).
- * Work: (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
+ * Work: at most (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
  * PST_DIAG_MAX_FOLDS, plus one when outliers are flagged; each calibration is
  * bounded by pst_calibrate.h; the outlier search O(n^3 / 10), the rest O(n^2).
  */
@@ -56,10 +59,10 @@
 extern "C" {
 #endif
 
-/* Fixed by the model (not options): the four extensions of pst_effects.h and
+/* Fixed by the model (not options): the six extensions of pst_effects.h and
  * the decision thresholds. PST_DIAG_MAX_FOLDS (distinct flexions held out one
  * at a time, default 8) is a build option, pst_config.h. */
-#define PST_DIAG_CANDIDATES 4
+#define PST_DIAG_CANDIDATES 6
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 #define PST_DIAG_ALPHA PST_R(0.01)        /* level of the goodness-of-fit test */
@@ -84,7 +87,8 @@ typedef struct pst_diag_candidate {
     int status;                /* PST_OK, or the calibration's error (then the rest is 0) */
     pst_real criterion;        /* BIC of the fit on all the data */
     pst_real rmse_deg;         /* fit on all the data */
-    pst_real heldout_rmse_deg; /* pooled over the folds; +inf-free: 0 when status != OK */
+    pst_real heldout_rmse_deg; /* pooled over the folds; 0 when status != OK or not predicted
+                                  (its BIC not past the margin, step 4) */
     pst_real value;            /* effect estimate (twist: fitted minus start twist), effect units */
     pst_real std_error;
     pst_real reserved;
@@ -98,7 +102,7 @@ typedef struct pst_diagnose_options {
                                   calibrations' standard errors */
 } pst_diagnose_options;
 
-/* sizeof (x86-64) = 8552 bytes double, 5192 bytes float (tests/test_diagnose.c checks it). */
+/* sizeof (x86-64) = 8712 bytes double, 5280 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_result {
     int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
     int n_obs;
@@ -149,7 +153,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 95920 bytes double, 50224 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 98672 bytes double, 51608 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;

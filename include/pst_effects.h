@@ -23,6 +23,27 @@
  *                             rotational stiffness about neutral: the laxity
  *                             solve balances torque = capsule + value * angle
  *                             (angle in the dof's direction), every dof.
+ *   torque_offset    N*m      the specimen carries the recorded torque plus
+ *                             value in the loading direction of every dof (a
+ *                             tare taken under load, friction of the rig or a
+ *                             magnitude bias of the torque reading; one value
+ *                             shared by the four dofs): the laxity solve
+ *                             balances torque + value. A point where
+ *                             torque + value <= 0 carries no load in its
+ *                             direction: status PST_E_PRELOADED, angle 0.
+ *                             A signed bias of one sensor channel (IR reads
+ *                             +b, ER -b) is not this effect: it moves IR and
+ *                             ER apart like neutral_offset and is not
+ *                             separable from it on I-E curves.
+ *   pubofemoral      1        flexion-dependent engagement of the
+ *                             pubofemoral sectors (3 and 4): their pre-strain
+ *                             at flexion f is the params' + value * (1 - f / 90)
+ *                             (value > 0: taut in extension, unchanged at
+ *                             90 deg; linear in f, so that with the sectors'
+ *                             own pre-strains free the anchor flexion is a
+ *                             convention). Acts in the capsule itself: the
+ *                             capsule of a flexion is built from
+ *                             pst_effects_params_at's params.
  *
  * Ranges (checked, never clamped): PST_EFFECT_*_MIN/MAX below.
  * No heap, no recursion, fixed work (the laxity solve of pst_laxity.h).
@@ -41,9 +62,11 @@ typedef enum pst_effect {
     PST_EFFECT_TWIST = 1,
     PST_EFFECT_NEUTRAL_OFFSET = 2,
     PST_EFFECT_WRAP_RADIUS = 3,
-    PST_EFFECT_MATRIX_STIFFNESS = 4
+    PST_EFFECT_MATRIX_STIFFNESS = 4,
+    PST_EFFECT_TORQUE_OFFSET = 5,
+    PST_EFFECT_PUBOFEMORAL = 6
 } pst_effect;
-#define PST_EFFECT_COUNT 5   /* including PST_EFFECT_NONE; fixed by the model, not an option */
+#define PST_EFFECT_COUNT 7   /* including PST_EFFECT_NONE; fixed by the model, not an option */
 
 #define PST_EFFECT_TWIST_MIN PST_R(-90.0)
 #define PST_EFFECT_TWIST_MAX PST_R(90.0)
@@ -53,14 +76,25 @@ typedef enum pst_effect {
 #define PST_EFFECT_WRAP_MAX PST_R(12.0)
 #define PST_EFFECT_MATRIX_MIN PST_R(0.0)
 #define PST_EFFECT_MATRIX_MAX PST_R(0.5)
+#define PST_EFFECT_TORQUE_MIN PST_R(-2.0)
+#define PST_EFFECT_TORQUE_MAX PST_R(2.0)
+#define PST_EFFECT_PUBOFEMORAL_MIN PST_R(-0.5)
+#define PST_EFFECT_PUBOFEMORAL_MAX PST_R(0.5)
+/* The pubofemoral sectors (0-based indices of sectors 3 and 4) and the
+ * flexion at which their engagement change is 0. */
+#define PST_EFFECT_PUBOFEMORAL_SECTOR_A 2
+#define PST_EFFECT_PUBOFEMORAL_SECTOR_B 3
+#define PST_EFFECT_PUBOFEMORAL_ZERO_DEG PST_R(90.0)
 
 /* The effect values; all 0 (the zero value) = the base model.
- * sizeof = 4 * sizeof(pst_real). */
+ * sizeof = 6 * sizeof(pst_real). */
 typedef struct pst_effects {
     pst_real twist_deg;              /* added to params.twist_deg */
     pst_real neutral_offset_deg;     /* IE neutral mis-registration, sign above */
     pst_real wrap_radius_mm;         /* added to the wrapped sphere's radius */
     pst_real matrix_stiffness_Nm_deg;/* isotropic rotational stiffness, >= 0 */
+    pst_real torque_offset_Nm;       /* added to the applied torque, every dof */
+    pst_real pubofemoral;            /* sectors 3-4 pre-strain change at 0 deg flexion */
 } pst_effects;
 
 /* All zero. */
@@ -74,36 +108,49 @@ PST_NODISCARD int pst_effects_check(const pst_effects *fx);
 pst_real pst_effects_get(const pst_effects *fx, int effect);
 PST_NODISCARD int pst_effects_set(pst_effects *fx, int effect, pst_real value);
 
-/* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness"; NULL
+/* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness",
+ * "torque_offset", "pubofemoral"; NULL
  * for an invalid id. pst_effect_from_name returns the id or -1. */
 const char *pst_effect_name(int effect);
 const char *pst_effect_unit(int effect);
 int pst_effect_from_name(const char *name);
 
 /* The capsule parameters and geometry with the twist and wrap-radius effects
- * applied (the other two act in the laxity solve). Outputs may alias inputs.
+ * applied (the pubofemoral engagement depends on the flexion:
+ * pst_effects_params_at; the others act in the laxity solve). Outputs may alias inputs.
  * Errors: NULL, pst_effects_check's, PST_E_RANGE when the resulting twist or
  * wrap diameter leaves the capsule's range. */
 PST_NODISCARD int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geometry,
                                     const pst_effects *fx, pst_capsule_params *params_out,
                                     pst_geometry *geometry_out);
 
+/* The params at a flexion with the pubofemoral engagement of *fx (fx NULL or
+ * its engagement 0: a copy). out may alias params. Errors: PST_E_NULL,
+ * pst_effects_check's, PST_E_NONFINITE (flexion), PST_E_RANGE when a
+ * resulting pre-strain leaves [PST_PRESTRAIN_MIN, PST_PRESTRAIN_MAX]. */
+PST_NODISCARD int pst_effects_params_at(const pst_capsule_params *params, const pst_effects *fx,
+                                        pst_real flexion_deg, pst_capsule_params *out);
+
 /* Sign of the neutral offset in a dof's measured angle: +1 IR, -1 ER, 0 ad/ab. */
 pst_real pst_effects_offset_sign(int dof);
 
 /*
- * pst_laxity_curve with the neutral-offset and matrix-stiffness effects of *fx
- * (the capsule already built with pst_effects_apply's params and geometry):
- * the rotation theta balancing torque = capsule(theta) + k_m theta, reported
- * as theta + offset_sign(dof) * neutral_offset. Same work, statuses and
- * errors as pst_laxity_curve; fx NULL = the base model.
+ * pst_laxity_curve with the neutral-offset, matrix-stiffness and torque-offset
+ * effects of *fx (the capsule already built with pst_effects_apply's geometry
+ * and, at this flexion, pst_effects_params_at's params): the rotation theta
+ * balancing torque + torque_offset = capsule(theta) + k_m theta, reported as
+ * theta + offset_sign(dof) * neutral_offset. Same work, statuses and errors as
+ * pst_laxity_curve (plus PST_E_PRELOADED where torque + torque_offset <= 0);
+ * fx NULL = the base model.
  */
 PST_NODISCARD int pst_effects_laxity_curve(const pst_capsule *capsule, const pst_effects *fx,
                                            pst_dof dof, pst_real flexion_deg,
                                            const pst_real *torques_Nm, unsigned n,
                                            pst_real *angles_deg, int *status);
 
-/* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval). */
+/* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval).
+ * PST_E_ARG when fx carries a pubofemoral engagement (one capsule cannot hold
+ * it at every flexion: build one per flexion with pst_effects_params_at). */
 PST_NODISCARD int pst_effects_metrics_eval(const pst_capsule *capsule, const pst_effects *fx,
                                            pst_laxity_metrics *metrics);
 

@@ -84,6 +84,51 @@ static void test_effects_forward(void)
     CHECK_RC(pst_effects_set(&fx, PST_EFFECT_NONE, PST_R(1.0)), PST_E_ARG);
 }
 
+/* The torque offset is the base curve at the shifted torque; a point it
+ * leaves without load is preloaded. The pubofemoral engagement is the base
+ * model with the sectors' 3-4 pre-strain changed at that flexion. */
+static void test_new_effects_forward(void)
+{
+    pst_capsule_params p, q;
+    pst_geometry g;
+    pst_effects fx;
+    pst_laxity_metrics m;
+    pst_real tq[3] = {PST_R(0.5), PST_R(2.0), PST_R(5.0)}, ts[3], a0[3], a1[3];
+    int s0[3], s1[3], d, k;
+    pst_capsule_params_nominal(&p);
+    dc_geometry(&g);
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    pst_effects_zero(&fx);
+    fx.torque_offset_Nm = PST_R(0.4);
+    for (k = 0; k < 3; k++) ts[k] = tq[k] + fx.torque_offset_Nm;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        CHECK_RC(pst_effects_laxity_curve(&cap, &fx, (pst_dof)d, PST_R(30.0), tq, 3, a1, s1), PST_OK);
+        CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, PST_R(30.0), ts, 3, a0, s0), PST_OK);
+        for (k = 0; k < 3; k++) CHECK(s0[k] == s1[k] && a0[k] == a1[k]);
+    }
+    fx.torque_offset_Nm = PST_R(-1.0); /* 0.5 N*m carries no load: preloaded, angle 0 */
+    CHECK_RC(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, PST_R(0.0), tq, 3, a1, s1), PST_OK);
+    CHECK(s1[0] == PST_E_PRELOADED && a1[0] == PST_R(0.0) && s1[1] == PST_OK && a1[1] > PST_R(0.0));
+    fx.torque_offset_Nm = PST_R(3.0);
+    CHECK_RC(pst_effects_check(&fx), PST_E_RANGE);
+    pst_effects_zero(&fx);
+    fx.pubofemoral = PST_R(0.1);
+    CHECK_RC(pst_effects_params_at(&p, &fx, PST_R(30.0), &q), PST_OK);
+    CHECK_NEAR(q.prestrain[2] - p.prestrain[2], 0.1 * (1.0 - 30.0 / 90.0), 1e-6);
+    CHECK_NEAR(q.prestrain[3] - p.prestrain[3], 0.1 * (1.0 - 30.0 / 90.0), 1e-6);
+    CHECK(q.prestrain[0] == p.prestrain[0] && q.prestrain[4] == p.prestrain[4]);
+    CHECK_RC(pst_effects_params_at(&p, &fx, PST_R(90.0), &q), PST_OK);
+    CHECK(q.prestrain[2] == p.prestrain[2]);
+    CHECK_RC(pst_effects_metrics_eval(&cap, &fx, &m), PST_E_ARG); /* one capsule per flexion */
+    p.prestrain[2] = PST_R(1.55); /* + 0.1 at 0 deg leaves the pre-strain range */
+    CHECK_RC(pst_effects_params_at(&p, &fx, PST_R(0.0), &q), PST_E_RANGE);
+    CHECK_RC(pst_effects_params_at(&p, &fx, PST_R(0.0), NULL), PST_E_NULL);
+    fx.pubofemoral = PST_R(0.6);
+    CHECK_RC(pst_effects_params_at(&p, &fx, PST_R(0.0), &q), PST_E_RANGE);
+    CHECK(strcmp(pst_effect_name(PST_EFFECT_TORQUE_OFFSET), "torque_offset") == 0 &&
+          pst_effect_from_name("pubofemoral") == PST_EFFECT_PUBOFEMORAL);
+}
+
 /* Noise-free data with one effect, fit from the true capsule with the effect at 0:
  * the effect is recovered and the fit is exact. */
 static void test_effect_fit(void)
@@ -92,7 +137,9 @@ static void test_effect_fit(void)
         {PST_EFFECT_NEUTRAL_OFFSET, -6.0, 32.0, 0.01},
         {PST_EFFECT_MATRIX_STIFFNESS, 0.045, 32.0, 1e-4},
         {PST_EFFECT_WRAP_RADIUS, 3.5, 38.0, 0.05}, /* where the larger sphere is touched */
-        {PST_EFFECT_TWIST, 18.0, 32.0, 0.05}};
+        {PST_EFFECT_TWIST, 18.0, 32.0, 0.05},
+        {PST_EFFECT_TORQUE_OFFSET, 0.3, 32.0, 1e-3},
+        {PST_EFFECT_PUBOFEMORAL, -0.12, 32.0, 1e-3}};
     unsigned k;
     for (k = 0; k < sizeof c / sizeof c[0]; k++) {
         pst_geometry g;
@@ -146,7 +193,8 @@ static void test_hidden(void)
             uint64_t seed = 910000u + 100u * (uint64_t)e + (uint64_t)k;
             clock_t t0;
             double ms;
-            CHECK(dc_make(seed, e, k % 2, &cs) == 0);
+            /* the pubofemoral sectors carry ad-abduction, hardly I-E: measured with ad-ab */
+            CHECK(dc_make(seed, e, e == PST_EFFECT_PUBOFEMORAL ? 1 : k % 2, &cs) == 0);
             t0 = clock();
             CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
             ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
@@ -170,8 +218,15 @@ static void test_hidden(void)
                 printf("  hidden %s %.4g (seed %lu): named %s\n", pst_effect_name(e), cs.size,
                        (unsigned long)seed, pst_effect_name(dres.cause));
             if (e == PST_EFFECT_NONE) continue;
-            /* held-out error at least 40 % lower, the estimate within 10 % (or 4 SE) */
-            CHECK(dres.heldout_extended_rmse_deg < 0.6 * dres.heldout_baseline_rmse_deg);
+            if (dres.heldout_extended_rmse_deg >= 0.75 * dres.heldout_baseline_rmse_deg)
+                printf("  hidden %s %.4g (seed %lu): held out %.3f -> %.3f deg\n",
+                       pst_effect_name(e), cs.size, (unsigned long)seed,
+                       (double)dres.heldout_baseline_rmse_deg,
+                       (double)dres.heldout_extended_rmse_deg);
+            /* held-out error at least 40 % lower (the torque offset 25 %: the sectors'
+             * pre-strains absorb part of it), the estimate within 10 % (or 4 SE) */
+            CHECK(dres.heldout_extended_rmse_deg <
+                  (e == PST_EFFECT_TORQUE_OFFSET ? 0.75 : 0.6) * dres.heldout_baseline_rmse_deg);
             CHECK(fabs((double)dres.effect_value - cs.size) <
                   fmax(0.1 * fabs(cs.size), 4.0 * (double)dres.effect_std_error));
             CHECK(dres.extended_rmse_deg < 2.0 * cs.noise);
@@ -179,6 +234,13 @@ static void test_hidden(void)
     }
     printf("  hidden effects: %d / %d named; worst CPU per diagnose %.0f ms\n", named, total,
            worst_ms);
+    /* I-E curves only: the pubofemoral sectors hardly act in I-E; a hidden engagement must
+     * not be blamed on another cause */
+    for (k = 0; k < 2; k++) {
+        CHECK(dc_make(910610u + (uint64_t)k, PST_EFFECT_PUBOFEMORAL, 0, &cs) == 0);
+        CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+        CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_PUBOFEMORAL);
+    }
     /* the 1 s target is a benchmark figure (bench_diagnose), printed here only */
     /* determinism and errors */
     CHECK(dc_make(910001u, PST_EFFECT_TWIST, 0, &cs) == 0);
@@ -229,12 +291,12 @@ static void test_open_world(void)
             memset(&opt, 0, sizeof opt);
             if (k == 1) opt.noise_deg = (pst_real)cs.noise; /* stated in the file */
             CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_OK);
-            /* a torque-sensor offset can pass for a matrix stiffness (docs/findings.md:
-             * the confusion the benchmark measures); any other name is wrong */
-            if (m != DC_OOF_TORQUE_OFFSET)
+            /* the torque offset and the pubofemoral engagement are candidates now: their
+             * own name or none (a small one within the noise); any other name is wrong */
+            if (dc_oof_effect[m] == PST_EFFECT_NONE)
                 CHECK(dres.verdict != PST_DIAG_CAUSE && dres.cause == PST_EFFECT_NONE);
             else
-                CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_MATRIX_STIFFNESS);
+                CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == dc_oof_effect[m]);
             if (dres.verdict == PST_DIAG_CAUSE)
                 printf("  %s (seed %lu): named %s\n", dc_oof_name[m], (unsigned long)seed,
                        pst_effect_name(dres.cause));
@@ -259,7 +321,7 @@ static void test_open_world(void)
             CHECK(dres.candidate_p[dres.closest - 1] < PST_DIAG_ALPHA);
             CHECK(dres.worst_cell >= 0 && dres.worst_cell < dres.n_cells);
             if (dres.worst_cell < 0) continue;
-            if (m == DC_OOF_PUBOFEMORAL) {
+            if (m == DC_OOF_PUBOFEMORAL) { /* its signature, when not named */
                 CHECK(dres.cell_dof[dres.worst_cell] == PST_DOF_AB);
                 CHECK(dres.cell_flexion_deg[dres.worst_cell] == PST_R(0.0) ||
                       dres.cell_flexion_deg[dres.worst_cell] == PST_R(90.0));
@@ -273,6 +335,7 @@ static void test_open_world(void)
 int main(void)
 {
     test_effects_forward();
+    test_new_effects_forward();
     test_effect_fit();
     test_gof_stats();
     test_open_world();
@@ -281,10 +344,10 @@ int main(void)
            "sizeof(pst_effects) = %u\n",
            (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),
            (unsigned)sizeof(pst_effects));
-    CHECK(sizeof(pst_effects) == 4 * sizeof(pst_real));
+    CHECK(sizeof(pst_effects) == 6 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 95920u : 50224u));
-        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8552u : 5192u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 98672u : 51608u));
+        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8712u : 5280u));
     }
     return check_report("test_diagnose");
 }

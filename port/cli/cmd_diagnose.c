@@ -119,6 +119,8 @@ static const char *cause_text(int e)
     case PST_EFFECT_NEUTRAL_OFFSET: return "the neutral internal-external rotation is mis-registered";
     case PST_EFFECT_WRAP_RADIUS: return "the capsule wraps a larger sphere than the head";
     case PST_EFFECT_MATRIX_STIFFNESS: return "an isotropic matrix stiffness the fibre-only model lacks";
+    case PST_EFFECT_TORQUE_OFFSET: return "the specimen carries a different torque than recorded";
+    case PST_EFFECT_PUBOFEMORAL: return "the pubofemoral sectors engage differently with flexion";
     default: return "no extension earns its parameter";
     }
 }

@@ -3,9 +3,11 @@
 
 #include "hip/hip.h"
 
-static const char *const effect_names[PST_EFFECT_COUNT] = {"none", "twist", "neutral_offset",
-                                                           "wrap_radius", "matrix_stiffness"};
-static const char *const effect_units[PST_EFFECT_COUNT] = {"", "deg", "deg", "mm", "N*m/deg"};
+static const char *const effect_names[PST_EFFECT_COUNT] = {
+    "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset",
+    "pubofemoral"};
+static const char *const effect_units[PST_EFFECT_COUNT] = {"",        "deg", "deg", "mm",
+                                                           "N*m/deg", "N*m", "1"};
 
 void pst_effects_zero(pst_effects *fx)
 {
@@ -14,20 +16,25 @@ void pst_effects_zero(pst_effects *fx)
     fx->neutral_offset_deg = PST_R(0.0);
     fx->wrap_radius_mm = PST_R(0.0);
     fx->matrix_stiffness_Nm_deg = PST_R(0.0);
+    fx->torque_offset_Nm = PST_R(0.0);
+    fx->pubofemoral = PST_R(0.0);
 }
 
 int pst_effects_check(const pst_effects *fx)
 {
     if (fx == NULL) return PST_E_NULL;
     if (!pst_is_finite(fx->twist_deg) || !pst_is_finite(fx->neutral_offset_deg) ||
-        !pst_is_finite(fx->wrap_radius_mm) || !pst_is_finite(fx->matrix_stiffness_Nm_deg))
+        !pst_is_finite(fx->wrap_radius_mm) || !pst_is_finite(fx->matrix_stiffness_Nm_deg) ||
+        !pst_is_finite(fx->torque_offset_Nm) || !pst_is_finite(fx->pubofemoral))
         return PST_E_NONFINITE;
     if (fx->twist_deg < PST_EFFECT_TWIST_MIN || fx->twist_deg > PST_EFFECT_TWIST_MAX ||
         fx->neutral_offset_deg < PST_EFFECT_OFFSET_MIN ||
         fx->neutral_offset_deg > PST_EFFECT_OFFSET_MAX || fx->wrap_radius_mm < PST_EFFECT_WRAP_MIN ||
         fx->wrap_radius_mm > PST_EFFECT_WRAP_MAX ||
         fx->matrix_stiffness_Nm_deg < PST_EFFECT_MATRIX_MIN ||
-        fx->matrix_stiffness_Nm_deg > PST_EFFECT_MATRIX_MAX)
+        fx->matrix_stiffness_Nm_deg > PST_EFFECT_MATRIX_MAX ||
+        fx->torque_offset_Nm < PST_EFFECT_TORQUE_MIN || fx->torque_offset_Nm > PST_EFFECT_TORQUE_MAX ||
+        fx->pubofemoral < PST_EFFECT_PUBOFEMORAL_MIN || fx->pubofemoral > PST_EFFECT_PUBOFEMORAL_MAX)
         return PST_E_RANGE;
     return PST_OK;
 }
@@ -40,6 +47,8 @@ pst_real pst_effects_get(const pst_effects *fx, int effect)
     case PST_EFFECT_NEUTRAL_OFFSET: return fx->neutral_offset_deg;
     case PST_EFFECT_WRAP_RADIUS: return fx->wrap_radius_mm;
     case PST_EFFECT_MATRIX_STIFFNESS: return fx->matrix_stiffness_Nm_deg;
+    case PST_EFFECT_TORQUE_OFFSET: return fx->torque_offset_Nm;
+    case PST_EFFECT_PUBOFEMORAL: return fx->pubofemoral;
     default: break;
     }
     return PST_R(0.0);
@@ -53,6 +62,8 @@ int pst_effects_set(pst_effects *fx, int effect, pst_real value)
     case PST_EFFECT_NEUTRAL_OFFSET: fx->neutral_offset_deg = value; break;
     case PST_EFFECT_WRAP_RADIUS: fx->wrap_radius_mm = value; break;
     case PST_EFFECT_MATRIX_STIFFNESS: fx->matrix_stiffness_Nm_deg = value; break;
+    case PST_EFFECT_TORQUE_OFFSET: fx->torque_offset_Nm = value; break;
+    case PST_EFFECT_PUBOFEMORAL: fx->pubofemoral = value; break;
     default: return PST_E_ARG;
     }
     return PST_OK;
@@ -101,6 +112,27 @@ int pst_effects_apply(const pst_capsule_params *params, const pst_geometry *geom
     return PST_OK;
 }
 
+int pst_effects_params_at(const pst_capsule_params *params, const pst_effects *fx,
+                          pst_real flexion_deg, pst_capsule_params *out)
+{
+    static const int sector[2] = {PST_EFFECT_PUBOFEMORAL_SECTOR_A, PST_EFFECT_PUBOFEMORAL_SECTOR_B};
+    pst_real dp;
+    int k, rc;
+    if (params == NULL || out == NULL) return PST_E_NULL;
+    if (fx != NULL && (rc = pst_effects_check(fx)) != PST_OK) return rc;
+    if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
+    if (out != params) *out = *params;
+    if (fx == NULL || fx->pubofemoral == PST_R(0.0)) return PST_OK;
+    dp = fx->pubofemoral * (PST_R(1.0) - flexion_deg / PST_EFFECT_PUBOFEMORAL_ZERO_DEG);
+    for (k = 0; k < 2; k++) {
+        pst_real pre = params->prestrain[sector[k]] + dp;
+        if (!pst_is_finite(pre)) return PST_E_NONFINITE;
+        if (pre < PST_PRESTRAIN_MIN || pre > PST_PRESTRAIN_MAX) return PST_E_RANGE;
+        out->prestrain[sector[k]] = pre;
+    }
+    return PST_OK;
+}
+
 pst_real pst_effects_offset_sign(int dof)
 {
     if (dof == PST_DOF_IR) return PST_R(1.0);
@@ -108,19 +140,62 @@ pst_real pst_effects_offset_sign(int dof)
     return PST_R(0.0);
 }
 
+/* Points per solve of a torque-offset curve (the shifted torques on the stack). */
+#define OFFSET_CHUNK 16u
+
+/* The curve with the applied torques shifted by dt: chunks of OFFSET_CHUNK
+ * shifted torques, a point carrying no load (torque + dt <= 0) preloaded. */
+static int shifted_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                         pst_real dt, const pst_real *torques, unsigned n, pst_real *angles,
+                         int *status)
+{
+    unsigned i0, i;
+    int rc;
+    if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
+    if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
+    for (i0 = 0; i0 < n; i0 += OFFSET_CHUNK) { /* bound: n / OFFSET_CHUNK + 1 */
+        pst_real tq[OFFSET_CHUNK], an[OFFSET_CHUNK];
+        int st[OFFSET_CHUNK];
+        unsigned idx[OFFSET_CHUNK], m = 0, k;
+        for (i = i0; i < n && i < i0 + OFFSET_CHUNK; i++) {
+            pst_real t = torques[i] + dt;
+            if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
+            if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
+            angles[i] = PST_R(0.0);
+            status[i] = PST_E_PRELOADED;
+            if (!(t > PST_R(0.0))) continue;
+            if (t > PST_TORQUE_MAX_NM) return PST_E_RANGE;
+            tq[m] = t;
+            idx[m++] = i;
+        }
+        if (m == 0) continue;
+        rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, tq, m, an, st);
+        if (rc != PST_OK) return rc;
+        for (k = 0; k < m; k++) {
+            angles[idx[k]] = an[k];
+            status[idx[k]] = st[k];
+        }
+    }
+    return PST_OK;
+}
+
 int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
                              pst_real flexion_deg, const pst_real *torques, unsigned n,
                              pst_real *angles, int *status)
 {
-    pst_real km = PST_R(0.0), off = PST_R(0.0);
+    pst_real km = PST_R(0.0), off = PST_R(0.0), dt = PST_R(0.0);
     unsigned i;
     int rc;
     if (fx != NULL) {
         if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
         km = fx->matrix_stiffness_Nm_deg;
         off = fx->neutral_offset_deg * pst_effects_offset_sign((int)dof);
+        dt = fx->torque_offset_Nm;
     }
-    rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
+    if (dt != PST_R(0.0))
+        rc = shifted_curve(cap, dof, flexion_deg, km, dt, torques, n, angles, status);
+    else
+        rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
     if (rc != PST_OK) return rc;
     for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
         if (status[i] == PST_OK) angles[i] += off;
@@ -131,6 +206,8 @@ int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_
 {
     int d, f, rc;
     if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (fx != NULL && (rc = pst_effects_check(fx)) != PST_OK) return rc;
+    if (fx != NULL && fx->pubofemoral != PST_R(0.0)) return PST_E_ARG; /* a capsule per flexion */
     for (d = 0; d < PST_DOF_COUNT; d++) {
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
             int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;

@@ -65,9 +65,8 @@ int pst_calib_advise(const pst_hip_model *l, const pst_real *x, pst_real sigma, 
     pst_model_scratch sc;
     candidate_points(w);
     pst_model_at(l, x, &p, &g, &fx);
-    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
-    rc = pst_model_solve_points(&w->capsule, &fx, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle,
-                                w->status);
+    rc = pst_model_solve_fx(&w->capsule, &p, &g, l->side, &fx, w->cand, PST_CALIB_CAND_POINTS,
+                            w->cand_angle, w->status);
     if (rc != PST_OK) return rc;
     pst_model_scratch_of(w, &sc);
     rc = pst_model_jacobian(l, x, w->cand, PST_CALIB_CAND_POINTS, w->cand_angle, w->status, &sc,

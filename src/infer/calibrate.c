@@ -84,7 +84,8 @@ static int setup(pst_hip_model *lay, const pst_geometry *geometry, const pst_cap
 static int trial_rejected(const pst_hip_model *lay, int rc)
 {
     return rc == PST_E_UNREACHED || rc == PST_E_PRELOADED ||
-           ((rc == PST_E_INSIDE || rc == PST_E_RANGE) && lay->effect == PST_EFFECT_WRAP_RADIUS);
+           ((rc == PST_E_INSIDE || rc == PST_E_RANGE) && lay->effect == PST_EFFECT_WRAP_RADIUS) ||
+           (rc == PST_E_RANGE && lay->effect == PST_EFFECT_PUBOFEMORAL); /* a pre-strain bound */
 }
 
 /* The fit from w->x: the solver's requests answered by the hip model. On

@@ -9,8 +9,10 @@
 
 #define NC PST_DIAG_CANDIDATES
 
-static const int candidate_effect[NC] = {PST_EFFECT_TWIST, PST_EFFECT_NEUTRAL_OFFSET,
-                                         PST_EFFECT_WRAP_RADIUS, PST_EFFECT_MATRIX_STIFFNESS};
+/* in pst_effect order: candidate c is effect c + 1 */
+static const int candidate_effect[NC] = {PST_EFFECT_TWIST,           PST_EFFECT_NEUTRAL_OFFSET,
+                                         PST_EFFECT_WRAP_RADIUS,     PST_EFFECT_MATRIX_STIFFNESS,
+                                         PST_EFFECT_TORQUE_OFFSET,   PST_EFFECT_PUBOFEMORAL};
 
 int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *geometry,
                         const pst_effects *fx, int side, const pst_observation *pts, unsigned n,
@@ -28,8 +30,7 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
         fx = &zero;
     }
     if ((rc = pst_effects_apply(params, geometry, fx, &p, &g)) != PST_OK) return rc;
-    if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)side)) != PST_OK) return rc;
-    return pst_model_solve_points(scratch, fx, pts, n, angles, status);
+    return pst_model_solve_fx(scratch, &p, &g, side, fx, pts, n, angles, status);
 }
 
 /* field by field, so that the zeroed padding of the result stays zero
@@ -117,10 +118,12 @@ static int in_fold(const pst_observation *o, unsigned i, int split, int f, const
     return split == 0 ? o->flexion_deg == fl[f] : (int)(i % 2u) == f;
 }
 
-/* Held-out predictions of every model, fold by fold, into w->pred[model][i]. */
+/* Held-out predictions of the baseline and of each candidate with wanted[c + 1],
+ * fold by fold, into w->pred[model][i]. */
 static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                    const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                   int split, int folds, const pst_real *fl, int *model_ok, pst_diagnose_work *w)
+                   int split, int folds, const pst_real *fl, int *model_ok, const int *wanted,
+                   pst_diagnose_work *w)
 {
     int f, c, rc;
     unsigned i;
@@ -133,7 +136,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
             int st[PST_CALIB_MAX_OBS];
             unsigned nh = 0;
             pst_observation *held = w->train + nt; /* the tail of train[] as scratch */
-            if (!model_ok[c + 1]) continue;
+            if (!model_ok[c + 1] || !wanted[c + 1]) continue;
             /* every fold must leave enough to fit the largest model */
             if (nt <= (unsigned)PST_CALIB_PARAMS + 1u) return PST_E_ARG;
             rc = fit_model(g, start, w->train, nt, opt, c, w);
@@ -249,14 +252,19 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
 {
     pst_real fl[PST_DIAG_MAX_FOLDS + 1];
     unsigned i;
-    int c, rc, split = 0, folds = interior_flexions(obs, n, fl);
+    int c, rc, split = 0, folds = interior_flexions(obs, n, fl), wanted[NC + 1];
     if (folds < 1 || folds > PST_DIAG_MAX_FOLDS) {
         split = 1;
         folds = 2;
     }
     out->split = split;
     out->folds = folds;
-    if ((rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, w)) != PST_OK) return rc;
+    wanted[0] = 1;
+    for (c = 0; c < NC; c++) /* only a candidate past the BIC margin can be the cause */
+        wanted[c + 1] =
+            out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN;
+    rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w);
+    if (rc != PST_OK) return rc;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
         int f, h = 0;
@@ -276,6 +284,7 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
             if (out->candidate[c].status == PST_OK) out->candidate[c].status = PST_E_NUMERIC;
             continue;
         }
+        if (!wanted[c + 1]) continue; /* held-out RMSE 0: not predicted */
         out->candidate[c].heldout_rmse_deg =
             PST_M(sqrt)(rss_masked(obs, n, w->pred[c + 1], out->heldout) /
                         (pst_real)out->heldout_points);

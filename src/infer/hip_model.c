@@ -36,15 +36,17 @@ int pst_model_result_index(const pst_hip_model *l, int j)
 }
 
 /* What slot j of the fitted vector holds, and its box and scale. */
-enum { SLOT_K, SLOT_P, SLOT_TWIST, SLOT_OFFSET, SLOT_WRAP, SLOT_MATRIX, SLOT_KINDS };
-static const pst_real slot_lo[SLOT_KINDS] = {PST_CALIB_K_MIN, PST_CALIB_P_MIN, -PST_CALIB_TWIST_MAX,
-                                             -PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MIN, PST_R(0.0)};
-static const pst_real slot_hi[SLOT_KINDS] = {PST_CALIB_K_MAX, PST_CALIB_P_MAX, PST_CALIB_TWIST_MAX,
-                                             PST_CALIB_OFFSET_MAX, PST_CALIB_WRAP_MAX,
-                                             PST_CALIB_MATRIX_MAX};
-static const pst_real slot_scale[SLOT_KINDS] = {PST_CALIB_SCALE_K, PST_CALIB_SCALE_P,
-                                                PST_CALIB_SCALE_TWIST, PST_CALIB_SCALE_OFFSET,
-                                                PST_CALIB_SCALE_WRAP, PST_CALIB_SCALE_MATRIX};
+enum { SLOT_K, SLOT_P, SLOT_TWIST, SLOT_OFFSET, SLOT_WRAP, SLOT_MATRIX, SLOT_TORQUE, SLOT_PUBO,
+       SLOT_KINDS };
+static const pst_real slot_lo[SLOT_KINDS] = {
+    PST_CALIB_K_MIN,    PST_CALIB_P_MIN,     -PST_CALIB_TWIST_MAX,  -PST_CALIB_OFFSET_MAX,
+    PST_CALIB_WRAP_MIN, PST_R(0.0),          -PST_CALIB_TORQUE_MAX, -PST_CALIB_PUBOFEMORAL_MAX};
+static const pst_real slot_hi[SLOT_KINDS] = {
+    PST_CALIB_K_MAX,    PST_CALIB_P_MAX,      PST_CALIB_TWIST_MAX,  PST_CALIB_OFFSET_MAX,
+    PST_CALIB_WRAP_MAX, PST_CALIB_MATRIX_MAX, PST_CALIB_TORQUE_MAX, PST_CALIB_PUBOFEMORAL_MAX};
+static const pst_real slot_scale[SLOT_KINDS] = {
+    PST_CALIB_SCALE_K,    PST_CALIB_SCALE_P,      PST_CALIB_SCALE_TWIST,  PST_CALIB_SCALE_OFFSET,
+    PST_CALIB_SCALE_WRAP, PST_CALIB_SCALE_MATRIX, PST_CALIB_SCALE_TORQUE, PST_CALIB_SCALE_PUBOFEMORAL};
 static int slot_kind(const pst_hip_model *l, int j)
 {
     if (j < NS) return SLOT_K;
@@ -52,6 +54,8 @@ static int slot_kind(const pst_hip_model *l, int j)
     if (j == l->twist_slot) return SLOT_TWIST;
     if (l->effect == PST_EFFECT_NEUTRAL_OFFSET) return SLOT_OFFSET;
     if (l->effect == PST_EFFECT_WRAP_RADIUS) return SLOT_WRAP;
+    if (l->effect == PST_EFFECT_TORQUE_OFFSET) return SLOT_TORQUE;
+    if (l->effect == PST_EFFECT_PUBOFEMORAL) return SLOT_PUBO;
     return SLOT_MATRIX;
 }
 pst_real pst_model_lo(const pst_hip_model *l, int j) { return slot_lo[slot_kind(l, j)]; }
@@ -116,13 +120,15 @@ int pst_model_check_obs(const pst_observation *o)
 #define POINT_PENDING 1 /* status[] while solving: statuses are 0 or negative */
 #define POINT_TAKEN 2
 
-/* Bound: every point joins exactly one group of at most SOLVE_CHUNK. */
-int pst_model_solve_points(const pst_capsule *cap, const pst_effects *fx,
-                           const pst_observation *pts, unsigned n, pst_real *angles, int *status)
+#define POINT_LATER 3 /* another flexion's capsule solves it */
+
+/* The points whose status is POINT_PENDING, grouped by dof and flexion.
+ * Bound: every point joins exactly one group of at most SOLVE_CHUNK. */
+static int solve_pending(const pst_capsule *cap, const pst_effects *fx, const pst_observation *pts,
+                         unsigned n, pst_real *angles, int *status)
 {
     unsigned i, j;
     int rc;
-    for (i = 0; i < n; i++) status[i] = POINT_PENDING;
     for (i = 0; i < n; i++) {
         pst_real tq[SOLVE_CHUNK], an[SOLVE_CHUNK];
         int st[SOLVE_CHUNK];
@@ -148,15 +154,67 @@ int pst_model_solve_points(const pst_capsule *cap, const pst_effects *fx,
     return PST_OK;
 }
 
-/* capsule torques at the model angles of the n points (0 where skip[i]) */
-static int torques_at(const pst_capsule *cap, const pst_observation *pts, unsigned n,
-                      const pst_real *theta, const int *status, pst_real *t)
+int pst_model_solve_points(const pst_capsule *cap, const pst_effects *fx,
+                           const pst_observation *pts, unsigned n, pst_real *angles, int *status)
 {
     unsigned i;
+    for (i = 0; i < n; i++) status[i] = POINT_PENDING;
+    return solve_pending(cap, fx, pts, n, angles, status);
+}
+
+int pst_model_capsule_at(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
+                         int side, const pst_effects *fx, pst_real flexion_deg)
+{
+    pst_capsule_params q;
+    int rc = pst_effects_params_at(p, fx, flexion_deg, &q);
+    if (rc != PST_OK) return rc;
+    return pst_capsule_init(cap, &q, g, (pst_side)side);
+}
+
+/* Without a pubofemoral engagement one capsule; with it, one per distinct
+ * flexion (bound: each pass solves at least the point it starts from). */
+int pst_model_solve_fx(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
+                       int side, const pst_effects *fx, const pst_observation *pts, unsigned n,
+                       pst_real *angles, int *status)
+{
+    unsigned i, j;
     int rc;
+    if (fx == NULL || fx->pubofemoral == PST_R(0.0)) {
+        if ((rc = pst_capsule_init(cap, p, g, (pst_side)side)) != PST_OK) return rc;
+        return pst_model_solve_points(cap, fx, pts, n, angles, status);
+    }
+    for (i = 0; i < n; i++) status[i] = POINT_LATER;
+    for (i = 0; i < n; i++) {
+        if (status[i] != POINT_LATER) continue;
+        if ((rc = pst_model_capsule_at(cap, p, g, side, fx, pts[i].flexion_deg)) != PST_OK)
+            return rc;
+        for (j = i; j < n; j++)
+            if (status[j] == POINT_LATER && pts[j].flexion_deg == pts[i].flexion_deg)
+                status[j] = POINT_PENDING;
+        if ((rc = solve_pending(cap, fx, pts, n, angles, status)) != PST_OK) return rc;
+    }
+    return PST_OK;
+}
+
+/* capsule torques at the model angles of the n points (0 where status[i] is
+ * not PST_OK), the capsule rebuilt for each flexion when fx carries a
+ * pubofemoral engagement (then p and g are its params and geometry) */
+static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
+                      int side, const pst_effects *fx, const pst_observation *pts, unsigned n,
+                      const pst_real *theta, const int *status, pst_real *t)
+{
+    pst_real built = PST_R(0.0);
+    unsigned i;
+    int rc, per_flexion = fx != NULL && fx->pubofemoral != PST_R(0.0), have = 0;
     for (i = 0; i < n; i++) {
         t[i] = PST_R(0.0);
         if (status[i] != PST_OK) continue;
+        if (per_flexion && (!have || built != pts[i].flexion_deg)) {
+            rc = pst_model_capsule_at(cap, p, g, side, fx, pts[i].flexion_deg);
+            if (rc != PST_OK) return rc;
+            built = pts[i].flexion_deg;
+            have = 1;
+        }
         rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
         if (rc != PST_OK) return rc;
     }
@@ -184,22 +242,21 @@ static void difference_column(const pst_model_scratch *sc, unsigned n, pst_real 
             jac[i * NP + slot] = -((sc->tplus[i] - sc->tminus[i]) / h) / sc->dth[i] * scale;
 }
 
-/* Torques at the model angles of the live points on the capsule of (p, g). */
+/* Torques at the model angles of the live points on the capsule of (p, g, fx). */
 static int torques_of(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
-                      const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
-                      pst_real *t)
+                      const pst_effects *fx, const pst_observation *pts, unsigned n,
+                      const pst_model_scratch *sc, pst_real *t)
 {
     pst_capsule *cap = sc->capsule;
-    pst_side side = (pst_side)l->side;
-    int rc = pst_capsule_init(cap, p, g, side);
+    int rc = pst_capsule_init(cap, p, g, (pst_side)l->side);
     if (rc != PST_OK) return rc;
-    return torques_at(cap, pts, n, sc->theta, sc->live, t);
+    return torques_at(cap, p, g, l->side, fx, pts, n, sc->theta, sc->live, t);
 }
 
 /* The twist column: torques at twist +-TWIST_STEP_DEG (one-sided at the range). */
 static int twist_column(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
-                        const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
-                        pst_real *jac)
+                        const pst_effects *fx, const pst_observation *pts, unsigned n,
+                        const pst_model_scratch *sc, pst_real *jac)
 {
     pst_capsule_params q = *p;
     pst_real hp = TWIST_STEP_DEG, hm = TWIST_STEP_DEG;
@@ -207,9 +264,9 @@ static int twist_column(const pst_hip_model *l, const pst_capsule_params *p, con
     if (p->twist_deg + hp > PST_TWIST_MAX_DEG) hp = PST_R(0.0);
     if (p->twist_deg - hm < -PST_TWIST_MAX_DEG) hm = PST_R(0.0);
     q.twist_deg = p->twist_deg + hp;
-    if ((rc = torques_of(l, &q, g, pts, n, sc, sc->tplus)) != PST_OK) return rc;
+    if ((rc = torques_of(l, &q, g, fx, pts, n, sc, sc->tplus)) != PST_OK) return rc;
     q.twist_deg = p->twist_deg - hm;
-    if ((rc = torques_of(l, &q, g, pts, n, sc, sc->tminus)) != PST_OK) return rc;
+    if ((rc = torques_of(l, &q, g, fx, pts, n, sc, sc->tminus)) != PST_OK) return rc;
     difference_column(sc, n, hp + hm, l->twist_slot, PST_CALIB_SCALE_TWIST, jac);
     return PST_OK;
 }
@@ -217,28 +274,68 @@ static int twist_column(const pst_hip_model *l, const pst_capsule_params *p, con
 /* The wrap-radius column: one-sided at a bound or where the larger sphere
  * swallows an attachment. */
 static int wrap_column(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
-                       const pst_observation *pts, unsigned n, const pst_model_scratch *sc,
-                       pst_real *jac)
+                       const pst_effects *fx, const pst_observation *pts, unsigned n,
+                       const pst_model_scratch *sc, pst_real *jac)
 {
     pst_geometry q = *g;
     pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM;
-    pst_capsule *cap = sc->capsule;
-    pst_side side = (pst_side)l->side;
     int rc;
     q.wrap_diameter = g->wrap_diameter + PST_R(2.0) * hp;
-    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX ? pst_capsule_init(cap, p, &q, side) : PST_E_RANGE;
-    if (rc != PST_OK) {
+    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX ? torques_of(l, p, &q, fx, pts, n, sc, sc->tplus)
+                                                  : PST_E_RANGE;
+    if (rc != PST_OK) { /* one-sided */
         hp = PST_R(0.0);
-        if ((rc = pst_capsule_init(cap, p, g, side)) != PST_OK) return rc;
+        rc = torques_of(l, p, g, fx, pts, n, sc, sc->tplus);
     }
-    if ((rc = torques_at(cap, pts, n, sc->theta, sc->live, sc->tplus)) != PST_OK) return rc;
+    if (rc != PST_OK) return rc;
     q.wrap_diameter = g->wrap_diameter - PST_R(2.0) * hm;
     if (q.wrap_diameter < PST_WRAP_DIAMETER_MIN) {
         hm = PST_R(0.0);
         q.wrap_diameter = g->wrap_diameter;
     }
-    if ((rc = torques_of(l, p, &q, pts, n, sc, sc->tminus)) != PST_OK) return rc;
+    if ((rc = torques_of(l, p, &q, fx, pts, n, sc, sc->tminus)) != PST_OK) return rc;
     difference_column(sc, n, hp + hm, l->effect_slot, PST_CALIB_SCALE_WRAP, jac);
+    return PST_OK;
+}
+
+/* The effect's own column of a point's row, analytic: the neutral offset,
+ * the matrix stiffness, the torque offset and the pubofemoral engagement. */
+static void effect_entry(const pst_hip_model *l, const pst_observation *pt, pst_real theta,
+                         pst_real dth, const pst_torque_partials *tp, pst_real *row)
+{
+    pst_real w;
+    switch (l->effect) {
+    case PST_EFFECT_NEUTRAL_OFFSET:
+        row[l->effect_slot] = pst_effects_offset_sign(pt->dof) * PST_CALIB_SCALE_OFFSET;
+        break;
+    case PST_EFFECT_MATRIX_STIFFNESS:
+        row[l->effect_slot] = -theta / dth * PST_CALIB_SCALE_MATRIX;
+        break;
+    case PST_EFFECT_TORQUE_OFFSET: /* T(theta) + k_m theta = torque + offset */
+        row[l->effect_slot] = PST_CALIB_SCALE_TORQUE / dth;
+        break;
+    case PST_EFFECT_PUBOFEMORAL:
+        w = PST_R(1.0) - pt->flexion_deg / PST_EFFECT_PUBOFEMORAL_ZERO_DEG;
+        row[l->effect_slot] = -(tp->d_prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A] +
+                                tp->d_prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B]) *
+                              w / dth * PST_CALIB_SCALE_PUBOFEMORAL;
+        break;
+    default: break;
+    }
+}
+
+/* The capsule of point i's flexion (rebuilt when it changes) and the
+ * params it was built from, with a pubofemoral engagement; else untouched. */
+static int point_capsule(const pst_hip_model *l, const pst_capsule_params *p, const pst_geometry *g,
+                         const pst_effects *fx, pst_real flexion_deg, pst_capsule *cap,
+                         pst_capsule_params *q, pst_real *built, int *have)
+{
+    int rc;
+    if (fx->pubofemoral == PST_R(0.0) || (*have && *built == flexion_deg)) return PST_OK;
+    if ((rc = pst_effects_params_at(p, fx, flexion_deg, q)) != PST_OK) return rc;
+    if ((rc = pst_capsule_init(cap, q, g, (pst_side)l->side)) != PST_OK) return rc;
+    *built = flexion_deg;
+    *have = 1;
     return PST_OK;
 }
 
@@ -249,14 +346,15 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
                        unsigned n, const pst_real *angles, const int *status,
                        const pst_model_scratch *sc, pst_real *jac)
 {
-    pst_real *dth = sc->dth, *theta = sc->theta, km;
-    pst_capsule_params p;
+    pst_real *dth = sc->dth, *theta = sc->theta, km, built = PST_R(0.0);
+    pst_capsule_params p, q;
     pst_geometry g;
     pst_effects fx;
     unsigned i;
-    int j, rc;
+    int j, rc, have = 0;
     pst_model_at(l, x, &p, &g, &fx);
     km = fx.matrix_stiffness_Nm_deg;
+    q = p;
     if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_torque_partials tp;
@@ -266,7 +364,9 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
         sc->live[i] = PST_E_NUMERIC;
         theta[i] = angles[i] - fx.neutral_offset_deg * pst_effects_offset_sign(pts[i].dof);
         if (status[i] != PST_OK) continue;
-        rc = pst_dof_torque_partials(sc->capsule, &p, pts[i].dof, pts[i].flexion_deg, theta[i],
+        rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, sc->capsule, &q, &built, &have);
+        if (rc != PST_OK) return rc;
+        rc = pst_dof_torque_partials(sc->capsule, &q, pts[i].dof, pts[i].flexion_deg, theta[i],
                                      &tp);
         if (rc != PST_OK) return rc;
         dth[i] = tp.d_angle + km; /* the matrix stiffness adds to the torque's slope */
@@ -278,15 +378,14 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
             row[j] = -tp.d_stiffness[j] / dth[i] * PST_CALIB_SCALE_K;
             row[NS + j] = -tp.d_prestrain[j] / dth[i] * PST_CALIB_SCALE_P;
         }
-        if (l->effect == PST_EFFECT_NEUTRAL_OFFSET)
-            row[l->effect_slot] = pst_effects_offset_sign(pts[i].dof) * PST_CALIB_SCALE_OFFSET;
-        else if (l->effect == PST_EFFECT_MATRIX_STIFFNESS)
-            row[l->effect_slot] = -theta[i] / dth[i] * PST_CALIB_SCALE_MATRIX;
+        effect_entry(l, &pts[i], theta[i], dth[i], &tp, row);
     }
-    if (l->twist_slot >= 0 && (rc = twist_column(l, &p, &g, pts, n, sc, jac)) != PST_OK) return rc;
-    if (l->effect == PST_EFFECT_WRAP_RADIUS && (rc = wrap_column(l, &p, &g, pts, n, sc, jac)) != PST_OK)
+    if (l->twist_slot >= 0 && (rc = twist_column(l, &p, &g, &fx, pts, n, sc, jac)) != PST_OK)
         return rc;
-    if (l->twist_slot >= 0 || l->effect == PST_EFFECT_WRAP_RADIUS)
+    if (l->effect == PST_EFFECT_WRAP_RADIUS &&
+        (rc = wrap_column(l, &p, &g, &fx, pts, n, sc, jac)) != PST_OK)
+        return rc;
+    if (l->twist_slot >= 0 || l->effect == PST_EFFECT_WRAP_RADIUS || have)
         if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
     return PST_OK;
 }
@@ -315,9 +414,8 @@ int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_o
     int rc;
     *ok = 0;
     pst_model_at(l, x, &p, &g, &fx);
-    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
-    if ((rc = pst_model_solve_points(&w->capsule, &fx, obs, n, angles, w->status)) != PST_OK)
-        return rc;
+    rc = pst_model_solve_fx(&w->capsule, &p, &g, l->side, &fx, obs, n, angles, w->status);
+    if (rc != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         if (w->status[i] != PST_OK) {
             if (bad != NULL) *bad = i;

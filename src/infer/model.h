@@ -51,6 +51,18 @@ PST_INTERNAL int pst_model_solve_points(const pst_capsule *cap, const pst_effect
                                         const pst_observation *pts, unsigned n, pst_real *angles,
                                         int *status);
 
+/* The capsule at a flexion: p with the pubofemoral engagement of fx (NULL:
+ * none) at that flexion, on g. Errors as pst_effects_params_at, pst_capsule_init. */
+PST_INTERNAL int pst_model_capsule_at(pst_capsule *cap, const pst_capsule_params *p,
+                                      const pst_geometry *g, int side, const pst_effects *fx,
+                                      pst_real flexion_deg);
+/* pst_model_solve_points on the capsule(s) of (p, g, fx) built into *cap: one
+ * capsule, or one per distinct flexion with a pubofemoral engagement. */
+PST_INTERNAL int pst_model_solve_fx(pst_capsule *cap, const pst_capsule_params *p,
+                                    const pst_geometry *g, int side, const pst_effects *fx,
+                                    const pst_observation *pts, unsigned n, pst_real *angles,
+                                    int *status);
+
 /* Residual evaluation at x into w->capsule and angles: PST_OK with *ok = 1
  * when every observation is reached; the first unreached one in *bad. */
 PST_INTERNAL int pst_model_solve_at(const pst_hip_model *l, const pst_real x[PST_MODEL_NP],
