@@ -112,8 +112,8 @@ static int right_region(const dc_case *c, const pst_diagnose_result *r)
 static int out_of_family(int n, int adab, int given_noise)
 {
     int conf[DC_OOF_COUNT][NV], cnt[DC_OOF_COUNT], bad[DC_OOF_COUNT], bad_unexpl[DC_OOF_COUNT],
-        region[DC_OOF_COUNT], m, k, c, fails = 0, wrong = 0, total = 0, out_hit = 0, out_true = 0,
-        out_false = 0;
+        region[DC_OOF_COUNT], bad_named[DC_OOF_COUNT], m, k, c, fails = 0, wrong = 0, total = 0,
+        out_hit = 0, out_true = 0, out_false = 0, bad_all = 0, bad_right = 0;
     double cpu_max = 0.0, cpu = 0.0;
     pst_geometry g;
     pst_capsule_params start;
@@ -123,6 +123,7 @@ static int out_of_family(int n, int adab, int given_noise)
     memset(bad, 0, sizeof bad);
     memset(bad_unexpl, 0, sizeof bad_unexpl);
     memset(region, 0, sizeof region);
+    memset(bad_named, 0, sizeof bad_named);
     dc_geometry(&g);
     pst_capsule_params_nominal(&start);
     for (m = 0; m < DC_OOF_COUNT; m++)
@@ -155,12 +156,19 @@ static int out_of_family(int n, int adab, int given_noise)
             total++;
             c = verdict_column(&res);
             conf[m][c]++;
-            if (res.verdict == PST_DIAG_CAUSE) wrong++;
+            /* wrong: a cause other than the mechanism's own candidate (dc_oof_effect) */
+            if (res.verdict == PST_DIAG_CAUSE && res.cause != dc_oof_effect[m]) wrong++;
             if ((double)res.baseline_rmse_deg > 1.5 * cs.noise) {
                 bad[m]++;
+                bad_all++;
                 if (res.verdict == PST_DIAG_UNEXPLAINED) {
+                    int rr = right_region(&cs, &res);
                     bad_unexpl[m]++;
-                    region[m] += right_region(&cs, &res);
+                    region[m] += rr;
+                    bad_right += rr;
+                } else if (res.verdict == PST_DIAG_CAUSE && res.cause == dc_oof_effect[m]) {
+                    bad_named[m]++;
+                    bad_right++;
                 }
             }
             for (i = 0; i < cs.n; i++) {
@@ -174,15 +182,19 @@ static int out_of_family(int n, int adab, int given_noise)
            given_noise ? "given (the true SD)" : "estimated from the curves");
     printf("verdicts (rows: hidden mechanism)\n");
     verdict_header();
-    printf("   baseline>1.5 noise: unexplained, right region\n");
+    printf("   baseline>1.5 noise: unexplained, right region; named its own candidate\n");
     for (m = 0; m < DC_OOF_COUNT; m++) {
         printf("%18s %12d", dc_oof_name[m], conf[m][0]);
         for (c = 1; c < NE; c++) printf(" %16d", conf[m][c]);
-        printf(" %12d   %3d: %3d (%5.1f %%), %3d\n", conf[m][NE], bad[m], bad_unexpl[m],
-               bad[m] ? 100.0 * bad_unexpl[m] / bad[m] : 0.0, region[m]);
+        printf(" %12d   %3d: %3d (%5.1f %%), %3d; %3d\n", conf[m][NE], bad[m], bad_unexpl[m],
+               bad[m] ? 100.0 * bad_unexpl[m] / bad[m] : 0.0, region[m], bad_named[m]);
     }
-    printf("attributed to a candidate: %d / %d = %.1f %%\n", wrong, total,
+    printf("attributed to a wrong candidate: %d / %d = %.1f %% (torque_offset and pubofemoral "
+           "are candidates of their own mechanisms)\n", wrong, total,
            total ? 100.0 * wrong / total : 0.0);
+    printf("baseline worse than 1.5 x noise: %d; right (own candidate named, or unexplained with "
+           "the worst cell in the right region): %d = %.1f %%\n", bad_all, bad_right,
+           bad_all ? 100.0 * bad_right / bad_all : 0.0);
     printf("outlier rows: %d of %d flagged; %d good rows flagged\n", out_hit, out_true, out_false);
     printf("CPU per diagnose: mean %.1f ms, worst %.1f ms; failures %d\n",
            total ? cpu / total : 0.0, cpu_max, fails);

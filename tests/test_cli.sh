@@ -824,8 +824,8 @@ check "diagnose: JSON fields" json_check "$T/out" \
     'all(k in d for k in ("cause", "effect_estimate", "baseline_rmse_deg", "extended_rmse_deg", "heldout_baseline_rmse_deg", "heldout_extended_rmse_deg", "candidates")) and set(d["effect_estimate"]) >= {"value", "stderr"} and all(set(c) >= {"name", "criterion", "heldout_rmse_deg"} for c in d["candidates"])'
 check "diagnose: estimate near the hidden 6 deg" json_check "$T/out" 'abs(d["effect_estimate"]["value"] - 6) < 0.5'
 check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_deg"] < 0.6 * d["heldout_baseline_rmse_deg"]'
-check "diagnose: the four candidates" json_check "$T/out" \
-    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness"]'
+check "diagnose: the six candidates" json_check "$T/out" \
+    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
 run_ok "diagnose effect-free data" diagnose "$T/sim0.csv" --format json
 check "diagnose: effect-free gives none" json_check "$T/out" 'd["cause"] == "none" and d["effect_estimate"]["value"] == 0'
@@ -833,6 +833,22 @@ run_ok "diagnose text" diagnose "$T/sim1.csv"
 check "diagnose text: residuals, reading, cause" sh -c \
     'grep -q "by flexion" "$1" && grep -q "^Reading:" "$1" && grep -q "^cause: neutral_offset" "$1"' sh "$T/out"
 check "diagnose: verdicts" sh -c '"$1" diagnose "$2" --format json | python3 -c "import json,sys; d=json.load(sys.stdin); sys.exit(not (d[\"verdict\"] == \"cause\" and d[\"extended_p\"] >= d[\"alpha\"] and d[\"baseline_p\"] < d[\"alpha\"] and d[\"noise\"][\"source\"] == \"estimated\"))"' sh "$PST" "$T/sim1.csv"
+run_ok "simulate a pubofemoral engagement" simulate --effect pubofemoral=0.12 --noise 0.3 --seed 3 --dof ir,er,ad,ab
+cp "$T/out" "$T/simpf.csv"
+run_ok "simulate the same specimen without it" simulate --noise 0.3 --seed 3 --dof ir,er,ad,ab
+check "simulate: the engagement tightens abduction at 0 deg only" python3 -c '
+import sys
+def rows(p):
+    return {tuple(l.split(",")[:3]): float(l.split(",")[3]) for l in open(p) if l[0] in "iea" and not l.startswith("dof")}
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+k0, k90 = ("ab", "0", "5"), ("ab", "90", "5")
+sys.exit(not (a[k0] < b[k0] - 2 and abs(a[k90] - b[k90]) < 1e-9))' "$T/simpf.csv" "$T/out"
+run_ok "diagnose the pubofemoral engagement" diagnose "$T/simpf.csv" --format json
+check "diagnose: names pubofemoral" json_check "$T/out" 'd["cause"] == "pubofemoral" and abs(d["effect_estimate"]["value"] - 0.12) < 0.03'
+run_ok "simulate a torque offset" simulate --effect torque_offset=0.3 --noise 0.3 --seed 4 --dof ir,er,ad,ab
+cp "$T/out" "$T/simto.csv"
+run_ok "diagnose the torque offset" diagnose "$T/simto.csv" --format json
+check "diagnose: names torque_offset" json_check "$T/out" 'd["cause"] == "torque_offset" and abs(d["effect_estimate"]["value"] - 0.3) < 0.1'
 run_ok "simulate noisy effect-free data" simulate --noise 0.3 --seed 5 --dof ir,er,ad,ab
 awk -F, 'BEGIN{OFS=","} /^ab,30,2.5,/{$4=$4+10} {print}' "$T/out" >"$T/out1.csv"
 awk 'NR==2{print "# noise_deg = 0.3"} {print}' "$T/out1.csv" >"$T/noise.csv"

@@ -296,13 +296,18 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
             (double)r->baseline_p);
     for (c = 0; c < PST_DIAG_CANDIDATES; c++) {
         const pst_diag_candidate *cd = &r->candidate[c];
+        char held[32];
         if (cd->status != PST_OK) {
             fprintf(out, "  %-17s failed: %s\n", pst_effect_name(cd->effect), pst_strerror(cd->status));
             continue;
         }
-        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12.3f %9.1f %9.2g  %.4g +- %.2g %s\n",
+        if (cd->heldout_rmse_deg > PST_R(0.0)) /* 0: not predicted (BIC not past the margin) */
+            snprintf(held, sizeof held, "%.3f", (double)cd->heldout_rmse_deg);
+        else
+            snprintf(held, sizeof held, "-");
+        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s\n",
                 pst_effect_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
-                (double)(cd->criterion - r->baseline_criterion), (double)cd->heldout_rmse_deg,
+                (double)(cd->criterion - r->baseline_criterion), held,
                 (double)r->candidate_chi2[c], (double)r->candidate_p[c], (double)cd->value,
                 (double)cd->std_error, pst_effect_unit(cd->effect));
     }

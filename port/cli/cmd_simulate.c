@@ -123,7 +123,7 @@ static int effect_arg(const char *spec, pst_effects *fx, int seen[PST_EFFECT_COU
     e = pst_effect_from_name(buf);
     if (e <= PST_EFFECT_NONE) {
         cli_error("simulate: --effect: unknown effect \"%s\" (twist, neutral_offset, wrap_radius, "
-                  "matrix_stiffness)", buf);
+                  "matrix_stiffness, torque_offset, pubofemoral)", buf);
         return -1;
     }
     if (seen[e]) {
@@ -259,8 +259,13 @@ int cmd_simulate(int argc, char **argv)
     for (d = 0; d < PST_DOF_COUNT; d++) {
         if (!used[d]) continue;
         for (f = 0; f < nf; f++) {
-            rc = pst_effects_laxity_curve(&capsule, &fx, (pst_dof)d, (pst_real)flex[f], torques,
-                                          nt, ang, st);
+            pst_capsule_params pf; /* the pubofemoral engagement: a capsule per flexion */
+            rc = pst_effects_params_at(&p, &fx, (pst_real)flex[f], &pf);
+            if (rc == PST_OK && fx.pubofemoral != PST_R(0.0))
+                rc = pst_capsule_init(&capsule, &pf, &g, side);
+            if (rc == PST_OK)
+                rc = pst_effects_laxity_curve(&capsule, &fx, (pst_dof)d, (pst_real)flex[f],
+                                              torques, nt, ang, st);
             if (rc != PST_OK) {
                 cli_error("simulate: %s at %g deg: %s", pst_dof_name((pst_dof)d), flex[f],
                           pst_strerror(rc));

@@ -11,7 +11,9 @@ int cmd_simulate(int argc, char **argv);
     "              base model lacks: [--params FILE] [--pcs a,b,c,d] [--side right|left]\n" \
     "              [--dof ir,er,ad,ab] (default ir,er) [--flexion 0,30,60,90]\n" \
     "              [--torques 0.5:5:0.5] [--effect NAME=VALUE]... (twist deg added,\n" \
-    "              neutral_offset deg, wrap_radius mm, matrix_stiffness N*m/deg)\n" \
+    "              neutral_offset deg, wrap_radius mm, matrix_stiffness N*m/deg,\n" \
+    "              torque_offset N*m added to the applied torque, pubofemoral: sectors\n" \
+    "              3-4 pre-strain + VALUE * (1 - flexion / 90))\n" \
     "              [--noise DEG] (Gaussian SD) [--seed N] [--drop FRACTION] (rows lost)\n" \
     "              Rows in shuffled order; unreached points are missing; the output\n" \
     "              carries no trace of the effects.\n"

@@ -96,9 +96,8 @@ static void usage(FILE *out)
             "              t-tests against set 1, the convergence study, per-metric errors\n"
             "              [--format text|json]\n"
             CMD_CALIBRATE_USAGE
-            CMD_SIMULATE_USAGE
-            CMD_DIAGNOSE_USAGE
             , out);
+    fputs(CMD_SIMULATE_USAGE CMD_DIAGNOSE_USAGE, out);
     fprintf(out,
             "  params      print the default params file (with --params FILE: that file, checked)\n"
             "  demo        the main job on a built-in example: measured laxity, prediction\n"

@@ -38,7 +38,7 @@ PST_CALIB_MAX_OBS = 160
 PST_CALIB_FIT_MAX = 14
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
 PST_MAP_FLEXIONS = 16
-PST_DIAG_CANDIDATES = 4
+PST_DIAG_CANDIDATES = 6
 PST_DIAG_CELLS = 40
 PST_MAP_ADDUCTIONS = 5
 PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
@@ -120,7 +120,8 @@ def make_types(real):
     t["pst_observation"] = s("pst_observation", [("dof", C.c_int), ("flexion_deg", real),
                                                  ("torque_Nm", real), ("angle_deg", real)])
     t["pst_effects"] = s("pst_effects", [(n, real) for n in (
-        "twist_deg", "neutral_offset_deg", "wrap_radius_mm", "matrix_stiffness_Nm_deg")])
+        "twist_deg", "neutral_offset_deg", "wrap_radius_mm", "matrix_stiffness_Nm_deg",
+        "torque_offset_Nm", "pubofemoral")])
     t["pst_calibrate_options"] = s("pst_calibrate_options", [
         ("fit_twist", C.c_int), ("side", C.c_int), ("max_iterations", C.c_int),
         ("noise_deg", real), ("fit_effect", C.c_int), ("effects", t["pst_effects"])])
