@@ -241,3 +241,41 @@ double rg_paired_t(const double *a, const double *b, unsigned n, double *t_out, 
     /* two-sided: P(|T| > t) = I_{df/(df+t^2)}(df/2, 1/2) */
     return sw_incomplete_beta((k - 1.0) / (k - 1.0 + t * t), 0.5 * (k - 1.0), 0.5);
 }
+
+/* P(T > t) for Student's t on df degrees of freedom */
+static double t_upper(double t, double df)
+{
+    double half = 0.5 * sw_incomplete_beta(df / (df + t * t), 0.5 * df, 0.5);
+    return t >= 0.0 ? half : 1.0 - half;
+}
+
+double rg_paired_tost(const double *a, const double *b, unsigned n, double margin, double *mean_out,
+                      double *lo_out, double *hi_out)
+{
+    double d[RG_TRIALS], mean, sd, se, p_lo, p_hi, tq;
+    unsigned i, k = 0;
+    for (i = 0; i < n && k < RG_TRIALS; i++)
+        if (isfinite(a[i]) && isfinite(b[i])) d[k++] = a[i] - b[i];
+    if (k < 3 || !(margin > 0.0)) return NAN;
+    rg_mean_sd(d, k, &mean, &sd);
+    se = sd / sqrt((double)k);
+    if (!(se > 0.0)) return fabs(mean) < margin ? 0.0 : 1.0;
+    /* H0: mean <= -margin (rejected by a large t) and H0: mean >= margin */
+    p_lo = t_upper((mean + margin) / se, k - 1.0);
+    p_hi = t_upper((margin - mean) / se, k - 1.0);
+    /* the 90 % interval (two one-sided 5 % tests): t quantile by bisection on t_upper */
+    {
+        double lo = 0.0, hi = 50.0;
+        int it;
+        for (it = 0; it < 200; it++) { /* bound: 200 halvings */
+            double mid = 0.5 * (lo + hi);
+            if (t_upper(mid, k - 1.0) > 0.05) lo = mid;
+            else hi = mid;
+        }
+        tq = 0.5 * (lo + hi);
+    }
+    if (mean_out != NULL) *mean_out = mean;
+    if (lo_out != NULL) *lo_out = mean - tq * se;
+    if (hi_out != NULL) *hi_out = mean + tq * se;
+    return p_lo > p_hi ? p_lo : p_hi;
+}

@@ -62,4 +62,13 @@ unsigned rg_mean_sd(const double *x, unsigned n, double *mean, double *sd);
 /* Two-sided paired Student t-test over entries finite in both; p-value. */
 double rg_paired_t(const double *a, const double *b, unsigned n, double *t_out, unsigned *df_out);
 
+/* Equivalence of paired samples (two one-sided t-tests, TOST): the
+ * differences a - b over entries finite in both against +-margin (same units).
+ * Returns the TOST p-value (the larger of the two one-sided p's: equivalence
+ * at level alpha when p < alpha); the mean difference and its 90 % interval
+ * (the interval inside +-margin is the same 5 % decision) when the outputs are
+ * not NULL. NaN with fewer than 3 pairs or margin <= 0. */
+double rg_paired_tost(const double *a, const double *b, unsigned n, double margin, double *mean_out,
+                      double *lo_out, double *hi_out);
+
 #endif /* PST_STUDY_REGRESS_H */

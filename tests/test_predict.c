@@ -154,6 +154,31 @@ static void test_fresh_specimens(void)
     }
 }
 
+/* The dissertation's finding that training sets 4 (0/45/90) and 7 (0/90) are as
+ * good as set 1 (0/30/60/90) tested as equivalence, not as a failed
+ * significance test: TOST of the paired per-specimen RMSE differences against
+ * a margin of 0.5 deg (pst validate uses the same margin on its validation
+ * trials), on 40 fresh specimens. */
+static void test_equivalent_sets(void)
+{
+    enum { N = 40 };
+    static rg_trial t[N];
+    static const int sets[2] = {4, 7};
+    double rmse1[N], rmse[N], mean, lo, hi, p;
+    unsigned excluded, used, failed;
+    int k;
+    CHECK_RC(rg_dataset(N, 777u, t, &excluded), 0);
+    CHECK_RC(rg_validate(pst_regression_table_set(1), t, 0, N, rmse1, NULL, &used, &failed), 0);
+    for (k = 0; k < 2; k++) {
+        CHECK_RC(rg_validate(pst_regression_table_set(sets[k]), t, 0, N, rmse, NULL, &used, &failed),
+                 0);
+        p = rg_paired_tost(rmse, rmse1, N, 0.5, &mean, &lo, &hi);
+        printf("  set %d vs set 1: RMSE difference %+.3f deg, 90%% interval [%+.3f, %+.3f], TOST "
+               "p %.3g (margin 0.5 deg)\n", sets[k], mean, lo, hi, p);
+        CHECK(p < 0.05 && lo > -0.5 && hi < 0.5);
+    }
+}
+
 /* The laxity of params on the shape-model geometry of zero scores, computed here
  * independently of pst_predict_check; 0 when not every metric is reached. */
 static int specimen_metrics(const pst_capsule_params *p, pst_laxity_metrics *m)
@@ -273,6 +298,7 @@ int main(void)
     test_tables();
     test_errors();
     test_fresh_specimens();
+    test_equivalent_sets();
     test_self_check();
     return check_report("test_predict");
 }

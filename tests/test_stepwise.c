@@ -7,6 +7,7 @@
 
 #include "check.h"
 #include "population.h"
+#include "regress.h"
 #include "stepwise.h"
 
 #define PI 3.14159265358979323846
@@ -142,9 +143,34 @@ static void test_lsq_and_stepwise(void)
     CHECK_RC(sw_lsq(X, 3, P, cols, 2, y, coef, &sse), -1);
 }
 
+/* TOST on differences built to sit at the published t quantile: k = 10
+ * alternating mean +- c have se = c / 3; with (margin - mean) / se =
+ * t(0.95, 9) = 1.833113 the upper one-sided p is 0.05, the lower far smaller. */
+static void test_tost(void)
+{
+    double a[10], b[10], mean, lo, hi, c = 3.0 * 0.4 / 1.833113, p;
+    int i;
+    for (i = 0; i < 10; i++) {
+        b[i] = 1.0 + 0.1 * i;
+        a[i] = b[i] + 0.1 + (i % 2 ? c : -c);
+    }
+    p = rg_paired_tost(a, b, 10, 0.5, &mean, &lo, &hi);
+    CHECK_NEAR(p, 0.05, 2e-4);
+    CHECK_NEAR(mean, 0.1, 1e-12);
+    CHECK_NEAR(hi, 0.5, 1e-3); /* the 90 % interval touches the margin at p = 0.05 */
+    CHECK_NEAR(lo, 0.1 - 0.4, 1e-3);
+    CHECK(rg_paired_tost(a, b, 10, 0.45, NULL, NULL, NULL) > 0.05); /* a tighter margin fails */
+    CHECK(rg_paired_tost(a, b, 10, 0.8, NULL, NULL, NULL) < 0.01);
+    for (i = 0; i < 10; i++) a[i] = b[i] + 0.6 + (i % 2 ? c : -c); /* mean past the margin */
+    CHECK(rg_paired_tost(a, b, 10, 0.5, NULL, NULL, NULL) > 0.5);
+    CHECK(isnan(rg_paired_tost(a, b, 2, 0.5, NULL, NULL, NULL)));
+    CHECK(isnan(rg_paired_tost(a, b, 10, 0.0, NULL, NULL, NULL)));
+}
+
 int main(void)
 {
     test_f_distribution();
+    test_tost();
     test_lsq_and_stepwise();
     return check_report("test_stepwise");
 }

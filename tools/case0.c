@@ -74,10 +74,12 @@ static int hip_means(int e, double value, double mean[4], int *unreached)
     for (h = 0; h < HIPS; h++) {
         pst_capsule_params p;
         if (pst_effects_apply(&hip[h], &g0, &fx, &p, &g) != PST_OK) return -1;
-        if (pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT) != PST_OK) return -1;
         for (k = 0; k < 4; k++) {
             pst_real t = PST_R(5.0), a;
+            pst_capsule_params pf; /* the pubofemoral engagement: the capsule of this flexion */
             int st;
+            if (pst_effects_params_at(&p, &fx, flex[k], &pf) != PST_OK) return -1;
+            if (pst_capsule_init(&cap, &pf, &g, PST_SIDE_RIGHT) != PST_OK) return -1;
             if (pst_effects_laxity_curve(&cap, &fx, dof[k], flex[k], &t, 1, &a, &st) != PST_OK)
                 return -1;
             if (st == PST_E_UNREACHED) {
@@ -123,8 +125,17 @@ static void effect_range(int e, double *lo, double *hi, double *step)
     case PST_EFFECT_TWIST: *lo = -50.0; *hi = 50.0; *step = 0.25; break;
     case PST_EFFECT_NEUTRAL_OFFSET: *lo = -30.0; *hi = 30.0; *step = 0.1; break;
     case PST_EFFECT_WRAP_RADIUS: *lo = -8.0; *hi = 12.0; *step = 0.05; break;
+    case PST_EFFECT_TORQUE_OFFSET: *lo = -2.0; *hi = 2.0; *step = 0.005; break;
+    case PST_EFFECT_PUBOFEMORAL: *lo = -0.5; *hi = 0.5; *step = 0.002; break;
     default: *lo = 0.0; *hi = 0.3; *step = 0.0005; break;
     }
+}
+
+/* upper-tail p of chi2 on 3 or 4 degrees of freedom (closed forms) */
+static double chi2_p(double x, int dof)
+{
+    if (dof == 4) return exp(-x / 2.0) * (1.0 + x / 2.0);
+    return erfc(sqrt(x / 2.0)) + sqrt(2.0 * x / acos(-1.0)) * exp(-x / 2.0);
 }
 
 /* best value of effect e on the means in use[] (grid); returns chi2, *best */
@@ -160,10 +171,10 @@ static void part_a(void)
     base_ho90 = rms_diff(m, at30);
     printf("\n  base: chi2 %.1f (4 means), RMS difference %.1f deg; unreached %d\n", base_chi,
            rms_diff(m, all), un);
-    printf("  %-17s %10s %9s %8s %8s | %-26s | %-26s\n", "extension", "value", "chi2", "BIC",
-           "RMS", "fit 30 -> predict 90 RMS", "fit 90 -> predict 30 RMS");
-    printf("  %-17s %10s %9.1f %8.1f %8.1f | %26.1f | %26.1f\n", "none", "", base_chi, base_chi,
-           rms_diff(m, all), base_ho30, base_ho90);
+    printf("  %-17s %10s %9s %9s %8s %8s | %-26s | %-26s\n", "extension", "value", "chi2", "p",
+           "BIC", "RMS", "fit 30 -> predict 90 RMS", "fit 90 -> predict 30 RMS");
+    printf("  %-17s %10s %9.1f %9.2g %8.1f %8.1f | %26.1f | %26.1f\n", "none", "", base_chi,
+           chi2_p(base_chi, 4), base_chi, rms_diff(m, all), base_ho30, base_ho90);
     for (e = PST_EFFECT_TWIST; e < PST_EFFECT_COUNT; e++) {
         double v, v30, v90, c, m30[4], m90[4];
         c = fit_effect(e, all, &v);
@@ -171,8 +182,8 @@ static void part_a(void)
         fit_effect(e, at30, &v30);
         fit_effect(e, at90, &v90);
         if (hip_means(e, v30, m30, &un) != 0 || hip_means(e, v90, m90, &un) != 0) continue;
-        printf("  %-17s %10.4g %9.1f %8.1f %8.1f | %10.4g -> %13.1f | %10.4g -> %13.1f\n",
-               pst_effect_name(e), v, c, c + log(4.0), rms_diff(m, all), v30,
+        printf("  %-17s %10.4g %9.1f %9.2g %8.1f %8.1f | %10.4g -> %13.1f | %10.4g -> %13.1f\n",
+               pst_effect_name(e), v, c, chi2_p(c, 3), c + log(4.0), rms_diff(m, all), v30,
                rms_diff(m30, at90), v90, rms_diff(m90, at30));
         printf("  %17s    means:", "");
         for (k = 0; k < 4; k++) printf("  %s %.1f", meas_name[k], m[k]);

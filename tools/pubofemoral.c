@@ -2,7 +2,8 @@
  * pubofemoral.c - a flexion-dependent engagement of the pubofemoral sectors
  * (3-4) on the Chapter-4 population: the six Fig. 4.5 means at 5 N*m when the
  * pre-strain of sectors 3 and 4 is raised by A0 * (1 - f / 90) at flexion f
- * in [0, 90] (taut in extension, as before in flexion), or by A0 at 0 deg and
+ * in [0, 90] (taut in extension, as before in flexion; the library's
+ * pubofemoral effect, pst_effects_params_at), or by A0 at 0 deg and
  * lowered by A90 at 90 deg (the two end flexions only).
  *   make build/double/tools/pubofemoral
  *   build/double/tools/pubofemoral [TRIALS]    (default 500, seed 1: pst population's)
@@ -25,17 +26,26 @@ static const double target[6][2] = {{25.2, 11.3}, {47.5, 6.1}, {35.7, 6.7},
 static const int dof6[6] = {PST_DOF_ER, PST_DOF_ER, PST_DOF_IR, PST_DOF_IR, PST_DOF_AB, PST_DOF_AB};
 static const double flex6[6] = {0.0, 90.0, 0.0, 90.0, 0.0, 90.0};
 
-/* mean 5 N*m laxity of the population in dof at flexion, sectors 3-4 pre-strain + dp */
-static double mean_at(int n, const pst_geometry *g, int dof, double flexion, double dp)
+/* mean 5 N*m laxity of the population in dof at flexion, sectors 3-4 pre-strain + dp, or
+ * (linear: the library's pubofemoral effect, pst_effects_params_at) + a0 (1 - f / 90) */
+static double mean_at(int n, const pst_geometry *g, int dof, double flexion, double dp, int linear,
+                      double a0)
 {
     double s = 0.0;
     int t, m = 0;
+    pst_effects fx;
+    pst_effects_zero(&fx);
+    fx.pubofemoral = (pst_real)a0;
     for (t = 0; t < n; t++) {
         pst_capsule_params q = trial[t];
         pst_real torque = 5, a;
         int st;
-        q.prestrain[2] += (pst_real)dp;
-        q.prestrain[3] += (pst_real)dp;
+        if (linear) {
+            if (pst_effects_params_at(&trial[t], &fx, (pst_real)flexion, &q) != PST_OK) continue;
+        } else {
+            q.prestrain[2] += (pst_real)dp;
+            q.prestrain[3] += (pst_real)dp;
+        }
         if (pst_capsule_init(&cap, &q, g, PST_SIDE_RIGHT) != PST_OK) continue;
         if (pst_laxity_curve(&cap, (pst_dof)dof, (pst_real)flexion, &torque, 1, &a, &st) != PST_OK ||
             st != PST_OK)
@@ -55,7 +65,7 @@ static void setting(int n, const pst_geometry *g, double a0, double a90, int lin
     printf(":");
     for (k = 0; k < 6; k++) {
         double dp = flex6[k] == 0.0 ? a0 : (linear ? 0.0 : -a90);
-        double m = mean_at(n, g, dof6[k], flex6[k], dp), z = (m - target[k][0]) / target[k][1];
+        double m = mean_at(n, g, dof6[k], flex6[k], dp, linear, a0), z = (m - target[k][0]) / target[k][1];
         z2 += z * z;
         in1 += fabs(z) <= 1.0;
         in3 += fabs(m - target[k][0]) <= 3.0;
@@ -64,10 +74,9 @@ static void setting(int n, const pst_geometry *g, double a0, double a90, int lin
     }
     printf(" | z2 %.2f, 1 SD %d/6, 3 deg %d/6", z2, in1, in3);
     if (linear) {
-        double dp60 = a0 * (1.0 - 60.0 / 90.0);
         printf(" | 60 deg: IE range %.1f, AdAb range %.1f",
-               mean_at(n, g, PST_DOF_IR, 60, dp60) + mean_at(n, g, PST_DOF_ER, 60, dp60),
-               mean_at(n, g, PST_DOF_AB, 60, dp60) + mean_at(n, g, PST_DOF_AD, 60, dp60));
+               mean_at(n, g, PST_DOF_IR, 60, 0.0, 1, a0) + mean_at(n, g, PST_DOF_ER, 60, 0.0, 1, a0),
+               mean_at(n, g, PST_DOF_AB, 60, 0.0, 1, a0) + mean_at(n, g, PST_DOF_AD, 60, 0.0, 1, a0));
     }
     printf("\n");
 }

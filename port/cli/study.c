@@ -354,6 +354,41 @@ static void json_num(double x)
     else printf("null");
 }
 
+/* Equivalence to set 1 (TOST on the paired per-trial RMSE differences, margin
+ * STUDY_EQUIV_MARGIN_DEG): the sets the text calls as good as set 1 (4, 7) and
+ * the others, as JSON (a key of the validate object) or text. */
+#define STUDY_EQUIV_MARGIN_DEG 0.5
+static void print_equivalence(int json, double (*rmse)[RG_TRIALS - RG_TRAIN], unsigned nv)
+{
+    int s;
+    if (json)
+        printf(",\n \"equivalence_vs_set1\": {\"margin_deg\": %.2f, \"test\": \"TOST, paired\", "
+               "\"sets\": [", STUDY_EQUIV_MARGIN_DEG);
+    else
+        printf("\nequivalence to set 1 (TOST of the paired RMSE differences, margin +-%.2f deg; "
+               "equivalent when p < 0.05)\nset  diff deg  90%% interval     p\n",
+               STUDY_EQUIV_MARGIN_DEG);
+    for (s = 1; s < PST_TRAINING_SETS; s++) {
+        double m = NAN, lo = NAN, hi = NAN;
+        double p = rg_paired_tost(rmse[s], rmse[0], nv, STUDY_EQUIV_MARGIN_DEG, &m, &lo, &hi);
+        if (json) {
+            printf("%s{\"set\": %d, \"diff_deg\": ", s > 1 ? ", " : "", s + 1);
+            json_num(m);
+            printf(", \"ci90_deg\": [");
+            json_num(lo);
+            printf(", ");
+            json_num(hi);
+            printf("], \"p\": ");
+            json_num(p);
+            printf(", \"equivalent\": %s}", p < 0.05 ? "true" : "false");
+        } else {
+            printf("%-4d %+7.3f  [%+6.3f, %+6.3f]  %.3g%s\n", s + 1, m, lo, hi, p,
+                   p < 0.05 ? " (equivalent)" : "");
+        }
+    }
+    if (json) printf("]}");
+}
+
 int study_validate(int json)
 {
     enum { NV = RG_TRIALS - RG_TRAIN };
@@ -444,7 +479,9 @@ int study_validate(int json)
             json_num(sqrt(per_metric[j] / n_metric_used));
             printf("}");
         }
-        printf("]}\n");
+        printf("]");
+        print_equivalence(1, rmse, NV);
+        printf("}\n");
     } else {
         printf("Chapter 4 with pst's own model (SYNTHETIC shape model; %d trials, %u excluded,\n"
                "trained on trials 0-%d, validated on %d-%d by re-simulating laxity)\n\n",
@@ -458,6 +495,7 @@ int study_validate(int json)
             if (s == 0) printf("-\n");
             else printf("t %+.2f p %.3g%s\n", tval[s], pval[s], pval[s] < 0.05 && mean[s] > mean[0] ? " (worse)" : "");
         }
+        print_equivalence(0, rmse, NV);
         printf("\nconvergence (set 1)\ntrials  RMSE deg (pst)   text\n");
         for (c = 0; c < 5; c++) {
             printf("%-6u  %5.2f +- %4.2f  ", conv_trials[c], cmean[c], csd[c]);
