@@ -143,11 +143,12 @@ pst_real pst_effects_offset_sign(int dof)
 /* Points per solve of a torque-offset curve (the shifted torques on the stack). */
 #define OFFSET_CHUNK 16u
 
-/* The curve with the applied torques shifted by dt: chunks of OFFSET_CHUNK
- * shifted torques, a point carrying no load (torque + dt <= 0) preloaded. */
-static int shifted_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
-                         pst_real dt, const pst_real *torques, unsigned n, pst_real *angles,
-                         int *status)
+/* The curve with the applied torques shifted by the torque offset: chunks of
+ * OFFSET_CHUNK shifted torques, a point carrying no load (torque + offset <= 0)
+ * preloaded. */
+static int shifted_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
+                         pst_real flexion_deg, const pst_real *torques, unsigned n,
+                         pst_real *angles, int *status)
 {
     unsigned i0, i;
     int rc;
@@ -158,7 +159,7 @@ static int shifted_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_d
         int st[OFFSET_CHUNK];
         unsigned idx[OFFSET_CHUNK], m = 0, k;
         for (i = i0; i < n && i < i0 + OFFSET_CHUNK; i++) {
-            pst_real t = torques[i] + dt;
+            pst_real t = torques[i] + fx->torque_offset_Nm;
             if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
             if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
             angles[i] = PST_R(0.0);
@@ -169,7 +170,7 @@ static int shifted_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_d
             idx[m++] = i;
         }
         if (m == 0) continue;
-        rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, tq, m, an, st);
+        rc = pst_effects_curve_shifted(cap, fx, dof, flexion_deg, tq, m, an, st);
         if (rc != PST_OK) return rc;
         for (k = 0; k < m; k++) {
             angles[idx[k]] = an[k];
@@ -179,27 +180,35 @@ static int shifted_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_d
     return PST_OK;
 }
 
-int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
-                             pst_real flexion_deg, const pst_real *torques, unsigned n,
-                             pst_real *angles, int *status)
+int pst_effects_curve_shifted(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
+                              pst_real flexion_deg, const pst_real *torques, unsigned n,
+                              pst_real *angles, int *status)
 {
-    pst_real km = PST_R(0.0), off = PST_R(0.0), dt = PST_R(0.0);
+    pst_real off = fx->neutral_offset_deg * pst_effects_offset_sign((int)dof);
     unsigned i;
-    int rc;
-    if (fx != NULL) {
-        if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
-        km = fx->matrix_stiffness_Nm_deg;
-        off = fx->neutral_offset_deg * pst_effects_offset_sign((int)dof);
-        dt = fx->torque_offset_Nm;
-    }
-    if (dt != PST_R(0.0))
-        rc = shifted_curve(cap, dof, flexion_deg, km, dt, torques, n, angles, status);
-    else
-        rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, km, torques, n, angles, status);
+    int rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, fx->matrix_stiffness_Nm_deg, torques,
+                                     n, angles, status);
     if (rc != PST_OK) return rc;
     for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
         if (status[i] == PST_OK) angles[i] += off;
     return PST_OK;
+}
+
+int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
+                             pst_real flexion_deg, const pst_real *torques, unsigned n,
+                             pst_real *angles, int *status)
+{
+    pst_effects zero;
+    int rc;
+    if (fx == NULL) {
+        pst_effects_zero(&zero);
+        fx = &zero;
+    } else if ((rc = pst_effects_check(fx)) != PST_OK) {
+        return rc;
+    }
+    if (fx->torque_offset_Nm != PST_R(0.0))
+        return shifted_curve(cap, fx, dof, flexion_deg, torques, n, angles, status);
+    return pst_effects_curve_shifted(cap, fx, dof, flexion_deg, torques, n, angles, status);
 }
 
 int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_laxity_metrics *m)

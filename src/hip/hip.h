@@ -45,6 +45,14 @@ PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, ps
                                          pst_real km, const pst_real *torques, unsigned n,
                                          pst_real *angles, int *status);
 
+/* effects.c: pst_effects_laxity_curve of torques the torque offset of *fx is
+ * already added to (each in (0, PST_TORQUE_MAX_NM]): the matrix stiffness and
+ * the neutral offset only. fx not NULL, checked by the caller. */
+PST_INTERNAL int pst_effects_curve_shifted(const pst_capsule *cap, const pst_effects *fx,
+                                           pst_dof dof, pst_real flexion_deg,
+                                           const pst_real *torques, unsigned n, pst_real *angles,
+                                           int *status);
+
 /* laxity.c: the restoring torque T (N*m) of dof at (flexion, angle) and its
  * partials: dT/dtheta per degree, dT/dk per N/mm and dT/dp per unit pre-strain
  * of each sector. params: the ones cap was built from (convention, k, p). */

@@ -127,24 +127,40 @@ int pst_model_check_obs(const pst_observation *o)
 static int solve_pending(const pst_capsule *cap, const pst_effects *fx, const pst_observation *pts,
                          unsigned n, pst_real *angles, int *status)
 {
+    pst_effects zero;
     unsigned i, j;
     int rc;
+    if (fx == NULL) {
+        pst_effects_zero(&zero);
+        fx = &zero;
+    } else if ((rc = pst_effects_check(fx)) != PST_OK) {
+        return rc;
+    }
     for (i = 0; i < n; i++) {
         pst_real tq[SOLVE_CHUNK], an[SOLVE_CHUNK];
         int st[SOLVE_CHUNK];
         unsigned idx[SOLVE_CHUNK], m = 0, k;
         if (status[i] != POINT_PENDING) continue;
         for (j = i; j < n && m < SOLVE_CHUNK; j++) {
+            pst_real t = pts[j].torque_Nm;
             if (status[j] != POINT_PENDING || pts[j].dof != pts[i].dof ||
                 pts[j].flexion_deg != pts[i].flexion_deg)
                 continue;
+            if (!pst_is_finite(t)) return PST_E_NONFINITE;
+            if (!(t > PST_R(0.0) && t <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
+            t += fx->torque_offset_Nm; /* the torque the specimen carries */
+            status[j] = PST_E_PRELOADED;   /* no load in the dof's direction: angle 0 */
+            angles[j] = PST_R(0.0);
+            if (!(t > PST_R(0.0))) continue;
+            if (t > PST_TORQUE_MAX_NM) return PST_E_RANGE;
             idx[m] = j;
-            tq[m] = pts[j].torque_Nm;
+            tq[m] = t;
             status[j] = POINT_TAKEN;
             m++;
         }
-        rc = pst_effects_laxity_curve(cap, fx, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m, an,
-                                      st);
+        if (m == 0) continue;
+        rc = pst_effects_curve_shifted(cap, fx, (pst_dof)pts[i].dof, pts[i].flexion_deg, tq, m, an,
+                                       st);
         if (rc != PST_OK) return rc;
         for (k = 0; k < m; k++) {
             angles[idx[k]] = an[k];
