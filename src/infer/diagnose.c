@@ -133,7 +133,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
             if (!in_fold(&obs[i], i, split, f, fl)) w->train[nt++] = obs[i];
         for (c = -1; c < NC; c++) {
             pst_real *pred = w->pred[c + 1];
-            int st[PST_CALIB_MAX_OBS];
+            int *st = w->calib.status; /* free once the fold's fit is done */
             unsigned nh = 0;
             pst_observation *held = w->train + nt; /* the tail of train[] as scratch */
             if (!model_ok[c + 1] || !wanted[c + 1]) continue;
