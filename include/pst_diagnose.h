@@ -19,9 +19,10 @@
  *     *start) to the other flexions and predict the held-out one; the held-out
  *     RMSE pools those points. A candidate's fold fits start from its
  *     all-data estimate (the fold fits from 0 stop in local minima, e.g. a
- *     torque offset on I-E curves only). Only the baseline and the candidates whose BIC
- *     is below the baseline's by more than PST_DIAG_BIC_MARGIN (those that can
- *     become the cause in 5) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
+ *     torque offset on I-E curves only). Only the baseline and the candidate
+ *     that can become the cause in 5 (the least BIC, below the baseline's by
+ *     more than PST_DIAG_BIC_MARGIN; the next such one when it fails on a
+ *     fold) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
  *     12-parameter capsule fitted without its end flexion is not determined
  *     there, whatever the model.) Without an interior flexion: two folds,
  *     observations of even and odd index. A held-out point the trained model
@@ -90,7 +91,7 @@ typedef struct pst_diag_candidate {
     pst_real criterion;        /* BIC of the fit on all the data */
     pst_real rmse_deg;         /* fit on all the data */
     pst_real heldout_rmse_deg; /* pooled over the folds; 0 when status != OK or not predicted
-                                  (its BIC not past the margin, step 4) */
+                                  (not the candidate that can be the cause, step 4) */
     pst_real value;            /* effect estimate (twist: fitted minus start twist), effect units */
     pst_real std_error;
     pst_real reserved;

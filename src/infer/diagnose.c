@@ -246,6 +246,36 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
+/* The held-out predictions the decision needs: the baseline's and those of
+ * the candidate of least BIC past the margin (the only one that can become
+ * the cause), the next one when it fails on a fold; wanted[c + 1] = 1 for the
+ * candidates predicted. Bound: NC + 1 rounds. */
+static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
+                         const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                         int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
+                         pst_diagnose_work *w, const pst_diagnose_result *out)
+{
+    int run[NC + 1], c, k, rc;
+    for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
+    run[0] = wanted[0] = 1;
+    for (k = 0; k <= NC; k++) {
+        int b = -1;
+        for (c = 0; c < NC; c++)
+            if (model_ok[c + 1] && !wanted[c + 1] &&
+                out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
+                (b < 0 || out->candidate[c].criterion < out->candidate[b].criterion))
+                b = c;
+        if (b >= 0) run[b + 1] = wanted[b + 1] = 1;
+        if (b < 0 && !run[0]) break;
+        rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, run, w);
+        if (rc != PST_OK) return rc;
+        run[0] = 0;
+        if (b < 0 || model_ok[b + 1]) break;
+        run[b + 1] = 0;
+    }
+    return PST_OK;
+}
+
 /* 4. Held-out prediction: leave one interior flexion out (else alternate
  * points), each model's RMSE pooled over the held-out points. A candidate
  * that fails on a fold is dropped (model_ok 0, status PST_E_NUMERIC). */
@@ -262,13 +292,9 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     }
     out->split = split;
     out->folds = folds;
-    wanted[0] = 1;
-    for (c = 0; c < NC; c++) /* only a candidate past the BIC margin can be the cause */
-        wanted[c + 1] =
-            out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN;
     for (c = 0; c < NC; c++)
         w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
-    rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w);
+    rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
     memset(w->effect_start, 0, sizeof w->effect_start);
     if (rc != PST_OK) return rc;
     out->heldout_points = 0;
