@@ -255,11 +255,11 @@ static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
                          int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
                          pst_diagnose_work *w, const pst_diagnose_result *out)
 {
-    int run[NC + 1], c, k, rc;
+    int run[NC + 1], c, k;
     for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
     run[0] = wanted[0] = 1;
     for (k = 0; k <= NC; k++) {
-        int b = -1;
+        int b = -1, rc;
         for (c = 0; c < NC; c++)
             if (model_ok[c + 1] && !wanted[c + 1] &&
                 out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&

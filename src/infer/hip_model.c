@@ -294,14 +294,14 @@ static int wrap_column(const pst_hip_model *l, const pst_capsule_params *p, cons
                        const pst_model_scratch *sc, pst_real *jac)
 {
     pst_geometry q = *g;
-    pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM;
+    pst_real hp = WRAP_STEP_MM, hm = WRAP_STEP_MM, *tplus = sc->tplus;
     int rc;
     q.wrap_diameter = g->wrap_diameter + PST_R(2.0) * hp;
-    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX ? torques_of(l, p, &q, fx, pts, n, sc, sc->tplus)
+    rc = q.wrap_diameter <= PST_WRAP_DIAMETER_MAX ? torques_of(l, p, &q, fx, pts, n, sc, tplus)
                                                   : PST_E_RANGE;
     if (rc != PST_OK) { /* one-sided */
         hp = PST_R(0.0);
-        rc = torques_of(l, p, g, fx, pts, n, sc, sc->tplus);
+        rc = torques_of(l, p, g, fx, pts, n, sc, tplus);
     }
     if (rc != PST_OK) return rc;
     q.wrap_diameter = g->wrap_diameter - PST_R(2.0) * hm;
@@ -363,6 +363,7 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
                        const pst_model_scratch *sc, pst_real *jac)
 {
     pst_real *dth = sc->dth, *theta = sc->theta, km, built = PST_R(0.0);
+    pst_capsule *cap = sc->capsule;
     pst_capsule_params p, q;
     pst_geometry g;
     pst_effects fx;
@@ -380,7 +381,7 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
         sc->live[i] = PST_E_NUMERIC;
         theta[i] = angles[i] - fx.neutral_offset_deg * pst_effects_offset_sign(pts[i].dof);
         if (status[i] != PST_OK) continue;
-        rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, sc->capsule, &q, &built, &have);
+        rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, cap, &q, &built, &have);
         if (rc != PST_OK) return rc;
         rc = pst_dof_torque_partials(sc->capsule, &q, pts[i].dof, pts[i].flexion_deg, theta[i],
                                      &tp);
