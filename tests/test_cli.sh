@@ -645,10 +645,10 @@ check "validate JSON: 9 sets, convergence 100..450, set 1 <= 1.8 deg, tables rep
 d["sets"][0]["rmse_deg"] <= 1.8 and all(s["rmse_deg"] > 0 and s["sd_deg"] >= 0 for s in d["sets"]) and
 d["tables_reproduced"] in (True, None) and d["dataset"]["trials"] == 500 and len(d["per_metric_set1"]) == 32'
 check "validate JSON: equivalence to set 1 by TOST, margin 0.5 deg, sets 4 and 7 equivalent" json_check "$T/out" '
-e = d["equivalence_vs_set1"]; s = {x["set"]: x for x in e["sets"]}
-e["margin_deg"] == 0.5 and sorted(s) == list(range(2, 10)) and
-all(s[k]["equivalent"] == (s[k]["p"] < 0.05) and s[k]["ci90_deg"][0] <= s[k]["diff_deg"] <= s[k]["ci90_deg"][1] for k in s) and
-s[4]["equivalent"] and s[7]["equivalent"] and s[4]["ci90_deg"][1] < 0.5 and s[7]["ci90_deg"][1] < 0.5'
+(lambda e, s: e["margin_deg"] == 0.5 and sorted(s) == list(range(2, 10)) and
+ all(s[k]["equivalent"] == (s[k]["p"] < 0.05) and s[k]["ci90_deg"][0] <= s[k]["diff_deg"] <= s[k]["ci90_deg"][1] for k in s) and
+ s[4]["equivalent"] and s[7]["equivalent"] and s[4]["ci90_deg"][1] < 0.5 and s[7]["ci90_deg"][1] < 0.5)(
+ d["equivalence_vs_set1"], {x["set"]: x for x in d["equivalence_vs_set1"]["sets"]})'
 expect_fail 2 "validate --format csv" "text or json" validate --format csv
 # ==================================================== calibrate begin ====
 # measured file from a params file: the ok rows of `pst laxity`, optional header lines
