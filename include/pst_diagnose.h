@@ -17,7 +17,9 @@
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
  *     protocol 0/30/60/90), fit every model (baseline and candidates, from
  *     *start) to the other flexions and predict the held-out one; the held-out
- *     RMSE pools those points. Only the baseline and the candidate
+ *     RMSE pools those points. A candidate's fold fits start from its
+ *     all-data estimate (the fold fits from 0 stop in local minima, e.g. a
+ *     torque offset on I-E curves only). Only the baseline and the candidate
  *     that can become the cause in 5 (the least BIC, below the baseline's by
  *     more than PST_DIAG_BIC_MARGIN; the next such one when it fails on a
  *     fold) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
@@ -154,7 +156,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 98672 bytes double, 51608 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 98720 bytes double, 51632 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -165,6 +167,8 @@ typedef struct pst_diagnose_work {
     pst_observation kept[PST_CALIB_MAX_OBS];   /* the rows not flagged as outliers */
     pst_real resid[PST_CALIB_MAX_OBS];         /* measured - model of the model tested */
     pst_real twist_shift_deg;                  /* start twist of the twist candidate, + start's */
+    pst_real effect_start[PST_DIAG_CANDIDATES]; /* start of each candidate's fold fits: its
+                                                   all-data estimate (0: the effect at 0) */
 } pst_diagnose_work;
 
 /*

@@ -72,6 +72,9 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
     co.max_iterations = opt->max_iterations;
     co.noise_deg = opt->noise_deg;
     co.fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
+    if (c >= 0 && candidate_effect[c] > PST_EFFECT_TWIST && w->effect_start[c] != PST_R(0.0))
+        if (pst_effects_set(&co.effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
+            return PST_E_ARG;
     return pst_calibrate(g, start, pts, n, &co, &w->calib, &w->fit, &bad);
 }
 
@@ -289,7 +292,10 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     }
     out->split = split;
     out->folds = folds;
+    for (c = 0; c < NC; c++)
+        w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
     rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
+    memset(w->effect_start, 0, sizeof w->effect_start);
     if (rc != PST_OK) return rc;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
@@ -565,6 +571,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     out = &w->staged;
     memset(out, 0, sizeof *out);
     memset(w->pred, 0, sizeof w->pred);
+    memset(w->effect_start, 0, sizeof w->effect_start);
     out->n_obs = (int)n;
     if ((rc = fit_all(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
     n_out = flag_outliers(obs, n, model_ok, w, out);

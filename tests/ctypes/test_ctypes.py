@@ -215,7 +215,8 @@ def make_types(real):
         ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
         ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"]),
-        ("kept", t["pst_observation"] * NO), ("resid", real * NO), ("twist_shift_deg", real)])
+        ("kept", t["pst_observation"] * NO), ("resid", real * NO), ("twist_shift_deg", real),
+        ("effect_start", real * PST_DIAG_CANDIDATES)])
     # pst_knee.h
     t["pst_knee_bundle"] = s("pst_knee_bundle", [("structure", C.c_int), ("femur", real * 3),
                                                  ("tibia", real * 3), ("stiffness", real),

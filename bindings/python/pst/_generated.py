@@ -532,6 +532,7 @@ def structs(real):
             ("kept", (t["pst_observation"] * 160)),
             ("resid", (real * 160)),
             ("twist_shift_deg", real),
+            ("effect_start", (real * 6)),
         ]
     t["pst_diagnose_work"] = pst_diagnose_work
     class pst_whatif_work(C.Structure):
