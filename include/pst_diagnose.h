@@ -18,8 +18,8 @@
  *     protocol 0/30/60/90), fit every model (baseline and candidates, from
  *     *start) to the other flexions and predict the held-out one; the held-out
  *     RMSE pools those points. A candidate's fold fits start from its
- *     all-data estimate (the fold fits from 0 stop in local minima, e.g. a
- *     torque offset on I-E curves only). Only the baseline and the candidate
+ *     all-data estimate (from 0 they stop in local minima, e.g. the
+ *     pubofemoral engagement). Only the baseline and the candidate
  *     that can become the cause in 5 (the least BIC, below the baseline's by
  *     more than PST_DIAG_BIC_MARGIN; the next such one when it fails on a
  *     fold) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
