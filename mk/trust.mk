@@ -124,7 +124,7 @@ coverage:
 # estimated from its disassembly.
 SU_FLAGS := -fstack-usage -fcallgraph-info=su
 # Gate on the firmware target (Cortex-M4F, float): 3.5 KiB. The aim is
-# 2 KiB; pst_diagnose (3088 B: a calibration inside a diagnosis, a console-side
+# 2 KiB; pst_diagnose (3136 B: a calibration inside a diagnosis, a console-side
 # call) and pst_calibrate (2544 B) exceed it, each including ~330 B estimated for
 # newlib sinf's large-argument reduction path (docs/findings.md "Firmware trust"). The host
 # build is gated at twice that (double reals, x86-64 frames).
