@@ -24,7 +24,8 @@ int cmd_calibrate(int argc, char **argv);
     "              Parameters that end on a bound of the fit's box are flagged\n" \
     "              (at_bound): a unit mistake or a hip the model cannot represent.\n" \
     "              --effect NAME: fit one extension too (twist, neutral_offset,\n" \
-    "              wrap_radius, matrix_stiffness; see pst diagnose).\n" \
+    "              wrap_radius, matrix_stiffness, torque_offset, pubofemoral; see\n" \
+    "              pst diagnose).\n" \
     "              Prints the fit, standard errors, correlations, the parameters the\n" \
     "              data leaves undetermined, 95%% laxity bands and the next measurement.\n"
 

@@ -10,8 +10,9 @@ int cmd_diagnose(int argc, char **argv);
     "  diagnose    FILE [--noise DEG] [--format text|json] [--svg FILE]: calibrate the\n" \
     "              base model to a pst-measured v1 file, show its residuals (by dof,\n" \
     "              flexion, torque), flag outlier rows, fit each extension (twist,\n" \
-    "              neutral_offset, wrap_radius, matrix_stiffness), choose by BIC and\n" \
-    "              held-out prediction (leave one interior flexion out), test every fit\n" \
+    "              neutral_offset, wrap_radius, matrix_stiffness, torque_offset,\n" \
+    "              pubofemoral), choose by BIC and held-out prediction (leave one\n" \
+    "              interior flexion out), test every fit\n" \
     "              against the measurement noise (--noise, else a \"# noise_deg=D\" line\n" \
     "              of the file, else estimated from the curves) and give the verdict:\n" \
     "              adequate, the cause, or unexplained with the residual's shape.\n" \
