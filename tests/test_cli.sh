@@ -644,6 +644,11 @@ check "validate JSON: 9 sets, convergence 100..450, set 1 <= 1.8 deg, tables rep
 [c["trials"] for c in d["convergence"]] == [100, 200, 300, 400, 450] and
 d["sets"][0]["rmse_deg"] <= 1.8 and all(s["rmse_deg"] > 0 and s["sd_deg"] >= 0 for s in d["sets"]) and
 d["tables_reproduced"] in (True, None) and d["dataset"]["trials"] == 500 and len(d["per_metric_set1"]) == 32'
+check "validate JSON: equivalence to set 1 by TOST, margin 0.5 deg, sets 4 and 7 equivalent" json_check "$T/out" '
+(lambda e, s: e["margin_deg"] == 0.5 and sorted(s) == list(range(2, 10)) and
+ all(s[k]["equivalent"] == (s[k]["p"] < 0.05) and s[k]["ci90_deg"][0] <= s[k]["diff_deg"] <= s[k]["ci90_deg"][1] for k in s) and
+ s[4]["equivalent"] and s[7]["equivalent"] and s[4]["ci90_deg"][1] < 0.5 and s[7]["ci90_deg"][1] < 0.5)(
+ d["equivalence_vs_set1"], {x["set"]: x for x in d["equivalence_vs_set1"]["sets"]})'
 expect_fail 2 "validate --format csv" "text or json" validate --format csv
 # ==================================================== calibrate begin ====
 # measured file from a params file: the ok rows of `pst laxity`, optional header lines
@@ -824,8 +829,8 @@ check "diagnose: JSON fields" json_check "$T/out" \
     'all(k in d for k in ("cause", "effect_estimate", "baseline_rmse_deg", "extended_rmse_deg", "heldout_baseline_rmse_deg", "heldout_extended_rmse_deg", "candidates")) and set(d["effect_estimate"]) >= {"value", "stderr"} and all(set(c) >= {"name", "criterion", "heldout_rmse_deg"} for c in d["candidates"])'
 check "diagnose: estimate near the hidden 6 deg" json_check "$T/out" 'abs(d["effect_estimate"]["value"] - 6) < 0.5'
 check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_deg"] < 0.6 * d["heldout_baseline_rmse_deg"]'
-check "diagnose: the four candidates" json_check "$T/out" \
-    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness"]'
+check "diagnose: the six candidates" json_check "$T/out" \
+    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
 check "diagnose: svg with tick labels, gridlines and a residual panel per dof" python3 - "$T/d.svg" <<'PYEOF'
 import sys, xml.etree.ElementTree as ET
@@ -869,6 +874,22 @@ run_ok "diagnose text" diagnose "$T/sim1.csv"
 check "diagnose text: residuals, reading, cause" sh -c \
     'grep -q "by flexion" "$1" && grep -q "^Reading:" "$1" && grep -q "^cause: neutral_offset" "$1"' sh "$T/out"
 check "diagnose: verdicts" sh -c '"$1" diagnose "$2" --format json | python3 -c "import json,sys; d=json.load(sys.stdin); sys.exit(not (d[\"verdict\"] == \"cause\" and d[\"extended_p\"] >= d[\"alpha\"] and d[\"baseline_p\"] < d[\"alpha\"] and d[\"noise\"][\"source\"] == \"estimated\"))"' sh "$PST" "$T/sim1.csv"
+run_ok "simulate a pubofemoral engagement" simulate --effect pubofemoral=0.12 --noise 0.3 --seed 3 --dof ir,er,ad,ab
+cp "$T/out" "$T/simpf.csv"
+run_ok "simulate the same specimen without it" simulate --noise 0.3 --seed 3 --dof ir,er,ad,ab
+check "simulate: the engagement tightens abduction at 0 deg only" python3 -c '
+import sys
+def rows(p):
+    return {tuple(l.split(",")[:3]): float(l.split(",")[3]) for l in open(p) if l[0] in "iea" and not l.startswith("dof")}
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+k0, k90 = ("ab", "0", "5"), ("ab", "90", "5")
+sys.exit(not (a[k0] < b[k0] - 2 and abs(a[k90] - b[k90]) < 1e-9))' "$T/simpf.csv" "$T/out"
+run_ok "diagnose the pubofemoral engagement" diagnose "$T/simpf.csv" --format json
+check "diagnose: names pubofemoral" json_check "$T/out" 'd["cause"] == "pubofemoral" and abs(d["effect_estimate"]["value"] - 0.12) < 0.03'
+run_ok "simulate a torque offset" simulate --effect torque_offset=0.3 --noise 0.3 --seed 4 --dof ir,er,ad,ab
+cp "$T/out" "$T/simto.csv"
+run_ok "diagnose the torque offset" diagnose "$T/simto.csv" --format json
+check "diagnose: names torque_offset" json_check "$T/out" 'd["cause"] == "torque_offset" and abs(d["effect_estimate"]["value"] - 0.3) < 0.1'
 run_ok "simulate noisy effect-free data" simulate --noise 0.3 --seed 5 --dof ir,er,ad,ab
 awk -F, 'BEGIN{OFS=","} /^ab,30,2.5,/{$4=$4+10} {print}' "$T/out" >"$T/out1.csv"
 awk 'NR==2{print "# noise_deg = 0.3"} {print}' "$T/out1.csv" >"$T/noise.csv"

@@ -9,8 +9,10 @@
 
 #define NC PST_DIAG_CANDIDATES
 
-static const int candidate_effect[NC] = {PST_EFFECT_TWIST, PST_EFFECT_NEUTRAL_OFFSET,
-                                         PST_EFFECT_WRAP_RADIUS, PST_EFFECT_MATRIX_STIFFNESS};
+/* in pst_effect order: candidate c is effect c + 1 */
+static const int candidate_effect[NC] = {PST_EFFECT_TWIST,           PST_EFFECT_NEUTRAL_OFFSET,
+                                         PST_EFFECT_WRAP_RADIUS,     PST_EFFECT_MATRIX_STIFFNESS,
+                                         PST_EFFECT_TORQUE_OFFSET,   PST_EFFECT_PUBOFEMORAL};
 
 int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *geometry,
                         const pst_effects *fx, int side, const pst_observation *pts, unsigned n,
@@ -36,8 +38,7 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
         fx = &zero;
     }
     if ((rc = pst_effects_apply(params, geometry, fx, &p, &g)) != PST_OK) return rc;
-    if ((rc = pst_capsule_init(scratch, &p, &g, (pst_side)side)) != PST_OK) return rc;
-    return pst_model_solve_points(scratch, fx, pts, n, angles, status);
+    return pst_model_solve_fx(scratch, &p, &g, side, fx, pts, n, angles, status);
 }
 
 /* field by field, so that the zeroed padding of the result stays zero
@@ -79,6 +80,9 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
     co.max_iterations = opt->max_iterations;
     co.noise_deg = opt->noise_deg;
     co.fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
+    if (c >= 0 && candidate_effect[c] > PST_EFFECT_TWIST && w->effect_start[c] != PST_R(0.0))
+        if (pst_effects_set(&co.effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
+            return PST_E_ARG;
     return pst_calibrate(g, start, pts, n, &co, &w->calib, &w->fit, &bad);
 }
 
@@ -125,10 +129,12 @@ static int in_fold(const pst_observation *o, unsigned i, int split, int f, const
     return split == 0 ? o->flexion_deg == fl[f] : (int)(i % 2u) == f;
 }
 
-/* Held-out predictions of every model, fold by fold, into w->pred[model][i]. */
+/* Held-out predictions of the baseline and of each candidate with wanted[c + 1],
+ * fold by fold, into w->pred[model][i]. */
 static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                    const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                   int split, int folds, const pst_real *fl, int *model_ok, pst_diagnose_work *w)
+                   int split, int folds, const pst_real *fl, int *model_ok, const int *wanted,
+                   pst_diagnose_work *w)
 {
     int f, c, rc;
     unsigned i;
@@ -141,7 +147,7 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
             int *st = w->calib.status; /* free after the fit, as trial_angle (kept off the stack) */
             unsigned nh = 0;
             pst_observation *held = w->train + nt; /* the tail of train[] as scratch */
-            if (!model_ok[c + 1]) continue;
+            if (!model_ok[c + 1] || !wanted[c + 1]) continue;
             /* every fold must leave enough to fit the largest model */
             if (nt <= (unsigned)PST_CALIB_PARAMS + 1u) return PST_E_ARG;
             rc = fit_model(g, start, w->train, nt, opt, c, w);
@@ -249,6 +255,36 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
+/* The held-out predictions the decision needs: the baseline's and those of
+ * the candidate of least BIC past the margin (the only one that can become
+ * the cause), the next one when it fails on a fold; wanted[c + 1] = 1 for the
+ * candidates predicted. Bound: NC + 1 rounds. */
+static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
+                         const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                         int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
+                         pst_diagnose_work *w, const pst_diagnose_result *out)
+{
+    int run[NC + 1], c, k;
+    for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
+    run[0] = wanted[0] = 1;
+    for (k = 0; k <= NC; k++) {
+        int b = -1, rc;
+        for (c = 0; c < NC; c++)
+            if (model_ok[c + 1] && !wanted[c + 1] &&
+                out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
+                (b < 0 || out->candidate[c].criterion < out->candidate[b].criterion))
+                b = c;
+        if (b >= 0) run[b + 1] = wanted[b + 1] = 1;
+        if (b < 0 && !run[0]) break;
+        rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, run, w);
+        if (rc != PST_OK) return rc;
+        run[0] = 0;
+        if (b < 0 || model_ok[b + 1]) break;
+        run[b + 1] = 0;
+    }
+    return PST_OK;
+}
+
 /* 4. Held-out prediction: leave one interior flexion out (else alternate
  * points), each model's RMSE pooled over the held-out points. A candidate
  * that fails on a fold is dropped (model_ok 0, status PST_E_NUMERIC). */
@@ -258,14 +294,18 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
 {
     pst_real fl[PST_DIAG_MAX_FOLDS + 1];
     unsigned i;
-    int c, rc, split = 0, folds = interior_flexions(obs, n, fl);
+    int c, rc, split = 0, folds = interior_flexions(obs, n, fl), wanted[NC + 1];
     if (folds < 1 || folds > PST_DIAG_MAX_FOLDS) {
         split = 1;
         folds = 2;
     }
     out->split = split;
     out->folds = folds;
-    if ((rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, w)) != PST_OK) return rc;
+    for (c = 0; c < NC; c++)
+        w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
+    rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
+    memset(w->effect_start, 0, sizeof w->effect_start);
+    if (rc != PST_OK) return rc;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
         int f, h = 0;
@@ -285,6 +325,7 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
             if (out->candidate[c].status == PST_OK) out->candidate[c].status = PST_E_NUMERIC;
             continue;
         }
+        if (!wanted[c + 1]) continue; /* held-out RMSE 0: not predicted */
         out->candidate[c].heldout_rmse_deg =
             PST_M(sqrt)(rss_masked(obs, n, w->pred[c + 1], out->heldout) /
                         (pst_real)out->heldout_points);
@@ -545,6 +586,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     out = &w->staged;
     memset(out, 0, sizeof *out);
     memset(w->pred, 0, sizeof w->pred);
+    memset(w->effect_start, 0, sizeof w->effect_start);
     out->n_obs = (int)n;
     if ((rc = fit_all(g, start, obs, n, opt, model_ok, w, out)) != PST_OK) return rc;
     n_out = flag_outliers(obs, n, model_ok, w, out);
