@@ -111,7 +111,7 @@ static void test_bundle(void)
 static void test_implant(void)
 {
     pst_knee_implant i0, im;
-    pst_real r[2] = {PST_R(-1.0), PST_R(-1.0)};
+    pst_real r[2] = {PST_R(-1.0), PST_R(-1.0)}, r2[2] = {PST_R(-1.0), PST_R(-1.0)};
     int c, j, k;
     CHECK_RC(pst_knee_anchor(&knee), PST_OK);
     CHECK_RC(pst_knee_anchor(NULL), PST_E_NULL);
@@ -119,8 +119,8 @@ static void test_implant(void)
     i0 = knee.implant;
     KNEE_REJECT(pst_knee_set_implant(NULL, &i0), PST_E_NULL);
     KNEE_REJECT(pst_knee_set_implant(&knee, NULL), PST_E_NULL);
-    CHECK_RC(pst_knee_conformity(NULL, r), PST_E_NULL);
-    CHECK_RC(pst_knee_conformity(&i0, NULL), PST_E_NULL);
+    CHECK_RC(pst_knee_conformity(NULL, PST_R(0.0), r, r2), PST_E_NULL);
+    CHECK_RC(pst_knee_conformity(&i0, PST_R(0.0), NULL, r2), PST_E_NULL);
     for (c = 0; c < 2; c++) {
         pst_knee_compartment *m = &im.compartment[c];
         for (k = 0; k < 3; k++) {
@@ -128,24 +128,24 @@ static void test_implant(void)
                 im = i0;
                 m->femur_centre[j] = bad_value(k);
                 KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_NONFINITE);
-                CHECK_RC(pst_knee_conformity(&im, r), PST_E_NONFINITE);
+                CHECK_RC(pst_knee_conformity(&im, PST_R(0.0), r, r2), PST_E_NONFINITE);
                 im = i0;
                 m->insert_centre[j] = (k == 2 ? -PST_R(1.01) : PST_R(1.01)) * PST_KNEE_COORD_MAX;
                 KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_RANGE);
             }
             im = i0;
-            m->femur_radius = bad_value(k);
+            m->femur_radius[0] = bad_value(k);
             KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_NONFINITE);
             im = i0;
             m->insert_radius = bad_value(k);
             KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_NONFINITE);
         }
         im = i0;
-        m->femur_radius = PST_R(0.0);
+        m->femur_radius[0] = PST_R(0.0);
         KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_RANGE);
-        CHECK_RC(pst_knee_conformity(&im, r), PST_E_RANGE);
+        CHECK_RC(pst_knee_conformity(&im, PST_R(0.0), r, r2), PST_E_RANGE);
         im = i0;
-        m->insert_radius = m->femur_radius;
+        m->insert_radius = m->femur_radius[0];
         KNEE_REJECT(pst_knee_set_implant(&knee, &im), PST_E_RANGE);
         im = i0;
         m->insert_radius = PST_KNEE_COORD_MAX * PST_R(1.01);

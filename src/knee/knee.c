@@ -231,6 +231,7 @@ int pst_knee_pose(int side, const pst_knee_coords *q, pst_rigid *out)
 
 int pst_knee_conformity(const pst_knee_implant *imp, pst_real flexion, pst_real sagittal[2], pst_real coronal[2])
 {
+    pst_real s[2], co[2];
     int c;
     if (imp == NULL || sagittal == NULL || coronal == NULL) return PST_E_NULL;
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
@@ -239,13 +240,17 @@ int pst_knee_conformity(const pst_knee_implant *imp, pst_real flexion, pst_real 
         pst_overlaps(coronal, 2 * sizeof *coronal, imp, sizeof *imp) ||
         pst_overlaps(sagittal, 2 * sizeof *sagittal, coronal, 2 * sizeof *coronal))
         return PST_E_ARG;
-    for (c = 0; c < 2; c++) {
+    for (c = 0; c < 2; c++) { /* both compartments checked before anything is written */
         const pst_knee_compartment *m = &imp->compartment[c];
         int k = 0, rc = knee_compartment_ok(m);
         if (rc != PST_OK) return rc;
         while (k + 1 < m->n_arcs && !(flexion < m->arc_end[k])) k++; /* bound: n_arcs <= PST_KNEE_ARCS */
-        sagittal[c] = m->femur_radius[k] / m->insert_radius;
-        coronal[c] = m->femur_coronal / m->insert_coronal;
+        s[c] = m->femur_radius[k] / m->insert_radius;
+        co[c] = m->femur_coronal / m->insert_coronal;
+    }
+    for (c = 0; c < 2; c++) {
+        sagittal[c] = s[c];
+        coronal[c] = co[c];
     }
     return PST_OK;
 }
