@@ -15,7 +15,7 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-#define NF (8 + 19 + 6 + 5 + 1)
+#define NF (8 + 23 + 6 + 5 + 1)
 
 typedef struct fz_case {
     pst_knee_bundle bundle;
@@ -49,9 +49,11 @@ static void read_case(fz_in *in, fz_case *c, const pst_knee *anchor)
     for (k = 0; k < 2; k++) {
         pst_knee_compartment *m = &c->implant.compartment[k];
         for (i = 0; i < 3; i++) f[nf++] = &m->femur_centre[i];
-        f[nf++] = &m->femur_radius;
+        f[nf++] = &m->femur_radius[0];
+        f[nf++] = &m->femur_coronal;
         for (i = 0; i < 3; i++) f[nf++] = &m->insert_centre[i];
         f[nf++] = &m->insert_radius;
+        f[nf++] = &m->insert_coronal;
     }
     f[nf++] = &c->implant.modulus;
     f[nf++] = &c->implant.poisson;
@@ -130,7 +132,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static int ready;
     static fz_case c;
     pst_rigid pose;
-    pst_real ratio[2];
+    pst_real ratio[4];
     pst_knee_state st;
     fz_in in;
     int rc;
@@ -146,8 +148,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (FZ_CALL(pst_knee_pose(c.side, &c.coords, &pose), &pose, sizeof pose))
         REQUIRE(fz_finite(pose.rotation, 9) && fz_finite(pose.translation, 3));
     fz_fill(ratio, sizeof ratio);
-    if (FZ_CALL(pst_knee_conformity(&c.implant, ratio), ratio, sizeof ratio))
-        REQUIRE(fz_nonneg(ratio, 2));
+    if (FZ_CALL(pst_knee_conformity(&c.implant, c.flexion, ratio, ratio + 2), ratio, sizeof ratio))
+        REQUIRE(fz_nonneg(ratio, 4));
     fz_fill(&st, sizeof st);
     if (FZ_CALL(pst_knee_eval(&knee, &c.coords, &c.loads, &st), &st, sizeof st))
         check_state(&st, knee.n_bundles);
