@@ -31,6 +31,7 @@
 #include "pst_envelope.h"
 #include "pst_diagnose.h"
 #include "pst_knee.h"
+#include "pst_knee_calibrate.h"
 
 #ifdef __cplusplus
 extern "C" {
