@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # pst - patient-specific soft tissue. GNU make.
 #   make                 library + CLI (build/pst), double precision
 #   make test            build and run all tests

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_box.c - instruction counts per call over the whole allowed parameter
  * box, corners included (benchmarks/instructions.sh reads the callgrind dumps;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_calibrate.c - the calibration targets (docs/findings.md "Calibration") over held-out
  * synthetic specimens (Table 4.2 Latin hypercube, a seed the CLI population

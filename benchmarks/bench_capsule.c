@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_capsule.c - cost of one capsule torque evaluation and of the 40 laxity
  * metrics, in wall-clock ns (this machine) and, when run under callgrind

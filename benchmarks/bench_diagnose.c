@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_diagnose.c - hidden-effect study of pst_diagnose (docs/findings.md):
  * N cases per true effect (default 100; none, twist, neutral_offset,

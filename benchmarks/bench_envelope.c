@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_envelope.c - cost of the dislocation envelope: both manoeuvres, the full
  * map, a 50-alternative what-if. Wall clock on this machine and, under callgrind

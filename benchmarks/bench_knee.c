@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_knee.c - cost of the knee: one equilibrium solve of the anchor knee
  * (pst_knee_solve, 200 N compression, VV torque -5..5 N*m, flexion 0..90 deg)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * bench_predict.c - cost of one regression prediction (pst_predict, set 1 and
  * set 9) and of one shape-model geometry (pst_shape_geometry), wall-clock ns

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* bench_util.h - what every benchmark needs: a seedable uniform generator
  * (rng_xorshift_star of the study library, rng.h), a monotonic clock, and the
  * callgrind client requests (no-ops without valgrind's header) that

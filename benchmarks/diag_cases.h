@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * diag_cases.h - hidden-effect cases for the diagnose test and benchmark
  * (the design sizes of the diagnosis study). Header-only, deterministic from the seed.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # Instruction counts per call under callgrind (counts, not seconds: repeatable).
 # usage: sh benchmarks/instructions.sh BENCH_BINARY [ARGS...]
 # Runs the benchmark once under callgrind; every call dumps its own profile;

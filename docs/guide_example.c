@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* guide_example.c - the calls of docs/guide.md, "from measured laxity to a
  * dislocation-envelope decision", as one program. Compiled and run by
  * tests/integration/test_guide.sh against the build tree, so the guide's code

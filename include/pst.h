@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* pst.h - umbrella header of pst (patient-specific soft tissue). */
 #ifndef PST_H
 #define PST_H

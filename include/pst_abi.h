@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_abi.h - ABI discipline for callers that do not see pst's headers at
  * compile time of the library they load (ctypes, other languages, a firmware

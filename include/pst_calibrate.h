@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_calibrate.h - calibration of the capsule parameters to measured laxity,
  * with the uncertainty of the fit and advice on the next measurement.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_capsule.h - the implanted hip capsule: attachment geometry, six sectors
  * of tension-only fibres wrapping the bearing, hip joint kinematics and the

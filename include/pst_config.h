@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_config.h - compile-time configuration of the pst library.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_diagnose.h - what the base model gets wrong on measured laxity, and which
  * one-parameter extension (pst_effects.h) explains it.

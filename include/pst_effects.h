@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_effects.h - one-parameter extensions of the base capsule model: the
  * physical or experimental effects the fibre-only model lacks.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_envelope.h - the dislocation envelope: does the capsule become taut before
  * the neck impinges and levers the head out?

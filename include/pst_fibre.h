@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_fibre.h - the tension-only fibre (Blankevoort & Huiskes 1996), its path
  * over a wrapping sphere, and bundles of fibres between two rigid bodies.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_implant.h - the prosthesis (cup, liner, head, neck, stem) and prosthetic
  * neck-on-liner impingement in closed form.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_knee.h - a reduced total-knee model: ligament bundles (pst_fibre, the
  * same tension-only law as the hip capsule), a two-compartment implant with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_knee_calibrate.h - the knee's ligaments fitted to measured laxity, in
  * Chapter 6's three sequential steps, with standard errors and what the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_laxity.h - laxity: the rotation from neutral at which an applied torque
  * is balanced by the capsule, the other rotations held (flexion at its value,

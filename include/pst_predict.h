@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_predict.h - real-time prediction of the 12 capsule parameters from
  * measured laxity and the attachment-site PC scores (Chapter 4): one linear

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_shape.h - the statistical shape-function model of the capsule's
  * attachment sites (Chapter 4): mean acetabular-rim and intertrochanteric

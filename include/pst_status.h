@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pst_status.h - the one status enum of the library.
  * 0 is success; every error is negative. pst_strerror() never returns NULL.

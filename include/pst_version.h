@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* pst_version.h - library version. */
 #ifndef PST_VERSION_H
 #define PST_VERSION_H

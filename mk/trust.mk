@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # mk/trust.mk - firmware trust (docs/findings.md "Firmware trust"): fuzzing, memcheck, cppcheck,
 # coverage, stack and size bounds, extra targets, determinism. Included at the
 # end of the Makefile; everything here picks up src/*.c, tests/fuzz/fuzz_*.c

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* abi.c - struct sizes and ABI version of the built library (pst_abi.h). */
 #include "core/core.h"
 #include "pst.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* population.c - inverse normal CDF, Latin-hypercube and Monte-Carlo sampling
  * of the Table 4.2 population and its per-metric summary. See population.h. */
 #include "population.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * population.h - the Chapter-4 capsule population: the inverse normal CDF,
  * Latin-hypercube sampling of the 12 Table 4.2 inputs, the Monte-Carlo

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* regress.c - dataset, stepwise training and validation of the Chapter-4 study. */
 #include "regress.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * regress.h - the Chapter-4 study with pst's own model (offline): the
  * 500-trial probabilistic dataset, stepwise training of the nine Table 4.3

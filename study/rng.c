@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* rng.c - the pseudo-random generators. See rng.h. */
 #include "rng.h"
 

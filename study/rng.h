@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * rng.h - every pseudo-random generator of the host side in one place: the
  * study library, the CLI (pst population, pst simulate), the offline tools,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* stepwise.c - QR least squares, F distribution and stepwise regression (offline). */
 #include "stepwise.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * stepwise.h - least squares by Householder QR, the F distribution, and
  * stepwise linear regression equivalent to MATLAB's stepwiselm with a linear

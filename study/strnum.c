@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* strnum.c - strict decimal numbers from text. See strnum.h. */
 #include "strnum.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* strnum.h - strict decimal numbers from text, shared by the pst command-line
  * tool (port/cli: params, measured data, options) and the offline tools
  * (cohort files, seeds), so both accept exactly the same spellings. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * table4_2.h - the spread of the Chapter-4 population (Table 4.2 of the
  * dissertation), the one place the study library, the CLI, the tools, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_tables.h - the generated anchor-knee tables compiled into the library
  * (private; the public view is pst_knee.h). Used by src/knee/knee.c. */
 #ifndef PST_KNEE_TABLES_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* pst_tables.h - every generated const table of the library (private): what
  * the generated tables/NAME.c include. Library modules include only the part
  * their layer may see: shape_tables.h (hip), regression_tables.h (infer),

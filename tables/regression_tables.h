@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* regression_tables.h - the generated regression tables compiled into the
  * library (private; the public view is pst_predict.h). Used by
  * src/infer/predict.c. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* shape_tables.h - the generated shape-model tables compiled into the library
  * (private; the public view is pst_shape.h). Used by src/hip/shape.c. */
 #ifndef PST_SHAPE_TABLES_H

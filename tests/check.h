@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* check.h - the test harness: CHECK macros and a closing "N passed, N failed" line. */
 #ifndef PST_CHECK_H
 #define PST_CHECK_H

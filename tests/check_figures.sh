@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/check_figures.sh - the figures the README and docs/ quote, against the
 # build rather than against what was typed:
 #   (a) struct sizes: every "D / F B", "D B double, F B float", "double D B,

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs every test binary and the CLI contract tests; prints one closing line
 # "N passed, N failed" summed over all of them. Exit status 0 only if all pass.
 real=$1; cli=$2; shift 2

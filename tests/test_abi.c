@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_abi.c - pst_abi.h: sizes reported by the library match this
  * translation unit's, and mismatches are refused. */
 #include "check.h"

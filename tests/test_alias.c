@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_alias.c - overlapping arguments. Every public function whose output could
  * share bytes with an input either rejects the overlap (PST_E_ARG, nothing
  * written: the whole arena holding inputs and outputs is byte-identical after

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_badinput.c - every public function against NaN, +-Inf, out-of-range,
  * inconsistent and NULL arguments: one check per rejection for the status, and
  * one that the output is untouched (a sentinel-filled output compared byte for

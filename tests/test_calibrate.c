@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_calibrate.c - calibration: implicit-derivative sensitivities against
  * central differences, noise-free recovery of held-out specimens, a small
  * coverage study with 0.5 deg noise, argument checking and the work bounds.

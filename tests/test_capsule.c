@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_capsule.c - geometry, kinematics and generalised torques of the hip capsule. */
 #include "check.h"
 #include "pst.h"

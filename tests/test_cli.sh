@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/test_cli.sh - contract tests of the pst command-line tool.
 #   sh tests/test_cli.sh PATH_TO_PST_BINARY
 # Prints a line per failure and ends with exactly one line "N passed, N failed";

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/test_cli_envelope.sh - contract tests of `pst envelope`, `pst whatif`,
 # `pst implant`.   sh tests/test_cli_envelope.sh PATH_TO_PST_BINARY
 # Ends with one line "N passed, N failed". Needs POSIX sh and python3.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # test_cohort.sh GEN_SHAPE - the real-cohort path of tools/gen_shape.c: the
 # synthetic cohort written as a cohort file and read back gives the same
 # modes as the shipped table; malformed cohort files are rejected with the

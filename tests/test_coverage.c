@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_coverage.c - cases that close branch-coverage gaps found by
  * `make coverage`: degenerate wrap planes along each axis, a translation along
  * z only, bundle sums that overflow in one component only, and a capsule

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_diagnose.c - the effects of pst_effects.h, the effect fit of
  * pst_calibrate, and pst_diagnose on data with a hidden effect. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_effects.c - the effect extensions as forward-model features
  * (pst_effects.h): what each effect does to the 40 metrics, the torque
  * balance behind the matrix stiffness, the name/unit/get/set tables, and

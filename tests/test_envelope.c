@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_envelope.c - implant impingement against hand-derived cases, the Chapter-3
  * manoeuvres, the envelope map and the what-if ranking: checks of sense. */
 #include <string.h>

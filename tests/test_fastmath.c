@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_fastmath.c - the library's fixed-work atan2 against libm: exact
  * values, every quadrant and axis, and random arguments over 14 decades. */
 #include <math.h>

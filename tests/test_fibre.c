@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_fibre.c - force law, wrapping path and bundle: exact values and analytic cases. */
 #include "check.h"
 #include "pst.h"

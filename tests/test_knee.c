@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee.c - the reduced knee: pose, one ligament, one compartment, the
  * lift-off torque, equilibrium balance, left/right mirror, the anchor knee's
  * data and argument errors. Hand-derived expectations; no study library. */

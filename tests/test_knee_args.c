@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_args.c - every argument check of the knee's public functions, one
  * field at a time: NaN and +-Inf (PST_E_NONFINITE), just beyond each bound
  * (PST_E_RANGE), bad ids and counts (PST_E_ARG), NULL (PST_E_NULL); each

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_balance.c - passive flexion, the condylar low points, gaps,
  * the femoral-component realignments (hand-derived displacement, mirror
  * identity) and the what-if search; the medial / lateral / bicondylar slack

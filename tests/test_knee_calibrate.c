@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_calibrate.c - the knee's sequential ligament calibration: the
  * forward model against the laxity protocol, hidden ligament changes
  * recovered from data made by an independent path (bundles edited by hand,

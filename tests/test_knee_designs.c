@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_designs.c - the knee's toroidal, multi-radius implant surfaces:
  * hand-derived overlaps and low points, the contact load as the gradient of
  * its energy, the Jacobian against central differences, the MC and LC

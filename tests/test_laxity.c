@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_laxity.c - the laxity solver: accuracy against the torque it balances,
  * first-crossing semantics, statuses and argument errors. */
 #include "check.h"

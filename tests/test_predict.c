@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_predict.c - the compiled regression tables and pst_predict: table
  * consistency with Table 4.3, input checks, flags, and accuracy on fresh
  * specimens that were never training trials. */

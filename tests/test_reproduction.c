@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * test_reproduction.c - the Chapter-4 population response reproduced by the
  * nominal specimen (docs/findings.md "Nominal specimen"): a 500-trial Latin-hypercube

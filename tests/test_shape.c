@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_shape.c - the shape model: ellipse fit, node reconstruction, the
  * shipped (synthetic) table against Table 4.1 and the PC meanings. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* test_stepwise.c - the offline regression machinery against independent
  * computations: F-distribution tails with closed forms and published critical
  * values, QR least squares against normal equations in long double, and the

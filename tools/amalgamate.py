@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Single-file build of pst: concatenate every src/*.c into one C file.
 
     python3 tools/amalgamate.py [--src DIR] [-o build/pst_single.c]

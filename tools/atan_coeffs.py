@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Coefficients of pst_atan2's polynomial (src/core/fastmath.c).
 
 atan(u) / u as a polynomial in z = u^2 on [0, tan(pi/16)^2], interpolated at

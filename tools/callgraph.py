@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Static call graph and stack bounds of the pst library (python3 stdlib only).
 
 usage:

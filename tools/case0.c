@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * case0.c - Case 0 of the hidden-effect study (pst diagnose): the
  * dissertation's own measurements.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Check that docs/reference.md covers the whole public API.
 
     python3 tools/check_docs.py [--include include] [--doc docs/reference.md]

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Function sizes of the library: no function over --max lines, at most
 --allowed over --warn lines (defaults 80, 3, 60).
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Check the library's layering against docs/architecture.md.
 
     python3 tools/check_layers.py [--doc docs/architecture.md]

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Compare two metrics_dump outputs line by line.
 
 usage: compare_dump.py A B [--rel TOL] [--abs-angle DEG] [--label TEXT] [--only TAG,...]

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # compare_outputs.sh REF [PST]
 # Runs a battery of CLI commands (laxity, curve, recruit, population, predict,
 # shape, validate, calibrate, simulate, diagnose, envelope, whatif, demo) with

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Line and branch coverage of src/ from a gcc --coverage build, with gcov alone.
 
 usage: coverage_report.py LIST OBJDIR... [--write] [--aim PCT]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * crossed_fibres.c - offline experiment behind README "Why abduction at 0 deg
  * stays too lax". Not part of the library.

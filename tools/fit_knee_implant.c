@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fit_knee_implant.c - offline fit of the reduced implant (two spherical
  * condyles on two spherical dishes) to the anchor knee's articular STL
  * surfaces. Host tool, not part of the library.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tools/knee_study.sh [PST] - the knee's balance and daily-activity study
 # (docs/knee.md "Balance" and "Daily activities"): the what-if amounts found
 # on the MC design, then the AP range of the condylar low points (mean of the

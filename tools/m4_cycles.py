@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Cortex-M4F cycle estimate per entry point from a qemu instruction trace.
 
 usage: qemu-system-arm ... -d in_asm,exec,nochain -D TRACE -kernel ELF

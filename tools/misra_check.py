@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """MISRA C:2012 findings of cppcheck's misra addon, held against a deviation list.
 
 usage: misra_check.py DEVIATIONS.md FILE.c...

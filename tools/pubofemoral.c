@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * pubofemoral.c - a flexion-dependent engagement of the pubofemoral sectors
  * (3-4) on the Chapter-4 population: the six Fig. 4.5 means at 5 N*m when the

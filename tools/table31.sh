@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # The ten Table 3.1 specimens (with their twist) on the nominal geometry: pst's
 # 5 N*m IR/ER at 30 and 90 deg flexion against the Chapter-3 measured means
 # (IR 76.0 +- 19.3 / 47.8 +- 19.7 deg, ER 26.3 +- 9.1 / 39.7 +- 15.9 deg).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /*
  * tune_nominal.c - offline search for the nominal attachment geometry
  * (README "Nominal specimen"). Not part of the library.

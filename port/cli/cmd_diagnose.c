@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_diagnose.c - `pst diagnose FILE [--noise DEG] [--format text|json] [--svg FILE]`:
  * baseline calibration, residuals, the extensions of pst_effects.h compared by
  * BIC and held-out prediction (pst_diagnose.h), the goodness of fit against

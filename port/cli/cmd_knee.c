@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_knee.c - `pst knee ...`: the reduced TKA knee (pst_knee.h) of the
  * anchor knee's ligaments on a chosen implant design, as CSV or JSON, with
  * SVG pictures of the laxity curves and ligament recruitment:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_knee.h - `pst knee` (the reduced total knee, pst_knee.h). */
 #ifndef PST_CLI_CMD_KNEE_H
 #define PST_CLI_CMD_KNEE_H

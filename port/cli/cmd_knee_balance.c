@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cmd_knee_balance.c - `pst knee recruitment | gaps | whatif | adl`: ligament
  * recruitment over flexion (with its SVG), the balance at 0 and 90 degrees,
  * the realignment what-ifs and the daily-activity stability. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_svg.c - line charts for `pst knee` (VV / AP laxity curves, ligament
  * recruitment): one panel per call, fixed-size buffers, no allocation. */
 #include <math.h>

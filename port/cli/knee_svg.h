@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_svg.h - line-chart panels for `pst knee ... --svg`. */
 #ifndef PST_CLI_KNEE_SVG_H
 #define PST_CLI_KNEE_SVG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_table.c - options, knee building and the table writer of `pst knee`. */
 #include <string.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_table.h - shared pieces of the `pst knee` commands: the options
  * (design, side, realignment, format, SVG file, activity), building the knee,
  * and a CSV / JSON table writer. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # port/firmware/firmware.mk - the Cortex-M4F firmware example (included by the Makefile).
 #   make firmware        build/firmware/pst_fw.elf (+ .map), its size
 #   make firmware-run    run it under qemu-system-arm -M mps2-an386 -semihosting

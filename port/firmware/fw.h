@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fw.h - the port layer of the firmware example: console, exit, cycle counter. */
 #ifndef PST_FW_H
 #define PST_FW_H

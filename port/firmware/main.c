@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* main.c - pst on a Cortex-M4F, as navigation firmware would use it: every
  * object in static memory (no heap), the ABI checked at start-up, the capsule
  * built, its 40 laxity metrics evaluated, the Chapter-4 regression (set 1)

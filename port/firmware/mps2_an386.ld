@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* mps2_an386.ld - memory map of the Arm MPS2+ AN386 (Cortex-M4F) image, as
  * qemu-system-arm -M mps2-an386 models it: 4 MiB ZBT SRAM1 at 0 holds the
  * vector table and code, 4 MiB ZBT SRAM2/3 at 0x20000000 the data.

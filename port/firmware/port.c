@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* port.c - semihosting console/exit and the DWT cycle counter (fw.h). */
 #include "fw.h"
 

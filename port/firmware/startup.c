@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* startup.c - minimal Cortex-M4F start-up for the pst firmware example:
  * vector table, reset handler (FPU on, .data copied, .bss zeroed, stack painted
  * for the high-water mark), fault handler. No C library start-up code. */

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # port/firmware/test_firmware.sh ELF HOST_FLOAT_PROBE - run the firmware example
 # under qemu-system-arm -M mps2-an386 with semihosting and check it: exit status
 # 0, "firmware: ok", 40 metrics each within 2 mdeg of the host float build

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* core.h - the joint-agnostic core's internal interface (not installed):
  * vector helpers, the force law, the one path kernel, dense linear algebra and
  * the bounded Levenberg-Marquardt solver. Includes only the core's public

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fastmath.c - the out-of-line pst_atan2 (tests/test_fastmath.c measures it
  * against libm); the path kernel inlines pst_atan2_inline (core.h). */
 #include "core/core.h"

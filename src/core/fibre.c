@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fibre.c - Blankevoort-Huiskes force law and fibre bundles (the paths: path.c). */
 #include "core/core.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* linalg.c - dense linear algebra for small least-squares problems: Cholesky,
  * cyclic Jacobi, normal equations, the eigenvalue-floored covariance and the
  * Student-t quantile. Matrices are row-major n x n blocks of a matrix with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* linear_model.c - the stepwise-regression table format evaluated in fixed
  * work: y_o = intercept_o + sum_j coef[o][j] x_j over the selected terms, and
  * which inputs lie outside their training range. Joint-agnostic: the hip's

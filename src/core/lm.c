@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* lm.c - bounded Levenberg-Marquardt by reverse communication: the solver
  * never calls the model; it tells the caller what it needs next (a Jacobian
  * at x, residuals at the trial point xt, or the residuals at an accepted

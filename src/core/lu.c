@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* lu.c - dense LU with partial pivoting: Doolittle elimination, then back substitution. */
 #include "core/lu.h"
 

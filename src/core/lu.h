@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* lu.h - a small dense LU solve with partial pivoting (core, joint-agnostic;
  * for non-symmetric systems such as a finite-difference Jacobian). */
 #ifndef PST_CORE_LU_H

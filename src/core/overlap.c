@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* overlap.c - the address-range test behind the entry checks that reject
  * outputs overlapping inputs (core.h). */
 #include <stdint.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* path.c - a fibre's path over the wrapping sphere: the wrap constants of a
  * fibre (pst_fibre_prepare) and the public pst_path_wrap, both on the one
  * path kernel pst_path_eval (core.h), which bundle evaluation, the capsule's

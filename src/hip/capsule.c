@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* capsule.c - hip capsule geometry (attachment ellipses, sectors, twist), joint
  * kinematics and the capsule's generalised torques. */
 #include "hip/hip.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* effects.c - one-parameter extensions of the base model (pst_effects.h). */
 #include <string.h>
 

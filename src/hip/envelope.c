@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* envelope.c - Chapter-3 manoeuvres, the envelope map and the what-if ranking.
  * Fixed work everywhere: fixed scans and fixed Illinois iterations, no early exit
  * (an unbracketed search still spends its refinement on a dummy bracket). */

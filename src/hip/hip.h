@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* hip.h - the hip's internal interface (not installed): joint kinematics
  * shared by the capsule, laxity and envelope modules, the pre-strain
  * conventions, the matrix-stiffness laxity solver and the torque partials

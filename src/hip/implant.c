@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* implant.c - implant description, closed-form neck-on-liner impingement, and the
  * calibrated capsule placed on an implant. Conventions in pst_implant.h. */
 #include "hip/hip.h"

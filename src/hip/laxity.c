@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* laxity.c - rotation balancing an applied torque: fixed scan + fixed Newton refinement. */
 #include "hip/hip.h"
 

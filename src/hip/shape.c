@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* shape.c - attachment-site shape model: node reconstruction from PC scores and
  * the plane-ellipse fit that turns nodes into a pst_ellipse. */
 #include "hip/hip.h"

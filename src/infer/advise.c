@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* advise.c - after a calibration: the 40 metrics with their bands and the
  * D-optimal next measurement (the candidate point or curve that most shrinks
  * the parameter covariance, pst_calibrate.h). */

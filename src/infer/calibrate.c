@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* calibrate.c - calibration of the capsule to measured laxity: the hip model
  * (model.h) fitted by the bounded Levenberg-Marquardt solver (core/lm.c), then
  * the fit's uncertainty, the metrics' bands and the next measurement

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* diagnose.c - outlier rows, baseline fit, one-parameter extensions, BIC and
  * held-out prediction, goodness of fit against the noise, the verdict and the
  * named cause (pst_diagnose.h). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* gof.c - goodness of fit against the measurement noise (gof.h). */
 #include "infer/gof.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* gof.h - goodness of fit of a laxity model against the measurement noise
  * (not installed; used by diagnose.c): tail probabilities of the chi-square
  * and F distributions, the noise of laxity curves from the roughness of the

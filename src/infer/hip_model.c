@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* hip_model.c - the hip as a least-squares model for calibration and
  * diagnosis (model.h): the fitted vector's layout, box and scales, solved
  * laxity at a parameter vector, and its implicit-derivative Jacobian. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_calibrate.c - Chapter 6's sequential ligament calibration as bounded
  * least squares on the core's Levenberg-Marquardt: per step the structures'
  * stiffness multipliers and pre-strain shifts, the rows the step sees, a

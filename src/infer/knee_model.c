@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_model.c - the knee as a least-squares model: structure parameters
  * onto bundles, and measured rows answered by equilibrium solves continued
  * outwards from the unloaded balance (as the laxity protocol does). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_model.h - the knee as a least-squares model (internal): the
  * parameter mapping (structure stiffness multipliers and pre-strain shifts
  * onto the bundles) and the forward model of measured rows, for

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* model.h - the hip as a least-squares model (not installed): a parameter
  * vector x (the sector parameters, optionally the twist and one effect) with
  * its box and scales, the residuals of solved laxity against observations,

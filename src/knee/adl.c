@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* adl.c - stability in daily activities: the bundled load profiles
  * (resampled key points) and the AP range of the condylar low points over a
  * quasi-statically solved cycle. */

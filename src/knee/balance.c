@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* balance.c - medial and lateral gaps under distraction, the balance at 0
  * and 90 degrees (gaps, VV laxity, ligament and contact forces), the
  * femoral-component realignments of the dissertation's Table 6.2 and the

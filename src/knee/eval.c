@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* eval.c - the knee at one pose: ligament bundles (pst_bundle_eval), the
  * elastic-foundation contact of each compartment, the external loads, and
  * their generalised load on the five free coordinates. */

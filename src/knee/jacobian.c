@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* jacobian.c - the analytic Jacobian of the knee's generalised load
  * (pst_knee_residual) with respect to q = (a, r, tx, ty, tz).
  *

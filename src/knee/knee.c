@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee.c - a knee's bundles and implant, the anchor knee, the mirror image,
  * the Grood-Suntay pose and the conformity ratio. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* knee.h - the knee's internal interface (not installed): the pose rotation
  * and the generalised-load evaluation the solver iterates on. Builds on the
  * joint-agnostic core (core/core.h) and the knee's public header only. */

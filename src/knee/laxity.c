@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* laxity.c - the knee's VV and AP laxity protocol: equilibrium solves at
  * fixed torques and forces, continued outwards from the unloaded balance. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* passive.c - passive flexion 0..120 degrees: the secondary kinematics under
  * a small compression, each solve continued from the previous pose. */
 #include <string.h>

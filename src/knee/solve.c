@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* solve.c - the knee at a pose (pst_knee_eval) and its quasi-static
  * equilibrium (pst_knee_solve): damped Newton on the five free coordinates,
  * analytic Jacobian (jacobian.c), backtracking on the scaled residual. */

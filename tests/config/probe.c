@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* tests/config/probe.c - built twice by tests/config/test_config.sh: with the
  * default configuration against the default library, and with
  * tests/config/user_config.h against a library built with the same file.

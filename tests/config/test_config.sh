@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/config/test_config.sh - the build configuration (include/pst_config.h):
 #  (a) PST_USER_CONFIG_FILE: a library and a program built with
 #      tests/config/user_config.h see its smaller limits, and the library

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* tests/config/user_config.h - a user configuration file for
  * tests/config/test_config.sh, read through
  *     -DPST_USER_CONFIG_FILE='"tests/config/user_config.h"' -I.

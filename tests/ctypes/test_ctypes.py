@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """pst's C ABI from Python's standard ctypes (no third-party packages).
 
     python3 tests/ctypes/test_ctypes.py LIBPST_SO PROBE

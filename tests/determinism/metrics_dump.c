@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* metrics_dump.c - prints, at full precision, what the library computes for a
  * fixed set of specimens: the 40 laxity metrics with their statuses, the
  * capsule load at a few poses, the regression prediction of every training

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fi_shim.c - LD_PRELOAD fault injection for the host programs (glibc).
  *
  * Every call of the allocation and stdio functions below that a program makes

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # run.sh - fault injection over representative pst commands (make faultinject).
 #   sh tests/faultinject/run.sh PST SHIM.so WORKDIR [quick]
 # For each command: a clean run records stdout, the output file and the number

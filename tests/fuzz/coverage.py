@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Lines of src/ each fuzz harness reaches (make fuzz-coverage).
 
   python3 tests/fuzz/coverage.py BUILD_DIR NAME... [--extra DIR]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_calibrate.c - libFuzzer harness: the calibration and the diagnosis on
  * arbitrary numbers (fuzz_util.h), in a cheap mode by default so that both
  * get thousands of executions a minute: few observations and 1-3 LM

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_cli.c - libFuzzer harness: the pst CLI end to end, in-process. The
  * input's first byte picks a command line, the rest is written as the file it
  * reads (params, implant, laxity or pst-measured); pst_main.c's main runs with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_envelope.c - libFuzzer harness: the implant, the manoeuvres, the map
  * and the what-if ranking on arbitrary numbers (fuzz_util.h).
  * Header: side (2 invalid), liner (3 invalid), bone_limits (2 invalid),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_implant.c - libFuzzer harness: the implant-file reader
  * (imp_read_stream) on arbitrary bytes. Property: no crash, no sanitizer
  * report; on success pst_implant_check accepts the implant. Seeds:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_knee.c - libFuzzer harness: the knee model (pst_knee.h) on arbitrary
  * numbers (fuzz_util.h).
  * Header: side (+1 right, -1 left, else invalid), mode (bit 0: start from the

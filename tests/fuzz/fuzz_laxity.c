@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_laxity.c - libFuzzer harness: the `pst predict --laxity` reader
  * (study_read_laxity_stream) on arbitrary bytes, then pst_predict with every
  * set whose rows are all present. Property: no crash, no sanitizer report;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_measured.c - libFuzzer harness: the pst-measured v1 reader
  * (msr_read_stream) on arbitrary bytes. Property: no crash, no sanitizer
  * report; on success 1..MSR_MAX_ROWS rows, every field inside its documented

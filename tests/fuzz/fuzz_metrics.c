@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_metrics.c - libFuzzer harness: the laxity solvers and the effects on
  * arbitrary numbers (fuzz_util.h: header bytes, then real patches).
  * Header: side, dof (4 = invalid), curve size (0..PST_CURVE_MAX_POINTS + 2),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_numeric.c - libFuzzer harness: the numeric API fed arbitrary bit
  * patterns. The input starts from the nominal specimen and applies patches:
  * each patch is one selector byte and sizeof(pst_real) bytes. Selector bit 7

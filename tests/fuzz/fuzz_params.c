@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_params.c - libFuzzer harness: the CLI params-file parser on arbitrary
  * bytes, read from memory through fmemopen (the parser itself is unchanged).
  * Property: no crash, no hang, no sanitizer report; on success every value is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_predict.c - libFuzzer harness: the regression prediction, its
  * self-check and the shape model on arbitrary numbers (fuzz_util.h).
  * Header: set (0 and 10 invalid), mode (bit 0: pst_predict_with on a patched

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* fuzz_util.h - shared by the numeric harnesses (fuzz_metrics.c,
  * fuzz_predict.c, fuzz_envelope.c, fuzz_calibrate.c, fuzz_knee.c): an input
  * reader and the contract checks.

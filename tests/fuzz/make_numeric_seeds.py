@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes the seed corpus of fuzz_numeric.c (tests/fuzz/corpus/numeric/).
 
 Input layout (see fuzz_numeric.c): side, dof, torque-count bytes, then patches

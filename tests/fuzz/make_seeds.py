@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes the seeded corpora of the numeric harnesses and the CLI harness:
 tests/fuzz/corpus/{metrics,predict,envelope,calibrate,diagnose,knee,cli}/.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* replay_main.c - plain driver for the libFuzzer harnesses (gcc or clang, no
  * libFuzzer): feeds every file of the corpus directory FUZZ_CORPUS (or of the
  * directories given as arguments) to LLVMFuzzerTestOneInput once, plus the

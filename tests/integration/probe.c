@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* probe.c - a small user program of pst: prints the linked library's version,
  * ABI sizes and the results of the public calls, one "key values..." line each,
  * with %.17g so two builds can be compared exactly.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/integration/run.sh REAL SHLIB PROBE - the user-side checks (make
 # integration): install + pkg-config, single-file build, ctypes, reference docs.
 # Prints each check's output and one closing "N passed, N failed" summed over

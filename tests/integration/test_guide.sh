@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/integration/test_guide.sh REAL - docs/guide_example.c (the calls of
 # docs/guide.md) compiles with -Werror against the build tree and prints the
 # guide's figures. Uses $CC. Ends with "N passed, N failed".

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/integration/test_install.sh REAL - make install into a temporary prefix
 # (both precisions), then build tests/integration/probe.c against the installed
 # copy with pkg-config only, shared and static, run it and compare its output

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # tests/integration/test_single.sh REAL - the single-file build: generate
 # pst_single.c with tools/amalgamate.py, compile it with the library's warning
 # flags against a copy of the public headers only (no src/ on the include

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* cycles_m4.c - the calls `make cycles` costs on the emulated Cortex-M4F that
  * the firmware example does not make: pst_calibrate of the 40 metrics of a
  * capsule off the nominal (from the nominal start), after the 40 metrics

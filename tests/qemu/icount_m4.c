@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* icount_m4.c - instructions per call on the emulated Cortex-M4F (qemu
  * mps2-an386 with -icount shift=0: one instruction = 1 ns of virtual time).
  * SysTick on the 25 MHz processor clock then ticks once per 40 instructions;

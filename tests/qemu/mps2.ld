@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* mps2.ld - memory map of qemu's mps2-an386 (Cortex-M4F) for the semihosted
  * test binaries: code and data in the 4 MiB ZBT SRAM1 at 0 (qemu loads the
  * ELF there directly, so .data needs no copy), stack at the top of SRAM2/3. */

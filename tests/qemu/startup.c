@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-3-Clause */
 /* startup.c - vector table and reset for the semihosted tests on qemu's
  * mps2-an386: enable the FPU (CP10/CP11 full access), then newlib's _start
  * (rdimon crt0: zeroes .bss, sets up semihosting stdio, calls main, exit). */
