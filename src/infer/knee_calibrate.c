@@ -142,7 +142,7 @@ static void lm_setup(pst_knee_calib_work *w, int np, unsigned rows, pst_lm *s)
 }
 
 /* The step's fit from w->x; on return w->x, w->resp, w->resid at the end. */
-static int fit(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
+static int knee_fit(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
                unsigned rows, pst_knee_calib_step *st, pst_real *cost)
 {
     pst_lm s;
@@ -265,13 +265,13 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
         int j;
         pst_knee_calib_step st1 = *st;
         for (j = 0; j < np; j += 2) w->lo[j] = w->hi[j] = PST_R(0.0);
-        if ((rc = fit(w, side, obs, n, np, rows, &st1, &cost)) != PST_OK) return rc;
+        if ((rc = knee_fit(w, side, obs, n, np, rows, &st1, &cost)) != PST_OK) return rc;
         for (j = 0; j < np; j += 2) {
             w->lo[j] = PST_KNEE_CALIB_LOGK_MIN;
             w->hi[j] = PST_KNEE_CALIB_LOGK_MAX;
         }
     }
-    if ((rc = fit(w, side, obs, n, np, rows, st, &cost)) != PST_OK) return rc;
+    if ((rc = knee_fit(w, side, obs, n, np, rows, st, &cost)) != PST_OK) return rc;
     if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
     cost = residuals(w, obs, n, w->resp, w->resid); /* the rows alone from here on */
     st->rmse = PST_M(sqrt)(cost / (pst_real)rows);
@@ -437,7 +437,7 @@ static int options_check(const pst_knee_calib_options *opt)
     return PST_OK;
 }
 
-static int result_finite(const pst_knee_calib_result *r)
+static int knee_result_finite(const pst_knee_calib_result *r)
 {
     int s, k;
     for (s = 0; s < PST_KNEE_STRUCTURES; s++)
@@ -476,7 +476,7 @@ int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const
                 if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;
     if ((rc = next_measurement(w, side, obs, n, r)) != PST_OK) return rc;
-    if (!result_finite(r)) return PST_E_NUMERIC;
+    if (!knee_result_finite(r)) return PST_E_NUMERIC;
     *out = *r;
     return PST_OK;
 }
