@@ -176,7 +176,6 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
 {
     pst_knee_coords c0;
     pst_knee_iload il;
-    pst_knee_state st;
     pst_real q[5], q0[5], r[5], dq[5], phi;
     int it, rc, ok = 0;
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
@@ -207,12 +206,15 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
     if (ok == 0) ok = knee_balanced(r);
-    memset(&st, 0, sizeof st);
-    if (pst_knee_residual(knee, phi, q, &il, r, &st) != PST_OK) return PST_E_UNREACHED;
-    knee_to_public(knee->side, phi, q, r, &st);
-    st.iterations = it;
-    st.converged = ok;
-    *out = st;
+    /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
+     * every caller's path). Every argument was checked above, and the
+     * residual at this q has been evaluated without error before (the start
+     * or the last line-search point), so this evaluation cannot fail half-way. */
+    memset(out, 0, sizeof *out);
+    if (pst_knee_residual(knee, phi, q, &il, r, out) != PST_OK) return PST_E_UNREACHED;
+    knee_to_public(knee->side, phi, q, r, out);
+    out->iterations = it;
+    out->converged = ok;
     return ok != 0 ? PST_OK : PST_E_UNREACHED;
 }
 
