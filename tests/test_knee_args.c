@@ -17,11 +17,11 @@ static pst_knee knee, before;
         CHECK(memcmp(&before, &knee, sizeof knee) == 0); \
     } while (0)
 
-static const double bads[3] = {0, 1, -1}; /* NaN, +Inf, -Inf: built at run time */
+/* NaN, +Inf, -Inf (C99's macros: a division by zero would trip the
+ * sanitizer build's float-divide-by-zero check) */
 static pst_real bad_value(int k)
 {
-    volatile double zero = 0.0;
-    return k == 0 ? (pst_real)(zero / zero) : (pst_real)(bads[k] / zero);
+    return k == 0 ? (pst_real)NAN : (k == 1 ? (pst_real)INFINITY : -(pst_real)INFINITY);
 }
 
 static void test_pose(void)
