@@ -81,7 +81,8 @@ fi
 # (C cannot see it) but PST_ABI_CHECK refuses it at start-up
 ocflags=$(pkg-config --cflags "pst-$OTHER")
 check "mixed build links" $CC $CFLAGS_USER tests/integration/probe.c $ocflags $libs -Wl,-rpath,"$libdir" -o "$T/mixed"
-check "mixed precision refused at init" sh -c "! '$T/mixed' >'$T/mixed.out' 2>&1 && grep -q '^abi 1 -10' '$T/mixed.out'"
+abiv=$(sed -n 's/^#define PST_ABI_VERSION \([0-9]*\).*/\1/p' include/pst_abi.h)
+check "mixed precision refused at init" sh -c "! '$T/mixed' >'$T/mixed.out' 2>&1 && grep -q '^abi $abiv -10' '$T/mixed.out'"
 
 # staged install (packagers): DESTDIR prefixes every path, the .pc keeps PREFIX
 check "make install DESTDIR" mk install DESTDIR="$T/stage" PREFIX=/usr REAL="$REAL"
