@@ -234,6 +234,13 @@ static void test_predict(void)
     REJECTS(pst_predict_with(pst_regression_table_set(1), lax, scores, AT(pst_prediction, 0)));
     CHECK_RC(pst_predict(1, lax, scores, &pr), PST_OK);
     *AT(pst_prediction, 4096) = pr;
+    {   /* the struct's padding defined (after params.convention, and at the tail), so the
+         * arena's byte compare reads no undefined byte under valgrind */
+        size_t end = offsetof(pst_prediction, n_out_of_bounds) + sizeof pr.n_out_of_bounds;
+        size_t pend = offsetof(pst_capsule_params, convention) + sizeof pr.params.convention;
+        memset(arena.b + 4096 + end, 0, sizeof pr - end);
+        memset(arena.b + 4096 + offsetof(pst_prediction, params) + pend, 0, sizeof pr.params - pend);
+    }
     CHECK_RC(pst_predict_check(1, lax, scores, AT(pst_prediction, 4096), SPARE(pst_capsule),
                                (pst_prediction_check *)(void *)(spare.b + 8192)), PST_OK);
     REJECTS(pst_predict_check(1, lax, scores, AT(pst_prediction, 4096), AT(pst_capsule, 4096),
