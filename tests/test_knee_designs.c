@@ -11,12 +11,14 @@
 #include "pst.h"
 
 #if defined(PST_REAL_FLOAT)
+#define LP_TOL 5e-5
 #define TOL 2e-4
 #define BAL_F 0.1
 #define BAL_M 0.01
 #define MIRROR 2e-3
 #define JAC_REL 1.5e-1 /* float differences of the residual are coarse */
 #else
+#define LP_TOL 1e-5
 #define TOL 1e-9
 #define BAL_F 1e-6
 #define BAL_M 1e-6
@@ -111,10 +113,12 @@ static void test_arcs(void)
         q.ap = (pst_real)(c[0] + (g - h) * yt[0]);
         q.si = (pst_real)(c[1] + (g - h) * yt[1]);
         CHECK_RC(pst_knee_eval(&knee_a, &q, &l, &st), PST_OK);
-        CHECK_NEAR(st.overlap[0], delta, 1e-5);
-        CHECK_NEAR(st.low_point[0][0], 0, 1e-5);
-        CHECK_NEAR(st.low_point[0][1], h - g - r, 1e-5);
-        CHECK_NEAR(st.low_point[0][2], -20, 1e-5);
+        /* mm-scale coordinates: float rounds them to a few 1e-6 mm, the Cortex-M4F's
+         * libm a little more (1.0e-5 seen under qemu) */
+        CHECK_NEAR(st.overlap[0], delta, LP_TOL);
+        CHECK_NEAR(st.low_point[0][0], 0, LP_TOL);
+        CHECK_NEAR(st.low_point[0][1], h - g - r, LP_TOL);
+        CHECK_NEAR(st.low_point[0][2], -20, LP_TOL);
         CHECK_RC(pst_knee_conformity(&m, (pst_real)phi, sag, cor), PST_OK);
         CHECK_NEAR(sag[0], r / ri, 1e-6);
         CHECK_NEAR(cor[1], rc / ric, 1e-6);
