@@ -103,17 +103,19 @@ faultinject: $(FI)/fi_shim.so $(CLI) $(B)/tools/gen_knee
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.
 # Built with gcc in its own tree: valgrind 3.19 cannot read clang 14's DWARF 5.
+# the test binaries run side by side, one valgrind per core (xargs stops at the first failure)
+MEMCHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
 memcheck:
 	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
 # test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
 # make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@set -e; for t in $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)); do \
-	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
-	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
-	done; \
-	for args in "params" "laxity --params tests/fuzz/corpus/params/bom_crlf.csv" \
+	@printf '%s\n' $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)) | \
+	    xargs -P $(MEMCHECK_JOBS) -I{} sh -c '$(VALGRIND) {} > {}.memcheck.log 2>&1 \
+	        || { echo "  memcheck {} FAIL"; cat {}.memcheck.log; exit 255; }; \
+	        printf "  memcheck %-62s%s\n" {} "$$(tail -n 1 {}.memcheck.log)"'
+	@set -e; for args in "params" "laxity --params tests/fuzz/corpus/params/bom_crlf.csv" \
 	            "curve --dof er --flexion 30 --torques 1:5:1" \
 	            "recruit --dof ir --flexion 90 --torque 5" "population --trials 8"; do \
 	    printf '  memcheck %-62s' "pst $$args"; $(VALGRIND) ./$(CLI) $$args > /dev/null 2> $(B)/memcheck.log \
