@@ -97,8 +97,14 @@ $(FI)/test_faultinject: tests/faultinject/run.sh $(FI)/fi_shim.so $(CLI)
 	@chmod +x $@
 TEST_BIN += $(FI)/test_faultinject
 test: $(FI)/test_faultinject
+# the two halves of the command list side by side (lane b: diagnose and the
+# slower calibrate, gen_knee), each in its own directory; both must pass
 faultinject: $(FI)/fi_shim.so $(CLI) $(B)/tools/gen_knee
-	FI_GEN_KNEE=$(B)/tools/gen_knee sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full
+	@FI_GEN_KNEE=$(B)/tools/gen_knee sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full-a full a \
+	    > $(FI)/full-a.log 2>&1 & a=$$!; \
+	FI_GEN_KNEE=$(B)/tools/gen_knee sh tests/faultinject/run.sh $(CLI) $(FI)/fi_shim.so $(FI)/full-b full b \
+	    > $(FI)/full-b.log 2>&1; rb=$$?; wait $$a; ra=$$?; cat $(FI)/full-a.log $(FI)/full-b.log; \
+	[ $$ra -eq 0 ] && [ $$rb -eq 0 ]
 
 # ---- valgrind memcheck ---------------------------------------------------------
 # Every test binary but test_diagnose (incl. the corpus replays) and a few CLI runs; any error or leak fails.

@@ -1,7 +1,7 @@
 #!/bin/sh
 # SPDX-License-Identifier: BSD-3-Clause
 # run.sh - fault injection over representative pst commands (make faultinject).
-#   sh tests/faultinject/run.sh PST SHIM.so WORKDIR [quick]
+#   sh tests/faultinject/run.sh PST SHIM.so WORKDIR [quick|full] [a|b]
 # For each command: a clean run records stdout, the output file and the number
 # of failure points (fi_shim.c: every allocation and stdio call); then, for
 # each point N, the run with FI_FAIL=N must either
@@ -11,7 +11,9 @@
 #     injected failure is a write to stdout itself, which cannot be recalled).
 # Never exit 0 with a different result. "quick" skips the slow commands
 # (calibrate, diagnose, whatif, population; with FI_GEN_KNEE=path the host
-# tool gen_knee too), as make test runs it.
+# tool gen_knee too), as make test runs it. A lane, a or b, runs only that
+# half of the commands (make faultinject runs the two halves side by side,
+# each in its own WORKDIR); without one, all of them.
 # Prints per command: points, runs that recovered, runs that failed cleanly,
 # then "faultinject: N passed, M failed" (N good runs, M bad ones); exits 1
 # on any bad run (its files are kept in WORKDIR). Skipped (0 passed, 0
@@ -24,6 +26,8 @@ SHIM=$(abs "$2")
 GEN_KNEE=${FI_GEN_KNEE:+$(abs "$FI_GEN_KNEE")}
 W=$3
 MODE=${4:-full}
+LANE=${5:-}
+in_lane() { [ -z "$LANE" ] || [ "$LANE" = "$1" ]; }
 C=$(pwd)/tests/fuzz/corpus
 if [ "$(uname -s)" != Linux ] || nm "$PST" 2>/dev/null | grep -q -E '__(asan|tsan|msan)_init|__gcov_'; then
     echo "faultinject: skipped (needs Linux/glibc and a build without sanitizers or coverage)"
@@ -94,28 +98,28 @@ check() {
     printf 'faultinject: %-58s %4d points: %4d exit 0 identical, %4d clean failures\n' "$name" "$n" "$ok" "$failed"
 }
 
-check "pst params --params" - params --params params.csv
-check "pst implant --implant" - implant --implant implant.csv
-check "pst laxity --params --format json" - laxity --params params.csv --format json
-check "pst curve --params" - curve --params params.csv --dof er --flexion 30 --torques 1:5:1
-check "pst recruit" - recruit --dof ir --flexion 90 --torque 5
-check "pst predict --set 1 --laxity" - predict --set 1 --laxity laxity.csv
-check "pst simulate --params" - simulate --params params.csv --noise 0.3 --seed 4
-check "pst envelope --implant --svg" env.svg envelope --params params.csv --implant implant.csv --svg env.svg
-check "pst knee laxity --format json" - knee laxity --format json
+in_lane a && check "pst params --params" - params --params params.csv
+in_lane a && check "pst implant --implant" - implant --implant implant.csv
+in_lane a && check "pst laxity --params --format json" - laxity --params params.csv --format json
+in_lane a && check "pst curve --params" - curve --params params.csv --dof er --flexion 30 --torques 1:5:1
+in_lane a && check "pst recruit" - recruit --dof ir --flexion 90 --torque 5
+in_lane a && check "pst predict --set 1 --laxity" - predict --set 1 --laxity laxity.csv
+in_lane a && check "pst simulate --params" - simulate --params params.csv --noise 0.3 --seed 4
+in_lane a && check "pst envelope --implant --svg" env.svg envelope --params params.csv --implant implant.csv --svg env.svg
+in_lane a && check "pst knee laxity --format json" - knee laxity --format json
 if [ "$MODE" != quick ]; then
-    check "pst population --trials 20 --dump" dump.csv population --trials 20 --dump dump.csv
-    check "pst calibrate --measured -o" fit.csv calibrate --measured measured.csv -o fit.csv
-    check "pst calibrate --format json" - calibrate --measured measured.csv --format json
-    check "pst whatif --implant" - whatif --params params.csv --implant implant.csv
-    check "pst diagnose --svg" diag.svg diagnose measured.csv --svg diag.svg
+    in_lane a && check "pst population --trials 20 --dump" dump.csv population --trials 20 --dump dump.csv
+    in_lane a && check "pst calibrate --measured -o" fit.csv calibrate --measured measured.csv -o fit.csv
+    in_lane b && check "pst calibrate --format json" - calibrate --measured measured.csv --format json
+    in_lane a && check "pst whatif --implant" - whatif --params params.csv --implant implant.csv
+    in_lane b && check "pst diagnose --svg" diag.svg diagnose measured.csv --svg diag.svg
     # a host tool: tools/gen_knee (make tables), which streams C to stdout
     if [ -n "$GEN_KNEE" ]; then
         BIN=$GEN_KNEE; MSG='^gen_knee: \|^cannot open\|^short row\|^not a number\|^unknown structure\|bundles, want'; STREAM=1
         cp "$C/../../../tables/knee_anchor/ligaments.csv" "$C/../../../tables/knee_anchor/implant.csv" \
             "$C/../../../tables/knee_designs.csv" "$C/../../../tables/knee_adl/gait.csv" \
             "$C/../../../tables/knee_adl/stair_descent.csv" "$C/../../../tables/knee_adl/sit_to_stand.csv" .
-        check "tools/gen_knee (make tables)" - ligaments.csv implant.csv knee_designs.csv gait.csv \
+        in_lane b && check "tools/gen_knee (make tables)" - ligaments.csv implant.csv knee_designs.csv gait.csv \
             stair_descent.csv sit_to_stand.csv
         BIN=$PST; MSG='^pst: '; STREAM=0
     fi
