@@ -34,7 +34,7 @@ B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c src/*/*.c)
 LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
-TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c
+TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c tables/knee_regression.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
@@ -164,6 +164,8 @@ tables:
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee
 	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv tables/knee_designs.csv \
 	    tables/knee_adl/gait.csv tables/knee_adl/stair_descent.csv tables/knee_adl/sit_to_stand.csv >tables/knee_anchor.c
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee_regression
+	build/double/tools/gen_knee_regression --out tables/knee_regression.c
 
 demo: $(CLI)
 	./$(CLI) demo

@@ -484,26 +484,8 @@ int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const
 int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_calib_result *fit,
                          pst_knee_bundle *out)
 {
-    unsigned i;
     if (bundles == NULL || fit == NULL || out == NULL) return PST_E_NULL;
-    if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
-    for (i = 0; i < n_bundles; i++) { /* check all before writing: out may alias bundles */
-        pst_knee_bundle nb;
-        int s = bundles[i].structure, rc;
-        if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
-        if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
-        rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), fit->log_stiffness[s],
-                                   fit->prestrain[s], 0, &nb);
-        if (rc != PST_OK) return rc;
-    }
-    for (i = 0; i < n_bundles; i++) {
-        int s = bundles[i].structure;
-        pst_knee_bundle nb;
-        (void)pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), fit->log_stiffness[s],
-                                    fit->prestrain[s], 0, &nb);
-        out[i] = nb;
-    }
-    return PST_OK;
+    return pst_knee_model_apply(bundles, n_bundles, fit->log_stiffness, fit->prestrain, out);
 }
 
 int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,

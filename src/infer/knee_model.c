@@ -200,3 +200,25 @@ int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_ob
     }
     return PST_OK;
 }
+
+int pst_knee_model_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_real *logk,
+                         const pst_real *shift, pst_knee_bundle *out)
+{
+    unsigned i;
+    if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
+    for (i = 0; i < n_bundles; i++) { /* check all before writing: out may alias bundles */
+        pst_knee_bundle nb;
+        int s = bundles[i].structure, rc;
+        if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
+        if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
+        rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), logk[s], shift[s], 0, &nb);
+        if (rc != PST_OK) return rc;
+    }
+    for (i = 0; i < n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
+        int s = bundles[i].structure;
+        pst_knee_bundle nb;
+        (void)pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), logk[s], shift[s], 0, &nb);
+        out[i] = nb;
+    }
+    return PST_OK;
+}

@@ -41,4 +41,11 @@ PST_INTERNAL int pst_knee_model_responses(pst_knee_calib_work *w, int side,
                                           const pst_knee_observation *obs, unsigned n,
                                           const int *use, pst_real *resp, unsigned *bad);
 
+/* bundles with structure s's parameters logk[s], shift[s] applied (out may
+ * alias bundles; written only when every bundle succeeds). PST_OK, PST_E_ARG
+ * (n_bundles 0 or > PST_KNEE_MAX_BUNDLES, an unknown structure), PST_E_RANGE
+ * (a slack length <= 0, or a shift that leaves none). */
+PST_INTERNAL int pst_knee_model_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_real *logk,
+                                      const pst_real *shift, pst_knee_bundle *out);
+
 #endif /* PST_INFER_KNEE_MODEL_H */
