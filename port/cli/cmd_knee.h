@@ -12,4 +12,8 @@ void knee_usage(FILE *out);
 int knee_calibrate(int argc, char **argv);
 void knee_calibrate_usage(FILE *out);
 
+/* `pst knee predict` (cmd_knee_predict.c). */
+int knee_predict(int argc, char **argv);
+void knee_predict_usage(FILE *out);
+
 #endif /* PST_CLI_CMD_KNEE_H */
