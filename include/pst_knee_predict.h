@@ -129,11 +129,11 @@ PST_NODISCARD int pst_knee_predict_apply(const pst_knee_bundle *bundles, unsigne
  * PST_KNEE_PREDICT_CHECK_AP_MM, a compared entry did not converge, or the
  * prediction cannot be built (buildable 0: no re-simulation, RMSEs 0); then
  * calibrate (pst_knee_calibrate) instead.
- * sizeof = 79 * sizeof(pst_real) + 82 * sizeof(int), padded (double: 960
+ * sizeof = 79 * sizeof(pst_real) + 82 * sizeof(int), padded (double: 968
  * bytes; float: 644).
  */
-#define PST_KNEE_PREDICT_CHECK_VV_DEG PST_R(1.5)
-#define PST_KNEE_PREDICT_CHECK_AP_MM PST_R(3.0)
+#define PST_KNEE_PREDICT_CHECK_VV_DEG PST_R(0.75)
+#define PST_KNEE_PREDICT_CHECK_AP_MM PST_R(1.5)
 typedef struct pst_knee_prediction_check {
     pst_real resid[PST_KNEE_PREDICT_CURVES][PST_KNEE_LAXITY_STEPS]; /* re-simulated - measured; 0 where not compared */
     int compared[PST_KNEE_PREDICT_CURVES][PST_KNEE_LAXITY_STEPS];
@@ -148,7 +148,8 @@ typedef struct pst_knee_prediction_check {
 /* Scratch of the self-check (caller-owned; contents unspecified after).
  * sizeof = sizeof(pst_knee) + sizeof(pst_knee_implant) + PST_KNEE_MAX_BUNDLES
  * * sizeof(pst_knee_bundle) + sizeof(pst_knee_laxity) +
- * sizeof(pst_knee_prediction_check) (by default, x86-64: tests/test_knee_predict.c prints it). */
+ * sizeof(pst_knee_prediction_check) (by default: double 23008 bytes, float 12208;
+ * tests/test_knee_predict.c prints it). */
 typedef struct pst_knee_predict_work {
     pst_knee knee;
     pst_knee_implant implant;
