@@ -167,6 +167,13 @@ tables:
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee_regression
 	build/double/tools/gen_knee_regression --out tables/knee_regression.c
 
+# The knee's instant-calibration study (docs/knee-calibration.md "Instant calibration"): which
+# protocol subsets keep accuracy on held-out knees, with equivalence margins (about 10 s).
+.PHONY: knee-predict-study
+knee-predict-study:
+	$(MAKE) REAL=double B=build/double build/double/tools/knee_predict_study
+	build/double/tools/knee_predict_study
+
 demo: $(CLI)
 	./$(CLI) demo
 
