@@ -287,6 +287,22 @@ def make_types(real):
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
         ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS)])
+    KT, KR = 35, 2 * PST_KNEE_STRUCTURES  # PST_KNEE_PREDICT_MAX_TERMS, PST_KNEE_PREDICT_OUTPUTS
+    t["pst_knee_regression_set"] = s("pst_knee_regression_set", [
+        ("vv_mask", C.c_int), ("ap_mask", C.c_int), ("n_terms", C.c_int), ("training_trials", C.c_int),
+        ("intercept", real * KR), ("coef", (real * KT) * KR), ("input_min", real * KT), ("input_max", real * KT)])
+    t["pst_knee_prediction"] = s("pst_knee_prediction", [
+        ("log_stiffness", real * KS), ("prestrain", real * KS), ("predicted", C.c_int * KS),
+        ("out_of_bounds", C.c_int * KR), ("extrapolated", C.c_int * KT), ("n_out_of_bounds", C.c_int),
+        ("n_extrapolated", C.c_int), ("set", C.c_int)])
+    t["pst_knee_prediction_check"] = s("pst_knee_prediction_check", [
+        ("resid", (real * 11) * 7), ("compared", (C.c_int * 11) * 7), ("vv_rmse_deg", real), ("ap_rmse_mm", real),
+        ("n_vv", C.c_int), ("n_ap", C.c_int), ("n_unreached", C.c_int), ("buildable", C.c_int),
+        ("unreliable", C.c_int)])
+    t["pst_knee_predict_work"] = s("pst_knee_predict_work", [
+        ("knee", t["pst_knee"]), ("implant", t["pst_knee_implant"]),
+        ("bundle", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES), ("sim", t["pst_knee_laxity"]),
+        ("staged", t["pst_knee_prediction_check"])])
     return t
 
 
@@ -303,7 +319,8 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check",
              "pst_knee_passive", "pst_knee_balance", "pst_knee_whatif", "pst_knee_frame", "pst_knee_adl",
              "pst_knee_observation", "pst_knee_calib_options", "pst_knee_calib_step", "pst_knee_calib_next",
-             "pst_knee_calib_result", "pst_knee_calib_work"]
+             "pst_knee_calib_result", "pst_knee_calib_work", "pst_knee_regression_set", "pst_knee_prediction",
+             "pst_knee_prediction_check", "pst_knee_predict_work"]
 
 
 def PROTOTYPES(t, real):

@@ -43,6 +43,10 @@ CONSTANTS = {
     "PST_ABI_KNEE_LOADS": 41,
     "PST_ABI_KNEE_OBSERVATION": 50,
     "PST_ABI_KNEE_PASSIVE": 45,
+    "PST_ABI_KNEE_PREDICTION": 57,
+    "PST_ABI_KNEE_PREDICTION_CHECK": 58,
+    "PST_ABI_KNEE_PREDICT_WORK": 59,
+    "PST_ABI_KNEE_REGRESSION_SET": 56,
     "PST_ABI_KNEE_STATE": 42,
     "PST_ABI_KNEE_WHATIF": 47,
     "PST_ABI_LAXITY_METRICS": 12,
@@ -58,7 +62,7 @@ CONSTANTS = {
     "PST_ABI_REGRESSION_SET": 14,
     "PST_ABI_RIGID": 4,
     "PST_ABI_SHAPE_INFO": 13,
-    "PST_ABI_SIZES_COUNT": 56,
+    "PST_ABI_SIZES_COUNT": 60,
     "PST_ABI_VERSION": 2,
     "PST_ABI_WHATIF_RESULT": 29,
     "PST_ABI_WHATIF_WORK": 30,
@@ -176,6 +180,11 @@ CONSTANTS = {
     "PST_KNEE_PCL_PM": 7,
     "PST_KNEE_PFL": 2,
     "PST_KNEE_POL": 5,
+    "PST_KNEE_PREDICT_CURVES": 7,
+    "PST_KNEE_PREDICT_MAX_TERMS": 35,
+    "PST_KNEE_PREDICT_OUTPUTS": 20,
+    "PST_KNEE_PREDICT_SETS": 6,
+    "PST_KNEE_PREDICT_STEPS": 5,
     "PST_KNEE_PROTOCOL_AP": 1,
     "PST_KNEE_PROTOCOL_VV": 0,
     "PST_KNEE_REALIGNMENTS": 4,
@@ -244,7 +253,7 @@ CONSTANTS = {
 }
 
 # pst_abi_kind order (pst_abi.h); None = sizeof(pst_real)
-ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work']
+ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work', 'pst_knee_regression_set', 'pst_knee_prediction', 'pst_knee_prediction_check', 'pst_knee_predict_work']
 
 
 def metric_index(dof, flexion_index, torque_index):
@@ -854,6 +863,52 @@ def structs(real):
             ("shift", (real * 10)),
         ]
     t["pst_knee_calib_work"] = pst_knee_calib_work
+    class pst_knee_regression_set(C.Structure):
+        _fields_ = [
+            ("vv_mask", C.c_int),
+            ("ap_mask", C.c_int),
+            ("n_terms", C.c_int),
+            ("training_trials", C.c_int),
+            ("intercept", (real * 20)),
+            ("coef", ((real * 35) * 20)),
+            ("input_min", (real * 35)),
+            ("input_max", (real * 35)),
+        ]
+    t["pst_knee_regression_set"] = pst_knee_regression_set
+    class pst_knee_prediction(C.Structure):
+        _fields_ = [
+            ("log_stiffness", (real * 10)),
+            ("prestrain", (real * 10)),
+            ("predicted", (C.c_int * 10)),
+            ("out_of_bounds", (C.c_int * 20)),
+            ("extrapolated", (C.c_int * 35)),
+            ("n_out_of_bounds", C.c_int),
+            ("n_extrapolated", C.c_int),
+            ("set", C.c_int),
+        ]
+    t["pst_knee_prediction"] = pst_knee_prediction
+    class pst_knee_prediction_check(C.Structure):
+        _fields_ = [
+            ("resid", ((real * 11) * 7)),
+            ("compared", ((C.c_int * 11) * 7)),
+            ("vv_rmse_deg", real),
+            ("ap_rmse_mm", real),
+            ("n_vv", C.c_int),
+            ("n_ap", C.c_int),
+            ("n_unreached", C.c_int),
+            ("buildable", C.c_int),
+            ("unreliable", C.c_int),
+        ]
+    t["pst_knee_prediction_check"] = pst_knee_prediction_check
+    class pst_knee_predict_work(C.Structure):
+        _fields_ = [
+            ("knee", t["pst_knee"]),
+            ("implant", t["pst_knee_implant"]),
+            ("bundle", (t["pst_knee_bundle"] * 96)),
+            ("sim", t["pst_knee_laxity"]),
+            ("staged", t["pst_knee_prediction_check"]),
+        ]
+    t["pst_knee_predict_work"] = pst_knee_predict_work
     class pst_laxity_metrics(C.Structure):
         _fields_ = [
             ("angle_deg", (real * 40)),
