@@ -49,7 +49,11 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_OBSERVATION) == sizeof(pst_knee_observation));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_RESULT) == sizeof(pst_knee_calib_result));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_WORK) == sizeof(pst_knee_calib_work));
-    CHECK(PST_ABI_KNEE_CALIB_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_REGRESSION_SET) == sizeof(pst_knee_regression_set));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PREDICTION) == sizeof(pst_knee_prediction));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PREDICTION_CHECK) == sizeof(pst_knee_prediction_check));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PREDICT_WORK) == sizeof(pst_knee_predict_work));
+    CHECK(PST_ABI_KNEE_PREDICT_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

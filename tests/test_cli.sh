@@ -965,6 +965,20 @@ expect_fail 1 "knee calibrate: no rows" "no measurements" knee calibrate --measu
 printf '# pst-measured v1\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
 expect_fail 1 "knee calibrate: a hip file's tag" "pst-measured" knee calibrate --measured "$T/kb.csv"
 expect_fail 2 "knee calibrate: bad format" "--format" knee calibrate --measured "$T/k1.csv" --format csv
+run_ok "knee predict on pst knee laxity output" knee predict --measured "$T/knee.csv" --format json
+check "knee predict: the full set, the anchor's own laxity predicted near the nominal, self-check within the targets" json_check "$T/out" \
+    'd["set"] == 1 and d["skipped_rows"] == 0 and len(d["structures"]) == 8 and all(abs(s["prestrain_shift"]) < 0.05 for s in d["structures"]) and d["check"]["buildable"] and not d["check"]["unreliable"] and d["check"]["vv_rmse_deg"] < 0.75 and d["check"]["ap_rmse_mm"] < 1.5 and d["check"]["vv_values"] == 44 and d["check"]["ap_values"] == 33'
+run_ok "knee predict a left knee's file without intact AP rows" knee predict --measured - <"$T/kneem.csv"
+check "knee predict text: VV-only set 3, the resected rows skipped, a self-check line" sh -c \
+    'grep -q "^knee predict: -, set 3 (left knee, .*11 rows skipped)" "$1" && grep -q "^self-check (re-simulated - measured over the set.s curves): VV RMSE" "$1"' sh "$T/out"
+run_ok "knee predict --set 5" knee predict --measured "$T/knee.csv" --set 5 --format json
+check "knee predict --set 5: that set, 33 values compared (VV 0/90, AP 30)" json_check "$T/out" \
+    'd["set"] == 5 and d["check"]["vv_values"] == 22 and d["check"]["ap_values"] == 11'
+expect_fail 2 "knee predict: --set out of range" "--set must be 1..6" knee predict --measured "$T/knee.csv" --set 7
+expect_fail 2 "knee predict: --measured required" "--measured FILE is required" knee predict
+expect_fail 1 "knee predict: no complete subset" "no protocol subset complete" knee predict --measured "$T/k1.csv"
+printf 'test,flexion_deg,load,response,pcl\nvv,0,5,1,intact\nvv,0,5,1.1,intact\n' >"$T/kb.csv"
+expect_fail 1 "knee predict: a duplicate row" "a second row for the same test" knee predict --measured "$T/kb.csv"
 run_ok "knee conformity --design mc" knee conformity --design mc
 cp "$T/out" "$T/kmc.csv"
 run_ok "knee conformity --design lc" knee conformity --design lc

@@ -68,10 +68,11 @@ static void print_text(FILE *out, const char *path, unsigned skipped)
         fputs("self-check: the predicted knee cannot be built: UNRELIABLE (calibrate instead)\n", out);
         return;
     }
-    fprintf(out, "self-check (re-simulated - measured over the set's curves): VV RMSE %.3f deg (%d values), "
-                 "AP RMSE %.3f mm (%d values), %d unreached%s\n",
-            (double)check.vv_rmse_deg, check.n_vv, (double)check.ap_rmse_mm, check.n_ap, check.n_unreached,
-            check.unreliable ? ": UNRELIABLE (calibrate instead)" : "");
+    fprintf(out, "self-check (re-simulated - measured over the set's curves): VV RMSE %.3f deg (%d values), ",
+            (double)check.vv_rmse_deg, check.n_vv);
+    if (check.n_ap > 0) fprintf(out, "AP RMSE %.3f mm (%d values), ", (double)check.ap_rmse_mm, check.n_ap);
+    else fputs("no AP curve in the set, ", out);
+    fprintf(out, "%d unreached%s\n", check.n_unreached, check.unreliable ? ": UNRELIABLE (calibrate instead)" : "");
 }
 
 static void print_json(FILE *out, const char *path, unsigned skipped)

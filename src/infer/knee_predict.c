@@ -70,7 +70,7 @@ static int read_terms(const pst_knee_regression_set *t, const pst_knee_laxity *l
 }
 
 /* A model is usable when its masks, term count and numbers agree. */
-static int check_model(const pst_knee_regression_set *t)
+static int knee_model_ok(const pst_knee_regression_set *t)
 {
     int row[PST_KNEE_PREDICT_CURVES], o, j;
     if (t->vv_mask < 0 || t->vv_mask >= (1 << PST_KNEE_VV_FLEXIONS) || t->ap_mask < 0 ||
@@ -88,7 +88,7 @@ static int check_model(const pst_knee_regression_set *t)
     return PST_OK;
 }
 
-static int predict(const pst_knee_regression_set *t, int set, const pst_knee_laxity *measured,
+static int knee_predict_eval(const pst_knee_regression_set *t, int set, const pst_knee_laxity *measured,
                    pst_knee_prediction *out);
 
 int pst_knee_predict(int set, const pst_knee_laxity *measured, pst_knee_prediction *out)
@@ -98,7 +98,7 @@ int pst_knee_predict(int set, const pst_knee_laxity *measured, pst_knee_predicti
     if (PST_OVERLAP(out, measured)) return PST_E_ARG;
     if (t == NULL) return PST_E_RANGE;
     /* the compiled tables are checked by tests/test_knee_predict.c, not per call */
-    return predict(t, set, measured, out);
+    return knee_predict_eval(t, set, measured, out);
 }
 
 int pst_knee_predict_with(const pst_knee_regression_set *t, const pst_knee_laxity *measured,
@@ -107,11 +107,11 @@ int pst_knee_predict_with(const pst_knee_regression_set *t, const pst_knee_laxit
     int rc;
     if (t == NULL || measured == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, measured) || PST_OVERLAP(out, t)) return PST_E_ARG;
-    if ((rc = check_model(t)) != PST_OK) return rc;
-    return predict(t, 0, measured, out);
+    if ((rc = knee_model_ok(t)) != PST_OK) return rc;
+    return knee_predict_eval(t, 0, measured, out);
 }
 
-static int predict(const pst_knee_regression_set *t, int set, const pst_knee_laxity *measured,
+static int knee_predict_eval(const pst_knee_regression_set *t, int set, const pst_knee_laxity *measured,
                    pst_knee_prediction *out)
 {
     pst_real in[PST_KNEE_PREDICT_MAX_TERMS], y[PST_KNEE_PREDICT_OUTPUTS];
