@@ -226,7 +226,7 @@ static void rmse_rows(const pst_knee_laxity *sim, const pst_knee_laxity *truth, 
             }
         }
     *all = sqrt(ss / n);
-    *own = no > 0 ? sqrt(so / no) : NAN;
+    *own = no > 0 ? sqrt(so / no) : (double)NAN;
 }
 
 int kr_validate(const pst_knee_regression_set *model, const kr_trial *trials, unsigned from, unsigned to,
@@ -239,9 +239,9 @@ int kr_validate(const pst_knee_regression_set *model, const kr_trial *trials, un
     *failed = 0;
     for (t = from; t < to; t++) {
         double a, o;
-        vv[t - from] = ap[t - from] = NAN;
-        if (set_vv) set_vv[t - from] = NAN;
-        if (set_ap) set_ap[t - from] = NAN;
+        vv[t - from] = ap[t - from] = (double)NAN;
+        if (set_vv) set_vv[t - from] = (double)NAN;
+        if (set_ap) set_ap[t - from] = (double)NAN;
         if (!trials[t].ok) continue;
         if ((rc = pst_knee_predict_with(model, &trials[t].laxity, &pr)) != PST_OK) {
             fprintf(stderr, "pst: knee predict trial %u: %s\n", t, pst_strerror(rc));
