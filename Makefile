@@ -34,7 +34,7 @@ B ?= build/$(REAL)
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c src/*/*.c)
 LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
-TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c
+TABLE_SRC := tables/shape_modes.c tables/regression.c tables/knee_anchor.c tables/knee_regression.c
 LIB_OBJ := $(patsubst src/%.c,$(B)/obj/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/obj/tables/%.o,$(TABLE_SRC))
 CLI_SRC := $(wildcard port/cli/*.c)
 CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
@@ -50,7 +50,7 @@ CLI ?= build/pst-$(REAL)
 endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
-BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee
+BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee $(B)/bench/bench_knee_predict
 BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
@@ -164,6 +164,15 @@ tables:
 	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee
 	build/double/tools/gen_knee tables/knee_anchor/ligaments.csv tables/knee_anchor/implant.csv tables/knee_designs.csv \
 	    tables/knee_adl/gait.csv tables/knee_adl/stair_descent.csv tables/knee_adl/sit_to_stand.csv >tables/knee_anchor.c
+	$(MAKE) REAL=double B=build/double build/double/tools/gen_knee_regression
+	build/double/tools/gen_knee_regression --out tables/knee_regression.c
+
+# The knee's instant-calibration study (docs/knee-calibration.md "Instant calibration"): which
+# protocol subsets keep accuracy on held-out knees, with equivalence margins (about 10 s).
+.PHONY: knee-predict-study
+knee-predict-study:
+	$(MAKE) REAL=double B=build/double build/double/tools/knee_predict_study
+	build/double/tools/knee_predict_study
 
 demo: $(CLI)
 	./$(CLI) demo
