@@ -114,13 +114,14 @@ typedef enum pst_knee_design_id {
 } pst_knee_design_id;
 #define PST_KNEE_DESIGNS 3
 
-/* A knee: bundles as prepared fibres (group = structure) and an implant.
+/* A knee: bundles (pst_knee_bundle as added: straight paths need nothing
+ * more per bundle) and an implant.
  * Caller-owned; fill with pst_knee_init / pst_knee_add_bundle /
  * pst_knee_set_implant, or pst_knee_anchor.
- * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_fibre) + sizeof(pst_knee_implant)
- *          + (6 * PST_KNEE_ARCS + 12) * sizeof(pst_real) + 2 * sizeof(int) (13824 / 7300 B by default). */
+ * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_knee_bundle) + sizeof(pst_knee_implant)
+ *          + (6 * PST_KNEE_ARCS + 12) * sizeof(pst_real) + 2 * sizeof(int) (7584 / 3796 B by default). */
 typedef struct pst_knee {
-    pst_fibre fibre[PST_KNEE_MAX_BUNDLES];
+    pst_knee_bundle bundle[PST_KNEE_MAX_BUNDLES]; /* as added (checked by pst_knee_add_bundle) */
     pst_knee_implant implant;
     pst_real arc_centre[2][PST_KNEE_ARCS][2]; /* mm: x, y of each sagittal arc's centre (z: femur_centre's) */
     pst_real foundation[2][PST_KNEE_ARCS];    /* N/mm^2: pi K sqrt(Rs* Rc*) per compartment and arc (force = foundation * overlap^2) */

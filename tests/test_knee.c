@@ -187,18 +187,18 @@ static void test_anchor(void)
     CHECK_RC(pst_knee_pose(1, &def, &p), PST_OK);
     for (i = 0; i < PST_KNEE_STRUCTURES; i++) { lo[i] = 1e9; hi[i] = -1e9; }
     for (i = 0; i < 89; i++) {
-        const pst_fibre *f = &knee_a.fibre[i];
+        const pst_knee_bundle *f = &knee_a.bundle[i];
         double b[3], d2 = 0, e;
         int j;
         for (j = 0; j < 3; j++) {
-            b[j] = p.rotation[3 * j] * f->insertion[0] + p.rotation[3 * j + 1] * f->insertion[1] +
-                   p.rotation[3 * j + 2] * f->insertion[2] + p.translation[j];
-            d2 += (b[j] - f->origin[j]) * (b[j] - f->origin[j]);
+            b[j] = p.rotation[3 * j] * f->tibia[0] + p.rotation[3 * j + 1] * f->tibia[1] +
+                   p.rotation[3 * j + 2] * f->tibia[2] + p.translation[j];
+            d2 += (b[j] - f->femur[j]) * (b[j] - f->femur[j]);
         }
         e = sqrt(d2) / f->slack_length - 1;
-        n[f->group]++;
-        if (e < lo[f->group]) lo[f->group] = e;
-        if (e > hi[f->group]) hi[f->group] = e;
+        n[f->structure]++;
+        if (e < lo[f->structure]) lo[f->structure] = e;
+        if (e > hi[f->structure]) hi[f->structure] = e;
     }
     for (i = 0; i < PST_KNEE_STRUCTURES; i++) CHECK(n[i] == count[i]);
     CHECK(hi[PST_KNEE_MCL_DEEP] - lo[PST_KNEE_MCL_DEEP] < 0.002);

@@ -137,42 +137,113 @@ static void knee_structure_sums(const pst_knee *knee, pst_knee_state *st)
     unsigned i;
     for (i = 0; i < (unsigned)PST_KNEE_STRUCTURES; i++) st->structure_force[i] = PST_R(0.0);
     for (i = 0; i < knee->n_bundles; i++) {
-        int g = knee->fibre[i].group;
+        int g = knee->bundle[i].structure;
         if (g >= 0 && g < PST_KNEE_STRUCTURES) st->structure_force[g] += st->tension[i];
     }
+}
+
+void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3], pst_real len,
+                       const pst_real r[3], pst_real tension, pst_real slope, int jac)
+{
+    pst_real m[3], g[5], a, b;
+    int i, j, k;
+    pst_cross3(r, u, m);
+    for (i = 0; i < 3; i++) {
+        s->force[i] += tension * u[i];
+        s->moment[i] += tension * m[i];
+    }
+    if (jac == 0) return;
+    g[0] = pst_dot3(ax->w[0], m);
+    g[1] = pst_dot3(ax->w[1], m);
+    g[2] = u[0];
+    g[3] = u[1];
+    g[4] = u[2];
+    a = tension / len - slope;
+    b = -tension / len;
+    for (j = 0, k = 0; j < 5; j++) { /* upper triangle, 15 entries */
+        pst_real ag = a * g[j];
+        for (i = j; i < 5; i++) s->gg[k++] += ag * g[i];
+    }
+    s->beta += b;
+    for (i = 0; i < 3; i++) {
+        s->br[i] += b * r[i];
+        s->ur[3 * i] += tension * u[i] * r[0];
+        s->ur[3 * i + 1] += tension * u[i] * r[1];
+        s->ur[3 * i + 2] += tension * u[i] * r[2];
+    }
+    s->brr[0] += b * r[0] * r[0];
+    s->brr[1] += b * r[0] * r[1];
+    s->brr[2] += b * r[0] * r[2];
+    s->brr[3] += b * r[1] * r[1];
+    s->brr[4] += b * r[1] * r[2];
+    s->brr[5] += b * r[2] * r[2];
+}
+
+/* Every bundle: a straight path from its tibial point x = R x_T + t to its
+ * femoral point, strain = L / L0 - 1, the core's law (tension and slope). */
+static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst_rigid *pose, pst_knee_sums *s,
+                        int jac, pst_real *tension)
+{
+    unsigned i;
+    for (i = 0; i < knee->n_bundles; i++) { /* bound: n_bundles <= PST_KNEE_MAX_BUNDLES */
+        const pst_knee_bundle *b = &knee->bundle[i];
+        pst_real r[3], u[3], len, t, sl, inv;
+        int j;
+        pst_mat_vec(pose->rotation, b->tibia, r);
+        for (j = 0; j < 3; j++) u[j] = b->femur[j] - r[j] - pose->translation[j];
+        len = pst_dot3(u, u);
+        if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+        len = PST_M(sqrt)(len);
+        pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);
+        if (tension != NULL) tension[i] = t;
+        if (!(t > PST_R(0.0))) continue;
+        inv = PST_R(1.0) / len;
+        for (j = 0; j < 3; j++) u[j] *= inv;
+        pst_knee_sums_add(s, ax, u, len, r, t, sl / b->slack_length, jac);
+    }
+    return PST_OK;
+}
+
+int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_real jac[25],
+                      pst_knee_state *st)
+{
+    pst_rigid pose;
+    pst_knee_axes ax;
+    pst_knee_sums sm;
+    pst_real f[3], m[3];
+    int c, j, rc;
+    PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0][0] > PST_R(0.0));
+    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
+    for (j = 0; j < 3; j++) {
+        pose.translation[j] = q[2 + j];
+        ax.w[1][j] = pose.rotation[3 * j + 1];
+    }
+    ax.w[0][0] = PST_M(cos)(phi);
+    ax.w[0][1] = -PST_M(sin)(phi);
+    ax.w[0][2] = PST_R(0.0);
+    memset(&sm, 0, sizeof sm);
+    if ((rc = knee_bundles(knee, &ax, &pose, &sm, jac != NULL, st != NULL ? st->tension : NULL)) != PST_OK)
+        return rc;
+    /* the loads' force acts at the tibial origin t; rotations are about axes
+     * through t, so the bundles' moment is taken about t */
+    knee_load_eval(pose.rotation, phi, load, f, m);
+    for (j = 0; j < 3; j++) {
+        m[j] += sm.moment[j];
+        res[2 + j] = f[j] + sm.force[j];
+    }
+    res[0] = pst_dot3(ax.w[0], m);
+    res[1] = pst_dot3(ax.w[1], m);
+    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
+    for (j = 0; j < PST_KNEE_DOF; j++)
+        if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
+    if (jac != NULL) pst_knee_jacobian_finish(knee, &ax, phi, q, &pose, load, &sm, jac);
+    if (st != NULL) knee_structure_sums(knee, st);
+    return PST_OK;
 }
 
 int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                       const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_state *st)
 {
-    pst_rigid pose;
-    pst_bundle_load lig = {{0, 0, 0}, {0, 0, 0}, 0};
-    pst_real f[3], m[3], mt[3], wa[3], wr[3];
-    int c, j;
-    PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0][0] > PST_R(0.0));
-    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
-    for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
-    if (knee->n_bundles > 0) {
-        int rc = pst_bundle_eval(knee->fibre, knee->n_bundles, &pose, &lig, st != NULL ? st->tension : NULL);
-        if (rc != PST_OK) return rc;
-    }
-    knee_load_eval(pose.rotation, phi, load, f, m);
-    pst_cross3(pose.translation, f, mt); /* the load's force acts at the tibial origin t */
-    for (j = 0; j < 3; j++) {
-        m[j] += mt[j] + lig.moment[j];
-        f[j] += lig.force[j];
-    }
-    /* rotations are about axes through t: moment about t = m - t x f */
-    pst_cross3(pose.translation, f, mt);
-    for (j = 0; j < 3; j++) mt[j] = m[j] - mt[j];
-    wa[0] = PST_M(cos)(phi); wa[1] = -PST_M(sin)(phi); wa[2] = PST_R(0.0);
-    for (j = 0; j < 3; j++) wr[j] = pose.rotation[3 * j + 1];
-    res[0] = pst_dot3(wa, mt);
-    res[1] = pst_dot3(wr, mt);
-    for (j = 0; j < 3; j++) res[2 + j] = f[j];
-    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
-    for (j = 0; j < PST_KNEE_DOF; j++)
-        if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
-    if (st != NULL) knee_structure_sums(knee, st);
-    return PST_OK;
+    return pst_knee_evaluate(knee, phi, q, load, res, NULL, st);
 }

@@ -14,64 +14,18 @@
  * omega_a = Rz(-phi) e_x (constant), omega_r = R e_y, domega_r/da = omega_a x omega_r,
  * and no second derivative for a translation. The external force turns with
  * the tibia (dF/dq_k = omega_k x F for the rotations); its pure moments give
- * constant Q. Cost: one path and one law evaluation per bundle. A toroidal
- * compartment (pst_knee_contact_at) is differenced instead (knee_contacts). */
+ * constant Q. Summed over the elements, with alpha = T/L - T', beta = -T/L:
+ *   J = sum alpha g g^T + sum beta V^T V + geometric terms,
+ * V^T V: the identity on the translations, (omega_j x r)_i between rotation
+ * j and translation i, (omega_j.omega_k)(r.r) - (omega_j.r)(omega_k.r) between
+ * rotations; the geometric term T u.(omega_j x (omega_k x r)) =
+ * T ((u.omega_k)(r.omega_j) - (u.r)(omega_j.omega_k)). So the elements only
+ * add to sums (pst_knee_sums: sum alpha g g^T, sum beta, sum beta r,
+ * sum beta r r^T, sum T u r^T, sum T r x u) in the same pass over the bundles
+ * as the residual (eval.c), and the 5 x 5 matrix is formed once here. A
+ * toroidal compartment (pst_knee_contact_at) is differenced instead
+ * (knee_contacts). */
 #include "knee/knee.h"
-
-typedef struct knee_axes {
-    pst_real w[2][3];  /* omega_a, omega_r */
-    pst_real dwr_da[3];
-} knee_axes;
-
-static void knee_element(const knee_axes *ax, const pst_real p[3], const pst_real x[3], const pst_real t[3],
-                    pst_real tension, pst_real slope_per_mm, pst_real jac[25])
-{
-    pst_real d[3], u[3], v[5][3], uv[5], len, r[3];
-    int j, k, i;
-    for (i = 0; i < 3; i++) d[i] = p[i] - x[i];
-    len = pst_norm3(d);
-    if (!(len > PST_R(0.0))) return;
-    for (i = 0; i < 3; i++) { u[i] = d[i] / len; r[i] = x[i] - t[i]; }
-    pst_cross3(ax->w[0], r, v[0]);
-    pst_cross3(ax->w[1], r, v[1]);
-    for (j = 2; j < 5; j++)
-        for (i = 0; i < 3; i++) v[j][i] = (j - 2 == i) ? PST_R(1.0) : PST_R(0.0);
-    for (j = 0; j < 5; j++) uv[j] = pst_dot3(u, v[j]);
-    for (j = 0; j < 5; j++)
-        for (k = 0; k < 5; k++)
-            jac[5 * j + k] += -slope_per_mm * uv[j] * uv[k] -
-                              tension / len * (pst_dot3(v[j], v[k]) - uv[j] * uv[k]);
-    for (j = 0; j < 2; j++)
-        for (k = 0; k < 2; k++) {
-            pst_real dv[3];
-            pst_cross3(ax->w[j], v[k], dv); /* omega_j x (omega_k x r) */
-            if (j == 1 && k == 0) {
-                pst_real s[3];
-                pst_cross3(ax->dwr_da, r, s);
-                for (i = 0; i < 3; i++) dv[i] += s[i];
-            }
-            jac[5 * j + k] += tension * pst_dot3(u, dv);
-        }
-}
-
-static void knee_ligaments(const pst_knee *knee, const knee_axes *ax, const pst_rigid *pose, pst_real jac[25])
-{
-    unsigned i;
-    for (i = 0; i < knee->n_bundles; i++) { /* bound: n_bundles <= PST_KNEE_MAX_BUNDLES */
-        const pst_fibre *f = &knee->fibre[i];
-        pst_real b[3];
-        pst_path_state path;
-        pst_fibre_law_out law;
-        pst_mat_vec(pose->rotation, f->insertion, b);
-        b[0] += pose->translation[0];
-        b[1] += pose->translation[1];
-        b[2] += pose->translation[2];
-        if (pst_path_eval(f, b, &path) != PST_OK) continue;
-        pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
-        if (law.slope > PST_R(0.0) || law.tension > PST_R(0.0))
-            knee_element(ax, f->origin, b, pose->translation, law.tension, law.slope / f->strain_length, jac);
-    }
-}
 
 /* Central-difference steps for a toroidal compartment's contact (rad, mm). */
 #if defined(PST_REAL_FLOAT)
@@ -94,16 +48,17 @@ static void knee_contact_q(const pst_knee *knee, int c, pst_real phi, const pst_
 }
 
 /* A spherical compartment is a tension element between the condyle and dish
- * centres (closed form); a toroidal one's contact Jacobian is the central
- * difference of its closed-form generalised load (10 contact evaluations). */
-static void knee_contacts(const pst_knee *knee, const knee_axes *ax, pst_real phi, const pst_real q[5],
-                          const pst_rigid *pose, pst_real jac[25])
+ * centres (closed form, into the sums); a toroidal one's contact Jacobian is
+ * the central difference of its closed-form generalised load (10 contact
+ * evaluations, straight into jac). */
+static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi, const pst_real q[5],
+                          const pst_rigid *pose, pst_knee_sums *sums, pst_real jac[25])
 {
     int c, i, k;
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
         pst_knee_surface s;
-        pst_real x[3], w[3], dist, d;
+        pst_real r[3], u[3], dist, d;
         pst_knee_surface_at(knee, c, phi, &s);
         if (s.rs != s.rc || s.ri != s.ric) {
             for (k = 0; k < 5; k++) {
@@ -117,41 +72,73 @@ static void knee_contacts(const pst_knee *knee, const knee_axes *ax, pst_real ph
             }
             continue;
         }
-        pst_mat_vec(pose->rotation, m->insert_centre, x);
-        for (i = 0; i < 3; i++) {
-            x[i] += pose->translation[i];
-            w[i] = x[i] - s.centre[i];
-        }
-        dist = pst_norm3(w);
+        pst_mat_vec(pose->rotation, m->insert_centre, r);
+        for (i = 0; i < 3; i++) u[i] = s.centre[i] - r[i] - pose->translation[i];
+        dist = pst_norm3(u);
         d = dist + s.rs - s.ri;
         /* loaded, and the dish centre above the condyle's along the tibial axis */
-        if (d > PST_R(0.0) && w[0] * pose->rotation[1] + w[1] * pose->rotation[4] + w[2] * pose->rotation[7] > PST_R(0.0))
-            knee_element(ax, s.centre, x, pose->translation, s.foundation * d * d, PST_R(2.0) * s.foundation * d, jac);
+        if (d > PST_R(0.0) && dist > PST_R(0.0) &&
+            -(u[0] * pose->rotation[1] + u[1] * pose->rotation[4] + u[2] * pose->rotation[7]) > PST_R(0.0)) {
+            for (i = 0; i < 3; i++) u[i] /= dist;
+            pst_knee_sums_add(sums, ax, u, dist, r, s.foundation * d * d, PST_R(2.0) * s.foundation * d, 1);
+        }
+    }
+}
+
+/* The 5 x 5 matrix from the sums (the closed form above). */
+static void knee_assemble(const pst_knee_axes *ax, const pst_knee_sums *s, pst_real jac[25])
+{
+    const pst_real *b = s->brr;
+    const pst_real brr[9] = {b[0], b[1], b[2], b[1], b[3], b[4], b[2], b[4], b[5]};
+    pst_real trr = b[0] + b[3] + b[5], tur = s->ur[0] + s->ur[4] + s->ur[8], v[3], dwr[3];
+    int i, j, k, n;
+    for (j = 0, n = 0; j < 5; j++)
+        for (k = j; k < 5; k++, n++) {
+            jac[5 * j + k] += s->gg[n];
+            if (k != j) jac[5 * k + j] += s->gg[n];
+        }
+    for (i = 0; i < 3; i++) jac[5 * (2 + i) + 2 + i] += s->beta;
+    for (j = 0; j < 2; j++) {
+        pst_cross3(ax->w[j], s->br, v);
+        for (i = 0; i < 3; i++) {
+            jac[5 * j + 2 + i] += v[i];
+            jac[5 * (2 + i) + j] += v[i];
+        }
+    }
+    for (j = 0; j < 2; j++)
+        for (k = 0; k < 2; k++) {
+            pst_real wjk = pst_dot3(ax->w[j], ax->w[k]), bw[3], uw[3];
+            pst_mat_vec(brr, ax->w[k], bw);
+            pst_mat_vec(s->ur, ax->w[j], uw); /* sum T u (r . omega_j) */
+            jac[5 * j + k] += wjk * trr - pst_dot3(ax->w[j], bw) + pst_dot3(ax->w[k], uw) - tur * wjk;
+        }
+    pst_cross3(ax->w[0], ax->w[1], dwr); /* d omega_r / da */
+    jac[5] += pst_dot3(dwr, s->moment);
+}
+
+void pst_knee_jacobian_finish(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi,
+                              const pst_real q[PST_KNEE_DOF], const pst_rigid *pose, const pst_knee_iload *load,
+                              pst_knee_sums *sums, pst_real jac[25])
+{
+    pst_real f[3], wf[3];
+    int i, k;
+    for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
+    knee_contacts(knee, ax, phi, q, pose, sums, jac);
+    knee_assemble(ax, sums, jac);
+    for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
+        f[i] = load->compression * pose->rotation[3 * i + 1] + load->ap * pose->rotation[3 * i] +
+               load->ml * pose->rotation[3 * i + 2];
+    for (k = 0; k < 2; k++) {
+        pst_cross3(ax->w[k], f, wf);
+        for (i = 0; i < 3; i++) jac[5 * (2 + i) + k] += wf[i];
     }
 }
 
 void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                        const pst_knee_iload *load, pst_real jac[25])
 {
-    pst_rigid pose;
-    knee_axes ax;
-    pst_real f[3], wf[3];
-    int i, k;
-    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
-    for (i = 0; i < 3; i++) pose.translation[i] = q[2 + i];
-    ax.w[0][0] = PST_M(cos)(phi);
-    ax.w[0][1] = -PST_M(sin)(phi);
-    ax.w[0][2] = PST_R(0.0);
-    for (i = 0; i < 3; i++) ax.w[1][i] = pose.rotation[3 * i + 1];
-    pst_cross3(ax.w[0], ax.w[1], ax.dwr_da);
-    for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
-    knee_ligaments(knee, &ax, &pose, jac);
-    knee_contacts(knee, &ax, phi, q, &pose, jac);
-    for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
-        f[i] = load->compression * pose.rotation[3 * i + 1] + load->ap * pose.rotation[3 * i] +
-               load->ml * pose.rotation[3 * i + 2];
-    for (k = 0; k < 2; k++) {
-        pst_cross3(ax.w[k], f, wf);
-        for (i = 0; i < 3; i++) jac[5 * (2 + i) + k] += wf[i];
-    }
+    pst_real res[5];
+    int i;
+    if (pst_knee_evaluate(knee, phi, q, load, res, jac, NULL) != PST_OK)
+        for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
 }

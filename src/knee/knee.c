@@ -37,16 +37,14 @@ int pst_knee_add_bundle(pst_knee *knee, const pst_knee_bundle *b)
     if (b->stiffness < PST_R(0.0) || b->stiffness > PST_FIBRE_STIFFNESS_MAX) return PST_E_RANGE;
     if (!(b->slack_length > PST_R(0.0)) || b->slack_length > PST_R(4.0) * PST_KNEE_COORD_MAX)
         return PST_E_RANGE;
-    memset(&f, 0, sizeof f);
+    memset(&f, 0, sizeof f); /* the core's checks of a straight fibre, as the hip's */
     memcpy(f.origin, b->femur, sizeof f.origin);
     memcpy(f.insertion, b->tibia, sizeof f.insertion);
-    f.slack_length = b->slack_length;
-    f.strain_length = b->slack_length; /* strain = L / L0 - 1 */
+    f.slack_length = f.strain_length = b->slack_length;
     f.stiffness = b->stiffness;
-    f.group = b->structure;
     if ((rc = pst_fibre_prepare(&f, PST_R(0.0))) != PST_OK) return rc; /* straight path */
     PST_ASSERT(knee->n_bundles < (unsigned)PST_KNEE_MAX_BUNDLES);
-    knee->fibre[knee->n_bundles++] = f;
+    knee->bundle[knee->n_bundles++] = *b;
     return PST_OK;
 }
 
@@ -179,8 +177,8 @@ int pst_knee_mirror(pst_knee *knee)
     int c;
     if (knee == NULL) return PST_E_NULL;
     for (i = 0; i < knee->n_bundles && i < (unsigned)PST_KNEE_MAX_BUNDLES; i++) {
-        knee->fibre[i].origin[2] = -knee->fibre[i].origin[2];
-        knee->fibre[i].insertion[2] = -knee->fibre[i].insertion[2];
+        knee->bundle[i].femur[2] = -knee->bundle[i].femur[2];
+        knee->bundle[i].tibia[2] = -knee->bundle[i].tibia[2];
     }
     for (c = 0; c < 2; c++) {
         knee->implant.compartment[c].femur_centre[2] = -knee->implant.compartment[c].femur_centre[2];

@@ -55,6 +55,46 @@ typedef struct pst_knee_contact {
 PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
                                       pst_knee_contact *out);
 
+/* Sums over the tension elements at one pose (eval.c): every bundle and, in
+ * the Jacobian, every loaded spherical compartment is a tension T along the
+ * unit u from its tibial point x towards its femoral point, r = x - t (t the
+ * tibial origin), g = (omega_a . (r x u), omega_r . (r x u), u) its
+ * generalised direction. The residual needs force and moment; the Jacobian
+ * (jacobian.c) the rest, from which every element's 5 x 5 block follows in
+ * closed form once per pose instead of once per element. */
+typedef struct pst_knee_sums {
+    pst_real force[3], moment[3]; /* sum T u; sum T r x u (about t) */
+    pst_real gg[15];              /* sum (T / L - dT/dL) g g^T, upper triangle by rows */
+    pst_real beta, br[3], brr[6]; /* sum -T / L; times r; times r r^T (xx, xy, xz, yy, yz, zz) */
+    pst_real ur[9];               /* sum T u r^T, row-major */
+} pst_knee_sums;
+
+/* The rotation axes at a pose: omega_a = Rz(-phi) e_x, omega_r = R e_y. */
+typedef struct pst_knee_axes {
+    pst_real w[2][3];
+} pst_knee_axes;
+
+/* Add one tension element (tension T, slope dT/dL per mm, unit u from the
+ * tibial point x = r + t towards the femoral point, length L, r = x - t) to
+ * the sums; jac = 0: force and moment only. */
+PST_INTERNAL void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3],
+                                    pst_real len, const pst_real r[3], pst_real tension, pst_real slope,
+                                    int jac);
+
+/* Evaluate at q: res (as pst_knee_residual); jac (row-major 5 x 5, may be
+ * NULL) its derivative d res / d q in closed form (jacobian.c: a toroidal
+ * compartment's block by central differences); st (may be NULL) as
+ * pst_knee_residual. One pass over the bundles for both. */
+PST_INTERNAL int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                                   const pst_knee_iload *load, pst_real res[PST_KNEE_DOF],
+                                   pst_real jac[25], pst_knee_state *st);
+
+/* The Jacobian from the sums of the bundles (and spherical contacts) plus
+ * the toroidal contacts and the turning external force (jacobian.c). */
+PST_INTERNAL void pst_knee_jacobian_finish(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi,
+                                           const pst_real q[PST_KNEE_DOF], const pst_rigid *pose,
+                                           const pst_knee_iload *load, pst_knee_sums *sums, pst_real jac[25]);
+
 /* Generalised load at q: res = (vv, ie: N*mm; x, y, z: N), the virtual work
  * of ligaments, contact and loads per unit change of each coordinate.
  * st (may be NULL) gets tensions, structure sums and contact. No argument

@@ -231,7 +231,7 @@ def make_types(real):
         ("insert_coronal", real), ("n_arcs", C.c_int)])
     t["pst_knee_implant"] = s("pst_knee_implant", [("compartment", t["pst_knee_compartment"] * 2)] +
                               [(n, real) for n in ("modulus", "poisson", "thickness")])
-    t["pst_knee"] = s("pst_knee", [("fibre", t["pst_fibre"] * PST_KNEE_MAX_BUNDLES),
+    t["pst_knee"] = s("pst_knee", [("bundle", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES),
                                    ("implant", t["pst_knee_implant"]),
                                    ("arc_centre", ((real * 2) * PST_KNEE_ARCS) * 2),
                                    ("foundation", (real * PST_KNEE_ARCS) * 2), ("component", t["pst_rigid"]),
