@@ -205,7 +205,7 @@ static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst
 }
 
 int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
-                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_real jac[25],
+                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_sums *sums,
                       pst_knee_state *st)
 {
     pst_rigid pose;
@@ -223,7 +223,7 @@ int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     ax.w[0][1] = -PST_M(sin)(phi);
     ax.w[0][2] = PST_R(0.0);
     memset(&sm, 0, sizeof sm);
-    if ((rc = knee_bundles(knee, &ax, &pose, &sm, jac != NULL, st != NULL ? st->tension : NULL)) != PST_OK)
+    if ((rc = knee_bundles(knee, &ax, &pose, &sm, sums != NULL, st != NULL ? st->tension : NULL)) != PST_OK)
         return rc;
     /* the loads' force acts at the tibial origin t; rotations are about axes
      * through t, so the bundles' moment is taken about t */
@@ -237,7 +237,7 @@ int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
     for (j = 0; j < PST_KNEE_DOF; j++)
         if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
-    if (jac != NULL) pst_knee_jacobian_finish(knee, &ax, phi, q, &pose, load, &sm, jac);
+    if (sums != NULL) *sums = sm;
     if (st != NULL) knee_structure_sums(knee, st);
     return PST_OK;
 }

@@ -27,7 +27,9 @@
  * (knee_contacts). */
 #include "knee/knee.h"
 
-/* Central-difference steps for a toroidal compartment's contact (rad, mm). */
+/* Central-difference steps for a toroidal compartment's contact (rad, mm).
+ * (One-sided steps are not accurate enough: rounding and truncation both
+ * exceed 1e-5 of the entries at every step size.) */
 #if defined(PST_REAL_FLOAT)
 #define KNEE_FD_TR PST_R(1e-2)
 #else
@@ -35,41 +37,57 @@
 #endif
 #define KNEE_FD_ROT (KNEE_FD_TR / PST_R(50.0))
 
-/* The contact generalised load -F dd/dq of compartment c at q. */
-static void knee_contact_q(const pst_knee *knee, int c, pst_real phi, const pst_real q[5], pst_real out[5])
+/* The contact generalised loads -F dd/dq of the toroidal compartments
+ * (tor[c] != 0) at q. */
+static void knee_contact_q(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real q[5],
+                           pst_real out[2][5])
 {
     pst_rigid pose;
     pst_knee_contact k;
-    int j;
+    int c, j;
     pst_knee_rotation(phi, q[0], q[1], pose.rotation);
     for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
-    pst_knee_contact_at(knee, c, phi, &pose, &k);
-    for (j = 0; j < 5; j++) out[j] = -k.force * k.grad[j];
+    for (c = 0; c < 2; c++) {
+        if (tor[c] == 0) continue;
+        pst_knee_contact_at(knee, c, phi, &pose, &k);
+        for (j = 0; j < 5; j++) out[c][j] = -k.force * k.grad[j];
+    }
+}
+
+/* The toroidal compartments' contact Jacobian by differences of their
+ * closed-form generalised load (one pose per step for both compartments). */
+static void knee_contacts_fd(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real q[5],
+                             pst_real jac[25])
+{
+    pst_real fp[2][5], fm[2][5];
+    int c, i, k;
+    for (k = 0; k < 5; k++) {
+        pst_real qp[5], qm[5], h = k < 2 ? KNEE_FD_ROT : KNEE_FD_TR;
+        for (i = 0; i < 5; i++) qp[i] = qm[i] = q[i];
+        qp[k] += h;
+        qm[k] -= h;
+        knee_contact_q(knee, tor, phi, qp, fp);
+        knee_contact_q(knee, tor, phi, qm, fm);
+        for (c = 0; c < 2; c++)
+            for (i = 0; i < 5 && tor[c] != 0; i++)
+                jac[5 * i + k] += (fp[c][i] - fm[c][i]) / (PST_R(2.0) * h);
+    }
 }
 
 /* A spherical compartment is a tension element between the condyle and dish
- * centres (closed form, into the sums); a toroidal one's contact Jacobian is
- * the central difference of its closed-form generalised load (10 contact
- * evaluations, straight into jac). */
+ * centres (closed form, into the sums); a toroidal one is differenced
+ * (knee_contacts_fd, straight into jac). */
 static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi, const pst_real q[5],
                           const pst_rigid *pose, pst_knee_sums *sums, pst_real jac[25])
 {
-    int c, i, k;
+    int c, i, tor[2] = {0, 0};
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
         pst_knee_surface s;
         pst_real r[3], u[3], dist, d;
         pst_knee_surface_at(knee, c, phi, &s);
         if (s.rs != s.rc || s.ri != s.ric) {
-            for (k = 0; k < 5; k++) {
-                pst_real qp[5], qm[5], fp[5], fm[5], h = k < 2 ? KNEE_FD_ROT : KNEE_FD_TR;
-                for (i = 0; i < 5; i++) qp[i] = qm[i] = q[i];
-                qp[k] += h;
-                qm[k] -= h;
-                knee_contact_q(knee, c, phi, qp, fp);
-                knee_contact_q(knee, c, phi, qm, fm);
-                for (i = 0; i < 5; i++) jac[5 * i + k] += (fp[i] - fm[i]) / (PST_R(2.0) * h);
-            }
+            tor[c] = 1;
             continue;
         }
         pst_mat_vec(pose->rotation, m->insert_centre, r);
@@ -83,6 +101,7 @@ static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_rea
             pst_knee_sums_add(sums, ax, u, dist, r, s.foundation * d * d, PST_R(2.0) * s.foundation * d, 1);
         }
     }
+    if (tor[0] != 0 || tor[1] != 0) knee_contacts_fd(knee, tor, phi, q, jac);
 }
 
 /* The 5 x 5 matrix from the sums (the closed form above). */
@@ -116,20 +135,29 @@ static void knee_assemble(const pst_knee_axes *ax, const pst_knee_sums *s, pst_r
     jac[5] += pst_dot3(dwr, s->moment);
 }
 
-void pst_knee_jacobian_finish(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi,
-                              const pst_real q[PST_KNEE_DOF], const pst_rigid *pose, const pst_knee_iload *load,
-                              pst_knee_sums *sums, pst_real jac[25])
+void pst_knee_jacobian_finish(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                              const pst_knee_iload *load, pst_knee_sums *sums, pst_real jac[25])
 {
+    pst_rigid pose;
+    pst_knee_axes ax;
     pst_real f[3], wf[3];
     int i, k;
+    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
+    for (i = 0; i < 3; i++) {
+        pose.translation[i] = q[2 + i];
+        ax.w[1][i] = pose.rotation[3 * i + 1];
+    }
+    ax.w[0][0] = PST_M(cos)(phi);
+    ax.w[0][1] = -PST_M(sin)(phi);
+    ax.w[0][2] = PST_R(0.0);
     for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
-    knee_contacts(knee, ax, phi, q, pose, sums, jac);
-    knee_assemble(ax, sums, jac);
+    knee_contacts(knee, &ax, phi, q, &pose, sums, jac);
+    knee_assemble(&ax, sums, jac);
     for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
-        f[i] = load->compression * pose->rotation[3 * i + 1] + load->ap * pose->rotation[3 * i] +
-               load->ml * pose->rotation[3 * i + 2];
+        f[i] = load->compression * pose.rotation[3 * i + 1] + load->ap * pose.rotation[3 * i] +
+               load->ml * pose.rotation[3 * i + 2];
     for (k = 0; k < 2; k++) {
-        pst_cross3(ax->w[k], f, wf);
+        pst_cross3(ax.w[k], f, wf);
         for (i = 0; i < 3; i++) jac[5 * (2 + i) + k] += wf[i];
     }
 }
@@ -137,8 +165,12 @@ void pst_knee_jacobian_finish(const pst_knee *knee, const pst_knee_axes *ax, pst
 void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                        const pst_knee_iload *load, pst_real jac[25])
 {
+    pst_knee_sums sums;
     pst_real res[5];
     int i;
-    if (pst_knee_evaluate(knee, phi, q, load, res, jac, NULL) != PST_OK)
+    if (pst_knee_evaluate(knee, phi, q, load, res, &sums, NULL) != PST_OK) {
         for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
+        return;
+    }
+    pst_knee_jacobian_finish(knee, phi, q, load, &sums, jac);
 }

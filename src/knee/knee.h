@@ -81,18 +81,17 @@ PST_INTERNAL void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, c
                                     pst_real len, const pst_real r[3], pst_real tension, pst_real slope,
                                     int jac);
 
-/* Evaluate at q: res (as pst_knee_residual); jac (row-major 5 x 5, may be
- * NULL) its derivative d res / d q in closed form (jacobian.c: a toroidal
- * compartment's block by central differences); st (may be NULL) as
- * pst_knee_residual. One pass over the bundles for both. */
+/* Evaluate at q: res (as pst_knee_residual); sums (may be NULL) the bundles'
+ * Jacobian sums at q, which pst_knee_jacobian_finish turns into the Jacobian;
+ * st (may be NULL) as pst_knee_residual. One pass over the bundles for both. */
 PST_INTERNAL int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                                    const pst_knee_iload *load, pst_real res[PST_KNEE_DOF],
-                                   pst_real jac[25], pst_knee_state *st);
+                                   pst_knee_sums *sums, pst_knee_state *st);
 
-/* The Jacobian from the sums of the bundles (and spherical contacts) plus
- * the toroidal contacts and the turning external force (jacobian.c). */
-PST_INTERNAL void pst_knee_jacobian_finish(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi,
-                                           const pst_real q[PST_KNEE_DOF], const pst_rigid *pose,
+/* The Jacobian at q (row-major 5 x 5, d res / d q) from the bundles' sums at
+ * q (pst_knee_evaluate; spherical contacts are added to them here) plus the
+ * toroidal contacts (differenced) and the turning external force (jacobian.c). */
+PST_INTERNAL void pst_knee_jacobian_finish(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                                            const pst_knee_iload *load, pst_knee_sums *sums, pst_real jac[25]);
 
 /* Generalised load at q: res = (vv, ie: N*mm; x, y, z: N), the virtual work

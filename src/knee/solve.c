@@ -119,15 +119,16 @@ static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5]
     }
 }
 
-/* The Newton step at q (residual r): solve J dq = -r with the analytic J
- * (jacobian.c); a singular J gets a small diagonal shift once. Then scaled so
- * no rotation exceeds KNEE_STEP_ROT_MAX and no translation KNEE_STEP_TR_MAX. */
+/* The Newton step at q (residual r, the bundles' Jacobian sums at q):
+ * solve J dq = -r with the analytic J (jacobian.c); a singular J gets a
+ * small diagonal shift once. Then scaled so no rotation exceeds
+ * KNEE_STEP_ROT_MAX and no translation KNEE_STEP_TR_MAX. */
 static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
-                       const pst_knee_iload *il, pst_real dq[5])
+                            const pst_knee_iload *il, pst_knee_sums *sums, pst_real dq[5])
 {
     pst_real jac[25], keep[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
     int i, j;
-    pst_knee_jacobian(knee, phi, q, il, jac);
+    pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
     for (i = 0; i < 5; i++) {
         rhs[i] = -r[i];
         if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
@@ -147,18 +148,21 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
 }
 
 /* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
- * residual; the last one tried when none does. q and r updated. */
+ * residual; the last one tried when none does. q and r updated. The full
+ * step is evaluated with the bundles' Jacobian sums (the next iteration's
+ * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
-                       pst_real q[5], pst_real r[5])
+                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums)
 {
     pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
     int k, j;
     for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
-        if ((rc = pst_knee_residual(knee, phi, qt, il, rt, NULL)) != PST_OK) return rc;
+        if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, k == 0 ? sums : NULL, NULL)) != PST_OK) return rc;
         if (knee_scaled_norm2(rt) < n0) break;
     }
+    *have_sums = k == 0;
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
@@ -176,8 +180,9 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
 {
     pst_knee_coords c0;
     pst_knee_iload il;
+    pst_knee_sums sums;
     pst_real q[5], q0[5], r[5], dq[5], phi;
-    int it, rc, ok = 0;
+    int it, rc, ok = 0, have_sums = 1;
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     /* start may be &out->coords: it is copied before out is written */
     if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
@@ -198,11 +203,12 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     knee_to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
     if (start == NULL) knee_default_start(knee, phi, q);
     memcpy(q0, q, sizeof q0);
-    if ((rc = pst_knee_residual(knee, phi, q, &il, r, NULL)) != PST_OK) return rc;
+    if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
-        if (knee_newton_step(knee, phi, q, r, &il, dq) != PST_OK) break;
-        if (knee_line_search(knee, phi, &il, dq, q, r) != PST_OK) break;
+        if (have_sums == 0 && pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL) != PST_OK) break;
+        if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
+        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums) != PST_OK) break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
     if (ok == 0) ok = knee_balanced(r);
