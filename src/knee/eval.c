@@ -142,43 +142,6 @@ static void knee_structure_sums(const pst_knee *knee, pst_knee_state *st)
     }
 }
 
-void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3], pst_real len,
-                       const pst_real r[3], pst_real tension, pst_real slope, int jac)
-{
-    pst_real m[3], g[5], a, b;
-    int i, j, k;
-    pst_cross3(r, u, m);
-    for (i = 0; i < 3; i++) {
-        s->force[i] += tension * u[i];
-        s->moment[i] += tension * m[i];
-    }
-    if (jac == 0) return;
-    g[0] = pst_dot3(ax->w[0], m);
-    g[1] = pst_dot3(ax->w[1], m);
-    g[2] = u[0];
-    g[3] = u[1];
-    g[4] = u[2];
-    a = tension / len - slope;
-    b = -tension / len;
-    for (j = 0, k = 0; j < 5; j++) { /* upper triangle, 15 entries */
-        pst_real ag = a * g[j];
-        for (i = j; i < 5; i++) s->gg[k++] += ag * g[i];
-    }
-    s->beta += b;
-    for (i = 0; i < 3; i++) {
-        s->br[i] += b * r[i];
-        s->ur[3 * i] += tension * u[i] * r[0];
-        s->ur[3 * i + 1] += tension * u[i] * r[1];
-        s->ur[3 * i + 2] += tension * u[i] * r[2];
-    }
-    s->brr[0] += b * r[0] * r[0];
-    s->brr[1] += b * r[0] * r[1];
-    s->brr[2] += b * r[0] * r[2];
-    s->brr[3] += b * r[1] * r[1];
-    s->brr[4] += b * r[1] * r[2];
-    s->brr[5] += b * r[2] * r[2];
-}
-
 /* Every bundle: a straight path from its tibial point x = R x_T + t to its
  * femoral point, strain = L / L0 - 1, the core's law (tension and slope). */
 static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst_rigid *pose, pst_knee_sums *s,

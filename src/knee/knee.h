@@ -76,10 +76,60 @@ typedef struct pst_knee_axes {
 
 /* Add one tension element (tension T, slope dT/dL per mm, unit u from the
  * tibial point x = r + t towards the femoral point, length L, r = x - t) to
- * the sums; jac = 0: force and moment only. */
-PST_INTERNAL void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3],
-                                    pst_real len, const pst_real r[3], pst_real tension, pst_real slope,
-                                    int jac);
+ * the sums; jac = 0: force and moment only. Inlined (the bundles' hot loop);
+ * u and r read into locals first, so no store to the sums reloads them. */
+PST_ALWAYS_INLINE void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3],
+                                         pst_real len, const pst_real r[3], pst_real tension, pst_real slope,
+                                         int jac)
+{
+    const pst_real u0 = u[0], u1 = u[1], u2 = u[2], r0 = r[0], r1 = r[1], r2 = r[2];
+    const pst_real m0 = r1 * u2 - r2 * u1, m1 = r2 * u0 - r0 * u2, m2 = r0 * u1 - r1 * u0; /* r x u */
+    pst_real g[5], a, b, t0, t1, t2, b0, b1, b2;
+    int i, j, k;
+    s->force[0] += tension * u0;
+    s->force[1] += tension * u1;
+    s->force[2] += tension * u2;
+    s->moment[0] += tension * m0;
+    s->moment[1] += tension * m1;
+    s->moment[2] += tension * m2;
+    if (jac == 0) return;
+    g[0] = ax->w[0][0] * m0 + ax->w[0][1] * m1 + ax->w[0][2] * m2;
+    g[1] = ax->w[1][0] * m0 + ax->w[1][1] * m1 + ax->w[1][2] * m2;
+    g[2] = u0;
+    g[3] = u1;
+    g[4] = u2;
+    b = -tension / len;
+    a = -b - slope;
+    for (j = 0, k = 0; j < 5; j++) { /* upper triangle, 15 entries */
+        pst_real ag = a * g[j];
+        for (i = j; i < 5; i++) s->gg[k++] += ag * g[i];
+    }
+    t0 = tension * u0;
+    t1 = tension * u1;
+    t2 = tension * u2;
+    b0 = b * r0;
+    b1 = b * r1;
+    b2 = b * r2;
+    s->beta += b;
+    s->br[0] += b0;
+    s->br[1] += b1;
+    s->br[2] += b2;
+    s->brr[0] += b0 * r0;
+    s->brr[1] += b0 * r1;
+    s->brr[2] += b0 * r2;
+    s->brr[3] += b1 * r1;
+    s->brr[4] += b1 * r2;
+    s->brr[5] += b2 * r2;
+    s->ur[0] += t0 * r0;
+    s->ur[1] += t0 * r1;
+    s->ur[2] += t0 * r2;
+    s->ur[3] += t1 * r0;
+    s->ur[4] += t1 * r1;
+    s->ur[5] += t1 * r2;
+    s->ur[6] += t2 * r0;
+    s->ur[7] += t2 * r1;
+    s->ur[8] += t2 * r2;
+}
 
 /* Evaluate at q: res (as pst_knee_residual); sums (may be NULL) the bundles'
  * Jacobian sums at q, which pst_knee_jacobian_finish turns into the Jacobian;
