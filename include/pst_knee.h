@@ -119,7 +119,7 @@ typedef enum pst_knee_design_id {
  * Caller-owned; fill with pst_knee_init / pst_knee_add_bundle /
  * pst_knee_set_implant, or pst_knee_anchor.
  * sizeof = PST_KNEE_MAX_BUNDLES * sizeof(pst_knee_bundle) + sizeof(pst_knee_implant)
- *          + (6 * PST_KNEE_ARCS + 12) * sizeof(pst_real) + 2 * sizeof(int) (7584 / 3796 B by default). */
+ *          + (6 * PST_KNEE_ARCS + 12) * sizeof(pst_real) + 2 * sizeof(int) (7680 / 3844 B by default). */
 typedef struct pst_knee {
     pst_knee_bundle bundle[PST_KNEE_MAX_BUNDLES]; /* as added (checked by pst_knee_add_bundle) */
     pst_knee_implant implant;
@@ -166,6 +166,23 @@ typedef struct pst_knee_state {
  * residual evaluations of every bundle and both compartments), and the balance
  * it stops at. Fixed, not options. */
 #define PST_KNEE_NEWTON_ITER 80
+/* Fixed work (compile-time option, default 0). 1: every pst_knee_solve pays
+ * the same budget: PST_KNEE_WORK_STEPS Newton steps (a residual with the
+ * bundles' Jacobian sums, the Jacobian, one 5 x 5 solve) and
+ * PST_KNEE_WORK_SHORTER residual evaluations of shortened line-search steps;
+ * what a solve does not use is paid at its final pose (results unchanged),
+ * and a solve stops (PST_E_UNREACHED) before an iteration the rest of the
+ * budget could not pay in the worst case. The budget covers every default-start
+ * solve of the benchmark box (docs/knee.md "Cost"). 0: a solve stops when
+ * balanced. Not an ABI change. */
+#ifndef PST_KNEE_FIXED_WORK
+#define PST_KNEE_FIXED_WORK 0
+#endif
+#if PST_KNEE_FIXED_WORK != 0 && PST_KNEE_FIXED_WORK != 1
+#error "PST_KNEE_FIXED_WORK must be 0 or 1"
+#endif
+#define PST_KNEE_WORK_STEPS 48
+#define PST_KNEE_WORK_SHORTER 40
 #if defined(PST_REAL_FLOAT)
 #define PST_KNEE_TOL_FORCE PST_R(0.1)   /* N: float rounds the contact overlap to ~1e-5 mm */
 #define PST_KNEE_TOL_TORQUE PST_R(0.01) /* N*m */

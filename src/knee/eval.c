@@ -159,7 +159,7 @@ static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst
         len = PST_M(sqrt)(len);
         pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);
         if (tension != NULL) tension[i] = t;
-        if (!(t > PST_R(0.0))) continue;
+        if (!(t > PST_R(0.0)) && PST_KNEE_FIXED_WORK == 0) continue; /* fixed work: slack ones add zeros */
         inv = PST_R(1.0) / len;
         for (j = 0; j < 3; j++) u[j] *= inv;
         pst_knee_sums_add(s, ax, u, len, r, t, sl / b->slack_length, jac);

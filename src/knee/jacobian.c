@@ -95,8 +95,10 @@ static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_rea
         dist = pst_norm3(u);
         d = dist + s.rs - s.ri;
         /* loaded, and the dish centre above the condyle's along the tibial axis */
-        if (d > PST_R(0.0) && dist > PST_R(0.0) &&
-            -(u[0] * pose->rotation[1] + u[1] * pose->rotation[4] + u[2] * pose->rotation[7]) > PST_R(0.0)) {
+        if (!(d > PST_R(0.0)) ||
+            !(-(u[0] * pose->rotation[1] + u[1] * pose->rotation[4] + u[2] * pose->rotation[7]) > PST_R(0.0)))
+            d = PST_R(0.0); /* not loaded (fixed work: added as zero) */
+        if (dist > PST_R(0.0) && (d > PST_R(0.0) || PST_KNEE_FIXED_WORK != 0)) {
             for (i = 0; i < 3; i++) u[i] /= dist;
             pst_knee_sums_add(sums, ax, u, dist, r, s.foundation * d * d, PST_R(2.0) * s.foundation * d, 1);
         }

@@ -148,11 +148,12 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
 }
 
 /* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
- * residual; the last one tried when none does. q and r updated. The full
+ * residual; the last one tried when none does. q and r updated, *shorter
+ * counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
  * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
-                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums)
+                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter)
 {
     pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
     int k, j;
@@ -163,9 +164,30 @@ static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_i
         if (knee_scaled_norm2(rt) < n0) break;
     }
     *have_sums = k == 0;
+    *shorter += k < KNEE_BACKTRACKS ? k : KNEE_BACKTRACKS - 1;
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
+}
+
+/* PST_KNEE_FIXED_WORK: the rest of the documented budget of Newton steps
+ * and shorter line-search steps, paid at the final q (same results, same
+ * instructions for every solve that fits the budget). */
+static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_knee_iload *il,
+                          int steps, int shorter)
+{
+#if PST_KNEE_FIXED_WORK
+    pst_knee_sums sums;
+    pst_real r[5], jac[25];
+    for (; steps < PST_KNEE_WORK_STEPS; steps++) { /* bound: PST_KNEE_WORK_STEPS */
+        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, NULL) != PST_OK) return;
+        pst_knee_jacobian_finish(knee, phi, q, il, &sums, jac);
+    }
+    for (; shorter < PST_KNEE_WORK_SHORTER; shorter++) /* bound: PST_KNEE_WORK_SHORTER */
+        if (pst_knee_evaluate(knee, phi, q, il, r, NULL, NULL) != PST_OK) return;
+#else
+    (void)knee; (void)phi; (void)q; (void)il; (void)steps; (void)shorter;
+#endif
 }
 
 static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
@@ -182,7 +204,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_knee_iload il;
     pst_knee_sums sums;
     pst_real q[5], q0[5], r[5], dq[5], phi;
-    int it, rc, ok = 0, have_sums = 1;
+    int it, rc, ok = 0, have_sums = 1, steps = 0, shorter = 0;
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     /* start may be &out->coords: it is copied before out is written */
     if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
@@ -206,11 +228,19 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
-        if (have_sums == 0 && pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL) != PST_OK) break;
+        if (PST_KNEE_FIXED_WORK && (steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS ||
+                                    shorter + KNEE_BACKTRACKS - 1 > PST_KNEE_WORK_SHORTER))
+            break; /* the budget could not pay a worst-case iteration */
+        if (have_sums == 0) {
+            if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL) != PST_OK) break;
+            steps++; /* a Newton step's worth: evaluation with sums, no line search */
+        }
         if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
-        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums) != PST_OK) break;
+        steps++;
+        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter) != PST_OK) break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
+    knee_pad_work(knee, phi, q, &il, steps, shorter);
     if (ok == 0) ok = knee_balanced(r);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
