@@ -24,12 +24,11 @@ static void knee_unit_d(const pst_real m[3], pst_real n, const pst_real du[3], p
 }
 
 /* dd/dq_j for the contact geometry of pst_knee_contact_at (knee.h). */
-static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_real axis[3], const pst_real x[3],
+static void knee_contact_grad(const pst_rigid *pose, const pst_real wa[3], const pst_real axis[3], const pst_real x[3],
                               const pst_real w[3],
                               const pst_real mf[3], pst_real sf, const pst_real mt[3], pst_real st,
                               const pst_real vhat[3], pst_real a, pst_real b, pst_real grad[5])
 {
-    const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     const pst_real z[3] = {pose->rotation[2], pose->rotation[5], pose->rotation[8]};
     const pst_real wr[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
     pst_real r[3], zw = pst_dot3(z, w);
@@ -54,7 +53,8 @@ static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_rea
     }
 }
 
-void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose, pst_knee_contact *out)
+void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3], const pst_rigid *pose,
+                         pst_knee_contact *out)
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
     const pst_real yt[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
@@ -85,7 +85,7 @@ void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_ri
     }
     for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - a * mf[j];
     out->rc = s.rc;
-    knee_contact_grad(pose, phi, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
+    knee_contact_grad(pose, wa, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
 }
 
 /* A femoral-frame point in the tibial frame. */
@@ -101,12 +101,12 @@ static void knee_to_tibia(const pst_rigid *pose, const pst_real p[3], pst_real o
 
 /* Contact of compartment c: its generalised load -F dd/dq added to res;
  * force, centre, low point and overlap into st. */
-static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
-                              pst_real res[5], pst_knee_state *st)
+static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
+                              const pst_rigid *pose, pst_real res[5], pst_knee_state *st)
 {
     pst_knee_contact k;
     int j;
-    pst_knee_contact_at(knee, c, phi, pose, &k);
+    pst_knee_contact_at(knee, c, phi, wa, pose, &k);
     for (j = 0; j < 5; j++) res[j] -= k.force * k.grad[j];
     if (st != NULL) {
         pst_real p[3];
@@ -168,12 +168,11 @@ static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst
 }
 
 int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
-                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_sums *sums,
+                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_sums *sums, int jac,
                       pst_knee_state *st)
 {
     pst_rigid pose;
     pst_knee_axes ax;
-    pst_knee_sums sm;
     pst_real f[3], m[3];
     int c, j, rc;
     PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0][0] > PST_R(0.0));
@@ -185,22 +184,21 @@ int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
     ax.w[0][0] = PST_M(cos)(phi);
     ax.w[0][1] = -PST_M(sin)(phi);
     ax.w[0][2] = PST_R(0.0);
-    memset(&sm, 0, sizeof sm);
-    if ((rc = knee_bundles(knee, &ax, &pose, &sm, sums != NULL, st != NULL ? st->tension : NULL)) != PST_OK)
+    memset(sums, 0, sizeof *sums);
+    if ((rc = knee_bundles(knee, &ax, &pose, sums, jac, st != NULL ? st->tension : NULL)) != PST_OK)
         return rc;
     /* the loads' force acts at the tibial origin t; rotations are about axes
      * through t, so the bundles' moment is taken about t */
     knee_load_eval(pose.rotation, phi, load, f, m);
     for (j = 0; j < 3; j++) {
-        m[j] += sm.moment[j];
-        res[2 + j] = f[j] + sm.force[j];
+        m[j] += sums->moment[j];
+        res[2 + j] = f[j] + sums->force[j];
     }
     res[0] = pst_dot3(ax.w[0], m);
     res[1] = pst_dot3(ax.w[1], m);
-    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
+    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, ax.w[0], &pose, res, st);
     for (j = 0; j < PST_KNEE_DOF; j++)
         if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
-    if (sums != NULL) *sums = sm;
     if (st != NULL) knee_structure_sums(knee, st);
     return PST_OK;
 }
@@ -208,5 +206,6 @@ int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_K
 int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                       const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_state *st)
 {
-    return pst_knee_evaluate(knee, phi, q, load, res, NULL, st);
+    pst_knee_sums sums;
+    return pst_knee_evaluate(knee, phi, q, load, res, &sums, 0, st);
 }

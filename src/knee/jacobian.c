@@ -39,8 +39,8 @@
 
 /* The contact generalised loads -F dd/dq of the toroidal compartments
  * (tor[c] != 0) at q. */
-static void knee_contact_q(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real q[5],
-                           pst_real out[2][5])
+static void knee_contact_q(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real wa[3],
+                           const pst_real q[5], pst_real out[2][5])
 {
     pst_rigid pose;
     pst_knee_contact k;
@@ -49,15 +49,15 @@ static void knee_contact_q(const pst_knee *knee, const int tor[2], pst_real phi,
     for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
     for (c = 0; c < 2; c++) {
         if (tor[c] == 0) continue;
-        pst_knee_contact_at(knee, c, phi, &pose, &k);
+        pst_knee_contact_at(knee, c, phi, wa, &pose, &k);
         for (j = 0; j < 5; j++) out[c][j] = -k.force * k.grad[j];
     }
 }
 
-/* The toroidal compartments' contact Jacobian by differences of their
- * closed-form generalised load (one pose per step for both compartments). */
-static void knee_contacts_fd(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real q[5],
-                             pst_real jac[25])
+/* The toroidal compartments' contact Jacobian by central differences of
+ * their closed-form generalised load (one pose per step for both). */
+static void knee_contacts_fd(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real wa[3],
+                             const pst_real q[5], pst_real jac[25])
 {
     pst_real fp[2][5], fm[2][5];
     int c, i, k;
@@ -66,11 +66,10 @@ static void knee_contacts_fd(const pst_knee *knee, const int tor[2], pst_real ph
         for (i = 0; i < 5; i++) qp[i] = qm[i] = q[i];
         qp[k] += h;
         qm[k] -= h;
-        knee_contact_q(knee, tor, phi, qp, fp);
-        knee_contact_q(knee, tor, phi, qm, fm);
+        knee_contact_q(knee, tor, phi, wa, qp, fp);
+        knee_contact_q(knee, tor, phi, wa, qm, fm);
         for (c = 0; c < 2; c++)
-            for (i = 0; i < 5 && tor[c] != 0; i++)
-                jac[5 * i + k] += (fp[c][i] - fm[c][i]) / (PST_R(2.0) * h);
+            for (i = 0; i < 5 && tor[c] != 0; i++) jac[5 * i + k] += (fp[c][i] - fm[c][i]) / (PST_R(2.0) * h);
     }
 }
 
@@ -103,7 +102,7 @@ static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_rea
             pst_knee_sums_add(sums, ax, u, dist, r, s.foundation * d * d, PST_R(2.0) * s.foundation * d, 1);
         }
     }
-    if (tor[0] != 0 || tor[1] != 0) knee_contacts_fd(knee, tor, phi, q, jac);
+    if (tor[0] != 0 || tor[1] != 0) knee_contacts_fd(knee, tor, phi, ax->w[0], q, jac);
 }
 
 /* The 5 x 5 matrix from the sums (the closed form above). */
@@ -170,7 +169,7 @@ void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_
     pst_knee_sums sums;
     pst_real res[5];
     int i;
-    if (pst_knee_evaluate(knee, phi, q, load, res, &sums, NULL) != PST_OK) {
+    if (pst_knee_evaluate(knee, phi, q, load, res, &sums, 1, NULL) != PST_OK) {
         for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
         return;
     }

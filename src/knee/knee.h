@@ -43,7 +43,8 @@ PST_INTERNAL void pst_knee_surface_design(const pst_knee *knee, int c, pst_real 
  * centres are p = c - (rs - rc) m_F (femur) and x - (ri - ric) m_T (insert);
  * m_F in the condyle's sagittal plane (normal `axis`, pst_knee_surface);
  * v = their difference, overlap d = |v| - (ric - rc), force foundation d^2
- * along -v/|v| on the tibia. Exact for spheres and for aligned tori. */
+ * along -v/|v| on the tibia. Exact for spheres and for aligned tori. wa is
+ * the floating axis Rz(-phi) e_x (the caller's: no trigonometry down here). */
 typedef struct pst_knee_contact {
     pst_real d;                 /* mm overlap; a dish not facing its condyle: -(|d| + 1) */
     pst_real force, slope;      /* N, N/mm (dF/dd) */
@@ -52,8 +53,8 @@ typedef struct pst_knee_contact {
     pst_real femur_coronal[3];  /* p, femoral frame */
     pst_real rc;                /* mm, femoral coronal radius */
 } pst_knee_contact;
-PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
-                                      pst_knee_contact *out);
+PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
+                                      const pst_rigid *pose, pst_knee_contact *out);
 
 /* Sums over the tension elements at one pose (eval.c): every bundle and, in
  * the Jacobian, every loaded spherical compartment is a tension T along the
@@ -131,12 +132,13 @@ PST_ALWAYS_INLINE void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *
     s->ur[8] += t2 * r2;
 }
 
-/* Evaluate at q: res (as pst_knee_residual); sums (may be NULL) the bundles'
- * Jacobian sums at q, which pst_knee_jacobian_finish turns into the Jacobian;
- * st (may be NULL) as pst_knee_residual. One pass over the bundles for both. */
+/* Evaluate at q: res (as pst_knee_residual); sums (the caller's, overwritten)
+ * the bundles' force and moment and, when jac != 0, their Jacobian sums at q,
+ * which pst_knee_jacobian_finish turns into the Jacobian; st (may be NULL) as
+ * pst_knee_residual. One pass over the bundles for both. */
 PST_INTERNAL int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                                    const pst_knee_iload *load, pst_real res[PST_KNEE_DOF],
-                                   pst_knee_sums *sums, pst_knee_state *st);
+                                   pst_knee_sums *sums, int jac, pst_knee_state *st);
 
 /* The Jacobian at q (row-major 5 x 5, d res / d q) from the bundles' sums at
  * q (pst_knee_evaluate; spherical contacts are added to them here) plus the

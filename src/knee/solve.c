@@ -160,7 +160,7 @@ static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_i
     for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
-        if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, k == 0 ? sums : NULL, NULL)) != PST_OK) return rc;
+        if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k == 0, NULL)) != PST_OK) return rc;
         if (knee_scaled_norm2(rt) < n0) break;
     }
     *have_sums = k == 0;
@@ -180,11 +180,11 @@ static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5
     pst_knee_sums sums;
     pst_real r[5], jac[25];
     for (; steps < PST_KNEE_WORK_STEPS; steps++) { /* bound: PST_KNEE_WORK_STEPS */
-        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, NULL) != PST_OK) return;
+        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, 1, NULL) != PST_OK) return;
         pst_knee_jacobian_finish(knee, phi, q, il, &sums, jac);
     }
     for (; shorter < PST_KNEE_WORK_SHORTER; shorter++) /* bound: PST_KNEE_WORK_SHORTER */
-        if (pst_knee_evaluate(knee, phi, q, il, r, NULL, NULL) != PST_OK) return;
+        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, 0, NULL) != PST_OK) return;
 #else
     (void)knee; (void)phi; (void)q; (void)il; (void)steps; (void)shorter;
 #endif
@@ -225,14 +225,14 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     knee_to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
     if (start == NULL) knee_default_start(knee, phi, q);
     memcpy(q0, q, sizeof q0);
-    if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL)) != PST_OK) return rc;
+    if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
         if (PST_KNEE_FIXED_WORK && (steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS ||
                                     shorter + KNEE_BACKTRACKS - 1 > PST_KNEE_WORK_SHORTER))
             break; /* the budget could not pay a worst-case iteration */
         if (have_sums == 0) {
-            if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, NULL) != PST_OK) break;
+            if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL) != PST_OK) break;
             steps++; /* a Newton step's worth: evaluation with sums, no line search */
         }
         if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
@@ -247,7 +247,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
      * residual at this q has been evaluated without error before (the start
      * or the last line-search point), so this evaluation cannot fail half-way. */
     memset(out, 0, sizeof *out);
-    if (pst_knee_residual(knee, phi, q, &il, r, out) != PST_OK) return PST_E_UNREACHED;
+    if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 0, out) != PST_OK) return PST_E_UNREACHED;
     knee_to_public(knee->side, phi, q, r, out);
     out->iterations = it;
     out->converged = ok;
