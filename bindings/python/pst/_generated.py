@@ -157,6 +157,7 @@ CONSTANTS = {
     "PST_KNEE_DESIGN_ANCHOR": 0,
     "PST_KNEE_DESIGN_LC": 2,
     "PST_KNEE_DESIGN_MC": 1,
+    "PST_KNEE_FIXED_WORK": 0,
     "PST_KNEE_LATERAL": 1,
     "PST_KNEE_LAXITY_STEPS": 11,
     "PST_KNEE_LCL": 1,
@@ -185,6 +186,8 @@ CONSTANTS = {
     "PST_KNEE_REALIGN_NONE": 0,
     "PST_KNEE_STRUCTURES": 10,
     "PST_KNEE_VV_FLEXIONS": 4,
+    "PST_KNEE_WORK_SHORTER": 40,
+    "PST_KNEE_WORK_STEPS": 48,
     "PST_LAXITY_MAX_DEG": 120,
     "PST_LAXITY_NEG_DEG": 40,
     "PST_LAXITY_REFINE": 7,
@@ -664,7 +667,7 @@ def structs(real):
     t["pst_knee_implant"] = pst_knee_implant
     class pst_knee(C.Structure):
         _fields_ = [
-            ("fibre", (t["pst_fibre"] * 96)),
+            ("bundle", (t["pst_knee_bundle"] * 96)),
             ("implant", t["pst_knee_implant"]),
             ("arc_centre", (((real * 2) * 6) * 2)),
             ("foundation", ((real * 6) * 2)),
