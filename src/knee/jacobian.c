@@ -25,6 +25,8 @@
  * as the residual (eval.c), and the 5 x 5 matrix is formed once here. A
  * toroidal compartment (pst_knee_contact_at) is differenced instead
  * (knee_contacts). */
+#include <string.h>
+
 #include "knee/knee.h"
 
 /* Central-difference steps for a toroidal compartment's contact (rad, mm).
@@ -168,9 +170,8 @@ void pst_knee_jacobian(const pst_knee *knee, pst_real phi, const pst_real q[PST_
 {
     pst_knee_sums sums;
     pst_real res[5];
-    int i;
     if (pst_knee_evaluate(knee, phi, q, load, res, &sums, 1, NULL) != PST_OK) {
-        for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
+        memset(jac, 0, 25 * sizeof *jac);
         return;
     }
     pst_knee_jacobian_finish(knee, phi, q, load, &sums, jac);
