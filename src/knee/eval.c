@@ -24,12 +24,11 @@ static void knee_unit_d(const pst_real m[3], pst_real n, const pst_real du[3], p
 }
 
 /* dd/dq_j for the contact geometry of pst_knee_contact_at (knee.h). */
-static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_real axis[3], const pst_real x[3],
+static void knee_contact_grad(const pst_rigid *pose, const pst_real wa[3], const pst_real axis[3], const pst_real x[3],
                               const pst_real w[3],
                               const pst_real mf[3], pst_real sf, const pst_real mt[3], pst_real st,
                               const pst_real vhat[3], pst_real a, pst_real b, pst_real grad[5])
 {
-    const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     const pst_real z[3] = {pose->rotation[2], pose->rotation[5], pose->rotation[8]};
     const pst_real wr[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
     pst_real r[3], zw = pst_dot3(z, w);
@@ -54,7 +53,8 @@ static void knee_contact_grad(const pst_rigid *pose, pst_real phi, const pst_rea
     }
 }
 
-void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose, pst_knee_contact *out)
+void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3], const pst_rigid *pose,
+                         pst_knee_contact *out)
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
     const pst_real yt[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
@@ -85,7 +85,7 @@ void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_ri
     }
     for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - a * mf[j];
     out->rc = s.rc;
-    knee_contact_grad(pose, phi, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
+    knee_contact_grad(pose, wa, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
 }
 
 /* A femoral-frame point in the tibial frame. */
@@ -101,12 +101,12 @@ static void knee_to_tibia(const pst_rigid *pose, const pst_real p[3], pst_real o
 
 /* Contact of compartment c: its generalised load -F dd/dq added to res;
  * force, centre, low point and overlap into st. */
-static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
-                              pst_real res[5], pst_knee_state *st)
+static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
+                              const pst_rigid *pose, pst_real res[5], pst_knee_state *st)
 {
     pst_knee_contact k;
     int j;
-    pst_knee_contact_at(knee, c, phi, pose, &k);
+    pst_knee_contact_at(knee, c, phi, wa, pose, &k);
     for (j = 0; j < 5; j++) res[j] -= k.force * k.grad[j];
     if (st != NULL) {
         pst_real p[3];
@@ -137,42 +137,75 @@ static void knee_structure_sums(const pst_knee *knee, pst_knee_state *st)
     unsigned i;
     for (i = 0; i < (unsigned)PST_KNEE_STRUCTURES; i++) st->structure_force[i] = PST_R(0.0);
     for (i = 0; i < knee->n_bundles; i++) {
-        int g = knee->fibre[i].group;
+        int g = knee->bundle[i].structure;
         if (g >= 0 && g < PST_KNEE_STRUCTURES) st->structure_force[g] += st->tension[i];
     }
+}
+
+/* Every bundle: a straight path from its tibial point x = R x_T + t to its
+ * femoral point, strain = L / L0 - 1, the core's law (tension and slope). */
+static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst_rigid *pose, pst_knee_sums *s,
+                        int jac, pst_real *tension)
+{
+    unsigned i;
+    for (i = 0; i < knee->n_bundles; i++) { /* bound: n_bundles <= PST_KNEE_MAX_BUNDLES */
+        const pst_knee_bundle *b = &knee->bundle[i];
+        pst_real r[3], u[3], len, t, sl, inv;
+        int j;
+        pst_mat_vec(pose->rotation, b->tibia, r);
+        for (j = 0; j < 3; j++) u[j] = b->femur[j] - r[j] - pose->translation[j];
+        len = pst_dot3(u, u);
+        if (!(len > PST_R(0.0))) return PST_E_GEOMETRY;
+        len = PST_M(sqrt)(len);
+        pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);
+        if (tension != NULL) tension[i] = t;
+        if (!(t > PST_R(0.0)) && PST_KNEE_FIXED_WORK == 0) continue; /* fixed work: slack ones add zeros */
+        inv = PST_R(1.0) / len;
+        for (j = 0; j < 3; j++) u[j] *= inv;
+        pst_knee_sums_add(s, ax, u, len, r, t, sl / b->slack_length, jac);
+    }
+    return PST_OK;
+}
+
+int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                      const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_sums *sums, int jac,
+                      pst_knee_state *st)
+{
+    pst_rigid pose;
+    pst_knee_axes ax;
+    pst_real f[3], m[3];
+    int c, j, rc;
+    PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0][0] > PST_R(0.0));
+    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
+    for (j = 0; j < 3; j++) {
+        pose.translation[j] = q[2 + j];
+        ax.w[1][j] = pose.rotation[3 * j + 1];
+    }
+    ax.w[0][0] = PST_M(cos)(phi);
+    ax.w[0][1] = -PST_M(sin)(phi);
+    ax.w[0][2] = PST_R(0.0);
+    memset(sums, 0, sizeof *sums);
+    if ((rc = knee_bundles(knee, &ax, &pose, sums, jac, st != NULL ? st->tension : NULL)) != PST_OK)
+        return rc;
+    /* the loads' force acts at the tibial origin t; rotations are about axes
+     * through t, so the bundles' moment is taken about t */
+    knee_load_eval(pose.rotation, phi, load, f, m);
+    for (j = 0; j < 3; j++) {
+        m[j] += sums->moment[j];
+        res[2 + j] = f[j] + sums->force[j];
+    }
+    res[0] = pst_dot3(ax.w[0], m);
+    res[1] = pst_dot3(ax.w[1], m);
+    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, ax.w[0], &pose, res, st);
+    for (j = 0; j < PST_KNEE_DOF; j++)
+        if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
+    if (st != NULL) knee_structure_sums(knee, st);
+    return PST_OK;
 }
 
 int pst_knee_residual(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
                       const pst_knee_iload *load, pst_real res[PST_KNEE_DOF], pst_knee_state *st)
 {
-    pst_rigid pose;
-    pst_bundle_load lig = {{0, 0, 0}, {0, 0, 0}, 0};
-    pst_real f[3], m[3], mt[3], wa[3], wr[3];
-    int c, j;
-    PST_ASSERT(knee->n_bundles <= (unsigned)PST_KNEE_MAX_BUNDLES && knee->foundation[0][0] > PST_R(0.0));
-    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
-    for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
-    if (knee->n_bundles > 0) {
-        int rc = pst_bundle_eval(knee->fibre, knee->n_bundles, &pose, &lig, st != NULL ? st->tension : NULL);
-        if (rc != PST_OK) return rc;
-    }
-    knee_load_eval(pose.rotation, phi, load, f, m);
-    pst_cross3(pose.translation, f, mt); /* the load's force acts at the tibial origin t */
-    for (j = 0; j < 3; j++) {
-        m[j] += mt[j] + lig.moment[j];
-        f[j] += lig.force[j];
-    }
-    /* rotations are about axes through t: moment about t = m - t x f */
-    pst_cross3(pose.translation, f, mt);
-    for (j = 0; j < 3; j++) mt[j] = m[j] - mt[j];
-    wa[0] = PST_M(cos)(phi); wa[1] = -PST_M(sin)(phi); wa[2] = PST_R(0.0);
-    for (j = 0; j < 3; j++) wr[j] = pose.rotation[3 * j + 1];
-    res[0] = pst_dot3(wa, mt);
-    res[1] = pst_dot3(wr, mt);
-    for (j = 0; j < 3; j++) res[2 + j] = f[j];
-    for (c = 0; c < 2; c++) knee_contact_eval(knee, c, phi, &pose, res, st);
-    for (j = 0; j < PST_KNEE_DOF; j++)
-        if (!pst_is_finite(res[j])) return PST_E_NUMERIC;
-    if (st != NULL) knee_structure_sums(knee, st);
-    return PST_OK;
+    pst_knee_sums sums;
+    return pst_knee_evaluate(knee, phi, q, load, res, &sums, 0, st);
 }

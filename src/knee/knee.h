@@ -43,7 +43,8 @@ PST_INTERNAL void pst_knee_surface_design(const pst_knee *knee, int c, pst_real 
  * centres are p = c - (rs - rc) m_F (femur) and x - (ri - ric) m_T (insert);
  * m_F in the condyle's sagittal plane (normal `axis`, pst_knee_surface);
  * v = their difference, overlap d = |v| - (ric - rc), force foundation d^2
- * along -v/|v| on the tibia. Exact for spheres and for aligned tori. */
+ * along -v/|v| on the tibia. Exact for spheres and for aligned tori. wa is
+ * the floating axis Rz(-phi) e_x (the caller's: no trigonometry down here). */
 typedef struct pst_knee_contact {
     pst_real d;                 /* mm overlap; a dish not facing its condyle: -(|d| + 1) */
     pst_real force, slope;      /* N, N/mm (dF/dd) */
@@ -52,8 +53,98 @@ typedef struct pst_knee_contact {
     pst_real femur_coronal[3];  /* p, femoral frame */
     pst_real rc;                /* mm, femoral coronal radius */
 } pst_knee_contact;
-PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_rigid *pose,
-                                      pst_knee_contact *out);
+PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
+                                      const pst_rigid *pose, pst_knee_contact *out);
+
+/* Sums over the tension elements at one pose (eval.c): every bundle and, in
+ * the Jacobian, every loaded spherical compartment is a tension T along the
+ * unit u from its tibial point x towards its femoral point, r = x - t (t the
+ * tibial origin), g = (omega_a . (r x u), omega_r . (r x u), u) its
+ * generalised direction. The residual needs force and moment; the Jacobian
+ * (jacobian.c) the rest, from which every element's 5 x 5 block follows in
+ * closed form once per pose instead of once per element. */
+typedef struct pst_knee_sums {
+    pst_real force[3], moment[3]; /* sum T u; sum T r x u (about t) */
+    pst_real gg[15];              /* sum (T / L - dT/dL) g g^T, upper triangle by rows */
+    pst_real beta, br[3], brr[6]; /* sum -T / L; times r; times r r^T (xx, xy, xz, yy, yz, zz) */
+    pst_real ur[9];               /* sum T u r^T, row-major */
+} pst_knee_sums;
+
+/* The rotation axes at a pose: omega_a = Rz(-phi) e_x, omega_r = R e_y. */
+typedef struct pst_knee_axes {
+    pst_real w[2][3];
+} pst_knee_axes;
+
+/* Add one tension element (tension T, slope dT/dL per mm, unit u from the
+ * tibial point x = r + t towards the femoral point, length L, r = x - t) to
+ * the sums; jac = 0: force and moment only. Inlined (the bundles' hot loop);
+ * u and r read into locals first, so no store to the sums reloads them. */
+PST_ALWAYS_INLINE void pst_knee_sums_add(pst_knee_sums *s, const pst_knee_axes *ax, const pst_real u[3],
+                                         pst_real len, const pst_real r[3], pst_real tension, pst_real slope,
+                                         int jac)
+{
+    const pst_real u0 = u[0], u1 = u[1], u2 = u[2], r0 = r[0], r1 = r[1], r2 = r[2];
+    const pst_real m0 = r1 * u2 - r2 * u1, m1 = r2 * u0 - r0 * u2, m2 = r0 * u1 - r1 * u0; /* r x u */
+    pst_real g[5], a, b, t0, t1, t2, b0, b1, b2;
+    int i, j, k;
+    s->force[0] += tension * u0;
+    s->force[1] += tension * u1;
+    s->force[2] += tension * u2;
+    s->moment[0] += tension * m0;
+    s->moment[1] += tension * m1;
+    s->moment[2] += tension * m2;
+    if (jac == 0) return;
+    g[0] = ax->w[0][0] * m0 + ax->w[0][1] * m1 + ax->w[0][2] * m2;
+    g[1] = ax->w[1][0] * m0 + ax->w[1][1] * m1 + ax->w[1][2] * m2;
+    g[2] = u0;
+    g[3] = u1;
+    g[4] = u2;
+    b = -tension / len;
+    a = -b - slope;
+    for (j = 0, k = 0; j < 5; j++) { /* upper triangle, 15 entries */
+        pst_real ag = a * g[j];
+        for (i = j; i < 5; i++) s->gg[k++] += ag * g[i];
+    }
+    t0 = tension * u0;
+    t1 = tension * u1;
+    t2 = tension * u2;
+    b0 = b * r0;
+    b1 = b * r1;
+    b2 = b * r2;
+    s->beta += b;
+    s->br[0] += b0;
+    s->br[1] += b1;
+    s->br[2] += b2;
+    s->brr[0] += b0 * r0;
+    s->brr[1] += b0 * r1;
+    s->brr[2] += b0 * r2;
+    s->brr[3] += b1 * r1;
+    s->brr[4] += b1 * r2;
+    s->brr[5] += b2 * r2;
+    s->ur[0] += t0 * r0;
+    s->ur[1] += t0 * r1;
+    s->ur[2] += t0 * r2;
+    s->ur[3] += t1 * r0;
+    s->ur[4] += t1 * r1;
+    s->ur[5] += t1 * r2;
+    s->ur[6] += t2 * r0;
+    s->ur[7] += t2 * r1;
+    s->ur[8] += t2 * r2;
+}
+
+/* Evaluate at q: res (as pst_knee_residual); sums (the caller's, overwritten)
+ * the bundles' force and moment and, when jac != 0, their Jacobian sums at q,
+ * which pst_knee_jacobian_finish turns into the Jacobian; st (may be NULL) as
+ * pst_knee_residual. One pass over the bundles for both. */
+PST_INTERNAL int pst_knee_evaluate(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                                   const pst_knee_iload *load, pst_real res[PST_KNEE_DOF],
+                                   pst_knee_sums *sums, int jac, pst_knee_state *st);
+
+/* The Jacobian at q (row-major 5 x 5, d res / d q) from the bundles' sums at
+ * q (pst_knee_evaluate; spherical contacts are added to them here) plus the
+ * toroidal contacts (differenced) and the turning external force (jacobian.c). */
+PST_INTERNAL void pst_knee_jacobian_finish(const pst_knee *knee, pst_real phi, const pst_real q[PST_KNEE_DOF],
+                                           const pst_knee_iload *load, pst_knee_sums *sums, pst_real jac[25]);
 
 /* Generalised load at q: res = (vv, ie: N*mm; x, y, z: N), the virtual work
  * of ligaments, contact and loads per unit change of each coordinate.
