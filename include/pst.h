@@ -22,6 +22,7 @@
 #include "pst_envelope.h"
 #include "pst_knee.h"
 #include "pst_knee_calibrate.h"
+#include "pst_knee_plan.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 

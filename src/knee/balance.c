@@ -69,8 +69,8 @@ static void knee_rot_y(pst_real a, pst_real m[9])
     memcpy(m, r, sizeof r);
 }
 
-/* Rotation r about pivot p composed after the placement (rot, t). */
-static void knee_about(const pst_real r[9], const pst_real p[3], pst_real rot[9], pst_real t[3])
+/* Rotation r about pivot p composed after the placement (rot, t) (knee.h). */
+void pst_knee_about(const pst_real r[9], const pst_real p[3], pst_real rot[9], pst_real t[3])
 {
     pst_real nr[9], nt[3], rp[3];
     int i, j, k;
@@ -85,8 +85,8 @@ static void knee_about(const pst_real r[9], const pst_real p[3], pst_real rot[9]
     memcpy(rot, nr, sizeof nr);
 }
 
-/* Surface point of compartment c, as designed, facing the tibia at `deg` degrees. */
-static void knee_design_point(const pst_knee *knee, int c, pst_real deg, pst_real p[3])
+/* Surface point of compartment c, as designed, facing the tibia at `deg` degrees (knee.h). */
+void pst_knee_design_point(const pst_knee *knee, int c, pst_real deg, pst_real p[3])
 {
     pst_knee_surface s;
     pst_knee_surface_design(knee, c, deg * PST_DEG, &s);
@@ -117,12 +117,12 @@ int pst_knee_realign(pst_knee *knee, int kind, pst_real amount)
     s = (pst_real)knee->side * (kind == PST_KNEE_REALIGN_MEDIAL_SLACK ? PST_R(1.0) : PST_R(-1.0));
     piv = kind == PST_KNEE_REALIGN_MEDIAL_SLACK ? PST_KNEE_LATERAL : PST_KNEE_MEDIAL;
     a = amount * PST_DEG;
-    knee_design_point(knee, piv, PST_R(0.0), p);
+    pst_knee_design_point(knee, piv, PST_R(0.0), p);
     knee_rot_x(s * a, r);
-    knee_about(r, p, knee->component.rotation, knee->component.translation);
-    knee_design_point(knee, piv, PST_R(90.0), p);
+    pst_knee_about(r, p, knee->component.rotation, knee->component.translation);
+    pst_knee_design_point(knee, piv, PST_R(90.0), p);
     knee_rot_y(-s * a, r);
-    knee_about(r, p, knee->component.rotation, knee->component.translation);
+    pst_knee_about(r, p, knee->component.rotation, knee->component.translation);
     return PST_OK;
 }
 

@@ -81,4 +81,12 @@ PST_INTERNAL int pst_knee_laxity_row(const pst_knee *knee, pst_real flexion, int
 PST_INTERNAL int pst_knee_solve_from(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
                                      const pst_knee_coords *start, pst_knee_state *out);
 
+/* Rotation r (row-major) about pivot p composed after the placement (rot, t):
+ * x -> r (rot x + t - p) + p (balance.c). */
+PST_INTERNAL void pst_knee_about(const pst_real r[9], const pst_real p[3], pst_real rot[9], pst_real t[3]);
+
+/* Surface point of compartment c, as designed (knee->component not applied),
+ * facing the tibia at `deg` degrees of flexion (balance.c). */
+PST_INTERNAL void pst_knee_design_point(const pst_knee *knee, int c, pst_real deg, pst_real p[3]);
+
 #endif /* PST_KNEE_INTERNAL_H */

@@ -49,6 +49,9 @@ PST_KNEE_STRUCTURES = 10
 PST_KNEE_CALIB_MAX_OBS = 160
 PST_KNEE_CALIB_PARAMS = 12
 PST_KNEE_ARCS = 6
+PST_KNEE_PLAN_DIMS = 6
+PST_KNEE_PLAN_MAX_CANDIDATES = 512
+PST_KNEE_PLAN_TOP = 5
 # the probe's shape-model scores (tests/integration/probe.c, probe_scores)
 PROBE_SCORES = (0.5, -1.0, 0.25, 1.5)
 PST_OK, PST_E_NULL, PST_E_RANGE, PST_E_ARG, PST_E_UNSUPPORTED = 0, -1, -3, -4, -10
@@ -287,6 +290,29 @@ def make_types(real):
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
         ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS)])
+    PD, PC = PST_KNEE_PLAN_DIMS, PST_KNEE_PLAN_MAX_CANDIDATES
+    t["pst_knee_plan_options"] = s("pst_knee_plan_options", [
+        ("levels", C.c_int * PD), ("step", real * PD), ("release_structure", C.c_int), ("n_top", C.c_int),
+        ("n_adl", C.c_int), ("adl_activity", C.c_int), ("vv_window", real * 2), ("w_vv", real), ("w_change", real)])
+    t["pst_knee_plan_adjust"] = s("pst_knee_plan_adjust", [(n, real) for n in (
+        "vv_deg", "ie_deg", "ap_mm", "si_mm", "insert_mm")] + [("release_structure", C.c_int),
+                                                               ("release_grade", C.c_int)])
+    t["pst_knee_plan_terms"] = s("pst_knee_plan_terms", [(n, real) for n in (
+        "ml_0", "ml_90", "ef", "vv_0", "vv_90", "change", "objective")])
+    t["pst_knee_plan_candidate"] = s("pst_knee_plan_candidate", [
+        ("index", C.c_int), ("converged", C.c_int), ("terms", t["pst_knee_plan_terms"]), ("gap", (real * 2) * 2),
+        ("vv_laxity", real * 2)])
+    t["pst_knee_plan_detail"] = s("pst_knee_plan_detail", [
+        ("index", C.c_int), ("has_adl", C.c_int), ("adjust", t["pst_knee_plan_adjust"]),
+        ("terms", t["pst_knee_plan_terms"]), ("balance", t["pst_knee_balance"]), ("vv_laxity", real * 2),
+        ("adl_ap_range", real * 2), ("adl_failed", C.c_int)])
+    t["pst_knee_plan_result"] = s("pst_knee_plan_result", [
+        ("n_candidates", C.c_uint), ("n_unconverged", C.c_uint), ("n_top", C.c_int),
+        ("baseline", t["pst_knee_plan_detail"]), ("top", t["pst_knee_plan_detail"] * PST_KNEE_PLAN_TOP),
+        ("rank", t["pst_knee_plan_candidate"] * PC)])
+    t["pst_knee_plan_work"] = s("pst_knee_plan_work", [
+        ("knee", t["pst_knee"]), ("state", t["pst_knee_state"]), ("start", (t["pst_knee_coords"] * 3) * 2),
+        ("adl", t["pst_knee_adl"]), ("frames", t["pst_knee_frame"] * 100), ("swap", t["pst_knee_plan_detail"])])
     return t
 
 
@@ -303,7 +329,9 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check",
              "pst_knee_passive", "pst_knee_balance", "pst_knee_whatif", "pst_knee_frame", "pst_knee_adl",
              "pst_knee_observation", "pst_knee_calib_options", "pst_knee_calib_step", "pst_knee_calib_next",
-             "pst_knee_calib_result", "pst_knee_calib_work"]
+             "pst_knee_calib_result", "pst_knee_calib_work", "pst_knee_plan_options", "pst_knee_plan_adjust",
+             "pst_knee_plan_terms", "pst_knee_plan_candidate", "pst_knee_plan_detail", "pst_knee_plan_result",
+             "pst_knee_plan_work"]
 
 
 def PROTOTYPES(t, real):
