@@ -9,6 +9,7 @@
  *   gaps        gaps, VV laxity and forces at 0 and 90 degrees (pst_knee_balance_eval)
  *   whatif      the Table 6.2 realignments (pst_knee_whatif_eval)
  *   adl         AP range of the condylar low points in daily activities
+ *   plan        a balancing plan (cmd_knee_plan.c)
  * Tables and the shared options are in knee_table.c. */
 #include <stdio.h>
 #include <string.h>
@@ -55,6 +56,7 @@ void knee_usage(FILE *out)
             (double)PST_KNEE_LAXITY_COMPRESSION, (double)PST_KNEE_PASSIVE_COMPRESSION,
             (double)PST_KNEE_LAXITY_COMPRESSION, (double)PST_KNEE_GAP_DISTRACTION);
     knee_calibrate_usage(out);
+    knee_plan_usage(out);
 }
 
 static void usage_stdout(FILE *out) { knee_usage(out); }
@@ -219,7 +221,7 @@ int cmd_knee(int argc, char **argv)
     static const struct { const char *name; int (*run)(int, char **); } sub[] = {
         {"laxity", knee_laxity},   {"conformity", knee_conformity}, {"passive", knee_passive},
         {"recruitment", knee_recruitment}, {"gaps", knee_gaps},   {"whatif", knee_whatif},
-        {"adl", knee_adl}, {"calibrate", knee_calibrate}};
+        {"adl", knee_adl}, {"calibrate", knee_calibrate}, {"plan", knee_plan}};
     size_t i;
     for (i = 0; argc >= 1 && i < sizeof sub / sizeof sub[0]; i++)
         if (strcmp(argv[0], sub[i].name) == 0) return sub[i].run(argc - 1, argv + 1);
@@ -228,6 +230,6 @@ int cmd_knee(int argc, char **argv)
         return CLI_EXIT_OK;
     }
     cli_error("knee: expected a subcommand: laxity, conformity, passive, recruitment, gaps, whatif, adl, "
-              "calibrate (pst knee --help)");
+              "calibrate, plan (pst knee --help)");
     return CLI_EXIT_USAGE;
 }

@@ -12,4 +12,8 @@ void knee_usage(FILE *out);
 int knee_calibrate(int argc, char **argv);
 void knee_calibrate_usage(FILE *out);
 
+/* `pst knee plan` (cmd_knee_plan.c). */
+int knee_plan(int argc, char **argv);
+void knee_plan_usage(FILE *out);
+
 #endif /* PST_CLI_CMD_KNEE_H */
