@@ -81,8 +81,7 @@ enum { PST_KNEE_PLAN_VV = 0, PST_KNEE_PLAN_IE = 1, PST_KNEE_PLAN_AP = 2, PST_KNE
        PST_KNEE_PLAN_INSERT = 4, PST_KNEE_PLAN_RELEASE = 5 };
 
 /* Options (pst_knee_plan_defaults fills them). levels[d]: 1..PST_KNEE_PLAN_LEVELS_MAX,
- * odd for d < PST_KNEE_PLAN_RELEASE (release grades 0..levels-1, at most
- * 10 / PST_KNEE_PLAN_RELEASE_STIFFNESS - 1... see pst_knee_plan); step[d] > 0
+ * odd for d < PST_KNEE_PLAN_RELEASE (release: grades 0..levels-1); step[d] > 0
  * (degrees for vv, ie, mm otherwise; release: unused). vv_window[0] <= [1] in
  * [0, PST_KNEE_PLAN_WINDOW_MAX]. n_adl <= n_top <= PST_KNEE_PLAN_TOP, n_top >= 1.
  * sizeof = (PST_KNEE_PLAN_DIMS + 4) * sizeof(pst_real) + (PST_KNEE_PLAN_DIMS + 4) * sizeof(int)
@@ -124,7 +123,7 @@ typedef struct pst_knee_plan_candidate {
     pst_real vv_laxity[2];     /* deg at 0 / 90 deg */
 } pst_knee_plan_candidate;
 
-/* A plan evaluated in full. sizeof (x86-64) = 640 B double, 324 B float
+/* A plan evaluated in full. sizeof (x86-64) = 560 B double, 288 B float
  * (tests/test_knee_plan.c prints it). */
 typedef struct pst_knee_plan_detail {
     int index;                 /* candidate index */
@@ -139,7 +138,7 @@ typedef struct pst_knee_plan_detail {
 
 /* The plan: every candidate ranked (rank[0] best), the baseline (no change:
  * the terms of the unadjusted knee from pst_knee_balance_eval) and the top
- * n_top in full. sizeof (x86-64) = 60096 B double, 31808 B float by default
+ * n_top in full; baseline.index is -1. sizeof (x86-64) = 60720 B double, 32460 B float by default
  * (tests/test_knee_plan.c prints it). */
 typedef struct pst_knee_plan_result {
     unsigned n_candidates;
@@ -151,7 +150,7 @@ typedef struct pst_knee_plan_result {
 } pst_knee_plan_result;
 
 /* Scratch of one plan (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 36840 B double, 19452 B float (tests/test_knee_plan.c prints it). */
+ * sizeof (x86-64) = 23048 B double, 11924 B float (tests/test_knee_plan.c prints it). */
 typedef struct pst_knee_plan_work {
     pst_knee knee;             /* the adjusted knee */
     pst_knee_state state;
