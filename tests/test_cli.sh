@@ -965,6 +965,34 @@ expect_fail 1 "knee calibrate: no rows" "no measurements" knee calibrate --measu
 printf '# pst-measured v1\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
 expect_fail 1 "knee calibrate: a hip file's tag" "pst-measured" knee calibrate --measured "$T/kb.csv"
 expect_fail 2 "knee calibrate: bad format" "--format" knee calibrate --measured "$T/k1.csv" --format csv
+run_ok "knee plan: medial slack, small grid, CSV" knee plan --realign medial --amount 2 --levels 5,5,1,3,1 --adl 1 --format csv
+cp "$T/out" "$T/kplan.csv"
+check "knee plan CSV: as is + 5 plans; plan 1 turns the component back (varus, internal), lowers J, has the ADL range" awk -F, \
+    'NR == 1 { ok = $3 == "vv_deg" && $10 == "objective" && $23 == "adl_ap_medial_mm"; next }
+     NR == 2 { j0 = $10 } NR == 3 { ok = ok && $3 >= 1 && $4 <= -1 && $10 < j0 / 4 && $23 > 0 && $35 == "ok" }
+     END { exit !(ok && NR == 7) }' "$T/kplan.csv"
+run_ok "knee plan --side left" knee plan --realign medial --amount 2 --levels 5,5,1,3,1 --adl 1 --format csv --side left
+check "knee plan: the left knee (mirror image) gets the same plans" awk -F, \
+    'NR == FNR { for (i = 2; i <= 24; i++) v[FNR, i] = $i; next }
+     FNR > 1 { for (i = 2; i <= 24; i++) { if (i == 8) continue; d = $i - v[FNR, i]; if (d < 0) d = -d; if (d > 1e-6) bad = 1 } }
+     END { exit bad }' "$T/kplan.csv" "$T/out"
+run_ok "knee plan text and --svg" knee plan --levels 3,3,1,3,1 --release lcl:3 --adl 0 --svg "$T/kplan.svg"
+check "knee plan text: as is, 5 plans, the objective stated; SVG with 8 curves" sh -c \
+    'grep -q "^as is: no change" "$1" && grep -q "^plan 5 (candidate" "$1" && grep -q "ml_0^2 + ml_90^2 + ef^2" "$1" &&
+     [ "$(grep -c "<polyline" "$2")" -eq 8 ]' sh "$T/out" "$T/kplan.svg"
+run_ok "knee plan --format json" knee plan --levels 3,3,1,1,3 --adl 0 --format json --vv-window 1,4
+check "knee plan JSON: 6 rows, objectives not below plan 1's" json_check "$T/out" \
+    'len(d["rows"]) == 6 and all(r["objective"] >= d["rows"][1]["objective"] for r in d["rows"][1:])'
+run_ok "knee plan --measured (calibrated to pst knee laxity output)" knee plan --measured "$T/knee.csv" --levels 3,3,1,3,1 --adl 0
+check "knee plan --measured: plans of the calibrated knee" grep -q "^plan 1 (candidate" "$T/out"
+expect_fail 2 "knee plan: even levels" "--levels: each count odd" knee plan --levels 4,5,3,3,1
+expect_fail 2 "knee plan: four levels" "--levels must be five counts" knee plan --levels 5,5,3,3
+expect_fail 2 "knee plan: unknown release" "--release must be" knee plan --release acl:3
+expect_fail 2 "knee plan: --adl 6" "--adl must be" knee plan --adl 6
+expect_fail 2 "knee plan: --side with --measured" "--side comes from" knee plan --measured "$T/knee.csv" --side left
+expect_fail 2 "knee plan: bad format" "--format must be text, csv or json" knee plan --format xml
+expect_fail 1 "knee plan: reversed VV window" "outside its documented range" knee plan --vv-window 5,1 --adl 0
+expect_fail 1 "knee plan: a grid beyond 512" "plan:" knee plan --levels 9,9,3,3,1
 run_ok "knee conformity --design mc" knee conformity --design mc
 cp "$T/out" "$T/kmc.csv"
 run_ok "knee conformity --design lc" knee conformity --design lc
