@@ -50,7 +50,7 @@ CLI ?= build/pst-$(REAL)
 endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
-BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee
+BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee $(B)/bench/bench_knee_plan
 BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
