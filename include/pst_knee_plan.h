@@ -77,8 +77,15 @@ extern "C" {
 #define PST_KNEE_PLAN_WEIGHT_MAX PST_R(1e3)
 #define PST_KNEE_PLAN_WINDOW_MAX PST_R(45.0) /* degrees, the VV laxity window's bound */
 
-enum { PST_KNEE_PLAN_VV = 0, PST_KNEE_PLAN_IE = 1, PST_KNEE_PLAN_AP = 2, PST_KNEE_PLAN_SI = 3,
-       PST_KNEE_PLAN_INSERT = 4, PST_KNEE_PLAN_RELEASE = 5 };
+/* The grid's dimensions: indices into levels[] and step[] of the options. */
+typedef enum pst_knee_plan_dim {
+    PST_KNEE_PLAN_VV = 0,
+    PST_KNEE_PLAN_IE = 1,
+    PST_KNEE_PLAN_AP = 2,
+    PST_KNEE_PLAN_SI = 3,
+    PST_KNEE_PLAN_INSERT = 4,
+    PST_KNEE_PLAN_RELEASE = 5
+} pst_knee_plan_dim;
 
 /* Options (pst_knee_plan_defaults fills them). levels[d]: 1..PST_KNEE_PLAN_LEVELS_MAX,
  * odd for d < PST_KNEE_PLAN_RELEASE (release: grades 0..levels-1); step[d] > 0
@@ -150,14 +157,21 @@ typedef struct pst_knee_plan_result {
 } pst_knee_plan_result;
 
 /* Scratch of one plan (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 23048 B double, 11924 B float (tests/test_knee_plan.c prints it). */
+ * sizeof (x86-64) = 23344 B double, 12092 B float (tests/test_knee_plan.c prints it). */
 typedef struct pst_knee_plan_work {
     pst_knee knee;             /* the adjusted knee */
     pst_knee_state state;
     pst_knee_coords start[2][3]; /* unadjusted poses: [0 / 90][distracted, -5, +5 N*m] */
     pst_knee_adl adl;
     pst_knee_frame frames[PST_KNEE_ADL_FRAMES];
-    pst_knee_plan_detail swap;
+    pst_knee_plan_detail swap;   /* the scratch below keeps the Cortex-M4F stack of pst_knee_plan */
+    pst_knee_plan_candidate held; /* within a few words of pst_knee_balance_eval's */
+    pst_knee_plan_adjust adjust;
+    pst_knee_coords neutral;
+    pst_knee_loads loads;
+    pst_real vv[2];
+    pst_real change;
+    int off[PST_KNEE_PLAN_DIMS];
 } pst_knee_plan_work;
 
 /* The default options: vv and ie 5 levels of 1 deg, ap and si 3 levels of

@@ -16,6 +16,21 @@
 #define PLAN_RAMP 8                  /* compression steps from +200 N to the distraction */
 #define PLAN_VV_END 5                /* N*m of the laxity window's ends */
 
+/* The plan's stages, not static so that the compiler does not inline them
+ * (each called once) into pst_knee_plan: their registers and locals then
+ * stay off the frame under pst_knee_balance_eval's deep call path, which
+ * keeps the Cortex-M4F stack within make stack's gate. */
+PST_INTERNAL int pst_knee_plan_sweep(const pst_knee *k, const pst_knee_plan_options *o, unsigned n,
+                                     pst_knee_plan_work *w, pst_knee_plan_result *out);
+PST_INTERNAL int pst_knee_plan_adl(const pst_knee *k, const pst_knee_plan_options *o, pst_knee_plan_work *w,
+                                   pst_knee_plan_result *out);
+PST_INTERNAL void pst_knee_plan_setup(const pst_knee_plan_options *o, int index, pst_knee_plan_work *w,
+                                      pst_knee_plan_detail *d);
+PST_INTERNAL void pst_knee_plan_finish(const pst_knee_plan_options *o, const pst_knee_plan_work *w,
+                                       pst_knee_plan_detail *d);
+PST_INTERNAL int pst_knee_plan_check(const pst_knee *knee, const pst_knee_plan_options *o, pst_knee_plan_work *w,
+                                     const pst_knee_plan_result *out, unsigned *n);
+
 int pst_knee_plan_defaults(pst_knee_plan_options *o)
 {
     int d;
@@ -250,25 +265,26 @@ int pst_knee_plan_terms_of(const pst_knee_plan_options *o, const pst_knee_balanc
  * poses at -5 and +5 N*m (continued in 1 N*m steps). */
 static int plan_starts(const pst_knee *k, pst_knee_plan_work *w)
 {
+    pst_knee_loads *l = &w->loads;
     int f, i, j, rc;
     for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++) {
         pst_real phi = PST_R(90.0) * (pst_real)f;
-        pst_knee_coords neutral;
-        pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
-        if ((rc = pst_knee_solve(k, phi, &l, NULL, &w->state)) != PST_OK) return rc;
-        neutral = w->state.coords;
+        memset(l, 0, sizeof *l);
+        l->compression = PST_KNEE_LAXITY_COMPRESSION;
+        if ((rc = pst_knee_solve(k, phi, l, NULL, &w->state)) != PST_OK) return rc;
+        w->neutral = w->state.coords;
         for (i = 1; i <= PLAN_RAMP; i++) { /* bound: PLAN_RAMP */
-            l.compression = PST_KNEE_LAXITY_COMPRESSION -
-                            (PST_KNEE_LAXITY_COMPRESSION + PST_KNEE_GAP_DISTRACTION) * (pst_real)i / (pst_real)PLAN_RAMP;
-            if ((rc = pst_knee_solve(k, phi, &l, &w->state.coords, &w->state)) != PST_OK) return rc;
+            l->compression = PST_KNEE_LAXITY_COMPRESSION - (PST_KNEE_LAXITY_COMPRESSION + PST_KNEE_GAP_DISTRACTION) *
+                                                               (pst_real)i / (pst_real)PLAN_RAMP;
+            if ((rc = pst_knee_solve(k, phi, l, &w->state.coords, &w->state)) != PST_OK) return rc;
         }
         w->start[f][0] = w->state.coords;
-        l.compression = PST_KNEE_LAXITY_COMPRESSION;
+        l->compression = PST_KNEE_LAXITY_COMPRESSION;
         for (j = 1; j <= 2; j++) {
-            w->state.coords = neutral;
+            w->state.coords = w->neutral;
             for (i = 1; i <= PLAN_VV_END; i++) { /* bound: PLAN_VV_END */
-                l.vv = (pst_real)(j == 1 ? -i : i);
-                if ((rc = pst_knee_solve(k, phi, &l, &w->state.coords, &w->state)) != PST_OK) return rc;
+                l->vv = (pst_real)(j == 1 ? -i : i);
+                if ((rc = pst_knee_solve(k, phi, l, &w->state.coords, &w->state)) != PST_OK) return rc;
             }
             w->start[f][j] = w->state.coords;
         }
@@ -280,24 +296,23 @@ static int plan_starts(const pst_knee *k, pst_knee_plan_work *w)
 static int plan_fast(pst_knee_plan_work *w, const pst_knee_plan_options *o, pst_real change,
                      pst_knee_plan_candidate *cd)
 {
-    pst_real vv[2];
+    pst_knee_loads *l = &w->loads;
     int f, j, c, rc;
     cd->converged = 1;
     for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++) {
-        pst_real phi = PST_R(90.0) * (pst_real)f;
         for (j = 0; j < 3; j++) {
-            pst_knee_loads l = {PST_KNEE_LAXITY_COMPRESSION, 0, 0, 0, 0};
-            if (j == 0) l.compression = -PST_KNEE_GAP_DISTRACTION;
-            else l.vv = (pst_real)(j == 1 ? -PLAN_VV_END : PLAN_VV_END);
-            rc = pst_knee_solve_from(&w->knee, phi, &l, &w->start[f][j], &w->state);
+            memset(l, 0, sizeof *l);
+            l->compression = j == 0 ? -PST_KNEE_GAP_DISTRACTION : PST_KNEE_LAXITY_COMPRESSION;
+            if (j > 0) l->vv = (pst_real)(j == 1 ? -PLAN_VV_END : PLAN_VV_END);
+            rc = pst_knee_solve_from(&w->knee, PST_R(90.0) * (pst_real)f, l, &w->start[f][j], &w->state);
             if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
             if (w->state.converged == 0) cd->converged = 0;
             if (j == 0)
                 for (c = 0; c < 2; c++) cd->gap[f][c] = -w->state.overlap[c];
             else
-                vv[j - 1] = w->state.coords.vv;
+                w->vv[j - 1] = w->state.coords.vv;
         }
-        cd->vv_laxity[f] = vv[1] - vv[0];
+        cd->vv_laxity[f] = w->vv[1] - w->vv[0];
     }
     plan_terms(o, &cd->gap[0][0], cd->vv_laxity, change, &cd->terms);
     return PST_OK;
@@ -311,37 +326,36 @@ static int plan_before(const pst_knee_plan_candidate *a, const pst_knee_plan_can
     return a->index < b->index;
 }
 
-static void plan_sort(pst_knee_plan_candidate *r, unsigned n)
+static void plan_sort(pst_knee_plan_candidate *r, unsigned n, pst_knee_plan_candidate *x)
 {
     unsigned i, j;
     for (i = 1; i < n; i++) { /* bound: PST_KNEE_PLAN_MAX_CANDIDATES (insertion sort) */
-        pst_knee_plan_candidate x = r[i];
-        for (j = i; j > 0 && plan_before(&x, &r[j - 1]); j--) r[j] = r[j - 1]; /* bound: i */
-        r[j] = x;
+        *x = r[i];
+        for (j = i; j > 0 && plan_before(x, &r[j - 1]); j--) r[j] = r[j - 1]; /* bound: i */
+        r[j] = *x;
     }
 }
 
 /* ---- the plans evaluated in full ------------------------------------------ */
 
-/* Detail of candidate `index` (or of the unadjusted knee when index < 0). */
-static int plan_detail(const pst_knee *k, const pst_knee_plan_options *o, int index, pst_knee_plan_work *w,
-                       pst_knee_plan_detail *d)
+/* Detail of candidate `index` (-1: the unadjusted knee) before its balance;
+ * its change term into w->change. */
+void pst_knee_plan_setup(const pst_knee_plan_options *o, int index, pst_knee_plan_work *w, pst_knee_plan_detail *d)
 {
-    int off[PST_KNEE_PLAN_DIMS], rc;
-    pst_real change = PST_R(0.0);
     memset(d, 0, sizeof *d);
     d->index = index;
     d->adjust.release_structure = o->release_structure;
+    w->change = PST_R(0.0);
     if (index >= 0) {
-        change = plan_offsets(o, (unsigned)index, off);
-        plan_adjust_of(o, off, &d->adjust);
+        w->change = plan_offsets(o, (unsigned)index, w->off);
+        plan_adjust_of(o, w->off, &d->adjust);
     }
-    if ((rc = pst_knee_plan_apply(k, &d->adjust, &w->knee)) != PST_OK) return rc;
-    rc = pst_knee_balance_eval(&w->knee, &d->balance);
-    if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
+}
+
+void pst_knee_plan_finish(const pst_knee_plan_options *o, const pst_knee_plan_work *w, pst_knee_plan_detail *d)
+{
     plan_balance_laxity(&d->balance, d->vv_laxity);
-    plan_terms(o, &d->balance.gap[0][0], d->vv_laxity, change, &d->terms);
-    return PST_OK;
+    plan_terms(o, &d->balance.gap[0][0], d->vv_laxity, w->change, &d->terms);
 }
 
 static int plan_detail_before(const pst_knee_plan_detail *a, const pst_knee_plan_detail *b)
@@ -351,16 +365,14 @@ static int plan_detail_before(const pst_knee_plan_detail *a, const pst_knee_plan
     return a->index < b->index;
 }
 
-static int plan_top(const pst_knee *k, const pst_knee_plan_options *o, pst_knee_plan_work *w,
-                    pst_knee_plan_result *out)
+/* The top plans re-ranked on their full evaluation, then the ADL cycles. */
+int pst_knee_plan_adl(const pst_knee *k, const pst_knee_plan_options *o, pst_knee_plan_work *w,
+                      pst_knee_plan_result *out)
 {
     int i, j, rc;
-    out->n_top = o->n_top < (int)out->n_candidates ? o->n_top : (int)out->n_candidates;
-    for (i = 0; i < out->n_top; i++) /* bound: PST_KNEE_PLAN_TOP */
-        if ((rc = plan_detail(k, o, out->rank[i].index, w, &out->top[i])) != PST_OK) return rc;
     for (i = 1; i < out->n_top; i++) /* bound: PST_KNEE_PLAN_TOP (insertion sort) */
         for (j = i; j > 0 && plan_detail_before(&out->top[j], &out->top[j - 1]); j--) { /* bound: i */
-            w->swap = out->top[j]; /* in the work: no 640 B on the stack */
+            w->swap = out->top[j]; /* in the work: no 560 B on the stack */
             out->top[j] = out->top[j - 1];
             out->top[j - 1] = w->swap;
         }
@@ -378,39 +390,65 @@ static int plan_top(const pst_knee *k, const pst_knee_plan_options *o, pst_knee_
     return PST_OK;
 }
 
-int pst_knee_plan(const pst_knee *knee, const pst_knee_plan_options *o, pst_knee_plan_work *w,
-                  pst_knee_plan_result *out)
+/* The argument checks of pst_knee_plan; *n the grid's size. */
+int pst_knee_plan_check(const pst_knee *knee, const pst_knee_plan_options *o, pst_knee_plan_work *w,
+                        const pst_knee_plan_result *out, unsigned *n)
 {
-    unsigned n, i;
+    unsigned i;
     int rc;
-    if (knee == NULL || o == NULL || w == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(w, knee) || PST_OVERLAP(w, out) || PST_OVERLAP(out, knee) || PST_OVERLAP(w, o) ||
         PST_OVERLAP(out, o))
         return PST_E_ARG;
-    if ((rc = plan_options_ok(o, &n)) != PST_OK) return rc;
+    if ((rc = plan_options_ok(o, n)) != PST_OK) return rc;
     if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
-    for (i = 0; i < n; i += n - 1) { /* the grid's corners: every level lies between them; bound: 2 */
-        int off[PST_KNEE_PLAN_DIMS];
-        pst_knee_plan_adjust a;
-        (void)plan_offsets(o, i, off);
-        plan_adjust_of(o, off, &a);
-        if ((rc = plan_adjust_ok(knee, &a)) != PST_OK) return rc;
-        if (n == 1) break;
+    for (i = 0; i < *n; i += *n - 1) { /* the grid's corners: every level lies between them; bound: 2 */
+        (void)plan_offsets(o, i, w->off);
+        plan_adjust_of(o, w->off, &w->adjust);
+        if ((rc = plan_adjust_ok(knee, &w->adjust)) != PST_OK) return rc;
+        if (*n == 1) break;
     }
+    return PST_OK;
+}
+
+/* The full evaluations are called from here directly (every scratch in the
+ * work): pst_knee_balance_eval's deep path gets this one small frame on top. */
+int pst_knee_plan(const pst_knee *knee, const pst_knee_plan_options *o, pst_knee_plan_work *w,
+                  pst_knee_plan_result *out)
+{
+    unsigned n;
+    int i, rc;
+    if (knee == NULL || o == NULL || w == NULL || out == NULL) return PST_E_NULL;
+    if ((rc = pst_knee_plan_check(knee, o, w, out, &n)) != PST_OK) return rc;
     memset(out, 0, sizeof *out);
-    if ((rc = plan_starts(knee, w)) != PST_OK) return rc;
+    if ((rc = pst_knee_plan_sweep(knee, o, n, w, out)) != PST_OK) return rc;
+    out->n_top = o->n_top < (int)n ? o->n_top : (int)n;
+    for (i = -1; i < out->n_top; i++) { /* bound: PST_KNEE_PLAN_TOP + 1 (the baseline first) */
+        pst_knee_plan_detail *d = i < 0 ? &out->baseline : &out->top[i];
+        pst_knee_plan_setup(o, i < 0 ? -1 : out->rank[i].index, w, d);
+        if ((rc = pst_knee_plan_apply(knee, &d->adjust, &w->knee)) != PST_OK) return rc;
+        rc = pst_knee_balance_eval(&w->knee, &d->balance);
+        if (rc != PST_OK && rc != PST_E_UNREACHED) return rc;
+        pst_knee_plan_finish(o, w, d);
+    }
+    return pst_knee_plan_adl(knee, o, w, out);
+}
+
+/* Every candidate's fast evaluation, ranked. */
+int pst_knee_plan_sweep(const pst_knee *k, const pst_knee_plan_options *o, unsigned n, pst_knee_plan_work *w,
+                        pst_knee_plan_result *out)
+{
+    unsigned i;
+    int rc;
+    if ((rc = plan_starts(k, w)) != PST_OK) return rc;
     out->n_candidates = n;
     for (i = 0; i < n; i++) { /* bound: PST_KNEE_PLAN_MAX_CANDIDATES */
-        int off[PST_KNEE_PLAN_DIMS];
-        pst_knee_plan_adjust a;
-        pst_real change = plan_offsets(o, i, off);
-        plan_adjust_of(o, off, &a);
-        if ((rc = pst_knee_plan_apply(knee, &a, &w->knee)) != PST_OK) return rc;
+        pst_real change = plan_offsets(o, i, w->off);
+        plan_adjust_of(o, w->off, &w->adjust);
+        if ((rc = pst_knee_plan_apply(k, &w->adjust, &w->knee)) != PST_OK) return rc;
         out->rank[i].index = (int)i;
         if ((rc = plan_fast(w, o, change, &out->rank[i])) != PST_OK) return rc;
         if (out->rank[i].converged == 0) out->n_unconverged++;
     }
-    plan_sort(out->rank, n);
-    if ((rc = plan_detail(knee, o, -1, w, &out->baseline)) != PST_OK) return rc;
-    return plan_top(knee, o, w, out);
+    plan_sort(out->rank, n, &w->held);
+    return PST_OK;
 }

@@ -312,7 +312,10 @@ def make_types(real):
         ("rank", t["pst_knee_plan_candidate"] * PC)])
     t["pst_knee_plan_work"] = s("pst_knee_plan_work", [
         ("knee", t["pst_knee"]), ("state", t["pst_knee_state"]), ("start", (t["pst_knee_coords"] * 3) * 2),
-        ("adl", t["pst_knee_adl"]), ("frames", t["pst_knee_frame"] * 100), ("swap", t["pst_knee_plan_detail"])])
+        ("adl", t["pst_knee_adl"]), ("frames", t["pst_knee_frame"] * 100), ("swap", t["pst_knee_plan_detail"]),
+        ("held", t["pst_knee_plan_candidate"]), ("adjust", t["pst_knee_plan_adjust"]),
+        ("neutral", t["pst_knee_coords"]), ("loads", t["pst_knee_loads"]), ("vv", real * 2), ("change", real),
+        ("off", C.c_int * PD)])
     return t
 
 
