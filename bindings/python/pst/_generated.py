@@ -43,6 +43,13 @@ CONSTANTS = {
     "PST_ABI_KNEE_LOADS": 41,
     "PST_ABI_KNEE_OBSERVATION": 50,
     "PST_ABI_KNEE_PASSIVE": 45,
+    "PST_ABI_KNEE_PLAN_ADJUST": 57,
+    "PST_ABI_KNEE_PLAN_CANDIDATE": 59,
+    "PST_ABI_KNEE_PLAN_DETAIL": 60,
+    "PST_ABI_KNEE_PLAN_OPTIONS": 56,
+    "PST_ABI_KNEE_PLAN_RESULT": 61,
+    "PST_ABI_KNEE_PLAN_TERMS": 58,
+    "PST_ABI_KNEE_PLAN_WORK": 62,
     "PST_ABI_KNEE_STATE": 42,
     "PST_ABI_KNEE_WHATIF": 47,
     "PST_ABI_LAXITY_METRICS": 12,
@@ -58,7 +65,7 @@ CONSTANTS = {
     "PST_ABI_REGRESSION_SET": 14,
     "PST_ABI_RIGID": 4,
     "PST_ABI_SHAPE_INFO": 13,
-    "PST_ABI_SIZES_COUNT": 56,
+    "PST_ABI_SIZES_COUNT": 63,
     "PST_ABI_VERSION": 2,
     "PST_ABI_WHATIF_RESULT": 29,
     "PST_ABI_WHATIF_WORK": 30,
@@ -175,6 +182,16 @@ CONSTANTS = {
     "PST_KNEE_PCL_AL": 6,
     "PST_KNEE_PCL_PM": 7,
     "PST_KNEE_PFL": 2,
+    "PST_KNEE_PLAN_AP": 2,
+    "PST_KNEE_PLAN_DIMS": 6,
+    "PST_KNEE_PLAN_IE": 1,
+    "PST_KNEE_PLAN_INSERT": 4,
+    "PST_KNEE_PLAN_LEVELS_MAX": 9,
+    "PST_KNEE_PLAN_MAX_CANDIDATES": 512,
+    "PST_KNEE_PLAN_RELEASE": 5,
+    "PST_KNEE_PLAN_SI": 3,
+    "PST_KNEE_PLAN_TOP": 5,
+    "PST_KNEE_PLAN_VV": 0,
     "PST_KNEE_POL": 5,
     "PST_KNEE_PROTOCOL_AP": 1,
     "PST_KNEE_PROTOCOL_VV": 0,
@@ -244,7 +261,7 @@ CONSTANTS = {
 }
 
 # pst_abi_kind order (pst_abi.h); None = sizeof(pst_real)
-ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work']
+ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work', 'pst_knee_plan_options', 'pst_knee_plan_adjust', 'pst_knee_plan_terms', 'pst_knee_plan_candidate', 'pst_knee_plan_detail', 'pst_knee_plan_result', 'pst_knee_plan_work']
 
 
 def metric_index(dof, flexion_index, torque_index):
@@ -854,6 +871,89 @@ def structs(real):
             ("shift", (real * 10)),
         ]
     t["pst_knee_calib_work"] = pst_knee_calib_work
+    class pst_knee_plan_options(C.Structure):
+        _fields_ = [
+            ("levels", (C.c_int * 6)),
+            ("step", (real * 6)),
+            ("release_structure", C.c_int),
+            ("n_top", C.c_int),
+            ("n_adl", C.c_int),
+            ("adl_activity", C.c_int),
+            ("vv_window", (real * 2)),
+            ("w_vv", real),
+            ("w_change", real),
+        ]
+    t["pst_knee_plan_options"] = pst_knee_plan_options
+    class pst_knee_plan_adjust(C.Structure):
+        _fields_ = [
+            ("vv_deg", real),
+            ("ie_deg", real),
+            ("ap_mm", real),
+            ("si_mm", real),
+            ("insert_mm", real),
+            ("release_structure", C.c_int),
+            ("release_grade", C.c_int),
+        ]
+    t["pst_knee_plan_adjust"] = pst_knee_plan_adjust
+    class pst_knee_plan_terms(C.Structure):
+        _fields_ = [
+            ("ml_0", real),
+            ("ml_90", real),
+            ("ef", real),
+            ("vv_0", real),
+            ("vv_90", real),
+            ("change", real),
+            ("objective", real),
+        ]
+    t["pst_knee_plan_terms"] = pst_knee_plan_terms
+    class pst_knee_plan_candidate(C.Structure):
+        _fields_ = [
+            ("index", C.c_int),
+            ("converged", C.c_int),
+            ("terms", t["pst_knee_plan_terms"]),
+            ("gap", ((real * 2) * 2)),
+            ("vv_laxity", (real * 2)),
+        ]
+    t["pst_knee_plan_candidate"] = pst_knee_plan_candidate
+    class pst_knee_plan_detail(C.Structure):
+        _fields_ = [
+            ("index", C.c_int),
+            ("has_adl", C.c_int),
+            ("adjust", t["pst_knee_plan_adjust"]),
+            ("terms", t["pst_knee_plan_terms"]),
+            ("balance", t["pst_knee_balance"]),
+            ("vv_laxity", (real * 2)),
+            ("adl_ap_range", (real * 2)),
+            ("adl_failed", C.c_int),
+        ]
+    t["pst_knee_plan_detail"] = pst_knee_plan_detail
+    class pst_knee_plan_result(C.Structure):
+        _fields_ = [
+            ("n_candidates", C.c_uint),
+            ("n_unconverged", C.c_uint),
+            ("n_top", C.c_int),
+            ("baseline", t["pst_knee_plan_detail"]),
+            ("top", (t["pst_knee_plan_detail"] * 5)),
+            ("rank", (t["pst_knee_plan_candidate"] * 512)),
+        ]
+    t["pst_knee_plan_result"] = pst_knee_plan_result
+    class pst_knee_plan_work(C.Structure):
+        _fields_ = [
+            ("knee", t["pst_knee"]),
+            ("state", t["pst_knee_state"]),
+            ("start", ((t["pst_knee_coords"] * 3) * 2)),
+            ("adl", t["pst_knee_adl"]),
+            ("frames", (t["pst_knee_frame"] * 100)),
+            ("swap", t["pst_knee_plan_detail"]),
+            ("held", t["pst_knee_plan_candidate"]),
+            ("adjust", t["pst_knee_plan_adjust"]),
+            ("neutral", t["pst_knee_coords"]),
+            ("loads", t["pst_knee_loads"]),
+            ("vv", (real * 2)),
+            ("change", real),
+            ("off", (C.c_int * 6)),
+        ]
+    t["pst_knee_plan_work"] = pst_knee_plan_work
     class pst_laxity_metrics(C.Structure):
         _fields_ = [
             ("angle_deg", (real * 40)),
