@@ -49,7 +49,11 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_OBSERVATION) == sizeof(pst_knee_observation));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_RESULT) == sizeof(pst_knee_calib_result));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_WORK) == sizeof(pst_knee_calib_work));
-    CHECK(PST_ABI_KNEE_CALIB_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_OPTIONS) == sizeof(pst_knee_plan_options));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_CANDIDATE) == sizeof(pst_knee_plan_candidate));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_RESULT) == sizeof(pst_knee_plan_result));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_WORK) == sizeof(pst_knee_plan_work));
+    CHECK(PST_ABI_KNEE_PLAN_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);
