@@ -186,7 +186,7 @@ PST_NODISCARD int pst_knee_plan_candidate_adjust(const pst_knee_plan_options *op
                                                  pst_knee_plan_adjust *out);
 
 /* out = knee with the adjustment applied (out may be knee). Errors: PST_E_NULL,
- * PST_E_ARG (no implant set, an unknown release structure, release_grade
+ * PST_E_ARG (out overlapping adjust, or knee without being it; no implant set, an unknown release structure, release_grade
  * outside 0..9), PST_E_NONFINITE, PST_E_RANGE (|vv|, |ie| > 10 deg, |ap|,
  * |si|, |insert| > 10 mm, an insert thinner than 0.5 mm, a release that
  * leaves no positive slack length); out untouched on error. */

@@ -293,6 +293,7 @@ static void test_bad(void)
     CHECK_RC(pst_knee_plan_apply(&adj, &a, &adj), PST_E_ARG); /* no implant */
     CHECK_RC(pst_knee_plan(&adj, &o, &work, &res), PST_E_ARG);
     CHECK_RC(pst_knee_plan_apply(NULL, &a, &adj), PST_E_NULL);
+    CHECK_RC(pst_knee_plan_apply(&knee, &a, (pst_knee *)(void *)&knee.fibre[1]), PST_E_ARG); /* partly overlapping */
     memset(&bal, 0, sizeof bal);
     CHECK_RC(pst_knee_plan_terms_of(&o, &bal, 0, &t), PST_OK);
     CHECK(t.objective == o.w_vv * 2 * o.vv_window[0] * o.vv_window[0]); /* zero laxity: below the window */

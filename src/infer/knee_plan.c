@@ -192,7 +192,7 @@ int pst_knee_plan_apply(const pst_knee *knee, const pst_knee_plan_adjust *a, pst
     unsigned i;
     int c, rc;
     if (knee == NULL || a == NULL || out == NULL) return PST_E_NULL;
-    if (PST_OVERLAP(out, a)) return PST_E_ARG;
+    if (PST_OVERLAP(out, a) || (out != knee && PST_OVERLAP(out, knee))) return PST_E_ARG;
     if ((rc = plan_adjust_ok(knee, a)) != PST_OK) return rc;
     if (out != knee) *out = *knee;
     for (i = 0; i < out->n_bundles && a->release_grade > 0; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
