@@ -188,9 +188,8 @@ static void plan_place(pst_knee *k, const pst_knee_plan_adjust *a)
 
 int pst_knee_plan_apply(const pst_knee *knee, const pst_knee_plan_adjust *a, pst_knee *out)
 {
-    pst_rigid keep;
     unsigned i;
-    int c, rc;
+    int rc;
     if (knee == NULL || a == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, a) || (out != knee && PST_OVERLAP(out, knee))) return PST_E_ARG;
     if ((rc = plan_adjust_ok(knee, a)) != PST_OK) return rc;
@@ -202,7 +201,8 @@ int pst_knee_plan_apply(const pst_knee *knee, const pst_knee_plan_adjust *a, pst
         f->stiffness *= PST_R(1.0) - PST_KNEE_PLAN_RELEASE_STIFFNESS * (pst_real)a->release_grade;
     }
     if (a->insert_mm != PST_R(0.0)) {
-        keep = out->component; /* pst_knee_set_implant resets the placement */
+        pst_rigid keep = out->component; /* pst_knee_set_implant resets the placement */
+        int c;
         for (c = 0; c < 2; c++) out->implant.compartment[c].insert_centre[1] += a->insert_mm;
         out->implant.thickness += a->insert_mm;
         rc = pst_knee_set_implant(out, &out->implant); /* checked above: cannot fail */
@@ -266,9 +266,10 @@ int pst_knee_plan_terms_of(const pst_knee_plan_options *o, const pst_knee_balanc
 static int plan_starts(const pst_knee *k, pst_knee_plan_work *w)
 {
     pst_knee_loads *l = &w->loads;
-    int f, i, j, rc;
+    int f, i, j;
     for (f = 0; f < PST_KNEE_BALANCE_FLEXIONS; f++) {
         pst_real phi = PST_R(90.0) * (pst_real)f;
+        int rc;
         memset(l, 0, sizeof *l);
         l->compression = PST_KNEE_LAXITY_COMPRESSION;
         if ((rc = pst_knee_solve(k, phi, l, NULL, &w->state)) != PST_OK) return rc;
