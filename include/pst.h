@@ -23,6 +23,7 @@
 #include "pst_knee.h"
 #include "pst_knee_calibrate.h"
 #include "pst_knee_predict.h"
+#include "pst_knee_plan.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 

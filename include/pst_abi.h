@@ -34,6 +34,7 @@
 #include "pst_knee.h"
 #include "pst_knee_calibrate.h"
 #include "pst_knee_predict.h"
+#include "pst_knee_plan.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -103,8 +104,15 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE_REGRESSION_SET = 56, /* pst_knee_regression_set */
     PST_ABI_KNEE_PREDICTION = 57,   /* pst_knee_prediction */
     PST_ABI_KNEE_PREDICTION_CHECK = 58, /* pst_knee_prediction_check */
-    PST_ABI_KNEE_PREDICT_WORK = 59  /* pst_knee_predict_work */
-    /* next: 60 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_KNEE_PREDICT_WORK = 59, /* pst_knee_predict_work */
+    PST_ABI_KNEE_PLAN_OPTIONS = 60, /* pst_knee_plan_options */
+    PST_ABI_KNEE_PLAN_ADJUST = 61,  /* pst_knee_plan_adjust */
+    PST_ABI_KNEE_PLAN_TERMS = 62,   /* pst_knee_plan_terms */
+    PST_ABI_KNEE_PLAN_CANDIDATE = 63, /* pst_knee_plan_candidate */
+    PST_ABI_KNEE_PLAN_DETAIL = 64,  /* pst_knee_plan_detail */
+    PST_ABI_KNEE_PLAN_RESULT = 65,  /* pst_knee_plan_result */
+    PST_ABI_KNEE_PLAN_WORK = 66     /* pst_knee_plan_work */
+    /* next: 67 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -129,10 +137,13 @@ typedef enum pst_abi_kind {
             sizeof(pst_knee_observation), sizeof(pst_knee_calib_options), sizeof(pst_knee_calib_step), \
             sizeof(pst_knee_calib_next), sizeof(pst_knee_calib_result), sizeof(pst_knee_calib_work), \
             sizeof(pst_knee_regression_set), sizeof(pst_knee_prediction), sizeof(pst_knee_prediction_check), \
-            sizeof(pst_knee_predict_work) \
+            sizeof(pst_knee_predict_work), \
+            sizeof(pst_knee_plan_options), sizeof(pst_knee_plan_adjust), sizeof(pst_knee_plan_terms),   \
+            sizeof(pst_knee_plan_candidate), sizeof(pst_knee_plan_detail), sizeof(pst_knee_plan_result), \
+            sizeof(pst_knee_plan_work)                                                              \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 60
+#define PST_ABI_SIZES_COUNT 67
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -15,5 +15,8 @@ void knee_calibrate_usage(FILE *out);
 /* `pst knee predict` (cmd_knee_predict.c). */
 int knee_predict(int argc, char **argv);
 void knee_predict_usage(FILE *out);
+/* `pst knee plan` (cmd_knee_plan.c). */
+int knee_plan(int argc, char **argv);
+void knee_plan_usage(FILE *out);
 
 #endif /* PST_CLI_CMD_KNEE_H */
