@@ -21,7 +21,9 @@
 #include "pst_implant.h"
 #include "pst_envelope.h"
 #include "pst_knee.h"
+#include "pst_knee_effects.h"
 #include "pst_knee_calibrate.h"
+#include "pst_knee_diagnose.h"
 /* new module headers go above this line: pst_abi.h names every public struct */
 #include "pst_abi.h"
 

@@ -56,6 +56,7 @@
 
 #include "pst_config.h"
 #include "pst_knee.h"
+#include "pst_knee_effects.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -173,6 +174,9 @@ typedef struct pst_knee_calib_result {
     pst_knee_calib_next next;
     int n_obs;
     pst_real fitted_response[PST_KNEE_CALIB_MAX_OBS]; /* the model's response per row at the fit */
+    pst_knee_effects effects; /* the effects of the fit (pst_knee_calibrate_fx): held, or fitted */
+    int fit_effect;           /* the effect fitted (a pst_knee_effect); NONE */
+    pst_real effect_se;       /* its standard error; 0 when none fitted */
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
@@ -205,6 +209,10 @@ typedef struct pst_knee_calib_work {
     pst_real best_se[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS];      /* per parameter, the best curve's SE */
     pst_real best_flexion[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS]; /* and its flexion; -1: none helps */
     pst_real logk[PST_KNEE_STRUCTURES], shift[PST_KNEE_STRUCTURES];
+    pst_knee_effects fx;                /* the effects of the forward model */
+    int fit_effect;                     /* the effect step's effect (pst_knee_calibrate_fx); NONE */
+    int effect_step;                    /* 1 while the effect step is fitted */
+    pst_real weight[2];                 /* per protocol, on the rows' residuals (1 but in the effect step) */
 } pst_knee_calib_work;
 
 /* Fit the ligaments of a knee given by its n_bundles bundles, its implant and
@@ -239,6 +247,36 @@ PST_NODISCARD int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsign
                                           const pst_knee_observation *obs, unsigned n,
                                           pst_knee_calib_work *work, pst_real *response,
                                           unsigned *bad);
+
+/* The fit with the knee's model extensions (pst_knee_effects.h): the
+ * effects *fx (NULL: none) are part of the forward model, and when
+ * fit_effect is not PST_KNEE_EFFECT_NONE that effect's value is fitted too,
+ * from fx's value, in a fourth step run first in every sweep: its one
+ * parameter on all rows (residuals weighted by 1 / the protocol's noise,
+ * given or PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM, in units of the VV noise),
+ * box +-PST_KNEE_EFFECT_*_MAX, Gaussian prior of SD PST_KNEE_CALIB_PRIOR_SD_*
+ * below. out->effects holds the effects at the fit, out->effect_se the fitted
+ * one's standard error (from that step's covariance, the structures held).
+ * pst_knee_calibrate is this with fx NULL and no effect fitted. Errors as
+ * pst_knee_calibrate, plus pst_knee_effects_check's (*bad = n) and PST_E_ARG
+ * for an unknown fit_effect (*bad = n). */
+#define PST_KNEE_CALIB_PRIOR_SD_SLOPE PST_R(3.0)       /* deg */
+#define PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE PST_R(3.0)  /* mm */
+#define PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION PST_R(0.05)
+PST_NODISCARD int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                        const pst_knee_implant *implant, int side,
+                                        const pst_knee_observation *obs, unsigned n,
+                                        const pst_knee_calib_options *options, const pst_knee_effects *fx,
+                                        int fit_effect, pst_knee_calib_work *work,
+                                        pst_knee_calib_result *out, unsigned *bad);
+
+/* pst_knee_calib_simulate with the effects *fx (NULL: none) in the forward
+ * model. Errors as pst_knee_calib_simulate, plus pst_knee_effects_check's. */
+PST_NODISCARD int pst_knee_calib_simulate_fx(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                             const pst_knee_implant *implant, int side,
+                                             const pst_knee_effects *fx, const pst_knee_observation *obs,
+                                             unsigned n, pst_knee_calib_work *work, pst_real *response,
+                                             unsigned *bad);
 
 #ifdef __cplusplus
 }

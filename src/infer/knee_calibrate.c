@@ -28,8 +28,11 @@ static const int step_structures[PST_KNEE_CALIB_STEPS][NP / 2] = {
     {PST_KNEE_PCAP, -1, -1, -1, -1, -1},
     {PST_KNEE_PCL_AL, PST_KNEE_PCL_PM, -1, -1, -1, -1}};
 
+#define EFFECT_STEP PST_KNEE_CALIB_STEPS /* the effect's step (pst_knee_calibrate_fx) */
+
 static int step_row(int step, const pst_knee_observation *o)
 {
+    if (step == EFFECT_STEP) return 1;
     if (step == 0) return o->protocol == PST_KNEE_PROTOCOL_VV;
     if (step == 1) return o->protocol == PST_KNEE_PROTOCOL_AP && o->pcl_resected;
     return o->protocol == PST_KNEE_PROTOCOL_AP && !o->pcl_resected;
@@ -39,6 +42,10 @@ static int step_row(int step, const pst_knee_observation *o)
 static void set_params(pst_knee_calib_work *w, int np, const pst_real *x)
 {
     int p;
+    if (w->effect_step) {
+        if (pst_knee_effects_set(&w->fx, w->fit_effect, x[0]) != PST_OK) PST_ASSERT(0); /* the id was checked */
+        return;
+    }
     for (p = 0; p < np / 2; p++) {
         w->logk[w->structure[p]] = x[2 * p];
         w->shift[w->structure[p]] = x[2 * p + 1];
@@ -54,7 +61,7 @@ static pst_real residuals(const pst_knee_calib_work *w, const pst_knee_observati
     pst_real ss = PST_R(0.0);
     for (i = 0; i < n; i++)
         if (w->rows[i]) {
-            pst_real d = resp[i] - obs[i].response;
+            pst_real d = (resp[i] - obs[i].response) * w->weight[obs[i].protocol];
             if (resid != NULL) resid[k] = d;
             k++;
             ss += d * d;
@@ -109,7 +116,8 @@ static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation
         for (i = 0; i < n; i++)
             if (w->rows[i]) {
                 w->jac[k * NP + (unsigned)j] =
-                    rc == PST_OK ? (w->trial[i] - w->resp[i]) / h * w->scale[j] : PST_R(0.0);
+                    rc == PST_OK ? (w->trial[i] - w->resp[i]) / h * w->scale[j] * w->weight[obs[i].protocol]
+                                 : PST_R(0.0);
                 k++;
             }
         for (i = 0; i < (unsigned)np; i++)
@@ -217,10 +225,28 @@ static void step_errors(pst_knee_calib_work *w, int step, int np, unsigned rows,
 }
 
 /* The parameters of step: structures present in the knee, their box and scale. */
+static int effect_params(pst_knee_calib_work *w)
+{
+    static const pst_real box[PST_KNEE_EFFECT_COUNT] = {PST_R(0.0), PST_KNEE_EFFECT_SLOPE_MAX,
+                                                        PST_KNEE_EFFECT_JOINT_LINE_MAX,
+                                                        PST_KNEE_EFFECT_PCL_FLEXION_MAX};
+    static const pst_real sd[PST_KNEE_EFFECT_COUNT] = {PST_R(1.0), PST_KNEE_CALIB_PRIOR_SD_SLOPE,
+                                                       PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE,
+                                                       PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION};
+    int e = w->fit_effect;
+    if (e <= PST_KNEE_EFFECT_NONE || e >= PST_KNEE_EFFECT_COUNT) return 0;
+    if (pst_knee_effects_get(&w->fx, e, &w->x[0]) != PST_OK) return 0;
+    w->lo[0] = -box[e];
+    w->hi[0] = box[e];
+    w->scale[0] = sd[e];
+    return 1;
+}
+
 static int step_params(pst_knee_calib_work *w, int step)
 {
     int p, np = 0;
     unsigned i;
+    if (step == EFFECT_STEP) return effect_params(w);
     for (p = 0; p < NP / 2; p++) {
         int s = step_structures[step][p], present = 0;
         if (s < 0) break;
@@ -278,6 +304,48 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     step_noise(opt, step, rows, np, cost, st);
     step_errors(w, step, np, rows, out);
     return PST_OK;
+}
+
+/* The noise of a protocol: given in the options, else the assumed value. */
+static pst_real protocol_noise(const pst_knee_calib_options *opt, int protocol)
+{
+    if (protocol == PST_KNEE_PROTOCOL_VV)
+        return opt->noise_vv_deg > PST_R(0.0) ? opt->noise_vv_deg : PST_KNEE_CALIB_NOISE_VV_DEG;
+    return opt->noise_ap_mm > PST_R(0.0) ? opt->noise_ap_mm : PST_KNEE_CALIB_NOISE_AP_MM;
+}
+
+/* The effect step: the fitted effect's one parameter on every row, the
+ * residuals in units of the VV noise; its standard error into r->effect_se
+ * (noise given, else estimated from the weighted rows). */
+static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                           const pst_knee_calib_options *opt, pst_knee_calib_result *r, unsigned *bad)
+{
+    pst_knee_calib_step st;
+    pst_real cost = PST_R(0.0), s_vv = protocol_noise(opt, PST_KNEE_PROTOCOL_VV), sigma, cond;
+    unsigned i;
+    int rc, rank;
+    if (effect_params(w) == 0) return PST_OK;
+    w->weight[PST_KNEE_PROTOCOL_VV] = PST_R(1.0);
+    w->weight[PST_KNEE_PROTOCOL_AP] = s_vv / protocol_noise(opt, PST_KNEE_PROTOCOL_AP);
+    for (i = 0; i < n; i++) w->rows[i] = 1;
+    w->step_rows = n;
+    w->prior_weight = s_vv;
+    w->effect_step = 1;
+    memset(&st, 0, sizeof st);
+    rc = cost_at(w, side, obs, n, 1, w->x, w->resp, w->resid, &cost, bad);
+    if (rc == PST_OK) rc = knee_fit(w, side, obs, n, 1, n, &st, &cost);
+    if (rc == PST_OK) rc = jacobian(w, side, obs, n, 1);
+    if (rc == PST_OK) {
+        cost = residuals(w, obs, n, w->resp, w->resid);
+        sigma = opt->noise_vv_deg > PST_R(0.0) || n < 2u ? s_vv : PST_M(sqrt)(cost / (pst_real)(n - 1u));
+        if (sigma < PST_KNEE_CALIB_NOISE_FLOOR) sigma = PST_KNEE_CALIB_NOISE_FLOOR;
+        pst_normal_equations(w->jac, w->resid, n, 1, NP, w->a, w->g);
+        pst_floored_covariance(w->a, 1, NP, sigma, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
+        r->effect_se = PST_M(sqrt)(w->cov[0]) * w->scale[0];
+    }
+    w->effect_step = 0;
+    w->weight[0] = w->weight[1] = PST_R(1.0);
+    return rc;
 }
 
 /* ---- the next measurement ------------------------------------------------ */
@@ -446,7 +514,8 @@ static int knee_result_finite(const pst_knee_calib_result *r)
         if (!pst_is_finite(r->step[k].rmse) || !pst_is_finite(r->step[k].start_rmse)) return 0;
     for (k = 0; k < r->n_obs; k++)
         if (!pst_is_finite(r->fitted_response[k])) return 0;
-    return pst_is_finite(r->next.se_before) && pst_is_finite(r->next.se_after);
+    return pst_is_finite(r->next.se_before) && pst_is_finite(r->next.se_after) && pst_is_finite(r->effect_se) &&
+           pst_knee_effects_check(&r->effects) == PST_OK;
 }
 
 int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
@@ -454,13 +523,37 @@ int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const
                        const pst_knee_calib_options *options, pst_knee_calib_work *w,
                        pst_knee_calib_result *out, unsigned *bad)
 {
+    return pst_knee_calibrate_fx(bundles, n_bundles, implant, side, obs, n, options, NULL, PST_KNEE_EFFECT_NONE, w,
+                                 out, bad);
+}
+
+/* The effects of a call into w (fx NULL: none). PST_OK or the check's error. */
+static int effects_setup(pst_knee_calib_work *w, const pst_knee_effects *fx, int fit_effect)
+{
+    int rc = PST_OK;
+    if (fit_effect < PST_KNEE_EFFECT_NONE || fit_effect >= PST_KNEE_EFFECT_COUNT) return PST_E_ARG;
+    if (fx != NULL) rc = pst_knee_effects_check(fx);
+    if (rc != PST_OK) return rc;
+    if (fx != NULL) w->fx = *fx;
+    else pst_knee_effects_zero(&w->fx);
+    w->fit_effect = fit_effect;
+    w->effect_step = 0;
+    w->weight[0] = w->weight[1] = PST_R(1.0);
+    return PST_OK;
+}
+
+int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
+                          int side, const pst_knee_observation *obs, unsigned n,
+                          const pst_knee_calib_options *options, const pst_knee_effects *fx, int fit_effect,
+                          pst_knee_calib_work *w, pst_knee_calib_result *out, unsigned *bad)
+{
     static pst_knee_calib_options const defaults = {PST_R(0.0), PST_R(0.0), 0};
     pst_knee_calib_result *r;
     const pst_knee_calib_options *opt = options != NULL ? options : &defaults;
     int rc, step, steps, pass;
     if (bundles == NULL || implant == NULL || obs == NULL || w == NULL || out == NULL) return PST_E_NULL;
     if (n == 0 || n > PST_KNEE_CALIB_MAX_OBS) return PST_E_ARG;
-    if ((rc = options_check(opt)) != PST_OK) {
+    if ((rc = options_check(opt)) != PST_OK || (rc = effects_setup(w, fx, fit_effect)) != PST_OK) {
         if (bad != NULL) *bad = n;
         return rc;
     }
@@ -470,10 +563,14 @@ int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_bundles, const
     memset(r, 0, sizeof *r);
     r->n_obs = (int)n;
     steps = opt->steps == 0 ? 7 : opt->steps;
-    for (pass = 0; pass < PST_KNEE_CALIB_PASSES; pass++) /* bound: passes x steps */
+    for (pass = 0; pass < PST_KNEE_CALIB_PASSES; pass++) { /* bound: passes x (steps + 1) */
+        if ((rc = run_effect_step(w, side, obs, n, opt, r, bad)) != PST_OK) return rc;
         for (step = 0; step < PST_KNEE_CALIB_STEPS; step++)
             if ((steps >> step) & 1)
                 if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
+    }
+    r->effects = w->fx;
+    r->fit_effect = w->fit_effect;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;
     if ((rc = next_measurement(w, side, obs, n, r)) != PST_OK) return rc;
     if (!knee_result_finite(r)) return PST_E_NUMERIC;
@@ -510,9 +607,18 @@ int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsigned n_bundles, 
                             int side, const pst_knee_observation *obs, unsigned n, pst_knee_calib_work *w,
                             pst_real *response, unsigned *bad)
 {
+    return pst_knee_calib_simulate_fx(bundles, n_bundles, implant, side, NULL, obs, n, w, response, bad);
+}
+
+int pst_knee_calib_simulate_fx(const pst_knee_bundle *bundles, unsigned n_bundles,
+                               const pst_knee_implant *implant, int side, const pst_knee_effects *fx,
+                               const pst_knee_observation *obs, unsigned n, pst_knee_calib_work *w,
+                               pst_real *response, unsigned *bad)
+{
     int rc;
     if (bundles == NULL || implant == NULL || obs == NULL || w == NULL || response == NULL) return PST_E_NULL;
     if (n == 0 || n > PST_KNEE_CALIB_MAX_OBS) return PST_E_ARG;
+    if ((rc = effects_setup(w, fx, PST_KNEE_EFFECT_NONE)) != PST_OK) return rc;
     if ((rc = pst_knee_rows_check(obs, n, bad)) != PST_OK) return rc;
     if ((rc = pst_knee_model_setup(w, bundles, n_bundles, implant, side, obs, n)) != PST_OK) return rc;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, w->resp, bad)) != PST_OK) return rc;

@@ -82,19 +82,26 @@ int pst_knee_model_bundle(const pst_knee_bundle *b, pst_real ref_prestrain, pst_
     return PST_OK;
 }
 
-/* w->knee from the bundles at w->logk, w->shift and the PCL state. */
-static int build_knee(pst_knee_calib_work *w, int side, int pcl_resected)
+/* w->knee from the bundles at w->logk, w->shift, the PCL state and the
+ * effects w->fx at the flexion. */
+static int build_knee(pst_knee_calib_work *w, int side, int pcl_resected, pst_real flexion)
 {
     unsigned i;
+    pst_knee_implant imp;
     int rc = pst_knee_init(&w->knee, side);
     for (i = 0; rc == PST_OK && i < w->n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
         const pst_knee_bundle *b = &w->bundle[i];
         pst_knee_bundle nb;
+        pst_real fs = PST_R(0.0);
         int s = b->structure;
-        rc = pst_knee_model_bundle(b, w->ref_prestrain[i], w->logk[s], w->shift[s], pcl_resected, &nb);
+        rc = pst_knee_effects_shift(&w->fx, s, flexion, &fs);
+        if (rc == PST_OK)
+            rc = pst_knee_model_bundle(b, w->ref_prestrain[i], w->logk[s], w->shift[s] + fs, pcl_resected, &nb);
         if (rc == PST_OK) rc = pst_knee_add_bundle(&w->knee, &nb);
     }
-    if (rc == PST_OK) rc = pst_knee_set_implant(&w->knee, &w->implant);
+    if (rc == PST_OK) rc = pst_knee_effects_implant(&w->implant, &w->fx, &imp);
+    if (rc == PST_OK) rc = pst_knee_set_implant(&w->knee, &imp);
+    if (rc == PST_OK) rc = pst_knee_effects_place(&w->knee, &w->fx);
     return rc;
 }
 
@@ -116,7 +123,7 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
         w->ref_prestrain[i] = pst_knee_ref_prestrain(b);
     }
     pst_knee_model_order(w, obs, n);
-    return build_knee(w, side, 0); /* the argument checks of bundles and implant */
+    return build_knee(w, side, 0, PST_R(0.0)); /* the argument checks of bundles and implant */
 }
 
 void pst_knee_model_order(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned n)
@@ -186,15 +193,17 @@ int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_ob
 {
     unsigned k = 0;
     int built = -1, rc;
+    pst_real built_flexion = PST_R(-1.0);
     while (k < n) { /* bound: every pass consumes one group, at least one row */
         unsigned g0 = k;
         int any = 0;
         const pst_knee_observation *o0 = &obs[w->order[g0]];
         for (; k < n && same_group(o0, &obs[w->order[k]]); k++) any |= use == NULL || use[w->order[k]];
         if (!any) continue;
-        if (built != o0->pcl_resected) {
-            if ((rc = build_knee(w, side, o0->pcl_resected)) != PST_OK) return rc;
+        if (built != o0->pcl_resected || (w->fx.pcl_flexion != PST_R(0.0) && built_flexion != o0->flexion_deg)) {
+            if ((rc = build_knee(w, side, o0->pcl_resected, o0->flexion_deg)) != PST_OK) return rc;
             built = o0->pcl_resected;
+            built_flexion = o0->flexion_deg;
         }
         if ((rc = solve_group(w, obs, g0, k, resp, bad)) != PST_OK) return rc;
     }
