@@ -118,6 +118,7 @@ typedef struct pst_knee_diag_work {
     pst_knee_bundle applied[PST_KNEE_MAX_BUNDLES];  /* a fold's fitted bundles */
     pst_real pred[2][PST_KNEE_CALIB_MAX_OBS];  /* held-out predictions: baseline, best candidate */
     pst_real resp[PST_KNEE_CALIB_MAX_OBS];
+    pst_real fitted[PST_KNEE_DIAG_CANDIDATES][PST_KNEE_CALIB_MAX_OBS]; /* each candidate's response per row */
     pst_knee_diag_result staged;
 } pst_knee_diag_work;
 

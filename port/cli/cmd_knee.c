@@ -55,6 +55,7 @@ void knee_usage(FILE *out)
             (double)PST_KNEE_LAXITY_COMPRESSION, (double)PST_KNEE_PASSIVE_COMPRESSION,
             (double)PST_KNEE_LAXITY_COMPRESSION, (double)PST_KNEE_GAP_DISTRACTION);
     knee_calibrate_usage(out);
+    knee_diagnose_usage(out);
 }
 
 static void usage_stdout(FILE *out) { knee_usage(out); }
@@ -219,7 +220,8 @@ int cmd_knee(int argc, char **argv)
     static const struct { const char *name; int (*run)(int, char **); } sub[] = {
         {"laxity", knee_laxity},   {"conformity", knee_conformity}, {"passive", knee_passive},
         {"recruitment", knee_recruitment}, {"gaps", knee_gaps},   {"whatif", knee_whatif},
-        {"adl", knee_adl}, {"calibrate", knee_calibrate}};
+        {"adl", knee_adl}, {"calibrate", knee_calibrate},
+        {"simulate", knee_simulate}, {"diagnose", knee_diagnose}};
     size_t i;
     for (i = 0; argc >= 1 && i < sizeof sub / sizeof sub[0]; i++)
         if (strcmp(argv[0], sub[i].name) == 0) return sub[i].run(argc - 1, argv + 1);
@@ -228,6 +230,6 @@ int cmd_knee(int argc, char **argv)
         return CLI_EXIT_OK;
     }
     cli_error("knee: expected a subcommand: laxity, conformity, passive, recruitment, gaps, whatif, adl, "
-              "calibrate (pst knee --help)");
+              "calibrate, simulate, diagnose (pst knee --help)");
     return CLI_EXIT_USAGE;
 }

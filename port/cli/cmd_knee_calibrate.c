@@ -137,12 +137,26 @@ static void print_json(FILE *out, const char *path)
             (double)fit.next.se_after, fit.next.uninformable);
 }
 
+int knee_anchor_side(int side, pst_knee *k, pst_knee_bundle *b)
+{
+    unsigned i;
+    int rc = pst_knee_anchor(k);
+    if (rc == PST_OK && side == (int)PST_SIDE_LEFT) rc = pst_knee_mirror(k);
+    for (i = 0; rc == PST_OK && i < PST_KNEE_ANCHOR_BUNDLES; i++) rc = pst_knee_anchor_bundle(i, &b[i]);
+    if (rc == PST_OK && side == (int)PST_SIDE_LEFT)
+        for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) { /* the mirror image, as pst_knee_mirror */
+            b[i].femur[2] = -b[i].femur[2];
+            b[i].tibia[2] = -b[i].tibia[2];
+        }
+    return rc;
+}
+
 int knee_calibrate(int argc, char **argv)
 {
     static const char *const names[] = {"measured", "format"};
     const char *v[2];
     pst_knee_calib_options opt;
-    unsigned i, bad = 0;
+    unsigned bad = 0;
     int json = 0, rc = cli_parse_options("knee calibrate", argc, argv, names, 2, 3u, v, knee_calibrate_usage);
     if (rc >= 0) return rc;
     if (v[0] == NULL) {
@@ -151,14 +165,7 @@ int knee_calibrate(int argc, char **argv)
     }
     if (cli_parse_text_json("knee calibrate", v[1], &json) != 0) return CLI_EXIT_USAGE;
     if (kmsr_read_file(v[0], &measured) != 0) return CLI_EXIT_DATA;
-    if ((rc = pst_knee_anchor(&knee)) == PST_OK && measured.side == (int)PST_SIDE_LEFT) rc = pst_knee_mirror(&knee);
-    for (i = 0; rc == PST_OK && i < PST_KNEE_ANCHOR_BUNDLES; i++) rc = pst_knee_anchor_bundle(i, &bundles[i]);
-    if (rc == PST_OK && measured.side == (int)PST_SIDE_LEFT)
-        for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) { /* the mirror image, as pst_knee_mirror */
-            bundles[i].femur[2] = -bundles[i].femur[2];
-            bundles[i].tibia[2] = -bundles[i].tibia[2];
-        }
-    if (rc != PST_OK) {
+    if ((rc = knee_anchor_side(measured.side, &knee, bundles)) != PST_OK) {
         cli_error("knee calibrate: the anchor knee: %s", pst_strerror(rc));
         return CLI_EXIT_DATA;
     }

@@ -72,6 +72,7 @@ static int fit_all(const knee_case *kc, const pst_knee_observation *obs, unsigne
         if (cd->status != PST_OK) continue;
         if (pst_knee_effects_get(&w->fit.effects, c + 1, &cd->value) != PST_OK) return PST_E_NUMERIC;
         cd->std_error = w->fit.effect_se;
+        memcpy(w->fitted[c], w->fit.fitted_response, n * sizeof w->fitted[c][0]);
         cd->chi2 = chi2_of(out, obs, n, w->fit.fitted_response);
         cd->p = pst_gof_chi2_p(cd->chi2, out->baseline_dof - PST_R(1.0));
         cd->criterion = cd->chi2 + (pst_real)(out->n_params + 1) * ln;
@@ -242,10 +243,10 @@ static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee
 }
 
 /* 6: the verdict, the cause and the closest candidate. */
-static int decide(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int best,
-                  pst_knee_diag_work *w, pst_knee_diag_result *out)
+static void decide(const pst_knee_observation *obs, unsigned n, int best, const pst_knee_diag_work *w,
+                   pst_knee_diag_result *out)
 {
-    int c, closest = -1, rc;
+    int c, closest = -1;
     for (c = 0; c < NC; c++)
         if (out->candidate[c].status == PST_OK && (closest < 0 || out->candidate[c].chi2 < out->candidate[closest].chi2))
             closest = c;
@@ -266,12 +267,10 @@ static int decide(const knee_case *kc, const pst_knee_observation *obs, unsigned
             out->effect_std_error = cd->std_error;
             out->extended_chi2 = cd->chi2;
             out->extended_p = cd->p;
-            if ((rc = fit_model(kc, obs, n, best, w, NULL)) != PST_OK) return rc;
-            memcpy(out->extended_fitted, w->fit.fitted_response, n * sizeof out->extended_fitted[0]);
+            memcpy(out->extended_fitted, w->fitted[best], n * sizeof out->extended_fitted[0]);
         }
     }
     residual_cells(obs, n, out);
-    return PST_OK;
 }
 
 /* The options into the case and the result's noise. */
@@ -320,7 +319,7 @@ int pst_knee_diagnose(const pst_knee_bundle *bundles, unsigned n_bundles, const 
     if ((rc = fit_all(&kc, obs, n, w, out, bad)) != PST_OK) return rc;
     best = best_candidate(out);
     if ((rc = heldout(&kc, obs, n, best, w, out)) != PST_OK) return rc;
-    if ((rc = decide(&kc, obs, n, best, w, out)) != PST_OK) return rc;
+    decide(obs, n, best, w, out);
     if (!pst_is_finite(out->baseline_chi2) || !pst_is_finite(out->baseline_heldout)) return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);
     return PST_OK;
