@@ -6,37 +6,46 @@
  * docs/knee-diagnosis.md describes the method and its measured accuracy.
  *
  * Procedure (fixed work, no heap, caller-owned work):
- *  1. Baseline: pst_knee_calibrate of the rows (p parameters: the sum of the
- *     steps' n_params).
+ *  1. Baseline: the calibration of pst_knee_calibrate on the rows, from the
+ *     nominal knee (p parameters: the sum of the steps' n_params).
  *  2. Each candidate (PST_KNEE_DIAG_CANDIDATES: slope, joint_line,
  *     pcl_flexion; candidate c is pst_knee_effect c + 1): pst_knee_calibrate_fx
- *     with that effect fitted from 0 (p + 1 parameters).
+ *     with that effect fitted, from the nominal knee and the effect at 0
+ *     (p + 1 parameters). Then one round of restarts against local minima:
+ *     a candidate whose chi2 (3) exceeds the baseline's is fitted again from
+ *     the baseline's fit, and a baseline that fails the test (3) again from
+ *     the structures of the candidate of least chi2; the better fit is kept.
  *  3. Goodness of fit against the noise: chi2 = sum over rows of (residual /
- *     noise of its protocol)^2 on n - p (baseline) or n - p - 1 degrees of
- *     freedom, its upper-tail p (chi-square). The noise: the options' per
- *     protocol (a measured file's # noise_vv_deg / # noise_ap_mm), else
- *     assumed PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM (noise_source says which).
- *     A fit passes when p >= PST_KNEE_DIAG_ALPHA.
+ *     noise of its protocol)^2 on n - p_eff degrees of freedom and its
+ *     upper-tail p (chi-square). p_eff, the parameters the rows determine
+ *     beyond their prior, is the sum over the fit's parameters (the effect's
+ *     too) of 1 - (SE / prior SD)^2: a parameter the rows do not see keeps
+ *     its prior SD and counts 0. The noise: the options' per protocol (a
+ *     measured file's # noise_vv_deg / # noise_ap_mm), else assumed
+ *     PST_KNEE_CALIB_NOISE_VV_DEG / _AP_MM (noise_source says which). A fit
+ *     passes when p >= PST_KNEE_DIAG_ALPHA.
  *  4. Criterion: BIC = chi2 + p ln n (the noise known).
  *  5. Held-out prediction: each interior flexion (strictly between the least
  *     and the largest of the rows, at most PST_KNEE_DIAG_MAX_FOLDS) is left
  *     out in turn; the baseline and the candidate of least BIC are fitted to
- *     the rest and predict it; the held-out score pools (residual / noise)^2
- *     over those rows, as an RMS in noise units. Without an interior flexion:
- *     two folds, rows of even and odd index. A row the trained model cannot
- *     solve counts as a miss of PST_KNEE_CALIB_RESPONSE_MAX.
+ *     the rest (each from its all-data fit) and predict it; the held-out
+ *     score is the RMS of (residual / noise) over those rows. Without an
+ *     interior flexion: two folds, rows of even and odd index. A fold the
+ *     trained model cannot solve counts each of its rows as a miss of
+ *     PST_KNEE_CALIB_RESPONSE_MAX.
  *  6. Verdict. cause: the candidate of least BIC, when its BIC is below the
  *     baseline's by more than PST_KNEE_DIAG_BIC_MARGIN, its held-out score
  *     below (1 - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) x the baseline's, and its fit
- *     passes (3). Else adequate when the baseline passes; else unexplained,
- *     with the baseline residual per protocol x PCL state x flexion cell
- *     (mean of measured - model, its z against the noise, and the sense
- *     from the mean of (measured - model) x sign(load) over the loaded rows:
- *     +1 the model too stiff (the knee moves further than the model under
- *     load, |z| >= PST_KNEE_DIAG_CELL_Z), -1 too lax, 0 within the noise) and
- *     the candidate of least chi2 (closest).
- * Work: at most 1 + PST_KNEE_DIAG_CANDIDATES + 2 * folds calibrations, each
- * bounded by pst_knee_calibrate.h.
+ *     passes (3). Else adequate when the baseline passes; else unexplained.
+ *     Always reported: the baseline residual per protocol x PCL state x
+ *     flexion cell (its chi2: where the misfit lives; the mean of measured -
+ *     model and its z against the noise: an offset; the sense from the mean
+ *     of (measured - model) x sign(load) over the loaded rows: +1 the model
+ *     too stiff, the knee moving further than the model under load, -1 too
+ *     lax, 0 within PST_KNEE_DIAG_CELL_Z), and the candidate of least chi2
+ *     (closest).
+ * Work: at most 2 + 2 * PST_KNEE_DIAG_CANDIDATES + 2 * folds calibrations, each
+ * bounded by pst_knee_calibrate.h (without its next measurement).
  */
 #ifndef PST_KNEE_DIAGNOSE_H
 #define PST_KNEE_DIAGNOSE_H
@@ -65,13 +74,13 @@ extern "C" {
 #define PST_KNEE_DIAG_CAUSE 1
 #define PST_KNEE_DIAG_UNEXPLAINED 2
 
-/* One candidate's fit. sizeof = 2 * sizeof(int) + 6 * sizeof(pst_real) (56 / 32 B). */
+/* One candidate's fit. sizeof = 2 * sizeof(int) + 7 * sizeof(pst_real) (64 / 36 B). */
 typedef struct pst_knee_diag_candidate {
     int effect;               /* a pst_knee_effect */
     int status;               /* PST_OK, or the calibration's error (then the rest is 0) */
     pst_real value;           /* the fitted effect, its unit */
     pst_real std_error;
-    pst_real chi2, p;         /* on n - p - 1 dof */
+    pst_real chi2, dof, p;    /* dof: n - its own effective parameters (3) */
     pst_real criterion;       /* BIC */
     pst_real heldout;         /* RMS of held-out residual / noise; 0 when not predicted */
 } pst_knee_diag_candidate;
@@ -91,8 +100,9 @@ typedef struct pst_knee_diag_result {
     int n_obs, n_params;      /* rows; baseline parameters */
     int folds, heldout_points;
     int noise_source;         /* PST_KNEE_DIAG_NOISE_* */
-    int n_cells, worst_cell;  /* worst_cell: largest |z|, -1 when none */
+    int n_cells, worst_cell;  /* worst_cell: largest cell_chi2 / cell_n, -1 when none */
     pst_real noise_vv_deg, noise_ap_mm;
+    pst_real effective_params; /* the baseline's parameters the rows determine (3) */
     pst_real baseline_chi2, baseline_dof, baseline_p, baseline_criterion, baseline_heldout;
     pst_real effect_value, effect_std_error; /* of the cause; 0 otherwise */
     pst_real extended_chi2, extended_p;      /* of the cause; = baseline otherwise */
@@ -102,6 +112,7 @@ typedef struct pst_knee_diag_result {
     pst_real cell_flexion_deg[PST_KNEE_DIAG_CELLS];
     pst_real cell_mean[PST_KNEE_DIAG_CELLS];  /* deg or mm, measured - model */
     pst_real cell_z[PST_KNEE_DIAG_CELLS];     /* mean / (noise / sqrt(cell_n)) */
+    pst_real cell_chi2[PST_KNEE_DIAG_CELLS];  /* sum of (residual / noise)^2 over the cell's rows */
     pst_real baseline_fitted[PST_KNEE_CALIB_MAX_OBS]; /* the baseline's response per row */
     pst_real extended_fitted[PST_KNEE_CALIB_MAX_OBS]; /* the cause's (= baseline otherwise) */
 } pst_knee_diag_result;
@@ -111,6 +122,7 @@ typedef struct pst_knee_diag_result {
 typedef struct pst_knee_diag_work {
     pst_knee_calib_work calib;
     pst_knee_calib_result fit;
+    pst_knee_calib_result all[1 + PST_KNEE_DIAG_CANDIDATES]; /* all-data fits: the folds' starts */
     pst_knee_observation train[PST_KNEE_CALIB_MAX_OBS];
     pst_knee_observation held[PST_KNEE_CALIB_MAX_OBS];
     unsigned held_index[PST_KNEE_CALIB_MAX_OBS];

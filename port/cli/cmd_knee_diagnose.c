@@ -161,7 +161,7 @@ static const char *effect_or_null(int e)
 
 static const char *sense_name(int s)
 {
-    return s > 0 ? "model too stiff" : (s < 0 ? "model too lax" : "within the noise");
+    return s > 0 ? "model too stiff" : (s < 0 ? "model too lax" : "stiffness within the noise");
 }
 
 static void print_verdict(FILE *out)
@@ -203,15 +203,15 @@ static void print_text(FILE *out, const char *path)
         if (cd->heldout > 0) snprintf(held, sizeof held, "%.3f", (double)cd->heldout);
         else snprintf(held, sizeof held, "(not predicted)");
         fprintf(out, "%-12s %6d %7.1f %5.0f %10.3g %8.1f  %-22s  %+.4g +- %.2g %s\n", pst_knee_effect_name(cd->effect),
-                diag.n_params + 1, (double)cd->chi2, (double)diag.baseline_dof - 1.0, (double)cd->p,
+                diag.n_params + 1, (double)cd->chi2, (double)cd->dof, (double)cd->p,
                 (double)cd->criterion, held, (double)cd->value, (double)cd->std_error,
                 pst_knee_effect_unit(cd->effect));
     }
     fprintf(out, "\nbaseline residual (measured - model) per test x PCL x flexion:\n");
     for (k = 0; k < diag.n_cells; k++)
-        fprintf(out, "  %s %-8s %5g deg: %2d rows, mean %+.3f %s, z %+.1f, %s%s\n",
+        fprintf(out, "  %s %-8s %5g deg: %2d rows, chi2 %6.1f, mean %+.3f %s (z %+.1f), under load: %s%s\n",
                 diag.cell_protocol[k] == PST_KNEE_PROTOCOL_VV ? "vv" : "ap", diag.cell_pcl[k] ? "resected" : "intact",
-                (double)diag.cell_flexion_deg[k], diag.cell_n[k], (double)diag.cell_mean[k],
+                (double)diag.cell_flexion_deg[k], diag.cell_n[k], (double)diag.cell_chi2[k], (double)diag.cell_mean[k],
                 diag.cell_protocol[k] == PST_KNEE_PROTOCOL_VV ? "deg" : "mm", (double)diag.cell_z[k],
                 sense_name(diag.cell_sense[k]), k == diag.worst_cell ? "  <- worst" : "");
 }
@@ -242,19 +242,19 @@ static void print_json(FILE *out, const char *path)
             (double)diag.baseline_criterion, (double)diag.baseline_heldout);
     for (c = 0; c < PST_KNEE_DIAG_CANDIDATES; c++) {
         const pst_knee_diag_candidate *cd = &diag.candidate[c];
-        fprintf(out, "%s{\"effect\":\"%s\",\"status\":\"%s\",\"value\":%.6g,\"se\":%.6g,\"chi2\":%.6g,\"p\":%.6g,"
-                     "\"bic\":%.6g,\"heldout\":%.6g}",
+        fprintf(out, "%s{\"effect\":\"%s\",\"status\":\"%s\",\"value\":%.6g,\"se\":%.6g,\"chi2\":%.6g,\"dof\":%.6g,"
+                     "\"p\":%.6g,\"bic\":%.6g,\"heldout\":%.6g}",
                 c ? "," : "", pst_knee_effect_name(cd->effect), cd->status == PST_OK ? "ok" : pst_strerror(cd->status),
-                (double)cd->value, (double)cd->std_error, (double)cd->chi2, (double)cd->p, (double)cd->criterion,
-                (double)cd->heldout);
+                (double)cd->value, (double)cd->std_error, (double)cd->chi2, (double)cd->dof, (double)cd->p,
+                (double)cd->criterion, (double)cd->heldout);
     }
     fputs("],\"cells\":[", out);
     for (k = 0; k < diag.n_cells; k++)
-        fprintf(out, "%s{\"test\":\"%s\",\"pcl\":\"%s\",\"flexion_deg\":%g,\"n\":%d,\"mean\":%.6g,\"z\":%.6g,"
-                     "\"sense\":%d}",
+        fprintf(out, "%s{\"test\":\"%s\",\"pcl\":\"%s\",\"flexion_deg\":%g,\"n\":%d,\"chi2\":%.6g,"
+                     "\"mean\":%.6g,\"z\":%.6g,\"sense\":%d}",
                 k ? "," : "", diag.cell_protocol[k] == PST_KNEE_PROTOCOL_VV ? "vv" : "ap",
                 diag.cell_pcl[k] ? "resected" : "intact", (double)diag.cell_flexion_deg[k], diag.cell_n[k],
-                (double)diag.cell_mean[k], (double)diag.cell_z[k], diag.cell_sense[k]);
+                (double)diag.cell_chi2[k], (double)diag.cell_mean[k], (double)diag.cell_z[k], diag.cell_sense[k]);
     fputs("]}\n", out);
 }
 

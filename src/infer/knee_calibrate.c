@@ -547,10 +547,20 @@ int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles, co
                           const pst_knee_calib_options *options, const pst_knee_effects *fx, int fit_effect,
                           pst_knee_calib_work *w, pst_knee_calib_result *out, unsigned *bad)
 {
+    return pst_knee_calibrate_run(bundles, n_bundles, implant, side, obs, n, options, fx, fit_effect, NULL, 1, w, out,
+                                  bad);
+}
+
+int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,
+                           int side, const pst_knee_observation *obs, unsigned n,
+                           const pst_knee_calib_options *options, const pst_knee_effects *fx, int fit_effect,
+                           const pst_knee_calib_result *start, int next, pst_knee_calib_work *w,
+                           pst_knee_calib_result *out, unsigned *bad)
+{
     static pst_knee_calib_options const defaults = {PST_R(0.0), PST_R(0.0), 0};
     pst_knee_calib_result *r;
     const pst_knee_calib_options *opt = options != NULL ? options : &defaults;
-    int rc, step, steps, pass;
+    int rc, step, steps, pass, s;
     if (bundles == NULL || implant == NULL || obs == NULL || w == NULL || out == NULL) return PST_E_NULL;
     if (n == 0 || n > PST_KNEE_CALIB_MAX_OBS) return PST_E_ARG;
     if ((rc = options_check(opt)) != PST_OK || (rc = effects_setup(w, fx, fit_effect)) != PST_OK) {
@@ -559,6 +569,11 @@ int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles, co
     }
     if ((rc = pst_knee_rows_check(obs, n, bad)) != PST_OK) return rc;
     if ((rc = pst_knee_model_setup(w, bundles, n_bundles, implant, side, obs, n)) != PST_OK) return rc;
+    for (s = 0; start != NULL && s < PST_KNEE_STRUCTURES; s++) /* a warm start: the fitted structures */
+        if (start->fitted[s]) {
+            w->logk[s] = start->log_stiffness[s];
+            w->shift[s] = start->prestrain[s];
+        }
     r = &w->staged;
     memset(r, 0, sizeof *r);
     r->n_obs = (int)n;
@@ -572,7 +587,11 @@ int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles, co
     r->effects = w->fx;
     r->fit_effect = w->fit_effect;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;
-    if ((rc = next_measurement(w, side, obs, n, r)) != PST_OK) return rc;
+    if (next) {
+        if ((rc = next_measurement(w, side, obs, n, r)) != PST_OK) return rc;
+    } else {
+        r->next.structure = -1;
+    }
     if (!knee_result_finite(r)) return PST_E_NUMERIC;
     *out = *r;
     return PST_OK;

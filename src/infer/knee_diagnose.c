@@ -43,40 +43,104 @@ static int fit_params(const pst_knee_calib_result *r)
     return p;
 }
 
-/* One calibration of model c (-1 the baseline, else candidate c) on rows obs. */
-static int fit_model(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int c,
-                     pst_knee_diag_work *w, unsigned *bad)
+/* The parameters the rows determine beyond their prior: the sum over fitted
+ * parameters of 1 - (SE / prior SD)^2 (the diagonal of the hat matrix's
+ * trace; a parameter the rows do not see, SE = prior SD, counts 0). */
+static pst_real effective_params(const pst_knee_calib_result *r)
 {
-    int effect = c < 0 ? PST_KNEE_EFFECT_NONE : c + 1;
-    return pst_knee_calibrate_fx(kc->bundles, kc->n_bundles, kc->implant, kc->side, obs, n, &kc->copt, NULL, effect,
-                                 &w->calib, &w->fit, bad);
+    pst_real p = PST_R(0.0);
+    int s;
+    for (s = 0; s < PST_KNEE_STRUCTURES; s++) {
+        pst_real a = r->se_log_stiffness[s] / PST_KNEE_CALIB_PRIOR_SD_LOGK;
+        pst_real b = r->se_prestrain[s] / PST_KNEE_CALIB_PRIOR_SD_SHIFT;
+        if (!r->fitted[s]) continue;
+        p += (a < PST_R(1.0) ? PST_R(1.0) - a * a : PST_R(0.0)) + (b < PST_R(1.0) ? PST_R(1.0) - b * b : PST_R(0.0));
+    }
+    return p;
 }
 
-/* 1-4: the baseline and every candidate on all rows. */
+/* One calibration of model c (-1 the baseline, else candidate c) on rows
+ * obs, from start's structures (NULL: the nominal knee) and the effects fx
+ * (NULL: none; a candidate's effect starts from its value there). */
+static int fit_model(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int c,
+                     const pst_knee_calib_result *start, const pst_knee_effects *fx, pst_knee_diag_work *w,
+                     unsigned *bad)
+{
+    int effect = c < 0 ? PST_KNEE_EFFECT_NONE : c + 1;
+    return pst_knee_calibrate_run(kc->bundles, kc->n_bundles, kc->implant, kc->side, obs, n, &kc->copt, fx, effect,
+                                  start, 0, &w->calib, &w->fit, bad);
+}
+
+/* The effect's share of the effective parameters: 1 - (SE / prior SD)^2. */
+static pst_real effect_weight(int effect, pst_real se)
+{
+    pst_real sd = effect == PST_KNEE_EFFECT_SLOPE
+                      ? PST_KNEE_CALIB_PRIOR_SD_SLOPE
+                      : (effect == PST_KNEE_EFFECT_JOINT_LINE ? PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE
+                                                              : PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION);
+    pst_real a = se / sd;
+    return a < PST_R(1.0) ? PST_R(1.0) - a * a : PST_R(0.0);
+}
+
+/* The fit in w->fit as model c (-1 the baseline) of the result, when it is
+ * the first of c or has less chi2 than c's earlier one. */
+static int record(int c, int first, const pst_knee_observation *obs, unsigned n, pst_knee_diag_work *w,
+                  pst_knee_diag_result *out)
+{
+    pst_real ln = PST_M(log)((pst_real)n), chi2 = chi2_of(out, obs, n, w->fit.fitted_response);
+    pst_knee_diag_candidate *cd = c < 0 ? NULL : &out->candidate[c];
+    if (!first && !(chi2 < (c < 0 ? out->baseline_chi2 : cd->chi2))) return PST_OK;
+    w->all[c + 1] = w->fit;
+    if (c < 0) {
+        out->n_params = fit_params(&w->fit);
+        memcpy(out->baseline_fitted, w->fit.fitted_response, n * sizeof out->baseline_fitted[0]);
+        out->baseline_chi2 = chi2;
+        out->effective_params = effective_params(&w->fit);
+        out->baseline_dof = (pst_real)n - out->effective_params;
+        out->baseline_p = pst_gof_chi2_p(chi2, out->baseline_dof);
+        out->baseline_criterion = chi2 + (pst_real)out->n_params * ln;
+        return PST_OK;
+    }
+    if (pst_knee_effects_get(&w->fit.effects, c + 1, &cd->value) != PST_OK) return PST_E_NUMERIC;
+    cd->status = PST_OK;
+    cd->std_error = w->fit.effect_se;
+    memcpy(w->fitted[c], w->fit.fitted_response, n * sizeof w->fitted[c][0]);
+    cd->chi2 = chi2;
+    cd->dof = (pst_real)n - effective_params(&w->fit) - effect_weight(c + 1, cd->std_error);
+    cd->p = pst_gof_chi2_p(chi2, cd->dof);
+    cd->criterion = chi2 + (pst_real)(fit_params(&w->fit) + 1) * ln;
+    return PST_OK;
+}
+
+/* 1-4: the baseline and every candidate on all rows, from the nominal knee;
+ * then one round of restarts against local minima (the models nest: an
+ * extension can always do as well as the baseline): a candidate worse than
+ * the baseline again from the baseline's fit, and a baseline that fails the
+ * noise test again from the best candidate's structures; the better of each
+ * pair is kept. */
 static int fit_all(const knee_case *kc, const pst_knee_observation *obs, unsigned n, pst_knee_diag_work *w,
                    pst_knee_diag_result *out, unsigned *bad)
 {
-    pst_real ln = PST_M(log)((pst_real)n);
-    int c, rc;
-    if ((rc = fit_model(kc, obs, n, -1, w, bad)) != PST_OK) return rc;
-    out->n_params = fit_params(&w->fit);
-    memcpy(out->baseline_fitted, w->fit.fitted_response, n * sizeof out->baseline_fitted[0]);
-    out->baseline_chi2 = chi2_of(out, obs, n, w->fit.fitted_response);
-    out->baseline_dof = (pst_real)n - (pst_real)out->n_params;
-    out->baseline_p = pst_gof_chi2_p(out->baseline_chi2, out->baseline_dof);
-    out->baseline_criterion = out->baseline_chi2 + (pst_real)out->n_params * ln;
+    int c, best = -1, rc;
+    if ((rc = fit_model(kc, obs, n, -1, NULL, NULL, w, bad)) != PST_OK || (rc = record(-1, 1, obs, n, w, out)))
+        return rc;
     for (c = 0; c < NC; c++) {
-        pst_knee_diag_candidate *cd = &out->candidate[c];
-        cd->effect = c + 1;
-        cd->status = fit_model(kc, obs, n, c, w, NULL);
-        if (cd->status != PST_OK) continue;
-        if (pst_knee_effects_get(&w->fit.effects, c + 1, &cd->value) != PST_OK) return PST_E_NUMERIC;
-        cd->std_error = w->fit.effect_se;
-        memcpy(w->fitted[c], w->fit.fitted_response, n * sizeof w->fitted[c][0]);
-        cd->chi2 = chi2_of(out, obs, n, w->fit.fitted_response);
-        cd->p = pst_gof_chi2_p(cd->chi2, out->baseline_dof - PST_R(1.0));
-        cd->criterion = cd->chi2 + (pst_real)(out->n_params + 1) * ln;
+        out->candidate[c].effect = c + 1;
+        out->candidate[c].status = fit_model(kc, obs, n, c, NULL, NULL, w, NULL);
+        if (out->candidate[c].status == PST_OK && (rc = record(c, 1, obs, n, w, out)) != PST_OK) return rc;
     }
+    for (c = 0; c < NC; c++) { /* bound: NC restarts */
+        pst_knee_diag_candidate *cd = &out->candidate[c];
+        if (cd->status == PST_OK && !(cd->chi2 > out->baseline_chi2)) continue;
+        if (fit_model(kc, obs, n, c, &w->all[0], NULL, w, NULL) != PST_OK) continue;
+        if ((rc = record(c, cd->status != PST_OK, obs, n, w, out)) != PST_OK) return rc;
+    }
+    for (c = 0; c < NC; c++)
+        if (out->candidate[c].status == PST_OK && (best < 0 || out->candidate[c].chi2 < out->candidate[best].chi2))
+            best = c;
+    if (best >= 0 && out->candidate[best].chi2 < out->baseline_chi2 && out->baseline_p < PST_KNEE_DIAG_ALPHA &&
+        fit_model(kc, obs, n, -1, &w->all[best + 1], NULL, w, NULL) == PST_OK)
+        if ((rc = record(-1, 0, obs, n, w, out)) != PST_OK) return rc;
     return PST_OK;
 }
 
@@ -124,7 +188,7 @@ static int predict_fold(const knee_case *kc, const pst_knee_observation *obs, un
         w->held_index[nh++] = i;
     }
     if (nt == 0 || nh == 0) return PST_E_ARG;
-    rc = fit_model(kc, w->train, nt, c, w, NULL);
+    rc = fit_model(kc, w->train, nt, c, &w->all[c + 1], c < 0 ? NULL : &w->all[c + 1].effects, w, NULL);
     if (rc == PST_OK) rc = pst_knee_calib_apply(kc->bundles, kc->n_bundles, &w->fit, w->applied);
     if (rc == PST_OK)
         rc = pst_knee_calib_simulate_fx(w->applied, kc->n_bundles, kc->implant, kc->side, &w->fit.effects, w->held,
@@ -210,7 +274,7 @@ static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee
     int k = 0;
     out->worst_cell = -1;
     for (i = 0; i < n && k < PST_KNEE_DIAG_CELLS; i++) {
-        pst_real sum = PST_R(0.0), signed_sum = PST_R(0.0), sd = row_noise(out, &obs[i]), zs;
+        pst_real sum = PST_R(0.0), signed_sum = PST_R(0.0), sd = row_noise(out, &obs[i]), zs, c2 = PST_R(0.0);
         int m = 0, ml = 0;
         if (!cell_first(obs, i)) continue;
         for (j = i; j < n; j++) {
@@ -219,6 +283,7 @@ static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee
                 obs[j].flexion_deg != obs[i].flexion_deg)
                 continue;
             sum += d;
+            c2 += (d / sd) * (d / sd);
             m++;
             if (obs[j].load != PST_R(0.0)) {
                 signed_sum += obs[j].load > PST_R(0.0) ? d : -d;
@@ -233,8 +298,9 @@ static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee
         out->cell_z[k] = out->cell_mean[k] * PST_M(sqrt)((pst_real)m) / sd;
         zs = ml ? signed_sum / PST_M(sqrt)((pst_real)ml) / sd : PST_R(0.0);
         out->cell_sense[k] = zs >= PST_KNEE_DIAG_CELL_Z ? 1 : (zs <= -PST_KNEE_DIAG_CELL_Z ? -1 : 0);
-        if (PST_M(fabs)(out->cell_z[k]) > worst) {
-            worst = PST_M(fabs)(out->cell_z[k]);
+        out->cell_chi2[k] = c2;
+        if (c2 / (pst_real)m > worst) {
+            worst = c2 / (pst_real)m;
             out->worst_cell = k;
         }
         k++;

@@ -41,4 +41,14 @@ PST_INTERNAL int pst_knee_model_responses(pst_knee_calib_work *w, int side,
                                           const pst_knee_observation *obs, unsigned n,
                                           const int *use, pst_real *resp, unsigned *bad);
 
+/* pst_knee_calibrate_fx from a warm start (start NULL: the nominal knee;
+ * else its fitted structures' values) and, when next is 0, without the next
+ * measurement (out->next.structure = -1): knee_diagnose.c's many fits. */
+PST_INTERNAL int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles,
+                                        const pst_knee_implant *implant, int side,
+                                        const pst_knee_observation *obs, unsigned n,
+                                        const pst_knee_calib_options *options, const pst_knee_effects *fx,
+                                        int fit_effect, const pst_knee_calib_result *start, int next,
+                                        pst_knee_calib_work *w, pst_knee_calib_result *out, unsigned *bad);
+
 #endif /* PST_INFER_KNEE_MODEL_H */
