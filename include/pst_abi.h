@@ -98,8 +98,13 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE_CALIB_STEP = 52,   /* pst_knee_calib_step */
     PST_ABI_KNEE_CALIB_NEXT = 53,   /* pst_knee_calib_next */
     PST_ABI_KNEE_CALIB_RESULT = 54, /* pst_knee_calib_result */
-    PST_ABI_KNEE_CALIB_WORK = 55    /* pst_knee_calib_work */
-    /* next: 56 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_KNEE_CALIB_WORK = 55,   /* pst_knee_calib_work */
+    PST_ABI_KNEE_EFFECTS = 56,      /* pst_knee_effects */
+    PST_ABI_KNEE_DIAG_CANDIDATE = 57, /* pst_knee_diag_candidate */
+    PST_ABI_KNEE_DIAG_OPTIONS = 58, /* pst_knee_diag_options */
+    PST_ABI_KNEE_DIAG_RESULT = 59,  /* pst_knee_diag_result */
+    PST_ABI_KNEE_DIAG_WORK = 60     /* pst_knee_diag_work */
+    /* next: 61 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -122,10 +127,12 @@ typedef enum pst_abi_kind {
             sizeof(pst_knee_laxity), sizeof(pst_prediction_check), sizeof(pst_knee_passive),          \
             sizeof(pst_knee_balance), sizeof(pst_knee_whatif), sizeof(pst_knee_frame), sizeof(pst_knee_adl), \
             sizeof(pst_knee_observation), sizeof(pst_knee_calib_options), sizeof(pst_knee_calib_step), \
-            sizeof(pst_knee_calib_next), sizeof(pst_knee_calib_result), sizeof(pst_knee_calib_work) \
+            sizeof(pst_knee_calib_next), sizeof(pst_knee_calib_result), sizeof(pst_knee_calib_work), \
+            sizeof(pst_knee_effects), sizeof(pst_knee_diag_candidate), sizeof(pst_knee_diag_options),   \
+            sizeof(pst_knee_diag_result), sizeof(pst_knee_diag_work)                                  \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 56
+#define PST_ABI_SIZES_COUNT 61
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

@@ -8,7 +8,7 @@ static const unsigned long abi_sizes[] = PST_ABI_SIZES;
 typedef char pst_abi_count_matches[(sizeof abi_sizes / sizeof abi_sizes[0] == PST_ABI_SIZES_COUNT) ? 1 : -1];
 /* the last pst_abi_kind is the last entry: a kind added without its size (or
  * the reverse) fails here */
-typedef char pst_abi_last_kind_matches[(PST_ABI_KNEE_CALIB_WORK + 1 == PST_ABI_SIZES_COUNT) ? 1 : -1];
+typedef char pst_abi_last_kind_matches[(PST_ABI_KNEE_DIAG_WORK + 1 == PST_ABI_SIZES_COUNT) ? 1 : -1];
 
 unsigned long pst_abi_sizeof(int kind)
 {

@@ -49,7 +49,12 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_OBSERVATION) == sizeof(pst_knee_observation));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_RESULT) == sizeof(pst_knee_calib_result));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_CALIB_WORK) == sizeof(pst_knee_calib_work));
-    CHECK(PST_ABI_KNEE_CALIB_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_EFFECTS) == sizeof(pst_knee_effects));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_CANDIDATE) == sizeof(pst_knee_diag_candidate));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_OPTIONS) == sizeof(pst_knee_diag_options));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_RESULT) == sizeof(pst_knee_diag_result));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_WORK) == sizeof(pst_knee_diag_work));
+    CHECK(PST_ABI_KNEE_DIAG_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -270,11 +270,13 @@ def make_types(real):
     t["pst_knee_calib_next"] = s("pst_knee_calib_next", [
         ("structure", C.c_int), ("parameter", C.c_int), ("protocol", C.c_int), ("pcl_resected", C.c_int),
         ("uninformable", C.c_int), ("flexion_deg", real), ("se_before", real), ("se_after", real)])
+    t["pst_knee_effects"] = s("pst_knee_effects", [(n, real) for n in ("slope_deg", "joint_line_mm", "pcl_flexion")])
     t["pst_knee_calib_result"] = s("pst_knee_calib_result", [
         ("log_stiffness", real * KS), ("prestrain", real * KS), ("se_log_stiffness", real * KS),
         ("se_prestrain", real * KS), ("fitted", C.c_int * KS), ("determined", (C.c_int * 2) * KS),
         ("at_bound", (C.c_int * 2) * KS), ("step", t["pst_knee_calib_step"] * 3),
-        ("next", t["pst_knee_calib_next"]), ("n_obs", C.c_int), ("fitted_response", real * KO)])
+        ("next", t["pst_knee_calib_next"]), ("n_obs", C.c_int), ("fitted_response", real * KO),
+        ("effects", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_se", real)])
     t["pst_knee_calib_work"] = s("pst_knee_calib_work", [
         ("knee", t["pst_knee"]), ("state", t["pst_knee_state"]), ("implant", t["pst_knee_implant"]),
         ("n_bundles", C.c_uint), ("bundle", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES),
@@ -286,7 +288,28 @@ def make_types(real):
         ("structure", C.c_int * (KP // 2)), ("staged", t["pst_knee_calib_result"]),
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
-        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS)])
+        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
+        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2)])
+    KC, KD = 3, 24  # PST_KNEE_DIAG_CANDIDATES, PST_KNEE_DIAG_CELLS
+    t["pst_knee_diag_candidate"] = s("pst_knee_diag_candidate", [("effect", C.c_int), ("status", C.c_int)] + [
+        (n, real) for n in ("value", "std_error", "chi2", "dof", "p", "criterion", "heldout")])
+    t["pst_knee_diag_options"] = s("pst_knee_diag_options", [("noise_vv_deg", real), ("noise_ap_mm", real)])
+    t["pst_knee_diag_result"] = s("pst_knee_diag_result", [(n, C.c_int) for n in (
+        "verdict", "cause", "closest", "n_obs", "n_params", "folds", "heldout_points", "noise_source", "n_cells",
+        "worst_cell")] + [(n, real) for n in (
+            "noise_vv_deg", "noise_ap_mm", "effective_params", "baseline_chi2", "baseline_dof", "baseline_p",
+            "baseline_criterion", "baseline_heldout", "effect_value", "effect_std_error", "extended_chi2",
+            "extended_p")] + [
+        ("candidate", t["pst_knee_diag_candidate"] * KC)] + [
+        (n, C.c_int * KD) for n in ("cell_protocol", "cell_pcl", "cell_n", "cell_sense")] + [
+        (n, real * KD) for n in ("cell_flexion_deg", "cell_mean", "cell_z", "cell_chi2")] + [
+        ("baseline_fitted", real * KO), ("extended_fitted", real * KO)])
+    t["pst_knee_diag_work"] = s("pst_knee_diag_work", [
+        ("calib", t["pst_knee_calib_work"]), ("fit", t["pst_knee_calib_result"]),
+        ("all", t["pst_knee_calib_result"] * (1 + KC)), ("train", t["pst_knee_observation"] * KO),
+        ("held", t["pst_knee_observation"] * KO), ("held_index", C.c_uint * KO), ("held_mask", C.c_int * KO),
+        ("applied", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES), ("pred", (real * KO) * 2), ("resp", real * KO),
+        ("fitted", (real * KO) * KC), ("staged", t["pst_knee_diag_result"])])
     return t
 
 
@@ -303,7 +326,8 @@ ABI_KINDS = [None, "pst_fibre_law_out", "pst_path", "pst_fibre", "pst_rigid", "p
              "pst_knee", "pst_knee_coords", "pst_knee_loads", "pst_knee_state", "pst_knee_laxity", "pst_prediction_check",
              "pst_knee_passive", "pst_knee_balance", "pst_knee_whatif", "pst_knee_frame", "pst_knee_adl",
              "pst_knee_observation", "pst_knee_calib_options", "pst_knee_calib_step", "pst_knee_calib_next",
-             "pst_knee_calib_result", "pst_knee_calib_work"]
+             "pst_knee_calib_result", "pst_knee_calib_work", "pst_knee_effects", "pst_knee_diag_candidate",
+             "pst_knee_diag_options", "pst_knee_diag_result", "pst_knee_diag_work"]
 
 
 def PROTOTYPES(t, real):

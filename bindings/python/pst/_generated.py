@@ -37,6 +37,11 @@ CONSTANTS = {
     "PST_ABI_KNEE_CALIB_WORK": 55,
     "PST_ABI_KNEE_COMPARTMENT": 37,
     "PST_ABI_KNEE_COORDS": 40,
+    "PST_ABI_KNEE_DIAG_CANDIDATE": 57,
+    "PST_ABI_KNEE_DIAG_OPTIONS": 58,
+    "PST_ABI_KNEE_DIAG_RESULT": 59,
+    "PST_ABI_KNEE_DIAG_WORK": 60,
+    "PST_ABI_KNEE_EFFECTS": 56,
     "PST_ABI_KNEE_FRAME": 48,
     "PST_ABI_KNEE_IMPLANT": 38,
     "PST_ABI_KNEE_LAXITY": 43,
@@ -58,7 +63,7 @@ CONSTANTS = {
     "PST_ABI_REGRESSION_SET": 14,
     "PST_ABI_RIGID": 4,
     "PST_ABI_SHAPE_INFO": 13,
-    "PST_ABI_SIZES_COUNT": 56,
+    "PST_ABI_SIZES_COUNT": 61,
     "PST_ABI_VERSION": 2,
     "PST_ABI_WHATIF_RESULT": 29,
     "PST_ABI_WHATIF_WORK": 30,
@@ -157,6 +162,19 @@ CONSTANTS = {
     "PST_KNEE_DESIGN_ANCHOR": 0,
     "PST_KNEE_DESIGN_LC": 2,
     "PST_KNEE_DESIGN_MC": 1,
+    "PST_KNEE_DIAG_ADEQUATE": 0,
+    "PST_KNEE_DIAG_CANDIDATES": 3,
+    "PST_KNEE_DIAG_CAUSE": 1,
+    "PST_KNEE_DIAG_CELLS": 24,
+    "PST_KNEE_DIAG_MAX_FOLDS": 8,
+    "PST_KNEE_DIAG_NOISE_ASSUMED": 1,
+    "PST_KNEE_DIAG_NOISE_GIVEN": 0,
+    "PST_KNEE_DIAG_UNEXPLAINED": 2,
+    "PST_KNEE_EFFECT_COUNT": 4,
+    "PST_KNEE_EFFECT_JOINT_LINE": 2,
+    "PST_KNEE_EFFECT_NONE": 0,
+    "PST_KNEE_EFFECT_PCL_FLEXION": 3,
+    "PST_KNEE_EFFECT_SLOPE": 1,
     "PST_KNEE_LATERAL": 1,
     "PST_KNEE_LAXITY_STEPS": 11,
     "PST_KNEE_LCL": 1,
@@ -244,7 +262,7 @@ CONSTANTS = {
 }
 
 # pst_abi_kind order (pst_abi.h); None = sizeof(pst_real)
-ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work']
+ABI_KINDS = [None, 'pst_fibre_law_out', 'pst_path', 'pst_fibre', 'pst_rigid', 'pst_bundle_load', 'pst_capsule_params', 'pst_ellipse', 'pst_geometry', 'pst_capsule', 'pst_pose', 'pst_capsule_load', 'pst_laxity_metrics', 'pst_shape_info', 'pst_regression_set', 'pst_prediction', 'pst_observation', 'pst_calibrate_options', 'pst_calibrate_result', 'pst_calibrate_work', 'pst_calib_next', 'pst_implant', 'pst_half_angles', 'pst_impingement', 'pst_path_torque', 'pst_manoeuvre_result', 'pst_map_dir', 'pst_envelope_map', 'pst_alternative', 'pst_whatif_result', 'pst_whatif_work', 'pst_effects', 'pst_diag_candidate', 'pst_diagnose_options', 'pst_diagnose_result', 'pst_diagnose_work', 'pst_knee_bundle', 'pst_knee_compartment', 'pst_knee_implant', 'pst_knee', 'pst_knee_coords', 'pst_knee_loads', 'pst_knee_state', 'pst_knee_laxity', 'pst_prediction_check', 'pst_knee_passive', 'pst_knee_balance', 'pst_knee_whatif', 'pst_knee_frame', 'pst_knee_adl', 'pst_knee_observation', 'pst_knee_calib_options', 'pst_knee_calib_step', 'pst_knee_calib_next', 'pst_knee_calib_result', 'pst_knee_calib_work', 'pst_knee_effects', 'pst_knee_diag_candidate', 'pst_knee_diag_options', 'pst_knee_diag_result', 'pst_knee_diag_work']
 
 
 def metric_index(dof, flexion_index, torque_index):
@@ -799,6 +817,69 @@ def structs(real):
             ("se_after", real),
         ]
     t["pst_knee_calib_next"] = pst_knee_calib_next
+    class pst_knee_diag_candidate(C.Structure):
+        _fields_ = [
+            ("effect", C.c_int),
+            ("status", C.c_int),
+            ("value", real),
+            ("std_error", real),
+            ("chi2", real),
+            ("dof", real),
+            ("p", real),
+            ("criterion", real),
+            ("heldout", real),
+        ]
+    t["pst_knee_diag_candidate"] = pst_knee_diag_candidate
+    class pst_knee_diag_options(C.Structure):
+        _fields_ = [
+            ("noise_vv_deg", real),
+            ("noise_ap_mm", real),
+        ]
+    t["pst_knee_diag_options"] = pst_knee_diag_options
+    class pst_knee_diag_result(C.Structure):
+        _fields_ = [
+            ("verdict", C.c_int),
+            ("cause", C.c_int),
+            ("closest", C.c_int),
+            ("n_obs", C.c_int),
+            ("n_params", C.c_int),
+            ("folds", C.c_int),
+            ("heldout_points", C.c_int),
+            ("noise_source", C.c_int),
+            ("n_cells", C.c_int),
+            ("worst_cell", C.c_int),
+            ("noise_vv_deg", real),
+            ("noise_ap_mm", real),
+            ("effective_params", real),
+            ("baseline_chi2", real),
+            ("baseline_dof", real),
+            ("baseline_p", real),
+            ("baseline_criterion", real),
+            ("baseline_heldout", real),
+            ("effect_value", real),
+            ("effect_std_error", real),
+            ("extended_chi2", real),
+            ("extended_p", real),
+            ("candidate", (t["pst_knee_diag_candidate"] * 3)),
+            ("cell_protocol", (C.c_int * 24)),
+            ("cell_pcl", (C.c_int * 24)),
+            ("cell_n", (C.c_int * 24)),
+            ("cell_sense", (C.c_int * 24)),
+            ("cell_flexion_deg", (real * 24)),
+            ("cell_mean", (real * 24)),
+            ("cell_z", (real * 24)),
+            ("cell_chi2", (real * 24)),
+            ("baseline_fitted", (real * 160)),
+            ("extended_fitted", (real * 160)),
+        ]
+    t["pst_knee_diag_result"] = pst_knee_diag_result
+    class pst_knee_effects(C.Structure):
+        _fields_ = [
+            ("slope_deg", real),
+            ("joint_line_mm", real),
+            ("pcl_flexion", real),
+        ]
+    t["pst_knee_effects"] = pst_knee_effects
     class pst_knee_calib_result(C.Structure):
         _fields_ = [
             ("log_stiffness", (real * 10)),
@@ -812,6 +893,9 @@ def structs(real):
             ("next", t["pst_knee_calib_next"]),
             ("n_obs", C.c_int),
             ("fitted_response", (real * 160)),
+            ("effects", t["pst_knee_effects"]),
+            ("fit_effect", C.c_int),
+            ("effect_se", real),
         ]
     t["pst_knee_calib_result"] = pst_knee_calib_result
     class pst_knee_calib_work(C.Structure):
@@ -852,8 +936,28 @@ def structs(real):
             ("best_flexion", ((real * 12) * 3)),
             ("logk", (real * 10)),
             ("shift", (real * 10)),
+            ("fx", t["pst_knee_effects"]),
+            ("fit_effect", C.c_int),
+            ("effect_step", C.c_int),
+            ("weight", (real * 2)),
         ]
     t["pst_knee_calib_work"] = pst_knee_calib_work
+    class pst_knee_diag_work(C.Structure):
+        _fields_ = [
+            ("calib", t["pst_knee_calib_work"]),
+            ("fit", t["pst_knee_calib_result"]),
+            ("all", (t["pst_knee_calib_result"] * 4)),
+            ("train", (t["pst_knee_observation"] * 160)),
+            ("held", (t["pst_knee_observation"] * 160)),
+            ("held_index", (C.c_uint * 160)),
+            ("held_mask", (C.c_int * 160)),
+            ("applied", (t["pst_knee_bundle"] * 96)),
+            ("pred", ((real * 160) * 2)),
+            ("resp", (real * 160)),
+            ("fitted", ((real * 160) * 3)),
+            ("staged", t["pst_knee_diag_result"]),
+        ]
+    t["pst_knee_diag_work"] = pst_knee_diag_work
     class pst_laxity_metrics(C.Structure):
         _fields_ = [
             ("angle_deg", (real * 40)),
