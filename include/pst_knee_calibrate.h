@@ -161,7 +161,7 @@ typedef struct pst_knee_calib_next {
     pst_real se_before, se_after; /* that parameter's SE now, and with the curve added */
 } pst_knee_calib_next;
 
-/* The fit. sizeof (x86-64) = 2000 B double, 1144 B float (tests/test_knee_calibrate.c prints it). */
+/* The fit. sizeof (x86-64) = 2040 B double, 1164 B float (tests/test_knee_calibrate.c prints it). */
 typedef struct pst_knee_calib_result {
     pst_real log_stiffness[PST_KNEE_STRUCTURES];
     pst_real prestrain[PST_KNEE_STRUCTURES];
@@ -180,7 +180,7 @@ typedef struct pst_knee_calib_result {
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 55960 B double, 29208 B float (tests/test_knee_calibrate.c prints it). */
+ * sizeof (x86-64) = 56048 B double, 29256 B float (tests/test_knee_calibrate.c prints it). */
 #define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
 typedef struct pst_knee_calib_work {
     pst_knee knee;

@@ -85,14 +85,14 @@ typedef struct pst_knee_diag_candidate {
     pst_real heldout;         /* RMS of held-out residual / noise; 0 when not predicted */
 } pst_knee_diag_candidate;
 
-/* Zero value = noise assumed. sizeof = 2 * sizeof(pst_real). */
+/* Zero value = noise assumed. sizeof = 2 * sizeof(pst_real) (16 / 8 B). */
 typedef struct pst_knee_diag_options {
     pst_real noise_vv_deg;    /* 0 or [PST_KNEE_CALIB_NOISE_FLOOR, PST_KNEE_CALIB_NOISE_MAX] */
     pst_real noise_ap_mm;
 } pst_knee_diag_options;
 
-/* The diagnosis. sizeof (x86-64) = 4920 B double, 2808 B float
- * (tests/test_knee_diagnose.c checks it). */
+/* The diagnosis. sizeof (x86-64) = 4040 B double, 2244 B float
+ * (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_result {
     int verdict;              /* PST_KNEE_DIAG_ADEQUATE, _CAUSE, _UNEXPLAINED */
     int cause;                /* a pst_knee_effect; NONE unless verdict is CAUSE */
@@ -118,7 +118,7 @@ typedef struct pst_knee_diag_result {
 } pst_knee_diag_result;
 
 /* Caller-owned scratch (contents unspecified after).
- * sizeof (x86-64) = see tests/test_knee_diagnose.c (it prints it). */
+ * sizeof (x86-64) = 96400 B double, 52296 B float (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_work {
     pst_knee_calib_work calib;
     pst_knee_calib_result fit;

@@ -49,7 +49,7 @@ typedef enum pst_knee_effect {
 #define PST_KNEE_EFFECT_PCL_FLEXION_MAX PST_R(0.1) /* pre-strain per 90 deg */
 #define PST_KNEE_EFFECT_PCL_ZERO_DEG PST_R(90.0)   /* the flexion per unit of pcl_flexion */
 
-/* The effect values; all 0 = the base model. sizeof = 3 * sizeof(pst_real). */
+/* The effect values; all 0 = the base model. sizeof = 3 * sizeof(pst_real) (24 / 12 B). */
 typedef struct pst_knee_effects {
     pst_real slope_deg;
     pst_real joint_line_mm;

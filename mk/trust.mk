@@ -106,10 +106,10 @@ faultinject: $(FI)/fi_shim.so $(CLI) $(B)/tools/gen_knee
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
 memcheck:
 	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
-# test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
+# test_diagnose and test_knee_diagnose (hundreds of calibrations, minutes under valgrind) are left to
 # make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@set -e; for t in $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)); do \
+	@set -e; for t in $(filter-out %/test_diagnose %/test_knee_diagnose %/test_faultinject,$(TEST_BIN)); do \
 	    printf '  memcheck %-62s' "$$t"; $(VALGRIND) $$t > $(B)/memcheck.log 2>&1 \
 	        || { echo FAIL; cat $(B)/memcheck.log; exit 1; }; tail -n 1 $(B)/memcheck.log; \
 	done; \

@@ -965,6 +965,26 @@ expect_fail 1 "knee calibrate: no rows" "no measurements" knee calibrate --measu
 printf '# pst-measured v1\ntest,flexion_deg,load,response,pcl\nvv,0,5,1,intact\n' >"$T/kb.csv"
 expect_fail 1 "knee calibrate: a hip file's tag" "pst-measured" knee calibrate --measured "$T/kb.csv"
 expect_fail 2 "knee calibrate: bad format" "--format" knee calibrate --measured "$T/k1.csv" --format csv
+run_ok "knee simulate: no effect, no noise" knee simulate
+cp "$T/out" "$T/ksim.csv"
+check "knee simulate: 88 rows, tagged; without effects the VV and intact AP rows are pst knee laxity's" awk -F, \
+    'NR == FNR { if (FNR > 1) v[$1 "," $2 "," $3] = $4; next }
+     /^# pst-knee-measured v1$/ { tag = 1 } /^(vv|ap),/ { n++; if ($5 == "intact") { d = $4 - v[$1 "," $2 "," $3]; if (d < 0) d = -d; if (d > 1e-6) bad = 1; m++ } }
+     END { exit bad || !tag || n != 88 || m != 77 }' "$T/knee.csv" "$T/ksim.csv"
+run_ok "knee simulate: a hidden slope, seeded noise" knee simulate --slope 3 --noise-vv 0.3 --noise-ap 0.3 --seed 9
+cp "$T/out" "$T/ksim2.csv"
+run_ok "knee simulate: the same seed again" knee simulate --slope 3 --noise-vv 0.3 --noise-ap 0.3 --seed 9
+check "knee simulate: a seed gives the same file; the noise is stated in the header" sh -c \
+    'cmp -s "$1" "$2" && grep -qx "# noise_vv_deg=0.3" "$1" && grep -qx "# noise_ap_mm=0.3" "$1"' sh "$T/out" "$T/ksim2.csv"
+expect_fail 2 "knee simulate: slope out of range" "--slope must be a number" knee simulate --slope 20
+expect_fail 2 "knee simulate: bad seed" "--seed must be" knee simulate --seed -1
+expect_fail 2 "knee diagnose: --measured required" "--measured FILE is required" knee diagnose
+grep -E '^(#|test)|^(vv|ap),0,' "$T/ksim2.csv" >"$T/ksim0.csv"
+run_ok "knee diagnose --format json (the 0-degree rows of a simulated knee)" knee diagnose --measured "$T/ksim0.csv" --format json
+check "knee diagnose JSON: verdict, three candidates, cells, the file's noise" json_check "$T/out" \
+    'd["rows"] == 33 and d["verdict"] in ("adequate", "cause", "unexplained") and [c["effect"] for c in d["candidates"]] == ["slope", "joint_line", "pcl_flexion"] and len(d["cells"]) == 3 and d["noise"]["source"] == "given" and (d["cause"] is None) == (d["verdict"] != "cause")'
+run_ok "knee diagnose text" knee diagnose --measured "$T/ksim0.csv"
+check "knee diagnose text: the verdict line and the baseline row" sh -c 'grep -q "^verdict: " "$1" && grep -q "^baseline  " "$1"' sh "$T/out"
 run_ok "knee conformity --design mc" knee conformity --design mc
 cp "$T/out" "$T/kmc.csv"
 run_ok "knee conformity --design lc" knee conformity --design lc
