@@ -102,8 +102,8 @@ int main(int argc, char **argv)
             printf("case %-11s seed %3d value %+8.4f -> %-11s", class_name[cls], first + k, v,
                    col == 5 ? "error" : (col == 4 ? "unexplained" : (col == 0 ? "adequate" : pst_knee_effect_name(col))));
             if (rc == PST_OK)
-                printf(" est %+8.4f chi2 %6.1f/%5.1f p %8.2g closest %-11s (%.1f s)\n", (double)res.effect_value,
-                       (double)res.baseline_chi2, (double)res.baseline_dof, (double)res.baseline_p,
+                printf(" est %+8.4f split_z %+6.2f chi2 %6.1f/%5.1f p %8.2g closest %-11s (%.1f s)\n",
+                       (double)res.effect_value, (double)res.split_z, (double)res.baseline_chi2, (double)res.baseline_dof, (double)res.baseline_p,
                        pst_knee_effect_name(res.closest), t);
             else
                 printf(" rc %d\n", rc);

@@ -33,10 +33,18 @@
  *     interior flexion: two folds, rows of even and odd index. A fold the
  *     trained model cannot solve counts each of its rows as a miss of
  *     PST_KNEE_CALIB_RESPONSE_MAX.
+ * 5b. Consistency across the protocols, of the candidate of least BIC: at
+ *     its all-data fit, structures held, the effect change the VV rows alone
+ *     ask for and the one the AP rows alone ask for (linearised, one extra
+ *     forward solve of the rows), their difference in units of its SE
+ *     (split_z; 0 when the effect moves one protocol's rows by less than a
+ *     noise SD in all). An effect that fits one protocol at the other's
+ *     expense (e.g. a slope standing in for a VV registration offset) asks
+ *     the two for opposite changes.
  *  6. Verdict. cause: the candidate of least BIC, when its BIC is below the
  *     baseline's by more than PST_KNEE_DIAG_BIC_MARGIN, its held-out score
- *     below (1 - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) x the baseline's, and its fit
- *     passes (3). Else adequate when the baseline passes; else unexplained.
+ *     below (1 - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) x the baseline's, its fit
+ *     passes (3) and |split_z| < PST_KNEE_DIAG_SPLIT_Z. Else adequate when the baseline passes; else unexplained.
  *     Always reported: the baseline residual per protocol x PCL state x
  *     flexion cell (its chi2: where the misfit lives; the mean of measured -
  *     model and its z against the noise: an offset; the sense from the mean
@@ -64,6 +72,7 @@ extern "C" {
 #define PST_KNEE_DIAG_CELL_Z PST_R(3.0)
 #define PST_KNEE_DIAG_CELLS 24      /* protocol x PCL x flexion cells reported, at most */
 #define PST_KNEE_DIAG_MAX_FOLDS 8   /* interior flexions held out, at most */
+#define PST_KNEE_DIAG_SPLIT_Z PST_R(3.0) /* |split_z| a cause must stay below */
 
 /* Noise sources of the test. */
 #define PST_KNEE_DIAG_NOISE_GIVEN 0
@@ -91,7 +100,7 @@ typedef struct pst_knee_diag_options {
     pst_real noise_ap_mm;
 } pst_knee_diag_options;
 
-/* The diagnosis. sizeof (x86-64) = 4040 B double, 2244 B float
+/* The diagnosis. sizeof (x86-64) = 4048 B double, 2248 B float
  * (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_result {
     int verdict;              /* PST_KNEE_DIAG_ADEQUATE, _CAUSE, _UNEXPLAINED */
@@ -106,6 +115,7 @@ typedef struct pst_knee_diag_result {
     pst_real baseline_chi2, baseline_dof, baseline_p, baseline_criterion, baseline_heldout;
     pst_real effect_value, effect_std_error; /* of the cause; 0 otherwise */
     pst_real extended_chi2, extended_p;      /* of the cause; = baseline otherwise */
+    pst_real split_z;         /* the least-BIC candidate's VV-versus-AP consistency (5b); 0 untested */
     pst_knee_diag_candidate candidate[PST_KNEE_DIAG_CANDIDATES];
     int cell_protocol[PST_KNEE_DIAG_CELLS], cell_pcl[PST_KNEE_DIAG_CELLS];
     int cell_n[PST_KNEE_DIAG_CELLS], cell_sense[PST_KNEE_DIAG_CELLS];
@@ -118,7 +128,7 @@ typedef struct pst_knee_diag_result {
 } pst_knee_diag_result;
 
 /* Caller-owned scratch (contents unspecified after).
- * sizeof (x86-64) = 96400 B double, 52296 B float (tests/test_knee_diagnose.c prints it). */
+ * sizeof (x86-64) = 96408 B double, 52300 B float (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_work {
     pst_knee_calib_work calib;
     pst_knee_calib_result fit;

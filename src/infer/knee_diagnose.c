@@ -72,13 +72,10 @@ static int fit_model(const knee_case *kc, const pst_knee_observation *obs, unsig
 }
 
 /* The effect's share of the effective parameters: 1 - (SE / prior SD)^2. */
+static pst_real effect_sd(int effect);
 static pst_real effect_weight(int effect, pst_real se)
 {
-    pst_real sd = effect == PST_KNEE_EFFECT_SLOPE
-                      ? PST_KNEE_CALIB_PRIOR_SD_SLOPE
-                      : (effect == PST_KNEE_EFFECT_JOINT_LINE ? PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE
-                                                              : PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION);
-    pst_real a = se / sd;
+    pst_real a = se / effect_sd(effect);
     return a < PST_R(1.0) ? PST_R(1.0) - a * a : PST_R(0.0);
 }
 
@@ -308,6 +305,49 @@ static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee
     out->n_cells = k;
 }
 
+/* The prior SD (and the finite-difference scale) of an effect. */
+static pst_real effect_sd(int effect)
+{
+    return effect == PST_KNEE_EFFECT_SLOPE
+               ? PST_KNEE_CALIB_PRIOR_SD_SLOPE
+               : (effect == PST_KNEE_EFFECT_JOINT_LINE ? PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE
+                                                       : PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION);
+}
+
+/* The cause's consistency across the protocols: at candidate b's all-data
+ * fit, with its structures held, the effect change the VV rows alone ask for
+ * and the one the AP rows alone ask for (linearised: sum g r / sum g^2, g the
+ * rows' sensitivity to the effect and r their residual, both / noise), and
+ * their difference in units of its standard error into out->split_z (0 when
+ * the effect hardly moves one protocol's rows). An effect that fits one
+ * protocol at the other's expense asks the two for opposite changes. */
+static int split_consistency(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int b,
+                             pst_knee_diag_work *w, pst_knee_diag_result *out)
+{
+    pst_knee_effects fx = w->all[b + 1].effects;
+    pst_real v, h = PST_R(0.02) * effect_sd(b + 1), info[2] = {0, 0}, grad[2] = {0, 0};
+    unsigned i;
+    int rc;
+    if ((rc = pst_knee_calib_apply(kc->bundles, kc->n_bundles, &w->all[b + 1], w->applied)) != PST_OK) return rc;
+    if ((rc = pst_knee_effects_get(&fx, b + 1, &v)) != PST_OK) return rc;
+    if (v + h > effect_sd(b + 1) * PST_R(2.0)) h = -h; /* stay well inside the box */
+    if ((rc = pst_knee_effects_set(&fx, b + 1, v + h)) != PST_OK) return rc;
+    rc = pst_knee_calib_simulate_fx(w->applied, kc->n_bundles, kc->implant, kc->side, &fx, obs, n, &w->calib,
+                                    w->resp, NULL);
+    if (rc == PST_E_UNREACHED || rc == PST_E_RANGE) return PST_OK; /* not testable: split_z stays 0 */
+    if (rc != PST_OK) return rc;
+    for (i = 0; i < n; i++) {
+        pst_real sd = row_noise(out, &obs[i]), g = (w->resp[i] - w->fitted[b][i]) / h / sd;
+        pst_real r = (obs[i].response - w->fitted[b][i]) / sd;
+        info[obs[i].protocol] += g * g;
+        grad[obs[i].protocol] += g * r;
+    }
+    if (info[0] > PST_R(1.0) && info[1] > PST_R(1.0)) /* both protocols see the effect by a noise SD at least */
+        out->split_z = (grad[0] / info[0] - grad[1] / info[1]) /
+                       PST_M(sqrt)(PST_R(1.0) / info[0] + PST_R(1.0) / info[1]);
+    return PST_OK;
+}
+
 /* 6: the verdict, the cause and the closest candidate. */
 static void decide(const pst_knee_observation *obs, unsigned n, int best, const pst_knee_diag_work *w,
                    pst_knee_diag_result *out)
@@ -326,7 +366,7 @@ static void decide(const pst_knee_observation *obs, unsigned n, int best, const 
         const pst_knee_diag_candidate *cd = &out->candidate[best];
         if (cd->criterion < out->baseline_criterion - PST_KNEE_DIAG_BIC_MARGIN &&
             cd->heldout < (PST_R(1.0) - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) * out->baseline_heldout &&
-            cd->p >= PST_KNEE_DIAG_ALPHA) {
+            cd->p >= PST_KNEE_DIAG_ALPHA && PST_M(fabs)(out->split_z) < PST_KNEE_DIAG_SPLIT_Z) {
             out->verdict = PST_KNEE_DIAG_CAUSE;
             out->cause = cd->effect;
             out->effect_value = cd->value;
@@ -385,6 +425,7 @@ int pst_knee_diagnose(const pst_knee_bundle *bundles, unsigned n_bundles, const 
     if ((rc = fit_all(&kc, obs, n, w, out, bad)) != PST_OK) return rc;
     best = best_candidate(out);
     if ((rc = heldout(&kc, obs, n, best, w, out)) != PST_OK) return rc;
+    if (best >= 0 && (rc = split_consistency(&kc, obs, n, best, w, out)) != PST_OK) return rc;
     decide(obs, n, best, w, out);
     if (!pst_is_finite(out->baseline_chi2) || !pst_is_finite(out->baseline_heldout)) return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);

@@ -299,7 +299,7 @@ def make_types(real):
         "worst_cell")] + [(n, real) for n in (
             "noise_vv_deg", "noise_ap_mm", "effective_params", "baseline_chi2", "baseline_dof", "baseline_p",
             "baseline_criterion", "baseline_heldout", "effect_value", "effect_std_error", "extended_chi2",
-            "extended_p")] + [
+            "extended_p", "split_z")] + [
         ("candidate", t["pst_knee_diag_candidate"] * KC)] + [
         (n, C.c_int * KD) for n in ("cell_protocol", "cell_pcl", "cell_n", "cell_sense")] + [
         (n, real * KD) for n in ("cell_flexion_deg", "cell_mean", "cell_z", "cell_chi2")] + [
