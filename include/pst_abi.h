@@ -33,6 +33,8 @@
 #include "pst_diagnose.h"
 #include "pst_knee.h"
 #include "pst_knee_calibrate.h"
+#include "pst_knee_effects.h"
+#include "pst_knee_diagnose.h"
 
 #ifdef __cplusplus
 extern "C" {
