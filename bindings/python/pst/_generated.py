@@ -860,6 +860,7 @@ def structs(real):
             ("effect_std_error", real),
             ("extended_chi2", real),
             ("extended_p", real),
+            ("split_z", real),
             ("candidate", (t["pst_knee_diag_candidate"] * 3)),
             ("cell_protocol", (C.c_int * 24)),
             ("cell_pcl", (C.c_int * 24)),
