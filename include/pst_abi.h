@@ -35,6 +35,8 @@
 #include "pst_knee_calibrate.h"
 #include "pst_knee_predict.h"
 #include "pst_knee_plan.h"
+#include "pst_knee_effects.h"
+#include "pst_knee_diagnose.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -111,8 +113,13 @@ typedef enum pst_abi_kind {
     PST_ABI_KNEE_PLAN_CANDIDATE = 63, /* pst_knee_plan_candidate */
     PST_ABI_KNEE_PLAN_DETAIL = 64,  /* pst_knee_plan_detail */
     PST_ABI_KNEE_PLAN_RESULT = 65,  /* pst_knee_plan_result */
-    PST_ABI_KNEE_PLAN_WORK = 66     /* pst_knee_plan_work */
-    /* next: 67 (add here and at the end of PST_ABI_SIZES) */
+    PST_ABI_KNEE_PLAN_WORK = 66,    /* pst_knee_plan_work */
+    PST_ABI_KNEE_EFFECTS = 67,      /* pst_knee_effects */
+    PST_ABI_KNEE_DIAG_CANDIDATE = 68, /* pst_knee_diag_candidate */
+    PST_ABI_KNEE_DIAG_OPTIONS = 69, /* pst_knee_diag_options */
+    PST_ABI_KNEE_DIAG_RESULT = 70,  /* pst_knee_diag_result */
+    PST_ABI_KNEE_DIAG_WORK = 71     /* pst_knee_diag_work */
+    /* next: 72 (add here and at the end of PST_ABI_SIZES) */
 } pst_abi_kind;
 
 /* Sizes as the caller's compiler sees them, in pst_abi_kind order. */
@@ -140,10 +147,12 @@ typedef enum pst_abi_kind {
             sizeof(pst_knee_predict_work), \
             sizeof(pst_knee_plan_options), sizeof(pst_knee_plan_adjust), sizeof(pst_knee_plan_terms),   \
             sizeof(pst_knee_plan_candidate), sizeof(pst_knee_plan_detail), sizeof(pst_knee_plan_result), \
-            sizeof(pst_knee_plan_work)                                                              \
+            sizeof(pst_knee_plan_work), \
+            sizeof(pst_knee_effects), sizeof(pst_knee_diag_candidate), sizeof(pst_knee_diag_options),   \
+            sizeof(pst_knee_diag_result), sizeof(pst_knee_diag_work)                                  \
     }
 /* Number of entries in PST_ABI_SIZES (and of pst_abi_kind values); fixed, not an option. */
-#define PST_ABI_SIZES_COUNT 67
+#define PST_ABI_SIZES_COUNT 72
 
 /* Size in bytes of a public type in the linked library; 0 for an unknown kind. */
 unsigned long pst_abi_sizeof(int kind);

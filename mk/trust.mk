@@ -114,10 +114,10 @@ MEMCHECK_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 VALGRIND := valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=all
 memcheck:
 	@$(MAKE) --no-print-directory B=build/mc-$(REAL) CC=gcc CLI=build/mc-$(REAL)/pst memcheck-run
-# test_diagnose (hundreds of calibrations, minutes under valgrind) is left to
+# test_diagnose and test_knee_diagnose (hundreds of calibrations, minutes under valgrind) are left to
 # make sanitize (ASan + UBSan, both precisions) to keep CI short.
 memcheck-run: $(TEST_BIN) $(CLI)
-	@printf '%s\n' $(filter-out %/test_diagnose %/test_faultinject,$(TEST_BIN)) | \
+	@printf '%s\n' $(filter-out %/test_diagnose %/test_knee_diagnose %/test_faultinject,$(TEST_BIN)) | \
 	    xargs -P $(MEMCHECK_JOBS) -I{} sh -c '$(VALGRIND) {} > {}.memcheck.log 2>&1 \
 	        || { echo "  memcheck {} FAIL"; cat {}.memcheck.log; exit 255; }; \
 	        printf "  memcheck %-62s%s\n" {} "$$(tail -n 1 {}.memcheck.log)"'

@@ -57,7 +57,12 @@ int main(void)
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_CANDIDATE) == sizeof(pst_knee_plan_candidate));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_RESULT) == sizeof(pst_knee_plan_result));
     CHECK(pst_abi_sizeof(PST_ABI_KNEE_PLAN_WORK) == sizeof(pst_knee_plan_work));
-    CHECK(PST_ABI_KNEE_PLAN_WORK + 1 == PST_ABI_SIZES_COUNT);
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_EFFECTS) == sizeof(pst_knee_effects));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_CANDIDATE) == sizeof(pst_knee_diag_candidate));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_OPTIONS) == sizeof(pst_knee_diag_options));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_RESULT) == sizeof(pst_knee_diag_result));
+    CHECK(pst_abi_sizeof(PST_ABI_KNEE_DIAG_WORK) == sizeof(pst_knee_diag_work));
+    CHECK(PST_ABI_KNEE_DIAG_WORK + 1 == PST_ABI_SIZES_COUNT);
     CHECK(pst_abi_sizeof(-1) == 0);
     CHECK(pst_abi_sizeof(PST_ABI_SIZES_COUNT) == 0);
     CHECK(pst_abi_version() == PST_ABI_VERSION);

@@ -58,6 +58,7 @@ void knee_usage(FILE *out)
     knee_calibrate_usage(out);
     knee_predict_usage(out);
     knee_plan_usage(out);
+    knee_diagnose_usage(out);
 }
 
 static void usage_stdout(FILE *out) { knee_usage(out); }
@@ -223,7 +224,7 @@ int cmd_knee(int argc, char **argv)
         {"laxity", knee_laxity},   {"conformity", knee_conformity}, {"passive", knee_passive},
         {"recruitment", knee_recruitment}, {"gaps", knee_gaps},   {"whatif", knee_whatif},
         {"adl", knee_adl}, {"calibrate", knee_calibrate}, {"predict", knee_predict},
-        {"plan", knee_plan}};
+        {"plan", knee_plan}, {"simulate", knee_simulate}, {"diagnose", knee_diagnose}};
     size_t i;
     for (i = 0; argc >= 1 && i < sizeof sub / sizeof sub[0]; i++)
         if (strcmp(argv[0], sub[i].name) == 0) return sub[i].run(argc - 1, argv + 1);
@@ -232,6 +233,6 @@ int cmd_knee(int argc, char **argv)
         return CLI_EXIT_OK;
     }
     cli_error("knee: expected a subcommand: laxity, conformity, passive, recruitment, gaps, whatif, adl, "
-              "calibrate, predict, plan (pst knee --help)");
+              "calibrate, predict, plan, simulate, diagnose (pst knee --help)");
     return CLI_EXIT_USAGE;
 }
