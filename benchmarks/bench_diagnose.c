@@ -11,6 +11,8 @@
  *   build/double/bench/bench_diagnose [N] [adab: 0 | 1 | -1 random (default)]
  *                                     [HEAD_MM WRAP_MAX_MM] [EFFECT]
  *   build/double/bench/bench_diagnose oof [N] [adab] [GIVEN_NOISE: 0 | 1]
+ *   build/double/bench/bench_diagnose case|oofcase EFFECT|MECHANISM SEED [REPEAT [FILE]]
+ *     (one case, REPEAT times, and written to FILE as a pst-measured v1 file)
  * The verdict columns: adequate, a named cause, unexplained (the goodness of
  * fit). "oof": N cases per mechanism outside the candidate list
  * (dc_make_oof), the verdicts, how many with a baseline worse than 1.5 x the
@@ -116,6 +118,9 @@ static int out_of_family(int n, int adab, int given_noise)
         region[DC_OOF_COUNT], bad_named[DC_OOF_COUNT], m, k, c, fails = 0, wrong = 0, total = 0,
         out_hit = 0, out_true = 0, out_false = 0, bad_all = 0, bad_right = 0;
     double cpu_max = 0.0, cpu = 0.0;
+    uint64_t worst_seed = 0;
+    int worst_row = 0;
+    unsigned worst_n = 0;
     pst_geometry g;
     pst_capsule_params start;
     pst_diagnose_options opt;
@@ -148,7 +153,12 @@ static int out_of_family(int n, int adab, int given_noise)
             rc = pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &work, &res);
             ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
             cpu += ms;
-            if (ms > cpu_max) cpu_max = ms;
+            if (ms > cpu_max) {
+                cpu_max = ms;
+                worst_seed = seed;
+                worst_row = m;
+                worst_n = cs.n;
+            }
             if (rc != PST_OK) {
                 fails++;
                 continue;
@@ -197,9 +207,43 @@ static int out_of_family(int n, int adab, int given_noise)
            "the worst cell in the right region): %d = %.1f %%\n", bad_all, bad_right,
            bad_all ? 100.0 * bad_right / bad_all : 0.0);
     printf("outlier rows: %d of %d flagged; %d good rows flagged\n", out_hit, out_true, out_false);
-    printf("CPU per diagnose: mean %.1f ms, worst %.1f ms; failures %d\n",
-           total ? cpu / total : 0.0, cpu_max, fails);
+    printf("CPU per diagnose: mean %.1f ms, worst %.1f ms (%s, seed %llu, %u rows); failures %d\n",
+           total ? cpu / total : 0.0, cpu_max, dc_oof_name[worst_row],
+           (unsigned long long)worst_seed, worst_n, fails);
     return 0;
+}
+
+/* One case (dc_make, or dc_make_oof with oof), diagnosed REPEAT times: the
+ * verdict and the CPU time of each run (for profiling the worst case). */
+static int one_case(int oof, int e, uint64_t seed, int repeat, const char *file)
+{
+    pst_geometry g;
+    pst_capsule_params start;
+    int k, rc = PST_OK;
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    if ((oof ? dc_make_oof(seed, e, -1, &cs) : dc_make(seed, e, -1, &cs)) != 0) return 1;
+    if (file != NULL) { /* the case as a pst-measured v1 file, for the CLI */
+        FILE *f = fopen(file, "w");
+        unsigned i;
+        if (f == NULL) return 1;
+        fprintf(f, "# pst-measured v1\n# side=right\n# head_diameter_mm=%g\n"
+                   "dof,flexion_deg,torque_Nm,angle_deg\n", dc_head_mm);
+        for (i = 0; i < cs.n; i++)
+            fprintf(f, "%s,%.17g,%.17g,%.17g\n", pst_dof_name((pst_dof)cs.obs[i].dof),
+                    (double)cs.obs[i].flexion_deg, (double)cs.obs[i].torque_Nm,
+                    (double)cs.obs[i].angle_deg);
+        if (fclose(f) != 0) return 1;
+    }
+    for (k = 0; k < repeat; k++) {
+        clock_t t0 = clock();
+        rc = pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &work, &res);
+        printf("case %s %llu, %u rows: rc %d, verdict %d, cause %s, outliers %d, %.1f ms\n",
+               oof ? dc_oof_name[e] : pst_effect_name(e), (unsigned long long)seed, cs.n, rc,
+               res.verdict, pst_effect_name(res.cause), res.n_outliers,
+               1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
+    }
+    return rc != PST_OK;
 }
 
 int main(int argc, char **argv)
@@ -208,9 +252,15 @@ int main(int argc, char **argv)
     int conf[NE][NV], cnt[NE], e, k, c, fails = 0;
     double cpu = 0.0, cpu_max = 0.0;
     long runs = 0;
+    uint64_t worst_seed = 0;
+    int worst_row = 0;
+    unsigned worst_n = 0;
     pst_geometry g;
     pst_capsule_params start;
     int only = argc > 5 ? atoi(argv[5]) : -1;
+    if (argc > 3 && (strcmp(argv[1], "case") == 0 || strcmp(argv[1], "oofcase") == 0))
+        return one_case(argv[1][0] == 'o', atoi(argv[2]), strtoull(argv[3], NULL, 10),
+                        argc > 4 ? atoi(argv[4]) : 1, argc > 5 ? argv[5] : NULL);
     if (argc > 1 && strcmp(argv[1], "oof") == 0) {
         n = argc > 2 ? atoi(argv[2]) : 50;
         if (n < 1 || n > MAXN) n = 50;
@@ -246,7 +296,12 @@ int main(int argc, char **argv)
             ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
             cpu += ms;
             runs++;
-            if (ms > cpu_max) cpu_max = ms;
+            if (ms > cpu_max) {
+                cpu_max = ms;
+                worst_seed = seed;
+                worst_row = e;
+                worst_n = cs.n;
+            }
             if (rc != PST_OK) {
                 fails++;
                 continue;
@@ -293,7 +348,8 @@ int main(int argc, char **argv)
            "row; effect in data = RMS change the hidden effect makes, noise-free; baseline RMSE = "
            "after calibrating the 12 sector parameters; noise est/true = median ratio of the "
            "diagnosis's noise estimate to the true SD)\n");
-    printf("CPU per diagnose: mean %.1f ms, worst %.1f ms over %ld runs; failures %d\n",
-           runs ? cpu / runs : 0.0, cpu_max, runs, fails);
+    printf("CPU per diagnose: mean %.1f ms, worst %.1f ms (%s, seed %llu, %u rows) over %ld runs; "
+           "failures %d\n", runs ? cpu / runs : 0.0, cpu_max, pst_effect_name(worst_row),
+           (unsigned long long)worst_seed, worst_n, runs, fails);
     return 0;
 }

@@ -13,6 +13,14 @@
  *     PST_DIAG_RESTART_FACTOR x the noise (step 6's, from the baseline), is
  *     fitted again from the start twist +- PST_DIAG_TWIST_RESTART_DEG; the best
  *     start is kept for its held-out fits too.
+ * 2a. Screening (before each candidate's fit): the score test at the
+ *     baseline fit, the RSS drop of one Gauss-Newton step with the effect
+ *     beyond the 12 parameters' own step (Jacobian at the baseline, the
+ *     calibration's eigenvalue floor as a ridge). When RSS minus
+ *     PST_DIAG_SCREEN_FACTOR x that gain still exceeds PST_DIAG_SCREEN_MISS x
+ *     noise^2 x (n - 13) and fails the test of 6 (the noise of 6, from the
+ *     baseline), the candidate cannot become the cause: it is not fitted
+ *     (candidate.screened = 1; its fields the linearised step's).
  *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12 or 13).
  *  4. Held-out prediction, leave one interior flexion out: for each flexion
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
@@ -31,7 +39,8 @@
  *  5. Cause: the candidate with the lowest BIC, provided its BIC is below the
  *     baseline's by more than PST_DIAG_BIC_MARGIN and its held-out RMSE is
  *     below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's, and its fit
- *     passes the goodness-of-fit test (6).
+ *     passes the goodness-of-fit test (6). Its extended fields are its
+ *     all-data fit of 2 (no refit).
  *  0. Outliers (before 1): on the residuals of a first baseline fit, a row
  *     whose residual departs from the line through its curve's neighbours
  *     (same dof and flexion, nearest torques) by more than PST_DIAG_OUTLIER_Z
@@ -48,9 +57,12 @@
  *     p >= PST_DIAG_ALPHA. Verdict: cause (5 holds); else adequate (the
  *     baseline passes); else unexplained, with the baseline residual per dof
  *     x flexion (mean, its z against the noise, the sense: too stiff or too
- *     lax) and the candidate of least chi2 (the closest).
+ *     lax) and the candidate of least chi2 (the closest; one screened out in
+ *     2a is fitted then, and the test taken again, so that the closest
+ *     candidate's chi2 is a fit's).
  * Work: at most (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
- * PST_DIAG_MAX_FOLDS, plus one when outliers are flagged; each calibration is
+ * PST_DIAG_MAX_FOLDS, twice the all-data ones when outliers are flagged, plus
+ * one Jacobian per candidate for the screening; each calibration is
  * bounded by pst_calibrate.h; the outlier search O(n^3 / 10), the rest O(n^2).
  */
 #ifndef PST_DIAGNOSE_H
@@ -77,6 +89,9 @@ extern "C" {
 #define PST_DIAG_CELLS 40                 /* dof x flexion cells reported, at most */
 #define PST_DIAG_RESTART_FACTOR PST_R(1.5) /* twist fit worse than this x noise: restarts */
 #define PST_DIAG_TWIST_RESTART_DEG PST_R(20.0) /* the restarts' start twists, +- */
+#define PST_DIAG_SCREEN_FACTOR PST_R(4.0) /* score-test margin: a candidate is fitted unless
+                                             this x its linearised gain still fails (2a) */
+#define PST_DIAG_SCREEN_MISS PST_R(2.0)   /* ... and misses by this x the noise variance */
 
 /* The verdict of pst_diagnose. */
 typedef enum pst_diag_verdict {
@@ -85,7 +100,8 @@ typedef enum pst_diag_verdict {
     PST_DIAG_UNEXPLAINED = 2  /* no model reaches the noise */
 } pst_diag_verdict;
 
-/* sizeof = 6 * sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
+/* sizeof = 5 * sizeof(pst_real) + 3 * sizeof(int) (+ padding): 56 bytes double, 32 float
+ * (x86-64 and the Cortex-M4F alike). */
 typedef struct pst_diag_candidate {
     int effect;                /* a pst_effect */
     int status;                /* PST_OK, or the calibration's error (then the rest is 0) */
@@ -95,7 +111,9 @@ typedef struct pst_diag_candidate {
                                   (not the candidate that can be the cause, step 4) */
     pst_real value;            /* effect estimate (twist: fitted minus start twist), effect units */
     pst_real std_error;
-    pst_real reserved;
+    int screened;              /* 1: not fitted; the score test at the baseline fit (step 2a)
+                                  showed it cannot reach the noise: criterion, rmse_deg, value
+                                  and std_error are that linearised step's */
 } pst_diag_candidate;
 
 /* Zero value = defaults. sizeof = sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
@@ -157,7 +175,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 98720 bytes double, 51632 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 99680 bytes double, 52112 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -170,6 +188,8 @@ typedef struct pst_diagnose_work {
     pst_real twist_shift_deg;                  /* start twist of the twist candidate, + start's */
     pst_real effect_start[PST_DIAG_CANDIDATES]; /* start of each candidate's fold fits: its
                                                    all-data estimate (0: the effect at 0) */
+    pst_capsule_params cand_params[PST_DIAG_CANDIDATES]; /* each candidate's all-data fit */
+    pst_effects cand_effects[PST_DIAG_CANDIDATES];
 } pst_diagnose_work;
 
 /*

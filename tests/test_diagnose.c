@@ -211,6 +211,7 @@ static void test_hidden(void)
             total++;
             named += dres.cause == e;
             CHECK(dres.cause == e);
+            if (e != PST_EFFECT_NONE) CHECK(!dres.candidate[e - 1].screened); /* never screened */
             /* in family: the base model (none) or the named extension fits within the noise */
             CHECK(dres.verdict == (e == PST_EFFECT_NONE ? PST_DIAG_ADEQUATE : PST_DIAG_CAUSE));
             CHECK(dres.noise_source == PST_CALIB_NOISE_ESTIMATED && dres.n_outliers == 0);
@@ -324,6 +325,7 @@ static void test_open_world(void)
             CHECK(dres.verdict == PST_DIAG_UNEXPLAINED);
             CHECK(dres.baseline_p < PST_DIAG_ALPHA && dres.closest != PST_EFFECT_NONE);
             CHECK(dres.candidate_p[dres.closest - 1] < PST_DIAG_ALPHA);
+            CHECK(!dres.candidate[dres.closest - 1].screened); /* the closest is a fit */
             CHECK(dres.worst_cell >= 0 && dres.worst_cell < dres.n_cells);
             if (dres.worst_cell < 0) continue;
             if (m == DC_OOF_PUBOFEMORAL) { /* its signature, when not named */
@@ -337,6 +339,43 @@ static void test_open_world(void)
     CHECK(bad >= 4);
 }
 
+/* The screening (step 2a) keeps its promise: on a hidden pubofemoral
+ * engagement with ad-ab curves (the diagnosis whose wrong candidates miss the
+ * noise by far), the candidates it leaves unfitted are refitted here in full;
+ * each must fail the goodness-of-fit test as its screening said, with a BIC
+ * not past the margin, while the cause is still named. */
+static void test_screening(void)
+{
+    pst_geometry g;
+    pst_capsule_params start;
+    pst_calibrate_options co;
+    int c, screened = 0;
+    unsigned bad;
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    CHECK(dc_make(7600019u, PST_EFFECT_PUBOFEMORAL, 1, &cs) == 0);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+    CHECK(dres.verdict == PST_DIAG_CAUSE && dres.cause == PST_EFFECT_PUBOFEMORAL);
+    CHECK(!dres.candidate[PST_EFFECT_PUBOFEMORAL - 1].screened);
+    for (c = 0; c < PST_DIAG_CANDIDATES; c++) {
+        const pst_diag_candidate *cd = &dres.candidate[c];
+        pst_real chi2, p;
+        if (!cd->screened) continue;
+        screened++;
+        CHECK(cd->status == PST_OK && cd->heldout_rmse_deg == PST_R(0.0));
+        CHECK(dres.candidate_p[c] < PST_DIAG_ALPHA);
+        memset(&co, 0, sizeof co);
+        co.fit_effect = cd->effect;
+        CHECK_RC(pst_calibrate(&g, &start, cs.obs, cs.n, &co, &cwork, &cres, &bad), PST_OK);
+        chi2 = (pst_real)cs.n * cres.rmse_deg * cres.rmse_deg / (dres.noise_deg * dres.noise_deg);
+        p = pst_gof_f_p(chi2 / (pst_real)(cs.n - 13u), (pst_real)(cs.n - 13u), dres.noise_dof);
+        CHECK(p < PST_DIAG_ALPHA);
+        CHECK(cres.rmse_deg > PST_R(2.0) * dres.extended_rmse_deg);
+    }
+    printf("  screening: %d of %d candidates not fitted\n", screened, PST_DIAG_CANDIDATES);
+    CHECK(screened >= 3);
+}
+
 int main(void)
 {
     test_effects_forward();
@@ -345,13 +384,14 @@ int main(void)
     test_gof_stats();
     test_open_world();
     test_hidden();
+    test_screening();
     printf("  sizeof(pst_diagnose_work) = %u, sizeof(pst_diagnose_result) = %u, "
            "sizeof(pst_effects) = %u\n",
            (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 6 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 98720u : 51632u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99680u : 52112u));
         CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8712u : 5280u));
     }
     return check_report("test_diagnose");

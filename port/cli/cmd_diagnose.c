@@ -305,12 +305,15 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
             snprintf(held, sizeof held, "%.3f", (double)cd->heldout_rmse_deg);
         else
             snprintf(held, sizeof held, "-");
-        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s\n",
+        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s%s\n",
                 pst_effect_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
                 (double)(cd->criterion - r->baseline_criterion), held,
                 (double)r->candidate_chi2[c], (double)r->candidate_p[c], (double)cd->value,
-                (double)cd->std_error, pst_effect_unit(cd->effect));
+                (double)cd->std_error, pst_effect_unit(cd->effect),
+                cd->screened ? " (screened: linearised)" : "");
     }
+    fprintf(out, "  (screened: not fitted; the score test at the baseline fit shows it cannot "
+                 "reach the noise; its figures are the linearised step's)\n");
     fprintf(out, "\nverdict: %s", verdict_name(r->verdict));
     if (r->verdict == PST_DIAG_UNEXPLAINED)
         fprintf(out, " (no model fits within the noise; closest: %s, chi2 %.1f, p = %.3g)",
@@ -410,11 +413,11 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
         const pst_diag_candidate *cd = &r->candidate[c];
         fprintf(out, "%s\n    {\"name\": \"%s\", \"criterion\": %.6g, \"heldout_rmse_deg\": %.6g, "
                      "\"rmse_deg\": %.6g, \"value\": %.6g, \"stderr\": %.6g, \"chi2\": %.6g, "
-                     "\"p\": %.6g, \"ok\": %s}",
+                     "\"p\": %.6g, \"ok\": %s, \"screened\": %s}",
                 c ? "," : "", pst_effect_name(cd->effect), (double)cd->criterion,
                 (double)cd->heldout_rmse_deg, (double)cd->rmse_deg, (double)cd->value,
                 (double)cd->std_error, (double)r->candidate_chi2[c], (double)r->candidate_p[c],
-                cd->status == PST_OK ? "true" : "false");
+                cd->status == PST_OK ? "true" : "false", cd->screened ? "true" : "false");
     }
     fprintf(out, "\n  ],\n  \"residuals\": [");
     c = 0;

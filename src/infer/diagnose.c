@@ -190,6 +190,9 @@ static void record_candidate(int c, const pst_observation *obs, unsigned n,
     pst_diag_candidate *cd = &out->candidate[c];
     unsigned i;
     for (i = 0; i < n; i++) w->pred[c + 1][i] = w->fit.fitted_deg[i]; /* for the outliers */
+    copy_params(&w->cand_params[c], &w->fit.params); /* the cause's model, for decide */
+    w->cand_effects[c] = w->fit.effects;
+    cd->screened = 0;
     cd->rmse_deg = w->fit.rmse_deg;
     cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     if (candidate_effect[c] == PST_EFFECT_TWIST) {
@@ -229,8 +232,95 @@ static void twist_restarts(const pst_geometry *g, const pst_capsule_params *star
     w->twist_shift_deg = shift;
 }
 
+static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof);
+static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                          pst_diagnose_work *w, pst_diagnose_result *out);
+
+/* The score test of candidate c at the baseline fit (out->baseline_params and
+ * its angles on obs; w->resid = measured - model): the drop in RSS that one
+ * Gauss-Newton step of the 12 sector parameters and the effect makes beyond
+ * the step of the 12 alone, gain = (g_e - a_e' A12^-1 g12)^2 / (a_ee - a_e'
+ * A12^-1 a_e) on J'J + ridge (the calibration's eigenvalue floor, noise^2 /
+ * PST_CALIB_NULL_SD^2), and that step's effect (*value, effect units; the
+ * twist: from the start twist) with its standard error. Scratch: the
+ * calibration work's Jacobian and small matrices (free between fits). */
+static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                       const pst_diagnose_options *opt, int c, pst_real noise,
+                       pst_diagnose_work *w, const pst_diagnose_result *out, pst_real *gain,
+                       pst_real *value, pst_real *se)
+{
+    pst_calibrate_work *cw = &w->calib;
+    pst_hip_model lay;
+    pst_model_scratch sc;
+    pst_real schur, num, ridge = noise * noise / (PST_CALIB_NULL_SD * PST_CALIB_NULL_SD);
+    const int ld = PST_MODEL_NP, ns = 2 * PST_SECTORS;
+    unsigned i;
+    int j, k, rc;
+    pst_model_init(&lay, candidate_effect[c] == PST_EFFECT_TWIST, &out->baseline_params, g,
+                   opt->side);
+    if (candidate_effect[c] != PST_EFFECT_TWIST) {
+        lay.effect = candidate_effect[c];
+        lay.effect_slot = lay.np++;
+    }
+    pst_model_params_to_x(&lay, &out->baseline_params, cw->x);
+    if (lay.effect_slot >= 0) cw->x[lay.effect_slot] = PST_R(0.0);
+    for (i = 0; i < n; i++) cw->status[i] = PST_OK;
+    pst_model_scratch_of(cw, &sc);
+    rc = pst_model_jacobian(&lay, cw->x, obs, n, out->baseline_fitted_deg, cw->status, &sc,
+                            cw->jac);
+    if (rc != PST_OK) return rc;
+    pst_normal_equations(cw->jac, w->resid, n, ns + 1, ld, cw->a, cw->g);
+    for (j = 0; j <= ns; j++) cw->a[j * ld + j] += ridge;
+    for (j = 0; j < ns; j++) /* the 12 x 12 block, twice: Cholesky works in place */
+        for (k = 0; k < ns; k++) cw->m[j * ld + k] = cw->v[j * ld + k] = cw->a[j * ld + k];
+    for (j = 0; j < ns; j++) cw->eig[j] = cw->a[j * ld + ns];
+    if (pst_cholesky_solve(cw->m, ns, ld, cw->eig, cw->step) != 0 ||
+        pst_cholesky_solve(cw->v, ns, ld, cw->g, cw->xt) != 0)
+        return PST_E_NUMERIC;
+    schur = cw->a[ns * ld + ns];
+    num = cw->g[ns];
+    for (j = 0; j < ns; j++) {
+        schur -= cw->eig[j] * cw->step[j];
+        num -= cw->eig[j] * cw->xt[j];
+    }
+    if (!(schur > PST_R(0.0))) return PST_E_NUMERIC;
+    *gain = num * num / schur;
+    *value = num / schur * pst_model_scale(&lay, ns);
+    *se = noise / PST_M(sqrt)(schur) * pst_model_scale(&lay, ns);
+    return PST_OK;
+}
+
+/* 2a. Whether candidate c is screened out: even PST_DIAG_SCREEN_FACTOR times
+ * its linearised gain (screen_gain) would leave its fit rejected by the
+ * goodness-of-fit test (6) against the noise of the test, and its RSS above
+ * PST_DIAG_SCREEN_MISS times the noise's expectation, so that it cannot
+ * become the cause. Then its linearised values are recorded instead of
+ * a fit. Needs out's baseline and noise (noise_of_test: w->resid). */
+static int screened_out(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                        const pst_diagnose_options *opt, int c, pst_diagnose_work *w,
+                        pst_diagnose_result *out)
+{
+    pst_diag_candidate *cd = &out->candidate[c];
+    pst_real gain, value, se, rss = (pst_real)n * out->baseline_rmse_deg * out->baseline_rmse_deg;
+    pst_real s2 = out->noise_deg * out->noise_deg, left;
+    pst_real dof = (pst_real)n - (pst_real)(2 * PST_SECTORS) - PST_R(1.0);
+    if (screen_gain(g, obs, n, opt, c, out->noise_deg, w, out, &gain, &value, &se) != PST_OK)
+        return 0; /* no screening: the full fit decides */
+    left = rss - PST_DIAG_SCREEN_FACTOR * gain;
+    if (!(left > PST_DIAG_SCREEN_MISS * s2 * dof) || !(fit_p(out, left / s2, dof) < PST_DIAG_ALPHA))
+        return 0;
+    left = rss - gain > PST_R(0.0) ? rss - gain : PST_R(0.0);
+    cd->status = PST_OK;
+    cd->screened = 1;
+    cd->rmse_deg = PST_M(sqrt)(left / (pst_real)n);
+    cd->criterion = bic(left, n, 2 * PST_SECTORS + 1);
+    cd->value = value;
+    cd->std_error = se;
+    return 1;
+}
+
 /* 1-3. The baseline and each extension on all data; model_ok[c + 1]: the
- * extension c could be fitted. */
+ * extension c was fitted (not screened out, 2a). */
 static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
                    const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                    int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
@@ -244,9 +334,12 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     for (i = 0; i < n; i++) out->baseline_fitted_deg[i] = w->fit.fitted_deg[i];
     out->baseline_criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     model_ok[0] = 1;
+    noise_of_test(obs, n, opt, w, out); /* the noise the screening tests against */
     for (c = 0; c < NC; c++) {
         pst_diag_candidate *cd = &out->candidate[c];
         cd->effect = candidate_effect[c];
+        model_ok[c + 1] = 0;
+        if (screened_out(g, obs, n, opt, c, w, out)) continue;
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
@@ -323,7 +416,8 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     for (i = 0; i < n; i++) out->heldout_baseline_deg[i] = w->pred[0][i];
     for (c = 0; c < NC; c++) {
         if (!model_ok[c + 1]) {
-            if (out->candidate[c].status == PST_OK) out->candidate[c].status = PST_E_NUMERIC;
+            if (out->candidate[c].status == PST_OK && !out->candidate[c].screened)
+                out->candidate[c].status = PST_E_NUMERIC;
             continue;
         }
         if (!wanted[c + 1]) continue; /* held-out RMSE 0: not predicted */
@@ -426,7 +520,7 @@ static void residual_cells(const pst_observation *obs, unsigned n, const pst_rea
 
 /* 6. Every fit against the noise; the closest candidate (least chi2). */
 static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                     const int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
+                     pst_diagnose_work *w, pst_diagnose_result *out)
 {
     pst_real s2, dof;
     int c, best = -1;
@@ -438,7 +532,7 @@ static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_
     out->baseline_p = fit_p(out, out->baseline_chi2, dof);
     for (c = 0; c < NC; c++) {
         const pst_diag_candidate *cd = &out->candidate[c];
-        if (cd->status != PST_OK || !model_ok[c + 1]) continue;
+        if (cd->status != PST_OK) continue; /* fitted, or screened out: chi2 of its step */
         out->candidate_chi2[c] = (pst_real)n * cd->rmse_deg * cd->rmse_deg / s2;
         out->candidate_p[c] = fit_p(out, out->candidate_chi2[c], dof - PST_R(1.0));
         if (best < 0 || out->candidate_chi2[c] < out->candidate_chi2[best]) best = c;
@@ -447,12 +541,47 @@ static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_
     residual_cells(obs, n, w->resid, out);
 }
 
+/* 6c. The closest candidate fitted: while it is one screened out (2a),
+ * whose chi2 is its linearised step's, it is fitted (from *start, as in
+ * fit_all) and the goodness of fit taken again. It is not predicted held out
+ * (the screening showed it cannot become the cause). Bound: NC rounds. */
+static int fit_closest(const pst_geometry *g, const pst_capsule_params *start,
+                       const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                       pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    int k;
+    for (k = 0; k < NC && out->closest != PST_EFFECT_NONE; k++) {
+        int c = out->closest - 1;
+        pst_diag_candidate *cd = &out->candidate[c];
+        if (!cd->screened) break;
+        w->twist_shift_deg = PST_R(0.0);
+        cd->status = fit_model(g, start, obs, n, opt, c, w);
+        if (cd->status == PST_OK) {
+            record_candidate(c, obs, n, start, w, out);
+        } else {
+            cd->screened = 0;
+            cd->criterion = cd->rmse_deg = cd->value = cd->std_error = PST_R(0.0);
+            out->candidate_chi2[c] = out->candidate_p[c] = PST_R(0.0);
+        }
+        goodness(obs, n, opt, w, out);
+    }
+    return PST_OK;
+}
+
+/* A solved angle, or the solver's range end where it was not reached. */
+static pst_real reached(pst_real a, int st)
+{
+    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
+    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
+    return a;
+}
+
 /* 5. The cause: the best extension when it beats the baseline on BIC by the
  * margin and on held-out prediction by the minimum gain and fits within the
  * noise, refitted on all data; then the verdict. */
-static int decide(const pst_geometry *g, const pst_capsule_params *start,
-                  const pst_observation *obs, unsigned n, const pst_diagnose_options *opt, int best,
-                  pst_diagnose_work *w, pst_diagnose_result *out)
+static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                  const pst_diagnose_options *opt, int best, pst_diagnose_work *w,
+                  pst_diagnose_result *out)
 {
     unsigned i;
     out->cause = PST_EFFECT_NONE;
@@ -482,11 +611,15 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
         out->extended_chi2 = out->candidate_chi2[best];
         out->extended_p = out->candidate_p[best];
         for (i = 0; i < n; i++) out->heldout_extended_deg[i] = w->pred[best + 1][i];
-        if ((rc = fit_model(g, start, obs, n, opt, best, w)) != PST_OK) return rc;
-        copy_params(&out->extended_params, &w->fit.params);
-        out->extended_effects = w->fit.effects;
-        out->extended_rmse_deg = w->fit.rmse_deg;
-        for (i = 0; i < n; i++) out->extended_fitted_deg[i] = w->fit.fitted_deg[i];
+        /* its all-data fit (fit_all), solved again for the angles */
+        copy_params(&out->extended_params, &w->cand_params[best]);
+        out->extended_effects = w->cand_effects[best];
+        out->extended_rmse_deg = cd->rmse_deg;
+        rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs,
+                                 n, &w->calib.capsule, w->calib.angle, w->calib.status);
+        if (rc != PST_OK) return rc;
+        for (i = 0; i < n; i++)
+            out->extended_fitted_deg[i] = reached(w->calib.angle[i], w->calib.status[i]);
     }
     return PST_OK;
 }
@@ -520,13 +653,6 @@ static unsigned flag_outliers(const pst_observation *obs, unsigned n, const int 
     return count;
 }
 
-/* A solved angle, or the solver's range end where it was not reached. */
-static pst_real reached(pst_real a, int st)
-{
-    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
-    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
-    return a;
-}
 
 /* The per-row arrays, computed on the kept rows, back in the rows' order;
  * an outlier row gets the baseline's and the extended model's angles. */
@@ -599,8 +725,9 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
         if ((rc = fit_all(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
     }
     if ((rc = heldout_summary(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
-    goodness(use, nk, opt, model_ok, w, out);
-    rc = decide(g, start, use, nk, opt, best_candidate(out, model_ok), w, out);
+    goodness(use, nk, opt, w, out);
+    if ((rc = fit_closest(g, start, use, nk, opt, w, out)) != PST_OK) return rc;
+    rc = decide(g, use, nk, opt, best_candidate(out, model_ok), w, out);
     if (rc != PST_OK) return rc;
     if (n_out > 0 && (rc = expand_rows(g, obs, n, opt, w, out)) != PST_OK) return rc;
     if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion) ||

@@ -192,7 +192,7 @@ def make_types(real):
     # pst_diagnose.h
     t["pst_diag_candidate"] = s("pst_diag_candidate", [("effect", C.c_int), ("status", C.c_int)] +
                                 [(n, real) for n in ("criterion", "rmse_deg", "heldout_rmse_deg",
-                                                     "value", "std_error", "reserved")])
+                                                     "value", "std_error")] + [("screened", C.c_int)])
     t["pst_diagnose_options"] = s("pst_diagnose_options", [("side", C.c_int),
                                                            ("max_iterations", C.c_int),
                                                            ("noise_deg", real)])
@@ -220,7 +220,9 @@ def make_types(real):
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
         ("pred", (real * NO) * (PST_DIAG_CANDIDATES + 1)), ("staged", t["pst_diagnose_result"]),
         ("kept", t["pst_observation"] * NO), ("resid", real * NO), ("twist_shift_deg", real),
-        ("effect_start", real * PST_DIAG_CANDIDATES)])
+        ("effect_start", real * PST_DIAG_CANDIDATES),
+        ("cand_params", t["pst_capsule_params"] * PST_DIAG_CANDIDATES),
+        ("cand_effects", t["pst_effects"] * PST_DIAG_CANDIDATES)])
     # pst_knee.h
     t["pst_knee_bundle"] = s("pst_knee_bundle", [("structure", C.c_int), ("femur", real * 3),
                                                  ("tibia", real * 3), ("stiffness", real),

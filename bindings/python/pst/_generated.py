@@ -323,7 +323,7 @@ def structs(real):
             ("heldout_rmse_deg", real),
             ("value", real),
             ("std_error", real),
-            ("reserved", real),
+            ("screened", C.c_int),
         ]
     t["pst_diag_candidate"] = pst_diag_candidate
     class pst_diagnose_options(C.Structure):
@@ -576,6 +576,8 @@ def structs(real):
             ("resid", (real * 160)),
             ("twist_shift_deg", real),
             ("effect_start", (real * 6)),
+            ("cand_params", (t["pst_capsule_params"] * 6)),
+            ("cand_effects", (t["pst_effects"] * 6)),
         ]
     t["pst_diagnose_work"] = pst_diagnose_work
     class pst_whatif_work(C.Structure):
