@@ -10,6 +10,14 @@
 
 #define NC PST_DIAG_CANDIDATES
 
+/* The screening's frame kept out of fit_all's, which lies on the deepest
+ * stack path (fit_all > fit_model > pst_calibrate > ...). */
+#if defined(__GNUC__)
+#define DIAG_NOINLINE __attribute__((noinline))
+#else
+#define DIAG_NOINLINE
+#endif
+
 /* in pst_effect order: candidate c is effect c + 1 */
 static const int candidate_effect[NC] = {PST_EFFECT_TWIST,           PST_EFFECT_NEUTRAL_OFFSET,
                                          PST_EFFECT_WRAP_RADIUS,     PST_EFFECT_MATRIX_STIFFNESS,
@@ -296,7 +304,7 @@ static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsign
  * PST_DIAG_SCREEN_MISS times the noise's expectation, so that it cannot
  * become the cause. Then its linearised values are recorded instead of
  * a fit. Needs out's baseline and noise (noise_of_test: w->resid). */
-static int screened_out(const pst_geometry *g, const pst_observation *obs, unsigned n,
+static DIAG_NOINLINE int screened_out(const pst_geometry *g, const pst_observation *obs, unsigned n,
                         const pst_diagnose_options *opt, int c, pst_diagnose_work *w,
                         pst_diagnose_result *out)
 {
