@@ -250,7 +250,8 @@ static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diag
  * the step of the 12 alone, gain = (g_e - a_e' A12^-1 g12)^2 / (a_ee - a_e'
  * A12^-1 a_e) on J'J + ridge (the calibration's eigenvalue floor, noise^2 /
  * PST_CALIB_NULL_SD^2), and that step's effect (*value, effect units; the
- * twist: from the start twist) with its standard error. Scratch: the
+ * twist: from the start twist) with its standard error; the angles of the
+ * full 13-parameter step into w->pred[c + 1] (flag_outliers). Scratch: the
  * calibration work's Jacobian and small matrices (free between fits). */
 static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsigned n,
                        const pst_diagnose_options *opt, int c, pst_real noise,
@@ -292,6 +293,15 @@ static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsign
         num -= cw->eig[j] * cw->xt[j];
     }
     if (!(schur > PST_R(0.0))) return PST_E_NUMERIC;
+    /* the linearised model's angles (the full 13-parameter step), for the outliers */
+    for (j = 0; j <= ns; j++)
+        for (k = 0; k <= ns; k++) cw->m[j * ld + k] = cw->a[j * ld + k];
+    if (pst_cholesky_solve(cw->m, ns + 1, ld, cw->g, cw->xt) != 0) return PST_E_NUMERIC;
+    for (i = 0; i < n; i++) {
+        pst_real a = out->baseline_fitted_deg[i];
+        for (j = 0; j <= ns; j++) a += cw->jac[i * (unsigned)ld + (unsigned)j] * cw->xt[j];
+        w->pred[c + 1][i] = a;
+    }
     *gain = num * num / schur;
     *value = num / schur * pst_model_scale(&lay, ns);
     *se = noise / PST_M(sqrt)(schur) * pst_model_scale(&lay, ns);
@@ -633,7 +643,8 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
 }
 
 /* 0. The outlier rows (out->outlier) from the fits of every model on every
- * row (fit_all: the baseline's angles in out, each candidate's in w->pred): a
+ * row (fit_all: the baseline's angles in out, each candidate's in w->pred, a
+ * screened candidate's from its linearised step): a
  * row is flagged only when it is an outlier to every model that could be
  * fitted, so that a misfit one of the models explains is not taken for a
  * gross error. The rows kept in w->kept. Returns the count flagged. */
@@ -645,7 +656,8 @@ static unsigned flag_outliers(const pst_observation *obs, unsigned n, const int 
     for (i = 0; i < n; i++) out->outlier[i] = 1;
     for (c = -1; c < NC; c++) {
         const pst_real *fitted = c < 0 ? out->baseline_fitted_deg : w->pred[c + 1];
-        if (!model_ok[c + 1]) continue;
+        /* a screened candidate by its linearised step's angles */
+        if (!model_ok[c + 1] && (c < 0 || !out->candidate[c].screened)) continue;
         for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - fitted[i];
         (void)pst_gof_outliers(obs, n, w->resid, PST_DIAG_OUTLIER_Z,
                                n / PST_DIAG_MAX_OUTLIER_DIV, w->calib.trial_angle, w->train_index,
