@@ -175,7 +175,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 99680 bytes double, 52112 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 99872 bytes double, 52212 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -190,6 +190,8 @@ typedef struct pst_diagnose_work {
                                                    all-data estimate (0: the effect at 0) */
     pst_capsule_params cand_params[PST_DIAG_CANDIDATES]; /* each candidate's all-data fit */
     pst_effects cand_effects[PST_DIAG_CANDIDATES];
+    pst_calibrate_options fit_options;         /* the options and start of the calibration */
+    pst_capsule_params fit_start;              /* running (kept off the stack) */
 } pst_diagnose_work;
 
 /*

@@ -391,7 +391,7 @@ int main(void)
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 6 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99680u : 52112u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99872u : 52212u));
         CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8712u : 5280u));
     }
     return check_report("test_diagnose");

@@ -76,23 +76,22 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
                      const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
                      int c, pst_diagnose_work *w)
 {
-    pst_calibrate_options co;
-    pst_capsule_params shifted;
+    pst_calibrate_options *co = &w->fit_options; /* in the work: off the deepest stack path */
     unsigned bad = 0;
     if (c >= 0 && candidate_effect[c] == PST_EFFECT_TWIST && w->twist_shift_deg != PST_R(0.0)) {
-        shifted = *start; /* the twist's start of twist_restarts */
-        shifted.twist_deg += w->twist_shift_deg;
-        start = &shifted;
+        w->fit_start = *start; /* the twist's start of twist_restarts */
+        w->fit_start.twist_deg += w->twist_shift_deg;
+        start = &w->fit_start;
     }
-    memset(&co, 0, sizeof co);
-    co.side = opt->side;
-    co.max_iterations = opt->max_iterations;
-    co.noise_deg = opt->noise_deg;
-    co.fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
+    memset(co, 0, sizeof *co);
+    co->side = opt->side;
+    co->max_iterations = opt->max_iterations;
+    co->noise_deg = opt->noise_deg;
+    co->fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
     if (c >= 0 && candidate_effect[c] > PST_EFFECT_TWIST && w->effect_start[c] != PST_R(0.0))
-        if (pst_effects_set(&co.effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
+        if (pst_effects_set(&co->effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
             return PST_E_ARG;
-    return pst_calibrate(g, start, pts, n, &co, &w->calib, &w->fit, &bad);
+    return pst_calibrate(g, start, pts, n, co, &w->calib, &w->fit, &bad);
 }
 
 /* RSS of predictions against the observations over the points flagged in mask

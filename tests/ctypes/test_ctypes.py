@@ -222,7 +222,8 @@ def make_types(real):
         ("kept", t["pst_observation"] * NO), ("resid", real * NO), ("twist_shift_deg", real),
         ("effect_start", real * PST_DIAG_CANDIDATES),
         ("cand_params", t["pst_capsule_params"] * PST_DIAG_CANDIDATES),
-        ("cand_effects", t["pst_effects"] * PST_DIAG_CANDIDATES)])
+        ("cand_effects", t["pst_effects"] * PST_DIAG_CANDIDATES),
+        ("fit_options", t["pst_calibrate_options"]), ("fit_start", t["pst_capsule_params"])])
     # pst_knee.h
     t["pst_knee_bundle"] = s("pst_knee_bundle", [("structure", C.c_int), ("femur", real * 3),
                                                  ("tibia", real * 3), ("stiffness", real),

@@ -578,6 +578,8 @@ def structs(real):
             ("effect_start", (real * 6)),
             ("cand_params", (t["pst_capsule_params"] * 6)),
             ("cand_effects", (t["pst_effects"] * 6)),
+            ("fit_options", t["pst_calibrate_options"]),
+            ("fit_start", t["pst_capsule_params"]),
         ]
     t["pst_diagnose_work"] = pst_diagnose_work
     class pst_whatif_work(C.Structure):
