@@ -832,6 +832,8 @@ check "diagnose: estimate near the hidden 6 deg" json_check "$T/out" 'abs(d["eff
 check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_deg"] < 0.6 * d["heldout_baseline_rmse_deg"]'
 check "diagnose: the six candidates" json_check "$T/out" \
     '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral"]'
+check "diagnose: each candidate says whether it was screened out (then never predicted held out)" json_check "$T/out" \
+    'all(isinstance(c["screened"], bool) and (not c["screened"] or c["heldout_rmse_deg"] == 0) for c in d["candidates"]) and not [c for c in d["candidates"] if c["name"] == d["cause"]][0]["screened"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
 check "diagnose: svg with tick labels, gridlines and a residual panel per dof" python3 - "$T/d.svg" <<'PYEOF'
 import sys, xml.etree.ElementTree as ET
