@@ -239,9 +239,44 @@ static void twist_restarts(const pst_geometry *g, const pst_capsule_params *star
     w->twist_shift_deg = shift;
 }
 
-static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof);
+/* The upper-tail p of a fit's chi2 on dof degrees of freedom against the
+ * noise of the test: chi-square when the noise is given or assumed, F when it
+ * is estimated (on out->noise_dof degrees of freedom). */
+static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof)
+{
+    if (!(dof > PST_R(0.0))) return PST_R(1.0);
+    if (out->noise_source == PST_CALIB_NOISE_ESTIMATED)
+        return pst_gof_f_p(chi2 / dof, dof, out->noise_dof);
+    return pst_gof_chi2_p(chi2, dof);
+}
+
+/* 6a. The noise of the test: given, estimated from the baseline residuals'
+ * roughness along torque (w->resid, measured - model), or assumed. */
 static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                          pst_diagnose_work *w, pst_diagnose_result *out);
+                          pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real sd, dof;
+    unsigned i, m;
+    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
+    if (opt->noise_deg > PST_R(0.0)) {
+        out->noise_source = PST_CALIB_NOISE_GIVEN;
+        out->noise_deg = opt->noise_deg;
+        return;
+    }
+    m = pst_gof_noise(obs, n, w->resid, NULL, &sd, &dof);
+    if (m >= PST_DIAG_MIN_NOISE_POINTS && sd >= PST_CALIB_NOISE_FLOOR_DEG) {
+        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
+        out->noise_deg = sd;
+        out->noise_dof = dof;
+        out->noise_std_error_deg = sd / PST_M(sqrt)(PST_R(2.0) * dof);
+    } else if (m >= PST_DIAG_MIN_NOISE_POINTS) { /* rougher than the floor: not estimable */
+        out->noise_source = PST_CALIB_NOISE_FLOORED;
+        out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
+    } else {
+        out->noise_source = PST_CALIB_NOISE_ASSUMED;
+        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
+    }
+}
 
 /* The score test of candidate c at the baseline fit (out->baseline_params and
  * its angles on obs; w->resid = measured - model): the drop in RSS that one
@@ -454,45 +489,6 @@ static int best_candidate(const pst_diagnose_result *out, const int *model_ok)
             (best < 0 || out->candidate[c].criterion < out->candidate[best].criterion))
             best = c;
     return best;
-}
-
-/* The upper-tail p of a fit's chi2 on dof degrees of freedom against the
- * noise of the test: chi-square when the noise is given or assumed, F when it
- * is estimated (on out->noise_dof degrees of freedom). */
-static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof)
-{
-    if (!(dof > PST_R(0.0))) return PST_R(1.0);
-    if (out->noise_source == PST_CALIB_NOISE_ESTIMATED)
-        return pst_gof_f_p(chi2 / dof, dof, out->noise_dof);
-    return pst_gof_chi2_p(chi2, dof);
-}
-
-/* 6a. The noise of the test: given, estimated from the baseline residuals'
- * roughness along torque (w->resid, measured - model), or assumed. */
-static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                          pst_diagnose_work *w, pst_diagnose_result *out)
-{
-    pst_real sd, dof;
-    unsigned i, m;
-    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
-    if (opt->noise_deg > PST_R(0.0)) {
-        out->noise_source = PST_CALIB_NOISE_GIVEN;
-        out->noise_deg = opt->noise_deg;
-        return;
-    }
-    m = pst_gof_noise(obs, n, w->resid, NULL, &sd, &dof);
-    if (m >= PST_DIAG_MIN_NOISE_POINTS && sd >= PST_CALIB_NOISE_FLOOR_DEG) {
-        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
-        out->noise_deg = sd;
-        out->noise_dof = dof;
-        out->noise_std_error_deg = sd / PST_M(sqrt)(PST_R(2.0) * dof);
-    } else if (m >= PST_DIAG_MIN_NOISE_POINTS) { /* rougher than the floor: not estimable */
-        out->noise_source = PST_CALIB_NOISE_FLOORED;
-        out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
-    } else {
-        out->noise_source = PST_CALIB_NOISE_ASSUMED;
-        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
-    }
 }
 
 /* 6b. The baseline residual by dof x flexion (w->resid), flexions ascending. */
