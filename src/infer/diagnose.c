@@ -10,6 +10,14 @@
 
 #define NC PST_DIAG_CANDIDATES
 
+/* The screening's frame kept out of fit_all's, which lies on the deepest
+ * stack path (fit_all > fit_model > pst_calibrate > ...). */
+#if defined(__GNUC__)
+#define DIAG_NOINLINE __attribute__((noinline))
+#else
+#define DIAG_NOINLINE
+#endif
+
 /* in pst_effect order: candidate c is effect c + 1 */
 static const int candidate_effect[NC] = {PST_EFFECT_TWIST,           PST_EFFECT_NEUTRAL_OFFSET,
                                          PST_EFFECT_WRAP_RADIUS,     PST_EFFECT_MATRIX_STIFFNESS,
@@ -68,23 +76,22 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
                      const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
                      int c, pst_diagnose_work *w)
 {
-    pst_calibrate_options co;
-    pst_capsule_params shifted;
+    pst_calibrate_options *co = &w->fit_options; /* in the work: off the deepest stack path */
     unsigned bad = 0;
     if (c >= 0 && candidate_effect[c] == PST_EFFECT_TWIST && w->twist_shift_deg != PST_R(0.0)) {
-        shifted = *start; /* the twist's start of twist_restarts */
-        shifted.twist_deg += w->twist_shift_deg;
-        start = &shifted;
+        w->fit_start = *start; /* the twist's start of twist_restarts */
+        w->fit_start.twist_deg += w->twist_shift_deg;
+        start = &w->fit_start;
     }
-    memset(&co, 0, sizeof co);
-    co.side = opt->side;
-    co.max_iterations = opt->max_iterations;
-    co.noise_deg = opt->noise_deg;
-    co.fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
+    memset(co, 0, sizeof *co);
+    co->side = opt->side;
+    co->max_iterations = opt->max_iterations;
+    co->noise_deg = opt->noise_deg;
+    co->fit_effect = c < 0 ? PST_EFFECT_NONE : candidate_effect[c];
     if (c >= 0 && candidate_effect[c] > PST_EFFECT_TWIST && w->effect_start[c] != PST_R(0.0))
-        if (pst_effects_set(&co.effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
+        if (pst_effects_set(&co->effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
             return PST_E_ARG;
-    return pst_calibrate(g, start, pts, n, &co, &w->calib, &w->fit, &bad);
+    return pst_calibrate(g, start, pts, n, co, &w->calib, &w->fit, &bad);
 }
 
 /* RSS of predictions against the observations over the points flagged in mask
@@ -190,6 +197,9 @@ static void record_candidate(int c, const pst_observation *obs, unsigned n,
     pst_diag_candidate *cd = &out->candidate[c];
     unsigned i;
     for (i = 0; i < n; i++) w->pred[c + 1][i] = w->fit.fitted_deg[i]; /* for the outliers */
+    copy_params(&w->cand_params[c], &w->fit.params); /* the cause's model, for decide */
+    w->cand_effects[c] = w->fit.effects;
+    cd->screened = 0;
     cd->rmse_deg = w->fit.rmse_deg;
     cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     if (candidate_effect[c] == PST_EFFECT_TWIST) {
@@ -229,8 +239,140 @@ static void twist_restarts(const pst_geometry *g, const pst_capsule_params *star
     w->twist_shift_deg = shift;
 }
 
+/* The upper-tail p of a fit's chi2 on dof degrees of freedom against the
+ * noise of the test: chi-square when the noise is given or assumed, F when it
+ * is estimated (on out->noise_dof degrees of freedom). */
+static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof)
+{
+    if (!(dof > PST_R(0.0))) return PST_R(1.0);
+    if (out->noise_source == PST_CALIB_NOISE_ESTIMATED)
+        return pst_gof_f_p(chi2 / dof, dof, out->noise_dof);
+    return pst_gof_chi2_p(chi2, dof);
+}
+
+/* 6a. The noise of the test: given, estimated from the baseline residuals'
+ * roughness along torque (w->resid, measured - model), or assumed. */
+static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                          pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    pst_real sd, dof;
+    unsigned i, m;
+    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
+    if (opt->noise_deg > PST_R(0.0)) {
+        out->noise_source = PST_CALIB_NOISE_GIVEN;
+        out->noise_deg = opt->noise_deg;
+        return;
+    }
+    m = pst_gof_noise(obs, n, w->resid, NULL, &sd, &dof);
+    if (m >= PST_DIAG_MIN_NOISE_POINTS && sd >= PST_CALIB_NOISE_FLOOR_DEG) {
+        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
+        out->noise_deg = sd;
+        out->noise_dof = dof;
+        out->noise_std_error_deg = sd / PST_M(sqrt)(PST_R(2.0) * dof);
+    } else if (m >= PST_DIAG_MIN_NOISE_POINTS) { /* rougher than the floor: not estimable */
+        out->noise_source = PST_CALIB_NOISE_FLOORED;
+        out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
+    } else {
+        out->noise_source = PST_CALIB_NOISE_ASSUMED;
+        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
+    }
+}
+
+/* The score test of candidate c at the baseline fit (out->baseline_params and
+ * its angles on obs; w->resid = measured - model): the drop in RSS that one
+ * Gauss-Newton step of the 12 sector parameters and the effect makes beyond
+ * the step of the 12 alone, gain = (g_e - a_e' A12^-1 g12)^2 / (a_ee - a_e'
+ * A12^-1 a_e) on J'J + ridge (the calibration's eigenvalue floor, noise^2 /
+ * PST_CALIB_NULL_SD^2), and that step's effect (*value, effect units; the
+ * twist: from the start twist) with its standard error; the angles of the
+ * full 13-parameter step into w->pred[c + 1] (flag_outliers). Scratch: the
+ * calibration work's Jacobian and small matrices (free between fits). */
+static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                       const pst_diagnose_options *opt, int c, pst_real noise,
+                       pst_diagnose_work *w, const pst_diagnose_result *out, pst_real *gain,
+                       pst_real *value, pst_real *se)
+{
+    pst_calibrate_work *cw = &w->calib;
+    pst_hip_model lay;
+    pst_model_scratch sc;
+    pst_real schur, num, ridge = noise * noise / (PST_CALIB_NULL_SD * PST_CALIB_NULL_SD);
+    const int ld = PST_MODEL_NP, ns = 2 * PST_SECTORS;
+    unsigned i;
+    int j, k, rc;
+    pst_model_init(&lay, candidate_effect[c] == PST_EFFECT_TWIST, &out->baseline_params, g,
+                   opt->side);
+    if (candidate_effect[c] != PST_EFFECT_TWIST) {
+        lay.effect = candidate_effect[c];
+        lay.effect_slot = lay.np++;
+    }
+    pst_model_params_to_x(&lay, &out->baseline_params, cw->x);
+    if (lay.effect_slot >= 0) cw->x[lay.effect_slot] = PST_R(0.0);
+    for (i = 0; i < n; i++) cw->status[i] = PST_OK;
+    pst_model_scratch_of(cw, &sc);
+    rc = pst_model_jacobian(&lay, cw->x, obs, n, out->baseline_fitted_deg, cw->status, &sc,
+                            cw->jac);
+    if (rc != PST_OK) return rc;
+    pst_normal_equations(cw->jac, w->resid, n, ns + 1, ld, cw->a, cw->g);
+    for (j = 0; j <= ns; j++) cw->a[j * ld + j] += ridge;
+    for (j = 0; j < ns; j++) /* the 12 x 12 block, twice: Cholesky works in place */
+        for (k = 0; k < ns; k++) cw->m[j * ld + k] = cw->v[j * ld + k] = cw->a[j * ld + k];
+    for (j = 0; j < ns; j++) cw->eig[j] = cw->a[j * ld + ns];
+    if (pst_cholesky_solve(cw->m, ns, ld, cw->eig, cw->step) != 0 ||
+        pst_cholesky_solve(cw->v, ns, ld, cw->g, cw->xt) != 0)
+        return PST_E_NUMERIC;
+    schur = cw->a[ns * ld + ns];
+    num = cw->g[ns];
+    for (j = 0; j < ns; j++) {
+        schur -= cw->eig[j] * cw->step[j];
+        num -= cw->eig[j] * cw->xt[j];
+    }
+    if (!(schur > PST_R(0.0))) return PST_E_NUMERIC;
+    /* the linearised model's angles (the full 13-parameter step), for the outliers */
+    for (j = 0; j <= ns; j++)
+        for (k = 0; k <= ns; k++) cw->m[j * ld + k] = cw->a[j * ld + k];
+    if (pst_cholesky_solve(cw->m, ns + 1, ld, cw->g, cw->xt) != 0) return PST_E_NUMERIC;
+    for (i = 0; i < n; i++) {
+        pst_real a = out->baseline_fitted_deg[i];
+        for (j = 0; j <= ns; j++) a += cw->jac[i * (unsigned)ld + (unsigned)j] * cw->xt[j];
+        w->pred[c + 1][i] = a;
+    }
+    *gain = num * num / schur;
+    *value = num / schur * pst_model_scale(&lay, ns);
+    *se = noise / PST_M(sqrt)(schur) * pst_model_scale(&lay, ns);
+    return PST_OK;
+}
+
+/* 2a. Whether candidate c is screened out: even PST_DIAG_SCREEN_FACTOR times
+ * its linearised gain (screen_gain) would leave its fit rejected by the
+ * goodness-of-fit test (6) against the noise of the test, and its RSS above
+ * PST_DIAG_SCREEN_MISS times the noise's expectation, so that it cannot
+ * become the cause. Then its linearised values are recorded instead of
+ * a fit. Needs out's baseline and noise (noise_of_test: w->resid). */
+static DIAG_NOINLINE int screened_out(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                        const pst_diagnose_options *opt, int c, pst_diagnose_work *w,
+                        pst_diagnose_result *out)
+{
+    pst_diag_candidate *cd = &out->candidate[c];
+    pst_real gain, value, se, rss = (pst_real)n * out->baseline_rmse_deg * out->baseline_rmse_deg;
+    pst_real s2 = out->noise_deg * out->noise_deg, left;
+    pst_real dof = (pst_real)n - (pst_real)(2 * PST_SECTORS) - PST_R(1.0);
+    if (screen_gain(g, obs, n, opt, c, out->noise_deg, w, out, &gain, &value, &se) != PST_OK)
+        return 0; /* no screening: the full fit decides */
+    left = rss - PST_DIAG_SCREEN_FACTOR * gain;
+    if (!(left > PST_DIAG_SCREEN_MISS * s2 * dof) || !(fit_p(out, left / s2, dof) < PST_DIAG_ALPHA))
+        return 0;
+    left = rss - gain > PST_R(0.0) ? rss - gain : PST_R(0.0);
+    cd->status = PST_OK;
+    cd->screened = 1;
+    cd->rmse_deg = PST_M(sqrt)(left / (pst_real)n);
+    cd->criterion = bic(left, n, 2 * PST_SECTORS + 1);
+    cd->value = value;
+    cd->std_error = se;
+    return 1;
+}
+
 /* 1-3. The baseline and each extension on all data; model_ok[c + 1]: the
- * extension c could be fitted. */
+ * extension c was fitted (not screened out, 2a). */
 static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
                    const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                    int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
@@ -244,9 +386,12 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     for (i = 0; i < n; i++) out->baseline_fitted_deg[i] = w->fit.fitted_deg[i];
     out->baseline_criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     model_ok[0] = 1;
+    noise_of_test(obs, n, opt, w, out); /* the noise the screening tests against */
     for (c = 0; c < NC; c++) {
         pst_diag_candidate *cd = &out->candidate[c];
         cd->effect = candidate_effect[c];
+        model_ok[c + 1] = 0;
+        if (screened_out(g, obs, n, opt, c, w, out)) continue;
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
@@ -323,7 +468,8 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     for (i = 0; i < n; i++) out->heldout_baseline_deg[i] = w->pred[0][i];
     for (c = 0; c < NC; c++) {
         if (!model_ok[c + 1]) {
-            if (out->candidate[c].status == PST_OK) out->candidate[c].status = PST_E_NUMERIC;
+            if (out->candidate[c].status == PST_OK && !out->candidate[c].screened)
+                out->candidate[c].status = PST_E_NUMERIC;
             continue;
         }
         if (!wanted[c + 1]) continue; /* held-out RMSE 0: not predicted */
@@ -343,45 +489,6 @@ static int best_candidate(const pst_diagnose_result *out, const int *model_ok)
             (best < 0 || out->candidate[c].criterion < out->candidate[best].criterion))
             best = c;
     return best;
-}
-
-/* The upper-tail p of a fit's chi2 on dof degrees of freedom against the
- * noise of the test: chi-square when the noise is given or assumed, F when it
- * is estimated (on out->noise_dof degrees of freedom). */
-static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real dof)
-{
-    if (!(dof > PST_R(0.0))) return PST_R(1.0);
-    if (out->noise_source == PST_CALIB_NOISE_ESTIMATED)
-        return pst_gof_f_p(chi2 / dof, dof, out->noise_dof);
-    return pst_gof_chi2_p(chi2, dof);
-}
-
-/* 6a. The noise of the test: given, estimated from the baseline residuals'
- * roughness along torque (w->resid, measured - model), or assumed. */
-static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                          pst_diagnose_work *w, pst_diagnose_result *out)
-{
-    pst_real sd, dof;
-    unsigned i, m;
-    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
-    if (opt->noise_deg > PST_R(0.0)) {
-        out->noise_source = PST_CALIB_NOISE_GIVEN;
-        out->noise_deg = opt->noise_deg;
-        return;
-    }
-    m = pst_gof_noise(obs, n, w->resid, NULL, &sd, &dof);
-    if (m >= PST_DIAG_MIN_NOISE_POINTS && sd >= PST_CALIB_NOISE_FLOOR_DEG) {
-        out->noise_source = PST_CALIB_NOISE_ESTIMATED;
-        out->noise_deg = sd;
-        out->noise_dof = dof;
-        out->noise_std_error_deg = sd / PST_M(sqrt)(PST_R(2.0) * dof);
-    } else if (m >= PST_DIAG_MIN_NOISE_POINTS) { /* rougher than the floor: not estimable */
-        out->noise_source = PST_CALIB_NOISE_FLOORED;
-        out->noise_deg = PST_CALIB_NOISE_FLOOR_DEG;
-    } else {
-        out->noise_source = PST_CALIB_NOISE_ASSUMED;
-        out->noise_deg = PST_CALIB_DEFAULT_NOISE_DEG;
-    }
 }
 
 /* 6b. The baseline residual by dof x flexion (w->resid), flexions ascending. */
@@ -426,7 +533,7 @@ static void residual_cells(const pst_observation *obs, unsigned n, const pst_rea
 
 /* 6. Every fit against the noise; the closest candidate (least chi2). */
 static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
-                     const int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
+                     pst_diagnose_work *w, pst_diagnose_result *out)
 {
     pst_real s2, dof;
     int c, best = -1;
@@ -438,7 +545,7 @@ static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_
     out->baseline_p = fit_p(out, out->baseline_chi2, dof);
     for (c = 0; c < NC; c++) {
         const pst_diag_candidate *cd = &out->candidate[c];
-        if (cd->status != PST_OK || !model_ok[c + 1]) continue;
+        if (cd->status != PST_OK) continue; /* fitted, or screened out: chi2 of its step */
         out->candidate_chi2[c] = (pst_real)n * cd->rmse_deg * cd->rmse_deg / s2;
         out->candidate_p[c] = fit_p(out, out->candidate_chi2[c], dof - PST_R(1.0));
         if (best < 0 || out->candidate_chi2[c] < out->candidate_chi2[best]) best = c;
@@ -447,12 +554,47 @@ static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_
     residual_cells(obs, n, w->resid, out);
 }
 
+/* 6c. The closest candidate fitted: while it is one screened out (2a),
+ * whose chi2 is its linearised step's, it is fitted (from *start, as in
+ * fit_all) and the goodness of fit taken again. It is not predicted held out
+ * (the screening showed it cannot become the cause). Bound: NC rounds. */
+static int fit_closest(const pst_geometry *g, const pst_capsule_params *start,
+                       const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
+                       pst_diagnose_work *w, pst_diagnose_result *out)
+{
+    int k;
+    for (k = 0; k < NC && out->closest != PST_EFFECT_NONE; k++) {
+        int c = out->closest - 1;
+        pst_diag_candidate *cd = &out->candidate[c];
+        if (!cd->screened) break;
+        w->twist_shift_deg = PST_R(0.0);
+        cd->status = fit_model(g, start, obs, n, opt, c, w);
+        if (cd->status == PST_OK) {
+            record_candidate(c, obs, n, start, w, out);
+        } else {
+            cd->screened = 0;
+            cd->criterion = cd->rmse_deg = cd->value = cd->std_error = PST_R(0.0);
+            out->candidate_chi2[c] = out->candidate_p[c] = PST_R(0.0);
+        }
+        goodness(obs, n, opt, w, out);
+    }
+    return PST_OK;
+}
+
+/* A solved angle, or the solver's range end where it was not reached. */
+static pst_real reached(pst_real a, int st)
+{
+    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
+    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
+    return a;
+}
+
 /* 5. The cause: the best extension when it beats the baseline on BIC by the
  * margin and on held-out prediction by the minimum gain and fits within the
  * noise, refitted on all data; then the verdict. */
-static int decide(const pst_geometry *g, const pst_capsule_params *start,
-                  const pst_observation *obs, unsigned n, const pst_diagnose_options *opt, int best,
-                  pst_diagnose_work *w, pst_diagnose_result *out)
+static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
+                  const pst_diagnose_options *opt, int best, pst_diagnose_work *w,
+                  pst_diagnose_result *out)
 {
     unsigned i;
     out->cause = PST_EFFECT_NONE;
@@ -482,17 +624,22 @@ static int decide(const pst_geometry *g, const pst_capsule_params *start,
         out->extended_chi2 = out->candidate_chi2[best];
         out->extended_p = out->candidate_p[best];
         for (i = 0; i < n; i++) out->heldout_extended_deg[i] = w->pred[best + 1][i];
-        if ((rc = fit_model(g, start, obs, n, opt, best, w)) != PST_OK) return rc;
-        copy_params(&out->extended_params, &w->fit.params);
-        out->extended_effects = w->fit.effects;
-        out->extended_rmse_deg = w->fit.rmse_deg;
-        for (i = 0; i < n; i++) out->extended_fitted_deg[i] = w->fit.fitted_deg[i];
+        /* its all-data fit (fit_all), solved again for the angles */
+        copy_params(&out->extended_params, &w->cand_params[best]);
+        out->extended_effects = w->cand_effects[best];
+        out->extended_rmse_deg = cd->rmse_deg;
+        rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs,
+                                 n, &w->calib.capsule, w->calib.angle, w->calib.status);
+        if (rc != PST_OK) return rc;
+        for (i = 0; i < n; i++)
+            out->extended_fitted_deg[i] = reached(w->calib.angle[i], w->calib.status[i]);
     }
     return PST_OK;
 }
 
 /* 0. The outlier rows (out->outlier) from the fits of every model on every
- * row (fit_all: the baseline's angles in out, each candidate's in w->pred): a
+ * row (fit_all: the baseline's angles in out, each candidate's in w->pred, a
+ * screened candidate's from its linearised step): a
  * row is flagged only when it is an outlier to every model that could be
  * fitted, so that a misfit one of the models explains is not taken for a
  * gross error. The rows kept in w->kept. Returns the count flagged. */
@@ -504,7 +651,8 @@ static unsigned flag_outliers(const pst_observation *obs, unsigned n, const int 
     for (i = 0; i < n; i++) out->outlier[i] = 1;
     for (c = -1; c < NC; c++) {
         const pst_real *fitted = c < 0 ? out->baseline_fitted_deg : w->pred[c + 1];
-        if (!model_ok[c + 1]) continue;
+        /* a screened candidate by its linearised step's angles */
+        if (!model_ok[c + 1] && (c < 0 || !out->candidate[c].screened)) continue;
         for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - fitted[i];
         (void)pst_gof_outliers(obs, n, w->resid, PST_DIAG_OUTLIER_Z,
                                n / PST_DIAG_MAX_OUTLIER_DIV, w->calib.trial_angle, w->train_index,
@@ -520,13 +668,6 @@ static unsigned flag_outliers(const pst_observation *obs, unsigned n, const int 
     return count;
 }
 
-/* A solved angle, or the solver's range end where it was not reached. */
-static pst_real reached(pst_real a, int st)
-{
-    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
-    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
-    return a;
-}
 
 /* The per-row arrays, computed on the kept rows, back in the rows' order;
  * an outlier row gets the baseline's and the extended model's angles. */
@@ -599,8 +740,9 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
         if ((rc = fit_all(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
     }
     if ((rc = heldout_summary(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
-    goodness(use, nk, opt, model_ok, w, out);
-    rc = decide(g, start, use, nk, opt, best_candidate(out, model_ok), w, out);
+    goodness(use, nk, opt, w, out);
+    if ((rc = fit_closest(g, start, use, nk, opt, w, out)) != PST_OK) return rc;
+    rc = decide(g, use, nk, opt, best_candidate(out, model_ok), w, out);
     if (rc != PST_OK) return rc;
     if (n_out > 0 && (rc = expand_rows(g, obs, n, opt, w, out)) != PST_OK) return rc;
     if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion) ||
