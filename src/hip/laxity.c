@@ -132,6 +132,19 @@ PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_rea
     }
 }
 
+/* axis_arm's ae alone (the same expressions): what a torque without its slope needs. */
+PST_ALWAYS_INLINE pst_real axis_arm_only(const pst_fibre *f, const pst_real e[3], const pst_path_state *path)
+{
+    pst_real u = pst_dot3(e, path->c) * path->inv;
+    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
+    if (path->wrapped && !path->plane_unique) {
+        pst_real m[3];
+        pst_wrap_fallback_normal(f->origin, m);
+        return f->radius * pst_dot3(e, m);
+    }
+    return scale * u;
+}
+
 /* The pose rotation r and the dof's axis e at (flexion, angle), checked. */
 static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real angle,
                      pst_real r[9], pst_real e[3])
@@ -233,10 +246,13 @@ static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_re
     return PST_OK;
 }
 
-/* The restoring torque of the capsule plus km * angle and, when slope is not
- * NULL, its slope per degree: what the laxity solver needs, nothing more (no
- * force, energy or tensions). */
-static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+/* The restoring torque of the capsule plus km * angle and, when want_slope,
+ * its slope per degree: what the laxity solver needs, nothing more (no force,
+ * energy or tensions). Inlined at its two call sites with want_slope a
+ * constant, so the scan's evaluations (want_slope 0) carry no arm derivative:
+ * the torque is the same expression either way (bit-identical). */
+PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
+                                  pst_real *slope)
 {
     pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
@@ -250,17 +266,31 @@ static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, ps
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        axis_arm(f, e, ee, b, &path, &ae, &dae);
-        sq += law_slope * inv_ls * ae * ae + tension * dae;
+        if (want_slope) {
+            axis_arm(f, e, ee, b, &path, &ae, &dae);
+            sq += law_slope * inv_ls * ae * ae + tension * dae;
+        } else {
+            ae = axis_arm_only(f, e, &path);
+        }
         t += tension * ae;
     }
     *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
-    if (slope != NULL) {
+    if (want_slope) {
         *slope = PST_R(1e-3) * PST_DEG * sq + c->km;
         if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
     }
     return PST_OK;
+}
+
+static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+{
+    return torque_eval(c, angle, 1, torque, slope);
+}
+
+static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
+{
+    return torque_eval(c, angle, 0, torque, NULL);
 }
 
 /*
@@ -323,7 +353,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_slope(&c, scan_angle(k), &h[k], NULL);
+        rc = torque_only(&c, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
     for (i = 0; i < n; i++) {
