@@ -325,6 +325,48 @@ int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsul
     return PST_OK;
 }
 
+/*
+ * The joint moments alone (N*m: about the global z = flexion, the adduction and
+ * the internal-rotation axes) of a ready capsule at a checked pose: what the
+ * envelope's torque searches read from pst_capsule_load_at, without the force,
+ * the energy or the tensions (no gradient dL/da, no strain energy). The same
+ * expressions as pst_bundle_eval's moment, so the same bits.
+ */
+int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
+                           pst_real *adduction_Nm, pst_real *internal_rotation_Nm)
+{
+    pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, e_add[3], e_rot[3];
+    int rc, i;
+    if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        pst_real b[3], tension, slope, arm[3], s;
+        pst_path_state path;
+        if (!(f->strain_length > PST_R(0.0))) return PST_E_ARG;
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
+        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) / f->strain_length, &tension,
+                              &slope);
+        arm[0] = path.c[0] * path.inv;
+        arm[1] = path.c[1] * path.inv;
+        arm[2] = path.c[2] * path.inv;
+        if (path.wrapped && !path.plane_unique) pst_wrap_fallback_normal(f->origin, arm);
+        s = path.wrapped ? f->radius : PST_R(1.0);
+        m[0] -= tension * (path.wrapped ? s * arm[0] : arm[0]);
+        m[1] -= tension * (path.wrapped ? s * arm[1] : arm[1]);
+        m[2] -= tension * (path.wrapped ? s * arm[2] : arm[2]);
+    }
+    if (!pst_finite3(m)) return PST_E_NUMERIC;
+    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);
+    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, r, e_rot);
+    moment_Nm[0] = m[0] * PST_R(1e-3);
+    moment_Nm[1] = m[1] * PST_R(1e-3);
+    moment_Nm[2] = m[2] * PST_R(1e-3);
+    *adduction_Nm = pst_dot3(moment_Nm, e_add);
+    *internal_rotation_Nm = pst_dot3(moment_Nm, e_rot);
+    return PST_OK;
+}
+
 int pst_capsule_sector_forces(const pst_capsule *cap, const pst_pose *pose,
                               pst_real forces_N[PST_SECTORS])
 {

@@ -34,16 +34,14 @@ static void path_pose(int which, pst_real t, pst_pose *p)
 static int path_torque(const pst_capsule *cap, int which, pst_real t, pst_path_torque *out)
 {
     pst_pose pose;
-    pst_capsule_load load;
+    pst_real m[3], add, rot;
     int rc;
     path_pose(which, t, &pose);
-    if ((rc = pst_capsule_load_at(cap, &pose, &load)) != PST_OK) return rc;
-    out->flexion_Nm = load.flexion_Nm;
-    out->adduction_Nm = load.adduction_Nm;
-    out->internal_rotation_Nm = load.internal_rotation_Nm;
-    out->combined_Nm = PST_M(sqrt)(load.flexion_Nm * load.flexion_Nm +
-                                   load.adduction_Nm * load.adduction_Nm +
-                                   load.internal_rotation_Nm * load.internal_rotation_Nm);
+    if ((rc = pst_capsule_moments_at(cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+    out->flexion_Nm = m[2];
+    out->adduction_Nm = add;
+    out->internal_rotation_Nm = rot;
+    out->combined_Nm = PST_M(sqrt)(m[2] * m[2] + add * add + rot * rot);
     return PST_OK;
 }
 
@@ -52,7 +50,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
 {
     pst_pose pose;
     pst_impingement imp;
-    pst_capsule_load load;
+    pst_real m[3], add, rot;
     pst_path_torque pt;
     int rc;
     switch (kind) {
@@ -68,8 +66,8 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         pose.adduction_deg = c->adduction;
         pose.internal_rotation_deg = c->sign * x;
         if (kind == FN_ROT_TORQUE) {
-            if ((rc = pst_capsule_load_at(c->cap, &pose, &load)) != PST_OK) return rc;
-            *fx = -c->sign * load.internal_rotation_Nm - c->target;
+            if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+            *fx = -c->sign * rot - c->target;
             return PST_OK;
         }
         break;

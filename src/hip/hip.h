@@ -48,6 +48,12 @@ PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real pre
 /* laxity.c: pst_laxity_curve with an added linear rotational stiffness
  * km >= 0 (N*m per degree in the dof's direction): balances torque =
  * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */
+/* capsule.c: the moment vector and its adduction and internal-rotation
+ * components (N*m) of pst_capsule_load_at, alone (same bits); capsule ready and
+ * pose checked by the caller. */
+PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
+                                        pst_real *adduction_Nm, pst_real *internal_rotation_Nm);
+
 PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                                          pst_real km, const pst_real *torques, unsigned n,
                                          pst_real *angles, int *status);
