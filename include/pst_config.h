@@ -115,7 +115,7 @@ typedef double pst_real;
 #define PST_ASSERT_ENABLE 0
 #endif
 #ifndef PST_LAXITY_REFINE
-#define PST_LAXITY_REFINE 7        /* Newton steps per torque (6: 2e-8 deg, 7: 5e-14 deg worst) */
+#define PST_LAXITY_REFINE 6        /* refinement steps per torque (box: 5: 2e-2 deg, 6: 6e-9 deg worst) */
 #endif
 /* Scan points per curve; each is one pst_real of stack in the laxity and map solvers. */
 #define PST_LAXITY_SCAN_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG + 1)

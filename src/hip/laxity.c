@@ -293,34 +293,73 @@ static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
     return torque_eval(c, angle, 0, torque, NULL);
 }
 
+/* Newton steps on the cubic interpolant of a refinement step. */
+#define HERMITE_STEPS 6
+
+/* A point of a laxity curve: rotation, torque (plus km * angle) and its slope. */
+typedef struct curve_point {
+    pst_real x, t, slope;
+} curve_point;
+
+/* The root next to x1 of the cubic Hermite interpolant through (x0, f0, d0)
+ * and (x1, f1, d1) (x1 the newer point; they need not bracket): Newton on the
+ * cubic from x1's Newton point, HERMITE_STEPS steps (a few multiply-adds each,
+ * no torque evaluation). In t = (x - x1) / (x0 - x1): f1 + c1 t + c2 t^2 + c3 t^3. */
+static pst_real hermite_next(const curve_point *p0, const curve_point *p1, pst_real tau)
+{
+    pst_real w = p0->x - p1->x, f0 = p0->t - tau, f1 = p1->t - tau, c1 = w * p1->slope, c2, c3, t;
+    int it;
+    c2 = PST_R(3.0) * (f0 - f1) - PST_R(2.0) * c1 - w * p0->slope;
+    c3 = PST_R(2.0) * (f1 - f0) + c1 + w * p0->slope;
+    t = c1 != PST_R(0.0) ? -f1 / c1 : PST_R(0.5);
+    for (it = 0; it < HERMITE_STEPS; it++) { /* bound: HERMITE_STEPS */
+        pst_real q = f1 + t * (c1 + t * (c2 + t * c3));
+        pst_real dq = c1 + t * (PST_R(2.0) * c2 + t * PST_R(3.0) * c3);
+        if (dq != PST_R(0.0)) t -= q / dq;
+    }
+    return p1->x + w * t;
+}
+
 /*
- * The root of T(x) = tau in the scan bracket [a, b] (f(a) < 0 <= f(b)):
- * safeguarded Newton on the analytic slope from the secant point, exactly
- * PST_LAXITY_REFINE evaluations (no early exit: fixed work). A Newton step that
- * leaves the bracket, or a slope that is not positive (a kink), is replaced by
- * the bracket's midpoint, so every step at least halves the uncertainty when
- * Newton cannot be trusted.
+ * The root of T(x) = tau in the bracket [a, b] (f(a) < 0 <= f(b), f = T - tau):
+ * from the secant point, exactly PST_LAXITY_REFINE evaluations of the torque
+ * and its analytic slope (no early exit: fixed work). After the first, each
+ * step takes the root of the cubic Hermite interpolant through the last two
+ * points when it lies inside the bracket and within half Newton's step of
+ * Newton's point (it then refines Newton: order about 2.7 against 2); else
+ * Newton's point; a Newton point outside the bracket, or a slope that is not
+ * positive (a kink), becomes the bracket's midpoint. *last: the last point
+ * evaluated (the next torque's warm start).
  */
 static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
-                       pst_real *root)
+                       pst_real *root, curve_point *last)
 {
     pst_real den = fb - fa, x;
+    curve_point prev = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
     int it;
     x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
-        pst_real t, slope, f, next;
-        int rc = torque_slope(c, x, &t, &slope);
+        curve_point p;
+        pst_real f, next, xn;
+        int rc = torque_slope(c, x, &p.t, &p.slope);
         if (rc != PST_OK) return rc;
-        f = t - tau;
+        p.x = x;
+        f = p.t - tau;
         if (f >= PST_R(0.0)) {
             b = x;
         } else {
             a = x;
         }
-        next = slope > PST_R(0.0) ? x - f / slope : a - PST_R(1.0);
-        x = (next >= a && next <= b) ? next : PST_R(0.5) * (a + b);
+        xn = p.slope > PST_R(0.0) ? x - f / p.slope : a - PST_R(1.0);
+        next = hermite_next(&prev, &p, tau); /* the same work at it 0, discarded */
+        if (it == 0 || !(next > a && next < b && PST_M(fabs)(next - xn) <= PST_R(0.5) * PST_M(fabs)(xn - x)))
+            next = xn;
+        if (!(next >= a && next <= b)) next = PST_R(0.5) * (a + b);
+        prev = p;
+        x = next;
     }
     if (!pst_is_finite(x)) return PST_E_NUMERIC;
+    *last = prev;
     *root = x;
     return PST_OK;
 }
@@ -329,6 +368,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
     pst_real h[PST_LAXITY_SCAN_POINTS];
+    curve_point warm;
     dof_curve c;
     unsigned i;
     int k, rc;
@@ -356,19 +396,34 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
         rc = torque_only(&c, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
+    warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
+    warm.t = warm.slope = PST_R(0.0);
     for (i = 0; i < n; i++) {
-        pst_real tau = torques[i];
+        pst_real tau = torques[i], a, b, fa, fb;
         int first = 0; /* first scan point at or above tau; 0 = none */
         angles[i] = PST_R(0.0);
         for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
             if (h[k] >= tau) first = k;
         status[i] = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
         if (status[i] == PST_OK) {
-            rc = refine_root(&c, tau, scan_angle(first - 1),
-                             scan_angle(first), h[first - 1] - tau, h[first] - tau, &angles[i]);
+            a = scan_angle(first - 1);
+            b = scan_angle(first);
+            fa = h[first - 1] - tau;
+            fb = h[first] - tau;
+            /* warm start across torque levels: the previous torque's last point narrows the bracket */
+            if (warm.x > a && warm.x < b) {
+                if (warm.t >= tau) {
+                    b = warm.x;
+                    fb = warm.t - tau;
+                } else {
+                    a = warm.x;
+                    fa = warm.t - tau;
+                }
+            }
+            rc = refine_root(&c, tau, a, b, fa, fb, &angles[i], &warm);
         } else { /* the same work on a dummy bracket, result discarded: fixed work */
-            rc = refine_root(&c, tau, scan_angle(0), scan_angle(1),
-                             PST_R(-1.0), PST_R(1.0), &angles[i]);
+            curve_point w;
+            rc = refine_root(&c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), &angles[i], &w);
             angles[i] = PST_R(0.0);
         }
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
