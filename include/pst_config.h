@@ -80,14 +80,14 @@ typedef double pst_real;
 /* ---- laxity solver ------------------------------------------------------ */
 
 /* A fixed scan of the rotation range, then for each torque a fixed number of
- * safeguarded Newton steps on the torque's analytic slope inside the bracket.
- * Torque evaluations per laxity curve =
+ * refinement steps on the torque and its analytic slope inside the bracket
+ * (secant start; the cubic Hermite root of the last two points where it refines
+ * Newton's, else safeguarded Newton). Torque evaluations per laxity curve =
  * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
- * + PST_LAXITY_REFINE * (number of torques on the curve), each evaluation
- * the projected torque and its slope (the same work for a scan point and a
- * Newton step). Defaults: 9 scan points and
- * 7 steps, within 5e-14 deg of the converged root on 12,000 metrics
- * (docs/findings.md "Benchmarks"). */
+ * + PST_LAXITY_REFINE * (number of torques on the curve); a scan point is the
+ * projected torque, a refinement step the torque and its slope. Defaults: 9
+ * scan points and 6 steps, within 6e-9 deg of the converged root on 20,800
+ * laxities over the calibration box (docs/findings.md "Benchmarks"). */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
 #endif

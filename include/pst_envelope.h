@@ -26,7 +26,7 @@
  *   manoeuvre: PST_PATH_SAMPLES capsule torques + PST_PATH_REFINE Illinois steps
  *     + 2 evaluations at impingement; PST_PATH_SAMPLES + PST_PATH_IMP_REFINE
  *     impingement clearances (closed form, a few trig calls each).
- *   map: per cell and direction PST_LAXITY_SCAN_POINTS + PST_LAXITY_REFINE
+ *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE
  *     capsule torques and PST_MAP_IMP_POINTS + PST_PATH_IMP_REFINE clearances.
  *   what-if: per alternative one capsule build and two manoeuvres.
  */

@@ -13,8 +13,11 @@
  * PST_LAXITY_SCAN_POINTS rotations -PST_LAXITY_NEG_DEG, ..., PST_LAXITY_MAX_DEG
  * in PST_LAXITY_STEP_DEG steps; for each torque the first interval (from the
  * low end) where it rises through the torque is refined by PST_LAXITY_REFINE
- * Illinois steps. Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques,
- * whatever the input (default 17 + 8 n).
+ * steps on the torque and its analytic slope (secant start, then the cubic
+ * Hermite root of the last two points where it refines Newton's, else
+ * safeguarded Newton; the previous torque's last point narrows the bracket).
+ * Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques, whatever the
+ * input (default 9 + 6 n).
  */
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H
