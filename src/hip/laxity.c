@@ -364,6 +364,42 @@ static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b,
     return PST_OK;
 }
 
+/* One torque of a curve from the scan h: its status, and its angle refined in
+ * the first scan interval rising through tau (the same work on a dummy bracket,
+ * result discarded, when there is none: fixed work). The previous torque's last
+ * refinement point *warm narrows the bracket when it lies inside it (a warm
+ * start across torque levels); on return it is this torque's last point. */
+static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, curve_point *warm,
+                        pst_real *angle, int *status)
+{
+    pst_real a, b, fa, fb;
+    curve_point w;
+    int k, rc, first = 0; /* first scan point at or above tau; 0 = none */
+    *angle = PST_R(0.0);
+    for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
+        if (h[k] >= tau) first = k;
+    *status = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
+    if (*status != PST_OK) {
+        rc = refine_root(c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), angle, &w);
+        *angle = PST_R(0.0);
+        return rc;
+    }
+    a = scan_angle(first - 1);
+    b = scan_angle(first);
+    fa = h[first - 1] - tau;
+    fb = h[first] - tau;
+    if (warm->x > a && warm->x < b) {
+        if (warm->t >= tau) {
+            b = warm->x;
+            fb = warm->t - tau;
+        } else {
+            a = warm->x;
+            fa = warm->t - tau;
+        }
+    }
+    return refine_root(c, tau, a, b, fa, fb, angle, warm);
+}
+
 int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
@@ -399,33 +435,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
     warm.t = warm.slope = PST_R(0.0);
     for (i = 0; i < n; i++) {
-        pst_real tau = torques[i], a, b, fa, fb;
-        int first = 0; /* first scan point at or above tau; 0 = none */
-        angles[i] = PST_R(0.0);
-        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
-            if (h[k] >= tau) first = k;
-        status[i] = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
-        if (status[i] == PST_OK) {
-            a = scan_angle(first - 1);
-            b = scan_angle(first);
-            fa = h[first - 1] - tau;
-            fb = h[first] - tau;
-            /* warm start across torque levels: the previous torque's last point narrows the bracket */
-            if (warm.x > a && warm.x < b) {
-                if (warm.t >= tau) {
-                    b = warm.x;
-                    fb = warm.t - tau;
-                } else {
-                    a = warm.x;
-                    fa = warm.t - tau;
-                }
-            }
-            rc = refine_root(&c, tau, a, b, fa, fb, &angles[i], &warm);
-        } else { /* the same work on a dummy bracket, result discarded: fixed work */
-            curve_point w;
-            rc = refine_root(&c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), &angles[i], &w);
-            angles[i] = PST_R(0.0);
-        }
+        rc = solve_torque(&c, h, torques[i], &warm, &angles[i], &status[i]);
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
     return PST_OK;
