@@ -30,6 +30,14 @@
 #define PST_ALWAYS_INLINE static inline
 #endif
 
+/* A function kept out of line: its locals stay off its callers' frames (the
+ * worst call-path stack of `make stack`). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_NOINLINE __attribute__((noinline))
+#else
+#define PST_NOINLINE
+#endif
+
 /* An internal invariant (pst_config.h, PST_ASSERT_ENABLE): a condition the
  * code above it guarantees, never an argument check (those return a status).
  * Off by default; on in the library `make test` links. */

@@ -283,12 +283,13 @@ PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_s
     return PST_OK;
 }
 
-static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+/* out of line: the kernel's locals off the solver's frames (make stack) */
+PST_NOINLINE static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
 {
     return torque_eval(c, angle, 1, torque, slope);
 }
 
-static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
+PST_NOINLINE static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
 {
     return torque_eval(c, angle, 0, torque, NULL);
 }
