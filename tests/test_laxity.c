@@ -11,6 +11,12 @@
 #define TQ_TOL 1e-7
 #define ROOT_TOL 1e-10 /* the Newton steps' root, relative torque residual */
 #endif
+/* relative torque residual over the calibration box (corners included) */
+#if defined(PST_REAL_FLOAT)
+#define BOX_TOL 2e-3
+#else
+#define BOX_TOL 1e-8
+#endif
 
 static void build(pst_capsule *cap, const pst_capsule_params *p)
 {
@@ -100,6 +106,76 @@ static void test_random_accuracy(void)
     CHECK(solved > 24 * PST_METRIC_COUNT / 2);
     printf("  random specimens: %d metrics solved, worst relative torque residual %.2g\n", solved,
            worst);
+}
+
+static unsigned long long box_state = 0x2545F4914F6CDD1Dull;
+static double box_rand(void)
+{
+    box_state ^= box_state >> 12;
+    box_state ^= box_state << 25;
+    box_state ^= box_state >> 27;
+    return (double)((box_state * 0x2545F4914F6CDD1Dull) >> 11) / 9007199254740992.0;
+}
+
+/* |T(angle) - tau| / tau at one solved point; counts it in *solved */
+static double box_residual(const pst_capsule *cap, pst_dof dof, pst_real flex, pst_real tau, pst_real angle,
+                           int status, int *solved)
+{
+    pst_real t;
+    if (status != PST_OK) return 0.0;
+    (*solved)++;
+    CHECK_RC(pst_dof_restoring_torque(cap, dof, flex, angle, &t), PST_OK);
+    return fabs((double)t - (double)tau) / (double)tau;
+}
+
+/* Over the calibration box: alternately corners (every stiffness, pre-strain
+ * and the twist at a bound) and uniform points, both sides and conventions;
+ * the 40 metrics and three off-grid torques at a random flexion per dof. The
+ * corners hold flat-then-steep torque curves where plain Newton from the flat
+ * side returns slowly (7 plain Newton steps left 2.7e-4 deg here). */
+static void test_box_accuracy(void)
+{
+    static const pst_real tq[3] = {PST_R(0.3), PST_R(2.5), PST_R(12.0)};
+    pst_geometry g;
+    double worst = 0.0, e;
+    int i, j, d, solved = 0;
+    pst_geometry_nominal(&g);
+    for (i = 0; i < 300; i++) {
+        pst_capsule_params p;
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        int corner = i % 2;
+        pst_capsule_params_nominal(&p);
+        for (j = 0; j < PST_SECTORS; j++) {
+            double u = corner ? (box_rand() < 0.5 ? 0 : 1) : box_rand();
+            double v = corner ? (box_rand() < 0.5 ? 0 : 1) : box_rand();
+            p.stiffness[j] = (pst_real)(PST_CALIB_K_MIN + u * (PST_CALIB_K_MAX - PST_CALIB_K_MIN));
+            p.prestrain[j] = (pst_real)(PST_CALIB_P_MIN + v * (PST_CALIB_P_MAX - PST_CALIB_P_MIN));
+        }
+        p.twist_deg = (pst_real)(-PST_CALIB_TWIST_MAX +
+                                 (corner ? (box_rand() < 0.5 ? 0 : 2) : 2 * box_rand()) * PST_CALIB_TWIST_MAX);
+        if (i % 7 == 3) p.convention = 1 - p.convention;
+        CHECK_RC(pst_capsule_init(&cap, &p, &g, i % 3 == 0 ? PST_SIDE_LEFT : PST_SIDE_RIGHT), PST_OK);
+        CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+        for (j = 0; j < PST_METRIC_COUNT; j++) {
+            e = box_residual(&cap, (pst_dof)(j / (PST_METRIC_FLEXIONS * PST_METRIC_TORQUES)),
+                             pst_metric_flexion_deg[(j / PST_METRIC_TORQUES) % PST_METRIC_FLEXIONS],
+                             pst_metric_torque_Nm[j % PST_METRIC_TORQUES], m.angle_deg[j], m.status[j], &solved);
+            if (e > worst) worst = e;
+        }
+        for (d = 0; d < PST_DOF_COUNT; d++) {
+            pst_real fl = (pst_real)(-30 + 150 * box_rand()), a[3];
+            int st[3];
+            CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, fl, tq, 3, a, st), PST_OK);
+            for (j = 0; j < 3; j++) {
+                e = box_residual(&cap, (pst_dof)d, fl, tq[j], a[j], st[j], &solved);
+                if (e > worst) worst = e;
+            }
+        }
+    }
+    CHECK(worst <= BOX_TOL);
+    CHECK(solved > 300 * (PST_METRIC_COUNT + 12) / 2);
+    printf("  calibration box: %d laxities solved, worst relative torque residual %.2g\n", solved, worst);
 }
 
 static void test_curve(void)
@@ -277,6 +353,7 @@ int main(void)
 {
     test_metrics_accuracy();
     test_random_accuracy();
+    test_box_accuracy();
     test_curve();
     test_unreached_and_preloaded();
     test_monotone_once_engaged();
