@@ -50,7 +50,6 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
 {
     pst_pose pose;
     pst_impingement imp;
-    pst_real m[3], add, rot;
     pst_path_torque pt;
     int rc;
     switch (kind) {
@@ -66,6 +65,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         pose.adduction_deg = c->adduction;
         pose.internal_rotation_deg = c->sign * x;
         if (kind == FN_ROT_TORQUE) {
+            pst_real m[3], add, rot;
             if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot)) != PST_OK) return rc;
             *fx = -c->sign * rot - c->target;
             return PST_OK;

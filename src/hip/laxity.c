@@ -375,13 +375,13 @@ static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, cur
 {
     pst_real a, b, fa, fb;
     curve_point w;
-    int k, rc, first = 0; /* first scan point at or above tau; 0 = none */
+    int k, first = 0; /* first scan point at or above tau; 0 = none */
     *angle = PST_R(0.0);
     for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
         if (h[k] >= tau) first = k;
     *status = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
     if (*status != PST_OK) {
-        rc = refine_root(c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), angle, &w);
+        int rc = refine_root(c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), angle, &w);
         *angle = PST_R(0.0);
         return rc;
     }
