@@ -132,6 +132,19 @@ PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_rea
     }
 }
 
+/* axis_arm's ae alone (the same expressions): what a torque without its slope needs. */
+PST_ALWAYS_INLINE pst_real axis_arm_only(const pst_fibre *f, const pst_real e[3], const pst_path_state *path)
+{
+    pst_real u = pst_dot3(e, path->c) * path->inv;
+    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
+    if (path->wrapped && !path->plane_unique) {
+        pst_real m[3];
+        pst_wrap_fallback_normal(f->origin, m);
+        return f->radius * pst_dot3(e, m);
+    }
+    return scale * u;
+}
+
 /* The pose rotation r and the dof's axis e at (flexion, angle), checked. */
 static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real angle,
                      pst_real r[9], pst_real e[3])
@@ -233,10 +246,13 @@ static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_re
     return PST_OK;
 }
 
-/* The restoring torque of the capsule plus km * angle and, when slope is not
- * NULL, its slope per degree: what the laxity solver needs, nothing more (no
- * force, energy or tensions). */
-static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+/* The restoring torque of the capsule plus km * angle and, when want_slope,
+ * its slope per degree: what the laxity solver needs, nothing more (no force,
+ * energy or tensions). Inlined at its two call sites with want_slope a
+ * constant, so the scan's evaluations (want_slope 0) carry no arm derivative:
+ * the torque is the same expression either way (bit-identical). */
+PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
+                                  pst_real *slope)
 {
     pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
@@ -250,55 +266,146 @@ static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, ps
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        axis_arm(f, e, ee, b, &path, &ae, &dae);
-        sq += law_slope * inv_ls * ae * ae + tension * dae;
+        if (want_slope) {
+            axis_arm(f, e, ee, b, &path, &ae, &dae);
+            sq += law_slope * inv_ls * ae * ae + tension * dae;
+        } else {
+            ae = axis_arm_only(f, e, &path);
+        }
         t += tension * ae;
     }
     *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
-    if (slope != NULL) {
+    if (want_slope) {
         *slope = PST_R(1e-3) * PST_DEG * sq + c->km;
         if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
     }
     return PST_OK;
 }
 
+/* out of line: the kernel's locals off the solver's frames (make stack) */
+PST_NOINLINE static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+{
+    return torque_eval(c, angle, 1, torque, slope);
+}
+
+PST_NOINLINE static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
+{
+    return torque_eval(c, angle, 0, torque, NULL);
+}
+
+/* Newton steps on the cubic interpolant of a refinement step. */
+#define HERMITE_STEPS 6
+
+/* A point of a laxity curve: rotation, torque (plus km * angle) and its slope. */
+typedef struct curve_point {
+    pst_real x, t, slope;
+} curve_point;
+
+/* The root next to x1 of the cubic Hermite interpolant through (x0, f0, d0)
+ * and (x1, f1, d1) (x1 the newer point; they need not bracket): Newton on the
+ * cubic from x1's Newton point, HERMITE_STEPS steps (a few multiply-adds each,
+ * no torque evaluation). In t = (x - x1) / (x0 - x1): f1 + c1 t + c2 t^2 + c3 t^3. */
+static pst_real hermite_next(const curve_point *p0, const curve_point *p1, pst_real tau)
+{
+    pst_real w = p0->x - p1->x, f0 = p0->t - tau, f1 = p1->t - tau, c1 = w * p1->slope, c2, c3, t;
+    int it;
+    c2 = PST_R(3.0) * (f0 - f1) - PST_R(2.0) * c1 - w * p0->slope;
+    c3 = PST_R(2.0) * (f1 - f0) + c1 + w * p0->slope;
+    t = c1 != PST_R(0.0) ? -f1 / c1 : PST_R(0.5);
+    for (it = 0; it < HERMITE_STEPS; it++) { /* bound: HERMITE_STEPS */
+        pst_real q = f1 + t * (c1 + t * (c2 + t * c3));
+        pst_real dq = c1 + t * (PST_R(2.0) * c2 + t * PST_R(3.0) * c3);
+        if (dq != PST_R(0.0)) t -= q / dq;
+    }
+    return p1->x + w * t;
+}
+
 /*
- * The root of T(x) = tau in the scan bracket [a, b] (f(a) < 0 <= f(b)):
- * safeguarded Newton on the analytic slope from the secant point, exactly
- * PST_LAXITY_REFINE evaluations (no early exit: fixed work). A Newton step that
- * leaves the bracket, or a slope that is not positive (a kink), is replaced by
- * the bracket's midpoint, so every step at least halves the uncertainty when
- * Newton cannot be trusted.
+ * The root of T(x) = tau in the bracket [a, b] (f(a) < 0 <= f(b), f = T - tau):
+ * from the secant point, exactly PST_LAXITY_REFINE evaluations of the torque
+ * and its analytic slope (no early exit: fixed work). After the first, each
+ * step takes the root of the cubic Hermite interpolant through the last two
+ * points when it lies inside the bracket and within half Newton's step of
+ * Newton's point (it then refines Newton: order about 2.7 against 2); else
+ * Newton's point; a Newton point outside the bracket, or a slope that is not
+ * positive (a kink), becomes the bracket's midpoint. *last: the last point
+ * evaluated (the next torque's warm start).
  */
 static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
-                       pst_real *root)
+                       pst_real *root, curve_point *last)
 {
     pst_real den = fb - fa, x;
+    curve_point prev = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
     int it;
     x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
-        pst_real t, slope, f, next;
-        int rc = torque_slope(c, x, &t, &slope);
+        curve_point p;
+        pst_real f, next, xn;
+        int rc = torque_slope(c, x, &p.t, &p.slope);
         if (rc != PST_OK) return rc;
-        f = t - tau;
+        p.x = x;
+        f = p.t - tau;
         if (f >= PST_R(0.0)) {
             b = x;
         } else {
             a = x;
         }
-        next = slope > PST_R(0.0) ? x - f / slope : a - PST_R(1.0);
-        x = (next >= a && next <= b) ? next : PST_R(0.5) * (a + b);
+        xn = p.slope > PST_R(0.0) ? x - f / p.slope : a - PST_R(1.0);
+        next = hermite_next(&prev, &p, tau); /* the same work at it 0, discarded */
+        if (it == 0 || !(next > a && next < b && PST_M(fabs)(next - xn) <= PST_R(0.5) * PST_M(fabs)(xn - x)))
+            next = xn;
+        if (!(next >= a && next <= b)) next = PST_R(0.5) * (a + b);
+        prev = p;
+        x = next;
     }
     if (!pst_is_finite(x)) return PST_E_NUMERIC;
+    *last = prev;
     *root = x;
     return PST_OK;
+}
+
+/* One torque of a curve from the scan h: its status, and its angle refined in
+ * the first scan interval rising through tau (the same work on a dummy bracket,
+ * result discarded, when there is none: fixed work). The previous torque's last
+ * refinement point *warm narrows the bracket when it lies inside it (a warm
+ * start across torque levels); on return it is this torque's last point. */
+static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, curve_point *warm,
+                        pst_real *angle, int *status)
+{
+    pst_real a, b, fa, fb;
+    curve_point w;
+    int k, first = 0; /* first scan point at or above tau; 0 = none */
+    *angle = PST_R(0.0);
+    for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
+        if (h[k] >= tau) first = k;
+    *status = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
+    if (*status != PST_OK) {
+        int rc = refine_root(c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), angle, &w);
+        *angle = PST_R(0.0);
+        return rc;
+    }
+    a = scan_angle(first - 1);
+    b = scan_angle(first);
+    fa = h[first - 1] - tau;
+    fb = h[first] - tau;
+    if (warm->x > a && warm->x < b) {
+        if (warm->t >= tau) {
+            b = warm->x;
+            fb = warm->t - tau;
+        } else {
+            a = warm->x;
+            fa = warm->t - tau;
+        }
+    }
+    return refine_root(c, tau, a, b, fa, fb, angle, warm);
 }
 
 int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
     pst_real h[PST_LAXITY_SCAN_POINTS];
+    curve_point warm;
     dof_curve c;
     unsigned i;
     int k, rc;
@@ -323,24 +430,13 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_slope(&c, scan_angle(k), &h[k], NULL);
+        rc = torque_only(&c, scan_angle(k), &h[k]);
         if (rc != PST_OK) return rc;
     }
+    warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
+    warm.t = warm.slope = PST_R(0.0);
     for (i = 0; i < n; i++) {
-        pst_real tau = torques[i];
-        int first = 0; /* first scan point at or above tau; 0 = none */
-        angles[i] = PST_R(0.0);
-        for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
-            if (h[k] >= tau) first = k;
-        status[i] = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
-        if (status[i] == PST_OK) {
-            rc = refine_root(&c, tau, scan_angle(first - 1),
-                             scan_angle(first), h[first - 1] - tau, h[first] - tau, &angles[i]);
-        } else { /* the same work on a dummy bracket, result discarded: fixed work */
-            rc = refine_root(&c, tau, scan_angle(0), scan_angle(1),
-                             PST_R(-1.0), PST_R(1.0), &angles[i]);
-            angles[i] = PST_R(0.0);
-        }
+        rc = solve_torque(&c, h, torques[i], &warm, &angles[i], &status[i]);
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
     return PST_OK;
