@@ -321,7 +321,7 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
                            const pst_knee_calib_options *opt, pst_knee_calib_result *r, unsigned *bad)
 {
     pst_knee_calib_step st;
-    pst_real cost = PST_R(0.0), s_vv = protocol_noise(opt, PST_KNEE_PROTOCOL_VV), sigma, cond;
+    pst_real cost = PST_R(0.0), s_vv = protocol_noise(opt, PST_KNEE_PROTOCOL_VV), cond;
     unsigned i;
     int rc, rank;
     if (effect_params(w) == 0) return PST_OK;
@@ -336,6 +336,7 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
     if (rc == PST_OK) rc = knee_fit(w, side, obs, n, 1, n, &st, &cost);
     if (rc == PST_OK) rc = jacobian(w, side, obs, n, 1);
     if (rc == PST_OK) {
+        pst_real sigma;
         cost = residuals(w, obs, n, w->resp, w->resid);
         sigma = opt->noise_vv_deg > PST_R(0.0) || n < 2u ? s_vv : PST_M(sqrt)(cost / (pst_real)(n - 1u));
         if (sigma < PST_KNEE_CALIB_NOISE_FLOOR) sigma = PST_KNEE_CALIB_NOISE_FLOOR;

@@ -62,7 +62,7 @@ static pst_real effective_params(const pst_knee_calib_result *r)
 /* One calibration of model c (-1 the baseline, else candidate c) on rows
  * obs, from start's structures (NULL: the nominal knee) and the effects fx
  * (NULL: none; a candidate's effect starts from its value there). */
-static int fit_model(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int c,
+static int knee_fit_model(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int c,
                      const pst_knee_calib_result *start, const pst_knee_effects *fx, pst_knee_diag_work *w,
                      unsigned *bad)
 {
@@ -115,35 +115,35 @@ static int record(int c, int first, const pst_knee_observation *obs, unsigned n,
  * the baseline again from the baseline's fit, and a baseline that fails the
  * noise test again from the best candidate's structures; the better of each
  * pair is kept. */
-static int fit_all(const knee_case *kc, const pst_knee_observation *obs, unsigned n, pst_knee_diag_work *w,
+static int knee_fit_all(const knee_case *kc, const pst_knee_observation *obs, unsigned n, pst_knee_diag_work *w,
                    pst_knee_diag_result *out, unsigned *bad)
 {
     int c, best = -1, rc;
-    if ((rc = fit_model(kc, obs, n, -1, NULL, NULL, w, bad)) != PST_OK || (rc = record(-1, 1, obs, n, w, out)))
+    if ((rc = knee_fit_model(kc, obs, n, -1, NULL, NULL, w, bad)) != PST_OK || (rc = record(-1, 1, obs, n, w, out)))
         return rc;
     for (c = 0; c < NC; c++) {
         out->candidate[c].effect = c + 1;
-        out->candidate[c].status = fit_model(kc, obs, n, c, NULL, NULL, w, NULL);
+        out->candidate[c].status = knee_fit_model(kc, obs, n, c, NULL, NULL, w, NULL);
         if (out->candidate[c].status == PST_OK && (rc = record(c, 1, obs, n, w, out)) != PST_OK) return rc;
     }
     for (c = 0; c < NC; c++) { /* bound: NC restarts */
         pst_knee_diag_candidate *cd = &out->candidate[c];
         if (cd->status == PST_OK && !(cd->chi2 > out->baseline_chi2)) continue;
-        if (fit_model(kc, obs, n, c, &w->all[0], NULL, w, NULL) != PST_OK) continue;
+        if (knee_fit_model(kc, obs, n, c, &w->all[0], NULL, w, NULL) != PST_OK) continue;
         if ((rc = record(c, cd->status != PST_OK, obs, n, w, out)) != PST_OK) return rc;
     }
     for (c = 0; c < NC; c++)
         if (out->candidate[c].status == PST_OK && (best < 0 || out->candidate[c].chi2 < out->candidate[best].chi2))
             best = c;
     if (best >= 0 && out->candidate[best].chi2 < out->baseline_chi2 && out->baseline_p < PST_KNEE_DIAG_ALPHA &&
-        fit_model(kc, obs, n, -1, &w->all[best + 1], NULL, w, NULL) == PST_OK)
+        knee_fit_model(kc, obs, n, -1, &w->all[best + 1], NULL, w, NULL) == PST_OK)
         if ((rc = record(-1, 0, obs, n, w, out)) != PST_OK) return rc;
     return PST_OK;
 }
 
 /* The interior flexions (strictly inside the rows' range), at most
  * PST_KNEE_DIAG_MAX_FOLDS; their count, or 0 when none or more. */
-static int interior_flexions(const pst_knee_observation *obs, unsigned n, pst_real *fl)
+static int knee_interior_flexions(const pst_knee_observation *obs, unsigned n, pst_real *fl)
 {
     pst_real lo = obs[0].flexion_deg, hi = lo;
     unsigned i;
@@ -163,7 +163,7 @@ static int interior_flexions(const pst_knee_observation *obs, unsigned n, pst_re
     return m;
 }
 
-static int in_fold(const pst_knee_observation *o, unsigned i, int split, int f, const pst_real *fl)
+static int knee_in_fold(const pst_knee_observation *o, unsigned i, int split, int f, const pst_real *fl)
 {
     return split ? (int)(i % 2u) == f : o->flexion_deg == fl[f];
 }
@@ -177,7 +177,7 @@ static int predict_fold(const knee_case *kc, const pst_knee_observation *obs, un
     unsigned i, nt = 0, nh = 0;
     int rc;
     for (i = 0; i < n; i++) {
-        if (!in_fold(&obs[i], i, split, f, fl)) {
+        if (!knee_in_fold(&obs[i], i, split, f, fl)) {
             w->train[nt++] = obs[i];
             continue;
         }
@@ -185,7 +185,7 @@ static int predict_fold(const knee_case *kc, const pst_knee_observation *obs, un
         w->held_index[nh++] = i;
     }
     if (nt == 0 || nh == 0) return PST_E_ARG;
-    rc = fit_model(kc, w->train, nt, c, &w->all[c + 1], c < 0 ? NULL : &w->all[c + 1].effects, w, NULL);
+    rc = knee_fit_model(kc, w->train, nt, c, &w->all[c + 1], c < 0 ? NULL : &w->all[c + 1].effects, w, NULL);
     if (rc == PST_OK) rc = pst_knee_calib_apply(kc->bundles, kc->n_bundles, &w->fit, w->applied);
     if (rc == PST_OK)
         rc = pst_knee_calib_simulate_fx(w->applied, kc->n_bundles, kc->implant, kc->side, &w->fit.effects, w->held,
@@ -212,7 +212,7 @@ static pst_real heldout_score(const pst_knee_diag_result *out, const pst_knee_ob
 }
 
 /* The candidate of least BIC among those fitted, or -1. */
-static int best_candidate(const pst_knee_diag_result *out)
+static int knee_best_candidate(const pst_knee_diag_result *out)
 {
     int c, best = -1;
     for (c = 0; c < NC; c++)
@@ -223,19 +223,19 @@ static int best_candidate(const pst_knee_diag_result *out)
 }
 
 /* 5: held-out scores of the baseline and the best candidate. */
-static int heldout(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int best,
+static int knee_heldout(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int best,
                    pst_knee_diag_work *w, pst_knee_diag_result *out)
 {
     pst_real fl[PST_KNEE_DIAG_MAX_FOLDS];
     int *held = w->held_mask;
-    int folds = interior_flexions(obs, n, fl), split = folds == 0, f, m, rc;
+    int folds = knee_interior_flexions(obs, n, fl), split = folds == 0, f, m, rc;
     unsigned i;
     if (split) folds = 2;
     out->folds = folds;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
         held[i] = 0;
-        for (f = 0; f < folds; f++) held[i] |= in_fold(&obs[i], i, split, f, fl);
+        for (f = 0; f < folds; f++) held[i] |= knee_in_fold(&obs[i], i, split, f, fl);
         out->heldout_points += held[i];
         w->pred[0][i] = w->pred[1][i] = obs[i].response;
     }
@@ -264,7 +264,7 @@ static int cell_first(const pst_knee_observation *obs, unsigned i)
 }
 
 /* 6: the baseline residual per protocol x PCL x flexion cell. */
-static void residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee_diag_result *out)
+static void knee_residual_cells(const pst_knee_observation *obs, unsigned n, pst_knee_diag_result *out)
 {
     pst_real worst = PST_R(-1.0);
     unsigned i, j;
@@ -349,7 +349,7 @@ static int split_consistency(const knee_case *kc, const pst_knee_observation *ob
 }
 
 /* 6: the verdict, the cause and the closest candidate. */
-static void decide(const pst_knee_observation *obs, unsigned n, int best, const pst_knee_diag_work *w,
+static void knee_decide(const pst_knee_observation *obs, unsigned n, int best, const pst_knee_diag_work *w,
                    pst_knee_diag_result *out)
 {
     int c, closest = -1;
@@ -376,7 +376,7 @@ static void decide(const pst_knee_observation *obs, unsigned n, int best, const 
             memcpy(out->extended_fitted, w->fitted[best], n * sizeof out->extended_fitted[0]);
         }
     }
-    residual_cells(obs, n, out);
+    knee_residual_cells(obs, n, out);
 }
 
 /* The options into the case and the result's noise. */
@@ -422,11 +422,11 @@ int pst_knee_diagnose(const pst_knee_bundle *bundles, unsigned n_bundles, const 
     kc.implant = implant;
     kc.side = side;
     out->n_obs = (int)n;
-    if ((rc = fit_all(&kc, obs, n, w, out, bad)) != PST_OK) return rc;
-    best = best_candidate(out);
-    if ((rc = heldout(&kc, obs, n, best, w, out)) != PST_OK) return rc;
+    if ((rc = knee_fit_all(&kc, obs, n, w, out, bad)) != PST_OK) return rc;
+    best = knee_best_candidate(out);
+    if ((rc = knee_heldout(&kc, obs, n, best, w, out)) != PST_OK) return rc;
     if (best >= 0 && (rc = split_consistency(&kc, obs, n, best, w, out)) != PST_OK) return rc;
-    decide(obs, n, best, w, out);
+    knee_decide(obs, n, best, w, out);
     if (!pst_is_finite(out->baseline_chi2) || !pst_is_finite(out->baseline_heldout)) return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);
     return PST_OK;

@@ -5,8 +5,8 @@
 #include "core/core.h"
 #include "pst_knee_effects.h"
 
-static const char *const effect_names[PST_KNEE_EFFECT_COUNT] = {"none", "slope", "joint_line", "pcl_flexion"};
-static const char *const effect_units[PST_KNEE_EFFECT_COUNT] = {"", "deg", "mm", "1"};
+static const char *const knee_effect_names[PST_KNEE_EFFECT_COUNT] = {"none", "slope", "joint_line", "pcl_flexion"};
+static const char *const knee_effect_units[PST_KNEE_EFFECT_COUNT] = {"", "deg", "mm", "1"};
 
 void pst_knee_effects_zero(pst_knee_effects *fx)
 {
@@ -55,12 +55,12 @@ int pst_knee_effects_set(pst_knee_effects *fx, int effect, pst_real value)
 
 const char *pst_knee_effect_name(int effect)
 {
-    return effect >= 0 && effect < PST_KNEE_EFFECT_COUNT ? effect_names[effect] : NULL;
+    return effect >= 0 && effect < PST_KNEE_EFFECT_COUNT ? knee_effect_names[effect] : NULL;
 }
 
 const char *pst_knee_effect_unit(int effect)
 {
-    return effect >= 0 && effect < PST_KNEE_EFFECT_COUNT ? effect_units[effect] : NULL;
+    return effect >= 0 && effect < PST_KNEE_EFFECT_COUNT ? knee_effect_units[effect] : NULL;
 }
 
 int pst_knee_effect_from_name(const char *name)
@@ -68,7 +68,7 @@ int pst_knee_effect_from_name(const char *name)
     int k;
     if (name == NULL) return -1;
     for (k = 0; k < PST_KNEE_EFFECT_COUNT; k++) /* bound: PST_KNEE_EFFECT_COUNT */
-        if (strcmp(name, effect_names[k]) == 0) return k;
+        if (strcmp(name, knee_effect_names[k]) == 0) return k;
     return -1;
 }
 

@@ -294,7 +294,8 @@ def make_types(real):
         ("structure", C.c_int * (KP // 2)), ("staged", t["pst_knee_calib_result"]),
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
-        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS)])
+        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
+        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2)])
     KT, KR = 35, 2 * PST_KNEE_STRUCTURES  # PST_KNEE_PREDICT_MAX_TERMS, PST_KNEE_PREDICT_OUTPUTS
     t["pst_knee_regression_set"] = s("pst_knee_regression_set", [
         ("vv_mask", C.c_int), ("ap_mask", C.c_int), ("n_terms", C.c_int), ("training_trials", C.c_int),
@@ -337,8 +338,6 @@ def make_types(real):
         ("held", t["pst_knee_plan_candidate"]), ("adjust", t["pst_knee_plan_adjust"]),
         ("neutral", t["pst_knee_coords"]), ("loads", t["pst_knee_loads"]), ("vv", real * 2), ("change", real),
         ("off", C.c_int * PD)])
-        ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
-        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2)])
     KC, KD = 3, 24  # PST_KNEE_DIAG_CANDIDATES, PST_KNEE_DIAG_CELLS
     t["pst_knee_diag_candidate"] = s("pst_knee_diag_candidate", [("effect", C.c_int), ("status", C.c_int)] + [
         (n, real) for n in ("value", "std_error", "chi2", "dof", "p", "criterion", "heldout")])
