@@ -209,18 +209,23 @@ stack: $(SH_OBJ) $(SM4_OBJ)
 # Flash = text + data, RAM = data + bss, per module of the Cortex-M4F library.
 # Flash budgets per firmware build, as a linker keeps only what is called: a
 # hip navigation console (core, hip, prediction, ABI, shape and regression
-# tables) in 96 KiB; a knee console (core, knee, its table) in 32 KiB; the whole
-# archive (with calibration and diagnosis, console-side) in 160 KiB.
+# tables) in 96 KiB; a knee console (core, knee, its table) in 32 KiB, and with
+# the instant ligament calibration (its model, prediction and regression table)
+# in 56 KiB; the whole archive (both joints, with calibration, diagnosis and the
+# knee's balancing plan, console-side) in 176 KiB.
 SIZE_HIP := $(filter $(M4)/obj/core/% $(M4)/obj/hip/% $(M4)/obj/infer/predict.o $(M4)/obj/abi.o \
               $(M4)/obj/tables/shape_modes.o $(M4)/obj/tables/regression.o,$(M4_OBJ))
 SIZE_KNEE := $(filter $(M4)/obj/core/% $(M4)/obj/knee/% $(M4)/obj/tables/knee_anchor.o,$(M4_OBJ))
+SIZE_KNEE_PREDICT := $(SIZE_KNEE) $(filter $(M4)/obj/infer/knee_model.o $(M4)/obj/infer/knee_predict.o \
+                       $(M4)/obj/tables/knee_regression.o,$(M4_OBJ))
 size: $(M4)/libpst-float.a
 	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk 'NR == 1 { printf "%-14s %8s %8s %8s %8s\n", "module (M4F)", "text", "data", "bss", "flash"; next } \
 	    { name = ($$6 == "(TOTALS)") ? "total" : $$6; sub(/.*\//, "", name); \
 	      printf "%-14s %8d %8d %8d %8d   RAM %d\n", name, $$1, $$2, $$3, $$1 + $$2, $$2 + $$3 }'
 	@arm-none-eabi-size -t $(SIZE_HIP) | awk '/TOTALS/ { f = $$1 + $$2; printf "hip console set: flash %d bytes (%.1f KiB) of its 96 KiB budget\n", f, f / 1024; if (f > 98304) exit 1 }'
 	@arm-none-eabi-size -t $(SIZE_KNEE) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set: flash %d bytes (%.1f KiB) of its 32 KiB budget\n", f, f / 1024; if (f > 32768) exit 1 }'
-	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 160 KiB budget of the whole library, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 163840) exit 1 }'
+	@arm-none-eabi-size -t $(SIZE_KNEE_PREDICT) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set with instant calibration: flash %d bytes (%.1f KiB) of its 56 KiB budget\n", f, f / 1024; if (f > 57344) exit 1 }'
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 176 KiB budget of the whole library, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 180224) exit 1 }'
 
 # ---- soft-float core -------------------------------------------------------------
 # Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
