@@ -155,12 +155,10 @@ static double laxity_value(const pst_knee_laxity *lx, int r, int i)
 
 int kr_train(int set, const kr_trial *trials, unsigned n_train, pst_knee_regression_set *model)
 {
-    int row[PST_KNEE_PREDICT_CURVES], present[PST_KNEE_STRUCTURES], in_model[PST_KNEE_PREDICT_MAX_TERMS];
+    int row[PST_KNEE_PREDICT_CURVES], present[PST_KNEE_STRUCTURES];
     int n_rows, p, o, j, rc = -1;
     unsigned i, rows = 0;
-    double *X = NULL, *y = NULL, coef[PST_KNEE_PREDICT_MAX_TERMS];
-    sw_options opt;
-    sw_result r;
+    double *X = NULL, *y = NULL;
     memset(model, 0, sizeof *model);
     kr_set_masks(set, &model->vv_mask, &model->ap_mask);
     n_rows = model_rows(model, row);
@@ -170,37 +168,25 @@ int kr_train(int set, const kr_trial *trials, unsigned n_train, pst_knee_regress
     X = malloc(sizeof *X * n_train * (size_t)p);
     y = malloc(sizeof *y * n_train);
     if (X == NULL || y == NULL) goto done;
-    for (j = 0; j < p; j++) {
-        model->input_min[j] = (pst_real)HUGE_VAL;
-        model->input_max[j] = (pst_real)-HUGE_VAL;
-    }
     for (i = 0; i < n_train; i++) {
         if (!trials[i].ok) continue;
-        for (j = 0; j < p; j++) {
-            double v = laxity_value(&trials[i].laxity, row[j / PST_KNEE_PREDICT_STEPS],
-                                    step_index[j % PST_KNEE_PREDICT_STEPS]);
-            X[(size_t)rows * (size_t)p + (size_t)j] = v;
-            if ((pst_real)v < model->input_min[j]) model->input_min[j] = (pst_real)v;
-            if ((pst_real)v > model->input_max[j]) model->input_max[j] = (pst_real)v;
-        }
+        for (j = 0; j < p; j++)
+            X[(size_t)rows * (size_t)p + (size_t)j] = laxity_value(&trials[i].laxity, row[j / PST_KNEE_PREDICT_STEPS],
+                                                                   step_index[j % PST_KNEE_PREDICT_STEPS]);
         rows++;
     }
+    sw_input_range(X, (int)rows, p, model->input_min, model->input_max);
     model->training_trials = (int)rows;
-    sw_options_default(&opt);
-    r.in_model = in_model;
-    r.coef = coef;
     for (o = 0; o < PST_KNEE_PREDICT_OUTPUTS; o++) {
         int s = o % PST_KNEE_STRUCTURES;
         unsigned k = 0;
         if (!present[s]) continue;
         for (i = 0; i < n_train; i++)
             if (trials[i].ok) y[k++] = o < PST_KNEE_STRUCTURES ? trials[i].logk[s] : trials[i].shift[s];
-        if (sw_stepwise(X, (int)rows, p, y, &opt, &r) != 0) {
+        if (sw_fit_real(X, (int)rows, p, y, &model->intercept[o], model->coef[o]) != 0) {
             fprintf(stderr, "pst: knee stepwise fit failed (set %d, output %d)\n", set, o);
             goto done;
         }
-        model->intercept[o] = (pst_real)r.intercept;
-        for (j = 0; j < p; j++) model->coef[o][j] = (pst_real)r.coef[j];
     }
     rc = 0;
 done:

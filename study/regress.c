@@ -105,10 +105,7 @@ int rg_train(int set, const rg_trial *trials, unsigned n_train, pst_regression_s
 {
     int metric[PST_PREDICT_MAX_METRICS] = {0}, o, j, rc = -1, p;
     unsigned n_metrics, i, rows = 0;
-    double *X = NULL, *y = NULL, coef[PST_PREDICT_MAX_TERMS];
-    int in_model[PST_PREDICT_MAX_TERMS];
-    sw_options opt;
-    sw_result r;
+    double *X = NULL, *y = NULL;
     memset(model, 0, sizeof *model);
     rg_set_masks(set, &model->dof_mask, &model->flexion_mask);
     {
@@ -127,35 +124,23 @@ int rg_train(int set, const rg_trial *trials, unsigned n_train, pst_regression_s
     X = malloc(sizeof *X * n_train * (size_t)p);
     y = malloc(sizeof *y * n_train);
     if (X == NULL || y == NULL) goto done;
-    for (j = 0; j < p; j++) {
-        model->input_min[j] = (pst_real)HUGE_VAL;
-        model->input_max[j] = (pst_real)-HUGE_VAL;
-    }
     for (i = 0; i < n_train; i++) {
         if (!trials[i].ok) continue;
-        for (j = 0; j < p; j++) {
-            double v = j < (int)n_metrics ? (double)trials[i].metric[metric[j]]
-                                          : (double)trials[i].pcs[j - (int)n_metrics];
-            X[(size_t)rows * (size_t)p + (size_t)j] = v;
-            if ((pst_real)v < model->input_min[j]) model->input_min[j] = (pst_real)v;
-            if ((pst_real)v > model->input_max[j]) model->input_max[j] = (pst_real)v;
-        }
+        for (j = 0; j < p; j++)
+            X[(size_t)rows * (size_t)p + (size_t)j] = j < (int)n_metrics ? (double)trials[i].metric[metric[j]]
+                                                                         : (double)trials[i].pcs[j - (int)n_metrics];
         rows++;
     }
+    sw_input_range(X, (int)rows, p, model->input_min, model->input_max);
     model->training_trials = (int)rows;
-    sw_options_default(&opt);
-    r.in_model = in_model;
-    r.coef = coef;
     for (o = 0; o < PST_PREDICT_OUTPUTS; o++) {
         unsigned k = 0;
         for (i = 0; i < n_train; i++)
             if (trials[i].ok) y[k++] = output_value(&trials[i].params, o);
-        if (sw_stepwise(X, (int)rows, p, y, &opt, &r) != 0) {
+        if (sw_fit_real(X, (int)rows, p, y, &model->intercept[o], model->coef[o]) != 0) {
             fprintf(stderr, "pst: stepwise fit failed (set %d, output %d)\n", set, o);
             goto done;
         }
-        model->intercept[o] = (pst_real)r.intercept;
-        for (j = 0; j < p; j++) model->coef[o][j] = (pst_real)r.coef[j];
     }
     rc = 0;
 done:

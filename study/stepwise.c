@@ -264,3 +264,37 @@ done:
     free(rinv);
     return rc;
 }
+
+void sw_input_range(const double *X, int n, int p, pst_real *lo, pst_real *hi)
+{
+    int i, j;
+    for (j = 0; j < p; j++) {
+        lo[j] = (pst_real)HUGE_VAL;
+        hi[j] = (pst_real)-HUGE_VAL;
+    }
+    for (i = 0; i < n; i++)
+        for (j = 0; j < p; j++) {
+            pst_real v = (pst_real)X[(size_t)i * (size_t)p + (size_t)j];
+            if (v < lo[j]) lo[j] = v;
+            if (v > hi[j]) hi[j] = v;
+        }
+}
+
+int sw_fit_real(const double *X, int n, int p, const double *y, pst_real *intercept, pst_real *coef)
+{
+    int *in_model = malloc(sizeof *in_model * (size_t)(p > 0 ? p : 1)), j, rc = -1;
+    double *c = malloc(sizeof *c * (size_t)(p > 0 ? p : 1));
+    sw_options opt;
+    sw_result r;
+    sw_options_default(&opt);
+    r.in_model = in_model;
+    r.coef = c;
+    if (in_model != NULL && c != NULL && sw_stepwise(X, n, p, y, &opt, &r) == 0) {
+        *intercept = (pst_real)r.intercept;
+        for (j = 0; j < p; j++) coef[j] = (pst_real)r.coef[j];
+        rc = 0;
+    }
+    free(in_model);
+    free(c);
+    return rc;
+}

@@ -8,6 +8,8 @@
 #ifndef PST_STUDY_STEPWISE_H
 #define PST_STUDY_STEPWISE_H
 
+#include "pst.h" /* pst_real: the regression tables the fits fill */
+
 /* Regularised incomplete beta I_x(a, b), a, b > 0, x in [0, 1]: continued
  * fraction (modified Lentz, at most 300 terms, relative step 1e-15) on the
  * side where it converges, lgamma from libm. NaN for bad arguments. */
@@ -53,5 +55,17 @@ typedef struct sw_result {
  * Returns 0, or -1 on bad arguments / rank failure / max_steps reached.
  */
 int sw_stepwise(const double *X, int n, int p, const double *y, const sw_options *o, sw_result *r);
+
+/*
+ * The training the hip's and the knee's regressions share (study/regress.c,
+ * study/knee_regress.c). sw_input_range: lo[j], hi[j] = the least and the
+ * greatest (pst_real)X[i * p + j] over the n rows (+HUGE_VAL, -HUGE_VAL when
+ * n = 0), the box the prediction checks its inputs against. sw_fit_real:
+ * sw_stepwise with sw_options_default of y on X (n x p), the intercept into
+ * *intercept and the p coefficients (0 for terms not selected) into coef;
+ * 0, or -1 (sw_stepwise's failure or out of memory; outputs then unspecified).
+ */
+void sw_input_range(const double *X, int n, int p, pst_real *lo, pst_real *hi);
+int sw_fit_real(const double *X, int n, int p, const double *y, pst_real *intercept, pst_real *coef);
 
 #endif /* PST_STUDY_STEPWISE_H */
