@@ -90,6 +90,16 @@ int cli_number_field(const char *name, unsigned long line, const char *field, ch
  * count, max + 1 when there are more. */
 int cli_split(char *s, char **f, int max);
 
+/* A "# key=value" header line of a data file (text at its '#'), the keys
+ * keys[0..n) (n <= 8). 0 for a comment: no '=', or what precedes it is not a
+ * lowercase name (a remark that happens to hold '='; the line is left as it
+ * was). 1 + k for keys[k], *value its trimmed value (the line is cut in
+ * place). -1 after "NAME:LINE: unknown header key ... (known: ...)" or, when
+ * after_header, "NAME:LINE: KEY: header keys must come before the column
+ * header". Keys given twice are the caller's to refuse. */
+int cli_header_key(char *text, const char *name, unsigned long line, const char *const *keys, int n,
+                   int after_header, char **value);
+
 /* Line reader shared by every file reader of the CLI (params, implant,
  * measured data, laxity):
  *   - at most CLI_LINE_MAX bytes per line (without its line end) and

@@ -303,6 +303,36 @@ int cli_split(char *s, char **f, int max)
     }
 }
 
+int cli_header_key(char *text, const char *name, unsigned long line, const char *const *keys, int n,
+                   int after_header, char **value)
+{
+    char *eq, *key, known[160] = "";
+    int k;
+    text = cli_trim(text + 1);
+    if ((eq = strchr(text, '=')) == NULL) return 0;
+    *eq = '\0';
+    key = cli_trim(text);
+    if (*key == '\0' || strspn(key, "abcdefghijklmnopqrstuvwxyz_0123456789") != strlen(key)) {
+        *eq = '=';
+        return 0; /* a remark that happens to contain '=' */
+    }
+    *value = cli_trim(eq + 1);
+    for (k = 0; k < n && strcmp(key, keys[k]) != 0; k++) {} /* bound: n keys */
+    if (k == n) {
+        for (k = 0; k < n && k < 8; k++) { /* bound: n <= 8 short key names */
+            if (k > 0) strncat(known, ", ", sizeof known - strlen(known) - 1);
+            strncat(known, keys[k], sizeof known - strlen(known) - 1);
+        }
+        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: %s)", name, line, CLI_CLIP(key), known);
+        return -1;
+    }
+    if (after_header) {
+        cli_error("%s:%lu: %s: header keys must come before the column header", name, line, key);
+        return -1;
+    }
+    return 1 + k;
+}
+
 void cli_json_string(FILE *out, const char *s)
 {
     fputc('"', out);

@@ -266,23 +266,13 @@ int knee_diagnose(int argc, char **argv)
     unsigned bad = 0;
     int json = 0, rc = cli_parse_options("knee diagnose", argc, argv, names, 2, 3u, v, knee_diagnose_usage);
     if (rc >= 0) return rc;
-    if (v[0] == NULL) {
-        cli_error("knee diagnose: --measured FILE is required");
-        return CLI_EXIT_USAGE;
-    }
-    if (cli_parse_text_json("knee diagnose", v[1], &json) != 0) return CLI_EXIT_USAGE;
-    if (kmsr_read_file(v[0], &measured) != 0) return CLI_EXIT_DATA;
-    if ((rc = knee_anchor_side(measured.side, &knee, bundles)) != PST_OK) {
-        cli_error("knee diagnose: the anchor knee: %s", pst_strerror(rc));
-        return CLI_EXIT_DATA;
-    }
+    if ((rc = kmsr_load("knee diagnose", v[0], v[1], &measured, &knee, bundles, &json)) >= 0) return rc;
     opt.noise_vv_deg = (pst_real)measured.noise_vv_deg;
     opt.noise_ap_mm = (pst_real)measured.noise_ap_mm;
     rc = pst_knee_diagnose(bundles, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, knee.side, measured.row, measured.n, &opt,
                            &dwork, &diag, &bad);
     if (rc != PST_OK) {
-        if (bad < measured.n) cli_error("%s:%lu: knee diagnose: %s", v[0], measured.line[bad], pst_strerror(rc));
-        else cli_error("%s: knee diagnose: %s", v[0], pst_strerror(rc));
+        kmsr_fit_error("knee diagnose", v[0], &measured, bad, rc);
         return CLI_EXIT_DATA;
     }
     if (json) print_json(stdout, v[0]);

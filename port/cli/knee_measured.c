@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cmd_knee.h"
 
 #define HEADER "test,flexion_deg,load,response,pcl"
 #define LAXITY_HEADER "test,flexion_deg,load,value,status"
@@ -15,27 +16,13 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
                     unsigned long seen[KEYS], kmsr_data *d)
 {
     static const char *const keys[KEYS] = {"side", "noise_vv_deg", "noise_ap_mm"};
-    char *eq, *key, *value;
-    int k;
+    char *value;
+    int k = cli_header_key(text, name, line, keys, KEYS, after_header, &value);
     pst_side side;
-    text = cli_trim(text + 1);
-    if ((eq = strchr(text, '=')) == NULL) return 0;
-    *eq = '\0';
-    key = cli_trim(text);
-    value = cli_trim(eq + 1);
-    if (*key == '\0' || strspn(key, "abcdefghijklmnopqrstuvwxyz_0123456789") != strlen(key)) {
-        *eq = '=';
-        return 0; /* a remark that happens to contain '=' */
-    }
-    for (k = 0; k < KEYS && strcmp(key, keys[k]) != 0; k++) {}
-    if (k == KEYS) {
-        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: side, noise_vv_deg, noise_ap_mm)", name,
-                  line, CLI_CLIP(key));
-        return -1;
-    }
-    if (after_header || seen[k] != 0) {
-        cli_error("%s:%lu: %s: %s", name, line, key,
-                  after_header ? "header keys must come before the column header" : "given twice");
+    if (k <= 0) return k; /* a comment, or the error */
+    k--;
+    if (seen[k] != 0) {
+        cli_error("%s:%lu: %s: given twice", name, line, keys[k]);
         return -1;
     }
     seen[k] = line;
@@ -47,7 +34,7 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
         d->side = (int)side;
         return 1;
     }
-    return cli_number_field(name, line, key, value, (double)PST_KNEE_CALIB_NOISE_FLOOR,
+    return cli_number_field(name, line, keys[k], value, (double)PST_KNEE_CALIB_NOISE_FLOOR,
                             (double)PST_KNEE_CALIB_NOISE_MAX, 0, k == 1 ? &d->noise_vv_deg : &d->noise_ap_mm)
                ? -1 : 1;
 }
@@ -172,4 +159,27 @@ int kmsr_read_file(const char *path, kmsr_data *d)
     rc = read_stream(in, name, d);
     cli_close_input(in);
     return rc;
+}
+
+int kmsr_load(const char *cmd, const char *path, const char *format, kmsr_data *d, pst_knee *knee,
+              pst_knee_bundle *bundles, int *json)
+{
+    int rc;
+    if (path == NULL) {
+        cli_error("%s: --measured FILE is required", cmd);
+        return CLI_EXIT_USAGE;
+    }
+    if (cli_parse_text_json(cmd, format, json) != 0) return CLI_EXIT_USAGE;
+    if (kmsr_read_file(path, d) != 0) return CLI_EXIT_DATA;
+    if ((rc = knee_anchor_side(d->side, knee, bundles)) != PST_OK) {
+        cli_error("%s: the anchor knee: %s", cmd, pst_strerror(rc));
+        return CLI_EXIT_DATA;
+    }
+    return -1;
+}
+
+void kmsr_fit_error(const char *cmd, const char *path, const kmsr_data *d, unsigned bad, int rc)
+{
+    if (bad < d->n) cli_error("%s:%lu: %s: %s", path, d->line[bad], cmd, pst_strerror(rc));
+    else cli_error("%s: %s: %s", path, cmd, pst_strerror(rc));
 }

@@ -46,4 +46,15 @@ typedef struct kmsr_data {
  * "pst: FILE:LINE: FIELD ...". */
 int kmsr_read_file(const char *path, kmsr_data *data);
 
+/* What `pst knee calibrate` and `pst knee diagnose` do with their --measured
+ * PATH and --format FORMAT values (NULL: not given) before fitting: PATH
+ * required, FORMAT text or json (*json), the file read into *data and the
+ * anchor knee of its side built into *knee and bundles (knee_anchor_side).
+ * -1 when the command should go on, else its exit code after "pst: CMD: ...". */
+int kmsr_load(const char *cmd, const char *path, const char *format, kmsr_data *data, pst_knee *knee,
+              pst_knee_bundle *bundles, int *json);
+/* A fit's error rc: "pst: PATH:LINE: CMD: STATUS" with the line of row bad,
+ * or "pst: PATH: CMD: STATUS" when bad is no row of *data. */
+void kmsr_fit_error(const char *cmd, const char *path, const kmsr_data *data, unsigned bad, int rc);
+
 #endif /* PST_CLI_KNEE_MEASURED_H */

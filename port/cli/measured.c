@@ -19,32 +19,12 @@ static int key_line(char *text, const char *name, unsigned long line, int after_
                     unsigned long seen[MSR_KEYS], msr_data *d)
 {
     static const char *const keys[MSR_KEYS] = {"pcs", "side", "head_diameter_mm", "noise_deg"};
-    char *eq, *key, *value;
-    int k;
-    text = cli_trim(text + 1);
-    eq = strchr(text, '=');
-    if (eq == NULL) return 0;
-    *eq = '\0';
-    key = cli_trim(text);
-    value = cli_trim(eq + 1);
-    if (*key == '\0' || strspn(key, "abcdefghijklmnopqrstuvwxyz_0123456789") != strlen(key)) {
-        *eq = '=';
-        return 0; /* a remark that happens to contain '=' */
-    }
-    for (k = 0; k < MSR_KEYS; k++)
-        if (strcmp(key, keys[k]) == 0) break;
-    if (k == MSR_KEYS) {
-        cli_error("%s:%lu: unknown header key \"%.*s%s\" (known: pcs, side, head_diameter_mm, "
-                  "noise_deg)",
-                  name, line, CLI_CLIP(key));
-        return -1;
-    }
-    if (after_header) {
-        cli_error("%s:%lu: %s: header keys must come before the column header", name, line, key);
-        return -1;
-    }
+    char *value;
+    int k = cli_header_key(text, name, line, keys, MSR_KEYS, after_header, &value);
+    if (k <= 0) return k; /* a comment, or the error */
+    k--;
     if (seen[k] != 0) {
-        cli_error("%s:%lu: duplicate header key %s (first given on line %lu)", name, line, key,
+        cli_error("%s:%lu: duplicate header key %s (first given on line %lu)", name, line, keys[k],
                   seen[k]);
         return -1;
     }
