@@ -515,6 +515,419 @@ static void test_laxity_calls(void)
     REJECT(pst_dof_restoring_torque(&cap, PST_DOF_AD, 0, 200, &t), PST_E_RANGE, &t, &tc, sizeof t);
 }
 
+/* pst_effects_laxity_curve with a torque offset (its own solve path) and
+ * pst_effects_params_at: every rejection leaves the outputs untouched, also
+ * when the bad value is not the first (the checks run before any write). */
+static void test_effects_calls(void)
+{
+    static pst_capsule cap, unready;
+    pst_capsule_params p, q, qc;
+    pst_geometry g, go, goc;
+    pst_effects fx, bad;
+    pst_real tq[3] = {1, 2, 5}, badtq[3], a[3], ac[3];
+    int st[3], stc[3], i, dof_e = 4;
+    pst_effects_zero(NULL); /* accepted, nothing to do */
+    nominal_inputs(&p, &g);
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    unready = cap;
+    unready.ready = 0;
+    pst_effects_zero(&fx);
+    fx.torque_offset_Nm = PST_R(0.5);
+    memset(a, SENTINEL, sizeof a);
+    memcpy(ac, a, sizeof a);
+    memset(st, SENTINEL, sizeof st);
+    memcpy(stc, st, sizeof st);
+#define FX_REJECT(expr, want)                                                           \
+    do {                                                                                \
+        REJECT(expr, want, a, ac, sizeof a);                                            \
+        CHECK(memcmp(st, stc, sizeof st) == 0);                                         \
+    } while (0)
+    FX_REJECT(pst_effects_laxity_curve(NULL, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_NULL);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, NULL, 3, a, st), PST_E_NULL);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, NULL, st), PST_E_NULL);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, a, NULL), PST_E_NULL);
+    FX_REJECT(pst_effects_laxity_curve(&unready, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_ARG);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, (pst_dof)dof_e, 0, tq, 3, a, st), PST_E_ARG);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 0, a, st), PST_E_ARG);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, PST_CURVE_MAX_POINTS + 1, a, st),
+              PST_E_ARG);
+    /* the angles written over the torques they are solved from */
+    memcpy(badtq, tq, sizeof tq);
+    REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, badtq, 3, badtq, st), PST_E_ARG, badtq, tq,
+           sizeof tq);
+    CHECK(memcmp(st, stc, sizeof st) == 0);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 136, tq, 3, a, st), PST_E_RANGE);
+    for (i = 0; i < NBAD; i++) {
+        FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, bad_real(i), tq, 3, a, st), PST_E_NONFINITE);
+        memcpy(badtq, tq, sizeof tq);
+        badtq[2] = bad_real(i); /* the last point: the first two are valid */
+        FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_NONFINITE);
+    }
+    memcpy(badtq, tq, sizeof tq);
+    badtq[2] = 0;
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    badtq[2] = PST_TORQUE_MAX_NM * PST_R(1.01);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    /* in range, but the offset takes it past the solver's range */
+    badtq[2] = PST_TORQUE_MAX_NM;
+    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    bad = fx;
+    bad.matrix_stiffness_Nm_deg = nan_();
+    FX_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_NONFINITE);
+    bad.matrix_stiffness_Nm_deg = PST_R(-1.0);
+    FX_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_RANGE);
+
+    /* pst_effects_check: each field non-finite on its own */
+    for (i = 0; i < 6; i++) {
+        pst_effects e;
+        pst_effects_zero(&e);
+        CHECK_RC(pst_effects_set(&e, i + 1, nan_()), PST_OK);
+        rejections++;
+        CHECK_RC(pst_effects_check(&e), PST_E_NONFINITE);
+    }
+
+    /* pst_effects_params_at */
+    fx.pubofemoral = PST_R(0.5);
+    memset(&q, SENTINEL, sizeof q);
+    qc = q;
+    REJECT(pst_effects_params_at(NULL, &fx, 0, &q), PST_E_NULL, &q, &qc, sizeof q);
+    REJECT(pst_effects_params_at(&p, &fx, 0, NULL), PST_E_NULL, &q, &qc, sizeof q);
+    for (i = 0; i < NBAD; i++) REJECT(pst_effects_params_at(&p, &fx, bad_real(i), &q), PST_E_NONFINITE, &q, &qc, sizeof q);
+    {
+        pst_capsule_params hi = p;
+        /* sector A stays in range, sector B leaves it: nothing written, not even sector A */
+        hi.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A] = PST_R(1.0);
+        hi.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B] = PST_PRESTRAIN_MAX - PST_R(0.1);
+        REJECT(pst_effects_params_at(&hi, &fx, 0, &q), PST_E_RANGE, &q, &qc, sizeof q);
+        hi.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B] = nan_();
+        REJECT(pst_effects_params_at(&hi, &fx, 0, &q), PST_E_NONFINITE, &q, &qc, sizeof q);
+        /* in place: the two sectors move by pubofemoral * (1 - f / 90), the rest is kept */
+        hi = p;
+        q = p;
+        CHECK_RC(pst_effects_params_at(&q, &fx, 45, &q), PST_OK);
+        CHECK_NEAR(q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A], p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A] + 0.25,
+                   1e-6);
+        CHECK_NEAR(q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B], p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B] + 0.25,
+                   1e-6);
+        q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A] = p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A];
+        q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B] = p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B];
+        CHECK(memcmp(&q, &hi, sizeof q) == 0);
+    }
+
+    /* pst_effects_apply: the wrap diameter leaves the capsule's range */
+    pst_effects_zero(&fx);
+    memset(&go, SENTINEL, sizeof go);
+    goc = go;
+    g.wrap_diameter = PST_WRAP_DIAMETER_MAX - PST_R(1.0);
+    fx.wrap_radius_mm = PST_R(1.0);
+    REJECT(pst_effects_apply(&p, &g, &fx, &q, &go), PST_E_RANGE, &go, &goc, sizeof go);
+    g.wrap_diameter = PST_WRAP_DIAMETER_MIN + PST_R(1.0);
+    fx.wrap_radius_mm = PST_R(-1.0);
+    REJECT(pst_effects_apply(&p, &g, &fx, &q, &go), PST_E_RANGE, &go, &goc, sizeof go);
+#undef FX_REJECT
+}
+
+/* A torque offset: a point it takes to no load is preloaded (angle 0), the
+ * others are the base curve at the shifted torque; more points than one
+ * solve chunk; all points preloaded. */
+static void test_effects_offset_curve(void)
+{
+    static pst_capsule cap;
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_effects fx;
+    pst_real tq[20], a[20], one;
+    int st[20], s1, i;
+    nominal_inputs(&p, &g);
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    pst_effects_zero(&fx);
+    fx.torque_offset_Nm = PST_R(-0.5);
+    for (i = 0; i < 20; i++) tq[i] = PST_R(0.25) * (pst_real)(i + 1);
+    CHECK_RC(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 30, tq, 20, a, st), PST_OK);
+    for (i = 0; i < 20; i++) {
+        pst_real t = tq[i] + fx.torque_offset_Nm;
+        if (!(t > 0)) {
+            CHECK(st[i] == PST_E_PRELOADED && a[i] == 0);
+            continue;
+        }
+        CHECK_RC(pst_laxity_curve(&cap, PST_DOF_IR, 30, &t, 1, &one, &s1), PST_OK);
+        CHECK(st[i] == s1);
+        CHECK_NEAR(a[i], one, 1e-4); /* a curve warm-starts each torque: agreement, not bits */
+    }
+    CHECK(st[0] == PST_E_PRELOADED && st[1] == PST_E_PRELOADED && st[2] == PST_OK);
+    /* every point preloaded: no solve at all, still a valid call */
+    CHECK_RC(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 30, tq, 2, a, st), PST_OK);
+    CHECK(st[0] == PST_E_PRELOADED && st[1] == PST_E_PRELOADED && a[0] == 0 && a[1] == 0);
+}
+
+/* The envelope, what-if and implant entry points against NULL, non-finite
+ * and out-of-range arguments: the status, and the output untouched. */
+static void test_envelope_calls(void)
+{
+    static pst_capsule cap, unready;
+    static pst_envelope_map map, mapc;
+    static pst_whatif_work work;
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_implant im;
+    pst_pose pose, posec;
+    pst_path_torque pt, ptc;
+    pst_manoeuvre_result mr, mrc;
+    pst_half_angles ha, hac;
+    pst_impingement ip, ipc;
+    pst_alternative alts[PST_WHATIF_DEFAULT_MAX], altsc[PST_WHATIF_DEFAULT_MAX];
+    pst_whatif_result res[2];
+    pst_real d, dc;
+    unsigned n, nc, order[2];
+    int i, which_e = 2;
+    nominal_inputs(&p, &g);
+    pst_implant_nominal(&im);
+    pst_implant_nominal(NULL); /* accepted, nothing to do */
+    CHECK_RC(pst_capsule_init(&cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
+    unready = cap;
+    unready.ready = 0;
+
+    memset(&pose, SENTINEL, sizeof pose);
+    posec = pose;
+    REJECT(pst_manoeuvre_pose(PST_MANOEUVRE_ANTERIOR, 0, NULL), PST_E_NULL, &pose, &posec, sizeof pose);
+    REJECT(pst_manoeuvre_pose((pst_manoeuvre)which_e, 0, &pose), PST_E_ARG, &pose, &posec, sizeof pose);
+    for (i = 0; i < NBAD; i++)
+        REJECT(pst_manoeuvre_pose(PST_MANOEUVRE_POSTERIOR, bad_real(i), &pose), PST_E_NONFINITE, &pose, &posec,
+               sizeof pose);
+    REJECT(pst_manoeuvre_pose(PST_MANOEUVRE_POSTERIOR, PST_R(-0.01), &pose), PST_E_RANGE, &pose, &posec,
+           sizeof pose);
+    REJECT(pst_manoeuvre_pose(PST_MANOEUVRE_POSTERIOR, (pst_real)PST_PATH_SPAN_DEG + PST_R(0.01), &pose),
+           PST_E_RANGE, &pose, &posec, sizeof pose);
+
+    memset(&pt, SENTINEL, sizeof pt);
+    ptc = pt;
+    REJECT(pst_manoeuvre_torque(NULL, PST_MANOEUVRE_ANTERIOR, 10, &pt), PST_E_NULL, &pt, &ptc, sizeof pt);
+    REJECT(pst_manoeuvre_torque(&cap, PST_MANOEUVRE_ANTERIOR, 10, NULL), PST_E_NULL, &pt, &ptc, sizeof pt);
+    REJECT(pst_manoeuvre_torque(&cap, PST_MANOEUVRE_ANTERIOR, nan_(), &pt), PST_E_NONFINITE, &pt, &ptc, sizeof pt);
+
+    memset(&mr, SENTINEL, sizeof mr);
+    mrc = mr;
+    REJECT(pst_manoeuvre_eval(&cap, &im, PST_MANOEUVRE_ANTERIOR, NULL), PST_E_NULL, &mr, &mrc, sizeof mr);
+    REJECT(pst_manoeuvre_eval(NULL, &im, PST_MANOEUVRE_ANTERIOR, &mr), PST_E_NULL, &mr, &mrc, sizeof mr);
+    REJECT(pst_manoeuvre_eval(&cap, NULL, PST_MANOEUVRE_ANTERIOR, &mr), PST_E_NULL, &mr, &mrc, sizeof mr);
+    REJECT(pst_manoeuvre_eval(&unready, &im, PST_MANOEUVRE_ANTERIOR, &mr), PST_E_ARG, &mr, &mrc, sizeof mr);
+    REJECT(pst_manoeuvre_eval(&cap, &im, (pst_manoeuvre)which_e, &mr), PST_E_ARG, &mr, &mrc, sizeof mr);
+
+    memset(&map, SENTINEL, sizeof map);
+    mapc = map;
+    REJECT(pst_envelope_map_eval(&cap, &im, 2, NULL), PST_E_NULL, &map, &mapc, sizeof map);
+    REJECT(pst_envelope_map_eval(NULL, &im, 2, &map), PST_E_NULL, &map, &mapc, sizeof map);
+    for (i = 0; i < NBAD; i++)
+        REJECT(pst_envelope_map_eval(&cap, &im, bad_real(i), &map), PST_E_NONFINITE, &map, &mapc, sizeof map);
+    REJECT(pst_envelope_map_eval(&cap, &im, 0, &map), PST_E_RANGE, &map, &mapc, sizeof map);
+    REJECT(pst_envelope_map_eval(&cap, &im, PST_TORQUE_MAX_NM * PST_R(1.01), &map), PST_E_RANGE, &map, &mapc,
+           sizeof map);
+
+    memset(alts, SENTINEL, sizeof alts);
+    memcpy(altsc, alts, sizeof alts);
+    memset(&n, SENTINEL, sizeof n);
+    nc = n;
+    REJECT(pst_whatif_default_set(&im, NULL, PST_WHATIF_DEFAULT_MAX, &n), PST_E_NULL, &n, &nc, sizeof n);
+    REJECT(pst_whatif_default_set(&im, alts, PST_WHATIF_DEFAULT_MAX, NULL), PST_E_NULL, alts, altsc, sizeof alts);
+    REJECT(pst_whatif_default_set(&im, alts, PST_WHATIF_DEFAULT_MAX - 1, &n), PST_E_ARG, alts, altsc, sizeof alts);
+    /* a non-finite alternative: that alternative's status, not the call's */
+    memset(alts, 0, sizeof alts);
+    alts[0].kind = PST_ALT_CUP_ANTEVERSION;
+    alts[0].value = nan_();
+    alts[1].kind = PST_ALT_LIPPED;
+    alts[1].value = PST_R(2.0);
+    alts[1].value2 = inf_();
+    CHECK_RC(pst_whatif_eval(&p, &g, PST_SIDE_RIGHT, &im, alts, 2, res, order, &work), PST_OK);
+    CHECK(res[0].status == PST_E_NONFINITE && res[1].status == PST_E_NONFINITE);
+
+    memset(&d, SENTINEL, sizeof d);
+    dc = d;
+    REJECT(pst_implant_bearing_diameter(&im, NULL), PST_E_NULL, &d, &dc, sizeof d);
+    memset(&ha, SENTINEL, sizeof ha);
+    hac = ha;
+    REJECT(pst_implant_half_angles(&im, NULL), PST_E_NULL, &ha, &hac, sizeof ha);
+    memset(&ip, SENTINEL, sizeof ip);
+    ipc = ip;
+    CHECK_RC(pst_manoeuvre_pose(PST_MANOEUVRE_ANTERIOR, 10, &pose), PST_OK);
+    REJECT(pst_impingement_at(&im, &pose, NULL), PST_E_NULL, &ip, &ipc, sizeof ip);
+    REJECT(pst_impingement_at(&im, NULL, &ip), PST_E_NULL, &ip, &ipc, sizeof ip);
+    {
+        pst_implant bad = im;
+        bad.liner = PST_LINER_DUAL_MOBILITY + 1;
+        REJECT(pst_implant_half_angles(&bad, &ha), PST_E_ARG, &ha, &hac, sizeof ha);
+        bad = im;
+        bad.cup_inclination_deg = PST_R(70.5);
+        REJECT(pst_implant_half_angles(&bad, &ha), PST_E_RANGE, &ha, &hac, sizeof ha);
+    }
+    {
+        static pst_capsule out;
+        memset(&out, SENTINEL, sizeof out);
+        out.ready = PST_CAPSULE_READY;
+        rejections++;
+        CHECK_RC(pst_implant_capsule(&cap, &im, NULL), PST_E_NULL);
+        CHECK_RC(pst_implant_capsule(NULL, &im, &out), PST_E_NULL);
+        CHECK(out.ready != PST_CAPSULE_READY); /* documented: marked not ready */
+    }
+}
+
+/* The regression models of pst_predict_with / pst_knee_predict_with: a copy
+ * of a shipped table corrupted one way at a time is refused (PST_E_ARG,
+ * output untouched); NULL arguments of the prediction helpers. */
+static void test_prediction_models(void)
+{
+    static pst_regression_set hip, hipc;
+    static pst_knee_regression_set knee, kneec;
+    static pst_knee_laxity lax;
+    static pst_knee_prediction kp, kpc;
+    static pst_knee_predict_work kw;
+    static pst_knee_prediction_check kc, kcc;
+    static pst_knee_bundle b[2], bc[2];
+    pst_prediction pr, prc;
+    pst_real laxity[PST_METRIC_COUNT], scores[PST_SHAPE_MODES];
+    int metric[PST_PREDICT_MAX_METRICS], i, set;
+    unsigned n;
+    memset(laxity, 0, sizeof laxity);
+    memset(scores, 0, sizeof scores);
+    memset(&pr, SENTINEL, sizeof pr);
+    prc = pr;
+    hipc = *pst_regression_table_set(1);
+    REJECT(pst_predict_with(&hipc, NULL, scores, &pr), PST_E_NULL, &pr, &prc, sizeof pr);
+    REJECT(pst_predict_with(&hipc, laxity, NULL, &pr), PST_E_NULL, &pr, &prc, sizeof pr);
+    rejections++;
+    CHECK_RC(pst_predict_with(&hipc, laxity, scores, NULL), PST_E_NULL);
+    for (i = 0; i < 8; i++) {
+        hip = hipc;
+        switch (i) {
+        case 0: hip.dof_mask = 0; break;
+        case 1: hip.dof_mask = 1 << PST_DOF_COUNT; break;
+        case 2: hip.flexion_mask = 0; break;
+        case 3: hip.flexion_mask = 1 << PST_METRIC_FLEXIONS; break;
+        case 4: hip.input_min[0] = nan_(); break;
+        case 5: hip.input_max[hip.n_terms - 1] = inf_(); break;
+        case 6: hip.intercept[PST_PREDICT_OUTPUTS - 1] = nan_(); break;
+        default: hip.input_min[1] = hip.input_max[1] + 1; break;
+        }
+        REJECT(pst_predict_with(&hip, laxity, scores, &pr), PST_E_ARG, &pr, &prc, sizeof pr);
+    }
+    memset(metric, SENTINEL, sizeof metric);
+    memset(&n, SENTINEL, sizeof n);
+    rejections += 2;
+    CHECK_RC(pst_predict_set_metrics(1, NULL, &n), PST_E_NULL);
+    CHECK_RC(pst_predict_set_metrics(1, metric, NULL), PST_E_NULL);
+
+    memset(&kp, SENTINEL, sizeof kp);
+    kpc = kp;
+    kneec = *pst_knee_regression_table_set(PST_KNEE_PREDICT_SETS); /* the fewest terms */
+    REJECT(pst_knee_predict_with(&kneec, NULL, &kp), PST_E_NULL, &kp, &kpc, sizeof kp);
+    rejections++;
+    CHECK_RC(pst_knee_predict_with(&kneec, &lax, NULL), PST_E_NULL);
+    for (i = 0; i < 7; i++) {
+        knee = kneec;
+        switch (i) {
+        case 0: knee.vv_mask = 1 << PST_KNEE_VV_FLEXIONS; break;
+        case 1: knee.ap_mask = 1 << PST_KNEE_AP_FLEXIONS; break;
+        case 2: knee.vv_mask = knee.ap_mask = 0; break;
+        case 3: knee.intercept[0] = nan_(); break;
+        case 4: knee.coef[0][PST_KNEE_PREDICT_MAX_TERMS - 1] = PST_R(1.0); break; /* beyond n_terms */
+        case 5: knee.input_max[0] = nan_(); break;
+        default: knee.n_terms--; break;
+        }
+        REJECT(pst_knee_predict_with(&knee, &lax, &kp), PST_E_ARG, &kp, &kpc, sizeof kp);
+    }
+    rejections += 3;
+    CHECK_RC(pst_knee_predict_choose(&lax, NULL), PST_E_NULL);
+    CHECK_RC(pst_knee_predict_choose(NULL, &set), PST_E_NULL);
+    CHECK_RC(pst_knee_predict_build(NULL, 1, &kw), PST_E_NULL);
+    rejections++;
+    CHECK_RC(pst_knee_predict_build(&kp, 1, NULL), PST_E_NULL);
+
+    /* apply: NULLs and a non-finite pre-strain shift, out untouched */
+    memset(&kp, 0, sizeof kp);
+    CHECK_RC(pst_knee_anchor_bundle(0, &b[0]), PST_OK);
+    CHECK_RC(pst_knee_anchor_bundle(1, &b[1]), PST_OK);
+    memcpy(bc, b, sizeof b);
+    REJECT(pst_knee_predict_apply(b, 2, NULL, b), PST_E_NULL, b, bc, sizeof b);
+    REJECT(pst_knee_predict_apply(b, 2, &kp, NULL), PST_E_NULL, b, bc, sizeof b);
+    kp.prestrain[PST_KNEE_STRUCTURES - 1] = nan_();
+    REJECT(pst_knee_predict_apply(b, 2, &kp, b), PST_E_NONFINITE, b, bc, sizeof b);
+
+    memset(&kc, SENTINEL, sizeof kc);
+    kcc = kc;
+    REJECT(pst_knee_predict_check(&lax, NULL, 1, &kw, &kc), PST_E_NULL, &kc, &kcc, sizeof kc);
+    REJECT(pst_knee_predict_check(&lax, &kp, 1, NULL, &kc), PST_E_NULL, &kc, &kcc, sizeof kc);
+    rejections++;
+    CHECK_RC(pst_knee_predict_check(&lax, &kp, 1, &kw, NULL), PST_E_NULL);
+}
+
+/* pst_calibrate's request checks that no other case reaches (a non-finite
+ * start twist; a bad observation with bad_obs NULL), pst_laxity_sensitivity's
+ * NULL arguments and pst_ellipse_frame's: status, outputs untouched. */
+static void test_calibrate_requests(void)
+{
+    static pst_calibrate_work w;
+    static pst_calibrate_result r, rc_;
+    static pst_capsule scratch;
+    pst_capsule_params p, start;
+    pst_geometry g;
+    pst_observation obs[2] = {{PST_DOF_IR, 0, 2, 20}, {PST_DOF_ER, 0, 2, 30}};
+    pst_real ang, angc, grad[PST_CALIB_PARAMS], gradc[PST_CALIB_PARAMS];
+    pst_real nrm[3], u[3], v[3], nc[3];
+    pst_ellipse e;
+    int i;
+    nominal_inputs(&p, &g);
+    memset(&r, SENTINEL, sizeof r);
+    rc_ = r;
+    start = p;
+    start.twist_deg = nan_();
+    REJECT(pst_calibrate(&g, &start, obs, 2, NULL, &w, &r, NULL), PST_E_NONFINITE, &r, &rc_, sizeof r);
+    obs[1].angle_deg = nan_();
+    REJECT(pst_calibrate(&g, &p, obs, 2, NULL, &w, &r, NULL), PST_E_NONFINITE, &r, &rc_, sizeof r);
+    obs[1].angle_deg = PST_R(30.0);
+    {
+        /* a torque offset: a valid torque it takes past the solver's range is
+         * PST_E_RANGE; one it takes to no load is preloaded at the start (bad_obs) */
+        pst_calibrate_options o;
+        unsigned bad = 99;
+        memset(&o, 0, sizeof o);
+        o.effects.torque_offset_Nm = PST_R(1.0);
+        obs[1].torque_Nm = PST_TORQUE_MAX_NM;
+        REJECT(pst_calibrate(&g, &p, obs, 2, &o, &w, &r, &bad), PST_E_RANGE, &r, &rc_, sizeof r);
+        o.effects.torque_offset_Nm = PST_R(-1.0);
+        obs[1].torque_Nm = PST_R(0.5);
+        REJECT(pst_calibrate(&g, &p, obs, 2, &o, &w, &r, &bad), PST_E_PRELOADED, &r, &rc_, sizeof r);
+        CHECK(bad == 1);
+        obs[1].torque_Nm = PST_R(2.0);
+    }
+
+    memset(&ang, SENTINEL, sizeof ang);
+    angc = ang;
+    memset(grad, SENTINEL, sizeof grad);
+    memcpy(gradc, grad, sizeof grad);
+    for (i = 0; i < 6; i++) {
+        const pst_capsule_params *pp = i == 0 ? NULL : &p;
+        const pst_geometry *gg = i == 1 ? NULL : &g;
+        const pst_observation *oo = i == 2 ? NULL : &obs[0];
+        pst_capsule *ss = i == 3 ? NULL : &scratch;
+        pst_real *aa = i == 4 ? NULL : &ang;
+        pst_real *dd = i == 5 ? NULL : grad;
+        REJECT(pst_laxity_sensitivity(pp, gg, PST_SIDE_RIGHT, 1, oo, ss, aa, dd), PST_E_NULL, grad, gradc,
+               sizeof grad);
+        CHECK(memcmp(&ang, &angc, sizeof ang) == 0);
+    }
+
+    memset(&e, 0, sizeof e);
+    e.inclination_deg = 60;
+    e.version_deg = 20;
+    memset(nrm, SENTINEL, sizeof nrm);
+    memcpy(nc, nrm, sizeof nrm);
+    memcpy(u, nrm, sizeof nrm);
+    memcpy(v, nrm, sizeof nrm);
+    REJECT(pst_ellipse_frame(NULL, nrm, u, v), PST_E_NULL, nrm, nc, sizeof nrm);
+    REJECT(pst_ellipse_frame(&e, NULL, u, v), PST_E_NULL, u, nc, sizeof u);
+    REJECT(pst_ellipse_frame(&e, nrm, NULL, v), PST_E_NULL, nrm, nc, sizeof nrm);
+    REJECT(pst_ellipse_frame(&e, nrm, u, NULL), PST_E_NULL, nrm, nc, sizeof nrm);
+}
+
 static void test_names_and_defaults(void)
 {
     int dof_e = 4;
@@ -524,6 +937,15 @@ static void test_names_and_defaults(void)
     CHECK(pst_dof_name((pst_dof)dof_e) == NULL);
     CHECK(strcmp(pst_strerror(1), "unknown status") == 0);
     CHECK(strcmp(pst_strerror(-12345), "unknown status") == 0);
+    {
+        /* every status has its own message */
+        int a, b;
+        for (a = PST_OK; a >= PST_E_IMPINGED; a--) {
+            CHECK(strcmp(pst_strerror(a), "unknown status") != 0);
+            for (b = PST_OK; b > a; b--) CHECK(strcmp(pst_strerror(a), pst_strerror(b)) != 0);
+        }
+        CHECK(strcmp(pst_strerror(PST_E_IMPINGED - 1), "unknown status") == 0);
+    }
     /* the defaults fillers accept NULL without crashing */
     pst_geometry_nominal(NULL);
     pst_capsule_params_nominal(NULL);
@@ -540,6 +962,11 @@ int main(void)
     test_pose_rotation();
     test_capsule_calls();
     test_laxity_calls();
+    test_effects_calls();
+    test_effects_offset_curve();
+    test_envelope_calls();
+    test_prediction_models();
+    test_calibrate_requests();
     test_names_and_defaults();
     printf("test_badinput: %d rejection cases exercised\n", rejections);
     return check_report("test_badinput");

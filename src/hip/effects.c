@@ -122,20 +122,23 @@ int pst_effects_params_at(const pst_capsule_params *params, const pst_effects *f
                           pst_real flexion_deg, pst_capsule_params *out)
 {
     static const int sector[2] = {PST_EFFECT_PUBOFEMORAL_SECTOR_A, PST_EFFECT_PUBOFEMORAL_SECTOR_B};
-    pst_real dp;
+    pst_real dp, pre[2];
     int k, rc;
     if (params == NULL || out == NULL) return PST_E_NULL;
     if (fx != NULL && (rc = pst_effects_check(fx)) != PST_OK) return rc;
     if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
-    if (out != params) *out = *params;
-    if (fx == NULL || fx->pubofemoral == PST_R(0.0)) return PST_OK;
-    dp = fx->pubofemoral * (PST_R(1.0) - flexion_deg / PST_EFFECT_PUBOFEMORAL_ZERO_DEG);
-    for (k = 0; k < 2; k++) {
-        pst_real pre = params->prestrain[sector[k]] + dp;
-        if (!pst_is_finite(pre)) return PST_E_NONFINITE;
-        if (pre < PST_PRESTRAIN_MIN || pre > PST_PRESTRAIN_MAX) return PST_E_RANGE;
-        out->prestrain[sector[k]] = pre;
+    if (fx == NULL || fx->pubofemoral == PST_R(0.0)) {
+        if (out != params) *out = *params;
+        return PST_OK;
     }
+    dp = fx->pubofemoral * (PST_R(1.0) - flexion_deg / PST_EFFECT_PUBOFEMORAL_ZERO_DEG);
+    for (k = 0; k < 2; k++) { /* both checked before *out is written: a rejected call leaves it untouched */
+        pre[k] = params->prestrain[sector[k]] + dp;
+        if (!pst_is_finite(pre[k])) return PST_E_NONFINITE;
+        if (pre[k] < PST_PRESTRAIN_MIN || pre[k] > PST_PRESTRAIN_MAX) return PST_E_RANGE;
+    }
+    if (out != params) *out = *params;
+    for (k = 0; k < 2; k++) out->prestrain[sector[k]] = pre[k];
     return PST_OK;
 }
 
@@ -158,20 +161,19 @@ static int shifted_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof 
 {
     unsigned i0, i;
     int rc;
-    if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
-    if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
+    /* every check before the first write: a rejected call leaves angles and status untouched */
+    if ((rc = pst_laxity_curve_args(cap, dof, flexion_deg, torques, n, angles, status)) != PST_OK) return rc;
+    for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
+        if (torques[i] + fx->torque_offset_Nm > PST_TORQUE_MAX_NM) return PST_E_RANGE;
     for (i0 = 0; i0 < n; i0 += OFFSET_CHUNK) { /* bound: n / OFFSET_CHUNK + 1 */
         pst_real tq[OFFSET_CHUNK], an[OFFSET_CHUNK];
         int st[OFFSET_CHUNK];
         unsigned idx[OFFSET_CHUNK], m = 0, k;
         for (i = i0; i < n && i < i0 + OFFSET_CHUNK; i++) {
             pst_real t = torques[i] + fx->torque_offset_Nm;
-            if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
-            if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
             angles[i] = PST_R(0.0);
             status[i] = PST_E_PRELOADED;
             if (!(t > PST_R(0.0))) continue;
-            if (t > PST_TORQUE_MAX_NM) return PST_E_RANGE;
             tq[m] = t;
             idx[m++] = i;
         }
@@ -201,18 +203,21 @@ int pst_effects_curve_shifted(const pst_capsule *cap, const pst_effects *fx, pst
     return PST_OK;
 }
 
+int pst_effects_or_zero(const pst_effects **fx, pst_effects *zero)
+{
+    if (*fx != NULL) return pst_effects_check(*fx);
+    pst_effects_zero(zero);
+    *fx = zero;
+    return PST_OK;
+}
+
 int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_dof dof,
                              pst_real flexion_deg, const pst_real *torques, unsigned n,
                              pst_real *angles, int *status)
 {
     pst_effects zero;
     int rc;
-    if (fx == NULL) {
-        pst_effects_zero(&zero);
-        fx = &zero;
-    } else if ((rc = pst_effects_check(fx)) != PST_OK) {
-        return rc;
-    }
+    if ((rc = pst_effects_or_zero(&fx, &zero)) != PST_OK) return rc;
     if (fx->torque_offset_Nm != PST_R(0.0))
         return shifted_curve(cap, fx, dof, flexion_deg, torques, n, angles, status);
     return pst_effects_curve_shifted(cap, fx, dof, flexion_deg, torques, n, angles, status);

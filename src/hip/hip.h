@@ -54,9 +54,20 @@ PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real pre
 PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
                                         pst_real *adduction_Nm, pst_real *internal_rotation_Nm);
 
+/* laxity.c: pst_laxity_curve's argument checks (NULL, capsule, dof, n,
+ * overlaps, flexion, torques), nothing written. PST_OK or the error. */
+PST_INTERNAL int pst_laxity_curve_args(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
+                                       const pst_real *torques, unsigned n, const pst_real *angles,
+                                       const int *status);
+
 PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                                          pst_real km, const pst_real *torques, unsigned n,
                                          pst_real *angles, int *status);
+
+/* effects.c: the effects a curve is solved with: *fx checked, or, when *fx is
+ * NULL, *zero set to no effect and *fx pointed at it. PST_OK or
+ * pst_effects_check's error (*fx then unchanged). */
+PST_INTERNAL int pst_effects_or_zero(const pst_effects **fx, pst_effects *zero);
 
 /* effects.c: pst_effects_laxity_curve of torques the torque offset of *fx is
  * already added to (each in (0, PST_TORQUE_MAX_NM]): the matrix stiffness and

@@ -401,14 +401,10 @@ static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, cur
     return refine_root(c, tau, a, b, fa, fb, angle, warm);
 }
 
-int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
-                            const pst_real *torques, unsigned n, pst_real *angles, int *status)
+int pst_laxity_curve_args(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, const pst_real *torques,
+                          unsigned n, const pst_real *angles, const int *status)
 {
-    pst_real h[PST_LAXITY_SCAN_POINTS];
-    curve_point warm;
-    dof_curve c;
     unsigned i;
-    int k, rc;
     if (cap == NULL || torques == NULL || angles == NULL || status == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY || !dof_valid(dof)) return PST_E_ARG;
     if (n == 0 || n > PST_CURVE_MAX_POINTS) return PST_E_ARG;
@@ -421,12 +417,25 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
         return PST_E_ARG;
     if (!pst_is_finite(flexion_deg)) return PST_E_NONFINITE;
     if (flexion_deg < PST_FLEXION_MIN_DEG || flexion_deg > PST_FLEXION_MAX_DEG) return PST_E_RANGE;
-    if (!pst_is_finite(km)) return PST_E_NONFINITE;
-    if (km < PST_R(0.0)) return PST_E_RANGE;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n; i++) { /* bound: n <= PST_CURVE_MAX_POINTS */
         if (!pst_is_finite(torques[i])) return PST_E_NONFINITE;
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
+    return PST_OK;
+}
+
+int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                            const pst_real *torques, unsigned n, pst_real *angles, int *status)
+{
+    pst_real h[PST_LAXITY_SCAN_POINTS];
+    curve_point warm;
+    dof_curve c;
+    unsigned i;
+    int k, rc;
+    if ((rc = pst_laxity_curve_args(cap, dof, flexion_deg, torques, n, angles, status)) != PST_OK) return rc;
+    /* km: the matrix stiffness, 0 or a checked pst_effects value */
+    if (!pst_is_finite(km)) return PST_E_NONFINITE;
+    if (km < PST_R(0.0)) return PST_E_RANGE;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {

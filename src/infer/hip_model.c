@@ -134,12 +134,7 @@ static int solve_pending(const pst_capsule *cap, const pst_effects *fx, const ps
     pst_effects zero;
     unsigned i, j;
     int rc;
-    if (fx == NULL) {
-        pst_effects_zero(&zero);
-        fx = &zero;
-    } else if ((rc = pst_effects_check(fx)) != PST_OK) {
-        return rc;
-    }
+    if ((rc = pst_effects_or_zero(&fx, &zero)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_real tq[SOLVE_CHUNK], an[SOLVE_CHUNK];
         int st[SOLVE_CHUNK];
