@@ -537,45 +537,41 @@ static void test_effects_calls(void)
     memcpy(ac, a, sizeof a);
     memset(st, SENTINEL, sizeof st);
     memcpy(stc, st, sizeof st);
-#define FX_REJECT(expr, want)                                                           \
-    do {                                                                                \
-        REJECT(expr, want, a, ac, sizeof a);                                            \
-        CHECK(memcmp(st, stc, sizeof st) == 0);                                         \
-    } while (0)
-    FX_REJECT(pst_effects_laxity_curve(NULL, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_NULL);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, NULL, 3, a, st), PST_E_NULL);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, NULL, st), PST_E_NULL);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, a, NULL), PST_E_NULL);
-    FX_REJECT(pst_effects_laxity_curve(&unready, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_ARG);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, (pst_dof)dof_e, 0, tq, 3, a, st), PST_E_ARG);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 0, a, st), PST_E_ARG);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, PST_CURVE_MAX_POINTS + 1, a, st),
+    /* CURVE_REJECT (test_laxity_calls): rc, and a and st untouched */
+    CURVE_REJECT(pst_effects_laxity_curve(NULL, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_NULL);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, NULL, 3, a, st), PST_E_NULL);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, NULL, st), PST_E_NULL);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 3, a, NULL), PST_E_NULL);
+    CURVE_REJECT(pst_effects_laxity_curve(&unready, &fx, PST_DOF_IR, 0, tq, 3, a, st), PST_E_ARG);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, (pst_dof)dof_e, 0, tq, 3, a, st), PST_E_ARG);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, 0, a, st), PST_E_ARG);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, tq, PST_CURVE_MAX_POINTS + 1, a, st),
               PST_E_ARG);
     /* the angles written over the torques they are solved from */
     memcpy(badtq, tq, sizeof tq);
     REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 0, badtq, 3, badtq, st), PST_E_ARG, badtq, tq,
            sizeof tq);
     CHECK(memcmp(st, stc, sizeof st) == 0);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 136, tq, 3, a, st), PST_E_RANGE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_IR, 136, tq, 3, a, st), PST_E_RANGE);
     for (i = 0; i < NBAD; i++) {
-        FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, bad_real(i), tq, 3, a, st), PST_E_NONFINITE);
+        CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, bad_real(i), tq, 3, a, st), PST_E_NONFINITE);
         memcpy(badtq, tq, sizeof tq);
         badtq[2] = bad_real(i); /* the last point: the first two are valid */
-        FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_NONFINITE);
+        CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_NONFINITE);
     }
     memcpy(badtq, tq, sizeof tq);
     badtq[2] = 0;
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
     badtq[2] = PST_TORQUE_MAX_NM * PST_R(1.01);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
     /* in range, but the offset takes it past the solver's range */
     badtq[2] = PST_TORQUE_MAX_NM;
-    FX_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &fx, PST_DOF_ER, 0, badtq, 3, a, st), PST_E_RANGE);
     bad = fx;
     bad.matrix_stiffness_Nm_deg = nan_();
-    FX_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_NONFINITE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_NONFINITE);
     bad.matrix_stiffness_Nm_deg = PST_R(-1.0);
-    FX_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_RANGE);
+    CURVE_REJECT(pst_effects_laxity_curve(&cap, &bad, PST_DOF_ER, 0, tq, 3, a, st), PST_E_RANGE);
 
     /* pst_effects_check: each field non-finite on its own */
     for (i = 0; i < 6; i++) {
@@ -624,7 +620,6 @@ static void test_effects_calls(void)
     g.wrap_diameter = PST_WRAP_DIAMETER_MIN + PST_R(1.0);
     fx.wrap_radius_mm = PST_R(-1.0);
     REJECT(pst_effects_apply(&p, &g, &fx, &q, &go), PST_E_RANGE, &go, &goc, sizeof go);
-#undef FX_REJECT
 }
 
 /* A torque offset: a point it takes to no load is preloaded (angle 0), the
