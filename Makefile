@@ -50,7 +50,7 @@ CLI ?= build/pst-$(REAL)
 endif
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(B)/tests/%,$(TEST_SRC))
-BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee $(B)/bench/bench_knee_predict $(B)/bench/bench_knee_plan
+BENCH_BIN := $(B)/bench/bench_capsule $(B)/bench/bench_predict $(B)/bench/bench_knee $(B)/bench/bench_knee_predict $(B)/bench/bench_knee_plan $(B)/bench/bench_knee_calibrate
 BENCH_ENV_BIN := $(B)/bench/bench_envelope
 
 .PHONY: all lib cli test bench cortex-m4 clean demo tune sanitize tables
@@ -173,6 +173,13 @@ tables:
 knee-predict-study:
 	$(MAKE) REAL=double B=build/double build/double/tools/knee_predict_study
 	build/double/tools/knee_predict_study
+
+# Coverage of the knee calibration's 95 % intervals on hidden knees (docs/knee-calibration.md
+# "Coverage"; about a minute): make knee-coverage-study [COVERAGE_ARGS="--offsets"]
+.PHONY: knee-coverage-study
+knee-coverage-study:
+	$(MAKE) REAL=double B=build/double build/double/tools/knee_coverage_study
+	build/double/tools/knee_coverage_study $(COVERAGE_ARGS)
 
 demo: $(CLI)
 	./$(CLI) demo

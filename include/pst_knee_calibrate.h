@@ -213,6 +213,8 @@ typedef struct pst_knee_calib_work {
     int fit_effect;                     /* the effect step's effect (pst_knee_calibrate_fx); NONE */
     int effect_step;                    /* 1 while the effect step is fitted */
     pst_real weight[2];                 /* per protocol, on the rows' residuals (1 but in the effect step) */
+    pst_knee_coords warm[PST_KNEE_CALIB_MAX_OBS]; /* each fitted row's last balance (flexion < 0: none) */
+    int warm_on;                        /* 1 while the fit's rows are solved from warm[] */
 } pst_knee_calib_work;
 
 /* Fit the ligaments of a knee given by its n_bundles bundles, its implant and

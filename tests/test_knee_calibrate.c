@@ -7,6 +7,7 @@
 
 #include "check.h"
 #include "pst.h"
+#include "infer/knee_model.h"
 
 #if defined(PST_REAL_FLOAT)
 #define TOL_RESP 2e-2   /* float balances to 0.1 N */
@@ -103,6 +104,58 @@ static void test_forward_model(void)
                                          resp, &bad), PST_OK);
         CHECK_NEAR(resp[n - 1], first, TOL_RESP);
     }
+}
+
+/* The fit's Jacobian by the implicit function theorem against central
+ * differences of re-solved responses, for every structure of step 1 and the
+ * PCL, on the VV and AP rows of a calibrated-looking knee (parameters off the
+ * nominal), and for a left knee too. */
+static void test_sensitivities(void)
+{
+    static const int st[6] = {PST_KNEE_LCL, PST_KNEE_MCL_DEEP, PST_KNEE_PCAP, PST_KNEE_PCL_AL, PST_KNEE_POL,
+                              PST_KNEE_MCL_SUPERFICIAL};
+    static pst_real sens[PST_KNEE_CALIB_MAX_OBS * PST_KNEE_CALIB_PARAMS], up[PST_KNEE_CALIB_MAX_OBS],
+        dn[PST_KNEE_CALIB_MAX_OBS];
+    const double h = 1e-4;
+    unsigned n = protocol_rows(nominal, 1), i;
+    int side, p, j, big = 0;
+    for (side = 1; side >= -1; side -= 2) {
+        double worst = 0, scale = 0;
+        CHECK_RC(pst_knee_model_setup(&work, nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, side, obs, n), PST_OK);
+        for (p = 0; p < 6; p++) {
+            work.structure[p] = st[p];
+            work.logk[st[p]] = (pst_real)(0.1 * (p - 2));
+            work.shift[st[p]] = (pst_real)(0.01 * (p - 3));
+        }
+        CHECK_RC(pst_knee_model_sensitivities(&work, side, obs, n, NULL, 12, resp, sens, 0, NULL), PST_OK);
+        for (j = 0; j < 12; j++) {
+            pst_real *x = j % 2 ? &work.shift[st[j / 2]] : &work.logk[st[j / 2]], keep = *x;
+            double step = (j % 2 ? 0.05 : 0.5) * h * 1e2;
+#if defined(PST_REAL_FLOAT)
+            step *= 10; /* float balances to 0.1 N: a longer step, a looser check */
+#endif
+            *x = (pst_real)(keep + step);
+            CHECK_RC(pst_knee_model_responses(&work, side, obs, n, NULL, up, NULL), PST_OK);
+            *x = (pst_real)(keep - step);
+            CHECK_RC(pst_knee_model_responses(&work, side, obs, n, NULL, dn, NULL), PST_OK);
+            *x = keep;
+            for (i = 0; i < n; i++) {
+                double fd = ((double)up[i] - (double)dn[i]) / (2 * step), d = (double)sens[i * PST_KNEE_CALIB_PARAMS + j];
+                double e = fabs(fd - d) * (j % 2 ? 0.05 : 0.5); /* per prior SD */
+                if (e > worst) worst = e;
+                if (fabs(d) * (j % 2 ? 0.05 : 0.5) > scale) scale = fabs(d) * (j % 2 ? 0.05 : 0.5);
+                big += fabs(d) * (j % 2 ? 0.05 : 0.5) > 0.1;
+            }
+        }
+        printf("knee calibrate sensitivities (side %+d): largest %.4g per prior SD, worst difference from "
+               "re-solved central differences %.3g\n", side, scale, worst);
+#if defined(PST_REAL_FLOAT)
+        CHECK(worst < 0.05 * scale);
+#else
+        CHECK(worst < 1e-3 * scale);
+#endif
+    }
+    CHECK(big > 20); /* the rows do see the parameters */
 }
 
 static void print_fit(const char *what)
@@ -296,6 +349,7 @@ int main(void)
 {
     load_anchor();
     test_forward_model();
+    test_sensitivities();
     test_recovery();
     test_noisy();
     test_protocol_sees();

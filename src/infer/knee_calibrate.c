@@ -10,7 +10,7 @@
 
 #define NP PST_KNEE_CALIB_PARAMS
 #define LM_REQUESTS (2 * PST_KNEE_CALIB_MAX_ITER + PST_KNEE_CALIB_MAX_EVALS)
-#define REL_DROP PST_R(1e-6)
+#define REL_DROP PST_R(1e-4)
 
 /* Forward-difference step in prior SDs: float's solver balances to 0.1 N,
  * so its responses carry ~1e-3 of noise and need a longer step. */
@@ -94,13 +94,51 @@ static int cost_at(pst_knee_calib_work *w, int side, const pst_knee_observation 
     return PST_OK;
 }
 
-/* Forward differences at w->x, scaled (d r / d x_j * scale_j), then the
- * prior's rows (sigma_p on the diagonal); a column the model cannot take
- * either way is zero in the rows (the covariance then keeps the prior). */
-static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np)
+/* The prior's rows of the Jacobian after its k rows: sigma_p on the diagonal. */
+static void prior_jacobian(pst_knee_calib_work *w, int np, unsigned k)
+{
+    int i, j;
+    for (i = 0; i < np; i++)
+        for (j = 0; j < np; j++) w->jac[(k + (unsigned)i) * NP + (unsigned)j] = i == j ? w->prior_weight : PST_R(0.0);
+}
+
+/* The structures' Jacobian at w->x by the implicit function theorem at each
+ * row's balance (knee_model.c; at_x: the warm poses are those balances, else
+ * one solve per row), scaled (d r / d x_j * scale_j), the used rows compacted
+ * in place (row k <= row i), then the prior's rows. */
+static int ift_jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
+                        int at_x)
+{
+    unsigned i, k = 0;
+    int j, rc;
+    set_params(w, np, w->x);
+    rc = pst_knee_model_sensitivities(w, side, obs, n, w->rows, np, w->trial, w->jac, at_x, NULL);
+    if (rc != PST_OK) return rc;
+    for (i = 0; i < n; i++) /* bound: n */
+        if (w->rows[i]) {
+            for (j = 0; j < np; j++)
+                w->jac[k * NP + (unsigned)j] = w->jac[i * NP + (unsigned)j] * w->scale[j] * w->weight[obs[i].protocol];
+            k++;
+        }
+    prior_jacobian(w, np, k);
+    return PST_OK;
+}
+
+/* The Jacobian at w->x, scaled, with the prior's rows: by the implicit
+ * function theorem for the structures; for the effect step (or where that
+ * fails: a singular balance), forward differences, where a column the model
+ * cannot take either way is zero in the rows (the covariance then keeps the
+ * prior). */
+static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
+                    int *at_x)
 {
     pst_real c;
     int j, dir;
+    if (!w->effect_step) {
+        int rc = ift_jacobian(w, side, obs, n, np, *at_x);
+        if (rc != PST_E_NUMERIC) return rc;
+    }
+    *at_x = 0; /* the differences leave the warm poses elsewhere */
     for (j = 0; j < np; j++) { /* bound: NP */
         unsigned i, k = 0;
         pst_real h = FD_STEP * w->scale[j];
@@ -120,8 +158,7 @@ static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation
                                  : PST_R(0.0);
                 k++;
             }
-        for (i = 0; i < (unsigned)np; i++)
-            w->jac[(k + i) * NP + (unsigned)j] = i == (unsigned)j ? w->prior_weight : PST_R(0.0);
+        if (j == np - 1) prior_jacobian(w, np, k);
     }
     set_params(w, np, w->x);
     return PST_OK;
@@ -149,9 +186,36 @@ static void lm_setup(pst_knee_calib_work *w, int np, unsigned rows, pst_lm *s)
     s->step = w->step;
 }
 
-/* The step's fit from w->x; on return w->x, w->resp, w->resid at the end. */
+/* Whether the Gauss-Newton model at w->x (w->jac, w->resid: rows and prior)
+ * predicts a decrease g_f^T A_ff^-1 g_f of at most REL_DROP * cost, the
+ * parameters on a bound with the descent pointing out held (as the LM
+ * holds them): then no trial step can pass the LM's own test, and the fit
+ * stops there instead of spending its trials. Scratch: w->a, w->g (the LM
+ * forms them again), w->m, w->step, w->eig. */
+static int gn_stationary(pst_knee_calib_work *w, int np, unsigned n_res, pst_real cost)
+{
+    int i, j, nf = 0, map[NP];
+    pst_real drop = PST_R(0.0);
+    pst_normal_equations(w->jac, w->resid, n_res, np, NP, w->a, w->g);
+    for (j = 0; j < np; j++) {
+        pst_real tol = PST_LM_BOUND_TOL * w->scale[j];
+        if ((w->x[j] <= w->lo[j] + tol && w->g[j] > PST_R(0.0)) || (w->x[j] >= w->hi[j] - tol && w->g[j] < PST_R(0.0)))
+            continue;
+        map[nf++] = j;
+    }
+    for (i = 0; i < nf; i++) {
+        for (j = 0; j < nf; j++) w->m[i * NP + j] = w->a[map[i] * NP + map[j]];
+        w->step[i] = w->g[map[i]];
+    }
+    if (nf > 0 && pst_cholesky_solve(w->m, nf, NP, w->step, w->eig) != 0) return 0;
+    for (i = 0; i < nf; i++) drop += w->g[map[i]] * w->eig[i];
+    return drop <= REL_DROP * cost;
+}
+
+/* The step's fit from w->x; on return w->x, w->resp, w->resid at the end.
+ * *at_x: whether the warm poses are the balances at w->x (in and out). */
 static int knee_fit(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n, int np,
-               unsigned rows, pst_knee_calib_step *st, pst_real *cost)
+               unsigned rows, pst_knee_calib_step *st, pst_real *cost, int *at_x)
 {
     pst_lm s;
     int req, k, rc;
@@ -161,12 +225,19 @@ static int knee_fit(pst_knee_calib_work *w, int side, const pst_knee_observation
         pst_real c = PST_R(0.0);
         int ok = 0;
         if (req == PST_LM_JACOBIAN) {
-            if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
+            if ((rc = jacobian(w, side, obs, n, np, at_x)) != PST_OK) return rc;
+            if (gn_stationary(w, np, rows + (unsigned)np, s.cost)) {
+                s.converged = 1;
+                req = PST_LM_DONE;
+                break;
+            }
         } else if (req == PST_LM_TRIAL) {
             rc = cost_at(w, side, obs, n, np, w->xt, w->trial, NULL, &c, NULL);
             if (rc != PST_OK && rc != PST_E_UNREACHED && rc != PST_E_RANGE) return rc;
             ok = rc == PST_OK;
+            *at_x = 0; /* until accepted */
         } else { /* ACCEPT: x is the trial point, whose responses are in w->trial */
+            *at_x = 1;
             memcpy(w->resp, w->trial, n * sizeof w->resp[0]);
             c = residuals(w, obs, n, w->resp, w->resid) + prior_residuals(w, np, w->x, rows, w->resid);
         }
@@ -275,7 +346,7 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     pst_knee_calib_step *st = &out->step[step];
     unsigned i, rows = 0;
     pst_real cost;
-    int np = step_params(w, step), rc;
+    int np = step_params(w, step), rc, at_x = 1;
     for (i = 0; i < n; i++) rows += (unsigned)(w->rows[i] = step_row(step, &obs[i]));
     if (rows == 0 || np == 0) return PST_OK;
     st->n_obs = (int)rows;
@@ -287,18 +358,19 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost, bad);
     if (rc != PST_OK) return rc;
     if (first) st->start_rmse = PST_M(sqrt)(residuals(w, obs, n, w->resp, NULL) / (pst_real)rows);
-    {   /* phase 1: the pre-strain shifts alone (the stiffness box closed at 0) */
+    if (first) { /* phase 1, from the start only: the pre-strain shifts alone (the stiffness box closed at
+                  * 0; later sweeps start from fitted stiffnesses, which that box would throw away) */
         int j;
         pst_knee_calib_step st1 = *st;
         for (j = 0; j < np; j += 2) w->lo[j] = w->hi[j] = PST_R(0.0);
-        if ((rc = knee_fit(w, side, obs, n, np, rows, &st1, &cost)) != PST_OK) return rc;
+        if ((rc = knee_fit(w, side, obs, n, np, rows, &st1, &cost, &at_x)) != PST_OK) return rc;
         for (j = 0; j < np; j += 2) {
             w->lo[j] = PST_KNEE_CALIB_LOGK_MIN;
             w->hi[j] = PST_KNEE_CALIB_LOGK_MAX;
         }
     }
-    if ((rc = knee_fit(w, side, obs, n, np, rows, st, &cost)) != PST_OK) return rc;
-    if ((rc = jacobian(w, side, obs, n, np)) != PST_OK) return rc;
+    if ((rc = knee_fit(w, side, obs, n, np, rows, st, &cost, &at_x)) != PST_OK) return rc;
+    if ((rc = jacobian(w, side, obs, n, np, &at_x)) != PST_OK) return rc;
     cost = residuals(w, obs, n, w->resp, w->resid); /* the rows alone from here on */
     st->rmse = PST_M(sqrt)(cost / (pst_real)rows);
     step_noise(opt, step, rows, np, cost, st);
@@ -323,7 +395,7 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
     pst_knee_calib_step st;
     pst_real cost = PST_R(0.0), s_vv = protocol_noise(opt, PST_KNEE_PROTOCOL_VV), cond;
     unsigned i;
-    int rc, rank;
+    int rc, rank, at_x = 1;
     if (effect_params(w) == 0) return PST_OK;
     w->weight[PST_KNEE_PROTOCOL_VV] = PST_R(1.0);
     w->weight[PST_KNEE_PROTOCOL_AP] = s_vv / protocol_noise(opt, PST_KNEE_PROTOCOL_AP);
@@ -333,8 +405,8 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
     w->effect_step = 1;
     memset(&st, 0, sizeof st);
     rc = cost_at(w, side, obs, n, 1, w->x, w->resp, w->resid, &cost, bad);
-    if (rc == PST_OK) rc = knee_fit(w, side, obs, n, 1, n, &st, &cost);
-    if (rc == PST_OK) rc = jacobian(w, side, obs, n, 1);
+    if (rc == PST_OK) rc = knee_fit(w, side, obs, n, 1, n, &st, &cost, &at_x);
+    if (rc == PST_OK) rc = jacobian(w, side, obs, n, 1, &at_x);
     if (rc == PST_OK) {
         pst_real sigma;
         cost = residuals(w, obs, n, w->resp, w->resid);
@@ -356,13 +428,16 @@ static int step_covariance(pst_knee_calib_work *w, int side, const pst_knee_obse
                            int step, pst_real sigma, int *np)
 {
     unsigned i, rows = 0;
-    int rank, rc;
+    int rank, rc, at_x = 1;
     pst_real cost, cond;
     *np = step_params(w, step);
     for (i = 0; i < n; i++) rows += (unsigned)(w->rows[i] = step_row(step, &obs[i]));
     w->step_rows = rows;
-    if ((rc = cost_at(w, side, obs, n, *np, w->x, w->resp, w->resid, &cost, NULL)) != PST_OK) return rc;
-    if ((rc = jacobian(w, side, obs, n, *np)) != PST_OK) return rc;
+    w->warm_on = 1; /* the fit's rows: from their last balances, then no second solve */
+    rc = cost_at(w, side, obs, n, *np, w->x, w->resp, w->resid, &cost, NULL);
+    if (rc == PST_OK) rc = jacobian(w, side, obs, n, *np, &at_x);
+    w->warm_on = 0;
+    if (rc != PST_OK) return rc;
     pst_normal_equations(w->jac, w->resid, rows, *np, NP, w->a, w->g);
     pst_floored_covariance(w->a, *np, NP, sigma, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
     return PST_OK;
@@ -390,19 +465,11 @@ static int curve_sensitivities(pst_knee_calib_work *w, int side, int np)
     int p, r, q;
     set_params(w, np, w->x);
     pst_knee_model_order(w, w->curve, 10);
-    if (pst_knee_model_responses(w, side, w->curve, 10, NULL, w->curve_resp[0], NULL) != PST_OK) return -1;
-    for (p = 0; p < np; p++) {
-        pst_real h = FD_STEP * w->scale[p];
-        for (q = 0; q < np; q++) w->xt[q] = w->x[q];
-        w->xt[p] = w->x[p] + (w->x[p] + h > w->hi[p] ? -h : h);
-        set_params(w, np, w->xt);
-        if (pst_knee_model_responses(w, side, w->curve, 10, NULL, w->curve_resp[p + 1], NULL) != PST_OK)
-            for (r = 0; r < 10; r++) w->curve_resp[p + 1][r] = w->curve_resp[0][r];
-        for (r = 0; r < 10; r++)
-            w->curve_resp[p + 1][r] = (w->curve_resp[p + 1][r] - w->curve_resp[0][r]) / (w->xt[p] - w->x[p]) *
-                                      w->scale[p];
-    }
-    set_params(w, np, w->x);
+    /* the implicit function theorem at each row's balance, into gc first */
+    if (pst_knee_model_sensitivities(w, side, w->curve, 10, NULL, np, w->curve_resp[0], w->gc, 0, NULL) != PST_OK)
+        return -1;
+    for (p = 0; p < np; p++)
+        for (r = 0; r < 10; r++) w->curve_resp[p + 1][r] = w->gc[r * NP + p] * w->scale[p];
     for (r = 0; r < 10; r++) /* G C */
         for (q = 0; q < np; q++) {
             pst_real acc = PST_R(0.0);
@@ -579,12 +646,14 @@ int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles, c
     memset(r, 0, sizeof *r);
     r->n_obs = (int)n;
     steps = opt->steps == 0 ? 7 : opt->steps;
+    w->warm_on = 1; /* the fit's solves start from each row's last balance */
     for (pass = 0; pass < PST_KNEE_CALIB_PASSES; pass++) { /* bound: passes x (steps + 1) */
         if ((rc = run_effect_step(w, side, obs, n, opt, r, bad)) != PST_OK) return rc;
         for (step = 0; step < PST_KNEE_CALIB_STEPS; step++)
             if ((steps >> step) & 1)
                 if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
     }
+    w->warm_on = 0; /* the fitted responses and the candidates by continuation, as pst_knee_calib_simulate */
     r->effects = w->fx;
     r->fit_effect = w->fit_effect;
     if ((rc = pst_knee_model_responses(w, side, obs, n, NULL, r->fitted_response, bad)) != PST_OK) return rc;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "infer/knee_model.h"
+#include "knee/knee.h"
 
 static pst_real load_max(int protocol)
 {
@@ -123,6 +124,8 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
         w->ref_prestrain[i] = pst_knee_ref_prestrain(b);
     }
     pst_knee_model_order(w, obs, n);
+    for (i = 0; i < n; i++) w->warm[i].flexion = PST_R(-1.0); /* bound: n; no warm pose yet */
+    w->warm_on = 0;
     return build_knee(w, side, 0, PST_R(0.0)); /* the argument checks of bundles and implant */
 }
 
@@ -138,16 +141,69 @@ void pst_knee_model_order(pst_knee_calib_work *w, const pst_knee_observation *ob
         }
 }
 
+/* The loads of a row at load. */
+static void row_loads(const pst_knee_observation *o, pst_real load, pst_knee_loads *l)
+{
+    memset(l, 0, sizeof *l);
+    l->compression = PST_KNEE_LAXITY_COMPRESSION;
+    if (o->protocol == PST_KNEE_PROTOCOL_VV) l->vv = load;
+    else l->ap = load;
+}
+
 /* One solve of a row's loads from start (NULL: the unloaded default). */
 static int solve_row(pst_knee_calib_work *w, const pst_knee_observation *o, const pst_knee_coords *start,
                      pst_real load)
 {
     pst_knee_loads l;
-    memset(&l, 0, sizeof l);
-    l.compression = PST_KNEE_LAXITY_COMPRESSION;
-    if (o->protocol == PST_KNEE_PROTOCOL_VV) l.vv = load;
-    else l.ap = load;
+    row_loads(o, load, &l);
     return pst_knee_solve(&w->knee, o->flexion_deg, &l, start, &w->state);
+}
+
+/* Row i's solve at load: from its last balance while the fit's rows are
+ * solved (w->warm_on; the parameters moved little since), else or when that
+ * fails from start (the continuation); the row's warm pose updated. */
+static int solve_warm(pst_knee_calib_work *w, const pst_knee_observation *o, int i, const pst_knee_coords *start,
+                      pst_real load)
+{
+    int rc = PST_E_UNREACHED;
+    if (w->warm_on && w->warm[i].flexion >= PST_R(0.0)) rc = solve_row(w, o, &w->warm[i], load);
+    if (rc != PST_OK) rc = solve_row(w, o, start, load);
+    if (rc == PST_OK && w->warm_on) w->warm[i] = w->state.coords;
+    return rc;
+}
+
+/* d response / d x_j of a row balanced at c under load, x_j the step's
+ * parameters (2 per structure w->structure[p]: ln k, shift), by the implicit
+ * function theorem (knee/sensitivity.c): y . dR/dx_j, dR/dx_j the bundles'
+ * dT/dx_j times their generalised directions. With T = k f(e), e = L / L0 - 1
+ * and L0 = L_ref / (1 + e_ref + shift): dT/d ln k = T, dT/d shift =
+ * f'(e) k L / L_ref. A bundle without reference length keeps its L0 (0). */
+static int row_sensitivity(pst_knee_calib_work *w, const pst_knee_observation *o, const pst_knee_coords *c,
+                           pst_real load, int np, pst_real *sens)
+{
+    pst_knee_loads l;
+    pst_knee_pose_frame f;
+    pst_real y[5];
+    unsigned i;
+    int p, rc;
+    row_loads(o, load, &l);
+    pst_knee_pose_frame_at(&w->knee, c, &f);
+    rc = pst_knee_balance_adjoint(&w->knee, c, &l, o->protocol == PST_KNEE_PROTOCOL_VV ? 0 : 2, y);
+    if (rc != PST_OK) return rc;
+    for (p = 0; p < np; p++) sens[p] = PST_R(0.0);
+    for (i = 0; i < w->knee.n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
+        const pst_knee_bundle *b = &w->knee.bundle[i];
+        pst_real g[5], len, t, sl, yg, ref;
+        for (p = 0; p < np / 2 && w->structure[p] != b->structure; p++) continue;
+        if (p == np / 2 || !(b->stiffness > PST_R(0.0))) continue;
+        if ((rc = pst_knee_bundle_direction(&w->knee, &f, i, g, &len)) != PST_OK) return rc;
+        pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);
+        yg = y[0] * g[0] + y[1] * g[1] + y[2] * g[2] + y[3] * g[3] + y[4] * g[4];
+        ref = ref_length(&w->bundle[i]);
+        sens[2 * p] += t * yg;
+        if (ref > PST_R(0.0)) sens[2 * p + 1] += sl * len / ref * yg;
+    }
+    return PST_OK;
 }
 
 static pst_real response_of(const pst_knee_observation *o, const pst_knee_coords *c)
@@ -155,15 +211,37 @@ static pst_real response_of(const pst_knee_observation *o, const pst_knee_coords
     return o->protocol == PST_KNEE_PROTOCOL_VV ? c->vv : c->ap;
 }
 
+/* The rows order[g0..g1) of one group at their warm poses, no solve (they
+ * are the balances at the current parameters: the caller knows). 0 when a
+ * row has none (then the group is solved). */
+static int warm_group(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned g0, unsigned g1,
+                      pst_real *resp, int np, pst_real *sens, int *rc)
+{
+    unsigned j;
+    for (j = g0; j < g1; j++) /* bound: the group's rows */
+        if (!(w->warm[w->order[j]].flexion >= PST_R(0.0))) return 0;
+    *rc = PST_OK;
+    for (j = g0; j < g1 && *rc == PST_OK; j++) { /* bound: the group's rows */
+        int i = w->order[j];
+        resp[i] = response_of(&obs[i], &w->warm[i]);
+        *rc = row_sensitivity(w, &obs[i], &w->warm[i], obs[i].load, np, &sens[(unsigned)i * PST_KNEE_CALIB_PARAMS]);
+    }
+    return 1;
+}
+
 /* The rows order[g0..g1) of one group: the unloaded balance, then each row
- * from the previous pose of its sign (the first of a sign from the unloaded). */
+ * from the previous pose of its sign (the first of a sign from the unloaded);
+ * at_warm (with sens): the rows' warm poses are their balances already. */
 static int solve_group(pst_knee_calib_work *w, const pst_knee_observation *obs, unsigned g0, unsigned g1,
-                       pst_real *resp, unsigned *bad)
+                       pst_real *resp, int np, pst_real *sens, int at_warm, unsigned *bad)
 {
     pst_knee_coords neutral, prev;
     int prev_sign = 0, rc;
     unsigned j;
-    rc = solve_row(w, &obs[w->order[g0]], NULL, PST_R(0.0));
+    if (at_warm && sens != NULL && warm_group(w, obs, g0, g1, resp, np, sens, &rc)) return rc;
+    /* the unloaded balance: warm from the group's first row when that is unloaded */
+    if (obs[w->order[g0]].load == PST_R(0.0)) rc = solve_warm(w, &obs[w->order[g0]], w->order[g0], NULL, PST_R(0.0));
+    else rc = solve_row(w, &obs[w->order[g0]], NULL, PST_R(0.0));
     if (rc != PST_OK) {
         if (bad != NULL) *bad = (unsigned)w->order[g0];
         return rc;
@@ -174,22 +252,34 @@ static int solve_group(pst_knee_calib_work *w, const pst_knee_observation *obs, 
         int sign = o->load > PST_R(0.0) ? 1 : (o->load < PST_R(0.0) ? -1 : 0);
         if (sign == 0) {
             resp[w->order[j]] = response_of(o, &neutral);
-            continue;
+            if (w->warm_on) w->warm[w->order[j]] = neutral;
+        } else {
+            rc = solve_warm(w, o, w->order[j], sign == prev_sign ? &prev : &neutral, o->load);
+            if (rc != PST_OK) {
+                if (bad != NULL) *bad = (unsigned)w->order[j];
+                return rc;
+            }
+            prev = w->state.coords;
+            prev_sign = sign;
+            resp[w->order[j]] = response_of(o, &prev);
         }
-        rc = solve_row(w, o, sign == prev_sign ? &prev : &neutral, o->load);
-        if (rc != PST_OK) {
-            if (bad != NULL) *bad = (unsigned)w->order[j];
+        if (sens != NULL &&
+            (rc = row_sensitivity(w, o, sign == 0 ? &neutral : &prev, sign == 0 ? PST_R(0.0) : o->load, np,
+                                  &sens[(unsigned)w->order[j] * PST_KNEE_CALIB_PARAMS])) != PST_OK)
             return rc;
-        }
-        prev = w->state.coords;
-        prev_sign = sign;
-        resp[w->order[j]] = response_of(o, &prev);
     }
     return PST_OK;
 }
 
 int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
                              const int *use, pst_real *resp, unsigned *bad)
+{
+    return pst_knee_model_sensitivities(w, side, obs, n, use, 0, resp, NULL, 0, bad);
+}
+
+int pst_knee_model_sensitivities(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                                 const int *use, int np, pst_real *resp, pst_real *sens, int at_warm,
+                                 unsigned *bad)
 {
     unsigned k = 0;
     int built = -1, rc;
@@ -205,7 +295,7 @@ int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_ob
             built = o0->pcl_resected;
             built_flexion = o0->flexion_deg;
         }
-        if ((rc = solve_group(w, obs, g0, k, resp, bad)) != PST_OK) return rc;
+        if ((rc = solve_group(w, obs, g0, k, resp, np, sens, at_warm, bad)) != PST_OK) return rc;
     }
     return PST_OK;
 }

@@ -41,6 +41,18 @@ PST_INTERNAL int pst_knee_model_responses(pst_knee_calib_work *w, int side,
                                           const pst_knee_observation *obs, unsigned n,
                                           const int *use, pst_real *resp, unsigned *bad);
 
+/* pst_knee_model_responses, and (sens not NULL) each used row i's
+ * sensitivities sens[i * PST_KNEE_CALIB_PARAMS + j] = d resp[i] / d x_j to
+ * the step's np parameters (x_2p = ln k, x_2p+1 = shift of structure
+ * w->structure[p]) by the implicit function theorem at the row's balance,
+ * no solve repeated. at_warm: the rows' warm poses (w->warm, kept while
+ * w->warm_on) are their balances at the current parameters, so a group whose
+ * rows all have one is not solved again. Errors as pst_knee_model_responses,
+ * and PST_E_NUMERIC for a singular equilibrium Jacobian (*bad not set). */
+PST_INTERNAL int pst_knee_model_sensitivities(pst_knee_calib_work *w, int side, const pst_knee_observation *obs,
+                                              unsigned n, const int *use, int np, pst_real *resp, pst_real *sens,
+                                              int at_warm, unsigned *bad);
+
 /* bundles with structure s's parameters logk[s], shift[s] applied (out may
  * alias bundles; written only when every bundle succeeds). PST_OK, PST_E_ARG
  * (n_bundles 0 or > PST_KNEE_MAX_BUNDLES, an unknown structure), PST_E_RANGE

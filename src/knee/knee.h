@@ -180,4 +180,25 @@ PST_INTERNAL void pst_knee_about(const pst_real r[9], const pst_real p[3], pst_r
  * facing the tibia at `deg` degrees of flexion (balance.c). */
 PST_INTERNAL void pst_knee_design_point(const pst_knee *knee, int c, pst_real deg, pst_real p[3]);
 
+/* Sensitivities of a balance (sensitivity.c), in pst_knee_state's units
+ * (residual vv, ie N*m, ap, si, ml N; coordinates vv, ie deg, ap, si, ml mm).
+ * pst_knee_balance_adjoint: y with d at[coord] = y . dR for a change dR of
+ * the residual at the balanced pose `at` under `loads` (the implicit function
+ * theorem: -(dR/dq)^-T e_coord with the analytic Jacobian at the pose); coord
+ * 0..4 = vv, ie, ap, si, ml. PST_OK, PST_E_ARG (coord), PST_E_NUMERIC (a
+ * singular Jacobian). pst_knee_bundle_direction: bundle i's generalised
+ * direction g at the pose of frame f (pst_knee_pose_frame_at: the rotation once
+ * per pose; the change of the residual per newton of the bundle's tension)
+ * and its length, mm. PST_OK, PST_E_ARG (i), PST_E_GEOMETRY (coincident
+ * points). */
+typedef struct pst_knee_pose_frame {
+    pst_real q[5], rs[5];       /* internal coordinates; public-to-internal residual scale */
+    pst_real rot[9], wa[3];     /* the tibia's rotation; the floating axis */
+} pst_knee_pose_frame;
+PST_INTERNAL int pst_knee_balance_adjoint(const pst_knee *knee, const pst_knee_coords *at,
+                                          const pst_knee_loads *loads, int coord, pst_real y[5]);
+PST_INTERNAL void pst_knee_pose_frame_at(const pst_knee *knee, const pst_knee_coords *at, pst_knee_pose_frame *f);
+PST_INTERNAL int pst_knee_bundle_direction(const pst_knee *knee, const pst_knee_pose_frame *f, unsigned i,
+                                           pst_real g[5], pst_real *len);
+
 #endif /* PST_KNEE_INTERNAL_H */

@@ -295,7 +295,8 @@ def make_types(real):
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
         ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
-        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2)])
+        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2),
+        ("warm", t["pst_knee_coords"] * KO), ("warm_on", C.c_int)])
     KT, KR = 35, 2 * PST_KNEE_STRUCTURES  # PST_KNEE_PREDICT_MAX_TERMS, PST_KNEE_PREDICT_OUTPUTS
     t["pst_knee_regression_set"] = s("pst_knee_regression_set", [
         ("vv_mask", C.c_int), ("ap_mask", C.c_int), ("n_terms", C.c_int), ("training_trials", C.c_int),
