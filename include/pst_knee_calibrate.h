@@ -180,7 +180,7 @@ typedef struct pst_knee_calib_result {
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 49904 B double, 25800 B float (tests/test_knee_calibrate.c prints it). */
+ * sizeof (x86-64) = 57592 B double, 29644 B float (tests/test_knee_calibrate.c prints it). */
 #define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
 typedef struct pst_knee_calib_work {
     pst_knee knee;

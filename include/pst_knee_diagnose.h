@@ -128,7 +128,7 @@ typedef struct pst_knee_diag_result {
 } pst_knee_diag_result;
 
 /* Caller-owned scratch (contents unspecified after).
- * sizeof (x86-64) = 96408 B double, 52300 B float (tests/test_knee_diagnose.c prints it). */
+ * sizeof (x86-64) = 97952 B double, 52688 B float (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_work {
     pst_knee_calib_work calib;
     pst_knee_calib_result fit;

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* knee_calibrate.c - Chapter 6's sequential ligament calibration as bounded
  * least squares on the core's Levenberg-Marquardt: per step the structures'
- * stiffness multipliers and pre-strain shifts, the rows the step sees, a
- * forward-difference Jacobian of the equilibrium responses, then the
+ * stiffness multipliers and pre-strain shifts, the rows the step sees, the
+ * Jacobian of the equilibrium responses by the implicit function theorem
+ * (knee_model.c; forward differences for the effect step), then the
  * uncertainty (pst_knee_calibrate.h). */
 #include <string.h>
 

@@ -974,6 +974,8 @@ def structs(real):
             ("fit_effect", C.c_int),
             ("effect_step", C.c_int),
             ("weight", (real * 2)),
+            ("warm", (t["pst_knee_coords"] * 160)),
+            ("warm_on", C.c_int),
         ]
     t["pst_knee_calib_work"] = pst_knee_calib_work
     class pst_knee_diag_work(C.Structure):
