@@ -180,7 +180,7 @@ typedef struct pst_knee_calib_result {
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 49904 B double, 25800 B float (tests/test_knee_calibrate.c prints it). */
+ * sizeof (x86-64) = 57592 B double, 29644 B float (tests/test_knee_calibrate.c prints it). */
 #define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
 typedef struct pst_knee_calib_work {
     pst_knee knee;
@@ -213,6 +213,8 @@ typedef struct pst_knee_calib_work {
     int fit_effect;                     /* the effect step's effect (pst_knee_calibrate_fx); NONE */
     int effect_step;                    /* 1 while the effect step is fitted */
     pst_real weight[2];                 /* per protocol, on the rows' residuals (1 but in the effect step) */
+    pst_knee_coords warm[PST_KNEE_CALIB_MAX_OBS]; /* each fitted row's last balance (flexion < 0: none) */
+    int warm_on;                        /* 1 while the fit's rows are solved from warm[] */
 } pst_knee_calib_work;
 
 /* Fit the ligaments of a knee given by its n_bundles bundles, its implant and
