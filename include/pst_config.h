@@ -131,7 +131,10 @@ typedef double pst_real;
 #define PST_PATH_SPAN_DEG 60       /* manoeuvre path followed this far, degrees (30..90) */
 #endif
 #ifndef PST_PATH_STEP_DEG
-#define PST_PATH_STEP_DEG 1        /* path sample spacing, degrees; one capsule torque per sample */
+#define PST_PATH_STEP_DEG 1        /* path sample spacing of the impingement clearance, degrees */
+#endif
+#ifndef PST_PATH_TORQUE_STEP_DEG
+#define PST_PATH_TORQUE_STEP_DEG 5 /* path sample spacing of the capsule torque, degrees; one capsule torque per sample */
 #endif
 #ifndef PST_PATH_REFINE
 #define PST_PATH_REFINE 8          /* Illinois steps on the combined torque */
@@ -249,6 +252,9 @@ typedef double pst_real;
 
 #if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || PST_PATH_SPAN_DEG > 90
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
+#endif
+#if PST_PATH_TORQUE_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0
+#error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_TORQUE_STEP_DEG"
 #endif
 #if PST_PATH_REFINE < 1 || PST_PATH_REFINE > 60 || PST_PATH_IMP_REFINE < 1 || PST_PATH_IMP_REFINE > 60
 #error "PST_PATH_REFINE and PST_PATH_IMP_REFINE must be in 1..60"

@@ -23,7 +23,7 @@
  *    worst of the two margins.
  *
  * Fixed work (no early exit, whatever the input):
- *   manoeuvre: PST_PATH_SAMPLES capsule torques + PST_PATH_REFINE Illinois steps
+ *   manoeuvre: PST_PATH_TORQUE_SAMPLES capsule torques + PST_PATH_REFINE Illinois steps
  *     + 2 evaluations at impingement; PST_PATH_SAMPLES + PST_PATH_IMP_REFINE
  *     impingement clearances (closed form, a few trig calls each).
  *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE
@@ -48,9 +48,10 @@ typedef enum pst_manoeuvre {
 
 /* Fixed by the model: the Chapter-3 profiles end here. Not an option. */
 #define PST_PATH_PROFILE_DEG 30   /* Chapter-3 end of both profiles */
-/* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_REFINE, PST_PATH_IMP_REFINE:
- * build options, pst_config.h. */
-#define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)
+/* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_TORQUE_STEP_DEG, PST_PATH_REFINE,
+ * PST_PATH_IMP_REFINE: build options, pst_config.h. */
+#define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)               /* clearances */
+#define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_STEP_DEG + 1) /* capsule torques */
 /* Fixed by the model: the Chapter-3 10 N*m stop. */
 #define PST_DISLOCATION_TORQUE_NM PST_R(10.0)
 
@@ -65,6 +66,9 @@ typedef enum pst_manoeuvre {
 
 #if PST_PATH_SPAN_DEG < PST_PATH_PROFILE_DEG
 #error "PST_PATH_SPAN_DEG must be at least PST_PATH_PROFILE_DEG (30)"
+#endif
+#if (PST_PATH_PROFILE_DEG % PST_PATH_TORQUE_STEP_DEG) != 0
+#error "PST_PATH_TORQUE_STEP_DEG must divide PST_PATH_PROFILE_DEG (30)"
 #endif
 
 /* How a margin with an event not found by PST_PATH_SPAN_DEG (or beyond the map's

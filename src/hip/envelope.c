@@ -16,6 +16,7 @@ typedef struct search_ctx {
     pst_real adduction;
     pst_real sign;      /* +1 IR, -1 ER */
     pst_real target;    /* torque threshold, N*m */
+    pst_imp_frame fr;   /* the implant's pose-independent impingement terms */
 } search_ctx;
 
 static void path_pose(int which, pst_real t, pst_pose *p)
@@ -72,7 +73,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         }
         break;
     }
-    if ((rc = pst_impingement_at(c->im, &pose, &imp)) != PST_OK) return rc;
+    if ((rc = pst_imp_eval(c->im, &c->fr, &pose, 0, &imp)) != PST_OK) return rc;
     *fx = -imp.clearance_deg;
     return PST_OK;
 }
@@ -183,7 +184,7 @@ static int check_cap_implant(const pst_capsule *cap, const pst_implant *im)
 int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeuvre which,
                        pst_manoeuvre_result *out)
 {
-    pst_real tq[PST_PATH_SAMPLES], cl[PST_PATH_SAMPLES];
+    pst_real tq[PST_PATH_TORQUE_SAMPLES], cl[PST_PATH_SAMPLES];
     pst_manoeuvre_result r;
     search_ctx c;
     pst_path_torque pt;
@@ -201,14 +202,19 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     c.flexion = c.adduction = PST_R(0.0);
     c.sign = PST_R(1.0);
     c.target = PST_DISLOCATION_TORQUE_NM;
-    for (k = 0; k < PST_PATH_SAMPLES; k++) { /* bound: PST_PATH_SAMPLES */
-        pst_real t = (pst_real)(k * PST_PATH_STEP_DEG);
-        if ((rc = fn_eval(&c, FN_PATH_TORQUE, t, &tq[k])) != PST_OK) return rc;
-        if ((rc = fn_eval(&c, FN_PATH_CLEAR, t, &cl[k])) != PST_OK) return rc;
-    }
-    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_STEP_DEG] + c.target;
-    if ((rc = locate(&c, FN_PATH_TORQUE, tq, PST_PATH_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_STEP_DEG, PST_PATH_REFINE, PST_E_PRELOADED,
+    pst_imp_frame_init(im, &c.fr);
+    /* the torque on a coarser grid than the clearance: it is smooth along the
+     * path and the Illinois refinement converges from a 5-degree bracket as
+     * from a 1-degree one; the clearance has kinks (rim, bone box) */
+    for (k = 0; k < PST_PATH_TORQUE_SAMPLES; k++) /* bound: PST_PATH_TORQUE_SAMPLES */
+        if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_STEP_DEG), &tq[k])) != PST_OK)
+            return rc;
+    for (k = 0; k < PST_PATH_SAMPLES; k++) /* bound: PST_PATH_SAMPLES */
+        if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_STEP_DEG), &cl[k])) != PST_OK)
+            return rc;
+    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_STEP_DEG] + c.target;
+    if ((rc = locate(&c, FN_PATH_TORQUE, tq, PST_PATH_TORQUE_SAMPLES, PST_R(0.0),
+                     (pst_real)PST_PATH_TORQUE_STEP_DEG, PST_PATH_REFINE, PST_E_PRELOADED,
                      &r.capsule_limit_deg, &r.capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_SAMPLES, PST_R(0.0),
@@ -309,6 +315,7 @@ int pst_envelope_map_eval(const pst_capsule *cap, const pst_implant *im, pst_rea
     c.im = im;
     c.which = 0;
     c.target = threshold;
+    pst_imp_frame_init(im, &c.fr);
     /* the map is written in place: on a (not expected) solver error it is marked invalid */
     for (i = 0; i < PST_MAP_FLEXIONS; i++) {
         for (j = 0; j < PST_MAP_ADDUCTIONS; j++) {

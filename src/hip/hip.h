@@ -45,6 +45,23 @@ PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real pre
                                                     pst_real slack_length,
                                                     const pst_fibre_law_out *law);
 
+/* implant.c: the pose-independent part of pst_impingement_at (the cup and neck
+ * axes, the rim's azimuth frame, the two rim arcs and their neck-radius term),
+ * formed once for a search over many poses; pst_imp_eval is pst_impingement_at
+ * on it (same bits), without the implant check (the frame's init needs a
+ * checked implant); full 0: neck_cup_deg is 0, not computed (a search reads
+ * the clearance alone). */
+typedef struct pst_imp_frame {
+    pst_real a[3], df[3], p1[3], p2[3];  /* cup axis, neck in the femur, rim frame */
+    pst_real r;                          /* neck radius */
+    pst_real h[2], rho[2], p[2];         /* per arc (lip, rest): height, radius, distance */
+    pst_real centre[2], half_width[2];   /* per arc: azimuth and half-width, deg */
+    pst_real neck_term[2];               /* per arc: asin(r / p), deg */
+} pst_imp_frame;
+PST_INTERNAL void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr);
+PST_INTERNAL int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose,
+                              int full, pst_impingement *out);
+
 /* laxity.c: pst_laxity_curve with an added linear rotational stiffness
  * km >= 0 (N*m per degree in the dof's direction): balances torque =
  * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */

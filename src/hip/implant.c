@@ -134,13 +134,11 @@ static pst_real wrap180(pst_real x)
     return x;
 }
 
-/* clearance (deg) of a rim arc at axial height h, radius rho, centred at azimuth
- * c with half-width w (deg), for a neck at angle gamma leaning towards phi */
-static pst_real arc_clearance(pst_real h, pst_real rho, pst_real c, pst_real w, pst_real cg,
-                              pst_real sg, pst_real phi, pst_real r)
+/* clearance (deg) of arc k of the frame for a neck at angle gamma leaning towards phi */
+static pst_real arc_clearance(const pst_imp_frame *fr, int k, pst_real cg, pst_real sg, pst_real phi)
 {
-    pst_real off = PST_M(fabs)(wrap180(phi - c)) - w;
-    pst_real p = PST_M(sqrt)(h * h + rho * rho);
+    pst_real h = fr->h[k], rho = fr->rho[k], p = fr->p[k];
+    pst_real off = PST_M(fabs)(wrap180(phi - fr->centre[k])) - fr->half_width[k];
     pst_real cosd;
     int inside = off <= PST_R(0.0); /* the neck leans towards this arc */
     if (off < PST_R(0.0)) off = PST_R(0.0);
@@ -156,62 +154,84 @@ static pst_real arc_clearance(pst_real h, pst_real rho, pst_real c, pst_real w, 
      * nearest point is an end of the arc and the angle stays unsigned: that arc can
      * only be the minimum while the neck is short of the rim plane. */
     if (inside && cg < h / p) theta = -theta;
-    return theta - asin_deg(r / p);
+    return theta - fr->neck_term[k];
+}
+
+void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr)
+{
+    pst_real len, R, w = PST_R(0.5) * PST_LIP_ARC_DEG;
+    int k;
+    axes(im, fr->a, fr->df);
+    /* rim azimuth frame: p1 superior projected onto the opening plane, p2 posterior */
+    for (k = 0; k < 3; k++) fr->p1[k] = -fr->a[1] * fr->a[k];
+    fr->p1[1] += PST_R(1.0);
+    len = pst_norm3(fr->p1); /* >= sin(20 deg) for the accepted cup angles */
+    for (k = 0; k < 3; k++) fr->p1[k] /= len;
+    pst_cross3(fr->a, fr->p1, fr->p2);
+    if (fr->p2[0] > PST_R(0.0))
+        for (k = 0; k < 3; k++) fr->p2[k] = -fr->p2[k];
+    fr->r = PST_R(0.5) * im->neck_diameter_mm;
+    R = limiting_radius(im);
+    /* two rim arcs whatever the liner (same work for every implant): the lip arc
+     * (height 0 unless lipped, when it is the plain rim) and the rest of the rim */
+    fr->h[0] = im->liner == PST_LINER_LIPPED ? im->lip_height_mm : PST_R(0.0);
+    fr->rho[0] = PST_M(sqrt)(R * R - fr->h[0] * fr->h[0]);
+    fr->centre[0] = im->lip_position_deg;
+    fr->half_width[0] = w;
+    fr->h[1] = PST_R(0.0);
+    fr->rho[1] = R;
+    fr->centre[1] = im->lip_position_deg + PST_R(180.0);
+    fr->half_width[1] = PST_R(180.0) - w;
+    for (k = 0; k < 2; k++) {
+        fr->p[k] = PST_M(sqrt)(fr->h[k] * fr->h[k] + fr->rho[k] * fr->rho[k]);
+        fr->neck_term[k] = asin_deg(fr->r / fr->p[k]);
+    }
+}
+
+int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose, int full,
+                 pst_impingement *out)
+{
+    pst_real rot[9], d[3], dp[3], cg, sg, phi, c, lip, b[4];
+    int rc, k, feature = PST_IMP_RIM;
+    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
+    pst_mat_vec(rot, fr->df, d);
+    cg = pst_dot3(fr->a, d);
+    if (cg > PST_R(1.0)) cg = PST_R(1.0);
+    if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
+    for (k = 0; k < 3; k++) dp[k] = d[k] - cg * fr->a[k];
+    sg = pst_norm3(dp);
+    phi = PST_M(atan2)(pst_dot3(dp, fr->p2), pst_dot3(dp, fr->p1)) / PST_DEG;
+    if (phi < PST_R(0.0)) phi += PST_R(360.0);
+    lip = arc_clearance(fr, 0, cg, sg, phi);
+    c = arc_clearance(fr, 1, cg, sg, phi);
+    if (lip < c && im->liner == PST_LINER_LIPPED) feature = PST_IMP_LIP;
+    if (lip < c) c = lip;
+    b[0] = im->bone_flexion_max_deg - pose->flexion_deg;
+    b[1] = im->bone_extension_max_deg + pose->flexion_deg;
+    b[2] = im->bone_ir_max_deg - pose->internal_rotation_deg;
+    b[3] = im->bone_er_max_deg + pose->internal_rotation_deg;
+    for (k = 0; k < 4; k++) {
+        if (im->bone_limits && b[k] < c) {
+            c = b[k];
+            feature = PST_IMP_BONE;
+        }
+    }
+    out->clearance_deg = c;
+    out->neck_cup_deg = full ? PST_M(atan2)(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
+    out->azimuth_deg = phi;
+    out->feature = feature;
+    return PST_OK;
 }
 
 int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingement *out)
 {
-    pst_real rot[9], a[3], df[3], d[3], p1[3], p2[3], dp[3], len, cg, sg, phi, r, R, c;
-    int rc, k, feature = PST_IMP_RIM;
+    pst_imp_frame fr;
+    int rc;
     if (out == NULL || pose == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, im) || PST_OVERLAP(out, pose)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
-    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
-    axes(im, a, df);
-    pst_mat_vec(rot, df, d);
-    cg = pst_dot3(a, d);
-    if (cg > PST_R(1.0)) cg = PST_R(1.0);
-    if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
-    /* rim azimuth frame: p1 superior projected onto the opening plane, p2 posterior */
-    for (k = 0; k < 3; k++) p1[k] = -a[1] * a[k];
-    p1[1] += PST_R(1.0);
-    len = pst_norm3(p1); /* >= sin(20 deg) for the accepted cup angles */
-    for (k = 0; k < 3; k++) p1[k] /= len;
-    pst_cross3(a, p1, p2);
-    if (p2[0] > PST_R(0.0))
-        for (k = 0; k < 3; k++) p2[k] = -p2[k];
-    for (k = 0; k < 3; k++) dp[k] = d[k] - cg * a[k];
-    sg = pst_norm3(dp);
-    phi = PST_M(atan2)(pst_dot3(dp, p2), pst_dot3(dp, p1)) / PST_DEG;
-    if (phi < PST_R(0.0)) phi += PST_R(360.0);
-    r = PST_R(0.5) * im->neck_diameter_mm;
-    R = limiting_radius(im);
-    /* two rim arcs whatever the liner (same work for every implant): the lip arc
-     * (height 0 unless lipped, when it is the plain rim) and the rest of the rim */
-    {
-        pst_real h = im->liner == PST_LINER_LIPPED ? im->lip_height_mm : PST_R(0.0);
-        pst_real w = PST_R(0.5) * PST_LIP_ARC_DEG, lip, b[4];
-        lip = arc_clearance(h, PST_M(sqrt)(R * R - h * h), im->lip_position_deg, w, cg, sg, phi, r);
-        c = arc_clearance(PST_R(0.0), R, im->lip_position_deg + PST_R(180.0), PST_R(180.0) - w,
-                          cg, sg, phi, r);
-        if (lip < c && im->liner == PST_LINER_LIPPED) feature = PST_IMP_LIP;
-        if (lip < c) c = lip;
-        b[0] = im->bone_flexion_max_deg - pose->flexion_deg;
-        b[1] = im->bone_extension_max_deg + pose->flexion_deg;
-        b[2] = im->bone_ir_max_deg - pose->internal_rotation_deg;
-        b[3] = im->bone_er_max_deg + pose->internal_rotation_deg;
-        for (k = 0; k < 4; k++) {
-            if (im->bone_limits && b[k] < c) {
-                c = b[k];
-                feature = PST_IMP_BONE;
-            }
-        }
-    }
-    out->clearance_deg = c;
-    out->neck_cup_deg = PST_M(atan2)(sg, cg) / PST_DEG; /* accurate near 0, unlike acos */
-    out->azimuth_deg = phi;
-    out->feature = feature;
-    return PST_OK;
+    pst_imp_frame_init(im, &fr);
+    return pst_imp_eval(im, &fr, pose, 1, out);
 }
 
 int pst_implant_bearing_diameter(const pst_implant *im, pst_real *diameter_mm)
