@@ -132,6 +132,19 @@ PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_rea
     }
 }
 
+/* axis_arm's ae alone (the same expressions): what a torque without its slope needs. */
+PST_ALWAYS_INLINE pst_real axis_arm_only(const pst_fibre *f, const pst_real e[3], const pst_path_state *path)
+{
+    pst_real u = pst_dot3(e, path->c) * path->inv;
+    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
+    if (path->wrapped && !path->plane_unique) {
+        pst_real m[3];
+        pst_wrap_fallback_normal(f->origin, m);
+        return f->radius * pst_dot3(e, m);
+    }
+    return scale * u;
+}
+
 /* The pose rotation r and the dof's axis e at (flexion, angle), checked. */
 static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real angle,
                      pst_real r[9], pst_real e[3])
@@ -185,85 +198,51 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
     return PST_OK;
 }
 
-/*
- * A laxity curve's fixed part. Along a curve the pose turns about one fixed
- * axis e (the dof's: its direction does not depend on the angle q), so
- * b(q) = B0 + cos q B1 + sin q B2 for every insertion (Rodrigues), and
- * a . b and e . (a x b) = (e x a) . b are affine in (cos q, sin q), while
- * e . b, |a| and |b| do not change. Their coefficients are formed once per
- * curve (curve_setup), so an evaluation forms per fibre two affine terms
- * instead of the rotated insertion, a x b and |b - a|, and multiplies by
- * 1 / L_n instead of dividing. Arrays per coefficient (not per fibre): the
- * loops read each one in order.
- */
+/* A laxity curve's fixed part: the capsule, the dof, the flexion's cosine and
+ * sine (computed once per curve, not per evaluation) and km. */
 typedef struct dof_curve {
     const pst_capsule *cap;
     int dof;
-    pst_real cf, sf, sg, km, ee;
-    pst_real e[3];                        /* the dof's axis */
-    pst_real ab[3][PST_CAPSULE_FIBRES];   /* a . b = ab[0] + cos q ab[1] + sin q ab[2] */
-    pst_real ec[3][PST_CAPSULE_FIBRES];   /* e . (a x b), likewise */
-    pst_real eab[PST_CAPSULE_FIBRES];     /* (e . a)(e . b) */
-    pst_real inv_ls[PST_CAPSULE_FIBRES];  /* 1 / strain_length */
+    pst_real flexion, cf, sf, sg, km;
 } dof_curve;
-
-/* The pose rotation at (cos q, sin q) of the curve's dof (sin q side-signed):
- * pst_rotation_cs of make_pose's pose, every entry affine in (cq, sq). */
-static void curve_rotation(const dof_curve *c, pst_real cq, pst_real sq, pst_real r[9])
-{
-    if (c->dof == PST_DOF_IR || c->dof == PST_DOF_ER)
-        pst_rotation_cs(c->cf, c->sf, PST_R(1.0), PST_R(0.0), cq, sq, r);
-    else
-        pst_rotation_cs(c->cf, c->sf, cq, sq, PST_R(1.0), PST_R(0.0), r);
-}
 
 static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
                        dof_curve *c)
 {
     pst_pose pose;
-    pst_real m[3][9];
-    int rc, i, k, j;
+    int rc;
     if ((rc = pst_dof_pose(dof, flexion, PST_R(0.0), &pose)) != PST_OK) return rc;
     c->cap = cap;
     c->dof = (int)dof;
+    c->flexion = flexion;
     c->cf = PST_M(cos)(flexion * PST_DEG);
     c->sf = PST_M(sin)(flexion * PST_DEG);
     c->sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     c->km = km;
-    /* r = m0 + cq m1 + sq m2 (exact: pst_rotation_cs is affine in them here) */
-    curve_rotation(c, PST_R(0.0), PST_R(0.0), m[0]);
-    curve_rotation(c, PST_R(1.0), PST_R(0.0), m[1]);
-    curve_rotation(c, PST_R(0.0), PST_R(1.0), m[2]);
-    for (j = 0; j < 9; j++) {
-        m[1][j] -= m[0][j];
-        m[2][j] -= m[0][j];
-    }
-    pst_dof_axis(cap->side, (int)dof, flexion, m[0], c->e); /* IR/ER: r's column 1, the same at every q */
-    c->ee = pst_dot3(c->e, c->e);
-    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
-        const pst_fibre *f = &cap->fibre[i];
-        pst_real ea[3], bk[3];
-        pst_cross3(c->e, f->origin, ea);
-        for (k = 0; k < 3; k++) { /* bound: 3 */
-            pst_mat_vec(m[k], f->insertion, bk);
-            c->ab[k][i] = pst_dot3(f->origin, bk);
-            c->ec[k][i] = pst_dot3(ea, bk);
-            if (k == 0) c->eab[i] = pst_dot3(c->e, f->origin) * pst_dot3(c->e, bk);
-        }
-        c->inv_ls[i] = PST_R(1.0) / f->strain_length;
-    }
     return PST_OK;
 }
 
-/* cos q and the side-signed sin q at angle (degrees in the dof's direction),
- * checked: one sine and cosine per evaluation. */
-static int curve_angle(const dof_curve *c, pst_real angle, pst_real *cq, pst_real *sq)
+/* The pose rotation and the dof's axis at angle (degrees in the dof's
+ * direction): pst_pose_rotation and pst_dof_axis of make_pose's pose, with
+ * one sine and cosine per evaluation. */
+static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_real e[3])
 {
-    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG;
+    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG, cq, sq;
     if (!pst_is_finite(angle)) return PST_E_NONFINITE;
     if (angle < PST_R(-180.0) || angle > PST_R(180.0)) return PST_E_RANGE;
-    *cq = PST_M(cos)(q);
-    *sq = c->sg * PST_M(sin)(q);
+    cq = PST_M(cos)(q);
+    sq = c->sg * PST_M(sin)(q);
+    if (c->dof == PST_DOF_IR || c->dof == PST_DOF_ER) {
+        pst_rotation_cs(c->cf, c->sf, PST_R(1.0), PST_R(0.0), cq, sq, r);
+        e[0] = c->sg * r[1];
+        e[1] = c->sg * r[4];
+        e[2] = c->sg * r[7];
+    } else {
+        pst_rotation_cs(c->cf, c->sf, cq, sq, PST_R(1.0), PST_R(0.0), r);
+        e[0] = c->sg * c->cf;
+        e[1] = c->sg * c->sf;
+        e[2] = PST_R(0.0);
+    }
     return PST_OK;
 }
 
@@ -271,48 +250,34 @@ static int curve_angle(const dof_curve *c, pst_real angle, pst_real *cq, pst_rea
  * its slope per degree: what the laxity solver needs, nothing more (no force,
  * energy or tensions). Inlined at its two call sites with want_slope a
  * constant, so the scan's evaluations (want_slope 0) carry no arm derivative:
- * the torque is the same expression either way (bit-identical). The moment
- * arm about e and its derivative are axis_arm's, on the curve's affine terms:
- * e . (a x b) = ec, e . (a x (e x b)) = ee (a . b) - (e . a)(e . b). */
+ * the torque is the same expression either way (bit-identical). */
 PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
                                   pst_real *slope)
 {
-    pst_real cq, sq, t = PST_R(0.0), sqs = PST_R(0.0);
+    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
-    if ((rc = curve_angle(c, angle, &cq, &sq)) != PST_OK) return rc;
+    if ((rc = curve_frame(c, angle, r, e)) != PST_OK) return rc;
+    ee = pst_dot3(e, e);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &c->cap->fibre[i];
-        pst_real ab = c->ab[0][i] + cq * c->ab[1][i] + sq * c->ab[2][i];
-        pst_real ec = c->ec[0][i] + cq * c->ec[1][i] + sq * c->ec[2][i];
-        pst_real aa = f->origin_norm * f->origin_norm, bb = f->insertion_norm * f->insertion_norm;
-        pst_real cc = aa * bb - ab * ab, ae, u, scale, tension, law_slope;
+        pst_real b[3], ae, dae, tension, law_slope, inv_ls = PST_R(1.0) / f->strain_length;
         pst_path_state path;
-        /* |a x b|^2 = |a|^2 |b|^2 - (a . b)^2 >= 0: below 0 only by rounding */
-        if ((rc = pst_path_finish(f, ab, aa + bb - PST_R(2.0) * ab, cc > PST_R(0.0) ? cc : PST_R(0.0),
-                                  &path)) != PST_OK)
-            return rc;
-        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * c->inv_ls[i], &tension,
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
+        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        u = ec * path.inv;
-        scale = path.wrapped ? f->radius : PST_R(1.0);
-        ae = scale * u;
-        if (path.wrapped && !path.plane_unique) {
-            pst_real m[3];
-            pst_wrap_fallback_normal(f->origin, m);
-            ae = f->radius * pst_dot3(c->e, m);
-            u = PST_R(0.0);
-            scale = PST_R(0.0); /* d(ae)/dq = 0 (axis_arm) */
-        }
         if (want_slope) {
-            pst_real dae = scale * path.inv * (c->ee * ab - c->eab[i] - u * u * (path.wrapped ? ab : PST_R(1.0)));
-            sqs += law_slope * c->inv_ls[i] * ae * ae + tension * dae;
+            axis_arm(f, e, ee, b, &path, &ae, &dae);
+            sq += law_slope * inv_ls * ae * ae + tension * dae;
+        } else {
+            ae = axis_arm_only(f, e, &path);
         }
         t += tension * ae;
     }
     *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
     if (want_slope) {
-        *slope = PST_R(1e-3) * PST_DEG * sqs + c->km;
+        *slope = PST_R(1e-3) * PST_DEG * sq + c->km;
         if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
     }
     return PST_OK;
