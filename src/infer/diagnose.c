@@ -6,6 +6,7 @@
 
 #include "infer/gof.h"
 #include "infer/model.h"
+#include "infer/verdict.h"
 #include "pst_diagnose.h"
 
 #define NC PST_DIAG_CANDIDATES
@@ -106,30 +107,6 @@ static pst_real rss_masked(const pst_observation *pts, unsigned n, const pst_rea
         if (mask == NULL || mask[i]) s += d * d;
     }
     return s;
-}
-
-/* The interior flexions (strictly between the smallest and the largest
- * measured one), up to PST_DIAG_MAX_FOLDS; returns their count, or
- * PST_DIAG_MAX_FOLDS + 1 when there are more. */
-static int interior_flexions(const pst_observation *obs, unsigned n, pst_real *fl)
-{
-    pst_real lo = obs[0].flexion_deg, hi = lo;
-    unsigned i;
-    int k, m = 0;
-    for (i = 1; i < n; i++) {
-        if (obs[i].flexion_deg < lo) lo = obs[i].flexion_deg;
-        if (obs[i].flexion_deg > hi) hi = obs[i].flexion_deg;
-    }
-    for (i = 0; i < n; i++) {
-        int seen = 0;
-        if (!(obs[i].flexion_deg > lo && obs[i].flexion_deg < hi)) continue;
-        for (k = 0; k < m; k++)
-            if (fl[k] == obs[i].flexion_deg) seen = 1;
-        if (seen) continue;
-        if (m == PST_DIAG_MAX_FOLDS) return PST_DIAG_MAX_FOLDS + 1;
-        fl[m++] = obs[i].flexion_deg;
-    }
-    return m;
 }
 
 static int in_fold(const pst_observation *o, unsigned i, int split, int f, const pst_real *fl)
@@ -440,7 +417,7 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
 {
     pst_real fl[PST_DIAG_MAX_FOLDS + 1];
     unsigned i;
-    int c, rc, split = 0, folds = interior_flexions(obs, n, fl), wanted[NC + 1];
+    int c, rc, split = 0, folds = pst_verdict_interior(&obs[0].flexion_deg, n, sizeof obs[0], PST_DIAG_MAX_FOLDS, fl), wanted[NC + 1];
     if (folds < 1 || folds > PST_DIAG_MAX_FOLDS) {
         split = 1;
         folds = 2;
@@ -596,7 +573,12 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
                   const pst_diagnose_options *opt, int best, pst_diagnose_work *w,
                   pst_diagnose_result *out)
 {
+    static const pst_verdict_levels lv = {PST_DIAG_ALPHA, PST_DIAG_BIC_MARGIN, PST_DIAG_MIN_HELDOUT_GAIN};
+    pst_verdict_figures f = {0, 0, 0, 0, 0, 0};
     unsigned i;
+    f.baseline_p = out->baseline_p;
+    f.baseline_criterion = out->baseline_criterion;
+    f.baseline_heldout = out->heldout_baseline_rmse_deg;
     out->cause = PST_EFFECT_NONE;
     copy_params(&out->extended_params, &out->baseline_params);
     pst_effects_zero(&out->extended_effects);
@@ -608,15 +590,15 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
         out->extended_fitted_deg[i] = out->baseline_fitted_deg[i];
         out->heldout_extended_deg[i] = out->heldout_baseline_deg[i];
     }
-    out->verdict = out->baseline_p >= PST_DIAG_ALPHA ? PST_DIAG_ADEQUATE : PST_DIAG_UNEXPLAINED;
-    if (best >= 0 &&
-        out->candidate[best].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
-        out->candidate[best].heldout_rmse_deg <
-            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * out->heldout_baseline_rmse_deg &&
-        out->candidate_p[best] >= PST_DIAG_ALPHA) {
+    if (best >= 0) {
+        f.criterion = out->candidate[best].criterion;
+        f.heldout = out->candidate[best].heldout_rmse_deg;
+        f.p = out->candidate_p[best];
+    }
+    out->verdict = pst_verdict_of(&f, best >= 0, &lv);
+    if (out->verdict == PST_DIAG_CAUSE) {
         pst_diag_candidate *cd = &out->candidate[best];
         int rc;
-        out->verdict = PST_DIAG_CAUSE;
         out->cause = cd->effect;
         out->effect_value = cd->value;
         out->effect_std_error = cd->std_error;
