@@ -263,6 +263,7 @@ PST_NODISCARD int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsign
 #define PST_KNEE_CALIB_PRIOR_SD_SLOPE PST_R(3.0)       /* deg */
 #define PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE PST_R(3.0)  /* mm */
 #define PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION PST_R(0.05)
+#define PST_KNEE_CALIB_PRIOR_SD_VV_OFFSET PST_R(1.0)   /* deg */
 PST_NODISCARD int pst_knee_calibrate_fx(const pst_knee_bundle *bundles, unsigned n_bundles,
                                         const pst_knee_implant *implant, int side,
                                         const pst_knee_observation *obs, unsigned n,

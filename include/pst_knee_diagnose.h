@@ -9,7 +9,7 @@
  *  1. Baseline: the calibration of pst_knee_calibrate on the rows, from the
  *     nominal knee (p parameters: the sum of the steps' n_params).
  *  2. Each candidate (PST_KNEE_DIAG_CANDIDATES: slope, joint_line,
- *     pcl_flexion; candidate c is pst_knee_effect c + 1): pst_knee_calibrate_fx
+ *     pcl_flexion, vv_offset; candidate c is pst_knee_effect c + 1): pst_knee_calibrate_fx
  *     with that effect fitted, from the nominal knee and the effect at 0
  *     (p + 1 parameters). Then one round of restarts against local minima:
  *     a candidate whose chi2 (3) exceeds the baseline's is fitted again from
@@ -33,18 +33,20 @@
  *     interior flexion: two folds, rows of even and odd index. A fold the
  *     trained model cannot solve counts each of its rows as a miss of
  *     PST_KNEE_CALIB_RESPONSE_MAX.
- * 5b. Consistency across the protocols, of the candidate of least BIC: at
- *     its all-data fit, structures held, the effect change the VV rows alone
- *     ask for and the one the AP rows alone ask for (linearised, one extra
- *     forward solve of the rows), their difference in units of its SE
- *     (split_z; 0 when the effect moves one protocol's rows by less than a
- *     noise SD in all). An effect that fits one protocol at the other's
- *     expense (e.g. a slope standing in for a VV registration offset) asks
- *     the two for opposite changes.
  *  6. Verdict. cause: the candidate of least BIC, when its BIC is below the
  *     baseline's by more than PST_KNEE_DIAG_BIC_MARGIN, its held-out score
  *     below (1 - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) x the baseline's, its fit
- *     passes (3) and |split_z| < PST_KNEE_DIAG_SPLIT_Z. Else adequate when the baseline passes; else unexplained.
+ *     passes (3) and both protocols ask for it (6b). Else adequate when the
+ *     baseline passes; else unexplained.
+ * 6b. Agreement across the protocols, of a would-be cause: on the VV rows
+ *     alone and on the AP rows alone, fitted twice from its all-data fit
+ *     (structures free; the effect held at its all-data value, and free);
+ *     delta = chi2(held) - chi2(free), the likelihood-ratio test of "this
+ *     protocol asks for that value" (1 dof). split_z = sqrt of the larger
+ *     delta, signed as (the protocol's own value - the all-data one); the
+ *     cause stands when |split_z| < PST_KNEE_DIAG_SPLIT_Z and all four fits
+ *     solve (0 and no cause otherwise; 0 when no candidate reached 6b). An
+ *     effect that fits one protocol at the other's expense is refused.
  *     Always reported: the baseline residual per protocol x PCL state x
  *     flexion cell (its chi2: where the misfit lives; the mean of measured -
  *     model and its z against the noise: an offset; the sense from the mean
@@ -52,7 +54,7 @@
  *     too stiff, the knee moving further than the model under load, -1 too
  *     lax, 0 within PST_KNEE_DIAG_CELL_Z), and the candidate of least chi2
  *     (closest).
- * Work: at most 2 + 2 * PST_KNEE_DIAG_CANDIDATES + 2 * folds calibrations, each
+ * Work: at most 2 + 2 * PST_KNEE_DIAG_CANDIDATES + 2 * folds + 4 calibrations, each
  * bounded by pst_knee_calibrate.h (without its next measurement).
  */
 #ifndef PST_KNEE_DIAGNOSE_H
@@ -65,7 +67,7 @@
 extern "C" {
 #endif
 
-#define PST_KNEE_DIAG_CANDIDATES 3
+#define PST_KNEE_DIAG_CANDIDATES 4
 #define PST_KNEE_DIAG_BIC_MARGIN PST_R(10.0)
 #define PST_KNEE_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 #define PST_KNEE_DIAG_ALPHA PST_R(0.01)
@@ -100,7 +102,7 @@ typedef struct pst_knee_diag_options {
     pst_real noise_ap_mm;
 } pst_knee_diag_options;
 
-/* The diagnosis. sizeof (x86-64) = 4048 B double, 2248 B float
+/* The diagnosis. sizeof (x86-64) = 4112 B double, 2284 B float
  * (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_result {
     int verdict;              /* PST_KNEE_DIAG_ADEQUATE, _CAUSE, _UNEXPLAINED */
@@ -115,7 +117,7 @@ typedef struct pst_knee_diag_result {
     pst_real baseline_chi2, baseline_dof, baseline_p, baseline_criterion, baseline_heldout;
     pst_real effect_value, effect_std_error; /* of the cause; 0 otherwise */
     pst_real extended_chi2, extended_p;      /* of the cause; = baseline otherwise */
-    pst_real split_z;         /* the least-BIC candidate's VV-versus-AP consistency (5b); 0 untested */
+    pst_real split_z;         /* a would-be cause's VV-versus-AP agreement (6b); 0 untested */
     pst_knee_diag_candidate candidate[PST_KNEE_DIAG_CANDIDATES];
     int cell_protocol[PST_KNEE_DIAG_CELLS], cell_pcl[PST_KNEE_DIAG_CELLS];
     int cell_n[PST_KNEE_DIAG_CELLS], cell_sense[PST_KNEE_DIAG_CELLS];
@@ -128,7 +130,7 @@ typedef struct pst_knee_diag_result {
 } pst_knee_diag_result;
 
 /* Caller-owned scratch (contents unspecified after).
- * sizeof (x86-64) = 96408 B double, 52300 B float (tests/test_knee_diagnose.c prints it). */
+ * sizeof (x86-64) = 93712 B double, 50716 B float (tests/test_knee_diagnose.c prints it). */
 typedef struct pst_knee_diag_work {
     pst_knee_calib_work calib;
     pst_knee_calib_result fit;

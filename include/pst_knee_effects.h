@@ -3,7 +3,7 @@
  * pst_knee_effects.h - one-parameter extensions of the reduced knee: three
  * mechanisms a real knee (or a real implantation) has that the base model of
  * pst_knee.h lacks. Each acts in the forward model (the implant, the femoral
- * component's placement or a bundle's pre-strain) and can be fitted beside
+ * component's placement, a bundle's pre-strain or the VV reading) and can be fitted beside
  * the ligaments (pst_knee_calibrate_fx). docs/knee-diagnosis.md justifies
  * each and says what the protocol cannot tell apart.
  *
@@ -21,6 +21,9 @@
  *                     flexion: shift at flexion f = value * f / 90 (value > 0:
  *                     tighter in flexion). Linear in f, so with the bundles'
  *                     own pre-strains free the anchor flexion is a convention.
+ *   vv_offset    deg  every VV reading is value too valgus (value > 0; the
+ *                     navigation's VV zero mis-registered): added to the VV
+ *                     response, the knee itself unchanged.
  *
  * Ranges (checked, never clamped): PST_KNEE_EFFECT_*_MAX below (symmetric).
  * No heap, no recursion, fixed work.
@@ -40,20 +43,23 @@ typedef enum pst_knee_effect {
     PST_KNEE_EFFECT_NONE = 0,
     PST_KNEE_EFFECT_SLOPE = 1,
     PST_KNEE_EFFECT_JOINT_LINE = 2,
-    PST_KNEE_EFFECT_PCL_FLEXION = 3
+    PST_KNEE_EFFECT_PCL_FLEXION = 3,
+    PST_KNEE_EFFECT_VV_OFFSET = 4
 } pst_knee_effect;
-#define PST_KNEE_EFFECT_COUNT 4 /* including NONE; fixed by the model */
+#define PST_KNEE_EFFECT_COUNT 5 /* including NONE; fixed by the model */
 
 #define PST_KNEE_EFFECT_SLOPE_MAX PST_R(10.0)      /* deg */
 #define PST_KNEE_EFFECT_JOINT_LINE_MAX PST_R(8.0)  /* mm */
 #define PST_KNEE_EFFECT_PCL_FLEXION_MAX PST_R(0.1) /* pre-strain per 90 deg */
+#define PST_KNEE_EFFECT_VV_OFFSET_MAX PST_R(5.0)   /* deg */
 #define PST_KNEE_EFFECT_PCL_ZERO_DEG PST_R(90.0)   /* the flexion per unit of pcl_flexion */
 
-/* The effect values; all 0 = the base model. sizeof = 3 * sizeof(pst_real) (24 / 12 B). */
+/* The effect values; all 0 = the base model. sizeof = 4 * sizeof(pst_real) (32 / 16 B). */
 typedef struct pst_knee_effects {
     pst_real slope_deg;
     pst_real joint_line_mm;
     pst_real pcl_flexion;
+    pst_real vv_offset_deg;
 } pst_knee_effects;
 
 /* All zero (NULL: nothing). */
@@ -67,8 +73,9 @@ PST_NODISCARD int pst_knee_effects_check(const pst_knee_effects *fx);
 PST_NODISCARD int pst_knee_effects_get(const pst_knee_effects *fx, int effect, pst_real *value);
 PST_NODISCARD int pst_knee_effects_set(pst_knee_effects *fx, int effect, pst_real value);
 
-/* "none", "slope", "joint_line", "pcl_flexion" (NULL for an unknown id);
- * units "", "deg", "mm", "1"; pst_knee_effect_from_name: the id or -1. */
+/* "none", "slope", "joint_line", "pcl_flexion", "vv_offset" (NULL for an
+ * unknown id); units "", "deg", "mm", "1", "deg"; pst_knee_effect_from_name:
+ * the id or -1. */
 const char *pst_knee_effect_name(int effect);
 const char *pst_knee_effect_unit(int effect);
 int pst_knee_effect_from_name(const char *name);

@@ -1025,8 +1025,8 @@ expect_fail 2 "knee simulate: bad seed" "--seed must be" knee simulate --seed -1
 expect_fail 2 "knee diagnose: --measured required" "--measured FILE is required" knee diagnose
 grep -E '^(#|test)|^(vv|ap),0,' "$T/ksim2.csv" >"$T/ksim0.csv"
 run_ok "knee diagnose --format json (the 0-degree rows of a simulated knee)" knee diagnose --measured "$T/ksim0.csv" --format json
-check "knee diagnose JSON: verdict, three candidates, cells, the file's noise" json_check "$T/out" \
-    'd["rows"] == 33 and d["verdict"] in ("adequate", "cause", "unexplained") and [c["effect"] for c in d["candidates"]] == ["slope", "joint_line", "pcl_flexion"] and len(d["cells"]) == 3 and d["noise"]["source"] == "given" and (d["cause"] is None) == (d["verdict"] != "cause")'
+check "knee diagnose JSON: verdict, four candidates, cells, the file's noise" json_check "$T/out" \
+    'd["rows"] == 33 and d["verdict"] in ("adequate", "cause", "unexplained") and [c["effect"] for c in d["candidates"]] == ["slope", "joint_line", "pcl_flexion", "vv_offset"] and len(d["cells"]) == 3 and d["noise"]["source"] == "given" and (d["cause"] is None) == (d["verdict"] != "cause")'
 run_ok "knee diagnose text" knee diagnose --measured "$T/ksim0.csv"
 check "knee diagnose text: the verdict line and the baseline row" sh -c 'grep -q "^verdict: " "$1" && grep -q "^baseline  " "$1"' sh "$T/out"
 run_ok "knee conformity --design mc" knee conformity --design mc

@@ -1,16 +1,16 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_diagnose.c - the knee's model extensions (pst_knee_effects.h)
  * against knees built by hand, and pst_knee_diagnose on hidden effects: each
- * in-family effect named, clean data adequate, an effect outside the
- * candidates (a VV registration offset) unexplained, bad input refused.
+ * in-family effect named (the VV registration offset too), clean data
+ * adequate, a mechanism outside the candidates (an offset per curve) never
+ * named, bad input refused.
  * The diagnoses run on a reduced anchor knee (every fifth bundle of each
  * structure, stiffness scaled to keep the structure's total) to stay cheap;
  * the benchmark (benchmarks/bench_knee_diagnose.c) uses the full anchor. */
 #include <string.h>
 
+#include "../benchmarks/knee_diag_cases.h"
 #include "check.h"
-#include "pst.h"
-#include "rng.h"
 
 #if defined(PST_REAL_FLOAT)
 #define TOL_RESP 3e-2 /* float balances to 0.1 N */
@@ -45,25 +45,6 @@ static void load(void)
     }
 }
 
-/* VV -5..5 N*m at 0/30/60/90 deg, AP -50..50 N at 0/30/60 deg intact and
- * 0 deg resected: 88 rows, as pst knee simulate writes. */
-static unsigned protocol(void)
-{
-    unsigned n = 0;
-    int g, f, k;
-    for (g = 0; g < 3; g++)
-        for (f = 0; f < (g == 0 ? 4 : (g == 1 ? 3 : 1)); f++)
-            for (k = -5; k <= 5; k++) {
-                obs[n].protocol = g == 0 ? PST_KNEE_PROTOCOL_VV : PST_KNEE_PROTOCOL_AP;
-                obs[n].pcl_resected = g == 2;
-                obs[n].flexion_deg = (pst_real)(30 * f);
-                obs[n].load = (pst_real)(g == 0 ? k : 10 * k);
-                obs[n].response = 0;
-                n++;
-            }
-    return n;
-}
-
 static void test_effects_api(void)
 {
     pst_knee_effects fx;
@@ -93,6 +74,13 @@ static void test_effects_api(void)
     CHECK(strcmp(pst_knee_effect_name(PST_KNEE_EFFECT_PCL_FLEXION), "pcl_flexion") == 0);
     CHECK(pst_knee_effect_from_name("joint_line") == PST_KNEE_EFFECT_JOINT_LINE);
     CHECK(pst_knee_effect_from_name("twist") == -1 && pst_knee_effect_name(9) == NULL);
+    CHECK(pst_knee_effect_from_name("vv_offset") == PST_KNEE_EFFECT_VV_OFFSET);
+    CHECK(strcmp(pst_knee_effect_unit(PST_KNEE_EFFECT_VV_OFFSET), "deg") == 0);
+    pst_knee_effects_zero(&fx);
+    fx.vv_offset_deg = PST_KNEE_EFFECT_VV_OFFSET_MAX * 2;
+    CHECK_RC(pst_knee_effects_check(&fx), PST_E_RANGE);
+    fx.vv_offset_deg = (pst_real)NAN;
+    CHECK_RC(pst_knee_effects_check(&fx), PST_E_NONFINITE);
     CHECK(strcmp(pst_knee_effect_unit(PST_KNEE_EFFECT_SLOPE), "deg") == 0);
 }
 
@@ -110,6 +98,7 @@ static void test_effects_by_hand(void)
     fx.slope_deg = (pst_real)2.5;
     fx.joint_line_mm = (pst_real)jl;
     fx.pcl_flexion = (pst_real)pf;
+    fx.vv_offset_deg = (pst_real)0.7; /* a reading offset: added to the VV response */
     CHECK_RC(pst_knee_init(&hand, 1), PST_OK);
     for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) {
         pst_knee_bundle b = anchor[i];
@@ -145,7 +134,7 @@ static void test_effects_by_hand(void)
                                         resp, NULL),
              PST_OK);
     for (k = 0; k < PST_KNEE_LAXITY_STEPS; k++) {
-        CHECK_NEAR(resp[2 * k], lx.vv_deg[2][k], TOL_RESP);
+        CHECK_NEAR(resp[2 * k], lx.vv_deg[2][k] + 0.7, TOL_RESP);
         CHECK_NEAR(resp[2 * k + 1], lx.ap_mm[2][k], TOL_RESP);
     }
     fx.slope_deg = (pst_real)NAN;
@@ -154,56 +143,55 @@ static void test_effects_by_hand(void)
              PST_E_NONFINITE);
 }
 
-/* The reduced knee's rows with effect e of value v, a VV offset, noise 0.3 / 0.3. */
-static unsigned hidden(int e, double v, double vv_offset, unsigned long long seed)
+/* The reduced knee's rows with effect e of value v and the outside
+ * mechanism oof (NULL: none), noise 0.3 / 0.3 (knee_diag_cases.h). */
+static unsigned hidden(int e, double v, const kdc_outside *oof, unsigned long long seed)
 {
     pst_knee_effects fx;
     rng_lcg rng;
-    unsigned i, n = protocol();
+    unsigned n = 0;
     pst_knee_effects_zero(&fx);
     if (e != PST_KNEE_EFFECT_NONE) CHECK_RC(pst_knee_effects_set(&fx, e, (pst_real)v), PST_OK);
-    CHECK_RC(pst_knee_calib_simulate_fx(reduced, n_reduced, &knee.implant, 1, &fx, obs, n, &cwork, resp, NULL),
-             PST_OK);
     rng_lcg_seed(&rng, seed);
-    for (i = 0; i < n; i++) {
-        double z = rng_lcg_normal(&rng), off = obs[i].protocol == PST_KNEE_PROTOCOL_VV ? vv_offset : 0.0;
-        obs[i].response = (pst_real)((double)resp[i] + off + 0.3 * z);
-    }
+    CHECK_RC(kdc_rows(reduced, n_reduced, &knee.implant, &fx, oof, &rng, obs, &n, &cwork, resp), PST_OK);
     return n;
 }
 
 static int diagnose(unsigned n)
 {
     pst_knee_diag_options opt;
-    opt.noise_vv_deg = PST_R(0.3);
-    opt.noise_ap_mm = PST_R(0.3);
+    kdc_options(&opt);
     return pst_knee_diagnose(reduced, n_reduced, &knee.implant, 1, obs, n, &opt, &dwork, &res, NULL);
 }
 
 static void test_named(int e, double v, double tol)
 {
-    unsigned n = hidden(e, v, 0.0, 11u + (unsigned)e);
+    unsigned n = hidden(e, v, NULL, 11u + (unsigned)e);
     CHECK_RC(diagnose(n), PST_OK);
     CHECK(res.verdict == PST_KNEE_DIAG_CAUSE);
     CHECK(res.cause == e);
     CHECK_NEAR(res.effect_value, v, tol);
     CHECK(res.extended_p >= PST_KNEE_DIAG_ALPHA && res.extended_chi2 < res.baseline_chi2);
     CHECK(res.candidate[e - 1].heldout < res.baseline_heldout);
-    if (res.cause != e) fprintf(stderr, "hidden %s %g: verdict %d cause %d\n", pst_knee_effect_name(e), v,
-                                res.verdict, res.cause);
+    if (res.cause != e)
+        fprintf(stderr, "hidden %s %g: verdict %d cause %d split_z %g\n", pst_knee_effect_name(e), v, res.verdict,
+                res.cause, (double)res.split_z);
 }
 
 static void test_clean_and_outside(void)
 {
-    unsigned n = hidden(PST_KNEE_EFFECT_NONE, 0.0, 0.0, 4u), k;
+    kdc_outside oof;
+    unsigned n = hidden(PST_KNEE_EFFECT_NONE, 0.0, NULL, 4u), k;
     double sum;
     CHECK_RC(diagnose(n), PST_OK);
     CHECK(res.verdict == PST_KNEE_DIAG_ADEQUATE && res.cause == PST_KNEE_EFFECT_NONE);
     CHECK(res.baseline_p >= PST_KNEE_DIAG_ALPHA);
     CHECK(res.n_cells == 8 && res.n_params == 16 && res.n_obs == 88);
     CHECK(res.effective_params > 1 && res.effective_params < 16);
-    /* a VV registration offset: no candidate moves every VV row alike */
-    n = hidden(PST_KNEE_EFFECT_NONE, 0.0, 0.8, 6u);
+    /* an offset per curve (SD 0.5): no candidate moves each curve its own way */
+    memset(&oof, 0, sizeof oof);
+    oof.curve_offset = 0.5;
+    n = hidden(PST_KNEE_EFFECT_NONE, 0.0, &oof, 6u);
     CHECK_RC(diagnose(n), PST_OK);
     CHECK(res.verdict == PST_KNEE_DIAG_UNEXPLAINED && res.cause == PST_KNEE_EFFECT_NONE);
     CHECK(res.closest != PST_KNEE_EFFECT_NONE);
@@ -216,7 +204,7 @@ static void test_clean_and_outside(void)
 static void test_bad_input(void)
 {
     pst_knee_diag_options opt;
-    unsigned bad = 0, n = protocol();
+    unsigned bad = 0, n = kdc_protocol(obs);
     memset(&opt, 0, sizeof opt);
     CHECK_RC(pst_knee_diagnose(NULL, n_reduced, &knee.implant, 1, obs, n, &opt, &dwork, &res, &bad), PST_E_NULL);
     CHECK_RC(pst_knee_diagnose(reduced, n_reduced, &knee.implant, 1, obs, 0, &opt, &dwork, &res, &bad), PST_E_ARG);
@@ -257,6 +245,7 @@ int main(void)
     test_named(PST_KNEE_EFFECT_SLOPE, 3.0, 0.5);
     test_named(PST_KNEE_EFFECT_JOINT_LINE, 2.0, 0.5);
     test_named(PST_KNEE_EFFECT_PCL_FLEXION, 0.08, 0.02);
+    test_named(PST_KNEE_EFFECT_VV_OFFSET, 0.8, 0.1);
     test_clean_and_outside();
     return check_report("test_knee_diagnose");
 }

@@ -22,7 +22,6 @@ static pst_knee_diag_result diag;
 static pst_knee_observation rows[PST_KNEE_CALIB_MAX_OBS];
 static pst_real resp[PST_KNEE_CALIB_MAX_OBS];
 
-#define VV_OFFSET_MAX 10.0
 
 void knee_diagnose_usage(FILE *out)
 {
@@ -31,16 +30,17 @@ void knee_diagnose_usage(FILE *out)
           "              a pst-knee-measured v1 file of the anchor knee with hidden effects:\n"
           "              the insert's posterior slope off by DEG, the femoral component\n"
           "              MM superior (joint line), the PCL's pre-strain changing by X per\n"
-          "              90 deg of flexion, and (outside the model's candidates) a VV\n"
-          "              registration offset added to every VV row; Gaussian noise of the\n"
+          "              90 deg of flexion, and a VV registration offset DEG added to\n"
+          "              every VV row (|DEG| <= 5); Gaussian noise of the\n"
           "              given SDs (seeded, default seed 1; stated in the file's header).\n"
           "              Rows: VV -5..5 N*m at 0/30/60/90 deg, AP -50..50 N at 0/30/60 deg\n"
           "              (PCL intact) and at 0 deg (PCL resected): 88 rows.\n"
           "  knee diagnose --measured FILE [--format text|json]: what the base knee model\n"
           "              gets wrong: the baseline calibration, each extension (slope,\n"
-          "              joint_line, pcl_flexion) fitted beside it, chi2 and p against the\n"
-          "              file's noise, BIC and held-out prediction; verdict adequate, cause\n"
-          "              (the extension fits within the noise and earns its parameter) or\n"
+          "              joint_line, pcl_flexion, vv_offset) fitted beside it, chi2 and p\n"
+          "              against the file's noise, BIC and held-out prediction; verdict\n"
+          "              adequate, cause (the extension fits within the noise, earns its\n"
+          "              parameter and both tests agree on it) or\n"
           "              unexplained (the residual per test x PCL x flexion and the closest\n"
           "              candidate).\n", out);
 }
@@ -75,14 +75,15 @@ static int number_option(const char *name, const char *s, double lo, double hi, 
     return 0;
 }
 
-static void write_file(FILE *out, int side, const pst_knee_effects *fx, double vv_offset, double nvv, double nap,
+static void write_file(FILE *out, int side, const pst_knee_effects *fx, double nvv, double nap,
                        unsigned long long seed, unsigned n)
 {
     unsigned i;
     fprintf(out, "# pst-knee-measured v1\n"
                  "# made by pst knee simulate: the anchor knee with hidden effects slope %g deg, joint_line %g mm,\n"
                  "# pcl_flexion %g, vv_offset %g deg; noise %g deg / %g mm, seed %llu\n",
-            (double)fx->slope_deg, (double)fx->joint_line_mm, (double)fx->pcl_flexion, vv_offset, nvv, nap, seed);
+            (double)fx->slope_deg, (double)fx->joint_line_mm, (double)fx->pcl_flexion, (double)fx->vv_offset_deg, nvv, nap,
+            seed);
     fprintf(out, "# side=%s\n", side == (int)PST_SIDE_LEFT ? "left" : "right");
     if (nvv > 0.0) fprintf(out, "# noise_vv_deg=%g\n", nvv);
     if (nap > 0.0) fprintf(out, "# noise_ap_mm=%g\n", nap);
@@ -111,7 +112,8 @@ int knee_simulate(int argc, char **argv)
                       &x[1]) ||
         number_option(names[2], v[2], -(double)PST_KNEE_EFFECT_PCL_FLEXION_MAX,
                       (double)PST_KNEE_EFFECT_PCL_FLEXION_MAX, &x[2]) ||
-        number_option(names[3], v[3], -VV_OFFSET_MAX, VV_OFFSET_MAX, &x[3]) ||
+        number_option(names[3], v[3], -(double)PST_KNEE_EFFECT_VV_OFFSET_MAX, (double)PST_KNEE_EFFECT_VV_OFFSET_MAX,
+                      &x[3]) ||
         number_option(names[4], v[4], 0.0, (double)PST_KNEE_CALIB_NOISE_MAX, &x[4]) ||
         number_option(names[5], v[5], 0.0, (double)PST_KNEE_CALIB_NOISE_MAX, &x[5]))
         return CLI_EXIT_USAGE;
@@ -131,6 +133,7 @@ int knee_simulate(int argc, char **argv)
     fx.slope_deg = (pst_real)x[0];
     fx.joint_line_mm = (pst_real)x[1];
     fx.pcl_flexion = (pst_real)x[2];
+    fx.vv_offset_deg = (pst_real)x[3];
     n = protocol_rows(rows);
     rc = knee_anchor_side((int)side, &knee, bundles);
     if (rc == PST_OK)
@@ -144,9 +147,9 @@ int knee_simulate(int argc, char **argv)
     for (i = 0; i < n; i++) { /* fixed draw order: one normal per row */
         int vv = rows[i].protocol == PST_KNEE_PROTOCOL_VV;
         double z = rng_lcg_normal(&rng);
-        resp[i] = (pst_real)((double)resp[i] + (vv ? x[3] + x[4] * z : x[5] * z));
+        resp[i] = (pst_real)((double)resp[i] + (vv ? x[4] : x[5]) * z);
     }
-    write_file(stdout, (int)side, &fx, x[3], x[4], x[5], (unsigned long long)seed, n);
+    write_file(stdout, (int)side, &fx, x[4], x[5], (unsigned long long)seed, n);
     return CLI_EXIT_OK;
 }
 

@@ -229,10 +229,12 @@ static int effect_params(pst_knee_calib_work *w)
 {
     static const pst_real box[PST_KNEE_EFFECT_COUNT] = {PST_R(0.0), PST_KNEE_EFFECT_SLOPE_MAX,
                                                         PST_KNEE_EFFECT_JOINT_LINE_MAX,
-                                                        PST_KNEE_EFFECT_PCL_FLEXION_MAX};
+                                                        PST_KNEE_EFFECT_PCL_FLEXION_MAX,
+                                                        PST_KNEE_EFFECT_VV_OFFSET_MAX};
     static const pst_real sd[PST_KNEE_EFFECT_COUNT] = {PST_R(1.0), PST_KNEE_CALIB_PRIOR_SD_SLOPE,
                                                        PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE,
-                                                       PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION};
+                                                       PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION,
+                                                       PST_KNEE_CALIB_PRIOR_SD_VV_OFFSET};
     int e = w->fit_effect;
     if (e <= PST_KNEE_EFFECT_NONE || e >= PST_KNEE_EFFECT_COUNT) return 0;
     if (pst_knee_effects_get(&w->fx, e, &w->x[0]) != PST_OK) return 0;

@@ -6,6 +6,7 @@
 
 #include "infer/gof.h"
 #include "infer/knee_model.h"
+#include "infer/verdict.h"
 #include "pst_knee_diagnose.h"
 
 #define NC PST_KNEE_DIAG_CANDIDATES
@@ -71,8 +72,17 @@ static int knee_fit_model(const knee_case *kc, const pst_knee_observation *obs, 
                                   start, 0, &w->calib, &w->fit, bad);
 }
 
+/* The prior SD of an effect. */
+static pst_real effect_sd(int effect)
+{
+    static const pst_real sd[PST_KNEE_EFFECT_COUNT] = {PST_R(1.0), PST_KNEE_CALIB_PRIOR_SD_SLOPE,
+                                                       PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE,
+                                                       PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION,
+                                                       PST_KNEE_CALIB_PRIOR_SD_VV_OFFSET};
+    return sd[effect];
+}
+
 /* The effect's share of the effective parameters: 1 - (SE / prior SD)^2. */
-static pst_real effect_sd(int effect);
 static pst_real effect_weight(int effect, pst_real se)
 {
     pst_real a = se / effect_sd(effect);
@@ -141,28 +151,6 @@ static int knee_fit_all(const knee_case *kc, const pst_knee_observation *obs, un
     return PST_OK;
 }
 
-/* The interior flexions (strictly inside the rows' range), at most
- * PST_KNEE_DIAG_MAX_FOLDS; their count, or 0 when none or more. */
-static int knee_interior_flexions(const pst_knee_observation *obs, unsigned n, pst_real *fl)
-{
-    pst_real lo = obs[0].flexion_deg, hi = lo;
-    unsigned i;
-    int k, m = 0;
-    for (i = 1; i < n; i++) {
-        if (obs[i].flexion_deg < lo) lo = obs[i].flexion_deg;
-        if (obs[i].flexion_deg > hi) hi = obs[i].flexion_deg;
-    }
-    for (i = 0; i < n; i++) {
-        int seen = 0;
-        if (!(obs[i].flexion_deg > lo && obs[i].flexion_deg < hi)) continue;
-        for (k = 0; k < m; k++) seen |= fl[k] == obs[i].flexion_deg;
-        if (seen) continue;
-        if (m == PST_KNEE_DIAG_MAX_FOLDS) return 0;
-        fl[m++] = obs[i].flexion_deg;
-    }
-    return m;
-}
-
 static int knee_in_fold(const pst_knee_observation *o, unsigned i, int split, int f, const pst_real *fl)
 {
     return split ? (int)(i % 2u) == f : o->flexion_deg == fl[f];
@@ -228,7 +216,8 @@ static int knee_heldout(const knee_case *kc, const pst_knee_observation *obs, un
 {
     pst_real fl[PST_KNEE_DIAG_MAX_FOLDS];
     int *held = w->held_mask;
-    int folds = knee_interior_flexions(obs, n, fl), split = folds == 0, f, m, rc;
+    int folds = pst_verdict_interior(&obs[0].flexion_deg, n, sizeof obs[0], PST_KNEE_DIAG_MAX_FOLDS, fl), f, m, rc;
+    int split = folds == 0 || folds > PST_KNEE_DIAG_MAX_FOLDS;
     unsigned i;
     if (split) folds = 2;
     out->folds = folds;
@@ -305,54 +294,54 @@ static void knee_residual_cells(const pst_knee_observation *obs, unsigned n, pst
     out->n_cells = k;
 }
 
-/* The prior SD (and the finite-difference scale) of an effect. */
-static pst_real effect_sd(int effect)
+/* 5b. The cause's agreement across the protocols: on the VV rows alone and
+ * on the AP rows alone, candidate b fitted twice from its all-data fit, the
+ * structures free each time and the effect held at its all-data value v or
+ * free; delta = chi2(held) - chi2(free) is the likelihood-ratio test (one
+ * degree of freedom) of "this protocol asks for v". A real effect is asked
+ * for by both protocols; a stand-in for a mechanism outside the family (a
+ * slope for a VV registration offset) is asked for by one at the other's
+ * expense. split_z: sqrt(delta), signed as (the protocol's own value - v), of
+ * the protocol with the larger delta. *agree: 1 when every fit succeeds and
+ * |split_z| < PST_KNEE_DIAG_SPLIT_Z. */
+static int protocol_agreement(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int b,
+                              pst_knee_diag_work *w, pst_knee_diag_result *out, int *agree)
 {
-    return effect == PST_KNEE_EFFECT_SLOPE
-               ? PST_KNEE_CALIB_PRIOR_SD_SLOPE
-               : (effect == PST_KNEE_EFFECT_JOINT_LINE ? PST_KNEE_CALIB_PRIOR_SD_JOINT_LINE
-                                                       : PST_KNEE_CALIB_PRIOR_SD_PCL_FLEXION);
-}
-
-/* The cause's consistency across the protocols: at candidate b's all-data
- * fit, with its structures held, the effect change the VV rows alone ask for
- * and the one the AP rows alone ask for (linearised: sum g r / sum g^2, g the
- * rows' sensitivity to the effect and r their residual, both / noise), and
- * their difference in units of its standard error into out->split_z (0 when
- * the effect hardly moves one protocol's rows). An effect that fits one
- * protocol at the other's expense asks the two for opposite changes. */
-static int split_consistency(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int b,
-                             pst_knee_diag_work *w, pst_knee_diag_result *out)
-{
-    pst_knee_effects fx = w->all[b + 1].effects;
-    pst_real v, h = PST_R(0.02) * effect_sd(b + 1), info[2] = {0, 0}, grad[2] = {0, 0};
-    unsigned i;
-    int rc;
-    if ((rc = pst_knee_calib_apply(kc->bundles, kc->n_bundles, &w->all[b + 1], w->applied)) != PST_OK) return rc;
-    if ((rc = pst_knee_effects_get(&fx, b + 1, &v)) != PST_OK) return rc;
-    if (v + h > effect_sd(b + 1) * PST_R(2.0)) h = -h; /* stay well inside the box */
-    if ((rc = pst_knee_effects_set(&fx, b + 1, v + h)) != PST_OK) return rc;
-    rc = pst_knee_calib_simulate_fx(w->applied, kc->n_bundles, kc->implant, kc->side, &fx, obs, n, &w->calib,
-                                    w->resp, NULL);
-    if (rc == PST_E_UNREACHED || rc == PST_E_RANGE) return PST_OK; /* not testable: split_z stays 0 */
-    if (rc != PST_OK) return rc;
-    for (i = 0; i < n; i++) {
-        pst_real sd = row_noise(out, &obs[i]), g = (w->resp[i] - w->fitted[b][i]) / h / sd;
-        pst_real r = (obs[i].response - w->fitted[b][i]) / sd;
-        info[obs[i].protocol] += g * g;
-        grad[obs[i].protocol] += g * r;
+    pst_real v, own, chi2[2], worst = PST_R(0.0);
+    unsigned i, nt;
+    int p, m, rc;
+    *agree = 0;
+    if ((rc = pst_knee_effects_get(&w->all[b + 1].effects, b + 1, &v)) != PST_OK) return rc;
+    for (p = 0; p < 2; p++) { /* bound: the two protocols */
+        for (i = 0, nt = 0; i < n; i++)
+            if (obs[i].protocol == p) w->train[nt++] = obs[i];
+        if (nt == 0) return PST_OK; /* one protocol only: nothing to compare */
+        for (m = 0; m < 2; m++) { /* bound: the effect held, free */
+            rc = knee_fit_model(kc, w->train, nt, m == 0 ? -1 : b, &w->all[b + 1], &w->all[b + 1].effects, w, NULL);
+            if (rc == PST_E_UNREACHED || rc == PST_E_RANGE || rc == PST_E_NUMERIC) return PST_OK;
+            if (rc != PST_OK) return rc;
+            chi2[m] = chi2_of(out, w->train, nt, w->fit.fitted_response);
+        }
+        if ((rc = pst_knee_effects_get(&w->fit.effects, b + 1, &own)) != PST_OK) return rc;
+        if (chi2[0] - chi2[1] > worst) {
+            worst = chi2[0] - chi2[1];
+            out->split_z = own < v ? -PST_M(sqrt)(worst) : PST_M(sqrt)(worst);
+        }
     }
-    if (info[0] > PST_R(1.0) && info[1] > PST_R(1.0)) /* both protocols see the effect by a noise SD at least */
-        out->split_z = (grad[0] / info[0] - grad[1] / info[1]) /
-                       PST_M(sqrt)(PST_R(1.0) / info[0] + PST_R(1.0) / info[1]);
+    if (!pst_is_finite(out->split_z)) return PST_E_NUMERIC;
+    *agree = PST_M(fabs)(out->split_z) < PST_KNEE_DIAG_SPLIT_Z;
     return PST_OK;
 }
 
-/* 6: the verdict, the cause and the closest candidate. */
-static void knee_decide(const pst_knee_observation *obs, unsigned n, int best, const pst_knee_diag_work *w,
-                   pst_knee_diag_result *out)
+/* 6: the verdict (verdict.h's rule, then 5b for a cause), the cause and the
+ * closest candidate. */
+static int knee_decide(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int best,
+                       pst_knee_diag_work *w, pst_knee_diag_result *out)
 {
-    int c, closest = -1;
+    static const pst_verdict_levels lv = {PST_KNEE_DIAG_ALPHA, PST_KNEE_DIAG_BIC_MARGIN,
+                                          PST_KNEE_DIAG_MIN_HELDOUT_GAIN};
+    pst_verdict_figures f = {0, 0, 0, 0, 0, 0};
+    int c, closest = -1, agree = 0, rc;
     for (c = 0; c < NC; c++)
         if (out->candidate[c].status == PST_OK && (closest < 0 || out->candidate[c].chi2 < out->candidate[closest].chi2))
             closest = c;
@@ -361,22 +350,30 @@ static void knee_decide(const pst_knee_observation *obs, unsigned n, int best, c
     out->extended_chi2 = out->baseline_chi2;
     out->extended_p = out->baseline_p;
     memcpy(out->extended_fitted, out->baseline_fitted, n * sizeof out->extended_fitted[0]);
-    out->verdict = out->baseline_p >= PST_KNEE_DIAG_ALPHA ? PST_KNEE_DIAG_ADEQUATE : PST_KNEE_DIAG_UNEXPLAINED;
+    f.baseline_p = out->baseline_p;
+    f.baseline_criterion = out->baseline_criterion;
+    f.baseline_heldout = out->baseline_heldout;
     if (best >= 0) {
+        f.criterion = out->candidate[best].criterion;
+        f.heldout = out->candidate[best].heldout;
+        f.p = out->candidate[best].p;
+    }
+    out->verdict = pst_verdict_of(&f, best >= 0, &lv);
+    if (out->verdict == PST_KNEE_DIAG_CAUSE && (rc = protocol_agreement(kc, obs, n, best, w, out, &agree)) != PST_OK)
+        return rc;
+    if (out->verdict == PST_KNEE_DIAG_CAUSE && !agree)
+        out->verdict = pst_verdict_of(&f, 0, &lv);
+    if (out->verdict == PST_KNEE_DIAG_CAUSE) {
         const pst_knee_diag_candidate *cd = &out->candidate[best];
-        if (cd->criterion < out->baseline_criterion - PST_KNEE_DIAG_BIC_MARGIN &&
-            cd->heldout < (PST_R(1.0) - PST_KNEE_DIAG_MIN_HELDOUT_GAIN) * out->baseline_heldout &&
-            cd->p >= PST_KNEE_DIAG_ALPHA && PST_M(fabs)(out->split_z) < PST_KNEE_DIAG_SPLIT_Z) {
-            out->verdict = PST_KNEE_DIAG_CAUSE;
-            out->cause = cd->effect;
-            out->effect_value = cd->value;
-            out->effect_std_error = cd->std_error;
-            out->extended_chi2 = cd->chi2;
-            out->extended_p = cd->p;
-            memcpy(out->extended_fitted, w->fitted[best], n * sizeof out->extended_fitted[0]);
-        }
+        out->cause = cd->effect;
+        out->effect_value = cd->value;
+        out->effect_std_error = cd->std_error;
+        out->extended_chi2 = cd->chi2;
+        out->extended_p = cd->p;
+        memcpy(out->extended_fitted, w->fitted[best], n * sizeof out->extended_fitted[0]);
     }
     knee_residual_cells(obs, n, out);
+    return PST_OK;
 }
 
 /* The options into the case and the result's noise. */
@@ -425,8 +422,7 @@ int pst_knee_diagnose(const pst_knee_bundle *bundles, unsigned n_bundles, const 
     if ((rc = knee_fit_all(&kc, obs, n, w, out, bad)) != PST_OK) return rc;
     best = knee_best_candidate(out);
     if ((rc = knee_heldout(&kc, obs, n, best, w, out)) != PST_OK) return rc;
-    if (best >= 0 && (rc = split_consistency(&kc, obs, n, best, w, out)) != PST_OK) return rc;
-    knee_decide(obs, n, best, w, out);
+    if ((rc = knee_decide(&kc, obs, n, best, w, out)) != PST_OK) return rc;
     if (!pst_is_finite(out->baseline_chi2) || !pst_is_finite(out->baseline_heldout)) return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);
     return PST_OK;

@@ -206,6 +206,8 @@ int pst_knee_model_responses(pst_knee_calib_work *w, int side, const pst_knee_ob
             built_flexion = o0->flexion_deg;
         }
         if ((rc = solve_group(w, obs, g0, k, resp, bad)) != PST_OK) return rc;
+        for (; g0 < k; g0++) /* the VV offset is the reading's, not the knee's */
+            if (obs[w->order[g0]].protocol == PST_KNEE_PROTOCOL_VV) resp[w->order[g0]] += w->fx.vv_offset_deg;
     }
     return PST_OK;
 }

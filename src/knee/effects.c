@@ -5,22 +5,25 @@
 #include "core/core.h"
 #include "pst_knee_effects.h"
 
-static const char *const knee_effect_names[PST_KNEE_EFFECT_COUNT] = {"none", "slope", "joint_line", "pcl_flexion"};
-static const char *const knee_effect_units[PST_KNEE_EFFECT_COUNT] = {"", "deg", "mm", "1"};
+static const char *const knee_effect_names[PST_KNEE_EFFECT_COUNT] = {"none", "slope", "joint_line", "pcl_flexion",
+                                                                       "vv_offset"};
+static const char *const knee_effect_units[PST_KNEE_EFFECT_COUNT] = {"", "deg", "mm", "1", "deg"};
 
 void pst_knee_effects_zero(pst_knee_effects *fx)
 {
-    if (fx != NULL) fx->slope_deg = fx->joint_line_mm = fx->pcl_flexion = PST_R(0.0);
+    if (fx != NULL) fx->slope_deg = fx->joint_line_mm = fx->pcl_flexion = fx->vv_offset_deg = PST_R(0.0);
 }
 
 int pst_knee_effects_check(const pst_knee_effects *fx)
 {
     if (fx == NULL) return PST_E_NULL;
-    if (!pst_is_finite(fx->slope_deg) || !pst_is_finite(fx->joint_line_mm) || !pst_is_finite(fx->pcl_flexion))
+    if (!pst_is_finite(fx->slope_deg) || !pst_is_finite(fx->joint_line_mm) || !pst_is_finite(fx->pcl_flexion) ||
+        !pst_is_finite(fx->vv_offset_deg))
         return PST_E_NONFINITE;
     if (PST_M(fabs)(fx->slope_deg) > PST_KNEE_EFFECT_SLOPE_MAX ||
         PST_M(fabs)(fx->joint_line_mm) > PST_KNEE_EFFECT_JOINT_LINE_MAX ||
-        PST_M(fabs)(fx->pcl_flexion) > PST_KNEE_EFFECT_PCL_FLEXION_MAX)
+        PST_M(fabs)(fx->pcl_flexion) > PST_KNEE_EFFECT_PCL_FLEXION_MAX ||
+        PST_M(fabs)(fx->vv_offset_deg) > PST_KNEE_EFFECT_VV_OFFSET_MAX)
         return PST_E_RANGE;
     return PST_OK;
 }
@@ -30,6 +33,7 @@ static pst_real *field(pst_knee_effects *fx, int effect)
     if (effect == PST_KNEE_EFFECT_SLOPE) return &fx->slope_deg;
     if (effect == PST_KNEE_EFFECT_JOINT_LINE) return &fx->joint_line_mm;
     if (effect == PST_KNEE_EFFECT_PCL_FLEXION) return &fx->pcl_flexion;
+    if (effect == PST_KNEE_EFFECT_VV_OFFSET) return &fx->vv_offset_deg;
     return NULL;
 }
 

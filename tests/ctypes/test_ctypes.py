@@ -276,7 +276,8 @@ def make_types(real):
     t["pst_knee_calib_next"] = s("pst_knee_calib_next", [
         ("structure", C.c_int), ("parameter", C.c_int), ("protocol", C.c_int), ("pcl_resected", C.c_int),
         ("uninformable", C.c_int), ("flexion_deg", real), ("se_before", real), ("se_after", real)])
-    t["pst_knee_effects"] = s("pst_knee_effects", [(n, real) for n in ("slope_deg", "joint_line_mm", "pcl_flexion")])
+    t["pst_knee_effects"] = s("pst_knee_effects", [(n, real) for n in (
+        "slope_deg", "joint_line_mm", "pcl_flexion", "vv_offset_deg")])
     t["pst_knee_calib_result"] = s("pst_knee_calib_result", [
         ("log_stiffness", real * KS), ("prestrain", real * KS), ("se_log_stiffness", real * KS),
         ("se_prestrain", real * KS), ("fitted", C.c_int * KS), ("determined", (C.c_int * 2) * KS),
@@ -338,7 +339,7 @@ def make_types(real):
         ("held", t["pst_knee_plan_candidate"]), ("adjust", t["pst_knee_plan_adjust"]),
         ("neutral", t["pst_knee_coords"]), ("loads", t["pst_knee_loads"]), ("vv", real * 2), ("change", real),
         ("off", C.c_int * PD)])
-    KC, KD = 3, 24  # PST_KNEE_DIAG_CANDIDATES, PST_KNEE_DIAG_CELLS
+    KC, KD = 4, 24  # PST_KNEE_DIAG_CANDIDATES, PST_KNEE_DIAG_CELLS
     t["pst_knee_diag_candidate"] = s("pst_knee_diag_candidate", [("effect", C.c_int), ("status", C.c_int)] + [
         (n, real) for n in ("value", "std_error", "chi2", "dof", "p", "criterion", "heldout")])
     t["pst_knee_diag_options"] = s("pst_knee_diag_options", [("noise_vv_deg", real), ("noise_ap_mm", real)])
