@@ -45,8 +45,9 @@
  *     protocol asks for that value" (1 dof). split_z = sqrt of the larger
  *     delta, signed as (the protocol's own value - the all-data one); the
  *     cause stands when |split_z| < PST_KNEE_DIAG_SPLIT_Z and all four fits
- *     solve (0 and no cause otherwise; 0 when no candidate reached 6b). An
- *     effect that fits one protocol at the other's expense is refused.
+ *     solve (a fit that does not: no cause). Rows of one protocol only: not
+ *     tested, split_z 0. An effect that fits one protocol at the other's
+ *     expense is refused.
  *     Always reported: the baseline residual per protocol x PCL state x
  *     flexion cell (its chi2: where the misfit lives; the mean of measured -
  *     model and its z against the noise: an offset; the sense from the mean

@@ -303,7 +303,7 @@ static void knee_residual_cells(const pst_knee_observation *obs, unsigned n, pst
  * slope for a VV registration offset) is asked for by one at the other's
  * expense. split_z: sqrt(delta), signed as (the protocol's own value - v), of
  * the protocol with the larger delta. *agree: 1 when every fit succeeds and
- * |split_z| < PST_KNEE_DIAG_SPLIT_Z. */
+ * |split_z| < PST_KNEE_DIAG_SPLIT_Z, or when the rows hold one protocol only. */
 static int protocol_agreement(const knee_case *kc, const pst_knee_observation *obs, unsigned n, int b,
                               pst_knee_diag_work *w, pst_knee_diag_result *out, int *agree)
 {
@@ -315,7 +315,10 @@ static int protocol_agreement(const knee_case *kc, const pst_knee_observation *o
     for (p = 0; p < 2; p++) { /* bound: the two protocols */
         for (i = 0, nt = 0; i < n; i++)
             if (obs[i].protocol == p) w->train[nt++] = obs[i];
-        if (nt == 0) return PST_OK; /* one protocol only: nothing to compare */
+        if (nt == 0) { /* one protocol only: nothing to compare, the other tests decide */
+            *agree = 1;
+            return PST_OK;
+        }
         for (m = 0; m < 2; m++) { /* bound: the effect held, free */
             rc = knee_fit_model(kc, w->train, nt, m == 0 ? -1 : b, &w->all[b + 1], &w->all[b + 1].effects, w, NULL);
             if (rc == PST_E_UNREACHED || rc == PST_E_RANGE || rc == PST_E_NUMERIC) return PST_OK;
