@@ -93,6 +93,8 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
     case PST_EFFECT_MATRIX_STIFFNESS: c->size = 0.02 + 0.04 * rng_lcg_uniform(&r); break;
     case PST_EFFECT_TORQUE_OFFSET: c->size = sign * (0.15 + 0.25 * rng_lcg_uniform(&r)); break;
     case PST_EFFECT_PUBOFEMORAL: c->size = sign * (0.08 + 0.08 * rng_lcg_uniform(&r)); break;
+    /* the nominal femoral insertions lie >= 8.04 mm from the neck axis */
+    case PST_EFFECT_NECK_CONTACT: c->size = 4.0 + 3.9 * rng_lcg_uniform(&r); break;
     default: c->size = 0.0; (void)rng_lcg_uniform(&r); break;
     }
     if (c->effect != PST_EFFECT_NONE &&

@@ -49,8 +49,8 @@ static int print_ir90(const pst_capsule *capsule, const char *when)
 int main(void)
 {
     static pst_capsule capsule;          /* 4912 B (double): static or caller-owned, never heap */
-    static pst_calibrate_work work;      /* 63656 B (double) of scratch */
-    static pst_calibrate_result result;  /* 5176 B (double) */
+    static pst_calibrate_work work;      /* 63664 B (double) of scratch */
+    static pst_calibrate_result result;  /* 5184 B (double) */
     pst_geometry geometry;
     pst_prediction prediction;
     pst_capsule_params start;

@@ -121,7 +121,7 @@ typedef struct pst_observation {
     pst_real angle_deg;     /* rotation from neutral in the dof's direction, [-180, 180] */
 } pst_observation;
 
-/* Zero value = defaults. sizeof = 7 * sizeof(pst_real) + 4 * sizeof(int) (+ padding). */
+/* Zero value = defaults. sizeof = 8 * sizeof(pst_real) + 4 * sizeof(int) (+ padding). */
 typedef struct pst_calibrate_options {
     int fit_twist;          /* 0: twist held at start->twist_deg; 1: fitted (13 params) */
     int side;               /* a pst_side */
@@ -160,7 +160,7 @@ typedef struct pst_calib_next {
 
 /*
  * Result of a calibration.
- * sizeof (x86-64) = 5176 bytes double, 2708 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 5184 bytes double, 2712 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_result {
     pst_capsule_params params;                 /* fitted (twist = start's when not fitted) */
@@ -194,7 +194,7 @@ typedef struct pst_calibrate_result {
 
 /*
  * Caller-owned scratch. Contents are meaningless between calls.
- * sizeof (x86-64) = 63656 bytes double, 32736 bytes float (tests/test_calibrate.c checks it).
+ * sizeof (x86-64) = 63664 bytes double, 32740 bytes float (tests/test_calibrate.c checks it).
  */
 typedef struct pst_calibrate_work {
     pst_capsule capsule;

@@ -124,7 +124,7 @@ typedef struct pst_diagnose_options {
                                   calibrations' standard errors */
 } pst_diagnose_options;
 
-/* sizeof (x86-64) = 8712 bytes double, 5280 bytes float (tests/test_diagnose.c checks it). */
+/* sizeof (x86-64) = 8720 bytes double, 5284 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_result {
     int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
     int n_obs;
@@ -175,7 +175,7 @@ typedef struct pst_diagnose_result {
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 99872 bytes double, 52212 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 99952 bytes double, 52252 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;

@@ -45,6 +45,17 @@
  *                             convention). Acts in the capsule itself: the
  *                             capsule of a flexion is built from
  *                             pst_effects_params_at's params.
+ *   neck_contact     mm       the capsule wraps the femoral neck: radius of a
+ *                             cylinder about the neck axis (the normal of the
+ *                             femoral insertion plane) from the head-neck
+ *                             junction to that plane; 0 = no contact. The
+ *                             implant's neck_diameter_mm / 2 (6 mm nominal) is
+ *                             the prosthetic neck; a larger value the capsule's
+ *                             thickness or a bony neck. A straight fibre whose
+ *                             chord cuts the cylinder takes its geodesic
+ *                             (tangent, helix): acts in every solve (laxity,
+ *                             pst_effects_capsule_load). An insertion inside
+ *                             the cylinder: PST_E_INSIDE from the solve.
  *
  * Ranges (checked, never clamped): PST_EFFECT_*_MIN/MAX below.
  * No heap, no recursion, fixed work (the laxity solve of pst_laxity.h).
@@ -65,9 +76,10 @@ typedef enum pst_effect {
     PST_EFFECT_WRAP_RADIUS = 3,
     PST_EFFECT_MATRIX_STIFFNESS = 4,
     PST_EFFECT_TORQUE_OFFSET = 5,
-    PST_EFFECT_PUBOFEMORAL = 6
+    PST_EFFECT_PUBOFEMORAL = 6,
+    PST_EFFECT_NECK_CONTACT = 7
 } pst_effect;
-#define PST_EFFECT_COUNT 7   /* including PST_EFFECT_NONE; fixed by the model, not an option */
+#define PST_EFFECT_COUNT 8   /* including PST_EFFECT_NONE; fixed by the model, not an option */
 
 #define PST_EFFECT_TWIST_MIN PST_R(-90.0)
 #define PST_EFFECT_TWIST_MAX PST_R(90.0)
@@ -81,6 +93,8 @@ typedef enum pst_effect {
 #define PST_EFFECT_TORQUE_MAX PST_R(2.0)
 #define PST_EFFECT_PUBOFEMORAL_MIN PST_R(-0.5)
 #define PST_EFFECT_PUBOFEMORAL_MAX PST_R(0.5)
+#define PST_EFFECT_NECK_MIN PST_R(0.0)
+#define PST_EFFECT_NECK_MAX PST_R(20.0)
 /* The pubofemoral sectors (0-based indices of sectors 3 and 4) and the
  * flexion at which their engagement change is 0. */
 #define PST_EFFECT_PUBOFEMORAL_SECTOR_A 2
@@ -88,7 +102,7 @@ typedef enum pst_effect {
 #define PST_EFFECT_PUBOFEMORAL_ZERO_DEG PST_R(90.0)
 
 /* The effect values; all 0 (the zero value) = the base model.
- * sizeof = 6 * sizeof(pst_real). */
+ * sizeof = 7 * sizeof(pst_real). */
 typedef struct pst_effects {
     pst_real twist_deg;              /* added to params.twist_deg */
     pst_real neutral_offset_deg;     /* IE neutral mis-registration, sign above */
@@ -96,6 +110,7 @@ typedef struct pst_effects {
     pst_real matrix_stiffness_Nm_deg;/* isotropic rotational stiffness, >= 0 */
     pst_real torque_offset_Nm;       /* added to the applied torque, every dof */
     pst_real pubofemoral;            /* sectors 3-4 pre-strain change at 0 deg flexion */
+    pst_real neck_contact_mm;        /* neck cylinder radius, 0 = no neck contact */
 } pst_effects;
 
 /* All zero. */
@@ -111,7 +126,7 @@ PST_NODISCARD int pst_effects_get(const pst_effects *fx, int effect, pst_real *v
 PST_NODISCARD int pst_effects_set(pst_effects *fx, int effect, pst_real value);
 
 /* "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness",
- * "torque_offset", "pubofemoral"; NULL
+ * "torque_offset", "pubofemoral", "neck_contact"; NULL
  * for an invalid id. pst_effect_from_name returns the id or -1. */
 const char *pst_effect_name(int effect);
 const char *pst_effect_unit(int effect);
@@ -141,8 +156,8 @@ PST_NODISCARD int pst_effects_params_at(const pst_capsule_params *params, const 
 pst_real pst_effects_offset_sign(int dof);
 
 /*
- * pst_laxity_curve with the neutral-offset, matrix-stiffness and torque-offset
- * effects of *fx (the capsule already built with pst_effects_apply's geometry
+ * pst_laxity_curve with the neutral-offset, matrix-stiffness, torque-offset and
+ * neck-contact effects of *fx (the capsule already built with pst_effects_apply's geometry
  * and, at this flexion, pst_effects_params_at's params): the rotation theta
  * balancing torque + torque_offset = capsule(theta) + k_m theta, reported as
  * theta + offset_sign(dof) * neutral_offset. Same work, statuses and errors as
@@ -153,6 +168,13 @@ PST_NODISCARD int pst_effects_laxity_curve(const pst_capsule *capsule, const pst
                                            pst_dof dof, pst_real flexion_deg,
                                            const pst_real *torques_Nm, unsigned n,
                                            pst_real *angles_deg, int *status);
+
+/* pst_capsule_load_at with the neck contact of *fx (fx NULL or its
+ * neck_contact_mm 0: pst_capsule_load_at exactly; the other effects do not act
+ * in a capsule load). Errors: pst_capsule_load_at's, pst_effects_check's,
+ * PST_E_INSIDE (an insertion inside the neck cylinder). */
+PST_NODISCARD int pst_effects_capsule_load(const pst_capsule *capsule, const pst_effects *fx,
+                                           const pst_pose *pose, pst_capsule_load *load);
 
 /* The 40 Chapter-4 metrics with the effects (see pst_laxity_metrics_eval).
  * PST_E_ARG when fx carries a pubofemoral engagement (one capsule cannot hold

@@ -541,8 +541,8 @@ int main(void)
            (unsigned)sizeof(pst_observation), PST_REAL_NAME);
     CHECK(sizeof(pst_calibrate_work) <= 64u * 1024u);
     if (sizeof(void *) == 8) { /* the sizes documented in pst_calibrate.h (x86-64) */
-        CHECK(sizeof(pst_calibrate_work) == (sizeof(pst_real) == 8 ? 63656u : 32736u));
-        CHECK(sizeof(pst_calibrate_result) == (sizeof(pst_real) == 8 ? 5176u : 2708u));
+        CHECK(sizeof(pst_calibrate_work) == (sizeof(pst_real) == 8 ? 63664u : 32740u));
+        CHECK(sizeof(pst_calibrate_result) == (sizeof(pst_real) == 8 ? 5184u : 2712u));
     }
     test_sensitivity(PST_PRESTRAIN_OFFSET, PST_SIDE_RIGHT);
     test_sensitivity(PST_PRESTRAIN_RATIO, PST_SIDE_LEFT);

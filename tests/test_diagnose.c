@@ -194,18 +194,25 @@ static void test_hidden(void)
     pst_capsule_params_nominal(&start);
     for (e = 0; e < PST_EFFECT_COUNT; e++) {
         int cases = e == PST_EFFECT_NONE ? 4 : (e == PST_EFFECT_WRAP_RADIUS ? 1 : 3);
+        /* not a candidate: where a fibre touches the neck it moves the angles by
+         * < 0.3 deg on this geometry; never named as another cause */
+        int neck = e == PST_EFFECT_NECK_CONTACT;
         for (k = 0; k < cases; k++) {
             uint64_t seed = 910000u + 100u * (uint64_t)e + (uint64_t)k;
             clock_t t0;
             double ms;
             /* the pubofemoral sectors carry ad-abduction, hardly I-E: measured with ad-ab */
-            CHECK(dc_make(seed, e, e == PST_EFFECT_PUBOFEMORAL ? 1 : k % 2, &cs) == 0);
+            CHECK(dc_make(seed, e, e == PST_EFFECT_PUBOFEMORAL || neck ? 1 : k % 2, &cs) == 0);
             t0 = clock();
             CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
             ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
             if (ms > worst_ms) worst_ms = ms;
             if (e == PST_EFFECT_WRAP_RADIUS) {
                 CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_WRAP_RADIUS);
+                continue;
+            }
+            if (neck) {
+                CHECK(dres.cause == PST_EFFECT_NONE && dres.verdict != PST_DIAG_CAUSE);
                 continue;
             }
             total++;
@@ -389,10 +396,10 @@ int main(void)
            "sizeof(pst_effects) = %u\n",
            (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),
            (unsigned)sizeof(pst_effects));
-    CHECK(sizeof(pst_effects) == 6 * sizeof(pst_real));
+    CHECK(sizeof(pst_effects) == 7 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99872u : 52212u));
-        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8712u : 5280u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99952u : 52252u));
+        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8720u : 5284u));
     }
     return check_report("test_diagnose");
 }

@@ -13,9 +13,9 @@
  * chi2 + ln 4 per parameter) and, held out, on the 30 deg pair only to predict
  * the 90 deg pair (and the reverse).
  * Part B: the Chapter-4 population (500 Latin-hypercube trials of Table 4.2,
- * seed 1, as `pst population`) with a matrix stiffness: the six 5 N*m means
- * against the dissertation's, to test whether the membrane matrix explains
- * abduction at 0 deg being ~9 deg too lax.
+ * seed 1, as `pst population`) with a matrix stiffness, then with neck
+ * contact: the six 5 N*m means against the dissertation's, to test whether
+ * either explains abduction at 0 deg being ~9 deg too lax.
  *   build/double/tools/case0 [tables/seed_table3_1.csv]
  */
 #include <math.h>
@@ -128,6 +128,8 @@ static void effect_range(int e, double *lo, double *hi, double *step)
     case PST_EFFECT_WRAP_RADIUS: *lo = -8.0; *hi = 12.0; *step = 0.05; break;
     case PST_EFFECT_TORQUE_OFFSET: *lo = -2.0; *hi = 2.0; *step = 0.005; break;
     case PST_EFFECT_PUBOFEMORAL: *lo = -0.5; *hi = 0.5; *step = 0.002; break;
+    /* up to the nominal insertions' 8.04 mm from the neck axis */
+    case PST_EFFECT_NECK_CONTACT: *lo = 0.0; *hi = 8.0; *step = 0.05; break;
     default: *lo = 0.0; *hi = 0.3; *step = 0.0005; break;
     }
 }
@@ -190,9 +192,20 @@ static void part_a(void)
         for (k = 0; k < 4; k++) printf("  %s %.1f", meas_name[k], m[k]);
         printf("\n");
     }
+    { /* neck contact at the implant's own neck (no free parameter): a model alternative */
+        pst_implant im;
+        double c;
+        pst_implant_nominal(&im);
+        if (hip_means(PST_EFFECT_NECK_CONTACT, 0.5 * (double)im.neck_diameter_mm, m, &un) != 0) return;
+        c = chi2(m, all);
+        printf("  neck_contact at the nominal implant's neck radius %.1f mm (no free parameter): "
+               "chi2 %.1f on 4 dof, p %.2g, RMS %.1f deg\n",
+               0.5 * (double)im.neck_diameter_mm, c, chi2_p(c, 4), rms_diff(m, all));
+    }
 }
 
-static void part_b(void)
+/* Part B: the population's six 5 N*m means with effect e at each of the values. */
+static void part_b(int e, const double *vals, unsigned nv)
 {
     static pst_capsule_params trials[500];
     static const int idx[6][2] = {{PST_DOF_ER, 0}, {PST_DOF_ER, 4}, {PST_DOF_IR, 0},
@@ -200,7 +213,6 @@ static void part_b(void)
     static const double ref[6] = {25.2, 47.5, 35.7, 22.5, 32.5, 54.4};
     static const double ref_sd[6] = {11.3, 6.1, 6.7, 20.0, 5.8, 6.1};
     static const char *const nm[6] = {"ER 0", "ER 90", "IR 0", "IR 90", "AB 0", "AB 90"};
-    static const double kms[] = {0.0, 0.005, 0.01, 0.015, 0.02, 0.03, 0.04, 0.06};
     pst_capsule_params mean;
     pst_geometry g;
     unsigned t, j;
@@ -209,21 +221,24 @@ static void part_b(void)
     pst_geometry_nominal(&g);
     if (pop_sample(&mean, 500, 1, trials) != 0) return;
     printf("\nPart B: Chapter-4 population (500 LHS trials of Table 4.2, seed 1), 5 N*m means with "
-           "a matrix stiffness\n  %-8s", "k_m");
+           "%s\n  %-8s", pst_effect_name(e), pst_effect_unit(e));
     for (k = 0; k < 6; k++) printf(" %8s", nm[k]);
     printf(" %10s %8s\n  %-8s", "sum z^2", "AB0 z", "ref");
     for (k = 0; k < 6; k++) printf(" %8.1f", ref[k]);
     printf("\n");
-    for (j = 0; j < sizeof kms / sizeof kms[0]; j++) {
+    for (j = 0; j < nv; j++) {
         double s[6] = {0}, z2 = 0.0;
-        int n[6] = {0};
+        int n[6] = {0}, bad = 0;
         pst_effects fx;
         pst_effects_zero(&fx);
-        fx.matrix_stiffness_Nm_deg = (pst_real)kms[j];
+        if (pst_effects_set(&fx, e, (pst_real)vals[j]) != PST_OK) return;
         for (t = 0; t < 500; t++) {
             pst_laxity_metrics m;
             if (pst_capsule_init(&cap, &trials[t], &g, PST_SIDE_RIGHT) != PST_OK) continue;
-            if (pst_effects_metrics_eval(&cap, &fx, &m) != PST_OK) continue;
+            if (pst_effects_metrics_eval(&cap, &fx, &m) != PST_OK) {
+                bad++; /* e.g. an insertion inside the neck cylinder */
+                continue;
+            }
             for (k = 0; k < 6; k++) {
                 int i = (idx[k][0] * PST_METRIC_FLEXIONS + idx[k][1]) * PST_METRIC_TORQUES + 1;
                 if (m.status[i] == PST_OK) {
@@ -232,14 +247,14 @@ static void part_b(void)
                 }
             }
         }
-        printf("  %-8.3f", kms[j]);
+        printf("  %-8.3f", vals[j]);
         for (k = 0; k < 6; k++) {
             double mu = n[k] ? s[k] / n[k] : 0.0, z = (mu - ref[k]) / ref_sd[k];
             z2 += z * z;
             printf(" %8.1f", mu);
         }
-        printf(" %10.2f %+8.2f\n", z2,
-               ((n[4] ? s[4] / n[4] : 0.0) - ref[4]) / ref_sd[4]);
+        printf(" %10.2f %+8.2f  (%d trials rejected)\n", z2,
+               ((n[4] ? s[4] / n[4] : 0.0) - ref[4]) / ref_sd[4], bad);
     }
     printf("  (z = (pst mean - dissertation mean) / dissertation SD)\n");
 }
@@ -251,7 +266,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "case0: cannot read ten specimens from %s\n", path);
         return 1;
     }
+    static const double kms[] = {0.0, 0.005, 0.01, 0.015, 0.02, 0.03, 0.04, 0.06};
+    static const double necks[] = {0.0, 4.0, 6.0, 7.0, 7.5, 8.0};
     part_a();
-    part_b();
+    part_b(PST_EFFECT_MATRIX_STIFFNESS, kms, sizeof kms / sizeof kms[0]);
+    part_b(PST_EFFECT_NECK_CONTACT, necks, sizeof necks / sizeof necks[0]);
     return 0;
 }

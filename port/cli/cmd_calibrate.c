@@ -346,9 +346,9 @@ int cmd_calibrate(int argc, char **argv)
     } else if (cli_parse_text_json("calibrate", format, &json) != 0) return CLI_EXIT_USAGE;
     if (effect != NULL) {
         int e = pst_effect_from_name(effect);
-        if (e <= PST_EFFECT_NONE) {
-            cli_error("calibrate: --effect must be twist, neutral_offset, wrap_radius or "
-                      "matrix_stiffness, not \"%s\"", effect);
+        if (e <= PST_EFFECT_NONE || e == PST_EFFECT_NECK_CONTACT) { /* neck: no fitted column */
+            cli_error("calibrate: --effect must be twist, neutral_offset, wrap_radius, "
+                      "matrix_stiffness, torque_offset or pubofemoral, not \"%s\"", effect);
             return CLI_EXIT_USAGE;
         }
         opt.fit_effect = e;

@@ -123,7 +123,7 @@ static int effect_arg(const char *spec, pst_effects *fx, int seen[PST_EFFECT_COU
     e = pst_effect_from_name(buf);
     if (e <= PST_EFFECT_NONE) {
         cli_error("simulate: --effect: unknown effect \"%s\" (twist, neutral_offset, wrap_radius, "
-                  "matrix_stiffness, torque_offset, pubofemoral)", buf);
+                  "matrix_stiffness, torque_offset, pubofemoral, neck_contact)", buf);
         return -1;
     }
     if (seen[e]) {

@@ -325,6 +325,42 @@ int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsul
     return PST_OK;
 }
 
+/* The load with the neck contact: the kernel's arm vector per fibre plus the
+ * neck's (the same sums as pst_capsule_moments_at), the energy from the force law. */
+int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_pose *pose,
+                          pst_capsule_load *load)
+{
+    pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, nd[3], en = PST_R(0.0), tmax = PST_R(0.0);
+    pst_real e_add[3], e_rot[3];
+    int rc, i, k;
+    if (!(nk->radius > PST_R(0.0))) return pst_capsule_load_at(cap, pose, load);
+    if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    pst_mat_vec(r, nk->axis, nd);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        pst_real b[3], narm[3];
+        pst_path_state path;
+        pst_fibre_law_out law;
+        pst_mat_vec(r, f->insertion, b);
+        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
+        path.length += pst_neck_fibre(nk, nd, f, b, &path, narm);
+        pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
+        for (k = 0; k < 3; k++) m[k] -= law.tension * (path.arm[k] + narm[k]);
+        en += law.energy * f->strain_length;
+        if (law.tension > tmax) tmax = law.tension;
+    }
+    if (!pst_finite3(m) || !pst_is_finite(en)) return PST_E_NUMERIC;
+    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);
+    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, r, e_rot);
+    for (k = 0; k < 3; k++) load->moment_Nm[k] = m[k] * PST_R(1e-3);
+    load->flexion_Nm = load->moment_Nm[2];
+    load->adduction_Nm = pst_dot3(load->moment_Nm, e_add);
+    load->internal_rotation_Nm = pst_dot3(load->moment_Nm, e_rot);
+    load->energy_J = en * PST_R(1e-3);
+    load->max_tension_N = tmax;
+    return PST_OK;
+}
+
 /*
  * The joint moments alone (N*m: about the global z = flexion, the adduction and
  * the internal-rotation axes) of a ready capsule at a checked pose: what the

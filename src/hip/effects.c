@@ -6,9 +6,9 @@
 
 static const char *const effect_names[PST_EFFECT_COUNT] = {
     "none", "twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset",
-    "pubofemoral"};
+    "pubofemoral", "neck_contact"};
 static const char *const effect_units[PST_EFFECT_COUNT] = {"",        "deg", "deg", "mm",
-                                                           "N*m/deg", "N*m", "1"};
+                                                           "N*m/deg", "N*m", "1",   "mm"};
 
 void pst_effects_zero(pst_effects *fx)
 {
@@ -19,6 +19,7 @@ void pst_effects_zero(pst_effects *fx)
     fx->matrix_stiffness_Nm_deg = PST_R(0.0);
     fx->torque_offset_Nm = PST_R(0.0);
     fx->pubofemoral = PST_R(0.0);
+    fx->neck_contact_mm = PST_R(0.0);
 }
 
 int pst_effects_check(const pst_effects *fx)
@@ -26,7 +27,8 @@ int pst_effects_check(const pst_effects *fx)
     if (fx == NULL) return PST_E_NULL;
     if (!pst_is_finite(fx->twist_deg) || !pst_is_finite(fx->neutral_offset_deg) ||
         !pst_is_finite(fx->wrap_radius_mm) || !pst_is_finite(fx->matrix_stiffness_Nm_deg) ||
-        !pst_is_finite(fx->torque_offset_Nm) || !pst_is_finite(fx->pubofemoral))
+        !pst_is_finite(fx->torque_offset_Nm) || !pst_is_finite(fx->pubofemoral) ||
+        !pst_is_finite(fx->neck_contact_mm))
         return PST_E_NONFINITE;
     if (fx->twist_deg < PST_EFFECT_TWIST_MIN || fx->twist_deg > PST_EFFECT_TWIST_MAX ||
         fx->neutral_offset_deg < PST_EFFECT_OFFSET_MIN ||
@@ -35,7 +37,8 @@ int pst_effects_check(const pst_effects *fx)
         fx->matrix_stiffness_Nm_deg < PST_EFFECT_MATRIX_MIN ||
         fx->matrix_stiffness_Nm_deg > PST_EFFECT_MATRIX_MAX ||
         fx->torque_offset_Nm < PST_EFFECT_TORQUE_MIN || fx->torque_offset_Nm > PST_EFFECT_TORQUE_MAX ||
-        fx->pubofemoral < PST_EFFECT_PUBOFEMORAL_MIN || fx->pubofemoral > PST_EFFECT_PUBOFEMORAL_MAX)
+        fx->pubofemoral < PST_EFFECT_PUBOFEMORAL_MIN || fx->pubofemoral > PST_EFFECT_PUBOFEMORAL_MAX ||
+        fx->neck_contact_mm < PST_EFFECT_NECK_MIN || fx->neck_contact_mm > PST_EFFECT_NECK_MAX)
         return PST_E_RANGE;
     return PST_OK;
 }
@@ -50,6 +53,7 @@ int pst_effects_get(const pst_effects *fx, int effect, pst_real *value)
     case PST_EFFECT_MATRIX_STIFFNESS: *value = fx->matrix_stiffness_Nm_deg; break;
     case PST_EFFECT_TORQUE_OFFSET: *value = fx->torque_offset_Nm; break;
     case PST_EFFECT_PUBOFEMORAL: *value = fx->pubofemoral; break;
+    case PST_EFFECT_NECK_CONTACT: *value = fx->neck_contact_mm; break;
     default: return PST_E_ARG;
     }
     return PST_OK;
@@ -65,6 +69,7 @@ int pst_effects_set(pst_effects *fx, int effect, pst_real value)
     case PST_EFFECT_MATRIX_STIFFNESS: fx->matrix_stiffness_Nm_deg = value; break;
     case PST_EFFECT_TORQUE_OFFSET: fx->torque_offset_Nm = value; break;
     case PST_EFFECT_PUBOFEMORAL: fx->pubofemoral = value; break;
+    case PST_EFFECT_NECK_CONTACT: fx->neck_contact_mm = value; break;
     default: return PST_E_ARG;
     }
     return PST_OK;
@@ -192,10 +197,10 @@ int pst_effects_curve_shifted(const pst_capsule *cap, const pst_effects *fx, pst
 {
     pst_real off = fx->neutral_offset_deg * pst_effects_offset_sign((int)dof);
     unsigned i;
-    int rc = pst_laxity_curve_matrix(cap, dof, flexion_deg, fx->matrix_stiffness_Nm_deg, torques,
-                                     n, angles, status);
+    int rc = pst_laxity_curve_neck(cap, dof, flexion_deg, fx->matrix_stiffness_Nm_deg,
+                                   fx->neck_contact_mm, torques, n, angles, status);
     if (rc != PST_OK) return rc;
-    PST_ASSERT(n <= PST_CURVE_MAX_POINTS); /* pst_laxity_curve_matrix returned PST_OK */
+    PST_ASSERT(n <= PST_CURVE_MAX_POINTS); /* pst_laxity_curve_neck returned PST_OK */
     for (i = 0; i < n; i++) /* bound: n <= PST_CURVE_MAX_POINTS */
         if (status[i] == PST_OK) angles[i] += off;
     return PST_OK;
@@ -216,6 +221,20 @@ int pst_effects_laxity_curve(const pst_capsule *cap, const pst_effects *fx, pst_
     if (fx->torque_offset_Nm != PST_R(0.0))
         return shifted_curve(cap, fx, dof, flexion_deg, torques, n, angles, status);
     return pst_effects_curve_shifted(cap, fx, dof, flexion_deg, torques, n, angles, status);
+}
+
+int pst_effects_capsule_load(const pst_capsule *cap, const pst_effects *fx, const pst_pose *pose,
+                             pst_capsule_load *load)
+{
+    pst_neck nk;
+    int rc;
+    if (cap == NULL || pose == NULL || load == NULL) return PST_E_NULL;
+    if (fx == NULL || fx->neck_contact_mm == PST_R(0.0)) return pst_capsule_load_at(cap, pose, load);
+    if (PST_OVERLAP(load, cap) || PST_OVERLAP(load, pose) || PST_OVERLAP(load, fx)) return PST_E_ARG;
+    if ((rc = pst_effects_check(fx)) != PST_OK) return rc;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    if ((rc = pst_neck_of(cap, fx->neck_contact_mm, &nk)) != PST_OK) return rc;
+    return pst_capsule_load_neck(cap, &nk, pose, load);
 }
 
 int pst_effects_metrics_eval(const pst_capsule *cap, const pst_effects *fx, pst_laxity_metrics *m)

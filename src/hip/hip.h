@@ -57,6 +57,32 @@ PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *
 PST_INTERNAL int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
                                          pst_real km, const pst_real *torques, unsigned n,
                                          pst_real *angles, int *status);
+/* ... and with the neck contact of radius neck_mm (0: off, pst_laxity_curve_matrix exactly). */
+PST_INTERNAL int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
+                                       pst_real km, pst_real neck_mm, const pst_real *torques,
+                                       unsigned n, pst_real *angles, int *status);
+
+/* neck.c: the neck_contact effect's cylinder (femur frame): unit axis, radius
+ * (0 = off), and the axial extent from the head-neck junction z0 to the
+ * insertion plane z1 (mm from the head centre). */
+typedef struct pst_neck {
+    pst_real axis[3];
+    pst_real radius, z0, z1;
+} pst_neck;
+/* The cylinder of radius (mm, >= 0) on a ready capsule. Errors: PST_E_NONFINITE,
+ * PST_E_RANGE (radius < 0), PST_E_GEOMETRY (insertions not on a plane beyond
+ * the junction), PST_E_INSIDE (an insertion inside the cylinder); *nk off then. */
+PST_INTERNAL int pst_neck_of(const pst_capsule *cap, pst_real radius, pst_neck *nk);
+/* A fibre's extra length (mm, >= 0) over the neck, d the axis in the pelvis
+ * frame at this pose, b the rotated insertion, path its pst_path_core; arm:
+ * dDelta/dq = e . arm for a rotation of the femur about any unit axis e (the
+ * kernel's b x dL/db for the extra length). 0 and arm 0 without contact. */
+PST_INTERNAL pst_real pst_neck_fibre(const pst_neck *nk, const pst_real d[3], const pst_fibre *f,
+                                     const pst_real b[3], const pst_path_state *path, pst_real arm[3]);
+/* capsule.c: pst_capsule_load_at with the neck contact of *nk (radius 0: the
+ * same bits as pst_capsule_load_at). Capsule ready, pose and nk checked by the caller. */
+PST_INTERNAL int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_pose *pose,
+                                       pst_capsule_load *load);
 
 /* effects.c: pst_effects_laxity_curve of torques the torque offset of *fx is
  * already added to (each in (0, PST_TORQUE_MAX_NM]): the matrix stiffness and
@@ -75,8 +101,9 @@ typedef struct pst_torque_partials {
     pst_real d_stiffness[PST_SECTORS];
     pst_real d_prestrain[PST_SECTORS];
 } pst_torque_partials;
+/* nk: the neck contact (NULL or radius 0: off). */
 PST_INTERNAL int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *params,
-                                         int dof, pst_real flexion_deg, pst_real angle_deg,
-                                         pst_torque_partials *out);
+                                         const pst_neck *nk, int dof, pst_real flexion_deg,
+                                         pst_real angle_deg, pst_torque_partials *out);
 
 #endif /* PST_HIP_H */

@@ -157,18 +157,29 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
     return PST_OK;
 }
 
+/* The neck contact of a fibre: its extra length added to path->length, and
+ * its moment arm about e returned (pst_neck_fibre). */
+PST_ALWAYS_INLINE pst_real neck_arm(const pst_neck *nk, const pst_real nd[3], const pst_real e[3],
+                                    const pst_fibre *f, const pst_real b[3], pst_path_state *path)
+{
+    pst_real arm[3];
+    path->length += pst_neck_fibre(nk, nd, f, b, path, arm);
+    return pst_dot3(e, arm);
+}
+
 /*
  * T = sign * 1e-3 * sum t ae over the fibres (t the tension), and
  * dT/dq = sign * 1e-3 * sum (slope/L_n ae^2 + t d(ae)/dq); with theta = sign *
  * q_deg, dT/dtheta = 1e-3 * DEG * sum (...).
  */
-int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
-                            pst_real flexion, pst_real angle, pst_torque_partials *out)
+int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, const pst_neck *nk,
+                            int dof, pst_real flexion, pst_real angle, pst_torque_partials *out)
 {
-    pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
-    int rc, i, s;
+    pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn, nd[3];
+    int rc, i, s, neck = nk != NULL && nk->radius > PST_R(0.0);
     if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
+    if (neck) pst_mat_vec(r, nk->axis, nd);
     for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
@@ -179,6 +190,7 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
         pst_mat_vec(r, f->insertion, b);
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         axis_arm(f, e, ee, b, &path, &ae, &dae);
+        if (neck) ae += neck_arm(nk, nd, e, f, b, &path); /* its own d(ae)/dq left out */
         strain = (path.length - f->slack_length) / f->strain_length;
         pst_law_eval(f->stiffness, strain, &law);
         st[s] += law.tension * ae;
@@ -204,6 +216,7 @@ typedef struct dof_curve {
     const pst_capsule *cap;
     int dof;
     pst_real flexion, cf, sf, sg, km;
+    pst_neck neck; /* radius 0: no neck contact */
 } dof_curve;
 
 static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
@@ -219,6 +232,7 @@ static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, ps
     c->sf = PST_M(sin)(flexion * PST_DEG);
     c->sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     c->km = km;
+    c->neck.radius = PST_R(0.0);
     return PST_OK;
 }
 
@@ -254,23 +268,27 @@ static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_re
 PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
                                   pst_real *slope)
 {
-    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
+    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0), nd[3], ane = PST_R(0.0);
     int rc, i;
     if ((rc = curve_frame(c, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
+    if (c->neck.radius > PST_R(0.0)) pst_mat_vec(r, c->neck.axis, nd);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &c->cap->fibre[i];
         pst_real b[3], ae, dae, tension, law_slope, inv_ls = PST_R(1.0) / f->strain_length;
         pst_path_state path;
         pst_mat_vec(r, f->insertion, b);
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
+        if (c->neck.radius > PST_R(0.0)) ane = neck_arm(&c->neck, nd, e, f, b, &path);
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
         if (want_slope) {
             axis_arm(f, e, ee, b, &path, &ae, &dae);
+            if (c->neck.radius > PST_R(0.0)) ae += ane; /* its own d(ae)/dq left out */
             sq += law_slope * inv_ls * ae * ae + tension * dae;
         } else {
             ae = axis_arm_only(f, e, &path);
+            if (c->neck.radius > PST_R(0.0)) ae += ane;
         }
         t += tension * ae;
     }
@@ -404,6 +422,13 @@ static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, cur
 int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
+    return pst_laxity_curve_neck(cap, dof, flexion_deg, km, PST_R(0.0), torques, n, angles, status);
+}
+
+int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                          pst_real neck_mm, const pst_real *torques, unsigned n, pst_real *angles,
+                          int *status)
+{
     pst_real h[PST_LAXITY_SCAN_POINTS];
     curve_point warm;
     dof_curve c;
@@ -428,6 +453,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
         if (!(torques[i] > PST_R(0.0) && torques[i] <= PST_TORQUE_MAX_NM)) return PST_E_RANGE;
     }
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
+    if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &c.neck)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
         rc = torque_only(&c, scan_angle(k), &h[k]);

@@ -34,6 +34,8 @@ static int check_request(const pst_capsule_params *start, const pst_observation 
         return PST_E_ARG;
     if ((rc = pst_effects_check(&opt->effects)) != PST_OK) return rc;
     if (opt->effects.twist_deg != PST_R(0.0)) return PST_E_ARG; /* the twist is a parameter */
+    /* no fitted column: where no fibre touches the neck it is not identifiable (docs/findings.md) */
+    if (opt->fit_effect == PST_EFFECT_NECK_CONTACT) return PST_E_UNSUPPORTED;
     if (!pst_is_finite(opt->noise_deg)) return PST_E_NONFINITE;
     if (opt->noise_deg < PST_R(0.0) || opt->noise_deg > PST_R(45.0) ||
         (opt->noise_deg > PST_R(0.0) && opt->noise_deg < PST_CALIB_NOISE_MIN_DEG))
@@ -339,7 +341,7 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
     sc.live = &jlive;
     if ((rc = pst_model_jacobian(&l, x, point, 1, &ang, &st, &sc, jac)) != PST_OK) return rc;
     /* the torque must rise through the solution for the derivative to exist */
-    rc = pst_dof_torque_partials(scratch, params, point->dof, point->flexion_deg, ang, &tq);
+    rc = pst_dof_torque_partials(scratch, params, NULL, point->dof, point->flexion_deg, ang, &tq);
     if (rc != PST_OK) return rc;
     if (!(tq.d_angle > PST_R(1e-9))) return PST_E_NUMERIC;
     for (j = 0; j < NR; j++) grad[j] = PST_R(0.0);

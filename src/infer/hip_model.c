@@ -224,8 +224,13 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
                       const pst_real *theta, const int *status, pst_real *t)
 {
     pst_real built = PST_R(0.0);
+    pst_neck nk;
     unsigned i;
     int rc, per_flexion = fx != NULL && fx->pubofemoral != PST_R(0.0), have = 0;
+    nk.radius = PST_R(0.0);
+    if (fx != NULL && fx->neck_contact_mm != PST_R(0.0) &&
+        (rc = pst_neck_of(cap, fx->neck_contact_mm, &nk)) != PST_OK)
+        return rc;
     for (i = 0; i < n; i++) {
         t[i] = PST_R(0.0);
         if (status[i] != PST_OK) continue;
@@ -235,7 +240,13 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
             built = pts[i].flexion_deg;
             have = 1;
         }
-        rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        if (nk.radius > PST_R(0.0)) { /* the same torque with the neck's fibre lengths */
+            pst_torque_partials tp;
+            rc = pst_dof_torque_partials(cap, p, &nk, pts[i].dof, pts[i].flexion_deg, theta[i], &tp);
+            t[i] = tp.torque;
+        } else {
+            rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        }
         if (rc != PST_OK) return rc;
     }
     return PST_OK;
@@ -371,12 +382,14 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
     pst_capsule_params p, q;
     pst_geometry g;
     pst_effects fx;
+    pst_neck nk;
     unsigned i;
     int j, rc, have = 0;
     pst_model_at(l, x, &p, &g, &fx);
     km = fx.matrix_stiffness_Nm_deg;
     q = p;
     if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    if ((rc = pst_neck_of(sc->capsule, fx.neck_contact_mm, &nk)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_torque_partials tp;
         pst_real *row = &jac[i * NP];
@@ -387,7 +400,7 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
         if (status[i] != PST_OK) continue;
         rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, cap, &q, &built, &have);
         if (rc != PST_OK) return rc;
-        rc = pst_dof_torque_partials(sc->capsule, &q, pts[i].dof, pts[i].flexion_deg, theta[i],
+        rc = pst_dof_torque_partials(sc->capsule, &q, &nk, pts[i].dof, pts[i].flexion_deg, theta[i],
                                      &tp);
         if (rc != PST_OK) return rc;
         dth[i] = tp.d_angle + km; /* the matrix stiffness adds to the torque's slope */

@@ -128,7 +128,7 @@ def make_types(real):
                                                  ("torque_Nm", real), ("angle_deg", real)])
     t["pst_effects"] = s("pst_effects", [(n, real) for n in (
         "twist_deg", "neutral_offset_deg", "wrap_radius_mm", "matrix_stiffness_Nm_deg",
-        "torque_offset_Nm", "pubofemoral")])
+        "torque_offset_Nm", "pubofemoral", "neck_contact_mm")])
     t["pst_calibrate_options"] = s("pst_calibrate_options", [
         ("fit_twist", C.c_int), ("side", C.c_int), ("max_iterations", C.c_int),
         ("noise_deg", real), ("fit_effect", C.c_int), ("effects", t["pst_effects"])])

@@ -125,8 +125,9 @@ CONSTANTS = {
     "PST_DOF_COUNT": 4,
     "PST_DOF_ER": 1,
     "PST_DOF_IR": 0,
-    "PST_EFFECT_COUNT": 7,
+    "PST_EFFECT_COUNT": 8,
     "PST_EFFECT_MATRIX_STIFFNESS": 4,
+    "PST_EFFECT_NECK_CONTACT": 7,
     "PST_EFFECT_NEUTRAL_OFFSET": 2,
     "PST_EFFECT_NONE": 0,
     "PST_EFFECT_PUBOFEMORAL": 6,
@@ -388,6 +389,7 @@ def structs(real):
             ("matrix_stiffness_Nm_deg", real),
             ("torque_offset_Nm", real),
             ("pubofemoral", real),
+            ("neck_contact_mm", real),
         ]
     t["pst_effects"] = pst_effects
     class pst_calibrate_options(C.Structure):
