@@ -108,6 +108,7 @@ static void test_geodesic(void)
     pst_real d[3] = {PST_R(0.0), PST_R(0.0), PST_R(1.0)}, b[3], arm[3];
     unsigned c;
     int k;
+    memset(&path, 0, sizeof path);
     for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         const double *A = cases[c], *B = cases[c] + 3;
         double chord = sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]) +
@@ -122,17 +123,17 @@ static void test_geodesic(void)
         nk.z1 = PST_R(40.0);
         for (k = 0; k < 3; k++) b[k] = f.insertion[k];
         CHECK_RC(pst_path_core(&f, b, &path), PST_OK);
-        dl = pst_neck_fibre(&nk, d, &f, b, &path, arm);
+        dl = pst_neck_fibre(&nk, d, &f, b, path.wrapped, arm);
         CHECK(want > 0.01);
         CHECK_NEAR(dl, want, TOL_L + 1e-6 * want);
         /* the contact must lie between the junction and the insertion plane */
         nk.z0 = (pst_real)(fmax(A[2], B[2]) + 1.0);
-        CHECK(pst_neck_fibre(&nk, d, &f, b, &path, arm) == PST_R(0.0));
+        CHECK(pst_neck_fibre(&nk, d, &f, b, path.wrapped, arm) == PST_R(0.0));
         CHECK(arm[0] == PST_R(0.0) && arm[1] == PST_R(0.0) && arm[2] == PST_R(0.0));
         /* a thinner neck the chord clears */
         nk.z0 = PST_R(0.0);
         nk.radius = PST_R(0.5);
-        CHECK(pst_neck_fibre(&nk, d, &f, b, &path, arm) == PST_R(0.0));
+        CHECK(pst_neck_fibre(&nk, d, &f, b, path.wrapped, arm) == PST_R(0.0));
     }
 }
 
@@ -146,6 +147,7 @@ static void test_arm_fd(void)
     pst_fibre f;
     pst_path_state path;
     int j, k, s;
+    memset(&path, 0, sizeof path);
     straight_fibre(&f, A, B);
     nk.axis[0] = nk.axis[1] = PST_R(0.0);
     nk.axis[2] = PST_R(1.0);
@@ -159,7 +161,7 @@ static void test_arm_fd(void)
         for (k = 0; k < 3; k++) e[k] = axes[j][k] / sqrt(n);
         for (k = 0; k < 3; k++) b0[k] = f.insertion[k];
         CHECK_RC(pst_path_core(&f, b0, &path), PST_OK);
-        CHECK(pst_neck_fibre(&nk, d0, &f, b0, &path, arm) > PST_R(0.1));
+        CHECK(pst_neck_fibre(&nk, d0, &f, b0, path.wrapped, arm) > PST_R(0.1));
         for (s = 0; s < 2; s++) { /* Rodrigues rotation by +-h about e */
             double h = (s == 0 ? 1.0 : -1.0) * FD_H * PI / 180.0, ch = cos(h), sh = sin(h);
             pst_real b[3], d[3], scratch[3];
@@ -176,7 +178,7 @@ static void test_arm_fd(void)
                 for (k = 0; k < 3; k++) dst[v][k] = (pst_real)(x[k] * ch + cr[k] * sh + e[k] * ex * (1 - ch));
             }
             CHECK_RC(pst_path_core(&f, b, &path), PST_OK);
-            dl[s] = pst_neck_fibre(&nk, d, &f, b, &path, scratch);
+            dl[s] = pst_neck_fibre(&nk, d, &f, b, path.wrapped, scratch);
         }
         CHECK_NEAR(e[0] * arm[0] + e[1] * arm[1] + e[2] * arm[2],
                    (dl[0] - dl[1]) / (2 * FD_H * PI / 180.0), FD_REL * 20.0);

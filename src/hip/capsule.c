@@ -325,8 +325,9 @@ int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsul
     return PST_OK;
 }
 
-/* The load with the neck contact: the kernel's arm vector per fibre plus the
- * neck's (the same sums as pst_capsule_moments_at), the energy from the force law. */
+/* The load with the neck contact: each fibre's path (pst_path_wrap: out of
+ * line, this is not a solver's loop), its moment arm plus the neck's, the
+ * energy from the force law. */
 int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_pose *pose,
                           pst_capsule_load *load)
 {
@@ -338,14 +339,15 @@ int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_
     pst_mat_vec(r, nk->axis, nd);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
-        pst_real b[3], narm[3];
-        pst_path_state path;
+        pst_real b[3], narm[3], arm[3];
+        pst_path path;
         pst_fibre_law_out law;
         pst_mat_vec(r, f->insertion, b);
-        if ((rc = pst_path_eval(f, b, &path)) != PST_OK) return rc;
-        path.length += pst_neck_fibre(nk, nd, f, b, &path, narm);
+        if ((rc = pst_path_wrap(f->origin, b, f->radius, &path)) != PST_OK) return rc;
+        path.length += pst_neck_fibre(nk, nd, f, b, path.wrapped, narm);
         pst_law_eval(f->stiffness, (path.length - f->slack_length) / f->strain_length, &law);
-        for (k = 0; k < 3; k++) m[k] -= law.tension * (path.arm[k] + narm[k]);
+        pst_cross3(b, path.dl_db, arm);
+        for (k = 0; k < 3; k++) m[k] -= law.tension * (arm[k] + narm[k]);
         en += law.energy * f->strain_length;
         if (law.tension > tmax) tmax = law.tension;
     }

@@ -74,11 +74,11 @@ typedef struct pst_neck {
  * the junction), PST_E_INSIDE (an insertion inside the cylinder); *nk off then. */
 PST_INTERNAL int pst_neck_of(const pst_capsule *cap, pst_real radius, pst_neck *nk);
 /* A fibre's extra length (mm, >= 0) over the neck, d the axis in the pelvis
- * frame at this pose, b the rotated insertion, path its pst_path_core; arm:
+ * frame at this pose, b the rotated insertion, wrapped: its path is on the sphere; arm:
  * dDelta/dq = e . arm for a rotation of the femur about any unit axis e (the
  * kernel's b x dL/db for the extra length). 0 and arm 0 without contact. */
 PST_INTERNAL pst_real pst_neck_fibre(const pst_neck *nk, const pst_real d[3], const pst_fibre *f,
-                                     const pst_real b[3], const pst_path_state *path, pst_real arm[3]);
+                                     const pst_real b[3], int wrapped, pst_real arm[3]);
 /* capsule.c: pst_capsule_load_at with the neck contact of *nk (radius 0: the
  * same bits as pst_capsule_load_at). Capsule ready, pose and nk checked by the caller. */
 PST_INTERNAL int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_pose *pose,

@@ -159,11 +159,11 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
 
 /* The neck contact of a fibre: its extra length added to path->length, and
  * its moment arm about e returned (pst_neck_fibre). */
-PST_ALWAYS_INLINE pst_real neck_arm(const pst_neck *nk, const pst_real nd[3], const pst_real e[3],
-                                    const pst_fibre *f, const pst_real b[3], pst_path_state *path)
+PST_NOINLINE static pst_real neck_arm(const pst_neck *nk, const pst_real nd[3], const pst_real e[3],
+                                      const pst_fibre *f, const pst_real b[3], pst_path_state *path)
 {
     pst_real arm[3];
-    path->length += pst_neck_fibre(nk, nd, f, b, path, arm);
+    path->length += pst_neck_fibre(nk, nd, f, b, path->wrapped, arm);
     return pst_dot3(e, arm);
 }
 
@@ -284,11 +284,10 @@ PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_s
                               &law_slope);
         if (want_slope) {
             axis_arm(f, e, ee, b, &path, &ae, &dae);
-            if (c->neck.radius > PST_R(0.0)) ae += ane; /* its own d(ae)/dq left out */
+            ae += ane; /* 0 without the neck; its own d(ae)/dq left out */
             sq += law_slope * inv_ls * ae * ae + tension * dae;
         } else {
-            ae = axis_arm_only(f, e, &path);
-            if (c->neck.radius > PST_R(0.0)) ae += ane;
+            ae = axis_arm_only(f, e, &path) + ane;
         }
         t += tension * ae;
     }

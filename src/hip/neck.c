@@ -55,14 +55,14 @@ int pst_neck_of(const pst_capsule *cap, pst_real radius, pst_neck *nk)
 }
 
 pst_real pst_neck_fibre(const pst_neck *nk, const pst_real d[3], const pst_fibre *f,
-                        const pst_real b[3], const pst_path_state *path, pst_real arm[3])
+                        const pst_real b[3], int wrapped, pst_real arm[3])
 {
     const pst_real *a = f->origin;
     pst_real r = nk->radius, za, zb, pa[3], pb[3], ra, rb, cr[3], sn, cs, th, ta, tb, psi;
     pst_real s, dz, z_in, z_out, lw, ls, w[3], wn, ga[3], c2;
     int k;
     arm[0] = arm[1] = arm[2] = PST_R(0.0);
-    if (path->wrapped) return PST_R(0.0);
+    if (wrapped) return PST_R(0.0);
     za = pst_dot3(a, d);
     zb = pst_dot3(b, d);
     for (k = 0; k < 3; k++) {
