@@ -819,6 +819,14 @@ check "simulate: matches pst curve" sh -c '
 expect_fail 2 "simulate: unknown effect" "unknown effect" simulate --effect shear=1
 expect_fail 2 "simulate: effect out of range" "out of range" simulate --effect matrix_stiffness=-1
 expect_fail 2 "simulate: effect given twice" "twice" simulate --effect twist=1 --effect twist=2
+# the neck contact at the implant's 6 mm neck touches no loaded fibre of the nominal specimen
+# (docs/findings.md); a cylinder past the insertions (8.04 mm from the axis) is an error
+run_ok "simulate: neck contact at 6 mm" simulate --effect neck_contact=6 --dof ir,er,ad,ab --seed 5
+cp "$T/out" "$T/neck6.csv"
+run_ok "simulate: the same without it" simulate --dof ir,er,ad,ab --seed 5
+check "simulate: neck contact at 6 mm changes nothing here" cmp -s "$T/out" "$T/neck6.csv"
+expect_fail 1 "simulate: neck cylinder swallowing an insertion" "inside" simulate --effect neck_contact=9 --dof ab
+expect_fail 2 "calibrate: neck contact is not fitted" "not \"neck_contact\"" calibrate --measured "$T/neck6.csv" --effect neck_contact
 expect_fail 2 "simulate: bad dof list" "--dof" simulate --dof ir,xx
 expect_fail 2 "simulate: bad torques" "--torques" simulate --torques 5:1:1
 expect_fail 2 "simulate: bad drop" "--drop" simulate --drop 1

@@ -16,10 +16,12 @@
 #define TOL_L 2e-3   /* mm */
 #define FD_H 2e-2    /* degrees */
 #define FD_REL 3e-2
+#define TOL_T 1e-4   /* N*m */
 #else
 #define TOL_L 1e-6
 #define FD_H 1e-4
 #define FD_REL 1e-5
+#define TOL_T 1e-9
 #endif
 #define PI 3.14159265358979323846
 
@@ -248,6 +250,7 @@ static void test_laxity_balance(void)
     pst_effects fx;
     pst_real tq[3] = {PST_R(1.0), PST_R(3.0), PST_R(5.0)}, ang[3], base[3];
     int st[3], st0[3], d, f, i, moved = 0;
+    pst_real worst = PST_R(0.0);
     nominal_capsule(&cap, PST_SIDE_RIGHT);
     pst_effects_zero(&fx);
     fx.neck_contact_mm = PST_R(7.9);
@@ -266,9 +269,11 @@ static void test_laxity_balance(void)
                 CHECK_RC(pst_effects_capsule_load(&cap, &fx, &p, &l), PST_OK);
                 t = (d == PST_DOF_IR || d == PST_DOF_ER) ? l.internal_rotation_Nm : l.adduction_Nm;
                 t = (d == PST_DOF_IR || d == PST_DOF_AD) ? -t : t;
-                CHECK_NEAR(t, tq[i], 1e3 * TOL_L);
+                if (PST_M(fabs)(t - tq[i]) > worst) worst = PST_M(fabs)(t - tq[i]);
+                CHECK_NEAR(t, tq[i], TOL_T);
             }
         }
+    printf("  laxity with the neck: torque balanced to %.2g N*m\n", (double)worst);
     CHECK(moved > 0);
 }
 

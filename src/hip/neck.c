@@ -57,9 +57,9 @@ int pst_neck_of(const pst_capsule *cap, pst_real radius, pst_neck *nk)
 pst_real pst_neck_fibre(const pst_neck *nk, const pst_real d[3], const pst_fibre *f,
                         const pst_real b[3], int wrapped, pst_real arm[3])
 {
+    /* few locals: this runs at the deepest point of the solvers' stack (make stack) */
     const pst_real *a = f->origin;
-    pst_real r = nk->radius, za, zb, pa[3], pb[3], ra, rb, cr[3], sn, cs, th, ta, tb, psi;
-    pst_real s, dz, z_in, z_out, lw, ls, w[3], wn, ga[3], c2;
+    pst_real r = nk->radius, za, zb, pa[3], pw[3], ra, rb, cs, ta, psi, s, dz, lw, ls, wn;
     int k;
     arm[0] = arm[1] = arm[2] = PST_R(0.0);
     if (wrapped) return PST_R(0.0);
@@ -67,38 +67,36 @@ pst_real pst_neck_fibre(const pst_neck *nk, const pst_real d[3], const pst_fibre
     zb = pst_dot3(b, d);
     for (k = 0; k < 3; k++) {
         pa[k] = a[k] - za * d[k];
-        pb[k] = b[k] - zb * d[k];
+        pw[k] = b[k] - zb * d[k];
     }
     ra = pst_norm3(pa);
-    rb = pst_norm3(pb);
+    rb = pst_norm3(pw);
     if (!(ra > r && rb > r)) return PST_R(0.0); /* an end in line with the neck: no wrap */
-    pst_cross3(pa, pb, cr);
-    sn = pst_norm3(cr);
-    cs = pst_dot3(pa, pb);
-    th = PST_M(atan2)(sn, cs);
-    psi = th - PST_M(acos)(r / ra) - PST_M(acos)(r / rb);
+    cs = pst_dot3(pa, pw);
+    /* the angle between the ends about the axis, less the two tangent angles */
+    psi = PST_M(atan2)(PST_M(sqrt)(PST_M(fmax)(ra * ra * rb * rb - cs * cs, PST_R(0.0))), cs) -
+          PST_M(acos)(r / ra) - PST_M(acos)(r / rb);
     if (!(psi > PST_R(0.0))) return PST_R(0.0); /* the chord clears the circle */
     ta = PST_M(sqrt)(ra * ra - r * r);
-    tb = PST_M(sqrt)(rb * rb - r * r);
-    s = ta + tb + r * psi;
+    s = ta + PST_M(sqrt)(rb * rb - r * r) + r * psi;
     dz = zb - za;
-    z_in = za + dz * ta / s;
-    z_out = za + dz * (ta + r * psi) / s;
-    if (z_in < nk->z0 || z_out < nk->z0 || z_in > nk->z1 || z_out > nk->z1) return PST_R(0.0);
+    /* the contact arc's ends, z_in and z_out, between the junction and the plane */
+    if (za + dz * ta / s < nk->z0 || za + dz * (ta + r * psi) / s < nk->z0 ||
+        za + dz * ta / s > nk->z1 || za + dz * (ta + r * psi) / s > nk->z1)
+        return PST_R(0.0);
     lw = PST_M(sqrt)(s * s + dz * dz);
-    c2 = ra * ra + rb * rb - PST_R(2.0) * cs;
-    ls = PST_M(sqrt)(c2 + dz * dz);
-    /* w: in the cross-section, perpendicular to a's direction, towards b */
-    for (k = 0; k < 3; k++) w[k] = pb[k] - cs / (ra * ra) * pa[k];
-    wn = pst_norm3(w);
+    ls = PST_M(sqrt)(ra * ra + rb * rb - PST_R(2.0) * cs + dz * dz);
+    /* w (in pw): in the cross-section, perpendicular to a's direction, towards b */
+    for (k = 0; k < 3; k++) pw[k] -= cs / (ra * ra) * pa[k];
+    wn = pst_norm3(pw);
     if (!(wn > PST_R(0.0))) { /* b opposite a: either way round, choose one */
-        pst_cross3(d, pa, w);
-        wn = pst_norm3(w);
+        pst_cross3(d, pa, pw);
+        wn = pst_norm3(pw);
     }
-    /* dL/da: ds/da = (t_a a_perp / r_a - r w) / r_a; dz/da = -d; chord (a - b) / ls */
+    /* dDelta/da (in pa): ds/da = (t_a a_perp / r_a - r w) / r_a; dz/da = -d; chord (a - b) / ls */
     for (k = 0; k < 3; k++)
-        ga[k] = (s * (ta * pa[k] / ra - r * w[k] / wn) / ra - dz * d[k]) / lw - (a[k] - b[k]) / ls;
+        pa[k] = (s * (ta * pa[k] / ra - r * pw[k] / wn) / ra - dz * d[k]) / lw - (a[k] - b[k]) / ls;
     /* rotation invariance: dDelta/dq = e . (-(a x dDelta/da)) */
-    pst_cross3(ga, a, arm);
+    pst_cross3(pa, a, arm);
     return lw - ls;
 }

@@ -216,6 +216,30 @@ int pst_model_solve_fx(pst_capsule *cap, const pst_capsule_params *p, const pst_
     return PST_OK;
 }
 
+/* The torque partials with the neck contact of radius neck_mm (0: none), the
+ * cylinder built here: out of line, so that neither it nor the partials sit
+ * in the frames above the other torque evaluations (make stack). */
+PST_NOINLINE static int neck_partials(const pst_capsule *cap, const pst_capsule_params *p,
+                                      pst_real neck_mm, int dof, pst_real flexion, pst_real theta,
+                                      pst_torque_partials *tp)
+{
+    pst_neck nk;
+    int rc;
+    nk.radius = PST_R(0.0);
+    if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &nk)) != PST_OK) return rc;
+    return pst_dof_torque_partials(cap, p, &nk, dof, flexion, theta, tp);
+}
+
+/* The restoring torque with the neck contact (pst_dof_restoring_torque's value). */
+PST_NOINLINE static int neck_torque(const pst_capsule *cap, const pst_capsule_params *p, pst_real neck_mm,
+                                    int dof, pst_real flexion, pst_real theta, pst_real *t)
+{
+    pst_torque_partials tp;
+    int rc = neck_partials(cap, p, neck_mm, dof, flexion, theta, &tp);
+    *t = tp.torque;
+    return rc;
+}
+
 /* capsule torques at the model angles of the n points (0 where status[i] is
  * not PST_OK), the capsule rebuilt for each flexion when fx carries a
  * pubofemoral engagement (then p and g are its params and geometry) */
@@ -223,14 +247,9 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
                       int side, const pst_effects *fx, const pst_observation *pts, unsigned n,
                       const pst_real *theta, const int *status, pst_real *t)
 {
-    pst_real built = PST_R(0.0);
-    pst_neck nk;
+    pst_real built = PST_R(0.0), neck = fx != NULL ? fx->neck_contact_mm : PST_R(0.0);
     unsigned i;
     int rc, per_flexion = fx != NULL && fx->pubofemoral != PST_R(0.0), have = 0;
-    nk.radius = PST_R(0.0);
-    if (fx != NULL && fx->neck_contact_mm != PST_R(0.0) &&
-        (rc = pst_neck_of(cap, fx->neck_contact_mm, &nk)) != PST_OK)
-        return rc;
     for (i = 0; i < n; i++) {
         t[i] = PST_R(0.0);
         if (status[i] != PST_OK) continue;
@@ -240,13 +259,10 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
             built = pts[i].flexion_deg;
             have = 1;
         }
-        if (nk.radius > PST_R(0.0)) { /* the same torque with the neck's fibre lengths */
-            pst_torque_partials tp;
-            rc = pst_dof_torque_partials(cap, p, &nk, pts[i].dof, pts[i].flexion_deg, theta[i], &tp);
-            t[i] = tp.torque;
-        } else {
+        if (neck != PST_R(0.0)) /* the same torque with the neck's fibre lengths */
+            rc = neck_torque(cap, p, neck, pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        else
             rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
-        }
         if (rc != PST_OK) return rc;
     }
     return PST_OK;
@@ -382,14 +398,12 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
     pst_capsule_params p, q;
     pst_geometry g;
     pst_effects fx;
-    pst_neck nk;
     unsigned i;
     int j, rc, have = 0;
     pst_model_at(l, x, &p, &g, &fx);
     km = fx.matrix_stiffness_Nm_deg;
     q = p;
     if ((rc = pst_capsule_init(sc->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
-    if ((rc = pst_neck_of(sc->capsule, fx.neck_contact_mm, &nk)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_torque_partials tp;
         pst_real *row = &jac[i * NP];
@@ -400,7 +414,7 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
         if (status[i] != PST_OK) continue;
         rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, cap, &q, &built, &have);
         if (rc != PST_OK) return rc;
-        rc = pst_dof_torque_partials(sc->capsule, &q, &nk, pts[i].dof, pts[i].flexion_deg, theta[i],
+        rc = neck_partials(sc->capsule, &q, fx.neck_contact_mm, pts[i].dof, pts[i].flexion_deg, theta[i],
                                      &tp);
         if (rc != PST_OK) return rc;
         dth[i] = tp.d_angle + km; /* the matrix stiffness adds to the torque's slope */
