@@ -157,14 +157,53 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
     return PST_OK;
 }
 
-/* The neck contact of a fibre: its extra length added to path->length, and
- * its moment arm about e returned (pst_neck_fibre). */
-PST_NOINLINE static pst_real neck_arm(const pst_neck *nk, const pst_real nd[3], const pst_real e[3],
-                                      const pst_fibre *f, const pst_real b[3], pst_path_state *path)
+/*
+ * The neck contact's change to the torque sums, per sector (st: tension x
+ * arm; sp: d(tension)/d(pre-strain) x arm when p is given) and to the slope
+ * sum *sq: each straight fibre the neck lengthens (pst_neck_fibre; a fibre on
+ * the sphere never touches it), at its longer path and with the neck's arm
+ * added, less what the main loop took for it (the kernel's straight-path
+ * expressions). A second pass, out of line, so that the solver's own loop
+ * carries no call (a call in it cost the base model 15 % more instructions).
+ * The slope leaves out the change of d(ae)/dq (the neck arm's own, and the
+ * tension change times the chord's): the roots are bracketed, and
+ * tests/test_neck.c checks them.
+ */
+PST_NOINLINE static void neck_terms(const pst_capsule *cap, const pst_capsule_params *p,
+                                    const pst_neck *nk, const pst_real r[9], const pst_real e[3],
+                                    pst_real st[PST_SECTORS], pst_real sp[PST_SECTORS], pst_real *sq)
 {
-    pst_real arm[3];
-    path->length += pst_neck_fibre(nk, nd, f, b, path->wrapped, arm);
-    return pst_dot3(e, arm);
+    pst_real nd[3];
+    int i, k, s;
+    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
+    pst_mat_vec(r, nk->axis, nd);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        const pst_real *a = f->origin;
+        pst_real b[3], v[3], dl, len, ae, an, inv_ls = PST_R(1.0) / f->strain_length;
+        pst_fibre_law_out l0, l1;
+        pst_mat_vec(r, f->insertion, b);
+        if (f->wraps != 0 && pst_dot3(a, b) < f->cos_wrap * f->origin_norm * f->insertion_norm)
+            continue; /* wrapped: pst_path_core's test */
+        dl = pst_neck_fibre(nk, nd, f, b, 0, v);
+        if (dl == PST_R(0.0)) continue;
+        an = pst_dot3(e, v);
+        for (k = 0; k < 3; k++) v[k] = b[k] - a[k];
+        len = PST_M(sqrt)(pst_dot3(v, v));
+        pst_cross3(a, b, v);
+        ae = pst_dot3(e, v) * (PST_R(1.0) / len);
+        an += ae;
+        pst_law_eval(f->stiffness, (len - f->slack_length) * inv_ls, &l0);
+        pst_law_eval(f->stiffness, (len + dl - f->slack_length) * inv_ls, &l1);
+        s = f->group;
+        st[s] += l1.tension * an - l0.tension * ae;
+        *sq += (l1.slope * an * an - l0.slope * ae * ae) * inv_ls;
+        if (p != NULL)
+            sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], len + dl,
+                                                   f->slack_length, &l1) * an -
+                     pst_prestrain_tension_partial(p->convention, p->prestrain[s], len,
+                                                   f->slack_length, &l0) * ae;
+    }
 }
 
 /*
@@ -175,11 +214,11 @@ PST_NOINLINE static pst_real neck_arm(const pst_neck *nk, const pst_real nd[3], 
 int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, const pst_neck *nk,
                             int dof, pst_real flexion, pst_real angle, pst_torque_partials *out)
 {
-    pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn, nd[3];
-    int rc, i, s, neck = nk != NULL && nk->radius > PST_R(0.0);
+    pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
+    pst_real nt[PST_SECTORS], np[PST_SECTORS];
+    int rc, i, s;
     if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
-    if (neck) pst_mat_vec(r, nk->axis, nd);
     for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
@@ -190,13 +229,19 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
         pst_mat_vec(r, f->insertion, b);
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         axis_arm(f, e, ee, b, &path, &ae, &dae);
-        if (neck) ae += neck_arm(nk, nd, e, f, b, &path); /* its own d(ae)/dq left out */
         strain = (path.length - f->slack_length) / f->strain_length;
         pst_law_eval(f->stiffness, strain, &law);
         st[s] += law.tension * ae;
         sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], path.length,
                                                f->slack_length, &law) * ae;
         sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
+    }
+    if (nk != NULL && nk->radius > PST_R(0.0)) {
+        neck_terms(cap, p, nk, r, e, nt, np, &sq);
+        for (s = 0; s < PST_SECTORS; s++) {
+            st[s] += nt[s];
+            sp[s] += np[s];
+        }
     }
     sgn = pst_dof_sign(dof) * PST_R(1e-3);
     out->torque = PST_R(0.0);
@@ -268,28 +313,30 @@ static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_re
 PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
                                   pst_real *slope)
 {
-    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0), nd[3], ane = PST_R(0.0);
+    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
     if ((rc = curve_frame(c, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
-    if (c->neck.radius > PST_R(0.0)) pst_mat_vec(r, c->neck.axis, nd);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &c->cap->fibre[i];
         pst_real b[3], ae, dae, tension, law_slope, inv_ls = PST_R(1.0) / f->strain_length;
         pst_path_state path;
         pst_mat_vec(r, f->insertion, b);
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
-        if (c->neck.radius > PST_R(0.0)) ane = neck_arm(&c->neck, nd, e, f, b, &path);
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
         if (want_slope) {
             axis_arm(f, e, ee, b, &path, &ae, &dae);
-            ae += ane; /* 0 without the neck; its own d(ae)/dq left out */
             sq += law_slope * inv_ls * ae * ae + tension * dae;
         } else {
-            ae = axis_arm_only(f, e, &path) + ane;
+            ae = axis_arm_only(f, e, &path);
         }
         t += tension * ae;
+    }
+    if (c->neck.radius > PST_R(0.0)) {
+        pst_real st[PST_SECTORS], sp[PST_SECTORS];
+        neck_terms(c->cap, NULL, &c->neck, r, e, st, sp, &sq);
+        for (i = 0; i < PST_SECTORS; i++) t += st[i];
     }
     *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
