@@ -158,14 +158,64 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
 }
 
 /*
+ * The neck contact's change to the torque sums, per sector (st: tension x
+ * arm; sp: d(tension)/d(pre-strain) x arm when p is given) and to the slope
+ * sum *sq: each straight fibre the neck lengthens (pst_neck_fibre; a fibre on
+ * the sphere never touches it), at its longer path and with the neck's arm
+ * added, less what the main loop took for it (the kernel's straight-path
+ * expressions). A second pass, out of line, so that the solver's own loop
+ * carries no call (a call in it cost the base model 15 % more instructions).
+ * The slope leaves out the change of d(ae)/dq (the neck arm's own, and the
+ * tension change times the chord's): the roots are bracketed, and
+ * tests/test_neck.c checks them.
+ */
+PST_NOINLINE static void neck_terms(const pst_capsule *cap, const pst_capsule_params *p,
+                                    const pst_neck *nk, const pst_real r[9], const pst_real e[3],
+                                    pst_real st[PST_SECTORS], pst_real sp[PST_SECTORS], pst_real *sq)
+{
+    pst_real nd[3];
+    int i, k, s;
+    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
+    pst_mat_vec(r, nk->axis, nd);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &cap->fibre[i];
+        const pst_real *a = f->origin;
+        pst_real b[3], v[3], dl, len, ae, an, inv_ls = PST_R(1.0) / f->strain_length;
+        pst_fibre_law_out l0, l1;
+        pst_mat_vec(r, f->insertion, b);
+        if (f->wraps != 0 && pst_dot3(a, b) < f->cos_wrap * f->origin_norm * f->insertion_norm)
+            continue; /* wrapped: pst_path_core's test */
+        dl = pst_neck_fibre(nk, nd, f, b, 0, v);
+        if (dl == PST_R(0.0)) continue;
+        an = pst_dot3(e, v);
+        for (k = 0; k < 3; k++) v[k] = b[k] - a[k];
+        len = PST_M(sqrt)(pst_dot3(v, v));
+        pst_cross3(a, b, v);
+        ae = pst_dot3(e, v) * (PST_R(1.0) / len);
+        an += ae;
+        pst_law_eval(f->stiffness, (len - f->slack_length) * inv_ls, &l0);
+        pst_law_eval(f->stiffness, (len + dl - f->slack_length) * inv_ls, &l1);
+        s = f->group;
+        st[s] += l1.tension * an - l0.tension * ae;
+        *sq += (l1.slope * an * an - l0.slope * ae * ae) * inv_ls;
+        if (p != NULL)
+            sp[s] += pst_prestrain_tension_partial(p->convention, p->prestrain[s], len + dl,
+                                                   f->slack_length, &l1) * an -
+                     pst_prestrain_tension_partial(p->convention, p->prestrain[s], len,
+                                                   f->slack_length, &l0) * ae;
+    }
+}
+
+/*
  * T = sign * 1e-3 * sum t ae over the fibres (t the tension), and
  * dT/dq = sign * 1e-3 * sum (slope/L_n ae^2 + t d(ae)/dq); with theta = sign *
  * q_deg, dT/dtheta = 1e-3 * DEG * sum (...).
  */
-int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, int dof,
-                            pst_real flexion, pst_real angle, pst_torque_partials *out)
+int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p, const pst_neck *nk,
+                            int dof, pst_real flexion, pst_real angle, pst_torque_partials *out)
 {
     pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
+    pst_real nt[PST_SECTORS], np[PST_SECTORS];
     int rc, i, s;
     if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
@@ -186,6 +236,13 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
                                                f->slack_length, &law) * ae;
         sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
     }
+    if (nk != NULL && nk->radius > PST_R(0.0)) {
+        neck_terms(cap, p, nk, r, e, nt, np, &sq);
+        for (s = 0; s < PST_SECTORS; s++) {
+            st[s] += nt[s];
+            sp[s] += np[s];
+        }
+    }
     sgn = pst_dof_sign(dof) * PST_R(1e-3);
     out->torque = PST_R(0.0);
     for (s = 0; s < PST_SECTORS; s++) {
@@ -204,6 +261,7 @@ typedef struct dof_curve {
     const pst_capsule *cap;
     int dof;
     pst_real flexion, cf, sf, sg, km;
+    pst_neck neck; /* radius 0: no neck contact */
 } dof_curve;
 
 static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, pst_real km,
@@ -219,6 +277,7 @@ static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, ps
     c->sf = PST_M(sin)(flexion * PST_DEG);
     c->sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     c->km = km;
+    c->neck.radius = PST_R(0.0);
     return PST_OK;
 }
 
@@ -273,6 +332,11 @@ PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_s
             ae = axis_arm_only(f, e, &path);
         }
         t += tension * ae;
+    }
+    if (c->neck.radius > PST_R(0.0)) {
+        pst_real st[PST_SECTORS], sp[PST_SECTORS];
+        neck_terms(c->cap, NULL, &c->neck, r, e, st, sp, &sq);
+        for (i = 0; i < PST_SECTORS; i++) t += st[i];
     }
     *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
     if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
@@ -427,6 +491,13 @@ int pst_laxity_curve_args(const pst_capsule *cap, pst_dof dof, pst_real flexion_
 int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                             const pst_real *torques, unsigned n, pst_real *angles, int *status)
 {
+    return pst_laxity_curve_neck(cap, dof, flexion_deg, km, PST_R(0.0), torques, n, angles, status);
+}
+
+int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                          pst_real neck_mm, const pst_real *torques, unsigned n, pst_real *angles,
+                          int *status)
+{
     pst_real h[PST_LAXITY_SCAN_POINTS];
     curve_point warm;
     dof_curve c;
@@ -437,6 +508,7 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     if (!pst_is_finite(km)) return PST_E_NONFINITE;
     if (km < PST_R(0.0)) return PST_E_RANGE;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
+    if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &c.neck)) != PST_OK) return rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
         rc = torque_only(&c, scan_angle(k), &h[k]);

@@ -211,6 +211,30 @@ int pst_model_solve_fx(pst_capsule *cap, const pst_capsule_params *p, const pst_
     return PST_OK;
 }
 
+/* The torque partials with the neck contact of radius neck_mm (0: none), the
+ * cylinder built here: out of line, so that neither it nor the partials sit
+ * in the frames above the other torque evaluations (make stack). */
+PST_NOINLINE static int neck_partials(const pst_capsule *cap, const pst_capsule_params *p,
+                                      pst_real neck_mm, int dof, pst_real flexion, pst_real theta,
+                                      pst_torque_partials *tp)
+{
+    pst_neck nk;
+    int rc;
+    nk.radius = PST_R(0.0);
+    if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &nk)) != PST_OK) return rc;
+    return pst_dof_torque_partials(cap, p, &nk, dof, flexion, theta, tp);
+}
+
+/* The restoring torque with the neck contact (pst_dof_restoring_torque's value). */
+PST_NOINLINE static int neck_torque(const pst_capsule *cap, const pst_capsule_params *p, pst_real neck_mm,
+                                    int dof, pst_real flexion, pst_real theta, pst_real *t)
+{
+    pst_torque_partials tp;
+    int rc = neck_partials(cap, p, neck_mm, dof, flexion, theta, &tp);
+    *t = tp.torque;
+    return rc;
+}
+
 /* capsule torques at the model angles of the n points (0 where status[i] is
  * not PST_OK), the capsule rebuilt for each flexion when fx carries a
  * pubofemoral engagement (then p and g are its params and geometry) */
@@ -218,7 +242,7 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
                       int side, const pst_effects *fx, const pst_observation *pts, unsigned n,
                       const pst_real *theta, const int *status, pst_real *t)
 {
-    pst_real built = PST_R(0.0);
+    pst_real built = PST_R(0.0), neck = fx != NULL ? fx->neck_contact_mm : PST_R(0.0);
     unsigned i;
     int rc, per_flexion = fx != NULL && fx->pubofemoral != PST_R(0.0), have = 0;
     for (i = 0; i < n; i++) {
@@ -230,7 +254,10 @@ static int torques_at(pst_capsule *cap, const pst_capsule_params *p, const pst_g
             built = pts[i].flexion_deg;
             have = 1;
         }
-        rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        if (neck != PST_R(0.0)) /* the same torque with the neck's fibre lengths */
+            rc = neck_torque(cap, p, neck, pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
+        else
+            rc = pst_dof_restoring_torque(cap, (pst_dof)pts[i].dof, pts[i].flexion_deg, theta[i], &t[i]);
         if (rc != PST_OK) return rc;
     }
     return PST_OK;
@@ -382,7 +409,7 @@ int pst_model_jacobian(const pst_hip_model *l, const pst_real *x, const pst_obse
         if (status[i] != PST_OK) continue;
         rc = point_capsule(l, &p, &g, &fx, pts[i].flexion_deg, cap, &q, &built, &have);
         if (rc != PST_OK) return rc;
-        rc = pst_dof_torque_partials(sc->capsule, &q, pts[i].dof, pts[i].flexion_deg, theta[i],
+        rc = neck_partials(sc->capsule, &q, fx.neck_contact_mm, pts[i].dof, pts[i].flexion_deg, theta[i],
                                      &tp);
         if (rc != PST_OK) return rc;
         dth[i] = tp.d_angle + km; /* the matrix stiffness adds to the torque's slope */
