@@ -213,8 +213,12 @@ stack: $(SH_OBJ) $(SM4_OBJ)
 # the instant ligament calibration (its model, prediction and regression table)
 # in 56 KiB; the whole archive (both joints, with calibration, diagnosis and the
 # knee's balancing plan, console-side) in 176 KiB.
-SIZE_HIP := $(filter $(M4)/obj/core/% $(M4)/obj/hip/% $(M4)/obj/infer/predict.o $(M4)/obj/abi.o \
-              $(M4)/obj/tables/shape_modes.o $(M4)/obj/tables/regression.o,$(M4_OBJ))
+# The hip console calls no least-squares solver: the core's LM and LU objects
+# (the calibrations') are left out of its set, and the size target checks that
+# nothing in the set references them.
+SIZE_HIP_UNCALLED := $(M4)/obj/core/lm.o $(M4)/obj/core/lu.o
+SIZE_HIP := $(filter-out $(SIZE_HIP_UNCALLED),$(filter $(M4)/obj/core/% $(M4)/obj/hip/% $(M4)/obj/infer/predict.o \
+              $(M4)/obj/abi.o $(M4)/obj/tables/shape_modes.o $(M4)/obj/tables/regression.o,$(M4_OBJ)))
 SIZE_KNEE := $(filter $(M4)/obj/core/% $(M4)/obj/knee/% $(M4)/obj/tables/knee_anchor.o,$(M4_OBJ))
 SIZE_KNEE_PREDICT := $(SIZE_KNEE) $(filter $(M4)/obj/infer/knee_model.o $(M4)/obj/infer/knee_predict.o \
                        $(M4)/obj/tables/knee_regression.o,$(M4_OBJ))
@@ -222,6 +226,9 @@ size: $(M4)/libpst-float.a
 	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk 'NR == 1 { printf "%-14s %8s %8s %8s %8s\n", "module (M4F)", "text", "data", "bss", "flash"; next } \
 	    { name = ($$6 == "(TOTALS)") ? "total" : $$6; sub(/.*\//, "", name); \
 	      printf "%-14s %8d %8d %8d %8d   RAM %d\n", name, $$1, $$2, $$3, $$1 + $$2, $$2 + $$3 }'
+	@defs=$$(arm-none-eabi-nm --defined-only -g $(SIZE_HIP_UNCALLED) | awk 'NF == 3 { print $$3 }'); \
+	for s in $$defs; do if arm-none-eabi-nm -u $(SIZE_HIP) | grep -qw "$$s"; then \
+	    echo "FAIL: the hip console set references $$s, left out of its size"; exit 1; fi; done
 	@arm-none-eabi-size -t $(SIZE_HIP) | awk '/TOTALS/ { f = $$1 + $$2; printf "hip console set: flash %d bytes (%.1f KiB) of its 96 KiB budget\n", f, f / 1024; if (f > 98304) exit 1 }'
 	@arm-none-eabi-size -t $(SIZE_KNEE) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set: flash %d bytes (%.1f KiB) of its 32 KiB budget\n", f, f / 1024; if (f > 32768) exit 1 }'
 	@arm-none-eabi-size -t $(SIZE_KNEE_PREDICT) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set with instant calibration: flash %d bytes (%.1f KiB) of its 56 KiB budget\n", f, f / 1024; if (f > 57344) exit 1 }'
