@@ -13,6 +13,7 @@
 #define KNEE_ARM PST_R(25.0)            /* mm: torque / KNEE_ARM is weighed against force in the step control */
 #define KNEE_DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
 #define KNEE_DISLOCATED_TR PST_R(50.0)  /* mm */
+#define KNEE_TURN PST_R(10.0)          /* line search: how far the load along the step may turn against it */
 #define KNEE_START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
 
 static int knee_loads_ok(const pst_knee_loads *l)
@@ -84,6 +85,11 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     return PST_OK;
 }
 
+static pst_real knee_dot5(const pst_real a[5], const pst_real b[5])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4];
+}
+
 static pst_real knee_scaled_norm2(const pst_real r[5])
 {
     pst_real a = r[0] / KNEE_ARM, b = r[1] / KNEE_ARM;
@@ -148,20 +154,25 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
 }
 
 /* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
- * residual; the last one tried when none does. q and r updated, *shorter
- * counts the evaluations of shorter steps. The full
+ * residual, or along which the load has not turned against the step by more
+ * than KNEE_TURN times its start (dq . r(q + lam dq) >= -KNEE_TURN dq . r(q),
+ * dq . r(q) > 0: the residual is the negative gradient of the ligaments' and
+ * contacts' energy, up to the loads turning with the tibia, so this is an energy test, not a residual one: a path
+ * through a valley of the residual norm is taken at full length instead of
+ * crawling along it in cut-back steps); the last one tried when none passes.
+ * q and r updated, *shorter counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
  * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
                             pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter)
 {
-    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
+    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r), g0 = knee_dot5(dq, r);
     int k, j;
     for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
         if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k == 0, NULL)) != PST_OK) return rc;
-        if (knee_scaled_norm2(rt) < n0) break;
+        if (knee_scaled_norm2(rt) < n0 || (g0 > PST_R(0.0) && knee_dot5(dq, rt) >= -KNEE_TURN * g0)) break;
     }
     *have_sums = k == 0;
     *shorter += k < KNEE_BACKTRACKS ? k : KNEE_BACKTRACKS - 1;
@@ -188,6 +199,34 @@ static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5
 #else
     (void)knee; (void)phi; (void)q; (void)il; (void)steps; (void)shorter;
 #endif
+}
+
+/* Float: the balance test (PST_KNEE_TOL_FORCE 0.1 N) stops well above
+ * what float's rounding allows (~0.01 N), and on a flat dish under a small
+ * load 0.1 N of AP force is several hundredths of a mm. So a balanced float
+ * solve takes up to KNEE_POLISH further full Newton steps, each kept only
+ * when it lowers the scaled residual (iterative refinement of the pose). */
+#if defined(PST_REAL_FLOAT)
+#define KNEE_POLISH 4
+#else
+#define KNEE_POLISH 0
+#endif
+static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, pst_real q[5], pst_real r[5],
+                        pst_knee_sums *sums, int have_sums)
+{
+    pst_real qt[5], rt[5], dq[5];
+    int p, j;
+    for (p = 0; p < KNEE_POLISH; p++) { /* bound: KNEE_POLISH */
+        if (have_sums == 0 && pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+        if (knee_newton_step(knee, phi, q, r, il, sums, dq) != PST_OK) return;
+        for (j = 0; j < 5; j++) qt[j] = q[j] + dq[j];
+        if (pst_knee_evaluate(knee, phi, qt, il, rt, sums, 1, NULL) != PST_OK ||
+            !(knee_scaled_norm2(rt) < knee_scaled_norm2(r)) || !knee_balanced(rt))
+            return;
+        memcpy(q, qt, sizeof qt);
+        memcpy(r, rt, sizeof rt);
+        have_sums = 1;
+    }
 }
 
 static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
@@ -240,8 +279,9 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
         if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter) != PST_OK) break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
-    knee_pad_work(knee, phi, q, &il, steps, shorter);
     if (ok == 0) ok = knee_balanced(r);
+    if (KNEE_POLISH != 0 && ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums);
+    knee_pad_work(knee, phi, q, &il, steps, shorter);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
      * residual at this q has been evaluated without error before (the start
