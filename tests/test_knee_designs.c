@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* test_knee_designs.c - the knee's toroidal, multi-radius implant surfaces:
  * hand-derived overlaps and low points, the contact load as the gradient of
- * its energy, the Jacobian against central differences, the MC and LC
+ * its energy, the overlap's Hessian and the Jacobian against central
+ * differences, the MC and LC
  * designs' conformity ratios against the dissertation's comparison, balance
  * and mirror identity with them. */
 #include <string.h>
@@ -175,7 +176,7 @@ static void test_contact_gradient(void)
 #endif
 }
 
-/* The Jacobian (analytic for bundles and spheres, differenced for tori)
+/* The Jacobian (closed form for bundles, spheres and tori)
  * against central differences of the residual. */
 static void check_jacobian(const pst_knee *k, pst_real phi, const pst_real q[5])
 {
@@ -199,6 +200,63 @@ static void check_jacobian(const pst_knee *k, pst_real phi, const pst_real q[5])
             CHECK_NEAR(an, fd, JAC_REL * (fabs(fd) + 1e3));
         }
     }
+}
+
+/* The closed-form Hessian of a toroidal overlap (the contact's Jacobian
+ * block) against central differences of its closed-form gradient, for both
+ * compartments of MC and LC at 0..120 degrees, away from the balance (a
+ * pose with vv, ie, ap, si, ml all off it). */
+static void test_contact_hessian(void)
+{
+#if !defined(PST_REAL_FLOAT)
+    pst_knee_implant im;
+    pst_knee_state st;
+    pst_knee_loads l = {200, 2, -1, 20, 0};
+    int d, f, c, j, k, checked = 0;
+    CHECK_RC(pst_knee_anchor(&knee_b), PST_OK);
+    for (d = PST_KNEE_DESIGN_MC; d <= PST_KNEE_DESIGN_LC; d++) {
+        CHECK_RC(pst_knee_design(d, &im), PST_OK);
+        CHECK_RC(pst_knee_set_implant(&knee_b, &im), PST_OK);
+        for (f = 0; f <= 120; f += 30) {
+            pst_real phi = (pst_real)f * PST_DEG, wa[3], q[5];
+            CHECK_RC(pst_knee_solve(&knee_b, (pst_real)f, &l, NULL, &st), PST_OK);
+            q[0] = st.coords.vv * PST_DEG + 0.02;
+            q[1] = st.coords.ie * PST_DEG - 0.03;
+            q[2] = st.coords.ap + 0.3;
+            q[3] = st.coords.si + 0.1;
+            q[4] = st.coords.ml - 0.2;
+            wa[0] = cos(phi);
+            wa[1] = -sin(phi);
+            wa[2] = 0;
+            for (c = 0; c < 2; c++) {
+                pst_rigid pose;
+                pst_knee_contact kc, kp, km;
+                pst_real hs[15];
+                pst_knee_rotation(phi, q[0], q[1], pose.rotation);
+                for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
+                pst_knee_contact_at(&knee_b, c, phi, wa, &pose, &kc, hs);
+                for (k = 0; k < 5; k++) {
+                    pst_real qs[5], e = k < 2 ? 1e-6 : 1e-5;
+                    int sg;
+                    for (sg = 0; sg < 2; sg++) {
+                        for (j = 0; j < 5; j++) qs[j] = q[j];
+                        qs[k] += sg == 0 ? e : -e;
+                        pst_knee_rotation(phi, qs[0], qs[1], pose.rotation);
+                        for (j = 0; j < 3; j++) pose.translation[j] = qs[2 + j];
+                        pst_knee_contact_at(&knee_b, c, phi, wa, &pose, sg == 0 ? &kp : &km, NULL);
+                    }
+                    for (j = 0; j < 5; j++) {
+                        int a = j < k ? j : k, b = j < k ? k : j;
+                        double fd = (kp.grad[j] - km.grad[j]) / (2 * e);
+                        CHECK_NEAR(hs[5 * a - a * (a - 1) / 2 + (b - a)], fd, 1e-6 * (fabs(fd) + 1e-2));
+                        checked++;
+                    }
+                }
+            }
+        }
+    }
+    CHECK(checked == 2 * 5 * 2 * 25);
+#endif
 }
 
 static void test_jacobian(void)
@@ -296,6 +354,7 @@ int main(void)
     test_torus_overlap();
     test_arcs();
     test_contact_gradient();
+    test_contact_hessian();
     test_jacobian();
     test_design_conformity();
     test_design_balance();

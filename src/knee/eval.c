@@ -23,69 +23,140 @@ static void knee_unit_d(const pst_real m[3], pst_real n, const pst_real du[3], p
     for (i = 0; i < 3; i++) dm[i] = n > PST_R(0.0) ? (du[i] - k * m[i]) / n : PST_R(0.0);
 }
 
-/* dd/dq_j for the contact geometry of pst_knee_contact_at (knee.h). */
-static void knee_contact_grad(const pst_rigid *pose, const pst_real wa[3], const pst_real axis[3], const pst_real x[3],
-                              const pst_real w[3],
-                              const pst_real mf[3], pst_real sf, const pst_real mt[3], pst_real st,
-                              const pst_real vhat[3], pst_real a, pst_real b, pst_real grad[5])
+/* The contact geometry of pst_knee_contact_at (knee.h) at one pose, and the
+ * first derivatives along coordinate j: x (dish centre) moves by vel, the
+ * tibial z axis by dz, the projections u_F = P_F w, u_T = w - z (z . w) by
+ * uf, ut, their unit vectors by dmf, dmt, and v = w + a m_F - b m_T by dv. */
+typedef struct knee_cgeom {
+    pst_real r[3], z[3], wr[3], w[3], axis[3], mf[3], mt[3], vhat[3];
+    pst_real sf, st, len, a, b, zw;
+    const pst_real *wa;
+} knee_cgeom;
+
+typedef struct knee_cd1 {
+    pst_real vel[3], dz[3], uf[3], ut[3], dmf[3], dmt[3], dv[3];
+} knee_cd1;
+
+static void knee_contact_d1(const knee_cgeom *g, int j, knee_cd1 *o)
 {
-    const pst_real z[3] = {pose->rotation[2], pose->rotation[5], pose->rotation[8]};
-    const pst_real wr[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
-    pst_real r[3], zw = pst_dot3(z, w);
-    int i, j;
-    for (i = 0; i < 3; i++) r[i] = x[i] - pose->translation[i];
-    for (j = 0; j < 5; j++) {
-        pst_real vel[3] = {0, 0, 0}, dz[3] = {0, 0, 0}, du[3], dmf[3], dmt[3], k;
-        if (j < 2) {
-            pst_cross3(j == 0 ? wa : wr, r, vel);
-            pst_cross3(j == 0 ? wa : wr, z, dz);
-        } else {
-            vel[j - 2] = PST_R(1.0);
-        }
-        k = pst_dot3(axis, vel);
-        for (i = 0; i < 3; i++) du[i] = vel[i] - axis[i] * k;
-        knee_unit_d(mf, sf, du, dmf);
-        k = pst_dot3(dz, w) + pst_dot3(z, vel);
-        for (i = 0; i < 3; i++) du[i] = vel[i] - dz[i] * zw - z[i] * k;
-        knee_unit_d(mt, st, du, dmt);
-        for (i = 0; i < 3; i++) du[i] = vel[i] + a * dmf[i] - b * dmt[i];
-        grad[j] = pst_dot3(vhat, du);
+    pst_real k;
+    int i;
+    for (i = 0; i < 3; i++) o->vel[i] = o->dz[i] = PST_R(0.0);
+    if (j < 2) {
+        pst_cross3(j == 0 ? g->wa : g->wr, g->r, o->vel);
+        pst_cross3(j == 0 ? g->wa : g->wr, g->z, o->dz);
+    } else {
+        o->vel[j - 2] = PST_R(1.0);
     }
+    k = pst_dot3(g->axis, o->vel);
+    for (i = 0; i < 3; i++) o->uf[i] = o->vel[i] - g->axis[i] * k;
+    knee_unit_d(g->mf, g->sf, o->uf, o->dmf);
+    k = pst_dot3(o->dz, g->w) + pst_dot3(g->z, o->vel);
+    for (i = 0; i < 3; i++) o->ut[i] = o->vel[i] - o->dz[i] * g->zw - g->z[i] * k;
+    knee_unit_d(g->mt, g->st, o->ut, o->dmt);
+    for (i = 0; i < 3; i++) o->dv[i] = o->vel[i] + g->a * o->dmf[i] - g->b * o->dmt[i];
+}
+
+/* d2y/dq_j dq_k of a tibia-fixed direction y = R y_T (zero for a
+ * translation): omega_j x (omega_k x y), the floating axis first in the
+ * mixed one (d omega_r / da = omega_a x omega_r makes both orders equal). */
+static void knee_second(const knee_cgeom *g, int j, int k, const pst_real y[3], pst_real out[3])
+{
+    pst_real t[3];
+    if (j >= 2 || k >= 2) {
+        out[0] = out[1] = out[2] = PST_R(0.0);
+        return;
+    }
+    pst_cross3(j == 0 && k == 0 ? g->wa : g->wr, y, t);
+    pst_cross3(j == 1 && k == 1 ? g->wr : g->wa, t, out);
+}
+
+/* Second derivative of a unit vector m = u / s along (j, k): u_jk, u_j, u_k
+ * the derivatives of u, dm_j, dm_k those of m. */
+static void knee_unit_dd(const pst_real m[3], pst_real s, const pst_real ujk[3], const pst_real uj[3],
+                         const pst_real uk[3], const pst_real dmj[3], const pst_real dmk[3], pst_real out[3])
+{
+    pst_real a = pst_dot3(m, ujk) + pst_dot3(dmk, uj), bj = pst_dot3(m, uj), bk = pst_dot3(m, uk);
+    int i;
+    for (i = 0; i < 3; i++)
+        out[i] = s > PST_R(0.0) ? (ujk[i] - m[i] * a - dmk[i] * bj - dmj[i] * bk) / s : PST_R(0.0);
+}
+
+/* The Hessian of the overlap, d2d/dq_j dq_k (upper triangle by rows):
+ * d = |v| - const, so (dv_j . dv_k - (vhat . dv_j)(vhat . dv_k)) / |v| +
+ * vhat . d2v_jk, d2v = d2x + a d2m_F - b d2m_T. */
+static void knee_contact_hess(const knee_cgeom *g, pst_real hess[15])
+{
+    knee_cd1 d[5];
+    int j, k, i, n;
+    for (j = 0; j < 5; j++) knee_contact_d1(g, j, &d[j]);
+    for (j = 0, n = 0; j < 5; j++)
+        for (k = j; k < 5; k++, n++) {
+            pst_real xjk[3], zjk[3], u[3], dm[3], d2v[3], cj, ck, h;
+            knee_second(g, j, k, g->r, xjk);
+            knee_second(g, j, k, g->z, zjk);
+            for (i = 0; i < 3; i++) u[i] = xjk[i] - g->axis[i] * pst_dot3(g->axis, xjk);
+            knee_unit_dd(g->mf, g->sf, u, d[j].uf, d[k].uf, d[j].dmf, d[k].dmf, dm);
+            for (i = 0; i < 3; i++) d2v[i] = xjk[i] + g->a * dm[i];
+            cj = pst_dot3(d[j].dz, g->w) + pst_dot3(g->z, d[j].vel);
+            ck = pst_dot3(d[k].dz, g->w) + pst_dot3(g->z, d[k].vel);
+            h = pst_dot3(zjk, g->w) + pst_dot3(d[j].dz, d[k].vel) + pst_dot3(d[k].dz, d[j].vel) + pst_dot3(g->z, xjk);
+            for (i = 0; i < 3; i++)
+                u[i] = xjk[i] - zjk[i] * g->zw - d[j].dz[i] * ck - d[k].dz[i] * cj - g->z[i] * h;
+            knee_unit_dd(g->mt, g->st, u, d[j].ut, d[k].ut, d[j].dmt, d[k].dmt, dm);
+            for (i = 0; i < 3; i++) d2v[i] -= g->b * dm[i];
+            h = pst_dot3(g->vhat, d2v);
+            if (g->len > PST_R(0.0))
+                h += (pst_dot3(d[j].dv, d[k].dv) - pst_dot3(g->vhat, d[j].dv) * pst_dot3(g->vhat, d[k].dv)) / g->len;
+            hess[n] = h;
+        }
 }
 
 void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3], const pst_rigid *pose,
-                         pst_knee_contact *out)
+                         pst_knee_contact *out, pst_real hess[15])
 {
     const pst_knee_compartment *m = &knee->implant.compartment[c];
-    const pst_real yt[3] = {pose->rotation[1], pose->rotation[4], pose->rotation[7]};
     pst_knee_surface s;
-    pst_real x[3], w[3], u[3], mf[3], mt[3], v[3], sf, st, len, a, b, zw;
+    knee_cgeom g;
+    pst_real x[3], u[3], v[3];
     int j;
     pst_knee_surface_at(knee, c, phi, &s);
-    a = s.rs - s.rc;
-    b = s.ri - s.ric;
-    pst_mat_vec(pose->rotation, m->insert_centre, x);
-    for (j = 0; j < 3; j++) { x[j] += pose->translation[j]; w[j] = x[j] - s.centre[j]; }
-    zw = pst_dot3(w, s.axis);
-    for (j = 0; j < 3; j++) u[j] = w[j] - s.axis[j] * zw;
-    sf = knee_unit(u, yt, mf);
-    zw = w[0] * pose->rotation[2] + w[1] * pose->rotation[5] + w[2] * pose->rotation[8];
-    for (j = 0; j < 3; j++) u[j] = w[j] - pose->rotation[3 * j + 2] * zw;
-    st = knee_unit(u, yt, mt);
-    for (j = 0; j < 3; j++) v[j] = w[j] + a * mf[j] - b * mt[j];
-    len = knee_unit(v, yt, out->normal);
-    out->d = len - (s.ric - s.rc);
+    g.wa = wa;
+    g.a = s.rs - s.rc;
+    g.b = s.ri - s.ric;
+    for (j = 0; j < 3; j++) {
+        g.axis[j] = s.axis[j];
+        g.z[j] = pose->rotation[3 * j + 2];
+        g.wr[j] = pose->rotation[3 * j + 1];
+    }
+    pst_mat_vec(pose->rotation, m->insert_centre, g.r);
+    for (j = 0; j < 3; j++) { x[j] = g.r[j] + pose->translation[j]; g.w[j] = x[j] - s.centre[j]; }
+    g.zw = pst_dot3(g.w, s.axis);
+    for (j = 0; j < 3; j++) u[j] = g.w[j] - s.axis[j] * g.zw;
+    g.sf = knee_unit(u, g.wr, g.mf);
+    g.zw = pst_dot3(g.w, g.z);
+    for (j = 0; j < 3; j++) u[j] = g.w[j] - g.z[j] * g.zw;
+    g.st = knee_unit(u, g.wr, g.mt);
+    for (j = 0; j < 3; j++) v[j] = g.w[j] + g.a * g.mf[j] - g.b * g.mt[j];
+    g.len = knee_unit(v, g.wr, g.vhat);
+    for (j = 0; j < 3; j++) out->normal[j] = g.vhat[j];
+    out->d = g.len - (s.ric - s.rc);
     /* the dish is the part of the insert below its centre: contact only with
      * the dish centre above the condyle's along the tibial axis */
-    if (pst_dot3(w, yt) <= PST_R(0.0)) out->d = -PST_M(fabs)(out->d) - PST_R(1.0);
+    if (pst_dot3(g.w, g.wr) <= PST_R(0.0)) out->d = -PST_M(fabs)(out->d) - PST_R(1.0);
     out->force = out->slope = PST_R(0.0);
     if (out->d > PST_R(0.0)) {
         out->force = s.foundation * out->d * out->d;
         out->slope = PST_R(2.0) * s.foundation * out->d;
     }
-    for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - a * mf[j];
+    for (j = 0; j < 3; j++) out->femur_coronal[j] = s.centre[j] - g.a * g.mf[j];
     out->rc = s.rc;
-    knee_contact_grad(pose, wa, s.axis, x, w, mf, sf, mt, st, out->normal, a, b, out->grad);
+    for (j = 0; j < 5; j++) {
+        knee_cd1 d1;
+        knee_contact_d1(&g, j, &d1);
+        out->grad[j] = pst_dot3(g.vhat, d1.dv);
+    }
+    if (hess != NULL) knee_contact_hess(&g, hess);
 }
 
 /* A femoral-frame point in the tibial frame. */
@@ -106,7 +177,7 @@ static void knee_contact_eval(const pst_knee *knee, int c, pst_real phi, const p
 {
     pst_knee_contact k;
     int j;
-    pst_knee_contact_at(knee, c, phi, wa, pose, &k);
+    pst_knee_contact_at(knee, c, phi, wa, pose, &k, NULL);
     for (j = 0; j < 5; j++) res[j] -= k.force * k.grad[j];
     if (st != NULL) {
         pst_real p[3];

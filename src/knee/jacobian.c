@@ -23,72 +23,45 @@
  * add to sums (pst_knee_sums: sum alpha g g^T, sum beta, sum beta r,
  * sum beta r r^T, sum T u r^T, sum T r x u) in the same pass over the bundles
  * as the residual (eval.c), and the 5 x 5 matrix is formed once here. A
- * toroidal compartment (pst_knee_contact_at) is differenced instead
- * (knee_contacts). */
+ * toroidal compartment adds -F' g g^T - F d2d/dq dq from the closed-form
+ * Hessian of its overlap (pst_knee_contact_at, knee_contacts). */
 #include <string.h>
 
 #include "knee/knee.h"
 
-/* Central-difference steps for a toroidal compartment's contact (rad, mm).
- * (One-sided steps are not accurate enough: rounding and truncation both
- * exceed 1e-5 of the entries at every step size.) */
-#if defined(PST_REAL_FLOAT)
-#define KNEE_FD_TR PST_R(1e-2)
-#else
-#define KNEE_FD_TR PST_R(1e-5)
-#endif
-#define KNEE_FD_ROT (KNEE_FD_TR / PST_R(50.0))
-
-/* The contact generalised loads -F dd/dq of the toroidal compartments
- * (tor[c] != 0) at q. */
-static void knee_contact_q(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real wa[3],
-                           const pst_real q[5], pst_real out[2][5])
+/* A toroidal compartment's contact block: its generalised load is -F g
+ * (g = dd/dq), so d/dq_k = -F' g g^T - F d2d/dq dq (pst_knee_contact_at's
+ * closed-form Hessian of the overlap). */
+static void knee_contact_torus(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
+                               const pst_rigid *pose, pst_real jac[25])
 {
-    pst_rigid pose;
     pst_knee_contact k;
-    int c, j;
-    pst_knee_rotation(phi, q[0], q[1], pose.rotation);
-    for (j = 0; j < 3; j++) pose.translation[j] = q[2 + j];
-    for (c = 0; c < 2; c++) {
-        if (tor[c] == 0) continue;
-        pst_knee_contact_at(knee, c, phi, wa, &pose, &k);
-        for (j = 0; j < 5; j++) out[c][j] = -k.force * k.grad[j];
-    }
-}
-
-/* The toroidal compartments' contact Jacobian by central differences of
- * their closed-form generalised load (one pose per step for both). */
-static void knee_contacts_fd(const pst_knee *knee, const int tor[2], pst_real phi, const pst_real wa[3],
-                             const pst_real q[5], pst_real jac[25])
-{
-    pst_real fp[2][5], fm[2][5];
-    int c, i, k;
-    for (k = 0; k < 5; k++) {
-        pst_real qp[5], qm[5], h = k < 2 ? KNEE_FD_ROT : KNEE_FD_TR;
-        for (i = 0; i < 5; i++) qp[i] = qm[i] = q[i];
-        qp[k] += h;
-        qm[k] -= h;
-        knee_contact_q(knee, tor, phi, wa, qp, fp);
-        knee_contact_q(knee, tor, phi, wa, qm, fm);
-        for (c = 0; c < 2; c++)
-            for (i = 0; i < 5 && tor[c] != 0; i++) jac[5 * i + k] += (fp[c][i] - fm[c][i]) / (PST_R(2.0) * h);
-    }
+    pst_real h[15];
+    int i, j, n;
+    pst_knee_contact_at(knee, c, phi, wa, pose, &k, h);
+    if (!(k.force > PST_R(0.0)) && PST_KNEE_FIXED_WORK == 0) return; /* lifted off (fixed work: adds zeros) */
+    for (i = 0, n = 0; i < 5; i++)
+        for (j = i; j < 5; j++, n++) {
+            pst_real e = -k.slope * k.grad[i] * k.grad[j] - k.force * h[n];
+            jac[5 * i + j] += e;
+            if (j != i) jac[5 * j + i] += e;
+        }
 }
 
 /* A spherical compartment is a tension element between the condyle and dish
- * centres (closed form, into the sums); a toroidal one is differenced
- * (knee_contacts_fd, straight into jac). */
-static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi, const pst_real q[5],
-                          const pst_rigid *pose, pst_knee_sums *sums, pst_real jac[25])
+ * centres (closed form, into the sums); a toroidal one is added straight
+ * into jac (knee_contact_torus). */
+static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_real phi, const pst_rigid *pose,
+                          pst_knee_sums *sums, pst_real jac[25])
 {
-    int c, i, tor[2] = {0, 0};
+    int c, i;
     for (c = 0; c < 2; c++) {
         const pst_knee_compartment *m = &knee->implant.compartment[c];
         pst_knee_surface s;
         pst_real r[3], u[3], dist, d;
         pst_knee_surface_at(knee, c, phi, &s);
         if (s.rs != s.rc || s.ri != s.ric) {
-            tor[c] = 1;
+            knee_contact_torus(knee, c, phi, ax->w[0], pose, jac);
             continue;
         }
         pst_mat_vec(pose->rotation, m->insert_centre, r);
@@ -104,7 +77,6 @@ static void knee_contacts(const pst_knee *knee, const pst_knee_axes *ax, pst_rea
             pst_knee_sums_add(sums, ax, u, dist, r, s.foundation * d * d, PST_R(2.0) * s.foundation * d, 1);
         }
     }
-    if (tor[0] != 0 || tor[1] != 0) knee_contacts_fd(knee, tor, phi, ax->w[0], q, jac);
 }
 
 /* The 5 x 5 matrix from the sums (the closed form above). */
@@ -154,7 +126,7 @@ void pst_knee_jacobian_finish(const pst_knee *knee, pst_real phi, const pst_real
     ax.w[0][1] = -PST_M(sin)(phi);
     ax.w[0][2] = PST_R(0.0);
     for (i = 0; i < 25; i++) jac[i] = PST_R(0.0);
-    knee_contacts(knee, &ax, phi, q, &pose, sums, jac);
+    knee_contacts(knee, &ax, phi, &pose, sums, jac);
     knee_assemble(&ax, sums, jac);
     for (i = 0; i < 3; i++) /* the external force, turning with the tibia */
         f[i] = load->compression * pose.rotation[3 * i + 1] + load->ap * pose.rotation[3 * i] +

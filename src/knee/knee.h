@@ -44,7 +44,9 @@ PST_INTERNAL void pst_knee_surface_design(const pst_knee *knee, int c, pst_real 
  * m_F in the condyle's sagittal plane (normal `axis`, pst_knee_surface);
  * v = their difference, overlap d = |v| - (ric - rc), force foundation d^2
  * along -v/|v| on the tibia. Exact for spheres and for aligned tori. wa is
- * the floating axis Rz(-phi) e_x (the caller's: no trigonometry down here). */
+ * the floating axis Rz(-phi) e_x (the caller's: no trigonometry down here).
+ * hess (may be NULL): d2d/dq_j dq_k, upper triangle by rows, in closed form
+ * (the toroidal contact's Jacobian, jacobian.c). */
 typedef struct pst_knee_contact {
     pst_real d;                 /* mm overlap; a dish not facing its condyle: -(|d| + 1) */
     pst_real force, slope;      /* N, N/mm (dF/dd) */
@@ -54,7 +56,7 @@ typedef struct pst_knee_contact {
     pst_real rc;                /* mm, femoral coronal radius */
 } pst_knee_contact;
 PST_INTERNAL void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_real wa[3],
-                                      const pst_rigid *pose, pst_knee_contact *out);
+                                      const pst_rigid *pose, pst_knee_contact *out, pst_real hess[15]);
 
 /* Sums over the tension elements at one pose (eval.c): every bundle and, in
  * the Jacobian, every loaded spherical compartment is a tension T along the
