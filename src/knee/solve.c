@@ -14,7 +14,7 @@
 #define KNEE_DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
 #define KNEE_DISLOCATED_TR PST_R(50.0)  /* mm */
 #define KNEE_TURN PST_R(10.0)          /* line search: how far the load along the step may turn against it */
-#define KNEE_START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
+#define KNEE_START_OVERLAP PST_R(0.1)  /* mm of the first contact in the default start */
 
 static int knee_loads_ok(const pst_knee_loads *l)
 {
@@ -104,25 +104,62 @@ static int knee_balanced(const pst_real r[5])
            PST_M(fabs)(r[4]) <= PST_KNEE_TOL_FORCE;
 }
 
-/* Default start: vv = ie = 0 and the translation that puts each dish centre,
- * on average over the two compartments, at g + KNEE_START_OVERLAP (g = insert minus
- * condyle radius) above its condyle centre along the tibial axis: both
- * condyles about KNEE_START_OVERLAP into their dishes, so that both carry load and
- * the Jacobian is regular. */
+/* Default start: the pose that puts each dish centre g + KNEE_START_OVERLAP
+ * (g = insert minus condyle radius) above its condyle's centre along the
+ * tibial axis, both condyles KNEE_START_OVERLAP into their dishes, so that
+ * both carry load and the Jacobian is regular. The two compartments want
+ * the same tibial translation t_c = centre_c + g_c y - R x_c only at the
+ * right vv and ie: KNEE_START_ROUNDS Gauss-Newton rounds on vv and ie for
+ * t_0 = t_1 in the least-squares sense (geometry only, no bundle), then t the
+ * mean of the two. (At vv = ie = 0 one condyle sat a millimetre deep and the
+ * other a millimetre off: kilonewtons of contact and the first Newton steps
+ * spent undoing them.) */
+#define KNEE_START_ROUNDS 3
 static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 {
-    pst_real rot[9];
-    int c, j;
-    pst_knee_rotation(phi, PST_R(0.0), PST_R(0.0), rot);
+    pst_real rot[9], t[2][3], dx[3], dg = PST_R(0.0);
+    int c, j, k;
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
-    for (c = 0; c < 2; c++) {
-        pst_knee_surface sf;
-        pst_real w[3], g;
-        pst_knee_surface_at(knee, c, phi, &sf);
-        g = sf.ri - sf.rs + KNEE_START_OVERLAP;
-        pst_mat_vec(rot, knee->implant.compartment[c].insert_centre, w);
-        for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (sf.centre[j] + g * rot[3 * j + 1] - w[j]);
+    for (k = 0; k <= KNEE_START_ROUNDS; k++) { /* bound: KNEE_START_ROUNDS + 1 */
+        pst_real y[3], e[3], m[2][3], wa[3], a11, a12, a22, b1, b2, det;
+        pst_knee_rotation(phi, q[0], q[1], rot);
+        for (c = 0; c < 2; c++) {
+            pst_knee_surface sf;
+            pst_real w[3], g;
+            pst_knee_surface_at(knee, c, phi, &sf);
+            g = sf.ri - sf.rs + KNEE_START_OVERLAP;
+            dg = c == 0 ? g : dg - g;
+            pst_mat_vec(rot, knee->implant.compartment[c].insert_centre, w);
+            for (j = 0; j < 3; j++) {
+                t[c][j] = sf.centre[j] + g * rot[3 * j + 1] - w[j];
+                dx[j] = c == 0 ? w[j] : dx[j] - w[j];
+            }
+        }
+        if (k == KNEE_START_ROUNDS) break;
+        /* d(t_0 - t_1)/dvv and /die: omega x (dg y - R dx) for omega = the
+         * floating and the tibial axes (omega_r x y = 0) */
+        wa[0] = PST_M(cos)(phi);
+        wa[1] = -PST_M(sin)(phi);
+        wa[2] = PST_R(0.0);
+        for (j = 0; j < 3; j++) {
+            y[j] = rot[3 * j + 1];
+            e[j] = dg * y[j] - dx[j];
+        }
+        pst_cross3(wa, e, m[0]);
+        for (j = 0; j < 3; j++) e[j] = -dx[j];
+        pst_cross3(y, e, m[1]);
+        for (j = 0; j < 3; j++) e[j] = t[0][j] - t[1][j];
+        a11 = pst_dot3(m[0], m[0]);
+        a12 = pst_dot3(m[0], m[1]);
+        a22 = pst_dot3(m[1], m[1]);
+        b1 = -pst_dot3(m[0], e);
+        b2 = -pst_dot3(m[1], e);
+        det = a11 * a22 - a12 * a12;
+        if (!(det > PST_R(1e-6) * a11 * a22)) break; /* degenerate (coincident dishes) */
+        q[0] += (b1 * a22 - b2 * a12) / det;
+        q[1] += (a11 * b2 - a12 * b1) / det;
     }
+    for (j = 0; j < 3; j++) q[2 + j] = PST_R(0.5) * (t[0][j] + t[1][j]);
 }
 
 /* The Newton step at q (residual r, the bundles' Jacobian sums at q):
