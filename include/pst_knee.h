@@ -170,19 +170,20 @@ typedef struct pst_knee_state {
  * the same budget: PST_KNEE_WORK_STEPS Newton steps (a residual with the
  * bundles' Jacobian sums, the Jacobian, one 5 x 5 solve) and
  * PST_KNEE_WORK_SHORTER residual evaluations of shortened line-search steps;
- * what a solve does not use is paid at its final pose (results unchanged),
- * and a solve stops (PST_E_UNREACHED) before an iteration the rest of the
- * budget could not pay in the worst case. The budget covers every default-start
- * solve of the benchmark box (docs/knee.md "Cost"). 0: a solve stops when
- * balanced. Not an ABI change. */
+ * what a solve does not use is paid at its final pose (results unchanged);
+ * a solve stops (PST_E_UNREACHED) before a Newton step the rest of the
+ * budget could not pay, and its line search takes no more shortened steps
+ * than are left. The budget covers every default-start solve of the
+ * benchmark box (docs/knee.md "Cost"; at most 16 steps and no shortened one
+ * there). 0: a solve stops when balanced. Not an ABI change. */
 #ifndef PST_KNEE_FIXED_WORK
 #define PST_KNEE_FIXED_WORK 0
 #endif
 #if PST_KNEE_FIXED_WORK != 0 && PST_KNEE_FIXED_WORK != 1
 #error "PST_KNEE_FIXED_WORK must be 0 or 1"
 #endif
-#define PST_KNEE_WORK_STEPS 48
-#define PST_KNEE_WORK_SHORTER 40
+#define PST_KNEE_WORK_STEPS 18
+#define PST_KNEE_WORK_SHORTER 4
 #if defined(PST_REAL_FLOAT)
 #define PST_KNEE_TOL_FORCE PST_R(0.1)   /* N: float rounds the contact overlap to ~1e-5 mm */
 #define PST_KNEE_TOL_TORQUE PST_R(0.01) /* N*m */

@@ -197,22 +197,25 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
  * contacts' energy, up to the loads turning with the tibia, so this is an energy test, not a residual one: a path
  * through a valley of the residual norm is taken at full length instead of
  * crawling along it in cut-back steps); the last one tried when none passes.
+ * At most 1 + max_shorter trials (fixed work: what is left of the budget).
  * q and r updated, *shorter counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
  * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
-                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter)
+                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter,
+                            int max_shorter)
 {
     pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r), g0 = knee_dot5(dq, r);
     int k, j;
-    for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
+    int n = max_shorter + 1 < KNEE_BACKTRACKS ? max_shorter + 1 : KNEE_BACKTRACKS;
+    for (k = 0; k < n; k++, lam *= PST_R(0.5)) { /* bound: KNEE_BACKTRACKS */
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
         if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k == 0, NULL)) != PST_OK) return rc;
         if (knee_scaled_norm2(rt) < n0 || (g0 > PST_R(0.0) && knee_dot5(dq, rt) >= -KNEE_TURN * g0)) break;
     }
-    *have_sums = k == 0;
-    *shorter += k < KNEE_BACKTRACKS ? k : KNEE_BACKTRACKS - 1;
+    *have_sums = (k < n ? k : n - 1) == 0; /* the step taken was the full one */
+    *shorter += k < n ? k : n - 1;
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
@@ -249,12 +252,17 @@ static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5
 #define KNEE_POLISH 0
 #endif
 static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, pst_real q[5], pst_real r[5],
-                        pst_knee_sums *sums, int have_sums)
+                        pst_knee_sums *sums, int have_sums, int *steps)
 {
     pst_real qt[5], rt[5], dq[5];
     int p, j;
     for (p = 0; p < KNEE_POLISH; p++) { /* bound: KNEE_POLISH */
-        if (have_sums == 0 && pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+        if (PST_KNEE_FIXED_WORK && *steps + 2 > PST_KNEE_WORK_STEPS) return; /* what the budget can pay */
+        if (have_sums == 0) {
+            if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+            ++*steps;
+        }
+        ++*steps;
         if (knee_newton_step(knee, phi, q, r, il, sums, dq) != PST_OK) return;
         for (j = 0; j < 5; j++) qt[j] = q[j] + dq[j];
         if (pst_knee_evaluate(knee, phi, qt, il, rt, sums, 1, NULL) != PST_OK ||
@@ -304,20 +312,21 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
-        if (PST_KNEE_FIXED_WORK && (steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS ||
-                                    shorter + KNEE_BACKTRACKS - 1 > PST_KNEE_WORK_SHORTER))
-            break; /* the budget could not pay a worst-case iteration */
+        if (PST_KNEE_FIXED_WORK && steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS)
+            break; /* the budget could not pay another Newton step */
         if (have_sums == 0) {
             if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL) != PST_OK) break;
             steps++; /* a Newton step's worth: evaluation with sums, no line search */
         }
         if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
         steps++;
-        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter) != PST_OK) break;
+        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter,
+                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - shorter : KNEE_BACKTRACKS - 1) != PST_OK)
+            break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
     if (ok == 0) ok = knee_balanced(r);
-    if (KNEE_POLISH != 0 && ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums);
+    if (KNEE_POLISH != 0 && ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
     knee_pad_work(knee, phi, q, &il, steps, shorter);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
