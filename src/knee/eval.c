@@ -87,27 +87,32 @@ static void knee_unit_dd(const pst_real m[3], pst_real s, const pst_real ujk[3],
  * vhat . d2v_jk, d2v = d2x + a d2m_F - b d2m_T. */
 static void knee_contact_hess(const knee_cgeom *g, pst_real hess[15])
 {
-    knee_cd1 d[5];
+    knee_cd1 d[2]; /* j's and k's first derivatives, k's recomputed: 5 stored would cost 250 B of M4F stack */
     int j, k, i, n;
-    for (j = 0; j < 5; j++) knee_contact_d1(g, j, &d[j]);
     for (j = 0, n = 0; j < 5; j++)
-        for (k = j; k < 5; k++, n++) {
+        for (k = j; k < 5; k++, n++) { /* bound: 15 pairs */
             pst_real xjk[3], zjk[3], u[3], dm[3], d2v[3], cj, ck, h;
+            if (k == j) {
+                knee_contact_d1(g, j, &d[0]);
+                d[1] = d[0];
+            } else {
+                knee_contact_d1(g, k, &d[1]);
+            }
             knee_second(g, j, k, g->r, xjk);
             knee_second(g, j, k, g->z, zjk);
             for (i = 0; i < 3; i++) u[i] = xjk[i] - g->axis[i] * pst_dot3(g->axis, xjk);
-            knee_unit_dd(g->mf, g->sf, u, d[j].uf, d[k].uf, d[j].dmf, d[k].dmf, dm);
+            knee_unit_dd(g->mf, g->sf, u, d[0].uf, d[1].uf, d[0].dmf, d[1].dmf, dm);
             for (i = 0; i < 3; i++) d2v[i] = xjk[i] + g->a * dm[i];
-            cj = pst_dot3(d[j].dz, g->w) + pst_dot3(g->z, d[j].vel);
-            ck = pst_dot3(d[k].dz, g->w) + pst_dot3(g->z, d[k].vel);
-            h = pst_dot3(zjk, g->w) + pst_dot3(d[j].dz, d[k].vel) + pst_dot3(d[k].dz, d[j].vel) + pst_dot3(g->z, xjk);
+            cj = pst_dot3(d[0].dz, g->w) + pst_dot3(g->z, d[0].vel);
+            ck = pst_dot3(d[1].dz, g->w) + pst_dot3(g->z, d[1].vel);
+            h = pst_dot3(zjk, g->w) + pst_dot3(d[0].dz, d[1].vel) + pst_dot3(d[1].dz, d[0].vel) + pst_dot3(g->z, xjk);
             for (i = 0; i < 3; i++)
-                u[i] = xjk[i] - zjk[i] * g->zw - d[j].dz[i] * ck - d[k].dz[i] * cj - g->z[i] * h;
-            knee_unit_dd(g->mt, g->st, u, d[j].ut, d[k].ut, d[j].dmt, d[k].dmt, dm);
+                u[i] = xjk[i] - zjk[i] * g->zw - d[0].dz[i] * ck - d[1].dz[i] * cj - g->z[i] * h;
+            knee_unit_dd(g->mt, g->st, u, d[0].ut, d[1].ut, d[0].dmt, d[1].dmt, dm);
             for (i = 0; i < 3; i++) d2v[i] -= g->b * dm[i];
             h = pst_dot3(g->vhat, d2v);
             if (g->len > PST_R(0.0))
-                h += (pst_dot3(d[j].dv, d[k].dv) - pst_dot3(g->vhat, d[j].dv) * pst_dot3(g->vhat, d[k].dv)) / g->len;
+                h += (pst_dot3(d[0].dv, d[1].dv) - pst_dot3(g->vhat, d[0].dv) * pst_dot3(g->vhat, d[1].dv)) / g->len;
             hess[n] = h;
         }
 }
