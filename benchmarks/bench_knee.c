@@ -93,7 +93,7 @@ int main(void)
         for (r = 0; r < reps; r++) {
             CALLGRIND_ZERO_STATS;
             if (pst_knee_adl_eval(&knee, frames, PST_KNEE_ADL_FRAMES, &adl) != PST_OK) return 1;
-            CALLGRIND_DUMP_STATS_AT("adl");
+            CALLGRIND_DUMP_STATS_AT(t == PST_KNEE_ADL_GAIT ? "adl_gait" : "adl_stair_descent");
             sink += (double)adl.ap_range[0];
         }
         t1 = bench_now_ns();
