@@ -194,9 +194,10 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
  * residual, or along which the load has not turned against the step by more
  * than KNEE_TURN times its start (dq . r(q + lam dq) >= -KNEE_TURN dq . r(q),
  * dq . r(q) > 0: the residual is the negative gradient of the ligaments' and
- * contacts' energy, up to the loads turning with the tibia, so this is an energy test, not a residual one: a path
- * through a valley of the residual norm is taken at full length instead of
- * crawling along it in cut-back steps); the last one tried when none passes.
+ * contacts' energy, up to the loads turning with the tibia, so this is an
+ * energy test, not a residual one: a path through a valley of the residual
+ * norm is taken at full length instead of crawled along in cut-back steps);
+ * the last one tried when none passes.
  * At most 1 + max_shorter trials (fixed work: what is left of the budget).
  * q and r updated, *shorter counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
