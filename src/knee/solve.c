@@ -249,9 +249,6 @@ static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5
  * when it lowers the scaled residual (iterative refinement of the pose). */
 #if defined(PST_REAL_FLOAT)
 #define KNEE_POLISH 4
-#else
-#define KNEE_POLISH 0
-#endif
 static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, pst_real q[5], pst_real r[5],
                         pst_knee_sums *sums, int have_sums, int *steps)
 {
@@ -274,6 +271,7 @@ static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload
         have_sums = 1;
     }
 }
+#endif
 
 static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
 {
@@ -327,7 +325,9 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
     if (ok == 0) ok = knee_balanced(r);
-    if (KNEE_POLISH != 0 && ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
+#if defined(PST_REAL_FLOAT)
+    if (ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
+#endif
     knee_pad_work(knee, phi, q, &il, steps, shorter);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
