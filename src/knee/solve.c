@@ -13,7 +13,8 @@
 #define KNEE_ARM PST_R(25.0)            /* mm: torque / KNEE_ARM is weighed against force in the step control */
 #define KNEE_DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
 #define KNEE_DISLOCATED_TR PST_R(50.0)  /* mm */
-#define KNEE_START_OVERLAP PST_R(0.05)  /* mm of the first contact in the default start */
+#define KNEE_TURN PST_R(10.0)          /* line search: how far the load along the step may turn against it */
+#define KNEE_START_OVERLAP PST_R(0.1)  /* mm of the first contact in the default start */
 
 static int knee_loads_ok(const pst_knee_loads *l)
 {
@@ -84,6 +85,11 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     return PST_OK;
 }
 
+static pst_real knee_dot5(const pst_real a[5], const pst_real b[5])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4];
+}
+
 static pst_real knee_scaled_norm2(const pst_real r[5])
 {
     pst_real a = r[0] / KNEE_ARM, b = r[1] / KNEE_ARM;
@@ -98,25 +104,62 @@ static int knee_balanced(const pst_real r[5])
            PST_M(fabs)(r[4]) <= PST_KNEE_TOL_FORCE;
 }
 
-/* Default start: vv = ie = 0 and the translation that puts each dish centre,
- * on average over the two compartments, at g + KNEE_START_OVERLAP (g = insert minus
- * condyle radius) above its condyle centre along the tibial axis: both
- * condyles about KNEE_START_OVERLAP into their dishes, so that both carry load and
- * the Jacobian is regular. */
+/* Default start: the pose that puts each dish centre g + KNEE_START_OVERLAP
+ * (g = insert minus condyle radius) above its condyle's centre along the
+ * tibial axis, both condyles KNEE_START_OVERLAP into their dishes, so that
+ * both carry load and the Jacobian is regular. The two compartments want
+ * the same tibial translation t_c = centre_c + g_c y - R x_c only at the
+ * right vv and ie: KNEE_START_ROUNDS Gauss-Newton rounds on vv and ie for
+ * t_0 = t_1 in the least-squares sense (geometry only, no bundle), then t the
+ * mean of the two. (At vv = ie = 0 one condyle sat a millimetre deep and the
+ * other a millimetre off: kilonewtons of contact and the first Newton steps
+ * spent undoing them.) */
+#define KNEE_START_ROUNDS 3
 static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 {
-    pst_real rot[9];
-    int c, j;
-    pst_knee_rotation(phi, PST_R(0.0), PST_R(0.0), rot);
+    pst_real rot[9], t[2][3], dx[3], dg = PST_R(0.0);
+    int c, j, k;
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
-    for (c = 0; c < 2; c++) {
-        pst_knee_surface sf;
-        pst_real w[3], g;
-        pst_knee_surface_at(knee, c, phi, &sf);
-        g = sf.ri - sf.rs + KNEE_START_OVERLAP;
-        pst_mat_vec(rot, knee->implant.compartment[c].insert_centre, w);
-        for (j = 0; j < 3; j++) q[2 + j] += PST_R(0.5) * (sf.centre[j] + g * rot[3 * j + 1] - w[j]);
+    for (k = 0; k <= KNEE_START_ROUNDS; k++) { /* bound: KNEE_START_ROUNDS + 1 */
+        pst_real y[3], e[3], m[2][3], wa[3], a11, a12, a22, b1, b2, det;
+        pst_knee_rotation(phi, q[0], q[1], rot);
+        for (c = 0; c < 2; c++) {
+            pst_knee_surface sf;
+            pst_real w[3], g;
+            pst_knee_surface_at(knee, c, phi, &sf);
+            g = sf.ri - sf.rs + KNEE_START_OVERLAP;
+            dg = c == 0 ? g : dg - g;
+            pst_mat_vec(rot, knee->implant.compartment[c].insert_centre, w);
+            for (j = 0; j < 3; j++) {
+                t[c][j] = sf.centre[j] + g * rot[3 * j + 1] - w[j];
+                dx[j] = c == 0 ? w[j] : dx[j] - w[j];
+            }
+        }
+        if (k == KNEE_START_ROUNDS) break;
+        /* d(t_0 - t_1)/dvv and /die: omega x (dg y - R dx) for omega = the
+         * floating and the tibial axes (omega_r x y = 0) */
+        wa[0] = PST_M(cos)(phi);
+        wa[1] = -PST_M(sin)(phi);
+        wa[2] = PST_R(0.0);
+        for (j = 0; j < 3; j++) {
+            y[j] = rot[3 * j + 1];
+            e[j] = dg * y[j] - dx[j];
+        }
+        pst_cross3(wa, e, m[0]);
+        for (j = 0; j < 3; j++) e[j] = -dx[j];
+        pst_cross3(y, e, m[1]);
+        for (j = 0; j < 3; j++) e[j] = t[0][j] - t[1][j];
+        a11 = pst_dot3(m[0], m[0]);
+        a12 = pst_dot3(m[0], m[1]);
+        a22 = pst_dot3(m[1], m[1]);
+        b1 = -pst_dot3(m[0], e);
+        b2 = -pst_dot3(m[1], e);
+        det = a11 * a22 - a12 * a12;
+        if (!(det > PST_R(1e-6) * a11 * a22)) break; /* degenerate (coincident dishes) */
+        q[0] += (b1 * a22 - b2 * a12) / det;
+        q[1] += (a11 * b2 - a12 * b1) / det;
     }
+    for (j = 0; j < 3; j++) q[2 + j] = PST_R(0.5) * (t[0][j] + t[1][j]);
 }
 
 /* The Newton step at q (residual r, the bundles' Jacobian sums at q):
@@ -148,23 +191,32 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
 }
 
 /* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
- * residual; the last one tried when none does. q and r updated, *shorter
- * counts the evaluations of shorter steps. The full
+ * residual, or along which the load has not turned against the step by more
+ * than KNEE_TURN times its start (dq . r(q + lam dq) >= -KNEE_TURN dq . r(q),
+ * dq . r(q) > 0: the residual is the negative gradient of the ligaments' and
+ * contacts' energy, up to the loads turning with the tibia, so this is an
+ * energy test, not a residual one: a path through a valley of the residual
+ * norm is taken at full length instead of crawled along in cut-back steps);
+ * the last one tried when none passes.
+ * At most 1 + max_shorter trials (fixed work: what is left of the budget).
+ * q and r updated, *shorter counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
  * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
-                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter)
+                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter,
+                            int max_shorter)
 {
-    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
+    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r), g0 = knee_dot5(dq, r);
     int k, j;
-    for (k = 0; k < KNEE_BACKTRACKS; k++, lam *= PST_R(0.5)) {
+    int n = max_shorter + 1 < KNEE_BACKTRACKS ? max_shorter + 1 : KNEE_BACKTRACKS;
+    for (k = 0; k < n; k++, lam *= PST_R(0.5)) { /* bound: KNEE_BACKTRACKS */
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
         if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k == 0, NULL)) != PST_OK) return rc;
-        if (knee_scaled_norm2(rt) < n0) break;
+        if (knee_scaled_norm2(rt) < n0 || (g0 > PST_R(0.0) && knee_dot5(dq, rt) >= -KNEE_TURN * g0)) break;
     }
-    *have_sums = k == 0;
-    *shorter += k < KNEE_BACKTRACKS ? k : KNEE_BACKTRACKS - 1;
+    *have_sums = (k < n ? k : n - 1) == 0; /* the step taken was the full one */
+    *shorter += k < n ? k : n - 1;
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
@@ -189,6 +241,37 @@ static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5
     (void)knee; (void)phi; (void)q; (void)il; (void)steps; (void)shorter;
 #endif
 }
+
+/* Float: the balance test (PST_KNEE_TOL_FORCE 0.1 N) stops well above
+ * what float's rounding allows (~0.01 N), and on a flat dish under a small
+ * load 0.1 N of AP force is several hundredths of a mm. So a balanced float
+ * solve takes up to KNEE_POLISH further full Newton steps, each kept only
+ * when it lowers the scaled residual (iterative refinement of the pose). */
+#if defined(PST_REAL_FLOAT)
+#define KNEE_POLISH 4
+static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, pst_real q[5], pst_real r[5],
+                        pst_knee_sums *sums, int have_sums, int *steps)
+{
+    pst_real qt[5], rt[5], dq[5];
+    int p, j;
+    for (p = 0; p < KNEE_POLISH; p++) { /* bound: KNEE_POLISH */
+        if (PST_KNEE_FIXED_WORK && *steps + 2 > PST_KNEE_WORK_STEPS) return; /* what the budget can pay */
+        if (have_sums == 0) {
+            if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+            ++*steps;
+        }
+        ++*steps;
+        if (knee_newton_step(knee, phi, q, r, il, sums, dq) != PST_OK) return;
+        for (j = 0; j < 5; j++) qt[j] = q[j] + dq[j];
+        if (pst_knee_evaluate(knee, phi, qt, il, rt, sums, 1, NULL) != PST_OK ||
+            !(knee_scaled_norm2(rt) < knee_scaled_norm2(r)) || !knee_balanced(rt))
+            return;
+        memcpy(q, qt, sizeof qt);
+        memcpy(r, rt, sizeof rt);
+        have_sums = 1;
+    }
+}
+#endif
 
 static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
 {
@@ -228,20 +311,24 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
-        if (PST_KNEE_FIXED_WORK && (steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS ||
-                                    shorter + KNEE_BACKTRACKS - 1 > PST_KNEE_WORK_SHORTER))
-            break; /* the budget could not pay a worst-case iteration */
+        if (PST_KNEE_FIXED_WORK && steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS)
+            break; /* the budget could not pay another Newton step */
         if (have_sums == 0) {
             if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL) != PST_OK) break;
             steps++; /* a Newton step's worth: evaluation with sums, no line search */
         }
         if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
         steps++;
-        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter) != PST_OK) break;
+        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter,
+                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - shorter : KNEE_BACKTRACKS - 1) != PST_OK)
+            break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
-    knee_pad_work(knee, phi, q, &il, steps, shorter);
     if (ok == 0) ok = knee_balanced(r);
+#if defined(PST_REAL_FLOAT)
+    if (ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
+#endif
+    knee_pad_work(knee, phi, q, &il, steps, shorter);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
      * residual at this q has been evaluated without error before (the start
