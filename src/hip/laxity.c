@@ -215,7 +215,6 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
                             int dof, pst_real flexion, pst_real angle, pst_torque_partials *out)
 {
     pst_real r[9], e[3], ee, st[PST_SECTORS], sp[PST_SECTORS], sq = PST_R(0.0), sgn;
-    pst_real nt[PST_SECTORS], np[PST_SECTORS];
     int rc, i, s;
     if ((rc = dof_frame(cap, dof, flexion, angle, r, e)) != PST_OK) return rc;
     ee = pst_dot3(e, e);
@@ -237,6 +236,7 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
         sq += law.slope / f->strain_length * ae * ae + law.tension * dae;
     }
     if (nk != NULL && nk->radius > PST_R(0.0)) {
+        pst_real nt[PST_SECTORS], np[PST_SECTORS];
         neck_terms(cap, p, nk, r, e, nt, np, &sq);
         for (s = 0; s < PST_SECTORS; s++) {
             st[s] += nt[s];

@@ -360,11 +360,12 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
         w->prior_weight = step == 0 ? PST_KNEE_CALIB_NOISE_VV_DEG : PST_KNEE_CALIB_NOISE_AP_MM;
     rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost, bad);
     if (rc != PST_OK) return rc;
-    if (first) st->start_rmse = PST_M(sqrt)(residuals(w, obs, n, w->resp, NULL) / (pst_real)rows);
-    if (first) { /* phase 1, from the start only: the pre-strain shifts alone (the stiffness box closed at
+    if (first) { /* the start's RMSE; then phase 1, from the start only: the pre-strain shifts alone (the stiffness box closed at
                   * 0; later sweeps start from fitted stiffnesses, which that box would throw away) */
         int j;
-        pst_knee_calib_step st1 = *st;
+        pst_knee_calib_step st1;
+        st->start_rmse = PST_M(sqrt)(residuals(w, obs, n, w->resp, NULL) / (pst_real)rows);
+        st1 = *st;
         for (j = 0; j < np; j += 2) w->lo[j] = w->hi[j] = PST_R(0.0);
         if ((rc = knee_fit(w, side, obs, n, np, rows, &st1, &cost, &at_x)) != PST_OK) return rc;
         for (j = 0; j < np; j += 2) {

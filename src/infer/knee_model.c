@@ -194,7 +194,8 @@ static int row_sensitivity(pst_knee_calib_work *w, const pst_knee_observation *o
     for (i = 0; i < w->knee.n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
         const pst_knee_bundle *b = &w->knee.bundle[i];
         pst_real g[5], len, t, sl, yg, ref;
-        for (p = 0; p < np / 2 && w->structure[p] != b->structure; p++) continue;
+        p = 0;
+        while (p < np / 2 && w->structure[p] != b->structure) p++; /* bound: np / 2 */
         if (p == np / 2 || !(b->stiffness > PST_R(0.0))) continue;
         if ((rc = pst_knee_bundle_direction(&w->knee, &f, i, g, &len)) != PST_OK) return rc;
         pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);

@@ -117,7 +117,7 @@ static int knee_balanced(const pst_real r[5])
 #define KNEE_START_ROUNDS 3
 static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5])
 {
-    pst_real rot[9], t[2][3], dx[3], dg = PST_R(0.0);
+    pst_real rot[9], t[2][3], dx[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, dg = PST_R(0.0);
     int c, j, k;
     q[0] = q[1] = q[2] = q[3] = q[4] = PST_R(0.0);
     for (k = 0; k <= KNEE_START_ROUNDS; k++) { /* bound: KNEE_START_ROUNDS + 1 */
@@ -209,6 +209,8 @@ static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_i
     pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r), g0 = knee_dot5(dq, r);
     int k, j;
     int n = max_shorter + 1 < KNEE_BACKTRACKS ? max_shorter + 1 : KNEE_BACKTRACKS;
+    memcpy(qt, q, sizeof qt); /* defined before the trials (there is at least one: n >= 1) */
+    memcpy(rt, r, sizeof rt);
     for (k = 0; k < n; k++, lam *= PST_R(0.5)) { /* bound: KNEE_BACKTRACKS */
         int rc;
         for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
