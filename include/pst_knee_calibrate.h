@@ -31,6 +31,16 @@
  * times, each from the previous values (block coordinate descent); the
  * result's step records are the last sweep's, except start_rmse (the
  * first sweep's: the nominal knee's misfit).
+ * Joint fit: when two or more steps were fitted, one bounded LM over all the
+ * fitted parameters at once follows the sweeps, from their estimate, on all
+ * the steps' rows (each step's residuals divided by its prior weight sigma_p,
+ * so the cost is the sum of the steps' costs over sigma_p^2, the same priors
+ * and box; an effect fitted by pst_knee_calibrate_fx is held). The LM accepts
+ * only steps that lower that cost, so the estimate changes only when the
+ * joint cost falls; then the standard errors are the joint covariance's
+ * (each step's rows in units of its step's sigma) and each step's rmse is
+ * its rows' at the joint estimate. The sequential steps do not reach the
+ * joint optimum (docs/knee-calibration.md).
  *
  * Forward model of a row: the balance of pst_knee_solve at the row's flexion
  * under PST_KNEE_LAXITY_COMPRESSION and the row's load (VV torque, or AP
@@ -161,7 +171,7 @@ typedef struct pst_knee_calib_next {
     pst_real se_before, se_after; /* that parameter's SE now, and with the curve added */
 } pst_knee_calib_next;
 
-/* The fit. sizeof (x86-64) = 2040 B double, 1164 B float (tests/test_knee_calibrate.c prints it). */
+/* The fit. sizeof (x86-64) = 2048 B double, 1168 B float (tests/test_knee_calibrate.c prints it). */
 typedef struct pst_knee_calib_result {
     pst_real log_stiffness[PST_KNEE_STRUCTURES];
     pst_real prestrain[PST_KNEE_STRUCTURES];
@@ -180,8 +190,8 @@ typedef struct pst_knee_calib_result {
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 57592 B double, 29644 B float (tests/test_knee_calibrate.c prints it). */
-#define PST_KNEE_CALIB_PARAMS 12      /* most parameters of one step (step 1: 6 structures) */
+ * sizeof (x86-64) = 74192 B double, 37948 B float (tests/test_knee_calibrate.c prints it). */
+#define PST_KNEE_CALIB_PARAMS 18      /* the joint fit's: 2 per structure of the three steps (9) */
 typedef struct pst_knee_calib_work {
     pst_knee knee;
     pst_knee_state state;
@@ -212,7 +222,7 @@ typedef struct pst_knee_calib_work {
     pst_knee_effects fx;                /* the effects of the forward model */
     int fit_effect;                     /* the effect step's effect (pst_knee_calibrate_fx); NONE */
     int effect_step;                    /* 1 while the effect step is fitted */
-    pst_real weight[2];                 /* per protocol, on the rows' residuals (1 but in the effect step) */
+    pst_real weight[PST_KNEE_CALIB_STEPS]; /* per row kind (a step's rows), on the residuals (1 but in the effect and joint fits) */
     pst_knee_coords warm[PST_KNEE_CALIB_MAX_OBS]; /* each fitted row's last balance (flexion < 0: none) */
     int warm_on;                        /* 1 while the fit's rows are solved from warm[] */
 } pst_knee_calib_work;

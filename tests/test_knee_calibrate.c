@@ -214,6 +214,51 @@ static void test_recovery(void)
     CHECK_NEAR(worst, 0, TOL_RESP);
 }
 
+/* Changes in every structure at once, stiffness and pre-strain,
+ * nearly noise-free: the calibrated knee re-simulates every row kind within
+ * 0.1 deg / 0.1 mm. The capsule's resected AP rows also feel the
+ * collaterals, which only the VV step moves: the sequential sweeps alone stop
+ * short of that (the joint fit after them reaches it). */
+static void test_joint(void)
+{
+    /* one draw of the coverage study's hypercube (ln k, shift per structure) */
+    static const int s_[8] = {PST_KNEE_LCL,  PST_KNEE_PFL,    PST_KNEE_MCL_SUPERFICIAL, PST_KNEE_MCL_DEEP,
+                              PST_KNEE_POL,  PST_KNEE_PCL_AL, PST_KNEE_PCL_PM,          PST_KNEE_PCAP};
+    static const double logk[8] = {-0.21, -0.58, 0.07, -0.30, 0.53, 0.19, -0.20, 0.40};
+    static const double shift[8] = {0.023, -0.018, 0.053, -0.023, -0.051, 0.007, 0.014, -0.056};
+    unsigned n, bad = 0, i, cnt[3] = {0, 0, 0};
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0};
+    pst_knee_bundle cal[PST_KNEE_ANCHOR_BUNDLES];
+    double ss[3] = {0, 0, 0};
+    int k;
+    memcpy(truth, nominal, sizeof truth);
+    for (k = 0; k < 8; k++) edit(truth, PST_KNEE_ANCHOR_BUNDLES, s_[k], exp(logk[k]), shift[k]);
+    n = protocol_rows(truth, 1);
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit,
+                                &bad), PST_OK);
+    print_fit("knee calibrate, hidden changes in every structure");
+    CHECK_RC(pst_knee_calib_apply(nominal, PST_KNEE_ANCHOR_BUNDLES, &fit, cal), PST_OK);
+    CHECK_RC(pst_knee_calib_simulate(cal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &work, resp, &bad),
+             PST_OK);
+    for (i = 0; i < n; i++) {
+        int kind = obs[i].protocol == PST_KNEE_PROTOCOL_VV ? 0 : obs[i].pcl_resected ? 1 : 2;
+        double d = (double)(resp[i] - obs[i].response);
+        ss[kind] += d * d;
+        cnt[kind]++;
+    }
+    for (k = 0; k < 3; k++) {
+        double rmse = sqrt(ss[k] / cnt[k]);
+        printf("  row kind %d: re-simulated rmse %.4f (step record %.4f)\n", k, rmse, (double)fit.step[k].rmse);
+        CHECK(rmse < 0.1);
+        CHECK_NEAR(fit.step[k].rmse, rmse, 0.01); /* the step records are the joint estimate's */
+    }
+    for (k = 0; k < PST_KNEE_STRUCTURES; k++) /* joint standard errors: positive, at most the prior's */
+        if (fit.fitted[k]) {
+            CHECK(fit.se_log_stiffness[k] > 0 && fit.se_log_stiffness[k] <= 1.0001 * PST_KNEE_CALIB_PRIOR_SD_LOGK);
+            CHECK(fit.se_prestrain[k] > 0 && fit.se_prestrain[k] <= 1.0001 * PST_KNEE_CALIB_PRIOR_SD_SHIFT);
+        }
+}
+
 /* The suggested curve, measured on the truth and added, shrinks that
  * parameter's standard error in the refit (as the linearised update said). */
 static void next_measurement_refit(unsigned n, const pst_knee_calib_options *opt)
@@ -351,6 +396,7 @@ int main(void)
     test_forward_model();
     test_sensitivities();
     test_recovery();
+    test_joint();
     test_noisy();
     test_protocol_sees();
     test_bad_input();

@@ -158,7 +158,15 @@ int main(int argc, char **argv)
         /* noise-free first: the laxity re-simulated */
         if (pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &anchor.implant, 1, obs, (unsigned)rows, &quiet,
                                &work, &fit, NULL) == PST_OK) {
-            for (k = 0; k < 3; k++) rmse[k][quiet_n] = (double)fit.step[k].rmse;
+            double ss[3] = {0, 0, 0};
+            int cnt[3] = {0, 0, 0};
+            for (m = 0; m < rows; m++) { /* the fitted responses: the calibrated knee solved by continuation */
+                int kind = obs[m].protocol == PST_KNEE_PROTOCOL_VV ? 0 : obs[m].pcl_resected ? 1 : 2;
+                double d = (double)fit.fitted_response[m] - (double)obs[m].response;
+                ss[kind] += d * d;
+                cnt[kind]++;
+            }
+            for (k = 0; k < 3; k++) rmse[k][quiet_n] = cnt[k] > 0 ? sqrt(ss[k] / cnt[k]) : 0;
             quiet_n++;
         }
         rng_xoshiro_seed(&rng, seed * 1000003u + (uint64_t)t);

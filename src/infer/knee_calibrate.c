@@ -24,19 +24,30 @@
 #endif
 
 /* The structures of each step (Chapter 6), and the rows each step sees. */
-static const int step_structures[PST_KNEE_CALIB_STEPS][NP / 2] = {
+#define STEP_STRUCTURES 6 /* most structures of one step (step 1) */
+static const int step_structures[PST_KNEE_CALIB_STEPS][STEP_STRUCTURES] = {
     {PST_KNEE_ALS, PST_KNEE_LCL, PST_KNEE_PFL, PST_KNEE_MCL_SUPERFICIAL, PST_KNEE_MCL_DEEP, PST_KNEE_POL},
     {PST_KNEE_PCAP, -1, -1, -1, -1, -1},
     {PST_KNEE_PCL_AL, PST_KNEE_PCL_PM, -1, -1, -1, -1}};
 
 #define EFFECT_STEP PST_KNEE_CALIB_STEPS /* the effect's step (pst_knee_calibrate_fx) */
 
+/* The step whose rows o is of (0 VV, 1 AP resected, 2 AP intact): its residual weight's index. */
+static int row_kind(const pst_knee_observation *o)
+{
+    if (o->protocol == PST_KNEE_PROTOCOL_VV) return 0;
+    return o->pcl_resected ? 1 : 2;
+}
+
+static pst_real row_weight(const pst_knee_calib_work *w, const pst_knee_observation *o)
+{
+    return w->weight[row_kind(o)];
+}
+
 static int step_row(int step, const pst_knee_observation *o)
 {
     if (step == EFFECT_STEP) return 1;
-    if (step == 0) return o->protocol == PST_KNEE_PROTOCOL_VV;
-    if (step == 1) return o->protocol == PST_KNEE_PROTOCOL_AP && o->pcl_resected;
-    return o->protocol == PST_KNEE_PROTOCOL_AP && !o->pcl_resected;
+    return row_kind(o) == step;
 }
 
 /* x (2 per structure of the step) onto w->logk, w->shift. */
@@ -62,7 +73,7 @@ static pst_real residuals(const pst_knee_calib_work *w, const pst_knee_observati
     pst_real ss = PST_R(0.0);
     for (i = 0; i < n; i++)
         if (w->rows[i]) {
-            pst_real d = (resp[i] - obs[i].response) * w->weight[obs[i].protocol];
+            pst_real d = (resp[i] - obs[i].response) * row_weight(w, &obs[i]);
             if (resid != NULL) resid[k] = d;
             k++;
             ss += d * d;
@@ -118,7 +129,7 @@ static int ift_jacobian(pst_knee_calib_work *w, int side, const pst_knee_observa
     for (i = 0; i < n; i++) /* bound: n */
         if (w->rows[i]) {
             for (j = 0; j < np; j++)
-                w->jac[k * NP + (unsigned)j] = w->jac[i * NP + (unsigned)j] * w->scale[j] * w->weight[obs[i].protocol];
+                w->jac[k * NP + (unsigned)j] = w->jac[i * NP + (unsigned)j] * w->scale[j] * row_weight(w, &obs[i]);
             k++;
         }
     prior_jacobian(w, np, k);
@@ -155,7 +166,7 @@ static int jacobian(pst_knee_calib_work *w, int side, const pst_knee_observation
         for (i = 0; i < n; i++)
             if (w->rows[i]) {
                 w->jac[k * NP + (unsigned)j] =
-                    rc == PST_OK ? (w->trial[i] - w->resp[i]) / h * w->scale[j] * w->weight[obs[i].protocol]
+                    rc == PST_OK ? (w->trial[i] - w->resp[i]) / h * w->scale[j] * row_weight(w, &obs[i])
                                  : PST_R(0.0);
                 k++;
             }
@@ -272,17 +283,16 @@ static void step_noise(const pst_knee_calib_options *opt, int step, unsigned row
     }
 }
 
-/* Standard errors, determined and at-bound flags of the step's parameters. */
-static void step_errors(pst_knee_calib_work *w, int step, int np, unsigned rows, pst_knee_calib_result *out)
+/* Standard errors (the rows' noise sigma), determined and at-bound flags of
+ * the fitted parameters w->x. */
+static void step_errors(pst_knee_calib_work *w, pst_real sigma, int np, unsigned rows, pst_knee_calib_result *out)
 {
     int p, rank, k;
     pst_real cond;
-    const pst_knee_calib_step *st = &out->step[step];
     pst_normal_equations(w->jac, w->resid, rows, np, NP, w->a, w->g);
-    pst_floored_covariance(w->a, np, NP, st->noise, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
+    pst_floored_covariance(w->a, np, NP, sigma, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
     for (p = 0; p < np / 2; p++) {
         int s = w->structure[p];
-        out->fitted[s] = step + 1;
         out->log_stiffness[s] = w->x[2 * p];
         out->prestrain[s] = w->x[2 * p + 1];
         out->se_log_stiffness[s] = PST_M(sqrt)(w->cov[(2 * p) * NP + 2 * p]) * w->scale[2 * p];
@@ -316,12 +326,13 @@ static int effect_params(pst_knee_calib_work *w)
     return 1;
 }
 
-static int step_params(pst_knee_calib_work *w, int step)
+/* The parameters of step's structures present in the knee after the np
+ * already set: their box and scale; the new count. */
+static int add_step_params(pst_knee_calib_work *w, int step, int np)
 {
-    int p, np = 0;
+    int p;
     unsigned i;
-    if (step == EFFECT_STEP) return effect_params(w);
-    for (p = 0; p < NP / 2; p++) {
+    for (p = 0; p < STEP_STRUCTURES; p++) {
         int s = step_structures[step][p], present = 0;
         if (s < 0) break;
         for (i = 0; i < w->n_bundles; i++) present |= w->bundle[i].structure == s;
@@ -340,6 +351,20 @@ static int step_params(pst_knee_calib_work *w, int step)
     return np;
 }
 
+static int step_params(pst_knee_calib_work *w, int step)
+{
+    if (step == EFFECT_STEP) return effect_params(w);
+    return add_step_params(w, step, 0);
+}
+
+/* The prior weight sigma_p of a step (header comment): the given noise, else assumed. */
+static pst_real step_prior_weight(const pst_knee_calib_options *opt, int step)
+{
+    pst_real given = step == 0 ? opt->noise_vv_deg : opt->noise_ap_mm;
+    if (given > PST_R(0.0)) return given;
+    return step == 0 ? PST_KNEE_CALIB_NOISE_VV_DEG : PST_KNEE_CALIB_NOISE_AP_MM;
+}
+
 /* One step: its rows, the fit, the uncertainty. A step without rows or
  * parameters leaves its structures as they are. */
 static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
@@ -355,9 +380,7 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     st->n_obs = (int)rows;
     st->n_params = np;
     w->step_rows = rows;
-    w->prior_weight = step == 0 ? opt->noise_vv_deg : opt->noise_ap_mm;
-    if (!(w->prior_weight > PST_R(0.0)))
-        w->prior_weight = step == 0 ? PST_KNEE_CALIB_NOISE_VV_DEG : PST_KNEE_CALIB_NOISE_AP_MM;
+    w->prior_weight = step_prior_weight(opt, step);
     rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost, bad);
     if (rc != PST_OK) return rc;
     if (first) { /* the start's RMSE; then phase 1, from the start only: the pre-strain shifts alone (the stiffness box closed at
@@ -378,16 +401,57 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     cost = residuals(w, obs, n, w->resp, w->resid); /* the rows alone from here on */
     st->rmse = PST_M(sqrt)(cost / (pst_real)rows);
     step_noise(opt, step, rows, np, cost, st);
-    step_errors(w, step, np, rows, out);
+    for (i = 0; i < (unsigned)np / 2u; i++) out->fitted[w->structure[i]] = step + 1;
+    step_errors(w, st->noise, np, rows, out);
     return PST_OK;
 }
 
-/* The noise of a protocol: given in the options, else the assumed value. */
-static pst_real protocol_noise(const pst_knee_calib_options *opt, int protocol)
+/* The joint fit (header comment) after the sweeps: every fitted step's
+ * structures on all those steps' rows, each step's residuals over its sigma_p
+ * (prior weight 1), from the sequential estimate; when the LM lowered the
+ * cost, the joint standard errors and each step's rmse at the estimate. */
+static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
+                     const pst_knee_calib_options *opt, pst_knee_calib_result *r, unsigned *bad)
 {
-    if (protocol == PST_KNEE_PROTOCOL_VV)
-        return opt->noise_vv_deg > PST_R(0.0) ? opt->noise_vv_deg : PST_KNEE_CALIB_NOISE_VV_DEG;
-    return opt->noise_ap_mm > PST_R(0.0) ? opt->noise_ap_mm : PST_KNEE_CALIB_NOISE_AP_MM;
+    pst_knee_calib_step st;
+    unsigned i, rows = 0;
+    int k, np = 0, steps = 0, rc, at_x = 1;
+    pst_real cost0, cost, ss[PST_KNEE_CALIB_STEPS] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) {
+        int on = r->step[k].n_obs > 0 && r->step[k].n_params > 0;
+        w->weight[k] = PST_R(1.0) / step_prior_weight(opt, k);
+        if (on) np = add_step_params(w, k, np);
+        steps += on;
+    }
+    if (steps < 2) return PST_OK; /* one step: its own fit is the joint one */
+    for (i = 0; i < n; i++) {
+        const pst_knee_calib_step *sk = &r->step[row_kind(&obs[i])];
+        rows += (unsigned)(w->rows[i] = sk->n_obs > 0 && sk->n_params > 0);
+    }
+    w->step_rows = rows;
+    w->prior_weight = PST_R(1.0);
+    memset(&st, 0, sizeof st);
+    rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost0, bad);
+    cost = cost0;
+    if (rc == PST_OK) rc = knee_fit(w, side, obs, n, np, rows, &st, &cost, &at_x);
+    if (rc == PST_OK && cost < cost0) { /* the joint covariance: rows in units of their step's sigma */
+        for (k = 0; k < PST_KNEE_CALIB_STEPS; k++)
+            w->weight[k] = r->step[k].noise > PST_R(0.0) ? PST_R(1.0) / r->step[k].noise : PST_R(1.0);
+        rc = jacobian(w, side, obs, n, np, &at_x);
+        if (rc == PST_OK) {
+            step_errors(w, PST_R(1.0), np, rows, r);
+            for (i = 0; i < n; i++)
+                if (w->rows[i]) {
+                    pst_real d = w->resp[i] - obs[i].response;
+                    ss[row_kind(&obs[i])] += d * d;
+                }
+            for (k = 0; k < PST_KNEE_CALIB_STEPS; k++)
+                if (r->step[k].n_obs > 0) r->step[k].rmse = PST_M(sqrt)(ss[k] / (pst_real)r->step[k].n_obs);
+        }
+    }
+    set_params(w, np, w->x);
+    for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) w->weight[k] = PST_R(1.0);
+    return rc;
 }
 
 /* The effect step: the fitted effect's one parameter on every row, the
@@ -397,12 +461,12 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
                            const pst_knee_calib_options *opt, pst_knee_calib_result *r, unsigned *bad)
 {
     pst_knee_calib_step st;
-    pst_real cost = PST_R(0.0), s_vv = protocol_noise(opt, PST_KNEE_PROTOCOL_VV), cond;
+    pst_real cost = PST_R(0.0), s_vv = step_prior_weight(opt, 0), cond;
     unsigned i;
     int rc, rank, at_x = 1;
     if (effect_params(w) == 0) return PST_OK;
-    w->weight[PST_KNEE_PROTOCOL_VV] = PST_R(1.0);
-    w->weight[PST_KNEE_PROTOCOL_AP] = s_vv / protocol_noise(opt, PST_KNEE_PROTOCOL_AP);
+    w->weight[0] = PST_R(1.0);
+    w->weight[1] = w->weight[2] = s_vv / step_prior_weight(opt, 1);
     for (i = 0; i < n; i++) w->rows[i] = 1;
     w->step_rows = n;
     w->prior_weight = s_vv;
@@ -421,7 +485,7 @@ static int run_effect_step(pst_knee_calib_work *w, int side, const pst_knee_obse
         r->effect_se = PST_M(sqrt)(w->cov[0]) * w->scale[0];
     }
     w->effect_step = 0;
-    w->weight[0] = w->weight[1] = PST_R(1.0);
+    w->weight[0] = w->weight[1] = w->weight[2] = PST_R(1.0);
     return rc;
 }
 
@@ -610,7 +674,7 @@ static int effects_setup(pst_knee_calib_work *w, const pst_knee_effects *fx, int
     else pst_knee_effects_zero(&w->fx);
     w->fit_effect = fit_effect;
     w->effect_step = 0;
-    w->weight[0] = w->weight[1] = PST_R(1.0);
+    w->weight[0] = w->weight[1] = w->weight[2] = PST_R(1.0);
     return PST_OK;
 }
 
@@ -657,6 +721,7 @@ int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles, c
             if ((steps >> step) & 1)
                 if ((rc = run_step(w, side, obs, n, opt, step, pass == 0, r, bad)) != PST_OK) return rc;
     }
+    if ((rc = run_joint(w, side, obs, n, opt, r, bad)) != PST_OK) return rc;
     w->warm_on = 0; /* the fitted responses and the candidates by continuation, as pst_knee_calib_simulate */
     r->effects = w->fx;
     r->fit_effect = w->fit_effect;

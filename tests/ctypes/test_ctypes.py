@@ -47,7 +47,7 @@ PST_LINER_DUAL_MOBILITY = 2
 PST_KNEE_MAX_BUNDLES = 96
 PST_KNEE_STRUCTURES = 10
 PST_KNEE_CALIB_MAX_OBS = 160
-PST_KNEE_CALIB_PARAMS = 12
+PST_KNEE_CALIB_PARAMS = 18
 PST_KNEE_ARCS = 6
 PST_KNEE_PLAN_DIMS = 6
 PST_KNEE_PLAN_MAX_CANDIDATES = 512
@@ -296,7 +296,7 @@ def make_types(real):
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
         ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
-        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 2),
+        ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 3),
         ("warm", t["pst_knee_coords"] * KO), ("warm_on", C.c_int)])
     KT, KR = 35, 2 * PST_KNEE_STRUCTURES  # PST_KNEE_PREDICT_MAX_TERMS, PST_KNEE_PREDICT_OUTPUTS
     t["pst_knee_regression_set"] = s("pst_knee_regression_set", [
