@@ -259,6 +259,22 @@ static void test_joint(void)
         }
 }
 
+/* Two of the three steps (VV and the resected AP rows) on the nominal knee's
+ * own rows: the joint fit takes those two steps' rows only, the third step's
+ * structures stay unfitted, the misfit stays nil. */
+static void test_joint_subset(void)
+{
+    unsigned n = protocol_rows(nominal, 1), bad = 0;
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 3};
+    CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit, &bad),
+             PST_OK);
+    CHECK(fit.fitted[PST_KNEE_LCL] == 1 && fit.fitted[PST_KNEE_PCAP] == 2 && fit.fitted[PST_KNEE_PCL_AL] == 0);
+    CHECK(fit.step[2].n_obs == 0 && fit.se_prestrain[PST_KNEE_PCL_AL] == 0 && fit.prestrain[PST_KNEE_PCL_AL] == 0);
+    CHECK_NEAR(fit.step[0].rmse, 0, TOL_RESP * 10);
+    CHECK_NEAR(fit.step[1].rmse, 0, TOL_RESP * 10);
+    CHECK(fit.se_prestrain[PST_KNEE_PCAP] > 0 && fit.se_prestrain[PST_KNEE_PCAP] <= 1.0001 * PST_KNEE_CALIB_PRIOR_SD_SHIFT);
+}
+
 /* The suggested curve, measured on the truth and added, shrinks that
  * parameter's standard error in the refit (as the linearised update said). */
 static void next_measurement_refit(unsigned n, const pst_knee_calib_options *opt)
@@ -397,6 +413,7 @@ int main(void)
     test_sensitivities();
     test_recovery();
     test_joint();
+    test_joint_subset();
     test_noisy();
     test_protocol_sees();
     test_bad_input();
