@@ -607,7 +607,10 @@ static void test_effects_calls(void)
                    1e-6);
         q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A] = p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_A];
         q.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B] = p.prestrain[PST_EFFECT_PUBOFEMORAL_SECTOR_B];
-        CHECK(memcmp(&q, &hi, sizeof q) == 0);
+        /* field by field: the struct's tail padding is not a value (valgrind) */
+        CHECK(memcmp(q.stiffness, hi.stiffness, sizeof q.stiffness) == 0);
+        CHECK(memcmp(q.prestrain, hi.prestrain, sizeof q.prestrain) == 0);
+        CHECK(q.twist_deg == hi.twist_deg && q.convention == hi.convention);
     }
 
     /* pst_effects_apply: the wrap diameter leaves the capsule's range */

@@ -416,7 +416,7 @@ static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observatio
     pst_knee_calib_step st;
     unsigned i, rows = 0;
     int k, np = 0, steps = 0, rc, at_x = 1;
-    pst_real cost0, cost, ss[PST_KNEE_CALIB_STEPS] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    pst_real cost0, cost;
     for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) {
         int on = r->step[k].n_obs > 0 && r->step[k].n_params > 0;
         w->weight[k] = PST_R(1.0) / step_prior_weight(opt, k);
@@ -439,6 +439,7 @@ static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observatio
             w->weight[k] = r->step[k].noise > PST_R(0.0) ? PST_R(1.0) / r->step[k].noise : PST_R(1.0);
         rc = jacobian(w, side, obs, n, np, &at_x);
         if (rc == PST_OK) {
+            pst_real ss[PST_KNEE_CALIB_STEPS] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
             step_errors(w, PST_R(1.0), np, rows, r);
             for (i = 0; i < n; i++)
                 if (w->rows[i]) {
