@@ -301,7 +301,8 @@ determinism:
 # ---- core tests on an emulated Cortex-M4F ------------------------------------------
 # qemu-system-arm -M mps2-an386 (Cortex-M4 with FPU), newlib semihosting
 # (--specs=rdimon.specs), tests/qemu/mps2.ld + startup.c. Every tests/test_*.c
-# that includes no header of the host-only study library is built for the target (float,
+# that includes no header of the host-only study library (directly, or through
+# benchmarks/knee_diag_cases.h, which uses its random numbers) is built for the target (float,
 # -O2) and run; the summary lines are summed. Then instruction counts per call
 # under -icount shift=0 (tests/qemu/icount_m4.c).
 QEMU := qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
@@ -310,7 +311,7 @@ QEMU_TIMEOUT ?= 600
 QB := build/qemu
 # test_diagnose is a host-side study (hundreds of calibrations): minutes under
 # qemu's emulation, so it runs on the host only
-QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h,-e '"$(h)"') tests/test_*.c))
+QEMU_TEST_SRC := $(filter-out tests/test_diagnose.c,$(shell grep -L -F $(foreach h,$(notdir $(wildcard study/*.h)) measured.h knee_diag_cases.h,-e '$(h)"') tests/test_*.c))
 QEMU_TEST_ELF := $(patsubst tests/%.c,$(QB)/%.elf,$(QEMU_TEST_SRC))
 QEMU_CFLAGS := $(filter -m% -fno-math-errno,$(ARM_FLAGS)) $(FP_FLAGS) -DPST_ASSERT_ENABLE=1 -std=c99 -O2 -g -DPST_REAL_FLOAT -Iinclude -Isrc -Itables -Itests \
                --specs=rdimon.specs -T tests/qemu/mps2.ld
