@@ -124,6 +124,7 @@ $(CALIB_BENCH): benchmarks/bench_calibrate.c $(LIB) $(STUDY_LIB)
 # hidden-effect study of pst diagnose: confusion matrix, FDR, held-out gain, ms
 DIAG_BENCH := $(B)/bench/bench_diagnose
 $(B)/bench/bench_knee_diagnose: benchmarks/knee_diag_cases.h
+$(B)/bench/bench_knee_calibrate $(B)/tools/knee_coverage_study $(B)/tests/test_knee_calibrate: benchmarks/knee_rows.h
 $(DIAG_BENCH): benchmarks/bench_diagnose.c benchmarks/diag_cases.h $(LIB) $(STUDY_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(TOOL_CFLAGS) -Ibenchmarks -D_POSIX_C_SOURCE=200809L $< $(STUDY_LIB) $(LIB) $(LDLIBS) -o $@

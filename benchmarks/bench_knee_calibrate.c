@@ -14,6 +14,7 @@
 #include <string.h>
 #include "pst.h"
 #include "bench_util.h"
+#include "knee_rows.h"
 
 static pst_knee knee;
 static pst_knee_bundle nominal[PST_KNEE_ANCHOR_BUNDLES], truth[PST_KNEE_ANCHOR_BUNDLES];
@@ -37,7 +38,7 @@ static int rows(void)
     static pst_knee k;
     pst_knee_laxity lx;
     unsigned i;
-    int pass, f, j, n = 0;
+    int pass, n = 0;
     for (pass = 0; pass < 2; pass++) {
         if (pst_knee_init(&k, 1) != PST_OK) return -1;
         for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) {
@@ -46,24 +47,7 @@ static int rows(void)
             if (pst_knee_add_bundle(&k, &x) != PST_OK) return -1;
         }
         if (pst_knee_set_implant(&k, &knee.implant) != PST_OK || pst_knee_laxity_eval(&k, &lx) != PST_OK) return -1;
-        for (f = 0; f < 3; f++)
-            for (j = 0; j < PST_KNEE_LAXITY_STEPS; j++) {
-                pst_knee_observation o;
-                o.pcl_resected = pass;
-                o.flexion_deg = (pst_real)(30 * f);
-                if (pass == 0) {
-                    o.protocol = PST_KNEE_PROTOCOL_VV;
-                    o.load = (pst_real)(j - 5);
-                    o.response = lx.vv_deg[f][j];
-                    obs[n++] = o;
-                }
-                if ((pass == 0 && f > 0) || (pass == 1 && f == 0)) {
-                    o.protocol = PST_KNEE_PROTOCOL_AP;
-                    o.load = (pst_real)(10 * (j - 5));
-                    o.response = lx.ap_mm[f][j];
-                    obs[n++] = o;
-                }
-            }
+        n += knee_pass_rows(&lx, pass, 1, obs + n);
     }
     return n;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "../benchmarks/knee_rows.h"
 #include "pst.h"
 #include "infer/knee_model.h"
 
@@ -52,7 +53,6 @@ static unsigned protocol_rows(const pst_knee_bundle *b, int with_ap)
     static pst_knee k;
     pst_knee_laxity lx;
     unsigned i, n = 0, pass;
-    int f, j;
     for (pass = 0; pass < (with_ap ? 2u : 1u); pass++) {
         CHECK_RC(pst_knee_init(&k, 1), PST_OK);
         for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++) {
@@ -62,24 +62,7 @@ static unsigned protocol_rows(const pst_knee_bundle *b, int with_ap)
         }
         CHECK_RC(pst_knee_set_implant(&k, &knee.implant), PST_OK);
         CHECK_RC(pst_knee_laxity_eval(&k, &lx), PST_OK);
-        for (f = 0; f < 3; f++)
-            for (j = 0; j < PST_KNEE_LAXITY_STEPS; j++) {
-                pst_knee_observation o;
-                o.pcl_resected = (int)pass;
-                o.flexion_deg = (pst_real)(30 * f);
-                if (pass == 0) {
-                    o.protocol = PST_KNEE_PROTOCOL_VV;
-                    o.load = (pst_real)(j - 5);
-                    o.response = lx.vv_deg[f][j];
-                    obs[n++] = o;
-                }
-                if ((pass == 0 && with_ap && f > 0) || (pass == 1 && f == 0)) {
-                    o.protocol = PST_KNEE_PROTOCOL_AP;
-                    o.load = (pst_real)(10 * (j - 5));
-                    o.response = lx.ap_mm[f][j];
-                    obs[n++] = o;
-                }
-            }
+        n += (unsigned)knee_pass_rows(&lx, (int)pass, with_ap, obs + n);
     }
     return n;
 }

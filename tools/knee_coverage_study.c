@@ -31,6 +31,7 @@
 #include "knee_regress.h"
 #include "rng.h"
 #include "strnum.h"
+#include "../benchmarks/knee_rows.h"
 
 #define KCS_SEED 20261222u
 #define KCS_Z 1.959963985
@@ -46,31 +47,13 @@ static int protocol_rows(const pst_knee *k, pst_knee_observation *obs)
     static pst_knee r;
     pst_knee_laxity lx[2];
     unsigned i;
-    int pass, f, j, n = 0;
+    int pass, n = 0;
     r = *k;
     for (i = 0; i < r.n_bundles; i++)
         if (r.bundle[i].structure == PST_KNEE_PCL_AL || r.bundle[i].structure == PST_KNEE_PCL_PM)
             r.bundle[i].stiffness = 0;
     if (pst_knee_laxity_eval(k, &lx[0]) != PST_OK || pst_knee_laxity_eval(&r, &lx[1]) != PST_OK) return -1;
-    for (pass = 0; pass < 2; pass++)
-        for (f = 0; f < 3; f++)
-            for (j = 0; j < PST_KNEE_LAXITY_STEPS; j++) {
-                pst_knee_observation o;
-                o.pcl_resected = pass;
-                o.flexion_deg = (pst_real)(30 * f);
-                if (pass == 0) {
-                    o.protocol = PST_KNEE_PROTOCOL_VV;
-                    o.load = (pst_real)(j - 5);
-                    o.response = lx[0].vv_deg[f][j];
-                    obs[n++] = o;
-                }
-                if ((pass == 0 && f > 0) || (pass == 1 && f == 0)) {
-                    o.protocol = PST_KNEE_PROTOCOL_AP;
-                    o.load = (pst_real)(10 * (j - 5));
-                    o.response = lx[pass].ap_mm[f][j];
-                    obs[n++] = o;
-                }
-            }
+    for (pass = 0; pass < 2; pass++) n += knee_pass_rows(&lx[pass], pass, 1, obs + n);
     return n;
 }
 
