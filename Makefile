@@ -43,7 +43,11 @@ CLI_OBJ := $(patsubst port/cli/%.c,$(B)/cli/%.o,$(CLI_SRC))
 STUDY_SRC := $(wildcard study/*.c)
 STUDY_OBJ := $(patsubst study/%.c,$(B)/study/%.o,$(STUDY_SRC))
 STUDY_LIB := $(B)/libpst-study-$(REAL).a
-ifeq ($(REAL),double)
+# the CLI sits at the top of build/ for the default build directory; a build
+# in another directory (make B=...) keeps its CLI inside it
+ifneq ($(B),build/$(REAL))
+CLI ?= $(B)/pst
+else ifeq ($(REAL),double)
 CLI ?= build/pst
 else
 CLI ?= build/pst-$(REAL)

@@ -298,30 +298,38 @@ static int capsule_eval(const pst_capsule *cap, const pst_pose *pose, pst_rigid 
     return pst_bundle_eval(cap->fibre, PST_CAPSULE_FIBRES, rigid, bl, tensions);
 }
 
+/* The load's fields from the bundle's moment (N*mm) and energy (N*mm) at
+ * rotation r: angular velocity per unit rate of each coordinate: z; sg*Rz x;
+ * sg*R y. */
+static void capsule_fill_load(int side, pst_real flexion_deg, const pst_real r[9], const pst_real m_Nmm[3],
+                              pst_real energy_Nmm, pst_real max_tension_N, pst_capsule_load *load)
+{
+    pst_real e_add[3], e_rot[3];
+    int k;
+    pst_dof_axis(side, PST_DOF_AD, flexion_deg, r, e_add);
+    pst_dof_axis(side, PST_DOF_IR, flexion_deg, r, e_rot);
+    for (k = 0; k < 3; k++) load->moment_Nm[k] = m_Nmm[k] * PST_R(1e-3);
+    load->flexion_Nm = load->moment_Nm[2];
+    load->adduction_Nm = pst_dot3(load->moment_Nm, e_add);
+    load->internal_rotation_Nm = pst_dot3(load->moment_Nm, e_rot);
+    load->energy_J = energy_Nmm * PST_R(1e-3);
+    load->max_tension_N = max_tension_N;
+}
+
 int pst_capsule_load_at(const pst_capsule *cap, const pst_pose *pose, pst_capsule_load *load)
 {
     pst_rigid rigid;
     pst_bundle_load bl;
     pst_real tensions[PST_CAPSULE_FIBRES];
-    pst_real e_add[3], e_rot[3], tmax;
+    pst_real tmax;
     int rc, i;
     if (load == NULL) return PST_E_NULL;
     if (PST_OVERLAP(load, cap) || PST_OVERLAP(load, pose)) return PST_E_ARG;
     if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
-    /* angular velocity per unit rate of each coordinate: z; sg*Rz x; sg*R y */
-    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, rigid.rotation, e_add);
-    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, rigid.rotation, e_rot);
-    load->moment_Nm[0] = bl.moment[0] * PST_R(1e-3);
-    load->moment_Nm[1] = bl.moment[1] * PST_R(1e-3);
-    load->moment_Nm[2] = bl.moment[2] * PST_R(1e-3);
-    load->flexion_Nm = load->moment_Nm[2];
-    load->adduction_Nm = pst_dot3(load->moment_Nm, e_add);
-    load->internal_rotation_Nm = pst_dot3(load->moment_Nm, e_rot);
-    load->energy_J = bl.energy * PST_R(1e-3);
     tmax = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++)
         if (tensions[i] > tmax) tmax = tensions[i];
-    load->max_tension_N = tmax;
+    capsule_fill_load(cap->side, pose->flexion_deg, rigid.rotation, bl.moment, bl.energy, tmax, load);
     return PST_OK;
 }
 
@@ -332,7 +340,6 @@ int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_
                           pst_capsule_load *load)
 {
     pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, nd[3], en = PST_R(0.0), tmax = PST_R(0.0);
-    pst_real e_add[3], e_rot[3];
     int rc, i, k;
     if (!(nk->radius > PST_R(0.0))) return pst_capsule_load_at(cap, pose, load);
     if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
@@ -352,14 +359,7 @@ int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_
         if (law.tension > tmax) tmax = law.tension;
     }
     if (!pst_finite3(m) || !pst_is_finite(en)) return PST_E_NUMERIC;
-    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);
-    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, r, e_rot);
-    for (k = 0; k < 3; k++) load->moment_Nm[k] = m[k] * PST_R(1e-3);
-    load->flexion_Nm = load->moment_Nm[2];
-    load->adduction_Nm = pst_dot3(load->moment_Nm, e_add);
-    load->internal_rotation_Nm = pst_dot3(load->moment_Nm, e_rot);
-    load->energy_J = en * PST_R(1e-3);
-    load->max_tension_N = tmax;
+    capsule_fill_load(cap->side, pose->flexion_deg, r, m, en, tmax, load);
     return PST_OK;
 }
 
