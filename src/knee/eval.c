@@ -238,6 +238,7 @@ static int knee_bundles(const pst_knee *knee, const pst_knee_axes *ax, const pst
         if (!(t > PST_R(0.0)) && PST_KNEE_FIXED_WORK == 0) continue; /* fixed work: slack ones add zeros */
         inv = PST_R(1.0) / len;
         for (j = 0; j < 3; j++) u[j] *= inv;
+        s->taut++;
         pst_knee_sums_add(s, ax, u, len, r, t, sl / b->slack_length, jac);
     }
     return PST_OK;

@@ -70,6 +70,7 @@ typedef struct pst_knee_sums {
     pst_real gg[15];              /* sum (T / L - dT/dL) g g^T, upper triangle by rows */
     pst_real beta, br[3], brr[6]; /* sum -T / L; times r; times r r^T (xx, xy, xz, yy, yz, zz) */
     pst_real ur[9];               /* sum T u r^T, row-major */
+    unsigned taut;                /* bundles summed (the work of the pass, pst_knee_solve's work floor) */
 } pst_knee_sums;
 
 /* The rotation axes at a pose: omega_a = Rz(-phi) e_x, omega_r = R e_y. */

@@ -190,7 +190,88 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
     return PST_OK;
 }
 
-/* Backtracking: the first of 1, 1/2, 1/4, ... that lowers the scaled
+/* The Newton step is straight in q; a loaded compartment's contact is curved.
+ * A condyle sliding in a conforming dish (the anchor's lateral one: 5.5 mm
+ * between the two radii) leaves the dish by s^2 / (2 rho) along a straight
+ * step s: the full step overloaded such a compartment by a kilonewton and the
+ * next steps crawled back (the slow tail of the box: 12 Newton steps at VV
+ * 5 N*m where 7 sufficed at 0). So the full step gets its translation
+ * corrected (one Gauss-Newton round, minimal norm) so that each compartment
+ * loaded at q and after the linear step has the overlap the linear model
+ * predicts, d + grad . dq; at most KNEE_FOLLOW_MAX mm of correction, then the
+ * step limits. Geometry only (four contact evaluations, no bundle); returns
+ * 0 when no compartment is loaded (no correction). Not inlined: its frame is
+ * beside knee_newton_step's on the stack, not added to the solver's. */
+#define KNEE_FOLLOW_MAX PST_R(1.0) /* mm */
+#define KNEE_FOLLOW_MIN PST_R(0.1) /* mm: below, the straight step's error is negligible */
+static void knee_pose_q(pst_real phi, const pst_real q[5], pst_rigid *pose)
+{
+    int j;
+    pst_knee_rotation(phi, q[0], q[1], pose->rotation);
+    for (j = 0; j < 3; j++) pose->translation[j] = q[2 + j];
+}
+
+PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi, const pst_real q[5],
+                                             const pst_real dq[5], pst_real dqc[5])
+{
+    const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
+    pst_knee_contact k;
+    pst_rigid pose;
+    pst_real pred[2], n[2][3], e[2], a11, a12, a22, det, y[2] = {PST_R(0.0), PST_R(0.0)}, len = PST_R(0.0),
+                                                           scale = PST_R(1.0);
+    int c, j, on = 0;
+    if (PST_M(fabs)(dq[2]) + PST_M(fabs)(dq[3]) + PST_M(fabs)(dq[4]) +
+            KNEE_ARM * (PST_M(fabs)(dq[0]) + PST_M(fabs)(dq[1])) < KNEE_FOLLOW_MIN)
+        return 0;
+    knee_pose_q(phi, q, &pose);
+    for (c = 0; c < 2; c++) {
+        pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
+        pred[c] = k.d + knee_dot5(k.grad, dq);
+        if (k.d > PST_R(0.0) && pred[c] > PST_R(0.0)) on |= 1 << c;
+    }
+    if (on == 0) return 0;
+    for (j = 0; j < 5; j++) dqc[j] = q[j] + dq[j];
+    knee_pose_q(phi, dqc, &pose);
+    for (c = 0; c < 2; c++) {
+        pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
+        e[c] = pred[c] - k.d;
+        for (j = 0; j < 3; j++) n[c][j] = k.grad[2 + j];
+    }
+    a11 = pst_dot3(n[0], n[0]);
+    a12 = pst_dot3(n[0], n[1]);
+    a22 = pst_dot3(n[1], n[1]);
+    det = a11 * a22 - a12 * a12;
+    if (on == 3 && det > PST_R(1e-6) * a11 * a22) {
+        y[0] = (e[0] * a22 - e[1] * a12) / det;
+        y[1] = (a11 * e[1] - a12 * e[0]) / det;
+    } else if (on != 3) {
+        c = on - 1;
+        if (pst_dot3(n[c], n[c]) > PST_R(0.0)) y[c] = e[c] / pst_dot3(n[c], n[c]);
+    } else {
+        return 0;
+    }
+    for (j = 0; j < 3; j++) {
+        pst_real t = y[0] * n[0][j] + y[1] * n[1][j];
+        len += t * t;
+    }
+    len = PST_M(sqrt)(len);
+    if (len > KNEE_FOLLOW_MAX) {
+        y[0] *= KNEE_FOLLOW_MAX / len;
+        y[1] *= KNEE_FOLLOW_MAX / len;
+    }
+    for (j = 0; j < 5; j++) {
+        pst_real lim = j < 2 ? KNEE_STEP_ROT_MAX : KNEE_STEP_TR_MAX;
+        dqc[j] = dq[j] + (j < 2 ? PST_R(0.0) : y[0] * n[0][j - 2] + y[1] * n[1][j - 2]);
+        if (!pst_is_finite(dqc[j])) return 0;
+        if (PST_M(fabs)(dqc[j]) * scale > lim) scale = lim / PST_M(fabs)(dqc[j]);
+    }
+    for (j = 0; j < 5; j++) dqc[j] *= scale;
+    return 1;
+}
+
+/* Backtracking: dqc (may be NULL) first, the full step corrected for the
+ * contacts' curvature (knee_follow_contacts); then the first of 1, 1/2,
+ * 1/4, ... of dq that lowers the scaled
  * residual, or along which the load has not turned against the step by more
  * than KNEE_TURN times its start (dq . r(q + lam dq) >= -KNEE_TURN dq . r(q),
  * dq . r(q) > 0: the residual is the negative gradient of the ligaments' and
@@ -198,49 +279,91 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
  * energy test, not a residual one: a path through a valley of the residual
  * norm is taken at full length instead of crawled along in cut-back steps);
  * the last one tried when none passes.
- * At most 1 + max_shorter trials (fixed work: what is left of the budget).
+ * At most 1 + max_shorter trials, and dqc (fixed work: what is left of the budget).
  * q and r updated, *shorter counts the evaluations of shorter steps. The full
  * step is evaluated with the bundles' Jacobian sums (the next iteration's
- * Jacobian when it is taken: *have_sums = 1), the shorter ones without. */
+ * Jacobian when it is taken: *have_sums = 1), the shorter ones without;
+ * *work gets the work units of the evaluations (knee_pad_work). */
 static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, const pst_real dq[5],
-                            pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums, int *shorter,
-                            int max_shorter)
+                            const pst_real *dqc, pst_real q[5], pst_real r[5], pst_knee_sums *sums, int *have_sums,
+                            int *shorter, int max_shorter, unsigned long *work, unsigned long eval)
 {
-    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r), g0 = knee_dot5(dq, r);
-    int k, j;
-    int n = max_shorter + 1 < KNEE_BACKTRACKS ? max_shorter + 1 : KNEE_BACKTRACKS;
+    pst_real qt[5], rt[5], lam = PST_R(1.0), n0 = knee_scaled_norm2(r);
+    int k, j, c = dqc != NULL;
+    int n = (max_shorter + 1 < KNEE_BACKTRACKS ? max_shorter + 1 : KNEE_BACKTRACKS) + c;
     memcpy(qt, q, sizeof qt); /* defined before the trials (there is at least one: n >= 1) */
     memcpy(rt, r, sizeof rt);
-    for (k = 0; k < n; k++, lam *= PST_R(0.5)) { /* bound: KNEE_BACKTRACKS */
+    for (k = 0; k < n; k++) { /* bound: KNEE_BACKTRACKS + 1 */
+        const pst_real *d = k < c ? dqc : dq;
+        pst_real g0 = knee_dot5(d, r);
         int rc;
-        for (j = 0; j < 5; j++) qt[j] = q[j] + lam * dq[j];
-        if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k == 0, NULL)) != PST_OK) return rc;
-        if (knee_scaled_norm2(rt) < n0 || (g0 > PST_R(0.0) && knee_dot5(dq, rt) >= -KNEE_TURN * g0)) break;
+        for (j = 0; j < 5; j++) qt[j] = q[j] + lam * d[j];
+        if ((rc = pst_knee_evaluate(knee, phi, qt, il, rt, sums, k <= c, NULL)) != PST_OK) return rc;
+        *work += k <= c ? eval + sums->taut : (eval + sums->taut) / 2u;
+        if (knee_scaled_norm2(rt) < n0 || (g0 > PST_R(0.0) && knee_dot5(d, rt) >= -KNEE_TURN * g0)) break;
+        if (k >= c) lam *= PST_R(0.5);
     }
-    *have_sums = (k < n ? k : n - 1) == 0; /* the step taken was the full one */
-    *shorter += k < n ? k : n - 1;
+    if (k == n) k = n - 1; /* none passed: the last one tried */
+    *have_sums = k <= c;   /* the step taken was a full one */
+    *shorter += k;
     memcpy(q, qt, sizeof qt);
     memcpy(r, rt, sizeof rt);
     return PST_OK;
 }
 
-/* PST_KNEE_FIXED_WORK: the rest of the documented budget of Newton steps
- * and shorter line-search steps, paid at the final q (same results, same
- * instructions for every solve that fits the budget). */
-static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_knee_iload *il,
-                          int steps, int shorter)
+/* Work units: one bundle summed with its Jacobian terms is 1 (383
+ * instructions, x86-64); an evaluation with the Jacobian sums costs
+ * knee_work_eval(knee) on top (the slack bundles' lengths, the contacts, the
+ * Jacobian's assembly and its solve: n_bundles / 2 and KNEE_WORK_TORUS per
+ * toroidal compartment, fitted to the benchmark box's instruction counts to
+ * 1 %), a corrected step KNEE_WORK_FOLLOW. */
+#define KNEE_WORK_TORUS 36u
+#define KNEE_WORK_FOLLOW 24u
+/* A default-start solve pays at least the work of KNEE_FLOOR_HALF_STEPS / 2
+ * Newton steps at which every bundle is taut (the default build's floor). */
+#define KNEE_FLOOR_HALF_STEPS 13u
+#define KNEE_FLOOR_PAD_MAX 16 /* evaluations at most to pay it */
+static unsigned long knee_work_eval(const pst_knee *knee, pst_real phi)
 {
-#if PST_KNEE_FIXED_WORK
-    pst_knee_sums sums;
+    unsigned long w = knee->n_bundles / 2u;
+    int c;
+    for (c = 0; c < 2; c++) {
+        pst_knee_surface s;
+        pst_knee_surface_at(knee, c, phi, &s);
+        if (s.rs != s.rc || s.ri != s.ric) w += KNEE_WORK_TORUS;
+    }
+    return w;
+}
+
+/* The rest of the solve's work budget, paid at the final q (the same
+ * evaluations and Jacobians a Newton step does, results unchanged).
+ * PST_KNEE_FIXED_WORK: the documented budget of Newton steps and shorter
+ * line-search steps (same instructions for every solve that fits it).
+ * Default build, from the default start (need != 0): evaluations with the
+ * Jacobian until the work reaches the floor `need` (a solve that took fewer or
+ * cheaper steps pays about what the slower ones do: worst/best bounded over
+ * the benchmark box). sums: the solver's, as scratch. */
+PST_NOINLINE static void knee_pad_work(const pst_knee *knee, pst_real phi, const pst_real q[5],
+                                       const pst_knee_iload *il, pst_knee_sums *sums, int steps, int shorter,
+                                       unsigned long work, unsigned long need, unsigned long eval)
+{
     pst_real r[5], jac[25];
+    int k;
+#if PST_KNEE_FIXED_WORK
+    (void)work; (void)need; (void)eval; (void)k;
     for (; steps < PST_KNEE_WORK_STEPS; steps++) { /* bound: PST_KNEE_WORK_STEPS */
-        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, 1, NULL) != PST_OK) return;
-        pst_knee_jacobian_finish(knee, phi, q, il, &sums, jac);
+        if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+        pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
     }
     for (; shorter < PST_KNEE_WORK_SHORTER; shorter++) /* bound: PST_KNEE_WORK_SHORTER */
-        if (pst_knee_evaluate(knee, phi, q, il, r, &sums, 0, NULL) != PST_OK) return;
+        if (pst_knee_evaluate(knee, phi, q, il, r, sums, 0, NULL) != PST_OK) return;
 #else
-    (void)knee; (void)phi; (void)q; (void)il; (void)steps; (void)shorter;
+    (void)steps; (void)shorter;
+    for (k = 0; k < KNEE_FLOOR_PAD_MAX && work < need; k++) { /* bound: KNEE_FLOOR_PAD_MAX */
+        if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
+        pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
+        work += eval + sums->taut;
+    }
 #endif
 }
 
@@ -288,8 +411,9 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_knee_coords c0;
     pst_knee_iload il;
     pst_knee_sums sums;
-    pst_real q[5], q0[5], r[5], dq[5], phi;
-    int it, rc, ok = 0, have_sums = 1, steps = 0, shorter = 0;
+    pst_real q[5], q0[5], r[5], dq[5], dqc[5], phi;
+    int it, rc, c, ok = 0, have_sums = 1, steps = 0, shorter = 0;
+    unsigned long work, eval, need = 0;
     if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     /* start may be &out->coords: it is copied before out is written */
     if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
@@ -310,19 +434,26 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     knee_to_internal(knee->side, start != NULL ? &c0 : NULL, loads, q, &il);
     if (start == NULL) knee_default_start(knee, phi, q);
     memcpy(q0, q, sizeof q0);
+    eval = knee_work_eval(knee, phi);
+    if (start == NULL) need = KNEE_FLOOR_HALF_STEPS * (eval + knee->n_bundles) / 2u;
     if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
+    work = eval + sums.taut;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
         if (PST_KNEE_FIXED_WORK && steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS)
             break; /* the budget could not pay another Newton step */
         if (have_sums == 0) {
             if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL) != PST_OK) break;
+            work += eval + sums.taut;
             steps++; /* a Newton step's worth: evaluation with sums, no line search */
         }
         if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
         steps++;
-        if (knee_line_search(knee, phi, &il, dq, q, r, &sums, &have_sums, &shorter,
-                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - shorter : KNEE_BACKTRACKS - 1) != PST_OK)
+        c = PST_KNEE_FIXED_WORK ? 0 : knee_follow_contacts(knee, phi, q, dq, dqc); /* fixed work: as budgeted */
+        work += c != 0 ? KNEE_WORK_FOLLOW : 0u;
+        if (knee_line_search(knee, phi, &il, dq, c != 0 ? dqc : NULL, q, r, &sums, &have_sums, &shorter,
+                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - shorter : KNEE_BACKTRACKS - 1, &work,
+                             eval) != PST_OK)
             break;
     }
     PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
@@ -330,7 +461,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
 #if defined(PST_REAL_FLOAT)
     if (ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
 #endif
-    knee_pad_work(knee, phi, q, &il, steps, shorter);
+    knee_pad_work(knee, phi, q, &il, &sums, steps, shorter, work, need, eval);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
      * every caller's path). Every argument was checked above, and the
      * residual at this q has been evaluated without error before (the start
