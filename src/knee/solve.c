@@ -169,17 +169,22 @@ static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5]
 static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
                             const pst_knee_iload *il, pst_knee_sums *sums, pst_real dq[5])
 {
-    pst_real jac[25], keep[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
+    pst_real jac[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
     int i, j;
     pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
     for (i = 0; i < 5; i++) {
         rhs[i] = -r[i];
         if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
     }
-    memcpy(keep, jac, sizeof keep);
     if (pst_lu_solve(jac, 5, 5, rhs, dq) != 0) {
-        for (i = 0; i < 5; i++) keep[6 * i] += PST_R(1e-6) * big + PST_REAL_EPS;
-        if (pst_lu_solve(keep, 5, 5, rhs, dq) != 0) return PST_E_NUMERIC;
+        /* singular (rare): the Jacobian formed again rather than kept in a
+         * copy (100 B of Cortex-M4F stack on the solver's deepest path); its
+         * sums gathered again, as pst_knee_jacobian_finish adds to them; dq is
+         * the residual's scratch (untouched by the failed solve) */
+        if (pst_knee_evaluate(knee, phi, q, il, dq, sums, 1, NULL) != PST_OK) return PST_E_NUMERIC;
+        pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
+        for (i = 0; i < 5; i++) jac[6 * i] += PST_R(1e-6) * big + PST_REAL_EPS;
+        if (pst_lu_solve(jac, 5, 5, rhs, dq) != 0) return PST_E_NUMERIC;
     }
     for (j = 0; j < 5; j++) {
         pst_real lim = j < 2 ? KNEE_STEP_ROT_MAX : KNEE_STEP_TR_MAX;
