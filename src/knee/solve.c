@@ -410,6 +410,22 @@ static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
            PST_M(fabs)(q[4] - q0[4]) > KNEE_DISLOCATED_TR;
 }
 
+static int knee_solve_args(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
+                           const pst_knee_coords *start, const pst_knee_state *out)
+{
+    if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
+    /* start may be &out->coords: it is copied before out is written */
+    if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
+        (start != &out->coords && PST_OVERLAP(out, start)))
+        return PST_E_ARG;
+    if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
+    if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
+    if (knee_loads_ok(loads) != PST_OK) return knee_loads_ok(loads);
+    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+        return PST_E_ARG;
+    return PST_OK;
+}
+
 int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
                    const pst_knee_coords *start, pst_knee_state *out)
 {
@@ -419,16 +435,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_real q[5], q0[5], r[5], dq[5], dqc[5], phi;
     int it, rc, c, ok = 0, have_sums = 1, steps = 0, shorter = 0;
     unsigned long work, eval, need = 0;
-    if (knee == NULL || loads == NULL || out == NULL) return PST_E_NULL;
-    /* start may be &out->coords: it is copied before out is written */
-    if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, loads) ||
-        (start != &out->coords && PST_OVERLAP(out, start)))
-        return PST_E_ARG;
-    if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
-    if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
-    if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
-    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
-        return PST_E_ARG;
+    if ((rc = knee_solve_args(knee, flexion, loads, start, out)) != PST_OK) return rc;
     phi = flexion * PST_DEG;
     if (start != NULL) {
         pst_rigid pose;
