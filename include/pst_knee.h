@@ -175,7 +175,11 @@ typedef struct pst_knee_state {
  * budget could not pay, and its line search takes no more shortened steps
  * than are left. The budget covers every default-start solve of the
  * benchmark box (docs/knee.md "Cost"; at most 16 steps and no shortened one
- * there). 0: a solve stops when balanced. Not an ABI change. */
+ * there). 0: a solve stops when balanced, its full steps corrected for the
+ * contacts' curvature; one from the default start pays at least a floor of
+ * work (about 6.5 Newton steps with every bundle taut) at its final pose, so
+ * its cost varies little with the loads (docs/knee.md "Equilibrium"). Not an
+ * ABI change. */
 #ifndef PST_KNEE_FIXED_WORK
 #define PST_KNEE_FIXED_WORK 0
 #endif
