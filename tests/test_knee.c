@@ -221,6 +221,28 @@ static void test_anchor(void)
     }
 }
 
+/* From the default start the full Newton steps are corrected for the
+ * contacts' curvature: over the benchmark box (flexion 0..90, VV -5..5 N*m
+ * under 200 N) every anchor solve balances in at most 8 Newton iterations
+ * (12 with straight steps, the slow ones at high VV torque where a condyle
+ * slid off its conforming dish), and balances. */
+static void test_default_start_steps(void)
+{
+    pst_knee_loads l = {200, 0, 0, 0, 0};
+    pst_knee_state st;
+    int fl, t, worst = 0;
+    CHECK_RC(pst_knee_anchor(&knee_a), PST_OK);
+    for (fl = 0; fl <= 90; fl += 10)
+        for (t = -5; t <= 5; t++) {
+            l.vv = (pst_real)t;
+            CHECK_RC(pst_knee_solve(&knee_a, (pst_real)fl, &l, NULL, &st), PST_OK);
+            CHECK(st.converged == 1);
+            if (st.iterations > worst) worst = st.iterations;
+            check_balance(&knee_a, &st, &l);
+        }
+    CHECK(worst <= 8);
+}
+
 /* The left knee (mirror image) under the same clinical loads takes the same
  * clinical pose and carries the same forces. */
 static void test_mirror(void)
@@ -338,6 +360,7 @@ int main(void)
     test_one_compartment();
     test_liftoff();
     test_anchor();
+    test_default_start_steps();
     test_mirror();
     test_errors();
     test_laxity();
