@@ -8,6 +8,7 @@
 #define PST_CORE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "pst_config.h"
 #include "pst_status.h"
@@ -392,7 +393,7 @@ PST_INTERNAL void pst_linear_model_eval(const pst_real *intercept, const pst_rea
  * TRIAL requests, so a caller's loop runs at most
  * 2 * max_iter + max_evals requests. */
 
-#define PST_LM_MAX_PARAMS 16           /* fitted parameters (stack arrays of lm_step) */
+#define PST_LM_MAX_PARAMS 64           /* fitted parameters (the bits of freeze) */
 #define PST_LM_LAMBDA_START PST_R(1e-3) /* first damping, times the largest diagonal of J^T J */
 #define PST_LM_LAMBDA_UP PST_R(4.0)    /* damping factor after a rejected trial */
 #define PST_LM_LAMBDA_DOWN PST_R(3.0)  /* damping divisor after an accepted one */
@@ -416,7 +417,7 @@ typedef struct pst_lm {
     pst_real cost, new_cost, lambda;
     int it, tries, phase;
     int evaluations, iterations, converged;
-    int freeze[PST_LM_MAX_PARAMS];
+    uint64_t freeze;        /* bit j: parameter j held on its bound this iteration */
 } pst_lm;
 
 PST_INTERNAL int pst_lm_start(pst_lm *s, pst_real cost);

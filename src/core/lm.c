@@ -6,25 +6,28 @@
  * every joint model without function pointers (core.h, docs/architecture.md). */
 #include "core/core.h"
 
-/* LM step on the free parameters: (A + lambda I) d = -g, d = 0 for frozen ones. */
+static int lm_frozen(const pst_lm *s, int j)
+{
+    return (int)((s->freeze >> (unsigned)j) & 1u);
+}
+
+/* LM step on the free parameters: (A + lambda I) d = -g, d = 0 for frozen
+ * ones. The frozen rows and columns are the identity with a zero right-hand
+ * side, so the free block's factor and solution are those of the compacted
+ * system and no stack array scales with np (the knee fits 40 parameters). */
 static int lm_step(pst_lm *s)
 {
-    int map[PST_LM_MAX_PARAMS], nf = 0, i, j, ld = s->ld;
-    pst_real rhs[PST_LM_MAX_PARAMS], sol[PST_LM_MAX_PARAMS];
+    int i, j, ld = s->ld;
     PST_ASSERT(s->np >= 1 && s->np <= PST_LM_MAX_PARAMS && s->np <= ld);
     PST_ASSERT(s->lambda >= PST_R(0.0)); /* set by lm_propose before any step */
-    for (j = 0; j < s->np; j++)
-        if (!s->freeze[j]) map[nf++] = j;
-    for (i = 0; i < nf; i++) {
-        for (j = 0; j < nf; j++) s->m[i * ld + j] = s->a[map[i] * ld + map[j]];
-        s->m[i * ld + i] += s->lambda;
-        rhs[i] = -s->g[map[i]];
+    for (i = 0; i < s->np; i++) {
+        int fi = lm_frozen(s, i);
+        for (j = 0; j < s->np; j++)
+            s->m[i * ld + j] = fi || lm_frozen(s, j) ? PST_R(0.0) : s->a[i * ld + j];
+        s->m[i * ld + i] = fi ? PST_R(1.0) : s->m[i * ld + i] + s->lambda;
+        s->step[i] = fi ? PST_R(0.0) : -s->g[i];
     }
-    for (j = 0; j < s->np; j++) s->step[j] = PST_R(0.0);
-    if (nf == 0) return 0;
-    if (pst_cholesky_solve(s->m, nf, ld, rhs, sol) != 0) return -1;
-    for (i = 0; i < nf; i++) s->step[map[i]] = sol[i];
-    return 0;
+    return pst_cholesky_solve(s->m, s->np, ld, s->step, s->step) != 0 ? -1 : 0; /* x may alias b */
 }
 
 /* The normal equations at x (the caller has filled jac and r there), the
@@ -40,10 +43,12 @@ static void lm_linearise(pst_lm *s)
             if (s->a[j * s->ld + j] > dmax) dmax = s->a[j * s->ld + j];
         s->lambda = PST_LM_LAMBDA_START * (dmax > PST_R(0.0) ? dmax : PST_R(1.0));
     }
+    s->freeze = 0u;
     for (j = 0; j < s->np; j++) {
         pst_real sc = s->scale[j];
-        s->freeze[j] = (s->x[j] <= s->lo[j] + PST_LM_BOUND_TOL * sc && s->g[j] > PST_R(0.0)) ||
-                       (s->x[j] >= s->hi[j] - PST_LM_BOUND_TOL * sc && s->g[j] < PST_R(0.0));
+        if ((s->x[j] <= s->lo[j] + PST_LM_BOUND_TOL * sc && s->g[j] > PST_R(0.0)) ||
+            (s->x[j] >= s->hi[j] - PST_LM_BOUND_TOL * sc && s->g[j] < PST_R(0.0)))
+            s->freeze |= (uint64_t)1u << (unsigned)j;
     }
     s->tries = 0;
 }
