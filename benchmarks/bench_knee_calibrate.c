@@ -72,7 +72,7 @@ int main(void)
     unsigned i, seed = 12345u;
     int n;
     double t0, t1;
-    pst_knee_calib_options quiet = {PST_R(0.01), PST_R(0.02), 0}, noisy = {PST_R(0.3), PST_R(0.3), 0};
+    pst_knee_calib_options quiet = {PST_R(0.01), PST_R(0.02), 0, 0}, noisy = {PST_R(0.3), PST_R(0.3), 0, 0};
     if (pst_knee_anchor(&knee) != PST_OK) return 1;
     for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++)
         if (pst_knee_anchor_bundle(i, &nominal[i]) != PST_OK) return 1;
@@ -90,6 +90,13 @@ int main(void)
     t1 = bench_now_ns();
     print_fit("knee calibrate (noise-free)");
     printf("knee calibrate (%s, %d rows, noise-free): %.1f ms\n", PST_REAL_NAME, n, (t1 - t0) / 1e6);
+    quiet.offsets = 1; /* the same with the femoral attachment offsets fitted */
+    CALLGRIND_ZERO_STATS;
+    if (pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, (unsigned)n, &quiet, &work, &fit,
+                           NULL) != PST_OK)
+        return 1;
+    CALLGRIND_DUMP_STATS_AT("calibrate_quiet_offsets");
+    print_fit("knee calibrate (noise-free, offsets fitted)");
     for (i = 0; i < (unsigned)n; i++) { /* Box-Muller on a fixed LCG: reproducible */
         double u1, u2, z;
         seed = seed * 1103515245u + 12345u;
@@ -108,5 +115,12 @@ int main(void)
     t1 = bench_now_ns();
     print_fit("knee calibrate (noise 0.3 deg / 0.3 mm)");
     printf("knee calibrate (%s, %d rows, noisy): %.1f ms\n", PST_REAL_NAME, n, (t1 - t0) / 1e6);
+    noisy.offsets = 1;
+    CALLGRIND_ZERO_STATS;
+    if (pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, (unsigned)n, &noisy, &work, &fit,
+                           NULL) != PST_OK)
+        return 1;
+    CALLGRIND_DUMP_STATS_AT("calibrate_noisy_offsets");
+    print_fit("knee calibrate (noise 0.3 deg / 0.3 mm, offsets fitted)");
     return 0;
 }

@@ -12,6 +12,13 @@
  *                     pose (all joint coordinates 0: tibial and femoral frames
  *                     coincide), e_ref = L_ref / L0 - 1, so L0 = L_ref /
  *                     (1 + e_ref_nominal + shift); box +-PST_KNEE_CALIB_SHIFT_MAX
+ *   offset[s][0..2]   with options.offsets: a displacement (mm, the bundles'
+ *                     coordinates) of every femoral attachment of s, keeping
+ *                     each bundle's reference pre-strain (L0 follows the
+ *                     reference length); box +-PST_KNEE_CALIB_OFFSET_MAX per
+ *                     component, so its length is at most 5 mm (Chapter 6's
+ *                     attachment freedom); prior SD PST_KNEE_CALIB_PRIOR_SD_OFFSET
+ *                     (sqrt 2 mm) per component
  * A structure without bundles in the knee is not fitted.
  *
  * Steps (Chapter 6; each a bounded Levenberg-Marquardt fit of its structures
@@ -40,7 +47,16 @@
  * joint cost falls; then the standard errors are the joint covariance's
  * (each step's rows in units of its step's sigma) and each step's rmse is
  * its rows' at the joint estimate. The sequential steps do not reach the
- * joint optimum (docs/knee-calibration.md).
+ * joint optimum (docs/knee-calibration.md). When the joint cost stays above
+ * twice its expectation (rows + parameters) the joint fit runs once more
+ * from the nominal knee and keeps the lower cost (the sweeps can lead into
+ * another basin of the joint cost).
+ * Attachment offsets (options.offsets): the sweeps fit ln k and shift as
+ * above; the joint fit adds each fitted structure's femoral offset (even
+ * when only one step has rows), from 0, and its covariance gives them their
+ * standard errors (step records' n_params stay 2 per structure). Most
+ * offsets are not determined by a laxity protocol: their SE stays near the
+ * prior's, and they are flagged undetermined.
  *
  * Forward model of a row: the balance of pst_knee_solve at the row's flexion
  * under PST_KNEE_LAXITY_COMPRESSION and the row's load (VV torque, or AP
@@ -95,6 +111,17 @@ extern "C" {
 #define PST_KNEE_CALIB_SHIFT_MAX PST_R(0.15)
 #define PST_KNEE_CALIB_PRIOR_SD_LOGK PST_R(0.5)
 #define PST_KNEE_CALIB_PRIOR_SD_SHIFT PST_R(0.05)
+/* Attachment offsets (options.offsets): the box 5 / sqrt(3) mm per component
+ * is the cube inscribed in the 5 mm ball, so no accepted offset is longer
+ * than 5 mm. The femoral offset stands for the bundle's displacement
+ * relative to its tibial attachment; with each attachment uncertain by 1 mm
+ * per coordinate (the instant calibration's hypercube,
+ * docs/knee-calibration.md) that is sqrt(2) mm, the prior SD per component.
+ * Per structure PST_KNEE_CALIB_STRUCT_PARAMS parameters: ln k, shift,
+ * offset x, y, z. */
+#define PST_KNEE_CALIB_OFFSET_MAX PST_R(2.8867513459481287)
+#define PST_KNEE_CALIB_PRIOR_SD_OFFSET PST_R(1.4142135623730951)
+#define PST_KNEE_CALIB_STRUCT_PARAMS 5
 
 /* Row ranges: flexion [0, 120] deg, |VV torque| <= 10 N*m, |AP force| <= 100 N,
  * |response| <= 45 deg or 45 mm. */
@@ -125,11 +152,14 @@ typedef struct pst_knee_observation {
 
 /* Options. noise_vv_deg / noise_ap_mm: 0 = estimate; else in
  * [PST_KNEE_CALIB_NOISE_FLOOR, PST_KNEE_CALIB_NOISE_MAX]. steps: bit k runs
- * step k + 1 (0 = all three). sizeof = 2 * sizeof(pst_real) + sizeof(int), padded. */
+ * step k + 1 (0 = all three). offsets: 1 fits each structure's femoral
+ * attachment offset too (0: not; the default). sizeof = 2 * sizeof(pst_real)
+ * + 2 * sizeof(int) (24 / 16 B). */
 typedef struct pst_knee_calib_options {
     pst_real noise_vv_deg;
     pst_real noise_ap_mm;
     int steps;
+    int offsets;
 } pst_knee_calib_options;
 
 /* Noise sources (per step). */
@@ -164,22 +194,25 @@ typedef struct pst_knee_calib_step {
 #define PST_KNEE_CALIB_NEXT_GAIN PST_R(0.1)
 typedef struct pst_knee_calib_next {
     int structure;            /* the parameter's structure, -1: none */
-    int parameter;            /* 0 stiffness, 1 pre-strain */
+    int parameter;            /* 0 stiffness, 1 pre-strain, 2..4 offset x, y, z */
     int protocol, pcl_resected;
     int uninformable;
     pst_real flexion_deg;
     pst_real se_before, se_after; /* that parameter's SE now, and with the curve added */
 } pst_knee_calib_next;
 
-/* The fit. sizeof (x86-64) = 2048 B double, 1168 B float (tests/test_knee_calibrate.c prints it). */
+/* The fit. sizeof (x86-64) = 2768 B double, 1648 B float (tests/test_knee_calibrate.c prints it). */
 typedef struct pst_knee_calib_result {
     pst_real log_stiffness[PST_KNEE_STRUCTURES];
     pst_real prestrain[PST_KNEE_STRUCTURES];
     pst_real se_log_stiffness[PST_KNEE_STRUCTURES]; /* 0 where not fitted */
     pst_real se_prestrain[PST_KNEE_STRUCTURES];
     int fitted[PST_KNEE_STRUCTURES];     /* the step (1..3) that fitted s; 0 none */
-    int determined[PST_KNEE_STRUCTURES][2]; /* [s][0] stiffness, [s][1] pre-strain */
-    int at_bound[PST_KNEE_STRUCTURES][2];
+    pst_real offset[PST_KNEE_STRUCTURES][3];    /* femoral attachment offset, mm (0 unless options.offsets) */
+    pst_real se_offset[PST_KNEE_STRUCTURES][3];
+    /* [s][0] stiffness, [s][1] pre-strain, [s][2..4] offset (0 when not fitted) */
+    int determined[PST_KNEE_STRUCTURES][PST_KNEE_CALIB_STRUCT_PARAMS];
+    int at_bound[PST_KNEE_STRUCTURES][PST_KNEE_CALIB_STRUCT_PARAMS];
     pst_knee_calib_step step[PST_KNEE_CALIB_STEPS];
     pst_knee_calib_next next;
     int n_obs;
@@ -190,8 +223,15 @@ typedef struct pst_knee_calib_result {
 } pst_knee_calib_result;
 
 /* Scratch of one calibration (caller-owned; contents unspecified after).
- * sizeof (x86-64) = 74192 B double, 37948 B float (tests/test_knee_calibrate.c prints it). */
-#define PST_KNEE_CALIB_PARAMS 18      /* the joint fit's: 2 per structure of the three steps (9) */
+ * sizeof (x86-64) = 186448 B double, 94200 B float (tests/test_knee_calibrate.c prints it). */
+#ifndef PST_KNEE_CALIB_OFFSETS
+#define PST_KNEE_CALIB_OFFSETS 1      /* 0: no attachment offsets (options.offsets 1 is PST_E_ARG), the work 40 % */
+#endif
+#if PST_KNEE_CALIB_OFFSETS
+#define PST_KNEE_CALIB_PARAMS 45      /* the joint fit's: 5 per structure of the three steps (9) */
+#else
+#define PST_KNEE_CALIB_PARAMS 18      /* 2 per structure */
+#endif
 typedef struct pst_knee_calib_work {
     pst_knee knee;
     pst_knee_state state;
@@ -199,6 +239,7 @@ typedef struct pst_knee_calib_work {
     unsigned n_bundles;
     pst_knee_bundle bundle[PST_KNEE_MAX_BUNDLES];
     pst_real ref_prestrain[PST_KNEE_MAX_BUNDLES];
+    pst_real ref_len[PST_KNEE_MAX_BUNDLES]; /* the built knee's reference lengths, attachments moved (0: none) */
     int order[PST_KNEE_CALIB_MAX_OBS];
     int rows[PST_KNEE_CALIB_MAX_OBS];
     pst_real resp[PST_KNEE_CALIB_MAX_OBS], trial[PST_KNEE_CALIB_MAX_OBS];
@@ -207,11 +248,13 @@ typedef struct pst_knee_calib_work {
     pst_real prior_weight;              /* sigma_p of the step (header comment) */
     unsigned step_rows;                 /* rows of the step being fitted */
     pst_real x[PST_KNEE_CALIB_PARAMS], xt[PST_KNEE_CALIB_PARAMS], lo[PST_KNEE_CALIB_PARAMS];
+    pst_real x_keep[PST_KNEE_CALIB_PARAMS]; /* the sweeps' joint estimate while the joint fit restarts */
     pst_real hi[PST_KNEE_CALIB_PARAMS], scale[PST_KNEE_CALIB_PARAMS], g[PST_KNEE_CALIB_PARAMS];
     pst_real step[PST_KNEE_CALIB_PARAMS], eig[PST_KNEE_CALIB_PARAMS];
     pst_real a[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS], m[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS];
     pst_real cov[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS], v[PST_KNEE_CALIB_PARAMS * PST_KNEE_CALIB_PARAMS];
-    int structure[PST_KNEE_CALIB_PARAMS / 2]; /* the structures of the step being fitted */
+    int structure[PST_KNEE_STRUCTURES]; /* the structures of the step being fitted */
+    int per;                            /* parameters per structure: 2, or 5 with offsets */
     pst_knee_calib_result staged;       /* the result until it is complete */
     pst_knee_observation curve[10];     /* a candidate curve of the next measurement */
     pst_real curve_resp[PST_KNEE_CALIB_PARAMS + 1][10]; /* its responses at x and each x + h e_j */
@@ -219,6 +262,7 @@ typedef struct pst_knee_calib_work {
     pst_real best_se[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS];      /* per parameter, the best curve's SE */
     pst_real best_flexion[PST_KNEE_CALIB_STEPS][PST_KNEE_CALIB_PARAMS]; /* and its flexion; -1: none helps */
     pst_real logk[PST_KNEE_STRUCTURES], shift[PST_KNEE_STRUCTURES];
+    pst_real offset[PST_KNEE_STRUCTURES][3]; /* femoral attachment offsets of the forward model */
     pst_knee_effects fx;                /* the effects of the forward model */
     int fit_effect;                     /* the effect step's effect (pst_knee_calibrate_fx); NONE */
     int effect_step;                    /* 1 while the effect step is fitted */
@@ -231,7 +275,7 @@ typedef struct pst_knee_calib_work {
  * side (+1 right, -1 left) to n measured rows. Returns PST_OK (out filled),
  * or: PST_E_NULL; PST_E_ARG (n = 0 or > PST_KNEE_CALIB_MAX_OBS, n_bundles 0
  * or > PST_KNEE_MAX_BUNDLES, an unknown protocol, pcl_resected not 0/1,
- * options.steps outside 0..7; *bad = the row); PST_E_NONFINITE, PST_E_RANGE
+ * options.steps outside 0..7 or options.offsets not 0/1; *bad = the row); PST_E_NONFINITE, PST_E_RANGE
  * (a row or option outside its range; *bad = the row, or n for an option);
  * the errors of pst_knee_add_bundle and pst_knee_set_implant; PST_E_UNREACHED
  * when a row cannot be solved at the nominal start (*bad = the row); out
@@ -243,8 +287,8 @@ PST_NODISCARD int pst_knee_calibrate(const pst_knee_bundle *bundles, unsigned n_
                                      pst_knee_calib_work *work, pst_knee_calib_result *out,
                                      unsigned *bad);
 
-/* The calibrated bundles: bundles with the fit's multipliers and pre-strain
- * shifts applied (out may alias bundles). Errors: PST_E_NULL, PST_E_ARG
+/* The calibrated bundles: bundles with the fit's multipliers, pre-strain
+ * shifts and femoral attachment offsets applied (out may alias bundles). Errors: PST_E_NULL, PST_E_ARG
  * (n_bundles 0 or > PST_KNEE_MAX_BUNDLES), PST_E_RANGE (a shift that leaves
  * no positive slack length). */
 PST_NODISCARD int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles,

@@ -92,28 +92,34 @@ static void test_forward_model(void)
 /* The fit's Jacobian by the implicit function theorem against central
  * differences of re-solved responses, for every structure of step 1 and the
  * PCL, on the VV and AP rows of a calibrated-looking knee (parameters off the
- * nominal), and for a left knee too. */
+ * nominal), and for a left knee too; without and with the femoral attachment
+ * offsets (per = 2, 5 parameters per structure; offsets of up to 1.5 mm). */
 static void test_sensitivities(void)
 {
     static const int st[6] = {PST_KNEE_LCL, PST_KNEE_MCL_DEEP, PST_KNEE_PCAP, PST_KNEE_PCL_AL, PST_KNEE_POL,
                               PST_KNEE_MCL_SUPERFICIAL};
+    static const double sd[5] = {0.5, 0.05, 1.414, 1.414, 1.414}; /* prior SDs: ln k, shift, offset mm */
     static pst_real sens[PST_KNEE_CALIB_MAX_OBS * PST_KNEE_CALIB_PARAMS], up[PST_KNEE_CALIB_MAX_OBS],
         dn[PST_KNEE_CALIB_MAX_OBS];
     const double h = 1e-4;
     unsigned n = protocol_rows(nominal, 1), i;
-    int side, p, j, big = 0;
+    int side, p, j, big = 0, per, big_offset = 0;
+    for (per = 2; per <= 5; per += 3)
     for (side = 1; side >= -1; side -= 2) {
         double worst = 0, scale = 0;
         CHECK_RC(pst_knee_model_setup(&work, nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, side, obs, n), PST_OK);
+        work.per = per;
         for (p = 0; p < 6; p++) {
             work.structure[p] = st[p];
             work.logk[st[p]] = (pst_real)(0.1 * (p - 2));
             work.shift[st[p]] = (pst_real)(0.01 * (p - 3));
+            for (j = 0; per == 5 && j < 3; j++) work.offset[st[p]][j] = (pst_real)(0.5 * ((p + j) % 4) - 0.75);
         }
-        CHECK_RC(pst_knee_model_sensitivities(&work, side, obs, n, NULL, 12, resp, sens, 0, NULL), PST_OK);
-        for (j = 0; j < 12; j++) {
-            pst_real *x = j % 2 ? &work.shift[st[j / 2]] : &work.logk[st[j / 2]], keep = *x;
-            double step = (j % 2 ? 0.05 : 0.5) * h * 1e2;
+        CHECK_RC(pst_knee_model_sensitivities(&work, side, obs, n, NULL, 6 * per, resp, sens, 0, NULL), PST_OK);
+        for (j = 0; j < 6 * per; j++) {
+            int k = j % per, s = st[j / per];
+            pst_real *x = k == 0 ? &work.logk[s] : k == 1 ? &work.shift[s] : &work.offset[s][k - 2], keep = *x;
+            double step = sd[k] * h * 1e2;
 #if defined(PST_REAL_FLOAT)
             step *= 10; /* float balances to 0.1 N: a longer step, a looser check */
 #endif
@@ -124,20 +130,22 @@ static void test_sensitivities(void)
             *x = keep;
             for (i = 0; i < n; i++) {
                 double fd = ((double)up[i] - (double)dn[i]) / (2 * step), d = (double)sens[i * PST_KNEE_CALIB_PARAMS + j];
-                double e = fabs(fd - d) * (j % 2 ? 0.05 : 0.5); /* per prior SD */
+                double e = fabs(fd - d) * sd[k]; /* per prior SD */
                 if (e > worst) worst = e;
-                if (fabs(d) * (j % 2 ? 0.05 : 0.5) > scale) scale = fabs(d) * (j % 2 ? 0.05 : 0.5);
-                big += fabs(d) * (j % 2 ? 0.05 : 0.5) > 0.1;
+                if (fabs(d) * sd[k] > scale) scale = fabs(d) * sd[k];
+                big += fabs(d) * sd[k] > 0.1;
+                big_offset += k >= 2 && fabs(d) * sd[k] > 0.1;
             }
         }
-        printf("knee calibrate sensitivities (side %+d): largest %.4g per prior SD, worst difference from "
-               "re-solved central differences %.3g\n", side, scale, worst);
+        printf("knee calibrate sensitivities (side %+d, %d per structure): largest %.4g per prior SD, worst "
+               "difference from re-solved central differences %.3g\n", side, per, scale, worst);
 #if defined(PST_REAL_FLOAT)
         CHECK(worst < 0.05 * scale);
 #else
         CHECK(worst < 1e-3 * scale);
 #endif
     }
+    CHECK(big_offset > 0); /* the offsets' columns are not all zero */
     CHECK(big > 20); /* the rows do see the parameters */
 }
 
@@ -169,7 +177,7 @@ static void make_truth(void)
 static void test_recovery(void)
 {
     unsigned n, bad = 0, i;
-    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0}; /* a weak prior */
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0, 0}; /* a weak prior */
     pst_knee_bundle cal[PST_KNEE_ANCHOR_BUNDLES];
     double worst = 0;
     make_truth();
@@ -210,7 +218,7 @@ static void test_joint(void)
     static const double logk[8] = {-0.21, -0.58, 0.07, -0.30, 0.53, 0.19, -0.20, 0.40};
     static const double shift[8] = {0.023, -0.018, 0.053, -0.023, -0.051, 0.007, 0.014, -0.056};
     unsigned n, bad = 0, i, cnt[3] = {0, 0, 0};
-    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0};
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0, 0};
     pst_knee_bundle cal[PST_KNEE_ANCHOR_BUNDLES];
     double ss[3] = {0, 0, 0};
     int k;
@@ -248,7 +256,7 @@ static void test_joint(void)
 static void test_joint_subset(void)
 {
     unsigned n = protocol_rows(nominal, 1), bad = 0;
-    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 3};
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 3, 0};
     CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit, &bad),
              PST_OK);
     CHECK(fit.fitted[PST_KNEE_LCL] == 1 && fit.fitted[PST_KNEE_PCAP] == 2 && fit.fitted[PST_KNEE_PCL_AL] == 0);
@@ -298,7 +306,7 @@ static void test_noisy(void)
     unsigned n, bad = 0, i, seed = 12345u;
     int s, k, covered = 0, determined = 0;
     const double sd_vv = 0.3, sd_ap = 0.5;
-    pst_knee_calib_options opt = {0, 0, 0};
+    pst_knee_calib_options opt = {0, 0, 0, 0};
     make_truth();
     n = protocol_rows(truth, 1);
     for (i = 0; i < n; i++) { /* Box-Muller on a fixed LCG: reproducible */
@@ -344,10 +352,89 @@ static void test_protocol_sees(void)
     CHECK_NEAR(fit.step[0].rmse, 0, TOL_RESP * 10); /* the nominal knee's own rows */
 }
 
+/* Hidden femoral attachment offsets (with pre-strain shifts), made by hand
+ * on the bundles (each bundle's reference pre-strain kept, as the hypercube
+ * and the model do) and measured by pst_knee_laxity_eval: fitted with and
+ * without options.offsets, nearly noise-free. With them the calibrated knee
+ * (pst_knee_calib_apply, offsets included) re-simulates the rows; the
+ * offsets stay inside their box (so no longer than 5 mm); the protocol does
+ * not determine them all, and says so; without the option they stay 0. */
+static void test_offsets(void)
+{
+    static const double d[3][3] = {{1.5, -1.0, 0.8}, {-1.2, 0.6, 0.0}, {0.0, 1.0, -1.4}};
+    static const int st[3] = {PST_KNEE_MCL_SUPERFICIAL, PST_KNEE_PCL_AL, PST_KNEE_LCL};
+    static pst_knee_bundle applied[PST_KNEE_ANCHOR_BUNDLES];
+    pst_knee_calib_options opt = {PST_R(0.01), PST_R(0.02), 0, 1};
+    double rmse_on[3] = {0, 0, 0}, rmse_off[3] = {0, 0, 0}, worst = 0;
+    unsigned n, i, bad = 0;
+    int s, k, pass, undetermined = 0, determined = 0, cnt[3] = {0, 0, 0};
+    memcpy(truth, nominal, sizeof truth);
+    for (i = 0; i < PST_KNEE_ANCHOR_BUNDLES; i++)
+        for (k = 0; k < 3; k++) {
+            pst_knee_bundle *b = &truth[i];
+            double e = 0, r0 = 0, r1 = 0, x;
+            if (b->structure != st[k]) continue;
+            for (s = 0; s < 3; s++) {
+                x = b->femur[s] - b->tibia[s];
+                r0 += x * x;
+                r1 += (x + d[k][s]) * (x + d[k][s]);
+                b->femur[s] = (pst_real)(b->femur[s] + d[k][s]);
+            }
+            e = sqrt(r0) / b->slack_length;
+            b->slack_length = (pst_real)(sqrt(r1) / e);
+        }
+    edit(truth, PST_KNEE_ANCHOR_BUNDLES, PST_KNEE_MCL_DEEP, 1.0, -0.03);
+    n = protocol_rows(truth, 1);
+    for (pass = 0; pass < 2; pass++) {
+        double *rm = pass ? rmse_on : rmse_off;
+        opt.offsets = pass;
+        CHECK_RC(pst_knee_calibrate(nominal, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &opt, &work, &fit,
+                                    &bad), PST_OK);
+        for (k = 0; k < 3; k++) rm[k] = cnt[k] = 0;
+        for (i = 0; i < n; i++) {
+            int kind = obs[i].protocol == PST_KNEE_PROTOCOL_VV ? 0 : obs[i].pcl_resected ? 1 : 2;
+            double e = (double)fit.fitted_response[i] - (double)obs[i].response;
+            rm[kind] += e * e;
+            cnt[kind]++;
+        }
+        for (k = 0; k < 3; k++) rm[k] = sqrt(rm[k] / cnt[k]);
+        for (s = 0; s < PST_KNEE_STRUCTURES; s++)
+            for (k = 0; k < 3; k++) {
+                double o = (double)fit.offset[s][k];
+                if (!pass) {
+                    CHECK(o == 0 && fit.se_offset[s][k] == 0 && !fit.determined[s][2 + k]);
+                    continue;
+                }
+                if (!fit.fitted[s]) continue;
+                CHECK(fabs(o) <= (double)PST_KNEE_CALIB_OFFSET_MAX && fit.se_offset[s][k] > 0);
+                undetermined += !fit.determined[s][2 + k];
+                determined += fit.determined[s][2 + k];
+            }
+    }
+    printf("knee calibrate, hidden femoral offsets: re-simulated rmse %.4g deg, %.4g mm, %.4g mm with the offsets "
+           "fitted (%.4g, %.4g, %.4g without); %d offsets determined, %d not\n", rmse_on[0], rmse_on[1], rmse_on[2],
+           rmse_off[0], rmse_off[1], rmse_off[2], determined, undetermined);
+    for (k = 0; k < 3; k++) {
+        CHECK(rmse_on[k] < TOL_FIT);
+        printf("  %d: fitted offset %+.3f %+.3f %+.3f +- %.3f %.3f %.3f mm (hidden %+.1f %+.1f %+.1f)\n", st[k],
+               (double)fit.offset[st[k]][0], (double)fit.offset[st[k]][1], (double)fit.offset[st[k]][2],
+               (double)fit.se_offset[st[k]][0], (double)fit.se_offset[st[k]][1], (double)fit.se_offset[st[k]][2],
+               d[k][0], d[k][1], d[k][2]);
+    }
+    CHECK(undetermined > 0); /* the laxity protocol cannot see every offset */
+    /* the calibrated bundles carry the offsets: they re-simulate the fit's responses */
+    CHECK_RC(pst_knee_calib_apply(nominal, PST_KNEE_ANCHOR_BUNDLES, &fit, applied), PST_OK);
+    CHECK_RC(pst_knee_calib_simulate(applied, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, 1, obs, n, &work, resp, &bad),
+             PST_OK);
+    for (i = 0; i < n; i++)
+        if (fabs((double)(resp[i] - fit.fitted_response[i])) > worst) worst = fabs((double)(resp[i] - fit.fitted_response[i]));
+    CHECK_NEAR(worst, 0, TOL_RESP);
+}
+
 static void test_bad_input(void)
 {
     static pst_knee_calib_result sentinel;
-    pst_knee_calib_options opt = {0, 0, 0};
+    pst_knee_calib_options opt = {0, 0, 0, 0};
     unsigned n = protocol_rows(nominal, 1), bad = 999;
     pst_knee_observation keep;
     memset(&sentinel, 0xA5, sizeof sentinel);
@@ -385,6 +472,10 @@ static void test_bad_input(void)
     opt.noise_vv_deg = 0;
     opt.steps = 8;
     CHECK_RC(CALL(&opt, n), PST_E_ARG);
+    opt.steps = 0;
+    opt.offsets = 2;
+    CHECK_RC(CALL(&opt, n), PST_E_ARG);
+    CHECK(bad == n);
 #undef CALL
     CHECK(memcmp(&fit, &sentinel, sizeof fit) == 0); /* untouched on every error */
 }
@@ -399,6 +490,7 @@ int main(void)
     test_joint_subset();
     test_noisy();
     test_protocol_sees();
+    test_offsets();
     test_bad_input();
     printf("sizeof pst_knee_calib_work %u B, pst_knee_calib_result %u B\n", (unsigned)sizeof work,
            (unsigned)sizeof fit);

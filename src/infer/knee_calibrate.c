@@ -58,10 +58,20 @@ static void set_params(pst_knee_calib_work *w, int np, const pst_real *x)
         if (pst_knee_effects_set(&w->fx, w->fit_effect, x[0]) != PST_OK) PST_ASSERT(0); /* the id was checked */
         return;
     }
-    for (p = 0; p < np / 2; p++) {
-        w->logk[w->structure[p]] = x[2 * p];
-        w->shift[w->structure[p]] = x[2 * p + 1];
+    for (p = 0; p < np / w->per; p++) {
+        int s = w->structure[p], k;
+        w->logk[s] = x[w->per * p];
+        w->shift[s] = x[w->per * p + 1];
+        for (k = 0; k < w->per - 2; k++) w->offset[s][k] = x[w->per * p + 2 + k];
     }
+}
+
+/* The fit's value (se 0) or standard error (se 1) of structure s's
+ * parameter k (0 ln k, 1 shift, 2..4 offset) in r. */
+static pst_real *result_at(pst_knee_calib_result *r, int se, int s, int k)
+{
+    if (k >= 2) return se ? &r->se_offset[s][k - 2] : &r->offset[s][k - 2];
+    return k == 0 ? (se ? &r->se_log_stiffness[s] : &r->log_stiffness[s]) : (se ? &r->se_prestrain[s] : &r->prestrain[s]);
 }
 
 /* The cost over the step's rows of responses resp (resid: model - measured
@@ -199,28 +209,19 @@ static void lm_setup(pst_knee_calib_work *w, int np, unsigned rows, pst_lm *s)
 }
 
 /* Whether the Gauss-Newton model at w->x (w->jac, w->resid: rows and prior)
- * predicts a decrease g_f^T A_ff^-1 g_f of at most REL_DROP * cost, the
- * parameters on a bound with the descent pointing out held (as the LM
- * holds them): then no trial step can pass the LM's own test, and the fit
- * stops there instead of spending its trials. Scratch: w->a, w->g (the LM
- * forms them again), w->m, w->step, w->eig. */
+ * predicts a decrease g^T A^-1 g of at most REL_DROP * cost: then no trial
+ * step can pass the LM's own test, and the fit stops there instead of
+ * spending its trials. (A parameter on its bound with the descent pointing
+ * out only makes the prediction larger: the LM then runs, holding it.)
+ * Scratch: w->a, w->g (the LM forms them again), w->m, w->step. */
 static int gn_stationary(pst_knee_calib_work *w, int np, unsigned n_res, pst_real cost)
 {
-    int i, j, nf = 0, map[NP];
+    int i;
     pst_real drop = PST_R(0.0);
     pst_normal_equations(w->jac, w->resid, n_res, np, NP, w->a, w->g);
-    for (j = 0; j < np; j++) {
-        pst_real tol = PST_LM_BOUND_TOL * w->scale[j];
-        if ((w->x[j] <= w->lo[j] + tol && w->g[j] > PST_R(0.0)) || (w->x[j] >= w->hi[j] - tol && w->g[j] < PST_R(0.0)))
-            continue;
-        map[nf++] = j;
-    }
-    for (i = 0; i < nf; i++) {
-        for (j = 0; j < nf; j++) w->m[i * NP + j] = w->a[map[i] * NP + map[j]];
-        w->step[i] = w->g[map[i]];
-    }
-    if (nf > 0 && pst_cholesky_solve(w->m, nf, NP, w->step, w->eig) != 0) return 0;
-    for (i = 0; i < nf; i++) drop += w->g[map[i]] * w->eig[i];
+    memcpy(w->m, w->a, sizeof w->m);
+    if (pst_cholesky_solve(w->m, np, NP, w->g, w->step) != 0) return 0;
+    for (i = 0; i < np; i++) drop += w->g[i] * w->step[i];
     return drop <= REL_DROP * cost;
 }
 
@@ -291,17 +292,16 @@ static void step_errors(pst_knee_calib_work *w, pst_real sigma, int np, unsigned
     pst_real cond;
     pst_normal_equations(w->jac, w->resid, rows, np, NP, w->a, w->g);
     pst_floored_covariance(w->a, np, NP, sigma, PST_R(1.0), w->m, w->v, w->eig, w->cov, &rank, &cond);
-    for (p = 0; p < np / 2; p++) {
+    for (p = 0; p < np / w->per; p++) {
         int s = w->structure[p];
-        out->log_stiffness[s] = w->x[2 * p];
-        out->prestrain[s] = w->x[2 * p + 1];
-        out->se_log_stiffness[s] = PST_M(sqrt)(w->cov[(2 * p) * NP + 2 * p]) * w->scale[2 * p];
-        out->se_prestrain[s] = PST_M(sqrt)(w->cov[(2 * p + 1) * NP + 2 * p + 1]) * w->scale[2 * p + 1];
-        for (k = 0; k < 2; k++) { /* at a bound the local covariance says nothing: not determined */
-            pst_real x = w->x[2 * p + k], tol = PST_LM_BOUND_TOL * w->scale[2 * p + k];
-            pst_real se = k == 0 ? out->se_log_stiffness[s] : out->se_prestrain[s];
-            out->at_bound[s][k] = x <= w->lo[2 * p + k] + tol || x >= w->hi[2 * p + k] - tol;
-            out->determined[s][k] = !out->at_bound[s][k] && se < PST_R(0.5) * w->scale[2 * p + k];
+        for (k = 0; k < w->per; k++) { /* at a bound the local covariance says nothing: not determined */
+            int j = w->per * p + k;
+            pst_real x = w->x[j], tol = PST_LM_BOUND_TOL * w->scale[j];
+            pst_real se = PST_M(sqrt)(w->cov[j * NP + j]) * w->scale[j];
+            *result_at(out, 0, s, k) = x;
+            *result_at(out, 1, s, k) = se;
+            out->at_bound[s][k] = x <= w->lo[j] + tol || x >= w->hi[j] - tol;
+            out->determined[s][k] = !out->at_bound[s][k] && se < PST_R(0.5) * w->scale[j];
         }
     }
 }
@@ -326,27 +326,35 @@ static int effect_params(pst_knee_calib_work *w)
     return 1;
 }
 
+/* The box and scale of parameter j of a structure's w->per. */
+static void param_box(pst_knee_calib_work *w, int j)
+{
+    static const pst_real box[3] = {PST_KNEE_CALIB_LOGK_MAX, PST_KNEE_CALIB_SHIFT_MAX, PST_KNEE_CALIB_OFFSET_MAX};
+    static const pst_real sd[3] = {PST_KNEE_CALIB_PRIOR_SD_LOGK, PST_KNEE_CALIB_PRIOR_SD_SHIFT,
+                                   PST_KNEE_CALIB_PRIOR_SD_OFFSET};
+    int k = j % w->per < 2 ? j % w->per : 2;
+    w->lo[j] = -box[k]; /* ln 1/4 = -ln 4 */
+    w->hi[j] = box[k];
+    w->scale[j] = sd[k];
+}
+
 /* The parameters of step's structures present in the knee after the np
  * already set: their box and scale; the new count. */
 static int add_step_params(pst_knee_calib_work *w, int step, int np)
 {
-    int p;
+    int p, k;
     unsigned i;
     for (p = 0; p < STEP_STRUCTURES; p++) {
         int s = step_structures[step][p], present = 0;
         if (s < 0) break;
         for (i = 0; i < w->n_bundles; i++) present |= w->bundle[i].structure == s;
         if (!present) continue;
-        w->structure[np / 2] = s;
-        w->x[np] = w->logk[s];
-        w->lo[np] = PST_KNEE_CALIB_LOGK_MIN;
-        w->hi[np] = PST_KNEE_CALIB_LOGK_MAX;
-        w->scale[np] = PST_KNEE_CALIB_PRIOR_SD_LOGK;
-        w->x[np + 1] = w->shift[s];
-        w->lo[np + 1] = -PST_KNEE_CALIB_SHIFT_MAX;
-        w->hi[np + 1] = PST_KNEE_CALIB_SHIFT_MAX;
-        w->scale[np + 1] = PST_KNEE_CALIB_PRIOR_SD_SHIFT;
-        np += 2;
+        w->structure[np / w->per] = s;
+        for (k = 0; k < w->per; k++) {
+            w->x[np + k] = k == 0 ? w->logk[s] : k == 1 ? w->shift[s] : w->offset[s][k - 2];
+            param_box(w, np + k);
+        }
+        np += w->per;
     }
     return np;
 }
@@ -383,25 +391,23 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
     w->prior_weight = step_prior_weight(opt, step);
     rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost, bad);
     if (rc != PST_OK) return rc;
-    if (first) { /* the start's RMSE; then phase 1, from the start only: the pre-strain shifts alone (the stiffness box closed at
-                  * 0; later sweeps start from fitted stiffnesses, which that box would throw away) */
+    if (first) { /* the start's RMSE; then phase 1, from the start only: the pre-strain shifts alone (the other boxes
+                  * closed at the start; later sweeps start from fitted values, which those boxes would throw away) */
         int j;
         pst_knee_calib_step st1;
         st->start_rmse = PST_M(sqrt)(residuals(w, obs, n, w->resp, NULL) / (pst_real)rows);
         st1 = *st;
-        for (j = 0; j < np; j += 2) w->lo[j] = w->hi[j] = PST_R(0.0);
+        for (j = 0; j < np; j++)
+            if (j % w->per != 1) w->lo[j] = w->hi[j] = PST_R(0.0);
         if ((rc = knee_fit(w, side, obs, n, np, rows, &st1, &cost, &at_x)) != PST_OK) return rc;
-        for (j = 0; j < np; j += 2) {
-            w->lo[j] = PST_KNEE_CALIB_LOGK_MIN;
-            w->hi[j] = PST_KNEE_CALIB_LOGK_MAX;
-        }
+        for (j = 0; j < np; j++) param_box(w, j);
     }
     if ((rc = knee_fit(w, side, obs, n, np, rows, st, &cost, &at_x)) != PST_OK) return rc;
     if ((rc = jacobian(w, side, obs, n, np, &at_x)) != PST_OK) return rc;
     cost = residuals(w, obs, n, w->resp, w->resid); /* the rows alone from here on */
     st->rmse = PST_M(sqrt)(cost / (pst_real)rows);
     step_noise(opt, step, rows, np, cost, st);
-    for (i = 0; i < (unsigned)np / 2u; i++) out->fitted[w->structure[i]] = step + 1;
+    for (i = 0; i < (unsigned)(np / w->per); i++) out->fitted[w->structure[i]] = step + 1;
     step_errors(w, st->noise, np, rows, out);
     return PST_OK;
 }
@@ -409,7 +415,13 @@ static int run_step(pst_knee_calib_work *w, int side, const pst_knee_observation
 /* The joint fit (header comment) after the sweeps: every fitted step's
  * structures on all those steps' rows, each step's residuals over its sigma_p
  * (prior weight 1), from the sequential estimate; when the LM lowered the
- * cost, the joint standard errors and each step's rmse at the estimate. */
+ * cost (always with the offsets, which only this fit fits, even for one
+ * step), the joint standard errors and each step's rmse at the estimate.
+ * A joint cost above twice its expectation (rows + parameters when sigma_p
+ * is the noise; 6 SD of that chi-square at the 66-row protocol) says the
+ * sweeps led into another basin, which the LM leaves no more (one noise-free
+ * knee of 100 stopped at 0.105 mm there, docs/knee-calibration.md): the
+ * joint fit runs again from the nominal knee, kept when its cost is lower. */
 static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
                      const pst_knee_calib_options *opt, pst_knee_calib_result *r, unsigned *bad)
 {
@@ -417,13 +429,14 @@ static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observatio
     unsigned i, rows = 0;
     int k, np = 0, steps = 0, rc, at_x = 1;
     pst_real cost0, cost;
+    w->per = opt->offsets ? PST_KNEE_CALIB_STRUCT_PARAMS : 2;
     for (k = 0; k < PST_KNEE_CALIB_STEPS; k++) {
         int on = r->step[k].n_obs > 0 && r->step[k].n_params > 0;
         w->weight[k] = PST_R(1.0) / step_prior_weight(opt, k);
         if (on) np = add_step_params(w, k, np);
         steps += on;
     }
-    if (steps < 2) return PST_OK; /* one step: its own fit is the joint one */
+    if (steps < 1 || (steps < 2 && w->per == 2)) return PST_OK; /* one step: its own fit is the joint one */
     for (i = 0; i < n; i++) {
         const pst_knee_calib_step *sk = &r->step[row_kind(&obs[i])];
         rows += (unsigned)(w->rows[i] = sk->n_obs > 0 && sk->n_params > 0);
@@ -434,7 +447,21 @@ static int run_joint(pst_knee_calib_work *w, int side, const pst_knee_observatio
     rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &cost0, bad);
     cost = cost0;
     if (rc == PST_OK) rc = knee_fit(w, side, obs, n, np, rows, &st, &cost, &at_x);
-    if (rc == PST_OK && cost < cost0) { /* the joint covariance: rows in units of their step's sigma */
+    if (rc == PST_OK && cost > PST_R(2.0) * (pst_real)(rows + (unsigned)np)) {
+        pst_real c2;
+        memcpy(w->x_keep, w->x, sizeof w->x_keep);
+        memset(w->x, 0, sizeof w->x);
+        rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &c2, bad);
+        at_x = 1;
+        if (rc == PST_OK) rc = knee_fit(w, side, obs, n, np, rows, &st, &c2, &at_x);
+        if (rc == PST_OK && c2 < cost) cost = c2;
+        else if (rc == PST_OK) { /* the sweeps' basin stays: its responses and warm poses again */
+            memcpy(w->x, w->x_keep, sizeof w->x_keep);
+            rc = cost_at(w, side, obs, n, np, w->x, w->resp, w->resid, &c2, bad);
+            at_x = 1;
+        }
+    }
+    if (rc == PST_OK && (cost < cost0 || w->per > 2)) { /* the joint covariance: rows in units of their step's sigma */
         for (k = 0; k < PST_KNEE_CALIB_STEPS; k++)
             w->weight[k] = r->step[k].noise > PST_R(0.0) ? PST_R(1.0) / r->step[k].noise : PST_R(1.0);
         rc = jacobian(w, side, obs, n, np, &at_x);
@@ -569,9 +596,10 @@ static pst_real se_after_curve(pst_knee_calib_work *w, int np, int j, pst_real s
 
 /* Every parameter of step: its SE now and the best curve's (w->best_*). */
 static int step_candidates(pst_knee_calib_work *w, int side, const pst_knee_observation *obs, unsigned n,
-                           int step, pst_real sigma)
+                           int step, pst_real sigma, int *np_out)
 {
     int np, f, j, rc = step_covariance(w, side, obs, n, step, sigma, &np);
+    *np_out = np;
     if (rc != PST_OK) return rc;
     for (j = 0; j < np; j++) {
         w->best_se[step][j] = PST_M(sqrt)(w->cov[j * NP + j]) * w->scale[j];
@@ -599,16 +627,16 @@ static int next_measurement(pst_knee_calib_work *w, int side, const pst_knee_obs
 {
     pst_knee_calib_next *nx = &r->next;
     pst_real worst = PST_R(-1.0);
-    int step, p, k, rc;
+    int step, p, k, rc, np;
     memset(nx, 0, sizeof *nx);
     nx->structure = -1;
     for (step = 0; step < PST_KNEE_CALIB_STEPS; step++) {
         if (r->step[step].n_obs == 0 || r->step[step].n_params == 0) continue;
-        if ((rc = step_candidates(w, side, obs, n, step, r->step[step].noise)) != PST_OK) return rc;
-        for (p = 0; p < r->step[step].n_params / 2; p++)
-            for (k = 0; k < 2; k++) {
-                int s = w->structure[p], j = 2 * p + k;
-                pst_real se = k == 0 ? r->se_log_stiffness[s] : r->se_prestrain[s];
+        if ((rc = step_candidates(w, side, obs, n, step, r->step[step].noise, &np)) != PST_OK) return rc;
+        for (p = 0; p < np / w->per; p++) /* with offsets: 5 per structure (the step record's n_params: 2) */
+            for (k = 0; k < w->per; k++) {
+                int s = w->structure[p], j = w->per * p + k;
+                pst_real se = *result_at(r, 1, s, k);
                 pst_real ratio = se / w->scale[j];
                 if (r->at_bound[s][k]) continue;
                 if (!(w->best_se[step][j] <= (PST_R(1.0) - PST_KNEE_CALIB_NEXT_GAIN) * se)) {
@@ -633,7 +661,8 @@ static int options_check(const pst_knee_calib_options *opt)
 {
     int k;
     const pst_real v[2] = {opt->noise_vv_deg, opt->noise_ap_mm};
-    if (opt->steps < 0 || opt->steps > 7) return PST_E_ARG;
+    if (opt->steps < 0 || opt->steps > 7 || (opt->offsets != 0 && opt->offsets != PST_KNEE_CALIB_OFFSETS))
+        return PST_E_ARG;
     for (k = 0; k < 2; k++) {
         if (!pst_is_finite(v[k])) return PST_E_NONFINITE;
         if (v[k] != PST_R(0.0) && !(v[k] >= PST_KNEE_CALIB_NOISE_FLOOR && v[k] <= PST_KNEE_CALIB_NOISE_MAX))
@@ -642,11 +671,12 @@ static int options_check(const pst_knee_calib_options *opt)
     return PST_OK;
 }
 
-static int knee_result_finite(const pst_knee_calib_result *r)
+static int knee_result_finite(pst_knee_calib_result *r)
 {
     int s, k;
     for (s = 0; s < PST_KNEE_STRUCTURES; s++)
-        if (!pst_is_finite(r->se_log_stiffness[s]) || !pst_is_finite(r->se_prestrain[s])) return 0;
+        for (k = 0; k < PST_KNEE_CALIB_STRUCT_PARAMS; k++)
+            if (!pst_is_finite(*result_at(r, 1, s, k))) return 0;
     for (k = 0; k < PST_KNEE_CALIB_STEPS; k++)
         if (!pst_is_finite(r->step[k].rmse) || !pst_is_finite(r->step[k].start_rmse)) return 0;
     for (k = 0; k < r->n_obs; k++)
@@ -694,7 +724,7 @@ int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles, c
                            const pst_knee_calib_result *start, int next, pst_knee_calib_work *w,
                            pst_knee_calib_result *out, unsigned *bad)
 {
-    static pst_knee_calib_options const defaults = {PST_R(0.0), PST_R(0.0), 0};
+    static pst_knee_calib_options const defaults = {PST_R(0.0), PST_R(0.0), 0, 0};
     pst_knee_calib_result *r;
     const pst_knee_calib_options *opt = options != NULL ? options : &defaults;
     int rc, step, steps, pass, s;
@@ -706,10 +736,12 @@ int pst_knee_calibrate_run(const pst_knee_bundle *bundles, unsigned n_bundles, c
     }
     if ((rc = pst_knee_rows_check(obs, n, bad)) != PST_OK) return rc;
     if ((rc = pst_knee_model_setup(w, bundles, n_bundles, implant, side, obs, n)) != PST_OK) return rc;
+    w->per = 2; /* the sweeps: ln k and shift; the offsets join in the joint fit */
     for (s = 0; start != NULL && s < PST_KNEE_STRUCTURES; s++) /* a warm start: the fitted structures */
         if (start->fitted[s]) {
             w->logk[s] = start->log_stiffness[s];
             w->shift[s] = start->prestrain[s];
+            memcpy(w->offset[s], start->offset[s], sizeof w->offset[s]);
         }
     r = &w->staged;
     memset(r, 0, sizeof *r);
@@ -741,7 +773,7 @@ int pst_knee_calib_apply(const pst_knee_bundle *bundles, unsigned n_bundles, con
                          pst_knee_bundle *out)
 {
     if (bundles == NULL || fit == NULL || out == NULL) return PST_E_NULL;
-    return pst_knee_model_apply(bundles, n_bundles, fit->log_stiffness, fit->prestrain, out);
+    return pst_knee_model_apply(bundles, n_bundles, fit->log_stiffness, fit->prestrain, &fit->offset[0][0], out);
 }
 
 int pst_knee_calib_simulate(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_knee_implant *implant,

@@ -54,29 +54,40 @@ static int same_group(const pst_knee_observation *a, const pst_knee_observation 
 }
 
 /* The bundle's length at the reference pose (all joint coordinates 0: the
- * tibial frame on the femoral one). */
-static pst_real ref_length(const pst_knee_bundle *b)
+ * tibial frame on the femoral one), its femoral attachment moved by off
+ * (NULL: none). */
+static pst_real ref_length_at(const pst_knee_bundle *b, const pst_real *off)
 {
-    pst_real d0 = b->femur[0] - b->tibia[0], d1 = b->femur[1] - b->tibia[1], d2 = b->femur[2] - b->tibia[2];
-    return PST_M(sqrt)(d0 * d0 + d1 * d1 + d2 * d2);
+    pst_real d[3];
+    int j;
+    for (j = 0; j < 3; j++) d[j] = b->femur[j] + (off != NULL ? off[j] : PST_R(0.0)) - b->tibia[j];
+    return PST_M(sqrt)(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
 
 pst_real pst_knee_ref_prestrain(const pst_knee_bundle *b)
 {
-    return ref_length(b) / b->slack_length - PST_R(1.0);
+    return ref_length_at(b, NULL) / b->slack_length - PST_R(1.0);
+}
+
+static int any_offset(const pst_real *off)
+{
+    return off != NULL && (off[0] != PST_R(0.0) || off[1] != PST_R(0.0) || off[2] != PST_R(0.0));
 }
 
 int pst_knee_model_bundle(const pst_knee_bundle *b, pst_real ref_prestrain, pst_real logk, pst_real shift,
-                          int pcl_resected, pst_knee_bundle *out)
+                          const pst_real *offset, int pcl_resected, pst_knee_bundle *out)
 {
-    pst_real ref = ref_length(b);
+    int moved = any_offset(offset), j;
     pst_real denom = PST_R(1.0) + ref_prestrain + shift;
     *out = *b;
+    for (j = 0; moved && j < 3; j++) out->femur[j] += offset[j];
     if (logk != PST_R(0.0)) out->stiffness = b->stiffness * PST_M(exp)(logk);
-    if (shift != PST_R(0.0)) {
-        /* a coincident-attachment bundle has no reference length: keep its L0 */
+    if (shift != PST_R(0.0) || moved) {
+        /* a moved attachment keeps the reference pre-strain (L0 follows L_ref); a
+         * coincident-attachment bundle (ref_prestrain -1) has no reference length: keep its L0 */
+        pst_real ref = ref_length_at(out, NULL);
         if (!(denom > PST_R(0.05))) return PST_E_RANGE;
-        if (ref > PST_R(0.0)) out->slack_length = ref / denom;
+        if (ref_prestrain != PST_R(-1.0) && ref > PST_R(0.0)) out->slack_length = ref / denom;
     }
     if (pcl_resected && (b->structure == PST_KNEE_PCL_AL || b->structure == PST_KNEE_PCL_PM))
         out->stiffness = PST_R(0.0);
@@ -97,8 +108,11 @@ static int build_knee(pst_knee_calib_work *w, int side, int pcl_resected, pst_re
         int s = b->structure;
         rc = pst_knee_effects_shift(&w->fx, s, flexion, &fs);
         if (rc == PST_OK)
-            rc = pst_knee_model_bundle(b, w->ref_prestrain[i], w->logk[s], w->shift[s] + fs, pcl_resected, &nb);
+            rc = pst_knee_model_bundle(b, w->ref_prestrain[i], w->logk[s], w->shift[s] + fs, w->offset[s], pcl_resected,
+                                       &nb);
         if (rc == PST_OK) rc = pst_knee_add_bundle(&w->knee, &nb);
+        /* the reference length for the sensitivities (0: none, the bundle keeps its L0) */
+        w->ref_len[i] = w->ref_prestrain[i] != PST_R(-1.0) ? ref_length_at(b, w->offset[s]) : PST_R(0.0);
     }
     if (rc == PST_OK) rc = pst_knee_effects_implant(&w->implant, &w->fx, &imp);
     if (rc == PST_OK) rc = pst_knee_set_implant(&w->knee, &imp);
@@ -117,6 +131,8 @@ int pst_knee_model_setup(pst_knee_calib_work *w, const pst_knee_bundle *bundles,
     w->n_bundles = n_bundles;
     w->implant = *implant;
     for (s = 0; s < PST_KNEE_STRUCTURES; s++) w->logk[s] = w->shift[s] = PST_R(0.0);
+    memset(w->offset, 0, sizeof w->offset);
+    w->per = 2;
     for (i = 0; i < n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
         const pst_knee_bundle *b = &bundles[i];
         if (!pst_is_finite(b->slack_length)) return PST_E_NONFINITE;
@@ -173,11 +189,15 @@ static int solve_warm(pst_knee_calib_work *w, const pst_knee_observation *o, int
 }
 
 /* d response / d x_j of a row balanced at c under load, x_j the step's
- * parameters (2 per structure w->structure[p]: ln k, shift), by the implicit
- * function theorem (knee/sensitivity.c): y . dR/dx_j, dR/dx_j the bundles'
- * dT/dx_j times their generalised directions. With T = k f(e), e = L / L0 - 1
- * and L0 = L_ref / (1 + e_ref + shift): dT/d ln k = T, dT/d shift =
- * f'(e) k L / L_ref. A bundle without reference length keeps its L0 (0). */
+ * parameters (w->per per structure w->structure[p]: ln k, shift, and with
+ * offsets the femoral attachment's x, y, z), by the implicit function
+ * theorem (knee/sensitivity.c): y . dR/dx_j. A bundle's part of R is T g
+ * (g its generalised direction); with T = k f(e), e = L / L0 - 1 and
+ * L0 = L_ref / (1 + e_ref + shift): dT/d ln k = T, dT/d shift = f'(e) k L /
+ * L_ref; moving the femoral point by d_k changes L by u_k (u the unit
+ * direction at the pose), L_ref by u_ref,k (at the reference pose) and g by
+ * dg_k, so dR/dd_k = f'(e) k (u_k - (L / L_ref) u_ref,k) / L0 g + T dg_k.
+ * A bundle without reference length keeps its L0 (0 in the shift). */
 static int row_sensitivity(pst_knee_calib_work *w, const pst_knee_observation *o, const pst_knee_coords *c,
                            pst_real load, int np, pst_real *sens)
 {
@@ -185,7 +205,7 @@ static int row_sensitivity(pst_knee_calib_work *w, const pst_knee_observation *o
     pst_knee_pose_frame f;
     pst_real y[5];
     unsigned i;
-    int p, rc;
+    int p, rc, per = w->per, ns = np / w->per;
     row_loads(o, load, &l);
     pst_knee_pose_frame_at(&w->knee, c, &f);
     rc = pst_knee_balance_adjoint(&w->knee, c, &l, o->protocol == PST_KNEE_PROTOCOL_VV ? 0 : 2, y);
@@ -193,16 +213,24 @@ static int row_sensitivity(pst_knee_calib_work *w, const pst_knee_observation *o
     for (p = 0; p < np; p++) sens[p] = PST_R(0.0);
     for (i = 0; i < w->knee.n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
         const pst_knee_bundle *b = &w->knee.bundle[i];
-        pst_real g[5], len, t, sl, yg, ref;
+        pst_real g[5], ydg[3], ur[3], len, t, sl, yg, ref;
+        int k;
         p = 0;
-        while (p < np / 2 && w->structure[p] != b->structure) p++; /* bound: np / 2 */
-        if (p == np / 2 || !(b->stiffness > PST_R(0.0))) continue;
-        if ((rc = pst_knee_bundle_direction(&w->knee, &f, i, g, &len)) != PST_OK) return rc;
+        while (p < ns && w->structure[p] != b->structure) p++; /* bound: ns */
+        if (p == ns || !(b->stiffness > PST_R(0.0))) continue;
+        if ((rc = pst_knee_bundle_direction(&w->knee, &f, i, g, &len, per > 2 ? y : NULL, ydg)) != PST_OK) return rc;
         pst_law_tension_slope(b->stiffness, (len - b->slack_length) / b->slack_length, &t, &sl);
         yg = y[0] * g[0] + y[1] * g[1] + y[2] * g[2] + y[3] * g[3] + y[4] * g[4];
-        ref = ref_length(&w->bundle[i]);
-        sens[2 * p] += t * yg;
-        if (ref > PST_R(0.0)) sens[2 * p + 1] += sl * len / ref * yg;
+        ref = w->ref_len[i];
+        for (k = 0; k < per - 2; k++) /* the unit direction at the reference pose, moved */
+            ur[k] = ref > PST_R(0.0) ? (w->bundle[i].femur[k] + w->offset[b->structure][k] - w->bundle[i].tibia[k]) / ref
+                                     : PST_R(0.0);
+        sens[per * p] += t * yg;
+        if (ref > PST_R(0.0)) sens[per * p + 1] += sl * len / ref * yg;
+        for (k = 0; k < per - 2; k++) /* the femoral offset: u_k = g[2 + k] * rs[2 + k] */
+            sens[per * p + 2 + k] +=
+                sl * (g[2 + k] * f.rs[2 + k] - (ref > PST_R(0.0) ? len / ref * ur[k] : PST_R(0.0))) / b->slack_length * yg +
+                t * ydg[k];
     }
     return PST_OK;
 }
@@ -304,23 +332,21 @@ int pst_knee_model_sensitivities(pst_knee_calib_work *w, int side, const pst_kne
 }
 
 int pst_knee_model_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_real *logk,
-                         const pst_real *shift, pst_knee_bundle *out)
+                         const pst_real *shift, const pst_real *offset, pst_knee_bundle *out)
 {
     unsigned i;
+    int pass;
     if (n_bundles == 0 || n_bundles > PST_KNEE_MAX_BUNDLES) return PST_E_ARG;
-    for (i = 0; i < n_bundles; i++) { /* check all before writing: out may alias bundles */
-        pst_knee_bundle nb;
-        int s = bundles[i].structure, rc;
-        if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
-        if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
-        rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), logk[s], shift[s], 0, &nb);
-        if (rc != PST_OK) return rc;
-    }
-    for (i = 0; i < n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
-        int s = bundles[i].structure;
-        pst_knee_bundle nb;
-        (void)pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), logk[s], shift[s], 0, &nb);
-        out[i] = nb;
-    }
+    for (pass = 0; pass < 2; pass++) /* check all before writing: out may alias bundles */
+        for (i = 0; i < n_bundles; i++) { /* bound: PST_KNEE_MAX_BUNDLES */
+            pst_knee_bundle nb;
+            int s = bundles[i].structure, rc;
+            if (s < 0 || s >= PST_KNEE_STRUCTURES) return PST_E_ARG;
+            if (!(bundles[i].slack_length > PST_R(0.0))) return PST_E_RANGE;
+            rc = pst_knee_model_bundle(&bundles[i], pst_knee_ref_prestrain(&bundles[i]), logk[s], shift[s],
+                                       offset != NULL ? &offset[3 * s] : NULL, 0, &nb);
+            if (rc != PST_OK) return rc;
+            if (pass == 1) out[i] = nb;
+        }
     return PST_OK;
 }

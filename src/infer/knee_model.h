@@ -27,11 +27,13 @@ PST_INTERNAL void pst_knee_model_order(pst_knee_calib_work *w, const pst_knee_ob
  * L_ref / L0 - 1. slack_length > 0 (the caller checks). */
 PST_INTERNAL pst_real pst_knee_ref_prestrain(const pst_knee_bundle *b);
 
-/* One bundle with structure parameters logk, shift applied (and stiffness 0
- * for a PCL bundle when pcl_resected). PST_OK or PST_E_RANGE (no positive
- * slack length). */
+/* One bundle with structure parameters logk, shift and the femoral
+ * attachment offset (3 mm; NULL: none; the reference pre-strain kept)
+ * applied (and stiffness 0 for a PCL bundle when pcl_resected). PST_OK or
+ * PST_E_RANGE (no positive slack length). */
 PST_INTERNAL int pst_knee_model_bundle(const pst_knee_bundle *b, pst_real ref_prestrain, pst_real logk,
-                                       pst_real shift, int pcl_resected, pst_knee_bundle *out);
+                                       pst_real shift, const pst_real *offset, int pcl_resected,
+                                       pst_knee_bundle *out);
 
 /* Responses of the rows i with use[i] != 0 (use NULL: all) at the structure
  * parameters w->logk, w->shift, into resp[i]. PST_OK; PST_E_UNREACHED with
@@ -43,8 +45,9 @@ PST_INTERNAL int pst_knee_model_responses(pst_knee_calib_work *w, int side,
 
 /* pst_knee_model_responses, and (sens not NULL) each used row i's
  * sensitivities sens[i * PST_KNEE_CALIB_PARAMS + j] = d resp[i] / d x_j to
- * the step's np parameters (x_2p = ln k, x_2p+1 = shift of structure
- * w->structure[p]) by the implicit function theorem at the row's balance,
+ * the step's np parameters (x_(per p) = ln k, x_(per p + 1) = shift,
+ * x_(per p + 2..4) = femoral offset of structure w->structure[p], per =
+ * w->per) by the implicit function theorem at the row's balance,
  * no solve repeated. at_warm: the rows' warm poses (w->warm, kept while
  * w->warm_on) are their balances at the current parameters, so a group whose
  * rows all have one is not solved again. Errors as pst_knee_model_responses,
@@ -53,12 +56,13 @@ PST_INTERNAL int pst_knee_model_sensitivities(pst_knee_calib_work *w, int side, 
                                               unsigned n, const int *use, int np, pst_real *resp, pst_real *sens,
                                               int at_warm, unsigned *bad);
 
-/* bundles with structure s's parameters logk[s], shift[s] applied (out may
+/* bundles with structure s's parameters logk[s], shift[s] and femoral offset
+ * offset[3 s..3 s + 2] (offset NULL: none) applied (out may
  * alias bundles; written only when every bundle succeeds). PST_OK, PST_E_ARG
  * (n_bundles 0 or > PST_KNEE_MAX_BUNDLES, an unknown structure), PST_E_RANGE
  * (a slack length <= 0, or a shift that leaves none). */
 PST_INTERNAL int pst_knee_model_apply(const pst_knee_bundle *bundles, unsigned n_bundles, const pst_real *logk,
-                                      const pst_real *shift, pst_knee_bundle *out);
+                                      const pst_real *shift, const pst_real *offset, pst_knee_bundle *out);
 /* pst_knee_calibrate_fx from a warm start (start NULL: the nominal knee;
  * else its fitted structures' values) and, when next is 0, without the next
  * measurement (out->next.structure = -1): knee_diagnose.c's many fits. */

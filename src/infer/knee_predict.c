@@ -146,7 +146,7 @@ int pst_knee_predict_apply(const pst_knee_bundle *bundles, unsigned n_bundles, c
     if (bundles == NULL || p == NULL || out == NULL) return PST_E_NULL;
     for (s = 0; s < PST_KNEE_STRUCTURES; s++)
         if (!pst_is_finite(p->log_stiffness[s]) || !pst_is_finite(p->prestrain[s])) return PST_E_NONFINITE;
-    return pst_knee_model_apply(bundles, n_bundles, p->log_stiffness, p->prestrain, out);
+    return pst_knee_model_apply(bundles, n_bundles, p->log_stiffness, p->prestrain, NULL, out);
 }
 
 /* Compare the re-simulated laxity with the measured one over the set's curves. */

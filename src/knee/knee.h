@@ -191,8 +191,9 @@ PST_INTERNAL void pst_knee_design_point(const pst_knee *knee, int c, pst_real de
  * singular Jacobian). pst_knee_bundle_direction: bundle i's generalised
  * direction g at the pose of frame f (pst_knee_pose_frame_at: the rotation once
  * per pose; the change of the residual per newton of the bundle's tension)
- * and its length, mm. PST_OK, PST_E_ARG (i), PST_E_GEOMETRY (coincident
- * points). */
+ * and its length, mm; with y (NULL: not wanted) ydg[k] = y . d g / d femur_k,
+ * g's change with the femoral attachment's coordinate k. PST_OK,
+ * PST_E_ARG (i), PST_E_GEOMETRY (coincident points). */
 typedef struct pst_knee_pose_frame {
     pst_real q[5], rs[5];       /* internal coordinates; public-to-internal residual scale */
     pst_real rot[9], wa[3];     /* the tibia's rotation; the floating axis */
@@ -201,6 +202,6 @@ PST_INTERNAL int pst_knee_balance_adjoint(const pst_knee *knee, const pst_knee_c
                                           const pst_knee_loads *loads, int coord, pst_real y[5]);
 PST_INTERNAL void pst_knee_pose_frame_at(const pst_knee *knee, const pst_knee_coords *at, pst_knee_pose_frame *f);
 PST_INTERNAL int pst_knee_bundle_direction(const pst_knee *knee, const pst_knee_pose_frame *f, unsigned i,
-                                           pst_real g[5], pst_real *len);
+                                           pst_real g[5], pst_real *len, const pst_real *y, pst_real *ydg);
 
 #endif /* PST_KNEE_INTERNAL_H */

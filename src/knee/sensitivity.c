@@ -70,13 +70,14 @@ void pst_knee_pose_frame_at(const pst_knee *knee, const pst_knee_coords *at, pst
 }
 
 int pst_knee_bundle_direction(const pst_knee *knee, const pst_knee_pose_frame *f, unsigned i, pst_real g[5],
-                              pst_real *len)
+                              pst_real *len, const pst_real *y, pst_real *ydg)
 {
-    const pst_knee_bundle *b = &knee->bundle[i];
+    const pst_knee_bundle *b;
     const pst_real *rot = f->rot;
     pst_real r[3], u[3], m[3], n;
     int j;
     if (i >= knee->n_bundles) return PST_E_ARG;
+    b = &knee->bundle[i];
     pst_mat_vec(rot, b->tibia, r); /* the tibial point about the tibial origin */
     for (j = 0; j < 3; j++) u[j] = b->femur[j] - r[j] - f->q[2 + j];
     n = pst_norm3(u);
@@ -86,6 +87,17 @@ int pst_knee_bundle_direction(const pst_knee *knee, const pst_knee_pose_frame *f
     g[0] = pst_dot3(f->wa, m) / f->rs[0];
     g[1] = (rot[1] * m[0] + rot[4] * m[1] + rot[7] * m[2]) / f->rs[1];
     for (j = 0; j < 3; j++) g[2 + j] = u[j] / f->rs[2 + j];
+    if (y != NULL) {
+        /* g is linear in u, y . g(v) = v . a with a = y0 / rs0 wa x r + y1 / rs1 c1 x r + y_2+k / rs_2+k
+         * (c1 the rotation's second column), and d u / d femur_k = (e_k - u_k u) / n */
+        const pst_real c1[3] = {rot[1], rot[4], rot[7]};
+        pst_real p[3], q[3], yg = PST_R(0.0);
+        pst_cross3(f->wa, r, p);
+        pst_cross3(c1, r, q);
+        for (j = 0; j < 5; j++) yg += y[j] * g[j];
+        for (j = 0; j < 3; j++)
+            ydg[j] = (y[0] / f->rs[0] * p[j] + y[1] / f->rs[1] * q[j] + y[2 + j] / f->rs[2 + j] - u[j] * yg) / n;
+    }
     *len = n;
     return PST_OK;
 }

@@ -47,7 +47,7 @@ PST_LINER_DUAL_MOBILITY = 2
 PST_KNEE_MAX_BUNDLES = 96
 PST_KNEE_STRUCTURES = 10
 PST_KNEE_CALIB_MAX_OBS = 160
-PST_KNEE_CALIB_PARAMS = 18
+PST_KNEE_CALIB_PARAMS = 45
 PST_KNEE_ARCS = 6
 PST_KNEE_PLAN_DIMS = 6
 PST_KNEE_PLAN_MAX_CANDIDATES = 512
@@ -268,7 +268,7 @@ def make_types(real):
         ("protocol", C.c_int), ("pcl_resected", C.c_int), ("flexion_deg", real), ("load", real),
         ("response", real)])
     t["pst_knee_calib_options"] = s("pst_knee_calib_options", [
-        ("noise_vv_deg", real), ("noise_ap_mm", real), ("steps", C.c_int)])
+        ("noise_vv_deg", real), ("noise_ap_mm", real), ("steps", C.c_int), ("offsets", C.c_int)])
     t["pst_knee_calib_step"] = s("pst_knee_calib_step", [
         ("n_obs", C.c_int), ("n_params", C.c_int), ("iterations", C.c_int), ("evaluations", C.c_int),
         ("converged", C.c_int), ("noise_source", C.c_int), ("start_rmse", real), ("rmse", real),
@@ -280,22 +280,23 @@ def make_types(real):
         "slope_deg", "joint_line_mm", "pcl_flexion", "vv_offset_deg")])
     t["pst_knee_calib_result"] = s("pst_knee_calib_result", [
         ("log_stiffness", real * KS), ("prestrain", real * KS), ("se_log_stiffness", real * KS),
-        ("se_prestrain", real * KS), ("fitted", C.c_int * KS), ("determined", (C.c_int * 2) * KS),
-        ("at_bound", (C.c_int * 2) * KS), ("step", t["pst_knee_calib_step"] * 3),
+        ("se_prestrain", real * KS), ("fitted", C.c_int * KS), ("offset", (real * 3) * KS),
+        ("se_offset", (real * 3) * KS), ("determined", (C.c_int * 5) * KS), ("at_bound", (C.c_int * 5) * KS), ("step", t["pst_knee_calib_step"] * 3),
         ("next", t["pst_knee_calib_next"]), ("n_obs", C.c_int), ("fitted_response", real * KO),
         ("effects", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_se", real)])
     t["pst_knee_calib_work"] = s("pst_knee_calib_work", [
         ("knee", t["pst_knee"]), ("state", t["pst_knee_state"]), ("implant", t["pst_knee_implant"]),
         ("n_bundles", C.c_uint), ("bundle", t["pst_knee_bundle"] * PST_KNEE_MAX_BUNDLES),
-        ("ref_prestrain", real * PST_KNEE_MAX_BUNDLES), ("order", C.c_int * KO), ("rows", C.c_int * KO),
+        ("ref_prestrain", real * PST_KNEE_MAX_BUNDLES), ("ref_len", real * PST_KNEE_MAX_BUNDLES), ("order", C.c_int * KO), ("rows", C.c_int * KO),
         ("resp", real * KO), ("trial", real * KO), ("resid", real * (KO + KP)), ("jac", real * ((KO + KP) * KP)),
         ("prior_weight", real), ("step_rows", C.c_uint), ("x", real * KP), ("xt", real * KP), ("lo", real * KP),
-        ("hi", real * KP), ("scale", real * KP), ("g", real * KP), ("step", real * KP), ("eig", real * KP),
+        ("x_keep", real * KP), ("hi", real * KP), ("scale", real * KP), ("g", real * KP), ("step", real * KP), ("eig", real * KP),
         ("a", real * (KP * KP)), ("m", real * (KP * KP)), ("cov", real * (KP * KP)), ("v", real * (KP * KP)),
-        ("structure", C.c_int * (KP // 2)), ("staged", t["pst_knee_calib_result"]),
+        ("structure", C.c_int * KS), ("per", C.c_int), ("staged", t["pst_knee_calib_result"]),
         ("curve", t["pst_knee_observation"] * 10), ("curve_resp", (real * 10) * (KP + 1)),
         ("gc", real * (10 * KP)), ("sgc", real * 100), ("best_se", (real * KP) * 3),
         ("best_flexion", (real * KP) * 3), ("logk", real * KS), ("shift", real * KS),
+        ("offset", (real * 3) * KS),
         ("fx", t["pst_knee_effects"]), ("fit_effect", C.c_int), ("effect_step", C.c_int), ("weight", real * 3),
         ("warm", t["pst_knee_coords"] * KO), ("warm_on", C.c_int)])
     KT, KR = 35, 2 * PST_KNEE_STRUCTURES  # PST_KNEE_PREDICT_MAX_TERMS, PST_KNEE_PREDICT_OUTPUTS
