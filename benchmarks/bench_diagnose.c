@@ -73,11 +73,13 @@ static double effect_size_rms(const dc_case *c)
     return n ? sqrt(s / n) : -1.0;
 }
 
-/* columns of the verdict tables: adequate, a cause per candidate, unexplained */
-#define NV (NE + 1)
+/* columns of the verdict tables: adequate, a cause per effect, the geometry
+ * (PST_DIAG_GEOMETRY = NE), unexplained (UX) */
+#define UX (NE + 1)
+#define NV (NE + 2)
 static int verdict_column(const pst_diagnose_result *r)
 {
-    if (r->verdict == PST_DIAG_UNEXPLAINED) return NE;
+    if (r->verdict == PST_DIAG_UNEXPLAINED) return UX;
     return r->verdict == PST_DIAG_CAUSE ? r->cause : 0;
 }
 
@@ -86,7 +88,7 @@ static void verdict_header(void)
     int c;
     printf("%18s %12s", "", "adequate");
     for (c = 1; c < NE; c++) printf(" %16s", pst_effect_name(c));
-    printf(" %12s", "unexplained");
+    printf(" %9s %12s", "geometry", "unexplained");
 }
 
 /* 1 when the worst baseline cell lies where the mechanism's own noise-free
@@ -197,7 +199,7 @@ static int out_of_family(int n, int adab, int given_noise)
     for (m = 0; m < DC_OOF_COUNT; m++) {
         printf("%18s %12d", dc_oof_name[m], conf[m][0]);
         for (c = 1; c < NE; c++) printf(" %16d", conf[m][c]);
-        printf(" %12d   %3d: %3d (%5.1f %%), %3d; %3d\n", conf[m][NE], bad[m], bad_unexpl[m],
+        printf(" %9d %12d   %3d: %3d (%5.1f %%), %3d; %3d\n", conf[m][NE], conf[m][UX], bad[m], bad_unexpl[m],
                bad[m] ? 100.0 * bad_unexpl[m] / bad[m] : 0.0, region[m], bad_named[m]);
     }
     printf("attributed to a wrong candidate: %d / %d = %.1f %% (torque_offset and pubofemoral "
@@ -240,7 +242,8 @@ static int one_case(int oof, int e, uint64_t seed, int repeat, const char *file)
         rc = pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &work, &res);
         printf("case %s %llu, %u rows: rc %d, verdict %d, cause %s, outliers %d, %.1f ms\n",
                oof ? dc_oof_name[e] : pst_effect_name(e), (unsigned long long)seed, cs.n, rc,
-               res.verdict, pst_effect_name(res.cause), res.n_outliers,
+               res.verdict, res.cause == PST_DIAG_GEOMETRY ? "geometry" : pst_effect_name(res.cause),
+               res.n_outliers,
                1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
     }
     return rc != PST_OK;
@@ -327,11 +330,11 @@ int main(int argc, char **argv)
     for (e = 0; e < NE; e++) {
         printf("%18s %12d", pst_effect_name(e), conf[e][0]);
         for (c = 1; c < NE; c++) printf(" %16d", conf[e][c]);
-        printf(" %12d   %5.1f %%\n", conf[e][NE], cnt[e] ? 100.0 * conf[e][e] / cnt[e] : 0.0);
+        printf(" %9d %12d   %5.1f %%\n", conf[e][NE], conf[e][UX], cnt[e] ? 100.0 * conf[e][e] / cnt[e] : 0.0);
     }
     printf("false discoveries on effect-free data (a cause named): %d / %d = %.1f %%; "
-           "unexplained: %d\n", cnt[0] - conf[0][0] - conf[0][NE], cnt[0],
-           cnt[0] ? 100.0 * (cnt[0] - conf[0][0] - conf[0][NE]) / cnt[0] : 0.0, conf[0][NE]);
+           "unexplained: %d\n", cnt[0] - conf[0][0] - conf[0][UX], cnt[0],
+           cnt[0] ? 100.0 * (cnt[0] - conf[0][0] - conf[0][UX]) / cnt[0] : 0.0, conf[0][UX]);
     printf("%18s %14s %16s %16s %16s %14s\n", "effect", "median gain", "median |est-true|",
            "effect in data", "baseline RMSE", "noise est/true");
     for (e = 0; e < NE; e++) {

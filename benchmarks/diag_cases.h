@@ -120,9 +120,10 @@ static int dc_make(uint64_t seed, int effect, int adab, dc_case *c)
 /*
  * Out-of-family cases: a mechanism that was not among the candidates of
  * pst_diagnose, hidden on the same specimens, grid and noise as dc_make. The
- * torque offset and the pubofemoral engagement are candidates now
- * (torque_offset, pubofemoral = 2 a with the sectors' pre-strain - a: the
- * same family); dc_oof_effect gives the cause each should be named.
+ * torque offset, the pubofemoral engagement and the attachment geometry are
+ * candidates now (torque_offset, pubofemoral = 2 a with the sectors'
+ * pre-strain - a: the same family; geometry, PST_DIAG_GEOMETRY);
+ * dc_oof_effect gives the cause each should be named.
  *   torque_offset  the torque sensor reads T while the specimen carries
  *                  T + d, d = +-(0.15-0.4) N*m (kept > 0.05 N*m)
  *   curve_offsets  every (dof, flexion) curve shifted by its own angle,
@@ -140,7 +141,7 @@ enum { DC_OOF_TORQUE_OFFSET, DC_OOF_CURVE_OFFSETS, DC_OOF_PUBOFEMORAL, DC_OOF_GE
 static const char *const dc_oof_name[DC_OOF_COUNT] = {"torque_offset", "curve_offsets",
                                                       "pubofemoral", "geometry", "outliers"};
 static const int dc_oof_effect[DC_OOF_COUNT] = {PST_EFFECT_TORQUE_OFFSET, PST_EFFECT_NONE,
-                                                PST_EFFECT_PUBOFEMORAL, PST_EFFECT_NONE,
+                                                PST_EFFECT_PUBOFEMORAL, PST_DIAG_GEOMETRY,
                                                 PST_EFFECT_NONE};
 
 /* noise-free angles of the mechanism into ang/st (base: the truth without it) */

@@ -201,7 +201,7 @@ typedef double pst_real;
 #define PST_CALIB_MAX_EVALS 100    /* >= 2 (the start and one trial step); no memory */
 #endif
 #ifndef PST_DIAG_MAX_FOLDS
-#define PST_DIAG_MAX_FOLDS 8       /* interior flexions held out one at a time; 1 pst_real of stack each,
+#define PST_DIAG_MAX_FOLDS 8       /* interior flexions held out one at a time; 1 pst_real of pst_diagnose_work each,
                                     * and up to 5 calibrations each; more flexions: the even/odd split */
 #endif
 

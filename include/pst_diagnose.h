@@ -70,6 +70,7 @@
 
 #include "pst_config.h"
 #include "pst_calibrate.h"
+#include "pst_shape.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -78,7 +79,18 @@ extern "C" {
 /* Fixed by the model (not options): the six extensions of pst_effects.h and
  * the decision thresholds. PST_DIAG_MAX_FOLDS (distinct flexions held out one
  * at a time, default 8) is a build option, pst_config.h. */
-#define PST_DIAG_CANDIDATES 6
+#define PST_DIAG_CANDIDATES 7
+/* The seventh candidate is not a pst_effect: the attachment geometry's shape
+ * scores (all PST_SHAPE_MODES of them) refitted about opt->pcs, step 2b. Its
+ * id in candidate[].effect, cause and closest: */
+#define PST_DIAG_GEOMETRY PST_EFFECT_COUNT
+/* The candidate[] index of a candidate id (a pst_effect of the list, or PST_DIAG_GEOMETRY). */
+#define PST_DIAG_INDEX(id) ((id) == PST_DIAG_GEOMETRY ? PST_DIAG_CANDIDATES - 1 : (id) - 1)
+#define PST_DIAG_GEOMETRY_STEPS 8         /* its Levenberg-Marquardt steps on the scores */
+#define PST_DIAG_GEOMETRY_TRIES 4         /* trials per step (damping 0, 0.1, 1, 10) */
+#define PST_DIAG_GEOMETRY_STEP_SD PST_R(1.0) /* longest step, SD (a trust region) */
+#define PST_DIAG_GEOMETRY_TOL PST_R(0.5)  /* stop: linearised drop below this x noise^2 */
+#define PST_DIAG_GEOMETRY_H PST_R(0.05)   /* SD: forward difference of the score columns */
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 #define PST_DIAG_ALPHA PST_R(0.01)        /* level of the goodness-of-fit test */
@@ -115,16 +127,21 @@ typedef struct pst_diag_candidate {
                                   showed it cannot reach the noise: criterion, rmse_deg, value
                                   and std_error are that linearised step's */
 } pst_diag_candidate;
+/* (PST_DIAG_GEOMETRY: value = the length of the score change in SD, |s - pcs|; std_error
+ * its standard error; the scores themselves in pst_diagnose_result.geometry_scores.) */
 
-/* Zero value = defaults. sizeof = sizeof(pst_real) + 2 * sizeof(int) (+ padding). */
+/* Zero value = defaults. sizeof = (1 + PST_SHAPE_MODES) * sizeof(pst_real) + 2 * sizeof(int)
+ * (+ padding): 48 bytes double, 28 float. */
 typedef struct pst_diagnose_options {
     int side;                  /* a pst_side */
     int max_iterations;        /* per calibration, as pst_calibrate_options */
     pst_real noise_deg;        /* measurement noise SD, deg; 0: estimated (step 6); also the
                                   calibrations' standard errors */
+    pst_real pcs[PST_SHAPE_MODES]; /* the shape scores *geometry is assumed to have (all 0: the
+                                  mean shape); finite, |score| <= PST_SHAPE_SCORE_MAX */
 } pst_diagnose_options;
 
-/* sizeof (x86-64) = 8720 bytes double, 5284 bytes float (tests/test_diagnose.c checks it). */
+/* sizeof (x86-64) = 8976 bytes double, 5416 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_result {
     int cause;                                 /* a pst_effect; PST_EFFECT_NONE */
     int n_obs;
@@ -172,10 +189,15 @@ typedef struct pst_diagnose_result {
     pst_real cell_mean_deg[PST_DIAG_CELLS];    /* mean of measured - model */
     pst_real cell_z[PST_DIAG_CELLS];           /* mean / (noise / sqrt(cell_n)) */
     int outlier[PST_CALIB_MAX_OBS];            /* 1 for a flagged row */
+    /* the geometry candidate (2b): its fitted scores and their standard errors (SD units);
+       opt->pcs and 0 when it was screened out or failed */
+    pst_real geometry_scores[PST_SHAPE_MODES];
+    pst_real geometry_std_error[PST_SHAPE_MODES];
+    pst_geometry extended_geometry;            /* the cause's geometry; = *geometry otherwise */
 } pst_diagnose_result;
 
 /* Caller-owned scratch; contents meaningless between calls.
- * sizeof (x86-64) = 99952 bytes double, 52252 bytes float (tests/test_diagnose.c checks it). */
+ * sizeof (x86-64) = 128832 bytes double, 66744 bytes float (tests/test_diagnose.c checks it). */
 typedef struct pst_diagnose_work {
     pst_calibrate_work calib;
     pst_calibrate_result fit;
@@ -192,6 +214,32 @@ typedef struct pst_diagnose_work {
     pst_effects cand_effects[PST_DIAG_CANDIDATES];
     pst_calibrate_options fit_options;         /* the options and start of the calibration */
     pst_capsule_params fit_start;              /* running (kept off the stack) */
+    /* the linearised step (2a) and the geometry candidate's Gauss-Newton (2b) */
+    pst_real jac[PST_CALIB_MAX_OBS * (2 * PST_SECTORS + PST_SHAPE_MODES)];
+    pst_real na[(2 * PST_SECTORS + PST_SHAPE_MODES) * (2 * PST_SECTORS + PST_SHAPE_MODES)];
+    pst_real nm[(2 * PST_SECTORS + PST_SHAPE_MODES) * (2 * PST_SECTORS + PST_SHAPE_MODES)];
+    pst_real ng[2 * PST_SECTORS + PST_SHAPE_MODES];
+    pst_real nx[2 * PST_SECTORS + PST_SHAPE_MODES]; /* the step */
+    pst_real ny[2 * PST_SECTORS + PST_SHAPE_MODES];
+    pst_real nv[PST_SHAPE_MODES];              /* diagonal of the inverse, the extra columns */
+    pst_real score[PST_SHAPE_MODES];           /* the geometry fit's scores, running */
+    pst_real score_try[PST_SHAPE_MODES];
+    pst_real score_start[PST_SHAPE_MODES];     /* start of its fits: opt->pcs, then the all-data fit */
+    pst_real geo_angle[PST_CALIB_MAX_OBS];     /* angles of the accepted geometry fit */
+    pst_real geo_noise;                        /* the noise of the test (the prior's weight) */
+    pst_real geo_rmse;                         /* of the accepted geometry fit */
+    pst_real geo_bound;                        /* BIC it must be able to beat (fit_all), else it stops */
+    int geo_warm;                              /* 1: its start fit is the baseline's (fit_all) */
+    pst_geometry geo_mean;                     /* the shape at opt->pcs */
+    pst_geometry geo_shape;                    /* pst_shape_geometry of a trial's scores */
+    pst_geometry geo_try;                      /* a trial's geometry */
+    pst_geometry geo;                          /* the geometry fit's geometry, running */
+    pst_geometry cand_geo;                     /* its all-data fit's */
+    /* bookkeeping (kept off the stack) */
+    int model_ok[PST_DIAG_CANDIDATES + 1];     /* model fitted on every fold (0 baseline) */
+    int wanted[PST_DIAG_CANDIDATES + 1];       /* model predicted held out */
+    int run[PST_DIAG_CANDIDATES + 1];          /* model refitted in this round of folds */
+    pst_real fold_flexion[PST_DIAG_MAX_FOLDS + 1];
 } pst_diagnose_work;
 
 /*

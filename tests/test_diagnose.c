@@ -310,9 +310,9 @@ static void test_open_world(void)
                 CHECK(dres.verdict != PST_DIAG_CAUSE && dres.cause == PST_EFFECT_NONE);
             else
                 CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == dc_oof_effect[m]);
-            if (dres.verdict == PST_DIAG_CAUSE)
-                printf("  %s (seed %lu): named %s\n", dc_oof_name[m], (unsigned long)seed,
-                       pst_effect_name(dres.cause));
+            if (dres.verdict == PST_DIAG_CAUSE && dres.cause != dc_oof_effect[m])
+                printf("  %s (seed %lu): named %d\n", dc_oof_name[m], (unsigned long)seed,
+                       dres.cause);
             CHECK(dres.noise_source == (k == 1 ? PST_CALIB_NOISE_GIVEN : PST_CALIB_NOISE_ESTIMATED));
             for (i = 0; i < cs.n; i++) {
                 want += cs.outlier[i];
@@ -331,8 +331,8 @@ static void test_open_world(void)
             unexplained += dres.verdict == PST_DIAG_UNEXPLAINED;
             CHECK(dres.verdict == PST_DIAG_UNEXPLAINED);
             CHECK(dres.baseline_p < PST_DIAG_ALPHA && dres.closest != PST_EFFECT_NONE);
-            CHECK(dres.candidate_p[dres.closest - 1] < PST_DIAG_ALPHA);
-            CHECK(!dres.candidate[dres.closest - 1].screened); /* the closest is a fit */
+            CHECK(dres.candidate_p[PST_DIAG_INDEX(dres.closest)] < PST_DIAG_ALPHA);
+            CHECK(!dres.candidate[PST_DIAG_INDEX(dres.closest)].screened); /* the closest is a fit */
             CHECK(dres.worst_cell >= 0 && dres.worst_cell < dres.n_cells);
             if (dres.worst_cell < 0) continue;
             if (m == DC_OOF_PUBOFEMORAL) { /* its signature, when not named */
@@ -343,7 +343,77 @@ static void test_open_world(void)
         }
     printf("  out of family: %d / %d with a baseline worse than 1.5 x noise unexplained\n",
            unexplained, bad);
-    CHECK(bad >= 4);
+    CHECK(bad >= 2); /* the curve offsets: the geometry is a candidate now (test_geometry) */
+}
+
+/* A specimen of dc_make (no effect) measured on the shape geometry of scores
+ * truth[] (a 32 mm head) with its noise: its angles replaced. */
+static int geometry_case(uint64_t seed, const pst_real *truth, int adab)
+{
+    pst_geometry g;
+    rng_lcg r;
+    unsigned i, k = 0;
+    if (dc_make(seed, PST_EFFECT_NONE, adab, &cs) != 0) return -1;
+    if (pst_shape_geometry(truth, (pst_real)DC_HEAD_MM, &g) != PST_OK ||
+        pst_effects_predict(&cs.truth, &g, NULL, PST_SIDE_RIGHT, cs.obs, cs.n, &cap, cwork.angle,
+                            cwork.status) != PST_OK)
+        return -1;
+    rng_lcg_seed(&r, seed + 17u);
+    for (i = 0; i < cs.n; i++) {
+        if (cwork.status[i] != PST_OK) continue;
+        cs.obs[k] = cs.obs[i];
+        cs.obs[k++].angle_deg = (pst_real)((double)cwork.angle[i] + cs.noise * rng_lcg_normal(&r));
+    }
+    cs.n = k;
+    return 0;
+}
+
+/* The geometry candidate (step 2b): a specimen whose attachments have other
+ * shape scores than the ones assumed is named geometry, with the scores
+ * recovered and the held-out error lower; on the assumed geometry (also away
+ * from the mean shape) nothing is named; invalid assumed scores are errors. */
+static void test_geometry(void)
+{
+    static const struct { pst_real assumed[4], truth[4]; int adab, named; } c[] = {
+        {{0, 0, 0, 0}, {PST_R(1.5), 0, PST_R(-1.2), 0}, 1, 1},
+        {{0, 0, 0, 0}, {0, PST_R(-1.4), 0, PST_R(1.3)}, 0, 1},
+        {{PST_R(1.0), 0, 0, PST_R(-0.5)}, {PST_R(1.0), PST_R(1.5), 0, PST_R(-0.5)}, 0, 1},
+        {{PST_R(1.0), 0, 0, PST_R(-0.5)}, {PST_R(1.0), 0, 0, PST_R(-0.5)}, 1, 0},
+        {{0, 0, 0, 0}, {0, 0, 0, 0}, 0, 0}};
+    pst_capsule_params start;
+    pst_diagnose_options opt;
+    pst_geometry g;
+    unsigned k;
+    int j;
+    pst_capsule_params_nominal(&start);
+    for (k = 0; k < sizeof c / sizeof c[0]; k++) {
+        CHECK(geometry_case(950000u + k, c[k].truth, c[k].adab) == 0);
+        memset(&opt, 0, sizeof opt);
+        for (j = 0; j < PST_SHAPE_MODES; j++) opt.pcs[j] = c[k].assumed[j];
+        CHECK_RC(pst_shape_geometry(opt.pcs, (pst_real)DC_HEAD_MM, &g), PST_OK);
+        CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_OK);
+        if (!c[k].named) {
+            CHECK(dres.verdict == PST_DIAG_ADEQUATE && dres.cause == PST_EFFECT_NONE);
+            continue;
+        }
+        CHECK(dres.verdict == PST_DIAG_CAUSE && dres.cause == PST_DIAG_GEOMETRY);
+        CHECK(!dres.candidate[PST_DIAG_INDEX(PST_DIAG_GEOMETRY)].screened);
+        CHECK(dres.heldout_extended_rmse_deg < 0.6 * dres.heldout_baseline_rmse_deg);
+        CHECK(dres.extended_p >= PST_DIAG_ALPHA && dres.extended_rmse_deg < 1.5 * cs.noise);
+        for (j = 0; j < PST_SHAPE_MODES; j++) {
+            double e = fabs((double)(dres.geometry_scores[j] - c[k].truth[j]));
+            CHECK(e < fmax(0.25, 4.0 * (double)dres.geometry_std_error[j]));
+            if (e >= 0.25) printf("  geometry case %u: pc%d %.3f, truth %.3f (se %.3f)\n", k, j + 1,
+                                  (double)dres.geometry_scores[j], (double)c[k].truth[j],
+                                  (double)dres.geometry_std_error[j]);
+        }
+        /* the extended model is the fitted geometry: its angles on it */
+        CHECK(memcmp(&dres.extended_geometry, &g, sizeof g) != 0);
+    }
+    opt.pcs[1] = PST_R(3.5);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_E_RANGE);
+    opt.pcs[1] = (pst_real)NAN;
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_E_NONFINITE);
 }
 
 /* The screening (step 2a) keeps its promise: on a hidden pubofemoral
@@ -371,6 +441,7 @@ static void test_screening(void)
         screened++;
         CHECK(cd->status == PST_OK && cd->heldout_rmse_deg == PST_R(0.0));
         CHECK(dres.candidate_p[c] < PST_DIAG_ALPHA);
+        if (cd->effect == PST_DIAG_GEOMETRY) continue; /* not one calibration: test_geometry */
         memset(&co, 0, sizeof co);
         co.fit_effect = cd->effect;
         CHECK_RC(pst_calibrate(&g, &start, cs.obs, cs.n, &co, &cwork, &cres, &bad), PST_OK);
@@ -392,14 +463,15 @@ int main(void)
     test_open_world();
     test_hidden();
     test_screening();
+    test_geometry();
     printf("  sizeof(pst_diagnose_work) = %u, sizeof(pst_diagnose_result) = %u, "
            "sizeof(pst_effects) = %u\n",
            (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),
            (unsigned)sizeof(pst_effects));
     CHECK(sizeof(pst_effects) == 7 * sizeof(pst_real));
     if (sizeof(void *) == 8) { /* the sizes documented in pst_diagnose.h (x86-64) */
-        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 99952u : 52252u));
-        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8720u : 5284u));
+        CHECK(sizeof(pst_diagnose_work) == (sizeof(pst_real) == 8 ? 128832u : 66744u));
+        CHECK(sizeof(pst_diagnose_result) == (sizeof(pst_real) == 8 ? 8976u : 5416u));
     }
     return check_report("test_diagnose");
 }

@@ -112,9 +112,22 @@ static void summarise(const pst_real *fitted, unsigned n, summary *s)
     }
 }
 
+/* A candidate's name and unit: a pst_effect's, or the attachment geometry's
+ * (shape scores, SD). */
+static const char *cand_name(int e)
+{
+    return e == PST_DIAG_GEOMETRY ? "geometry" : pst_effect_name(e);
+}
+
+static const char *cand_unit(int e)
+{
+    return e == PST_DIAG_GEOMETRY ? "SD" : pst_effect_unit(e);
+}
+
 static const char *cause_text(int e)
 {
     switch (e) {
+    case PST_DIAG_GEOMETRY: return "the attachment geometry differs from the assumed shape scores";
     case PST_EFFECT_TWIST: return "the fibre twist differs from the nominal";
     case PST_EFFECT_NEUTRAL_OFFSET: return "the neutral internal-external rotation is mis-registered";
     case PST_EFFECT_WRAP_RADIUS: return "the capsule wraps a larger sphere than the head";
@@ -166,13 +179,13 @@ static void reading(FILE *out, const summary *s, const pst_diagnose_result *r)
     else if (r->verdict == PST_DIAG_UNEXPLAINED)
         fprintf(out, ". Verdict: unexplained, no candidate fits within the noise (closest %s, "
                      "p = %.3g): the model is wrong in a way it cannot name",
-                pst_effect_name(r->closest),
-                r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
+                cand_name(r->closest),
+                r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
     else
         fprintf(out, ". Cause: %s", cause_text(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " (BIC %.1f below the baseline; held-out RMSE %.2f -> %.2f deg)",
-                (double)(r->baseline_criterion - r->candidate[r->cause - 1].criterion),
+                (double)(r->baseline_criterion - r->candidate[PST_DIAG_INDEX(r->cause)].criterion),
                 (double)r->heldout_baseline_rmse_deg, (double)r->heldout_extended_rmse_deg);
     fprintf(out, ".\n");
 }
@@ -298,7 +311,7 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
         const pst_diag_candidate *cd = &r->candidate[c];
         char held[32];
         if (cd->status != PST_OK) {
-            fprintf(out, "  %-17s failed: %s\n", pst_effect_name(cd->effect), pst_strerror(cd->status));
+            fprintf(out, "  %-17s failed: %s\n", cand_name(cd->effect), pst_strerror(cd->status));
             continue;
         }
         if (cd->heldout_rmse_deg > PST_R(0.0)) /* 0: not predicted (BIC not past the margin) */
@@ -306,10 +319,10 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
         else
             snprintf(held, sizeof held, "-");
         fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s%s\n",
-                pst_effect_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
+                cand_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
                 (double)(cd->criterion - r->baseline_criterion), held,
                 (double)r->candidate_chi2[c], (double)r->candidate_p[c], (double)cd->value,
-                (double)cd->std_error, pst_effect_unit(cd->effect),
+                (double)cd->std_error, cand_unit(cd->effect),
                 cd->screened ? " (screened: linearised)" : "");
     }
     fprintf(out, "  (screened: not fitted; the score test at the baseline fit shows it cannot "
@@ -317,13 +330,18 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
     fprintf(out, "\nverdict: %s", verdict_name(r->verdict));
     if (r->verdict == PST_DIAG_UNEXPLAINED)
         fprintf(out, " (no model fits within the noise; closest: %s, chi2 %.1f, p = %.3g)",
-                pst_effect_name(r->closest),
-                r->closest > 0 ? (double)r->candidate_chi2[r->closest - 1] : 0.0,
-                r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
-    fprintf(out, "\ncause: %s", pst_effect_name(r->cause));
+                cand_name(r->closest),
+                r->closest > 0 ? (double)r->candidate_chi2[PST_DIAG_INDEX(r->closest)] : 0.0,
+                r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
+    fprintf(out, "\ncause: %s", cand_name(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " = %.4g +- %.2g %s", (double)r->effect_value, (double)r->effect_std_error,
-                pst_effect_unit(r->cause));
+                cand_unit(r->cause));
+    if (r->cause == PST_DIAG_GEOMETRY)
+        for (c = 0; c < PST_SHAPE_MODES; c++)
+            fprintf(out, "%s pc%d %.3g +- %.2g", c ? "," : " (shape scores:", c + 1,
+                    (double)r->geometry_scores[c], (double)r->geometry_std_error[c]);
+    if (r->cause == PST_DIAG_GEOMETRY) fprintf(out, ")");
     fprintf(out, "\n  rule: lowest BIC, more than %g below the baseline, held-out RMSE at least "
                  "%g%% below the baseline's, and its fit within the noise (p >= %g)\n",
             (double)PST_DIAG_BIC_MARGIN, 100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN,
@@ -355,9 +373,9 @@ static void print_json_fit(FILE *out, const pst_diagnose_result *r)
     fprintf(out, "  \"extended_chi2\": %.6g,\n  \"extended_p\": %.6g,\n", (double)r->extended_chi2,
             (double)r->extended_p);
     fprintf(out, "  \"closest\": {\"name\": \"%s\", \"chi2\": %.6g, \"p\": %.6g},\n",
-            pst_effect_name(r->closest),
-            r->closest > 0 ? (double)r->candidate_chi2[r->closest - 1] : 0.0,
-            r->closest > 0 ? (double)r->candidate_p[r->closest - 1] : 0.0);
+            cand_name(r->closest),
+            r->closest > 0 ? (double)r->candidate_chi2[PST_DIAG_INDEX(r->closest)] : 0.0,
+            r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
     fprintf(out, "  \"outliers\": [");
     for (i = 0; i < r->n_obs; i++)
         if (r->outlier[i])
@@ -393,10 +411,14 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
     fprintf(out, "{\n  \"verdict\": ");
     json_str(out, verdict_name(r->verdict));
     fprintf(out, ",\n  \"cause\": ");
-    json_str(out, pst_effect_name(r->cause));
+    json_str(out, cand_name(r->cause));
     fprintf(out, ",\n  \"effect_estimate\": {\"value\": %.6g, \"stderr\": %.6g},\n",
             (double)r->effect_value, (double)r->effect_std_error);
-    fprintf(out, "  \"effect_unit\": \"%s\",\n", pst_effect_unit(r->cause));
+    fprintf(out, "  \"effect_unit\": \"%s\",\n  \"geometry_scores\": [", cand_unit(r->cause));
+    for (c = 0; c < PST_SHAPE_MODES; c++)
+        fprintf(out, "%s{\"value\": %.6g, \"stderr\": %.6g}", c ? ", " : "",
+                (double)r->geometry_scores[c], (double)r->geometry_std_error[c]);
+    fprintf(out, "],\n");
     fprintf(out, "  \"baseline_rmse_deg\": %.6g,\n  \"extended_rmse_deg\": %.6g,\n",
             (double)r->baseline_rmse_deg, (double)r->extended_rmse_deg);
     fprintf(out, "  \"heldout_baseline_rmse_deg\": %.6g,\n  \"heldout_extended_rmse_deg\": %.6g,\n",
@@ -414,7 +436,7 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
         fprintf(out, "%s\n    {\"name\": \"%s\", \"criterion\": %.6g, \"heldout_rmse_deg\": %.6g, "
                      "\"rmse_deg\": %.6g, \"value\": %.6g, \"stderr\": %.6g, \"chi2\": %.6g, "
                      "\"p\": %.6g, \"ok\": %s, \"screened\": %s}",
-                c ? "," : "", pst_effect_name(cd->effect), (double)cd->criterion,
+                c ? "," : "", cand_name(cd->effect), (double)cd->criterion,
                 (double)cd->heldout_rmse_deg, (double)cd->rmse_deg, (double)cd->value,
                 (double)cd->std_error, (double)r->candidate_chi2[c], (double)r->candidate_p[c],
                 cd->status == PST_OK ? "true" : "false", cd->screened ? "true" : "false");
@@ -579,7 +601,7 @@ static int write_svg(const char *path, const summary *s, const pst_diagnose_resu
             panels * (pw + m) + m, ph + rh + 3 * m + 30);
     fprintf(out, "<text x=\"%g\" y=\"16\">measured (points), baseline fit (dashed; residual: open), "
                  "extended fit: %s (solid; residual: filled); colour = flexion; verdict: %s</text>\n",
-            m, pst_effect_name(r->cause), verdict_name(r->verdict));
+            m, cand_name(r->cause), verdict_name(r->verdict));
     for (d = 0; d < PST_DOF_COUNT; d++) {
         svg_frame top, bottom;
         if (!s->dof[d].n) continue;
@@ -690,7 +712,16 @@ static int diag_params(const char *cmd_path, const char *ofile, const pst_geomet
     pst_geometry ge = *g;
     pst_effects fx = r->extended_effects;
     char remark[160] = "";
-    if (r->verdict == PST_DIAG_CAUSE) {
+    double pcs[MSR_PCS];
+    int k, has = measured.has_pcs, rc;
+    if (r->cause == PST_DIAG_GEOMETRY) { /* the fitted scores: the file's pcs, for the write */
+        for (k = 0; k < MSR_PCS; k++) {
+            pcs[k] = measured.pcs[k];
+            measured.pcs[k] = (double)r->geometry_scores[k];
+        }
+        measured.has_pcs = 1;
+        p = r->extended_params;
+    } else if (r->verdict == PST_DIAG_CAUSE) {
         pst_real value = PST_R(0.0);
         if (pst_effects_apply(&r->extended_params, g, &fx, &p, &ge) != PST_OK ||
             pst_effects_get(&fx, r->cause, &value) != PST_OK) {
@@ -699,14 +730,19 @@ static int diag_params(const char *cmd_path, const char *ofile, const pst_geomet
         }
         if (value != PST_R(0.0) && r->cause != PST_EFFECT_TWIST && r->cause != PST_EFFECT_WRAP_RADIUS)
             snprintf(remark, sizeof remark, "the cause %s = %.6g %s is not carried by a params file",
-                     pst_effect_name(r->cause), (double)value, pst_effect_unit(r->cause));
+                     cand_name(r->cause), (double)value, cand_unit(r->cause));
     } else if (r->verdict == PST_DIAG_UNEXPLAINED) {
         snprintf(remark, sizeof remark, "verdict unexplained: these params are the baseline fit, "
                  "which does not reach the noise");
     }
     if (remark[0] != '\0') cli_error("%s: warning: %s", cmd_path, remark);
-    return msr_write_params("diagnose", ofile, &measured, &p, (double)ge.wrap_diameter,
-                            remark[0] != '\0' ? remark : NULL);
+    rc = msr_write_params("diagnose", ofile, &measured, &p, (double)ge.wrap_diameter,
+                          remark[0] != '\0' ? remark : NULL);
+    if (r->cause == PST_DIAG_GEOMETRY) {
+        for (k = 0; k < MSR_PCS; k++) measured.pcs[k] = pcs[k];
+        measured.has_pcs = has;
+    }
+    return rc;
 }
 
 /* The fit, from the regression seed, else (when that start fails) the nominal params. */
@@ -721,6 +757,7 @@ static int diag_run(const diag_args *o, const pst_geometry *g, int *seed_set)
     cli_regression_seed(obs, measured.n, pcs, &start, seed_set);
     memset(&opt, 0, sizeof opt);
     opt.side = measured.side;
+    for (k = 0; k < PST_SHAPE_MODES; k++) opt.pcs[k] = pcs[k]; /* the geometry candidate's centre */
     opt.noise_deg = (pst_real)(o->noise != NULL ? o->noise_deg : measured.noise_deg); /* 0: estimated */
     rc = pst_diagnose(g, &start, obs, measured.n, &opt, &work, &result);
     if (rc != PST_OK && *seed_set > 0) {

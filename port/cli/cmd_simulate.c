@@ -142,10 +142,28 @@ static int effect_arg(const char *spec, pst_effects *fx, int seen[PST_EFFECT_COU
     return 0;
 }
 
+/* --pcs / --header-pcs: exactly PRM_PCS scores, each within the shape model's range. */
+static int pcs_arg(const char *name, const char *v, double *pc)
+{
+    int npc, k;
+    if (number_list(name, v, pc, PRM_PCS, &npc) != 0) return -1;
+    if (npc != PRM_PCS) {
+        cli_error("simulate: --%s needs exactly %d comma-separated scores", name, PRM_PCS);
+        return -1;
+    }
+    for (k = 0; k < PRM_PCS; k++)
+        if (!(fabs(pc[k]) <= (double)PST_SHAPE_SCORE_MAX)) {
+            cli_error("simulate: --%s: score %d is outside [-%g, %g] SD", name, k + 1,
+                      (double)PST_SHAPE_SCORE_MAX, (double)PST_SHAPE_SCORE_MAX);
+            return -1;
+        }
+    return 0;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     const char *params = NULL, *pcs = NULL, *side_s = NULL, *dof_s = NULL, *flex_s = NULL,
-               *torq_s = NULL, *noise_s = NULL, *seed_s = NULL, *drop_s = NULL;
+               *torq_s = NULL, *noise_s = NULL, *seed_s = NULL, *drop_s = NULL, *hpcs = NULL;
     prm_set set;
     pst_effects fx;
     pst_capsule_params p;
@@ -153,7 +171,8 @@ int cmd_simulate(int argc, char **argv)
     pst_side side = PST_SIDE_RIGHT;
     pst_real torques[PST_CURVE_MAX_POINTS], ang[PST_CURVE_MAX_POINTS];
     int st[PST_CURVE_MAX_POINTS], used[PST_DOF_COUNT], seen[PST_EFFECT_COUNT] = {0};
-    double flex[SIM_MAX_FLEXIONS], noise = 0.0, drop = 0.0, pc[PRM_PCS] = {0, 0, 0, 0};
+    double flex[SIM_MAX_FLEXIONS], noise = 0.0, drop = 0.0, pc[PRM_PCS] = {0, 0, 0, 0},
+           hpc[PRM_PCS];
     uint64_t seed = 1;
     unsigned nt = 0, n = 0, i, kept;
     int nf = 0, d, f, k, rc;
@@ -162,9 +181,10 @@ int cmd_simulate(int argc, char **argv)
     for (k = 0; k < argc; k++) {
         const char *a = argv[k], **dst = NULL, *name = NULL;
         static const char *const names[] = {"params", "pcs",   "side", "dof",  "flexion",
-                                            "torques", "noise", "seed", "drop", "effect"};
+                                            "torques", "noise", "seed", "drop", "header-pcs",
+                                            "effect"};
         const char **dsts[] = {&params, &pcs, &side_s, &dof_s, &flex_s,
-                               &torq_s, &noise_s, &seed_s, &drop_s, NULL};
+                               &torq_s, &noise_s, &seed_s, &drop_s, &hpcs, NULL};
         unsigned o;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             printf(CMD_SIMULATE_USAGE);
@@ -223,20 +243,9 @@ int cmd_simulate(int argc, char **argv)
         cli_error("simulate: --seed must be a non-negative integer, not \"%s\"", seed_s);
         return CLI_EXIT_USAGE;
     }
-    if (pcs != NULL) {
-        int npc;
-        if (number_list("pcs", pcs, pc, PRM_PCS, &npc) != 0) return CLI_EXIT_USAGE;
-        if (npc != PRM_PCS) {
-            cli_error("simulate: --pcs needs exactly %d comma-separated scores", PRM_PCS);
-            return CLI_EXIT_USAGE;
-        }
-        for (k = 0; k < PRM_PCS; k++)
-            if (!(fabs(pc[k]) <= (double)PST_SHAPE_SCORE_MAX)) {
-                cli_error("simulate: --pcs: score %d is outside [-%g, %g] SD", k + 1,
-                          (double)PST_SHAPE_SCORE_MAX, (double)PST_SHAPE_SCORE_MAX);
-                return CLI_EXIT_USAGE;
-            }
-    }
+    if ((pcs != NULL && pcs_arg("pcs", pcs, pc) != 0) ||
+        (hpcs != NULL && pcs_arg("header-pcs", hpcs, hpc) != 0))
+        return CLI_EXIT_USAGE;
     if (params != NULL) {
         if (prm_read_file(params, &set) != 0) return CLI_EXIT_DATA;
     } else {
@@ -297,8 +306,8 @@ int cmd_simulate(int argc, char **argv)
         return CLI_EXIT_DATA;
     }
     printf("# pst-measured v1\n# side=%s\n# head_diameter_mm=%.10g\n# pcs=%.10g,%.10g,%.10g,%.10g\n",
-           cli_side_name(side), (double)set.geometry.wrap_diameter, set.pc[0], set.pc[1],
-           set.pc[2], set.pc[3]);
+           cli_side_name(side), (double)set.geometry.wrap_diameter, hpcs ? hpc[0] : set.pc[0],
+           hpcs ? hpc[1] : set.pc[1], hpcs ? hpc[2] : set.pc[2], hpcs ? hpc[3] : set.pc[3]);
     printf("dof,flexion_deg,torque_Nm,angle_deg\n");
     for (i = 0; i < kept; i++)
         printf("%s,%.10g,%.10g,%.4f\n", pst_dof_name((pst_dof)rows[i].dof),

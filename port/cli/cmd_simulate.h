@@ -15,6 +15,8 @@ int cmd_simulate(int argc, char **argv);
     "              torque_offset N*m added to the applied torque, pubofemoral: sectors\n" \
     "              3-4 pre-strain + VALUE * (1 - flexion / 90))\n" \
     "              [--noise DEG] (Gaussian SD) [--seed N] [--drop FRACTION] (rows lost)\n" \
+    "              [--header-pcs a,b,c,d] (the # pcs= header states these instead of the\n" \
+    "              specimen's: a mis-registered attachment geometry)\n" \
     "              Rows in shuffled order; unreached points are missing; the output\n" \
     "              carries no trace of the effects.\n"
 

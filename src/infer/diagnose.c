@@ -3,6 +3,9 @@
  * held-out prediction, goodness of fit against the noise, the verdict and the
  * named cause (pst_diagnose.h). */
 #include <string.h>
+#ifdef DIAG_TRACE
+#include <stdio.h>
+#endif
 
 #include "infer/gof.h"
 #include "infer/model.h"
@@ -15,14 +18,26 @@
  * stack path (fit_all > fit_model > pst_calibrate > ...). */
 #if defined(__GNUC__)
 #define DIAG_NOINLINE __attribute__((noinline))
+#define DIAG_INLINE __attribute__((always_inline)) inline
 #else
 #define DIAG_NOINLINE
+#define DIAG_INLINE
 #endif
 
 /* in pst_effect order: candidate c is effect c + 1 */
 static const int candidate_effect[NC] = {PST_EFFECT_TWIST,           PST_EFFECT_NEUTRAL_OFFSET,
                                          PST_EFFECT_WRAP_RADIUS,     PST_EFFECT_MATRIX_STIFFNESS,
-                                         PST_EFFECT_TORQUE_OFFSET,   PST_EFFECT_PUBOFEMORAL};
+                                         PST_EFFECT_TORQUE_OFFSET,   PST_EFFECT_PUBOFEMORAL,
+                                         PST_DIAG_GEOMETRY};
+#define GEO (NC - 1)                  /* the geometry candidate's index */
+#define NS (2 * PST_SECTORS)          /* the sector parameters */
+#define LD (NS + PST_SHAPE_MODES)     /* row stride of w->jac and the normal matrices */
+
+/* Parameters candidate c adds to the 12. */
+static int cand_np(int c)
+{
+    return c == GEO ? PST_SHAPE_MODES : 1;
+}
 
 int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *geometry,
                         const pst_effects *fx, int side, const pst_observation *pts, unsigned n,
@@ -72,8 +87,12 @@ static pst_real bic(pst_real rss, unsigned n, int np)
     return nn * PST_M(log)(r) + (pst_real)np * PST_M(log)(nn);
 }
 
-/* One calibration of model c (-1 baseline, else candidate index) on pts. */
-static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
+static int fit_geometry(const pst_geometry *g, const pst_capsule_params *start,
+                        const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
+                        pst_diagnose_work *w);
+
+/* One calibration of model c (-1 baseline, else a candidate but the geometry) on pts. */
+static int calib_of(const pst_geometry *g, const pst_capsule_params *start,
                      const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
                      int c, pst_diagnose_work *w)
 {
@@ -93,6 +112,16 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
         if (pst_effects_set(&co->effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
             return PST_E_ARG;
     return pst_calibrate(g, start, pts, n, co, &w->calib, &w->fit, &bad);
+}
+
+/* The fit of model c (-1 baseline, else candidate index) on pts (inlined: one
+ * frame less on the deepest stack path). */
+static DIAG_INLINE int fit_model(const pst_geometry *g, const pst_capsule_params *start,
+                     const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
+                     int c, pst_diagnose_work *w)
+{
+    if (c == GEO) return fit_geometry(g, start, pts, n, opt, w);
+    return calib_of(g, start, pts, n, opt, c, w);
 }
 
 /* RSS of predictions against the observations over the points flagged in mask
@@ -148,7 +177,8 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                     nh++;
                 }
             PST_ASSERT(nt + nh <= n && n <= PST_CALIB_MAX_OBS); /* held[] is the tail of train[] */
-            rc = pst_effects_predict(&w->fit.params, g, &w->fit.effects, opt->side, held, nh,
+            rc = pst_effects_predict(&w->fit.params, c == GEO ? &w->geo : g, &w->fit.effects,
+                                     opt->side, held, nh,
                                      &w->calib.capsule, w->calib.trial_angle, st);
             if (rc != PST_OK) {
                 if (c < 0) return rc;
@@ -179,7 +209,20 @@ static void record_candidate(int c, const pst_observation *obs, unsigned n,
     cd->screened = 0;
     cd->rmse_deg = w->fit.rmse_deg;
     cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
-    if (candidate_effect[c] == PST_EFFECT_TWIST) {
+    if (c == GEO) { /* |s - pcs| and its standard error (the scores' correlations left out) */
+        pst_real v = PST_R(0.0), e = PST_R(0.0);
+        int j;
+        for (j = 0; j < PST_SHAPE_MODES; j++) {
+            pst_real d = w->score[j] - w->score_start[j];
+            out->geometry_scores[j] = w->score[j];
+            out->geometry_std_error[j] = w->geo_noise * PST_M(sqrt)(w->nv[j]);
+            v += d * d;
+            e += d * d * w->nv[j];
+        }
+        w->cand_geo = w->geo;
+        cd->value = PST_M(sqrt)(v);
+        cd->std_error = w->geo_noise * (v > PST_R(0.0) ? PST_M(sqrt)(e / v) : PST_M(sqrt)(w->nv[0]));
+    } else if (candidate_effect[c] == PST_EFFECT_TWIST) {
         cd->value = w->fit.params.twist_deg - start->twist_deg;
         cd->std_error = w->fit.std_error[2 * PST_SECTORS];
     } else {
@@ -255,68 +298,280 @@ static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diag
     }
 }
 
+/* The geometry of shape scores s: *g moved by the shape model's change from
+ * opt->pcs to s (w->geo_mean), field by field, so that s = opt->pcs is *g
+ * itself whatever *g was built from. */
+static DIAG_NOINLINE int geo_at(const pst_geometry *g, const pst_real *s, pst_diagnose_work *w,
+                                pst_geometry *out)
+{
+    pst_ellipse *o[2];
+    const pst_ellipse *a[2], *m[2];
+    int k, j, rc = pst_shape_geometry(s, g->wrap_diameter, &w->geo_shape);
+    if (rc != PST_OK) return rc;
+    *out = *g;
+    o[0] = &out->rim, o[1] = &out->femoral, a[0] = &w->geo_shape.rim, a[1] = &w->geo_shape.femoral;
+    m[0] = &w->geo_mean.rim, m[1] = &w->geo_mean.femoral;
+    for (k = 0; k < 2; k++) {
+        for (j = 0; j < 3; j++) o[k]->centre[j] += a[k]->centre[j] - m[k]->centre[j];
+        o[k]->inclination_deg += a[k]->inclination_deg - m[k]->inclination_deg;
+        o[k]->version_deg += a[k]->version_deg - m[k]->version_deg;
+        o[k]->semi_ref += a[k]->semi_ref - m[k]->semi_ref;
+        o[k]->semi_perp += a[k]->semi_perp - m[k]->semi_perp;
+    }
+    return PST_OK;
+}
+
+/* The Jacobian of candidate c at a fit (params p on geometry gc, angles f
+ * on pts) into w->jac (stride LD): the 12 sector columns and the effect's
+ * (the calibration's, population-SD units), or for the geometry the 12 and
+ * the PST_SHAPE_MODES score columns (forward differences of
+ * PST_DIAG_GEOMETRY_H SD about w->score, deg per SD). Returns the count of
+ * columns, or a negative error. Scratch: the calibration work. */
+static int cand_jacobian(const pst_geometry *g, const pst_geometry *gc, const pst_capsule_params *p,
+                         const pst_real *f,
+                         const pst_observation *pts, unsigned n, const pst_diagnose_options *opt,
+                         int c, pst_diagnose_work *w, pst_real *scale)
+{
+    pst_calibrate_work *cw = &w->calib;
+    pst_hip_model lay;
+    pst_model_scratch sc;
+    unsigned i;
+    int j, k, rc, np;
+    pst_model_init(&lay, candidate_effect[c] == PST_EFFECT_TWIST, p, gc, opt->side);
+    if (c != GEO && candidate_effect[c] != PST_EFFECT_TWIST) {
+        lay.effect = candidate_effect[c];
+        lay.effect_slot = lay.np++;
+    }
+    pst_model_params_to_x(&lay, p, cw->x);
+    if (lay.effect_slot >= 0) cw->x[lay.effect_slot] = PST_R(0.0);
+    for (i = 0; i < n; i++) cw->status[i] = PST_OK;
+    pst_model_scratch_of(cw, &sc);
+    rc = pst_model_jacobian(&lay, cw->x, pts, n, f, cw->status, &sc, cw->jac);
+    if (rc != PST_OK) return rc;
+    np = lay.np;
+    *scale = c == GEO ? PST_R(1.0) : pst_model_scale(&lay, NS);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < np; j++) w->jac[i * LD + (unsigned)j] = cw->jac[i * PST_MODEL_NP + (unsigned)j];
+    if (c != GEO) return np;
+    for (k = 0; k < PST_SHAPE_MODES; k++) { /* bound: PST_SHAPE_MODES predictions */
+        for (j = 0; j < PST_SHAPE_MODES; j++) w->score_try[j] = w->score[j];
+        w->score_try[k] += w->score[k] > PST_R(0.0) ? -PST_DIAG_GEOMETRY_H : PST_DIAG_GEOMETRY_H;
+        if ((rc = geo_at(g, w->score_try, w, &w->geo_try)) != PST_OK) return rc;
+        rc = pst_effects_predict(p, &w->geo_try, NULL, opt->side, pts, n, &cw->capsule,
+                                 cw->trial_angle, cw->status);
+        if (rc != PST_OK) return rc;
+        for (i = 0; i < n; i++) {
+            if (cw->status[i] != PST_OK) return PST_E_NUMERIC;
+            w->jac[i * LD + (unsigned)(NS + k)] = (cw->trial_angle[i] - f[i]) /
+                                                  (w->score_try[k] - w->score[k]);
+        }
+    }
+    return NS + PST_SHAPE_MODES;
+}
+
+/* The linearised (Gauss-Newton) step of np columns in w->jac against the
+ * residuals w->resid, on J'J + ridge: the calibration's eigenvalue floor
+ * noise^2 / PST_CALIB_NULL_SD^2 on the 12 and on an effect, noise^2 on a
+ * shape score (its prior: normal of SD 1 about opt->pcs, the step's right
+ * side less noise^2 (s - pcs)). The step into w->nx, the diagonal of the
+ * inverse of the extra columns into w->nv; returns in *gain the drop in
+ * (penalised) RSS beyond the 12 parameters' own step, g'A^-1 g - g12'A12^-1 g12. */
+static DIAG_NOINLINE int lin_step(unsigned n, int np, pst_real noise, const pst_real *prior,
+                                  pst_real damp, pst_diagnose_work *w, pst_real *gain)
+{
+    pst_real s2 = noise * noise, ridge = s2 / (PST_CALIB_NULL_SD * PST_CALIB_NULL_SD), sum = PST_R(0.0);
+    int j, k, m;
+    pst_normal_equations(w->jac, w->resid, n, np, LD, w->na, w->ng);
+    for (j = 0; j < np; j++)
+        w->na[j * LD + j] = np > NS + 1 && j >= NS ? w->na[j * LD + j] * (PST_R(1.0) + damp) + s2
+                                                   : w->na[j * LD + j] + ridge;
+    if (np > NS + 1)
+        for (j = NS; j < np; j++) w->ng[j] -= s2 * (w->score[j - NS] - prior[j - NS]);
+    for (m = -1; m <= np - NS; m++) { /* the 12, the full step, each extra column's variance */
+        int q = m < 0 ? NS : np;
+        for (j = 0; j < q; j++) {
+            for (k = 0; k < q; k++) w->nm[j * LD + k] = w->na[j * LD + k];
+            w->ny[j] = m <= 0 ? w->ng[j] : (pst_real)(j == NS + m - 1);
+        }
+        if (pst_cholesky_solve(w->nm, q, LD, w->ny, m == 0 ? w->nx : w->ny) != 0) return PST_E_NUMERIC;
+        for (j = 0; m <= 0 && j < q; j++) sum += (m < 0 ? -w->ny[j] : w->nx[j]) * w->ng[j];
+        if (m > 0 && damp == PST_R(0.0)) w->nv[m - 1] = w->ny[NS + m - 1];
+    }
+    *gain = sum;
+    return PST_OK;
+}
+
+/* Penalised RSS of the fit in w->fit at scores s: RSS + noise^2 |s - pcs|^2. */
+static pst_real geo_phi(unsigned n, const pst_real *s, const pst_diagnose_options *opt,
+                        const pst_diagnose_work *w)
+{
+    pst_real p = (pst_real)n * w->fit.rmse_deg * w->fit.rmse_deg;
+    int j;
+    for (j = 0; j < PST_SHAPE_MODES; j++)
+        p += w->geo_noise * w->geo_noise * (s[j] - opt->pcs[j]) * (s[j] - opt->pcs[j]);
+    return p;
+}
+
+/* The geometry fit's accepted fit: kept from w->fit (keep = 1) into
+ * w->fit_start, w->geo_angle, w->geo_rmse, or put back (0). */
+static void geo_keep(unsigned n, int keep, pst_diagnose_work *w)
+{
+    unsigned i;
+    if (keep) {
+        copy_params(&w->fit_start, &w->fit.params);
+        w->geo_rmse = w->fit.rmse_deg;
+    } else {
+        copy_params(&w->fit.params, &w->fit_start);
+        w->fit.rmse_deg = w->geo_rmse;
+    }
+    for (i = 0; i < n; i++) {
+        if (keep) w->geo_angle[i] = w->fit.fitted_deg[i];
+        else w->fit.fitted_deg[i] = w->geo_angle[i];
+    }
+}
+
+/* The linearisation of the geometry fit at the accepted fit (geo_keep): the
+ * Jacobian and the undamped step (lin_step). Returns the columns, or 0 when
+ * the fit is done (the linearised drop below PST_DIAG_GEOMETRY_TOL x
+ * noise^2, or no step). */
+static DIAG_NOINLINE int geo_linearise(const pst_geometry *g, const pst_observation *pts,
+                                       unsigned n, const pst_diagnose_options *opt,
+                                       pst_diagnose_work *w)
+{
+    pst_real scale, gain;
+    unsigned i;
+    int np;
+    for (i = 0; i < n; i++) w->resid[i] = pts[i].angle_deg - w->geo_angle[i];
+    np = cand_jacobian(g, &w->geo, &w->fit_start, w->geo_angle, pts, n, opt, GEO, w, &scale);
+    if (np < 0 || lin_step(n, np, w->geo_noise, opt->pcs, PST_R(0.0), w, &gain) != PST_OK ||
+        !(gain > PST_DIAG_GEOMETRY_TOL * w->geo_noise * w->geo_noise))
+        return 0;
+    /* the screening's margin at this iterate: when even PST_DIAG_SCREEN_FACTOR x the drop
+       cannot bring its BIC below a candidate that already fits (w->geo_bound), it stops */
+    gain = (pst_real)n * w->geo_rmse * w->geo_rmse - PST_DIAG_SCREEN_FACTOR * gain;
+    if (bic(gain > PST_R(0.0) ? gain : PST_R(0.0), n, np) > w->geo_bound) return 0;
+    return np;
+}
+
+/* A trial of the geometry fit: the step of damping `damp` (0: lin_step's of
+ * geo_linearise), at most PST_DIAG_GEOMETRY_STEP_SD long, projected on the
+ * scores' box, into w->score_try and its geometry w->geo_try. Returns 1 when
+ * the trial is worth a calibration: a valid geometry and a linearised drop of
+ * at least PST_DIAG_GEOMETRY_TOL x noise^2. */
+static DIAG_NOINLINE int geo_trial(const pst_geometry *g, unsigned n, int np, pst_real damp,
+                                   const pst_diagnose_options *opt, pst_diagnose_work *w)
+{
+    pst_real len = PST_R(0.0), cut, gain = PST_R(1e30);
+    int j;
+    if (damp > PST_R(0.0) && lin_step(n, np, w->geo_noise, opt->pcs, damp, w, &gain) != PST_OK)
+        return 0;
+    if (!(gain > PST_DIAG_GEOMETRY_TOL * w->geo_noise * w->geo_noise)) return 0;
+    for (j = 0; j < PST_SHAPE_MODES; j++) len += w->nx[NS + j] * w->nx[NS + j];
+    len = PST_M(sqrt)(len);
+    cut = len > PST_DIAG_GEOMETRY_STEP_SD ? PST_DIAG_GEOMETRY_STEP_SD / len : PST_R(1.0);
+    for (j = 0; j < PST_SHAPE_MODES; j++) { /* projected on the box */
+        pst_real t = w->score[j] + cut * w->nx[NS + j];
+        w->score_try[j] = t > PST_SHAPE_SCORE_MAX ? PST_SHAPE_SCORE_MAX
+                          : (t < -PST_SHAPE_SCORE_MAX ? -PST_SHAPE_SCORE_MAX : t);
+    }
+    return geo_at(g, w->score_try, w, &w->geo_try) == PST_OK;
+}
+
+/* 2b. The geometry candidate: Levenberg-Marquardt on the shape scores from
+ * w->score_start (lin_step: the prior normal of SD 1 about opt->pcs), the 12
+ * sector parameters refitted at every trial (pst_calibrate from *start on the
+ * trial's geometry: warm starts from a fit on another geometry stopped in the
+ * distorted minimum of the baseline). A trial is accepted when it lowers RSS +
+ * noise^2 |s - pcs|^2; else the damping (of the scores' diagonal) goes 0.1,
+ * 1, 10, ... at most PST_DIAG_GEOMETRY_TRIES trials a step; after an
+ * accepted one it falls tenfold. Stops as geo_linearise / geo_trial say or
+ * after PST_DIAG_GEOMETRY_STEPS steps. Leaves the accepted fit in w->fit
+ * (params, fitted_deg, rmse_deg), w->score, w->geo; the standard errors of
+ * the last linearisation in w->nv. */
+static DIAG_NOINLINE int fit_geometry(const pst_geometry *g, const pst_capsule_params *start,
+                                      const pst_observation *pts, unsigned n,
+                                      const pst_diagnose_options *opt, pst_diagnose_work *w)
+{
+    pst_real phi, p2 = PST_R(0.0), damp = PST_R(0.0);
+    int it, h, j, rc, np;
+    for (j = 0; j < PST_SHAPE_MODES; j++) w->score[j] = w->score_start[j];
+    if ((rc = geo_at(g, w->score, w, &w->geo)) != PST_OK) return rc;
+    if (w->geo_warm) /* fit_all: the baseline fit, kept by geo_keep's fields */
+        geo_keep(n, 0, w);
+    else if ((rc = calib_of(&w->geo, start, pts, n, opt, -1, w)) != PST_OK)
+        return rc;
+    phi = geo_phi(n, w->score, opt, w);
+    geo_keep(n, 1, w);
+    for (it = 0; it < PST_DIAG_GEOMETRY_STEPS && (np = geo_linearise(g, pts, n, opt, w)) > 0; it++) {
+        for (h = 0; h < PST_DIAG_GEOMETRY_TRIES && geo_trial(g, n, np, damp, opt, w); h++) {
+            if (calib_of(&w->geo_try, start, pts, n, opt, -1, w) == PST_OK &&
+                (p2 = geo_phi(n, w->score_try, opt, w)) < phi)
+                break;
+            damp = damp > PST_R(0.0) ? PST_R(10.0) * damp : PST_R(0.1);
+        }
+        if (!(p2 < phi)) break; /* none lowered it */
+        damp = damp > PST_R(0.01) ? PST_R(0.1) * damp : PST_R(0.0);
+        phi = p2;
+        geo_keep(n, 1, w);
+        for (j = 0; j < PST_SHAPE_MODES; j++) w->score[j] = w->score_try[j];
+        w->geo = w->geo_try;
+    }
+    geo_keep(n, 0, w);
+    pst_effects_zero(&w->fit.effects);
+    w->fit.n_params = NS + PST_SHAPE_MODES;
+    return PST_OK;
+}
+
 /* The score test of candidate c at the baseline fit (out->baseline_params and
- * its angles on obs; w->resid = measured - model): the drop in RSS that one
- * Gauss-Newton step of the 12 sector parameters and the effect makes beyond
- * the step of the 12 alone, gain = (g_e - a_e' A12^-1 g12)^2 / (a_ee - a_e'
- * A12^-1 a_e) on J'J + ridge (the calibration's eigenvalue floor, noise^2 /
- * PST_CALIB_NULL_SD^2), and that step's effect (*value, effect units; the
- * twist: from the start twist) with its standard error; the angles of the
- * full 13-parameter step into w->pred[c + 1] (flag_outliers). Scratch: the
- * calibration work's Jacobian and small matrices (free between fits). */
+ * its angles on obs; w->resid = measured - model): the RSS drop of lin_step,
+ * and that step's effect (*value, effect units; the twist: from the start
+ * twist; the geometry: |score change|, SD) with its standard error; the
+ * angles of the full step into w->pred[c + 1] (flag_outliers). */
 static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsigned n,
                        const pst_diagnose_options *opt, int c, pst_real noise,
                        pst_diagnose_work *w, const pst_diagnose_result *out, pst_real *gain,
                        pst_real *value, pst_real *se)
 {
-    pst_calibrate_work *cw = &w->calib;
-    pst_hip_model lay;
-    pst_model_scratch sc;
-    pst_real schur, num, ridge = noise * noise / (PST_CALIB_NULL_SD * PST_CALIB_NULL_SD);
-    const int ld = PST_MODEL_NP, ns = 2 * PST_SECTORS;
+    pst_real scale, v = PST_R(0.0), e = PST_R(0.0);
     unsigned i;
-    int j, k, rc;
-    pst_model_init(&lay, candidate_effect[c] == PST_EFFECT_TWIST, &out->baseline_params, g,
-                   opt->side);
-    if (candidate_effect[c] != PST_EFFECT_TWIST) {
-        lay.effect = candidate_effect[c];
-        lay.effect_slot = lay.np++;
-    }
-    pst_model_params_to_x(&lay, &out->baseline_params, cw->x);
-    if (lay.effect_slot >= 0) cw->x[lay.effect_slot] = PST_R(0.0);
-    for (i = 0; i < n; i++) cw->status[i] = PST_OK;
-    pst_model_scratch_of(cw, &sc);
-    rc = pst_model_jacobian(&lay, cw->x, obs, n, out->baseline_fitted_deg, cw->status, &sc,
-                            cw->jac);
-    if (rc != PST_OK) return rc;
-    pst_normal_equations(cw->jac, w->resid, n, ns + 1, ld, cw->a, cw->g);
-    for (j = 0; j <= ns; j++) cw->a[j * ld + j] += ridge;
-    for (j = 0; j < ns; j++) /* the 12 x 12 block, twice: Cholesky works in place */
-        for (k = 0; k < ns; k++) cw->m[j * ld + k] = cw->v[j * ld + k] = cw->a[j * ld + k];
-    for (j = 0; j < ns; j++) cw->eig[j] = cw->a[j * ld + ns];
-    if (pst_cholesky_solve(cw->m, ns, ld, cw->eig, cw->step) != 0 ||
-        pst_cholesky_solve(cw->v, ns, ld, cw->g, cw->xt) != 0)
-        return PST_E_NUMERIC;
-    schur = cw->a[ns * ld + ns];
-    num = cw->g[ns];
-    for (j = 0; j < ns; j++) {
-        schur -= cw->eig[j] * cw->step[j];
-        num -= cw->eig[j] * cw->xt[j];
-    }
-    if (!(schur > PST_R(0.0))) return PST_E_NUMERIC;
-    /* the linearised model's angles (the full 13-parameter step), for the outliers */
-    for (j = 0; j <= ns; j++)
-        for (k = 0; k <= ns; k++) cw->m[j * ld + k] = cw->a[j * ld + k];
-    if (pst_cholesky_solve(cw->m, ns + 1, ld, cw->g, cw->xt) != 0) return PST_E_NUMERIC;
+    int j, rc, np;
+    for (j = 0; j < PST_SHAPE_MODES; j++) w->score[j] = w->score_start[j];
+    np = cand_jacobian(g, g, &out->baseline_params, out->baseline_fitted_deg, obs, n, opt, c, w,
+                       &scale);
+    if (np < 0) return np;
+    for (i = 0; i < n; i++) w->resid[i] = obs[i].angle_deg - out->baseline_fitted_deg[i];
+    if ((rc = lin_step(n, np, noise, opt->pcs, PST_R(0.0), w, gain)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_real a = out->baseline_fitted_deg[i];
-        for (j = 0; j <= ns; j++) a += cw->jac[i * (unsigned)ld + (unsigned)j] * cw->xt[j];
+        for (j = 0; j < np; j++) a += w->jac[i * LD + (unsigned)j] * w->nx[j];
         w->pred[c + 1][i] = a;
     }
-    *gain = num * num / schur;
-    *value = num / schur * pst_model_scale(&lay, ns);
-    *se = noise / PST_M(sqrt)(schur) * pst_model_scale(&lay, ns);
+    for (j = NS; j < np; j++) {
+        v += w->nx[j] * w->nx[j];
+        e += w->nx[j] * w->nx[j] * w->nv[j - NS];
+    }
+    v = PST_M(sqrt)(v);
+    *value = c == GEO ? v : w->nx[NS] * scale;
+    *se = noise * (c == GEO ? (v > PST_R(0.0) ? PST_M(sqrt)(e) / v : PST_M(sqrt)(w->nv[0])) :
+                              PST_M(sqrt)(w->nv[0]) * scale);
     return PST_OK;
+}
+
+/* The least BIC of the candidates before c that were fitted and fit within
+ * the noise (1e30 when none): a candidate that cannot get below it cannot
+ * become the cause. */
+static pst_real bic_to_beat(const pst_diagnose_result *out, unsigned n, int c)
+{
+    pst_real s2 = out->noise_deg * out->noise_deg, b = PST_R(1e30);
+    int k;
+    for (k = 0; k < c; k++) {
+        const pst_diag_candidate *o = &out->candidate[k];
+        if (o->status == PST_OK && !o->screened && o->criterion < b &&
+            fit_p(out, (pst_real)n * o->rmse_deg * o->rmse_deg / s2,
+                  (pst_real)n - (pst_real)(NS + cand_np(k))) >= PST_DIAG_ALPHA)
+            b = o->criterion;
+    }
+    return b;
 }
 
 /* 2a. Whether candidate c is screened out: even PST_DIAG_SCREEN_FACTOR times
@@ -332,17 +587,18 @@ static DIAG_NOINLINE int screened_out(const pst_geometry *g, const pst_observati
     pst_diag_candidate *cd = &out->candidate[c];
     pst_real gain, value, se, rss = (pst_real)n * out->baseline_rmse_deg * out->baseline_rmse_deg;
     pst_real s2 = out->noise_deg * out->noise_deg, left;
-    pst_real dof = (pst_real)n - (pst_real)(2 * PST_SECTORS) - PST_R(1.0);
+    pst_real dof = (pst_real)n - (pst_real)(NS + cand_np(c));
     if (screen_gain(g, obs, n, opt, c, out->noise_deg, w, out, &gain, &value, &se) != PST_OK)
         return 0; /* no screening: the full fit decides */
     left = rss - PST_DIAG_SCREEN_FACTOR * gain;
-    if (!(left > PST_DIAG_SCREEN_MISS * s2 * dof) || !(fit_p(out, left / s2, dof) < PST_DIAG_ALPHA))
+    if (!(bic(left > PST_R(0.0) ? left : PST_R(0.0), n, NS + cand_np(c)) > bic_to_beat(out, n, c)) &&
+        (!(left > PST_DIAG_SCREEN_MISS * s2 * dof) || !(fit_p(out, left / s2, dof) < PST_DIAG_ALPHA)))
         return 0;
     left = rss - gain > PST_R(0.0) ? rss - gain : PST_R(0.0);
     cd->status = PST_OK;
     cd->screened = 1;
     cd->rmse_deg = PST_M(sqrt)(left / (pst_real)n);
-    cd->criterion = bic(left, n, 2 * PST_SECTORS + 1);
+    cd->criterion = bic(left, n, NS + cand_np(c));
     cd->value = value;
     cd->std_error = se;
     return 1;
@@ -364,12 +620,23 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     out->baseline_criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
     model_ok[0] = 1;
     noise_of_test(obs, n, opt, w, out); /* the noise the screening tests against */
+    w->geo_noise = out->noise_deg;     /* and the geometry's prior weighs with */
+    w->geo_bound = PST_R(1e30);
     for (c = 0; c < NC; c++) {
         pst_diag_candidate *cd = &out->candidate[c];
         cd->effect = candidate_effect[c];
         model_ok[c + 1] = 0;
         if (screened_out(g, obs, n, opt, c, w, out)) continue;
+        if (c == GEO) { /* its start, the assumed scores, is the baseline fit */
+            copy_params(&w->fit_start, &out->baseline_params);
+            for (i = 0; i < n; i++) w->geo_angle[i] = out->baseline_fitted_deg[i];
+            w->geo_rmse = out->baseline_rmse_deg;
+            w->geo_warm = 1;
+            w->geo_bound = bic_to_beat(out, n, c);
+        }
         cd->status = fit_model(g, start, obs, n, opt, c, w);
+        w->geo_warm = 0;
+        w->geo_bound = PST_R(1e30); /* its fold fits and fit_closest run to the end */
         model_ok[c + 1] = cd->status == PST_OK;
         if (cd->status != PST_OK) continue;
         record_candidate(c, obs, n, start, w, out);
@@ -387,7 +654,7 @@ static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
                          int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
                          pst_diagnose_work *w, const pst_diagnose_result *out)
 {
-    int run[NC + 1], c, k;
+    int *run = w->run, c, k;
     for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
     run[0] = wanted[0] = 1;
     for (k = 0; k <= NC; k++) {
@@ -415,9 +682,10 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
                            const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                            int *model_ok, pst_diagnose_work *w, pst_diagnose_result *out)
 {
-    pst_real fl[PST_DIAG_MAX_FOLDS + 1];
+    pst_real *fl = w->fold_flexion;
     unsigned i;
-    int c, rc, split = 0, folds = pst_verdict_interior(&obs[0].flexion_deg, n, sizeof obs[0], PST_DIAG_MAX_FOLDS, fl), wanted[NC + 1];
+    int c, rc, split = 0, *wanted = w->wanted,
+               folds = pst_verdict_interior(&obs[0].flexion_deg, n, sizeof obs[0], PST_DIAG_MAX_FOLDS, fl);
     if (folds < 1 || folds > PST_DIAG_MAX_FOLDS) {
         split = 1;
         folds = 2;
@@ -426,8 +694,10 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     out->folds = folds;
     for (c = 0; c < NC; c++)
         w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
+    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = out->geometry_scores[c];
     rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
     memset(w->effect_start, 0, sizeof w->effect_start);
+    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = opt->pcs[c];
     if (rc != PST_OK) return rc;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
@@ -524,7 +794,7 @@ static void goodness(const pst_observation *obs, unsigned n, const pst_diagnose_
         const pst_diag_candidate *cd = &out->candidate[c];
         if (cd->status != PST_OK) continue; /* fitted, or screened out: chi2 of its step */
         out->candidate_chi2[c] = (pst_real)n * cd->rmse_deg * cd->rmse_deg / s2;
-        out->candidate_p[c] = fit_p(out, out->candidate_chi2[c], dof - PST_R(1.0));
+        out->candidate_p[c] = fit_p(out, out->candidate_chi2[c], dof - (pst_real)cand_np(c));
         if (best < 0 || out->candidate_chi2[c] < out->candidate_chi2[best]) best = c;
     }
     out->closest = best < 0 ? PST_EFFECT_NONE : candidate_effect[best];
@@ -541,7 +811,7 @@ static int fit_closest(const pst_geometry *g, const pst_capsule_params *start,
 {
     int k;
     for (k = 0; k < NC && out->closest != PST_EFFECT_NONE; k++) {
-        int c = out->closest - 1;
+        int c = PST_DIAG_INDEX(out->closest);
         pst_diag_candidate *cd = &out->candidate[c];
         if (!cd->screened) break;
         w->twist_shift_deg = PST_R(0.0);
@@ -582,6 +852,7 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
     out->cause = PST_EFFECT_NONE;
     copy_params(&out->extended_params, &out->baseline_params);
     pst_effects_zero(&out->extended_effects);
+    out->extended_geometry = *g;
     out->extended_rmse_deg = out->baseline_rmse_deg;
     out->heldout_extended_rmse_deg = out->heldout_baseline_rmse_deg;
     out->extended_chi2 = out->baseline_chi2;
@@ -609,8 +880,10 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
         /* its all-data fit (fit_all), solved again for the angles */
         copy_params(&out->extended_params, &w->cand_params[best]);
         out->extended_effects = w->cand_effects[best];
+        if (best == GEO) out->extended_geometry = w->cand_geo;
         out->extended_rmse_deg = cd->rmse_deg;
-        rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs,
+        rc = pst_effects_predict(&out->extended_params, &out->extended_geometry,
+                                 &out->extended_effects, opt->side, obs,
                                  n, &w->calib.capsule, w->calib.angle, w->calib.status);
         if (rc != PST_OK) return rc;
         for (i = 0; i < n; i++)
@@ -664,8 +937,8 @@ static int expand_rows(const pst_geometry *g, const pst_observation *obs, unsign
                              cw->trial_angle, cw->status);
     if (rc != PST_OK) return rc;
     for (i = 0; i < n; i++) cw->trial_angle[i] = reached(cw->trial_angle[i], cw->status[i]);
-    rc = pst_effects_predict(&out->extended_params, g, &out->extended_effects, opt->side, obs, n,
-                             &cw->capsule, cw->angle, cw->status);
+    rc = pst_effects_predict(&out->extended_params, &out->extended_geometry, &out->extended_effects,
+                             opt->side, obs, n, &cw->capsule, cw->angle, cw->status);
     if (rc != PST_OK) return rc;
     for (j = 0; j < n; j++) { /* backwards: the kept index k never passes i */
         i = n - 1u - j;
@@ -690,10 +963,10 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
                  const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                  pst_diagnose_work *w, pst_diagnose_result *res)
 {
-    pst_diagnose_options defaults;
+    static const pst_diagnose_options defaults; /* zero: the defaults */
     pst_diagnose_result *out;
     const pst_observation *use = obs;
-    int model_ok[NC + 1], rc;
+    int *model_ok = w->model_ok, rc, j;
     unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
     if (n <= PST_CALIB_MAX_OBS && (pst_overlaps(w, sizeof *w, obs, n * sizeof *obs) ||
@@ -703,12 +976,14 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
         PST_OVERLAP(res, g) || PST_OVERLAP(res, start) || PST_OVERLAP(res, opt))
         return PST_E_ARG;
     if (opt == NULL) {
-        memset(&defaults, 0, sizeof defaults);
         opt = &defaults;
     }
     if (n <= (unsigned)PST_CALIB_PARAMS || n > PST_CALIB_MAX_OBS) return PST_E_ARG;
+    /* the assumed shape: the geometry candidate's start and its prior's centre */
+    if ((rc = pst_shape_geometry(opt->pcs, g->wrap_diameter, &w->geo_mean)) != PST_OK) return rc;
     out = &w->staged;
     memset(out, 0, sizeof *out);
+    for (j = 0; j < PST_SHAPE_MODES; j++) w->score_start[j] = out->geometry_scores[j] = opt->pcs[j];
     memset(w->pred, 0, sizeof w->pred);
     memset(w->effect_start, 0, sizeof w->effect_start);
     out->n_obs = (int)n;
@@ -718,6 +993,8 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     if (n_out > 0) { /* everything again on the rows kept */
         use = w->kept;
         memset(out->candidate, 0, sizeof out->candidate);
+        memset(out->geometry_std_error, 0, sizeof out->geometry_std_error);
+        for (j = 0; j < PST_SHAPE_MODES; j++) out->geometry_scores[j] = opt->pcs[j];
         if (nk <= (unsigned)PST_CALIB_PARAMS) return PST_E_ARG;
         if ((rc = fit_all(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
     }

@@ -39,7 +39,9 @@ PST_CALIB_MAX_OBS = 160
 PST_CALIB_FIT_MAX = 14
 PST_CALIB_CAND_POINTS = PST_METRIC_COUNT + 4 * 4 * 5
 PST_MAP_FLEXIONS = 16
-PST_DIAG_CANDIDATES = 6
+PST_DIAG_CANDIDATES = 7
+DIAG_LD = 2 * 6 + PST_SHAPE_MODES  # the sector parameters and the shape scores
+PST_DIAG_MAX_FOLDS = 8
 PST_DIAG_CELLS = 40
 PST_MAP_ADDUCTIONS = 5
 PST_MANOEUVRE_ANTERIOR, PST_MANOEUVRE_POSTERIOR = 0, 1
@@ -198,7 +200,8 @@ def make_types(real):
                                                      "value", "std_error")] + [("screened", C.c_int)])
     t["pst_diagnose_options"] = s("pst_diagnose_options", [("side", C.c_int),
                                                            ("max_iterations", C.c_int),
-                                                           ("noise_deg", real)])
+                                                           ("noise_deg", real),
+                                                           ("pcs", real * PST_SHAPE_MODES)])
     t["pst_diagnose_result"] = s("pst_diagnose_result", [
         (n, C.c_int) for n in ("cause", "n_obs", "folds", "split", "heldout_points")] +
         [(n, real) for n in ("effect_value", "effect_std_error", "baseline_criterion",
@@ -217,7 +220,8 @@ def make_types(real):
         [("candidate_chi2", real * PST_DIAG_CANDIDATES), ("candidate_p", real * PST_DIAG_CANDIDATES)] +
         [(n, C.c_int * PST_DIAG_CELLS) for n in ("cell_dof", "cell_n", "cell_sense")] +
         [(n, real * PST_DIAG_CELLS) for n in ("cell_flexion_deg", "cell_mean_deg", "cell_z")] +
-        [("outlier", C.c_int * NO)])
+        [("outlier", C.c_int * NO), ("geometry_scores", real * PST_SHAPE_MODES),
+         ("geometry_std_error", real * PST_SHAPE_MODES), ("extended_geometry", t["pst_geometry"])])
     t["pst_diagnose_work"] = s("pst_diagnose_work", [
         ("calib", t["pst_calibrate_work"]), ("fit", t["pst_calibrate_result"]),
         ("train", t["pst_observation"] * NO), ("train_index", C.c_uint * NO),
@@ -226,7 +230,15 @@ def make_types(real):
         ("effect_start", real * PST_DIAG_CANDIDATES),
         ("cand_params", t["pst_capsule_params"] * PST_DIAG_CANDIDATES),
         ("cand_effects", t["pst_effects"] * PST_DIAG_CANDIDATES),
-        ("fit_options", t["pst_calibrate_options"]), ("fit_start", t["pst_capsule_params"])])
+        ("fit_options", t["pst_calibrate_options"]), ("fit_start", t["pst_capsule_params"]),
+        ("jac", real * (NO * DIAG_LD)), ("na", real * (DIAG_LD * DIAG_LD)),
+        ("nm", real * (DIAG_LD * DIAG_LD))] +
+        [(n, real * DIAG_LD) for n in ("ng", "nx", "ny")] +
+        [(n, real * PST_SHAPE_MODES) for n in ("nv", "score", "score_try", "score_start")] +
+        [("geo_angle", real * NO), ("geo_noise", real), ("geo_rmse", real), ("geo_bound", real), ("geo_warm", C.c_int)] +
+        [(n, t["pst_geometry"]) for n in ("geo_mean", "geo_shape", "geo_try", "geo", "cand_geo")] +
+        [(n, C.c_int * (PST_DIAG_CANDIDATES + 1)) for n in ("model_ok", "wanted", "run")] +
+        [("fold_flexion", real * (PST_DIAG_MAX_FOLDS + 1))])
     # pst_knee.h
     t["pst_knee_bundle"] = s("pst_knee_bundle", [("structure", C.c_int), ("femur", real * 3),
                                                  ("tibia", real * 3), ("stiffness", real),

@@ -130,9 +130,11 @@ static void check_diagnosis(const pst_diagnose_result *r, unsigned n)
 {
     int i, no = 0;
     REQUIRE(r->n_obs == (int)n && r->verdict >= PST_DIAG_ADEQUATE && r->verdict <= PST_DIAG_UNEXPLAINED);
-    REQUIRE(r->cause >= PST_EFFECT_NONE && r->cause < PST_EFFECT_COUNT);
+    REQUIRE(r->cause >= PST_EFFECT_NONE && r->cause <= PST_DIAG_GEOMETRY);
     REQUIRE((r->cause != PST_EFFECT_NONE) == (r->verdict == PST_DIAG_CAUSE));
-    REQUIRE(r->closest >= PST_EFFECT_NONE && r->closest < PST_EFFECT_COUNT);
+    REQUIRE(r->closest >= PST_EFFECT_NONE && r->closest <= PST_DIAG_GEOMETRY);
+    REQUIRE(fz_finite(r->geometry_scores, PST_SHAPE_MODES) &&
+            fz_nonneg(r->geometry_std_error, PST_SHAPE_MODES));
     REQUIRE(r->folds >= 1 && fz_is_flag(r->split) && r->heldout_points >= 0);
     REQUIRE(isfinite(r->baseline_criterion) && isfinite(r->effect_value));
     REQUIRE(fz_nonneg(&r->baseline_rmse_deg, 4));
@@ -140,7 +142,7 @@ static void check_diagnosis(const pst_diagnose_result *r, unsigned n)
     REQUIRE(fz_in_range(r->candidate_p, PST_DIAG_CANDIDATES, 0, 1));
     for (i = 0; i < PST_DIAG_CANDIDATES; i++) {
         const pst_diag_candidate *k = &r->candidate[i];
-        REQUIRE(fz_status_valid(k->status) && k->effect > PST_EFFECT_NONE && k->effect < PST_EFFECT_COUNT);
+        REQUIRE(fz_status_valid(k->status) && k->effect > PST_EFFECT_NONE && k->effect <= PST_DIAG_GEOMETRY);
         REQUIRE(isfinite(k->criterion) && k->rmse_deg >= 0 && k->heldout_rmse_deg >= 0);
     }
     REQUIRE(fz_finite(r->baseline_fitted_deg, n) && fz_finite(r->extended_fitted_deg, n));
@@ -178,6 +180,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         REQUIRE(fz_untouched(&bad, sizeof bad) || bad < c.n);
     } else {
         pst_diagnose_options dopt;
+        memset(&dopt, 0, sizeof dopt); /* the mean shape assumed */
         dopt.side = c.opt.side;
         dopt.max_iterations = c.opt.max_iterations;
         dopt.noise_deg = c.opt.noise_deg;
