@@ -90,7 +90,7 @@ extern "C" {
 #define PST_DIAG_GEOMETRY_TRIES 4         /* trials per step (damping 0, 0.1, 1, 10) */
 #define PST_DIAG_GEOMETRY_STEP_SD PST_R(1.0) /* longest step, SD (a trust region) */
 #define PST_DIAG_GEOMETRY_TOL PST_R(0.5)  /* stop: linearised drop below this x noise^2 */
-#define PST_DIAG_GEOMETRY_H PST_R(0.05)   /* SD: forward difference of the score columns */
+#define PST_DIAG_GEOMETRY_DIFF_SD PST_R(0.05)   /* SD: forward difference of the score columns */
 #define PST_DIAG_BIC_MARGIN PST_R(10.0) /* BIC units (log-likelihood x 2) */
 #define PST_DIAG_MIN_HELDOUT_GAIN PST_R(0.10)
 #define PST_DIAG_ALPHA PST_R(0.01)        /* level of the goodness-of-fit test */

@@ -3,9 +3,6 @@
  * held-out prediction, goodness of fit against the noise, the verdict and the
  * named cause (pst_diagnose.h). */
 #include <string.h>
-#ifdef DIAG_TRACE
-#include <stdio.h>
-#endif
 
 #include "infer/gof.h"
 #include "infer/model.h"
@@ -64,6 +61,14 @@ int pst_effects_predict(const pst_capsule_params *params, const pst_geometry *ge
     }
     if ((rc = pst_effects_apply(params, geometry, fx, &p, &g)) != PST_OK) return rc;
     return pst_model_solve_fx(scratch, &p, &g, side, fx, pts, n, angles, status);
+}
+
+/* A solved angle, or the solver's range end where it was not reached. */
+static pst_real reached(pst_real a, int st)
+{
+    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
+    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
+    return a;
 }
 
 /* field by field, so that the zeroed padding of the result stays zero
@@ -185,15 +190,25 @@ static int heldout(const pst_geometry *g, const pst_capsule_params *start,
                 model_ok[c + 1] = 0;
                 continue;
             }
-            for (i = 0; i < nh; i++) {
-                pst_real a = w->calib.trial_angle[i];
-                if (st[i] == PST_E_UNREACHED) a = (pst_real)PST_LAXITY_MAX_DEG;
-                if (st[i] == PST_E_PRELOADED) a = -(pst_real)PST_LAXITY_NEG_DEG;
-                pred[w->train_index[i]] = a;
-            }
+            for (i = 0; i < nh; i++) pred[w->train_index[i]] = reached(w->calib.trial_angle[i], st[i]);
         }
     }
     return PST_OK;
+}
+
+/* |d| of the m extra parameters' change d (the step's units) and its
+ * standard error noise sqrt(sum d_j^2 v_j) / |d|, v the inverse's diagonal
+ * (the parameters' correlations left out; one parameter: exact). */
+static pst_real change_se(const pst_real *d, const pst_real *v, int m, pst_real noise, pst_real *se)
+{
+    pst_real l = PST_R(0.0), e = PST_R(0.0);
+    int j;
+    for (j = 0; j < m; j++) {
+        l += d[j] * d[j];
+        e += d[j] * d[j] * v[j];
+    }
+    *se = noise * PST_M(sqrt)(l > PST_R(0.0) ? e / l : v[0]);
+    return PST_M(sqrt)(l);
 }
 
 /* Candidate c's fields from its fit in w->fit (on obs, n). */
@@ -209,19 +224,15 @@ static void record_candidate(int c, const pst_observation *obs, unsigned n,
     cd->screened = 0;
     cd->rmse_deg = w->fit.rmse_deg;
     cd->criterion = bic(rss_masked(obs, n, w->fit.fitted_deg, NULL), n, w->fit.n_params);
-    if (c == GEO) { /* |s - pcs| and its standard error (the scores' correlations left out) */
-        pst_real v = PST_R(0.0), e = PST_R(0.0);
+    if (c == GEO) {
         int j;
         for (j = 0; j < PST_SHAPE_MODES; j++) {
-            pst_real d = w->score[j] - w->score_start[j];
+            w->score_try[j] = w->score[j] - w->score_start[j];
             out->geometry_scores[j] = w->score[j];
             out->geometry_std_error[j] = w->geo_noise * PST_M(sqrt)(w->nv[j]);
-            v += d * d;
-            e += d * d * w->nv[j];
         }
         w->cand_geo = w->geo;
-        cd->value = PST_M(sqrt)(v);
-        cd->std_error = w->geo_noise * (v > PST_R(0.0) ? PST_M(sqrt)(e / v) : PST_M(sqrt)(w->nv[0]));
+        cd->value = change_se(w->score_try, w->nv, PST_SHAPE_MODES, w->geo_noise, &cd->std_error);
     } else if (candidate_effect[c] == PST_EFFECT_TWIST) {
         cd->value = w->fit.params.twist_deg - start->twist_deg;
         cd->std_error = w->fit.std_error[2 * PST_SECTORS];
@@ -325,7 +336,7 @@ static DIAG_NOINLINE int geo_at(const pst_geometry *g, const pst_real *s, pst_di
  * on pts) into w->jac (stride LD): the 12 sector columns and the effect's
  * (the calibration's, population-SD units), or for the geometry the 12 and
  * the PST_SHAPE_MODES score columns (forward differences of
- * PST_DIAG_GEOMETRY_H SD about w->score, deg per SD). Returns the count of
+ * PST_DIAG_GEOMETRY_DIFF_SD SD about w->score, deg per SD). Returns the count of
  * columns, or a negative error. Scratch: the calibration work. */
 static int cand_jacobian(const pst_geometry *g, const pst_geometry *gc, const pst_capsule_params *p,
                          const pst_real *f,
@@ -355,7 +366,7 @@ static int cand_jacobian(const pst_geometry *g, const pst_geometry *gc, const ps
     if (c != GEO) return np;
     for (k = 0; k < PST_SHAPE_MODES; k++) { /* bound: PST_SHAPE_MODES predictions */
         for (j = 0; j < PST_SHAPE_MODES; j++) w->score_try[j] = w->score[j];
-        w->score_try[k] += w->score[k] > PST_R(0.0) ? -PST_DIAG_GEOMETRY_H : PST_DIAG_GEOMETRY_H;
+        w->score_try[k] += w->score[k] > PST_R(0.0) ? -PST_DIAG_GEOMETRY_DIFF_SD : PST_DIAG_GEOMETRY_DIFF_SD;
         if ((rc = geo_at(g, w->score_try, w, &w->geo_try)) != PST_OK) return rc;
         rc = pst_effects_predict(p, &w->geo_try, NULL, opt->side, pts, n, &cw->capsule,
                                  cw->trial_angle, cw->status);
@@ -532,7 +543,7 @@ static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsign
                        pst_diagnose_work *w, const pst_diagnose_result *out, pst_real *gain,
                        pst_real *value, pst_real *se)
 {
-    pst_real scale, v = PST_R(0.0), e = PST_R(0.0);
+    pst_real scale, v, e;
     unsigned i;
     int j, rc, np;
     for (j = 0; j < PST_SHAPE_MODES; j++) w->score[j] = w->score_start[j];
@@ -546,14 +557,9 @@ static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsign
         for (j = 0; j < np; j++) a += w->jac[i * LD + (unsigned)j] * w->nx[j];
         w->pred[c + 1][i] = a;
     }
-    for (j = NS; j < np; j++) {
-        v += w->nx[j] * w->nx[j];
-        e += w->nx[j] * w->nx[j] * w->nv[j - NS];
-    }
-    v = PST_M(sqrt)(v);
+    v = change_se(w->nx + NS, w->nv, np - NS, noise, &e);
     *value = c == GEO ? v : w->nx[NS] * scale;
-    *se = noise * (c == GEO ? (v > PST_R(0.0) ? PST_M(sqrt)(e) / v : PST_M(sqrt)(w->nv[0])) :
-                              PST_M(sqrt)(w->nv[0]) * scale);
+    *se = c == GEO ? e : e * scale;
     return PST_OK;
 }
 
@@ -588,6 +594,11 @@ static DIAG_NOINLINE int screened_out(const pst_geometry *g, const pst_observati
     pst_real gain, value, se, rss = (pst_real)n * out->baseline_rmse_deg * out->baseline_rmse_deg;
     pst_real s2 = out->noise_deg * out->noise_deg, left;
     pst_real dof = (pst_real)n - (pst_real)(NS + cand_np(c));
+    int j;
+    for (j = 0; c == GEO && j < PST_SHAPE_MODES; j++) { /* the assumed scores until its fit */
+        w->score_start[j] = out->geometry_scores[j] = opt->pcs[j];
+        out->geometry_std_error[j] = PST_R(0.0);
+    }
     if (screen_gain(g, obs, n, opt, c, out->noise_deg, w, out, &gain, &value, &se) != PST_OK)
         return 0; /* no screening: the full fit decides */
     left = rss - PST_DIAG_SCREEN_FACTOR * gain;
@@ -602,6 +613,21 @@ static DIAG_NOINLINE int screened_out(const pst_geometry *g, const pst_observati
     cd->value = value;
     cd->std_error = se;
     return 1;
+}
+
+/* The geometry candidate's all-data fit starts at the assumed scores, whose
+ * fit is the baseline's (geo_keep's fields), and stops when it cannot beat a
+ * candidate that fits (bic_to_beat). Out of fit_all's frame (the deepest
+ * stack path). */
+static DIAG_NOINLINE void geo_warm_start(unsigned n, const pst_diagnose_result *out,
+                                         pst_diagnose_work *w)
+{
+    unsigned i;
+    copy_params(&w->fit_start, &out->baseline_params);
+    for (i = 0; i < n; i++) w->geo_angle[i] = out->baseline_fitted_deg[i];
+    w->geo_rmse = out->baseline_rmse_deg;
+    w->geo_warm = 1;
+    w->geo_bound = bic_to_beat(out, n, GEO);
 }
 
 /* 1-3. The baseline and each extension on all data; model_ok[c + 1]: the
@@ -627,13 +653,7 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
         cd->effect = candidate_effect[c];
         model_ok[c + 1] = 0;
         if (screened_out(g, obs, n, opt, c, w, out)) continue;
-        if (c == GEO) { /* its start, the assumed scores, is the baseline fit */
-            copy_params(&w->fit_start, &out->baseline_params);
-            for (i = 0; i < n; i++) w->geo_angle[i] = out->baseline_fitted_deg[i];
-            w->geo_rmse = out->baseline_rmse_deg;
-            w->geo_warm = 1;
-            w->geo_bound = bic_to_beat(out, n, c);
-        }
+        if (c == GEO) geo_warm_start(n, out, w);
         cd->status = fit_model(g, start, obs, n, opt, c, w);
         w->geo_warm = 0;
         w->geo_bound = PST_R(1e30); /* its fold fits and fit_closest run to the end */
@@ -828,14 +848,6 @@ static int fit_closest(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
-/* A solved angle, or the solver's range end where it was not reached. */
-static pst_real reached(pst_real a, int st)
-{
-    if (st == PST_E_UNREACHED) return (pst_real)PST_LAXITY_MAX_DEG;
-    if (st == PST_E_PRELOADED) return -(pst_real)PST_LAXITY_NEG_DEG;
-    return a;
-}
-
 /* 5. The cause: the best extension when it beats the baseline on BIC by the
  * margin and on held-out prediction by the minimum gain and fits within the
  * noise, refitted on all data; then the verdict. */
@@ -966,7 +978,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     static const pst_diagnose_options defaults; /* zero: the defaults */
     pst_diagnose_result *out;
     const pst_observation *use = obs;
-    int *model_ok = w->model_ok, rc, j;
+    int *model_ok = w->model_ok, rc;
     unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
     if (n <= PST_CALIB_MAX_OBS && (pst_overlaps(w, sizeof *w, obs, n * sizeof *obs) ||
@@ -983,7 +995,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     if ((rc = pst_shape_geometry(opt->pcs, g->wrap_diameter, &w->geo_mean)) != PST_OK) return rc;
     out = &w->staged;
     memset(out, 0, sizeof *out);
-    for (j = 0; j < PST_SHAPE_MODES; j++) w->score_start[j] = out->geometry_scores[j] = opt->pcs[j];
+
     memset(w->pred, 0, sizeof w->pred);
     memset(w->effect_start, 0, sizeof w->effect_start);
     out->n_obs = (int)n;
@@ -993,8 +1005,6 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     if (n_out > 0) { /* everything again on the rows kept */
         use = w->kept;
         memset(out->candidate, 0, sizeof out->candidate);
-        memset(out->geometry_std_error, 0, sizeof out->geometry_std_error);
-        for (j = 0; j < PST_SHAPE_MODES; j++) out->geometry_scores[j] = opt->pcs[j];
         if (nk <= (unsigned)PST_CALIB_PARAMS) return PST_E_ARG;
         if ((rc = fit_all(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
     }
