@@ -43,7 +43,7 @@ extern "C" {
 #endif
 
 /* Version of the binary interface (struct layouts, signatures). */
-#define PST_ABI_VERSION 3
+#define PST_ABI_VERSION 4
 
 /* What pst_abi_sizeof reports. Values are stable (append only). */
 typedef enum pst_abi_kind {

@@ -7,7 +7,7 @@
  *  1. Baseline: pst_calibrate of the 12 sector parameters from *start.
  *  2. Each candidate extension, PST_DIAG_CANDIDATES of them (twist,
  *     neutral_offset, wrap_radius, matrix_stiffness, torque_offset,
- *     pubofemoral; candidate c is pst_effect c + 1): the same fit with that
+ *     pubofemoral; candidate c is pst_effect c + 1; then the geometry, 2b): the same fit with that
  *     one parameter added (pst_calibrate_options.fit_effect), from *start and
  *     the effect at 0. The twist, when its fit misses by more than
  *     PST_DIAG_RESTART_FACTOR x the noise (step 6's, from the baseline), is
@@ -20,8 +20,18 @@
  *     PST_DIAG_SCREEN_FACTOR x that gain still exceeds PST_DIAG_SCREEN_MISS x
  *     noise^2 x (n - 13) and fails the test of 6 (the noise of 6, from the
  *     baseline), the candidate cannot become the cause: it is not fitted
- *     (candidate.screened = 1; its fields the linearised step's).
- *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12 or 13).
+ *     (candidate.screened = 1; its fields the linearised step's). So is a
+ *     candidate when one fitted before it passes the test of 6 with a BIC
+ *     below bic(RSS - PST_DIAG_SCREEN_FACTOR x gain) of its own.
+ * 2b. The attachment geometry (PST_DIAG_GEOMETRY): the PST_SHAPE_MODES shape
+ *     scores refitted about opt->pcs, *geometry moved by the shape model's
+ *     change (pst_shape_geometry(s) - pst_shape_geometry(pcs), field by
+ *     field); prior normal of SD 1 about pcs (noise^2 |s - pcs|^2 added to the
+ *     RSS); Levenberg-Marquardt on the scores (PST_DIAG_GEOMETRY_* below),
+ *     the 12 sector parameters calibrated from *start at every trial; p = 16.
+ *     Its all-data fit stops where PST_DIAG_SCREEN_FACTOR x its linearised
+ *     drop could not bring its BIC below a candidate that passes the test.
+ *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12, 13, 16).
  *  4. Held-out prediction, leave one interior flexion out: for each flexion
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
  *     protocol 0/30/60/90), fit every model (baseline and candidates, from
@@ -62,7 +72,9 @@
  *     candidate's chi2 is a fit's).
  * Work: at most (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
  * PST_DIAG_MAX_FOLDS, twice the all-data ones when outliers are flagged, plus
- * one Jacobian per candidate for the screening; each calibration is
+ * one Jacobian per candidate for the screening; a geometry fit is up to
+ * 1 + PST_DIAG_GEOMETRY_STEPS x PST_DIAG_GEOMETRY_TRIES calibrations and a
+ * Jacobian (PST_SHAPE_MODES + 1 solves) per step; each calibration is
  * bounded by pst_calibrate.h; the outlier search O(n^3 / 10), the rest O(n^2).
  */
 #ifndef PST_DIAGNOSE_H

@@ -25,7 +25,7 @@ import subprocess
 import sys
 
 # mirrored from the headers (defaults of include/pst_config.h)
-PST_ABI_VERSION = 3
+PST_ABI_VERSION = 4
 PST_SECTORS = 6
 PST_FIBRES_PER_SECTOR = 6
 PST_CAPSULE_FIBRES = PST_SECTORS * PST_FIBRES_PER_SECTOR
