@@ -827,6 +827,15 @@ run_ok "simulate: the same without it" simulate --dof ir,er,ad,ab --seed 5
 check "simulate: neck contact at 6 mm changes nothing here" cmp -s "$T/out" "$T/neck6.csv"
 expect_fail 1 "simulate: neck cylinder swallowing an insertion" "inside" simulate --effect neck_contact=9 --dof ab
 expect_fail 2 "calibrate: neck contact is not fitted" "not \"neck_contact\"" calibrate --measured "$T/neck6.csv" --effect neck_contact
+# a mis-registered attachment geometry: the header states the mean shape, the specimen another
+run_ok "simulate: header pcs other than the specimen's" simulate --pcs 1.5,0,-1.2,0 --header-pcs 0,0,0,0 --dof ir,er,ad,ab --noise 0.3 --seed 5
+check "simulate: the header states the given pcs" grep -qx "# pcs=0,0,0,0" "$T/out"
+cp "$T/out" "$T/geo.csv"
+run_ok "diagnose: the mis-registered geometry" diagnose "$T/geo.csv" --format json -o "$T/geo_params.csv"
+check "diagnose: names geometry, the scores near the specimen's" json_check "$T/out" \
+    'd["cause"] == "geometry" and d["effect_unit"] == "SD" and all(abs(s["value"] - t) < 0.25 for s, t in zip(d["geometry_scores"], (1.5, 0, -1.2, 0)))'
+check "diagnose: the params file carries the fitted pcs" grep -q "^pc1,1\.[45]" "$T/geo_params.csv"
+expect_fail 2 "simulate: header pcs out of range" "header-pcs" simulate --header-pcs 0,4,0,0
 expect_fail 2 "simulate: bad dof list" "--dof" simulate --dof ir,xx
 expect_fail 2 "simulate: bad torques" "--torques" simulate --torques 5:1:1
 expect_fail 2 "simulate: bad drop" "--drop" simulate --drop 1
@@ -838,8 +847,8 @@ check "diagnose: JSON fields" json_check "$T/out" \
     'all(k in d for k in ("cause", "effect_estimate", "baseline_rmse_deg", "extended_rmse_deg", "heldout_baseline_rmse_deg", "heldout_extended_rmse_deg", "candidates")) and set(d["effect_estimate"]) >= {"value", "stderr"} and all(set(c) >= {"name", "criterion", "heldout_rmse_deg"} for c in d["candidates"])'
 check "diagnose: estimate near the hidden 6 deg" json_check "$T/out" 'abs(d["effect_estimate"]["value"] - 6) < 0.5'
 check "diagnose: held-out gain" json_check "$T/out" 'd["heldout_extended_rmse_deg"] < 0.6 * d["heldout_baseline_rmse_deg"]'
-check "diagnose: the six candidates" json_check "$T/out" \
-    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral"]'
+check "diagnose: the seven candidates" json_check "$T/out" \
+    '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral", "geometry"] and len(d["geometry_scores"]) == 4'
 check "diagnose: each candidate says whether it was screened out (then never predicted held out)" json_check "$T/out" \
     'all(isinstance(c["screened"], bool) and (not c["screened"] or c["heldout_rmse_deg"] == 0) for c in d["candidates"]) and not [c for c in d["candidates"] if c["name"] == d["cause"]][0]["screened"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
