@@ -212,7 +212,9 @@ stack: $(SH_OBJ) $(SM4_OBJ)
 # tables) in 96 KiB; a knee console (core, knee, its table) in 32 KiB, and with
 # the instant ligament calibration (its model, prediction and regression table)
 # in 56 KiB; the whole archive (both joints, with calibration, diagnosis and the
-# knee's balancing plan, console-side) in 176 KiB.
+# knee's balancing plan, console-side) in 192 KiB (176 KiB until the hip
+# diagnosis's geometry candidate and the knee calibration's attachment offsets:
+# the whole archive is a console-side build; the firmware sets keep theirs).
 # The hip console calls no least-squares solver: the core's LM and LU objects
 # (the calibrations') are left out of its set, and the size target checks that
 # nothing in the set references them.
@@ -232,7 +234,7 @@ size: $(M4)/libpst-float.a
 	@arm-none-eabi-size -t $(SIZE_HIP) | awk '/TOTALS/ { f = $$1 + $$2; printf "hip console set: flash %d bytes (%.1f KiB) of its 96 KiB budget\n", f, f / 1024; if (f > 98304) exit 1 }'
 	@arm-none-eabi-size -t $(SIZE_KNEE) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set: flash %d bytes (%.1f KiB) of its 32 KiB budget\n", f, f / 1024; if (f > 32768) exit 1 }'
 	@arm-none-eabi-size -t $(SIZE_KNEE_PREDICT) | awk '/TOTALS/ { f = $$1 + $$2; printf "knee console set with instant calibration: flash %d bytes (%.1f KiB) of its 56 KiB budget\n", f, f / 1024; if (f > 57344) exit 1 }'
-	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 176 KiB budget of the whole library, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 180224) exit 1 }'
+	@arm-none-eabi-size -t $(M4)/libpst-float.a | awk '/TOTALS/ { f = $$1 + $$2; printf "flash %d bytes (%.1f KiB) of the 192 KiB budget of the whole library, static RAM %d bytes; libm not included (see make qemu-test for a linked image)\n", f, f / 1024, $$2 + $$3; if (f > 196608) exit 1 }'
 
 # ---- soft-float core -------------------------------------------------------------
 # Cortex-M0+ (ARMv6-M, no FPU): float and double library, size printed.
