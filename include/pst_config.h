@@ -131,7 +131,14 @@ typedef double pst_real;
 #define PST_PATH_SPAN_DEG 60       /* manoeuvre path followed this far, degrees (30..90) */
 #endif
 #ifndef PST_PATH_STEP_DEG
-#define PST_PATH_STEP_DEG 1        /* path sample spacing of the impingement clearance, degrees */
+#define PST_PATH_STEP_DEG 1        /* resolution of the impingement clearance's bracket along the path, degrees */
+#endif
+#ifndef PST_PATH_IMP_SCAN_DEG      /* clearance scan spacing, degrees; its first bracket is rescanned every PST_PATH_STEP_DEG */
+#if (5 % PST_PATH_STEP_DEG) == 0
+#define PST_PATH_IMP_SCAN_DEG 5
+#else
+#define PST_PATH_IMP_SCAN_DEG PST_PATH_STEP_DEG
+#endif
 #endif
 #ifndef PST_PATH_TORQUE_STEP_DEG
 #define PST_PATH_TORQUE_STEP_DEG 5 /* path sample spacing of the capsule torque, degrees; one capsule torque per sample */
@@ -252,6 +259,10 @@ typedef double pst_real;
 
 #if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || PST_PATH_SPAN_DEG > 90
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
+#endif
+#if PST_PATH_IMP_SCAN_DEG < PST_PATH_STEP_DEG || (PST_PATH_IMP_SCAN_DEG % PST_PATH_STEP_DEG) != 0 || \
+    (PST_PATH_SPAN_DEG % PST_PATH_IMP_SCAN_DEG) != 0
+#error "PST_PATH_IMP_SCAN_DEG must be a multiple of PST_PATH_STEP_DEG that divides PST_PATH_SPAN_DEG"
 #endif
 #if PST_PATH_TORQUE_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_TORQUE_STEP_DEG"

@@ -24,8 +24,8 @@
  *
  * Fixed work (no early exit, whatever the input):
  *   manoeuvre: PST_PATH_TORQUE_SAMPLES capsule torques + PST_PATH_REFINE Illinois steps
- *     + 2 evaluations at impingement; PST_PATH_SAMPLES + PST_PATH_IMP_REFINE
- *     impingement clearances (closed form, a few trig calls each).
+ *     + 2 evaluations at impingement; PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1
+ *     + PST_PATH_IMP_REFINE impingement clearances (closed form, polynomial trig).
  *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE
  *     capsule torques and PST_MAP_IMP_POINTS + PST_PATH_IMP_REFINE clearances.
  *   what-if: per alternative one capsule build and two manoeuvres.
@@ -48,9 +48,11 @@ typedef enum pst_manoeuvre {
 
 /* Fixed by the model: the Chapter-3 profiles end here. Not an option. */
 #define PST_PATH_PROFILE_DEG 30   /* Chapter-3 end of both profiles */
-/* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_TORQUE_STEP_DEG, PST_PATH_REFINE,
- * PST_PATH_IMP_REFINE: build options, pst_config.h. */
-#define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)               /* clearances */
+/* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_IMP_SCAN_DEG, PST_PATH_TORQUE_STEP_DEG,
+ * PST_PATH_REFINE, PST_PATH_IMP_REFINE: build options, pst_config.h. */
+#define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)               /* clearance grid */
+#define PST_PATH_IMP_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_IMP_SCAN_DEG + 1)       /* clearances scanned */
+#define PST_PATH_IMP_SUBSTEPS (PST_PATH_IMP_SCAN_DEG / PST_PATH_STEP_DEG)          /* per scan bracket */
 #define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_STEP_DEG + 1) /* capsule torques */
 /* Fixed by the model: the Chapter-3 10 N*m stop. */
 #define PST_DISLOCATION_TORQUE_NM PST_R(10.0)

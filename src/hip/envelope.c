@@ -97,25 +97,46 @@ static int refine(const search_ctx *c, int kind, pst_real a, pst_real b, pst_rea
 }
 
 /* Event on a sampled function f[0..n-1] at x0 + k*step: status PST_OK (root refined),
- * `at_start` (f[0] >= 0: *x = x0) or PST_E_UNREACHED (*x = 0). Fixed work. */
+ * `at_start` (f[0] >= 0: *x = x0) or PST_E_UNREACHED (*x = 0). With sub > 1 the first
+ * bracket is rescanned at step/sub (sub - 1 more evaluations, on a dummy bracket when
+ * there is none) and its first sub-bracket refined: the same bracket as a scan of the
+ * whole range at step/sub, unless f rises to >= 0 and falls back between two samples
+ * of the coarse scan. Fixed work. */
 static int locate(const search_ctx *c, int kind, const pst_real *f, int n, pst_real x0,
-                  pst_real step, int iters, int at_start, pst_real *x, int *status)
+                  pst_real step, int sub, int iters, int at_start, pst_real *x, int *status)
 {
-    int k, first = -1, rc;
-    pst_real root;
-    PST_ASSERT(n >= 2 && iters >= 1 && step > PST_R(0.0));
+    int k, first = -1, rc, found = 0;
+    pst_real root, a, b, fa, fb, lo, h = step / (pst_real)sub;
+    PST_ASSERT(n >= 2 && iters >= 1 && sub >= 1 && step > PST_R(0.0));
     for (k = 1; k < n; k++)
         if (first < 0 && f[k] >= PST_R(0.0) && f[k - 1] < PST_R(0.0)) first = k;
     if (f[0] >= PST_R(0.0)) first = -1;
-    if (first > 0) {
-        rc = refine(c, kind, x0 + step * (pst_real)(first - 1), x0 + step * (pst_real)first,
-                    f[first - 1], f[first], iters, &root);
-    } else { /* same work on a dummy bracket, result discarded */
-        rc = refine(c, kind, x0 + step * (pst_real)(n - 2), x0 + step * (pst_real)(n - 1),
-                    PST_R(-1.0), PST_R(1.0), iters, &root);
-    }
-    if (rc != PST_OK) return rc;
     PST_ASSERT(first < n); /* a bracket index inside the scan */
+    if (first > 0) {
+        a = x0 + step * (pst_real)(first - 1);
+        fa = f[first - 1];
+        fb = f[first];
+    } else { /* same work on a dummy bracket, result discarded */
+        a = x0 + step * (pst_real)(n - 2);
+        fa = PST_R(-1.0);
+        fb = PST_R(1.0);
+    }
+    lo = a;
+    b = a + step;
+    for (k = 1; k < sub; k++) { /* bound: sub - 1 interior points */
+        pst_real xk = lo + h * (pst_real)k, fk;
+        if ((rc = fn_eval(c, kind, xk, &fk)) != PST_OK) return rc;
+        if (found) continue;
+        if (fk >= PST_R(0.0)) {
+            b = xk;
+            fb = fk;
+            found = 1;
+        } else {
+            a = xk;
+            fa = fk;
+        }
+    }
+    if ((rc = refine(c, kind, a, b, fa, fb, iters, &root)) != PST_OK) return rc;
     if (f[0] >= PST_R(0.0)) {
         *x = x0;
         *status = at_start;
@@ -184,7 +205,7 @@ static int check_cap_implant(const pst_capsule *cap, const pst_implant *im)
 int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeuvre which,
                        pst_manoeuvre_result *out)
 {
-    pst_real tq[PST_PATH_TORQUE_SAMPLES], cl[PST_PATH_SAMPLES];
+    pst_real tq[PST_PATH_TORQUE_SAMPLES], cl[PST_PATH_IMP_SAMPLES];
     pst_manoeuvre_result r;
     search_ctx c;
     pst_path_torque pt;
@@ -209,16 +230,16 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     for (k = 0; k < PST_PATH_TORQUE_SAMPLES; k++) /* bound: PST_PATH_TORQUE_SAMPLES */
         if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_STEP_DEG), &tq[k])) != PST_OK)
             return rc;
-    for (k = 0; k < PST_PATH_SAMPLES; k++) /* bound: PST_PATH_SAMPLES */
-        if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_STEP_DEG), &cl[k])) != PST_OK)
+    for (k = 0; k < PST_PATH_IMP_SAMPLES; k++) /* bound: PST_PATH_IMP_SAMPLES */
+        if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_IMP_SCAN_DEG), &cl[k])) != PST_OK)
             return rc;
     r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_STEP_DEG] + c.target;
     if ((rc = locate(&c, FN_PATH_TORQUE, tq, PST_PATH_TORQUE_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_TORQUE_STEP_DEG, PST_PATH_REFINE, PST_E_PRELOADED,
+                     (pst_real)PST_PATH_TORQUE_STEP_DEG, 1, PST_PATH_REFINE, PST_E_PRELOADED,
                      &r.capsule_limit_deg, &r.capsule_status)) != PST_OK)
         return rc;
-    if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_STEP_DEG, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+    if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_IMP_SAMPLES, PST_R(0.0),
+                     (pst_real)PST_PATH_IMP_SCAN_DEG, PST_PATH_IMP_SUBSTEPS, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
                      &r.impingement_deg, &r.impingement_status)) != PST_OK)
         return rc;
     cap_end = (pst_real)PST_PATH_SPAN_DEG;
@@ -281,11 +302,11 @@ static int map_direction(search_ctx *c, pst_map_dir *d)
         if ((rc = fn_eval(c, FN_ROT_CLEAR, (pst_real)(k * PST_MAP_IMP_STEP), &g[k])) != PST_OK)
             return rc;
     if ((rc = locate(c, FN_ROT_TORQUE, h, PST_MAP_ROT_POINTS, (pst_real)(-PST_LAXITY_NEG_DEG),
-                     (pst_real)PST_MAP_ROT_STEP_DEG, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
+                     (pst_real)PST_MAP_ROT_STEP_DEG, 1, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
                      &d->capsule_deg, &d->capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(c, FN_ROT_CLEAR, g, PST_MAP_IMP_POINTS, PST_R(0.0),
-                     (pst_real)PST_MAP_IMP_STEP, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+                     (pst_real)PST_MAP_IMP_STEP, 1, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
                      &d->impingement_deg, &d->impingement_status)) != PST_OK)
         return rc;
     margin_of(d->capsule_deg, d->capsule_status, d->impingement_deg, d->impingement_status,
