@@ -245,7 +245,8 @@ void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_rea
     r[8] = ca * cr;
 }
 
-int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
+/* poly 0: libm's sin and cos (the capsule's torques); 1: pst_sincos_deg */
+static int pose_rotation(const pst_pose *pose, pst_side side, int poly, pst_real r[9])
 {
     pst_real sg, cf, sf, ca, sa, cr, sr;
     if (pose == NULL || r == NULL) return PST_E_NULL;
@@ -260,14 +261,30 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
         return PST_E_RANGE;
     /* mirrored hip: adduction and internal rotation turn the other way about x, y */
     sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
-    cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
-    sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
-    ca = PST_M(cos)(pose->adduction_deg * PST_DEG);
-    sa = sg * PST_M(sin)(pose->adduction_deg * PST_DEG);
-    cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
-    sr = sg * PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
-    pst_rotation_cs(cf, sf, ca, sa, cr, sr, r);
+    if (poly) {
+        pst_sincos_deg(pose->flexion_deg, &sf, &cf);
+        pst_sincos_deg(pose->adduction_deg, &sa, &ca);
+        pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
+    } else {
+        cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
+        sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
+        ca = PST_M(cos)(pose->adduction_deg * PST_DEG);
+        sa = PST_M(sin)(pose->adduction_deg * PST_DEG);
+        cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
+        sr = PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
+    }
+    pst_rotation_cs(cf, sf, ca, sg * sa, cr, sg * sr, r);
     return PST_OK;
+}
+
+int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
+{
+    return pose_rotation(pose, side, 0, r);
+}
+
+int pst_pose_rotation_poly(const pst_pose *pose, pst_side side, pst_real r[9])
+{
+    return pose_rotation(pose, side, 1, r);
 }
 
 void pst_dof_axis(int side, int dof, pst_real flexion_deg, const pst_real r[9], pst_real e[3])

@@ -34,6 +34,11 @@ PST_INTERNAL void pst_dof_axis(int side, int dof, pst_real flexion_deg, const ps
 PST_INTERNAL void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_real cr,
                                   pst_real sr, pst_real r[9]);
 
+/* capsule.c: pst_pose_rotation (same checks and errors) with the sines and
+ * cosines of pst_sincos_deg, not libm's: for the impingement clearance, which
+ * the capsule's torques need not match bit for bit. */
+PST_INTERNAL int pst_pose_rotation_poly(const pst_pose *pose, pst_side side, pst_real r[9]);
+
 /* capsule.c: the pre-strain conventions (pst_capsule.h). From a fibre's
  * neutral path length and its sector pre-strain: the slack length and the
  * length that normalises the strain. */

@@ -34,8 +34,17 @@ static pst_real limiting_radius(const pst_implant *im)
                                                                : im->head_diameter_mm);
 }
 
-static pst_real acos_deg(pst_real c) { return PST_M(acos)(c) / PST_DEG; }
-static pst_real asin_deg(pst_real s) { return PST_M(asin)(s) / PST_DEG; }
+/* through the fixed-work pst_atan2 (|c|, |s| <= 1): libm's acosf and asinf were a
+ * tenth of a manoeuvre's cycles on the Cortex-M4F; (1 - c)(1 + c) keeps the
+ * root accurate near |c| = 1 */
+static pst_real acos_deg(pst_real c)
+{
+    return pst_atan2(PST_M(sqrt)((PST_R(1.0) - c) * (PST_R(1.0) + c)), c) / PST_DEG;
+}
+static pst_real asin_deg(pst_real s)
+{
+    return pst_atan2(s, PST_M(sqrt)((PST_R(1.0) - s) * (PST_R(1.0) + s))) / PST_DEG;
+}
 
 int pst_implant_check(const pst_implant *im)
 {
@@ -139,10 +148,10 @@ static pst_real arc_clearance(const pst_imp_frame *fr, int k, pst_real cg, pst_r
 {
     pst_real h = fr->h[k], rho = fr->rho[k], p = fr->p[k];
     pst_real off = PST_M(fabs)(wrap180(phi - fr->centre[k])) - fr->half_width[k];
-    pst_real cosd;
+    pst_real cosd, sind;
     int inside = off <= PST_R(0.0); /* the neck leans towards this arc */
     if (off < PST_R(0.0)) off = PST_R(0.0);
-    cosd = PST_M(cos)(off * PST_DEG); /* always computed: the same work whatever the pose */
+    pst_sincos_deg(off, &sind, &cosd); /* always computed: the same work whatever the pose */
     pst_real cp = (h * cg + rho * sg * cosd) / p;
     pst_real theta;
     if (cp > PST_R(1.0)) cp = PST_R(1.0); /* rounding only: |cp| <= 1 exactly */
@@ -193,14 +202,14 @@ int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose 
 {
     pst_real rot[9], d[3], dp[3], cg, sg, phi, c, lip, b[4];
     int rc, k, feature = PST_IMP_RIM;
-    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
+    if ((rc = pst_pose_rotation_poly(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
     pst_mat_vec(rot, fr->df, d);
     cg = pst_dot3(fr->a, d);
     if (cg > PST_R(1.0)) cg = PST_R(1.0);
     if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
     for (k = 0; k < 3; k++) dp[k] = d[k] - cg * fr->a[k];
     sg = pst_norm3(dp);
-    phi = PST_M(atan2)(pst_dot3(dp, fr->p2), pst_dot3(dp, fr->p1)) / PST_DEG;
+    phi = pst_atan2(pst_dot3(dp, fr->p2), pst_dot3(dp, fr->p1)) / PST_DEG;
     if (phi < PST_R(0.0)) phi += PST_R(360.0);
     lip = arc_clearance(fr, 0, cg, sg, phi);
     c = arc_clearance(fr, 1, cg, sg, phi);
@@ -217,7 +226,7 @@ int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose 
         }
     }
     out->clearance_deg = c;
-    out->neck_cup_deg = full ? PST_M(atan2)(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
+    out->neck_cup_deg = full ? pst_atan2(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
     out->azimuth_deg = phi;
     out->feature = feature;
     return PST_OK;
