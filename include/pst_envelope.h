@@ -23,8 +23,8 @@
  *    worst of the two margins.
  *
  * Fixed work (no early exit, whatever the input):
- *   manoeuvre: PST_PATH_TORQUE_SAMPLES capsule torques + PST_PATH_REFINE Illinois steps
- *     + 2 evaluations at impingement; PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1
+ *   manoeuvre: PST_PATH_TORQUE_SAMPLES + PST_PATH_TORQUE_SUBSTEPS - 1 capsule torques
+ *     + PST_PATH_REFINE Illinois steps + 1 evaluation at impingement; PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1
  *     + PST_PATH_IMP_REFINE impingement clearances (closed form, polynomial trig).
  *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE
  *     capsule torques and PST_MAP_IMP_POINTS + PST_PATH_IMP_REFINE clearances.
@@ -49,11 +49,15 @@ typedef enum pst_manoeuvre {
 /* Fixed by the model: the Chapter-3 profiles end here. Not an option. */
 #define PST_PATH_PROFILE_DEG 30   /* Chapter-3 end of both profiles */
 /* PST_PATH_SPAN_DEG, PST_PATH_STEP_DEG, PST_PATH_IMP_SCAN_DEG, PST_PATH_TORQUE_STEP_DEG,
- * PST_PATH_REFINE, PST_PATH_IMP_REFINE: build options, pst_config.h. */
+ * PST_PATH_TORQUE_SCAN_DEG, PST_PATH_REFINE, PST_PATH_IMP_REFINE: build options,
+ * pst_config.h. Each event is scanned at its *_SCAN_DEG and the first bracket
+ * rescanned at its *_STEP_DEG: the bracket of a scan at *_STEP_DEG, unless the
+ * function crosses zero and returns between two scan samples. */
 #define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)               /* clearance grid */
 #define PST_PATH_IMP_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_IMP_SCAN_DEG + 1)       /* clearances scanned */
 #define PST_PATH_IMP_SUBSTEPS (PST_PATH_IMP_SCAN_DEG / PST_PATH_STEP_DEG)          /* per scan bracket */
-#define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_STEP_DEG + 1) /* capsule torques */
+#define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_SCAN_DEG + 1) /* capsule torques scanned */
+#define PST_PATH_TORQUE_SUBSTEPS (PST_PATH_TORQUE_SCAN_DEG / PST_PATH_TORQUE_STEP_DEG) /* per scan bracket */
 /* Fixed by the model: the Chapter-3 10 N*m stop. */
 #define PST_DISLOCATION_TORQUE_NM PST_R(10.0)
 
@@ -71,6 +75,9 @@ typedef enum pst_manoeuvre {
 #endif
 #if (PST_PATH_PROFILE_DEG % PST_PATH_TORQUE_STEP_DEG) != 0
 #error "PST_PATH_TORQUE_STEP_DEG must divide PST_PATH_PROFILE_DEG (30)"
+#endif
+#if (PST_PATH_PROFILE_DEG % PST_PATH_TORQUE_SCAN_DEG) != 0
+#error "PST_PATH_TORQUE_SCAN_DEG must divide PST_PATH_PROFILE_DEG (30)"
 #endif
 
 /* How a margin with an event not found by PST_PATH_SPAN_DEG (or beyond the map's

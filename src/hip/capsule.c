@@ -245,10 +245,10 @@ void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_rea
     r[8] = ca * cr;
 }
 
-/* poly 0: libm's sin and cos (the capsule's torques); 1: pst_sincos_deg */
-static int pose_rotation(const pst_pose *pose, pst_side side, int poly, pst_real r[9])
+/* the arguments of a pose rotation (inlined: the laxity solver calls
+ * pst_pose_rotation at every torque) */
+PST_ALWAYS_INLINE int pose_args(const pst_pose *pose, pst_side side, const pst_real r[9])
 {
-    pst_real sg, cf, sf, ca, sa, cr, sr;
     if (pose == NULL || r == NULL) return PST_E_NULL;
     if (pst_overlaps(r, 9 * sizeof *r, pose, sizeof *pose)) return PST_E_ARG;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
@@ -259,32 +259,37 @@ static int pose_rotation(const pst_pose *pose, pst_side side, int poly, pst_real
         PST_M(fabs)(pose->adduction_deg) > PST_R(180.0) ||
         PST_M(fabs)(pose->internal_rotation_deg) > PST_R(180.0))
         return PST_E_RANGE;
-    /* mirrored hip: adduction and internal rotation turn the other way about x, y */
-    sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
-    if (poly) {
-        pst_sincos_deg(pose->flexion_deg, &sf, &cf);
-        pst_sincos_deg(pose->adduction_deg, &sa, &ca);
-        pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
-    } else {
-        cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
-        sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
-        ca = PST_M(cos)(pose->adduction_deg * PST_DEG);
-        sa = PST_M(sin)(pose->adduction_deg * PST_DEG);
-        cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
-        sr = PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
-    }
-    pst_rotation_cs(cf, sf, ca, sg * sa, cr, sg * sr, r);
     return PST_OK;
 }
 
 int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
 {
-    return pose_rotation(pose, side, 0, r);
+    pst_real sg, cf, sf, ca, sa, cr, sr;
+    int rc;
+    if ((rc = pose_args(pose, side, r)) != PST_OK) return rc;
+    /* mirrored hip: adduction and internal rotation turn the other way about x, y */
+    sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
+    sf = PST_M(sin)(pose->flexion_deg * PST_DEG);
+    ca = PST_M(cos)(pose->adduction_deg * PST_DEG);
+    sa = sg * PST_M(sin)(pose->adduction_deg * PST_DEG);
+    cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
+    sr = sg * PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
+    pst_rotation_cs(cf, sf, ca, sa, cr, sr, r);
+    return PST_OK;
 }
 
 int pst_pose_rotation_poly(const pst_pose *pose, pst_side side, pst_real r[9])
 {
-    return pose_rotation(pose, side, 1, r);
+    pst_real sg, cf, sf, ca, sa, cr, sr;
+    int rc;
+    if ((rc = pose_args(pose, side, r)) != PST_OK) return rc;
+    sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    pst_sincos_deg(pose->flexion_deg, &sf, &cf);
+    pst_sincos_deg(pose->adduction_deg, &sa, &ca);
+    pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
+    pst_rotation_cs(cf, sf, ca, sg * sa, cr, sg * sr, r);
+    return PST_OK;
 }
 
 void pst_dof_axis(int side, int dof, pst_real flexion_deg, const pst_real r[9], pst_real e[3])
@@ -388,11 +393,14 @@ int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_
  * expressions as pst_bundle_eval's moment, so the same bits.
  */
 int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
-                           pst_real *adduction_Nm, pst_real *internal_rotation_Nm)
+                           pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
+                           pst_real *sector_forces_N)
 {
     pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, e_add[3], e_rot[3];
     int rc, i;
     if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    if (sector_forces_N != NULL)
+        for (i = 0; i < PST_SECTORS; i++) sector_forces_N[i] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
         pst_real b[3], tension, slope, arm[3], s;
@@ -410,6 +418,7 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
         m[0] -= tension * (path.wrapped ? s * arm[0] : arm[0]);
         m[1] -= tension * (path.wrapped ? s * arm[1] : arm[1]);
         m[2] -= tension * (path.wrapped ? s * arm[2] : arm[2]);
+        if (sector_forces_N != NULL) sector_forces_N[i / PST_FIBRES_PER_SECTOR] += tension;
     }
     if (!pst_finite3(m)) return PST_E_NUMERIC;
     pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);

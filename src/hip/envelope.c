@@ -32,13 +32,15 @@ static void path_pose(int which, pst_real t, pst_pose *p)
     }
 }
 
-static int path_torque(const pst_capsule *cap, int which, pst_real t, pst_path_torque *out)
+/* sectors: NULL or the sector forces there (N) */
+static int path_torque(const pst_capsule *cap, int which, pst_real t, pst_path_torque *out,
+                       pst_real *sectors)
 {
     pst_pose pose;
     pst_real m[3], add, rot;
     int rc;
     path_pose(which, t, &pose);
-    if ((rc = pst_capsule_moments_at(cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+    if ((rc = pst_capsule_moments_at(cap, &pose, m, &add, &rot, sectors)) != PST_OK) return rc;
     out->flexion_Nm = m[2];
     out->adduction_Nm = add;
     out->internal_rotation_Nm = rot;
@@ -55,7 +57,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
     int rc;
     switch (kind) {
     case FN_PATH_TORQUE:
-        if ((rc = path_torque(c->cap, c->which, x, &pt)) != PST_OK) return rc;
+        if ((rc = path_torque(c->cap, c->which, x, &pt, NULL)) != PST_OK) return rc;
         *fx = pt.combined_Nm - c->target;
         return PST_OK;
     case FN_PATH_CLEAR:
@@ -67,7 +69,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         pose.internal_rotation_deg = c->sign * x;
         if (kind == FN_ROT_TORQUE) {
             pst_real m[3], add, rot;
-            if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+            if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot, NULL)) != PST_OK) return rc;
             *fx = -c->sign * rot - c->target;
             return PST_OK;
         }
@@ -192,7 +194,7 @@ int pst_manoeuvre_torque(const pst_capsule *cap, pst_manoeuvre which, pst_real t
     if (cap == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, cap)) return PST_E_ARG;
     if ((rc = pst_manoeuvre_pose(which, t, &pose)) != PST_OK) return rc;
-    return path_torque(cap, (int)which, t, out);
+    return path_torque(cap, (int)which, t, out, NULL);
 }
 
 static int check_cap_implant(const pst_capsule *cap, const pst_implant *im)
@@ -228,14 +230,15 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
      * path and the Illinois refinement converges from a 5-degree bracket as
      * from a 1-degree one; the clearance has kinks (rim, bone box) */
     for (k = 0; k < PST_PATH_TORQUE_SAMPLES; k++) /* bound: PST_PATH_TORQUE_SAMPLES */
-        if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_STEP_DEG), &tq[k])) != PST_OK)
+        if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_SCAN_DEG), &tq[k])) != PST_OK)
             return rc;
     for (k = 0; k < PST_PATH_IMP_SAMPLES; k++) /* bound: PST_PATH_IMP_SAMPLES */
         if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_IMP_SCAN_DEG), &cl[k])) != PST_OK)
             return rc;
-    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_STEP_DEG] + c.target;
+    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_SCAN_DEG] + c.target;
     if ((rc = locate(&c, FN_PATH_TORQUE, tq, PST_PATH_TORQUE_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_TORQUE_STEP_DEG, 1, PST_PATH_REFINE, PST_E_PRELOADED,
+                     (pst_real)PST_PATH_TORQUE_SCAN_DEG, PST_PATH_TORQUE_SUBSTEPS, PST_PATH_REFINE,
+                     PST_E_PRELOADED,
                      &r.capsule_limit_deg, &r.capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_IMP_SAMPLES, PST_R(0.0),
@@ -248,8 +251,7 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     /* the capsule at impingement (at the end of the path when not reached: same work) */
     t_imp = r.impingement_status == PST_E_UNREACHED ? cap_end : r.impingement_deg;
     path_pose(c.which, t_imp, &pose);
-    if ((rc = path_torque(cap, c.which, t_imp, &pt)) != PST_OK) return rc;
-    if ((rc = pst_capsule_sector_forces(cap, &pose, forces)) != PST_OK) return rc;
+    if ((rc = path_torque(cap, c.which, t_imp, &pt, forces)) != PST_OK) return rc;
     if ((rc = pst_impingement_at(im, &pose, &imp)) != PST_OK) return rc;
     if (r.impingement_status == PST_E_UNREACHED) {
         r.torque_at_impingement_Nm = PST_R(0.0);

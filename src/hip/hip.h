@@ -72,9 +72,11 @@ PST_INTERNAL int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, co
  * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */
 /* capsule.c: the moment vector and its adduction and internal-rotation
  * components (N*m) of pst_capsule_load_at, alone (same bits); capsule ready and
- * pose checked by the caller. */
+ * pose checked by the caller. sector_forces_N: NULL, or PST_SECTORS tensions
+ * summed per sector (pst_capsule_sector_forces, same bits). */
 PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
-                                        pst_real *adduction_Nm, pst_real *internal_rotation_Nm);
+                                        pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
+                                        pst_real *sector_forces_N);
 
 /* laxity.c: pst_laxity_curve's argument checks (NULL, capsule, dof, n,
  * overlaps, flexion, torques), nothing written. PST_OK or the error. */
