@@ -154,7 +154,7 @@ typedef double pst_real;
 #define PST_PATH_REFINE 8          /* Illinois steps on the combined torque */
 #endif
 #ifndef PST_PATH_IMP_REFINE
-#define PST_PATH_IMP_REFINE 24     /* Illinois steps on the impingement clearance (paths and map) */
+#define PST_PATH_IMP_REFINE 8      /* Illinois steps on the impingement clearance from a 1-degree bracket (paths and map) */
 #endif
 
 /* Map grid, degrees: PST_MAP_FLEXIONS flexions from PST_MAP_FLEXION_MIN in

@@ -262,6 +262,96 @@ static void nominal_plan(plan *pl)
     pst_implant_nominal(&pl->im);
 }
 
+/* The first zero of f along a manoeuvre by a scan every `step` degrees (finer than
+ * the library's) and 60 bisections: f = -clearance (kind 0) or combined torque - 10
+ * (kind 1). *status as pst_manoeuvre_result's (at_start for f(0) >= 0). */
+static double scan_f(const plan *pl, int m, int kind, double t)
+{
+    pst_pose q;
+    pst_impingement imp;
+    pst_path_torque a;
+    if (kind == 0) {
+        if (pst_manoeuvre_pose((pst_manoeuvre)m, (pst_real)t, &q) != PST_OK ||
+            pst_impingement_at(&pl->im, &q, &imp) != PST_OK)
+            return 0.0 / 0.0;
+        return -(double)imp.clearance_deg;
+    }
+    if (pst_manoeuvre_torque(&pl->cap, (pst_manoeuvre)m, (pst_real)t, &a) != PST_OK) return 0.0 / 0.0;
+    return (double)a.combined_Nm - 10.0;
+}
+static double first_zero(const plan *pl, int m, int kind, double step, int at_start, int *status)
+{
+    double a = 0.0, fa = scan_f(pl, m, kind, 0.0), b, fb;
+    int k, n = (int)(PST_PATH_SPAN_DEG / step + 0.5);
+    if (fa >= 0.0) {
+        *status = at_start;
+        return 0.0;
+    }
+    for (k = 1; k <= n; k++, a = b, fa = fb) {
+        b = step * k;
+        fb = scan_f(pl, m, kind, b);
+        if (fb >= 0.0) break;
+    }
+    if (k > n) {
+        *status = PST_E_UNREACHED;
+        return 0.0;
+    }
+    for (k = 0; k < 60; k++) {
+        double x = 0.5 * (a + b);
+        if (scan_f(pl, m, kind, x) >= 0.0) b = x;
+        else a = x;
+    }
+    *status = PST_OK;
+    return 0.5 * (a + b);
+}
+
+/* the coarse scans with one rescanned bracket (clearance 5 -> 1 degree, torque
+ * 10 -> 5) find the events a fine scan finds, over cups, stems, liners, bone limits
+ * and capsules from slack to stiff */
+static void test_scan_reference(void)
+{
+    plan pl;
+    double worst_imp = 0.0, worst_cap = 0.0;
+    int i, m, cases = 0, reached[2] = {0, 0};
+    for (i = 0; i < 48; i++) {
+        int s;
+        nominal_plan(&pl);
+        pl.im.cup_inclination_deg = (pst_real)(30 + 5 * (i % 6));
+        pl.im.cup_anteversion_deg = (pst_real)(-10 + 7 * (i % 7));
+        pl.im.stem_anteversion_deg = (pst_real)(-5 + 9 * (i % 5));
+        pl.im.liner = i % 3;
+        if (pl.im.liner != PST_LINER_DUAL_MOBILITY) pl.im.head_diameter_mm = PST_R(32.0);
+        pl.im.bone_limits = (i / 3) % 2;
+        for (s = 0; s < PST_SECTORS; s++) pl.p.stiffness[s] *= (pst_real)(0.5 + 0.5 * (i % 8));
+        pl.p.twist_deg = (pst_real)(-40 + 13 * (i % 9));
+        if (build(&pl, i % 4 == 3 ? PST_SIDE_LEFT : PST_SIDE_RIGHT) != PST_OK) continue;
+        cases++;
+        for (m = 0; m < 2; m++) {
+            pst_manoeuvre_result r;
+            double t;
+            int st;
+            CHECK_RC(pst_manoeuvre_eval(&pl.cap, &pl.im, (pst_manoeuvre)m, &r), PST_OK);
+            t = first_zero(&pl, m, 0, 0.25, PST_E_IMPINGED, &st);
+            CHECK_RC(r.impingement_status, st);
+            if (st == PST_OK && fabs((double)r.impingement_deg - t) > worst_imp)
+                worst_imp = fabs((double)r.impingement_deg - t);
+            t = first_zero(&pl, m, 1, 0.5, PST_E_PRELOADED, &st);
+            CHECK_RC(r.capsule_status, st);
+            if (st == PST_OK && fabs((double)r.capsule_limit_deg - t) > worst_cap)
+                worst_cap = fabs((double)r.capsule_limit_deg - t);
+            reached[0] += r.impingement_status == PST_OK;
+            reached[1] += r.capsule_status == PST_OK;
+        }
+    }
+    CHECK(cases >= 40);
+    CHECK(reached[0] >= cases && reached[1] >= cases); /* most events are inside the path */
+    CHECK(worst_imp <= 10 * TOL_DEG);
+    CHECK(worst_cap <= 10 * TOL_DEG);
+    printf("  coarse scans against a 0.25/0.5-degree scan, %d plans x 2 manoeuvres (%d impingements, "
+           "%d capsule limits inside the path): worst %.2g deg (impingement), %.2g deg (capsule)\n",
+           cases, reached[0], reached[1], worst_imp, worst_cap);
+}
+
 static void test_manoeuvres(void)
 {
     plan pl, left;
@@ -666,6 +756,7 @@ int main(void)
     test_errors();
     test_implant_axes();
     test_manoeuvres();
+    test_scan_reference();
     test_monotone_range();
     test_release_repair();
     test_whatif();

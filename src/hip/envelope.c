@@ -308,7 +308,7 @@ static int map_direction(search_ctx *c, pst_map_dir *d)
                      &d->capsule_deg, &d->capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(c, FN_ROT_CLEAR, g, PST_MAP_IMP_POINTS, PST_R(0.0),
-                     (pst_real)PST_MAP_IMP_STEP, 1, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+                     (pst_real)PST_MAP_IMP_STEP, PST_MAP_IMP_STEP, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
                      &d->impingement_deg, &d->impingement_status)) != PST_OK)
         return rc;
     margin_of(d->capsule_deg, d->capsule_status, d->impingement_deg, d->impingement_status,
