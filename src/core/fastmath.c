@@ -30,10 +30,16 @@ void pst_sincos_deg(pst_real deg, pst_real *s, pst_real *c)
     pst_real u = (deg - PST_R(90.0) * (pst_real)n) * PST_DEG, z = u * u;
     pst_real sn = u + u * z * PST_SIN_POLY(z);
     pst_real cs = PST_R(1.0) - PST_R(0.5) * z + z * z * PST_COS_POLY(z);
-    switch ((unsigned long)n & 3u) { /* the quadrant, also for n < 0 (modulo 2^N) */
-    case 0: *s = sn; *c = cs; break;
-    case 1: *s = cs; *c = -sn; break;
-    case 2: *s = -sn; *c = -cs; break;
-    default: *s = -cs; *c = sn; break;
+    unsigned long quadrant = (unsigned long)n; /* also for n < 0: modulo 2^N */
+    if (quadrant & 1u) { /* (s, c) of u + 90 = (c, -s) */
+        pst_real t = sn;
+        sn = cs;
+        cs = -t;
     }
+    if (quadrant & 2u) { /* of u + 180 = (-s, -c) */
+        sn = -sn;
+        cs = -cs;
+    }
+    *s = sn;
+    *c = cs;
 }

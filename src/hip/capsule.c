@@ -245,10 +245,9 @@ void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_rea
     r[8] = ca * cr;
 }
 
-/* the arguments of a pose rotation (inlined: the laxity solver calls
- * pst_pose_rotation at every torque) */
-PST_ALWAYS_INLINE int pose_args(const pst_pose *pose, pst_side side, const pst_real r[9])
+int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
 {
+    pst_real sg, cf, sf, ca, sa, cr, sr;
     if (pose == NULL || r == NULL) return PST_E_NULL;
     if (pst_overlaps(r, 9 * sizeof *r, pose, sizeof *pose)) return PST_E_ARG;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
@@ -259,14 +258,6 @@ PST_ALWAYS_INLINE int pose_args(const pst_pose *pose, pst_side side, const pst_r
         PST_M(fabs)(pose->adduction_deg) > PST_R(180.0) ||
         PST_M(fabs)(pose->internal_rotation_deg) > PST_R(180.0))
         return PST_E_RANGE;
-    return PST_OK;
-}
-
-int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
-{
-    pst_real sg, cf, sf, ca, sa, cr, sr;
-    int rc;
-    if ((rc = pose_args(pose, side, r)) != PST_OK) return rc;
     /* mirrored hip: adduction and internal rotation turn the other way about x, y */
     sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
@@ -276,19 +267,6 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
     cr = PST_M(cos)(pose->internal_rotation_deg * PST_DEG);
     sr = sg * PST_M(sin)(pose->internal_rotation_deg * PST_DEG);
     pst_rotation_cs(cf, sf, ca, sa, cr, sr, r);
-    return PST_OK;
-}
-
-int pst_pose_rotation_poly(const pst_pose *pose, pst_side side, pst_real r[9])
-{
-    pst_real sg, cf, sf, ca, sa, cr, sr;
-    int rc;
-    if ((rc = pose_args(pose, side, r)) != PST_OK) return rc;
-    sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
-    pst_sincos_deg(pose->flexion_deg, &sf, &cf);
-    pst_sincos_deg(pose->adduction_deg, &sa, &ca);
-    pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
-    pst_rotation_cs(cf, sf, ca, sg * sa, cr, sg * sr, r);
     return PST_OK;
 }
 
@@ -434,19 +412,16 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
 int pst_capsule_sector_forces(const pst_capsule *cap, const pst_pose *pose,
                               pst_real forces_N[PST_SECTORS])
 {
-    pst_rigid rigid;
-    pst_bundle_load bl;
-    pst_real tensions[PST_CAPSULE_FIBRES];
-    int rc, s, j;
+    pst_real m[3], add, rot, f[PST_SECTORS];
+    int rc, s;
     if (forces_N == NULL) return PST_E_NULL;
     if (pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, cap, sizeof *cap) ||
         pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, pose, sizeof *pose))
         return PST_E_ARG;
-    if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
-    for (s = 0; s < PST_SECTORS; s++) {
-        pst_real sum = PST_R(0.0);
-        for (j = 0; j < PST_FIBRES_PER_SECTOR; j++) sum += tensions[s * PST_FIBRES_PER_SECTOR + j];
-        forces_N[s] = sum;
-    }
+    if (cap == NULL || pose == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    /* the moments' pass sums the same tensions as pst_bundle_eval (same bits) */
+    if ((rc = pst_capsule_moments_at(cap, pose, m, &add, &rot, f)) != PST_OK) return rc;
+    for (s = 0; s < PST_SECTORS; s++) forces_N[s] = f[s];
     return PST_OK;
 }

@@ -75,7 +75,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         }
         break;
     }
-    if ((rc = pst_imp_eval(c->im, &c->fr, &pose, 0, &imp)) != PST_OK) return rc;
+    pst_imp_eval(c->im, &c->fr, &pose, 0, &imp); /* poses of the path or grid: within +-180 */
     *fx = -imp.clearance_deg;
     return PST_OK;
 }
@@ -252,7 +252,7 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     t_imp = r.impingement_status == PST_E_UNREACHED ? cap_end : r.impingement_deg;
     path_pose(c.which, t_imp, &pose);
     if ((rc = path_torque(cap, c.which, t_imp, &pt, forces)) != PST_OK) return rc;
-    if ((rc = pst_impingement_at(im, &pose, &imp)) != PST_OK) return rc;
+    pst_imp_eval(im, &c.fr, &pose, 0, &imp);
     if (r.impingement_status == PST_E_UNREACHED) {
         r.torque_at_impingement_Nm = PST_R(0.0);
         r.torques_at_impingement_Nm[0] = r.torques_at_impingement_Nm[1] =

@@ -34,11 +34,6 @@ PST_INTERNAL void pst_dof_axis(int side, int dof, pst_real flexion_deg, const ps
 PST_INTERNAL void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_real cr,
                                   pst_real sr, pst_real r[9]);
 
-/* capsule.c: pst_pose_rotation (same checks and errors) with the sines and
- * cosines of pst_sincos_deg, not libm's: for the impingement clearance, which
- * the capsule's torques need not match bit for bit. */
-PST_INTERNAL int pst_pose_rotation_poly(const pst_pose *pose, pst_side side, pst_real r[9]);
-
 /* capsule.c: the pre-strain conventions (pst_capsule.h). From a fibre's
  * neutral path length and its sector pre-strain: the slack length and the
  * length that normalises the strain. */
@@ -53,9 +48,10 @@ PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real pre
 /* implant.c: the pose-independent part of pst_impingement_at (the cup and neck
  * axes, the rim's azimuth frame, the two rim arcs and their neck-radius term),
  * formed once for a search over many poses; pst_imp_eval is pst_impingement_at
- * on it (same bits), without the implant check (the frame's init needs a
- * checked implant); full 0: neck_cup_deg is 0, not computed (a search reads
- * the clearance alone). */
+ * on it (same bits), without the implant and pose checks (the frame's init
+ * needs a checked implant, the pose angles must be finite and within
+ * +-180 degrees); full 0: neck_cup_deg is 0, not computed (a search reads the
+ * clearance alone). */
 typedef struct pst_imp_frame {
     pst_real a[3], df[3], p1[3], p2[3];  /* cup axis, neck in the femur, rim frame */
     pst_real r;                          /* neck radius */
@@ -64,8 +60,8 @@ typedef struct pst_imp_frame {
     pst_real neck_term[2];               /* per arc: asin(r / p), deg */
 } pst_imp_frame;
 PST_INTERNAL void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr);
-PST_INTERNAL int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose,
-                              int full, pst_impingement *out);
+PST_INTERNAL void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose,
+                               int full, pst_impingement *out);
 
 /* laxity.c: pst_laxity_curve with an added linear rotational stiffness
  * km >= 0 (N*m per degree in the dof's direction): balances torque =

@@ -112,14 +112,17 @@ int pst_implant_half_angles(const pst_implant *im, pst_half_angles *out)
 /* axes without checks */
 static void axes(const pst_implant *im, pst_real a[3], pst_real d[3])
 {
-    pst_real ri = im->cup_inclination_deg * PST_DEG, ra = im->cup_anteversion_deg * PST_DEG;
-    pst_real ns = im->neck_shaft_deg * PST_DEG, sa = im->stem_anteversion_deg * PST_DEG;
-    a[0] = PST_M(sin)(ra);
-    a[1] = -PST_M(cos)(ra) * PST_M(cos)(ri);
-    a[2] = PST_M(cos)(ra) * PST_M(sin)(ri);
-    d[0] = -PST_M(sin)(ns) * PST_M(sin)(sa);
-    d[1] = PST_M(cos)(ns);
-    d[2] = PST_M(sin)(ns) * PST_M(cos)(sa);
+    pst_real si, ci, sa, ca, sn, cn, ss, cs;
+    pst_sincos_deg(im->cup_inclination_deg, &si, &ci);
+    pst_sincos_deg(im->cup_anteversion_deg, &sa, &ca);
+    pst_sincos_deg(im->neck_shaft_deg, &sn, &cn);
+    pst_sincos_deg(im->stem_anteversion_deg, &ss, &cs);
+    a[0] = sa;
+    a[1] = -ca * ci;
+    a[2] = ca * si;
+    d[0] = -sn * ss;
+    d[1] = cn;
+    d[2] = sn * cs;
 }
 
 int pst_implant_axes(const pst_implant *im, pst_real cup_axis[3], pst_real neck_femur[3])
@@ -197,13 +200,30 @@ void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr)
     }
 }
 
-int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose, int full,
-                 pst_impingement *out)
+/* d = R(pose) v of a right hip, R = Rz(f) Rx(a) Ry(r) (pst_pose_rotation) applied
+ * one axis at a time, with pst_sincos_deg: without libm's sinf/cosf, a third of
+ * a clearance's cycles on the M4F (pose checked by the caller) */
+static void rotate_pose(const pst_pose *pose, const pst_real v[3], pst_real d[3])
 {
-    pst_real rot[9], d[3], dp[3], cg, sg, phi, c, lip, b[4];
-    int rc, k, feature = PST_IMP_RIM;
-    if ((rc = pst_pose_rotation_poly(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
-    pst_mat_vec(rot, fr->df, d);
+    pst_real sf, cf, sa, ca, sr, cr, x, y, z;
+    pst_sincos_deg(pose->flexion_deg, &sf, &cf);
+    pst_sincos_deg(pose->adduction_deg, &sa, &ca);
+    pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
+    x = cr * v[0] + sr * v[2]; /* Ry(r) */
+    z = cr * v[2] - sr * v[0];
+    y = ca * v[1] - sa * z;    /* Rx(a) */
+    z = sa * v[1] + ca * z;
+    d[0] = cf * x - sf * y;    /* Rz(f) */
+    d[1] = sf * x + cf * y;
+    d[2] = z;
+}
+
+void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose, int full,
+                  pst_impingement *out)
+{
+    pst_real d[3], dp[3], cg, sg, phi, c, lip, b[4];
+    int k, feature = PST_IMP_RIM;
+    rotate_pose(pose, fr->df, d);
     cg = pst_dot3(fr->a, d);
     if (cg > PST_R(1.0)) cg = PST_R(1.0);
     if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
@@ -229,18 +249,21 @@ int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose 
     out->neck_cup_deg = full ? pst_atan2(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
     out->azimuth_deg = phi;
     out->feature = feature;
-    return PST_OK;
 }
 
 int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingement *out)
 {
     pst_imp_frame fr;
+    pst_real r[9];
     int rc;
     if (out == NULL || pose == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, im) || PST_OVERLAP(out, pose)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    /* the pose's checks and errors (its rotation is formed again in pst_imp_eval) */
+    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, r)) != PST_OK) return rc;
     pst_imp_frame_init(im, &fr);
-    return pst_imp_eval(im, &fr, pose, 1, out);
+    pst_imp_eval(im, &fr, pose, 1, out);
+    return PST_OK;
 }
 
 int pst_implant_bearing_diameter(const pst_implant *im, pst_real *diameter_mm)
