@@ -133,7 +133,8 @@ typedef double pst_real;
 #ifndef PST_PATH_STEP_DEG
 #define PST_PATH_STEP_DEG 1        /* resolution of the impingement clearance's bracket along the path, degrees */
 #endif
-#ifndef PST_PATH_IMP_SCAN_DEG      /* clearance scan spacing, degrees; its first bracket is rescanned every PST_PATH_STEP_DEG */
+/* clearance scan spacing, degrees; its first bracket is rescanned every PST_PATH_STEP_DEG */
+#ifndef PST_PATH_IMP_SCAN_DEG
 #if PST_PATH_STEP_DEG >= 1 && (5 % PST_PATH_STEP_DEG) == 0 && (PST_PATH_SPAN_DEG % 5) == 0
 #define PST_PATH_IMP_SCAN_DEG 5
 #else
@@ -143,7 +144,9 @@ typedef double pst_real;
 #ifndef PST_PATH_TORQUE_STEP_DEG
 #define PST_PATH_TORQUE_STEP_DEG 5 /* path sample spacing of the capsule torque, degrees; one capsule torque per sample */
 #endif
-#ifndef PST_PATH_TORQUE_SCAN_DEG   /* capsule-torque scan spacing, degrees; its first bracket is rescanned every PST_PATH_TORQUE_STEP_DEG */
+/* capsule-torque scan spacing, degrees; its first bracket is rescanned every
+ * PST_PATH_TORQUE_STEP_DEG */
+#ifndef PST_PATH_TORQUE_SCAN_DEG
 #if PST_PATH_TORQUE_STEP_DEG >= 1 && (10 % PST_PATH_TORQUE_STEP_DEG) == 0 && (PST_PATH_SPAN_DEG % 10) == 0
 #define PST_PATH_TORQUE_SCAN_DEG 10
 #else
@@ -267,11 +270,12 @@ typedef double pst_real;
 #if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || PST_PATH_SPAN_DEG > 90
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
 #endif
-#if PST_PATH_STEP_DEG < 1 || PST_PATH_IMP_SCAN_DEG < PST_PATH_STEP_DEG || (PST_PATH_IMP_SCAN_DEG % PST_PATH_STEP_DEG) != 0 || \
-    (PST_PATH_SPAN_DEG % PST_PATH_IMP_SCAN_DEG) != 0
+#if PST_PATH_STEP_DEG < 1 || PST_PATH_IMP_SCAN_DEG < PST_PATH_STEP_DEG || \
+    (PST_PATH_IMP_SCAN_DEG % PST_PATH_STEP_DEG) != 0 || (PST_PATH_SPAN_DEG % PST_PATH_IMP_SCAN_DEG) != 0
 #error "PST_PATH_IMP_SCAN_DEG must be a multiple of PST_PATH_STEP_DEG that divides PST_PATH_SPAN_DEG"
 #endif
-#if PST_PATH_TORQUE_STEP_DEG < 1 || PST_PATH_TORQUE_SCAN_DEG < PST_PATH_TORQUE_STEP_DEG || (PST_PATH_TORQUE_SCAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0 || \
+#if PST_PATH_TORQUE_STEP_DEG < 1 || PST_PATH_TORQUE_SCAN_DEG < PST_PATH_TORQUE_STEP_DEG || \
+    (PST_PATH_TORQUE_SCAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0 || \
     (PST_PATH_SPAN_DEG % PST_PATH_TORQUE_SCAN_DEG) != 0
 #error "PST_PATH_TORQUE_SCAN_DEG must be a multiple of PST_PATH_TORQUE_STEP_DEG that divides PST_PATH_SPAN_DEG"
 #endif

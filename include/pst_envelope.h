@@ -23,11 +23,13 @@
  *    worst of the two margins.
  *
  * Fixed work (no early exit, whatever the input):
- *   manoeuvre: PST_PATH_TORQUE_SAMPLES + PST_PATH_TORQUE_SUBSTEPS - 1 capsule torques
- *     + PST_PATH_REFINE Illinois steps + 1 evaluation at impingement; PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1
- *     + PST_PATH_IMP_REFINE impingement clearances (closed form, polynomial trig).
- *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE
- *     capsule torques and PST_MAP_IMP_POINTS + PST_PATH_IMP_REFINE clearances.
+ *   manoeuvre: PST_PATH_TORQUE_SAMPLES + PST_PATH_TORQUE_SUBSTEPS - 1 capsule
+ *     torques + PST_PATH_REFINE Illinois steps + 1 evaluation at impingement;
+ *     PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1 + PST_PATH_IMP_REFINE + 1
+ *     impingement clearances (closed form, polynomial trigonometry).
+ *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE capsule
+ *     torques and PST_MAP_IMP_POINTS + PST_MAP_IMP_STEP - 1 + PST_PATH_IMP_REFINE
+ *     clearances (the first bracket rescanned every degree).
  *   what-if: per alternative one capsule build and two manoeuvres.
  */
 #ifndef PST_ENVELOPE_H
@@ -57,7 +59,7 @@ typedef enum pst_manoeuvre {
 #define PST_PATH_IMP_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_IMP_SCAN_DEG + 1)       /* clearances scanned */
 #define PST_PATH_IMP_SUBSTEPS (PST_PATH_IMP_SCAN_DEG / PST_PATH_STEP_DEG)          /* per scan bracket */
 #define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_SCAN_DEG + 1) /* capsule torques scanned */
-#define PST_PATH_TORQUE_SUBSTEPS (PST_PATH_TORQUE_SCAN_DEG / PST_PATH_TORQUE_STEP_DEG) /* per scan bracket */
+#define PST_PATH_TORQUE_SUBSTEPS (PST_PATH_TORQUE_SCAN_DEG / PST_PATH_TORQUE_STEP_DEG) /* per bracket */
 /* Fixed by the model: the Chapter-3 10 N*m stop. */
 #define PST_DISLOCATION_TORQUE_NM PST_R(10.0)
 

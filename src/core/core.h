@@ -149,11 +149,11 @@ PST_ALWAYS_INLINE void pst_law_tension_slope(pst_real k, pst_real e, pst_real *t
  * same function inlined. */
 PST_INTERNAL pst_real pst_atan2(pst_real y, pst_real x);
 
-/* sin and cos of an angle in degrees, |deg| <= 1e6, in fixed work: a
- * reduction to |u| <= 45 degrees and two polynomials, within a few ulp of
- * libm's sin(deg * PST_DEG) (tests/test_fastmath.c). For the impingement
- * clearance, where newlib's sinf/cosf were a third of a manoeuvre's cycles on
- * the Cortex-M4F. */
+/* sin and cos of an angle in degrees, |deg| <= 1e6, in fixed work: an exact
+ * reduction to |u| <= 45 degrees and two polynomials, within 1 PST_REAL_EPS
+ * (absolute) of the exact values (tests/test_fastmath.c: 0.78). For the
+ * impingement clearance, where newlib's sinf/cosf were a third of a
+ * manoeuvre's cycles on the Cortex-M4F. */
 PST_INTERNAL void pst_sincos_deg(pst_real deg, pst_real *s, pst_real *c);
 
 /* The path kernel needs the wrap angle of every wrap-capable fibre at every

@@ -226,9 +226,10 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     c.sign = PST_R(1.0);
     c.target = PST_DISLOCATION_TORQUE_NM;
     pst_imp_frame_init(im, &c.fr);
-    /* the torque on a coarser grid than the clearance: it is smooth along the
-     * path and the Illinois refinement converges from a 5-degree bracket as
-     * from a 1-degree one; the clearance has kinks (rim, bone box) */
+    /* the torque on a coarser grid than the clearance (10 degrees, its bracket
+     * rescanned at 5): it is smooth along the path and the Illinois refinement
+     * converges from a 5-degree bracket as from a 1-degree one; the clearance has
+     * kinks (rim, bone box): 5 degrees, its bracket rescanned at 1 */
     for (k = 0; k < PST_PATH_TORQUE_SAMPLES; k++) /* bound: PST_PATH_TORQUE_SAMPLES */
         if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_SCAN_DEG), &tq[k])) != PST_OK)
             return rc;
@@ -242,7 +243,8 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
                      &r.capsule_limit_deg, &r.capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_IMP_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_IMP_SCAN_DEG, PST_PATH_IMP_SUBSTEPS, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+                     (pst_real)PST_PATH_IMP_SCAN_DEG, PST_PATH_IMP_SUBSTEPS, PST_PATH_IMP_REFINE,
+                     PST_E_IMPINGED,
                      &r.impingement_deg, &r.impingement_status)) != PST_OK)
         return rc;
     cap_end = (pst_real)PST_PATH_SPAN_DEG;
