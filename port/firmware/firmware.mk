@@ -51,4 +51,4 @@ cycles: $(FW)/pst_fw.elf $(CYC)/cycles_m4.elf
 	@rm -f $(CYC)/trace
 	@echo "Cortex-M4F cycle estimate (qemu trace x Cortex-M4 timings, zero wait states; tools/m4_cycles.py):"
 	@sed -n 1p $(CYC)/firmware.txt; cat $(CYC)/firmware.txt $(CYC)/calibrate.txt | grep -E \
-	    '^pst_(capsule_init|capsule_load_at|laxity_metrics_eval|predict|implant_capsule|manoeuvre_eval|calibrate) '
+	    '^pst_(capsule_init|capsule_load_at|laxity_metrics_eval|predict|implant_capsule|manoeuvre_eval|calibrate|envelope_map_eval|whatif_eval) '
