@@ -38,12 +38,12 @@ void pst_sincos_deg(pst_real deg, pst_real *s, pst_real *c)
     pst_real sn = u + u * z * PST_SIN_POLY(z);
     pst_real cs = PST_R(1.0) - PST_R(0.5) * z + z * z * PST_COS_POLY(z);
     unsigned long quadrant = (unsigned long)n; /* also for n < 0: modulo 2^N */
-    if (quadrant & 1u) { /* (s, c) of u + 90 = (c, -s) */
+    if ((quadrant & 1u) != 0u) { /* (s, c) of u + 90 = (c, -s) */
         pst_real t = sn;
         sn = cs;
         cs = -t;
     }
-    if (quadrant & 2u) { /* of u + 180 = (-s, -c) */
+    if ((quadrant & 2u) != 0u) { /* of u + 180 = (-s, -c) */
         sn = -sn;
         cs = -cs;
     }

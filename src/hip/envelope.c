@@ -128,14 +128,15 @@ static int locate(const search_ctx *c, int kind, const pst_real *f, int n, pst_r
     for (k = 1; k < sub; k++) { /* bound: sub - 1 interior points */
         pst_real xk = lo + h * (pst_real)k, fk;
         if ((rc = fn_eval(c, kind, xk, &fk)) != PST_OK) return rc;
-        if (found) continue;
-        if (fk >= PST_R(0.0)) {
-            b = xk;
-            fb = fk;
-            found = 1;
-        } else {
-            a = xk;
-            fa = fk;
+        if (found == 0) { /* the first sub-bracket with a sign change */
+            if (fk >= PST_R(0.0)) {
+                b = xk;
+                fb = fk;
+                found = 1;
+            } else {
+                a = xk;
+                fa = fk;
+            }
         }
     }
     if ((rc = refine(c, kind, a, b, fa, fb, iters, &root)) != PST_OK) return rc;
