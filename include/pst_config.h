@@ -131,16 +131,33 @@ typedef double pst_real;
 #define PST_PATH_SPAN_DEG 60       /* manoeuvre path followed this far, degrees (30..90) */
 #endif
 #ifndef PST_PATH_STEP_DEG
-#define PST_PATH_STEP_DEG 1        /* path sample spacing of the impingement clearance, degrees */
+#define PST_PATH_STEP_DEG 1        /* resolution of the impingement clearance's bracket along the path, degrees */
+#endif
+/* clearance scan spacing, degrees; its first bracket is rescanned every PST_PATH_STEP_DEG */
+#ifndef PST_PATH_IMP_SCAN_DEG
+#if PST_PATH_STEP_DEG >= 1 && (5 % PST_PATH_STEP_DEG) == 0 && (PST_PATH_SPAN_DEG % 5) == 0
+#define PST_PATH_IMP_SCAN_DEG 5
+#else
+#define PST_PATH_IMP_SCAN_DEG PST_PATH_STEP_DEG
+#endif
 #endif
 #ifndef PST_PATH_TORQUE_STEP_DEG
 #define PST_PATH_TORQUE_STEP_DEG 5 /* path sample spacing of the capsule torque, degrees; one capsule torque per sample */
+#endif
+/* capsule-torque scan spacing, degrees; its first bracket is rescanned every
+ * PST_PATH_TORQUE_STEP_DEG */
+#ifndef PST_PATH_TORQUE_SCAN_DEG
+#if PST_PATH_TORQUE_STEP_DEG >= 1 && (10 % PST_PATH_TORQUE_STEP_DEG) == 0 && (PST_PATH_SPAN_DEG % 10) == 0
+#define PST_PATH_TORQUE_SCAN_DEG 10
+#else
+#define PST_PATH_TORQUE_SCAN_DEG PST_PATH_TORQUE_STEP_DEG
+#endif
 #endif
 #ifndef PST_PATH_REFINE
 #define PST_PATH_REFINE 8          /* Illinois steps on the combined torque */
 #endif
 #ifndef PST_PATH_IMP_REFINE
-#define PST_PATH_IMP_REFINE 24     /* Illinois steps on the impingement clearance (paths and map) */
+#define PST_PATH_IMP_REFINE 8      /* Illinois steps on the impingement clearance from a 1-degree bracket (paths and map) */
 #endif
 
 /* Map grid, degrees: PST_MAP_FLEXIONS flexions from PST_MAP_FLEXION_MIN in
@@ -252,6 +269,15 @@ typedef double pst_real;
 
 #if PST_PATH_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_STEP_DEG) != 0 || PST_PATH_SPAN_DEG > 90
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_STEP_DEG in 30..90"
+#endif
+#if PST_PATH_STEP_DEG < 1 || PST_PATH_IMP_SCAN_DEG < PST_PATH_STEP_DEG || \
+    (PST_PATH_IMP_SCAN_DEG % PST_PATH_STEP_DEG) != 0 || (PST_PATH_SPAN_DEG % PST_PATH_IMP_SCAN_DEG) != 0
+#error "PST_PATH_IMP_SCAN_DEG must be a multiple of PST_PATH_STEP_DEG that divides PST_PATH_SPAN_DEG"
+#endif
+#if PST_PATH_TORQUE_STEP_DEG < 1 || PST_PATH_TORQUE_SCAN_DEG < PST_PATH_TORQUE_STEP_DEG || \
+    (PST_PATH_TORQUE_SCAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0 || \
+    (PST_PATH_SPAN_DEG % PST_PATH_TORQUE_SCAN_DEG) != 0
+#error "PST_PATH_TORQUE_SCAN_DEG must be a multiple of PST_PATH_TORQUE_STEP_DEG that divides PST_PATH_SPAN_DEG"
 #endif
 #if PST_PATH_TORQUE_STEP_DEG < 1 || (PST_PATH_SPAN_DEG % PST_PATH_TORQUE_STEP_DEG) != 0
 #error "PST_PATH_SPAN_DEG must be a multiple of PST_PATH_TORQUE_STEP_DEG"

@@ -371,11 +371,14 @@ int pst_capsule_load_neck(const pst_capsule *cap, const pst_neck *nk, const pst_
  * expressions as pst_bundle_eval's moment, so the same bits.
  */
 int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
-                           pst_real *adduction_Nm, pst_real *internal_rotation_Nm)
+                           pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
+                           pst_real *sector_forces_N)
 {
     pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, e_add[3], e_rot[3];
     int rc, i;
     if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    if (sector_forces_N != NULL)
+        for (i = 0; i < PST_SECTORS; i++) sector_forces_N[i] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
         pst_real b[3], tension, slope, arm[3], s;
@@ -393,6 +396,7 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
         m[0] -= tension * (path.wrapped ? s * arm[0] : arm[0]);
         m[1] -= tension * (path.wrapped ? s * arm[1] : arm[1]);
         m[2] -= tension * (path.wrapped ? s * arm[2] : arm[2]);
+        if (sector_forces_N != NULL) sector_forces_N[i / PST_FIBRES_PER_SECTOR] += tension;
     }
     if (!pst_finite3(m)) return PST_E_NUMERIC;
     pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);
@@ -408,19 +412,16 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
 int pst_capsule_sector_forces(const pst_capsule *cap, const pst_pose *pose,
                               pst_real forces_N[PST_SECTORS])
 {
-    pst_rigid rigid;
-    pst_bundle_load bl;
-    pst_real tensions[PST_CAPSULE_FIBRES];
-    int rc, s, j;
+    pst_real m[3], add, rot, f[PST_SECTORS];
+    int rc, s;
     if (forces_N == NULL) return PST_E_NULL;
     if (pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, cap, sizeof *cap) ||
         pst_overlaps(forces_N, PST_SECTORS * sizeof *forces_N, pose, sizeof *pose))
         return PST_E_ARG;
-    if ((rc = capsule_eval(cap, pose, &rigid, &bl, tensions)) != PST_OK) return rc;
-    for (s = 0; s < PST_SECTORS; s++) {
-        pst_real sum = PST_R(0.0);
-        for (j = 0; j < PST_FIBRES_PER_SECTOR; j++) sum += tensions[s * PST_FIBRES_PER_SECTOR + j];
-        forces_N[s] = sum;
-    }
+    if (cap == NULL || pose == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY) return PST_E_ARG;
+    /* the moments' pass sums the same tensions as pst_bundle_eval (same bits) */
+    if ((rc = pst_capsule_moments_at(cap, pose, m, &add, &rot, f)) != PST_OK) return rc;
+    for (s = 0; s < PST_SECTORS; s++) forces_N[s] = f[s];
     return PST_OK;
 }

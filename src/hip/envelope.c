@@ -32,13 +32,15 @@ static void path_pose(int which, pst_real t, pst_pose *p)
     }
 }
 
-static int path_torque(const pst_capsule *cap, int which, pst_real t, pst_path_torque *out)
+/* sectors: NULL or the sector forces there (N) */
+static int path_torque(const pst_capsule *cap, int which, pst_real t, pst_path_torque *out,
+                       pst_real *sectors)
 {
     pst_pose pose;
     pst_real m[3], add, rot;
     int rc;
     path_pose(which, t, &pose);
-    if ((rc = pst_capsule_moments_at(cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+    if ((rc = pst_capsule_moments_at(cap, &pose, m, &add, &rot, sectors)) != PST_OK) return rc;
     out->flexion_Nm = m[2];
     out->adduction_Nm = add;
     out->internal_rotation_Nm = rot;
@@ -55,7 +57,7 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
     int rc;
     switch (kind) {
     case FN_PATH_TORQUE:
-        if ((rc = path_torque(c->cap, c->which, x, &pt)) != PST_OK) return rc;
+        if ((rc = path_torque(c->cap, c->which, x, &pt, NULL)) != PST_OK) return rc;
         *fx = pt.combined_Nm - c->target;
         return PST_OK;
     case FN_PATH_CLEAR:
@@ -67,13 +69,13 @@ static int fn_eval(const search_ctx *c, int kind, pst_real x, pst_real *fx)
         pose.internal_rotation_deg = c->sign * x;
         if (kind == FN_ROT_TORQUE) {
             pst_real m[3], add, rot;
-            if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot)) != PST_OK) return rc;
+            if ((rc = pst_capsule_moments_at(c->cap, &pose, m, &add, &rot, NULL)) != PST_OK) return rc;
             *fx = -c->sign * rot - c->target;
             return PST_OK;
         }
         break;
     }
-    if ((rc = pst_imp_eval(c->im, &c->fr, &pose, 0, &imp)) != PST_OK) return rc;
+    pst_imp_eval(c->im, &c->fr, &pose, 0, &imp); /* poses of the path or grid: within +-180 */
     *fx = -imp.clearance_deg;
     return PST_OK;
 }
@@ -97,25 +99,47 @@ static int refine(const search_ctx *c, int kind, pst_real a, pst_real b, pst_rea
 }
 
 /* Event on a sampled function f[0..n-1] at x0 + k*step: status PST_OK (root refined),
- * `at_start` (f[0] >= 0: *x = x0) or PST_E_UNREACHED (*x = 0). Fixed work. */
+ * `at_start` (f[0] >= 0: *x = x0) or PST_E_UNREACHED (*x = 0). With sub > 1 the first
+ * bracket is rescanned at step/sub (sub - 1 more evaluations, on a dummy bracket when
+ * there is none) and its first sub-bracket refined: the same bracket as a scan of the
+ * whole range at step/sub, unless f rises to >= 0 and falls back between two samples
+ * of the coarse scan. Fixed work. */
 static int locate(const search_ctx *c, int kind, const pst_real *f, int n, pst_real x0,
-                  pst_real step, int iters, int at_start, pst_real *x, int *status)
+                  pst_real step, int sub, int iters, int at_start, pst_real *x, int *status)
 {
-    int k, first = -1, rc;
-    pst_real root;
-    PST_ASSERT(n >= 2 && iters >= 1 && step > PST_R(0.0));
+    int k, first = -1, rc, found = 0;
+    pst_real root, a, b, fa, fb, lo, h = step / (pst_real)sub;
+    PST_ASSERT(n >= 2 && iters >= 1 && sub >= 1 && step > PST_R(0.0));
     for (k = 1; k < n; k++)
         if (first < 0 && f[k] >= PST_R(0.0) && f[k - 1] < PST_R(0.0)) first = k;
     if (f[0] >= PST_R(0.0)) first = -1;
-    if (first > 0) {
-        rc = refine(c, kind, x0 + step * (pst_real)(first - 1), x0 + step * (pst_real)first,
-                    f[first - 1], f[first], iters, &root);
-    } else { /* same work on a dummy bracket, result discarded */
-        rc = refine(c, kind, x0 + step * (pst_real)(n - 2), x0 + step * (pst_real)(n - 1),
-                    PST_R(-1.0), PST_R(1.0), iters, &root);
-    }
-    if (rc != PST_OK) return rc;
     PST_ASSERT(first < n); /* a bracket index inside the scan */
+    if (first > 0) {
+        a = x0 + step * (pst_real)(first - 1);
+        fa = f[first - 1];
+        fb = f[first];
+    } else { /* same work on a dummy bracket, result discarded */
+        a = x0 + step * (pst_real)(n - 2);
+        fa = PST_R(-1.0);
+        fb = PST_R(1.0);
+    }
+    lo = a;
+    b = a + step;
+    for (k = 1; k < sub; k++) { /* bound: sub - 1 interior points */
+        pst_real xk = lo + h * (pst_real)k, fk;
+        if ((rc = fn_eval(c, kind, xk, &fk)) != PST_OK) return rc;
+        if (found == 0) { /* the first sub-bracket with a sign change */
+            if (fk >= PST_R(0.0)) {
+                b = xk;
+                fb = fk;
+                found = 1;
+            } else {
+                a = xk;
+                fa = fk;
+            }
+        }
+    }
+    if ((rc = refine(c, kind, a, b, fa, fb, iters, &root)) != PST_OK) return rc;
     if (f[0] >= PST_R(0.0)) {
         *x = x0;
         *status = at_start;
@@ -171,7 +195,7 @@ int pst_manoeuvre_torque(const pst_capsule *cap, pst_manoeuvre which, pst_real t
     if (cap == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, cap)) return PST_E_ARG;
     if ((rc = pst_manoeuvre_pose(which, t, &pose)) != PST_OK) return rc;
-    return path_torque(cap, (int)which, t, out);
+    return path_torque(cap, (int)which, t, out, NULL);
 }
 
 static int check_cap_implant(const pst_capsule *cap, const pst_implant *im)
@@ -184,7 +208,7 @@ static int check_cap_implant(const pst_capsule *cap, const pst_implant *im)
 int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeuvre which,
                        pst_manoeuvre_result *out)
 {
-    pst_real tq[PST_PATH_TORQUE_SAMPLES], cl[PST_PATH_SAMPLES];
+    pst_real tq[PST_PATH_TORQUE_SAMPLES], cl[PST_PATH_IMP_SAMPLES];
     pst_manoeuvre_result r;
     search_ctx c;
     pst_path_torque pt;
@@ -203,22 +227,25 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     c.sign = PST_R(1.0);
     c.target = PST_DISLOCATION_TORQUE_NM;
     pst_imp_frame_init(im, &c.fr);
-    /* the torque on a coarser grid than the clearance: it is smooth along the
-     * path and the Illinois refinement converges from a 5-degree bracket as
-     * from a 1-degree one; the clearance has kinks (rim, bone box) */
+    /* the torque on a coarser grid than the clearance (10 degrees, its bracket
+     * rescanned at 5): it is smooth along the path and the Illinois refinement
+     * converges from a 5-degree bracket as from a 1-degree one; the clearance has
+     * kinks (rim, bone box): 5 degrees, its bracket rescanned at 1 */
     for (k = 0; k < PST_PATH_TORQUE_SAMPLES; k++) /* bound: PST_PATH_TORQUE_SAMPLES */
-        if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_STEP_DEG), &tq[k])) != PST_OK)
+        if ((rc = fn_eval(&c, FN_PATH_TORQUE, (pst_real)(k * PST_PATH_TORQUE_SCAN_DEG), &tq[k])) != PST_OK)
             return rc;
-    for (k = 0; k < PST_PATH_SAMPLES; k++) /* bound: PST_PATH_SAMPLES */
-        if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_STEP_DEG), &cl[k])) != PST_OK)
+    for (k = 0; k < PST_PATH_IMP_SAMPLES; k++) /* bound: PST_PATH_IMP_SAMPLES */
+        if ((rc = fn_eval(&c, FN_PATH_CLEAR, (pst_real)(k * PST_PATH_IMP_SCAN_DEG), &cl[k])) != PST_OK)
             return rc;
-    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_STEP_DEG] + c.target;
+    r.torque_at_profile_end_Nm = tq[PST_PATH_PROFILE_DEG / PST_PATH_TORQUE_SCAN_DEG] + c.target;
     if ((rc = locate(&c, FN_PATH_TORQUE, tq, PST_PATH_TORQUE_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_TORQUE_STEP_DEG, PST_PATH_REFINE, PST_E_PRELOADED,
+                     (pst_real)PST_PATH_TORQUE_SCAN_DEG, PST_PATH_TORQUE_SUBSTEPS, PST_PATH_REFINE,
+                     PST_E_PRELOADED,
                      &r.capsule_limit_deg, &r.capsule_status)) != PST_OK)
         return rc;
-    if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_SAMPLES, PST_R(0.0),
-                     (pst_real)PST_PATH_STEP_DEG, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+    if ((rc = locate(&c, FN_PATH_CLEAR, cl, PST_PATH_IMP_SAMPLES, PST_R(0.0),
+                     (pst_real)PST_PATH_IMP_SCAN_DEG, PST_PATH_IMP_SUBSTEPS, PST_PATH_IMP_REFINE,
+                     PST_E_IMPINGED,
                      &r.impingement_deg, &r.impingement_status)) != PST_OK)
         return rc;
     cap_end = (pst_real)PST_PATH_SPAN_DEG;
@@ -227,9 +254,8 @@ int pst_manoeuvre_eval(const pst_capsule *cap, const pst_implant *im, pst_manoeu
     /* the capsule at impingement (at the end of the path when not reached: same work) */
     t_imp = r.impingement_status == PST_E_UNREACHED ? cap_end : r.impingement_deg;
     path_pose(c.which, t_imp, &pose);
-    if ((rc = path_torque(cap, c.which, t_imp, &pt)) != PST_OK) return rc;
-    if ((rc = pst_capsule_sector_forces(cap, &pose, forces)) != PST_OK) return rc;
-    if ((rc = pst_impingement_at(im, &pose, &imp)) != PST_OK) return rc;
+    if ((rc = path_torque(cap, c.which, t_imp, &pt, forces)) != PST_OK) return rc;
+    pst_imp_eval(im, &c.fr, &pose, 0, &imp);
     if (r.impingement_status == PST_E_UNREACHED) {
         r.torque_at_impingement_Nm = PST_R(0.0);
         r.torques_at_impingement_Nm[0] = r.torques_at_impingement_Nm[1] =
@@ -281,11 +307,11 @@ static int map_direction(search_ctx *c, pst_map_dir *d)
         if ((rc = fn_eval(c, FN_ROT_CLEAR, (pst_real)(k * PST_MAP_IMP_STEP), &g[k])) != PST_OK)
             return rc;
     if ((rc = locate(c, FN_ROT_TORQUE, h, PST_MAP_ROT_POINTS, (pst_real)(-PST_LAXITY_NEG_DEG),
-                     (pst_real)PST_MAP_ROT_STEP_DEG, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
+                     (pst_real)PST_MAP_ROT_STEP_DEG, 1, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
                      &d->capsule_deg, &d->capsule_status)) != PST_OK)
         return rc;
     if ((rc = locate(c, FN_ROT_CLEAR, g, PST_MAP_IMP_POINTS, PST_R(0.0),
-                     (pst_real)PST_MAP_IMP_STEP, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
+                     (pst_real)PST_MAP_IMP_STEP, PST_MAP_IMP_STEP, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
                      &d->impingement_deg, &d->impingement_status)) != PST_OK)
         return rc;
     margin_of(d->capsule_deg, d->capsule_status, d->impingement_deg, d->impingement_status,

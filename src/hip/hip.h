@@ -48,9 +48,10 @@ PST_INTERNAL pst_real pst_prestrain_tension_partial(int convention, pst_real pre
 /* implant.c: the pose-independent part of pst_impingement_at (the cup and neck
  * axes, the rim's azimuth frame, the two rim arcs and their neck-radius term),
  * formed once for a search over many poses; pst_imp_eval is pst_impingement_at
- * on it (same bits), without the implant check (the frame's init needs a
- * checked implant); full 0: neck_cup_deg is 0, not computed (a search reads
- * the clearance alone). */
+ * on it (same bits), without the implant and pose checks (the frame's init
+ * needs a checked implant, the pose angles must be finite and within
+ * +-180 degrees); full 0: neck_cup_deg is 0, not computed (a search reads the
+ * clearance alone). */
 typedef struct pst_imp_frame {
     pst_real a[3], df[3], p1[3], p2[3];  /* cup axis, neck in the femur, rim frame */
     pst_real r;                          /* neck radius */
@@ -59,17 +60,19 @@ typedef struct pst_imp_frame {
     pst_real neck_term[2];               /* per arc: asin(r / p), deg */
 } pst_imp_frame;
 PST_INTERNAL void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr);
-PST_INTERNAL int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose,
-                              int full, pst_impingement *out);
+PST_INTERNAL void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose,
+                               int full, pst_impingement *out);
 
 /* laxity.c: pst_laxity_curve with an added linear rotational stiffness
  * km >= 0 (N*m per degree in the dof's direction): balances torque =
  * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */
 /* capsule.c: the moment vector and its adduction and internal-rotation
  * components (N*m) of pst_capsule_load_at, alone (same bits); capsule ready and
- * pose checked by the caller. */
+ * pose checked by the caller. sector_forces_N: NULL, or PST_SECTORS tensions
+ * summed per sector (pst_capsule_sector_forces, same bits). */
 PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
-                                        pst_real *adduction_Nm, pst_real *internal_rotation_Nm);
+                                        pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
+                                        pst_real *sector_forces_N);
 
 /* laxity.c: pst_laxity_curve's argument checks (NULL, capsule, dof, n,
  * overlaps, flexion, torques), nothing written. PST_OK or the error. */

@@ -34,8 +34,17 @@ static pst_real limiting_radius(const pst_implant *im)
                                                                : im->head_diameter_mm);
 }
 
-static pst_real acos_deg(pst_real c) { return PST_M(acos)(c) / PST_DEG; }
-static pst_real asin_deg(pst_real s) { return PST_M(asin)(s) / PST_DEG; }
+/* through the fixed-work pst_atan2 (|c|, |s| <= 1): libm's acosf and asinf were a
+ * tenth of a manoeuvre's cycles on the Cortex-M4F; (1 - c)(1 + c) keeps the
+ * root accurate near |c| = 1 */
+static pst_real acos_deg(pst_real c)
+{
+    return pst_atan2(PST_M(sqrt)((PST_R(1.0) - c) * (PST_R(1.0) + c)), c) / PST_DEG;
+}
+static pst_real asin_deg(pst_real s)
+{
+    return pst_atan2(s, PST_M(sqrt)((PST_R(1.0) - s) * (PST_R(1.0) + s))) / PST_DEG;
+}
 
 int pst_implant_check(const pst_implant *im)
 {
@@ -103,14 +112,17 @@ int pst_implant_half_angles(const pst_implant *im, pst_half_angles *out)
 /* axes without checks */
 static void axes(const pst_implant *im, pst_real a[3], pst_real d[3])
 {
-    pst_real ri = im->cup_inclination_deg * PST_DEG, ra = im->cup_anteversion_deg * PST_DEG;
-    pst_real ns = im->neck_shaft_deg * PST_DEG, sa = im->stem_anteversion_deg * PST_DEG;
-    a[0] = PST_M(sin)(ra);
-    a[1] = -PST_M(cos)(ra) * PST_M(cos)(ri);
-    a[2] = PST_M(cos)(ra) * PST_M(sin)(ri);
-    d[0] = -PST_M(sin)(ns) * PST_M(sin)(sa);
-    d[1] = PST_M(cos)(ns);
-    d[2] = PST_M(sin)(ns) * PST_M(cos)(sa);
+    pst_real si, ci, sa, ca, sn, cn, ss, cs;
+    pst_sincos_deg(im->cup_inclination_deg, &si, &ci);
+    pst_sincos_deg(im->cup_anteversion_deg, &sa, &ca);
+    pst_sincos_deg(im->neck_shaft_deg, &sn, &cn);
+    pst_sincos_deg(im->stem_anteversion_deg, &ss, &cs);
+    a[0] = sa;
+    a[1] = -ca * ci;
+    a[2] = ca * si;
+    d[0] = -sn * ss;
+    d[1] = cn;
+    d[2] = sn * cs;
 }
 
 int pst_implant_axes(const pst_implant *im, pst_real cup_axis[3], pst_real neck_femur[3])
@@ -139,10 +151,10 @@ static pst_real arc_clearance(const pst_imp_frame *fr, int k, pst_real cg, pst_r
 {
     pst_real h = fr->h[k], rho = fr->rho[k], p = fr->p[k];
     pst_real off = PST_M(fabs)(wrap180(phi - fr->centre[k])) - fr->half_width[k];
-    pst_real cosd;
+    pst_real cosd, sind;
     int inside = off <= PST_R(0.0); /* the neck leans towards this arc */
     if (off < PST_R(0.0)) off = PST_R(0.0);
-    cosd = PST_M(cos)(off * PST_DEG); /* always computed: the same work whatever the pose */
+    pst_sincos_deg(off, &sind, &cosd); /* always computed: the same work whatever the pose */
     pst_real cp = (h * cg + rho * sg * cosd) / p;
     pst_real theta;
     if (cp > PST_R(1.0)) cp = PST_R(1.0); /* rounding only: |cp| <= 1 exactly */
@@ -188,19 +200,36 @@ void pst_imp_frame_init(const pst_implant *im, pst_imp_frame *fr)
     }
 }
 
-int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose, int full,
-                 pst_impingement *out)
+/* d = R(pose) v of a right hip, R = Rz(f) Rx(a) Ry(r) (pst_pose_rotation) applied
+ * one axis at a time, with pst_sincos_deg: without libm's sinf/cosf, a third of
+ * a clearance's cycles on the M4F (pose checked by the caller) */
+static void rotate_pose(const pst_pose *pose, const pst_real v[3], pst_real d[3])
 {
-    pst_real rot[9], d[3], dp[3], cg, sg, phi, c, lip, b[4];
-    int rc, k, feature = PST_IMP_RIM;
-    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, rot)) != PST_OK) return rc;
-    pst_mat_vec(rot, fr->df, d);
+    pst_real sf, cf, sa, ca, sr, cr, x, y, z;
+    pst_sincos_deg(pose->flexion_deg, &sf, &cf);
+    pst_sincos_deg(pose->adduction_deg, &sa, &ca);
+    pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
+    x = cr * v[0] + sr * v[2]; /* Ry(r) */
+    z = cr * v[2] - sr * v[0];
+    y = ca * v[1] - sa * z;    /* Rx(a) */
+    z = sa * v[1] + ca * z;
+    d[0] = cf * x - sf * y;    /* Rz(f) */
+    d[1] = sf * x + cf * y;
+    d[2] = z;
+}
+
+void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose *pose, int full,
+                  pst_impingement *out)
+{
+    pst_real d[3], dp[3], cg, sg, phi, c, lip, b[4];
+    int k, feature = PST_IMP_RIM;
+    rotate_pose(pose, fr->df, d);
     cg = pst_dot3(fr->a, d);
     if (cg > PST_R(1.0)) cg = PST_R(1.0);
     if (cg < PST_R(-1.0)) cg = PST_R(-1.0);
     for (k = 0; k < 3; k++) dp[k] = d[k] - cg * fr->a[k];
     sg = pst_norm3(dp);
-    phi = PST_M(atan2)(pst_dot3(dp, fr->p2), pst_dot3(dp, fr->p1)) / PST_DEG;
+    phi = pst_atan2(pst_dot3(dp, fr->p2), pst_dot3(dp, fr->p1)) / PST_DEG;
     if (phi < PST_R(0.0)) phi += PST_R(360.0);
     lip = arc_clearance(fr, 0, cg, sg, phi);
     c = arc_clearance(fr, 1, cg, sg, phi);
@@ -217,21 +246,24 @@ int pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose 
         }
     }
     out->clearance_deg = c;
-    out->neck_cup_deg = full ? PST_M(atan2)(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
+    out->neck_cup_deg = full ? pst_atan2(sg, cg) / PST_DEG : PST_R(0.0); /* accurate near 0, unlike acos */
     out->azimuth_deg = phi;
     out->feature = feature;
-    return PST_OK;
 }
 
 int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingement *out)
 {
     pst_imp_frame fr;
+    pst_real r[9];
     int rc;
     if (out == NULL || pose == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, im) || PST_OVERLAP(out, pose)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
+    /* the pose's checks and errors (its rotation is formed again in pst_imp_eval) */
+    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, r)) != PST_OK) return rc;
     pst_imp_frame_init(im, &fr);
-    return pst_imp_eval(im, &fr, pose, 1, out);
+    pst_imp_eval(im, &fr, pose, 1, out);
+    return PST_OK;
 }
 
 int pst_implant_bearing_diameter(const pst_implant *im, pst_real *diameter_mm)
