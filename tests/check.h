@@ -32,6 +32,15 @@ static int check_passed, check_failed;
         }                                                                               \
     } while (0)
 
+/* pst_laxity_metrics_eval (its curves' coefficient kernel) against the curve
+ * entry points (the kernel on the rotated insertions): the same solver on the
+ * same torque, rounding apart, degrees (tools/laxity_accuracy measures it). */
+#if defined(PST_REAL_FLOAT)
+#define KERNEL_TOL_DEG 2e-3
+#else
+#define KERNEL_TOL_DEG 1e-9
+#endif
+
 #define CHECK_RC(expr, want)                                                            \
     do {                                                                                \
         int check_rc_ = (expr);                                                         \

@@ -19,21 +19,19 @@ static void nominal_capsule(pst_capsule *cap)
     CHECK_RC(pst_capsule_init(cap, &p, &g, PST_SIDE_RIGHT), PST_OK);
 }
 
-/* no effects (NULL or all zero) is the base model, bit for bit */
+/* no effects (NULL or all zero) is the base model: bit for bit on the curve
+ * entry points, to rounding (KERNEL_TOL_DEG) on pst_laxity_metrics_eval's kernel */
 static void test_base_model(const pst_capsule *cap, const pst_laxity_metrics *base)
 {
-    pst_laxity_metrics m;
+    pst_laxity_metrics m, m0;
     pst_effects fx;
     int i;
-    CHECK_RC(pst_effects_metrics_eval(cap, NULL, &m), PST_OK);
-    CHECK(memcmp(m.angle_deg, base->angle_deg, sizeof m.angle_deg) == 0);
-    CHECK(memcmp(m.status, base->status, sizeof m.status) == 0);
+    CHECK_RC(pst_effects_metrics_eval(cap, NULL, &m0), PST_OK);
+    CHECK(memcmp(m0.status, base->status, sizeof m0.status) == 0);
+    for (i = 0; i < PST_METRIC_COUNT; i++) CHECK_NEAR(m0.angle_deg[i], base->angle_deg[i], KERNEL_TOL_DEG);
     pst_effects_zero(&fx);
     CHECK_RC(pst_effects_metrics_eval(cap, &fx, &m), PST_OK);
-    for (i = 0; i < PST_METRIC_COUNT; i++) {
-        CHECK(m.status[i] == base->status[i]);
-        CHECK(m.angle_deg[i] == base->angle_deg[i]);
-    }
+    CHECK(memcmp(&m, &m0, sizeof m) == 0);
 }
 
 /* the offset moves IR up and ER down by exactly its value; Ad/Ab untouched */
@@ -188,7 +186,7 @@ static void test_predict(const pst_laxity_metrics *base)
                                  angles, status), PST_OK);
     for (k = 0; k < PST_METRIC_COUNT; k++) {
         CHECK(status[k] == base->status[which[k]]);
-        CHECK(angles[k] == base->angle_deg[which[k]]);
+        CHECK_NEAR(angles[k], base->angle_deg[which[k]], KERNEL_TOL_DEG);
     }
     pst_effects_zero(&fx);
     fx.neutral_offset_deg = PST_R(-4.0);

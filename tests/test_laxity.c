@@ -195,10 +195,18 @@ static void test_curve(void)
             if (i > 0) CHECK(ang[i] > ang[i - 1]);
         }
     }
-    /* the metrics call equals the curve call it is made of */
+    /* the metrics call equals the curve call it is made of, to rounding (its
+     * kernel works on the curve's coefficients) */
     CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
-    CHECK_RC(pst_laxity_curve(&cap, PST_DOF_AB, 45, pst_metric_torque_Nm, 2, ang, st), PST_OK);
-    CHECK(ang[0] == m.angle_deg[(3 * 5 + 2) * 2] && ang[1] == m.angle_deg[(3 * 5 + 2) * 2 + 1]);
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (i = 0; i < PST_METRIC_FLEXIONS; i++) {
+            int k = (d * PST_METRIC_FLEXIONS + i) * PST_METRIC_TORQUES;
+            CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[i], pst_metric_torque_Nm, 2, ang, st),
+                     PST_OK);
+            CHECK(st[0] == m.status[k] && st[1] == m.status[k + 1]);
+            CHECK_NEAR(ang[0], m.angle_deg[k], KERNEL_TOL_DEG);
+            CHECK_NEAR(ang[1], m.angle_deg[k + 1], KERNEL_TOL_DEG);
+        }
     CHECK(pst_dof_name(PST_DOF_ER) != NULL && pst_dof_name((pst_dof)4) == NULL);
 }
 

@@ -286,7 +286,7 @@ static void test_zero_and_errors(void)
     pst_capsule_load l, l0;
     pst_laxity_metrics m, m0;
     pst_real tq = PST_R(5.0), a;
-    int st;
+    int st, i;
     nominal_capsule(&cap, PST_SIDE_RIGHT);
     pst_effects_zero(&fx);
     CHECK(fx.neck_contact_mm == PST_R(0.0));
@@ -297,7 +297,7 @@ static void test_zero_and_errors(void)
     CHECK(memcmp(&l, &l0, sizeof l) == 0);
     CHECK_RC(pst_effects_metrics_eval(&cap, &fx, &m), PST_OK);
     CHECK_RC(pst_laxity_metrics_eval(&cap, &m0), PST_OK);
-    CHECK(memcmp(m.angle_deg, m0.angle_deg, sizeof m.angle_deg) == 0);
+    for (i = 0; i < PST_METRIC_COUNT; i++) CHECK_NEAR(m.angle_deg[i], m0.angle_deg[i], KERNEL_TOL_DEG);
     CHECK(strcmp(pst_effect_name(PST_EFFECT_NECK_CONTACT), "neck_contact") == 0);
     CHECK(strcmp(pst_effect_unit(PST_EFFECT_NECK_CONTACT), "mm") == 0);
     /* a cylinder that swallows an insertion (the nominal's nearest is 8.0 mm from the axis) */

@@ -262,18 +262,12 @@ static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
  * for every fibre that can wrap, wrapped by this pose or not, so the work per
  * call does not depend on the pose or the head size.
  */
-PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+/* pst_path_core from p->ab = a . b, dd = |b - a|^2 and cc = |a x b|^2 alone
+ * (p->c is not read): what a caller that has these scalars without b needs. */
+PST_ALWAYS_INLINE int pst_path_scalars(const pst_fibre *f, pst_real dd, pst_real cc, pst_path_state *p)
 {
-    const pst_real *a = f->origin;
-    pst_real d[3], dd, cc, s, arc;
-    p->ab = pst_dot3(a, b);
-    pst_cross3(a, b, p->c);
-    d[0] = b[0] - a[0];
-    d[1] = b[1] - a[1];
-    d[2] = b[2] - a[2];
-    dd = pst_dot3(d, d);
+    pst_real s, arc;
     if (!(dd > PST_R(0.0))) return PST_E_GEOMETRY;
-    cc = pst_dot3(p->c, p->c);
     p->wrapped = (f->wraps != 0 && p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) ? 1 : 0;
     s = PST_M(sqrt)(p->wrapped ? cc : dd);
     p->plane_unique = s > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm ? 1 : 0;
@@ -285,6 +279,18 @@ PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst
     p->arc = p->wrapped ? arc : PST_R(0.0);
     p->length = p->wrapped ? f->tangent_origin + f->tangent_insertion + arc : s;
     return PST_OK;
+}
+
+PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst_path_state *p)
+{
+    const pst_real *a = f->origin;
+    pst_real d[3];
+    p->ab = pst_dot3(a, b);
+    pst_cross3(a, b, p->c);
+    d[0] = b[0] - a[0];
+    d[1] = b[1] - a[1];
+    d[2] = b[2] - a[2];
+    return pst_path_scalars(f, pst_dot3(d, d), pst_dot3(p->c, p->c), p);
 }
 
 /* The core and the gradients: dL/da and the moment arm b x dL/db. Wrapped:

@@ -89,22 +89,6 @@ int pst_laxity_curve(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg,
     return pst_laxity_curve_matrix(cap, dof, flexion_deg, PST_R(0.0), torques, n, angles, status);
 }
 
-int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
-{
-    int d, f, rc;
-    if (cap == NULL || m == NULL) return PST_E_NULL;
-    if (cap->ready != PST_CAPSULE_READY || PST_OVERLAP(m, cap)) return PST_E_ARG;
-    for (d = 0; d < PST_DOF_COUNT; d++) {
-        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
-            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
-            rc = pst_laxity_curve(cap, (pst_dof)d, pst_metric_flexion_deg[f], pst_metric_torque_Nm,
-                                  PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
-            if (rc != PST_OK) return rc;
-        }
-    }
-    return PST_OK;
-}
-
 /*
  * Moment arm of a fibre about the dof's axis e through the centre, ae = e . arm
  * = dL/dq, and its derivative d(ae)/dq, with db/dq = e x b, from the path core
@@ -116,11 +100,10 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
  * wrapped with a, b and the centre collinear: ae = r e . m (the chosen plane),
  * d(ae)/dq = 0 (the plane, and so the arm, is not a smooth function of q there).
  */
-PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_real ee, const pst_real b[3],
-                     const pst_path_state *path, pst_real *ae, pst_real *dae)
+PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_real ec, pst_real ecd,
+                                const pst_path_state *path, pst_real *ae, pst_real *dae)
 {
-    pst_real ecd = ee * path->ab - pst_dot3(e, f->origin) * pst_dot3(e, b);
-    pst_real u = pst_dot3(e, path->c) * path->inv;
+    pst_real u = ec * path->inv;
     pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
     *ae = scale * u;
     *dae = scale * path->inv * (ecd - u * u * (path->wrapped ? path->ab : PST_R(1.0)));
@@ -132,17 +115,12 @@ PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_rea
     }
 }
 
-/* axis_arm's ae alone (the same expressions): what a torque without its slope needs. */
-PST_ALWAYS_INLINE pst_real axis_arm_only(const pst_fibre *f, const pst_real e[3], const pst_path_state *path)
+/* axis_arm from b and the path core: ec = e . (a x b), ecd = e . (a x (e x b)). */
+PST_ALWAYS_INLINE void axis_arm_b(const pst_fibre *f, const pst_real e[3], pst_real ee, const pst_real b[3],
+                                  const pst_path_state *path, pst_real *ae, pst_real *dae)
 {
-    pst_real u = pst_dot3(e, path->c) * path->inv;
-    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
-    if (path->wrapped && !path->plane_unique) {
-        pst_real m[3];
-        pst_wrap_fallback_normal(f->origin, m);
-        return f->radius * pst_dot3(e, m);
-    }
-    return scale * u;
+    axis_arm(f, e, pst_dot3(e, path->c), ee * path->ab - pst_dot3(e, f->origin) * pst_dot3(e, b), path, ae,
+             dae);
 }
 
 /* The pose rotation r and the dof's axis e at (flexion, angle), checked. */
@@ -227,7 +205,7 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
         s = f->group;
         pst_mat_vec(r, f->insertion, b);
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
-        axis_arm(f, e, ee, b, &path, &ae, &dae);
+        axis_arm_b(f, e, ee, b, &path, &ae, &dae);
         strain = (path.length - f->slack_length) / f->strain_length;
         pst_law_eval(f->stiffness, strain, &law);
         st[s] += law.tension * ae;
@@ -255,12 +233,30 @@ int pst_dof_torque_partials(const pst_capsule *cap, const pst_capsule_params *p,
     return PST_OK;
 }
 
+/*
+ * Per fibre, what a torque evaluation along one curve needs of the pose (the
+ * curve's coefficients, formed once per curve by coef_setup): the pose turns
+ * b about the dof's axis e, fixed along the curve, so every entry of the pose
+ * rotation, and so a . b and e . (a x b) = (e x a) . b, is affine in
+ * (cos q, sin q); e . b is constant, and with it k = (e . a)(e . b); with
+ * |b| = |insertion|, |b - a|^2 and |a x b|^2 follow from a . b. No rotated
+ * insertion, cross product or 1/L_n division per evaluation.
+ */
+typedef struct fibre_coef {
+    pst_real ab[3]; /* a . b = ab[0] + ab[1] cos q + ab[2] sin q */
+    pst_real ec[3]; /* e . (a x b), the same way */
+    pst_real k;     /* (e . a)(e . b) */
+    pst_real inv_ls; /* 1 / strain_length */
+} fibre_coef;
+
 /* A laxity curve's fixed part: the capsule, the dof, the flexion's cosine and
- * sine (computed once per curve, not per evaluation) and km. */
+ * sine (computed once per curve, not per evaluation) and km; with coef (not
+ * NULL, and no neck contact), the fibres' coefficients, e and e . e. */
 typedef struct dof_curve {
     const pst_capsule *cap;
     int dof;
-    pst_real flexion, cf, sf, sg, km;
+    pst_real cf, sf, sg, km, e[3], ee;
+    const fibre_coef *coef;
     pst_neck neck; /* radius 0: no neck contact */
 } dof_curve;
 
@@ -272,25 +268,19 @@ static int curve_setup(const pst_capsule *cap, pst_dof dof, pst_real flexion, ps
     if ((rc = pst_dof_pose(dof, flexion, PST_R(0.0), &pose)) != PST_OK) return rc;
     c->cap = cap;
     c->dof = (int)dof;
-    c->flexion = flexion;
     c->cf = PST_M(cos)(flexion * PST_DEG);
     c->sf = PST_M(sin)(flexion * PST_DEG);
     c->sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     c->km = km;
+    c->coef = NULL;
     c->neck.radius = PST_R(0.0);
     return PST_OK;
 }
 
-/* The pose rotation and the dof's axis at angle (degrees in the dof's
- * direction): pst_pose_rotation and pst_dof_axis of make_pose's pose, with
- * one sine and cosine per evaluation. */
-static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_real e[3])
+/* The pose rotation and the dof's axis at (cq, sq) = (cos q, sign sin q):
+ * pst_pose_rotation and pst_dof_axis of make_pose's pose. */
+static void curve_rotation(const dof_curve *c, pst_real cq, pst_real sq, pst_real r[9], pst_real e[3])
 {
-    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG, cq, sq;
-    if (!pst_is_finite(angle)) return PST_E_NONFINITE;
-    if (angle < PST_R(-180.0) || angle > PST_R(180.0)) return PST_E_RANGE;
-    cq = PST_M(cos)(q);
-    sq = c->sg * PST_M(sin)(q);
     if (c->dof == PST_DOF_IR || c->dof == PST_DOF_ER) {
         pst_rotation_cs(c->cf, c->sf, PST_R(1.0), PST_R(0.0), cq, sq, r);
         e[0] = c->sg * r[1];
@@ -302,20 +292,76 @@ static int curve_frame(const dof_curve *c, pst_real angle, pst_real r[9], pst_re
         e[1] = c->sg * c->sf;
         e[2] = PST_R(0.0);
     }
+}
+
+/* cos q and sign sin q at angle (degrees in the dof's direction), checked:
+ * one sine and cosine per evaluation. */
+PST_ALWAYS_INLINE int curve_cs(const dof_curve *c, pst_real angle, pst_real *cq, pst_real *sq)
+{
+    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG;
+    if (!pst_is_finite(angle)) return PST_E_NONFINITE;
+    if (angle < PST_R(-180.0) || angle > PST_R(180.0)) return PST_E_RANGE;
+    *cq = PST_M(cos)(q);
+    *sq = c->sg * PST_M(sin)(q);
     return PST_OK;
 }
 
-/* The restoring torque of the capsule plus km * angle and, when want_slope,
- * its slope per degree: what the laxity solver needs, nothing more (no force,
- * energy or tensions). Inlined at its two call sites with want_slope a
- * constant, so the scan's evaluations (want_slope 0) carry no arm derivative:
- * the torque is the same expression either way (bit-identical). */
-PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_slope, pst_real *torque,
-                                  pst_real *slope)
+/* The fibres' coefficients of the curve c (curve_setup done, no neck):
+ * pst_rotation_cs is affine in each (cos, sin) pair, so the rotation at
+ * (cq, sq) is r0 + cq (r(1, 0) - r0) + sq (r(0, 1) - r0), r0 = r(0, 0). */
+PST_NOINLINE static void coef_setup(dof_curve *c, fibre_coef *coef)
 {
-    pst_real r[9], e[3], ee, t = PST_R(0.0), sq = PST_R(0.0);
+    pst_real r[3][9], e[3];
+    int i, j, k;
+    curve_rotation(c, PST_R(0.0), PST_R(0.0), r[0], e);
+    curve_rotation(c, PST_R(1.0), PST_R(0.0), r[1], c->e); /* q = 0: the axis */
+    curve_rotation(c, PST_R(0.0), PST_R(1.0), r[2], e);
+    for (k = 0; k < 9; k++) {
+        r[1][k] -= r[0][k];
+        r[2][k] -= r[0][k];
+    }
+    c->ee = pst_dot3(c->e, c->e);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &c->cap->fibre[i];
+        fibre_coef *w = &coef[i];
+        pst_real b[3], ea[3];
+        pst_cross3(c->e, f->origin, ea);
+        for (j = 0; j < 3; j++) { /* bound: 3, the constant, cos q and sin q parts */
+            pst_mat_vec(r[j], f->insertion, b);
+            w->ab[j] = pst_dot3(f->origin, b);
+            w->ec[j] = pst_dot3(ea, b);
+            if (j == 0) w->k = pst_dot3(c->e, f->origin) * pst_dot3(c->e, b);
+        }
+        w->inv_ls = PST_R(1.0) / f->strain_length;
+    }
+    c->coef = coef;
+}
+
+/* A point of a laxity curve: rotation, torque (plus km * angle) and its slope. */
+typedef struct curve_point {
+    pst_real x, t, slope;
+} curve_point;
+
+/* The point's torque and slope per degree from the sums t = sum tension ae and
+ * sq = sum (slope / L_n ae^2 + tension d(ae)/dq), checked. */
+static int curve_point_set(const dof_curve *c, pst_real angle, pst_real t, pst_real sq, curve_point *p)
+{
+    p->x = angle;
+    p->t = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
+    p->slope = PST_R(1e-3) * PST_DEG * sq + c->km;
+    if (!pst_is_finite(p->t) || !pst_is_finite(p->slope)) return PST_E_NUMERIC;
+    return PST_OK;
+}
+
+/* The restoring torque of the capsule plus km * angle and its slope per
+ * degree: what the laxity solver needs, nothing more (no force, energy or
+ * tensions); from the pose rotation (any curve, the neck contact too). */
+PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, curve_point *p)
+{
+    pst_real r[9], e[3], ee, cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
-    if ((rc = curve_frame(c, angle, r, e)) != PST_OK) return rc;
+    if ((rc = curve_cs(c, angle, &cq, &sn)) != PST_OK) return rc;
+    curve_rotation(c, cq, sn, r, e);
     ee = pst_dot3(e, e);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &c->cap->fibre[i];
@@ -325,12 +371,8 @@ PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_s
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        if (want_slope) {
-            axis_arm(f, e, ee, b, &path, &ae, &dae);
-            sq += law_slope * inv_ls * ae * ae + tension * dae;
-        } else {
-            ae = axis_arm_only(f, e, &path);
-        }
+        axis_arm_b(f, e, ee, b, &path, &ae, &dae);
+        sq += law_slope * inv_ls * ae * ae + tension * dae;
         t += tension * ae;
     }
     if (c->neck.radius > PST_R(0.0)) {
@@ -338,33 +380,44 @@ PST_ALWAYS_INLINE int torque_eval(const dof_curve *c, pst_real angle, int want_s
         neck_terms(c->cap, NULL, &c->neck, r, e, st, sp, &sq);
         for (i = 0; i < PST_SECTORS; i++) t += st[i];
     }
-    *torque = pst_dof_sign(c->dof) * PST_R(1e-3) * t + c->km * angle;
-    if (!pst_is_finite(*torque)) return PST_E_NUMERIC;
-    if (want_slope) {
-        *slope = PST_R(1e-3) * PST_DEG * sq + c->km;
-        if (!pst_is_finite(*slope)) return PST_E_NUMERIC;
+    return curve_point_set(c, angle, t, sq, p);
+}
+
+/* torque_rotated's torque and slope from the curve's coefficients (no neck):
+ * the same path and arm expressions on a . b, |b - a|^2 = |a|^2 + |b|^2 - 2 a . b
+ * and |a x b|^2 = |a|^2 |b|^2 - (a . b)^2 (not below 0). */
+PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, curve_point *p)
+{
+    pst_real cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
+    int rc, i;
+    if ((rc = curve_cs(c, angle, &cq, &sn)) != PST_OK) return rc;
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
+        const pst_fibre *f = &c->cap->fibre[i];
+        const fibre_coef *w = &c->coef[i];
+        pst_real ae, dae, tension, law_slope, ec, na = f->origin_norm, nb = f->insertion_norm, nn = na * nb, cc;
+        pst_path_state path;
+        path.ab = w->ab[0] + cq * w->ab[1] + sn * w->ab[2];
+        ec = w->ec[0] + cq * w->ec[1] + sn * w->ec[2];
+        cc = nn * nn - path.ab * path.ab;
+        if ((rc = pst_path_scalars(f, na * na + nb * nb - PST_R(2.0) * path.ab, cc > PST_R(0.0) ? cc : PST_R(0.0),
+                                   &path)) != PST_OK)
+            return rc;
+        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * w->inv_ls, &tension, &law_slope);
+        axis_arm(f, c->e, ec, c->ee * path.ab - w->k, &path, &ae, &dae);
+        sq += law_slope * w->inv_ls * ae * ae + tension * dae;
+        t += tension * ae;
     }
-    return PST_OK;
+    return curve_point_set(c, angle, t, sq, p);
 }
 
-/* out of line: the kernel's locals off the solver's frames (make stack) */
-PST_NOINLINE static int torque_slope(const dof_curve *c, pst_real angle, pst_real *torque, pst_real *slope)
+/* the kernels out of line: their locals off the solver's frames (make stack) */
+static int torque_at(const dof_curve *c, pst_real angle, curve_point *p)
 {
-    return torque_eval(c, angle, 1, torque, slope);
-}
-
-PST_NOINLINE static int torque_only(const dof_curve *c, pst_real angle, pst_real *torque)
-{
-    return torque_eval(c, angle, 0, torque, NULL);
+    return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, p);
 }
 
 /* Newton steps on the cubic interpolant of a refinement step. */
 #define HERMITE_STEPS 6
-
-/* A point of a laxity curve: rotation, torque (plus km * angle) and its slope. */
-typedef struct curve_point {
-    pst_real x, t, slope;
-} curve_point;
 
 /* The root next to x1 of the cubic Hermite interpolant through (x0, f0, d0)
  * and (x1, f1, d1) (x1 the newer point; they need not bracket): Newton on the
@@ -406,9 +459,8 @@ static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b,
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
         curve_point p;
         pst_real f, next, xn;
-        int rc = torque_slope(c, x, &p.t, &p.slope);
+        int rc = torque_at(c, x, &p);
         if (rc != PST_OK) return rc;
-        p.x = x;
         f = p.t - tau;
         if (f >= PST_R(0.0)) {
             b = x;
@@ -494,31 +546,63 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     return pst_laxity_curve_neck(cap, dof, flexion_deg, km, PST_R(0.0), torques, n, angles, status);
 }
 
+/* The scan and the refinements of a set-up curve c (arguments checked). */
+static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, pst_real *angles, int *status)
+{
+    pst_real h[PST_LAXITY_SCAN_POINTS];
+    curve_point warm;
+    unsigned i;
+    int k, rc;
+    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS);
+     * the slope the kernel returns is not used here (the torque is the same
+     * expression either way) */
+    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
+        rc = torque_at(c, scan_angle(k), &warm);
+        if (rc != PST_OK) return rc;
+        h[k] = warm.t;
+    }
+    warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
+    warm.t = warm.slope = PST_R(0.0);
+    for (i = 0; i < n; i++) {
+        rc = solve_torque(c, h, torques[i], &warm, &angles[i], &status[i]);
+        if (rc != PST_OK) return curve_fail(n, angles, status, rc);
+    }
+    return PST_OK;
+}
+
 int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
                           pst_real neck_mm, const pst_real *torques, unsigned n, pst_real *angles,
                           int *status)
 {
-    pst_real h[PST_LAXITY_SCAN_POINTS];
-    curve_point warm;
     dof_curve c;
-    unsigned i;
-    int k, rc;
+    int rc;
     if ((rc = pst_laxity_curve_args(cap, dof, flexion_deg, torques, n, angles, status)) != PST_OK) return rc;
     /* km: the matrix stiffness, 0 or a checked pst_effects value */
     if (!pst_is_finite(km)) return PST_E_NONFINITE;
     if (km < PST_R(0.0)) return PST_E_RANGE;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &c.neck)) != PST_OK) return rc;
-    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
-    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_only(&c, scan_angle(k), &h[k]);
-        if (rc != PST_OK) return rc;
-    }
-    warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
-    warm.t = warm.slope = PST_R(0.0);
-    for (i = 0; i < n; i++) {
-        rc = solve_torque(&c, h, torques[i], &warm, &angles[i], &status[i]);
-        if (rc != PST_OK) return curve_fail(n, angles, status, rc);
+    return curve_solve(&c, torques, n, angles, status);
+}
+
+/* The 40 metrics on the curves' coefficients (coef: this frame's 36 x 8
+ * reals, 1152 B in float; the curve entry points, which the calibration
+ * reaches deep in its call tree, keep the rotated kernel). */
+int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
+{
+    fibre_coef coef[PST_CAPSULE_FIBRES];
+    dof_curve c;
+    int d, f, rc;
+    if (cap == NULL || m == NULL) return PST_E_NULL;
+    if (cap->ready != PST_CAPSULE_READY || PST_OVERLAP(m, cap)) return PST_E_ARG;
+    for (d = 0; d < PST_DOF_COUNT; d++) {
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+            if ((rc = curve_setup(cap, (pst_dof)d, pst_metric_flexion_deg[f], PST_R(0.0), &c)) != PST_OK) return rc;
+            coef_setup(&c, coef);
+            rc = curve_solve(&c, pst_metric_torque_Nm, PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
+            if (rc != PST_OK) return rc;
+        }
     }
     return PST_OK;
 }
