@@ -72,7 +72,9 @@ PST_NODISCARD int pst_laxity_curve(const pst_capsule *capsule, pst_dof dof, pst_
                                    const pst_real *torques_Nm, unsigned n, pst_real *angles_deg,
                                    int *status);
 
-/* All 40 metrics in one call (20 curves of 2 torques). */
+/* All 40 metrics in one call (20 curves of 2 torques): the curves' solver on
+ * per-curve fibre coefficients (1152 B of stack in float, 2304 B in double),
+ * equal to the pst_laxity_curve calls to rounding (docs/findings.md "Benchmarks"). */
 PST_NODISCARD int pst_laxity_metrics_eval(const pst_capsule *capsule, pst_laxity_metrics *metrics);
 
 /* Pose of a dof at rotation angle (degrees in the dof's direction, [-180, 180]) and flexion. */

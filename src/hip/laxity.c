@@ -137,7 +137,8 @@ static int dof_frame(const pst_capsule *cap, int dof, pst_real flexion, pst_real
 
 /*
  * The neck contact's change to the torque sums, per sector (st: tension x
- * arm; sp: d(tension)/d(pre-strain) x arm when p is given) and to the slope
+ * arm; sp: d(tension)/d(pre-strain) x arm when p is given, else not
+ * touched and may be NULL) and to the slope
  * sum *sq: each straight fibre the neck lengthens (pst_neck_fibre; a fibre on
  * the sphere never touches it), at its longer path and with the neck's arm
  * added, less what the main loop took for it (the kernel's straight-path
@@ -153,7 +154,10 @@ PST_NOINLINE static void neck_terms(const pst_capsule *cap, const pst_capsule_pa
 {
     pst_real nd[3];
     int i, k, s;
-    for (s = 0; s < PST_SECTORS; s++) st[s] = sp[s] = PST_R(0.0);
+    for (s = 0; s < PST_SECTORS; s++) {
+        st[s] = PST_R(0.0);
+        if (p != NULL) sp[s] = PST_R(0.0);
+    }
     pst_mat_vec(r, nk->axis, nd);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
         const pst_fibre *f = &cap->fibre[i];
@@ -356,7 +360,7 @@ static int curve_point_set(const dof_curve *c, pst_real angle, pst_real t, pst_r
 /* The restoring torque of the capsule plus km * angle and its slope per
  * degree: what the laxity solver needs, nothing more (no force, energy or
  * tensions); from the pose rotation (any curve, the neck contact too). */
-PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, curve_point *p)
+PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, int want_slope, curve_point *p)
 {
     pst_real r[9], e[3], ee, cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
@@ -371,13 +375,16 @@ PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, curve
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        axis_arm_b(f, e, ee, b, &path, &ae, &dae);
+        /* a scan point's slope is not used: its arm derivative's dot products left out */
+        axis_arm(f, e, pst_dot3(e, path.c),
+                 want_slope ? ee * path.ab - pst_dot3(e, f->origin) * pst_dot3(e, b) : PST_R(0.0), &path, &ae,
+                 &dae);
         sq += law_slope * inv_ls * ae * ae + tension * dae;
         t += tension * ae;
     }
     if (c->neck.radius > PST_R(0.0)) {
-        pst_real st[PST_SECTORS], sp[PST_SECTORS];
-        neck_terms(c->cap, NULL, &c->neck, r, e, st, sp, &sq);
+        pst_real st[PST_SECTORS];
+        neck_terms(c->cap, NULL, &c->neck, r, e, st, NULL, &sq);
         for (i = 0; i < PST_SECTORS; i++) t += st[i];
     }
     return curve_point_set(c, angle, t, sq, p);
@@ -411,9 +418,9 @@ PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, curve_po
 }
 
 /* the kernels out of line: their locals off the solver's frames (make stack) */
-static int torque_at(const dof_curve *c, pst_real angle, curve_point *p)
+static int torque_at(const dof_curve *c, pst_real angle, int want_slope, curve_point *p)
 {
-    return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, p);
+    return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, want_slope, p);
 }
 
 /* Newton steps on the cubic interpolant of a refinement step. */
@@ -459,7 +466,7 @@ static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b,
     for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
         curve_point p;
         pst_real f, next, xn;
-        int rc = torque_at(c, x, &p);
+        int rc = torque_at(c, x, 1, &p);
         if (rc != PST_OK) return rc;
         f = p.t - tau;
         if (f >= PST_R(0.0)) {
@@ -554,10 +561,9 @@ static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, 
     unsigned i;
     int k, rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS);
-     * the slope the kernel returns is not used here (the torque is the same
-     * expression either way) */
+     * the torque alone (the same expression as with the slope) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_at(c, scan_angle(k), &warm);
+        rc = torque_at(c, scan_angle(k), 0, &warm);
         if (rc != PST_OK) return rc;
         h[k] = warm.t;
     }
