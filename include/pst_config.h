@@ -200,6 +200,15 @@ typedef double pst_real;
 #ifndef PST_CALIB_MAX_EVALS
 #define PST_CALIB_MAX_EVALS 100    /* >= 2 (the start and one trial step); no memory */
 #endif
+/* The fixed schedule of pst_calibrate (pst_calibrate.h): every call pays this
+ * many Jacobians (with max_iterations 0) and this many trial solves less one,
+ * used or not. At most PST_CALIB_MAX_ITER and PST_CALIB_MAX_EVALS. */
+#ifndef PST_CALIB_FIXED_ITER
+#define PST_CALIB_FIXED_ITER 24    /* no memory */
+#endif
+#ifndef PST_CALIB_FIXED_EVALS
+#define PST_CALIB_FIXED_EVALS 41   /* >= 2; no memory */
+#endif
 #ifndef PST_DIAG_MAX_FOLDS
 #define PST_DIAG_MAX_FOLDS 8       /* interior flexions held out one at a time; 1 pst_real of stack each,
                                     * and up to 5 calibrations each; more flexions: the even/odd split */
@@ -289,6 +298,10 @@ typedef double pst_real;
 
 #if PST_CALIB_MAX_OBS < 1 || PST_CALIB_MAX_ITER < 1 || PST_CALIB_MAX_TRIES < 1
 #error "PST_CALIB_MAX_OBS, PST_CALIB_MAX_ITER and PST_CALIB_MAX_TRIES must be positive"
+#endif
+#if PST_CALIB_FIXED_ITER < 1 || PST_CALIB_FIXED_ITER > PST_CALIB_MAX_ITER || PST_CALIB_FIXED_EVALS < 2 || \
+    PST_CALIB_FIXED_EVALS > PST_CALIB_MAX_EVALS
+#error "PST_CALIB_FIXED_ITER and PST_CALIB_FIXED_EVALS must lie in 1..PST_CALIB_MAX_ITER and 2..PST_CALIB_MAX_EVALS"
 #endif
 #if PST_CALIB_MAX_EVALS < 2 || PST_CALIB_MAX_EVALS > INT_MAX
 #error "PST_CALIB_MAX_EVALS must be at least 2 (the start and one trial step)"

@@ -11,6 +11,12 @@
 #define NR PST_CALIB_PARAMS   /* result arrays */
 /* largest number of solver requests: max_iter Jacobians and accepts, and the trials */
 #define LM_REQUESTS (2 * PST_CALIB_MAX_ITER + PST_CALIB_MAX_EVALS)
+/* a warm angle at the final point within this of the cold solver's: the same root */
+#ifdef PST_REAL_FLOAT
+#define PST_CALIB_WARM_AGREE_DEG PST_R(5e-3)
+#else
+#define PST_CALIB_WARM_AGREE_DEG PST_R(1e-6)
+#endif
 
 const char *pst_calib_param_name(int j)
 {
@@ -91,21 +97,39 @@ static int trial_rejected(const pst_hip_model *lay, int rc)
            (rc == PST_E_RANGE && lay->effect == PST_EFFECT_PUBOFEMORAL); /* a pre-strain bound */
 }
 
-/* The fit from w->x: the solver's requests answered by the hip model. On
- * return w->x, w->angle and w->resid are at the final point, *cost its cost. */
+/* The residuals at w->xt into w->trial_angle: warm-started from x (the
+ * Jacobian's prediction, then Newton), cold (scan and refinement) where the
+ * warm start cannot be used (pst_model_solve_warm) or when cold. */
+static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int cold,
+                 pst_calibrate_work *w, int *ok)
+{
+    int rc = cold ? PST_E_UNSUPPORTED
+                  : pst_model_solve_warm(lay, w->x, w->xt, obs, n, w, w->trial_angle, ok);
+    if (rc == PST_E_UNSUPPORTED) rc = pst_model_solve_at(lay, w->xt, obs, n, w, w->trial_angle, ok, NULL);
+    return rc;
+}
+
+/* The fit from w->x: the solver's requests answered by the hip model, at most
+ * max_iter Jacobians and max_evals - 1 trials; when padded, every call pays
+ * exactly that (the fixed schedule of pst_calibrate.h: the unused Jacobians
+ * and trials are computed at the final point and discarded). On return w->x,
+ * w->angle (the cold solver's) and w->resid are at the final point, *cost
+ * its cost; *warm_ok 0 when the cold solver disagrees with the warm angles
+ * there (the caller fits again, cold). */
 static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
-               pst_calibrate_work *w, pst_calibrate_result *out, pst_real *cost, unsigned *bad)
+               int max_evals, int padded, int cold, pst_calibrate_work *w,
+               pst_calibrate_result *out, pst_real *cost, unsigned *bad, int *warm_ok)
 {
     pst_lm s;
     pst_model_scratch sc;
     unsigned i;
-    int rc, ok, req, k;
+    int rc, ok, req, k, jacobians = 0;
     s.np = lay->np;
     s.ld = NP;
     s.n = n;
     s.max_iter = max_iter;
     s.max_tries = PST_CALIB_MAX_TRIES;
-    s.max_evals = PST_CALIB_MAX_EVALS;
+    s.max_evals = max_evals;
     s.rel_drop = PST_CALIB_REL_DROP;
     s.lo = w->lo;
     s.hi = w->hi;
@@ -130,8 +154,9 @@ static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
             for (i = 0; i < n; i++) w->status[i] = PST_OK; /* rejected trials overwrote it */
             rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
             if (rc != PST_OK) return rc;
+            jacobians++;
         } else if (req == PST_LM_TRIAL) {
-            rc = pst_model_solve_at(lay, w->xt, obs, n, w, w->trial_angle, &ok, NULL);
+            rc = trial(lay, obs, n, cold, w, &ok);
             if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
             if (ok) c = pst_model_residuals(obs, n, w->trial_angle, NULL);
         } else { /* PST_LM_ACCEPT: x is the trial point */
@@ -140,10 +165,24 @@ static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
         }
         req = pst_lm_next(&s, ok, c);
     }
-    *cost = s.cost;
     out->evaluations = s.evaluations;
     out->iterations = s.iterations;
     out->converged = req == PST_LM_DONE && s.converged;
+    for (i = 0; i < n; i++) w->status[i] = PST_OK;
+    for (; padded && jacobians < max_iter; jacobians++) /* bound: max_iter */
+        if ((rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac)) != PST_OK) return rc;
+    for (k = s.evaluations; padded && k < max_evals; k++) { /* bound: max_evals */
+        for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
+        if ((rc = trial(lay, obs, n, cold, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
+    }
+    /* the final angles by the cold solver: what pst_laxity_curve returns */
+    for (i = 0; i < n; i++) w->trial_angle[i] = w->angle[i];
+    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK && !trial_rejected(lay, rc))
+        return rc;
+    *warm_ok = ok;
+    for (i = 0; ok && i < n; i++)
+        if (!(PST_M(fabs)(w->angle[i] - w->trial_angle[i]) <= PST_CALIB_WARM_AGREE_DEG)) *warm_ok = 0;
+    *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     return PST_OK;
 }
 
@@ -265,16 +304,17 @@ static int calib_overlaps(const pst_geometry *g, const pst_capsule_params *start
            pst_overlaps(bad_obs, sizeof *bad_obs, res, sizeof *res);
 }
 
-int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
-                  const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
-                  pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
+/* pst_calibrate, on the fixed schedule when padded */
+static int calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
+                     const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                     pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs, int padded)
 {
     pst_calibrate_options defaults;
     pst_calibrate_result *out;
     pst_capsule_params pf;
     pst_geometry gf;
     pst_real cost;
-    int rc;
+    int rc, warm_ok, max_iter, max_evals = padded ? PST_CALIB_FIXED_EVALS : PST_CALIB_MAX_EVALS;
     pst_hip_model lay;
     memset(&pf, 0, sizeof pf); /* padding too: it is copied into the result */
     if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
@@ -290,8 +330,14 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     if ((rc = setup(&lay, geometry, start, opt, w)) != PST_OK) return rc;
     PST_ASSERT(lay.np >= 2 * PST_SECTORS && lay.np <= PST_CALIB_FIT_MAX);
     PST_ASSERT(n >= 1u && n <= PST_CALIB_MAX_OBS); /* check_request */
-    rc = fit(&lay, obs, n, opt->max_iterations > 0 ? opt->max_iterations : PST_CALIB_MAX_ITER, w,
-             out, &cost, bad_obs);
+    max_iter = opt->max_iterations > 0 ? opt->max_iterations
+                                       : (padded ? PST_CALIB_FIXED_ITER : PST_CALIB_MAX_ITER);
+    rc = fit(&lay, obs, n, max_iter, max_evals, padded, 0, w, out, &cost, bad_obs, &warm_ok);
+    if (rc == PST_OK && !warm_ok) { /* a warm root the cold solver does not find: again, cold */
+        if ((rc = setup(&lay, geometry, start, opt, w)) != PST_OK) return rc;
+        rc = fit(&lay, obs, n, max_iter, max_evals, 0, 1, w, out, &cost, bad_obs, &warm_ok);
+        if (rc == PST_OK && !warm_ok) rc = PST_E_NUMERIC;
+    }
     if (rc != PST_OK) return rc;
     if ((rc = uncertainty(&lay, obs, n, opt, cost, w, out)) != PST_OK) return rc;
     pst_model_at(&lay, w->x, &pf, &gf, &out->effects);
@@ -306,6 +352,20 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
     if (!result_finite(out)) return PST_E_NUMERIC;
     memcpy(res, out, sizeof *out);
     return PST_OK;
+}
+
+int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
+                  const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                  pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
+{
+    return calibrate(geometry, start, obs, n, opt, w, res, bad_obs, 1);
+}
+
+int pst_calibrate_unpadded(const pst_geometry *geometry, const pst_capsule_params *start,
+                           const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                           pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
+{
+    return calibrate(geometry, start, obs, n, opt, w, res, bad_obs, 0);
 }
 
 int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry *geometry,

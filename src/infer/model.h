@@ -69,6 +69,17 @@ PST_INTERNAL int pst_model_solve_fx(pst_capsule *cap, const pst_capsule_params *
 PST_INTERNAL int pst_model_solve_at(const pst_hip_model *l, const pst_real x[PST_MODEL_NP],
                                     const pst_observation *obs, unsigned n, pst_calibrate_work *w,
                                     pst_real *angles, int *ok, unsigned *bad);
+/* The residuals at xt warm-started from the solved angles w->angle at x and
+ * the Jacobian w->jac there: the linear prediction, then a fixed number of
+ * Newton steps on each point's torque (no scan). A point they do not
+ * converge is solved cold (pst_model_solve_points: its scan decides whether
+ * it is reached). PST_OK with *ok = 1 when every point is solved; the point's
+ * status (PST_E_UNREACHED, PST_E_PRELOADED) when one is not;
+ * PST_E_UNSUPPORTED with a pubofemoral engagement (a capsule per flexion:
+ * solve cold). w->capsule is left built at xt. */
+PST_INTERNAL int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[PST_MODEL_NP],
+                                      const pst_real xt[PST_MODEL_NP], const pst_observation *obs,
+                                      unsigned n, pst_calibrate_work *w, pst_real *angles, int *ok);
 /* r = angles - observed; returns the sum of squares (r may be NULL). */
 PST_INTERNAL pst_real pst_model_residuals(const pst_observation *obs, unsigned n,
                                           const pst_real *angles, pst_real *r);
@@ -90,6 +101,14 @@ PST_INTERNAL void pst_model_scratch_of(pst_calibrate_work *w, pst_model_scratch 
 PST_INTERNAL int pst_model_jacobian(const pst_hip_model *l, const pst_real *x,
                                     const pst_observation *pts, unsigned n, const pst_real *angles,
                                     const int *status, const pst_model_scratch *s, pst_real *jac);
+
+/* calibrate.c: pst_calibrate without the fixed schedule's padding and with
+ * its iteration limits PST_CALIB_MAX_ITER and PST_CALIB_MAX_EVALS (the
+ * diagnosis: many fits, its own time bound). */
+PST_INTERNAL int pst_calibrate_unpadded(const pst_geometry *geometry, const pst_capsule_params *start,
+                                        const pst_observation *obs, unsigned n,
+                                        const pst_calibrate_options *opt, pst_calibrate_work *w,
+                                        pst_calibrate_result *res, unsigned *bad_obs);
 
 /* advise.c: the 40 metrics with bands (factor * SD) and the D-optimal next
  * measurement at the fit x with covariance w->cov, into res. */
