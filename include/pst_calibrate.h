@@ -31,6 +31,13 @@
  *    frozen for the step) and projection; at most PST_CALIB_MAX_ITER
  *    iterations of at most PST_CALIB_MAX_TRIES trial steps each, and at most
  *    PST_CALIB_MAX_EVALS residual evaluations in all.
+ *  - Fixed schedule: every call pays PST_CALIB_FIXED_ITER Jacobians (or
+ *    max_iterations) and PST_CALIB_FIXED_EVALS - 1 trial steps, the unused
+ *    ones computed at the final point and discarded. Trial steps are
+ *    warm-started (the Jacobian's prediction, then 3 Newton steps of the
+ *    torque; a point that does not converge is solved cold); the final
+ *    angles are the cold solver's (a fit whose warm root it does not confirm
+ *    is repeated cold).
  *  - Uncertainty: sigma = the caller's noise, or sqrt(RSS / (n - n_params))
  *    floored at PST_CALIB_NOISE_FLOOR_DEG; covariance sigma^2 (J^T J)^-1 from a
  *    Jacobi eigen-decomposition of the scaled J^T J, every eigenvalue floored at

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "check.h"
+#include "infer/model.h"
 #include "population.h"
 #include "pst.h"
 
@@ -534,6 +535,76 @@ static void test_deterministic(void)
     CHECK(memcmp(&result, &r2, sizeof r2) == 0);
 }
 
+/* The warm-started trial solve (the Jacobian's prediction, then Newton)
+ * against the cold solver at points a step away, on held-out specimens and
+ * both sides: the same root wherever the warm start converges; a point it
+ * does not converge is the cold solver's own. Then the fixed schedule's
+ * padding changes nothing in a fit that converges within it: pst_calibrate
+ * and the diagnosis's unpadded fit give the same bytes. */
+static pst_calibrate_work work2;
+static pst_calibrate_result result2;
+static void test_warm_start(void)
+{
+    enum { N = 6 };
+    pst_capsule_params trials[N], nominal;
+    pst_geometry g;
+    pst_hip_model lay;
+    pst_model_scratch sc;
+    pst_real cold[PST_METRIC_COUNT];
+    double worst = 0.0, tol = sizeof(pst_real) == 8 ? 1e-7 : 5e-3;
+    int i, j, k, warm_ok = 0, ok, side;
+    unsigned n;
+    pst_geometry_nominal(&g);
+    pst_capsule_params_nominal(&nominal);
+    CHECK(pop_sample(&nominal, N, HELDOUT_SEED + 1u, trials) == 0);
+    for (i = 0; i < N; i++) {
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        pst_observation o[PST_METRIC_COUNT];
+        side = i % 2 ? PST_SIDE_LEFT : PST_SIDE_RIGHT;
+        CHECK_RC(pst_capsule_init(&cap, &trials[i], &g, (pst_side)side), PST_OK);
+        CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+        n = (unsigned)metric_obs(&m, NULL, o);
+        pst_model_init(&lay, 0, &trials[i], &g, side);
+        pst_model_params_to_x(&lay, &trials[i], work.x);
+        CHECK_RC(pst_model_solve_at(&lay, work.x, o, n, &work, work.angle, &ok, NULL), PST_OK);
+        pst_model_scratch_of(&work, &sc);
+        CHECK_RC(pst_model_jacobian(&lay, work.x, o, n, work.angle, work.status, &sc, work.jac), PST_OK);
+        for (k = 0; k < 3; k++) { /* steps of 0.1, 0.3 and 1 population SD in every parameter */
+            double h = k == 0 ? 0.1 : (k == 1 ? 0.3 : 1.0);
+            for (j = 0; j < lay.np; j++)
+                work.xt[j] = work.x[j] + (pst_real)(((j + k + i) % 3 - 1) * h) * pst_model_scale(&lay, j);
+            if (pst_model_solve_at(&lay, work.xt, o, n, &work, cold, &ok, NULL) != PST_OK || !ok) continue;
+            CHECK_RC(pst_model_solve_warm(&lay, work.x, work.xt, o, n, &work, work.trial_angle, &ok), PST_OK);
+            CHECK(ok == 1);
+            for (j = 0; j < (int)n; j++) {
+                double d = fabs((double)work.trial_angle[j] - (double)cold[j]);
+                CHECK(d <= tol);
+                if (d > worst) worst = d;
+            }
+            warm_ok++;
+        }
+    }
+    CHECK(warm_ok >= N); /* the steps mostly keep every point reached */
+    /* padded against unpadded: a noise-free fit that converges inside the schedule */
+    {
+        pst_capsule cap;
+        pst_laxity_metrics m;
+        pst_observation o[PST_METRIC_COUNT];
+        CHECK_RC(pst_capsule_init(&cap, &trials[0], &g, PST_SIDE_RIGHT), PST_OK);
+        CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+        n = (unsigned)metric_obs(&m, NULL, o);
+        memset(&result, 0, sizeof result);
+        memset(&result2, 0, sizeof result2);
+        CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
+        CHECK_RC(pst_calibrate_unpadded(&g, &nominal, o, n, NULL, &work2, &result2, NULL), PST_OK);
+        CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
+        CHECK(memcmp(&result, &result2, sizeof result) == 0);
+    }
+    printf("ok warm-started trial solves against the cold solver (%d steps of %d specimens, both sides): "
+           "worst %.2e deg; padded and unpadded fits identical\n", warm_ok, N, worst);
+}
+
 int main(void)
 {
     printf("ok sizes: pst_calibrate_work %u B, pst_calibrate_result %u B, pst_observation %u B (%s)\n",
@@ -554,5 +625,6 @@ int main(void)
     test_curves_ratio();
     test_coverage();
     test_deterministic();
+    test_warm_start();
     return check_report("test_calibrate");
 }

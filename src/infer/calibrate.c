@@ -109,6 +109,33 @@ static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned 
     return rc;
 }
 
+/* The end of a fit at w->x: the fixed schedule's padding (the Jacobians and
+ * trials the fit did not use, at the final point, results discarded), then
+ * the final angles by the cold solver (what pst_laxity_curve returns) with
+ * their cost; *warm_ok 0 when they are not the warm ones. */
+static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int jacobians,
+                  int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad, int *warm_ok)
+{
+    pst_model_scratch sc;
+    unsigned i;
+    int rc, k, ok;
+    pst_model_scratch_of(w, &sc);
+    for (i = 0; i < n; i++) w->status[i] = PST_OK;
+    for (k = 0; k < jacobians; k++) /* bound: max_iter */
+        if ((rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac)) != PST_OK) return rc;
+    for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
+    for (k = 0; k < trials; k++) /* bound: max_evals */
+        if ((rc = trial(lay, obs, n, 0, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
+    for (i = 0; i < n; i++) w->trial_angle[i] = w->angle[i];
+    rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad);
+    if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
+    *warm_ok = ok;
+    for (i = 0; ok && i < n; i++)
+        if (!(PST_M(fabs)(w->angle[i] - w->trial_angle[i]) <= PST_CALIB_WARM_AGREE_DEG)) *warm_ok = 0;
+    *cost = pst_model_residuals(obs, n, w->angle, w->resid);
+    return PST_OK;
+}
+
 /* The fit from w->x: the solver's requests answered by the hip model, at most
  * max_iter Jacobians and max_evals - 1 trials; when padded, every call pays
  * exactly that (the fixed schedule of pst_calibrate.h: the unused Jacobians
@@ -168,22 +195,8 @@ static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
     out->evaluations = s.evaluations;
     out->iterations = s.iterations;
     out->converged = req == PST_LM_DONE && s.converged;
-    for (i = 0; i < n; i++) w->status[i] = PST_OK;
-    for (; padded && jacobians < max_iter; jacobians++) /* bound: max_iter */
-        if ((rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac)) != PST_OK) return rc;
-    for (k = s.evaluations; padded && k < max_evals; k++) { /* bound: max_evals */
-        for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
-        if ((rc = trial(lay, obs, n, cold, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
-    }
-    /* the final angles by the cold solver: what pst_laxity_curve returns */
-    for (i = 0; i < n; i++) w->trial_angle[i] = w->angle[i];
-    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK && !trial_rejected(lay, rc))
-        return rc;
-    *warm_ok = ok;
-    for (i = 0; ok && i < n; i++)
-        if (!(PST_M(fabs)(w->angle[i] - w->trial_angle[i]) <= PST_CALIB_WARM_AGREE_DEG)) *warm_ok = 0;
-    *cost = pst_model_residuals(obs, n, w->angle, w->resid);
-    return PST_OK;
+    return finish(lay, obs, n, padded ? max_iter - jacobians : 0, padded ? max_evals - s.evaluations : 0, w,
+                  cost, bad, warm_ok);
 }
 
 /* Measurement noise: given, estimated from the residuals (floored), or assumed
