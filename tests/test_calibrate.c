@@ -567,6 +567,7 @@ static void test_warm_start(void)
         n = (unsigned)metric_obs(&m, NULL, o);
         pst_model_init(&lay, 0, &trials[i], &g, side);
         pst_model_params_to_x(&lay, &trials[i], work.x);
+        for (j = 0; j < lay.np; j++) work.scale[j] = pst_model_scale(&lay, j);
         CHECK_RC(pst_model_solve_at(&lay, work.x, o, n, &work, work.angle, &ok, NULL), PST_OK);
         pst_model_scratch_of(&work, &sc);
         CHECK_RC(pst_model_jacobian(&lay, work.x, o, n, work.angle, work.status, &sc, work.jac), PST_OK);
@@ -597,7 +598,7 @@ static void test_warm_start(void)
         memset(&result, 0, sizeof result);
         memset(&result2, 0, sizeof result2);
         CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
-        CHECK_RC(pst_calibrate_unpadded(&g, &nominal, o, n, NULL, &work2, &result2, NULL), PST_OK);
+        CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
         CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
         CHECK(memcmp(&result, &result2, sizeof result) == 0);
     }

@@ -59,6 +59,9 @@
  * entry checks of every public function whose outputs must not overlap its
  * inputs (PST_E_ARG, nothing written). */
 PST_INTERNAL int pst_overlaps(const void *a, size_t na, const void *b, size_t nb);
+/* 1 when one of the first nout ranges (p[i], len[i]) of n (the outputs, then
+ * the inputs) overlaps another of the n. */
+PST_INTERNAL int pst_overlaps_any(const void *const *p, const size_t *len, int nout, int n);
 /* the same for two objects given by pointer (their pointed-to types' sizes) */
 #define PST_OVERLAP(p, q) pst_overlaps((p), sizeof *(p), (q), sizeof *(q))
 /* ... and for an object against an array of n pst_real */

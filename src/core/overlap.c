@@ -11,3 +11,12 @@ int pst_overlaps(const void *a, size_t na, const void *b, size_t nb)
     if (a == NULL || b == NULL || na == 0u || nb == 0u) return 0;
     return x < y + nb && y < x + na;
 }
+
+int pst_overlaps_any(const void *const *p, const size_t *len, int nout, int n)
+{
+    int i, j;
+    for (i = 0; i < nout; i++) /* bound: nout <= n, a caller's short list */
+        for (j = 0; j < n; j++)
+            if (j != i && pst_overlaps(p[i], len[i], p[j], len[j])) return 1;
+    return 0;
+}

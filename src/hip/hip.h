@@ -87,14 +87,13 @@ PST_INTERNAL int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_
 
 /* laxity.c: exactly `steps` Newton steps (torque and slope evaluations) on
  * T(angle) + km * angle = tau from *angle (a warm start near a root: no scan,
- * no bracket), with the neck contact of radius neck_mm (0: off). Converged
- * when the last step is at most tol degrees (the result's error is then of
- * order tol^2). PST_E_NUMERIC when not converged or at a slope that is not
- * positive, PST_E_RANGE when an iterate leaves the solver's range; *angle is
- * written on PST_OK only. */
+ * no bracket; no neck contact). Converged when the last step is at most tol
+ * degrees (the result's error is then of order tol^2). PST_E_NUMERIC when not
+ * converged or at a slope that is not positive, PST_E_RANGE when the result
+ * is outside the solver's range, the kernel's errors (an iterate beyond
+ * +-180 deg); *angle is written on PST_OK only. */
 PST_INTERNAL int pst_laxity_polish(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
-                                   pst_real neck_mm, pst_real tau, int steps, pst_real tol,
-                                   pst_real *angle);
+                                   pst_real tau, int steps, pst_real tol, pst_real *angle);
 
 /* neck.c: the neck_contact effect's cylinder (femur frame): unit axis, radius
  * (0 = off), and the axial extent from the head-neck junction z0 to the

@@ -523,22 +523,21 @@ int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_
     return PST_OK;
 }
 
-int pst_laxity_polish(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
-                      pst_real neck_mm, pst_real tau, int steps, pst_real tol, pst_real *angle)
+int pst_laxity_polish(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km, pst_real tau,
+                      int steps, pst_real tol, pst_real *angle)
 {
     pst_real x = *angle, t, s, d = PST_R(0.0);
     dof_curve c;
     int k, rc;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
-    if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &c.neck)) != PST_OK) return rc;
     for (k = 0; k < steps; k++) { /* bound: steps (no early exit: fixed work) */
-        if (!(x >= -(pst_real)PST_LAXITY_NEG_DEG && x <= (pst_real)PST_LAXITY_MAX_DEG)) return PST_E_RANGE;
         if ((rc = torque_slope(&c, x, &t, &s)) != PST_OK) return rc;
         if (!(s > PST_R(0.0))) return PST_E_NUMERIC; /* a kink or a falling torque: no Newton */
         d = (t - tau) / s;
         x -= d;
     }
-    if (!(PST_M(fabs)(d) <= tol) || !pst_is_finite(x)) return PST_E_NUMERIC;
+    if (!(PST_M(fabs)(d) <= tol)) return PST_E_NUMERIC;
+    if (!(x >= -(pst_real)PST_LAXITY_NEG_DEG && x <= (pst_real)PST_LAXITY_MAX_DEG)) return PST_E_RANGE;
     *angle = x;
     return PST_OK;
 }

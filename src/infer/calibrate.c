@@ -11,12 +11,6 @@
 #define NR PST_CALIB_PARAMS   /* result arrays */
 /* largest number of solver requests: max_iter Jacobians and accepts, and the trials */
 #define LM_REQUESTS (2 * PST_CALIB_MAX_ITER + PST_CALIB_MAX_EVALS)
-/* a warm angle at the final point within this of the cold solver's: the same root */
-#ifdef PST_REAL_FLOAT
-#define PST_CALIB_WARM_AGREE_DEG PST_R(5e-3)
-#else
-#define PST_CALIB_WARM_AGREE_DEG PST_R(1e-6)
-#endif
 
 const char *pst_calib_param_name(int j)
 {
@@ -99,22 +93,21 @@ static int trial_rejected(const pst_hip_model *lay, int rc)
 
 /* The residuals at w->xt into w->trial_angle: warm-started from x (the
  * Jacobian's prediction, then Newton), cold (scan and refinement) where the
- * warm start cannot be used (pst_model_solve_warm) or when cold. */
-static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int cold,
-                 pst_calibrate_work *w, int *ok)
+ * warm start cannot be used (pst_model_solve_warm). */
+static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, pst_calibrate_work *w,
+                 int *ok)
 {
-    int rc = cold ? PST_E_UNSUPPORTED
-                  : pst_model_solve_warm(lay, w->x, w->xt, obs, n, w, w->trial_angle, ok);
+    int rc = pst_model_solve_warm(lay, w->x, w->xt, obs, n, w, w->trial_angle, ok);
     if (rc == PST_E_UNSUPPORTED) rc = pst_model_solve_at(lay, w->xt, obs, n, w, w->trial_angle, ok, NULL);
     return rc;
 }
 
 /* The end of a fit at w->x: the fixed schedule's padding (the Jacobians and
  * trials the fit did not use, at the final point, results discarded), then
- * the final angles by the cold solver (what pst_laxity_curve returns) with
- * their cost; *warm_ok 0 when they are not the warm ones. */
+ * the final angles by the cold solver (what pst_laxity_curve returns) and
+ * their cost. */
 static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int jacobians,
-                  int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad, int *warm_ok)
+                  int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad)
 {
     pst_model_scratch sc;
     unsigned i;
@@ -125,27 +118,20 @@ static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned
         if ((rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac)) != PST_OK) return rc;
     for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
     for (k = 0; k < trials; k++) /* bound: max_evals */
-        if ((rc = trial(lay, obs, n, 0, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
-    for (i = 0; i < n; i++) w->trial_angle[i] = w->angle[i];
-    rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad);
-    if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
-    *warm_ok = ok;
-    for (i = 0; ok && i < n; i++)
-        if (!(PST_M(fabs)(w->angle[i] - w->trial_angle[i]) <= PST_CALIB_WARM_AGREE_DEG)) *warm_ok = 0;
+        if ((rc = trial(lay, obs, n, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
+    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK) return rc;
     *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     return PST_OK;
 }
 
 /* The fit from w->x: the solver's requests answered by the hip model, at most
  * max_iter Jacobians and max_evals - 1 trials; when padded, every call pays
- * exactly that (the fixed schedule of pst_calibrate.h: the unused Jacobians
- * and trials are computed at the final point and discarded). On return w->x,
+ * exactly that (the fixed schedule of pst_calibrate.h). On return w->x,
  * w->angle (the cold solver's) and w->resid are at the final point, *cost
- * its cost; *warm_ok 0 when the cold solver disagrees with the warm angles
- * there (the caller fits again, cold). */
+ * its cost. */
 static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
-               int max_evals, int padded, int cold, pst_calibrate_work *w,
-               pst_calibrate_result *out, pst_real *cost, unsigned *bad, int *warm_ok)
+               int max_evals, int padded, pst_calibrate_work *w, pst_calibrate_result *out,
+               pst_real *cost, unsigned *bad)
 {
     pst_lm s;
     pst_model_scratch sc;
@@ -183,7 +169,7 @@ static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
             if (rc != PST_OK) return rc;
             jacobians++;
         } else if (req == PST_LM_TRIAL) {
-            rc = trial(lay, obs, n, cold, w, &ok);
+            rc = trial(lay, obs, n, w, &ok);
             if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
             if (ok) c = pst_model_residuals(obs, n, w->trial_angle, NULL);
         } else { /* PST_LM_ACCEPT: x is the trial point */
@@ -196,7 +182,7 @@ static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n,
     out->iterations = s.iterations;
     out->converged = req == PST_LM_DONE && s.converged;
     return finish(lay, obs, n, padded ? max_iter - jacobians : 0, padded ? max_evals - s.evaluations : 0, w,
-                  cost, bad, warm_ok);
+                  cost, bad);
 }
 
 /* Measurement noise: given, estimated from the residuals (floored), or assumed
@@ -300,34 +286,35 @@ static int calib_overlaps(const pst_geometry *g, const pst_capsule_params *start
                           const pst_calibrate_work *w, const pst_calibrate_result *res,
                           const unsigned *bad_obs)
 {
-    const void *out[3];
-    size_t out_n[3], obs_n = (n <= PST_CALIB_MAX_OBS ? n : 0u) * sizeof *obs;
-    int k;
-    out[0] = w;
-    out_n[0] = sizeof *w;
-    out[1] = res;
-    out_n[1] = sizeof *res;
-    out[2] = bad_obs;
-    out_n[2] = sizeof *bad_obs;
-    for (k = 0; k < 3; k++) /* bound: 3 outputs */
-        if (pst_overlaps(out[k], out_n[k], g, sizeof *g) || pst_overlaps(out[k], out_n[k], start, sizeof *start) ||
-            pst_overlaps(out[k], out_n[k], obs, obs_n) || pst_overlaps(out[k], out_n[k], opt, sizeof *opt))
-            return 1;
-    return pst_overlaps(w, sizeof *w, res, sizeof *res) || pst_overlaps(bad_obs, sizeof *bad_obs, w, sizeof *w) ||
-           pst_overlaps(bad_obs, sizeof *bad_obs, res, sizeof *res);
+    const void *p[7];
+    size_t len[7];
+    p[0] = w;
+    len[0] = sizeof *w;
+    p[1] = res;
+    len[1] = sizeof *res;
+    p[2] = bad_obs;
+    len[2] = sizeof *bad_obs;
+    p[3] = g;
+    len[3] = sizeof *g;
+    p[4] = start;
+    len[4] = sizeof *start;
+    p[5] = obs;
+    len[5] = (n <= PST_CALIB_MAX_OBS ? n : 0u) * sizeof *obs;
+    p[6] = opt;
+    len[6] = sizeof *opt;
+    return pst_overlaps_any(p, len, 3, 7);
 }
 
-/* pst_calibrate, on the fixed schedule when padded */
-static int calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
-                     const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
-                     pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs, int padded)
+int pst_calibrate_run(const pst_geometry *geometry, const pst_capsule_params *start,
+                      const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                      pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs, int padded)
 {
     pst_calibrate_options defaults;
     pst_calibrate_result *out;
     pst_capsule_params pf;
     pst_geometry gf;
     pst_real cost;
-    int rc, warm_ok, max_iter, max_evals = padded ? PST_CALIB_FIXED_EVALS : PST_CALIB_MAX_EVALS;
+    int rc, max_iter, max_evals = padded ? PST_CALIB_FIXED_EVALS : PST_CALIB_MAX_EVALS;
     pst_hip_model lay;
     memset(&pf, 0, sizeof pf); /* padding too: it is copied into the result */
     if (geometry == NULL || start == NULL || obs == NULL || w == NULL || res == NULL)
@@ -345,12 +332,7 @@ static int calibrate(const pst_geometry *geometry, const pst_capsule_params *sta
     PST_ASSERT(n >= 1u && n <= PST_CALIB_MAX_OBS); /* check_request */
     max_iter = opt->max_iterations > 0 ? opt->max_iterations
                                        : (padded ? PST_CALIB_FIXED_ITER : PST_CALIB_MAX_ITER);
-    rc = fit(&lay, obs, n, max_iter, max_evals, padded, 0, w, out, &cost, bad_obs, &warm_ok);
-    if (rc == PST_OK && !warm_ok) { /* a warm root the cold solver does not find: again, cold */
-        if ((rc = setup(&lay, geometry, start, opt, w)) != PST_OK) return rc;
-        rc = fit(&lay, obs, n, max_iter, max_evals, 0, 1, w, out, &cost, bad_obs, &warm_ok);
-        if (rc == PST_OK && !warm_ok) rc = PST_E_NUMERIC;
-    }
+    rc = fit(&lay, obs, n, max_iter, max_evals, padded, w, out, &cost, bad_obs);
     if (rc != PST_OK) return rc;
     if ((rc = uncertainty(&lay, obs, n, opt, cost, w, out)) != PST_OK) return rc;
     pst_model_at(&lay, w->x, &pf, &gf, &out->effects);
@@ -371,14 +353,7 @@ int pst_calibrate(const pst_geometry *geometry, const pst_capsule_params *start,
                   const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
                   pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
 {
-    return calibrate(geometry, start, obs, n, opt, w, res, bad_obs, 1);
-}
-
-int pst_calibrate_unpadded(const pst_geometry *geometry, const pst_capsule_params *start,
-                           const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
-                           pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs)
-{
-    return calibrate(geometry, start, obs, n, opt, w, res, bad_obs, 0);
+    return pst_calibrate_run(geometry, start, obs, n, opt, w, res, bad_obs, 1);
 }
 
 int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry *geometry,
@@ -389,17 +364,24 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
     int st, rc, j, jlive;
     pst_hip_model l;
     pst_model_scratch sc;
-    pst_torque_partials tq;
+    const void *p[6];
+    size_t len[6];
     if (params == NULL || geometry == NULL || point == NULL || scratch == NULL ||
         angle_deg == NULL || grad == NULL)
         return PST_E_NULL;
-    if (PST_OVERLAP(scratch, params) || PST_OVERLAP(scratch, geometry) || PST_OVERLAP(scratch, point) ||
-        PST_OVERLAP(angle_deg, scratch) || PST_OVERLAP(angle_deg, params) || PST_OVERLAP(angle_deg, geometry) ||
-        PST_OVERLAP(angle_deg, point) || pst_overlaps(grad, NR * sizeof *grad, scratch, sizeof *scratch) ||
-        pst_overlaps(grad, NR * sizeof *grad, params, sizeof *params) ||
-        pst_overlaps(grad, NR * sizeof *grad, geometry, sizeof *geometry) ||
-        pst_overlaps(grad, NR * sizeof *grad, point, sizeof *point) || PST_OVERLAP_N(angle_deg, grad, NR))
-        return PST_E_ARG;
+    p[0] = scratch;
+    len[0] = sizeof *scratch;
+    p[1] = angle_deg;
+    len[1] = sizeof *angle_deg;
+    p[2] = grad;
+    len[2] = NR * sizeof *grad;
+    p[3] = params;
+    len[3] = sizeof *params;
+    p[4] = geometry;
+    len[4] = sizeof *geometry;
+    p[5] = point;
+    len[5] = sizeof *point;
+    if (pst_overlaps_any(p, len, 3, 6)) return PST_E_ARG;
     if ((rc = pst_model_check_obs(point)) != PST_OK) return rc;
     if ((rc = pst_capsule_init(scratch, params, geometry, (pst_side)side)) != PST_OK) return rc;
     if ((rc = pst_model_solve_points(scratch, NULL, point, 1, &ang, &st)) != PST_OK) return rc;
@@ -414,9 +396,7 @@ int pst_laxity_sensitivity(const pst_capsule_params *params, const pst_geometry 
     sc.live = &jlive;
     if ((rc = pst_model_jacobian(&l, x, point, 1, &ang, &st, &sc, jac)) != PST_OK) return rc;
     /* the torque must rise through the solution for the derivative to exist */
-    rc = pst_dof_torque_partials(scratch, params, NULL, point->dof, point->flexion_deg, ang, &tq);
-    if (rc != PST_OK) return rc;
-    if (!(tq.d_angle > PST_R(1e-9))) return PST_E_NUMERIC;
+    if (jlive != PST_OK) return PST_E_NUMERIC;
     for (j = 0; j < NR; j++) grad[j] = PST_R(0.0);
     for (j = 0; j < l.np; j++) grad[pst_model_result_index(&l, j)] = jac[j] / pst_model_scale(&l, j);
     *angle_deg = ang;

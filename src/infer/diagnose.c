@@ -92,7 +92,7 @@ static int fit_model(const pst_geometry *g, const pst_capsule_params *start,
     if (c >= 0 && candidate_effect[c] > PST_EFFECT_TWIST && w->effect_start[c] != PST_R(0.0))
         if (pst_effects_set(&co->effects, candidate_effect[c], w->effect_start[c]) != PST_OK)
             return PST_E_ARG;
-    return pst_calibrate_unpadded(g, start, pts, n, co, &w->calib, &w->fit, &bad);
+    return pst_calibrate_run(g, start, pts, n, co, &w->calib, &w->fit, &bad, 0);
 }
 
 /* RSS of predictions against the observations over the points flagged in mask

@@ -484,7 +484,6 @@ int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[NP], const pst
                          const pst_observation *obs, unsigned n, pst_calibrate_work *w,
                          pst_real *angles, int *ok)
 {
-    pst_real d[NP];
     pst_capsule_params p;
     pst_geometry g;
     pst_effects fx;
@@ -492,22 +491,18 @@ int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[NP], const pst
     int j, rc, st;
     *ok = 0;
     pst_model_at(l, xt, &p, &g, &fx);
-    if (fx.pubofemoral != PST_R(0.0)) return PST_E_UNSUPPORTED; /* a capsule per flexion */
-    for (j = 0; j < NP; j++) d[j] = j < l->np ? (xt[j] - x[j]) / pst_model_scale(l, j) : PST_R(0.0);
+    /* the warm start knows the matrix stiffness; the other angle and torque effects solve cold */
+    if (fx.pubofemoral != PST_R(0.0) || fx.neck_contact_mm != PST_R(0.0) ||
+        fx.neutral_offset_deg != PST_R(0.0) || fx.torque_offset_Nm != PST_R(0.0))
+        return PST_E_UNSUPPORTED;
     if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
-        pst_real off = fx.neutral_offset_deg * pst_effects_offset_sign(obs[i].dof);
-        pst_real tau = obs[i].torque_Nm + fx.torque_offset_Nm, a = w->angle[i];
-        for (j = 0; j < l->np; j++) a += w->jac[i * NP + j] * d[j]; /* the linear prediction */
-        a -= off;
-        rc = PST_E_RANGE;
-        if (tau > PST_R(0.0) && tau <= PST_TORQUE_MAX_NM)
-            rc = pst_laxity_polish(&w->capsule, (pst_dof)obs[i].dof, obs[i].flexion_deg,
-                                   fx.matrix_stiffness_Nm_deg, fx.neck_contact_mm, tau, WARM_STEPS, WARM_TOL, &a);
-        if (rc == PST_OK) {
-            angles[i] = a + off;
-            continue;
-        }
+        pst_real a = w->angle[i];
+        for (j = 0; j < l->np; j++) a += w->jac[i * NP + j] * (xt[j] - x[j]) / w->scale[j]; /* the prediction */
+        rc = pst_laxity_polish(&w->capsule, (pst_dof)obs[i].dof, obs[i].flexion_deg, fx.matrix_stiffness_Nm_deg,
+                               obs[i].torque_Nm, WARM_STEPS, WARM_TOL, &a);
+        angles[i] = a;
+        if (rc == PST_OK) continue;
         /* not converged: this point alone by the cold solver (its scan decides reached or not) */
         if ((rc = pst_model_solve_points(&w->capsule, &fx, &obs[i], 1, &angles[i], &st)) != PST_OK) return rc;
         if (st != PST_OK) return st;

@@ -75,8 +75,9 @@ PST_INTERNAL int pst_model_solve_at(const pst_hip_model *l, const pst_real x[PST
  * converge is solved cold (pst_model_solve_points: its scan decides whether
  * it is reached). PST_OK with *ok = 1 when every point is solved; the point's
  * status (PST_E_UNREACHED, PST_E_PRELOADED) when one is not;
- * PST_E_UNSUPPORTED with a pubofemoral engagement (a capsule per flexion:
- * solve cold). w->capsule is left built at xt. */
+ * PST_E_UNSUPPORTED (solve cold) with an effect other than the matrix
+ * stiffness and the geometric ones (twist, wrap radius). w->scale must hold
+ * the slots' scales. w->capsule is left built at xt. */
 PST_INTERNAL int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[PST_MODEL_NP],
                                       const pst_real xt[PST_MODEL_NP], const pst_observation *obs,
                                       unsigned n, pst_calibrate_work *w, pst_real *angles, int *ok);
@@ -102,13 +103,13 @@ PST_INTERNAL int pst_model_jacobian(const pst_hip_model *l, const pst_real *x,
                                     const pst_observation *pts, unsigned n, const pst_real *angles,
                                     const int *status, const pst_model_scratch *s, pst_real *jac);
 
-/* calibrate.c: pst_calibrate without the fixed schedule's padding and with
- * its iteration limits PST_CALIB_MAX_ITER and PST_CALIB_MAX_EVALS (the
- * diagnosis: many fits, its own time bound). */
-PST_INTERNAL int pst_calibrate_unpadded(const pst_geometry *geometry, const pst_capsule_params *start,
-                                        const pst_observation *obs, unsigned n,
-                                        const pst_calibrate_options *opt, pst_calibrate_work *w,
-                                        pst_calibrate_result *res, unsigned *bad_obs);
+/* calibrate.c: pst_calibrate, on the fixed schedule when padded; else
+ * without its padding and with the iteration limits PST_CALIB_MAX_ITER and
+ * PST_CALIB_MAX_EVALS (the diagnosis: many fits, its own time bound). */
+PST_INTERNAL int pst_calibrate_run(const pst_geometry *geometry, const pst_capsule_params *start,
+                                   const pst_observation *obs, unsigned n, const pst_calibrate_options *opt,
+                                   pst_calibrate_work *w, pst_calibrate_result *res, unsigned *bad_obs,
+                                   int padded);
 
 /* advise.c: the 40 metrics with bands (factor * SD) and the D-optimal next
  * measurement at the fit x with covariance w->cov, into res. */
