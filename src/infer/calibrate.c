@@ -129,7 +129,7 @@ static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned
  * exactly that (the fixed schedule of pst_calibrate.h). On return w->x,
  * w->angle (the cold solver's) and w->resid are at the final point, *cost
  * its cost. */
-static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
+PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
                int max_evals, int padded, pst_calibrate_work *w, pst_calibrate_result *out,
                pst_real *cost, unsigned *bad)
 {

@@ -480,22 +480,31 @@ int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_o
 #define WARM_TOL PST_R(1e-4)
 #endif
 
+/* The capsule of xt into cap and its effects into *fx; PST_E_UNSUPPORTED for
+ * the effects the warm start leaves to the cold solver. Out of line: the
+ * params and geometry off the frame under which the cold fallback runs. */
+PST_NOINLINE static int warm_capsule(const pst_hip_model *l, const pst_real xt[NP], pst_capsule *cap,
+                                     pst_effects *fx)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_model_at(l, xt, &p, &g, fx);
+    /* the warm start knows the matrix stiffness; the other angle and torque effects solve cold */
+    if (fx->pubofemoral != PST_R(0.0) || fx->neck_contact_mm != PST_R(0.0) ||
+        fx->neutral_offset_deg != PST_R(0.0) || fx->torque_offset_Nm != PST_R(0.0))
+        return PST_E_UNSUPPORTED;
+    return pst_capsule_init(cap, &p, &g, (pst_side)l->side);
+}
+
 int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[NP], const pst_real xt[NP],
                          const pst_observation *obs, unsigned n, pst_calibrate_work *w,
                          pst_real *angles, int *ok)
 {
-    pst_capsule_params p;
-    pst_geometry g;
     pst_effects fx;
     unsigned i;
     int j, rc, st;
     *ok = 0;
-    pst_model_at(l, xt, &p, &g, &fx);
-    /* the warm start knows the matrix stiffness; the other angle and torque effects solve cold */
-    if (fx.pubofemoral != PST_R(0.0) || fx.neck_contact_mm != PST_R(0.0) ||
-        fx.neutral_offset_deg != PST_R(0.0) || fx.torque_offset_Nm != PST_R(0.0))
-        return PST_E_UNSUPPORTED;
-    if ((rc = pst_capsule_init(&w->capsule, &p, &g, (pst_side)l->side)) != PST_OK) return rc;
+    if ((rc = warm_capsule(l, xt, &w->capsule, &fx)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_real a = w->angle[i];
         for (j = 0; j < l->np; j++) a += w->jac[i * NP + j] * (xt[j] - x[j]) / w->scale[j]; /* the prediction */
