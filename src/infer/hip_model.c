@@ -469,3 +469,53 @@ int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_o
     return PST_OK;
 }
 
+
+/* Newton steps of a warm trial solve, and the last step (degrees) that counts
+ * as converged: Newton's error after it is of order its square, below the
+ * cold solver's accuracy (docs/findings.md "Calibration") */
+#define WARM_STEPS 3
+#ifdef PST_REAL_FLOAT
+#define WARM_TOL PST_R(1e-3)
+#else
+#define WARM_TOL PST_R(1e-4)
+#endif
+
+/* The capsule of xt into cap and its effects into *fx; PST_E_UNSUPPORTED for
+ * the effects the warm start leaves to the cold solver. Out of line: the
+ * params and geometry off the frame under which the cold fallback runs. */
+PST_NOINLINE static int warm_capsule(const pst_hip_model *l, const pst_real xt[NP], pst_capsule *cap,
+                                     pst_effects *fx)
+{
+    pst_capsule_params p;
+    pst_geometry g;
+    pst_model_at(l, xt, &p, &g, fx);
+    /* the warm start knows the matrix stiffness; the other angle and torque effects solve cold */
+    if (fx->pubofemoral != PST_R(0.0) || fx->neck_contact_mm != PST_R(0.0) ||
+        fx->neutral_offset_deg != PST_R(0.0) || fx->torque_offset_Nm != PST_R(0.0))
+        return PST_E_UNSUPPORTED;
+    return pst_capsule_init(cap, &p, &g, (pst_side)l->side);
+}
+
+int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[NP], const pst_real xt[NP],
+                         const pst_observation *obs, unsigned n, pst_calibrate_work *w,
+                         pst_real *angles, int *ok)
+{
+    pst_effects fx;
+    unsigned i;
+    int j, rc, st;
+    *ok = 0;
+    if ((rc = warm_capsule(l, xt, &w->capsule, &fx)) != PST_OK) return rc;
+    for (i = 0; i < n; i++) {
+        pst_real a = w->angle[i];
+        for (j = 0; j < l->np; j++) a += w->jac[i * NP + j] * (xt[j] - x[j]) / w->scale[j]; /* the prediction */
+        rc = pst_laxity_polish(&w->capsule, (pst_dof)obs[i].dof, obs[i].flexion_deg, fx.matrix_stiffness_Nm_deg,
+                               obs[i].torque_Nm, WARM_STEPS, WARM_TOL, &a);
+        angles[i] = a;
+        if (rc == PST_OK) continue;
+        /* not converged: this point alone by the cold solver (its scan decides reached or not) */
+        if ((rc = pst_model_solve_points(&w->capsule, &fx, &obs[i], 1, &angles[i], &st)) != PST_OK) return rc;
+        if (st != PST_OK) return st;
+    }
+    *ok = 1;
+    return PST_OK;
+}
