@@ -402,7 +402,7 @@ static DIAG_NOINLINE int lin_step(unsigned n, int np, pst_real noise, const pst_
         int q = m < 0 ? NS : np;
         for (j = 0; j < q; j++) {
             for (k = 0; k < q; k++) w->nm[j * LD + k] = w->na[j * LD + k];
-            w->ny[j] = m <= 0 ? w->ng[j] : (pst_real)(j == NS + m - 1);
+            w->ny[j] = m <= 0 ? w->ng[j] : (j == NS + m - 1 ? PST_R(1.0) : PST_R(0.0));
         }
         if (pst_cholesky_solve(w->nm, q, LD, w->ny, m == 0 ? w->nx : w->ny) != 0) return PST_E_NUMERIC;
         for (j = 0; m <= 0 && j < q; j++) sum += (m < 0 ? -w->ny[j] : w->nx[j]) * w->ng[j];
@@ -978,9 +978,10 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     static const pst_diagnose_options defaults; /* zero: the defaults */
     pst_diagnose_result *out;
     const pst_observation *use = obs;
-    int *model_ok = w->model_ok, rc;
+    int *model_ok, rc;
     unsigned n_out = 0, nk;
     if (g == NULL || start == NULL || obs == NULL || w == NULL || res == NULL) return PST_E_NULL;
+    model_ok = w->model_ok;
     if (n <= PST_CALIB_MAX_OBS && (pst_overlaps(w, sizeof *w, obs, n * sizeof *obs) ||
                                    pst_overlaps(res, sizeof *res, obs, n * sizeof *obs)))
         return PST_E_ARG;
