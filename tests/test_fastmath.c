@@ -51,6 +51,13 @@ typedef long double wide;
 #define WCOS(x) cosl(x)
 #define WFMOD(x, y) fmodl(x, y)
 #endif
+/* whether the reference type is wider than pst_real at run time */
+static int wide_is_wider(void)
+{
+    volatile wide one = (wide)1, tiny = (wide)PST_REAL_EPS / (wide)4;
+    return one + tiny != one;
+}
+
 static double sincos_error(pst_real deg)
 {
     const wide rad = (wide)3.14159265358979323846264338327950288L / (wide)180;
@@ -101,8 +108,11 @@ static void test_sincos(void)
         double e = sincos_error((pst_real)((2.0 * urand() - 1.0) * span));
         if (e > worst) worst = e;
     }
-    CHECK(worst <= 2.0);
-    printf("  pst_sincos_deg against the wider type: worst %.2f eps (absolute) over 200,127 angles\n", worst);
+    /* valgrind runs long double as double: the reference then carries its own
+     * rounding (up to ~1 eps), so the bound widens by that */
+    CHECK(worst <= (wide_is_wider() ? 2.0 : 3.0));
+    printf("  pst_sincos_deg against the wider type%s: worst %.2f eps (absolute) over 200,127 angles\n",
+           wide_is_wider() ? "" : " (not wider at run time)", worst);
 }
 
 int main(void)
