@@ -281,7 +281,7 @@ static double scan_f(const plan *pl, int m, int kind, double t)
 }
 static double first_zero(const plan *pl, int m, int kind, double step, int at_start, int *status)
 {
-    double a = 0.0, fa = scan_f(pl, m, kind, 0.0), b, fb;
+    double a = 0.0, fa = scan_f(pl, m, kind, 0.0), b = 0.0, fb = fa;
     int k, n = (int)(PST_PATH_SPAN_DEG / step + 0.5);
     if (fa >= 0.0) {
         *status = at_start;
