@@ -209,11 +209,14 @@ static void rotate_pose(const pst_pose *pose, const pst_real v[3], pst_real d[3]
     pst_sincos_deg(pose->flexion_deg, &sf, &cf);
     pst_sincos_deg(pose->adduction_deg, &sa, &ca);
     pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
-    x = cr * v[0] + sr * v[2]; /* Ry(r) */
-    z = cr * v[2] - sr * v[0];
-    y = ca * v[1] - sa * z;    /* Rx(a) */
+    /* a - b written a + (-s) t (the same bits): gcc's SLP vectoriser turns an
+     * add/sub pair into a fused multiply-addsub despite -ffp-contract=off
+     * (seen with -march=native, make determinism) */
+    x = cr * v[0] + sr * v[2];    /* Ry(r) */
+    z = cr * v[2] + (-sr) * v[0];
+    y = ca * v[1] + (-sa) * z;    /* Rx(a) */
     z = sa * v[1] + ca * z;
-    d[0] = cf * x - sf * y;    /* Rz(f) */
+    d[0] = cf * x + (-sf) * y;    /* Rz(f) */
     d[1] = sf * x + cf * y;
     d[2] = z;
 }
