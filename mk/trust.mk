@@ -215,10 +215,11 @@ stack: $(SH_OBJ) $(SM4_OBJ)
 # knee's balancing plan, console-side) in 192 KiB (176 KiB until the hip
 # diagnosis's geometry candidate and the knee calibration's attachment offsets:
 # the whole archive is a console-side build; the firmware sets keep theirs).
-# The hip console calls no least-squares solver: the core's LM and LU objects
-# (the calibrations') are left out of its set, and the size target checks that
-# nothing in the set references them.
-SIZE_HIP_UNCALLED := $(M4)/obj/core/lm.o $(M4)/obj/core/lu.o
+# The hip console calls no least-squares solver: the core's LM, LU and
+# least-squares linear algebra objects (the calibrations' and the advice's;
+# the shape fit's Jacobi is eigen.c) are left out of its set, and the size
+# target checks that nothing in the set references them.
+SIZE_HIP_UNCALLED := $(M4)/obj/core/lm.o $(M4)/obj/core/lu.o $(M4)/obj/core/linalg.o
 SIZE_HIP := $(filter-out $(SIZE_HIP_UNCALLED),$(filter $(M4)/obj/core/% $(M4)/obj/hip/% $(M4)/obj/infer/predict.o \
               $(M4)/obj/abi.o $(M4)/obj/tables/shape_modes.o $(M4)/obj/tables/regression.o,$(M4_OBJ)))
 SIZE_KNEE := $(filter $(M4)/obj/core/% $(M4)/obj/knee/% $(M4)/obj/tables/knee_anchor.o,$(M4_OBJ))

@@ -354,7 +354,14 @@ PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst
     return PST_OK;
 }
 
-/* ---- linalg.c: dense linear algebra (row-major blocks, row stride ld) ---- */
+/* ---- linalg.c, eigen.c: dense linear algebra (row-major blocks, row stride ld) ---- */
+
+/* eigen.c: eigen-decomposition of the symmetric block a (destroyed) by cyclic Jacobi:
+ * eigenvalues in eig, eigenvectors in the columns of v. At most `sweeps`
+ * sweeps; stops when the off-diagonal sum of squares is <= tol times the
+ * diagonal's (tol 0: only when exactly diagonal). */
+PST_INTERNAL void pst_jacobi_eigen(pst_real *a, int n, int ld, int sweeps, pst_real tol,
+                                   pst_real *eig, pst_real *v);
 
 #define PST_JACOBI_SWEEPS 40        /* cyclic Jacobi sweeps of the covariance (14 x 14 converges in < 12) */
 #define PST_Z975 PST_R(1.959963985) /* two-sided 95 %: the normal 97.5 % quantile */
@@ -363,12 +370,6 @@ PST_ALWAYS_INLINE int pst_path_eval(const pst_fibre *f, const pst_real b[3], pst
 PST_INTERNAL int pst_cholesky_factor(pst_real *m, int n, int ld);
 /* Solve m x = b by Cholesky; m is overwritten by its factor. 0, or -1. */
 PST_INTERNAL int pst_cholesky_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x);
-/* Eigen-decomposition of the symmetric block a (destroyed) by cyclic Jacobi:
- * eigenvalues in eig, eigenvectors in the columns of v. At most `sweeps`
- * sweeps; stops when the off-diagonal sum of squares is <= tol times the
- * diagonal's (tol 0: only when exactly diagonal). */
-PST_INTERNAL void pst_jacobi_eigen(pst_real *a, int n, int ld, int sweeps, pst_real tol,
-                                   pst_real *eig, pst_real *v);
 /* a = J^T J (n x n) and g = J^T r over `rows` rows of J (row stride ld). */
 PST_INTERNAL void pst_normal_equations(const pst_real *jac, const pst_real *r, unsigned rows, int n,
                                        int ld, pst_real *a, pst_real *g);

@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: BSD-3-Clause */
 /* linalg.c - dense linear algebra for small least-squares problems: Cholesky,
- * cyclic Jacobi, normal equations, the eigenvalue-floored covariance and the
- * Student-t quantile. Matrices are row-major n x n blocks of a matrix with
- * row stride `ld` (n <= ld); every loop is bounded by n or the sweep count. */
+ * normal equations, the eigenvalue-floored covariance (on eigen.c's Jacobi)
+ * and the Student-t quantile: the calibrations' and the advice's, which the
+ * hip console set does not call (make size checks it). Matrices are row-major
+ * n x n blocks of a matrix with row stride `ld` (n <= ld); every loop is
+ * bounded by n. */
 #include "core/core.h"
 
 int pst_cholesky_factor(pst_real *m, int n, int ld)
@@ -39,49 +41,6 @@ int pst_cholesky_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *
         x[i] = s / m[i * ld + i];
     }
     return 0;
-}
-
-void pst_jacobi_eigen(pst_real *a, int n, int ld, int sweeps, pst_real tol, pst_real *eig,
-                      pst_real *v)
-{
-    int sweep, p, q, k;
-    for (p = 0; p < n; p++)
-        for (q = 0; q < n; q++) v[p * ld + q] = p == q ? PST_R(1.0) : PST_R(0.0);
-    for (sweep = 0; sweep < sweeps; sweep++) {
-        pst_real off = PST_R(0.0), diag = PST_R(0.0);
-        for (p = 0; p < n; p++) {
-            diag += a[p * ld + p] * a[p * ld + p];
-            for (q = p + 1; q < n; q++) off += a[p * ld + q] * a[p * ld + q];
-        }
-        if (!(off > tol * diag)) break;
-        for (p = 0; p < n; p++) {
-            for (q = p + 1; q < n; q++) {
-                pst_real apq = a[p * ld + q], theta, t, c, s;
-                if (apq == PST_R(0.0)) continue;
-                theta = (a[q * ld + q] - a[p * ld + p]) / (PST_R(2.0) * apq);
-                t = (theta >= PST_R(0.0) ? PST_R(1.0) : PST_R(-1.0)) /
-                    (PST_M(fabs)(theta) + PST_M(sqrt)(theta * theta + PST_R(1.0)));
-                c = PST_R(1.0) / PST_M(sqrt)(t * t + PST_R(1.0));
-                s = t * c;
-                for (k = 0; k < n; k++) { /* columns p, q */
-                    pst_real akp = a[k * ld + p], akq = a[k * ld + q];
-                    a[k * ld + p] = c * akp - s * akq;
-                    a[k * ld + q] = s * akp + c * akq;
-                }
-                for (k = 0; k < n; k++) { /* rows p, q */
-                    pst_real apk = a[p * ld + k], aqk = a[q * ld + k];
-                    a[p * ld + k] = c * apk - s * aqk;
-                    a[q * ld + k] = s * apk + c * aqk;
-                }
-                for (k = 0; k < n; k++) {
-                    pst_real vkp = v[k * ld + p], vkq = v[k * ld + q];
-                    v[k * ld + p] = c * vkp - s * vkq;
-                    v[k * ld + q] = s * vkp + c * vkq;
-                }
-            }
-        }
-    }
-    for (p = 0; p < n; p++) eig[p] = a[p * ld + p];
 }
 
 void pst_normal_equations(const pst_real *jac, const pst_real *r, unsigned rows, int n, int ld,
