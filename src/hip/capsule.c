@@ -20,7 +20,7 @@ void pst_capsule_params_nominal(pst_capsule_params *p)
     p->convention = PST_PRESTRAIN_OFFSET;
 }
 
-static int check_ellipse(const pst_ellipse *e)
+int pst_ellipse_check(const pst_ellipse *e)
 {
     if (!pst_finite3(e->centre) || !pst_is_finite(e->inclination_deg) ||
         !pst_is_finite(e->version_deg) || !pst_is_finite(e->semi_ref) ||
@@ -35,15 +35,9 @@ static int check_ellipse(const pst_ellipse *e)
     return PST_OK;
 }
 
-/* In-plane frame of an ellipse: n normal, u towards the lateral-most point,
- * v = u x n (anterior for both attachment ellipses). */
-static int frame(const pst_ellipse *e, pst_real n[3], pst_real u[3], pst_real v[3])
+int pst_plane_frame(const pst_real n[3], pst_real u[3], pst_real v[3])
 {
-    pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
     pst_real len;
-    n[0] = PST_M(sin)(w);
-    n[1] = PST_M(cos)(i) * PST_M(cos)(w);
-    n[2] = PST_M(sin)(i) * PST_M(cos)(w);
     /* lateral (+z) projected onto the plane */
     u[0] = -n[2] * n[0];
     u[1] = -n[2] * n[1];
@@ -58,10 +52,15 @@ static int frame(const pst_ellipse *e, pst_real n[3], pst_real u[3], pst_real v[
     return PST_OK;
 }
 
-static int ellipse_frame(const pst_ellipse *e, pst_real u[3], pst_real v[3])
+/* In-plane frame of an ellipse: n normal, u towards the lateral-most point,
+ * v = u x n (anterior for both attachment ellipses). */
+static int frame(const pst_ellipse *e, pst_real n[3], pst_real u[3], pst_real v[3])
 {
-    pst_real n[3];
-    return frame(e, n, u, v);
+    pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
+    n[0] = PST_M(sin)(w);
+    n[1] = PST_M(cos)(i) * PST_M(cos)(w);
+    n[2] = PST_M(sin)(i) * PST_M(cos)(w);
+    return pst_plane_frame(n, u, v);
 }
 
 int pst_ellipse_frame(const pst_ellipse *e, pst_real normal[3], pst_real u[3], pst_real v[3])
@@ -89,15 +88,9 @@ int pst_ellipse_frame(const pst_ellipse *e, pst_real normal[3], pst_real u[3], p
 static void place_centre(pst_ellipse *e, pst_real offset, pst_real du, pst_real dv)
 {
     pst_real u[3], v[3], n[3];
-    pst_real i = e->inclination_deg * PST_DEG, w = e->version_deg * PST_DEG;
     int k;
-    n[0] = PST_M(sin)(w);
-    n[1] = PST_M(cos)(i) * PST_M(cos)(w);
-    n[2] = PST_M(sin)(i) * PST_M(cos)(w);
-    e->centre[0] = PST_R(0.0);
-    e->centre[1] = PST_R(0.0);
-    e->centre[2] = PST_R(0.0);
-    if (ellipse_frame(e, u, v) != PST_OK) return; /* not reached for the nominal angles */
+    for (k = 0; k < 3; k++) e->centre[k] = PST_R(0.0);
+    if (frame(e, n, u, v) != PST_OK) return; /* not reached for the nominal angles */
     for (k = 0; k < 3; k++) e->centre[k] = offset * n[k] + du * u[k] + dv * v[k];
 }
 
@@ -180,7 +173,7 @@ pst_real pst_prestrain_tension_partial(int convention, pst_real pre, pst_real le
 int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_geometry *g,
                      pst_side side)
 {
-    pst_real ur[3], vr[3], uf[3], vf[3];
+    pst_real ur[3], vr[3], uf[3], vf[3], n[3];
     pst_real radius;
     int s, j, rc;
     if (cap == NULL) return PST_E_NULL;
@@ -189,13 +182,13 @@ int pst_capsule_init(pst_capsule *cap, const pst_capsule_params *p, const pst_ge
     if (p == NULL || g == NULL) return PST_E_NULL;
     if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     if ((rc = check_params(p)) != PST_OK) return rc;
-    if ((rc = check_ellipse(&g->rim)) != PST_OK) return rc;
-    if ((rc = check_ellipse(&g->femoral)) != PST_OK) return rc;
+    if ((rc = pst_ellipse_check(&g->rim)) != PST_OK) return rc;
+    if ((rc = pst_ellipse_check(&g->femoral)) != PST_OK) return rc;
     if (!pst_is_finite(g->wrap_diameter)) return PST_E_NONFINITE;
     if (!(g->wrap_diameter >= PST_WRAP_DIAMETER_MIN && g->wrap_diameter <= PST_WRAP_DIAMETER_MAX))
         return PST_E_RANGE;
-    if ((rc = ellipse_frame(&g->rim, ur, vr)) != PST_OK) return rc;
-    if ((rc = ellipse_frame(&g->femoral, uf, vf)) != PST_OK) return rc;
+    if ((rc = frame(&g->rim, n, ur, vr)) != PST_OK) return rc;
+    if ((rc = frame(&g->femoral, n, uf, vf)) != PST_OK) return rc;
     radius = PST_R(0.5) * g->wrap_diameter;
     for (s = 0; s < PST_SECTORS; s++) {
         /* sector stiffness shared by its parallel fibres (N/mm each) */
@@ -245,12 +238,8 @@ void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_rea
     r[8] = ca * cr;
 }
 
-int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
+int pst_pose_check(const pst_pose *pose)
 {
-    pst_real sg, cf, sf, ca, sa, cr, sr;
-    if (pose == NULL || r == NULL) return PST_E_NULL;
-    if (pst_overlaps(r, 9 * sizeof *r, pose, sizeof *pose)) return PST_E_ARG;
-    if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
     if (!pst_is_finite(pose->flexion_deg) || !pst_is_finite(pose->adduction_deg) ||
         !pst_is_finite(pose->internal_rotation_deg))
         return PST_E_NONFINITE;
@@ -258,6 +247,17 @@ int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
         PST_M(fabs)(pose->adduction_deg) > PST_R(180.0) ||
         PST_M(fabs)(pose->internal_rotation_deg) > PST_R(180.0))
         return PST_E_RANGE;
+    return PST_OK;
+}
+
+int pst_pose_rotation(const pst_pose *pose, pst_side side, pst_real r[9])
+{
+    pst_real sg, cf, sf, ca, sa, cr, sr;
+    int rc;
+    if (pose == NULL || r == NULL) return PST_E_NULL;
+    if (pst_overlaps(r, 9 * sizeof *r, pose, sizeof *pose)) return PST_E_ARG;
+    if ((unsigned)side > (unsigned)PST_SIDE_LEFT) return PST_E_ARG;
+    if ((rc = pst_pose_check(pose)) != PST_OK) return rc;
     /* mirrored hip: adduction and internal rotation turn the other way about x, y */
     sg = side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     cf = PST_M(cos)(pose->flexion_deg * PST_DEG);
@@ -374,9 +374,16 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
                            pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
                            pst_real *sector_forces_N)
 {
-    pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, e_add[3], e_rot[3];
+    pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, sg, cf, sf, ca, sa, cr, sr;
     int rc, i;
-    if ((rc = pst_pose_rotation(pose, (pst_side)cap->side, r)) != PST_OK) return rc;
+    if ((rc = pst_pose_check(pose)) != PST_OK) return rc;
+    /* the rotation of pst_pose_rotation on pst_sincos_deg: libm's sinf/cosf
+     * were 5 % of a manoeuvre's cycles on the M4F (make cycles) */
+    sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
+    pst_sincos_deg(pose->flexion_deg, &sf, &cf);
+    pst_sincos_deg(pose->adduction_deg, &sa, &ca);
+    pst_sincos_deg(pose->internal_rotation_deg, &sr, &cr);
+    pst_rotation_cs(cf, sf, ca, sg * sa, cr, sg * sr, r);
     if (sector_forces_N != NULL)
         for (i = 0; i < PST_SECTORS; i++) sector_forces_N[i] = PST_R(0.0);
     for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
@@ -399,13 +406,12 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
         if (sector_forces_N != NULL) sector_forces_N[i / PST_FIBRES_PER_SECTOR] += tension;
     }
     if (!pst_finite3(m)) return PST_E_NUMERIC;
-    pst_dof_axis(cap->side, PST_DOF_AD, pose->flexion_deg, r, e_add);
-    pst_dof_axis(cap->side, PST_DOF_IR, pose->flexion_deg, r, e_rot);
     moment_Nm[0] = m[0] * PST_R(1e-3);
     moment_Nm[1] = m[1] * PST_R(1e-3);
     moment_Nm[2] = m[2] * PST_R(1e-3);
-    *adduction_Nm = pst_dot3(moment_Nm, e_add);
-    *internal_rotation_Nm = pst_dot3(moment_Nm, e_rot);
+    /* the axes of pst_dof_axis: sg Rz(f) x and sg R y */
+    *adduction_Nm = sg * (moment_Nm[0] * cf + moment_Nm[1] * sf);
+    *internal_rotation_Nm = sg * (moment_Nm[0] * r[1] + moment_Nm[1] * r[4] + moment_Nm[2] * r[7]);
     return PST_OK;
 }
 

@@ -34,6 +34,22 @@ PST_INTERNAL void pst_dof_axis(int side, int dof, pst_real flexion_deg, const ps
 PST_INTERNAL void pst_rotation_cs(pst_real cf, pst_real sf, pst_real ca, pst_real sa, pst_real cr,
                                   pst_real sr, pst_real r[9]);
 
+/* shape.c: PC scores' checks (pst_shape_geometry's): PST_OK, PST_E_NONFINITE,
+ * or PST_E_RANGE (|score| > PST_SHAPE_SCORE_MAX). */
+PST_INTERNAL int pst_shape_scores_check(const pst_real scores[PST_SHAPE_MODES]);
+
+/* capsule.c: a pose's checks (pst_pose_rotation's; pose not NULL): PST_OK,
+ * PST_E_NONFINITE or PST_E_RANGE (an angle beyond +-180 degrees). */
+PST_INTERNAL int pst_pose_check(const pst_pose *pose);
+
+/* capsule.c: an attachment ellipse's checks (pst_capsule_init's): PST_OK,
+ * PST_E_NONFINITE or PST_E_RANGE (Table 4.1's plausible box). */
+PST_INTERNAL int pst_ellipse_check(const pst_ellipse *e);
+/* capsule.c: the in-plane axes of a plane of unit normal n: u the lateral
+ * direction (+z) projected onto it, v = u x n; PST_E_GEOMETRY for a plane
+ * facing (nearly) straight lateral, which has no lateral-most point. */
+PST_INTERNAL int pst_plane_frame(const pst_real n[3], pst_real u[3], pst_real v[3]);
+
 /* capsule.c: the pre-strain conventions (pst_capsule.h). From a fibre's
  * neutral path length and its sector pre-strain: the slack length and the
  * length that normalises the strain. */
@@ -67,9 +83,11 @@ PST_INTERNAL void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, c
  * km >= 0 (N*m per degree in the dof's direction): balances torque =
  * capsule + km * angle. km = 0 is pst_laxity_curve exactly. Same work bound. */
 /* capsule.c: the moment vector and its adduction and internal-rotation
- * components (N*m) of pst_capsule_load_at, alone (same bits); capsule ready and
- * pose checked by the caller. sector_forces_N: NULL, or PST_SECTORS tensions
- * summed per sector (pst_capsule_sector_forces, same bits). */
+ * components (N*m) of pst_capsule_load_at, alone, with the pose rotation on
+ * pst_sincos_deg (within a few PST_REAL_EPS of libm's, relative: not the same
+ * bits as pst_capsule_load_at); capsule ready and pose not NULL (checked by
+ * the caller), the pose's errors as pst_pose_rotation. sector_forces_N: NULL, or PST_SECTORS
+ * tensions summed per sector (pst_capsule_sector_forces, same bits). */
 PST_INTERNAL int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_real moment_Nm[3],
                                         pst_real *adduction_Nm, pst_real *internal_rotation_Nm,
                                         pst_real *sector_forces_N);

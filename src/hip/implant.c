@@ -24,8 +24,6 @@ void pst_implant_nominal(pst_implant *im)
     im->bone_limits = 0;
 }
 
-static int in(pst_real v, pst_real lo, pst_real hi) { return v >= lo && v <= hi; }
-
 /* radius the neck articulates against at the limiting rim */
 static pst_real limiting_radius(const pst_implant *im)
 {
@@ -48,6 +46,13 @@ static pst_real asin_deg(pst_real s)
 
 int pst_implant_check(const pst_implant *im)
 {
+    /* each real field's accepted range, in the struct's order (pst_implant.h) */
+    static const pst_real lo[14] = {PST_R(20.0), PST_R(-30.0), PST_R(-30.0), PST_R(110.0), PST_R(22.0),
+                                    PST_R(6.0),  PST_R(0.0),   PST_R(0.0),   PST_R(36.0),  PST_R(-10.0),
+                                    PST_R(0.0),  PST_R(0.0),   PST_R(0.0),   PST_R(0.0)};
+    static const pst_real hi[14] = {PST_R(70.0), PST_R(60.0),  PST_R(60.0),  PST_R(150.0), PST_R(48.0),
+                                    PST_R(20.0), PST_R(8.0),   PST_R(360.0), PST_R(70.0),  PST_R(10.0),
+                                    PST_R(180.0), PST_R(90.0), PST_R(180.0), PST_R(180.0)};
     if (im == NULL) return PST_E_NULL;
     {
         int i;
@@ -59,24 +64,11 @@ int pst_implant_check(const pst_implant *im)
                                 im->bone_ir_max_deg, im->bone_er_max_deg};
         for (i = 0; i < 14; i++)
             if (!pst_is_finite(v[i])) return PST_E_NONFINITE;
+        if (im->liner < PST_LINER_STANDARD || im->liner > PST_LINER_DUAL_MOBILITY) return PST_E_ARG;
+        if (im->bone_limits != 0 && im->bone_limits != 1) return PST_E_ARG;
+        for (i = 0; i < 14; i++)
+            if (!(v[i] >= lo[i] && v[i] <= hi[i])) return PST_E_RANGE;
     }
-    if (im->liner < PST_LINER_STANDARD || im->liner > PST_LINER_DUAL_MOBILITY) return PST_E_ARG;
-    if (im->bone_limits != 0 && im->bone_limits != 1) return PST_E_ARG;
-    if (!in(im->cup_inclination_deg, PST_R(20.0), PST_R(70.0)) ||
-        !in(im->cup_anteversion_deg, PST_R(-30.0), PST_R(60.0)) ||
-        !in(im->stem_anteversion_deg, PST_R(-30.0), PST_R(60.0)) ||
-        !in(im->neck_shaft_deg, PST_R(110.0), PST_R(150.0)) ||
-        !in(im->head_diameter_mm, PST_R(22.0), PST_R(48.0)) ||
-        !in(im->neck_diameter_mm, PST_R(6.0), PST_R(20.0)) ||
-        !in(im->lip_height_mm, PST_R(0.0), PST_R(8.0)) ||
-        !in(im->lip_position_deg, PST_R(0.0), PST_R(360.0)) ||
-        !in(im->outer_diameter_mm, PST_R(36.0), PST_R(70.0)) ||
-        !in(im->head_offset_mm, PST_R(-10.0), PST_R(10.0)) ||
-        !in(im->bone_flexion_max_deg, PST_R(0.0), PST_R(180.0)) ||
-        !in(im->bone_extension_max_deg, PST_R(0.0), PST_R(90.0)) ||
-        !in(im->bone_ir_max_deg, PST_R(0.0), PST_R(180.0)) ||
-        !in(im->bone_er_max_deg, PST_R(0.0), PST_R(180.0)))
-        return PST_E_RANGE;
     if (im->neck_diameter_mm > PST_NECK_HEAD_MAX_RATIO * im->head_diameter_mm) return PST_E_RANGE;
     if (im->liner == PST_LINER_DUAL_MOBILITY &&
         im->outer_diameter_mm < im->head_diameter_mm + PST_R(2.0) * PST_DM_MIN_WALL_MM)
@@ -257,13 +249,11 @@ void pst_imp_eval(const pst_implant *im, const pst_imp_frame *fr, const pst_pose
 int pst_impingement_at(const pst_implant *im, const pst_pose *pose, pst_impingement *out)
 {
     pst_imp_frame fr;
-    pst_real r[9];
     int rc;
     if (out == NULL || pose == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, im) || PST_OVERLAP(out, pose)) return PST_E_ARG;
     if ((rc = pst_implant_check(im)) != PST_OK) return rc;
-    /* the pose's checks and errors (its rotation is formed again in pst_imp_eval) */
-    if ((rc = pst_pose_rotation(pose, PST_SIDE_RIGHT, r)) != PST_OK) return rc;
+    if ((rc = pst_pose_check(pose)) != PST_OK) return rc; /* pst_imp_eval rotates it */
     pst_imp_frame_init(im, &fr);
     pst_imp_eval(im, &fr, pose, 1, out);
     return PST_OK;

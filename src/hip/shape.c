@@ -6,7 +6,7 @@
 
 const pst_shape_info *pst_shape_table_info(void) { return &pst_shape_table; }
 
-static int check_scores(const pst_real s[PST_SHAPE_MODES])
+int pst_shape_scores_check(const pst_real s[PST_SHAPE_MODES])
 {
     int j;
     for (j = 0; j < PST_SHAPE_MODES; j++)
@@ -33,7 +33,7 @@ int pst_shape_node(const pst_real scores[PST_SHAPE_MODES], int site, int node, p
     int rc;
     if (scores == NULL || out == NULL) return PST_E_NULL;
     if (pst_overlaps(out, 3 * sizeof *out, scores, PST_SHAPE_MODES * sizeof *scores)) return PST_E_ARG;
-    if ((rc = check_scores(scores)) != PST_OK) return rc;
+    if ((rc = pst_shape_scores_check(scores)) != PST_OK) return rc;
     if (site < 0 || site >= PST_SHAPE_SITES || node < 0 || node >= PST_SHAPE_NODES)
         return PST_E_RANGE;
     node_at(scores, site, node, out);
@@ -60,22 +60,15 @@ static void least_eigenvector(const pst_real c[9], pst_real out[3])
 /* Ellipse from centroid and covariance (sums over n nodes about the centroid). */
 static int ellipse_from_moments(const pst_real centre[3], const pst_real cov[9], pst_ellipse *out)
 {
-    pst_real n[3], u[3], v[3], cu[3], cv[3], len, su, sv, trace;
+    pst_real n[3], u[3], v[3], cu[3], cv[3], su, sv, trace;
     pst_ellipse e;
-    int k;
+    int k, rc;
     trace = cov[0] + cov[4] + cov[8];
     if (!pst_is_finite(trace) || !(trace > PST_R(0.0))) return PST_E_GEOMETRY;
     least_eigenvector(cov, n);
     if (pst_dot3(n, centre) < PST_R(0.0))
         for (k = 0; k < 3; k++) n[k] = -n[k];
-    /* lateral (+z) projected onto the plane, as pst_capsule's ellipse frame */
-    u[0] = -n[2] * n[0];
-    u[1] = -n[2] * n[1];
-    u[2] = PST_R(1.0) - n[2] * n[2];
-    len = pst_norm3(u);
-    if (len < PST_R(0.05)) return PST_E_GEOMETRY;
-    for (k = 0; k < 3; k++) u[k] /= len;
-    pst_cross3(u, n, v);
+    if ((rc = pst_plane_frame(n, u, v)) != PST_OK) return rc; /* as pst_capsule's ellipse frame */
     pst_mat_vec(cov, u, cu);
     pst_mat_vec(cov, v, cv);
     su = pst_dot3(u, cu);
@@ -87,11 +80,7 @@ static int ellipse_from_moments(const pst_real centre[3], const pst_real cov[9],
     e.version_deg = PST_M(asin)(n[0] > PST_R(1.0) ? PST_R(1.0) : n[0] < PST_R(-1.0) ? PST_R(-1.0) : n[0]) / PST_DEG;
     e.semi_ref = PST_M(sqrt)(PST_R(2.0) * su);
     e.semi_perp = PST_M(sqrt)(PST_R(2.0) * sv);
-    if (!(e.inclination_deg > PST_R(0.0) && e.inclination_deg < PST_R(180.0)) ||
-        !(e.version_deg >= PST_R(-60.0) && e.version_deg <= PST_R(60.0)) ||
-        !(e.semi_ref <= PST_R(80.0) && e.semi_perp <= PST_R(80.0)) ||
-        pst_norm3(e.centre) > PST_R(150.0))
-        return PST_E_RANGE;
+    if ((rc = pst_ellipse_check(&e)) != PST_OK) return rc; /* the box pst_capsule_init accepts */
     *out = e;
     return PST_OK;
 }
@@ -151,7 +140,7 @@ int pst_shape_geometry(const pst_real scores[PST_SHAPE_MODES], pst_real wrap_dia
     int rc;
     if (scores == NULL || geometry == NULL) return PST_E_NULL;
     if (PST_OVERLAP_N(geometry, scores, PST_SHAPE_MODES)) return PST_E_ARG;
-    if ((rc = check_scores(scores)) != PST_OK) return rc;
+    if ((rc = pst_shape_scores_check(scores)) != PST_OK) return rc;
     if (!pst_is_finite(wrap_diameter)) return PST_E_NONFINITE;
     if (!(wrap_diameter >= PST_WRAP_DIAMETER_MIN && wrap_diameter <= PST_WRAP_DIAMETER_MAX))
         return PST_E_RANGE;

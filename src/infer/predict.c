@@ -96,19 +96,17 @@ static int predict(const pst_regression_set *t, const pst_real laxity_deg[PST_ME
 {
     pst_real in[PST_PREDICT_MAX_TERMS], acc[PST_PREDICT_OUTPUTS];
     const int *metric = t->metric;
-    int n = t->n_terms - PST_SHAPE_MODES, i, o, j;
+    int n = t->n_terms - PST_SHAPE_MODES, i, o, j, rc;
     PST_ASSERT(n >= 0 && t->n_terms <= PST_PREDICT_MAX_TERMS); /* checked tables or check_model */
     for (i = 0; i < n; i++)
         if (!pst_is_finite(laxity_deg[metric[i]])) return PST_E_NONFINITE;
-    for (j = 0; j < PST_SHAPE_MODES; j++)
-        if (!pst_is_finite(scores[j])) return PST_E_NONFINITE;
+    /* a non-finite input is PST_E_NONFINITE before any range error */
+    if ((rc = pst_shape_scores_check(scores)) != PST_OK) return rc;
     for (i = 0; i < n; i++) {
         pst_real a = laxity_deg[metric[i]];
         if (!(a >= -(pst_real)PST_LAXITY_NEG_DEG && a <= (pst_real)PST_LAXITY_MAX_DEG))
             return PST_E_RANGE;
     }
-    for (j = 0; j < PST_SHAPE_MODES; j++)
-        if (!(PST_M(fabs)(scores[j]) <= PST_SHAPE_SCORE_MAX)) return PST_E_RANGE;
     /* torque index 0 is 1 N*m, 1 is 5 N*m, and every set has both: pairs are adjacent */
     for (i = 0; i + 1 < n; i += 2)
         if (laxity_deg[metric[i + 1]] < laxity_deg[metric[i]]) return PST_E_ARG;
