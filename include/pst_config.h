@@ -30,7 +30,7 @@
  * (PST_SECTORS here; PST_DOF_COUNT, PST_METRIC_COUNT, PST_CALIB_PARAMS,
  * PST_SHAPE_MODES, PST_TRAINING_SETS, ... in their module headers) and the
  * physical input ranges. Quantities derived from options (PST_CAPSULE_FIBRES,
- * PST_LAXITY_SCAN_POINTS, PST_PATH_SAMPLES, PST_PATH_TORQUE_SAMPLES, PST_MAP_IMP_POINTS,
+ * PST_LAXITY_SCAN_POINTS, PST_PATH_IMP_SAMPLES, PST_PATH_TORQUE_SAMPLES, PST_MAP_IMP_POINTS,
  * PST_PREDICT_MAX_TERMS) follow them.
  *
  * A float and a double build are NOT ABI compatible: the library file name

@@ -55,7 +55,6 @@ typedef enum pst_manoeuvre {
  * pst_config.h. Each event is scanned at its *_SCAN_DEG and the first bracket
  * rescanned at its *_STEP_DEG: the bracket of a scan at *_STEP_DEG, unless the
  * function crosses zero and returns between two scan samples. */
-#define PST_PATH_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_STEP_DEG + 1)               /* clearance grid */
 #define PST_PATH_IMP_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_IMP_SCAN_DEG + 1)       /* clearances scanned */
 #define PST_PATH_IMP_SUBSTEPS (PST_PATH_IMP_SCAN_DEG / PST_PATH_STEP_DEG)          /* per scan bracket */
 #define PST_PATH_TORQUE_SAMPLES (PST_PATH_SPAN_DEG / PST_PATH_TORQUE_SCAN_DEG + 1) /* capsule torques scanned */
