@@ -4,11 +4,11 @@
  * tests/test_knee_diagnose.c and benchmarks/bench_knee_diagnose.c.
  * Header-only, deterministic from the seed.
  *
- * The protocol of pst knee simulate: VV -5..5 N*m at 0/30/60/90 deg, AP
- * -50..50 N at 0/30/60 deg intact and at 0 deg PCL-resected (88 rows); the
- * rows of a knee (bundles, implant, effects) with Gaussian noise of
- * KDC_NOISE on every row, and optionally a mechanism outside the candidates
- * (struct kdc_outside).
+ * The protocol of pst knee simulate (study/knee_protocol.h: VV -5..5 N*m at
+ * 0/30/60/90 deg, AP -50..50 N at 0/30/60 deg intact and at 0 deg
+ * PCL-resected, 88 rows); the rows of a knee (bundles, implant, effects) with
+ * Gaussian noise of KDC_NOISE on every row, and optionally a mechanism
+ * outside the candidates (struct kdc_outside).
  */
 #ifndef PST_KNEE_DIAG_CASES_H
 #define PST_KNEE_DIAG_CASES_H
@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "pst.h"
+#include "knee_protocol.h"
 #include "rng.h"
 
 #define KDC_NOISE 0.3 /* deg (VV) and mm (AP), given to the diagnosis */
@@ -28,24 +29,6 @@ typedef struct kdc_outside {
     double outlier_size;
     double mcl_flexion;    /* the superficial MCL's log-stiffness changed by this from 60 deg flexion up */
 } kdc_outside;
-
-/* The 88 rows' protocol into obs (responses 0); their count. */
-static unsigned kdc_protocol(pst_knee_observation *obs)
-{
-    unsigned n = 0;
-    int g, f, k;
-    for (g = 0; g < 3; g++)
-        for (f = 0; f < (g == 0 ? 4 : (g == 1 ? 3 : 1)); f++)
-            for (k = -5; k <= 5; k++) {
-                obs[n].protocol = g == 0 ? PST_KNEE_PROTOCOL_VV : PST_KNEE_PROTOCOL_AP;
-                obs[n].pcl_resected = g == 2;
-                obs[n].flexion_deg = (pst_real)(30 * f);
-                obs[n].load = (pst_real)(g == 0 ? k : 10 * k);
-                obs[n].response = 0;
-                n++;
-            }
-    return n;
-}
 
 /* The protocol's rows of the knee (bundles, implant of side 1, effects fx
  * or NULL) with noise and the outside mechanism oof (NULL: none) from rng,
@@ -60,7 +43,7 @@ static int kdc_rows(const pst_knee_bundle *bundles, unsigned nb, const pst_knee_
     double curve[8] = {0};
     unsigned i;
     int rc, k;
-    *n = kdc_protocol(obs);
+    *n = kp_simulate_rows(obs);
     rc = pst_knee_calib_simulate_fx(bundles, nb, implant, 1, fx, obs, *n, cw, resp, NULL);
     if (rc != PST_OK) return rc;
     if (oof != NULL && oof->mcl_flexion != 0.0) { /* rows from 60 deg up from the changed knee */

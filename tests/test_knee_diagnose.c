@@ -204,7 +204,7 @@ static void test_clean_and_outside(void)
 static void test_bad_input(void)
 {
     pst_knee_diag_options opt;
-    unsigned bad = 0, n = kdc_protocol(obs);
+    unsigned bad = 0, n = kp_simulate_rows(obs);
     memset(&opt, 0, sizeof opt);
     CHECK_RC(pst_knee_diagnose(NULL, n_reduced, &knee.implant, 1, obs, n, &opt, &dwork, &res, &bad), PST_E_NULL);
     CHECK_RC(pst_knee_diagnose(reduced, n_reduced, &knee.implant, 1, obs, 0, &opt, &dwork, &res, &bad), PST_E_ARG);

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "cmd_knee.h"
 #include "knee_measured.h"
+#include "knee_protocol.h"
 #include "pst.h"
 #include "rng.h"
 
@@ -46,24 +47,6 @@ void knee_diagnose_usage(FILE *out)
 }
 
 /* ------------------------------------------------------------ simulate ---- */
-
-/* The simulated protocol's rows (responses 0); their count. */
-static unsigned protocol_rows(pst_knee_observation *o)
-{
-    unsigned n = 0;
-    int f, k, g;
-    for (g = 0; g < 3; g++) /* VV intact; AP intact; AP resected */
-        for (f = 0; f < (g == 0 ? 4 : (g == 1 ? 3 : 1)); f++)
-            for (k = -5; k <= 5; k++) {
-                o[n].protocol = g == 0 ? PST_KNEE_PROTOCOL_VV : PST_KNEE_PROTOCOL_AP;
-                o[n].pcl_resected = g == 2;
-                o[n].flexion_deg = (pst_real)(30 * f);
-                o[n].load = (pst_real)(g == 0 ? k : 10 * k);
-                o[n].response = PST_R(0.0);
-                n++;
-            }
-    return n;
-}
 
 static int number_option(const char *name, const char *s, double lo, double hi, double *out)
 {
@@ -134,7 +117,7 @@ int knee_simulate(int argc, char **argv)
     fx.joint_line_mm = (pst_real)x[1];
     fx.pcl_flexion = (pst_real)x[2];
     fx.vv_offset_deg = (pst_real)x[3];
-    n = protocol_rows(rows);
+    n = kp_simulate_rows(rows);
     rc = knee_anchor_side((int)side, &knee, bundles);
     if (rc == PST_OK)
         rc = pst_knee_calib_simulate_fx(bundles, PST_KNEE_ANCHOR_BUNDLES, &knee.implant, knee.side, &fx, rows, n,
