@@ -377,8 +377,8 @@ int pst_capsule_moments_at(const pst_capsule *cap, const pst_pose *pose, pst_rea
     pst_real r[9], m[3] = {PST_R(0.0), PST_R(0.0), PST_R(0.0)}, sg, cf, sf, ca, sa, cr, sr;
     int rc, i;
     if ((rc = pst_pose_check(pose)) != PST_OK) return rc;
-    /* the rotation of pst_pose_rotation on pst_sincos_deg: libm's sinf/cosf
-     * were 5 % of a manoeuvre's cycles on the M4F (make cycles) */
+    /* the rotation of pst_pose_rotation on pst_sincos_deg: newlib's sinf/cosf
+     * were 2-4 % of a manoeuvre's cycles on the M4F (make cycles) */
     sg = cap->side == PST_SIDE_RIGHT ? PST_R(1.0) : PST_R(-1.0);
     pst_sincos_deg(pose->flexion_deg, &sf, &cf);
     pst_sincos_deg(pose->adduction_deg, &sa, &ca);
