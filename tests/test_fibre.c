@@ -155,6 +155,56 @@ static void test_path_gradient_fd(void)
     }
 }
 
+/* The wrap arc against libm's atan2 in double on the same (rounded) ends, over
+ * the domain the kernel meets: ends 1.02-3 radii out, every direction, the
+ * arc theta - wrap_angle in (0, pi - wrap_angle]. The kernel's half-angle
+ * form (core.h) errs by a few rounding of theta, plus the inputs' own a . b
+ * rounding, eps / sin(theta) near the antipode: the bound below. */
+static void test_path_arc_libm(void)
+{
+    unsigned seed = 12345u;
+    double worst = 0;
+    int n, i, wrapped = 0;
+    for (n = 0; n < 20000; n++) {
+        pst_real a[3], b[3];
+        double r, na, nb, ca[3], th, w, ab, s, ref, tol;
+        pst_path p;
+        for (i = 0; i < 3; i++) {
+            seed = seed * 1103515245u + 12345u;
+            a[i] = (pst_real)(((seed >> 8) % 20001) / 10000.0 - 1.0);
+            seed = seed * 1103515245u + 12345u;
+            b[i] = (pst_real)(((seed >> 8) % 20001) / 10000.0 - 1.0);
+        }
+        seed = seed * 1103515245u + 12345u;
+        r = 5 + ((seed >> 8) % 2501) / 100.0; /* 5-30 mm */
+        na = sqrt((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
+        nb = sqrt((double)b[0] * b[0] + (double)b[1] * b[1] + (double)b[2] * b[2]);
+        if (na < 1e-3 || nb < 1e-3) continue;
+        seed = seed * 1103515245u + 12345u;
+        for (i = 0; i < 3; i++) a[i] = (pst_real)(a[i] * r * (1.02 + ((seed >> 8) % 1000) / 500.0) / na);
+        seed = seed * 1103515245u + 12345u;
+        for (i = 0; i < 3; i++) b[i] = (pst_real)(b[i] * r * (1.02 + ((seed >> 8) % 1000) / 500.0) / nb);
+        CHECK_RC(pst_path_wrap(a, b, (pst_real)r, &p), PST_OK);
+        na = sqrt((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
+        nb = sqrt((double)b[0] * b[0] + (double)b[1] * b[1] + (double)b[2] * b[2]);
+        ca[0] = (double)a[1] * b[2] - (double)a[2] * b[1];
+        ca[1] = (double)a[2] * b[0] - (double)a[0] * b[2];
+        ca[2] = (double)a[0] * b[1] - (double)a[1] * b[0];
+        ab = (double)a[0] * b[0] + (double)a[1] * b[1] + (double)a[2] * b[2];
+        s = sqrt(ca[0] * ca[0] + ca[1] * ca[1] + ca[2] * ca[2]);
+        th = atan2(s, ab);
+        w = acos((double)(pst_real)r / na) + acos((double)(pst_real)r / nb);
+        if (!p.wrapped) continue; /* the wrap test itself: tests above */
+        wrapped++;
+        ref = r * (th - w);
+        tol = 16 * PST_REAL_EPS * r * (1 + na * nb / (s + PST_REAL_EPS * na * nb));
+        CHECK(fabs(p.wrap_arc - ref) <= tol);
+        if (fabs(p.wrap_arc - ref) / tol > worst) worst = fabs(p.wrap_arc - ref) / tol;
+    }
+    CHECK(wrapped > 2000);
+    printf("  wrap arc against libm atan2: %d wrapped paths, worst %.3f of the bound\n", wrapped, worst);
+}
+
 static void test_path_errors(void)
 {
     pst_real a[3] = {30, 0, 0}, in[3] = {5, 0, 0}, nan3[3] = {0, (pst_real)NAN, 0};
@@ -262,6 +312,7 @@ int main(void)
     test_path_cases();
     test_path_gradient_fd();
     test_path_errors();
+    test_path_arc_libm();
     test_pin_joint();
     test_bundle_translation_fd();
     return check_report("test_fibre");

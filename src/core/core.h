@@ -39,6 +39,19 @@
 #define PST_NOINLINE
 #endif
 
+/* A hot kernel compiled for speed in a size-optimised gcc build (-Os, as the
+ * Cortex-M4F library and its flash budgets are): at -Os gcc fuses multiplies
+ * and adds into VMLA (3 cycles on the Cortex-M4F against 2 for VMUL + VADD),
+ * reloads constants every iteration and branches where -O2 keeps straight
+ * code. On the laxity kernel that is 16 % of its cycles for about 370 B
+ * (docs/findings.md "Benchmarks"). The command line's floating-point options
+ * (-ffp-contract=off, -fno-math-errno) still apply. Nothing elsewhere. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE_SIZE__)
+#define PST_HOT __attribute__((optimize("O2")))
+#else
+#define PST_HOT
+#endif
+
 /* An internal invariant (pst_config.h, PST_ASSERT_ENABLE): a condition the
  * code above it guarantees, never an argument check (those return a status).
  * Off by default; on in the library `make test` links. */
@@ -199,21 +212,35 @@ PST_INTERNAL void pst_sincos_deg(pst_real deg, pst_real *s, pst_real *c);
     (z) * (PST_R(0.0763866863087169712023) + (z) * PST_R(-0.0580909140881853937995))))))))
 #endif
 
+/* atan(lo / hi), 0 <= lo <= hi, hi > 0, as the returned c_k plus atan(*num /
+ * *den), |*num / *den| <= tan(pi/16): pst_atan2_inline's reduction, without
+ * its division (the path kernel shares that with another reciprocal). */
+PST_ALWAYS_INLINE pst_real pst_atan_reduce(pst_real lo, pst_real hi, pst_real *num, pst_real *den)
+{
+    /* t = lo / hi against the thresholds without dividing:
+     * (t - c) / (1 + t c) = (lo - c hi) / (hi + c lo) */
+    int k = (lo <= PST_ATAN_TAN_PI_16 * hi) ? 0 : (lo <= PST_ATAN_TAN_3PI_16 * hi ? 1 : 2);
+    pst_real c = k == 0 ? PST_R(0.0) : (k == 1 ? PST_ATAN_TAN_PI_8 : PST_R(1.0));
+    *num = lo - c * hi;
+    *den = hi + c * lo;
+    return k == 0 ? PST_R(0.0) : (k == 1 ? PST_ATAN_PI_8 : PST_ATAN_PI_4);
+}
+
+/* atan(u), |u| <= tan(pi/16): the polynomial */
+PST_ALWAYS_INLINE pst_real pst_atan_small(pst_real u)
+{
+    pst_real z = u * u;
+    return u * PST_ATAN_POLY(z);
+}
+
 PST_ALWAYS_INLINE pst_real pst_atan2_inline(pst_real y, pst_real x)
 {
     pst_real ax = PST_M(fabs)(x), ay = PST_M(fabs)(y);
     pst_real hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-    pst_real c, base, u, z, a;
-    int k;
+    pst_real num, den, a;
     if (!(hi > PST_R(0.0))) return PST_R(0.0); /* both zero */
-    /* t = lo / hi against the thresholds without dividing; then one division:
-     * (t - c) / (1 + t c) = (lo - c hi) / (hi + c lo) */
-    k = (lo <= PST_ATAN_TAN_PI_16 * hi) ? 0 : (lo <= PST_ATAN_TAN_3PI_16 * hi ? 1 : 2);
-    c = k == 0 ? PST_R(0.0) : (k == 1 ? PST_ATAN_TAN_PI_8 : PST_R(1.0));
-    base = k == 0 ? PST_R(0.0) : (k == 1 ? PST_ATAN_PI_8 : PST_ATAN_PI_4);
-    u = (lo - c * hi) / (hi + c * lo);
-    z = u * u;
-    a = base + u * PST_ATAN_POLY(z);
+    a = pst_atan_reduce(lo, hi, &num, &den);
+    a += pst_atan_small(num / den);
     if (ay > ax) a = PST_ATAN_PI_2 - a;
     if (x < PST_R(0.0)) a = PST_ATAN_PI - a;
     return y < PST_R(0.0) ? -a : a;
@@ -267,26 +294,48 @@ static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
  * Straight: L = |b - a|, dL/da = -(b - a)/L, b x dL/db = (a x b)/L.
  * Wrapped (the chord would cut the sphere: a . b < cos(wrap_angle) |a| |b|):
  * tangent - arc - tangent in the plane of a, b and the centre (unit normal
- * m = (a x b)/|a x b|): L = t_a + t_b + r (theta - wrap_angle), theta =
- * atan2(|a x b|, a . b). One square root and one division whichever the case
- * (of |b - a|^2 or |a x b|^2, selected); with PST_WRAP_FIXED_WORK the atan2 runs
+ * m = (a x b)/|a x b|): L = t_a + t_b + r (theta - wrap_angle), theta the
+ * angle of a and b. One square root (of |b - a|^2 or |a x b|^2, selected) and
+ * one division whichever the case; with PST_WRAP_FIXED_WORK theta is formed
  * for every fibre that can wrap, wrapped by this pose or not, so the work per
  * call does not depend on the pose or the head size.
+ *
+ * theta from its half angle, with n = |a| |b| and s = |a x b|: tan(theta/2)
+ * = (n - a . b)/s when a . b >= 0, cot(theta/2) = (n + a . b)/s below, so
+ * theta = 2 atan(t) or pi - 2 atan(t) with t = (n - |a . b|)/s in [0, 1]
+ * (n - |a . b| <= sqrt((n - |a . b|)(n + |a . b|)) = s): no quadrant logic,
+ * and the reduction's division (pst_atan_reduce: atan(t) = c_k + atan(num /
+ * den)) shares its reciprocal with 1/s: q = 1/(s den), 1/s = q den, num/den
+ * = num s q (on the Cortex-M4F a VDIV is 14 cycles). Wrapped with a, b and
+ * the centre collinear (s at the level of rounding: the plane is not unique),
+ * theta is 0 or pi. The error against atan2 is that of pst_atan2 plus a few
+ * rounding of the ratio (tests/test_path.c).
  */
 /* pst_path_core from p->ab = a . b, dd = |b - a|^2 and cc = |a x b|^2 alone
  * (p->c is not read): what a caller that has these scalars without b needs. */
 PST_ALWAYS_INLINE int pst_path_scalars(const pst_fibre *f, pst_real dd, pst_real cc, pst_path_state *p)
 {
-    pst_real s, arc;
+    pst_real s, inv, arc = PST_R(0.0);
     if (!(dd > PST_R(0.0))) return PST_E_GEOMETRY;
     p->wrapped = (f->wraps != 0 && p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) ? 1 : 0;
     s = PST_M(sqrt)(p->wrapped ? cc : dd);
     p->plane_unique = s > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm ? 1 : 0;
     p->sc = s;
-    p->inv = PST_R(1.0) / ((p->plane_unique || !p->wrapped) ? s : PST_R(1.0));
-    arc = PST_R(0.0);
-    if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped))
-        arc = f->radius * (pst_atan2_inline(s, p->ab) - f->wrap_angle);
+    if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped)) {
+        int flat = p->wrapped && !p->plane_unique;
+        pst_real lo = f->origin_norm * f->insertion_norm - PST_M(fabs)(p->ab), hi = flat ? PST_R(1.0) : s;
+        pst_real num, den, q, half;
+        lo = (flat || !(lo > PST_R(0.0))) ? PST_R(0.0) : lo;
+        half = pst_atan_reduce(lo, hi, &num, &den);
+        q = PST_R(1.0) / (hi * den);
+        half += pst_atan_small(num * (hi * q));
+        inv = q * den;
+        half += half; /* 2 atan(t) */
+        arc = f->radius * ((p->ab < PST_R(0.0) ? PST_ATAN_PI - half : half) - f->wrap_angle);
+    } else {
+        inv = PST_R(1.0) / s;
+    }
+    p->inv = (p->plane_unique || !p->wrapped) ? inv : PST_R(1.0);
     p->arc = p->wrapped ? arc : PST_R(0.0);
     p->length = p->wrapped ? f->tangent_origin + f->tangent_insertion + arc : s;
     return PST_OK;

@@ -299,14 +299,16 @@ static void curve_rotation(const dof_curve *c, pst_real cq, pst_real sq, pst_rea
 }
 
 /* cos q and sign sin q at angle (degrees in the dof's direction), checked:
- * one sine and cosine per evaluation. */
+ * one pst_sincos_deg per evaluation (fixed work; newlib's sinf and cosf cost
+ * about 5 cycles per fibre on the Cortex-M4F, and their argument reduction's
+ * frames were the deepest part of the solver's stack). */
 PST_ALWAYS_INLINE int curve_cs(const dof_curve *c, pst_real angle, pst_real *cq, pst_real *sq)
 {
-    pst_real q = pst_dof_sign(c->dof) * angle * PST_DEG;
+    pst_real sn;
     if (!pst_is_finite(angle)) return PST_E_NONFINITE;
     if (angle < PST_R(-180.0) || angle > PST_R(180.0)) return PST_E_RANGE;
-    *cq = PST_M(cos)(q);
-    *sq = c->sg * PST_M(sin)(q);
+    pst_sincos_deg(pst_dof_sign(c->dof) * angle, &sn, cq);
+    *sq = c->sg * sn;
     return PST_OK;
 }
 
@@ -393,14 +395,14 @@ PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, int w
 /* torque_rotated's torque and slope from the curve's coefficients (no neck):
  * the same path and arm expressions on a . b, |b - a|^2 = |a|^2 + |b|^2 - 2 a . b
  * and |a x b|^2 = |a|^2 |b|^2 - (a . b)^2 (not below 0). */
-PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, curve_point *p)
+PST_HOT PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, curve_point *p)
 {
+    const pst_fibre *f = c->cap->fibre;
+    const fibre_coef *w = c->coef;
     pst_real cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
     if ((rc = curve_cs(c, angle, &cq, &sn)) != PST_OK) return rc;
-    for (i = 0; i < PST_CAPSULE_FIBRES; i++) { /* bound: PST_CAPSULE_FIBRES */
-        const pst_fibre *f = &c->cap->fibre[i];
-        const fibre_coef *w = &c->coef[i];
+    for (i = 0; i < PST_CAPSULE_FIBRES; i++, f++, w++) { /* bound: PST_CAPSULE_FIBRES */
         pst_real ae, dae, tension, law_slope, ec, na = f->origin_norm, nb = f->insertion_norm, nn = na * nb, cc;
         pst_path_state path;
         path.ab = w->ab[0] + cq * w->ab[1] + sn * w->ab[2];
