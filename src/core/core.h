@@ -308,8 +308,8 @@ static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
  * den)) shares its reciprocal with 1/s: q = 1/(s den), 1/s = q den, num/den
  * = num s q (on the Cortex-M4F a VDIV is 14 cycles). Wrapped with a, b and
  * the centre collinear (s at the level of rounding: the plane is not unique),
- * theta is 0 or pi. The error against atan2 is that of pst_atan2 plus a few
- * rounding of the ratio (tests/test_path.c).
+ * theta is 0 or pi. Against libm's atan2: tests/test_fibre.c (a few rounding
+ * errors of theta, and a . b's own rounding near the antipode).
  */
 /* pst_path_core from p->ab = a . b, dd = |b - a|^2 and cc = |a x b|^2 alone
  * (p->c is not read): what a caller that has these scalars without b needs. */
