@@ -226,6 +226,13 @@ typedef double pst_real;
 #ifndef PST_CALIB_FIXED_EVALS
 #define PST_CALIB_FIXED_EVALS 41   /* >= 2; no memory */
 #endif
+/* Torque evaluations the trial steps of one pst_calibrate call may spend on
+ * the points their warm start does not converge (local and cold point
+ * solves); a trial beyond it is rejected. The bound on the fixed schedule's
+ * variable work (docs/findings.md "Fixed-work calibration"). */
+#ifndef PST_CALIB_FALLBACK_EVALS
+#define PST_CALIB_FALLBACK_EVALS 1200 /* no memory */
+#endif
 #ifndef PST_DIAG_MAX_FOLDS
 #define PST_DIAG_MAX_FOLDS 8       /* interior flexions held out one at a time; 1 pst_real of pst_diagnose_work each,
                                     * and up to 5 calibrations each; more flexions: the even/odd split */

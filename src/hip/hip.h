@@ -88,15 +88,12 @@ PST_INTERNAL int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_
                                        pst_real km, pst_real neck_mm, const pst_real *torques,
                                        unsigned n, pst_real *angles, int *status);
 
-/* laxity.c: exactly `steps` Newton steps (torque and slope evaluations) on
- * T(angle) + km * angle = tau from *angle (a warm start near a root: no scan,
- * no bracket; no neck contact). Converged when the last step is at most tol
- * degrees (the result's error is then of order tol^2). PST_E_NUMERIC when not
- * converged or at a slope that is not positive, PST_E_RANGE when the result
- * is outside the solver's range, the kernel's errors (an iterate beyond
- * +-180 deg); *angle is written on PST_OK only. */
-PST_INTERNAL int pst_laxity_polish(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
-                                   pst_real tau, int steps, pst_real tol, pst_real *angle);
+/* laxity.c: T(angle) + km * angle and its slope per degree on the laxity
+ * solver's kernel (no neck contact): the warm and local solves of the
+ * calibration's trial steps (hip_model.c) iterate on it; the kernel's errors
+ * (an angle beyond +-180 deg). */
+PST_INTERNAL int pst_laxity_point(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
+                                  pst_real angle, pst_real *torque, pst_real *slope);
 
 /* neck.c: the neck_contact effect's cylinder (femur frame): unit axis, radius
  * (0 = off), and the axial extent from the head-neck junction z0 to the

@@ -613,22 +613,15 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
     return PST_OK;
 }
 
-int pst_laxity_polish(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km, pst_real tau,
-                      int steps, pst_real tol, pst_real *angle)
+int pst_laxity_point(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km, pst_real angle,
+                     pst_real *torque, pst_real *slope)
 {
-    pst_real x = *angle, d = PST_R(0.0);
     curve_point p;
     dof_curve c;
-    int k, rc;
+    int rc;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
-    for (k = 0; k < steps; k++) { /* bound: steps (no early exit: fixed work) */
-        if ((rc = torque_at(&c, x, 1, &p)) != PST_OK) return rc;
-        if (!(p.slope > PST_R(0.0))) return PST_E_NUMERIC; /* a kink or a falling torque: no Newton */
-        d = (p.t - tau) / p.slope;
-        x -= d;
-    }
-    if (!(PST_M(fabs)(d) <= tol)) return PST_E_NUMERIC;
-    if (!(x >= -(pst_real)PST_LAXITY_NEG_DEG && x <= (pst_real)PST_LAXITY_MAX_DEG)) return PST_E_RANGE;
-    *angle = x;
+    if ((rc = torque_at(&c, angle, 1, &p)) != PST_OK) return rc;
+    *torque = p.t;
+    *slope = p.slope;
     return PST_OK;
 }

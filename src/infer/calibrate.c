@@ -91,14 +91,55 @@ static int trial_rejected(const pst_hip_model *lay, int rc)
            (rc == PST_E_RANGE && lay->effect == PST_EFFECT_PUBOFEMORAL); /* a pre-strain bound */
 }
 
+/* What a padded fit pays whatever it needs: every trial and Jacobian the
+ * observation slots max(n, PST_METRIC_COUNT), the trials' fallbacks (local
+ * and cold point solves) out of a budget of torque evaluations (NULL: no
+ * limit, the diagnosis's fits). */
+typedef struct calib_schedule {
+    unsigned slots;
+    int *budget;
+} calib_schedule;
+
 /* The residuals at w->xt into w->trial_angle: warm-started from x (the
  * Jacobian's prediction, then Newton), cold (scan and refinement) where the
  * warm start cannot be used (pst_model_solve_warm). */
-static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, pst_calibrate_work *w,
-                 int *ok)
+static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+                 pst_calibrate_work *w, int *ok)
 {
-    int rc = pst_model_solve_warm(lay, w->x, w->xt, obs, n, w, w->trial_angle, ok);
+    int rc = pst_model_solve_warm(lay, w->x, w->xt, obs, n, sch->slots, sch->budget, w, w->trial_angle, ok);
     if (rc == PST_E_UNSUPPORTED) rc = pst_model_solve_at(lay, w->xt, obs, n, w, w->trial_angle, ok, NULL);
+    return rc;
+}
+
+/* The Jacobian at w->x into w->jac, statuses reset (rejected trials
+ * overwrote them); rows n..slots-1 repeat the first points, discarded. */
+static int jacobian(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+                    pst_calibrate_work *w)
+{
+    pst_model_scratch sc;
+    unsigned i, m;
+    int rc;
+    pst_model_scratch_of(w, &sc);
+    for (i = 0; i < n; i++) w->status[i] = PST_OK;
+    rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
+    for (i = n; rc == PST_OK && i < sch->slots; i += m) { /* bound: slots <= PST_CALIB_MAX_OBS rows */
+        m = sch->slots - i < n ? sch->slots - i : n;
+        rc = pst_model_jacobian(lay, w->x, obs, m, w->angle, w->status, &sc, &w->jac[i * NP]);
+    }
+    return rc;
+}
+
+/* The cold solve at x into angles (pst_model_solve_at); slots n..slots-1
+ * repeat the first points, results discarded. */
+static int cold(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+                pst_calibrate_work *w, pst_real *angles, int *ok, unsigned *bad)
+{
+    unsigned i, m;
+    int rc = pst_model_solve_at(lay, w->x, obs, n, w, angles, ok, bad), pad_ok;
+    for (i = n; rc == PST_OK && i < sch->slots; i += m) { /* bound: slots <= PST_CALIB_MAX_OBS */
+        m = sch->slots - i < n ? sch->slots - i : n;
+        rc = pst_model_solve_at(lay, w->x, obs, m, w, w->trial_angle, &pad_ok, NULL);
+    }
     return rc;
 }
 
@@ -106,37 +147,37 @@ static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned 
  * trials the fit did not use, at the final point, results discarded), then
  * the final angles by the cold solver (what pst_laxity_curve returns) and
  * their cost. */
-static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int jacobians,
-                  int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad)
+static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+                  int jacobians, int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad)
 {
-    pst_model_scratch sc;
     unsigned i;
     int rc, k, ok;
-    pst_model_scratch_of(w, &sc);
-    for (i = 0; i < n; i++) w->status[i] = PST_OK;
     for (k = 0; k < jacobians; k++) /* bound: max_iter */
-        if ((rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac)) != PST_OK) return rc;
+        if ((rc = jacobian(lay, obs, n, sch, w)) != PST_OK) return rc;
     for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
     for (k = 0; k < trials; k++) /* bound: max_evals */
-        if ((rc = trial(lay, obs, n, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
-    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK) return rc;
+        if ((rc = trial(lay, obs, n, sch, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
+    if ((rc = cold(lay, obs, n, sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
     *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     return PST_OK;
 }
 
 /* The fit from w->x: the solver's requests answered by the hip model, at most
  * max_iter Jacobians and max_evals - 1 trials; when padded, every call pays
- * exactly that (the fixed schedule of pst_calibrate.h). On return w->x,
- * w->angle (the cold solver's) and w->resid are at the final point, *cost
- * its cost. */
+ * exactly that (the fixed schedule of pst_calibrate.h), on max(n,
+ * PST_METRIC_COUNT) observation slots, with at most PST_CALIB_FALLBACK_EVALS
+ * torque evaluations of the trials' fallbacks. On return w->x, w->angle (the
+ * cold solver's) and w->resid are at the final point, *cost its cost. */
 PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs, unsigned n, int max_iter,
                int max_evals, int padded, pst_calibrate_work *w, pst_calibrate_result *out,
                pst_real *cost, unsigned *bad)
 {
     pst_lm s;
-    pst_model_scratch sc;
+    calib_schedule sch;
     unsigned i;
-    int rc, ok, req, k, jacobians = 0;
+    int rc, ok, req, k, jacobians = 0, budget = PST_CALIB_FALLBACK_EVALS;
+    sch.slots = padded && n < PST_METRIC_COUNT ? PST_METRIC_COUNT : n;
+    sch.budget = padded ? &budget : NULL;
     s.np = lay->np;
     s.ld = NP;
     s.n = n;
@@ -155,8 +196,7 @@ PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs
     s.g = w->g;
     s.m = w->m;
     s.step = w->step;
-    pst_model_scratch_of(w, &sc);
-    if ((rc = pst_model_solve_at(lay, w->x, obs, n, w, w->angle, &ok, bad)) != PST_OK) return rc;
+    if ((rc = cold(lay, obs, n, &sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
     *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     out->start_rmse_deg = PST_M(sqrt)(*cost / (pst_real)n);
     req = pst_lm_start(&s, *cost);
@@ -164,12 +204,10 @@ PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs
         pst_real c = PST_R(0.0);
         ok = 0;
         if (req == PST_LM_JACOBIAN) {
-            for (i = 0; i < n; i++) w->status[i] = PST_OK; /* rejected trials overwrote it */
-            rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
-            if (rc != PST_OK) return rc;
+            if ((rc = jacobian(lay, obs, n, &sch, w)) != PST_OK) return rc;
             jacobians++;
         } else if (req == PST_LM_TRIAL) {
-            rc = trial(lay, obs, n, w, &ok);
+            rc = trial(lay, obs, n, &sch, w, &ok);
             if (rc != PST_OK && !trial_rejected(lay, rc)) return rc;
             if (ok) c = pst_model_residuals(obs, n, w->trial_angle, NULL);
         } else { /* PST_LM_ACCEPT: x is the trial point */
@@ -181,8 +219,8 @@ PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs
     out->evaluations = s.evaluations;
     out->iterations = s.iterations;
     out->converged = req == PST_LM_DONE && s.converged;
-    return finish(lay, obs, n, padded ? max_iter - jacobians : 0, padded ? max_evals - s.evaluations : 0, w,
-                  cost, bad);
+    return finish(lay, obs, n, &sch, padded ? max_iter - jacobians : 0, padded ? max_evals - s.evaluations : 0,
+                  w, cost, bad);
 }
 
 /* Measurement noise: given, estimated from the residuals (floored), or assumed

@@ -479,7 +479,97 @@ int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_o
 #else
 #define WARM_TOL PST_R(1e-4)
 #endif
+/* A local solve's most torque evaluations, and its first search step (degrees)
+ * towards a range end while the root is not bracketed (doubled each time: from
+ * anywhere in the range an end is 4 steps away). */
+#define LOCAL_EVALS 8
+#define LOCAL_STEP_DEG PST_R(10.0)
+/* The torque evaluations of a cold point solve (scan and refinement), charged
+ * to the fallback budget. */
+#define COLD_EVALS (PST_LAXITY_SCAN_POINTS + PST_LAXITY_REFINE)
 
+/* Exactly WARM_STEPS Newton steps on point o's torque from *angle (no early
+ * exit: fixed work); PST_E_NUMERIC when not converged or at a slope that is
+ * not positive, PST_E_RANGE when the root leaves the solver's range; *angle
+ * is written on PST_OK only. */
+static int polish(const pst_capsule *cap, const pst_observation *o, pst_real km, pst_real *angle)
+{
+    pst_real x = *angle, d = PST_R(0.0), t, slope;
+    int k, rc;
+    for (k = 0; k < WARM_STEPS; k++) { /* bound: WARM_STEPS */
+        if ((rc = pst_laxity_point(cap, (pst_dof)o->dof, o->flexion_deg, km, x, &t, &slope)) != PST_OK) return rc;
+        if (!(slope > PST_R(0.0))) return PST_E_NUMERIC; /* a kink or a falling torque: no Newton */
+        d = (t - o->torque_Nm) / slope;
+        x -= d;
+    }
+    if (!(PST_M(fabs)(d) <= WARM_TOL)) return PST_E_NUMERIC;
+    if (!(x >= -(pst_real)PST_LAXITY_NEG_DEG && x <= (pst_real)PST_LAXITY_MAX_DEG)) return PST_E_RANGE;
+    *angle = x;
+    return PST_OK;
+}
+
+/*
+ * A point the polish did not converge, solved locally from the prediction
+ * *angle: safeguarded Newton on the solver's range [-NEG, MAX], the bracket
+ * narrowed by every evaluation; a Newton point outside it (or a slope that is
+ * not positive) becomes a step towards the unbracketed side, or the bracket's
+ * midpoint. Reachability as the scan decides it for a torque rising with the
+ * angle: PST_E_PRELOADED when the torque at -NEG already reaches tau (the
+ * scan's first point), PST_E_UNREACHED when the torque at MAX does not.
+ * *status PST_OK with *angle converged as the polish (last step <= WARM_TOL);
+ * PST_E_NUMERIC when LOCAL_EVALS evaluations do not settle it (the caller
+ * solves it cold). *evals counts the evaluations.
+ */
+static int local_solve(const pst_capsule *cap, const pst_observation *o, pst_real km, pst_real *angle,
+                       int *status, int *evals)
+{
+    pst_real lo = -(pst_real)PST_LAXITY_NEG_DEG, hi = (pst_real)PST_LAXITY_MAX_DEG, x = *angle;
+    pst_real step = LOCAL_STEP_DEG;
+    int k, rc, have_lo = 0, have_hi = 0;
+    *status = PST_E_NUMERIC;
+    if (!(x > lo)) x = lo; /* the prediction into the range (a NaN to its start) */
+    if (x > hi) x = hi;
+    for (k = 0; k < LOCAL_EVALS; k++) { /* bound: LOCAL_EVALS */
+        pst_real t, slope, f, xn;
+        if ((rc = pst_laxity_point(cap, (pst_dof)o->dof, o->flexion_deg, km, x, &t, &slope)) != PST_OK) return rc;
+        (*evals)++;
+        f = t - o->torque_Nm;
+        if (f >= PST_R(0.0)) {
+            hi = x;
+            have_hi = 1;
+        } else {
+            lo = x;
+            have_lo = 1;
+        }
+        if (f >= PST_R(0.0) && x <= -(pst_real)PST_LAXITY_NEG_DEG) {
+            *status = PST_E_PRELOADED;
+            return PST_OK;
+        }
+        if (f < PST_R(0.0) && x >= (pst_real)PST_LAXITY_MAX_DEG) {
+            *status = PST_E_UNREACHED;
+            return PST_OK;
+        }
+        xn = slope > PST_R(0.0) ? x - f / slope : x;
+        if (slope > PST_R(0.0) && PST_M(fabs)(xn - x) <= WARM_TOL && xn >= -(pst_real)PST_LAXITY_NEG_DEG &&
+            xn <= (pst_real)PST_LAXITY_MAX_DEG) {
+            *angle = xn;
+            *status = PST_OK;
+            return PST_OK;
+        }
+        if (slope > PST_R(0.0) && xn > lo && xn < hi) {
+            x = xn;
+        } else if (!have_hi) { /* towards the upper end: the torque rises with the angle */
+            x = x + step < hi ? x + step : hi;
+            step *= PST_R(2.0);
+        } else if (!have_lo) {
+            x = x - step > lo ? x - step : lo;
+            step *= PST_R(2.0);
+        } else {
+            x = PST_R(0.5) * (lo + hi);
+        }
+    }
+    return PST_OK;
+}
 /* The capsule of xt into cap and its effects into *fx; PST_E_UNSUPPORTED for
  * the effects the warm start leaves to the cold solver. Out of line: the
  * params and geometry off the frame under which the cold fallback runs. */
@@ -497,25 +587,43 @@ PST_NOINLINE static int warm_capsule(const pst_hip_model *l, const pst_real xt[N
 }
 
 int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[NP], const pst_real xt[NP],
-                         const pst_observation *obs, unsigned n, pst_calibrate_work *w,
-                         pst_real *angles, int *ok)
+                         const pst_observation *obs, unsigned n, unsigned slots, int *budget,
+                         pst_calibrate_work *w, pst_real *angles, int *ok)
 {
     pst_effects fx;
     unsigned i;
-    int j, rc, st;
+    int j, rc, st, evals, out = PST_OK, over = 0;
     *ok = 0;
     if ((rc = warm_capsule(l, xt, &w->capsule, &fx)) != PST_OK) return rc;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < n && out == PST_OK && !over; i++) {
         pst_real a = w->angle[i];
         for (j = 0; j < l->np; j++) a += w->jac[i * NP + j] * (xt[j] - x[j]) / w->scale[j]; /* the prediction */
-        rc = pst_laxity_polish(&w->capsule, (pst_dof)obs[i].dof, obs[i].flexion_deg, fx.matrix_stiffness_Nm_deg,
-                               obs[i].torque_Nm, WARM_STEPS, WARM_TOL, &a);
         angles[i] = a;
-        if (rc == PST_OK) continue;
-        /* not converged: this point alone by the cold solver (its scan decides reached or not) */
-        if ((rc = pst_model_solve_points(&w->capsule, &fx, &obs[i], 1, &angles[i], &st)) != PST_OK) return rc;
-        if (st != PST_OK) return st;
+        if (polish(&w->capsule, &obs[i], fx.matrix_stiffness_Nm_deg, &angles[i]) == PST_OK) continue;
+        /* not converged: a local solve, then the cold solver (its scan decides reached or not),
+         * while the budget lasts; a trial beyond it is rejected */
+        if (budget != NULL && *budget < LOCAL_EVALS + COLD_EVALS) {
+            over = 1;
+            continue;
+        }
+        evals = 0;
+        rc = local_solve(&w->capsule, &obs[i], fx.matrix_stiffness_Nm_deg, &angles[i], &st, &evals);
+        if (rc != PST_OK) return rc;
+        if (st == PST_E_NUMERIC) {
+            evals += COLD_EVALS;
+            if ((rc = pst_model_solve_points(&w->capsule, &fx, &obs[i], 1, &angles[i], &st)) != PST_OK) return rc;
+        }
+        if (budget != NULL) *budget -= evals;
+        out = st;
     }
-    *ok = 1;
+    /* the slots left (padding, or the points after a rejecting one): the
+     * polish of a point solved at x, results discarded (fixed work) */
+    for (; i < slots; i++) {
+        pst_real a = w->angle[i % n];
+        rc = polish(&w->capsule, &obs[i % n], fx.matrix_stiffness_Nm_deg, &a);
+        (void)rc;
+    }
+    if (out != PST_OK) return out;
+    *ok = !over;
     return PST_OK;
 }

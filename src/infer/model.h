@@ -72,15 +72,21 @@ PST_INTERNAL int pst_model_solve_at(const pst_hip_model *l, const pst_real x[PST
 /* The residuals at xt warm-started from the solved angles w->angle at x and
  * the Jacobian w->jac there: the linear prediction, then a fixed number of
  * Newton steps on each point's torque (no scan). A point they do not
- * converge is solved cold (pst_model_solve_points: its scan decides whether
- * it is reached). PST_OK with *ok = 1 when every point is solved; the point's
+ * converge is solved locally (safeguarded Newton from the prediction on the
+ * solver's range, reachability from the torque at its ends), and cold
+ * (pst_model_solve_points: its scan decides whether it is reached) when that
+ * does not settle it; their torque evaluations are taken from *budget (NULL:
+ * no limit), and a trial the budget cannot cover is rejected (PST_OK, *ok = 0).
+ * Slots n..slots-1 pay a polish each, results discarded (fixed work for n <
+ * slots). PST_OK with *ok = 1 when every point is solved; the point's
  * status (PST_E_UNREACHED, PST_E_PRELOADED) when one is not;
  * PST_E_UNSUPPORTED (solve cold) with an effect other than the matrix
  * stiffness and the geometric ones (twist, wrap radius). w->scale must hold
  * the slots' scales. w->capsule is left built at xt. */
 PST_INTERNAL int pst_model_solve_warm(const pst_hip_model *l, const pst_real x[PST_MODEL_NP],
                                       const pst_real xt[PST_MODEL_NP], const pst_observation *obs,
-                                      unsigned n, pst_calibrate_work *w, pst_real *angles, int *ok);
+                                      unsigned n, unsigned slots, int *budget, pst_calibrate_work *w,
+                                      pst_real *angles, int *ok);
 /* r = angles - observed; returns the sum of squares (r may be NULL). */
 PST_INTERNAL pst_real pst_model_residuals(const pst_observation *obs, unsigned n,
                                           const pst_real *angles, pst_real *r);
