@@ -35,9 +35,11 @@
  *    max_iterations) and PST_CALIB_FIXED_EVALS - 1 trial steps, the unused
  *    ones computed at the final point and discarded. Trial steps are
  *    warm-started (the Jacobian's prediction, then 3 Newton steps of the
- *    torque; a point that does not converge is solved cold); the final
- *    angles are the cold solver's (a fit whose warm root it does not confirm
- *    is repeated cold).
+ *    torque; a point that does not converge is solved locally, else cold,
+ *    out of a budget of PST_CALIB_FALLBACK_EVALS torque evaluations per
+ *    call: a trial beyond it is rejected); every trial, Jacobian and cold
+ *    solve pays for max(n, 40) observation slots; the final angles are the
+ *    cold solver's.
  *  - Uncertainty: sigma = the caller's noise, or sqrt(RSS / (n - n_params))
  *    floored at PST_CALIB_NOISE_FLOOR_DEG; covariance sigma^2 (J^T J)^-1 from a
  *    Jacobi eigen-decomposition of the scaled J^T J, every eigenvalue floored at

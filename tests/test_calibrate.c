@@ -538,9 +538,12 @@ static void test_deterministic(void)
 /* The warm-started trial solve (the Jacobian's prediction, then Newton)
  * against the cold solver at points a step away, on held-out specimens and
  * both sides: the same root wherever the warm start converges; a point it
- * does not converge is the cold solver's own. Then the fixed schedule's
- * padding changes nothing in a fit that converges within it: pst_calibrate
- * and the diagnosis's unpadded fit give the same bytes. */
+ * does not converge (the larger steps) is solved locally or cold, the same
+ * root again; padding slots change no angle; a fallback budget too small
+ * for a fallback rejects the trial (ok 0). Then the fixed schedule's padding
+ * changes nothing in a fit that converges within it: pst_calibrate and the
+ * diagnosis's unpadded fit give the same bytes, on all 40 metrics and on a
+ * subset (padded to 40 slots). */
 static pst_calibrate_work work2;
 static pst_calibrate_result result2;
 static void test_warm_start(void)
@@ -552,7 +555,7 @@ static void test_warm_start(void)
     pst_model_scratch sc;
     pst_real cold[PST_METRIC_COUNT];
     double worst = 0.0, tol = sizeof(pst_real) == 8 ? 1e-7 : 5e-3;
-    int i, j, k, warm_ok = 0, ok, side;
+    int i, j, k, warm_ok = 0, ok, side, fallbacks = 0, rejected = 0;
     unsigned n;
     pst_geometry_nominal(&g);
     pst_capsule_params_nominal(&nominal);
@@ -571,22 +574,35 @@ static void test_warm_start(void)
         CHECK_RC(pst_model_solve_at(&lay, work.x, o, n, &work, work.angle, &ok, NULL), PST_OK);
         pst_model_scratch_of(&work, &sc);
         CHECK_RC(pst_model_jacobian(&lay, work.x, o, n, work.angle, work.status, &sc, work.jac), PST_OK);
-        for (k = 0; k < 3; k++) { /* steps of 0.1, 0.3 and 1 population SD in every parameter */
-            double h = k == 0 ? 0.1 : (k == 1 ? 0.3 : 1.0);
-            for (j = 0; j < lay.np; j++)
-                work.xt[j] = work.x[j] + (pst_real)(((j + k + i) % 3 - 1) * h) * pst_model_scale(&lay, j);
+        for (k = 0; k < 5; k++) { /* steps of 0.1, 0.3, 1, 2 and 3 population SD in every parameter */
+            static const double hs[5] = {0.1, 0.3, 1.0, 2.0, 3.0};
+            int budget = 0;
+            for (j = 0; j < lay.np; j++) {
+                work.xt[j] = work.x[j] + (pst_real)(((j + k + i) % 3 - 1) * hs[k]) * pst_model_scale(&lay, j);
+                if (work.xt[j] < pst_model_lo(&lay, j)) work.xt[j] = pst_model_lo(&lay, j);
+            }
             if (pst_model_solve_at(&lay, work.xt, o, n, &work, cold, &ok, NULL) != PST_OK || !ok) continue;
-            CHECK_RC(pst_model_solve_warm(&lay, work.x, work.xt, o, n, &work, work.trial_angle, &ok), PST_OK);
+            CHECK_RC(pst_model_solve_warm(&lay, work.x, work.xt, o, n, n, NULL, &work, work.trial_angle, &ok), PST_OK);
             CHECK(ok == 1);
             for (j = 0; j < (int)n; j++) {
                 double d = fabs((double)work.trial_angle[j] - (double)cold[j]);
                 CHECK(d <= tol);
                 if (d > worst) worst = d;
             }
+            /* padding slots and the budget: the same angles, or a rejected trial */
+            memcpy(cold, work.trial_angle, n * sizeof cold[0]);
+            CHECK_RC(pst_model_solve_warm(&lay, work.x, work.xt, o, n, n + 7u, &budget, &work, work.trial_angle, &ok),
+                     PST_OK);
+            if (ok)
+                CHECK(memcmp(cold, work.trial_angle, n * sizeof cold[0]) == 0);
+            else
+                rejected++;
+            fallbacks += !ok;
             warm_ok++;
         }
     }
     CHECK(warm_ok >= N); /* the steps mostly keep every point reached */
+    CHECK(fallbacks >= 1 && rejected == fallbacks); /* some steps need a fallback: no budget, rejected */
     /* padded against unpadded: a noise-free fit that converges inside the schedule */
     {
         pst_capsule cap;
@@ -601,9 +617,16 @@ static void test_warm_start(void)
         CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
         CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
         CHECK(memcmp(&result, &result2, sizeof result) == 0);
+        n = 21u; /* a subset: its trials, Jacobians and cold solves padded to 40 slots */
+        memset(&result, 0, sizeof result);
+        memset(&result2, 0, sizeof result2);
+        CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
+        CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
+        CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
+        CHECK(memcmp(&result, &result2, sizeof result) == 0);
     }
-    printf("ok warm-started trial solves against the cold solver (%d steps of %d specimens, both sides): "
-           "worst %.2e deg; padded and unpadded fits identical\n", warm_ok, N, worst);
+    printf("ok warm-started trial solves against the cold solver (%d steps of %d specimens, both sides, %d "
+           "needing a fallback): worst %.2e deg; padded and unpadded fits identical\n", warm_ok, N, fallbacks, worst);
 }
 
 int main(void)

@@ -113,7 +113,7 @@ static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned 
 
 /* The Jacobian at w->x into w->jac, statuses reset (rejected trials
  * overwrote them); rows n..slots-1 repeat the first points, discarded. */
-static int jacobian(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int calib_jacobian(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
                     pst_calibrate_work *w)
 {
     pst_model_scratch sc;
@@ -131,7 +131,7 @@ static int jacobian(const pst_hip_model *lay, const pst_observation *obs, unsign
 
 /* The cold solve at x into angles (pst_model_solve_at); slots n..slots-1
  * repeat the first points, results discarded. */
-static int cold(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int calib_cold(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
                 pst_calibrate_work *w, pst_real *angles, int *ok, unsigned *bad)
 {
     unsigned i, m;
@@ -153,11 +153,11 @@ static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned
     unsigned i;
     int rc, k, ok;
     for (k = 0; k < jacobians; k++) /* bound: max_iter */
-        if ((rc = jacobian(lay, obs, n, sch, w)) != PST_OK) return rc;
+        if ((rc = calib_jacobian(lay, obs, n, sch, w)) != PST_OK) return rc;
     for (i = 0; i < NP; i++) w->xt[i] = w->x[i];
     for (k = 0; k < trials; k++) /* bound: max_evals */
         if ((rc = trial(lay, obs, n, sch, w, &ok)) != PST_OK && !trial_rejected(lay, rc)) return rc;
-    if ((rc = cold(lay, obs, n, sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
+    if ((rc = calib_cold(lay, obs, n, sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
     *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     return PST_OK;
 }
@@ -196,7 +196,7 @@ PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs
     s.g = w->g;
     s.m = w->m;
     s.step = w->step;
-    if ((rc = cold(lay, obs, n, &sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
+    if ((rc = calib_cold(lay, obs, n, &sch, w, w->angle, &ok, bad)) != PST_OK) return rc;
     *cost = pst_model_residuals(obs, n, w->angle, w->resid);
     out->start_rmse_deg = PST_M(sqrt)(*cost / (pst_real)n);
     req = pst_lm_start(&s, *cost);
@@ -204,7 +204,7 @@ PST_NOINLINE static int fit(const pst_hip_model *lay, const pst_observation *obs
         pst_real c = PST_R(0.0);
         ok = 0;
         if (req == PST_LM_JACOBIAN) {
-            if ((rc = jacobian(lay, obs, n, &sch, w)) != PST_OK) return rc;
+            if ((rc = calib_jacobian(lay, obs, n, &sch, w)) != PST_OK) return rc;
             jacobians++;
         } else if (req == PST_LM_TRIAL) {
             rc = trial(lay, obs, n, &sch, w, &ok);

@@ -550,19 +550,16 @@ static int local_solve(const pst_capsule *cap, const pst_observation *o, pst_rea
             return PST_OK;
         }
         xn = slope > PST_R(0.0) ? x - f / slope : x;
-        if (slope > PST_R(0.0) && PST_M(fabs)(xn - x) <= WARM_TOL && xn >= -(pst_real)PST_LAXITY_NEG_DEG &&
-            xn <= (pst_real)PST_LAXITY_MAX_DEG) {
-            *angle = xn;
-            *status = PST_OK;
-            return PST_OK;
-        }
-        if (slope > PST_R(0.0) && xn > lo && xn < hi) {
+        if (slope > PST_R(0.0) && xn >= lo && xn <= hi) { /* Newton inside the bracket */
+            if (PST_M(fabs)(xn - x) <= WARM_TOL) {
+                *angle = xn;
+                *status = PST_OK;
+                return PST_OK;
+            }
             x = xn;
-        } else if (!have_hi) { /* towards the upper end: the torque rises with the angle */
-            x = x + step < hi ? x + step : hi;
-            step *= PST_R(2.0);
-        } else if (!have_lo) {
-            x = x - step > lo ? x - step : lo;
+        } else if (!(f < PST_R(0.0) ? have_hi : have_lo)) { /* a step towards the unbracketed side */
+            x += f < PST_R(0.0) ? step : -step;
+            x = x > hi ? hi : (x < lo ? lo : x);
             step *= PST_R(2.0);
         } else {
             x = PST_R(0.5) * (lo + hi);
@@ -570,6 +567,7 @@ static int local_solve(const pst_capsule *cap, const pst_observation *o, pst_rea
     }
     return PST_OK;
 }
+
 /* The capsule of xt into cap and its effects into *fx; PST_E_UNSUPPORTED for
  * the effects the warm start leaves to the cold solver. Out of line: the
  * params and geometry off the frame under which the cold fallback runs. */
