@@ -31,6 +31,8 @@
  *     the 12 sector parameters calibrated from *start at every trial; p = 16.
  *     Its all-data fit stops where PST_DIAG_SCREEN_FACTOR x its linearised
  *     drop could not bring its BIC below a candidate that passes the test.
+ *     A fit still outside the noise (the test of 6) after
+ *     PST_DIAG_GEOMETRY_STEPS steps runs as many again from where it stopped.
  *  3. Penalised criterion: BIC = n ln(RSS/n) + p ln n of each fit (p = 12, 13, 16).
  *  4. Held-out prediction, leave one interior flexion out: for each flexion
  *     strictly inside the measured range (30 and 60 deg of the Chapter-3
@@ -38,19 +40,23 @@
  *     *start) to the other flexions and predict the held-out one; the held-out
  *     RMSE pools those points. A candidate's fold fits start from its
  *     all-data estimate (from 0 they stop in local minima, e.g. the
- *     pubofemoral engagement). Only the baseline and the candidate
- *     that can become the cause in 5 (the least BIC, below the baseline's by
- *     more than PST_DIAG_BIC_MARGIN; the next such one when it fails on a
- *     fold) are predicted; the others' held-out RMSE is 0. (Extrapolating to 0 or 90 deg is not asked: a
+ *     pubofemoral engagement). Only the baseline and the candidates that
+ *     can become the cause in 5 are predicted, in order of BIC: those below
+ *     the baseline's by more than PST_DIAG_BIC_MARGIN whose all-data fit
+ *     passes the test of 6, until one passes 5; after one that fails on a
+ *     fold the next such one, after one that fails the held-out gain the
+ *     next only when its BIC is within PST_DIAG_BIC_MARGIN of the failed
+ *     one's (at most PST_DIAG_CANDIDATES of them); the others' held-out RMSE
+ *     is 0. (Extrapolating to 0 or 90 deg is not asked: a
  *     12-parameter capsule fitted without its end flexion is not determined
  *     there, whatever the model.) Without an interior flexion: two folds,
  *     observations of even and odd index. A held-out point the trained model
  *     cannot reach counts with the solver's range end as its prediction.
- *  5. Cause: the candidate with the lowest BIC, provided its BIC is below the
- *     baseline's by more than PST_DIAG_BIC_MARGIN and its held-out RMSE is
- *     below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's, and its fit
- *     passes the goodness-of-fit test (6). Its extended fields are its
- *     all-data fit of 2 (no refit).
+ *  5. Cause: the first candidate predicted in 4 (in order of BIC) whose BIC
+ *     is below the baseline's by more than PST_DIAG_BIC_MARGIN, whose held-out
+ *     RMSE is below (1 - PST_DIAG_MIN_HELDOUT_GAIN) times the baseline's and
+ *     whose fit passes the goodness-of-fit test (6): the same rule for every
+ *     candidate. Its extended fields are its all-data fit of 2 (no refit).
  *  0. Outliers (before 1): on the residuals of a first baseline fit, a row
  *     whose residual departs from the line through its curve's neighbours
  *     (same dof and flexion, nearest torques) by more than PST_DIAG_OUTLIER_Z
@@ -73,7 +79,7 @@
  * Work: at most (1 + PST_DIAG_CANDIDATES) * (1 + folds) calibrations, folds <=
  * PST_DIAG_MAX_FOLDS, twice the all-data ones when outliers are flagged, plus
  * one Jacobian per candidate for the screening; a geometry fit is up to
- * 1 + PST_DIAG_GEOMETRY_STEPS x PST_DIAG_GEOMETRY_TRIES calibrations and a
+ * 1 + 2 x PST_DIAG_GEOMETRY_STEPS x PST_DIAG_GEOMETRY_TRIES calibrations and a
  * Jacobian (PST_SHAPE_MODES + 1 solves) per step; each calibration is
  * bounded by pst_calibrate.h; the outlier search O(n^3 / 10), the rest O(n^2).
  */

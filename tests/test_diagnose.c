@@ -25,6 +25,45 @@ static pst_diagnose_work dwork;
 static pst_diagnose_result dres, dres2;
 static dc_case cs;
 
+/* The decision's order (pst_diagnose.h steps 4-5) on the figures of a result:
+ * the candidates that can become the cause (fitted, BIC past the margin, fit
+ * within the noise) predicted held out in order of BIC until one passes the
+ * gain; after a gain failure only one within the margin of the failed BIC.
+ * Returns how many were predicted; -1 when the result departs from the rule. */
+static int handover_order(const pst_diagnose_result *r)
+{
+    int used[PST_DIAG_CANDIDATES] = {0}, k, c, predicted = 0, stop = 0;
+    double bar = (double)r->baseline_criterion - (double)PST_DIAG_BIC_MARGIN;
+    for (k = 0; k < PST_DIAG_CANDIDATES; k++) {
+        int b = -1;
+        for (c = 0; c < PST_DIAG_CANDIDATES; c++) {
+            const pst_diag_candidate *cd = &r->candidate[c];
+            if (used[c] || cd->status != PST_OK || cd->screened ||
+                !((double)cd->criterion < bar) || !(r->candidate_p[c] >= PST_DIAG_ALPHA))
+                continue;
+            if (b < 0 || cd->criterion < r->candidate[b].criterion) b = c;
+        }
+        if (b < 0) break;
+        used[b] = 1;
+        if (stop) { /* past the cause, or beyond the bar: not predicted */
+            if (r->candidate[b].heldout_rmse_deg != PST_R(0.0)) return -1;
+            continue;
+        }
+        if (!(r->candidate[b].heldout_rmse_deg > PST_R(0.0))) return -1;
+        predicted++;
+        if (r->candidate[b].heldout_rmse_deg <
+            (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * r->heldout_baseline_rmse_deg) {
+            if (r->cause != r->candidate[b].effect) return -1; /* the first to pass is the cause */
+            stop = 1;
+            continue;
+        }
+        if ((double)r->candidate[b].criterion + (double)PST_DIAG_BIC_MARGIN < bar)
+            bar = (double)r->candidate[b].criterion + (double)PST_DIAG_BIC_MARGIN;
+    }
+    if (!stop && r->cause != PST_EFFECT_NONE) return -1;
+    return predicted;
+}
+
 static void test_effects_forward(void)
 {
     pst_geometry g, g2;
@@ -206,6 +245,7 @@ static void test_hidden(void)
             t0 = clock();
             CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
             ms = 1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC;
+            CHECK(handover_order(&dres) >= 0);
             if (ms > worst_ms) worst_ms = ms;
             if (e == PST_EFFECT_WRAP_RADIUS) {
                 CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_WRAP_RADIUS);
@@ -454,6 +494,40 @@ static void test_screening(void)
     CHECK(screened >= 3);
 }
 
+/* The next candidate after a failed held-out gain. Mechanism: a torque offset
+ * measured on I-E curves alone, where the matrix stiffness changes the steep
+ * low-torque end of every curve nearly alike, so that the two fit within
+ * the noise with BICs less than the margin apart (the case the rule was
+ * fixed for, docs/findings.md): whichever has the lower BIC is predicted held
+ * out first, fails the gain there, and the other is predicted too. Every
+ * diagnosis of the suite obeys the same order (handover_order). */
+static void test_handover(void)
+{
+    pst_geometry g;
+    pst_capsule_params start;
+    const pst_diag_candidate *m = &dres.candidate[PST_EFFECT_MATRIX_STIFFNESS - 1],
+                             *t = &dres.candidate[PST_EFFECT_TORQUE_OFFSET - 1];
+    dc_geometry(&g);
+    pst_capsule_params_nominal(&start);
+    CHECK(dc_make(7500004u, PST_EFFECT_TORQUE_OFFSET, -1, &cs) == 0 && cs.adab == 0);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+    CHECK(m->status == PST_OK && t->status == PST_OK && !m->screened && !t->screened);
+    CHECK(fabs((double)(m->criterion - t->criterion)) < (double)PST_DIAG_BIC_MARGIN);
+    CHECK(dres.candidate_p[PST_EFFECT_MATRIX_STIFFNESS - 1] >= PST_DIAG_ALPHA &&
+          dres.candidate_p[PST_EFFECT_TORQUE_OFFSET - 1] >= PST_DIAG_ALPHA);
+    CHECK(handover_order(&dres) >= 1);
+    /* both predicted held out (the first failed, or the first passed and is the cause) */
+    if (dres.cause == PST_EFFECT_NONE) CHECK(handover_order(&dres) >= 2);
+    CHECK(m->heldout_rmse_deg > PST_R(0.0) || dres.cause == PST_EFFECT_TORQUE_OFFSET);
+    CHECK(t->heldout_rmse_deg > PST_R(0.0));
+    CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_TORQUE_OFFSET);
+    printf("  hand-over: matrix BIC %.1f held out %.3f, torque offset BIC %.1f held out %.3f "
+           "(baseline %.3f): cause %s\n",
+           (double)m->criterion, (double)m->heldout_rmse_deg, (double)t->criterion,
+           (double)t->heldout_rmse_deg, (double)dres.heldout_baseline_rmse_deg,
+           pst_effect_name(dres.cause));
+}
+
 int main(void)
 {
     test_effects_forward();
@@ -464,6 +538,7 @@ int main(void)
     test_hidden();
     test_screening();
     test_geometry();
+    test_handover();
     printf("  sizeof(pst_diagnose_work) = %u, sizeof(pst_diagnose_result) = %u, "
            "sizeof(pst_effects) = %u\n",
            (unsigned)sizeof(pst_diagnose_work), (unsigned)sizeof(pst_diagnose_result),

@@ -281,6 +281,32 @@ static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real do
     return pst_gof_chi2_p(chi2, dof);
 }
 
+/* 1 when candidate c's all-data fit passes the test of 6 against the noise of
+ * the test (out->noise_*, set by noise_of_test). */
+static int cand_fits(const pst_diagnose_result *out, unsigned n, int c)
+{
+    const pst_diag_candidate *o = &out->candidate[c];
+    return fit_p(out, (pst_real)n * o->rmse_deg * o->rmse_deg / (out->noise_deg * out->noise_deg),
+                 (pst_real)n - (pst_real)(NS + cand_np(c))) >= PST_DIAG_ALPHA;
+}
+
+static const pst_verdict_levels diag_levels = {PST_DIAG_ALPHA, PST_DIAG_BIC_MARGIN,
+                                          PST_DIAG_MIN_HELDOUT_GAIN};
+
+/* 5's rule for candidate c, the same for every candidate: its BIC below the
+ * baseline's by the margin, its held-out RMSE `heldout` below the baseline's
+ * (out->heldout_baseline_rmse_deg) by the gain, its fit's p past the level. */
+static int cause_rule(const pst_diagnose_result *out, int c, pst_real heldout, pst_real p)
+{
+    pst_verdict_figures f = {0, 0, 0, 0, 0, 0};
+    f.baseline_criterion = out->baseline_criterion;
+    f.baseline_heldout = out->heldout_baseline_rmse_deg;
+    f.criterion = out->candidate[c].criterion;
+    f.heldout = heldout;
+    f.p = p;
+    return pst_verdict_of(&f, 1, &diag_levels) == PST_VERDICT_CAUSE;
+}
+
 /* 6a. The noise of the test: given, estimated from the baseline residuals'
  * roughness along torque (w->resid, measured - model), or assumed. */
 static void noise_of_test(const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
@@ -488,6 +514,14 @@ static DIAG_NOINLINE int geo_trial(const pst_geometry *g, unsigned n, int np, ps
     return geo_at(g, w->score_try, w, &w->geo_try) == PST_OK;
 }
 
+/* Whether the accepted geometry fit (w->geo_rmse) passes the test of 6 (the
+ * noise of the test, in w->staged: the result being built). */
+static int geo_fits(unsigned n, const pst_diagnose_work *w)
+{
+    return fit_p(&w->staged, (pst_real)n * w->geo_rmse * w->geo_rmse / (w->geo_noise * w->geo_noise),
+                 (pst_real)n - (pst_real)(NS + PST_SHAPE_MODES)) >= PST_DIAG_ALPHA;
+}
+
 /* 2b. The geometry candidate: Levenberg-Marquardt on the shape scores from
  * w->score_start (lin_step: the prior normal of SD 1 about opt->pcs), the 12
  * sector parameters refitted at every trial (pst_calibrate from *start on the
@@ -496,7 +530,10 @@ static DIAG_NOINLINE int geo_trial(const pst_geometry *g, unsigned n, int np, ps
  * noise^2 |s - pcs|^2; else the damping (of the scores' diagonal) goes 0.1,
  * 1, 10, ... at most PST_DIAG_GEOMETRY_TRIES trials a step; after an
  * accepted one it falls tenfold. Stops as geo_linearise / geo_trial say or
- * after PST_DIAG_GEOMETRY_STEPS steps. Leaves the accepted fit in w->fit
+ * after PST_DIAG_GEOMETRY_STEPS steps, or, when the fit is still outside the
+ * noise then (geo_fits), after as many again: along a face of the score box
+ * the projected steps are short, and 8 ran out while it still descended.
+ * Leaves the accepted fit in w->fit
  * (params, fitted_deg, rmse_deg), w->score, w->geo; the standard errors of
  * the last linearisation in w->nv. */
 static DIAG_NOINLINE int fit_geometry(const pst_geometry *g, const pst_capsule_params *start,
@@ -513,7 +550,8 @@ static DIAG_NOINLINE int fit_geometry(const pst_geometry *g, const pst_capsule_p
         return rc;
     phi = geo_phi(n, w->score, opt, w);
     geo_keep(n, 1, w);
-    for (it = 0; it < PST_DIAG_GEOMETRY_STEPS && (np = geo_linearise(g, pts, n, opt, w)) > 0; it++) {
+    for (it = 0; it < 2 * PST_DIAG_GEOMETRY_STEPS && !(it == PST_DIAG_GEOMETRY_STEPS && geo_fits(n, w)) &&
+                (np = geo_linearise(g, pts, n, opt, w)) > 0; it++) {
         for (h = 0; h < PST_DIAG_GEOMETRY_TRIES && geo_trial(g, n, np, damp, opt, w); h++) {
             if (calib_of(&w->geo_try, start, pts, n, opt, -1, w) == PST_OK &&
                 (p2 = geo_phi(n, w->score_try, opt, w)) < phi)
@@ -568,13 +606,11 @@ static int screen_gain(const pst_geometry *g, const pst_observation *obs, unsign
  * become the cause. */
 static pst_real bic_to_beat(const pst_diagnose_result *out, unsigned n, int c)
 {
-    pst_real s2 = out->noise_deg * out->noise_deg, b = PST_R(1e30);
+    pst_real b = PST_R(1e30);
     int k;
     for (k = 0; k < c; k++) {
         const pst_diag_candidate *o = &out->candidate[k];
-        if (o->status == PST_OK && !o->screened && o->criterion < b &&
-            fit_p(out, (pst_real)n * o->rmse_deg * o->rmse_deg / s2,
-                  (pst_real)n - (pst_real)(NS + cand_np(k))) >= PST_DIAG_ALPHA)
+        if (o->status == PST_OK && !o->screened && o->criterion < b && cand_fits(out, n, k))
             b = o->criterion;
     }
     return b;
@@ -665,32 +701,52 @@ static int fit_all(const pst_geometry *g, const pst_capsule_params *start,
     return PST_OK;
 }
 
-/* The held-out predictions the decision needs: the baseline's and those of
- * the candidate of least BIC past the margin (the only one that can become
- * the cause), the next one when it fails on a fold; wanted[c + 1] = 1 for the
- * candidates predicted. Bound: NC + 1 rounds. */
+/* The held-out RMSE of the predictions pred over the held-out points (out->heldout). */
+static pst_real heldout_rmse(const pst_observation *obs, unsigned n, const pst_real *pred,
+                             const pst_diagnose_result *out)
+{
+    return PST_M(sqrt)(rss_masked(obs, n, pred, out->heldout) / (pst_real)out->heldout_points);
+}
+
+/* The held-out predictions the decision needs: the baseline's, then, in order
+ * of BIC, those of the candidates that can become the cause (past the BIC
+ * margin, their all-data fit within the noise), until one passes 5's rule
+ * (cause_rule) held out; a candidate that fails on a fold, or fails the
+ * held-out gain, hands on to the next, the latter only to one whose BIC is
+ * within the margin of its own (one the data prefer by more than the margin
+ * to the next cannot be set aside for it: trying every candidate would be
+ * multiple testing). wanted[c + 1] = 1 for the models predicted. Needs
+ * out->heldout and heldout_points. Bound: NC + 1 rounds (each predicts a
+ * candidate not predicted before, or ends). */
 static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
                          const pst_observation *obs, unsigned n, const pst_diagnose_options *opt,
                          int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
-                         pst_diagnose_work *w, const pst_diagnose_result *out)
+                         pst_diagnose_work *w, pst_diagnose_result *out)
 {
+    pst_real bar = out->baseline_criterion - PST_DIAG_BIC_MARGIN;
     int *run = w->run, c, k;
     for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
     run[0] = wanted[0] = 1;
     for (k = 0; k <= NC; k++) {
         int b = -1, rc;
         for (c = 0; c < NC; c++)
-            if (model_ok[c + 1] && !wanted[c + 1] &&
-                out->candidate[c].criterion < out->baseline_criterion - PST_DIAG_BIC_MARGIN &&
+            if (model_ok[c + 1] && !wanted[c + 1] && out->candidate[c].criterion < bar &&
+                cand_fits(out, n, c) &&
                 (b < 0 || out->candidate[c].criterion < out->candidate[b].criterion))
                 b = c;
         if (b >= 0) run[b + 1] = wanted[b + 1] = 1;
         if (b < 0 && !run[0]) break;
         rc = heldout(g, start, obs, n, opt, split, folds, fl, model_ok, run, w);
         if (rc != PST_OK) return rc;
+        if (run[0]) out->heldout_baseline_rmse_deg = heldout_rmse(obs, n, w->pred[0], out);
         run[0] = 0;
-        if (b < 0 || model_ok[b + 1]) break;
+        if (b < 0) break;
         run[b + 1] = 0;
+        if (!model_ok[b + 1]) continue;
+        /* its fit passed the noise above (p 1 here) */
+        if (cause_rule(out, b, heldout_rmse(obs, n, w->pred[b + 1], out), PST_R(1.0))) break;
+        if (out->candidate[b].criterion + PST_DIAG_BIC_MARGIN < bar)
+            bar = out->candidate[b].criterion + PST_DIAG_BIC_MARGIN;
     }
     return PST_OK;
 }
@@ -712,13 +768,6 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
     }
     out->split = split;
     out->folds = folds;
-    for (c = 0; c < NC; c++)
-        w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
-    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = out->geometry_scores[c];
-    rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
-    memset(w->effect_start, 0, sizeof w->effect_start);
-    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = opt->pcs[c];
-    if (rc != PST_OK) return rc;
     out->heldout_points = 0;
     for (i = 0; i < n; i++) {
         int f, h = 0;
@@ -726,12 +775,18 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
             if (in_fold(&obs[i], i, split, f, fl)) h = 1;
         out->heldout[i] = h;
         out->heldout_points += h;
-        if (!h) /* not held out: the all-data fit stands in */
-            for (c = 0; c <= NC; c++) w->pred[c][i] = out->baseline_fitted_deg[i];
     }
     if (out->heldout_points == 0) return PST_E_ARG;
-    out->heldout_baseline_rmse_deg =
-        PST_M(sqrt)(rss_masked(obs, n, w->pred[0], out->heldout) / (pst_real)out->heldout_points);
+    for (c = 0; c < NC; c++)
+        w->effect_start[c] = candidate_effect[c] > PST_EFFECT_TWIST ? out->candidate[c].value : PST_R(0.0);
+    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = out->geometry_scores[c];
+    rc = predict_cause(g, start, obs, n, opt, split, folds, fl, model_ok, wanted, w, out);
+    memset(w->effect_start, 0, sizeof w->effect_start);
+    for (c = 0; c < PST_SHAPE_MODES; c++) w->score_start[c] = opt->pcs[c];
+    if (rc != PST_OK) return rc;
+    for (i = 0; i < n; i++)
+        if (!out->heldout[i]) /* not held out: the all-data fit stands in */
+            for (c = 0; c <= NC; c++) w->pred[c][i] = out->baseline_fitted_deg[i];
     for (i = 0; i < n; i++) out->heldout_baseline_deg[i] = w->pred[0][i];
     for (c = 0; c < NC; c++) {
         if (!model_ok[c + 1]) {
@@ -740,17 +795,22 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
             continue;
         }
         if (!wanted[c + 1]) continue; /* held-out RMSE 0: not predicted */
-        out->candidate[c].heldout_rmse_deg =
-            PST_M(sqrt)(rss_masked(obs, n, w->pred[c + 1], out->heldout) /
-                        (pst_real)out->heldout_points);
+        out->candidate[c].heldout_rmse_deg = heldout_rmse(obs, n, w->pred[c + 1], out);
     }
     return PST_OK;
 }
 
-/* The candidate of least BIC among those fitted on every fold, or -1. */
-static int best_candidate(const pst_diagnose_result *out, const int *model_ok)
+/* The cause's candidate: of those predicted held out and fitted on every
+ * fold, the one that passes 5's rule (predict_cause stops at the first, in
+ * BIC order); else the one of least BIC fitted on every fold (its figures
+ * then give no cause), or -1. */
+static int best_candidate(const pst_diagnose_result *out, const int *model_ok, const int *wanted)
 {
     int c, best = -1;
+    for (c = 0; c < NC; c++)
+        if (model_ok[c + 1] && wanted[c + 1] &&
+            cause_rule(out, c, out->candidate[c].heldout_rmse_deg, out->candidate_p[c]))
+            return c;
     for (c = 0; c < NC; c++)
         if (model_ok[c + 1] &&
             (best < 0 || out->candidate[c].criterion < out->candidate[best].criterion))
@@ -855,7 +915,6 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
                   const pst_diagnose_options *opt, int best, pst_diagnose_work *w,
                   pst_diagnose_result *out)
 {
-    static const pst_verdict_levels lv = {PST_DIAG_ALPHA, PST_DIAG_BIC_MARGIN, PST_DIAG_MIN_HELDOUT_GAIN};
     pst_verdict_figures f = {0, 0, 0, 0, 0, 0};
     unsigned i;
     f.baseline_p = out->baseline_p;
@@ -878,7 +937,7 @@ static int decide(const pst_geometry *g, const pst_observation *obs, unsigned n,
         f.heldout = out->candidate[best].heldout_rmse_deg;
         f.p = out->candidate_p[best];
     }
-    out->verdict = pst_verdict_of(&f, best >= 0, &lv);
+    out->verdict = pst_verdict_of(&f, best >= 0, &diag_levels);
     if (out->verdict == PST_DIAG_CAUSE) {
         pst_diag_candidate *cd = &out->candidate[best];
         int rc;
@@ -1012,7 +1071,7 @@ int pst_diagnose(const pst_geometry *g, const pst_capsule_params *start,
     if ((rc = heldout_summary(g, start, use, nk, opt, model_ok, w, out)) != PST_OK) return rc;
     goodness(use, nk, opt, w, out);
     if ((rc = fit_closest(g, start, use, nk, opt, w, out)) != PST_OK) return rc;
-    rc = decide(g, use, nk, opt, best_candidate(out, model_ok), w, out);
+    rc = decide(g, use, nk, opt, best_candidate(out, model_ok, w->wanted), w, out);
     if (rc != PST_OK) return rc;
     if (n_out > 0 && (rc = expand_rows(g, obs, n, opt, w, out)) != PST_OK) return rc;
     if (!pst_is_finite(out->heldout_baseline_rmse_deg) || !pst_is_finite(out->baseline_criterion) ||
