@@ -851,6 +851,8 @@ check "diagnose: the seven candidates" json_check "$T/out" \
     '[c["name"] for c in d["candidates"]] == ["twist", "neutral_offset", "wrap_radius", "matrix_stiffness", "torque_offset", "pubofemoral", "geometry"] and len(d["geometry_scores"]) == 4'
 check "diagnose: each candidate says whether it was screened out (then never predicted held out)" json_check "$T/out" \
     'all(isinstance(c["screened"], bool) and (not c["screened"] or c["heldout_rmse_deg"] == 0) for c in d["candidates"]) and not [c for c in d["candidates"] if c["name"] == d["cause"]][0]["screened"]'
+check "diagnose: each candidate lists the tests of the rule it fails (none for the cause)" json_check "$T/out" \
+    'all((c["fails"] == []) == (c["name"] == d["cause"]) for c in d["candidates"] if c["ok"]) and set(x for c in d["candidates"] for x in c["fails"]) <= {"bic", "noise", "heldout_gain", "not_predicted"} and "fails" in d["closest"]'
 check "diagnose: svg written" sh -c 'head -c 4 "$1" | grep -q "<svg" && grep -q "</svg>" "$1" && grep -q "<circle" "$1"' sh "$T/d.svg"
 check "diagnose: svg with tick labels, gridlines and a residual panel per dof" python3 - "$T/d.svg" <<'PYEOF'
 import sys, xml.etree.ElementTree as ET

@@ -139,6 +139,61 @@ static const char *cause_text(int e)
 }
 
 /* The one-paragraph reading of the baseline residuals. */
+/* The tests of the cause's rule (pst_diagnose.h step 5) candidate index c
+ * fails, as flags: FAIL_BIC (not more than the margin below the baseline),
+ * FAIL_NOISE (its fit outside the noise), FAIL_GAIN (held out, less than the
+ * gain), FAIL_UNTRIED (passed those it was given but not predicted held out:
+ * one the BIC preferred by the margin failed first). 0: it passes. */
+#define FAIL_BIC 1
+#define FAIL_NOISE 2
+#define FAIL_GAIN 4
+#define FAIL_UNTRIED 8
+static int failed_tests(const pst_diagnose_result *r, int c)
+{
+    const pst_diag_candidate *cd = &r->candidate[c];
+    int f = 0;
+    if (!(cd->criterion < r->baseline_criterion - PST_DIAG_BIC_MARGIN)) f |= FAIL_BIC;
+    if (!(r->candidate_p[c] >= PST_DIAG_ALPHA)) f |= FAIL_NOISE;
+    if (cd->heldout_rmse_deg > PST_R(0.0)) {
+        if (!(cd->heldout_rmse_deg < (PST_R(1.0) - PST_DIAG_MIN_HELDOUT_GAIN) * r->heldout_baseline_rmse_deg))
+            f |= FAIL_GAIN;
+    } else if (f == 0) {
+        f = FAIL_UNTRIED;
+    }
+    return f;
+}
+
+/* The failed tests of candidate c in words (text) or as a JSON list's items. */
+static void print_failed(FILE *out, const pst_diagnose_result *r, int c, int json)
+{
+    static const char *const word[2][4] = {
+        {"BIC", "noise", "held-out gain", "not predicted held out (a candidate of BIC lower by the margin failed)"},
+        {"\"bic\"", "\"noise\"", "\"heldout_gain\"", "\"not_predicted\""}};
+    int f = failed_tests(r, c), k, m = 0;
+    for (k = 0; k < 4; k++)
+        if (f & (1 << k)) fprintf(out, "%s%s", m++ ? ", " : "", word[json][k]);
+    if (!json && (f & FAIL_GAIN))
+        fprintf(out, " (%.1f%% < %g%%)",
+                100.0 * (1.0 - (double)r->candidate[c].heldout_rmse_deg /
+                                   (double)r->heldout_baseline_rmse_deg),
+                100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN);
+}
+
+/* Why no cause: the closest candidate, and the tests it fails. */
+static void print_why_none(FILE *out, const pst_diagnose_result *r)
+{
+    int c = r->closest > 0 ? PST_DIAG_INDEX(r->closest) : -1;
+    if (c < 0) {
+        fprintf(out, "no candidate could be fitted");
+        return;
+    }
+    fprintf(out, "%s; closest: %s, chi2 %.1f, p = %.3g, fails: ",
+            failed_tests(r, c) & FAIL_NOISE ? "no model fits within the noise"
+                                            : "no candidate passes the rule",
+            cand_name(r->closest), (double)r->candidate_chi2[c], (double)r->candidate_p[c]);
+    print_failed(out, r, c, 0);
+}
+
 static void reading(FILE *out, const summary *s, const pst_diagnose_result *r)
 {
     int d, worst_d = -1, worst_f = -1, f;
@@ -176,12 +231,11 @@ static void reading(FILE *out, const summary *s, const pst_diagnose_result *r)
     if (r->verdict == PST_DIAG_ADEQUATE)
         fprintf(out, ". Verdict: adequate, the base model fits within the noise (p = %.3g)",
                 (double)r->baseline_p);
-    else if (r->verdict == PST_DIAG_UNEXPLAINED)
-        fprintf(out, ". Verdict: unexplained, no candidate fits within the noise (closest %s, "
-                     "p = %.3g): the model is wrong in a way it cannot name",
-                cand_name(r->closest),
-                r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
-    else
+    else if (r->verdict == PST_DIAG_UNEXPLAINED) {
+        fprintf(out, ". Verdict: unexplained (");
+        print_why_none(out, r);
+        fprintf(out, "): the model is wrong in a way it cannot name");
+    } else
         fprintf(out, ". Cause: %s", cause_text(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " (BIC %.1f below the baseline; held-out RMSE %.2f -> %.2f deg)",
@@ -318,21 +372,26 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
             snprintf(held, sizeof held, "%.3f", (double)cd->heldout_rmse_deg);
         else
             snprintf(held, sizeof held, "-");
-        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s%s\n",
+        fprintf(out, "  %-17s %9.3f %9.1f %10.1f %12s %9.1f %9.2g  %.4g +- %.2g %s%s",
                 cand_name(cd->effect), (double)cd->rmse_deg, (double)cd->criterion,
                 (double)(cd->criterion - r->baseline_criterion), held,
                 (double)r->candidate_chi2[c], (double)r->candidate_p[c], (double)cd->value,
                 (double)cd->std_error, cand_unit(cd->effect),
                 cd->screened ? " (screened: linearised)" : "");
+        if (failed_tests(r, c) != 0) {
+            fprintf(out, "; fails: ");
+            print_failed(out, r, c, 0);
+        }
+        fprintf(out, "\n");
     }
     fprintf(out, "  (screened: not fitted; the score test at the baseline fit shows it cannot "
                  "reach the noise; its figures are the linearised step's)\n");
     fprintf(out, "\nverdict: %s", verdict_name(r->verdict));
-    if (r->verdict == PST_DIAG_UNEXPLAINED)
-        fprintf(out, " (no model fits within the noise; closest: %s, chi2 %.1f, p = %.3g)",
-                cand_name(r->closest),
-                r->closest > 0 ? (double)r->candidate_chi2[PST_DIAG_INDEX(r->closest)] : 0.0,
-                r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
+    if (r->verdict == PST_DIAG_UNEXPLAINED) {
+        fprintf(out, " (");
+        print_why_none(out, r);
+        fprintf(out, ")");
+    }
     fprintf(out, "\ncause: %s", cand_name(r->cause));
     if (r->cause != PST_EFFECT_NONE)
         fprintf(out, " = %.4g +- %.2g %s", (double)r->effect_value, (double)r->effect_std_error,
@@ -342,10 +401,11 @@ static void print_text(FILE *out, const char *path, const summary *s, const pst_
             fprintf(out, "%s pc%d %.3g +- %.2g", c ? "," : " (shape scores:", c + 1,
                     (double)r->geometry_scores[c], (double)r->geometry_std_error[c]);
     if (r->cause == PST_DIAG_GEOMETRY) fprintf(out, ")");
-    fprintf(out, "\n  rule: lowest BIC, more than %g below the baseline, held-out RMSE at least "
-                 "%g%% below the baseline's, and its fit within the noise (p >= %g)\n",
-            (double)PST_DIAG_BIC_MARGIN, 100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN,
-            (double)PST_DIAG_ALPHA);
+    fprintf(out, "\n  rule: in order of BIC, the first candidate more than %g below the baseline "
+                 "with its fit within the noise (p >= %g) and a held-out RMSE at least %g%% below "
+                 "the baseline's; one that fails held out hands on only to one within %g of its BIC\n",
+            (double)PST_DIAG_BIC_MARGIN, (double)PST_DIAG_ALPHA,
+            100.0 * (double)PST_DIAG_MIN_HELDOUT_GAIN, (double)PST_DIAG_BIC_MARGIN);
     fprintf(out, "extended fit: RMSE %.3f deg (baseline %.3f); held-out %.3f deg (baseline %.3f), "
                  "gain %.1f%%\n",
             (double)r->extended_rmse_deg, (double)r->baseline_rmse_deg,
@@ -372,10 +432,12 @@ static void print_json_fit(FILE *out, const pst_diagnose_result *r)
             (double)r->baseline_chi2, (double)r->baseline_chi2_dof, (double)r->baseline_p);
     fprintf(out, "  \"extended_chi2\": %.6g,\n  \"extended_p\": %.6g,\n", (double)r->extended_chi2,
             (double)r->extended_p);
-    fprintf(out, "  \"closest\": {\"name\": \"%s\", \"chi2\": %.6g, \"p\": %.6g},\n",
+    fprintf(out, "  \"closest\": {\"name\": \"%s\", \"chi2\": %.6g, \"p\": %.6g, \"fails\": [",
             cand_name(r->closest),
             r->closest > 0 ? (double)r->candidate_chi2[PST_DIAG_INDEX(r->closest)] : 0.0,
             r->closest > 0 ? (double)r->candidate_p[PST_DIAG_INDEX(r->closest)] : 0.0);
+    if (r->closest > 0) print_failed(out, r, PST_DIAG_INDEX(r->closest), 1);
+    fprintf(out, "]},\n");
     fprintf(out, "  \"outliers\": [");
     for (i = 0; i < r->n_obs; i++)
         if (r->outlier[i])
@@ -435,11 +497,13 @@ static void print_json(FILE *out, const char *path, const summary *s, const pst_
         const pst_diag_candidate *cd = &r->candidate[c];
         fprintf(out, "%s\n    {\"name\": \"%s\", \"criterion\": %.6g, \"heldout_rmse_deg\": %.6g, "
                      "\"rmse_deg\": %.6g, \"value\": %.6g, \"stderr\": %.6g, \"chi2\": %.6g, "
-                     "\"p\": %.6g, \"ok\": %s, \"screened\": %s}",
+                     "\"p\": %.6g, \"ok\": %s, \"screened\": %s, \"fails\": [",
                 c ? "," : "", cand_name(cd->effect), (double)cd->criterion,
                 (double)cd->heldout_rmse_deg, (double)cd->rmse_deg, (double)cd->value,
                 (double)cd->std_error, (double)r->candidate_chi2[c], (double)r->candidate_p[c],
                 cd->status == PST_OK ? "true" : "false", cd->screened ? "true" : "false");
+        if (cd->status == PST_OK) print_failed(out, r, c, 1);
+        fprintf(out, "]}");
     }
     fprintf(out, "\n  ],\n  \"residuals\": [");
     c = 0;
