@@ -137,8 +137,8 @@ typedef struct pst_diag_candidate {
     int status;                /* PST_OK, or the calibration's error (then the rest is 0) */
     pst_real criterion;        /* BIC of the fit on all the data */
     pst_real rmse_deg;         /* fit on all the data */
-    pst_real heldout_rmse_deg; /* pooled over the folds; 0 when status != OK or not predicted
-                                  (not the candidate that can be the cause, step 4) */
+    pst_real heldout_rmse_deg; /* pooled over the folds; 0 when status != OK or step 4 did
+                                  not predict it */
     pst_real value;            /* effect estimate (twist: fitted minus start twist), effect units */
     pst_real std_error;
     int screened;              /* 1: not fitted; the score test at the baseline fit (step 2a)
