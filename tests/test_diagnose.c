@@ -454,6 +454,15 @@ static void test_geometry(void)
     CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_E_RANGE);
     opt.pcs[1] = (pst_real)NAN;
     CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, &opt, &dwork, &dres), PST_E_NONFINITE);
+    /* the out-of-family geometry case whose fit ran along the score box's face (PC1 at +3)
+     * and out of steps outside the noise (docs/findings.md): its second run reaches the
+     * noise; nothing else is named */
+    CHECK(dc_make_oof(8300002u, DC_OOF_GEOMETRY, -1, &cs) == 0);
+    dc_geometry(&g);
+    CHECK_RC(pst_diagnose(&g, &start, cs.obs, cs.n, NULL, &dwork, &dres), PST_OK);
+    CHECK(dres.candidate_p[PST_DIAG_INDEX(PST_DIAG_GEOMETRY)] >= PST_DIAG_ALPHA);
+    CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_DIAG_GEOMETRY);
+    CHECK(dres.closest == PST_DIAG_GEOMETRY);
 }
 
 /* The screening (step 2a) keeps its promise: on a hidden pubofemoral

@@ -281,13 +281,18 @@ static pst_real fit_p(const pst_diagnose_result *out, pst_real chi2, pst_real do
     return pst_gof_chi2_p(chi2, dof);
 }
 
-/* 1 when candidate c's all-data fit passes the test of 6 against the noise of
- * the test (out->noise_*, set by noise_of_test). */
+/* 1 when a fit of RMSE rmse with np parameters beyond the 12 passes the test
+ * of 6 against the noise of the test (out->noise_*, set by noise_of_test). */
+static int fits_noise(const pst_diagnose_result *out, unsigned n, pst_real rmse, int np)
+{
+    return fit_p(out, (pst_real)n * rmse * rmse / (out->noise_deg * out->noise_deg),
+                 (pst_real)n - (pst_real)(NS + np)) >= PST_DIAG_ALPHA;
+}
+
+/* Candidate c's all-data fit passes the test of 6. */
 static int cand_fits(const pst_diagnose_result *out, unsigned n, int c)
 {
-    const pst_diag_candidate *o = &out->candidate[c];
-    return fit_p(out, (pst_real)n * o->rmse_deg * o->rmse_deg / (out->noise_deg * out->noise_deg),
-                 (pst_real)n - (pst_real)(NS + cand_np(c))) >= PST_DIAG_ALPHA;
+    return fits_noise(out, n, out->candidate[c].rmse_deg, cand_np(c));
 }
 
 static const pst_verdict_levels diag_levels = {PST_DIAG_ALPHA, PST_DIAG_BIC_MARGIN,
@@ -514,12 +519,13 @@ static DIAG_NOINLINE int geo_trial(const pst_geometry *g, unsigned n, int np, ps
     return geo_at(g, w->score_try, w, &w->geo_try) == PST_OK;
 }
 
-/* Whether the accepted geometry fit (w->geo_rmse) passes the test of 6 (the
- * noise of the test, in w->staged: the result being built). */
-static int geo_fits(unsigned n, const pst_diagnose_work *w)
+/* Whether the geometry fit gets a second run of steps: its accepted fit
+ * (w->geo_rmse) is outside the noise of the test (in w->staged: the result
+ * being built) and no candidate fitted before it is within the noise
+ * (w->geo_bound: then its first run's bound decides). */
+static int geo_more(unsigned n, const pst_diagnose_work *w)
 {
-    return fit_p(&w->staged, (pst_real)n * w->geo_rmse * w->geo_rmse / (w->geo_noise * w->geo_noise),
-                 (pst_real)n - (pst_real)(NS + PST_SHAPE_MODES)) >= PST_DIAG_ALPHA;
+    return !(w->geo_bound < PST_R(1e30)) && !fits_noise(&w->staged, n, w->geo_rmse, PST_SHAPE_MODES);
 }
 
 /* 2b. The geometry candidate: Levenberg-Marquardt on the shape scores from
@@ -531,8 +537,9 @@ static int geo_fits(unsigned n, const pst_diagnose_work *w)
  * 1, 10, ... at most PST_DIAG_GEOMETRY_TRIES trials a step; after an
  * accepted one it falls tenfold. Stops as geo_linearise / geo_trial say or
  * after PST_DIAG_GEOMETRY_STEPS steps, or, when the fit is still outside the
- * noise then (geo_fits), after as many again: along a face of the score box
- * the projected steps are short, and 8 ran out while it still descended.
+ * noise then and no candidate before it fits (geo_more), after as many again:
+ * along a face of the score box the projected steps are short, and 8 ran out
+ * while it still descended.
  * Leaves the accepted fit in w->fit
  * (params, fitted_deg, rmse_deg), w->score, w->geo; the standard errors of
  * the last linearisation in w->nv. */
@@ -550,7 +557,7 @@ static DIAG_NOINLINE int fit_geometry(const pst_geometry *g, const pst_capsule_p
         return rc;
     phi = geo_phi(n, w->score, opt, w);
     geo_keep(n, 1, w);
-    for (it = 0; it < 2 * PST_DIAG_GEOMETRY_STEPS && !(it == PST_DIAG_GEOMETRY_STEPS && geo_fits(n, w)) &&
+    for (it = 0; it < 2 * PST_DIAG_GEOMETRY_STEPS && !(it == PST_DIAG_GEOMETRY_STEPS && !geo_more(n, w)) &&
                 (np = geo_linearise(g, pts, n, opt, w)) > 0; it++) {
         for (h = 0; h < PST_DIAG_GEOMETRY_TRIES && geo_trial(g, n, np, damp, opt, w); h++) {
             if (calib_of(&w->geo_try, start, pts, n, opt, -1, w) == PST_OK &&
@@ -802,20 +809,15 @@ static int heldout_summary(const pst_geometry *g, const pst_capsule_params *star
 
 /* The cause's candidate: of those predicted held out and fitted on every
  * fold, the one that passes 5's rule (predict_cause stops at the first, in
- * BIC order); else the one of least BIC fitted on every fold (its figures
- * then give no cause), or -1. */
+ * BIC order), or -1. */
 static int best_candidate(const pst_diagnose_result *out, const int *model_ok, const int *wanted)
 {
-    int c, best = -1;
+    int c;
     for (c = 0; c < NC; c++)
         if (model_ok[c + 1] && wanted[c + 1] &&
             cause_rule(out, c, out->candidate[c].heldout_rmse_deg, out->candidate_p[c]))
             return c;
-    for (c = 0; c < NC; c++)
-        if (model_ok[c + 1] &&
-            (best < 0 || out->candidate[c].criterion < out->candidate[best].criterion))
-            best = c;
-    return best;
+    return -1;
 }
 
 /* 6b. The baseline residual by dof x flexion (w->resid), flexions ascending. */
