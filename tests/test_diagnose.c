@@ -26,9 +26,9 @@ static pst_diagnose_result dres, dres2;
 static dc_case cs;
 
 /* The decision's order (pst_diagnose.h steps 4-5) on the figures of a result:
- * the candidates that can become the cause (fitted, BIC past the margin, fit
- * within the noise) predicted held out in order of BIC until one passes the
- * gain; after a gain failure only one within the margin of the failed BIC.
+ * of the candidates that can become the cause (fitted, BIC past the margin,
+ * fit within the noise) the one of least BIC is predicted held out, and no
+ * other: it is the cause when it passes the gain, else there is none.
  * Returns how many were predicted; -1 when the result departs from the rule. */
 static int handover_order(const pst_diagnose_result *r)
 {
@@ -57,8 +57,7 @@ static int handover_order(const pst_diagnose_result *r)
             stop = 1;
             continue;
         }
-        if ((double)r->candidate[b].criterion + (double)PST_DIAG_BIC_MARGIN < bar)
-            bar = (double)r->candidate[b].criterion + (double)PST_DIAG_BIC_MARGIN;
+        stop = 1; /* a failed gain ends the search: nothing after it predicted */
     }
     if (!stop && r->cause != PST_EFFECT_NONE) return -1;
     return predicted;
@@ -503,13 +502,14 @@ static void test_screening(void)
     CHECK(screened >= 3);
 }
 
-/* The next candidate after a failed held-out gain. Mechanism: a torque offset
+/* No hand-over after a failed held-out gain. Mechanism: a torque offset
  * measured on I-E curves alone, where the matrix stiffness changes the steep
  * low-torque end of every curve nearly alike, so that the two fit within
- * the noise with BICs less than the margin apart (the case the rule was
- * fixed for, docs/findings.md): whichever has the lower BIC is predicted held
- * out first, fails the gain there, and the other is predicted too. Every
- * diagnosis of the suite obeys the same order (handover_order). */
+ * the noise with BICs less than the margin apart: whichever has the lower
+ * BIC is predicted held out; when it fails the gain the other is not tried
+ * (on the studies trying it named a wrong effect 3 times in 4,
+ * docs/findings.md), and nothing is named. Every diagnosis of the suite
+ * obeys the same order (handover_order). */
 static void test_handover(void)
 {
     pst_geometry g;
@@ -524,13 +524,10 @@ static void test_handover(void)
     CHECK(fabs((double)(m->criterion - t->criterion)) < (double)PST_DIAG_BIC_MARGIN);
     CHECK(dres.candidate_p[PST_EFFECT_MATRIX_STIFFNESS - 1] >= PST_DIAG_ALPHA &&
           dres.candidate_p[PST_EFFECT_TORQUE_OFFSET - 1] >= PST_DIAG_ALPHA);
-    CHECK(handover_order(&dres) >= 1);
-    /* both predicted held out (the first failed, or the first passed and is the cause) */
-    if (dres.cause == PST_EFFECT_NONE) CHECK(handover_order(&dres) >= 2);
-    CHECK(m->heldout_rmse_deg > PST_R(0.0) || dres.cause == PST_EFFECT_TORQUE_OFFSET);
-    CHECK(t->heldout_rmse_deg > PST_R(0.0));
+    CHECK(handover_order(&dres) == 1); /* one predicted, the other not */
+    CHECK((m->heldout_rmse_deg > PST_R(0.0)) != (t->heldout_rmse_deg > PST_R(0.0)));
     CHECK(dres.cause == PST_EFFECT_NONE || dres.cause == PST_EFFECT_TORQUE_OFFSET);
-    printf("  hand-over: matrix BIC %.1f held out %.3f, torque offset BIC %.1f held out %.3f "
+    printf("  no hand-over: matrix BIC %.1f held out %.3f, torque offset BIC %.1f held out %.3f "
            "(baseline %.3f): cause %s\n",
            (double)m->criterion, (double)m->heldout_rmse_deg, (double)t->criterion,
            (double)t->heldout_rmse_deg, (double)dres.heldout_baseline_rmse_deg,

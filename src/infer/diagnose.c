@@ -718,11 +718,10 @@ static pst_real heldout_rmse(const pst_observation *obs, unsigned n, const pst_r
 /* The held-out predictions the decision needs: the baseline's, then, in order
  * of BIC, those of the candidates that can become the cause (past the BIC
  * margin, their all-data fit within the noise), until one passes 5's rule
- * (cause_rule) held out; a candidate that fails on a fold, or fails the
- * held-out gain, hands on to the next, the latter only to one whose BIC is
- * within the margin of its own (one the data prefer by more than the margin
- * to the next cannot be set aside for it: trying every candidate would be
- * multiple testing). wanted[c + 1] = 1 for the models predicted. Needs
+ * (cause_rule) held out: the first predicted on every fold; one that fails
+ * on a fold hands on to the next. One that fails the held-out gain ends the
+ * search (trying the next would be multiple testing, and on the studies it
+ * named a wrong effect 3 times in 4). wanted[c + 1] = 1 for the models predicted. Needs
  * out->heldout and heldout_points. Bound: NC + 1 rounds (each predicts a
  * candidate not predicted before, or ends). */
 static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
@@ -730,7 +729,7 @@ static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
                          int split, int folds, const pst_real *fl, int *model_ok, int *wanted,
                          pst_diagnose_work *w, pst_diagnose_result *out)
 {
-    pst_real bar = out->baseline_criterion - PST_DIAG_BIC_MARGIN;
+    const pst_real bar = out->baseline_criterion - PST_DIAG_BIC_MARGIN;
     int *run = w->run, c, k;
     for (c = 0; c <= NC; c++) run[c] = wanted[c] = 0;
     run[0] = wanted[0] = 1;
@@ -749,11 +748,10 @@ static int predict_cause(const pst_geometry *g, const pst_capsule_params *start,
         run[0] = 0;
         if (b < 0) break;
         run[b + 1] = 0;
-        if (!model_ok[b + 1]) continue;
-        /* its fit passed the noise above (p 1 here) */
-        if (cause_rule(out, b, heldout_rmse(obs, n, w->pred[b + 1], out), PST_R(1.0))) break;
-        if (out->candidate[b].criterion + PST_DIAG_BIC_MARGIN < bar)
-            bar = out->candidate[b].criterion + PST_DIAG_BIC_MARGIN;
+        /* pass or fail, the search ends at the first candidate predicted on
+         * every fold: handing over to the next after a failed gain named a
+         * wrong effect 3 times in 4 and the right one never (docs/findings.md) */
+        if (model_ok[b + 1]) break;
     }
     return PST_OK;
 }
