@@ -79,15 +79,18 @@ typedef double pst_real;
 
 /* ---- laxity solver ------------------------------------------------------ */
 
-/* A fixed scan of the rotation range, then for each torque a fixed number of
- * refinement steps on the torque and its analytic slope inside the bracket
- * (secant start; the cubic Hermite root of the last two points where it refines
- * Newton's, else safeguarded Newton). Torque evaluations per laxity curve =
- * ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1)
- * + PST_LAXITY_REFINE * (number of torques on the curve); a scan point is the
- * projected torque, a refinement step the torque and its slope. Defaults: 9
- * scan points and 6 steps, within 6e-9 deg of the converged root on 20,800
- * laxities over the calibration box (docs/findings.md "Benchmarks"). */
+/* A fixed scan of the rotation range (the torque and its slope at every
+ * point), then for each torque a fixed number of refinement steps on the
+ * torque and its analytic slope inside the first bracket rising through it
+ * (from the cubic Hermite root of the bracket's ends; the cubic Hermite root
+ * of the last two points where it refines Newton's, else safeguarded Newton).
+ * Torque evaluations per laxity curve = ((PST_LAXITY_NEG_DEG +
+ * PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1) + PST_LAXITY_REFINE * (number
+ * of torques on the curve); in pst_laxity_metrics_eval the second torque
+ * (5 N*m, warm-started from the 1 N*m root) takes PST_LAXITY_REFINE_WARM.
+ * Defaults: 9 scan points, 6 and 5 steps: 20 evaluations per metrics curve,
+ * within 8e-12 deg of the converged root on 76,800 laxities over the
+ * calibration box and a population (docs/findings.md "Benchmarks"). */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
 #endif
@@ -115,7 +118,10 @@ typedef double pst_real;
 #define PST_ASSERT_ENABLE 0
 #endif
 #ifndef PST_LAXITY_REFINE
-#define PST_LAXITY_REFINE 6        /* refinement steps per torque (box: 5: 2e-2 deg, 6: 6e-9 deg worst) */
+#define PST_LAXITY_REFINE 6        /* refinement steps per torque (box: 5: 4e-5 deg, 6: 8e-12 deg worst) */
+#endif
+#ifndef PST_LAXITY_REFINE_WARM
+#define PST_LAXITY_REFINE_WARM 5   /* steps, the metrics' 5 N*m (box residual: 4: 3e-5, 5: 3e-11) */
 #endif
 /* Scan points per curve; each is one pst_real of stack in the laxity and map solvers. */
 #define PST_LAXITY_SCAN_POINTS ((PST_LAXITY_NEG_DEG + PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG + 1)
@@ -269,6 +275,9 @@ typedef double pst_real;
 #endif
 #if PST_LAXITY_REFINE < 1 || PST_LAXITY_REFINE > 60
 #error "PST_LAXITY_REFINE must be in 1..60"
+#endif
+#if PST_LAXITY_REFINE_WARM < 1 || PST_LAXITY_REFINE_WARM > PST_LAXITY_REFINE
+#error "PST_LAXITY_REFINE_WARM must be in 1..PST_LAXITY_REFINE"
 #endif
 /* pst_calibrate and pst_diagnose solve up to 16 points of one curve per call
  * (SOLVE_CHUNK in src/infer/hip_model.c). */

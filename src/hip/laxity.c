@@ -446,82 +446,85 @@ static pst_real hermite_next(const curve_point *p0, const curve_point *p1, pst_r
 }
 
 /*
- * The root of T(x) = tau in the bracket [a, b] (f(a) < 0 <= f(b), f = T - tau):
- * from the secant point, exactly PST_LAXITY_REFINE evaluations of the torque
- * and its analytic slope (no early exit: fixed work). After the first, each
- * step takes the root of the cubic Hermite interpolant through the last two
- * points when it lies inside the bracket and within half Newton's step of
- * Newton's point (it then refines Newton: order about 2.7 against 2); else
- * Newton's point; a Newton point outside the bracket, or a slope that is not
- * positive (a kink), becomes the bracket's midpoint. *last: the last point
- * evaluated (the next torque's warm start).
+ * The root of T(x) = tau in the bracket [br[0].x, br[1].x] (br[0].t < tau <=
+ * br[1].t, both with their slopes; updated in place), from x: exactly steps
+ * evaluations of the torque and its analytic slope (no early exit: fixed
+ * work). Each step takes the root of the cubic Hermite interpolant through the
+ * last two points (br[from], then the evaluations) when it lies inside the
+ * bracket and within half Newton's step of Newton's point (it then refines
+ * Newton: order about 2.7 against 2); else Newton's point. A Newton point
+ * outside the bracket, or a slope that is not positive (a kink), becomes
+ * Newton's point from the bracket's other end (on a flat-then-steep curve, the
+ * steep end's tangent lands between the root and that end), and if that is
+ * outside too, the bracket's midpoint. *last: the last point evaluated (the
+ * next torque's warm start).
  */
-static int refine_root(const dof_curve *c, pst_real tau, pst_real a, pst_real b, pst_real fa, pst_real fb,
+static int refine_root(const dof_curve *c, pst_real tau, curve_point br[2], pst_real x, int from, int steps,
                        pst_real *root, curve_point *last)
 {
-    pst_real den = fb - fa, x;
-    curve_point prev = {PST_R(0.0), PST_R(0.0), PST_R(0.0)};
+    curve_point prev = br[from];
     int it;
-    x = den > PST_R(0.0) ? (a * fb - b * fa) / den : b;
-    for (it = 0; it < PST_LAXITY_REFINE; it++) { /* bound: PST_LAXITY_REFINE */
-        curve_point p;
+    for (it = 0; it < steps; it++) { /* bound: steps <= PST_LAXITY_REFINE */
+        curve_point *o;
         pst_real f, next, xn;
-        int rc = torque_at(c, x, 1, &p);
+        int rc = torque_at(c, x, 1, last);
         if (rc != PST_OK) return rc;
-        f = p.t - tau;
-        if (f >= PST_R(0.0)) {
-            b = x;
-        } else {
-            a = x;
-        }
-        xn = p.slope > PST_R(0.0) ? x - f / p.slope : a - PST_R(1.0);
-        next = hermite_next(&prev, &p, tau); /* the same work at it 0, discarded */
-        if (it == 0 || !(next > a && next < b && PST_M(fabs)(next - xn) <= PST_R(0.5) * PST_M(fabs)(xn - x)))
+        f = last->t - tau;
+        br[f < PST_R(0.0) ? 0 : 1] = *last;
+        o = &br[f < PST_R(0.0) ? 1 : 0];
+        xn = last->slope > PST_R(0.0) ? x - f / last->slope : br[0].x - PST_R(1.0);
+        next = hermite_next(&prev, last, tau);
+        if (!(next > br[0].x && next < br[1].x && PST_M(fabs)(next - xn) <= PST_R(0.5) * PST_M(fabs)(xn - x)))
             next = xn;
-        if (!(next >= a && next <= b)) next = PST_R(0.5) * (a + b);
-        prev = p;
+        if (!(next >= br[0].x && next <= br[1].x) && o->slope > PST_R(0.0)) next = o->x - (o->t - tau) / o->slope;
+        if (!(next >= br[0].x && next <= br[1].x)) next = PST_R(0.5) * (br[0].x + br[1].x);
+        prev = *last;
         x = next;
     }
     if (!pst_is_finite(x)) return PST_E_NUMERIC;
-    *last = prev;
     *root = x;
     return PST_OK;
 }
 
-/* One torque of a curve from the scan h: its status, and its angle refined in
- * the first scan interval rising through tau (the same work on a dummy bracket,
- * result discarded, when there is none: fixed work). The previous torque's last
- * refinement point *warm narrows the bracket when it lies inside it (a warm
- * start across torque levels); on return it is this torque's last point. */
-static int solve_torque(const dof_curve *c, const pst_real *h, pst_real tau, curve_point *warm,
-                        pst_real *angle, int *status)
+/* Scan point k of the torques h and slopes d as a curve point. */
+static curve_point scan_point(const pst_real *h, const pst_real *d, int k)
 {
-    pst_real a, b, fa, fb;
-    curve_point w;
+    curve_point p;
+    p.x = scan_angle(k);
+    p.t = h[k];
+    p.slope = d[k];
+    return p;
+}
+
+/*
+ * One torque of a curve from the scan (torques h, slopes d): its status, and
+ * its angle refined in the first scan interval rising through tau (the same
+ * work on the first interval, result discarded, when there is none: fixed
+ * work). The previous torque's last refinement point *warm narrows the bracket
+ * when it lies inside it (a warm start across torque levels); on return it is
+ * this torque's last point. The first step is the root of the cubic Hermite
+ * interpolant of the bracket's ends (the secant point if that is not inside).
+ */
+static int solve_torque(const dof_curve *c, const pst_real *h, const pst_real *d, pst_real tau, int steps,
+                        curve_point *warm, pst_real *angle, int *status)
+{
+    curve_point br[2];
+    pst_real x;
     int k, first = 0; /* first scan point at or above tau; 0 = none */
-    *angle = PST_R(0.0);
     for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
         if (h[k] >= tau) first = k;
     *status = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
-    if (*status != PST_OK) {
-        int rc = refine_root(c, tau, scan_angle(0), scan_angle(1), PST_R(-1.0), PST_R(1.0), angle, &w);
-        *angle = PST_R(0.0);
-        return rc;
-    }
-    a = scan_angle(first - 1);
-    b = scan_angle(first);
-    fa = h[first - 1] - tau;
-    fb = h[first] - tau;
-    if (warm->x > a && warm->x < b) {
-        if (warm->t >= tau) {
-            b = warm->x;
-            fb = warm->t - tau;
-        } else {
-            a = warm->x;
-            fa = warm->t - tau;
-        }
-    }
-    return refine_root(c, tau, a, b, fa, fb, angle, warm);
+    k = first > 0 ? first : 1;
+    br[0] = scan_point(h, d, k - 1);
+    br[1] = scan_point(h, d, k);
+    if (*status == PST_OK && warm->x > br[0].x && warm->x < br[1].x) br[warm->t >= tau ? 1 : 0] = *warm;
+    x = hermite_next(&br[0], &br[1], tau);
+    if (!(x > br[0].x && x < br[1].x)) x = br[0].x + (br[1].x - br[0].x) * (tau - br[0].t) / (br[1].t - br[0].t);
+    if (!(x > br[0].x && x < br[1].x)) x = PST_R(0.5) * (br[0].x + br[1].x); /* the dummy bracket */
+    k = refine_root(c, tau, br, x, PST_M(fabs)(x - br[0].x) < PST_M(fabs)(x - br[1].x) ? 0 : 1, steps, angle,
+                    warm);
+    if (*status != PST_OK) *angle = PST_R(0.0);
+    return k;
 }
 
 int pst_laxity_curve_args(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, const pst_real *torques,
@@ -553,24 +556,27 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     return pst_laxity_curve_neck(cap, dof, flexion_deg, km, PST_R(0.0), torques, n, angles, status);
 }
 
-/* The scan and the refinements of a set-up curve c (arguments checked). */
-static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, pst_real *angles, int *status)
+/* The scan and the refinements of a set-up curve c (arguments checked): the
+ * first torque PST_LAXITY_REFINE steps, each later one warm_steps (its bracket
+ * narrowed by the previous torque's last point when that lies inside). */
+static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, int warm_steps, pst_real *angles,
+                       int *status)
 {
-    pst_real h[PST_LAXITY_SCAN_POINTS];
+    pst_real h[PST_LAXITY_SCAN_POINTS], d[PST_LAXITY_SCAN_POINTS];
     curve_point warm;
     unsigned i;
     int k, rc;
-    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS);
-     * the torque alone (the same expression as with the slope) */
+    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_at(c, scan_angle(k), 0, &warm);
+        rc = torque_at(c, scan_angle(k), 1, &warm);
         if (rc != PST_OK) return rc;
         h[k] = warm.t;
+        d[k] = warm.slope;
     }
-    warm.x = scan_angle(0); /* inside no bracket: no warm start for the first torque */
-    warm.t = warm.slope = PST_R(0.0);
+    warm = scan_point(h, d, 0); /* inside no bracket: no warm start for the first torque */
     for (i = 0; i < n; i++) {
-        rc = solve_torque(c, h, torques[i], &warm, &angles[i], &status[i]);
+        rc = solve_torque(c, h, d, torques[i], i == 0 ? PST_LAXITY_REFINE : warm_steps, &warm, &angles[i],
+                          &status[i]);
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
     return PST_OK;
@@ -588,7 +594,7 @@ int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_
     if (km < PST_R(0.0)) return PST_E_RANGE;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
     if (neck_mm != PST_R(0.0) && (rc = pst_neck_of(cap, neck_mm, &c.neck)) != PST_OK) return rc;
-    return curve_solve(&c, torques, n, angles, status);
+    return curve_solve(&c, torques, n, PST_LAXITY_REFINE, angles, status);
 }
 
 /* The 40 metrics on the curves' coefficients (coef: this frame's 36 x 8
@@ -606,7 +612,8 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
             int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
             if ((rc = curve_setup(cap, (pst_dof)d, pst_metric_flexion_deg[f], PST_R(0.0), &c)) != PST_OK) return rc;
             coef_setup(&c, coef);
-            rc = curve_solve(&c, pst_metric_torque_Nm, PST_METRIC_TORQUES, &m->angle_deg[idx], &m->status[idx]);
+            rc = curve_solve(&c, pst_metric_torque_Nm, PST_METRIC_TORQUES, PST_LAXITY_REFINE_WARM, &m->angle_deg[idx],
+                             &m->status[idx]);
             if (rc != PST_OK) return rc;
         }
     }
