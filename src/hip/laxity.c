@@ -481,48 +481,35 @@ static int refine_root(const dof_curve *c, pst_real tau, curve_point br[2], pst_
         prev = *last;
         x = next;
     }
-    if (!pst_is_finite(x)) return PST_E_NUMERIC;
-    *root = x;
+    *root = x; /* inside the bracket: every candidate outside it (or NaN) was replaced */
     return PST_OK;
 }
 
-/* Scan point k of the torques h and slopes d as a curve point. */
-static curve_point scan_point(const pst_real *h, const pst_real *d, int k)
-{
-    curve_point p;
-    p.x = scan_angle(k);
-    p.t = h[k];
-    p.slope = d[k];
-    return p;
-}
-
 /*
- * One torque of a curve from the scan (torques h, slopes d): its status, and
+ * One torque of a curve from the scan s (torques, slopes): its status, and
  * its angle refined in the first scan interval rising through tau (the same
  * work on the first interval, result discarded, when there is none: fixed
  * work). The previous torque's last refinement point *warm narrows the bracket
  * when it lies inside it (a warm start across torque levels); on return it is
  * this torque's last point. The first step is the root of the cubic Hermite
- * interpolant of the bracket's ends (the secant point if that is not inside).
+ * interpolant of the bracket's ends (the midpoint if that is not inside).
  */
-static int solve_torque(const dof_curve *c, const pst_real *h, const pst_real *d, pst_real tau, int steps,
+static int solve_torque(const dof_curve *c, const curve_point *s, pst_real tau, int steps,
                         curve_point *warm, pst_real *angle, int *status)
 {
     curve_point br[2];
     pst_real x;
     int k, first = 0; /* first scan point at or above tau; 0 = none */
     for (k = 1; k < PST_LAXITY_SCAN_POINTS && first == 0; k++)
-        if (h[k] >= tau) first = k;
-    *status = h[0] >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
+        if (s[k].t >= tau) first = k;
+    *status = s[0].t >= tau ? PST_E_PRELOADED : (first == 0 ? PST_E_UNREACHED : PST_OK);
     k = first > 0 ? first : 1;
-    br[0] = scan_point(h, d, k - 1);
-    br[1] = scan_point(h, d, k);
-    if (*status == PST_OK && warm->x > br[0].x && warm->x < br[1].x) br[warm->t >= tau ? 1 : 0] = *warm;
+    br[0] = s[k - 1];
+    br[1] = s[k];
+    if (warm->x > br[0].x && warm->x < br[1].x) br[warm->t >= tau ? 1 : 0] = *warm; /* (a dummy's too) */
     x = hermite_next(&br[0], &br[1], tau);
-    if (!(x > br[0].x && x < br[1].x)) x = br[0].x + (br[1].x - br[0].x) * (tau - br[0].t) / (br[1].t - br[0].t);
-    if (!(x > br[0].x && x < br[1].x)) x = PST_R(0.5) * (br[0].x + br[1].x); /* the dummy bracket */
-    k = refine_root(c, tau, br, x, PST_M(fabs)(x - br[0].x) < PST_M(fabs)(x - br[1].x) ? 0 : 1, steps, angle,
-                    warm);
+    if (!(x > br[0].x && x < br[1].x)) x = PST_R(0.5) * (br[0].x + br[1].x);
+    k = refine_root(c, tau, br, x, x - br[0].x < br[1].x - x ? 0 : 1, steps, angle, warm);
     if (*status != PST_OK) *angle = PST_R(0.0);
     return k;
 }
@@ -562,20 +549,17 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
 static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, int warm_steps, pst_real *angles,
                        int *status)
 {
-    pst_real h[PST_LAXITY_SCAN_POINTS], d[PST_LAXITY_SCAN_POINTS];
-    curve_point warm;
+    curve_point s[PST_LAXITY_SCAN_POINTS], warm;
     unsigned i;
     int k, rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_at(c, scan_angle(k), 1, &warm);
+        rc = torque_at(c, scan_angle(k), 1, &s[k]);
         if (rc != PST_OK) return rc;
-        h[k] = warm.t;
-        d[k] = warm.slope;
     }
-    warm = scan_point(h, d, 0); /* inside no bracket: no warm start for the first torque */
+    warm = s[0]; /* inside no bracket: no warm start for the first torque */
     for (i = 0; i < n; i++) {
-        rc = solve_torque(c, h, d, torques[i], i == 0 ? PST_LAXITY_REFINE : warm_steps, &warm, &angles[i],
+        rc = solve_torque(c, s, torques[i], i == 0 ? PST_LAXITY_REFINE : warm_steps, &warm, &angles[i],
                           &status[i]);
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
