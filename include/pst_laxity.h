@@ -13,11 +13,12 @@
  * PST_LAXITY_SCAN_POINTS rotations -PST_LAXITY_NEG_DEG, ..., PST_LAXITY_MAX_DEG
  * in PST_LAXITY_STEP_DEG steps; for each torque the first interval (from the
  * low end) where it rises through the torque is refined by PST_LAXITY_REFINE
- * steps on the torque and its analytic slope (secant start, then the cubic
- * Hermite root of the last two points where it refines Newton's, else
- * safeguarded Newton; the previous torque's last point narrows the bracket).
- * Torque evaluations per curve = SCAN_POINTS + REFINE * n_torques, whatever the
- * input (default 9 + 6 n).
+ * steps on the torque and its analytic slope (from the cubic Hermite root of
+ * the bracket's ends, then the cubic Hermite root of the last two points where
+ * it refines Newton's, else safeguarded Newton; the previous torque's last
+ * point narrows the bracket). Torque evaluations per curve = SCAN_POINTS +
+ * REFINE * n_torques, whatever the input (default 9 + 6 n);
+ * pst_laxity_metrics_eval's 5 N*m takes PST_LAXITY_REFINE_WARM (9 + 6 + 5).
  */
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H
