@@ -188,6 +188,7 @@ refused "-DPST_PATH_REFINE=0" "PST_PATH_REFINE and PST_PATH_IMP_REFINE must be i
 refused "-DPST_FIBRES_PER_SECTOR=0" "PST_FIBRES_PER_SECTOR must be in 1..64"
 refused "-DPST_LAXITY_STEP_DEG=7" "PST_LAXITY_MAX_DEG must be a positive multiple of PST_LAXITY_STEP_DEG"
 refused "-DPST_LAXITY_REFINE=0" "PST_LAXITY_REFINE must be in 1..60"
+refused "-DPST_LAXITY_REFINE_WARM=7" "PST_LAXITY_REFINE_WARM must be in 1..PST_LAXITY_REFINE"
 refused "-DPST_WRAP_FIXED_WORK=2" "PST_WRAP_FIXED_WORK must be 0 or 1"
 # the largest values the checks accept still compile
 check "accepted: -DPST_PREDICT_MAX_METRICS=40 -DPST_CALIB_MAX_OBS=120 -DPST_CURVE_MAX_POINTS=16" \
