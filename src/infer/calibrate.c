@@ -103,7 +103,7 @@ typedef struct calib_schedule {
 /* The residuals at w->xt into w->trial_angle: warm-started from x (the
  * Jacobian's prediction, then Newton), cold (scan and refinement) where the
  * warm start cannot be used (pst_model_solve_warm). */
-static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned n, calib_schedule *sch,
                  pst_calibrate_work *w, int *ok)
 {
     int rc = pst_model_solve_warm(lay, w->x, w->xt, obs, n, sch->slots, sch->budget, w, w->trial_angle, ok);
@@ -113,7 +113,7 @@ static int trial(const pst_hip_model *lay, const pst_observation *obs, unsigned 
 
 /* The Jacobian at w->x into w->jac, statuses reset (rejected trials
  * overwrote them); rows n..slots-1 repeat the first points, discarded. */
-static int calib_jacobian(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int calib_jacobian(const pst_hip_model *lay, const pst_observation *obs, unsigned n, calib_schedule *sch,
                     pst_calibrate_work *w)
 {
     pst_model_scratch sc;
@@ -131,7 +131,7 @@ static int calib_jacobian(const pst_hip_model *lay, const pst_observation *obs, 
 
 /* The cold solve at x into angles (pst_model_solve_at); slots n..slots-1
  * repeat the first points, results discarded. */
-static int calib_cold(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int calib_cold(const pst_hip_model *lay, const pst_observation *obs, unsigned n, calib_schedule *sch,
                 pst_calibrate_work *w, pst_real *angles, int *ok, unsigned *bad)
 {
     unsigned i, m;
@@ -147,7 +147,7 @@ static int calib_cold(const pst_hip_model *lay, const pst_observation *obs, unsi
  * trials the fit did not use, at the final point, results discarded), then
  * the final angles by the cold solver (what pst_laxity_curve returns) and
  * their cost. */
-static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, const calib_schedule *sch,
+static int finish(const pst_hip_model *lay, const pst_observation *obs, unsigned n, calib_schedule *sch,
                   int jacobians, int trials, pst_calibrate_work *w, pst_real *cost, unsigned *bad)
 {
     unsigned i;

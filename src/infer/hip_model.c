@@ -495,8 +495,9 @@ int pst_model_solve_at(const pst_hip_model *l, const pst_real x[NP], const pst_o
 static int polish(const pst_capsule *cap, const pst_observation *o, pst_real km, pst_real *angle)
 {
     pst_real x = *angle, d = PST_R(0.0), t, slope;
-    int k, rc;
+    int k;
     for (k = 0; k < WARM_STEPS; k++) { /* bound: WARM_STEPS */
+        int rc;
         if ((rc = pst_laxity_point(cap, (pst_dof)o->dof, o->flexion_deg, km, x, &t, &slope)) != PST_OK) return rc;
         if (!(slope > PST_R(0.0))) return PST_E_NUMERIC; /* a kink or a falling torque: no Newton */
         d = (t - o->torque_Nm) / slope;
@@ -525,12 +526,13 @@ static int local_solve(const pst_capsule *cap, const pst_observation *o, pst_rea
 {
     pst_real lo = -(pst_real)PST_LAXITY_NEG_DEG, hi = (pst_real)PST_LAXITY_MAX_DEG, x = *angle;
     pst_real step = LOCAL_STEP_DEG;
-    int k, rc, have_lo = 0, have_hi = 0;
+    int k, have_lo = 0, have_hi = 0;
     *status = PST_E_NUMERIC;
     if (!(x > lo)) x = lo; /* the prediction into the range (a NaN to its start) */
     if (x > hi) x = hi;
     for (k = 0; k < LOCAL_EVALS; k++) { /* bound: LOCAL_EVALS */
         pst_real t, slope, f, xn;
+        int rc;
         if ((rc = pst_laxity_point(cap, (pst_dof)o->dof, o->flexion_deg, km, x, &t, &slope)) != PST_OK) return rc;
         (*evals)++;
         f = t - o->torque_Nm;
