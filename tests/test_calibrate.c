@@ -608,22 +608,20 @@ static void test_warm_start(void)
         pst_capsule cap;
         pst_laxity_metrics m;
         pst_observation o[PST_METRIC_COUNT];
+        unsigned sizes[2], k;
         CHECK_RC(pst_capsule_init(&cap, &trials[0], &g, PST_SIDE_RIGHT), PST_OK);
         CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
-        n = (unsigned)metric_obs(&m, NULL, o);
-        memset(&result, 0, sizeof result);
-        memset(&result2, 0, sizeof result2);
-        CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
-        CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
-        CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
-        CHECK(memcmp(&result, &result2, sizeof result) == 0);
-        n = 21u; /* a subset: its trials, Jacobians and cold solves padded to 40 slots */
-        memset(&result, 0, sizeof result);
-        memset(&result2, 0, sizeof result2);
-        CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
-        CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
-        CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
-        CHECK(memcmp(&result, &result2, sizeof result) == 0);
+        sizes[0] = (unsigned)metric_obs(&m, NULL, o);
+        sizes[1] = 21u; /* a subset: its trials, Jacobians and cold solves padded to 40 slots */
+        for (k = 0; k < 2; k++) {
+            n = sizes[k];
+            memset(&result, 0, sizeof result);
+            memset(&result2, 0, sizeof result2);
+            CHECK_RC(pst_calibrate(&g, &nominal, o, n, NULL, &work, &result, NULL), PST_OK);
+            CHECK_RC(pst_calibrate_run(&g, &nominal, o, n, NULL, &work2, &result2, NULL, 0), PST_OK);
+            CHECK(result.converged == 1 && result.evaluations < PST_CALIB_FIXED_EVALS);
+            CHECK(memcmp(&result, &result2, sizeof result) == 0);
+        }
     }
     printf("ok warm-started trial solves against the cold solver (%d steps of %d specimens, both sides, %d "
            "needing a fallback): worst %.2e deg; padded and unpadded fits identical\n", warm_ok, N, fallbacks, worst);

@@ -362,7 +362,7 @@ static int curve_point_set(const dof_curve *c, pst_real angle, pst_real t, pst_r
 /* The restoring torque of the capsule plus km * angle and its slope per
  * degree: what the laxity solver needs, nothing more (no force, energy or
  * tensions); from the pose rotation (any curve, the neck contact too). */
-PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, int want_slope, curve_point *p)
+PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, curve_point *p)
 {
     pst_real r[9], e[3], ee, cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
     int rc, i;
@@ -377,10 +377,7 @@ PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, int w
         if ((rc = pst_path_core(f, b, &path)) != PST_OK) return rc;
         pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * inv_ls, &tension,
                               &law_slope);
-        /* a scan point's slope is not used: its arm derivative's dot products left out */
-        axis_arm(f, e, pst_dot3(e, path.c),
-                 want_slope ? ee * path.ab - pst_dot3(e, f->origin) * pst_dot3(e, b) : PST_R(0.0), &path, &ae,
-                 &dae);
+        axis_arm_b(f, e, ee, b, &path, &ae, &dae);
         sq += law_slope * inv_ls * ae * ae + tension * dae;
         t += tension * ae;
     }
@@ -420,9 +417,9 @@ PST_HOT PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, 
 }
 
 /* the kernels out of line: their locals off the solver's frames (make stack) */
-static int torque_at(const dof_curve *c, pst_real angle, int want_slope, curve_point *p)
+static int torque_at(const dof_curve *c, pst_real angle, curve_point *p)
 {
-    return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, want_slope, p);
+    return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, p);
 }
 
 /* Newton steps on the cubic interpolant of a refinement step. */
@@ -469,7 +466,7 @@ static int refine_root(const dof_curve *c, pst_real tau, curve_point br[2], pst_
     for (it = 0; it < steps; it++) { /* bound: steps <= PST_LAXITY_REFINE */
         curve_point *o;
         pst_real f, next, xn;
-        int rc = torque_at(c, x, 1, last);
+        int rc = torque_at(c, x, last);
         if (rc != PST_OK) return rc;
         f = last->t - tau;
         br[f < PST_R(0.0) ? 0 : 1] = *last;
@@ -556,7 +553,7 @@ static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, 
     int k, rc;
     /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
     for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_at(c, scan_angle(k), 1, &s[k]);
+        rc = torque_at(c, scan_angle(k), &s[k]);
         if (rc != PST_OK) return rc;
     }
     warm = s[0]; /* inside no bracket: no warm start for the first torque */
@@ -613,7 +610,7 @@ int pst_laxity_point(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, 
     dof_curve c;
     int rc;
     if ((rc = curve_setup(cap, dof, flexion_deg, km, &c)) != PST_OK) return rc;
-    if ((rc = torque_at(&c, angle, 1, &p)) != PST_OK) return rc;
+    if ((rc = torque_at(&c, angle, &p)) != PST_OK) return rc;
     *torque = p.t;
     *slope = p.slope;
     return PST_OK;

@@ -100,6 +100,13 @@ typedef struct calib_schedule {
     int *budget;
 } calib_schedule;
 
+/* How many of the first points slot i starts a repeat of: the padding
+ * slots i..slots-1 repeat the n points from the first, n at a time. */
+static unsigned pad_points(const calib_schedule *sch, unsigned i, unsigned n)
+{
+    return sch->slots - i < n ? sch->slots - i : n;
+}
+
 /* The residuals at w->xt into w->trial_angle: warm-started from x (the
  * Jacobian's prediction, then Newton), cold (scan and refinement) where the
  * warm start cannot be used (pst_model_solve_warm). */
@@ -123,7 +130,7 @@ static int calib_jacobian(const pst_hip_model *lay, const pst_observation *obs, 
     for (i = 0; i < n; i++) w->status[i] = PST_OK;
     rc = pst_model_jacobian(lay, w->x, obs, n, w->angle, w->status, &sc, w->jac);
     for (i = n; rc == PST_OK && i < sch->slots; i += m) { /* bound: slots <= PST_CALIB_MAX_OBS rows */
-        m = sch->slots - i < n ? sch->slots - i : n;
+        m = pad_points(sch, i, n);
         rc = pst_model_jacobian(lay, w->x, obs, m, w->angle, w->status, &sc, &w->jac[i * NP]);
     }
     return rc;
@@ -137,7 +144,7 @@ static int calib_cold(const pst_hip_model *lay, const pst_observation *obs, unsi
     unsigned i, m;
     int rc = pst_model_solve_at(lay, w->x, obs, n, w, angles, ok, bad), pad_ok;
     for (i = n; rc == PST_OK && i < sch->slots; i += m) { /* bound: slots <= PST_CALIB_MAX_OBS */
-        m = sch->slots - i < n ? sch->slots - i : n;
+        m = pad_points(sch, i, n);
         rc = pst_model_solve_at(lay, w->x, obs, m, w, w->trial_angle, &pad_ok, NULL);
     }
     return rc;
