@@ -31,6 +31,12 @@ TOOL_CFLAGS := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wvla $(REALDEF) -Iincl
 LDLIBS := -lm
 
 B ?= build/$(REAL)
+# The compiler and flags the objects in $(B) were built with, rewritten only
+# when they change: every object depends on it, so `make CC=clang test` after
+# `make test` rebuilds with clang instead of linking gcc's objects.
+BUILD_STAMP := $(B)/.build-flags
+BUILD_FLAGS := $(CC) $(ALL_CFLAGS) / $(TOOL_CFLAGS)
+$(shell mkdir -p $(B) && { [ "$$(cat $(BUILD_STAMP) 2>/dev/null)" = '$(BUILD_FLAGS)' ] || printf '%s\n' '$(BUILD_FLAGS)' >$(BUILD_STAMP); })
 LIB := $(B)/libpst-$(REAL).a
 LIB_SRC := $(wildcard src/*.c src/*/*.c)
 LIB_HDR := $(wildcard src/*/*.h) $(wildcard tables/*.h)
@@ -62,11 +68,11 @@ all: lib cli
 lib: $(LIB)
 cli: $(CLI)
 
-$(B)/obj/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
+$(B)/obj/%.o: src/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(B)/obj/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
+$(B)/obj/tables/%.o: tables/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(ALL_CFLAGS) -c $< -o $@
 
@@ -74,7 +80,7 @@ $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(B)/study/%.o: study/%.c $(wildcard include/*.h) $(wildcard study/*.h)
+$(B)/study/%.o: study/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 
@@ -82,7 +88,7 @@ $(STUDY_LIB): $(STUDY_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(B)/cli/%.o: port/cli/%.c $(wildcard include/*.h) $(wildcard port/cli/*.h) $(wildcard study/*.h)
+$(B)/cli/%.o: port/cli/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(wildcard port/cli/*.h) $(wildcard study/*.h)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"; $(CC) $(TOOL_CFLAGS) -D_POSIX_C_SOURCE=200809L -c $< -o $@
 
@@ -93,10 +99,10 @@ $(CLI): $(CLI_OBJ) $(STUDY_LIB) $(LIB)
 # on (PST_ASSERT_ENABLE=1, pst_config.h): a violated one traps the test.
 TEST_LIB := $(B)/libpst-$(REAL)-assert.a
 TEST_LIB_OBJ := $(patsubst $(B)/obj/%,$(B)/obj-assert/%,$(LIB_OBJ))
-$(B)/obj-assert/%.o: src/%.c $(wildcard include/*.h) $(LIB_HDR)
+$(B)/obj-assert/%.o: src/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
-$(B)/obj-assert/tables/%.o: tables/%.c $(wildcard include/*.h) $(LIB_HDR)
+$(B)/obj-assert/tables/%.o: tables/%.c $(BUILD_STAMP) $(wildcard include/*.h) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC      $< (asserts)"; $(CC) $(ALL_CFLAGS) -DPST_ASSERT_ENABLE=1 -c $< -o $@
 $(TEST_LIB): $(TEST_LIB_OBJ)
@@ -228,10 +234,10 @@ SHLIB := $(B)/libpst-$(REAL).so.$(VERSION)
 PIC_OBJ := $(patsubst src/%.c,$(B)/pic/%.o,$(LIB_SRC)) $(patsubst tables/%.c,$(B)/pic/tables/%.o,$(TABLE_SRC))
 PUB_H := $(wildcard include/*.h)
 
-$(B)/pic/%.o: src/%.c $(PUB_H) $(LIB_HDR)
+$(B)/pic/%.o: src/%.c $(BUILD_STAMP) $(PUB_H) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC-PIC  $<"; $(CC) $(ALL_CFLAGS) -fPIC -c $< -o $@
-$(B)/pic/tables/%.o: tables/%.c $(PUB_H) $(LIB_HDR)
+$(B)/pic/tables/%.o: tables/%.c $(BUILD_STAMP) $(PUB_H) $(LIB_HDR)
 	@mkdir -p $(dir $@)
 	@echo "  CC-PIC  $<"; $(CC) $(ALL_CFLAGS) -fPIC -c $< -o $@
 
