@@ -128,6 +128,28 @@ static double box_residual(const pst_capsule *cap, pst_dof dof, pst_real flex, p
     return fabs((double)t - (double)tau) / (double)tau;
 }
 
+/* The 40 metrics against the curve entry points they stand for: statuses
+ * equal, angles to rounding (KERNEL_TOL_DEG: the metrics' kernel works on the
+ * curves' coefficients, and each ER and AB curve reads the scan of its
+ * opposite dof, mirrored). Returns the ER/AB metrics not PST_OK. */
+static int metrics_match_curves(const pst_capsule *cap, const pst_laxity_metrics *m)
+{
+    int d, f, j, failed = 0;
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
+            int k = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES, st[PST_METRIC_TORQUES];
+            pst_real a[PST_METRIC_TORQUES];
+            CHECK_RC(pst_laxity_curve(cap, (pst_dof)d, pst_metric_flexion_deg[f], pst_metric_torque_Nm,
+                                      PST_METRIC_TORQUES, a, st), PST_OK);
+            for (j = 0; j < PST_METRIC_TORQUES; j++) {
+                CHECK_RC(m->status[k + j], st[j]);
+                CHECK_NEAR(m->angle_deg[k + j], a[j], KERNEL_TOL_DEG);
+                failed += (d == PST_DOF_ER || d == PST_DOF_AB) && st[j] != PST_OK;
+            }
+        }
+    return failed;
+}
+
 /* Over the calibration box: alternately corners (every stiffness, pre-strain
  * and the twist at a bound) and uniform points, both sides and conventions;
  * the 40 metrics and three off-grid torques at a random flexion per dof. The
@@ -138,7 +160,7 @@ static void test_box_accuracy(void)
     static const pst_real tq[3] = {PST_R(0.3), PST_R(2.5), PST_R(12.0)};
     pst_geometry g;
     double worst = 0.0, e;
-    int i, j, d, solved = 0;
+    int i, j, d, solved = 0, mirrored_failed = 0;
     pst_geometry_nominal(&g);
     for (i = 0; i < 300; i++) {
         pst_capsule_params p;
@@ -163,6 +185,7 @@ static void test_box_accuracy(void)
                              pst_metric_torque_Nm[j % PST_METRIC_TORQUES], m.angle_deg[j], m.status[j], &solved);
             if (e > worst) worst = e;
         }
+        if (i % 10 < 2) mirrored_failed += metrics_match_curves(&cap, &m);
         for (d = 0; d < PST_DOF_COUNT; d++) {
             pst_real fl = (pst_real)(-30 + 150 * box_rand()), a[3];
             int st[3];
@@ -175,7 +198,9 @@ static void test_box_accuracy(void)
     }
     CHECK(worst <= BOX_TOL);
     CHECK(solved > 300 * (PST_METRIC_COUNT + 12) / 2);
-    printf("  calibration box: %d laxities solved, worst relative torque residual %.2g\n", solved, worst);
+    CHECK(mirrored_failed > 0); /* the comparison saw unreached or preloaded ER/AB metrics */
+    printf("  calibration box: %d laxities solved, worst relative torque residual %.2g; metrics = curves on 60 "
+           "specimens (%d ER/AB metrics not OK)\n", solved, worst, mirrored_failed);
 }
 
 static void test_curve(void)

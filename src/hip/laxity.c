@@ -542,27 +542,43 @@ int pst_laxity_curve_matrix(const pst_capsule *cap, pst_dof dof, pst_real flexio
     return pst_laxity_curve_neck(cap, dof, flexion_deg, km, PST_R(0.0), torques, n, angles, status);
 }
 
-/* The scan and the refinements of a set-up curve c (arguments checked): the
+/* The refinements of a set-up curve c on its scan s (arguments checked): the
  * first torque PST_LAXITY_REFINE steps, each later one warm_steps (its bracket
  * narrowed by the previous torque's last point when that lies inside). */
-static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, int warm_steps, pst_real *angles,
-                       int *status)
+static int curve_torques(const dof_curve *c, const curve_point *s, const pst_real *torques, unsigned n,
+                         int warm_steps, pst_real *angles, int *status)
 {
-    curve_point s[PST_LAXITY_SCAN_POINTS], warm;
+    curve_point warm = s[0]; /* inside no bracket: no warm start for the first torque */
     unsigned i;
-    int k, rc;
-    /* fixed scan of the whole range, shared by all torques (bound: SCAN_POINTS) */
-    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) {
-        rc = torque_at(c, scan_angle(k), &s[k]);
-        if (rc != PST_OK) return rc;
-    }
-    warm = s[0]; /* inside no bracket: no warm start for the first torque */
     for (i = 0; i < n; i++) {
-        rc = solve_torque(c, s, torques[i], i == 0 ? PST_LAXITY_REFINE : warm_steps, &warm, &angles[i],
-                          &status[i]);
+        int rc = solve_torque(c, s, torques[i], i == 0 ? PST_LAXITY_REFINE : warm_steps, &warm, &angles[i],
+                              &status[i]);
         if (rc != PST_OK) return curve_fail(n, angles, status, rc);
     }
     return PST_OK;
+}
+
+/* The scan of a pair of opposite dofs (pst_laxity_metrics_eval): q = -PAIR_R..PAIR_R. */
+#define PAIR_R (PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
+#define PAIR_POINTS (2 * PAIR_R / PST_LAXITY_STEP_DEG + 1)
+
+/* n scan points from first degrees in PST_LAXITY_STEP_DEG steps (n <= PAIR_POINTS). */
+PST_NOINLINE static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
+{
+    int k, rc;
+    for (k = 0; k < n; k++) /* bound: n <= PAIR_POINTS */
+        if ((rc = torque_at(c, (pst_real)(first + k * PST_LAXITY_STEP_DEG), &s[k])) != PST_OK) return rc;
+    return PST_OK;
+}
+
+/* The fixed scan of the whole range, shared by all torques, then the refinements. */
+static int curve_solve(const dof_curve *c, const pst_real *torques, unsigned n, int warm_steps, pst_real *angles,
+                       int *status)
+{
+    curve_point s[PST_LAXITY_SCAN_POINTS];
+    int rc = curve_scan(c, -PST_LAXITY_NEG_DEG, PST_LAXITY_SCAN_POINTS, s);
+    if (rc != PST_OK) return rc;
+    return curve_torques(c, s, torques, n, warm_steps, angles, status);
 }
 
 int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_deg, pst_real km,
@@ -580,24 +596,65 @@ int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_
     return curve_solve(&c, torques, n, PST_LAXITY_REFINE, angles, status);
 }
 
+/*
+ * A dof and its opposite (IR and ER, AD and AB) share the joint coordinate q
+ * = sign * angle: at a flexion their curves share the fibres' coefficients
+ * (coef_setup's rotation and axis depend on the axis alone) and one scan of
+ * the union of their ranges, q = -PAIR_R..PAIR_R in the positive dof's
+ * direction (PAIR_POINTS torque evaluations instead of 2 x SCAN_POINTS). Its
+ * points are the opposite dof's own evaluations: sign * angle is the same q
+ * bit for bit (at q = 0 the sine's zero differs in sign, which changes no sum
+ * but one that is itself zero), the torque is negated exactly (also with a km
+ * term: -(t + km q) = -t + km (-q)) and the slope is the same
+ * (curve_point_set). pair_mirror turns the scan, in place, into the opposite
+ * dof's PST_LAXITY_SCAN_POINTS points from s[(PAIR_R - PST_LAXITY_MAX_DEG) /
+ * STEP] on: their order reversed, each at its own scan_angle (0 stays +0), its
+ * torque negated.
+ */
+static curve_point *pair_mirror(curve_point s[PAIR_POINTS])
+{
+    curve_point *o = &s[(PAIR_R - PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG];
+    int k;
+    for (k = 0; k < PST_LAXITY_SCAN_POINTS / 2; k++) { /* bound: SCAN_POINTS / 2 */
+        curve_point p = o[k];
+        o[k] = o[PST_LAXITY_SCAN_POINTS - 1 - k];
+        o[PST_LAXITY_SCAN_POINTS - 1 - k] = p;
+    }
+    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) { /* bound: SCAN_POINTS */
+        o[k].x = scan_angle(k);
+        o[k].t = -o[k].t;
+    }
+    return o;
+}
+
 /* The 40 metrics on the curves' coefficients (coef: this frame's 36 x 8
  * reals, 1152 B in float; the curve entry points, which the calibration
- * reaches deep in its call tree, keep the rotated kernel). */
+ * reaches deep in its call tree, keep the rotated kernel): per axis and
+ * flexion one coef_setup and one pair scan for the two dofs' curves. */
 int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
 {
     fibre_coef coef[PST_CAPSULE_FIBRES];
+    curve_point s[PAIR_POINTS];
     dof_curve c;
-    int d, f, rc;
+    int d, f, h, rc;
     if (cap == NULL || m == NULL) return PST_E_NULL;
     if (cap->ready != PST_CAPSULE_READY || PST_OVERLAP(m, cap)) return PST_E_ARG;
-    for (d = 0; d < PST_DOF_COUNT; d++) {
+    for (d = PST_DOF_IR; d < PST_DOF_COUNT; d += 2) { /* IR, AD (sign +1), each with the next dof, ER, AB */
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
-            int idx = (d * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+            const curve_point *o = &s[(PAIR_R - PST_LAXITY_NEG_DEG) / PST_LAXITY_STEP_DEG];
             if ((rc = curve_setup(cap, (pst_dof)d, pst_metric_flexion_deg[f], PST_R(0.0), &c)) != PST_OK) return rc;
             coef_setup(&c, coef);
-            rc = curve_solve(&c, pst_metric_torque_Nm, PST_METRIC_TORQUES, PST_LAXITY_REFINE_WARM, &m->angle_deg[idx],
-                             &m->status[idx]);
-            if (rc != PST_OK) return rc;
+            if ((rc = curve_scan(&c, -PAIR_R, PAIR_POINTS, s)) != PST_OK) return rc;
+            for (h = 0; h < 2; h++) { /* bound: the pair's two dofs */
+                int idx = ((d + h) * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+                if (h == 1) {
+                    c.dof = d + 1; /* the same curve but for the sign */
+                    o = pair_mirror(s);
+                }
+                rc = curve_torques(&c, o, pst_metric_torque_Nm, PST_METRIC_TORQUES, PST_LAXITY_REFINE_WARM,
+                                   &m->angle_deg[idx], &m->status[idx]);
+                if (rc != PST_OK) return rc;
+            }
         }
     }
     return PST_OK;
