@@ -87,10 +87,14 @@ typedef double pst_real;
  * Torque evaluations per laxity curve = ((PST_LAXITY_NEG_DEG +
  * PST_LAXITY_MAX_DEG)/PST_LAXITY_STEP_DEG + 1) + PST_LAXITY_REFINE * (number
  * of torques on the curve); in pst_laxity_metrics_eval the second torque
- * (5 N*m, warm-started from the 1 N*m root) takes PST_LAXITY_REFINE_WARM.
- * Defaults: 9 scan points, 6 and 5 steps: 20 evaluations per metrics curve,
- * within 8e-12 deg of the converged root on 76,800 laxities over the
- * calibration box and a population (docs/findings.md "Benchmarks"). */
+ * (5 N*m, warm-started from the 1 N*m root) takes PST_LAXITY_REFINE_WARM,
+ * and the two dofs of an axis (IR/ER, AD/AB: one joint coordinate) share
+ * one scan per flexion, 2 * max(NEG, MAX) / STEP + 1 points for both.
+ * Defaults: 9 scan points, 6 and 5 steps: 20 evaluations per curve; per
+ * metrics call 10 pair scans of 13 points and 20 x (6 + 5) steps, 350
+ * evaluations (400 with a scan per curve); within 8e-12 deg of the converged
+ * root on 76,800 laxities over the calibration box and a population
+ * (docs/findings.md "Benchmarks"). */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
 #endif

@@ -18,7 +18,9 @@
  * it refines Newton's, else safeguarded Newton; the previous torque's last
  * point narrows the bracket). Torque evaluations per curve = SCAN_POINTS +
  * REFINE * n_torques, whatever the input (default 9 + 6 n);
- * pst_laxity_metrics_eval's 5 N*m takes PST_LAXITY_REFINE_WARM (9 + 6 + 5).
+ * pst_laxity_metrics_eval's 5 N*m takes PST_LAXITY_REFINE_WARM (9 + 6 + 5),
+ * and it scans each axis once per flexion for both of its dofs (IR/ER,
+ * AD/AB: 13 points for the two curves' 2 x 9, the same evaluations).
  */
 #ifndef PST_LAXITY_H
 #define PST_LAXITY_H

@@ -563,7 +563,7 @@ static int curve_torques(const dof_curve *c, const curve_point *s, const pst_rea
 #define PAIR_POINTS (2 * PAIR_R / PST_LAXITY_STEP_DEG + 1)
 
 /* n scan points from first degrees in PST_LAXITY_STEP_DEG steps (n <= PAIR_POINTS). */
-PST_NOINLINE static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
+static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
 {
     int k, rc;
     for (k = 0; k < n; k++) /* bound: n <= PAIR_POINTS */
