@@ -559,15 +559,16 @@ static int curve_torques(const dof_curve *c, const curve_point *s, const pst_rea
 }
 
 /* The scan of a pair of opposite dofs (pst_laxity_metrics_eval): q = -PAIR_R..PAIR_R. */
-#define PAIR_R (PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
-#define PAIR_POINTS (2 * PAIR_R / PST_LAXITY_STEP_DEG + 1)
+#define PAIR_R ((PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG) ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
+#define PAIR_POINTS (((2 * PAIR_R) / PST_LAXITY_STEP_DEG) + 1)
 
 /* n scan points from first degrees in PST_LAXITY_STEP_DEG steps (n <= PAIR_POINTS). */
 static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
 {
     int k, rc;
-    for (k = 0; k < n; k++) /* bound: n <= PAIR_POINTS */
-        if ((rc = torque_at(c, (pst_real)(first + k * PST_LAXITY_STEP_DEG), &s[k])) != PST_OK) return rc;
+    for (k = 0; k < n; k++) { /* bound: n <= PAIR_POINTS */
+        if ((rc = torque_at(c, (pst_real)(first + (k * PST_LAXITY_STEP_DEG)), &s[k])) != PST_OK) return rc;
+    }
     return PST_OK;
 }
 
@@ -614,13 +615,13 @@ int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_
 static curve_point *pair_mirror(curve_point s[PAIR_POINTS])
 {
     curve_point *o = &s[(PAIR_R - PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG];
-    int k;
-    for (k = 0; k < PST_LAXITY_SCAN_POINTS / 2; k++) { /* bound: SCAN_POINTS / 2 */
+    int k, n = PST_LAXITY_SCAN_POINTS;
+    for (k = 0; k < n / 2; k++) { /* bound: SCAN_POINTS / 2 */
         curve_point p = o[k];
-        o[k] = o[PST_LAXITY_SCAN_POINTS - 1 - k];
-        o[PST_LAXITY_SCAN_POINTS - 1 - k] = p;
+        o[k] = o[n - 1 - k];
+        o[n - 1 - k] = p;
     }
-    for (k = 0; k < PST_LAXITY_SCAN_POINTS; k++) { /* bound: SCAN_POINTS */
+    for (k = 0; k < n; k++) { /* bound: SCAN_POINTS */
         o[k].x = scan_angle(k);
         o[k].t = -o[k].t;
     }
@@ -646,7 +647,7 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
             coef_setup(&c, coef);
             if ((rc = curve_scan(&c, -PAIR_R, PAIR_POINTS, s)) != PST_OK) return rc;
             for (h = 0; h < 2; h++) { /* bound: the pair's two dofs */
-                int idx = ((d + h) * PST_METRIC_FLEXIONS + f) * PST_METRIC_TORQUES;
+                int idx = (((d + h) * PST_METRIC_FLEXIONS) + f) * PST_METRIC_TORQUES;
                 if (h == 1) {
                     c.dof = d + 1; /* the same curve but for the sign */
                     o = pair_mirror(s);
