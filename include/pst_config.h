@@ -90,7 +90,9 @@ typedef double pst_real;
  * (5 N*m, warm-started from the 1 N*m root) takes PST_LAXITY_REFINE_WARM.
  * Defaults: 9 scan points, 6 and 5 steps: 20 evaluations per metrics curve,
  * within 8e-12 deg of the converged root on 76,800 laxities over the
- * calibration box and a population (docs/findings.md "Benchmarks"). */
+ * calibration box and a population (docs/findings.md "Benchmarks"). The
+ * float build keeps them: there 5 steps leave 9.6e-3 deg, 4 warm steps
+ * 1.1e-4 deg on the test's box, against float's own 8.5e-4 deg from double. */
 #ifndef PST_LAXITY_MAX_DEG
 #define PST_LAXITY_MAX_DEG 120     /* physiological range searched, degrees */
 #endif

@@ -11,9 +11,11 @@
 #define TQ_TOL 1e-7
 #define ROOT_TOL 1e-10 /* the Newton steps' root, relative torque residual */
 #endif
-/* relative torque residual over the calibration box (corners included) */
+/* relative torque residual over the calibration box (corners included);
+ * float: its rounding alone leaves 4.2e-4 (any step count from 6 up), one
+ * refinement step fewer (PST_LAXITY_REFINE 5) 1.3e-3 */
 #if defined(PST_REAL_FLOAT)
-#define BOX_TOL 2e-3
+#define BOX_TOL 1e-3
 #else
 #define BOX_TOL 1e-8
 #endif

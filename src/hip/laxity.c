@@ -422,8 +422,12 @@ static int torque_at(const dof_curve *c, pst_real angle, curve_point *p)
     return c->coef != NULL ? torque_coef(c, angle, p) : torque_rotated(c, angle, p);
 }
 
-/* Newton steps on the cubic interpolant of a refinement step. */
+/* Newton steps on the cubic interpolant of a refinement step (overridable
+ * for measurement: 5 or 8 instead of 6 already leave a curve of the test's
+ * box unconverged, docs/findings.md "Benchmarks"). */
+#ifndef HERMITE_STEPS
 #define HERMITE_STEPS 6
+#endif
 
 /* The root next to x1 of the cubic Hermite interpolant through (x0, f0, d0)
  * and (x1, f1, d1) (x1 the newer point; they need not bracket): Newton on the
