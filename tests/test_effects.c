@@ -51,7 +51,9 @@ static void test_neutral_offset(const pst_capsule *cap, const pst_laxity_metrics
                               12.5 * (double)pst_effects_offset_sign(d);
                 CHECK(m.status[i] == base->status[i]);
                 if (m.status[i] != PST_OK) continue;
-                CHECK_NEAR(m.angle_deg[i], want, 1e-9 * (1.0 + fabs(want)) + 2e-5);
+                /* the curve entry points' kernel against the metrics': KERNEL_TOL_DEG
+                 * (in float the torque's rounding over the slope reaches 4e-5 deg) */
+                CHECK_NEAR(m.angle_deg[i], want, 1e-9 * (1.0 + fabs(want)) + KERNEL_TOL_DEG);
                 n++;
             }
     CHECK(n == PST_METRIC_COUNT);
@@ -194,7 +196,8 @@ static void test_predict(const pst_laxity_metrics *base)
                                  angles, status), PST_OK);
     for (k = 0; k < PST_METRIC_COUNT; k++)
         CHECK_NEAR(angles[k], (double)base->angle_deg[which[k]] -
-                                  4.0 * (double)pst_effects_offset_sign(pts[k].dof), 2e-5);
+                                  4.0 * (double)pst_effects_offset_sign(pts[k].dof),
+                   1e-9 * (1.0 + fabs((double)angles[k])) + KERNEL_TOL_DEG);
     CHECK_RC(pst_effects_predict(NULL, &g, NULL, 0, pts, 1, &scratch, angles, status), PST_E_NULL);
     CHECK_RC(pst_effects_predict(&p, NULL, NULL, 0, pts, 1, &scratch, angles, status), PST_E_NULL);
     CHECK_RC(pst_effects_predict(&p, &g, NULL, 0, NULL, 1, &scratch, angles, status), PST_E_NULL);

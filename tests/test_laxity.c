@@ -357,12 +357,44 @@ static void test_errors(void)
     CHECK_RC(pst_dof_restoring_torque(&cap, PST_DOF_IR, 200, 10, &t), PST_E_RANGE);
 }
 
+/* fibres that cannot wrap (prepared with radius 0, every other one, and their
+ * slack lengths shortened by a tenth so that they engage): the metrics'
+ * coefficient kernel takes them as the curve entry points' rotated kernel does */
+static void test_straight_fibres(void)
+{
+    pst_capsule_params p;
+    pst_capsule cap;
+    pst_laxity_metrics m;
+    pst_real ang[2];
+    int st[2], d, i, ok = 0;
+    pst_capsule_params_nominal(&p);
+    build(&cap, &p);
+    for (i = 0; i < PST_CAPSULE_FIBRES; i += 2) {
+        CHECK_RC(pst_fibre_prepare(&cap.fibre[i], 0), PST_OK);
+        CHECK(cap.fibre[i].wraps == 0);
+        cap.fibre[i].slack_length *= (pst_real)0.9;
+    }
+    CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
+    for (d = 0; d < PST_DOF_COUNT; d++)
+        for (i = 0; i < PST_METRIC_FLEXIONS; i++) {
+            int k = (d * PST_METRIC_FLEXIONS + i) * PST_METRIC_TORQUES;
+            CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[i], pst_metric_torque_Nm, 2, ang, st),
+                     PST_OK);
+            CHECK(st[0] == m.status[k] && st[1] == m.status[k + 1]);
+            CHECK_NEAR(ang[0], m.angle_deg[k], KERNEL_TOL_DEG);
+            CHECK_NEAR(ang[1], m.angle_deg[k + 1], KERNEL_TOL_DEG);
+            ok += (st[0] == PST_OK) + (st[1] == PST_OK);
+        }
+    CHECK(ok > PST_METRIC_COUNT / 2);
+}
+
 int main(void)
 {
     test_metrics_accuracy();
     test_random_accuracy();
     test_box_accuracy();
     test_curve();
+    test_straight_fibres();
     test_unreached_and_preloaded();
     test_monotone_once_engaged();
     test_errors();

@@ -52,6 +52,32 @@
 #define PST_HOT
 #endif
 
+/* A condition the hot path expects false: its branch laid out of line (gcc,
+ * clang), so the common case falls through (a taken branch costs the
+ * Cortex-M4 a pipeline refill). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PST_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define PST_UNLIKELY(x) (x)
+#endif
+
+/* PST_WRAP_FIXED_WORK made a guarantee: the value x is formed on every path
+ * through the code above this point, also where only a branch that was not
+ * taken would read it (else gcc -O2 moves the wrap angle's polynomial into the
+ * wrapped branch, and the work depends on the pose again). An empty asm that
+ * takes x in a floating-point register: no instruction of its own. */
+#if defined(__GNUC__) || defined(__clang__)
+#if (defined(__arm__) && defined(__ARM_FP)) || defined(__aarch64__)
+#define PST_KEEP(x) __asm__ __volatile__("" : : "w"(x))
+#elif defined(__x86_64__) || defined(__SSE2__)
+#define PST_KEEP(x) __asm__ __volatile__("" : : "x"(x))
+#else
+#define PST_KEEP(x) __asm__ __volatile__("" : : "g"(x))
+#endif
+#else
+#define PST_KEEP(x) ((void)(x))
+#endif
+
 /* An internal invariant (pst_config.h, PST_ASSERT_ENABLE): a condition the
  * code above it guarantees, never an argument check (those return a status).
  * Off by default; on in the library `make test` links. */
@@ -233,6 +259,28 @@ PST_ALWAYS_INLINE pst_real pst_atan_small(pst_real u)
     return u * PST_ATAN_POLY(z);
 }
 
+/* atan(u) / u as a polynomial in z = u^2 <= tan(pi/8)^2, the same way
+ * (tools/atan_coeffs.py): 12 terms reach 1.3e-18 relative (double), 5 terms
+ * 1.9e-8 (float, a sixth of its rounding unit). For the path kernel's half angle, t = lo / hi in [0, 1]:
+ * atan(t) = pi/8 + atan((lo - tan(pi/8) hi) / (hi + tan(pi/8) lo)), |u| <=
+ * tan(pi/8), one reduction point, so no comparison or select (on the
+ * Cortex-M4F each costs a VCMP, a VMRS and an IT block; the two longer
+ * polynomials cost less than the three-way reduction: docs/findings.md). */
+#ifdef PST_REAL_FLOAT
+#define PST_ATAN8_POLY(z) \
+    (PST_R(0.999999981264611120964) + (z) * (PST_R(-0.333327857719248436474) + \
+    (z) * (PST_R(0.199740824155076671054) + (z) * (PST_R(-0.138484902122692076586) + \
+    (z) * PST_R(0.079762918067945579104)))))
+#else
+#define PST_ATAN8_POLY(z) \
+    (PST_R(0.999999999999999998737) + (z) * (PST_R(-0.333333333333331211634) + \
+    (z) * (PST_R(0.199999999999408914622) + (z) * (PST_R(-0.14285714279250244942) + \
+    (z) * (PST_R(0.111111107449196582369) + (z) * (PST_R(-0.0909089680906402707612) + \
+    (z) * (PST_R(0.0769204533090222495211) + (z) * (PST_R(-0.0666295181362919008814) + \
+    (z) * (PST_R(0.0584687829733087252005) + (z) * (PST_R(-0.0503510245660155184283) + \
+    (z) * (PST_R(0.037965257453865936236) + (z) * PST_R(-0.0178053972054194452284))))))))))))
+#endif
+
 PST_ALWAYS_INLINE pst_real pst_atan2_inline(pst_real y, pst_real x)
 {
     pst_real ax = PST_M(fabs)(x), ay = PST_M(fabs)(y);
@@ -266,7 +314,7 @@ typedef struct pst_path_state {
     pst_real inv;             /* 1 / sc (1 when wrapped with a, b and the centre collinear) */
     pst_real arc;             /* mm of arc beyond the tangents; 0 when straight */
     int wrapped;              /* 1: tangent - arc - tangent */
-    int plane_unique;         /* wrapped: 0 when a, b and the centre are collinear (normal chosen) */
+    int plane_unique;         /* wrapped: 0 when a, b and the centre are collinear (normal chosen); straight: 1 */
     /* pst_path_eval only */
     pst_real grad_a[3];       /* dL/da, unit for a straight path */
     pst_real arm[3];          /* b x dL/db, mm: moment arm vector about the origin */
@@ -312,32 +360,56 @@ static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
  * errors of theta, and a . b's own rounding near the antipode).
  */
 /* pst_path_core from p->ab = a . b, dd = |b - a|^2 and cc = |a x b|^2 alone
- * (p->c is not read): what a caller that has these scalars without b needs. */
-PST_ALWAYS_INLINE int pst_path_scalars(const pst_fibre *f, pst_real dd, pst_real cc, pst_path_state *p)
+ * (p->c is not read), with the fibre's nn = |a| |b|, its wrap test (wraps:
+ * f->wraps != 0; wrapped when a . b < cw, cos(wrap_angle) |a| |b|): what a
+ * caller that has these scalars without b needs. A caller may pass wraps = 1
+ * for a fibre that cannot wrap with cw = -infinity: never wrapped, its wrap
+ * angle formed all the same (fixed work) and 1 / L from that division. */
+PST_ALWAYS_INLINE int pst_path_scalars(const pst_fibre *f, int wraps, pst_real nn, pst_real cw, pst_real dd,
+                                       pst_real cc, pst_path_state *p)
 {
     pst_real s, inv, arc = PST_R(0.0);
     if (!(dd > PST_R(0.0))) return PST_E_GEOMETRY;
-    p->wrapped = (f->wraps != 0 && p->ab < f->cos_wrap * f->origin_norm * f->insertion_norm) ? 1 : 0;
-    s = PST_M(sqrt)(p->wrapped ? cc : dd);
-    p->plane_unique = s > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm ? 1 : 0;
+    p->wrapped = (wraps && p->ab < cw) ? 1 : 0;
+    s = dd;
+    if (PST_UNLIKELY(p->wrapped)) s = cc > PST_R(0.0) ? cc : PST_R(0.0); /* below 0 by rounding only */
+    s = PST_M(sqrt)(s);
+    p->plane_unique = 1; /* read only when wrapped */
+    if (PST_UNLIKELY(p->wrapped))
+        p->plane_unique = s > PST_R(64.0) * PST_REAL_EPS * f->origin_norm * f->origin_norm ? 1 : 0;
     p->sc = s;
-    if (f->wraps != 0 && (PST_WRAP_FIXED_WORK || p->wrapped)) {
-        int flat = p->wrapped && !p->plane_unique;
-        pst_real lo = f->origin_norm * f->insertion_norm - PST_M(fabs)(p->ab), hi = flat ? PST_R(1.0) : s;
-        pst_real num, den, q, half;
-        lo = (flat || !(lo > PST_R(0.0))) ? PST_R(0.0) : lo;
-        half = pst_atan_reduce(lo, hi, &num, &den);
+    if (wraps && (PST_WRAP_FIXED_WORK || p->wrapped)) {
+        /* t = (|a| |b| - |a . b|) / s; |a . b| above |a| |b| by rounding only,
+         * where a, b and the centre are collinear (flat, below) or the fibre is
+         * straight (theta unused) */
+        pst_real lo = PST_M(fabs)(nn - PST_M(fabs)(p->ab)), hi = s;
+        pst_real num, den, q, u, z, half;
+        if (PST_UNLIKELY(!p->plane_unique)) { /* flat: theta 0 or pi, to rounding */
+            lo = PST_R(0.0);
+            hi = PST_R(1.0);
+        }
+        num = lo - PST_ATAN_TAN_PI_8 * hi; /* atan(lo / hi) = pi/8 + atan(num / den) */
+        den = hi + PST_ATAN_TAN_PI_8 * lo;
         q = PST_R(1.0) / (hi * den);
-        half += pst_atan_small(num * (hi * q));
+        u = num * (hi * q);
+        z = u * u;
+        half = PST_ATAN_PI_8 + u * PST_ATAN8_POLY(z);
         inv = q * den;
         half += half; /* 2 atan(t) */
-        arc = f->radius * ((p->ab < PST_R(0.0) ? PST_ATAN_PI - half : half) - f->wrap_angle);
+        if (p->ab < PST_R(0.0)) half = PST_ATAN_PI - half;
+        arc = f->radius * (half - f->wrap_angle);
+        PST_KEEP(arc);
     } else {
         inv = PST_R(1.0) / s;
     }
-    p->inv = (p->plane_unique || !p->wrapped) ? inv : PST_R(1.0);
-    p->arc = p->wrapped ? arc : PST_R(0.0);
-    p->length = p->wrapped ? f->tangent_origin + f->tangent_insertion + arc : s;
+    p->inv = inv;
+    p->arc = PST_R(0.0);
+    p->length = s;
+    if (PST_UNLIKELY(p->wrapped)) { /* out of line where the compiler can */
+        if (!p->plane_unique) p->inv = PST_R(1.0);
+        p->arc = arc;
+        p->length = f->tangent_origin + f->tangent_insertion + arc;
+    }
     return PST_OK;
 }
 
@@ -350,7 +422,9 @@ PST_ALWAYS_INLINE int pst_path_core(const pst_fibre *f, const pst_real b[3], pst
     d[0] = b[0] - a[0];
     d[1] = b[1] - a[1];
     d[2] = b[2] - a[2];
-    return pst_path_scalars(f, pst_dot3(d, d), pst_dot3(p->c, p->c), p);
+    return pst_path_scalars(f, f->wraps != 0, f->origin_norm * f->insertion_norm,
+                            f->cos_wrap * f->origin_norm * f->insertion_norm, pst_dot3(d, d),
+                            pst_dot3(p->c, p->c), p);
 }
 
 /* The core and the gradients: dL/da and the moment arm b x dL/db. Wrapped:

@@ -104,14 +104,17 @@ PST_ALWAYS_INLINE void axis_arm(const pst_fibre *f, const pst_real e[3], pst_rea
                                 const pst_path_state *path, pst_real *ae, pst_real *dae)
 {
     pst_real u = ec * path->inv;
-    pst_real scale = path->wrapped ? f->radius : PST_R(1.0);
-    *ae = scale * u;
-    *dae = scale * path->inv * (ecd - u * u * (path->wrapped ? path->ab : PST_R(1.0)));
-    if (path->wrapped && !path->plane_unique) {
-        pst_real m[3];
-        pst_wrap_fallback_normal(f->origin, m);
-        *ae = f->radius * pst_dot3(e, m);
-        *dae = PST_R(0.0);
+    *ae = u;
+    *dae = path->inv * (ecd - u * u);
+    if (PST_UNLIKELY(path->wrapped)) {
+        *ae = f->radius * u;
+        *dae = f->radius * path->inv * (ecd - u * u * path->ab);
+        if (!path->plane_unique) {
+            pst_real m[3];
+            pst_wrap_fallback_normal(f->origin, m);
+            *ae = f->radius * pst_dot3(e, m);
+            *dae = PST_R(0.0);
+        }
     }
 }
 
@@ -251,6 +254,7 @@ typedef struct fibre_coef {
     pst_real ec[3]; /* e . (a x b), the same way */
     pst_real k;     /* (e . a)(e . b) */
     pst_real inv_ls; /* 1 / strain_length */
+    pst_real cw;    /* a . b below cos(wrap_angle) |a| |b|: wrapped (-infinity: cannot wrap) */
 } fibre_coef;
 
 /* A laxity curve's fixed part: the capsule, the dof, the flexion's cosine and
@@ -315,7 +319,7 @@ PST_ALWAYS_INLINE int curve_cs(const dof_curve *c, pst_real angle, pst_real *cq,
 /* The fibres' coefficients of the curve c (curve_setup done, no neck):
  * pst_rotation_cs is affine in each (cos, sin) pair, so the rotation at
  * (cq, sq) is r0 + cq (r(1, 0) - r0) + sq (r(0, 1) - r0), r0 = r(0, 0). */
-PST_NOINLINE static void coef_setup(dof_curve *c, fibre_coef *coef)
+PST_HOT PST_NOINLINE static void coef_setup(dof_curve *c, fibre_coef *coef)
 {
     pst_real r[3][9], e[3];
     int i, j, k;
@@ -339,6 +343,7 @@ PST_NOINLINE static void coef_setup(dof_curve *c, fibre_coef *coef)
             if (j == 0) w->k = pst_dot3(c->e, f->origin) * pst_dot3(c->e, b);
         }
         w->inv_ls = PST_R(1.0) / f->strain_length;
+        w->cw = f->wraps != 0 ? f->cos_wrap * f->origin_norm * f->insertion_norm : -(pst_real)INFINITY;
     }
     c->coef = coef;
 }
@@ -391,26 +396,28 @@ PST_NOINLINE static int torque_rotated(const dof_curve *c, pst_real angle, curve
 
 /* torque_rotated's torque and slope from the curve's coefficients (no neck):
  * the same path and arm expressions on a . b, |b - a|^2 = |a|^2 + |b|^2 - 2 a . b
- * and |a x b|^2 = |a|^2 |b|^2 - (a . b)^2 (not below 0). */
+ * and |a x b|^2 = |a|^2 |b|^2 - (a . b)^2 (pst_path_scalars takes it as 0 below 0). */
 PST_HOT PST_NOINLINE static int torque_coef(const dof_curve *c, pst_real angle, curve_point *p)
 {
     const pst_fibre *f = c->cap->fibre;
     const fibre_coef *w = c->coef;
-    pst_real cq, sn, t = PST_R(0.0), sq = PST_R(0.0);
+    pst_real cq, sn, t = PST_R(0.0), sq = PST_R(0.0), ee = c->ee;
     int rc, i;
     if ((rc = curve_cs(c, angle, &cq, &sn)) != PST_OK) return rc;
     for (i = 0; i < PST_CAPSULE_FIBRES; i++, f++, w++) { /* bound: PST_CAPSULE_FIBRES */
-        pst_real ae, dae, tension, law_slope, ec, na = f->origin_norm, nb = f->insertion_norm, nn = na * nb, cc;
+        pst_real ae, dae, tension, g, na = f->origin_norm, nb = f->insertion_norm, nn = na * nb;
         pst_path_state path;
         path.ab = w->ab[0] + cq * w->ab[1] + sn * w->ab[2];
-        ec = w->ec[0] + cq * w->ec[1] + sn * w->ec[2];
-        cc = nn * nn - path.ab * path.ab;
-        if ((rc = pst_path_scalars(f, na * na + nb * nb - PST_R(2.0) * path.ab, cc > PST_R(0.0) ? cc : PST_R(0.0),
-                                   &path)) != PST_OK)
+        if ((rc = pst_path_scalars(f, 1, nn, w->cw, na * na + nb * nb - PST_R(2.0) * path.ab,
+                                   nn * nn - path.ab * path.ab, &path)) != PST_OK)
             return rc;
-        pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * w->inv_ls, &tension, &law_slope);
-        axis_arm(f, c->e, ec, c->ee * path.ab - w->k, &path, &ae, &dae);
-        sq += law_slope * w->inv_ls * ae * ae + tension * dae;
+        axis_arm(f, c->e, w->ec[0] + cq * w->ec[1] + sn * w->ec[2], ee * path.ab - w->k, &path, &ae, &dae);
+        tension = g = PST_R(0.0); /* slack: the law's first case, laid out inline */
+        if (PST_UNLIKELY(!(path.length <= f->slack_length))) {
+            pst_law_tension_slope(f->stiffness, (path.length - f->slack_length) * w->inv_ls, &tension, &g);
+            g *= w->inv_ls; /* d(tension)/dL */
+        }
+        sq += g * ae * ae + tension * dae;
         t += tension * ae;
     }
     return curve_point_set(c, angle, t, sq, p);
