@@ -43,9 +43,10 @@
  * Cortex-M4F library and its flash budgets are): at -Os gcc fuses multiplies
  * and adds into VMLA (3 cycles on the Cortex-M4F against 2 for VMUL + VADD),
  * reloads constants every iteration and branches where -O2 keeps straight
- * code. On the laxity kernel that is 16 % of its cycles for about 370 B
- * (docs/findings.md "Benchmarks"). The command line's floating-point options
- * (-ffp-contract=off, -fno-math-errno) still apply. Nothing elsewhere. */
+ * code. On the laxity kernel that is 16 % of its cycles for about 370 B, on
+ * its per-curve coefficients 17 % for 92 B (docs/findings.md "Benchmarks").
+ * The command line's floating-point options (-ffp-contract=off,
+ * -fno-math-errno) still apply. Nothing elsewhere. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE_SIZE__)
 #define PST_HOT __attribute__((optimize("O2")))
 #else
@@ -240,7 +241,7 @@ PST_INTERNAL void pst_sincos_deg(pst_real deg, pst_real *s, pst_real *c);
 
 /* atan(lo / hi), 0 <= lo <= hi, hi > 0, as the returned c_k plus atan(*num /
  * *den), |*num / *den| <= tan(pi/16): pst_atan2_inline's reduction, without
- * its division (the path kernel shares that with another reciprocal). */
+ * its division. */
 PST_ALWAYS_INLINE pst_real pst_atan_reduce(pst_real lo, pst_real hi, pst_real *num, pst_real *den)
 {
     /* t = lo / hi against the thresholds without dividing:
@@ -352,12 +353,13 @@ static inline void pst_wrap_fallback_normal(const pst_real a[3], pst_real m[3])
  * = (n - a . b)/s when a . b >= 0, cot(theta/2) = (n + a . b)/s below, so
  * theta = 2 atan(t) or pi - 2 atan(t) with t = (n - |a . b|)/s in [0, 1]
  * (n - |a . b| <= sqrt((n - |a . b|)(n + |a . b|)) = s): no quadrant logic,
- * and the reduction's division (pst_atan_reduce: atan(t) = c_k + atan(num /
- * den)) shares its reciprocal with 1/s: q = 1/(s den), 1/s = q den, num/den
- * = num s q (on the Cortex-M4F a VDIV is 14 cycles). Wrapped with a, b and
- * the centre collinear (s at the level of rounding: the plane is not unique),
- * theta is 0 or pi. Against libm's atan2: tests/test_fibre.c (a few rounding
- * errors of theta, and a . b's own rounding near the antipode).
+ * and the reduction's division (one reduction point: atan(t) = pi/8 +
+ * atan(num / den), PST_ATAN8_POLY) shares its reciprocal with 1/s: q = 1/(s
+ * den), 1/s = q den, num/den = num s q (on the Cortex-M4F a VDIV is 14
+ * cycles). Wrapped with a, b and the centre collinear (s at the level of
+ * rounding: the plane is not unique), theta is 0 or pi, to rounding. Against
+ * libm's atan2: tests/test_fibre.c (a few rounding errors of theta, and
+ * a . b's own rounding near the antipode).
  */
 /* pst_path_core from p->ab = a . b, dd = |b - a|^2 and cc = |a x b|^2 alone
  * (p->c is not read), with the fibre's nn = |a| |b|, its wrap test (wraps:
