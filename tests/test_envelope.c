@@ -352,6 +352,72 @@ static void test_scan_reference(void)
            cases, reached[0], reached[1], worst_imp, worst_cap);
 }
 
+/* The capsule torque of a map direction by pst_capsule_load_at: -sign x the
+ * internal-rotation moment at rotation sign * x, minus the threshold. */
+static double map_f(const plan *pl, double flex, double add, double sign, double thr, double x)
+{
+    pst_pose q;
+    pst_capsule_load l;
+    q.flexion_deg = (pst_real)flex;
+    q.adduction_deg = (pst_real)add;
+    q.internal_rotation_deg = (pst_real)(sign * x);
+    if (pst_capsule_load_at(&pl->cap, &q, &l) != PST_OK) return 0.0 / 0.0;
+    return -sign * (double)l.internal_rotation_Nm - thr;
+}
+
+/* each map cell's two directions (IR and ER read one shared scan of the cell)
+ * against their own torque: the first sign change on the map's scan grid,
+ * bisected 60 times; status and angle must match */
+static void test_map_capsule_reference(void)
+{
+    static pst_envelope_map map;
+    plan pl;
+    double worst = 0.0;
+    int i, f, a, s, k, n[3] = {0, 0, 0};
+    for (i = 0; i < 4; i++) {
+        double thr = 2.0 + 2.0 * i;
+        nominal_plan(&pl);
+        for (s = 0; s < PST_SECTORS; s++) pl.p.stiffness[s] *= (pst_real)(0.6 + 0.3 * ((i + s) % 4));
+        pl.p.twist_deg = (pst_real)(-30 + 20 * i);
+        pl.im.cup_anteversion_deg += (pst_real)(-8 + 5 * i);
+        CHECK_RC(build(&pl, i % 2 ? PST_SIDE_LEFT : PST_SIDE_RIGHT), PST_OK);
+        CHECK_RC(pst_envelope_map_eval(&pl.cap, &pl.im, (pst_real)thr, &map), PST_OK);
+        for (f = 0; f < PST_MAP_FLEXIONS; f++)
+            for (a = 0; a < PST_MAP_ADDUCTIONS; a++)
+                for (s = 0; s < 2; s++) {
+                    const pst_map_dir *d = &map.cell[f][a][s];
+                    double flex = PST_MAP_FLEXION_MIN + f * PST_MAP_FLEXION_STEP;
+                    double add = PST_MAP_ADDUCTION_MIN + a * PST_MAP_ADDUCTION_STEP, sign = s ? -1.0 : 1.0;
+                    double lo = -PST_LAXITY_NEG_DEG, hi = lo, flo = map_f(&pl, flex, add, sign, thr, lo), fhi = flo;
+                    int st = PST_E_PRELOADED;
+                    if (flo < 0.0) {
+                        st = PST_E_UNREACHED;
+                        for (k = 1; k < PST_MAP_ROT_POINTS; k++, lo = hi, flo = fhi) {
+                            hi = -PST_LAXITY_NEG_DEG + k * PST_MAP_ROT_STEP_DEG;
+                            fhi = map_f(&pl, flex, add, sign, thr, hi);
+                            if (fhi >= 0.0) break;
+                        }
+                        if (k < PST_MAP_ROT_POINTS) st = PST_OK;
+                    }
+                    CHECK_RC(d->capsule_status, st);
+                    if (st != PST_OK || d->capsule_status != PST_OK) continue;
+                    for (k = 0; k < 60; k++) {
+                        double x = 0.5 * (lo + hi);
+                        if (map_f(&pl, flex, add, sign, thr, x) >= 0.0) hi = x;
+                        else lo = x;
+                    }
+                    if (fabs((double)d->capsule_deg - 0.5 * (lo + hi)) > worst)
+                        worst = fabs((double)d->capsule_deg - 0.5 * (lo + hi));
+                    n[s]++;
+                }
+        n[2]++;
+    }
+    CHECK(n[0] >= 100 && n[1] >= 100); /* most directions reach the threshold */
+    CHECK(worst <= 10 * TOL_DEG);
+    printf("  map capsule events against their own torque, %d maps (%d IR, %d ER reached): worst %.2g deg\n",
+           n[2], n[0], n[1], worst);
+}
+
 static void test_manoeuvres(void)
 {
     plan pl, left;
@@ -757,6 +823,7 @@ int main(void)
     test_implant_axes();
     test_manoeuvres();
     test_scan_reference();
+    test_map_capsule_reference();
     test_monotone_range();
     test_release_repair();
     test_whatif();

@@ -295,21 +295,19 @@ int pst_map_adduction_deg(int j, pst_real *deg)
     return PST_OK;
 }
 
-static int map_direction(search_ctx *c, pst_map_dir *d)
+/* h: the direction's PST_MAP_ROT_POINTS torque values (-sign moment - threshold at
+ * x = -PST_LAXITY_NEG_DEG, ... in PST_MAP_ROT_STEP_DEG steps); g: room for the
+ * clearance scan, which may be h itself (h is read before g is written) */
+static int map_direction(search_ctx *c, const pst_real *h, pst_real *g, pst_map_dir *d)
 {
-    pst_real h[PST_MAP_ROT_POINTS], g[PST_MAP_IMP_POINTS];
     int k, rc;
-    for (k = 0; k < PST_MAP_ROT_POINTS; k++) {
-        pst_real x = (pst_real)(k * PST_MAP_ROT_STEP_DEG - PST_LAXITY_NEG_DEG);
-        if ((rc = fn_eval(c, FN_ROT_TORQUE, x, &h[k])) != PST_OK) return rc;
-    }
-    for (k = 0; k < PST_MAP_IMP_POINTS; k++)
-        if ((rc = fn_eval(c, FN_ROT_CLEAR, (pst_real)(k * PST_MAP_IMP_STEP), &g[k])) != PST_OK)
-            return rc;
     if ((rc = locate(c, FN_ROT_TORQUE, h, PST_MAP_ROT_POINTS, (pst_real)(-PST_LAXITY_NEG_DEG),
                      (pst_real)PST_MAP_ROT_STEP_DEG, 1, PST_MAP_ROT_REFINE, PST_E_PRELOADED,
                      &d->capsule_deg, &d->capsule_status)) != PST_OK)
         return rc;
+    for (k = 0; k < PST_MAP_IMP_POINTS; k++)
+        if ((rc = fn_eval(c, FN_ROT_CLEAR, (pst_real)(k * PST_MAP_IMP_STEP), &g[k])) != PST_OK)
+            return rc;
     if ((rc = locate(c, FN_ROT_CLEAR, g, PST_MAP_IMP_POINTS, PST_R(0.0),
                      (pst_real)PST_MAP_IMP_STEP, PST_MAP_IMP_STEP, PST_PATH_IMP_REFINE, PST_E_IMPINGED,
                      &d->impingement_deg, &d->impingement_status)) != PST_OK)
@@ -326,9 +324,40 @@ static int map_direction(search_ctx *c, pst_map_dir *d)
     return PST_OK;
 }
 
+/* One scan of a cell for both directions: IR at x and ER at -x are the same
+ * pose q = sign x, so the moment at q = -MAP_R..MAP_R gives both directions'
+ * torque values, each -sign moment - threshold on the same number as
+ * fn_eval's (ER at x = 0 was q = -0, now +0: the sine's zero differs in sign,
+ * which changes no sum but one that is itself zero). MAP_CELL_POINTS capsule
+ * evaluations per cell instead of 2 PST_MAP_ROT_POINTS (25 for 34). */
+#define MAP_R ((PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG) ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
+#define MAP_CELL_POINTS (((2 * MAP_R) / PST_MAP_ROT_STEP_DEG) + 1)
+#define MAP_BUF ((PST_MAP_IMP_POINTS > PST_MAP_ROT_POINTS) ? PST_MAP_IMP_POINTS : PST_MAP_ROT_POINTS)
+
+static int cell_scan(search_ctx *c, pst_real ir[PST_MAP_ROT_POINTS], pst_real er[PST_MAP_ROT_POINTS])
+{
+    pst_real threshold = c->target;
+    int k, rc = PST_OK;
+    c->sign = PST_R(1.0); /* fn_eval at x = q: -rot - 0, which is -rot exactly */
+    c->target = PST_R(0.0);
+    for (k = 0; k < MAP_CELL_POINTS && rc == PST_OK; k++) { /* bound: MAP_CELL_POINTS */
+        /* q = k STEP - MAP_R: IR's point x = q, ER's x = -q */
+        unsigned i = (unsigned)(k - ((MAP_R - PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG));
+        unsigned e = (unsigned)(((MAP_R + PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG) - k);
+        pst_real v = PST_R(0.0);
+        rc = fn_eval(c, FN_ROT_TORQUE, (pst_real)((k * PST_MAP_ROT_STEP_DEG) - MAP_R), &v);
+        if (i < (unsigned)PST_MAP_ROT_POINTS) ir[i] = v - threshold;  /* -(+1) rot - threshold */
+        if (e < (unsigned)PST_MAP_ROT_POINTS) er[e] = -v - threshold; /* -(-1) rot - threshold */
+    }
+    c->target = threshold;
+    return rc;
+}
+
 int pst_envelope_map_eval(const pst_capsule *cap, const pst_implant *im, pst_real threshold,
                           pst_envelope_map *map)
 {
+    /* er: ER's torque values; buf: IR's, then each direction's clearance scan */
+    pst_real er[PST_MAP_ROT_POINTS], buf[MAP_BUF];
     search_ctx c;
     pst_real worst = PST_R(1e30);
     int i, j, s, rc;
@@ -347,15 +376,17 @@ int pst_envelope_map_eval(const pst_capsule *cap, const pst_implant *im, pst_rea
         for (j = 0; j < PST_MAP_ADDUCTIONS; j++) {
             c.flexion = grid_flexion(i);
             c.adduction = grid_adduction(j);
-            for (s = 0; s < 2; s++) {
+            rc = cell_scan(&c, buf, er);
+            for (s = 0; s < 2 && rc == PST_OK; s++) {
                 pst_map_dir *d = &map->cell[i][j][s];
                 c.sign = s == 0 ? PST_R(1.0) : PST_R(-1.0);
-                if ((rc = map_direction(&c, d)) != PST_OK) {
-                    map->threshold_Nm = PST_R(0.0);
-                    return rc;
-                }
-                if (d->margin_kind != PST_MARGIN_NONE && d->margin_deg < worst)
+                rc = map_direction(&c, s == 0 ? buf : er, buf, d);
+                if (rc == PST_OK && d->margin_kind != PST_MARGIN_NONE && d->margin_deg < worst)
                     worst = d->margin_deg;
+            }
+            if (rc != PST_OK) {
+                map->threshold_Nm = PST_R(0.0);
+                return rc;
             }
         }
     }
