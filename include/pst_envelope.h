@@ -27,9 +27,11 @@
  *     torques + PST_PATH_REFINE Illinois steps + 1 evaluation at impingement;
  *     PST_PATH_IMP_SAMPLES + PST_PATH_IMP_SUBSTEPS - 1 + PST_PATH_IMP_REFINE + 1
  *     impingement clearances (closed form, polynomial trigonometry).
- *   map: per cell and direction PST_MAP_ROT_POINTS + PST_MAP_ROT_REFINE capsule
- *     torques and PST_MAP_IMP_POINTS + PST_MAP_IMP_STEP - 1 + PST_PATH_IMP_REFINE
- *     clearances (the first bracket rescanned every degree).
+ *   map: per cell one scan of 2 max(NEG, MAX) / PST_MAP_ROT_STEP_DEG + 1 capsule
+ *     torques that both directions read (IR at x, ER at -x: one pose), per
+ *     direction PST_MAP_ROT_REFINE capsule torques and PST_MAP_IMP_POINTS +
+ *     PST_MAP_IMP_STEP - 1 + PST_PATH_IMP_REFINE clearances (the first bracket
+ *     rescanned every degree).
  *   what-if: per alternative one capsule build and two manoeuvres.
  */
 #ifndef PST_ENVELOPE_H
