@@ -25,7 +25,8 @@
  *     all 16 corners) with the nominal capsule's metrics, then every read metric
  *     pair (1 and 5 N*m) at a corner or uniform point of [-PST_LAXITY_NEG_DEG,
  *     PST_LAXITY_MAX_DEG] with the 1 N*m angle not above the 5 N*m one.
- *   knee solve (anchor knee): flexion [0, 120] deg, compression [0, 1000] N,
+ *   knee solve (anchor knee; knee_mc_solve, knee_lc_solve: the MC and LC
+ *     designs): flexion [0, 120] deg, compression [0, 1000] N,
  *     varus-valgus and internal-external torque [-10, 10] N*m, anterior and
  *     medial force [-100, 100] N (k = 6, all 64 corners).
  * Labels "ENTRY.GROUP" (e.g. metrics.corner); instructions.sh reports each
@@ -256,28 +257,35 @@ static void run_knee(int corners, int uniform)
     static pst_knee knee;
     static const double lo[NKNEE] = {0, 0, -10, -10, -100, -100}, hi[NKNEE] = {120, 1000, 10, 10, 100, 100},
                         nom[NKNEE] = {30, 200, 0, 0, 0, 0};
+    static const char *const entry[3] = {"knee_solve", "knee_mc_solve", "knee_lc_solve"};
     pst_knee_state st;
     box b;
-    int n, i;
-    if (pst_knee_anchor(&knee) != PST_OK) exit(1);
+    int n, i, d;
     b.k = NKNEE;
     memcpy(b.lo, lo, sizeof lo);
     memcpy(b.hi, hi, sizeof hi);
     memcpy(b.nominal, nom, sizeof nom);
-    n = design(&b, corners, uniform);
-    for (i = 0; i < n; i++) {
-        pst_knee_loads l;
-        int rc;
-        l.compression = (pst_real)at(&b, i, 1);
-        l.vv = (pst_real)at(&b, i, 2);
-        l.ie = (pst_real)at(&b, i, 3);
-        l.ap = (pst_real)at(&b, i, 4);
-        l.ml = (pst_real)at(&b, i, 5);
-        CALLGRIND_ZERO_STATS;
-        rc = pst_knee_solve(&knee, (pst_real)at(&b, i, 0), &l, NULL, &st);
-        CALLGRIND_DUMP_STATS_AT(lab("knee_solve", i));
-        failed += rc != PST_OK;
-        sink += (double)st.coords.vv;
+    n = design(&b, corners, uniform); /* the same points for every design */
+    for (d = PST_KNEE_DESIGN_ANCHOR; d <= PST_KNEE_DESIGN_LC; d++) {
+        pst_knee_implant im;
+        if (pst_knee_anchor(&knee) != PST_OK) exit(1);
+        if (d != PST_KNEE_DESIGN_ANCHOR &&
+            (pst_knee_design(d, &im) != PST_OK || pst_knee_set_implant(&knee, &im) != PST_OK))
+            exit(1);
+        for (i = 0; i < n; i++) {
+            pst_knee_loads l;
+            int rc;
+            l.compression = (pst_real)at(&b, i, 1);
+            l.vv = (pst_real)at(&b, i, 2);
+            l.ie = (pst_real)at(&b, i, 3);
+            l.ap = (pst_real)at(&b, i, 4);
+            l.ml = (pst_real)at(&b, i, 5);
+            CALLGRIND_ZERO_STATS;
+            rc = pst_knee_solve(&knee, (pst_real)at(&b, i, 0), &l, NULL, &st);
+            CALLGRIND_DUMP_STATS_AT(lab(entry[d], i));
+            failed += rc != PST_OK;
+            sink += (double)st.coords.vv;
+        }
     }
 }
 

@@ -176,10 +176,12 @@ typedef struct pst_knee_state {
  * than are left. The budget covers every default-start solve of the
  * benchmark box (docs/knee.md "Cost"; at most 16 steps and no shortened one
  * there). 0: a solve stops when balanced, its full steps corrected for the
- * contacts' curvature; one from the default start pays at least a floor of
- * work (about 6.5 Newton steps with every bundle taut) at its final pose, so
- * its cost varies little with the loads (docs/knee.md "Equilibrium"). Not an
- * ABI change. */
+ * contacts' curvature; one from the default start keeps the contacts'
+ * quadratic law in its steps (an unbalanced end runs once more with the plain
+ * step) and pays at least a floor of work (about 6.25 Newton steps with every
+ * bundle taut, 6.75 on a toroidal implant) at its final pose, so its cost
+ * varies little with the loads (docs/knee.md "Equilibrium"). Not an ABI
+ * change. */
 #ifndef PST_KNEE_FIXED_WORK
 #define PST_KNEE_FIXED_WORK 0
 #endif
@@ -253,7 +255,9 @@ PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coo
  * damped Newton on the 5 free coordinates with the analytic Jacobian (a
  * toroidal compartment's contact block by central differences of its
  * closed-form generalised load),
- * at most PST_KNEE_NEWTON_ITER iterations, from `start` (its flexion is
+ * at most PST_KNEE_NEWTON_ITER iterations (and as many again in the plain
+ * second pass of a solve the first leaves unbalanced; out->iterations is the
+ * last pass's), from `start` (its flexion is
  * ignored; NULL: the condyles touching the insert at vv = ie = ap = ml = 0).
  * Returns PST_OK with out->converged = 1, or PST_E_UNREACHED (out holds the
  * last iterate, converged = 0) when the balance is not reached: no

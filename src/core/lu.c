@@ -2,12 +2,10 @@
 /* lu.c - dense LU with partial pivoting: Doolittle elimination, then back substitution. */
 #include "core/lu.h"
 
-int pst_lu_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x)
+int pst_lu_solve(pst_real *m, int n, int ld, pst_real *bx, int nrhs)
 {
-    pst_real y[PST_LU_MAX];
-    int i, j, k;
+    int i, j, k, c;
     if (n < 1 || n > PST_LU_MAX) return -1;
-    for (i = 0; i < n; i++) y[i] = b[i];
     for (k = 0; k < n; k++) { /* bound: n <= PST_LU_MAX */
         int p = k;
         pst_real piv;
@@ -21,19 +19,21 @@ int pst_lu_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x)
             for (j = 0; j < n; j++) {
                 t = m[k * ld + j]; m[k * ld + j] = m[p * ld + j]; m[p * ld + j] = t;
             }
-            t = y[k]; y[k] = y[p]; y[p] = t;
+            for (c = 0; c < nrhs * n; c += n) { /* bound: nrhs <= PST_LU_RHS_MAX (the callers' constants) */
+                t = bx[c + k]; bx[c + k] = bx[c + p]; bx[c + p] = t;
+            }
         }
         for (i = k + 1; i < n; i++) {
             pst_real l = m[i * ld + k] / piv;
             for (j = k; j < n; j++) m[i * ld + j] -= l * m[k * ld + j];
-            y[i] -= l * y[k];
+            for (c = 0; c < nrhs * n; c += n) bx[c + i] -= l * bx[c + k];
         }
     }
-    for (i = n - 1; i >= 0; i--) {
-        pst_real s = y[i];
-        for (j = i + 1; j < n; j++) s -= m[i * ld + j] * y[j];
-        y[i] = s / m[i * ld + i];
-    }
-    for (i = 0; i < n; i++) x[i] = y[i];
+    for (c = 0; c < nrhs * n; c += n)
+        for (i = n - 1; i >= 0; i--) {
+            pst_real s = bx[c + i];
+            for (j = i + 1; j < n; j++) s -= m[i * ld + j] * bx[c + j];
+            bx[c + i] = s / m[i * ld + i];
+        }
     return 0;
 }

@@ -6,11 +6,15 @@
 
 #include "core/core.h"
 
-#define PST_LU_MAX 16 /* largest n */
+#define PST_LU_MAX 16    /* largest n */
+#define PST_LU_RHS_MAX 4 /* most right-hand sides at once */
 
-/* Solve m x = b for the n x n row-major block m (row stride ld; destroyed).
- * n <= PST_LU_MAX. Returns 0, or -1 when a pivot is zero or not finite
- * (singular to working precision); x untouched then. b and x may alias. */
-PST_INTERNAL int pst_lu_solve(pst_real *m, int n, int ld, const pst_real *b, pst_real *x);
+/* Solve m x = b for the n x n row-major block m (row stride ld; destroyed)
+ * and nrhs <= PST_LU_RHS_MAX right-hand sides at once, in place: bx holds
+ * them one after another (bx[k * n + i]) and gets the solutions (one
+ * factorisation for all). n <= PST_LU_MAX. Returns 0, or -1 when a pivot is
+ * zero or not finite (singular to working precision); bx is left
+ * part-eliminated then. */
+PST_INTERNAL int pst_lu_solve(pst_real *m, int n, int ld, pst_real *bx, int nrhs);
 
 #endif /* PST_CORE_LU_H */

@@ -150,6 +150,7 @@ void pst_knee_contact_at(const pst_knee *knee, int c, pst_real phi, const pst_re
      * the dish centre above the condyle's along the tibial axis */
     if (pst_dot3(g.w, g.wr) <= PST_R(0.0)) out->d = -PST_M(fabs)(out->d) - PST_R(1.0);
     out->force = out->slope = PST_R(0.0);
+    out->foundation = s.foundation;
     if (out->d > PST_R(0.0)) {
         out->force = s.foundation * out->d * out->d;
         out->slope = PST_R(2.0) * s.foundation * out->d;

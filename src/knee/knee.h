@@ -50,6 +50,7 @@ PST_INTERNAL void pst_knee_surface_design(const pst_knee *knee, int c, pst_real 
 typedef struct pst_knee_contact {
     pst_real d;                 /* mm overlap; a dish not facing its condyle: -(|d| + 1) */
     pst_real force, slope;      /* N, N/mm (dF/dd) */
+    pst_real foundation;        /* N/mm^2: force = foundation max(d, 0)^2 */
     pst_real grad[PST_KNEE_DOF];/* dd/dq */
     pst_real normal[3];         /* v / |v|, femoral frame */
     pst_real femur_coronal[3];  /* p, femoral frame */

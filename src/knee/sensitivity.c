@@ -30,7 +30,7 @@ int pst_knee_balance_adjoint(const pst_knee *knee, const pst_knee_coords *at, co
                              int coord, pst_real y[5])
 {
     pst_knee_iload il;
-    pst_real q[5], rs[5], jac[25], e[5], z[5], t;
+    pst_real q[5], rs[5], jac[25], e[5], t;
     const pst_real s = (pst_real)knee->side;
     const pst_real qs[5] = {s * PST_DEG, s * PST_DEG, PST_R(1.0), PST_R(1.0), s}; /* d q_int / d coord */
     int i, j;
@@ -51,9 +51,9 @@ int pst_knee_balance_adjoint(const pst_knee *knee, const pst_knee_coords *at, co
         e[i] = i == coord ? PST_R(1.0) / qs[i] : PST_R(0.0);
     }
     /* d coord = e^T dq_int = -e^T J^-1 diag(rs) dR_pub: y = -diag(rs) J^-T e */
-    if (pst_lu_solve(jac, 5, 5, e, z) != 0) return PST_E_NUMERIC;
+    if (pst_lu_solve(jac, 5, 5, e, 1) != 0) return PST_E_NUMERIC;
     for (i = 0; i < 5; i++) {
-        y[i] = -rs[i] * z[i];
+        y[i] = -rs[i] * e[i];
         if (!pst_is_finite(y[i])) return PST_E_NUMERIC;
     }
     return PST_OK;

@@ -7,8 +7,12 @@
 #include "core/lu.h"
 #include "knee/knee.h"
 
-#define KNEE_STEP_ROT_MAX PST_R(0.1)    /* rad per Newton step */
-#define KNEE_STEP_TR_MAX PST_R(3.0)     /* mm per Newton step */
+/* rad and mm per Newton step, times the trust factor t (knee_trust; 1 with
+ * fixed work) */
+#define KNEE_STEP_ROT_MAX PST_R(0.1)
+#define KNEE_STEP_TR_MAX PST_R(3.0)
+#define KNEE_TRUST_MAX PST_R(2.0)  /* t at most (0.2 rad, 6 mm) */
+#define KNEE_TRUST_MIN PST_R(0.25) /* t at least */
 #define KNEE_BACKTRACKS 10              /* step halvings per iteration */
 #define KNEE_ARM PST_R(25.0)            /* mm: torque / KNEE_ARM is weighed against force in the step control */
 #define KNEE_DISLOCATED_ROT PST_R(1.05) /* rad (60 degrees): beyond, no balance is sought */
@@ -16,15 +20,19 @@
 #define KNEE_TURN PST_R(10.0)          /* line search: how far the load along the step may turn against it */
 #define KNEE_START_OVERLAP PST_R(0.1)  /* mm of the first contact in the default start */
 
-static int knee_loads_ok(const pst_knee_loads *l)
+/* The loads finite and in range, then the model usable (a set implant, the
+ * bundle count in range): the argument checks pst_knee_eval and
+ * pst_knee_solve share. */
+static int knee_loads_ok(const pst_knee *knee, const pst_knee_loads *l)
 {
-    if (!pst_is_finite(l->compression) || !pst_is_finite(l->vv) || !pst_is_finite(l->ie) ||
-        !pst_is_finite(l->ap) || !pst_is_finite(l->ml))
-        return PST_E_NONFINITE;
-    if (PST_M(fabs)(l->compression) > PST_KNEE_FORCE_MAX || PST_M(fabs)(l->ap) > PST_KNEE_FORCE_MAX ||
-        PST_M(fabs)(l->ml) > PST_KNEE_FORCE_MAX || PST_M(fabs)(l->vv) > PST_KNEE_TORQUE_MAX ||
-        PST_M(fabs)(l->ie) > PST_KNEE_TORQUE_MAX)
-        return PST_E_RANGE;
+    const pst_real v[5] = {l->compression, l->ap, l->ml, l->vv, l->ie}; /* forces, then torques */
+    int i;
+    for (i = 0; i < 5; i++)
+        if (!pst_is_finite(v[i])) return PST_E_NONFINITE;
+    for (i = 0; i < 5; i++)
+        if (PST_M(fabs)(v[i]) > (i < 3 ? PST_KNEE_FORCE_MAX : PST_KNEE_TORQUE_MAX)) return PST_E_RANGE;
+    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
+        return PST_E_ARG;
     return PST_OK;
 }
 
@@ -74,9 +82,7 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     if (knee == NULL || coords == NULL || loads == NULL || out == NULL) return PST_E_NULL;
     if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, coords) || PST_OVERLAP(out, loads)) return PST_E_ARG;
     if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
-    if ((rc = knee_loads_ok(loads)) != PST_OK) return rc;
-    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
-        return PST_E_ARG;
+    if ((rc = knee_loads_ok(knee, loads)) != PST_OK) return rc;
     memset(&st, 0, sizeof st);
     knee_to_internal(knee->side, coords, loads, q, &il);
     if ((rc = pst_knee_residual(knee, coords->flexion * PST_DEG, q, &il, r, &st)) != PST_OK) return rc;
@@ -98,10 +104,10 @@ static pst_real knee_scaled_norm2(const pst_real r[5])
 
 static int knee_balanced(const pst_real r[5])
 {
-    return PST_M(fabs)(r[0]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
-           PST_M(fabs)(r[1]) <= PST_KNEE_TOL_TORQUE * PST_R(1000.0) &&
-           PST_M(fabs)(r[2]) <= PST_KNEE_TOL_FORCE && PST_M(fabs)(r[3]) <= PST_KNEE_TOL_FORCE &&
-           PST_M(fabs)(r[4]) <= PST_KNEE_TOL_FORCE;
+    int i;
+    for (i = 0; i < 5; i++)
+        if (!(PST_M(fabs)(r[i]) <= (i < 2 ? PST_KNEE_TOL_TORQUE * PST_R(1000.0) : PST_KNEE_TOL_FORCE))) return 0;
+    return 1;
 }
 
 /* Default start: the pose that puts each dish centre g + KNEE_START_OVERLAP
@@ -162,38 +168,177 @@ static void knee_default_start(const pst_knee *knee, pst_real phi, pst_real q[5]
     for (j = 0; j < 3; j++) q[2 + j] = PST_R(0.5) * (t[0][j] + t[1][j]);
 }
 
-/* The Newton step at q (residual r, the bundles' Jacobian sums at q):
- * solve J dq = -r with the analytic J (jacobian.c); a singular J gets a
- * small diagonal shift once. Then scaled so no rotation exceeds
- * KNEE_STEP_ROT_MAX and no translation KNEE_STEP_TR_MAX. */
-static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
-                            const pst_knee_iload *il, pst_knee_sums *sums, pst_real dq[5])
+static void knee_pose_q(pst_real phi, const pst_real q[5], pst_rigid *pose)
 {
-    pst_real jac[25], rhs[5], big = PST_R(0.0), scale = PST_R(1.0);
-    int i, j;
-    pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
-    for (i = 0; i < 5; i++) {
-        rhs[i] = -r[i];
-        if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
+    int j;
+    pst_knee_rotation(phi, q[0], q[1], pose->rotation);
+    for (j = 0; j < 3; j++) pose->translation[j] = q[2 + j];
+}
+
+/* The contact force is quadratic in the overlap (F = a max(d, 0)^2), the
+ * Newton model linear in it: a compartment unloading towards lift-off (the
+ * LC design's lateral condyle at VV +4..5 N*m) only halved its overlap per
+ * step, and one lifted off was invisible to the model until a step had pushed
+ * it back in. So the step keeps each compartment's law exact along its
+ * overlap change x_c = g_c . dq (g_c = dd_c/dq, the rest of the model linear):
+ * with dq0 = -J^-1 r, u_c = J^-1 g_c (one factorisation, three right-hand
+ * sides) and S_cd = g_c . u_d,
+ *   x_c = g_c . dq0 + sum_d S_cd N_d(x_d),
+ *   N_c(x) = F(d_c + x) - F(d_c) - F'(d_c) x,
+ * the force the linear model misses (a loaded compartment that lifts off has
+ * its force taken out of the step: an active-set step; one not loaded comes
+ * in with its force); then dq = dq0 + sum_c N_c(x_c) u_c. N is C^1 and, J
+ * being the negative Hessian of an energy, x - S N(x) is monotonic for one
+ * compartment, so KNEE_LIFT_ROUNDS Newton rounds on the 2 x 2 system solve
+ * it (to KNEE_LIFT_TOL: a model, not the balance); unsolved, a determinant
+ * <= 0, or an overlap change beyond the step's translation limit lim (a
+ * compartment predicted to lift off by hundreds of mm when it leaves the last
+ * stiffness against a load: the step limit would cut that step, and the
+ * quadratic law is not scale-free, so the solution means nothing), the plain
+ * step is kept. */
+#define KNEE_FOLLOW_MAX PST_R(1.0) /* mm: the curvature correction's (knee_follow_contacts) */
+#define KNEE_FOLLOW_MIN PST_R(0.1) /* mm: below, the straight step's error is negligible */
+#define KNEE_LIFT_ROUNDS 12
+#define KNEE_LIFT_TOL PST_R(1e-5) /* mm of overlap change */
+/* N_c(x) = F(d_c + x) - F(d_c) - F'(d_c) x with F(d) = a_c max(d, 0)^2, and dN/dx */
+PST_NOINLINE static pst_real knee_contact_rest(pst_real a, pst_real d, pst_real x, pst_real *slope)
+{
+    pst_real d1 = d + x > PST_R(0.0) ? d + x : PST_R(0.0), d0 = d > PST_R(0.0) ? d : PST_R(0.0);
+    *slope = PST_R(2.0) * a * (d1 - d0);
+    return a * (d1 * d1 - d0 * d0) - PST_R(2.0) * a * d0 * x;
+}
+
+static void knee_quadratic_contacts(const pst_real g[2][5], const pst_real d0[2], const pst_real a[2], pst_real lim,
+                                    pst_real u[15])
+{
+    const pst_real p0 = knee_dot5(g[0], u), p1 = knee_dot5(g[1], u);
+    const pst_real s00 = knee_dot5(g[0], u + 5), s01 = knee_dot5(g[0], u + 10);
+    const pst_real s10 = knee_dot5(g[1], u + 5), s11 = knee_dot5(g[1], u + 10);
+    pst_real x0 = p0, x1 = p1, n0, n1, e0, e1;
+    int k, j;
+    for (k = 0; k <= KNEE_LIFT_ROUNDS; k++) { /* bound: KNEE_LIFT_ROUNDS + 1 */
+        pst_real h0, h1, m0, m1, m2, m3, det;
+        n0 = knee_contact_rest(a[0], d0[0], x0, &e0);
+        n1 = knee_contact_rest(a[1], d0[1], x1, &e1);
+        h0 = x0 - s00 * n0 - s01 * n1 - p0;
+        h1 = x1 - s10 * n0 - s11 * n1 - p1;
+        if (PST_M(fabs)(h0) + PST_M(fabs)(h1) <= KNEE_LIFT_TOL) break;
+        if (k == KNEE_LIFT_ROUNDS) return; /* unsolved: the plain step */
+        m0 = PST_R(1.0) - s00 * e0;
+        m1 = -s01 * e1;
+        m2 = -s10 * e0;
+        m3 = PST_R(1.0) - s11 * e1;
+        det = m0 * m3 - m1 * m2;
+        if (!(det > PST_R(0.0))) return; /* not monotonic here: the plain step */
+        x0 -= (h0 * m3 - h1 * m1) / det;
+        x1 -= (m0 * h1 - m2 * h0) / det;
     }
-    if (pst_lu_solve(jac, 5, 5, rhs, dq) != 0) {
+    if (PST_M(fabs)(x0) > lim || PST_M(fabs)(x1) > lim) return; /* beyond the step limit: the plain step */
+    for (j = 0; j < 5; j++) u[j] += n0 * u[5 + j] + n1 * u[10 + j];
+}
+
+/* Scale the step d so no rotation exceeds KNEE_STEP_ROT_MAX and no
+ * translation KNEE_STEP_TR_MAX; 0 (d untouched) when it is not finite. */
+static pst_real knee_limit_step(pst_real d[5], pst_real t)
+{
+    const pst_real rot = KNEE_STEP_ROT_MAX * t, tr = KNEE_STEP_TR_MAX * t;
+    pst_real scale = PST_R(1.0);
+    int j;
+    for (j = 0; j < 5; j++) {
+        pst_real lim = j < 2 ? rot : tr;
+        if (!pst_is_finite(d[j])) return 0;
+        if (PST_M(fabs)(d[j]) * scale > lim) scale = lim / PST_M(fabs)(d[j]);
+    }
+    for (j = 0; j < 5; j++) d[j] *= scale;
+    return scale;
+}
+
+/* The Newton step from the Jacobian jac at q (destroyed), as above, then
+ * scaled so no rotation exceeds t KNEE_STEP_ROT_MAX and no translation
+ * t KNEE_STEP_TR_MAX; pred (knee_follow_contacts, knee_trust): [c] the overlap
+ * the linear model predicts after the step, d_c + g_c . dq, [3 + c] the
+ * overlap d_c at q, [2] the limits' scale, negative when the step moves the
+ * contact less than KNEE_FOLLOW_MIN (and with fixed work: not followed).
+ * Nonzero when jac is singular. Not inlined: its frame (and the two contact
+ * evaluations below it) sits beside pst_knee_jacobian_finish's on the stack.
+ * Fixed work: the plain step (no contact evaluation, as budgeted). */
+PST_NOINLINE static int knee_step_solve(const pst_knee *knee, pst_real phi, const pst_real q[5],
+                                        const pst_real r[5], pst_real jac[25], pst_real dq[5], pst_real pred[5],
+                                        int quad, pst_real t)
+{
+    const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
+    pst_knee_contact k;
+    pst_rigid pose;
+    pst_real b[15], g[2][5], d0[2] = {PST_R(0.0), PST_R(0.0)}, a[2];
+    int c, j, ph, big = 0;
+    knee_pose_q(phi, q, &pose);
+    for (j = 0; j < 5; j++) b[j] = -r[j];
+    /* ph 0: the contacts before the solve (the quadratic step needs them);
+     * 1: the solve; 2: the contacts after it (the plain step: only for the
+     * curvature correction's prediction, so only for a step it corrects) */
+    for (ph = 0; ph < 3; ph++) { /* bound: 3 phases */
+        if (ph == 1) {
+            if (quad) memcpy(b + 5, g, sizeof g);
+            if (pst_lu_solve(jac, 5, 5, b, quad ? 3 : 1) != 0) return 1;
+            if (quad) knee_quadratic_contacts((const pst_real(*)[5])g, d0, a, KNEE_STEP_TR_MAX * t, b);
+            if ((pred[2] = knee_limit_step(b, t)) == PST_R(0.0)) return 1;
+            memcpy(dq, b, 5 * sizeof *dq);
+            big = PST_M(fabs)(dq[2]) + PST_M(fabs)(dq[3]) + PST_M(fabs)(dq[4]) +
+                      KNEE_ARM * (PST_M(fabs)(dq[0]) + PST_M(fabs)(dq[1])) >= KNEE_FOLLOW_MIN;
+            continue;
+        }
+        if (PST_KNEE_FIXED_WORK || (ph == 0) != (quad != 0) || (ph == 2 && big == 0)) continue;
+        for (c = 0; c < 2; c++) {
+            pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
+            d0[c] = k.d;
+            a[c] = k.foundation;
+            memcpy(g[c], k.grad, sizeof g[c]);
+        }
+    }
+    for (c = 0; c < 2; c++) {
+        pred[c] = d0[c] + knee_dot5(g[c], dq);
+        pred[3 + c] = d0[c];
+    }
+    if (big == 0 || PST_KNEE_FIXED_WORK) pred[2] = -pred[2];
+    return 0;
+}
+
+/* The Newton step at q (residual r, the bundles' Jacobian sums at q):
+ * J dq = -r with the analytic J (jacobian.c), the contacts' quadratic law
+ * kept (knee_step_solve); a singular J gets a small diagonal shift once. */
+static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q[5], const pst_real r[5],
+                            const pst_knee_iload *il, pst_knee_sums *sums, pst_real dq[5], pst_real pred[5],
+                            int quad, pst_real t)
+{
+    pst_real jac[25], big = PST_R(0.0);
+    int i;
+    pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
+    for (i = 0; i < 5; i++)
+        if (PST_M(fabs)(jac[6 * i]) > big) big = PST_M(fabs)(jac[6 * i]);
+    if (knee_step_solve(knee, phi, q, r, jac, dq, pred, quad, t) != 0) {
         /* singular (rare): the Jacobian formed again rather than kept in a
          * copy (100 B of Cortex-M4F stack on the solver's deepest path); its
          * sums gathered again, as pst_knee_jacobian_finish adds to them; dq is
-         * the residual's scratch (untouched by the failed solve) */
+         * the residual's scratch */
         if (pst_knee_evaluate(knee, phi, q, il, dq, sums, 1, NULL) != PST_OK) return PST_E_NUMERIC;
         pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
         for (i = 0; i < 5; i++) jac[6 * i] += PST_R(1e-6) * big + PST_REAL_EPS;
-        if (pst_lu_solve(jac, 5, 5, rhs, dq) != 0) return PST_E_NUMERIC;
+        if (knee_step_solve(knee, phi, q, r, jac, dq, pred, quad, t) != 0) return PST_E_NUMERIC;
     }
-    for (j = 0; j < 5; j++) {
-        pst_real lim = j < 2 ? KNEE_STEP_ROT_MAX : KNEE_STEP_TR_MAX;
-        if (!pst_is_finite(dq[j])) return PST_E_NUMERIC;
-        if (PST_M(fabs)(dq[j]) * scale > lim) scale = lim / PST_M(fabs)(dq[j]);
-    }
-    for (j = 0; j < 5; j++) dq[j] *= scale;
     return PST_OK;
 }
+
+/* Work units: one bundle summed with its Jacobian terms is 1 (383
+ * instructions, x86-64); an evaluation with the Jacobian sums costs
+ * knee_work_eval(knee) on top (the slack bundles' lengths, the contacts, the
+ * Jacobian's assembly: n_bundles / 2 and KNEE_WORK_TORUS per toroidal
+ * compartment), a Newton step's solve KNEE_WORK_STEP (knee_step_solve: two
+ * contact evaluations, three right-hand sides), a corrected step
+ * KNEE_WORK_FOLLOW (two contact evaluations); fitted to the benchmark box's
+ * instruction counts with the floor off (within 0.6 %). */
+#define KNEE_WORK_TORUS 36u
+#define KNEE_WORK_STEP 10u
+#define KNEE_WORK_FOLLOW 11u
 
 /* The Newton step is straight in q; a loaded compartment's contact is curved.
  * A condyle sliding in a conforming dish (the anchor's lateral one: 5.5 mm
@@ -204,74 +349,74 @@ static int knee_newton_step(const pst_knee *knee, pst_real phi, const pst_real q
  * corrected (one Gauss-Newton round, minimal norm) so that each compartment
  * loaded at q and after the linear step has the overlap the linear model
  * predicts, d + grad . dq; at most KNEE_FOLLOW_MAX mm of correction, then the
- * step limits. Geometry only (four contact evaluations, no bundle); returns
- * 0 when no compartment is loaded (no correction). Not inlined: its frame is
- * beside knee_newton_step's on the stack, not added to the solver's. */
-#define KNEE_FOLLOW_MAX PST_R(1.0) /* mm */
-#define KNEE_FOLLOW_MIN PST_R(0.1) /* mm: below, the straight step's error is negligible */
-static void knee_pose_q(pst_real phi, const pst_real q[5], pst_rigid *pose)
-{
-    int j;
-    pst_knee_rotation(phi, q[0], q[1], pose->rotation);
-    for (j = 0; j < 3; j++) pose->translation[j] = q[2 + j];
-}
-
+ * step limits.
+ * Before that, a trust region on the overlap the model did not predict: a
+ * compartment not followed (unloaded at q, or predicted to lift off) that the
+ * straight step drives into its dish deeper than predicted, by err, is a
+ * step beyond the linear geometry (an LC condyle swung 0.2 rad in I-E came
+ * back 2.7 mm deep, a kilonewton the line search then halved away in five
+ * trials). The step (dq itself) is shortened once by sqrt(lim / err), lim the
+ * deepest loaded overlap at q (at least KNEE_FOLLOW_MIN): the error of a
+ * straight step in a curved contact grows with its length squared.
+ * Geometry only (two or four contact evaluations, no bundle; *work counts
+ * them); returns 0 when no compartment is followed (no correction). Not
+ * inlined: its frame is beside knee_newton_step's on the stack, not added
+ * to the solver's. */
 PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi, const pst_real q[5],
-                                             const pst_real dq[5], pst_real dqc[5])
+                                             pst_real dq[5], pst_real pred[5], pst_real dqc[5], pst_real t,
+                                             unsigned long *work)
 {
     const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     pst_knee_contact k;
     pst_rigid pose;
-    pst_real pred[2], n[2][3], e[2], a11, a12, a22, det, y[2] = {PST_R(0.0), PST_R(0.0)}, len = PST_R(0.0),
-                                                           scale = PST_R(1.0);
-    int c, j, on = 0;
-    if (PST_M(fabs)(dq[2]) + PST_M(fabs)(dq[3]) + PST_M(fabs)(dq[4]) +
-            KNEE_ARM * (PST_M(fabs)(dq[0]) + PST_M(fabs)(dq[1])) < KNEE_FOLLOW_MIN)
-        return 0;
-    knee_pose_q(phi, q, &pose);
+    pst_real n[2][3], e[2], a11, a12, a22, det, y[2], len = PST_R(0.0), lim = KNEE_FOLLOW_MIN, err, act[2];
+    int c, j, on = 0, round;
+    if (pred[2] < PST_R(0.0)) return 0;
     for (c = 0; c < 2; c++) {
-        pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
-        pred[c] = k.d + knee_dot5(k.grad, dq);
-        if (k.d > PST_R(0.0) && pred[c] > PST_R(0.0)) on |= 1 << c;
+        if (pred[3 + c] > lim) lim = pred[3 + c];
+        if (pred[3 + c] > PST_R(0.0) && pred[c] > PST_R(0.0)) on |= 1 << c;
+    }
+    for (round = 0; round < 2; round++) { /* bound: 2 (one shortening) */
+        for (j = 0; j < 5; j++) dqc[j] = q[j] + dq[j];
+        knee_pose_q(phi, dqc, &pose);
+        *work += KNEE_WORK_FOLLOW;
+        err = PST_R(0.0);
+        for (c = 0; c < 2; c++) {
+            pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
+            act[c] = k.d;
+            for (j = 0; j < 3; j++) n[c][j] = k.grad[2 + j];
+            e[c] = k.d - (pred[c] > PST_R(0.0) ? pred[c] : PST_R(0.0));
+            if ((on >> c & 1) == 0 && k.d > PST_R(0.0) && e[c] > err) err = e[c];
+        }
+        if (round == 1 || !(err > lim)) break;
+        err = PST_M(sqrt)(lim / err);
+        for (j = 0; j < 5; j++) dq[j] *= err;
+        pred[2] *= err;
+        for (c = 0; c < 2; c++) pred[c] = pred[3 + c] + err * (pred[c] - pred[3 + c]);
     }
     if (on == 0) return 0;
-    for (j = 0; j < 5; j++) dqc[j] = q[j] + dq[j];
-    knee_pose_q(phi, dqc, &pose);
-    for (c = 0; c < 2; c++) {
-        pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
-        e[c] = pred[c] - k.d;
-        for (j = 0; j < 3; j++) n[c][j] = k.grad[2 + j];
+    for (c = 0; c < 2; c++) { /* a compartment not followed: e = 0, n = 0 (its row of the system the identity's) */
+        e[c] = pred[c] - act[c];
+        if ((on >> c & 1) == 0) e[c] = n[c][0] = n[c][1] = n[c][2] = PST_R(0.0);
     }
-    a11 = pst_dot3(n[0], n[0]);
+    a11 = on & 1 ? pst_dot3(n[0], n[0]) : PST_R(1.0);
     a12 = pst_dot3(n[0], n[1]);
-    a22 = pst_dot3(n[1], n[1]);
+    a22 = on & 2 ? pst_dot3(n[1], n[1]) : PST_R(1.0);
     det = a11 * a22 - a12 * a12;
-    if (on == 3 && det > PST_R(1e-6) * a11 * a22) {
-        y[0] = (e[0] * a22 - e[1] * a12) / det;
-        y[1] = (a11 * e[1] - a12 * e[0]) / det;
-    } else if (on != 3) {
-        c = on - 1;
-        if (pst_dot3(n[c], n[c]) > PST_R(0.0)) y[c] = e[c] / pst_dot3(n[c], n[c]);
-    } else {
-        return 0;
-    }
+    if (!(det > PST_R(1e-6) * a11 * a22)) return 0;
+    y[0] = (e[0] * a22 - e[1] * a12) / det;
+    y[1] = (a11 * e[1] - a12 * e[0]) / det;
     for (j = 0; j < 3; j++) {
-        pst_real t = y[0] * n[0][j] + y[1] * n[1][j];
-        len += t * t;
+        pst_real v = y[0] * n[0][j] + y[1] * n[1][j];
+        len += v * v;
     }
     len = PST_M(sqrt)(len);
     if (len > KNEE_FOLLOW_MAX) {
         y[0] *= KNEE_FOLLOW_MAX / len;
         y[1] *= KNEE_FOLLOW_MAX / len;
     }
-    for (j = 0; j < 5; j++) {
-        pst_real lim = j < 2 ? KNEE_STEP_ROT_MAX : KNEE_STEP_TR_MAX;
-        dqc[j] = dq[j] + (j < 2 ? PST_R(0.0) : y[0] * n[0][j - 2] + y[1] * n[1][j - 2]);
-        if (!pst_is_finite(dqc[j])) return 0;
-        if (PST_M(fabs)(dqc[j]) * scale > lim) scale = lim / PST_M(fabs)(dqc[j]);
-    }
-    for (j = 0; j < 5; j++) dqc[j] *= scale;
-    return 1;
+    for (j = 0; j < 5; j++) dqc[j] = dq[j] + (j < 2 ? PST_R(0.0) : y[0] * n[0][j - 2] + y[1] * n[1][j - 2]);
+    return knee_limit_step(dqc, t) > PST_R(0.0);
 }
 
 /* Backtracking: dqc (may be NULL) first, the full step corrected for the
@@ -316,17 +461,15 @@ static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_i
     return PST_OK;
 }
 
-/* Work units: one bundle summed with its Jacobian terms is 1 (383
- * instructions, x86-64); an evaluation with the Jacobian sums costs
- * knee_work_eval(knee) on top (the slack bundles' lengths, the contacts, the
- * Jacobian's assembly and its solve: n_bundles / 2 and KNEE_WORK_TORUS per
- * toroidal compartment, fitted to the benchmark box's instruction counts to
- * 1 %), a corrected step KNEE_WORK_FOLLOW. */
-#define KNEE_WORK_TORUS 36u
-#define KNEE_WORK_FOLLOW 24u
-/* A default-start solve pays at least the work of KNEE_FLOOR_HALF_STEPS / 2
- * Newton steps at which every bundle is taut (the default build's floor). */
-#define KNEE_FLOOR_HALF_STEPS 13u
+/* A default-start solve pays at least the work of KNEE_FLOOR_QUARTERS / 4
+ * Newton steps at which every bundle is taut (the default build's floor):
+ * 6.25 on spherical compartments, 6.75 on toroidal ones. The rule: the
+ * largest whole quarter whose floor costs no more than the median unpadded
+ * solve over bench_box.c's wide knee box (37 default-start cases per design,
+ * MC and LC pooled; docs/knee.md "Cost"), so that half of that box pays
+ * nothing; sized there, checked on the narrower benchmark box. */
+#define KNEE_FLOOR_QUARTERS 25u
+#define KNEE_FLOOR_QUARTERS_TORUS 27u
 #define KNEE_FLOOR_PAD_MAX 16 /* evaluations at most to pay it */
 static unsigned long knee_work_eval(const pst_knee *knee, pst_real phi)
 {
@@ -365,9 +508,10 @@ PST_NOINLINE static void knee_pad_work(const pst_knee *knee, pst_real phi, const
 #else
     (void)steps; (void)shorter;
     for (k = 0; k < KNEE_FLOOR_PAD_MAX && work < need; k++) { /* bound: KNEE_FLOOR_PAD_MAX */
-        if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) return;
-        pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
-        work += eval + sums->taut;
+        int full = need - work > (eval + sums->taut) / 2u; /* else half the work: no Jacobian sums */
+        if (pst_knee_evaluate(knee, phi, q, il, r, sums, full, NULL) != PST_OK) return;
+        if (full) pst_knee_jacobian_finish(knee, phi, q, il, sums, jac);
+        work += full ? eval + sums->taut : (eval + sums->taut) / 2u;
     }
 #endif
 }
@@ -380,9 +524,9 @@ PST_NOINLINE static void knee_pad_work(const pst_knee *knee, pst_real phi, const
 #if defined(PST_REAL_FLOAT)
 #define KNEE_POLISH 4
 static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload *il, pst_real q[5], pst_real r[5],
-                        pst_knee_sums *sums, int have_sums, int *steps)
+                        pst_knee_sums *sums, int have_sums, int *steps, int quad)
 {
-    pst_real qt[5], rt[5], dq[5];
+    pst_real qt[5], rt[5], dq[5], pred[5];
     int p, j;
     for (p = 0; p < KNEE_POLISH; p++) { /* bound: KNEE_POLISH */
         if (PST_KNEE_FIXED_WORK && *steps + 2 > PST_KNEE_WORK_STEPS) return; /* what the budget can pay */
@@ -391,7 +535,7 @@ static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload
             ++*steps;
         }
         ++*steps;
-        if (knee_newton_step(knee, phi, q, r, il, sums, dq) != PST_OK) return;
+        if (knee_newton_step(knee, phi, q, r, il, sums, dq, pred, quad, PST_R(1.0)) != PST_OK) return;
         for (j = 0; j < 5; j++) qt[j] = q[j] + dq[j];
         if (pst_knee_evaluate(knee, phi, qt, il, rt, sums, 1, NULL) != PST_OK ||
             !(knee_scaled_norm2(rt) < knee_scaled_norm2(r)) || !knee_balanced(rt))
@@ -405,9 +549,10 @@ static void knee_polish(const pst_knee *knee, pst_real phi, const pst_knee_iload
 
 static int knee_dislocated(const pst_real q[5], const pst_real q0[5])
 {
-    return PST_M(fabs)(q[0]) > KNEE_DISLOCATED_ROT || PST_M(fabs)(q[1]) > KNEE_DISLOCATED_ROT ||
-           PST_M(fabs)(q[2] - q0[2]) > KNEE_DISLOCATED_TR || PST_M(fabs)(q[3] - q0[3]) > KNEE_DISLOCATED_TR ||
-           PST_M(fabs)(q[4] - q0[4]) > KNEE_DISLOCATED_TR;
+    int j;
+    for (j = 0; j < 5; j++)
+        if (j < 2 ? PST_M(fabs)(q[j]) > KNEE_DISLOCATED_ROT : PST_M(fabs)(q[j] - q0[j]) > KNEE_DISLOCATED_TR) return 1;
+    return 0;
 }
 
 static int knee_solve_args(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
@@ -420,10 +565,59 @@ static int knee_solve_args(const pst_knee *knee, pst_real flexion, const pst_kne
         return PST_E_ARG;
     if (!pst_is_finite(flexion)) return PST_E_NONFINITE;
     if (flexion < PST_KNEE_FLEXION_MIN || flexion > PST_KNEE_FLEXION_MAX) return PST_E_RANGE;
-    if (knee_loads_ok(loads) != PST_OK) return knee_loads_ok(loads);
-    if (!(knee->foundation[0][0] > PST_R(0.0)) || knee->n_bundles > (unsigned)PST_KNEE_MAX_BUNDLES)
-        return PST_E_ARG;
-    return PST_OK;
+    return knee_loads_ok(knee, loads);
+}
+
+/* The trust factor t on the step limits after a step (default build): the
+ * classic ratio test, rho = the scaled residual's decrease over the one the
+ * linear model predicts for the fraction s of the Newton step taken,
+ * n0 (1 - (1 - s)^2). rho < 1/4: the limits halve (to KNEE_TRUST_MIN);
+ * rho > 3/4 after a full step that the limits cut (grow): they double (to
+ * KNEE_TRUST_MAX). A step the energy test took uphill halves them, so the next
+ * step does not go as far into a region the model does not describe. */
+static pst_real knee_trust(pst_real t, pst_real n0, pst_real n1, pst_real s, int grow)
+{
+    pst_real rho = (n0 - n1) / (n0 * (PST_R(1.0) - (PST_R(1.0) - s) * (PST_R(1.0) - s)));
+    if (rho < PST_R(0.25)) return t * PST_R(0.5) > KNEE_TRUST_MIN ? t * PST_R(0.5) : KNEE_TRUST_MIN;
+    if (rho > PST_R(0.75) && grow) return t * PST_R(2.0) < KNEE_TRUST_MAX ? t * PST_R(2.0) : KNEE_TRUST_MAX;
+    return t;
+}
+
+/* One pass of damped Newton from q (r its residual, sums its Jacobian sums,
+ * *have_sums = 1), quad: the quadratic contact step (knee_step_solve); q, r
+ * and the counts updated, *ok = balanced; returns the iterations. Inlined:
+ * no frame of its own on the solver's deepest stack path. */
+PST_ALWAYS_INLINE int knee_newton_pass(const pst_knee *knee, pst_real phi, const pst_knee_iload *il,
+                                       const pst_real q0[5], int quad, pst_real q[5], pst_real r[5],
+                                       pst_knee_sums *sums, int *have_sums, int *steps, int *shorter,
+                                       unsigned long *work, unsigned long eval, int *ok)
+{
+    pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0), n0, s;
+    int it, c, j, sh0;
+    for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
+        if ((*ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
+        if (PST_KNEE_FIXED_WORK && *steps + 1 + (*have_sums == 0) > PST_KNEE_WORK_STEPS)
+            break; /* the budget could not pay another Newton step */
+        if (*have_sums == 0) {
+            if (pst_knee_evaluate(knee, phi, q, il, r, sums, 1, NULL) != PST_OK) break;
+            *work += eval + sums->taut;
+            ++*steps; /* a Newton step's worth: evaluation with sums, no line search */
+        }
+        if (knee_newton_step(knee, phi, q, r, il, sums, dq, pred, quad, t) != PST_OK) break;
+        ++*steps;
+        *work += KNEE_WORK_STEP;
+        c = PST_KNEE_FIXED_WORK ? 0 : knee_follow_contacts(knee, phi, q, dq, pred, dqc, t, work); /* fixed work: as budgeted */
+        n0 = knee_scaled_norm2(r);
+        sh0 = *shorter;
+        if (knee_line_search(knee, phi, il, dq, c != 0 ? dqc : NULL, q, r, sums, have_sums, shorter,
+                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - *shorter : KNEE_BACKTRACKS - 1, work,
+                             eval) != PST_OK)
+            break;
+        s = PST_M(fabs)(pred[2]); /* the step taken, as a fraction of the Newton step */
+        for (j = *shorter - sh0 - c; j > 0; j--) s *= PST_R(0.5);
+        if (!PST_KNEE_FIXED_WORK) t = knee_trust(t, n0, knee_scaled_norm2(r), s, *shorter == sh0 && s < PST_R(1.0));
+    }
+    return it;
 }
 
 int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads *loads,
@@ -432,9 +626,9 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_knee_coords c0;
     pst_knee_iload il;
     pst_knee_sums sums;
-    pst_real q[5], q0[5], r[5], dq[5], dqc[5], phi;
-    int it, rc, c, ok = 0, have_sums = 1, steps = 0, shorter = 0;
-    unsigned long work, eval, need = 0;
+    pst_real q[5], q0[5], r[5], phi;
+    int it = 0, rc, ok = 0, have_sums = 1, steps = 0, shorter = 0, pass, quad = 0;
+    unsigned long work = 0, eval, need = 0;
     if ((rc = knee_solve_args(knee, flexion, loads, start, out)) != PST_OK) return rc;
     phi = flexion * PST_DEG;
     if (start != NULL) {
@@ -447,31 +641,27 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     if (start == NULL) knee_default_start(knee, phi, q);
     memcpy(q0, q, sizeof q0);
     eval = knee_work_eval(knee, phi);
-    if (start == NULL) need = KNEE_FLOOR_HALF_STEPS * (eval + knee->n_bundles) / 2u;
-    if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
-    work = eval + sums.taut;
-    for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
-        if ((ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
-        if (PST_KNEE_FIXED_WORK && steps + 1 + (have_sums == 0) > PST_KNEE_WORK_STEPS)
-            break; /* the budget could not pay another Newton step */
-        if (have_sums == 0) {
-            if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL) != PST_OK) break;
-            work += eval + sums.taut;
-            steps++; /* a Newton step's worth: evaluation with sums, no line search */
-        }
-        if (knee_newton_step(knee, phi, q, r, &il, &sums, dq) != PST_OK) break;
-        steps++;
-        c = PST_KNEE_FIXED_WORK ? 0 : knee_follow_contacts(knee, phi, q, dq, dqc); /* fixed work: as budgeted */
-        work += c != 0 ? KNEE_WORK_FOLLOW : 0u;
-        if (knee_line_search(knee, phi, &il, dq, c != 0 ? dqc : NULL, q, r, &sums, &have_sums, &shorter,
-                             PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - shorter : KNEE_BACKTRACKS - 1, &work,
-                             eval) != PST_OK)
-            break;
+    if (start == NULL)
+        need = (eval > knee->n_bundles / 2u ? KNEE_FLOOR_QUARTERS_TORUS : KNEE_FLOOR_QUARTERS) *
+               (eval + knee->n_bundles + KNEE_WORK_STEP) / 4u;
+    /* From the default start, pass 0 with the quadratic contact step; when it
+     * finds no balance (its bolder lift-off steps can slide a condyle out of
+     * the dish's reach), pass 1 from the same start with the plain step, so
+     * no status is lost to it. A continued solve (start given: it begins near
+     * its balance, where the step's two contact evaluations cost more than
+     * they save) and fixed work: the plain pass only. */
+    for (pass = PST_KNEE_FIXED_WORK || start != NULL; pass < 2 && ok == 0; pass++) { /* bound: 2 passes */
+        quad = pass == 0;
+        memcpy(q, q0, sizeof q);
+        if ((rc = pst_knee_evaluate(knee, phi, q, &il, r, &sums, 1, NULL)) != PST_OK) return rc;
+        work += eval + sums.taut;
+        have_sums = 1;
+        it = knee_newton_pass(knee, phi, &il, q0, quad, q, r, &sums, &have_sums, &steps, &shorter, &work, eval, &ok);
+        PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
+        if (ok == 0) ok = knee_balanced(r);
     }
-    PST_ASSERT(it <= PST_KNEE_NEWTON_ITER);
-    if (ok == 0) ok = knee_balanced(r);
 #if defined(PST_REAL_FLOAT)
-    if (ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps);
+    if (ok != 0) knee_polish(knee, phi, &il, q, r, &sums, have_sums, &steps, quad);
 #endif
     knee_pad_work(knee, phi, q, &il, &sums, steps, shorter, work, need, eval);
     /* Into *out directly (no staged copy: 540 B of Cortex-M4F stack less on
@@ -481,7 +671,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     memset(out, 0, sizeof *out);
     if (pst_knee_evaluate(knee, phi, q, &il, r, &sums, 0, out) != PST_OK) return PST_E_UNREACHED;
     knee_to_public(knee->side, phi, q, r, out);
-    out->iterations = it;
+    out->iterations = it; /* the last pass's */
     out->converged = ok;
     return ok != 0 ? PST_OK : PST_E_UNREACHED;
 }
