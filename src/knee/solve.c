@@ -269,33 +269,24 @@ PST_NOINLINE static int knee_step_solve(const pst_knee *knee, pst_real phi, cons
     const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     pst_knee_contact k;
     pst_rigid pose;
-    pst_real b[15], g[2][5], d0[2] = {PST_R(0.0), PST_R(0.0)}, a[2];
-    int c, j, ph, big = 0;
+    pst_real b[15], g[2][5], d0[2], a[2];
+    int c, j, big;
     knee_pose_q(phi, q, &pose);
     for (j = 0; j < 5; j++) b[j] = -r[j];
-    /* ph 0: the contacts before the solve (the quadratic step needs them);
-     * 1: the solve; 2: the contacts after it (the plain step: only for the
-     * curvature correction's prediction, so only for a step it corrects) */
-    for (ph = 0; ph < 3; ph++) { /* bound: 3 phases */
-        if (ph == 1) {
-            if (quad) memcpy(b + 5, g, sizeof g);
-            if (pst_lu_solve(jac, 5, 5, b, quad ? 3 : 1) != 0) return 1;
-            if (quad) knee_quadratic_contacts((const pst_real(*)[5])g, d0, a, KNEE_STEP_TR_MAX * t, b);
-            if ((pred[2] = knee_limit_step(b, t)) == PST_R(0.0)) return 1;
-            memcpy(dq, b, 5 * sizeof *dq);
-            big = PST_M(fabs)(dq[2]) + PST_M(fabs)(dq[3]) + PST_M(fabs)(dq[4]) +
-                      KNEE_ARM * (PST_M(fabs)(dq[0]) + PST_M(fabs)(dq[1])) >= KNEE_FOLLOW_MIN;
-            continue;
-        }
-        if (PST_KNEE_FIXED_WORK || (ph == 0) != (quad != 0) || (ph == 2 && big == 0)) continue;
-        for (c = 0; c < 2; c++) {
-            pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
-            d0[c] = k.d;
-            a[c] = k.foundation;
-            memcpy(g[c], k.grad, sizeof g[c]);
-        }
+    for (c = 0; c < 2 && !PST_KNEE_FIXED_WORK; c++) { /* the contacts at q: the quadratic step's and pred */
+        pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
+        d0[c] = k.d;
+        a[c] = k.foundation;
+        memcpy(g[c], k.grad, sizeof g[c]);
     }
-    for (c = 0; c < 2; c++) {
+    if (quad) memcpy(b + 5, g, sizeof g);
+    if (pst_lu_solve(jac, 5, 5, b, quad ? 3 : 1) != 0) return 1;
+    if (quad) knee_quadratic_contacts((const pst_real(*)[5])g, d0, a, KNEE_STEP_TR_MAX * t, b);
+    if ((pred[2] = knee_limit_step(b, t)) == PST_R(0.0)) return 1;
+    memcpy(dq, b, 5 * sizeof *dq);
+    big = PST_M(fabs)(dq[2]) + PST_M(fabs)(dq[3]) + PST_M(fabs)(dq[4]) +
+              KNEE_ARM * (PST_M(fabs)(dq[0]) + PST_M(fabs)(dq[1])) >= KNEE_FOLLOW_MIN;
+    for (c = 0; c < 2 && !PST_KNEE_FIXED_WORK; c++) {
         pred[c] = d0[c] + knee_dot5(g[c], dq);
         pred[3 + c] = d0[c];
     }
@@ -568,21 +559,6 @@ static int knee_solve_args(const pst_knee *knee, pst_real flexion, const pst_kne
     return knee_loads_ok(knee, loads);
 }
 
-/* The trust factor t on the step limits after a step (default build): the
- * classic ratio test, rho = the scaled residual's decrease over the one the
- * linear model predicts for the fraction s of the Newton step taken,
- * n0 (1 - (1 - s)^2). rho < 1/4: the limits halve (to KNEE_TRUST_MIN);
- * rho > 3/4 after a full step that the limits cut (grow): they double (to
- * KNEE_TRUST_MAX). A step the energy test took uphill halves them, so the next
- * step does not go as far into a region the model does not describe. */
-static pst_real knee_trust(pst_real t, pst_real n0, pst_real n1, pst_real s, int grow)
-{
-    pst_real rho = (n0 - n1) / (n0 * (PST_R(1.0) - (PST_R(1.0) - s) * (PST_R(1.0) - s)));
-    if (rho < PST_R(0.25)) return t * PST_R(0.5) > KNEE_TRUST_MIN ? t * PST_R(0.5) : KNEE_TRUST_MIN;
-    if (rho > PST_R(0.75) && grow) return t * PST_R(2.0) < KNEE_TRUST_MAX ? t * PST_R(2.0) : KNEE_TRUST_MAX;
-    return t;
-}
-
 /* One pass of damped Newton from q (r its residual, sums its Jacobian sums,
  * *have_sums = 1), quad: the quadratic contact step (knee_step_solve); q, r
  * and the counts updated, *ok = balanced; returns the iterations. Inlined:
@@ -592,8 +568,8 @@ PST_ALWAYS_INLINE int knee_newton_pass(const pst_knee *knee, pst_real phi, const
                                        pst_knee_sums *sums, int *have_sums, int *steps, int *shorter,
                                        unsigned long *work, unsigned long eval, int *ok)
 {
-    pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0), n0, s;
-    int it, c, j, sh0;
+    pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0), n0;
+    int it, c, sh0;
     for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((*ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
         if (PST_KNEE_FIXED_WORK && *steps + 1 + (*have_sums == 0) > PST_KNEE_WORK_STEPS)
@@ -613,9 +589,11 @@ PST_ALWAYS_INLINE int knee_newton_pass(const pst_knee *knee, pst_real phi, const
                              PST_KNEE_FIXED_WORK ? PST_KNEE_WORK_SHORTER - *shorter : KNEE_BACKTRACKS - 1, work,
                              eval) != PST_OK)
             break;
-        s = PST_M(fabs)(pred[2]); /* the step taken, as a fraction of the Newton step */
-        for (j = *shorter - sh0 - c; j > 0; j--) s *= PST_R(0.5);
-        if (!PST_KNEE_FIXED_WORK) t = knee_trust(t, n0, knee_scaled_norm2(r), s, *shorter == sh0 && s < PST_R(1.0));
+        if (PST_KNEE_FIXED_WORK) continue;
+        if (*shorter != sh0 || !(knee_scaled_norm2(r) < n0))
+            t = t > KNEE_TRUST_MIN * PST_R(2.0) ? t * PST_R(0.5) : KNEE_TRUST_MIN;
+        else if (PST_M(fabs)(pred[2]) < PST_R(1.0))
+            t = t < KNEE_TRUST_MAX * PST_R(0.5) ? t * PST_R(2.0) : KNEE_TRUST_MAX;
     }
     return it;
 }
