@@ -223,9 +223,10 @@ static void test_anchor(void)
 
 /* From the default start the full Newton steps are corrected for the
  * contacts' curvature: over the benchmark box (flexion 0..90, VV -5..5 N*m
- * under 200 N) every anchor solve balances in at most 8 Newton iterations
+ * under 200 N) every anchor solve balances in at most 9 Newton iterations
  * (12 with straight steps, the slow ones at high VV torque where a condyle
- * slid off its conforming dish), and balances. */
+ * slid off its conforming dish; 9 at 90 degrees, VV -5 N*m, since the
+ * correction is clipped per coordinate), and balances. */
 static void test_default_start_steps(void)
 {
     pst_knee_loads l = {200, 0, 0, 0, 0};
@@ -240,7 +241,7 @@ static void test_default_start_steps(void)
             if (st.iterations > worst) worst = st.iterations;
             check_balance(&knee_a, &st, &l);
         }
-    CHECK(worst <= 8);
+    CHECK(worst <= 9);
 }
 
 /* The left knee (mirror image) under the same clinical loads takes the same

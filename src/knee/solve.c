@@ -36,7 +36,7 @@ static int knee_loads_ok(const pst_knee *knee, const pst_knee_loads *l)
     return PST_OK;
 }
 
-static void knee_to_internal(int side, const pst_knee_coords *c, const pst_knee_loads *l, pst_real q[5],
+PST_NOINLINE static void knee_to_internal(int side, const pst_knee_coords *c, const pst_knee_loads *l, pst_real q[5],
                         pst_knee_iload *il)
 {
     pst_real s = (pst_real)side;
@@ -55,7 +55,7 @@ static void knee_to_internal(int side, const pst_knee_coords *c, const pst_knee_
 }
 
 /* q and the internal residual into the caller's coordinates and units. */
-static void knee_to_public(int side, pst_real phi, const pst_real q[5], const pst_real r[5], pst_knee_state *st)
+PST_NOINLINE static void knee_to_public(int side, pst_real phi, const pst_real q[5], const pst_real r[5], pst_knee_state *st)
 {
     pst_real s = (pst_real)side;
     st->coords.flexion = phi / PST_DEG;
@@ -75,7 +75,6 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
                   pst_knee_state *out)
 {
     pst_rigid pose;
-    pst_knee_state st;
     pst_knee_iload il;
     pst_real q[5], r[5];
     int rc;
@@ -83,11 +82,10 @@ int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords, const pst
     if (PST_OVERLAP(out, knee) || PST_OVERLAP(out, coords) || PST_OVERLAP(out, loads)) return PST_E_ARG;
     if ((rc = pst_knee_pose(knee->side, coords, &pose)) != PST_OK) return rc;
     if ((rc = knee_loads_ok(knee, loads)) != PST_OK) return rc;
-    memset(&st, 0, sizeof st);
+    memset(out, 0, sizeof *out);
     knee_to_internal(knee->side, coords, loads, q, &il);
-    if ((rc = pst_knee_residual(knee, coords->flexion * PST_DEG, q, &il, r, &st)) != PST_OK) return rc;
-    knee_to_public(knee->side, coords->flexion * PST_DEG, q, r, &st);
-    *out = st;
+    if ((rc = pst_knee_residual(knee, coords->flexion * PST_DEG, q, &il, r, out)) != PST_OK) return rc;
+    knee_to_public(knee->side, coords->flexion * PST_DEG, q, r, out);
     return PST_OK;
 }
 
@@ -360,7 +358,7 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
     const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     pst_knee_contact k;
     pst_rigid pose;
-    pst_real n[2][3], e[2], a11, a12, a22, det, y[2], len = PST_R(0.0), lim = KNEE_FOLLOW_MIN, err, act[2];
+    pst_real n[2][3], e[2], a11, a12, a22, det, y[2], lim = KNEE_FOLLOW_MIN, err;
     int c, j, on = 0, round;
     if (pred[2] < PST_R(0.0)) return 0;
     for (c = 0; c < 2; c++) {
@@ -372,12 +370,12 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
         knee_pose_q(phi, dqc, &pose);
         *work += KNEE_WORK_FOLLOW;
         err = PST_R(0.0);
-        for (c = 0; c < 2; c++) {
+        for (c = 0; c < 2; c++) { /* a compartment not followed: e = 0, n = 0 (its row of the system the identity's) */
+            int f = on >> c & 1;
             pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
-            act[c] = k.d;
-            for (j = 0; j < 3; j++) n[c][j] = k.grad[2 + j];
-            e[c] = k.d - (pred[c] > PST_R(0.0) ? pred[c] : PST_R(0.0));
-            if ((on >> c & 1) == 0 && k.d > PST_R(0.0) && e[c] > err) err = e[c];
+            e[c] = f ? pred[c] - k.d : PST_R(0.0);
+            for (j = 0; j < 3; j++) n[c][j] = f ? k.grad[2 + j] : PST_R(0.0);
+            if (!f && k.d - PST_M(fmax)(pred[c], PST_R(0.0)) > err) err = k.d - PST_M(fmax)(pred[c], PST_R(0.0));
         }
         if (round == 1 || !(err > lim)) break;
         err = PST_M(sqrt)(lim / err);
@@ -386,10 +384,6 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
         for (c = 0; c < 2; c++) pred[c] = pred[3 + c] + err * (pred[c] - pred[3 + c]);
     }
     if (on == 0) return 0;
-    for (c = 0; c < 2; c++) { /* a compartment not followed: e = 0, n = 0 (its row of the system the identity's) */
-        e[c] = pred[c] - act[c];
-        if ((on >> c & 1) == 0) e[c] = n[c][0] = n[c][1] = n[c][2] = PST_R(0.0);
-    }
     a11 = on & 1 ? pst_dot3(n[0], n[0]) : PST_R(1.0);
     a12 = pst_dot3(n[0], n[1]);
     a22 = on & 2 ? pst_dot3(n[1], n[1]) : PST_R(1.0);
@@ -397,16 +391,9 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
     if (!(det > PST_R(1e-6) * a11 * a22)) return 0;
     y[0] = (e[0] * a22 - e[1] * a12) / det;
     y[1] = (a11 * e[1] - a12 * e[0]) / det;
-    for (j = 0; j < 3; j++) {
-        pst_real v = y[0] * n[0][j] + y[1] * n[1][j];
-        len += v * v;
-    }
-    len = PST_M(sqrt)(len);
-    if (len > KNEE_FOLLOW_MAX) {
-        y[0] *= KNEE_FOLLOW_MAX / len;
-        y[1] *= KNEE_FOLLOW_MAX / len;
-    }
-    for (j = 0; j < 5; j++) dqc[j] = dq[j] + (j < 2 ? PST_R(0.0) : y[0] * n[0][j - 2] + y[1] * n[1][j - 2]);
+    for (j = 0; j < 5; j++) dqc[j] = j < 2 ? PST_R(0.0) : y[0] * n[0][j - 2] + y[1] * n[1][j - 2];
+    if (knee_limit_step(dqc, KNEE_FOLLOW_MAX / KNEE_STEP_TR_MAX) == PST_R(0.0)) return 0; /* at most KNEE_FOLLOW_MAX */
+    for (j = 0; j < 5; j++) dqc[j] += dq[j];
     return knee_limit_step(dqc, t) > PST_R(0.0);
 }
 
@@ -462,7 +449,7 @@ static int knee_line_search(const pst_knee *knee, pst_real phi, const pst_knee_i
 #define KNEE_FLOOR_QUARTERS 25u
 #define KNEE_FLOOR_QUARTERS_TORUS 27u
 #define KNEE_FLOOR_PAD_MAX 16 /* evaluations at most to pay it */
-static unsigned long knee_work_eval(const pst_knee *knee, pst_real phi)
+PST_NOINLINE static unsigned long knee_work_eval(const pst_knee *knee, pst_real phi)
 {
     unsigned long w = knee->n_bundles / 2u;
     int c;
