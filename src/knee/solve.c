@@ -380,7 +380,6 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
         if (round == 1 || !(err > lim)) break;
         err = PST_M(sqrt)(lim / err);
         for (j = 0; j < 5; j++) dq[j] *= err;
-        pred[2] *= err;
         for (c = 0; c < 2; c++) pred[c] = pred[3 + c] + err * (pred[c] - pred[3 + c]);
     }
     if (on == 0) return 0;
@@ -546,6 +545,12 @@ static int knee_solve_args(const pst_knee *knee, pst_real flexion, const pst_kne
     return knee_loads_ok(knee, loads);
 }
 
+/* Newton iterations of the quadratic contact pass at most: a pass that has
+ * not balanced by then is abandoned for the plain one (bench_box.c's anchor
+ * corner at 120 deg, 0 N, VV and I-E +10 N*m slid towards a false valley at
+ * 53 degrees of I-E for 80 iterations, 7 M instructions); 12 is above the
+ * 10 the slowest protocol-box solve takes. */
+#define KNEE_QUAD_ITER 12
 /* One pass of damped Newton from q (r its residual, sums its Jacobian sums,
  * *have_sums = 1), quad: the quadratic contact step (knee_step_solve); q, r
  * and the counts updated, *ok = balanced; returns the iterations. Inlined:
@@ -557,7 +562,7 @@ PST_ALWAYS_INLINE int knee_newton_pass(const pst_knee *knee, pst_real phi, const
 {
     pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0), n0;
     int it, c, sh0;
-    for (it = 0; it < PST_KNEE_NEWTON_ITER; it++) { /* bound: PST_KNEE_NEWTON_ITER */
+    for (it = 0; it < (quad ? KNEE_QUAD_ITER : PST_KNEE_NEWTON_ITER); it++) { /* bound: PST_KNEE_NEWTON_ITER */
         if ((*ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
         if (PST_KNEE_FIXED_WORK && *steps + 1 + (*have_sums == 0) > PST_KNEE_WORK_STEPS)
             break; /* the budget could not pay another Newton step */
