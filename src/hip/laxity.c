@@ -639,8 +639,8 @@ static curve_point *pair_mirror(curve_point s[PAIR_POINTS])
     return o;
 }
 
-/* The 40 metrics on the curves' coefficients (coef: this frame's 36 x 8
- * reals, 1152 B in float; the curve entry points, which the calibration
+/* The 40 metrics on the curves' coefficients (coef: this frame's 36 x 9
+ * reals, 1296 B in float; the curve entry points, which the calibration
  * reaches deep in its call tree, keep the rotated kernel): per axis and
  * flexion one coef_setup and one pair scan for the two dofs' curves. */
 int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
