@@ -94,7 +94,8 @@ typedef double pst_real;
  * metrics call 10 pair scans of 13 points and 20 x (6 + 5) steps, 350
  * evaluations (400 with a scan per curve); within 8e-12 deg of the converged
  * root on 76,800 laxities over the calibration box and a population
- * (docs/findings.md "Benchmarks"). The float build keeps the step counts:
+ * (docs/findings.md "Benchmarks"; not on every curve: over 1,000 specimens
+ * of the test's box 3 off-grid laxities stay up to 2.5e-2 deg off). The float build keeps the step counts:
  * there 5 steps leave 9.6e-3 deg, 4 warm steps 1.1e-4 deg on the test's box,
  * against float's own 8.5e-4 deg from double. */
 #ifndef PST_LAXITY_MAX_DEG

@@ -247,7 +247,9 @@ PST_NODISCARD int pst_knee_design(int design, pst_knee_implant *out);
 /* Evaluate ligaments, contact and loads at a pose; out->residual is the
  * unbalanced generalised load (0 at equilibrium). iterations and converged
  * are set to 0. Errors: PST_E_NULL, PST_E_NONFINITE, PST_E_RANGE, PST_E_ARG
- * (no implant set), PST_E_GEOMETRY (a zero-length bundle), PST_E_NUMERIC. */
+ * (no implant set), PST_E_GEOMETRY (a zero-length bundle), PST_E_NUMERIC;
+ * out untouched for argument errors, partly written after PST_E_GEOMETRY or
+ * PST_E_NUMERIC (read nothing of it then). */
 PST_NODISCARD int pst_knee_eval(const pst_knee *knee, const pst_knee_coords *coords,
                                 const pst_knee_loads *loads, pst_knee_state *out);
 

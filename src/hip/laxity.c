@@ -576,8 +576,9 @@ static int curve_torques(const dof_curve *c, const curve_point *s, const pst_rea
 /* n scan points from first degrees in PST_LAXITY_STEP_DEG steps (n <= PAIR_POINTS). */
 static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
 {
-    int k, rc;
+    int k;
     for (k = 0; k < n; k++) { /* bound: n <= PAIR_POINTS */
+        int rc;
         if ((rc = torque_at(c, (pst_real)(first + (k * PST_LAXITY_STEP_DEG)), &s[k])) != PST_OK) return rc;
     }
     return PST_OK;

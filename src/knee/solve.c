@@ -358,7 +358,7 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
     const pst_real wa[3] = {PST_M(cos)(phi), -PST_M(sin)(phi), PST_R(0.0)};
     pst_knee_contact k;
     pst_rigid pose;
-    pst_real n[2][3], e[2], a11, a12, a22, det, y[2], lim = KNEE_FOLLOW_MIN, err;
+    pst_real n[2][3], e[2], a11, a12, a22, det, y[2], lim = KNEE_FOLLOW_MIN;
     int c, j, on = 0, round;
     if (pred[2] < PST_R(0.0)) return 0;
     for (c = 0; c < 2; c++) {
@@ -366,10 +366,10 @@ PST_NOINLINE static int knee_follow_contacts(const pst_knee *knee, pst_real phi,
         if (pred[3 + c] > PST_R(0.0) && pred[c] > PST_R(0.0)) on |= 1 << c;
     }
     for (round = 0; round < 2; round++) { /* bound: 2 (one shortening) */
+        pst_real err = PST_R(0.0);
         for (j = 0; j < 5; j++) dqc[j] = q[j] + dq[j];
         knee_pose_q(phi, dqc, &pose);
         *work += KNEE_WORK_FOLLOW;
-        err = PST_R(0.0);
         for (c = 0; c < 2; c++) { /* a compartment not followed: e = 0, n = 0 (its row of the system the identity's) */
             int f = on >> c & 1;
             pst_knee_contact_at(knee, c, phi, wa, &pose, &k, NULL);
@@ -560,9 +560,11 @@ PST_ALWAYS_INLINE int knee_newton_pass(const pst_knee *knee, pst_real phi, const
                                        pst_knee_sums *sums, int *have_sums, int *steps, int *shorter,
                                        unsigned long *work, unsigned long eval, int *ok)
 {
-    pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0), n0;
-    int it, c, sh0;
+    pst_real dq[5], dqc[5], pred[5], t = PST_R(1.0);
+    int it;
     for (it = 0; it < (quad ? KNEE_QUAD_ITER : PST_KNEE_NEWTON_ITER); it++) { /* bound: PST_KNEE_NEWTON_ITER */
+        pst_real n0;
+        int c, sh0;
         if ((*ok = knee_balanced(r)) != 0 || knee_dislocated(q, q0)) break;
         if (PST_KNEE_FIXED_WORK && *steps + 1 + (*have_sums == 0) > PST_KNEE_WORK_STEPS)
             break; /* the budget could not pay another Newton step */
@@ -597,7 +599,7 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_knee_iload il;
     pst_knee_sums sums;
     pst_real q[5], q0[5], r[5], phi;
-    int it = 0, rc, ok = 0, have_sums = 1, steps = 0, shorter = 0, pass, quad = 0;
+    int it = 0, rc, ok = 0, have_sums, steps = 0, shorter = 0, pass, quad;
     unsigned long work = 0, eval, need = 0;
     if ((rc = knee_solve_args(knee, flexion, loads, start, out)) != PST_OK) return rc;
     phi = flexion * PST_DEG;
