@@ -599,7 +599,8 @@ int pst_knee_solve(const pst_knee *knee, pst_real flexion, const pst_knee_loads 
     pst_knee_iload il;
     pst_knee_sums sums;
     pst_real q[5], q0[5], r[5], phi;
-    int it = 0, rc, ok = 0, have_sums, steps = 0, shorter = 0, pass, quad;
+    /* cppcheck-suppress unreadVariable ; set for every compiler's flow analysis: the pass loop always runs */
+    int it = 0, rc, ok = 0, have_sums = 1, steps = 0, shorter = 0, pass, quad = 0;
     unsigned long work = 0, eval, need = 0;
     if ((rc = knee_solve_args(knee, flexion, loads, start, out)) != PST_OK) return rc;
     phi = flexion * PST_DEG;
