@@ -225,15 +225,7 @@ static void test_curve(void)
     /* the metrics call equals the curve call it is made of, to rounding (its
      * kernel works on the curve's coefficients) */
     CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
-    for (d = 0; d < PST_DOF_COUNT; d++)
-        for (i = 0; i < PST_METRIC_FLEXIONS; i++) {
-            int k = (d * PST_METRIC_FLEXIONS + i) * PST_METRIC_TORQUES;
-            CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[i], pst_metric_torque_Nm, 2, ang, st),
-                     PST_OK);
-            CHECK(st[0] == m.status[k] && st[1] == m.status[k + 1]);
-            CHECK_NEAR(ang[0], m.angle_deg[k], KERNEL_TOL_DEG);
-            CHECK_NEAR(ang[1], m.angle_deg[k + 1], KERNEL_TOL_DEG);
-        }
+    (void)metrics_match_curves(&cap, &m);
     CHECK(pst_dof_name(PST_DOF_ER) != NULL && pst_dof_name((pst_dof)4) == NULL);
 }
 
@@ -392,8 +384,7 @@ static void test_straight_fibres(void)
     pst_capsule_params p;
     pst_capsule cap;
     pst_laxity_metrics m;
-    pst_real ang[2];
-    int st[2], d, i, ok = 0;
+    int i, ok = 0;
     pst_capsule_params_nominal(&p);
     build(&cap, &p);
     for (i = 0; i < PST_CAPSULE_FIBRES; i += 2) {
@@ -402,16 +393,8 @@ static void test_straight_fibres(void)
         cap.fibre[i].slack_length *= (pst_real)0.9;
     }
     CHECK_RC(pst_laxity_metrics_eval(&cap, &m), PST_OK);
-    for (d = 0; d < PST_DOF_COUNT; d++)
-        for (i = 0; i < PST_METRIC_FLEXIONS; i++) {
-            int k = (d * PST_METRIC_FLEXIONS + i) * PST_METRIC_TORQUES;
-            CHECK_RC(pst_laxity_curve(&cap, (pst_dof)d, pst_metric_flexion_deg[i], pst_metric_torque_Nm, 2, ang, st),
-                     PST_OK);
-            CHECK(st[0] == m.status[k] && st[1] == m.status[k + 1]);
-            CHECK_NEAR(ang[0], m.angle_deg[k], KERNEL_TOL_DEG);
-            CHECK_NEAR(ang[1], m.angle_deg[k + 1], KERNEL_TOL_DEG);
-            ok += (st[0] == PST_OK) + (st[1] == PST_OK);
-        }
+    (void)metrics_match_curves(&cap, &m);
+    for (i = 0; i < PST_METRIC_COUNT; i++) ok += m.status[i] == PST_OK;
     CHECK(ok > PST_METRIC_COUNT / 2);
 }
 

@@ -325,13 +325,12 @@ static int map_direction(search_ctx *c, const pst_real *h, pst_real *g, pst_map_
 }
 
 /* One scan of a cell for both directions: IR at x and ER at -x are the same
- * pose q = sign x, so the moment at q = -MAP_R..MAP_R gives both directions'
+ * pose q = sign x, so the moment at q = -R..R (R = PST_PAIR_SCAN_DEG) gives both directions'
  * torque values, each -sign moment - threshold on the same number as
  * fn_eval's (ER at x = 0 was q = -0, now +0: the sine's zero differs in sign,
  * which changes no sum but one that is itself zero). MAP_CELL_POINTS capsule
  * evaluations per cell instead of 2 PST_MAP_ROT_POINTS (25 for 34). */
-#define MAP_R ((PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG) ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
-#define MAP_CELL_POINTS (((2 * MAP_R) / PST_MAP_ROT_STEP_DEG) + 1)
+#define MAP_CELL_POINTS (((2 * PST_PAIR_SCAN_DEG) / PST_MAP_ROT_STEP_DEG) + 1)
 #define MAP_BUF ((PST_MAP_IMP_POINTS > PST_MAP_ROT_POINTS) ? PST_MAP_IMP_POINTS : PST_MAP_ROT_POINTS)
 
 static int cell_scan(search_ctx *c, pst_real ir[PST_MAP_ROT_POINTS], pst_real er[PST_MAP_ROT_POINTS])
@@ -341,11 +340,11 @@ static int cell_scan(search_ctx *c, pst_real ir[PST_MAP_ROT_POINTS], pst_real er
     c->sign = PST_R(1.0); /* fn_eval at x = q: -rot - 0, which is -rot exactly */
     c->target = PST_R(0.0);
     for (k = 0; k < MAP_CELL_POINTS && rc == PST_OK; k++) { /* bound: MAP_CELL_POINTS */
-        /* q = k STEP - MAP_R: IR's point x = q, ER's x = -q */
-        unsigned i = (unsigned)(k - ((MAP_R - PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG));
-        unsigned e = (unsigned)(((MAP_R + PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG) - k);
+        /* q = k STEP - PST_PAIR_SCAN_DEG: IR's point x = q, ER's x = -q */
+        unsigned i = (unsigned)(k - ((PST_PAIR_SCAN_DEG - PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG));
+        unsigned e = (unsigned)(((PST_PAIR_SCAN_DEG + PST_LAXITY_NEG_DEG) / PST_MAP_ROT_STEP_DEG) - k);
         pst_real v = PST_R(0.0);
-        rc = fn_eval(c, FN_ROT_TORQUE, (pst_real)((k * PST_MAP_ROT_STEP_DEG) - MAP_R), &v);
+        rc = fn_eval(c, FN_ROT_TORQUE, (pst_real)((k * PST_MAP_ROT_STEP_DEG) - PST_PAIR_SCAN_DEG), &v);
         if (i < (unsigned)PST_MAP_ROT_POINTS) ir[i] = v - threshold;  /* -(+1) rot - threshold */
         if (e < (unsigned)PST_MAP_ROT_POINTS) er[e] = -v - threshold; /* -(-1) rot - threshold */
     }

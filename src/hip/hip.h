@@ -22,6 +22,11 @@ static inline pst_real pst_dof_sign(int dof)
     return (dof == PST_DOF_IR || dof == PST_DOF_AD) ? PST_R(1.0) : PST_R(-1.0);
 }
 
+/* A dof and its opposite scanned at once (laxity.c's pair scan, envelope.c's
+ * map cells): the joint coordinate q = -PST_PAIR_SCAN_DEG..PST_PAIR_SCAN_DEG
+ * covers both directions' ranges, -PST_LAXITY_NEG_DEG..PST_LAXITY_MAX_DEG. */
+#define PST_PAIR_SCAN_DEG ((PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG) ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
+
 /* capsule.c: angular velocity of the femur per unit rate of the dof's joint
  * coordinate (IR/ER: the femoral axis, sg R y; AD/AB: sg Rz(flexion) x), for
  * the pose rotation r of a hip on `side`. */

@@ -569,9 +569,8 @@ static int curve_torques(const dof_curve *c, const curve_point *s, const pst_rea
     return PST_OK;
 }
 
-/* The scan of a pair of opposite dofs (pst_laxity_metrics_eval): q = -PAIR_R..PAIR_R. */
-#define PAIR_R ((PST_LAXITY_NEG_DEG > PST_LAXITY_MAX_DEG) ? PST_LAXITY_NEG_DEG : PST_LAXITY_MAX_DEG)
-#define PAIR_POINTS (((2 * PAIR_R) / PST_LAXITY_STEP_DEG) + 1)
+/* The scan of a pair of opposite dofs (pst_laxity_metrics_eval): q = -R..R, R = PST_PAIR_SCAN_DEG. */
+#define PAIR_POINTS (((2 * PST_PAIR_SCAN_DEG) / PST_LAXITY_STEP_DEG) + 1)
 
 /* n scan points from first degrees in PST_LAXITY_STEP_DEG steps (n <= PAIR_POINTS). */
 static int curve_scan(const dof_curve *c, int first, int n, curve_point *s)
@@ -613,20 +612,20 @@ int pst_laxity_curve_neck(const pst_capsule *cap, pst_dof dof, pst_real flexion_
  * A dof and its opposite (IR and ER, AD and AB) share the joint coordinate q
  * = sign * angle: at a flexion their curves share the fibres' coefficients
  * (coef_setup's rotation and axis depend on the axis alone) and one scan of
- * the union of their ranges, q = -PAIR_R..PAIR_R in the positive dof's
+ * the union of their ranges, q = -R..R (R = PST_PAIR_SCAN_DEG) in the positive dof's
  * direction (PAIR_POINTS torque evaluations instead of 2 x SCAN_POINTS). Its
  * points are the opposite dof's own evaluations: sign * angle is the same q
  * bit for bit (at q = 0 the sine's zero differs in sign, which changes no sum
  * but one that is itself zero), the torque is negated exactly (also with a km
  * term: -(t + km q) = -t + km (-q)) and the slope is the same
  * (curve_point_set). pair_mirror turns the scan, in place, into the opposite
- * dof's PST_LAXITY_SCAN_POINTS points from s[(PAIR_R - PST_LAXITY_MAX_DEG) /
+ * dof's PST_LAXITY_SCAN_POINTS points from s[(PST_PAIR_SCAN_DEG - PST_LAXITY_MAX_DEG) /
  * STEP] on: their order reversed, each at its own scan_angle (0 stays +0), its
  * torque negated.
  */
 static curve_point *pair_mirror(curve_point s[PAIR_POINTS])
 {
-    curve_point *o = &s[(PAIR_R - PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG];
+    curve_point *o = &s[(PST_PAIR_SCAN_DEG - PST_LAXITY_MAX_DEG) / PST_LAXITY_STEP_DEG];
     int k, n = PST_LAXITY_SCAN_POINTS;
     for (k = 0; k < n / 2; k++) { /* bound: SCAN_POINTS / 2 */
         curve_point p = o[k];
@@ -654,10 +653,10 @@ int pst_laxity_metrics_eval(const pst_capsule *cap, pst_laxity_metrics *m)
     if (cap->ready != PST_CAPSULE_READY || PST_OVERLAP(m, cap)) return PST_E_ARG;
     for (d = PST_DOF_IR; d < PST_DOF_COUNT; d += 2) { /* IR, AD (sign +1), each with the next dof, ER, AB */
         for (f = 0; f < PST_METRIC_FLEXIONS; f++) {
-            const curve_point *o = &s[(PAIR_R - PST_LAXITY_NEG_DEG) / PST_LAXITY_STEP_DEG];
+            const curve_point *o = &s[(PST_PAIR_SCAN_DEG - PST_LAXITY_NEG_DEG) / PST_LAXITY_STEP_DEG];
             if ((rc = curve_setup(cap, (pst_dof)d, pst_metric_flexion_deg[f], PST_R(0.0), &c)) != PST_OK) return rc;
             coef_setup(&c, coef);
-            if ((rc = curve_scan(&c, -PAIR_R, PAIR_POINTS, s)) != PST_OK) return rc;
+            if ((rc = curve_scan(&c, -PST_PAIR_SCAN_DEG, PAIR_POINTS, s)) != PST_OK) return rc;
             for (h = 0; h < 2; h++) { /* bound: the pair's two dofs */
                 int idx = (((d + h) * PST_METRIC_FLEXIONS) + f) * PST_METRIC_TORQUES;
                 if (h == 1) {
